@@ -1,0 +1,41 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.25)
+project(irt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(IRT_WERROR "Treat warnings as errors" OFF)
+option(IRT_BUILD_TESTS "Build the test suite" ON)
+option(IRT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(IRT_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address;undefined' or 'thread'")
+
+include(cmake/Warnings.cmake)
+if(IRT_SANITIZE)
+    list(JOIN IRT_SANITIZE "," _irt_san)
+    add_compile_options(-fsanitize=${_irt_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    add_link_options(-fsanitize=${_irt_san})
+endif()
+
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+# OpenImageIO's CMake config on Debian 12 points at a missing /usr/include/opencv4, so use
+# its pkg-config module instead.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+add_subdirectory(core)
+add_subdirectory(app)
+
+if(IRT_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

@@ -1,0 +1,28 @@
+# SPDX-License-Identifier: MIT
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: one binary, each TEST discovered as its own CTest case.
+file(GLOB IRT_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+if(NOT IRT_UNIT_SOURCES)
+    return()
+endif()
+add_executable(irt_unit_tests ${IRT_UNIT_SOURCES})
+target_link_libraries(irt_unit_tests PRIVATE irt_core irt_warnings GTest::gtest_main
+                      PkgConfig::OIIO embree)
+target_compile_definitions(irt_unit_tests PRIVATE
+    IRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" IRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(irt_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+if(IRT_FUZZ)
+    file(GLOB IRT_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.cpp)
+    foreach(src ${IRT_FUZZ_SOURCES})
+        get_filename_component(name ${src} NAME_WE)
+        add_executable(${name} ${src})
+        target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+        target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+        target_link_libraries(${name} PRIVATE irt_core)
+    endforeach()
+endif()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake OPTIONAL)
