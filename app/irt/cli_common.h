@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: MIT
+//
+// What the `irt` subcommands share: exit codes, scene loading with the sandbox flag,
+// argument parsing helpers and the terminal progress display.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "render/renderer.h"
+#include "scene/description.h"
+
+namespace irt::cli {
+
+/// Exit statuses: 0 success, 1 a failure while working (e.g. a file that cannot be
+/// written), 2 bad input (flags, scene file).
+enum Exit { kOk = 0, kFailure = 1, kBadInput = 2 };
+
+/// Thrown for a bad flag value; printed as "irt: MESSAGE" with exit status 2.
+struct UsageError {
+    std::string message;
+};
+
+/// Parses "WxH" (e.g. "1200x900"); throws UsageError.
+std::pair<int, int> parseSize(const std::string& text);
+
+/// The camera of `view` ("" = the scene's default camera); throws UsageError naming the
+/// views that exist.
+CameraDesc selectView(const SceneDescription& scene, const std::string& view);
+
+/// Prints a progress bar to stderr: redrawn in place on a terminal, a line per quarter
+/// otherwise, nothing when quiet.
+class TerminalProgress : public RenderObserver {
+public:
+    TerminalProgress(std::string label, bool quiet);
+    ~TerminalProgress() override;
+    void onProgress(double fraction) override;
+
+private:
+    std::string label_;
+    bool quiet_;
+    bool tty_;
+    int lastShown_ = -1;
+};
+
+}  // namespace irt::cli

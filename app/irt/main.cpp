@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: MIT
+//
+// `irt`: the command line. A thin layer over irt_core: it parses flags (CLI11), loads the
+// scene, runs the renderer and prints. Every core error is caught here and printed as one
+// message with a non-zero exit status; nothing escapes as a crash.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "util/error.h"
+
+int main(int argc, char** argv) {
+    using namespace irt::cli;
+    CLI::App app{"irt: the interpolant ray tracer (Bala, Dorsey & Teller 1999)", "irt"};
+    app.set_version_flag("--version", std::string("irt 0.1.0"));
+    app.require_subcommand(1);
+    app.fallthrough(false);
+
+    RenderArgs render;
+    addRenderCommand(app, render);
+    ValidateArgs validate;
+    addValidateCommand(app, validate);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "irt: " << e.what() << "\n(run 'irt --help' for usage)\n";
+        return kBadInput;
+    }
+
+    try {
+        if (app.got_subcommand("render")) return runRender(render);
+        if (app.got_subcommand("validate")) return runValidate(validate);
+    } catch (const UsageError& e) {
+        std::cerr << "irt: " << e.message << "\n";
+        return kBadInput;
+    } catch (const irt::SceneError& e) {
+        std::cerr << "irt: " << e.what() << "\n";
+        return kBadInput;
+    } catch (const irt::Error& e) {
+        std::cerr << "irt: " << e.what() << "\n";
+        return kFailure;
+    } catch (const std::exception& e) {
+        std::cerr << "irt: internal error: " << e.what() << "\n";
+        return kFailure;
+    }
+    return kBadInput;
+}

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+#include "image/image.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <OpenImageIO/imageio.h>
+
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace irt {
+namespace {
+
+std::string lowerExtension(const std::filesystem::path& p) {
+    std::string e = p.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+    return e;
+}
+
+float decodeSrgb(float c) {
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+}  // namespace
+
+unsigned char encodeSrgb8(float linear) {
+    float c = std::isnan(linear) ? 0.0f : std::clamp(linear, 0.0f, 1.0f);
+    c = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+    return static_cast<unsigned char>(std::lround(c * 255.0f));
+}
+
+bool isWritableImagePath(const std::filesystem::path& path) {
+    const std::string e = lowerExtension(path);
+    return e == ".png" || e == ".exr";
+}
+
+void writeImage(const Image& image, const std::filesystem::path& path) {
+    if (!isWritableImagePath(path))
+        throw ImageError(path.string() + ": unsupported image type (use .png or .exr)");
+    AtomicFile file(path);
+    const std::string tmp = file.tempPath().string();
+    const bool png = lowerExtension(path) == ".png";
+    auto out = OIIO::ImageOutput::create(tmp);
+    if (!out) throw ImageError(path.string() + ": cannot write: " + OIIO::geterror());
+    OIIO::ImageSpec spec(image.width(), image.height(), 3,
+                         png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+    bool ok = out->open(tmp, spec);
+    if (ok && png) {
+        std::vector<unsigned char> bytes(image.pixels().size() * 3);
+        for (size_t p = 0; p < image.pixels().size(); ++p)
+            for (int k = 0; k < 3; ++k) bytes[p * 3 + k] = encodeSrgb8(image.pixels()[p][k]);
+        ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
+    } else if (ok) {
+        ok = out->write_image(OIIO::TypeDesc::FLOAT, image.pixels().data());
+    }
+    const std::string why = ok ? std::string() : out->geterror();
+    ok = out->close() && ok;
+    if (!ok) throw ImageError(path.string() + ": cannot write: " + why);
+    try {
+        file.commit();
+    } catch (const Error& e) {
+        throw ImageError(e.what());
+    }
+}
+
+Image readImage(const std::filesystem::path& path) {
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+        throw ImageError(path.string() + ": image has no pixels");
+    if (size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels) > (size_t(1) << 28))
+        throw ImageError(path.string() + ": image is too large (" + std::to_string(spec.width) +
+                         "x" + std::to_string(spec.height) + ")");
+    std::vector<float> raw(size_t(spec.width) * spec.height * spec.nchannels);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, raw.data()))
+        throw ImageError(path.string() + ": cannot read image: " + in->geterror());
+    const bool encoded = !spec.format.is_floating_point();
+    Image img(spec.width, spec.height);
+    for (size_t p = 0; p < img.pixels().size(); ++p)
+        for (int k = 0; k < 3; ++k) {
+            const float v = raw[p * spec.nchannels + std::min(k, spec.nchannels - 1)];
+            img.pixels()[p][k] = encoded ? decodeSrgb(v) : v;
+        }
+    return img;
+}
+
+}  // namespace irt

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+//
+// Images of linear RGB radiance (float), and writing them: EXR keeps the linear values
+// unclamped; PNG (8-bit) gets the display transform, clamp then sRGB encode (SPEC 1).
+// Writes are atomic: a temporary file in the same folder, renamed on success, so an
+// existing file is never left half-written.
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace irt {
+
+class Image {
+public:
+    Image() = default;
+    Image(int width, int height) : width_(width), height_(height), pixels_(size_t(width) * height) {}
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    glm::vec3& at(int i, int j) { return pixels_[size_t(j) * width_ + i]; }
+    const glm::vec3& at(int i, int j) const { return pixels_[size_t(j) * width_ + i]; }
+    const std::vector<glm::vec3>& pixels() const { return pixels_; }
+    std::vector<glm::vec3>& pixels() { return pixels_; }
+
+private:
+    int width_ = 0, height_ = 0;
+    std::vector<glm::vec3> pixels_;  ///< row-major, row 0 at the top
+};
+
+/// The 8-bit sRGB encoding of a linear value, after clamping to [0, 1].
+unsigned char encodeSrgb8(float linear);
+
+/// Whether `path`'s extension names a format writeImage() supports (.png, .exr).
+bool isWritableImagePath(const std::filesystem::path& path);
+
+/// Writes `image` to `path` (.png or .exr) atomically. Throws ImageError naming the file.
+void writeImage(const Image& image, const std::filesystem::path& path);
+
+/// Reads an image as linear RGB (8-bit formats are linearised from sRGB). Throws
+/// ImageError naming the file.
+Image readImage(const std::filesystem::path& path);
+
+}  // namespace irt

@@ -1,0 +1,261 @@
+// SPDX-License-Identifier: MIT
+#include "render/scene.h"
+
+#include <cmath>
+#include <map>
+
+#include <embree3/rtcore.h>
+
+#include "util/error.h"
+
+namespace irt {
+namespace {
+
+/// RTCIntersectContext extended with the double-precision query (Embree's documented way
+/// to pass per-ray data to user-geometry callbacks: the context pointer is handed back).
+struct TraceContext {
+    RTCIntersectContext embree;
+    const std::vector<SceneObject>* objects;
+    Ray ray;
+    double tmin;
+    double tmax;
+    SurfaceHit best;
+    int bestObject;
+};
+
+float roundUp(double t) {
+    const float f = static_cast<float>(t);
+    return double(f) >= t ? f : std::nextafter(f, std::numeric_limits<float>::infinity());
+}
+
+bool intersectObject(const SceneObject& o, const Ray& r, double tmin, double tmax,
+                     SurfaceHit* hit) {
+    return std::visit([&](const auto& g) { return g.intersect(r, tmin, tmax, hit); }, o.geometry);
+}
+
+bool occludedObject(const SceneObject& o, const Ray& r, double tmin, double tmax) {
+    return std::visit([&](const auto& g) { return g.occluded(r, tmin, tmax); }, o.geometry);
+}
+
+void boundsCallback(const RTCBoundsFunctionArguments* args) {
+    const auto& objects = *static_cast<const std::vector<SceneObject>*>(args->geometryUserPtr);
+    const Bounds3 b = objects[args->primID].bounds();
+    // Pad outward so that flat objects and float rounding never lose a hit.
+    const double pad = 1e-6 * std::max(1.0, glm::length(b.diagonal()));
+    auto down = [](double v) {
+        const float f = static_cast<float>(v);
+        return double(f) <= v ? f : std::nextafter(f, -std::numeric_limits<float>::infinity());
+    };
+    args->bounds_o->lower_x = down(b.lo.x - pad);
+    args->bounds_o->lower_y = down(b.lo.y - pad);
+    args->bounds_o->lower_z = down(b.lo.z - pad);
+    args->bounds_o->upper_x = roundUp(b.hi.x + pad);
+    args->bounds_o->upper_y = roundUp(b.hi.y + pad);
+    args->bounds_o->upper_z = roundUp(b.hi.z + pad);
+}
+
+void intersectCallback(const RTCIntersectFunctionNArguments* args) {
+    if (!args->valid[0]) return;
+    auto* ctx = reinterpret_cast<TraceContext*>(args->context);
+    const SceneObject& o = (*ctx->objects)[args->primID];
+    SurfaceHit hit;
+    if (!intersectObject(o, ctx->ray, ctx->tmin, ctx->best.t, &hit)) return;
+    ctx->best = hit;
+    ctx->bestObject = static_cast<int>(args->primID);
+    auto* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
+    rayhit->ray.tfar = roundUp(hit.t);
+    rayhit->hit.geomID = args->geomID;
+    rayhit->hit.primID = args->primID;
+}
+
+void occludedCallback(const RTCOccludedFunctionNArguments* args) {
+    if (!args->valid[0]) return;
+    auto* ctx = reinterpret_cast<TraceContext*>(args->context);
+    const SceneObject& o = (*ctx->objects)[args->primID];
+    if (occludedObject(o, ctx->ray, ctx->tmin, ctx->tmax)) {
+        reinterpret_cast<RTCRay*>(args->ray)->tfar = -std::numeric_limits<float>::infinity();
+    }
+}
+
+RTCRay toEmbree(const Ray& r, double tmin, double tmax) {
+    RTCRay ray{};
+    ray.org_x = float(r.origin.x);
+    ray.org_y = float(r.origin.y);
+    ray.org_z = float(r.origin.z);
+    ray.dir_x = float(r.dir.x);
+    ray.dir_y = float(r.dir.y);
+    ray.dir_z = float(r.dir.z);
+    // The float ray only steers traversal; widen its window so rounding loses no node.
+    ray.tnear = float(std::max(0.0, tmin * 0.5));
+    ray.tfar = std::isinf(tmax) ? std::numeric_limits<float>::infinity() : roundUp(tmax * 1.0001);
+    ray.mask = 0xFFFFFFFFu;
+    ray.flags = 0;
+    return ray;
+}
+
+Color checkColor(const Color& c) { return glm::max(c, Color(0.0)); }
+
+}  // namespace
+
+struct Scene::EmbreeState {
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+    ~EmbreeState() {
+        if (scene) rtcReleaseScene(scene);
+        if (device) rtcReleaseDevice(device);
+    }
+};
+
+int SceneObject::faceCount() const {
+    return std::visit([](const auto& g) { return g.faceCount(); }, geometry);
+}
+
+Bounds3 SceneObject::bounds() const {
+    return std::visit([](const auto& g) { return g.worldBounds(); }, geometry);
+}
+
+Scene::Scene(const SceneDescription& desc) : settings_(desc.settings) {
+    std::map<std::string, int> textureIndex;
+    for (const auto& [name, t] : desc.textures) {
+        textureIndex[name] = static_cast<int>(textures_.size());
+        textures_.push_back(Texture::make(name, t));
+    }
+    std::map<std::string, int> materialIndex;
+    for (const auto& [name, m] : desc.materials) {
+        Material mat;
+        mat.diffuse = checkColor(m.diffuse);
+        mat.specular = checkColor(m.specular);
+        mat.roughness = m.roughness;
+        mat.reflect = checkColor(m.reflect);
+        mat.transmit = checkColor(m.transmit);
+        mat.ior = m.ior;
+        if (!m.texture.empty()) {
+            auto it = textureIndex.find(m.texture);
+            if (it == textureIndex.end())
+                throw Error("material '" + name + "' names unknown texture '" + m.texture + "'");
+            mat.texture = it->second;
+        }
+        materialIndex[name] = static_cast<int>(materials_.size());
+        materials_.push_back(mat);
+    }
+    for (const LightDesc& l : desc.lights) {
+        Light light;
+        light.type = l.type;
+        light.position = l.position;
+        light.color = l.color;
+        light.inverseSquare = l.falloff == LightDesc::Falloff::InverseSquare;
+        if (l.type == LightDesc::Type::Directional) {
+            if (glm::length(l.direction) == 0.0)
+                throw Error("light '" + l.name + "' has a zero direction");
+            light.toLight = -glm::normalize(l.direction);
+        }
+        lights_.push_back(light);
+    }
+    for (size_t i = 0; i < desc.objects.size(); ++i) {
+        addObject(desc.objects[i], Transform(), "", "objects[" + std::to_string(i) + "]",
+                  materialIndex);
+    }
+    for (const SceneObject& o : objects_) bounds_.extend(o.bounds());
+
+    embree_ = std::make_unique<EmbreeState>();
+    embree_->device = rtcNewDevice("verbose=0");
+    if (!embree_->device) throw Error("Embree: cannot create a device");
+    embree_->scene = rtcNewScene(embree_->device);
+    rtcSetSceneBuildQuality(embree_->scene, RTC_BUILD_QUALITY_HIGH);
+    // Robust traversal: no ray slips between the float boxes of neighbouring objects.
+    rtcSetSceneFlags(embree_->scene, RTC_SCENE_FLAG_ROBUST);
+    if (!objects_.empty()) {
+        RTCGeometry geom = rtcNewGeometry(embree_->device, RTC_GEOMETRY_TYPE_USER);
+        rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(objects_.size()));
+        rtcSetGeometryUserData(geom, &objects_);
+        rtcSetGeometryBoundsFunction(geom, boundsCallback, &objects_);
+        rtcSetGeometryIntersectFunction(geom, intersectCallback);
+        rtcSetGeometryOccludedFunction(geom, occludedCallback);
+        rtcCommitGeometry(geom);
+        rtcAttachGeometry(embree_->scene, geom);
+        rtcReleaseGeometry(geom);
+    }
+    rtcCommitScene(embree_->scene);
+    if (rtcGetDeviceError(embree_->device) != RTC_ERROR_NONE)
+        throw Error("Embree: building the BVH failed");
+}
+
+Scene::~Scene() = default;
+
+void Scene::addObject(const ObjectDesc& obj, const Transform& parent, const std::string& material,
+                      const std::string& path, const std::map<std::string, int>& materialIndex) {
+    const Transform toWorld =
+        obj.transform ? parent * Transform::fromDesc(*obj.transform) : parent;
+    const std::string mat = obj.material.empty() ? material : obj.material;
+    auto resolve = [&](const std::string& name, const std::string& where) {
+        auto it = materialIndex.find(name);
+        if (it == materialIndex.end())
+            throw Error(where + ": no material '" + name + "' (and none inherited)");
+        return it->second;
+    };
+    if (obj.isGroup()) {
+        for (size_t i = 0; i < obj.children.size(); ++i) {
+            addObject(obj.children[i], toWorld, mat,
+                      path + ".children[" + std::to_string(i) + "]", materialIndex);
+        }
+        return;
+    }
+    SceneObject so;
+    so.name = obj.name.empty() ? path : obj.name;
+    if (obj.isCsg()) {
+        ObjectDesc root = obj;
+        root.material = mat;
+        root.transform.reset();
+        CsgTree tree = CsgTree::make(root, toWorld);
+        for (int i = 0; i < tree.leafCount(); ++i)
+            so.materials.push_back(resolve(tree.leafMaterial(i), path));
+        primitiveCount_ += tree.leafCount();
+        so.geometry = std::move(tree);
+    } else {
+        so.geometry = Shape::make(obj.shape, toWorld);
+        so.materials.push_back(resolve(mat, path));
+        primitiveCount_ += 1;
+    }
+    objects_.push_back(std::move(so));
+}
+
+bool Scene::intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const {
+    if (objects_.empty()) return false;
+    TraceContext ctx;
+    rtcInitIntersectContext(&ctx.embree);
+    ctx.objects = &objects_;
+    ctx.ray = ray;
+    ctx.tmin = tmin;
+    ctx.tmax = tmax;
+    ctx.best.t = tmax;
+    ctx.bestObject = -1;
+    RTCRayHit rh;
+    rh.ray = toEmbree(ray, tmin, tmax);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(embree_->scene, &ctx.embree, &rh);
+    if (ctx.bestObject < 0) return false;
+    const SceneObject& o = objects_[ctx.bestObject];
+    hit->object = ctx.bestObject;
+    hit->surface = ctx.best;
+    hit->face = ctx.best.face;
+    std::visit([&](const auto& g) { g.finishHit(ray, &hit->surface); }, o.geometry);
+    hit->material = o.materials[o.isCsg() ? ctx.best.leaf : 0];
+    return true;
+}
+
+bool Scene::occluded(const Ray& ray, double tmin, double tmax) const {
+    if (objects_.empty()) return false;
+    TraceContext ctx;
+    rtcInitIntersectContext(&ctx.embree);
+    ctx.objects = &objects_;
+    ctx.ray = ray;
+    ctx.tmin = tmin;
+    ctx.tmax = tmax;
+    ctx.bestObject = -1;
+    RTCRay r = toEmbree(ray, tmin, tmax);
+    rtcOccluded1(embree_->scene, &ctx.embree, &r);
+    return r.tfar < 0.0f;
+}
+
+}  // namespace irt

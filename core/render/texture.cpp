@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+#include "render/texture.h"
+
+#include <cmath>
+
+#include "image/image.h"
+#include "util/error.h"
+
+namespace irt {
+namespace {
+
+int wrap(int i, int n) {
+    const int r = i % n;
+    return r < 0 ? r + n : r;
+}
+
+}  // namespace
+
+Texture Texture::fromPixels(int width, int height, std::vector<Color> pixels) {
+    if (width <= 0 || height <= 0 || pixels.size() != size_t(width) * size_t(height))
+        throw ImageError("texture: pixel count does not match its size");
+    Texture t;
+    t.kind_ = TextureDesc::Kind::File;
+    t.width_ = width;
+    t.height_ = height;
+    t.pixels_ = std::move(pixels);
+    return t;
+}
+
+Texture Texture::make(const std::string& name, const TextureDesc& desc) {
+    if (desc.kind == TextureDesc::Kind::Checker) {
+        Texture t;
+        t.kind_ = TextureDesc::Kind::Checker;
+        t.checker_ = desc.checkerColors;
+        t.checkerScale_ = desc.checkerScale;
+        return t;
+    }
+    Image img;
+    try {
+        img = readImage(desc.resolvedPath);
+    } catch (const ImageError& e) {
+        throw ImageError(std::string(e.what()) + " (texture '" + name + "')");
+    }
+    std::vector<Color> pixels(img.pixels().begin(), img.pixels().end());
+    return fromPixels(img.width(), img.height(), std::move(pixels));
+}
+
+Color Texture::texel(int x, int y) const {
+    return pixels_[size_t(wrap(y, height_)) * width_ + size_t(wrap(x, width_))];
+}
+
+Color Texture::lookup(const Vec2& uv) const {
+    if (kind_ == TextureDesc::Kind::Checker) {
+        const long cell = long(std::floor(uv.x * checkerScale_)) + long(std::floor(uv.y * checkerScale_));
+        return checker_[cell & 1];
+    }
+    // Texel centres sit at half-integers; v = 0 is the bottom row.
+    const double x = uv.x * width_ - 0.5;
+    const double y = (1.0 - uv.y) * height_ - 0.5;
+    const double fx = std::floor(x), fy = std::floor(y);
+    const double tx = x - fx, ty = y - fy;
+    const int x0 = int(fx), y0 = int(fy);
+    return (1 - tx) * (1 - ty) * texel(x0, y0) + tx * (1 - ty) * texel(x0 + 1, y0) +
+           (1 - tx) * ty * texel(x0, y0 + 1) + tx * ty * texel(x0 + 1, y0 + 1);
+}
+
+}  // namespace irt

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+//
+// Textures multiply a material's diffuse colour ρ_d at a hit's (u,v) (SPEC 1): an image
+// read through OpenImageIO, or a procedural checker. Lookups are bilinear with repeat
+// wrapping and no mip-mapping, as the reference tracer specifies. Images with integer
+// pixels (PNG, JPEG, ...) are taken as sRGB-encoded and linearised on load; float images
+// (EXR, HDR) are taken as linear.
+#pragma once
+
+#include <vector>
+
+#include "geometry/ray.h"
+#include "scene/description.h"
+
+namespace irt {
+
+class Texture {
+public:
+    /// Loads the image or sets up the checker. Throws ImageError naming the file.
+    static Texture make(const std::string& name, const TextureDesc& desc);
+    /// An image texture from linear RGB pixels, row 0 at the top.
+    static Texture fromPixels(int width, int height, std::vector<Color> pixels);
+
+    /// The linear RGB value at (u,v); v = 0 is the image's bottom row.
+    Color lookup(const Vec2& uv) const;
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+
+private:
+    Color texel(int x, int y) const;
+
+    TextureDesc::Kind kind_ = TextureDesc::Kind::Checker;
+    int width_ = 0, height_ = 0;
+    std::vector<Color> pixels_;  ///< row-major, row 0 at the top
+    std::array<Color, 2> checker_{Color{0.0}, Color{1.0}};
+    double checkerScale_ = 1.0;
+};
+
+}  // namespace irt

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+#include "render/whitted.h"
+
+#include <cmath>
+
+#include "render/shading.h"
+
+namespace irt {
+namespace {
+
+bool isBlack(const Color& c) { return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0; }
+
+}  // namespace
+
+double WhittedTracer::rayEpsilon(const Vec3& p) {
+    const double m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0});
+    return 1e-6 * m;  // relative: far above double rounding, far below scene features
+}
+
+Color WhittedTracer::traceEye(const Ray& ray, RayCounts& counts) const {
+    ++counts.eye;
+    return radiance(ray, 0, counts);
+}
+
+Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N,
+                                RayCounts& counts) const {
+    const Material& m = scene_.materials()[hit.material];
+    Color diffuse = m.diffuse;
+    if (m.texture >= 0) diffuse *= scene_.textures()[m.texture].lookup(hit.surface.uv);
+    Color c = scene_.settings().ambient * diffuse;
+    const Vec3& p = hit.surface.p;
+    const double eps = rayEpsilon(p);
+    const bool specular = !isBlack(m.specular);
+    for (const Light& light : scene_.lights()) {
+        Vec3 L;
+        double distance = kInfinity;
+        if (light.type == LightDesc::Type::Point) {
+            const Vec3 d = light.position - p;
+            distance = glm::length(d);
+            if (distance == 0.0) continue;
+            L = d / distance;
+        } else {
+            L = light.toLight;
+        }
+        const double nl = wardDiffuse(N, I, L);
+        if (nl <= 0.0) continue;
+        ++counts.shadow;
+        if (scene_.occluded({p, L}, eps, distance - eps)) continue;
+        Color term = diffuse * nl;
+        if (specular) term += m.specular * wardSpecular(N, I, L, m.roughness);
+        Color lc = light.color;
+        if (light.inverseSquare) lc /= distance * distance;
+        c += lc * term;
+    }
+    return c;
+}
+
+Color WhittedTracer::radiance(const Ray& ray, int depth, RayCounts& counts) const {
+    Hit hit;
+    if (!scene_.intersect(ray, rayEpsilon(ray.origin), kInfinity, &hit))
+        return scene_.settings().background;
+    const Vec3 I = glm::normalize(ray.dir);
+    // Shade with the normal facing the incoming ray; `entering` tells which side we're on.
+    const bool entering = glm::dot(hit.surface.n, I) < 0.0;
+    const Vec3 N = entering ? hit.surface.n : -hit.surface.n;
+    Color c = shadeLocal(hit, I, N, counts);
+    if (depth >= scene_.settings().maxDepth) return c;
+
+    const Material& m = scene_.materials()[hit.material];
+    Color kr = m.reflect;
+    Color kt = m.transmit;
+    const Vec3& p = hit.surface.p;
+    if (!isBlack(kt)) {
+        // Flat objects (disks, polygons) have no inside: they pass light straight through
+        // their plane with eta = 1; solids bend it.
+        const bool solid = scene_.objects()[hit.object].isCsg() ||
+                           std::get<Shape>(scene_.objects()[hit.object].geometry).isSolid();
+        const double eta = !solid ? 1.0 : (entering ? 1.0 / m.ior : m.ior);
+        if (auto t = refractDir(I, N, eta)) {
+            ++counts.secondary;
+            c += kt * radiance({p, *t}, depth + 1, counts);
+        } else {
+            kr += kt;  // total internal reflection: all energy goes to the reflected ray
+        }
+    }
+    if (!isBlack(kr)) {
+        ++counts.secondary;
+        c += kr * radiance({p, reflectDir(I, N)}, depth + 1, counts);
+    }
+    return c;
+}
+
+}  // namespace irt

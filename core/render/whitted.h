@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+//
+// The base ray tracer (SPEC 1): Whitted ray tracing with Ward shading, hard shadows,
+// reflection, refraction with total internal reflection, textures and a maximum depth.
+// It is the reference every interpolated pixel is measured against (SPEC 9), and the
+// slow path's shader.
+#pragma once
+
+#include <cstdint>
+
+#include "render/scene.h"
+
+namespace irt {
+
+/// Rays traced, by kind. Plain counters: each thread owns one and they are summed.
+struct RayCounts {
+    std::uint64_t eye = 0;
+    std::uint64_t shadow = 0;
+    std::uint64_t secondary = 0;  ///< reflected and refracted
+
+    RayCounts& operator+=(const RayCounts& o) {
+        eye += o.eye;
+        shadow += o.shadow;
+        secondary += o.secondary;
+        return *this;
+    }
+    std::uint64_t total() const { return eye + shadow + secondary; }
+};
+
+class WhittedTracer {
+public:
+    explicit WhittedTracer(const Scene& scene) : scene_(scene) {}
+
+    /// Radiance along an eye ray (counted as one eye ray).
+    Color traceEye(const Ray& ray, RayCounts& counts) const;
+    /// Radiance along any ray at recursion depth `depth` (0 = eye). Counts nothing for the
+    /// ray itself; counts the shadow and child rays it spawns.
+    Color radiance(const Ray& ray, int depth, RayCounts& counts) const;
+    /// Local shading at a finished hit seen along unit direction I: ambient, then every
+    /// unshadowed light's Ward diffuse and specular terms.
+    Color shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, RayCounts& counts) const;
+
+    /// The self-intersection offset for rays leaving point p.
+    static double rayEpsilon(const Vec3& p);
+
+private:
+    const Scene& scene_;
+};
+
+}  // namespace irt

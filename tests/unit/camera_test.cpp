@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+// The eye-ray convention of the scene format.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "render/camera.h"
+
+namespace irt {
+namespace {
+
+TEST(Camera, CentreRayLooksAtTarget) {
+    CameraDesc d;
+    d.eye = {1, 2, 3};
+    d.target = {1, 2, -7};
+    d.fovYDeg = 60;
+    const Camera cam(d, 2, 2);
+    const Ray r = cam.eyeRay(1.0, 1.0);  // image centre
+    EXPECT_NEAR(r.dir.x, 0, 1e-12);
+    EXPECT_NEAR(r.dir.y, 0, 1e-12);
+    EXPECT_NEAR(r.dir.z, -1, 1e-12);
+    EXPECT_EQ(r.origin, d.eye);
+}
+
+TEST(Camera, PixelCentresFollowTheFormula) {
+    CameraDesc d;
+    d.eye = {0, 0, 0};
+    d.target = {0, 0, -1};
+    d.fovYDeg = 90;  // h = 1
+    const int W = 40, H = 20;
+    const Camera cam(d, W, H);
+    for (int j = 0; j < H; j += 7) {
+        for (int i = 0; i < W; i += 9) {
+            const Vec3 want = glm::normalize(Vec3((2 * (i + 0.5) / W - 1) * double(W) / H,
+                                                  1 - 2 * (j + 0.5) / H, -1));
+            const Vec3 got = cam.eyeRay(i, j).dir;
+            EXPECT_NEAR(got.x, want.x, 1e-12);
+            EXPECT_NEAR(got.y, want.y, 1e-12);
+            EXPECT_NEAR(got.z, want.z, 1e-12);
+        }
+    }
+    // i counts from the left, j from the top.
+    EXPECT_LT(cam.eyeRay(0, 0).dir.x, 0);
+    EXPECT_GT(cam.eyeRay(0, 0).dir.y, 0);
+}
+
+TEST(Camera, VerticalFieldOfViewIsFull) {
+    CameraDesc d;
+    d.eye = {0, 0, 0};
+    d.target = {0, 0, -1};
+    d.fovYDeg = 40;
+    const Camera cam(d, 100, 100);
+    const Ray top = cam.eyeRay(50.0, 0.0);  // top edge of the image
+    EXPECT_NEAR(std::atan2(top.dir.y, -top.dir.z) * 180 / M_PI, 20.0, 1e-9);
+}
+
+TEST(Camera, RejectsDegenerateFrames) {
+    CameraDesc d;
+    d.eye = {0, 0, 0};
+    d.target = {0, 5, 0};  // looking along up
+    EXPECT_ANY_THROW(Camera(d, 10, 10));
+    d.target = d.eye;
+    EXPECT_ANY_THROW(Camera(d, 10, 10));
+}
+
+}  // namespace
+}  // namespace irt

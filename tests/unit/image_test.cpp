@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// Image output (PNG display transform, EXR linear), texture lookups, atomic writes.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "image/image.h"
+#include "render/texture.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace irt {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path tempDir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("irt-test-" + name + "-" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+std::string readAll(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+TEST(Image, SrgbEncodingClampsAndEncodes) {
+    EXPECT_EQ(encodeSrgb8(-1.0f), 0);
+    EXPECT_EQ(encodeSrgb8(0.0f), 0);
+    EXPECT_EQ(encodeSrgb8(1.0f), 255);
+    EXPECT_EQ(encodeSrgb8(7.0f), 255);
+    EXPECT_EQ(encodeSrgb8(0.5f), 188);  // 1.055·0.5^(1/2.4) − 0.055 = 0.7354
+    EXPECT_EQ(encodeSrgb8(std::nanf("")), 0);
+}
+
+TEST(Image, ExrKeepsLinearUnclampedRadiance) {
+    const fs::path dir = tempDir("exr");
+    Image img(3, 2);
+    img.at(0, 0) = {2.5f, 0.125f, 0.0f};
+    img.at(2, 1) = {0.3f, 17.0f, 1e-4f};
+    writeImage(img, dir / "a.exr");
+    const Image back = readImage(dir / "a.exr");
+    ASSERT_EQ(back.width(), 3);
+    ASSERT_EQ(back.height(), 2);
+    EXPECT_EQ(back.at(0, 0), img.at(0, 0));
+    EXPECT_EQ(back.at(2, 1), img.at(2, 1));
+    fs::remove_all(dir);
+}
+
+TEST(Image, PngRoundTripsThroughSrgb) {
+    const fs::path dir = tempDir("png");
+    Image img(2, 1);
+    img.at(0, 0) = {0.5f, 1.0f, 3.0f};
+    img.at(1, 0) = {0.0f, 0.2f, 0.9f};
+    writeImage(img, dir / "a.png");
+    const Image back = readImage(dir / "a.png");
+    for (int i = 0; i < 2; ++i)
+        for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(back.at(i, 0)[k], std::min(img.at(i, 0)[k], 1.0f), 0.01f);
+    fs::remove_all(dir);
+}
+
+TEST(Image, FailedWriteLeavesOldFileAndNoTemporary) {
+    const fs::path dir = tempDir("fail");
+    writeFileAtomic(dir / "keep.png", "old contents");
+    EXPECT_THROW(writeImage(Image(1, 1), dir / "missing" / "x.png"), Error);
+    EXPECT_THROW(writeImage(Image(1, 1), dir / "x.tiff"), ImageError);
+    EXPECT_EQ(readAll(dir / "keep.png"), "old contents");
+    int files = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
+    EXPECT_EQ(files, 1);
+    fs::remove_all(dir);
+}
+
+TEST(Image, ReadingGarbageIsAnImageErrorNamingTheFile) {
+    const fs::path dir = tempDir("garbage");
+    writeFileAtomic(dir / "bad.png", "this is not a png");
+    try {
+        readImage(dir / "bad.png");
+        FAIL() << "expected ImageError";
+    } catch (const ImageError& e) {
+        EXPECT_NE(std::string(e.what()).find("bad.png"), std::string::npos);
+    }
+    fs::remove_all(dir);
+}
+
+TEST(AtomicFile, ReplacesContents) {
+    const fs::path dir = tempDir("atomic");
+    writeFileAtomic(dir / "f.txt", "one");
+    writeFileAtomic(dir / "f.txt", "two");
+    EXPECT_EQ(readAll(dir / "f.txt"), "two");
+    fs::remove_all(dir);
+}
+
+TEST(Texture, CheckerAlternates) {
+    TextureDesc d;
+    d.kind = TextureDesc::Kind::Checker;
+    d.checkerColors = {Color(0.1), Color(0.9)};
+    d.checkerScale = 4;
+    const Texture t = Texture::make("c", d);
+    EXPECT_EQ(t.lookup({0.1, 0.1}), Color(0.1));
+    EXPECT_EQ(t.lookup({0.3, 0.1}), Color(0.9));
+    EXPECT_EQ(t.lookup({0.3, 0.3}), Color(0.1));
+    EXPECT_EQ(t.lookup({-0.1, 0.1}), Color(0.9));
+}
+
+TEST(Texture, BilinearBetweenTexelCentresWithBottomRowAtVZero) {
+    // 2x2: top row red/green, bottom row blue/white.
+    const Texture t = Texture::fromPixels(
+        2, 2, {Color(1, 0, 0), Color(0, 1, 0), Color(0, 0, 1), Color(1, 1, 1)});
+    auto near = [](const Color& a, const Color& b) { return glm::length(a - b) < 1e-12; };
+    EXPECT_TRUE(near(t.lookup({0.25, 0.25}), Color(0, 0, 1)));   // bottom-left texel centre
+    EXPECT_TRUE(near(t.lookup({0.75, 0.75}), Color(0, 1, 0)));   // top-right
+    EXPECT_TRUE(near(t.lookup({0.5, 0.25}), Color(0.5, 0.5, 1))); // between the bottom two
+    EXPECT_TRUE(near(t.lookup({0.5, 0.5}), Color(0.5, 0.5, 0.5)));
+}
+
+}  // namespace
+}  // namespace irt

@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: MIT
+// The base ray tracer on scenes with known answers (after pbrt-v4's analytic integrator
+// tests): mean radiance of a diffuse sphere, shadows, mirrors, refraction and total
+// internal reflection, maximum depth, and thread-count independence.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "render/renderer.h"
+#include "render/whitted.h"
+
+namespace irt {
+namespace {
+
+ObjectDesc object(ShapeDesc shape, const std::string& material) {
+    ObjectDesc o;
+    o.shape = std::move(shape);
+    o.material = material;
+    return o;
+}
+
+MaterialDesc diffuse(Color c) {
+    MaterialDesc m;
+    m.diffuse = c;
+    return m;
+}
+
+LightDesc directional(Vec3 direction, Color color = Color(1.0)) {
+    LightDesc l;
+    l.name = "sun";
+    l.type = LightDesc::Type::Directional;
+    l.direction = direction;
+    l.color = color;
+    return l;
+}
+
+LightDesc point(Vec3 position, Color color = Color(1.0)) {
+    LightDesc l;
+    l.name = "lamp" + std::to_string(int(position.x * 100 + position.y * 10));
+    l.type = LightDesc::Type::Point;
+    l.position = position;
+    l.color = color;
+    return l;
+}
+
+TEST(BaseTracer, DiffuseSphereHasAnalyticMeanRadiance) {
+    // A unit sphere, ρ_d = 0.5, lit along the view direction and seen from far away: the
+    // mean of ρ_d·(N·L) over the projected disk is ρ_d · 2/3.
+    SceneDescription d;
+    d.materials["m"] = diffuse(Color(0.5));
+    d.objects.push_back(object(SphereDesc{{0, 0, 0}, 1.0}, "m"));
+    d.lights.push_back(directional({0, 0, -1}));
+    d.camera.eye = {0, 0, 1000};
+    d.camera.target = {0, 0, 0};
+    d.camera.fovYDeg = 2 * std::atan(1.2 / 1000) * 180 / M_PI;
+    const Scene scene(d);
+    const Camera camera(d.camera, 401, 401);
+    const FrameResult frame = renderBase(scene, camera, {});
+    double sum = 0;
+    int covered = 0;
+    for (int j = 0; j < 401; ++j)
+        for (int i = 0; i < 401; ++i) {
+            Hit hit;
+            if (!scene.intersect(camera.eyeRay(i, j), 0, kInfinity, &hit)) {
+                EXPECT_EQ(frame.image.at(i, j), glm::vec3(0.0f));
+                continue;
+            }
+            sum += frame.image.at(i, j).x;
+            ++covered;
+        }
+    // The disk covers π/(2.4²) of the image.
+    EXPECT_NEAR(covered / (401.0 * 401.0), M_PI / (2.4 * 2.4), 0.005);
+    EXPECT_NEAR(sum / covered, 0.5 * 2.0 / 3.0, 0.002);
+    EXPECT_EQ(frame.rays.eye, 401u * 401u);
+    EXPECT_EQ(frame.rays.shadow, std::uint64_t(covered));
+    EXPECT_EQ(frame.rays.secondary, 0u);
+}
+
+SceneDescription floorWithBlocker() {
+    SceneDescription d;
+    d.settings.ambient = Color(0.1);
+    d.materials["floor"] = diffuse(Color(0.6));
+    d.objects.push_back(object(BoxDesc{{-10, -1, -10}, {10, 0, 10}}, "floor"));
+    d.objects.push_back(object(BoxDesc{{-1, 2, -1}, {1, 2.2, 1}}, "floor"));
+    d.lights.push_back(directional({0, -1, 0}));
+    return d;
+}
+
+TEST(BaseTracer, HardShadowLeavesOnlyAmbient) {
+    const SceneDescription d = floorWithBlocker();
+    const Scene scene(d);
+    const WhittedTracer tracer(scene);
+    RayCounts counts;
+    const Ray onBlockerTop{{0, 5, 0.5}, glm::normalize(Vec3(0.1, -1, 0))};
+    const Ray underBlocker{{0.2, 1.0, 0.3}, {0, -1, 0}};
+    EXPECT_NEAR(tracer.radiance(underBlocker, 0, counts).x, 0.1 * 0.6, 1e-12);
+    const Ray inLight{{5, 1.0, 5}, {0, -1, 0}};
+    EXPECT_NEAR(tracer.radiance(inLight, 0, counts).x, 0.1 * 0.6 + 0.6, 1e-12);
+    EXPECT_NEAR(tracer.radiance(onBlockerTop, 0, counts).x, 0.1 * 0.6 + 0.6, 1e-12);
+}
+
+TEST(BaseTracer, PointLightInverseSquareFalloff) {
+    SceneDescription d;
+    d.materials["m"] = diffuse(Color(1.0));
+    d.objects.push_back(object(BoxDesc{{-10, -1, -10}, {10, 0, 10}}, "m"));
+    LightDesc l = point({0, 2, 0}, Color(8.0));
+    l.falloff = LightDesc::Falloff::InverseSquare;
+    d.lights.push_back(l);
+    const Scene scene(d);
+    const WhittedTracer tracer(scene);
+    RayCounts counts;
+    // Straight below: N·L = 1, distance 2 → 8/4.
+    EXPECT_NEAR(tracer.radiance({{0, 1, 0}, {0, -1, 0}}, 0, counts).x, 2.0, 1e-12);
+    // At x = 2: distance √8, N·L = 2/√8 → 8/8 · 2/√8.
+    EXPECT_NEAR(tracer.radiance({{2, 1, 0}, {0, -1, 0}}, 0, counts).x, 2 / std::sqrt(8.0), 1e-12);
+}
+
+SceneDescription glassBoxBetweenWalls() {
+    SceneDescription d;
+    MaterialDesc glass;
+    glass.diffuse = Color(0.0);
+    glass.transmit = Color(1.0);
+    glass.ior = 1.5;
+    d.materials["glass"] = glass;
+    d.materials["red"] = diffuse(Color(1, 0, 0));
+    d.materials["green"] = diffuse(Color(0, 1, 0));
+    d.objects.push_back(object(BoxDesc{{-1, -1, -1}, {1, 1, 1}}, "glass"));
+    d.objects.push_back(object(BoxDesc{{-50, 10, -50}, {50, 11, 50}}, "red"));   // ceiling
+    d.objects.push_back(object(BoxDesc{{10, -50, -50}, {11, 50, 50}}, "green"));  // +x wall
+    d.lights.push_back(point({0, 5, 0}));
+    d.lights.push_back(point({5, 0, 0}));
+    d.settings.maxDepth = 4;
+    return d;
+}
+
+TEST(BaseTracer, TotalInternalReflectionSendsEnergyToTheReflection) {
+    const SceneDescription d = glassBoxBetweenWalls();
+    const Scene scene(d);
+    const WhittedTracer tracer(scene);
+    RayCounts counts;
+    // From inside the glass at 60° from the top face's normal: beyond the critical angle
+    // (41.8°), so it reflects down to the +x face, meets it at 30° and leaves towards the
+    // green wall.
+    const double a = 60 * M_PI / 180;
+    const Color tir = tracer.radiance({{-0.5, 0, 0}, {std::sin(a), std::cos(a), 0}}, 1, counts);
+    EXPECT_EQ(tir.x, 0.0);
+    EXPECT_GT(tir.y, 0.1);
+    // At 30° the ray leaves through the top face and sees the red ceiling.
+    const double b = 30 * M_PI / 180;
+    const Color out = tracer.radiance({{-0.5, 0, 0}, {std::sin(b), std::cos(b), 0}}, 1, counts);
+    EXPECT_GT(out.x, 0.1);
+    EXPECT_EQ(out.y, 0.0);
+}
+
+TEST(BaseTracer, RefractionThroughASlabKeepsTheDirection) {
+    // A ray entering and leaving a parallel slab keeps its direction and is displaced by
+    // t·sin(θ − θt)/cos θt: check where it lands on the ceiling via which wall it hits.
+    const SceneDescription d = glassBoxBetweenWalls();
+    const Scene scene(d);
+    const WhittedTracer tracer(scene);
+    RayCounts counts;
+    // From below at 20°: enters the bottom face, leaves the top, hits the red ceiling.
+    const double a = 20 * M_PI / 180;
+    const Color c = tracer.radiance({{-0.3, -3, 0}, {std::sin(a), std::cos(a), 0}}, 0, counts);
+    EXPECT_GT(c.x, 0.0);
+    EXPECT_EQ(counts.secondary, 2u);  // into the glass, out of it
+    // The exit point and direction, traced step by step with the shading functions.
+    Hit h1, h2;
+    const Ray r0{{-0.3, -3, 0}, {std::sin(a), std::cos(a), 0}};
+    ASSERT_TRUE(scene.intersect(r0, 1e-9, kInfinity, &h1));
+    const Vec3 t1 = *refractDir(glm::normalize(r0.dir), h1.surface.n, 1 / 1.5);
+    ASSERT_TRUE(scene.intersect({h1.surface.p, t1}, 1e-6, kInfinity, &h2));
+    const double thetaT = std::asin(std::sin(a) / 1.5);
+    EXPECT_NEAR(h2.surface.p.x - h1.surface.p.x, 2 * std::tan(thetaT), 1e-9);
+    const Vec3 t2 = *refractDir(t1, -h2.surface.n, 1.5);
+    EXPECT_NEAR(t2.x, std::sin(a), 1e-9);
+    EXPECT_NEAR(t2.y, std::cos(a), 1e-9);
+}
+
+TEST(BaseTracer, MirrorsRecurseToMaxDepth) {
+    SceneDescription d;
+    MaterialDesc mirror;
+    mirror.diffuse = Color(0.0);
+    mirror.reflect = Color(0.5);
+    d.materials["mirror"] = mirror;
+    d.objects.push_back(object(BoxDesc{{-10, -10, -1}, {10, 10, 0}}, "mirror"));
+    d.objects.push_back(object(BoxDesc{{-10, -10, 5}, {10, 10, 6}}, "mirror"));
+    d.settings.background = Color(1.0);
+    for (int depth : {0, 1, 3}) {
+        d.settings.maxDepth = depth;
+        const Scene scene(d);
+        const WhittedTracer tracer(scene);
+        RayCounts counts;
+        tracer.traceEye({{0, 0, 2}, {0, 0, -1}}, counts);
+        EXPECT_EQ(counts.secondary, std::uint64_t(depth));
+    }
+}
+
+TEST(BaseTracer, SameImageForAnyThreadCount) {
+    SceneDescription d = glassBoxBetweenWalls();
+    d.camera.eye = {-4, 3, 6};
+    d.camera.target = {0, 0, 0};
+    const Scene scene(d);
+    const Camera camera(d.camera, 97, 61);
+    RenderOptions one;
+    one.threads = 1;
+    RenderOptions two;
+    two.threads = 2;
+    two.tileSize = 7;
+    const FrameResult a = renderBase(scene, camera, one);
+    const FrameResult b = renderBase(scene, camera, two);
+    EXPECT_EQ(a.image.pixels(), b.image.pixels());
+    EXPECT_EQ(a.rays.total(), b.rays.total());
+}
+
+TEST(BaseTracer, CancelStopsEarly) {
+    const SceneDescription d = floorWithBlocker();
+    const Scene scene(d);
+    CancelToken cancel;
+    cancel.cancel();
+    const FrameResult f = renderBase(scene, Camera(d.camera, 64, 64), {}, nullptr, &cancel);
+    EXPECT_TRUE(f.cancelled);
+    EXPECT_EQ(f.rays.eye, 0u);
+}
+
+}  // namespace
+}  // namespace irt
