@@ -34,15 +34,19 @@
 
 namespace irt {
 
+namespace detail {
+struct LineSpan;
+}
+
 /// A hit on a surface. intersect() fills t and face (and the private fields it needs);
 /// finishHit() fills the rest.
 struct SurfaceHit {
     double t = kInfinity;
-    int face = -1;     ///< face index within the object (a primitive or a whole CSG tree)
-    int leaf = -1;     ///< for CSG: which leaf primitive was hit (depth-first index), else 0
-    Vec3 p{0.0};       ///< world-space hit point
-    Vec3 n{0.0};       ///< world-space unit normal; outward for solids, the plane normal
-                       ///< (as given) for disks and polygons
+    int face = -1;  ///< face index within the object (a primitive or a whole CSG tree)
+    int leaf = -1;  ///< for CSG: which leaf primitive was hit (depth-first index), else 0
+    Vec3 p{0.0};    ///< world-space hit point
+    Vec3 n{0.0};    ///< world-space unit normal; outward for solids, the plane normal
+                    ///< (as given) for disks and polygons
     Vec2 uv{0.0};
 };
 
@@ -80,11 +84,15 @@ public:
     void finishHit(const Ray& worldRay, SurfaceHit* hit) const;
 
 private:
+    void makePolygon(const std::vector<Vec3>& vertices, const Transform& objectToWorld);
+    /// Span of the local line o + t·d inside the solid (false for disks and polygons).
+    bool localSpan(const Vec3& o, const Vec3& d, detail::LineSpan* s) const;
+
     Kind kind_ = Kind::Sphere;
-    Transform toWorld_;            ///< canonical (local) space → world
-    std::vector<Vec3> polygon_;    ///< Polygon: vertices in local space (plane z = 0)
-    double param_ = 0.0;           ///< Cone: top radius / base radius in canonical space
-    Bounds3 box_;                  ///< Box: local bounds; Polygon: (u,v) extent
+    Transform toWorld_;          ///< canonical (local) space → world
+    std::vector<Vec3> polygon_;  ///< Polygon: vertices in local space (plane z = 0)
+    double param_ = 0.0;         ///< Cone: top radius / base radius in canonical space
+    Bounds3 box_;                ///< Box: local bounds; Polygon: (u,v) extent
 };
 
 /// CSG union/intersection over solids (primitives or nested CSG nodes), SPEC 1. Children
@@ -112,6 +120,12 @@ public:
     void finishHit(const Ray& worldRay, SurfaceHit* hit) const;
 
 private:
+    class SpanStack;
+    /// Adds obj (placed by toWorld) and its subtree; returns the subtree's world bounds.
+    Bounds3 addNode(const ObjectDesc& obj, const Transform& toWorld, const std::string& inherited);
+    /// Appends the sorted, disjoint spans of `node` along the ray to s.
+    void evaluate(int node, const Ray& ray, SpanStack& s) const;
+
     struct Node {
         CsgOp op = CsgOp::Union;
         int leaf = -1;  ///< >= 0 for a leaf
