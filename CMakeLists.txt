@@ -34,6 +34,7 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 add_subdirectory(core)
 add_subdirectory(app)
+add_subdirectory(bench)
 
 if(IRT_BUILD_TESTS)
     enable_testing()

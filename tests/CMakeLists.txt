@@ -12,7 +12,7 @@ target_link_libraries(irt_unit_tests PRIVATE irt_core irt_warnings GTest::gtest_
                       PkgConfig::OIIO embree)
 target_compile_definitions(irt_unit_tests PRIVATE
     IRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" IRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(irt_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(irt_unit_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 LABELS unit)
 
 if(IRT_FUZZ)
     file(GLOB IRT_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.cpp)

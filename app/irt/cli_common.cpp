@@ -19,36 +19,43 @@ std::pair<int, int> parseSize(const std::string& text) {
     };
     if (x == std::string::npos)
         throw UsageError{"--size: expected WxH (e.g. 1200x900), got '" + text + "'"};
-    return {number(std::string_view(text).substr(0, x)), number(std::string_view(text).substr(x + 1))};
+    return {number(std::string_view(text).substr(0, x)),
+            number(std::string_view(text).substr(x + 1))};
 }
 
 CameraDesc selectView(const SceneDescription& scene, const std::string& view) {
-    if (view.empty()) return scene.camera;
-    if (const ViewDesc* v = scene.findView(view)) return v->camera;
+    if (view.empty())
+        return scene.camera;
+    if (const ViewDesc* v = scene.findView(view))
+        return v->camera;
     std::string names;
     for (const ViewDesc& v : scene.views) names += (names.empty() ? "" : ", ") + v.name;
-    throw UsageError{"--view: the scene has no view '" + view + "' (views: " +
-                     (names.empty() ? std::string("none") : names) + ")"};
+    throw UsageError{"--view: the scene has no view '" + view +
+                     "' (views: " + (names.empty() ? std::string("none") : names) + ")"};
 }
 
 TerminalProgress::TerminalProgress(std::string label, bool quiet)
     : label_(std::move(label)), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
 
 TerminalProgress::~TerminalProgress() {
-    if (!quiet_ && tty_ && lastShown_ >= 0) std::fputc('\n', stderr);
+    if (!quiet_ && tty_ && lastShown_ >= 0)
+        std::fputc('\n', stderr);
 }
 
 void TerminalProgress::onProgress(double fraction) {
-    if (quiet_) return;
+    if (quiet_)
+        return;
     const int percent = static_cast<int>(fraction * 100.0);
     if (tty_) {
-        if (percent == lastShown_) return;
+        if (percent == lastShown_)
+            return;
         constexpr int kBar = 30;
         const int filled = percent * kBar / 100;
         std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), filled,
                      "##############################", kBar - filled, "", percent);
     } else {
-        if (percent / 25 == lastShown_ / 25 && lastShown_ >= 0) return;
+        if (percent / 25 == lastShown_ / 25 && lastShown_ >= 0)
+            return;
         std::fprintf(stderr, "%s %d%%\n", label_.c_str(), percent / 25 * 25);
     }
     std::fflush(stderr);

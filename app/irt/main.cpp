@@ -39,8 +39,10 @@ int main(int argc, char** argv) {
     }
 
     try {
-        if (app.got_subcommand("render")) return runRender(render);
-        if (app.got_subcommand("validate")) return runValidate(validate);
+        if (app.got_subcommand("render"))
+            return runRender(render);
+        if (app.got_subcommand("validate"))
+            return runValidate(validate);
     } catch (const UsageError& e) {
         std::cerr << "irt: " << e.message << "\n";
         return kBadInput;

@@ -11,8 +11,8 @@
 #include "render/stats.h"
 #include "scene/load.h"
 #include "scene/save.h"
-#include "util/error.h"
 #include "util/atomic_file.h"
+#include "util/error.h"
 
 namespace irt::cli {
 
@@ -34,12 +34,13 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
 
 int runRender(const RenderArgs& args) {
     namespace fs = std::filesystem;
-    const fs::path out =
-        args.out.empty() ? fs::path(fs::path(args.scene).stem().string() + ".png") : fs::path(args.out);
+    const fs::path out = args.out.empty() ? fs::path(fs::path(args.scene).stem().string() + ".png")
+                                          : fs::path(args.out);
     if (!isWritableImagePath(out))
         throw UsageError{"--out: unsupported image type '" + out.string() + "' (use .png or .exr)"};
     std::optional<std::pair<int, int>> size;
-    if (!args.size.empty()) size = parseSize(args.size);
+    if (!args.size.empty())
+        size = parseSize(args.size);
 
     LoadOptions load;
     load.allowOutsidePaths = args.allowOutsidePaths;
@@ -54,8 +55,8 @@ int runRender(const RenderArgs& args) {
     options.threads = args.threads;
     FrameResult frame;
     {
-        TerminalProgress progress("rendering " + std::to_string(width) + "x" + std::to_string(height),
-                                  args.quiet);
+        TerminalProgress progress(
+            "rendering " + std::to_string(width) + "x" + std::to_string(height), args.quiet);
         frame = renderBase(scene, camera, options, &progress);
     }
     writeImage(frame.image, out);
@@ -72,11 +73,12 @@ int runRender(const RenderArgs& args) {
         writeFileAtomic(args.stats, stats.dump(2) + "\n");
     }
     if (!args.quiet) {
-        std::fprintf(stderr, "wrote %s: %dx%d in %.1f ms, %.2f Mrays/s (%llu eye, %llu shadow, %llu secondary)\n",
-                     out.string().c_str(), width, height, frame.wallMs,
-                     frame.rays.total() / (frame.wallMs * 1e3),
-                     (unsigned long long)frame.rays.eye, (unsigned long long)frame.rays.shadow,
-                     (unsigned long long)frame.rays.secondary);
+        std::fprintf(
+            stderr,
+            "wrote %s: %dx%d in %.1f ms, %.2f Mrays/s (%llu eye, %llu shadow, %llu secondary)\n",
+            out.string().c_str(), width, height, frame.wallMs,
+            frame.rays.total() / (frame.wallMs * 1e3), (unsigned long long)frame.rays.eye,
+            (unsigned long long)frame.rays.shadow, (unsigned long long)frame.rays.secondary);
     }
     return kOk;
 }

@@ -22,15 +22,18 @@ struct Tally {
 };
 
 const char* shapeName(const ShapeDesc& s) {
-    static constexpr const char* kNames[] = {"sphere", "box",   "cylinder",     "cone",
-                                             "disk",   "polygon", "csg", "group"};
+    static constexpr const char* kNames[] = {"sphere", "box",     "cylinder", "cone",
+                                             "disk",   "polygon", "csg",      "group"};
     return kNames[s.index()];
 }
 
 void count(const ObjectDesc& o, Tally& t) {
-    if (o.isGroup()) ++t.groups;
-    else if (o.isCsg()) ++t.csg;
-    else ++t.primitives[shapeName(o.shape)];
+    if (o.isGroup())
+        ++t.groups;
+    else if (o.isCsg())
+        ++t.csg;
+    else
+        ++t.primitives[shapeName(o.shape)];
     for (const ObjectDesc& c : o.children) count(c, t);
 }
 
@@ -54,11 +57,13 @@ int runValidate(const ValidateArgs& args) {
     int points = 0;
     for (const LightDesc& l : desc.lights) points += l.type == LightDesc::Type::Point;
     std::string byType;
-    for (const auto& [name, n] : t.primitives) byType += (byType.empty() ? "" : ", ") + std::to_string(n) + " " + name;
+    for (const auto& [name, n] : t.primitives)
+        byType += (byType.empty() ? "" : ", ") + std::to_string(n) + " " + name;
 
     std::printf("%s: valid irt scene\n", args.scene.c_str());
-    std::printf("  objects:     %zu render objects (%zu top-level entries, %d groups, %d CSG trees)\n",
-                scene.objects().size(), desc.objects.size(), t.groups, t.csg);
+    std::printf(
+        "  objects:     %zu render objects (%zu top-level entries, %d groups, %d CSG trees)\n",
+        scene.objects().size(), desc.objects.size(), t.groups, t.csg);
     std::printf("  primitives:  %d (%s)\n", scene.primitiveCount(), byType.c_str());
     std::printf("  lights:      %zu (%d point, %zu directional)\n", desc.lights.size(), points,
                 desc.lights.size() - points);

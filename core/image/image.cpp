@@ -42,7 +42,8 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
     const std::string tmp = file.tempPath().string();
     const bool png = lowerExtension(path) == ".png";
     auto out = OIIO::ImageOutput::create(tmp);
-    if (!out) throw ImageError(path.string() + ": cannot write: " + OIIO::geterror());
+    if (!out)
+        throw ImageError(path.string() + ": cannot write: " + OIIO::geterror());
     OIIO::ImageSpec spec(image.width(), image.height(), 3,
                          png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
     bool ok = out->open(tmp, spec);
@@ -56,7 +57,8 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
     }
     const std::string why = ok ? std::string() : out->geterror();
     ok = out->close() && ok;
-    if (!ok) throw ImageError(path.string() + ": cannot write: " + why);
+    if (!ok)
+        throw ImageError(path.string() + ": cannot write: " + why);
     try {
         file.commit();
     } catch (const Error& e) {
@@ -66,7 +68,8 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
 
 Image readImage(const std::filesystem::path& path) {
     auto in = OIIO::ImageInput::open(path.string());
-    if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO::geterror());
+    if (!in)
+        throw ImageError(path.string() + ": cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
         throw ImageError(path.string() + ": image has no pixels");

@@ -16,7 +16,8 @@ namespace irt {
 class Image {
 public:
     Image() = default;
-    Image(int width, int height) : width_(width), height_(height), pixels_(size_t(width) * height) {}
+    Image(int width, int height)
+        : width_(width), height_(height), pixels_(size_t(width) * height) {}
 
     int width() const { return width_; }
     int height() const { return height_; }

@@ -9,7 +9,8 @@ namespace irt {
 
 Camera::Camera(const CameraDesc& desc, int width, int height)
     : eye_(desc.eye), width_(width), height_(height) {
-    if (width <= 0 || height <= 0) throw Error("camera: image size must be positive");
+    if (width <= 0 || height <= 0)
+        throw Error("camera: image size must be positive");
     const Vec3 back = desc.eye - desc.target;
     const Vec3 side = glm::cross(desc.up, back);
     if (glm::length(back) == 0.0 || glm::length(side) == 0.0)

@@ -35,12 +35,14 @@ FrameResult renderBase(const Scene& scene, const Camera& camera, const RenderOpt
     arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1), [&](const auto& range) {
             for (int tile = range.begin(); tile != range.end(); ++tile) {
-                if (cancel && cancel->cancelled()) return;
+                if (cancel && cancel->cancelled())
+                    return;
                 const int x0 = (tile % tilesX) * ts, y0 = (tile / tilesX) * ts;
                 RayCounts& counts = tileRays[tile];
                 for (int j = y0; j < std::min(y0 + ts, h); ++j)
                     for (int i = x0; i < std::min(x0 + ts, w); ++i)
-                        result.image.at(i, j) = glm::vec3(tracer.traceEye(camera.eyeRay(i, j), counts));
+                        result.image.at(i, j) =
+                            glm::vec3(tracer.traceEye(camera.eyeRay(i, j), counts));
                 if (observer) {
                     std::lock_guard lock(progressMutex);
                     observer->onProgress(double(++tilesDone) / tileCount);

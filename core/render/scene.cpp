@@ -55,11 +55,13 @@ void boundsCallback(const RTCBoundsFunctionArguments* args) {
 }
 
 void intersectCallback(const RTCIntersectFunctionNArguments* args) {
-    if (!args->valid[0]) return;
+    if (!args->valid[0])
+        return;
     auto* ctx = reinterpret_cast<TraceContext*>(args->context);
     const SceneObject& o = (*ctx->objects)[args->primID];
     SurfaceHit hit;
-    if (!intersectObject(o, ctx->ray, ctx->tmin, ctx->best.t, &hit)) return;
+    if (!intersectObject(o, ctx->ray, ctx->tmin, ctx->best.t, &hit))
+        return;
     ctx->best = hit;
     ctx->bestObject = static_cast<int>(args->primID);
     auto* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
@@ -69,7 +71,8 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
 }
 
 void occludedCallback(const RTCOccludedFunctionNArguments* args) {
-    if (!args->valid[0]) return;
+    if (!args->valid[0])
+        return;
     auto* ctx = reinterpret_cast<TraceContext*>(args->context);
     const SceneObject& o = (*ctx->objects)[args->primID];
     if (occludedObject(o, ctx->ray, ctx->tmin, ctx->tmax)) {
@@ -93,7 +96,9 @@ RTCRay toEmbree(const Ray& r, double tmin, double tmax) {
     return ray;
 }
 
-Color checkColor(const Color& c) { return glm::max(c, Color(0.0)); }
+Color checkColor(const Color& c) {
+    return glm::max(c, Color(0.0));
+}
 
 }  // namespace
 
@@ -101,8 +106,10 @@ struct Scene::EmbreeState {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
     ~EmbreeState() {
-        if (scene) rtcReleaseScene(scene);
-        if (device) rtcReleaseDevice(device);
+        if (scene)
+            rtcReleaseScene(scene);
+        if (device)
+            rtcReleaseDevice(device);
     }
 };
 
@@ -159,7 +166,8 @@ Scene::Scene(const SceneDescription& desc) : settings_(desc.settings) {
 
     embree_ = std::make_unique<EmbreeState>();
     embree_->device = rtcNewDevice("verbose=0");
-    if (!embree_->device) throw Error("Embree: cannot create a device");
+    if (!embree_->device)
+        throw Error("Embree: cannot create a device");
     embree_->scene = rtcNewScene(embree_->device);
     rtcSetSceneBuildQuality(embree_->scene, RTC_BUILD_QUALITY_HIGH);
     // Robust traversal: no ray slips between the float boxes of neighbouring objects.
@@ -184,8 +192,7 @@ Scene::~Scene() = default;
 
 void Scene::addObject(const ObjectDesc& obj, const Transform& parent, const std::string& material,
                       const std::string& path, const std::map<std::string, int>& materialIndex) {
-    const Transform toWorld =
-        obj.transform ? parent * Transform::fromDesc(*obj.transform) : parent;
+    const Transform toWorld = obj.transform ? parent * Transform::fromDesc(*obj.transform) : parent;
     const std::string mat = obj.material.empty() ? material : obj.material;
     auto resolve = [&](const std::string& name, const std::string& where) {
         auto it = materialIndex.find(name);
@@ -195,8 +202,8 @@ void Scene::addObject(const ObjectDesc& obj, const Transform& parent, const std:
     };
     if (obj.isGroup()) {
         for (size_t i = 0; i < obj.children.size(); ++i) {
-            addObject(obj.children[i], toWorld, mat,
-                      path + ".children[" + std::to_string(i) + "]", materialIndex);
+            addObject(obj.children[i], toWorld, mat, path + ".children[" + std::to_string(i) + "]",
+                      materialIndex);
         }
         return;
     }
@@ -220,7 +227,8 @@ void Scene::addObject(const ObjectDesc& obj, const Transform& parent, const std:
 }
 
 bool Scene::intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const {
-    if (objects_.empty()) return false;
+    if (objects_.empty())
+        return false;
     TraceContext ctx;
     rtcInitIntersectContext(&ctx.embree);
     ctx.objects = &objects_;
@@ -234,7 +242,8 @@ bool Scene::intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const 
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(embree_->scene, &ctx.embree, &rh);
-    if (ctx.bestObject < 0) return false;
+    if (ctx.bestObject < 0)
+        return false;
     const SceneObject& o = objects_[ctx.bestObject];
     hit->object = ctx.bestObject;
     hit->surface = ctx.best;
@@ -245,7 +254,8 @@ bool Scene::intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const 
 }
 
 bool Scene::occluded(const Ray& ray, double tmin, double tmax) const {
-    if (objects_.empty()) return false;
+    if (objects_.empty())
+        return false;
     TraceContext ctx;
     rtcInitIntersectContext(&ctx.embree);
     ctx.objects = &objects_;

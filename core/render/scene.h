@@ -41,7 +41,7 @@ struct Light {
 
 /// One object of the scene: a primitive or a CSG tree, with its material(s).
 struct SceneObject {
-    std::string name;            ///< as in the file, or "objects[3].children[1]" if unnamed
+    std::string name;  ///< as in the file, or "objects[3].children[1]" if unnamed
     std::variant<Shape, CsgTree> geometry;
     std::vector<int> materials;  ///< one per CSG leaf (one entry for a primitive)
 
@@ -85,8 +85,7 @@ private:
     struct EmbreeState;
 
     void addObject(const ObjectDesc& obj, const Transform& parent, const std::string& material,
-                   const std::string& path,
-                   const std::map<std::string, int>& materialIndex);
+                   const std::string& path, const std::map<std::string, int>& materialIndex);
 
     std::vector<SceneObject> objects_;
     std::vector<Material> materials_;

@@ -20,12 +20,15 @@ namespace irt {
 inline double wardSpecular(const Vec3& N, const Vec3& I, const Vec3& L, double sigma) {
     const double nl = glm::dot(N, L);
     const double nv = -glm::dot(N, I);
-    if (nl <= 0.0 || nv <= 0.0) return 0.0;
+    if (nl <= 0.0 || nv <= 0.0)
+        return 0.0;
     const Vec3 h = L - I;
     const double len = glm::length(h);
-    if (len == 0.0) return 0.0;
+    if (len == 0.0)
+        return 0.0;
     const double nh = glm::dot(N, h) / len;
-    if (nh <= 0.0) return 0.0;
+    if (nh <= 0.0)
+        return 0.0;
     const double s2 = sigma * sigma;
     return std::exp((1.0 - 1.0 / (nh * nh)) / s2) / (4.0 * s2) * std::sqrt(nl / nv);
 }
@@ -37,14 +40,17 @@ inline double wardDiffuse(const Vec3& N, const Vec3& I, const Vec3& L) {
 }
 
 /// Mirror direction of unit I about unit N.
-inline Vec3 reflectDir(const Vec3& I, const Vec3& N) { return I - 2.0 * glm::dot(N, I) * N; }
+inline Vec3 reflectDir(const Vec3& I, const Vec3& N) {
+    return I - 2.0 * glm::dot(N, I) * N;
+}
 
 /// Refracted direction of unit I through a surface with unit normal N facing against I
 /// (N·I < 0), for eta = η_incident / η_transmitted; nullopt on total internal reflection.
 inline std::optional<Vec3> refractDir(const Vec3& I, const Vec3& N, double eta) {
     const double cosI = -glm::dot(N, I);
     const double sin2T = eta * eta * (1.0 - cosI * cosI);
-    if (sin2T > 1.0) return std::nullopt;
+    if (sin2T > 1.0)
+        return std::nullopt;
     const double cosT = std::sqrt(1.0 - sin2T);
     return glm::normalize(eta * I + (eta * cosI - cosT) * N);
 }

@@ -51,7 +51,8 @@ Color Texture::texel(int x, int y) const {
 
 Color Texture::lookup(const Vec2& uv) const {
     if (kind_ == TextureDesc::Kind::Checker) {
-        const long cell = long(std::floor(uv.x * checkerScale_)) + long(std::floor(uv.y * checkerScale_));
+        const long cell =
+            long(std::floor(uv.x * checkerScale_)) + long(std::floor(uv.y * checkerScale_));
         return checker_[cell & 1];
     }
     // Texel centres sit at half-integers; v = 0 is the bottom row.

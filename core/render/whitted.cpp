@@ -8,7 +8,9 @@
 namespace irt {
 namespace {
 
-bool isBlack(const Color& c) { return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0; }
+bool isBlack(const Color& c) {
+    return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0;
+}
 
 }  // namespace
 
@@ -26,7 +28,8 @@ Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N,
                                 RayCounts& counts) const {
     const Material& m = scene_.materials()[hit.material];
     Color diffuse = m.diffuse;
-    if (m.texture >= 0) diffuse *= scene_.textures()[m.texture].lookup(hit.surface.uv);
+    if (m.texture >= 0)
+        diffuse *= scene_.textures()[m.texture].lookup(hit.surface.uv);
     Color c = scene_.settings().ambient * diffuse;
     const Vec3& p = hit.surface.p;
     const double eps = rayEpsilon(p);
@@ -37,19 +40,24 @@ Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N,
         if (light.type == LightDesc::Type::Point) {
             const Vec3 d = light.position - p;
             distance = glm::length(d);
-            if (distance == 0.0) continue;
+            if (distance == 0.0)
+                continue;
             L = d / distance;
         } else {
             L = light.toLight;
         }
         const double nl = wardDiffuse(N, I, L);
-        if (nl <= 0.0) continue;
+        if (nl <= 0.0)
+            continue;
         ++counts.shadow;
-        if (scene_.occluded({p, L}, eps, distance - eps)) continue;
+        if (scene_.occluded({p, L}, eps, distance - eps))
+            continue;
         Color term = diffuse * nl;
-        if (specular) term += m.specular * wardSpecular(N, I, L, m.roughness);
+        if (specular)
+            term += m.specular * wardSpecular(N, I, L, m.roughness);
         Color lc = light.color;
-        if (light.inverseSquare) lc /= distance * distance;
+        if (light.inverseSquare)
+            lc /= distance * distance;
         c += lc * term;
     }
     return c;
@@ -64,7 +72,8 @@ Color WhittedTracer::radiance(const Ray& ray, int depth, RayCounts& counts) cons
     const bool entering = glm::dot(hit.surface.n, I) < 0.0;
     const Vec3 N = entering ? hit.surface.n : -hit.surface.n;
     Color c = shadeLocal(hit, I, N, counts);
-    if (depth >= scene_.settings().maxDepth) return c;
+    if (depth >= scene_.settings().maxDepth)
+        return c;
 
     const Material& m = scene_.materials()[hit.material];
     Color kr = m.reflect;

@@ -70,13 +70,13 @@ struct TextureDesc {
 };
 
 struct MaterialDesc {
-    Color diffuse{0.8};    ///< ρ_d
-    Color specular{0.0};   ///< ρ_s (Ward, 1/π folded in)
+    Color diffuse{0.8};      ///< ρ_d
+    Color specular{0.0};     ///< ρ_s (Ward, 1/π folded in)
     double roughness = 0.1;  ///< Ward σ
-    Color reflect{0.0};    ///< k_r
-    Color transmit{0.0};   ///< k_t
-    double ior = 1.5;      ///< η
-    std::string texture;   ///< optional name into SceneDescription::textures; multiplies ρ_d
+    Color reflect{0.0};      ///< k_r
+    Color transmit{0.0};     ///< k_t
+    double ior = 1.5;        ///< η
+    std::string texture;     ///< optional name into SceneDescription::textures; multiplies ρ_d
     bool operator==(const MaterialDesc&) const = default;
 };
 
@@ -85,10 +85,10 @@ struct LightDesc {
     enum class Falloff { None, InverseSquare };
     std::string name;
     Type type = Type::Point;
-    Vec3 position{0.0};                 ///< Type::Point
-    Vec3 direction{0.0, -1.0, 0.0};     ///< Type::Directional: the way the light travels
+    Vec3 position{0.0};              ///< Type::Point
+    Vec3 direction{0.0, -1.0, 0.0};  ///< Type::Directional: the way the light travels
     Color color{1.0};
-    Falloff falloff = Falloff::None;    ///< Type::Point only
+    Falloff falloff = Falloff::None;  ///< Type::Point only
     bool operator==(const LightDesc&) const = default;
 };
 
@@ -160,11 +160,11 @@ struct ObjectDesc {
 struct AnnotationDesc {
     std::string id;
     std::string text;
-    std::string object;             ///< empty when pinned to `position`
+    std::string object;  ///< empty when pinned to `position`
     std::optional<Vec3> position;
-    std::string view;               ///< optional name into `views`
+    std::string view;  ///< optional name into `views`
     std::string author;
-    std::string created;            ///< ISO 8601, kept as written
+    std::string created;  ///< ISO 8601, kept as written
     bool operator==(const AnnotationDesc&) const = default;
 };
 

@@ -32,8 +32,8 @@ public:
 
     const std::filesystem::path& file() const { return file_; }
     const std::string& jsonPath() const { return jsonPath_; }  ///< empty for whole-file errors
-    int line() const { return line_; }      ///< 1-based, 0 when unknown
-    int column() const { return column_; }  ///< 1-based, 0 when unknown
+    int line() const { return line_; }                         ///< 1-based, 0 when unknown
+    int column() const { return column_; }                     ///< 1-based, 0 when unknown
     const std::string& message() const { return message_; }
 
     /// "FILE:LINE:COL: PATH: MESSAGE", leaving out the parts that are unknown.
@@ -42,10 +42,12 @@ public:
         std::string s = file.empty() ? std::string("<scene>") : file.string();
         if (line > 0) {
             s += ":" + std::to_string(line);
-            if (column > 0) s += ":" + std::to_string(column);
+            if (column > 0)
+                s += ":" + std::to_string(column);
         }
         s += ": ";
-        if (!jsonPath.empty()) s += jsonPath + ": ";
+        if (!jsonPath.empty())
+            s += jsonPath + ": ";
         return s + message;
     }
 

@@ -31,8 +31,8 @@ TEST(Camera, PixelCentresFollowTheFormula) {
     const Camera cam(d, W, H);
     for (int j = 0; j < H; j += 7) {
         for (int i = 0; i < W; i += 9) {
-            const Vec3 want = glm::normalize(Vec3((2 * (i + 0.5) / W - 1) * double(W) / H,
-                                                  1 - 2 * (j + 0.5) / H, -1));
+            const Vec3 want = glm::normalize(
+                Vec3((2 * (i + 0.5) / W - 1) * double(W) / H, 1 - 2 * (j + 0.5) / H, -1));
             const Vec3 got = cam.eyeRay(i, j).dir;
             EXPECT_NEAR(got.x, want.x, 1e-12);
             EXPECT_NEAR(got.y, want.y, 1e-12);

@@ -15,7 +15,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path tempDir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("irt-test-" + name + "-" + std::to_string(::getpid()));
+    const fs::path d =
+        fs::temp_directory_path() / ("irt-test-" + name + "-" + std::to_string(::getpid()));
     fs::remove_all(d);
     fs::create_directories(d);
     return d;
@@ -108,12 +109,12 @@ TEST(Texture, CheckerAlternates) {
 
 TEST(Texture, BilinearBetweenTexelCentresWithBottomRowAtVZero) {
     // 2x2: top row red/green, bottom row blue/white.
-    const Texture t = Texture::fromPixels(
-        2, 2, {Color(1, 0, 0), Color(0, 1, 0), Color(0, 0, 1), Color(1, 1, 1)});
+    const Texture t =
+        Texture::fromPixels(2, 2, {Color(1, 0, 0), Color(0, 1, 0), Color(0, 0, 1), Color(1, 1, 1)});
     auto near = [](const Color& a, const Color& b) { return glm::length(a - b) < 1e-12; };
-    EXPECT_TRUE(near(t.lookup({0.25, 0.25}), Color(0, 0, 1)));   // bottom-left texel centre
-    EXPECT_TRUE(near(t.lookup({0.75, 0.75}), Color(0, 1, 0)));   // top-right
-    EXPECT_TRUE(near(t.lookup({0.5, 0.25}), Color(0.5, 0.5, 1))); // between the bottom two
+    EXPECT_TRUE(near(t.lookup({0.25, 0.25}), Color(0, 0, 1)));     // bottom-left texel centre
+    EXPECT_TRUE(near(t.lookup({0.75, 0.75}), Color(0, 1, 0)));     // top-right
+    EXPECT_TRUE(near(t.lookup({0.5, 0.25}), Color(0.5, 0.5, 1)));  // between the bottom two
     EXPECT_TRUE(near(t.lookup({0.5, 0.5}), Color(0.5, 0.5, 0.5)));
 }
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "render/renderer.h"
+#include "render/shading.h"
 #include "render/whitted.h"
 
 namespace irt {
@@ -125,7 +126,7 @@ SceneDescription glassBoxBetweenWalls() {
     d.materials["red"] = diffuse(Color(1, 0, 0));
     d.materials["green"] = diffuse(Color(0, 1, 0));
     d.objects.push_back(object(BoxDesc{{-1, -1, -1}, {1, 1, 1}}, "glass"));
-    d.objects.push_back(object(BoxDesc{{-50, 10, -50}, {50, 11, 50}}, "red"));   // ceiling
+    d.objects.push_back(object(BoxDesc{{-50, 10, -50}, {50, 11, 50}}, "red"));    // ceiling
     d.objects.push_back(object(BoxDesc{{10, -50, -50}, {11, 50, 50}}, "green"));  // +x wall
     d.lights.push_back(point({0, 5, 0}));
     d.lights.push_back(point({5, 0, 0}));
@@ -138,16 +139,16 @@ TEST(BaseTracer, TotalInternalReflectionSendsEnergyToTheReflection) {
     const Scene scene(d);
     const WhittedTracer tracer(scene);
     RayCounts counts;
-    // From inside the glass at 60° from the top face's normal: beyond the critical angle
-    // (41.8°), so it reflects down to the +x face, meets it at 30° and leaves towards the
-    // green wall.
+    // From inside the glass, meeting the top face 60° from its normal: beyond the critical
+    // angle (41.8°), so it reflects down to the +x face, meets that at 30°, and leaves
+    // downwards to the green wall. Without TIR it would reach the red ceiling.
     const double a = 60 * M_PI / 180;
-    const Color tir = tracer.radiance({{-0.5, 0, 0}, {std::sin(a), std::cos(a), 0}}, 1, counts);
+    const Color tir = tracer.radiance({{-0.9, 0.5, 0}, {std::sin(a), std::cos(a), 0}}, 1, counts);
     EXPECT_EQ(tir.x, 0.0);
     EXPECT_GT(tir.y, 0.1);
     // At 30° the ray leaves through the top face and sees the red ceiling.
     const double b = 30 * M_PI / 180;
-    const Color out = tracer.radiance({{-0.5, 0, 0}, {std::sin(b), std::cos(b), 0}}, 1, counts);
+    const Color out = tracer.radiance({{-0.9, 0.5, 0}, {std::sin(b), std::cos(b), 0}}, 1, counts);
     EXPECT_GT(out.x, 0.1);
     EXPECT_EQ(out.y, 0.0);
 }

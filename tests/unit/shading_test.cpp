@@ -65,7 +65,8 @@ TEST(Refraction, SnellsLawHolds) {
     const Vec3 N(0, 0, 1);
     for (int trial = 0; trial < 10000; ++trial) {
         Vec3 I = randomUnit(rng);
-        if (I.z > -1e-3) I.z = -std::abs(I.z) - 1e-3;
+        if (I.z > -1e-3)
+            I.z = -std::abs(I.z) - 1e-3;
         I = glm::normalize(I);
         const double eta = 0.5 + std::uniform_real_distribution<>(0, 1.5)(rng);
         const double sinI = std::sqrt(1 - I.z * I.z);

@@ -1,0 +1,32 @@
+# SPDX-License-Identifier: MIT
+# Runs one command and checks its exit status and output; optionally that a file kept its
+# contents (bad input must leave existing files untouched).
+#   cmake -DCMD="a;b;c" -DCODE=2 [-DREGEX=...] [-DKEEP=path] [-DSTATS=file.json] -P expect.cmake
+if(KEEP)
+    file(WRITE ${KEEP} "sentinel contents")
+endif()
+execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(all "${out}${err}")
+if(NOT rc STREQUAL CODE)
+    message(FATAL_ERROR "expected exit status ${CODE}, got ${rc}\n--- output ---\n${all}")
+endif()
+if(REGEX AND NOT all MATCHES "${REGEX}")
+    message(FATAL_ERROR "output does not match '${REGEX}'\n--- output ---\n${all}")
+endif()
+if(KEEP)
+    file(READ ${KEEP} kept)
+    if(NOT kept STREQUAL "sentinel contents")
+        message(FATAL_ERROR "${KEEP} was changed")
+    endif()
+endif()
+if(STATS)
+    # The stats JSON has a frame with eye rays counted and a summary.
+    file(READ ${STATS} json)
+    string(JSON eye GET "${json}" frames 0 rays eye)
+    string(JSON total GET "${json}" frames 0 pixels total)
+    string(JSON frames GET "${json}" summary frames)
+    if(NOT eye GREATER 0 OR NOT eye EQUAL total OR NOT frames EQUAL 1)
+        message(FATAL_ERROR "${STATS}: unexpected statistics\n${json}")
+    endif()
+endif()
+message(STATUS "ok: exit ${rc}")

@@ -1,0 +1,53 @@
+# SPDX-License-Identifier: MIT
+# Command-line behaviour: help, flag errors, scene errors, and a render of every bundled
+# scene. Each case runs `irt` through tests/cli/expect.cmake.
+set(IRT_EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+set(IRT_SCENES ${PROJECT_SOURCE_DIR}/scenes)
+set(IRT_CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+file(MAKE_DIRECTORY ${IRT_CLI_OUT})
+
+function(irt_cli_test name code regex)
+    cmake_parse_arguments(T "" "KEEP;STATS" "" ${ARGN})
+    set(cmd $<TARGET_FILE:irt> ${T_UNPARSED_ARGUMENTS})
+    list(JOIN cmd "\\;" cmd_joined)
+    add_test(NAME cli.${name}
+             COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd_joined}" -DCODE=${code} "-DREGEX=${regex}"
+                     -DKEEP=${T_KEEP} -DSTATS=${T_STATS} -P ${IRT_EXPECT})
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
+endfunction()
+
+irt_cli_test(help 0 "render" --help)
+irt_cli_test(render_help 0 "--view" render --help)
+irt_cli_test(validate_help 0 "SCENE" validate --help)
+irt_cli_test(version 0 "irt 0.1.0" --version)
+irt_cli_test(no_command 2 "subcommand")
+irt_cli_test(unknown_flag 2 "--frobnicate" render ${IRT_SCENES}/sphere.json --frobnicate)
+irt_cli_test(bad_size 2 "--size: expected WxH" render ${IRT_SCENES}/sphere.json --size 12by9
+             --out ${IRT_CLI_OUT}/bad_size.png KEEP ${IRT_CLI_OUT}/bad_size.png)
+irt_cli_test(zero_size 2 "--size" render ${IRT_SCENES}/sphere.json --size 0x10)
+irt_cli_test(bad_threads 2 "--threads" render ${IRT_SCENES}/sphere.json --threads 0)
+irt_cli_test(bad_mode 2 "--mode" render ${IRT_SCENES}/sphere.json --mode fancy)
+irt_cli_test(bad_out_type 2 "unsupported image type" render ${IRT_SCENES}/sphere.json
+             --out ${IRT_CLI_OUT}/x.tiff)
+irt_cli_test(bad_view 2 "no view 'nope'" render ${IRT_SCENES}/museum.json --view nope)
+irt_cli_test(missing_scene 2 "does-not-exist.json" render ${IRT_CLI_OUT}/does-not-exist.json)
+irt_cli_test(out_folder_missing 1 "does not exist" render ${IRT_SCENES}/sphere.json --size 8x8
+             --out ${IRT_CLI_OUT}/no/such/folder.png)
+
+# Every bad scene of the corpus: exit 2, the file named, the old output left alone.
+file(GLOB IRT_BAD_SCENES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scenes/*.json)
+foreach(scene ${IRT_BAD_SCENES})
+    get_filename_component(stem ${scene} NAME_WE)
+    irt_cli_test(bad_scene.${stem} 2 "${stem}.json" render ${scene} --out
+                 ${IRT_CLI_OUT}/bad-${stem}.png KEEP ${IRT_CLI_OUT}/bad-${stem}.png)
+endforeach()
+
+# Every bundled scene validates and renders (small), with stats.
+file(GLOB IRT_GOOD_SCENES CONFIGURE_DEPENDS ${IRT_SCENES}/*.json)
+foreach(scene ${IRT_GOOD_SCENES})
+    get_filename_component(stem ${scene} NAME_WE)
+    irt_cli_test(validate.${stem} 0 "valid irt scene" validate ${scene})
+    irt_cli_test(render.${stem} 0 "wrote" render ${scene} --size 64x48 --out
+                 ${IRT_CLI_OUT}/${stem}.exr --stats ${IRT_CLI_OUT}/${stem}.json
+                 STATS ${IRT_CLI_OUT}/${stem}.json)
+endforeach()

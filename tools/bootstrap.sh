@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+#
+# Sets up a fresh Debian 12 machine for irt and runs one job:
+#   bash tools/bootstrap.sh render   install what is missing, build, render the museum
+#   bash tools/bootstrap.sh test     install what is missing, build, run the whole test suite
+# The README's two set-up commands are exactly these; .ci/run calls the second.
+set -euo pipefail
+
+job=${1:-render}
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+
+bash tools/install-deps.sh
+
+jobs=$(nproc)
+cmake --preset release >/dev/null
+cmake --build --preset release -j "$jobs"
+
+case "$job" in
+render)
+    mkdir -p out
+    ./build/release/app/irt render scenes/museum.json --out out/museum.png --stats out/museum-stats.json
+    echo "irt: the museum is in out/museum.png (statistics in out/museum-stats.json)"
+    ;;
+test)
+    ctest --preset release -j "$jobs"
+    # The same suite under the sanitizers (docs/architecture.md, "Threads").
+    if [[ "${IRT_SKIP_SANITIZERS:-0}" != 1 ]]; then
+        for preset in asan tsan; do
+            cmake --preset "$preset" >/dev/null
+            cmake --build --preset "$preset" -j "$jobs"
+            ctest --preset "$preset" -j "$jobs" -L unit
+        done
+    fi
+    ;;
+*)
+    echo "usage: bash tools/bootstrap.sh render|test" >&2
+    exit 2
+    ;;
+esac
