@@ -199,6 +199,8 @@ struct SceneDescription {
 
     const ViewDesc* findView(const std::string& name) const;
     const PathDesc* findPath(const std::string& name) const;
+
+    bool operator==(const SceneDescription&) const = default;  ///< sourceFile included
 };
 
 }  // namespace irt

@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+//
+// Reading a scene file (docs/scene-format.md) into a SceneDescription: the first stage of
+// scene/description.h's three. The loader parses the JSON, then validates every key, type,
+// range, name reference and shape (planar convex polygons, solid CSG operands) and checks
+// texture paths against the scene-folder sandbox. The first problem found is thrown as an
+// irt::SceneError naming the file, the JSON path, the line and column, and what was
+// expected; a description that loads is one the build step can use as it stands.
+// Loading never writes anything.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string_view>
+
+#include "scene/description.h"
+
+namespace irt {
+
+struct LoadOptions {
+    bool allowOutsidePaths = false;  ///< allow texture files outside the scene's folder tree
+    std::uintmax_t maxFileBytes = 64u << 20;  ///< bigger files are refused
+    int maxJsonDepth = 64;                    ///< deeper JSON nesting is refused
+    int maxObjectDepth = 32;                  ///< deeper group/CSG nesting is refused
+};
+
+/// Reads and validates `file`. Throws SceneError (also for a missing, unreadable or
+/// oversized file). The result's sourceFile is `file` as given.
+SceneDescription loadScene(const std::filesystem::path& file, const LoadOptions& options = {});
+
+/// Validates scene text as if read from `fileForErrorsAndPaths`: errors name that file and
+/// texture paths resolve against (and are sandboxed to) its folder; the current directory
+/// when the path has no folder part. Throws SceneError.
+SceneDescription parseScene(std::string_view text,
+                            const std::filesystem::path& fileForErrorsAndPaths,
+                            const LoadOptions& options = {});
+
+}  // namespace irt
