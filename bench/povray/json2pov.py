@@ -152,9 +152,17 @@ class Converter:
                 diag = matrix([ext[0], 0, 0], [0, ext[1], 0], [0, 0, ext[2]], obj["min"])
                 place = "translate <0.001, 0.001, 0.001> scale %s %s" % (fmt(1.0 / s), diag)
             else:
-                place = "scale <%s, %s, 1> warp { %s orientation y dist_exponent 0 } %s" % (
-                    fmt(1.0 / s), fmt(1.0 / s), mapping[0], mapping[1])
-            pig = "pigment { checker color %s color %s %s }" % (cols[0], cols[1], place)
+                place = None
+            if place is not None:
+                pig = "pigment { checker color %s color %s %s }" % (cols[0], cols[1], place)
+            else:
+                # (u, v) around the y axis of the map space: u = longitude, v = latitude
+                # (sphere) or height (cylinder, cone), as a function pattern
+                u = "(0.5 + atan2(z, x) / (2 * pi))"
+                v = "(0.5 + asin(y / max(1e-9, sqrt(x*x + y*y + z*z))) / pi)" if mapping[0] == "spherical" else "y"
+                pig = ("pigment { function { mod(floor(%s * %s) + floor(%s * %s) + 1000, 2) } "
+                       "color_map { [0 color %s] [0.5 color %s] [0.5 color %s] [1 color %s] } %s }") % (
+                    u, fmt(s), v, fmt(s), cols[0], cols[0], cols[1], cols[1], mapping[1])
             fin = self.finish(dict(m, diffuse=[1.0, 1.0, 1.0]))
         else:
             path = os.path.normpath(os.path.join(self.dir, tex["file"]))

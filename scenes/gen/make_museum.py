@@ -406,7 +406,7 @@ def pedestal_objects():
         cyl([0, 0.4, 0], [0, 0.62, 0], 0.06),
         cone([0, 0.6, 0], [0, 0.68, 0], 0.06, 0.1),
     ], "porcelain", {"translate": [x3, TOP, z3]}, kind="union")
-    glass_block = box([-0.18, 0.0, -0.18], [0.18, 0.36, 0.18], name="glass_block", material="glass",
+    glass_block = box([-0.18, 0.005, -0.18], [0.18, 0.36, 0.18], name="glass_block", material="glass",
                       transform={"translate": [x4, TOP, z4], "rotate_deg": [0.0, 25.0, 0.0]})
     lens = group("gilt_lens", [
         sphere([0.0, 0.0, -0.3], 0.4),
