@@ -47,15 +47,27 @@ inline double nextDown(double v) {
     return -nextUp(-v);
 }
 
-/// Upper bounds of a + b and a · b (one ulp above the rounded result).
-inline double addRoundUp(double a, double b) {
-    return nextUp(a + b);
+namespace detail {
+/// A rounded sum s = a + b is exact when an operand is 0, and when s is 0 (two doubles that
+/// nearly cancel leave an exactly representable difference).
+inline bool sumIsExact(double a, double b, double s) {
+    return a == 0.0 || b == 0.0 || s == 0.0;
 }
-inline double mulRoundUp(double a, double b) {
-    return nextUp(a * b);
+}  // namespace detail
+
+/// Upper bounds of a + b, a − b and a · b: one ulp above the rounded result unless it is
+/// exact for the reasons above (or a product with a zero factor).
+inline double addRoundUp(double a, double b) {
+    const double s = a + b;
+    return detail::sumIsExact(a, b, s) ? s : nextUp(s);
 }
 inline double subRoundUp(double a, double b) {
-    return nextUp(a - b);
+    const double s = a - b;
+    return detail::sumIsExact(a, b, s) ? s : nextUp(s);
+}
+inline double mulRoundUp(double a, double b) {
+    const double p = a * b;
+    return (a == 0.0 || b == 0.0) && !std::isnan(p) ? p : nextUp(p);
 }
 
 class Interval {
@@ -162,13 +174,23 @@ inline Interval hullOfRounded(double p0, double p1, double p2, double p3) {
 }
 }  // namespace detail
 
+// Sums keep the bounds that are exact (see sumIsExact) and widen the others by one ulp; a NaN
+// bound (inf − inf) makes the constructor return the whole line.
 inline Interval operator+(const Interval& a, const Interval& b) {
-    return Interval::roundedOutward(a.lower() + b.lower(), a.upper() + b.upper());
+    const double lo = a.lower() + b.lower(), hi = a.upper() + b.upper();
+    return Interval(detail::sumIsExact(a.lower(), b.lower(), lo) ? lo : nextDown(lo),
+                    detail::sumIsExact(a.upper(), b.upper(), hi) ? hi : nextUp(hi));
 }
 inline Interval operator-(const Interval& a, const Interval& b) {
-    return Interval::roundedOutward(a.lower() - b.upper(), a.upper() - b.lower());
+    const double lo = a.lower() - b.upper(), hi = a.upper() - b.lower();
+    return Interval(detail::sumIsExact(a.lower(), b.upper(), lo) ? lo : nextDown(lo),
+                    detail::sumIsExact(a.upper(), b.lower(), hi) ? hi : nextUp(hi));
 }
+/// A bounded interval times the point 0 is exactly 0; otherwise the outward hull of the four
+/// endpoint products.
 inline Interval operator*(const Interval& a, const Interval& b) {
+    if ((a == Interval() && b.isBounded()) || (b == Interval() && a.isBounded()))
+        return {};
     return detail::hullOfRounded(a.lower() * b.lower(), a.lower() * b.upper(),
                                  a.upper() * b.lower(), a.upper() * b.upper());
 }
@@ -182,18 +204,20 @@ inline Interval operator/(const Interval& a, const Interval& b) {
 
 // Mixed operations take the double exactly as it is.
 inline Interval operator+(const Interval& a, double s) {
-    return Interval::roundedOutward(a.lower() + s, a.upper() + s);
+    return a + Interval(s);
 }
 inline Interval operator+(double s, const Interval& a) {
-    return a + s;
+    return Interval(s) + a;
 }
 inline Interval operator-(const Interval& a, double s) {
-    return Interval::roundedOutward(a.lower() - s, a.upper() - s);
+    return a - Interval(s);
 }
 inline Interval operator-(double s, const Interval& a) {
-    return Interval::roundedOutward(s - a.upper(), s - a.lower());
+    return Interval(s) - a;
 }
 inline Interval operator*(const Interval& a, double s) {
+    if ((s == 0.0 && a.isBounded()) || (a == Interval() && std::isfinite(s)))
+        return {};
     const double p0 = a.lower() * s, p1 = a.upper() * s;
     if (std::isnan(p0) || std::isnan(p1))
         return Interval::entire();
@@ -253,6 +277,13 @@ inline Interval sqrt(const Interval& a) {
         return Interval::entire();
     const double lo = std::sqrt(std::max(a.lower(), 0.0));
     return Interval(std::max(0.0, nextDown(lo)), nextUp(std::sqrt(a.upper())));
+}
+
+/// 1/√a; the whole line unless a > 0.
+inline Interval rsqrt(const Interval& a) {
+    if (!a.isAbove(0.0))
+        return Interval::entire();
+    return reciprocal(sqrt(a));
 }
 
 /// e^a, padded by 2 ulps each side for libm's error.

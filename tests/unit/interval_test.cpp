@@ -8,10 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <functional>
 #include <limits>
-#include <random>
 #include <sstream>
 #include <string>
 
@@ -24,6 +24,26 @@ namespace {
 using LD = long double;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// SplitMix64: a fast seeded generator (std::mt19937_64 took a third of the run time).
+class Rng {
+public:
+    using result_type = std::uint64_t;
+    explicit Rng(std::uint64_t seed) : state_(seed) {}
+    static constexpr result_type min() { return 0; }
+    static constexpr result_type max() { return ~result_type(0); }
+    result_type operator()() {
+        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    }
+    /// Uniform in [0, 1).
+    double unit() { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
+
+private:
+    std::uint64_t state_;
+};
+
 int propertyTrials() {
     if (const char* s = std::getenv("IRT_PROPERTY_TRIALS"))
         return std::max(1, std::atoi(s));
@@ -31,8 +51,8 @@ int propertyTrials() {
 }
 
 /// A double over many decades, or a special kind: exact halves, 0, values near 1.
-double randomValue(std::mt19937_64& rng) {
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
+double randomValue(Rng& rng) {
+    auto unit = [](Rng& r) { return r.unit(); };
     const double sign = (rng() & 1) ? -1.0 : 1.0;
     switch (rng() % 8) {
         case 0:
@@ -52,7 +72,7 @@ double randomValue(std::mt19937_64& rng) {
     }
 }
 
-Interval randomInterval(std::mt19937_64& rng) {
+Interval randomInterval(Rng& rng) {
     const double a = randomValue(rng);
     switch (rng() % 6) {
         case 0:
@@ -76,7 +96,7 @@ Interval randomInterval(std::mt19937_64& rng) {
 }
 
 /// A real number inside i (as a long double): an end, the midpoint, or anywhere between.
-LD randomPoint(const Interval& i, std::mt19937_64& rng) {
+LD randomPoint(const Interval& i, Rng& rng) {
     const LD lo = i.lower(), hi = i.upper();
     switch (rng() % 4) {
         case 0:
@@ -86,7 +106,7 @@ LD randomPoint(const Interval& i, std::mt19937_64& rng) {
         case 2:
             return i.midpoint();
         default: {
-            const LD u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+            const LD u = rng.unit();
             return std::clamp(lo + u * (hi - lo), lo, hi);
         }
     }
@@ -125,7 +145,7 @@ using BinaryExact = std::function<LD(LD, LD)>;
 
 void checkBinary(std::uint64_t seed, const BinaryInterval& op, const BinaryExact& exact,
                  bool divides) {
-    std::mt19937_64 rng(seed);
+    Rng rng(seed);
     FailureLog log;
     const int trials = propertyTrials();
     for (int t = 0; t < trials; ++t) {
@@ -150,8 +170,8 @@ void checkBinary(std::uint64_t seed, const BinaryInterval& op, const BinaryExact
 
 void checkUnary(std::uint64_t seed, const std::function<Interval(const Interval&)>& op,
                 const std::function<LD(LD)>& exact, const std::function<bool(LD)>& inDomain,
-                const std::function<Interval(std::mt19937_64&)>& operand) {
-    std::mt19937_64 rng(seed);
+                const std::function<Interval(Rng&)>& operand) {
+    Rng rng(seed);
     FailureLog log;
     const int trials = propertyTrials();
     for (int t = 0; t < trials; ++t) {
@@ -172,7 +192,7 @@ void checkUnary(std::uint64_t seed, const std::function<Interval(const Interval&
 }
 
 TEST(IntervalTest, NextUpDownMatchNextafter) {
-    std::mt19937_64 rng(1);
+    Rng rng(1);
     const double specials[] = {0.0,
                                -0.0,
                                std::numeric_limits<double>::denorm_min(),
@@ -226,7 +246,7 @@ TEST(IntervalTest, Predicates) {
 }
 
 TEST(IntervalTest, WidthIsAnUpperBoundAndMidpointIsInside) {
-    std::mt19937_64 rng(2);
+    Rng rng(2);
     for (int t = 0; t < 200000; ++t) {
         const Interval a = randomInterval(rng);
         ASSERT_GE(static_cast<LD>(a.width()),
@@ -246,12 +266,13 @@ TEST(IntervalTest, WidthIsAnUpperBoundAndMidpointIsInside) {
 }
 
 TEST(IntervalTest, DegenerateOperandsGiveOneUlpEachSide) {
-    std::mt19937_64 rng(3);
+    Rng rng(3);
     for (int t = 0; t < 100000; ++t) {
         const double a = randomValue(rng), b = randomValue(rng);
         const Interval s = Interval(a) + Interval(b);
-        ASSERT_EQ(s.lower(), nextDown(a + b));
-        ASSERT_EQ(s.upper(), nextUp(a + b));
+        const bool exact = a == 0.0 || b == 0.0 || a + b == 0.0;
+        ASSERT_EQ(s.lower(), exact ? a + b : nextDown(a + b));
+        ASSERT_EQ(s.upper(), exact ? a + b : nextUp(a + b));
         const Interval p = Interval(a) * Interval(b);
         if (std::isfinite(a * b) && a * b != 0.0) {
             ASSERT_EQ(p.lower(), nextDown(a * b));
@@ -263,6 +284,20 @@ TEST(IntervalTest, DegenerateOperandsGiveOneUlpEachSide) {
             ASSERT_EQ(e.lower(), nextDown(nextDown(std::exp(a))));
         }
     }
+}
+
+TEST(IntervalTest, ExactZerosStayExact) {
+    // Adding or multiplying by an exact 0 needs no widening; neither does exact cancellation.
+    const Interval a(1.25, 3.5);
+    EXPECT_EQ(a + Interval(), a);
+    EXPECT_EQ(a - Interval(), a);
+    EXPECT_EQ(a * Interval(), Interval());
+    EXPECT_EQ(a * 0.0, Interval());
+    EXPECT_EQ(Interval(2.0) - Interval(2.0), Interval());
+    EXPECT_EQ(addRoundUp(0.0, 0.75), 0.75);
+    EXPECT_EQ(mulRoundUp(0.0, 0.75), 0.0);
+    EXPECT_EQ(mulRoundUp(3.0, 0.75), nextUp(2.25));
+    EXPECT_FALSE((Interval::entire() * Interval()).isBounded());
 }
 
 TEST(IntervalTest, AdditionContainsExact) {
@@ -290,7 +325,7 @@ TEST(IntervalTest, DivisionContainsExactAndIsUnboundedByZero) {
 }
 
 TEST(IntervalTest, MixedScalarOperationsContainExact) {
-    std::mt19937_64 rng(14);
+    Rng rng(14);
     FailureLog log;
     for (int t = 0; t < propertyTrials(); ++t) {
         const Interval a = randomInterval(rng);
@@ -338,7 +373,7 @@ TEST(IntervalTest, SqrtContainsExactOnTheNonNegativePart) {
 
 TEST(IntervalTest, ExpContainsExact) {
     // Exponents over the whole useful range and beyond (overflow and underflow).
-    auto operand = [](std::mt19937_64& rng) {
+    auto operand = [](Rng& rng) {
         const Interval a = randomInterval(rng);
         if (rng() % 2)
             return a;
@@ -354,7 +389,7 @@ TEST(IntervalTest, ReciprocalContainsExactAndIsUnboundedAtZero) {
     checkUnary(
         23, [](const Interval& a) { return reciprocal(a); }, [](LD x) { return 1 / x; },
         [](LD x) { return x != 0; },
-        [](std::mt19937_64& rng) {
+        [](Rng& rng) {
             Interval a = randomInterval(rng);
             while (a.containsZero()) a = randomInterval(rng);
             return a;
@@ -393,7 +428,7 @@ TEST(IntervalTest, AbsMinMaxHullIntersect) {
     EXPECT_GE(static_cast<LD>(Interval::rangeOfProduct(0.1, 0.3).upper()),
               static_cast<LD>(0.1) * static_cast<LD>(0.3));
 
-    std::mt19937_64 rng(30);
+    Rng rng(30);
     FailureLog log;
     for (int t = 0; t < 100000; ++t) {
         const Interval x = randomInterval(rng), y = randomInterval(rng);
@@ -423,13 +458,13 @@ LD wardSecondExact(LD u, LD sigma) {
     return wardExact(u, sigma) * (4 / (s2 * s2 * std::pow(u, 6)) - 6 / (s2 * std::pow(u, 4)));
 }
 
-double randomSigma(std::mt19937_64& rng) {
-    return std::exp(std::uniform_real_distribution<double>(std::log(0.02), std::log(1.0))(rng));
+double randomSigma(Rng& rng) {
+    return 0.02 * std::exp(-std::log(0.02) * rng.unit());
 }
 
 /// A sub-range of (0, 1.2], often near 1 and often tiny in width.
-Interval randomCosineRange(std::mt19937_64& rng) {
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
+Interval randomCosineRange(Rng& rng) {
+    auto unit = [](Rng& r) { return r.unit(); };
     const double c = rng() % 3 == 0 ? 1.0 - std::ldexp(unit(rng), -static_cast<int>(rng() % 40))
                                     : 0.02 + 1.1 * unit(rng);
     const double w = std::ldexp(unit(rng), -static_cast<int>(rng() % 30));
@@ -437,7 +472,7 @@ Interval randomCosineRange(std::mt19937_64& rng) {
 }
 
 TEST(IntervalTest, WardExponentialContainsExact) {
-    std::mt19937_64 rng(40);
+    Rng rng(40);
     FailureLog log;
     for (int t = 0; t < propertyTrials(); ++t) {
         const double sigma = randomSigma(rng);
@@ -455,7 +490,7 @@ TEST(IntervalTest, WardExponentialContainsExact) {
 TEST(IntervalTest, WardSecondDerivativeRangeContainsEverySample) {
     // w'' is not monotone; its range over the interval must hold w'' at dense samples and
     // at its true critical points, which the sampling might skip.
-    std::mt19937_64 rng(41);
+    Rng rng(41);
     FailureLog log;
     long tighterThanNaive = 0;
     const int trials = std::max(1, propertyTrials() / 10);
