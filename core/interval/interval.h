@@ -9,6 +9,9 @@
 // How the rounding is made outward. IEEE 754 +, −, ×, ÷ and sqrt are correctly rounded to
 // nearest, so the exact result of one operation lies within one ulp of the computed one:
 // each lower end is moved one ulp down (nextDown) and each upper end one ulp up (nextUp).
+// Results that are provably exact keep their value: a sum with a zero operand or a zero
+// result, a product with an exact zero factor (so an axis a function ignores has a slope of
+// exactly [0, 0]).
 // glibc's exp is not correctly rounded; its documented maximum error on x86_64 is 1 ulp
 // (glibc manual, "Known Maximum Errors in Math Functions"), so exp pads by 2 ulps on each
 // side. All of this assumes the default round-to-nearest mode and no -ffast-math.

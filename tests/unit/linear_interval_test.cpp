@@ -288,6 +288,13 @@ TEST(LinearIntervalTest, DomainRejectsBadHalfWidths) {
     EXPECT_NO_THROW(LinearDomain({0.0, 0.0, 0.0, 0.0}));
 }
 
+TEST(LinearIntervalTest, OperandsMustShareTheDomain) {
+    const LI f = LI::variable(LinearDomain({0.5, 0.5, 0.5, 0.5}), 0);
+    const LI g = LI::variable(LinearDomain({0.5, 0.5, 0.5, 0.25}), 0);
+    EXPECT_DEBUG_DEATH(static_cast<void>(f + g), "domain");
+    EXPECT_DEBUG_DEATH(static_cast<void>(f * g), "domain");
+}
+
 TEST(LinearIntervalTest, ConstantsAndVariables) {
     const LinearDomain dom({0.5, 0.25, 2.0, 0.0});
     const LI c = LI::constant(dom, Interval(1.0, 3.0));
