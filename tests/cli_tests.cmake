@@ -9,7 +9,7 @@ file(MAKE_DIRECTORY ${IRT_CLI_OUT})
 function(irt_cli_test name code regex)
     cmake_parse_arguments(T "" "KEEP;STATS" "" ${ARGN})
     set(cmd $<TARGET_FILE:irt> ${T_UNPARSED_ARGUMENTS})
-    list(JOIN cmd "\\;" cmd_joined)
+    list(JOIN cmd "|" cmd_joined)
     add_test(NAME cli.${name}
              COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd_joined}" -DCODE=${code} "-DREGEX=${regex}"
                      -DKEEP=${T_KEEP} -DSTATS=${T_STATS} -P ${IRT_EXPECT})

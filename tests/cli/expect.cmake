@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: MIT
 # Runs one command and checks its exit status and output; optionally that a file kept its
 # contents (bad input must leave existing files untouched).
-#   cmake -DCMD="a;b;c" -DCODE=2 [-DREGEX=...] [-DKEEP=path] [-DSTATS=file.json] -P expect.cmake
+#   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DKEEP=path] [-DSTATS=file.json] -P expect.cmake
 if(KEEP)
     file(WRITE ${KEEP} "sentinel contents")
 endif()
+string(REPLACE "|" ";" CMD "${CMD}")
 execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")
 if(NOT rc STREQUAL CODE)
