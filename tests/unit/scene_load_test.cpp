@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "scene/json_locate.h"
 #include "scene/load.h"
@@ -629,4 +630,20 @@ TEST(JsonLocate, CountsCodePointsInColumns) {
 TEST(JsonLocate, NestingBeyond) {
     EXPECT_EQ(findNestingBeyond("[[\"[[[\"]]", 2), std::nullopt);
     EXPECT_EQ(findNestingBeyond("[{\"a\": [1]}]", 2), std::optional<std::size_t>(7));
+}
+
+TEST(SceneLoad, TheFormatDocumentsExampleLoads) {
+    std::ifstream f(fs::path(IRT_SOURCE_DIR) / "docs/scene-format.md");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    std::string doc = ss.str();
+    std::size_t start = doc.rfind("```json\n");
+    ASSERT_NE(start, std::string::npos);
+    start += 8;
+    std::size_t end = doc.find("```", start);
+    ASSERT_NE(end, std::string::npos);
+    SceneDescription s = parseScene(doc.substr(start, end - start), "example.json");
+    EXPECT_EQ(s.objects.size(), 3u);
+    EXPECT_EQ(s.annotations.at(0).object, "ball");
+    EXPECT_EQ(s.paths.at(0).keyframes.size(), 2u);
 }
