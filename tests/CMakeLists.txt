@@ -15,6 +15,8 @@ target_compile_definitions(irt_unit_tests PRIVATE
 gtest_discover_tests(irt_unit_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 LABELS unit)
 
 if(IRT_FUZZ)
+    # Coverage feedback from the library, not just from the fuzz target itself.
+    target_compile_options(irt_core PRIVATE -fsanitize=fuzzer-no-link)
     file(GLOB IRT_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.cpp)
     foreach(src ${IRT_FUZZ_SOURCES})
         get_filename_component(name ${src} NAME_WE)

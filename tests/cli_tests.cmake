@@ -36,6 +36,8 @@ irt_cli_test(out_folder_missing 1 "does not exist" render ${IRT_SCENES}/sphere.j
 
 # Every bad scene of the corpus: exit 2, the file named, the old output left alone.
 file(GLOB IRT_BAD_SCENES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scenes/*.json)
+# too_deep_objects is bad only under the reduced depth limit its unit test loads it with.
+list(FILTER IRT_BAD_SCENES EXCLUDE REGEX "too_deep_objects")
 foreach(scene ${IRT_BAD_SCENES})
     get_filename_component(stem ${scene} NAME_WE)
     irt_cli_test(bad_scene.${stem} 2 "${stem}.json" render ${scene} --out
