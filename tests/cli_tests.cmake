@@ -53,3 +53,18 @@ foreach(scene ${IRT_GOOD_SCENES})
                  ${IRT_CLI_OUT}/${stem}.exr --stats ${IRT_CLI_OUT}/${stem}.json
                  STATS ${IRT_CLI_OUT}/${stem}.json)
 endforeach()
+
+# Image regression, scene × view, against tests/data/reference (see update.sh there).
+find_program(IRT_IDIFF idiff REQUIRED)
+file(GLOB IRT_REFERENCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/reference/*.png)
+foreach(ref ${IRT_REFERENCES})
+    get_filename_component(name ${ref} NAME_WLE)  # scene.view
+    string(REPLACE "." ";" parts ${name})
+    list(GET parts 0 scene)
+    list(GET parts 1 view)
+    add_test(NAME image.${scene}.${view}
+             COMMAND ${CMAKE_COMMAND} -DIRT=$<TARGET_FILE:irt> -DIDIFF=${IRT_IDIFF}
+                     -DSCENE=${IRT_SCENES}/${scene}.json -DVIEW=${view} -DREF=${ref}
+                     -DOUT=${IRT_CLI_OUT}/image-${name}.png -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/image_regression.cmake)
+    set_tests_properties(image.${scene}.${view} PROPERTIES LABELS image TIMEOUT 300)
+endforeach()

@@ -70,7 +70,13 @@ int runValidate(const ValidateArgs& args) {
     std::printf("  materials:   %zu\n", desc.materials.size());
     std::printf("  textures:    %zu\n", desc.textures.size());
     std::printf("  annotations: %zu\n", desc.annotations.size());
-    std::printf("  views:       %zu, paths: %zu\n", desc.views.size(), desc.paths.size());
+    auto names = [](const auto& list) {
+        std::string s;
+        for (const auto& item : list) s += (s.empty() ? " (" : ", ") + item.name;
+        return s.empty() ? s : s + ")";
+    };
+    std::printf("  views:       %zu%s\n", desc.views.size(), names(desc.views).c_str());
+    std::printf("  paths:       %zu%s\n", desc.paths.size(), names(desc.paths).c_str());
     std::printf("  image:       %dx%d, epsilon %g, max depth %d\n", desc.settings.width,
                 desc.settings.height, desc.settings.epsilon, desc.settings.maxDepth);
     return kOk;
