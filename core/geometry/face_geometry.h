@@ -26,6 +26,9 @@ struct FaceGeometry {
     Vec3 normal{0.0};
     Vec3 center{0.0};
     double radius = 0.0;  ///< Disk, Sphere (a sphere only when the world shape is round)
+    /// Whether the face bounds a solid (box faces, caps, spheres): its rays must enter,
+    /// N·I < 0 with the outward normal. Polygons and disks are seen from either side.
+    bool solid = false;
 };
 
 }  // namespace irt

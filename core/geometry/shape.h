@@ -26,8 +26,10 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include "geometry/face_geometry.h"
 #include "geometry/ray.h"
 #include "geometry/transform.h"
 #include "scene/description.h"
@@ -82,6 +84,10 @@ public:
     bool span(const Ray& worldRay, SolidSpan* span) const;
     /// Fills p, n (unit, world space) and uv for a hit that intersect() or span() found.
     void finishHit(const Ray& worldRay, SurfaceHit* hit) const;
+    /// The world shape of `face` where it is a convex polygon, a round disk or a round
+    /// sphere (geometry/face_geometry.h); nullopt for curved sides and for ellipses and
+    /// ellipsoids made by non-uniform transforms.
+    std::optional<FaceGeometry> faceGeometry(int face) const;
 
 private:
     void makePolygon(const std::vector<Vec3>& vertices, const Transform& objectToWorld);

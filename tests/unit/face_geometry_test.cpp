@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: MIT
+// Shape::faceGeometry describes exactly the face that intersect() reports: every hit on a
+// described face lies on it, with the same normal, and non-round shapes are not described.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "geometry/shape.h"
+
+namespace irt {
+namespace {
+
+bool insideFace(const FaceGeometry& g, const Vec3& p, double tol) {
+    switch (g.kind) {
+        case FaceGeometry::Kind::Sphere:
+            return std::abs(glm::length(p - g.center) - g.radius) <= tol;
+        case FaceGeometry::Kind::Disk:
+            return std::abs(glm::dot(p - g.center, g.normal)) <= tol &&
+                   glm::length(p - g.center) <= g.radius + tol;
+        case FaceGeometry::Kind::ConvexPolygon: {
+            const size_t n = g.vertices.size();
+            if (std::abs(glm::dot(p - g.vertices[0], g.normal)) > tol)
+                return false;
+            for (size_t i = 0; i < n; ++i) {
+                const Vec3 e = g.vertices[(i + 1) % n] - g.vertices[i];
+                if (glm::dot(glm::cross(e, p - g.vertices[i]), g.normal) < -tol)
+                    return false;
+            }
+            return true;
+        }
+    }
+    return false;
+}
+
+void checkHitsLieOnDescribedFaces(const Shape& shape, int expectDescribed) {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const Bounds3 b = shape.worldBounds();
+    int described = 0, hits = 0;
+    for (int f = 0; f < shape.faceCount(); ++f) described += shape.faceGeometry(f).has_value();
+    EXPECT_EQ(described, expectDescribed);
+    for (int trial = 0; trial < 20000; ++trial) {
+        const Vec3 target = b.center() + 0.6 * b.diagonal() * Vec3(u(rng), u(rng), u(rng));
+        const Vec3 origin = b.center() + 3.0 * glm::length(b.diagonal()) *
+                                             glm::normalize(Vec3(u(rng), u(rng), u(rng)));
+        const Ray ray{origin, target - origin};
+        SurfaceHit hit;
+        if (!shape.intersect(ray, 0, kInfinity, &hit))
+            continue;
+        shape.finishHit(ray, &hit);
+        const auto g = shape.faceGeometry(hit.face);
+        if (!g)
+            continue;
+        ++hits;
+        const double tol = 1e-9 * glm::length(b.diagonal());
+        EXPECT_TRUE(insideFace(*g, hit.p, tol)) << "face " << hit.face;
+        if (g->kind != FaceGeometry::Kind::Sphere) {
+            EXPECT_NEAR(glm::dot(g->normal, hit.n), 1.0, 1e-9);
+        }
+        if (g->solid) {
+            EXPECT_LT(glm::dot(hit.n, ray.dir), 0.0);  // entered from outside
+        }
+    }
+    EXPECT_GT(hits, 1000);
+}
+
+TEST(FaceGeometry, RotatedScaledBoxFacesAreParallelograms) {
+    TransformDesc t;
+    t.rotateDeg = {20, 35, -10};
+    t.scale = {1.0, 2.5, 0.4};
+    t.translate = {1, -2, 3};
+    checkHitsLieOnDescribedFaces(
+        Shape::make(BoxDesc{{-1, 0, -2}, {1, 1, 2}}, Transform::fromDesc(t)), 6);
+}
+
+TEST(FaceGeometry, UniformlyScaledSphereIsRound) {
+    TransformDesc t;
+    t.rotateDeg = {10, 20, 30};
+    t.scale = Vec3(2.0);
+    checkHitsLieOnDescribedFaces(Shape::make(SphereDesc{{1, 2, 3}, 0.5}, Transform::fromDesc(t)),
+                                 1);
+    t.scale = {2.0, 1.0, 1.0};
+    EXPECT_FALSE(Shape::make(SphereDesc{{1, 2, 3}, 0.5}, Transform::fromDesc(t)).faceGeometry(0));
+}
+
+TEST(FaceGeometry, CylinderCapsAreDisksAndTheSideIsNotDescribed) {
+    checkHitsLieOnDescribedFaces(
+        Shape::make(CylinderDesc{{0, 0, 0}, {1, 2, 0.5}, 0.7}, Transform()), 2);
+    checkHitsLieOnDescribedFaces(Shape::make(ConeDesc{{0, 0, 0}, {0, 1, 0}, 1.0, 0.4}, Transform()),
+                                 2);
+    checkHitsLieOnDescribedFaces(Shape::make(ConeDesc{{0, 0, 0}, {0, 1, 0}, 1.0, 0.0}, Transform()),
+                                 1);
+}
+
+TEST(FaceGeometry, PolygonAndDisk) {
+    PolygonDesc pentagon;
+    for (int i = 0; i < 5; ++i) {
+        const double a = 2 * M_PI * i / 5;
+        pentagon.vertices.push_back({std::cos(a), 0.3 * std::cos(a) + 0.2, std::sin(a)});
+    }
+    checkHitsLieOnDescribedFaces(Shape::make(pentagon, Transform()), 1);
+    checkHitsLieOnDescribedFaces(Shape::make(DiskDesc{{0, 1, 0}, {1, 1, 0}, 2.0}, Transform()), 1);
+    TransformDesc squash;
+    squash.scale = {1.0, 1.0, 0.5};
+    EXPECT_FALSE(Shape::make(DiskDesc{{0, 0, 0}, {0, 1, 0}, 1.0}, Transform::fromDesc(squash))
+                     .faceGeometry(0));
+}
+
+}  // namespace
+}  // namespace irt
