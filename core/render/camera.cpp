@@ -28,4 +28,15 @@ Ray Camera::eyeRay(double x, double y) const {
     return {eye_, glm::normalize(-w_ + sx * u_ + sy * v_)};
 }
 
+bool Camera::project(const Vec3& p, Vec2* pixel) const {
+    const Vec3 d = p - eye_;
+    const double depth = -glm::dot(d, w_);
+    if (!(depth > 0.0))
+        return false;
+    const double aspect = double(width_) / double(height_);
+    const double sx = glm::dot(d, u_) / depth, sy = glm::dot(d, v_) / depth;
+    *pixel = {(sx / (h_ * aspect) + 1.0) * 0.5 * width_, (1.0 - sy / h_) * 0.5 * height_};
+    return true;
+}
+
 }  // namespace irt

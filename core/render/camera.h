@@ -20,6 +20,10 @@ public:
     /// The eye ray through the image point (x, y) in pixels (x right, y down).
     Ray eyeRay(double x, double y) const;
 
+    /// The image point (x right, y down, in pixels) that world point p projects to, and
+    /// whether p is in front of the camera (false: the returned point is meaningless).
+    bool project(const Vec3& p, Vec2* pixel) const;
+
     const Vec3& eye() const { return eye_; }
     int width() const { return width_; }
     int height() const { return height_; }

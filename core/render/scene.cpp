@@ -76,6 +76,7 @@ void occludedCallback(const RTCOccludedFunctionNArguments* args) {
     auto* ctx = reinterpret_cast<TraceContext*>(args->context);
     const SceneObject& o = (*ctx->objects)[args->primID];
     if (occludedObject(o, ctx->ray, ctx->tmin, ctx->tmax)) {
+        ctx->bestObject = static_cast<int>(args->primID);
         reinterpret_cast<RTCRay*>(args->ray)->tfar = -std::numeric_limits<float>::infinity();
     }
 }
@@ -253,9 +254,9 @@ bool Scene::intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const 
     return true;
 }
 
-bool Scene::occluded(const Ray& ray, double tmin, double tmax) const {
+int Scene::occluder(const Ray& ray, double tmin, double tmax) const {
     if (objects_.empty())
-        return false;
+        return -1;
     TraceContext ctx;
     rtcInitIntersectContext(&ctx.embree);
     ctx.objects = &objects_;
@@ -265,7 +266,7 @@ bool Scene::occluded(const Ray& ray, double tmin, double tmax) const {
     ctx.bestObject = -1;
     RTCRay r = toEmbree(ray, tmin, tmax);
     rtcOccluded1(embree_->scene, &ctx.embree, &r);
-    return r.tfar < 0.0f;
+    return r.tfar < 0.0f ? ctx.bestObject : -1;
 }
 
 }  // namespace irt

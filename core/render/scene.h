@@ -70,7 +70,12 @@ public:
     /// Nearest hit with tmin < t < tmax; false on a miss.
     bool intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const;
     /// Whether anything blocks the ray with tmin < t < tmax.
-    bool occluded(const Ray& ray, double tmin, double tmax) const;
+    bool occluded(const Ray& ray, double tmin, double tmax) const {
+        return occluder(ray, tmin, tmax) >= 0;
+    }
+    /// An object that blocks the ray with tmin < t < tmax (the first one traversal finds,
+    /// the same for the same ray every time), or −1.
+    int occluder(const Ray& ray, double tmin, double tmax) const;
 
     const std::vector<SceneObject>& objects() const { return objects_; }
     const std::vector<Material>& materials() const { return materials_; }

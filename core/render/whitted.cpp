@@ -12,6 +12,11 @@ bool isBlack(const Color& c) {
     return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0;
 }
 
+ShadeRecord* childRecord(std::unique_ptr<ShadeRecord>& slot) {
+    slot = std::make_unique<ShadeRecord>();
+    return slot.get();
+}
+
 }  // namespace
 
 double WhittedTracer::rayEpsilon(const Vec3& p) {
@@ -24,8 +29,8 @@ Color WhittedTracer::traceEye(const Ray& ray, RayCounts& counts) const {
     return radiance(ray, 0, counts);
 }
 
-Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N,
-                                RayCounts& counts) const {
+Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, RayCounts& counts,
+                                ShadeRecord* record) const {
     const Material& m = scene_.materials()[hit.material];
     Color diffuse = m.diffuse;
     if (m.texture >= 0)
@@ -34,7 +39,10 @@ Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N,
     const Vec3& p = hit.surface.p;
     const double eps = rayEpsilon(p);
     const bool specular = !isBlack(m.specular);
-    for (const Light& light : scene_.lights()) {
+    if (record)
+        record->lights.assign(scene_.lights().size(), {});
+    for (size_t li = 0; li < scene_.lights().size(); ++li) {
+        const Light& light = scene_.lights()[li];
         Vec3 L;
         double distance = kInfinity;
         if (light.type == LightDesc::Type::Point) {
@@ -50,7 +58,13 @@ Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N,
         if (nl <= 0.0)
             continue;
         ++counts.shadow;
-        if (scene_.occluded({p, L}, eps, distance - eps))
+        const int blocker = scene_.occluder({p, L}, eps, distance - eps);
+        if (record) {
+            record->lights[li] = {
+                blocker >= 0 ? ShadeRecord::LightStatus::Blocked : ShadeRecord::LightStatus::Lit,
+                blocker};
+        }
+        if (blocker >= 0)
             continue;
         Color term = diffuse * nl;
         if (specular)
@@ -63,15 +77,26 @@ Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N,
     return c;
 }
 
-Color WhittedTracer::radiance(const Ray& ray, int depth, RayCounts& counts) const {
+Color WhittedTracer::radiance(const Ray& ray, int depth, RayCounts& counts,
+                              ShadeRecord* record) const {
     Hit hit;
     if (!scene_.intersect(ray, rayEpsilon(ray.origin), kInfinity, &hit))
         return scene_.settings().background;
+    return shade(ray, hit, depth, counts, record);
+}
+
+Color WhittedTracer::shade(const Ray& ray, const Hit& hit, int depth, RayCounts& counts,
+                           ShadeRecord* record) const {
     const Vec3 I = glm::normalize(ray.dir);
     // Shade with the normal facing the incoming ray; `entering` tells which side we're on.
     const bool entering = glm::dot(hit.surface.n, I) < 0.0;
     const Vec3 N = entering ? hit.surface.n : -hit.surface.n;
-    Color c = shadeLocal(hit, I, N, counts);
+    if (record) {
+        record->object = hit.object;
+        record->face = hit.face;
+        record->p = hit.surface.p;
+    }
+    Color c = shadeLocal(hit, I, N, counts, record);
     if (depth >= scene_.settings().maxDepth)
         return c;
 
@@ -87,14 +112,18 @@ Color WhittedTracer::radiance(const Ray& ray, int depth, RayCounts& counts) cons
         const double eta = !solid ? 1.0 : (entering ? 1.0 / m.ior : m.ior);
         if (auto t = refractDir(I, N, eta)) {
             ++counts.secondary;
-            c += kt * radiance({p, *t}, depth + 1, counts);
+            ShadeRecord* child = record ? childRecord(record->refracted) : nullptr;
+            c += kt * radiance({p, *t}, depth + 1, counts, child);
         } else {
             kr += kt;  // total internal reflection: all energy goes to the reflected ray
+            if (record)
+                record->tir = true;
         }
     }
     if (!isBlack(kr)) {
         ++counts.secondary;
-        c += kr * radiance({p, reflectDir(I, N)}, depth + 1, counts);
+        ShadeRecord* child = record ? childRecord(record->reflected) : nullptr;
+        c += kr * radiance({p, reflectDir(I, N)}, depth + 1, counts, child);
     }
     return c;
 }

@@ -7,6 +7,8 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <vector>
 
 #include "render/scene.h"
 
@@ -27,6 +29,23 @@ struct RayCounts {
     std::uint64_t total() const { return eye + shadow + secondary; }
 };
 
+/// What shading one hit depended on: the raw material of a ray tree (SPEC 4.1). Filled
+/// only when the caller asks for it (the interpolants do; frames of the base tracer don't).
+struct ShadeRecord {
+    enum class LightStatus : std::uint8_t { Lit, Blocked, FacingAway };
+    struct LightRecord {
+        LightStatus status = LightStatus::FacingAway;
+        int occluder = -1;  ///< Blocked: the object the shadow ray found
+    };
+    int object = -1;  ///< −1: the ray hit nothing (background)
+    int face = -1;
+    Vec3 p{0.0};                      ///< the hit point
+    std::vector<LightRecord> lights;  ///< one per scene light, in order
+    bool tir = false;
+    std::unique_ptr<ShadeRecord> reflected;
+    std::unique_ptr<ShadeRecord> refracted;
+};
+
 class WhittedTracer {
 public:
     explicit WhittedTracer(const Scene& scene) : scene_(scene) {}
@@ -34,11 +53,17 @@ public:
     /// Radiance along an eye ray (counted as one eye ray).
     Color traceEye(const Ray& ray, RayCounts& counts) const;
     /// Radiance along any ray at recursion depth `depth` (0 = eye). Counts nothing for the
-    /// ray itself; counts the shadow and child rays it spawns.
-    Color radiance(const Ray& ray, int depth, RayCounts& counts) const;
+    /// ray itself; counts the shadow and child rays it spawns. Fills `record` if given.
+    Color radiance(const Ray& ray, int depth, RayCounts& counts,
+                   ShadeRecord* record = nullptr) const;
+    /// Radiance leaving a finished hit of `ray` at depth `depth`: local shading plus the
+    /// reflected and refracted rays. radiance() is intersect, then this.
+    Color shade(const Ray& ray, const Hit& hit, int depth, RayCounts& counts,
+                ShadeRecord* record = nullptr) const;
     /// Local shading at a finished hit seen along unit direction I: ambient, then every
     /// unshadowed light's Ward diffuse and specular terms.
-    Color shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, RayCounts& counts) const;
+    Color shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, RayCounts& counts,
+                     ShadeRecord* record = nullptr) const;
 
     /// The self-intersection offset for rays leaving point p.
     static double rayEpsilon(const Vec3& p);

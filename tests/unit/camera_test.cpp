@@ -54,6 +54,25 @@ TEST(Camera, VerticalFieldOfViewIsFull) {
     EXPECT_NEAR(std::atan2(top.dir.y, -top.dir.z) * 180 / M_PI, 20.0, 1e-9);
 }
 
+TEST(Camera, ProjectInvertsEyeRay) {
+    CameraDesc d;
+    d.eye = {1, 2, 3};
+    d.target = {-2, 0.5, -4};
+    d.up = {0.1, 1, 0};
+    d.fovYDeg = 55;
+    const Camera cam(d, 320, 200);
+    for (double x : {0.0, 13.25, 160.0, 319.5}) {
+        for (double y : {0.0, 77.5, 199.0}) {
+            Vec2 back;
+            ASSERT_TRUE(cam.project(cam.eyeRay(x, y).at(7.5), &back));
+            EXPECT_NEAR(back.x, x, 1e-9);
+            EXPECT_NEAR(back.y, y, 1e-9);
+        }
+    }
+    Vec2 ignored;
+    EXPECT_FALSE(cam.project(d.eye - (d.target - d.eye), &ignored));  // behind the eye
+}
+
 TEST(Camera, RejectsDegenerateFrames) {
     CameraDesc d;
     d.eye = {0, 0, 0};

@@ -100,6 +100,25 @@ TEST(BaseTracer, HardShadowLeavesOnlyAmbient) {
     EXPECT_NEAR(tracer.radiance(onBlockerTop, 0, counts).x, 0.1 * 0.6 + 0.6, 1e-12);
 }
 
+TEST(BaseTracer, ShadeRecordNamesObjectFaceLightsAndOccluders) {
+    const SceneDescription d = floorWithBlocker();
+    const Scene scene(d);
+    const WhittedTracer tracer(scene);
+    RayCounts counts;
+    ShadeRecord shadowed, lit, miss;
+    tracer.radiance({{0.2, 1.0, 0.3}, {0, -1, 0}}, 0, counts, &shadowed);
+    EXPECT_EQ(shadowed.object, 0);
+    EXPECT_EQ(shadowed.face, 3);  // the floor box's +y face
+    ASSERT_EQ(shadowed.lights.size(), 1u);
+    EXPECT_EQ(shadowed.lights[0].status, ShadeRecord::LightStatus::Blocked);
+    EXPECT_EQ(shadowed.lights[0].occluder, 1);
+    tracer.radiance({{5, 1.0, 5}, {0, -1, 0}}, 0, counts, &lit);
+    EXPECT_EQ(lit.lights[0].status, ShadeRecord::LightStatus::Lit);
+    EXPECT_EQ(lit.reflected, nullptr);
+    tracer.radiance({{5, 1.0, 5}, {0, 1, 0}}, 0, counts, &miss);
+    EXPECT_EQ(miss.object, -1);
+}
+
 TEST(BaseTracer, PointLightInverseSquareFalloff) {
     SceneDescription d;
     d.materials["m"] = diffuse(Color(1.0));
@@ -146,6 +165,14 @@ TEST(BaseTracer, TotalInternalReflectionSendsEnergyToTheReflection) {
     const Color tir = tracer.radiance({{-0.9, 0.5, 0}, {std::sin(a), std::cos(a), 0}}, 1, counts);
     EXPECT_EQ(tir.x, 0.0);
     EXPECT_GT(tir.y, 0.1);
+    ShadeRecord record;
+    tracer.radiance({{-0.9, 0.5, 0}, {std::sin(a), std::cos(a), 0}}, 1, counts, &record);
+    EXPECT_TRUE(record.tir);
+    ASSERT_NE(record.reflected, nullptr);
+    EXPECT_EQ(record.refracted, nullptr);
+    EXPECT_EQ(record.reflected->object, 0);  // meets the glass box's +x face from inside
+    ASSERT_NE(record.reflected->refracted, nullptr);
+    EXPECT_EQ(record.reflected->refracted->object, 2);  // the green wall
     // At 30° the ray leaves through the top face and sees the red ceiling.
     const double b = 30 * M_PI / 180;
     const Color out = tracer.radiance({{-0.9, 0.5, 0}, {std::sin(b), std::cos(b), 0}}, 1, counts);
