@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: MIT
+//
+// The unique-ray memo of SPEC 6. A cell's 16 extremal rays are keyed by their exact lattice
+// coordinates in the cell's linetree (Linetree::Cell::latticeCorner), so a corner shared by
+// a parent, its children and their siblings is traced once: a child reuses 4 of its
+// parent's rays in a four-way split, 1 in a 16-way split, and siblings share up to 8. One
+// cache belongs to one linetree (one face pair of one object), so the key needs no face
+// pair.
+//
+// Concurrency. getOrCompute calls `compute` exactly once per key, even when many threads
+// ask for the same key at once: the map (oneTBB's concurrent_hash_map; its nodes never
+// move) holds one entry per key, its locks held only to find or insert the entry, and the
+// entry's std::once_flag runs the first caller's compute, outside any map lock, while the
+// others wait for it. If compute throws, the exception reaches that caller and the next
+// caller computes again. Entries are never removed while the cache lives, so returned
+// references stay valid until the cache is destroyed (or cleared, which must not overlap
+// any other call). compute must not ask the same cache for the same key (a deadlock).
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include <oneapi/tbb/concurrent_hash_map.h>
+
+namespace irt {
+
+/// A lattice point of a linetree: one integer per ray coordinate axis.
+using LatticeKey = std::array<std::uint32_t, 4>;
+
+/// The hash and equality oneTBB's concurrent_hash_map asks for.
+struct LatticeKeyHashCompare {
+    static std::size_t hash(const LatticeKey& k) {
+        // Lattice values use 21 bits; mix two words with SplitMix64's finaliser.
+        std::uint64_t h =
+            (std::uint64_t(k[0]) | std::uint64_t(k[1]) << 21 | std::uint64_t(k[2]) << 42) ^
+            (std::uint64_t(k[3]) * 0x9e3779b97f4a7c15ull);
+        h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
+        h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
+        return std::size_t(h ^ (h >> 31));
+    }
+    static bool equal(const LatticeKey& a, const LatticeKey& b) { return a == b; }
+};
+
+template <typename Sample>
+class LatticeCache {
+public:
+    LatticeCache() = default;
+    LatticeCache(const LatticeCache&) = delete;
+    LatticeCache& operator=(const LatticeCache&) = delete;
+
+    /// The sample of `key`, computing it with compute() (which returns a Sample) on the
+    /// first request. Thread-safe; compute runs once per key.
+    template <typename F>
+    const Sample& getOrCompute(const LatticeKey& key, F&& compute) {
+        const Entry& e = entry(key);
+        bool computed = false;
+        std::call_once(e.once, [&] {
+            e.value.emplace(compute());
+            e.ready.store(true, std::memory_order_release);
+            computed = true;
+        });
+        (computed ? misses_ : hits_).fetch_add(1, std::memory_order_relaxed);
+        return *e.value;
+    }
+
+    /// The sample of `key` if it has been computed, else null (never waits).
+    const Sample* find(const LatticeKey& key) const {
+        typename Map::const_accessor acc;
+        if (!map_.find(acc, key) || !acc->second.ready.load(std::memory_order_acquire))
+            return nullptr;
+        return &*acc->second.value;
+    }
+
+    /// Keys held (including any whose first compute threw).
+    std::size_t size() const { return map_.size(); }
+    /// Requests answered from the memo.
+    std::size_t hits() const { return hits_.load(std::memory_order_relaxed); }
+    /// Requests that computed their sample.
+    std::size_t misses() const { return misses_.load(std::memory_order_relaxed); }
+    /// Approximate memory held: per key, the entry, the key and the list node's links,
+    /// plus the bucket array (heap memory a Sample owns is not counted).
+    std::size_t bytes() const {
+        return sizeof(*this) + size() * (sizeof(Entry) + sizeof(LatticeKey) + 4 * sizeof(void*));
+    }
+    /// Drops every entry; must not run concurrently with any other call.
+    void clear() {
+        map_.clear();
+        hits_.store(0, std::memory_order_relaxed);
+        misses_.store(0, std::memory_order_relaxed);
+    }
+
+private:
+    /// Created empty under the map's lock, filled once by call_once outside it (hence
+    /// mutable: the map hands out entries through const accessors).
+    struct Entry {
+        mutable std::once_flag once;
+        mutable std::atomic<bool> ready{false};  ///< value is set (release after compute)
+        mutable std::optional<Sample> value;
+    };
+    // std::allocator rather than TBB's (which may be tbbmalloc): keeps ThreadSanitizer's
+    // view of the memory exact.
+    using Map = tbb::concurrent_hash_map<LatticeKey, Entry, LatticeKeyHashCompare,
+                                         std::allocator<std::pair<const LatticeKey, Entry>>>;
+
+    /// The entry of key, inserted empty if missing. The accessor (a read lock on the
+    /// element) is released on return; the entry itself stays put while the map lives.
+    const Entry& entry(const LatticeKey& key) {
+        typename Map::const_accessor acc;
+        if (!map_.find(acc, key))
+            map_.insert(acc, key);
+        return acc->second;
+    }
+
+    Map map_;
+    std::atomic<std::size_t> hits_{0}, misses_{0};
+};
+
+}  // namespace irt
