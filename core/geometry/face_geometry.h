@@ -26,6 +26,10 @@ struct FaceGeometry {
     Vec3 normal{0.0};
     Vec3 center{0.0};
     double radius = 0.0;  ///< Disk, Sphere (a sphere only when the world shape is round)
+    /// ConvexPolygon and Disk: the face bounds a convex solid (a box face, a cylinder or cone
+    /// cap) and `normal` points out of it. Rays then cover the face only when entering
+    /// (normal·I < 0), which also makes it the solid's first hit (interp/coverage.h).
+    bool solidFace = false;
 };
 
 }  // namespace irt

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+//
+// Face coverage (SPEC 4.1, last bullet): the proof that every ray of a linetree cell hits one
+// face of its object, so that a silhouette or an edge between the 16 extremal rays cannot
+// hide inside the cell. The renderer first checks that the 16 corner rays hit the face in
+// their ray trees; proveCoverage() extends that to the whole 4D box of rays, or refuses
+// (the cell is then ray-traced, never interpolated).
+//
+// The cell's rays are lines of a face pair (linetree/face_pair.h): with absolute coordinates
+// (a, b, c, d), the line from the front-face point o (axis k at fp.front, u = a, v = b) to
+// the back-face point q (k at fp.back, u = c, v = d), direction I = q − o. Both o and I are
+// affine in (a, b, c, d), which is what the proofs below rest on.
+#pragma once
+
+#include "geometry/face_geometry.h"
+#include "interval/linear_interval.h"
+#include "linetree/face_pair.h"
+
+namespace irt {
+
+/// The rays of one linetree cell: coordinate i ranges over [centre_i − delta_i,
+/// centre_i + delta_i] (SPEC 4.2 centres them: x = coords − centre, x_i ∈ [−Δ_i, Δ_i]).
+struct CellRays {
+    FacePair fp;
+    RayCoords centre{};
+    RayCoords delta{};  ///< half-widths Δ_i ≥ 0
+};
+
+/// The line of absolute coordinates x in face pair fp: origin on the front face, direction
+/// to the back-face point, not normalised (the formula of fromCoords).
+Ray cellLine(const FacePair& fp, const RayCoords& x);
+
+/// The absolute coordinates of corner `i` (0..15) of the cell: bit j of i picks
+/// centre_j + delta_j (set) or centre_j − delta_j (clear), rounded to nearest.
+RayCoords cellCorner(const CellRays& cell, int i);
+
+/// Whether every ray of the cell provably hits `face`, and hits it where its line first
+/// meets the object from outside (the face is its entry point):
+/// - ConvexPolygon, Disk: normal·I keeps one strict sign over the cell (negative, entering,
+///   when `solidFace`) and the 16 corner rays hit the plane strictly inside the face;
+/// - Sphere: the discriminant of the ray–sphere quadratic stays > 0 over the cell and the
+///   near root lies at or after the front face (t ≥ 0).
+/// Precondition: the face belongs to a convex object (a primitive: a lone polygon or disk,
+/// a face of a box, cylinder or cone, a sphere); for a CSG object other parts could block
+/// the face and the caller must not rely on this test alone. False for an empty or
+/// malformed description, or a non-finite or negative Δ.
+bool proveCoverage(const CellRays& cell, const FaceGeometry& face);
+
+}  // namespace irt
