@@ -295,8 +295,10 @@ TEST(RadianceBound, ContainsExactRadianceAndInterpolationError) {
                     ASSERT_LE(p[k], b.hitBounds.hi[k] + slack(p[k]));
                 }
             }
-            for (int s = 0; s < kSamples; ++s) {
-                const RayCoords x = gen.point(c.cell.delta);
+            for (int s = 0; s <= kSamples; ++s) {
+                // The cell's centre (where a quadratic's interpolation error peaks), then
+                // random rays.
+                const RayCoords x = s == 0 ? RayCoords{} : gen.point(c.cell.delta);
                 Vec3 p;
                 const Color f =
                     exactRadiance(c.face, c.shading, cellLine(c.cell.fp, absolute(c.cell, x)), &p);
@@ -310,7 +312,8 @@ TEST(RadianceBound, ContainsExactRadianceAndInterpolationError) {
                     ASSERT_LE(f[ch], b.range[ch].upper() + slack(f[ch])) << name << " cell " << n;
                     const double err = std::abs(interp[ch] - f[ch]);
                     ASSERT_LE(err, b.error[ch] + slack(f[ch])) << name << " cell " << n;
-                    if (b.error[ch] > 0.0)
+                    // The ratio is statistics only where the bound is above rounding noise.
+                    if (b.error[ch] > 1e-9 * (1.0 + std::abs(f[ch])))
                         st.maxRatio = std::max(st.maxRatio, err / b.error[ch]);
                     if (plain) {
                         ASSERT_GE(f[ch], (*plain)[ch].lower() - slack(f[ch]));
