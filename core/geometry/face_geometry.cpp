@@ -31,7 +31,7 @@ std::optional<FaceGeometry> disk(const Transform& t, double z, double r, const V
     g.center = t.point({0, 0, z});
     g.radius = r * s;
     g.normal = glm::normalize(t.normal(localNormal));
-    g.solid = solid;
+    g.solidFace = solid;
     return g;
 }
 
@@ -50,7 +50,6 @@ std::optional<FaceGeometry> Shape::faceGeometry(int face) const {
             g.kind = FaceGeometry::Kind::Sphere;
             g.center = toWorld_.point(Vec3(0.0));
             g.radius = s;
-            g.solid = true;
             return g;
         }
         case Kind::Box: {
@@ -60,7 +59,7 @@ std::optional<FaceGeometry> Shape::faceGeometry(int face) const {
             localNormal[axis] = upper ? 1.0 : -1.0;
             FaceGeometry g;
             g.kind = FaceGeometry::Kind::ConvexPolygon;
-            g.solid = true;
+            g.solidFace = true;
             g.normal = glm::normalize(toWorld_.normal(localNormal));
             const double uv[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
             for (const auto& c : uv) {

@@ -57,7 +57,7 @@ void checkHitsLieOnDescribedFaces(const Shape& shape, int expectDescribed) {
         if (g->kind != FaceGeometry::Kind::Sphere) {
             EXPECT_NEAR(glm::dot(g->normal, hit.n), 1.0, 1e-9);
         }
-        if (g->solid) {
+        if (g->solidFace || g->kind == FaceGeometry::Kind::Sphere) {
             EXPECT_LT(glm::dot(hit.n, ray.dir), 0.0);  // entered from outside
         }
     }
