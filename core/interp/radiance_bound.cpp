@@ -248,17 +248,24 @@ Bounds3 planarCornerBox(const CellRays& cell, const FaceGeometry& face) {
     return {box.lo - pad, box.hi + pad};
 }
 
+/// Finite centre, finite Δ ≥ 0 (the LinearDomain would throw otherwise).
+bool validCell(const CellRays& cell) {
+    for (int i = 0; i < 4; ++i)
+        if (!(cell.delta[i] >= 0.0) || !std::isfinite(cell.delta[i]) ||
+            !std::isfinite(cell.centre[i]))
+            return false;
+    return std::isfinite(cell.fp.front) && std::isfinite(cell.fp.back);
+}
+
 }  // namespace
 
 CellBound boundLocalRadiance(const CellRays& cell, const FaceGeometry& face,
                              const LocalShading& shading) {
     CellBound bound;
-    for (int i = 0; i < 4; ++i)
-        if (!(cell.delta[i] >= 0.0) || !std::isfinite(cell.delta[i]) ||
-            !std::isfinite(cell.centre[i])) {
-            bound.why = "invalid cell";
-            return bound;
-        }
+    if (!validCell(cell)) {
+        bound.why = "invalid cell";
+        return bound;
+    }
     const LinearArith ar{LinearDomain(cell.delta)};
     const LocalRadiance<LinearInterval> r = evaluate(ar, cell, face, shading);
     if (r.why) {
@@ -300,6 +307,8 @@ CellBound boundLocalRadiance(const CellRays& cell, const FaceGeometry& face,
 std::optional<std::array<Interval, 3>> intervalLocalRadiance(const CellRays& cell,
                                                              const FaceGeometry& face,
                                                              const LocalShading& shading) {
+    if (!validCell(cell))
+        return std::nullopt;
     const PlainArith ar{cell.delta};
     const LocalRadiance<Interval> r = evaluate(ar, cell, face, shading);
     if (r.why)

@@ -448,6 +448,13 @@ TEST(RadianceBound, RefusesWhatItCannotBound) {
     b = boundLocalRadiance(unlit.cell, unlit.face, unlit.shading);
     EXPECT_FALSE(b.bounded);
     EXPECT_TRUE(std::isinf(b.error[0]));
+
+    Case invalid = c;
+    invalid.cell.delta[3] = -0.01;
+    b = boundLocalRadiance(invalid.cell, invalid.face, invalid.shading);
+    EXPECT_FALSE(b.bounded);
+    EXPECT_STREQ(b.why, "invalid cell");
+    EXPECT_FALSE(intervalLocalRadiance(invalid.cell, invalid.face, invalid.shading));
 }
 
 // A constant-radiance cell (ambient only, directional light on a plane) has a zero-width
