@@ -212,17 +212,6 @@ bool sphereCoverage(const CellRays& cell, const FaceGeometry& face) {
 
 }  // namespace
 
-Ray cellLine(const FacePair& fp, const RayCoords& x) {
-    Vec3 o(0.0), q(0.0);
-    o[fp.axis] = fp.front;
-    o[fp.u] = x[0];
-    o[fp.v] = x[1];
-    q[fp.axis] = fp.back;
-    q[fp.u] = x[2];
-    q[fp.v] = x[3];
-    return {o, q - o};
-}
-
 RayCoords cellCorner(const CellRays& cell, int i) {
     RayCoords x;
     for (int j = 0; j < 4; ++j)

@@ -26,9 +26,6 @@ struct CellRays {
     RayCoords delta{};  ///< half-widths Δ_i ≥ 0
 };
 
-/// The line of absolute coordinates x in face pair fp: origin on the front face, direction
-/// to the back-face point, not normalised (the formula of fromCoords).
-Ray cellLine(const FacePair& fp, const RayCoords& x);
 
 /// The absolute coordinates of corner `i` (0..15) of the cell: bit j of i picks
 /// centre_j + delta_j (set) or centre_j − delta_j (clear), rounded to nearest.

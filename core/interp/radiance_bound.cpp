@@ -225,7 +225,7 @@ LocalRadiance<typename A::T> evaluate(const A& ar, const CellRays& cell, const F
 }
 
 /// A relative pad for a box of points computed in double from inputs of size `scale`:
-/// far above the few ulps of rounding in cellLine and the plane intersection.
+/// far above the few ulps of rounding in fromCoords and the plane intersection.
 constexpr double kHitPad = 1e-9;
 
 /// The box of the 16 exact corner hits on the face's plane, padded for rounding. Every hit
@@ -237,7 +237,7 @@ Bounds3 planarCornerBox(const CellRays& cell, const FaceGeometry& face) {
     Bounds3 box;
     double size = 0.0;
     for (int i = 0; i < 16; ++i) {
-        const Ray line = cellLine(cell.fp, cellCorner(cell, i));
+        const Ray line = fromCoords(cell.fp, cellCorner(cell, i));
         const double t = glm::dot(n, p0 - line.origin) / glm::dot(n, line.dir);
         const Vec3 p = line.at(t);
         box.extend(p);

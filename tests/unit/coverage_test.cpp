@@ -171,10 +171,10 @@ TEST(Coverage, AcceptedCellsHitTheFaceEverywhere) {
             const bool ok = proveCoverage(c.cell, c.face);
             bool anyMiss = false;
             for (int i = 0; i < 16 && !anyMiss; ++i)
-                anyMiss = !hitsFace(c.face, cellLine(c.cell.fp, cellCorner(c.cell, i)));
+                anyMiss = !hitsFace(c.face, fromCoords(c.cell.fp, cellCorner(c.cell, i)));
             for (int s = 0; s < 300 && !anyMiss; ++s)
                 anyMiss = !hitsFace(c.face,
-                                    cellLine(c.cell.fp, absolute(c.cell, rnd.point(c.cell.delta))));
+                                    fromCoords(c.cell.fp, absolute(c.cell, rnd.point(c.cell.delta))));
             ASSERT_FALSE(ok && anyMiss) << "accepted a cell with a missing ray, kind "
                                         << static_cast<int>(kind) << " case " << n;
             accepted += ok;
@@ -220,7 +220,7 @@ TEST(Coverage, RefusesSphereCellsWhoseCornersHitButInteriorMisses) {
         }
         bool cornersHit = true;
         for (int i = 0; i < 16 && cornersHit; ++i) {
-            const Ray l = cellLine(cell.fp, cellCorner(cell, i));
+            const Ray l = fromCoords(cell.fp, cellCorner(cell, i));
             const Vec3 w = l.origin - sphere.center;
             const double b = glm::dot(w, l.dir);
             cornersHit = b * b - glm::dot(l.dir, l.dir) * (glm::dot(w, w) - 1.0) > 0.0;
@@ -229,7 +229,7 @@ TEST(Coverage, RefusesSphereCellsWhoseCornersHitButInteriorMisses) {
             continue;
         bool interiorMiss = false;
         for (int s = 0; s < 3000 && !interiorMiss; ++s) {
-            const Ray l = cellLine(cell.fp, absolute(cell, rnd.point(cell.delta)));
+            const Ray l = fromCoords(cell.fp, absolute(cell, rnd.point(cell.delta)));
             const Vec3 w = l.origin - sphere.center;
             const double b = glm::dot(w, l.dir);
             interiorMiss = b * b - glm::dot(l.dir, l.dir) * (glm::dot(w, w) - 1.0) < 0.0;
@@ -256,8 +256,8 @@ TEST(Coverage, RefusesAPlaneSeenEdgeOnBetweenItsCorners) {
     cell.centre = {0.0, 0.015, 0.0, 0.0175};
     cell.delta = {0.1, 0.005, 0.1, 0.0125};
     for (int i = 0; i < 16; ++i)
-        ASSERT_TRUE(hitsFace(square, cellLine(cell.fp, cellCorner(cell, i)))) << i;
-    ASSERT_FALSE(hitsFace(square, cellLine(cell.fp, {0.0, 0.015, 0.0, 0.015})));
+        ASSERT_TRUE(hitsFace(square, fromCoords(cell.fp, cellCorner(cell, i)))) << i;
+    ASSERT_FALSE(hitsFace(square, fromCoords(cell.fp, {0.0, 0.015, 0.0, 0.015})));
     EXPECT_FALSE(proveCoverage(cell, square));
 
     // The same square, with both ends on one side: n·I keeps its sign, all hits inside.
@@ -342,7 +342,7 @@ TEST(Coverage, RefusesMalformedInput) {
 
 TEST(Coverage, CellLineFollowsTheFacePairCoordinates) {
     const FacePair fp = facePair(1, -1, 3.0, -2.0);  // −y: u = z, v = x
-    const Ray l = cellLine(fp, {0.5, -1.0, 2.0, 4.0});
+    const Ray l = fromCoords(fp, {0.5, -1.0, 2.0, 4.0});
     EXPECT_EQ(l.origin, Vec3(-1.0, 3.0, 0.5));
     EXPECT_EQ(l.origin + l.dir, Vec3(4.0, -2.0, 2.0));
     CellRays cell;
