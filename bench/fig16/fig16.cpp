@@ -63,7 +63,7 @@ LocalShading matte() {
 
 /// The base tracer's radiance (red channel) for the line of coordinates x on the ground.
 double exactRadiance(const FacePair& fp, const RayCoords& x, const LocalShading& sh) {
-    const Ray line = cellLine(fp, x);
+    const Ray line = fromCoords(fp, x);
     const Vec3 n(0.0, 1.0, 0.0);
     const Vec3 p = line.at(-line.origin.y / line.dir.y);
     const Vec3 I = glm::normalize(line.dir);

@@ -289,7 +289,7 @@ TEST(RadianceBound, ContainsExactRadianceAndInterpolationError) {
             for (int i = 0; i < 16; ++i) {
                 Vec3 p;
                 corners[i] = exactRadiance(c.face, c.shading,
-                                           cellLine(c.cell.fp, cellCorner(c.cell, i)), &p);
+                                           fromCoords(c.cell.fp, cellCorner(c.cell, i)), &p);
                 for (int k = 0; k < 3; ++k) {
                     ASSERT_GE(p[k], b.hitBounds.lo[k] - slack(p[k]));
                     ASSERT_LE(p[k], b.hitBounds.hi[k] + slack(p[k]));
@@ -301,7 +301,7 @@ TEST(RadianceBound, ContainsExactRadianceAndInterpolationError) {
                 const RayCoords x = s == 0 ? RayCoords{} : gen.point(c.cell.delta);
                 Vec3 p;
                 const Color f =
-                    exactRadiance(c.face, c.shading, cellLine(c.cell.fp, absolute(c.cell, x)), &p);
+                    exactRadiance(c.face, c.shading, fromCoords(c.cell.fp, absolute(c.cell, x)), &p);
                 const Color interp = quadrilinear(corners, x, c.cell.delta);
                 for (int k = 0; k < 3; ++k) {
                     ASSERT_GE(p[k], b.hitBounds.lo[k] - slack(p[k])) << name << " cell " << n;
