@@ -8,13 +8,16 @@
 // pair.
 //
 // Concurrency. getOrCompute calls `compute` exactly once per key, even when many threads
-// ask for the same key at once: the map (oneTBB's concurrent_hash_map; its nodes never
-// move) holds one entry per key, its locks held only to find or insert the entry, and the
-// entry's std::once_flag runs the first caller's compute, outside any map lock, while the
-// others wait for it. If compute throws, the exception reaches that caller and the next
-// caller computes again. Entries are never removed while the cache lives, so returned
-// references stay valid until the cache is destroyed (or cleared, which must not overlap
-// any other call). compute must not ask the same cache for the same key (a deadlock).
+// ask for the same key at once. The map (oneTBB's concurrent_hash_map; its nodes never
+// move) holds one entry per key, its locks held only to find or insert the entry. The
+// entry's state goes empty → busy → ready: the caller whose compare-and-swap takes it to
+// busy runs compute, outside any map lock; the others block in std::atomic::wait, and the
+// release store of "ready" publishes the value to them. If compute throws, the exception
+// reaches its caller, the entry is empty again and one waiting or later caller computes
+// it with its own compute. (Not std::call_once: with an exception it deadlocks under
+// ThreadSanitizer's pthread_once.) Entries are never removed while the cache lives, so
+// returned references stay valid until the cache is destroyed (or cleared, which must
+// not overlap any other call). compute must not ask the same cache for the same key.
 #pragma once
 
 #include <array>
@@ -22,7 +25,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <optional>
 
 #include <oneapi/tbb/concurrent_hash_map.h>
@@ -58,20 +60,33 @@ public:
     template <typename F>
     const Sample& getOrCompute(const LatticeKey& key, F&& compute) {
         const Entry& e = entry(key);
-        bool computed = false;
-        std::call_once(e.once, [&] {
-            e.value.emplace(compute());
-            e.ready.store(true, std::memory_order_release);
-            computed = true;
-        });
-        (computed ? misses_ : hits_).fetch_add(1, std::memory_order_relaxed);
+        std::uint8_t state = e.state.load(std::memory_order_acquire);
+        while (state != kReady) {
+            if (state == kBusy) {
+                e.state.wait(kBusy, std::memory_order_acquire);
+                state = e.state.load(std::memory_order_acquire);
+            } else if (e.state.compare_exchange_weak(state, kBusy, std::memory_order_acquire)) {
+                try {
+                    e.value.emplace(compute());
+                } catch (...) {
+                    e.state.store(kEmpty, std::memory_order_release);
+                    e.state.notify_all();
+                    throw;
+                }
+                e.state.store(kReady, std::memory_order_release);
+                e.state.notify_all();
+                misses_.fetch_add(1, std::memory_order_relaxed);
+                return *e.value;
+            }
+        }
+        hits_.fetch_add(1, std::memory_order_relaxed);
         return *e.value;
     }
 
     /// The sample of `key` if it has been computed, else null (never waits).
     const Sample* find(const LatticeKey& key) const {
         typename Map::const_accessor acc;
-        if (!map_.find(acc, key) || !acc->second.ready.load(std::memory_order_acquire))
+        if (!map_.find(acc, key) || acc->second.state.load(std::memory_order_acquire) != kReady)
             return nullptr;
         return &*acc->second.value;
     }
@@ -95,11 +110,11 @@ public:
     }
 
 private:
-    /// Created empty under the map's lock, filled once by call_once outside it (hence
-    /// mutable: the map hands out entries through const accessors).
+    static constexpr std::uint8_t kEmpty = 0, kBusy = 1, kReady = 2;
+    /// Created empty under the map's lock, filled once outside it by the thread that moves
+    /// state from kEmpty to kBusy (hence mutable: the map hands out const entries).
     struct Entry {
-        mutable std::once_flag once;
-        mutable std::atomic<bool> ready{false};  ///< value is set (release after compute)
+        mutable std::atomic<std::uint8_t> state{kEmpty};  ///< kReady: value is set
         mutable std::optional<Sample> value;
     };
     // std::allocator rather than TBB's (which may be tbbmalloc): keeps ThreadSanitizer's

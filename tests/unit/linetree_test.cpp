@@ -498,6 +498,38 @@ TEST(LatticeCache, ThrowingComputeIsRetried) {
     EXPECT_EQ(cache.misses(), 1u);
 }
 
+TEST(LatticeCache, ThrowingComputeUnderContentionIsRetriedOnce) {
+    constexpr int kThreads = 4;
+    LatticeCache<int> cache;
+    std::atomic<int> calls{0}, thrown{0}, ready{0};
+    std::vector<int> values(kThreads, 0);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kThreads; ++t)
+        threads.emplace_back([&, t] {
+            ready.fetch_add(1);
+            while (ready.load() < kThreads) {
+            }
+            try {
+                values[t] = cache.getOrCompute({9, 9, 9, 9}, [&] {
+                    if (calls.fetch_add(1) == 0) {
+                        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+                        throw std::runtime_error("first compute fails");
+                    }
+                    return 42;
+                });
+            } catch (const std::runtime_error&) {
+                thrown.fetch_add(1);
+            }
+        });
+    for (std::thread& th : threads) th.join();
+    // The failed compute's caller sees the exception; exactly one other computes.
+    EXPECT_EQ(calls.load(), 2);
+    EXPECT_EQ(thrown.load(), 1);
+    EXPECT_EQ(std::count(values.begin(), values.end(), 42), kThreads - 1);
+    EXPECT_EQ(cache.misses(), 1u);
+    EXPECT_EQ(cache.hits(), std::size_t(kThreads - 2));
+}
+
 TEST(LatticeCache, ComputeOncePerKeyUnderContention) {
     constexpr int kThreads = 6, kKeys = 2000;
     LatticeCache<std::vector<double>> cache;
