@@ -68,3 +68,21 @@ foreach(ref ${IRT_REFERENCES})
                      -DOUT=${IRT_CLI_OUT}/image-${name}.png -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/image_regression.cmake)
     set_tests_properties(image.${scene}.${view} PROPERTIES LABELS image TIMEOUT 300)
 endforeach()
+
+# The error bound (SPEC 9): every bundled scene, at four ε, interpolated and verified
+# against base at a reduced size; any violation exits 3 and fails the case.
+foreach(scene ${IRT_GOOD_SCENES})
+    get_filename_component(stem ${scene} NAME_WE)
+    foreach(eps 0.05 0.1 0.2 0.5)
+        irt_cli_test(interp.${stem}.eps${eps} 0 "verify: 0 violations" render ${scene} --mode interp
+                     --epsilon ${eps} --verify --size 128x96 --out ${IRT_CLI_OUT}/interp-${stem}-${eps}.png
+                     --stats ${IRT_CLI_OUT}/interp-${stem}-${eps}.json)
+    endforeach()
+endforeach()
+irt_cli_test(interp_needs_mode 2 "need --mode interp" render ${IRT_SCENES}/sphere.json --verify)
+irt_cli_test(bad_epsilon 2 "--epsilon" render ${IRT_SCENES}/sphere.json --mode interp --epsilon -1)
+irt_cli_test(bad_debug_view 2 "--debug-view" render ${IRT_SCENES}/sphere.json --mode interp
+             --debug-view sideways)
+irt_cli_test(debug_views 0 "debug view 'bound'" render ${IRT_SCENES}/sphere.json --mode interp
+             --size 64x48 --out ${IRT_CLI_OUT}/views.png --debug-view paths --debug-view error
+             --debug-view bound)

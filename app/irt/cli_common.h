@@ -16,7 +16,7 @@ namespace irt::cli {
 
 /// Exit statuses: 0 success, 1 a failure while working (e.g. a file that cannot be
 /// written), 2 bad input (flags, scene file).
-enum Exit { kOk = 0, kFailure = 1, kBadInput = 2 };
+enum Exit { kOk = 0, kFailure = 1, kBadInput = 2, kViolations = 3 };
 
 /// Thrown for a bad flag value; printed as "irt: MESSAGE" with exit status 2.
 struct UsageError {

@@ -4,7 +4,9 @@
 // parsed values.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/App.hpp>
 
@@ -18,6 +20,10 @@ struct RenderArgs {
     std::string out;
     std::string stats;
     std::string mode = "base";
+    std::optional<double> epsilon;
+    bool verify = false;
+    std::vector<std::string> debugViews;
+    bool unsafeNoNonlinearity = false;
     bool allowOutsidePaths = false;
     bool quiet = false;
 };

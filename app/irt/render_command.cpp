@@ -1,20 +1,37 @@
 // SPDX-License-Identifier: MIT
 //
-// `irt render`: one frame of a scene to PNG or EXR, with optional stats JSON.
+// `irt render`: one frame of a scene to PNG or EXR, by the base tracer or through
+// interpolants, with optional verification against base, debug views and stats JSON.
 #include <cstdio>
-#include <fstream>
 
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
 #include "commands.h"
+#include "interp/debug_views.h"
+#include "interp/interp_stats.h"
 #include "render/stats.h"
 #include "scene/load.h"
-#include "scene/save.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 
 namespace irt::cli {
+namespace {
+
+std::filesystem::path debugViewPath(const std::filesystem::path& out, const std::string& view) {
+    return out.parent_path() / (out.stem().string() + "." + view + ".png");
+}
+
+void printSummary(const FrameResult& f, const std::filesystem::path& out, int w, int h) {
+    std::fprintf(stderr,
+                 "wrote %s: %dx%d in %.1f ms, %.2f Mrays/s (%llu eye, %llu shadow, %llu "
+                 "secondary)\n",
+                 out.string().c_str(), w, h, f.wallMs, f.rays.total() / (f.wallMs * 1e3),
+                 (unsigned long long)f.rays.eye, (unsigned long long)f.rays.shadow,
+                 (unsigned long long)f.rays.secondary);
+}
+
+}  // namespace
 
 void addRenderCommand(CLI::App& app, RenderArgs& args) {
     CLI::App* cmd = app.add_subcommand("render", "Render one frame of a scene");
@@ -25,8 +42,24 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
         ->check(CLI::Range(1, 1024));
     cmd->add_option("--out", args.out, "Output image, .png or .exr (default: SCENE-NAME.png)");
     cmd->add_option("--stats", args.stats, "Write render statistics as JSON to this file");
-    cmd->add_option("--mode", args.mode, "Renderer: base (the reference Whitted tracer)")
-        ->check(CLI::IsMember({"base"}));
+    cmd->add_option("--mode", args.mode,
+                    "base: the reference Whitted tracer; interp: radiance interpolants within "
+                    "epsilon of base")
+        ->check(CLI::IsMember({"base", "interp"}));
+    cmd->add_option("--epsilon", args.epsilon,
+                    "Interp error bound: |interp - base| <= epsilon * max(base, 1/255) "
+                    "(default: the scene's settings)")
+        ->check(CLI::Range(1e-3, 10.0));
+    cmd->add_flag("--verify", args.verify,
+                  "Interp: also render base and count pixels over the bound (exit status 3 if "
+                  "any)");
+    cmd->add_option("--debug-view", args.debugViews,
+                    "Interp: also write a debug view (paths, error, bound) next to --out as "
+                    "NAME.VIEW.png; repeatable")
+        ->check(CLI::IsMember(debugViewNames()));
+    cmd->add_flag("--unsafe-no-nonlinearity", args.unsafeNoNonlinearity,
+                  "UNSAFE demonstration only: skip the nonlinearity test, so interpolated "
+                  "pixels may exceed epsilon");
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
     cmd->add_flag("-q,--quiet", args.quiet, "No progress display");
@@ -38,6 +71,9 @@ int runRender(const RenderArgs& args) {
                                           : fs::path(args.out);
     if (!isWritableImagePath(out))
         throw UsageError{"--out: unsupported image type '" + out.string() + "' (use .png or .exr)"};
+    const bool interp = args.mode == "interp";
+    if (!interp && (args.verify || !args.debugViews.empty() || args.unsafeNoNonlinearity))
+        throw UsageError{"--verify, --debug-view and --unsafe-no-nonlinearity need --mode interp"};
     std::optional<std::pair<int, int>> size;
     if (!args.size.empty())
         size = parseSize(args.size);
@@ -48,21 +84,70 @@ int runRender(const RenderArgs& args) {
     const CameraDesc cameraDesc = selectView(desc, args.view);
     const int width = size ? size->first : desc.settings.width;
     const int height = size ? size->second : desc.settings.height;
+    const double epsilon = args.epsilon.value_or(desc.settings.epsilon);
 
     const Scene scene(desc);
     const Camera camera(cameraDesc, width, height);
     RenderOptions options;
     options.threads = args.threads;
+    const std::string label = "rendering " + std::to_string(width) + "x" + std::to_string(height);
+
+    nlohmann::json frameJson;
     FrameResult frame;
-    {
-        TerminalProgress progress(
-            "rendering " + std::to_string(width) + "x" + std::to_string(height), args.quiet);
+    std::optional<VerifyResult> verified;
+    if (!interp) {
+        TerminalProgress progress(label, args.quiet);
         frame = renderBase(scene, camera, options, &progress);
+        frameJson = frameStatsJson(0, frame);
+    } else {
+        InterpOptions io;
+        io.epsilon = epsilon;
+        io.unsafeSkipNonlinearity = args.unsafeNoNonlinearity;
+        if (io.unsafeSkipNonlinearity && !args.quiet)
+            std::fprintf(stderr,
+                         "irt: WARNING: --unsafe-no-nonlinearity: interpolated pixels "
+                         "are not bounded by epsilon\n");
+        InterpRenderer renderer(scene, io);
+        InterpFrame f;
+        {
+            TerminalProgress progress(label + " (interp, epsilon " + std::to_string(epsilon) + ")",
+                                      args.quiet);
+            f = renderer.render(camera, options, &progress);
+        }
+        frame = f.frame;
+        frameJson = frameStatsJson(0, frame);
+        addInterpStats(frameJson, f, renderer.totals());
+        frameJson["epsilon"] = epsilon;
+        std::optional<FrameResult> base;
+        const bool needBase =
+            args.verify || std::count(args.debugViews.begin(), args.debugViews.end(), "error") > 0;
+        if (needBase) {
+            TerminalProgress progress(label + " (base, to verify)", args.quiet);
+            base = renderBase(scene, camera, options, &progress);
+        }
+        if (args.verify) {
+            verified = verifyFrame(frame.image, base->image, epsilon);
+            frameJson["verify"] = verifyJson(*verified, base->wallMs);
+        }
+        for (const std::string& view : args.debugViews) {
+            const fs::path p = debugViewPath(out, view);
+            writeImage(debugView(view, f, base ? &base->image : nullptr, epsilon), p);
+            if (!args.quiet)
+                std::fprintf(stderr, "wrote %s (debug view '%s')\n", p.string().c_str(),
+                             view.c_str());
+        }
+        if (!args.quiet) {
+            const double n = double(width) * height;
+            std::fprintf(stderr, "pixels: %.1f%% interpolated, %.1f%% slow, %.1f%% background\n",
+                         100.0 * f.paths[size_t(PixelPath::Interpolate)] / n,
+                         100.0 * f.paths[size_t(PixelPath::Slow)] / n,
+                         100.0 * f.paths[size_t(PixelPath::Background)] / n);
+        }
     }
     writeImage(frame.image, out);
 
-    nlohmann::json frames = nlohmann::json::array({frameStatsJson(0, frame)});
     if (!args.stats.empty()) {
+        nlohmann::json frames = nlohmann::json::array({frameJson});
         nlohmann::json stats = {{"scene", args.scene},
                                 {"mode", args.mode},
                                 {"width", width},
@@ -72,13 +157,15 @@ int runRender(const RenderArgs& args) {
                                 {"summary", summaryJson(frames)}};
         writeFileAtomic(args.stats, stats.dump(2) + "\n");
     }
-    if (!args.quiet) {
+    if (!args.quiet)
+        printSummary(frame, out, width, height);
+    if (verified) {
         std::fprintf(
-            stderr,
-            "wrote %s: %dx%d in %.1f ms, %.2f Mrays/s (%llu eye, %llu shadow, %llu secondary)\n",
-            out.string().c_str(), width, height, frame.wallMs,
-            frame.rays.total() / (frame.wallMs * 1e3), (unsigned long long)frame.rays.eye,
-            (unsigned long long)frame.rays.shadow, (unsigned long long)frame.rays.secondary);
+            stderr, "verify: %llu violations (%llu pixels), max ratio %.4f, PSNR %.2f dB\n",
+            (unsigned long long)verified->violations, (unsigned long long)verified->violatingPixels,
+            verified->maxRatio, verified->psnr);
+        if (verified->violations > 0)
+            return kViolations;
     }
     return kOk;
 }

@@ -129,6 +129,19 @@ public:
             Cell* kids = children_.load(std::memory_order_acquire);
             return kids ? &kids[childIndex(kids[0].createdBy_, x)] : nullptr;
         }
+        /// The world bounds of the child that would hold x if the cell were split by s,
+        /// without splitting it (the cost model looks before it subdivides).
+        void childBounds(Split s, const RayCoords& x, RayCoords* lo, RayCoords* hi) const {
+            for (int i = 0; i < 4; ++i) {
+                (*lo)[i] = worldLo(i);
+                (*hi)[i] = worldHi(i);
+            }
+            for (int bit = 0; bit < (s == Split::All16 ? 4 : 2); ++bit) {
+                const int axis = splitChildAxis(s, bit);
+                const double m = tree_->toWorld(axis, mid(axis));
+                (x[axis] >= m ? (*lo)[axis] : (*hi)[axis]) = m;
+            }
+        }
         /// Null for the root.
         const Cell* parent() const { return parent_; }
         Cell* parent() { return parent_; }

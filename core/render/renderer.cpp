@@ -53,6 +53,7 @@ FrameResult renderBase(const Scene& scene, const Camera& camera, const RenderOpt
 
     for (const RayCounts& r : tileRays) result.rays += r;
     result.pixels.base = result.rays.eye;
+    result.pixels.total = std::uint64_t(w) * h;
     result.cancelled = cancel && cancel->cancelled();
     result.wallMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

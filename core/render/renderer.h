@@ -38,10 +38,10 @@ struct RenderOptions {
     int tileSize = 16;  ///< pixels along a tile's side
 };
 
-/// How many pixels each path produced (base mode: all of them are `base`).
+/// How many pixels the base tracer shaded, of how many.
 struct PixelCounts {
     std::uint64_t base = 0;
-    std::uint64_t total() const { return base; }
+    std::uint64_t total = 0;
 };
 
 struct FrameResult {

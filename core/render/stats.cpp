@@ -11,7 +11,7 @@ nlohmann::json frameStatsJson(int index, const FrameResult& frame) {
     return {{"index", index},
             {"wall_ms", frame.wallMs},
             {"rays", rayCountsJson(frame.rays)},
-            {"pixels", {{"base", frame.pixels.base}, {"total", frame.pixels.total()}}},
+            {"pixels", {{"base", frame.pixels.base}, {"total", frame.pixels.total}}},
             {"cancelled", frame.cancelled}};
 }
 

@@ -49,11 +49,14 @@ Color Texture::texel(int x, int y) const {
     return pixels_[size_t(wrap(y, height_)) * width_ + size_t(wrap(x, width_))];
 }
 
+std::array<long, 2> Texture::checkIndex(const Vec2& uv) const {
+    return {long(std::floor(uv.x * checkerScale_)), long(std::floor(uv.y * checkerScale_))};
+}
+
 Color Texture::lookup(const Vec2& uv) const {
     if (kind_ == TextureDesc::Kind::Checker) {
-        const long cell =
-            long(std::floor(uv.x * checkerScale_)) + long(std::floor(uv.y * checkerScale_));
-        return checker_[cell & 1];
+        const auto [col, row] = checkIndex(uv);
+        return checker_[(col + row) & 1];
     }
     // Texel centres sit at half-integers; v = 0 is the bottom row.
     const double x = uv.x * width_ - 0.5;

@@ -24,6 +24,10 @@ public:
     /// The linear RGB value at (u,v); v = 0 is the image's bottom row.
     Color lookup(const Vec2& uv) const;
 
+    bool isChecker() const { return kind_ == TextureDesc::Kind::Checker; }
+    /// Checker: the (column, row) of the check holding (u,v); lookup() is constant on each.
+    std::array<long, 2> checkIndex(const Vec2& uv) const;
+
     int width() const { return width_; }
     int height() const { return height_; }
 

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+#include "interp/debug_views.h"
+
+#include <algorithm>
+
+#include "interp/verify.h"
+#include "util/error.h"
+
+namespace irt {
+
+const std::vector<std::string>& debugViewNames() {
+    static const std::vector<std::string> names{"paths", "error", "bound"};
+    return names;
+}
+
+glm::vec3 pathColour(PixelPath path, SlowReason reason) {
+    if (path == PixelPath::Background)
+        return {0.0f, 0.0f, 0.0f};
+    if (path == PixelPath::Interpolate)
+        return {0.45f, 0.5f, 0.65f};
+    switch (reason) {
+        case SlowReason::Shadow:
+            return {0.1f, 0.75f, 0.2f};
+        case SlowReason::Silhouette:
+            return {0.95f, 0.85f, 0.1f};
+        case SlowReason::Nonlinearity:
+            return {1.0f, 0.5f, 0.75f};
+        case SlowReason::Tir:
+            return {1.0f, 0.55f, 0.0f};
+        case SlowReason::CostModel:
+            return {0.25f, 0.25f, 0.25f};
+        case SlowReason::Unbounded:
+            return {0.8f, 0.1f, 0.1f};
+        case SlowReason::EyeInside:
+            return {0.1f, 0.85f, 0.9f};
+        default:
+            return {1.0f, 1.0f, 1.0f};
+    }
+}
+
+Image debugView(const std::string& name, const InterpFrame& frame, const Image* base,
+                double epsilon) {
+    const Image& img = frame.frame.image;
+    Image out(img.width(), img.height());
+    for (size_t p = 0; p < out.pixels().size(); ++p) {
+        const PixelInfo& info = frame.pixels[p];
+        if (name == "paths") {
+            out.pixels()[p] = pathColour(info.path, info.reason);
+        } else if (name == "error") {
+            if (!base)
+                throw Error("debug view 'error' needs the base frame");
+            float worst = 0.0f;
+            for (int k = 0; k < 3; ++k) {
+                const float b = base->pixels()[p][k];
+                worst = std::max(worst, std::abs(img.pixels()[p][k] - b) /
+                                            float(epsilon * std::max<double>(b, kErrorFloor)));
+            }
+            out.pixels()[p] = glm::vec3(std::min(worst, 1.0f));
+        } else if (name == "bound") {
+            if (info.path != PixelPath::Interpolate)
+                continue;
+            const glm::vec3 c = img.pixels()[p];
+            const float l = std::max({c.x, c.y, c.z, float(kErrorFloor)});
+            out.pixels()[p] = glm::vec3(std::min(1.0f, info.bound / float(epsilon * l)));
+        } else {
+            throw Error("unknown debug view '" + name + "'");
+        }
+    }
+    return out;
+}
+
+}  // namespace irt

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: MIT
+//
+// Debug views of an interp frame (docs/user-guide.md has the legend):
+//   paths  the paper's error-coded image: blue-gray interpolated; green failed for
+//          occluders or shadows; yellow at a silhouette; pink for nonlinear radiance;
+//          orange TIR; dark gray cost model; red not bounded yet (no interpolant);
+//          cyan eye inside the face pair; black background;
+//   error  |interp − base| / (ε·max(base, τ)) per pixel (largest channel): 1.0 (white) is
+//          the bound, so any pixel at full white is a violation (Fig. 15);
+//   bound  the interpolant's error bound e over ε·max(L, τ) per interpolated pixel.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "image/image.h"
+#include "interp/interp_renderer.h"
+
+namespace irt {
+
+/// The debug views a frame can show, by name.
+const std::vector<std::string>& debugViewNames();
+
+/// The RGB colour of a pixel path/reason in the `paths` view.
+glm::vec3 pathColour(PixelPath path, SlowReason reason);
+
+/// Renders debug view `name` of `frame`. `base` (the base frame) is needed by "error" only.
+Image debugView(const std::string& name, const InterpFrame& frame, const Image* base,
+                double epsilon);
+
+}  // namespace irt

@@ -1,0 +1,448 @@
+// SPDX-License-Identifier: MIT
+#include "interp/interp_renderer.h"
+
+#include <chrono>
+#include <mutex>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "interp/cell_footprint.h"
+#include "interp/coverage.h"
+#include "interp/radiance_bound.h"
+#include "interp/shaft.h"
+#include "linetree/face_pair.h"
+
+namespace irt {
+namespace {
+
+/// The float images hold radiance rounded to 24 bits; interpolants keep this much of ε in
+/// reserve for that rounding (2^-24 relative on both images, over ε ≥ 1e-3).
+constexpr double kRoundingReserve = 1e-4;
+
+const RayTree* internRecord(const ShadeRecord& r, RayTreeTable& table) {
+    if (r.object < 0)
+        return table.background();
+    RayTreeBuilder b(r.object, r.face, static_cast<int>(r.lights.size()));
+    for (size_t l = 0; l < r.lights.size(); ++l) {
+        switch (r.lights[l].status) {
+            case ShadeRecord::LightStatus::Lit:
+                b.setLight(int(l), LightStatus::lit());
+                break;
+            case ShadeRecord::LightStatus::Blocked:
+                b.setLight(int(l), LightStatus::blocked(r.lights[l].occluder));
+                break;
+            case ShadeRecord::LightStatus::FacingAway:
+                b.setLight(int(l), LightStatus::facingAway());
+                break;
+        }
+    }
+    b.setTir(r.tir);
+    if (r.reflected)
+        b.setReflected(internRecord(*r.reflected, table));
+    if (r.refracted)
+        b.setRefracted(internRecord(*r.refracted, table));
+    return b.intern(table);
+}
+
+/// Why two interned ray trees differ, as a slow-path reason.
+SlowReason difference(const RayTree& a, const RayTree& b) {
+    if (a.object != b.object || a.face != b.face)
+        return SlowReason::Silhouette;
+    if (a.tir != b.tir)
+        return SlowReason::Tir;
+    if (a.lights.size() != b.lights.size())
+        return SlowReason::Shadow;
+    for (size_t l = 0; l < a.lights.size(); ++l)
+        if (!(a.lights[l] == b.lights[l]))
+            return SlowReason::Shadow;
+    for (auto child : {&RayTree::reflected, &RayTree::refracted}) {
+        if ((a.*child == nullptr) != (b.*child == nullptr))
+            return SlowReason::Tir;
+        if (a.*child && a.*child != b.*child) {
+            const SlowReason r = difference(*(a.*child), *(b.*child));
+            return r == SlowReason::Silhouette ? SlowReason::Shadow : r;  // a bundle's occluder
+        }
+    }
+    return SlowReason::Shadow;
+}
+
+/// Quadrilinear interpolation of the 16 corners at x.
+Color interpolate(const Interpolant& in, const RayCoords& lo, const RayCoords& hi,
+                  const RayCoords& x) {
+    double t[4];
+    for (int i = 0; i < 4; ++i) t[i] = std::clamp((x[i] - lo[i]) / (hi[i] - lo[i]), 0.0, 1.0);
+    Color c(0.0);
+    for (int k = 0; k < 16; ++k) {
+        double w = 1.0;
+        for (int i = 0; i < 4; ++i) w *= (k >> i) & 1 ? t[i] : 1.0 - t[i];
+        c += w * in.radiance[k];
+    }
+    return c;
+}
+
+}  // namespace
+
+/// The six linetrees of one object and their unique-ray caches.
+struct InterpRenderer::ObjectTrees {
+    std::array<std::unique_ptr<Tree>, 6> trees;
+    std::array<std::unique_ptr<LatticeCache<Sample>>, 6> samples;
+};
+
+InterpRenderer::InterpRenderer(const Scene& scene, const InterpOptions& options)
+    : scene_(scene), options_(options), tracer_(scene), bvh_(scene) {
+    const double sceneSize = std::max(1e-9, glm::length(scene.bounds().diagonal()));
+    for (const SceneObject& o : scene.objects()) {
+        auto t = std::make_unique<ObjectTrees>();
+        const Bounds3 b = o.bounds();
+        const double thickness = 1e-3 * std::max(glm::length(b.diagonal()), 1e-6 * sceneSize);
+        const auto pairs = makeFacePairs(b, thickness);
+        for (int fp = 0; fp < 6; ++fp) {
+            t->trees[fp] = std::make_unique<Tree>(pairs[fp]);
+            t->samples[fp] = std::make_unique<LatticeCache<Sample>>();
+        }
+        trees_.push_back(std::move(t));
+    }
+}
+
+InterpRenderer::~InterpRenderer() = default;
+
+const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, const LatticeKey& key,
+                                     RayCounts& counts) {
+    if (const Sample* known = trees.samples[fp]->find(key))
+        return *known;
+    return trees.samples[fp]->getOrCompute(key, [&] {
+        traced_.fetch_add(1, std::memory_order_relaxed);
+        ++counts.secondary;  // counted with the child rays: an extremal ray is not an eye ray
+        const Tree& tree = *trees.trees[fp];
+        const Ray line = fromCoords(tree.facePair(), tree.toWorld(key));
+        const SceneObject& o = scene_.objects()[object];
+        Sample s;
+        Hit hit;
+        hit.object = object;
+        // The object lies between the face pair's planes, t ∈ [0, 1] along the line; the
+        // margins only absorb rounding.
+        const bool found = std::visit(
+            [&](const auto& g) {
+                if (!g.intersect(line, -0.5, 1.5, &hit.surface))
+                    return false;
+                g.finishHit(line, &hit.surface);
+                return true;
+            },
+            o.geometry);
+        if (!found) {
+            s.tree = rayTrees_.background();
+            return s;
+        }
+        hit.face = hit.surface.face;
+        hit.material = o.materials[o.isCsg() ? hit.surface.leaf : 0];
+        ShadeRecord record;
+        s.radiance = tracer_.shade(line, hit, 0, counts, &record);
+        s.tree = internRecord(record, rayTrees_);
+        s.p = hit.surface.p;
+        s.uv = hit.surface.uv;
+        return s;
+    });
+}
+
+std::unique_ptr<Interpolant> InterpRenderer::build(int object, ObjectTrees& trees, int fp,
+                                                   const Cell& cell, RayCounts& counts) {
+    std::array<const Sample*, 16> s;
+    for (int k = 0; k < 16; ++k) s[k] = &sample(object, trees, fp, cell.latticeCorner(k), counts);
+    auto in = std::make_unique<Interpolant>();
+    for (int k = 0; k < 16; ++k) in->radiance[k] = s[k]->radiance;
+    validate(object, fp, cell, s, *in);
+    return in;
+}
+
+const Interpolant& InterpRenderer::interpolant(int object, ObjectTrees& trees, int fp, Cell& cell,
+                                               RayCounts& counts) {
+    if (const Interpolant* known = cell.payload())
+        return *known;
+    std::unique_ptr<Interpolant> mine = build(object, trees, fp, cell, counts);
+    const Interpolant* ours = mine.get();
+    const Interpolant* winner = cell.offerPayload(std::move(mine));
+    // Two threads may build the same cell at once; only the installed one counts.
+    if (winner == ours) {
+        built_.fetch_add(1, std::memory_order_relaxed);
+        if (winner->valid)
+            valid_.fetch_add(1, std::memory_order_relaxed);
+    }
+    return *winner;
+}
+
+bool InterpRenderer::umbraHolds(const Bounds3& hits, const Light& light, int occluder) const {
+    // The points p whose segment to a point light meets a convex occluder C form a convex
+    // set ({Lp + λ(c − Lp) : c ∈ C, λ ≥ 1}); for a directional light, C swept along −L. So
+    // if the 8 corners of the box holding every hit point are in it, every hit point is.
+    // The box must keep a gap from C, so the base tracer's shadow ray (which starts a tiny
+    // offset from p) still meets C; and a point light must lie outside C.
+    const SceneObject& c = scene_.objects()[occluder];
+    if (c.isCsg())
+        return false;  // not convex
+    const Shape& shape = std::get<Shape>(c.geometry);
+    const Bounds3 cb = c.bounds();
+    const double gap =
+        1e3 * WhittedTracer::rayEpsilon(hits.hi) + 1e3 * WhittedTracer::rayEpsilon(hits.lo);
+    auto apart = [&](const Bounds3& a, const Bounds3& b) {
+        for (int i = 0; i < 3; ++i)
+            if (a.hi[i] + gap < b.lo[i] || b.hi[i] + gap < a.lo[i])
+                return true;
+        return false;
+    };
+    if (!apart(hits, cb))
+        return false;
+    const bool point = light.type == LightDesc::Type::Point;
+    if (point && !apart(Bounds3(light.position, light.position), cb))
+        return false;
+    for (int k = 0; k < 8; ++k) {
+        const Vec3 q = hits.corner(k);
+        SurfaceHit h;
+        const bool met = point ? shape.intersect({q, light.position - q}, 0.0, 1.0, &h)
+                               : shape.intersect({q, light.toLight}, 0.0, kInfinity, &h);
+        if (!met)
+            return false;
+    }
+    return true;
+}
+
+void InterpRenderer::validate(int object, int fp, const Cell& cell,
+                              const std::array<const Sample*, 16>& s, Interpolant& out) const {
+    auto fail = [&](SlowReason r, const char* detail) {
+        out.valid = false;
+        out.reason = r;
+        out.detail = detail;
+    };
+    // SPEC 4.1: the 16 ray trees must agree, and every sample must hit o.
+    const RayTree* tree = s[0]->tree;
+    for (int k = 0; k < 16; ++k) {
+        if (s[k]->tree->isMiss())
+            return fail(SlowReason::Silhouette, "sample misses the object");
+        if (s[k]->tree != tree)
+            return fail(difference(*tree, *s[k]->tree), "ray trees differ");
+    }
+    if (tree->reflected || tree->refracted || tree->tir)
+        return fail(SlowReason::Unbounded, "reflection or refraction");
+    const SceneObject& o = scene_.objects()[object];
+    if (o.isCsg())
+        return fail(SlowReason::Unbounded, "CSG face");
+    const auto face = std::get<Shape>(o.geometry).faceGeometry(tree->face);
+    if (!face)
+        return fail(SlowReason::Unbounded, "curved side or non-round face");
+    const bool planar = face->kind != FaceGeometry::Kind::Sphere;
+
+    // The local shading the samples share.
+    const Material& m = scene_.materials()[o.materials[0]];
+    LocalShading shading;
+    shading.diffuse = m.diffuse;
+    shading.specular = m.specular;
+    shading.roughness = m.roughness;
+    shading.ambient = scene_.settings().ambient;
+    if (m.texture >= 0) {
+        // A checker is constant over the cell when all 16 (u,v) fall in one check: on a
+        // planar face (u,v) is affine in the hit point, and the hit points of the cell lie
+        // in the hull of the 16 corner hits (interp/coverage.h), so all (u,v) do too. Image
+        // textures are not bounded yet.
+        const Texture& tex = scene_.textures()[m.texture];
+        if (!planar || !tex.isChecker())
+            return fail(SlowReason::Unbounded, "image texture or curved textured face");
+        const auto check = tex.checkIndex(s[0]->uv);
+        for (int k = 1; k < 16; ++k)
+            if (tex.checkIndex(s[k]->uv) != check)
+                return fail(SlowReason::Silhouette, "texture edge");
+        shading.diffuse *= tex.lookup(s[0]->uv);
+    }
+
+    const CellRays rays{trees_[object]->trees[fp]->facePair(), cell.centre(), cell.halfWidths()};
+    if (!proveCoverage(rays, *face))
+        return fail(SlowReason::Silhouette, "face coverage unproven");
+
+    // Lights. Lit at every sample: lit everywhere when no other object may enter the shadow
+    // shaft. Facing away at every sample: everywhere on a planar face (the sign of
+    // N·(Lp − p) is affine in p). Blocked at every sample: everywhere when provably in the
+    // umbra of that occluder (umbraHolds).
+    for (size_t l = 0; l < scene_.lights().size(); ++l) {
+        const LightStatus st = tree->lights[l];
+        if (st.kind() == LightStatus::Kind::Lit)
+            shading.litLights.push_back(scene_.lights()[l]);
+        if (st.kind() == LightStatus::Kind::FacingAway && !planar)
+            return fail(SlowReason::Shadow, "terminator on a sphere");
+    }
+    const CellBound bound = boundLocalRadiance(rays, *face, shading);
+    if (!bound.bounded)
+        return fail(SlowReason::Nonlinearity, bound.why);
+    const Bounds3& hitBox = bound.hitBounds;
+    const int excluded[] = {object};
+    for (size_t l = 0; l < scene_.lights().size(); ++l) {
+        const LightStatus st = tree->lights[l];
+        const Light& light = scene_.lights()[l];
+        if (st.kind() == LightStatus::Kind::Blocked) {
+            if (!umbraHolds(hitBox, light, st.occluder()))
+                return fail(SlowReason::Shadow, "umbra unproven");
+        } else if (st.kind() == LightStatus::Kind::Lit) {
+            const Shaft shaft = light.type == LightDesc::Type::Point
+                                    ? Shaft::towardsPoint(hitBox, light.position)
+                                    : Shaft::alongDirection(hitBox, light.toLight, scene_.bounds());
+            if (bvh_.firstBlocker(shaft, excluded) >= 0)
+                return fail(SlowReason::Shadow, "occluder in a shadow shaft");
+        }
+    }
+    out.bound = std::max({bound.error[0], bound.error[1], bound.error[2]});
+    out.axisError = bound.axisError;
+    if (!options_.unsafeSkipNonlinearity &&
+        !withinTolerance(bound, options_.epsilon * (1.0 - kRoundingReserve)))
+        return fail(SlowReason::Nonlinearity, "bound exceeds epsilon");
+    out.valid = true;
+}
+
+Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& counts,
+                                 PixelInfo& info) {
+    const Ray ray = camera.eyeRay(i, j);
+    ++counts.eye;
+    Hit hit;
+    if (!scene_.intersect(ray, WhittedTracer::rayEpsilon(ray.origin), kInfinity, &hit)) {
+        info.path = PixelPath::Background;
+        return scene_.settings().background;
+    }
+    info.object = hit.object;
+    ObjectTrees& trees = *trees_[hit.object];
+    const int fp = facePairIndex(ray.dir);
+    Tree& tree = *trees.trees[fp];
+    auto slow = [&](SlowReason r) {
+        info.path = PixelPath::Slow;
+        info.reason = r;
+        return tracer_.shade(ray, hit, 0, counts);
+    };
+    // The linetree's lines start at the front face, the eye ray at the eye. Their first hits
+    // on o agree when the eye ray enters o (o is a primitive, hence convex, or flat): the
+    // line meets a convex solid in one interval and the eye lies outside it.
+    const SceneObject& object = scene_.objects()[hit.object];
+    const bool solid = object.isCsg() || std::get<Shape>(object.geometry).isSolid();
+    if (solid && glm::dot(hit.surface.n, ray.dir) >= 0.0)
+        return slow(SlowReason::EyeInside);
+    const RayCoords x = toCoords(tree.facePair(), ray);
+    Cell* cell = &tree.root();
+    if (!cell->contains(x))
+        return slow(SlowReason::Unbounded);
+    // The cost model (SPEC 6) decides only whether to build: a cell whose interpolant exists
+    // is used whatever its footprint. Whether a cell gets built depends on the cell and the
+    // camera alone, so the frame is the same whichever pixel reaches it first.
+    auto worthBuilding = [&](const RayCoords& lo, const RayCoords& hi) {
+        return footprintPixels(tree.facePair(), lo, hi, camera) >= options_.minPixels;
+    };
+    const Interpolant* in = cell->payload();
+    if (!in) {
+        if (!worthBuilding(cell->corner(0), cell->corner(15)))
+            return slow(SlowReason::CostModel);
+        in = &interpolant(hit.object, trees, fp, *cell, counts);
+    }
+    for (;;) {
+        if (in->valid) {
+            info.path = PixelPath::Interpolate;
+            info.bound = float(in->bound);
+            return interpolate(*in, cell->corner(0), cell->corner(15), x);
+        }
+        // Subdivide: the four-way split along the axes that carry the error when the bound
+        // failed (SPEC 6), all four axes otherwise; but only into a child that the cost
+        // model says is worth an interpolant.
+        Split split = cell->split();
+        if (split == Split::None) {
+            split = Split::All16;
+            if (in->reason == SlowReason::Nonlinearity && std::isfinite(in->axisError[0])) {
+                const double ac = in->axisError[0] + in->axisError[2];
+                const double bd = in->axisError[1] + in->axisError[3];
+                if (ac > 2 * bd && cell->canSplit(Split::AC))
+                    split = Split::AC;
+                if (bd > 2 * ac && cell->canSplit(Split::BD))
+                    split = Split::BD;
+            }
+            if (!cell->canSplit(split))
+                return slow(in->reason);
+        }
+        Cell* child = cell->childContaining(x);
+        const Interpolant* next = child ? child->payload() : nullptr;
+        if (!next) {
+            RayCoords lo, hi;
+            cell->childBounds(split, x, &lo, &hi);
+            if (!worthBuilding(lo, hi))
+                return slow(in->reason);
+            tree.ensureChildren(*cell, split);
+            child = cell->childContaining(x);
+            next = &interpolant(hit.object, trees, fp, *child, counts);
+        }
+        cell = child;
+        in = next;
+    }
+}
+
+InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& options,
+                                   RenderObserver* observer, const CancelToken* cancel) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::uint64_t tracedBefore = traced_.load();
+    const int w = camera.width(), h = camera.height(), ts = std::max(1, options.tileSize);
+    const int tilesX = (w + ts - 1) / ts, tilesY = (h + ts - 1) / ts;
+    const int tileCount = tilesX * tilesY;
+
+    InterpFrame out;
+    out.frame.image = Image(w, h);
+    out.pixels.assign(size_t(w) * h, {});
+    std::vector<RayCounts> tileRays(tileCount);
+    std::mutex progressMutex;
+    int tilesDone = 0;  ///< guarded by progressMutex
+
+    tbb::task_arena arena(effectiveThreads(options.threads));
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1), [&](const auto& range) {
+            for (int tile = range.begin(); tile != range.end(); ++tile) {
+                if (cancel && cancel->cancelled())
+                    return;
+                const int x0 = (tile % tilesX) * ts, y0 = (tile / tilesX) * ts;
+                for (int j = y0; j < std::min(y0 + ts, h); ++j)
+                    for (int i = x0; i < std::min(x0 + ts, w); ++i) {
+                        PixelInfo& info = out.pixels[size_t(j) * w + i];
+                        out.frame.image.at(i, j) =
+                            glm::vec3(shadePixel(camera, i, j, tileRays[tile], info));
+                    }
+                if (observer) {
+                    std::lock_guard lock(progressMutex);
+                    observer->onProgress(double(++tilesDone) / tileCount);
+                }
+            }
+        });
+    });
+
+    for (const RayCounts& r : tileRays) out.frame.rays += r;
+    for (const PixelInfo& p : out.pixels) {
+        ++out.paths[size_t(p.path)];
+        if (p.path == PixelPath::Slow)
+            ++out.reasons[size_t(p.reason)];
+    }
+    out.frame.pixels.base = out.paths[size_t(PixelPath::Slow)];
+    out.frame.pixels.total = std::uint64_t(w) * h;
+    out.sampleRays = traced_.load() - tracedBefore;
+    out.frame.cancelled = cancel && cancel->cancelled();
+    out.frame.wallMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return out;
+}
+
+InterpTotals InterpRenderer::totals() const {
+    InterpTotals t;
+    t.interpolantsBuilt = built_.load();
+    t.interpolantsValid = valid_.load();
+    t.sampleLookups = 16 * t.interpolantsBuilt;
+    t.samplesTraced = traced_.load();
+    for (const auto& o : trees_) {
+        for (int fp = 0; fp < 6; ++fp) {
+            t.linetreeBytes += o->trees[fp]->bytes();
+            t.cells += o->trees[fp]->cellCount();
+            t.sampleBytes += o->samples[fp]->bytes();
+        }
+    }
+    t.rayTreeBytes = rayTrees_.bytes();
+    t.rayTrees = rayTrees_.size();
+    return t;
+}
+
+}  // namespace irt

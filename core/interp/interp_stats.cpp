@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+#include "interp/interp_stats.h"
+
+#include <cmath>
+
+namespace irt {
+
+void addInterpStats(nlohmann::json& f, const InterpFrame& frame, const InterpTotals& t) {
+    auto& pixels = f["pixels"];
+    for (int p = 0; p < int(PixelPath::Count); ++p)
+        pixels[pixelPathName(PixelPath(p))] = frame.paths[p];
+    nlohmann::json reasons = nlohmann::json::object();
+    for (int r = 1; r < int(SlowReason::Count); ++r)
+        reasons[slowReasonName(SlowReason(r))] = frame.reasons[r];
+    f["slow_reasons"] = reasons;
+    f["rays"]["sample"] = frame.sampleRays;
+    f["interpolants"] = {{"built", t.interpolantsBuilt},
+                         {"valid", t.interpolantsValid},
+                         {"invalid", t.interpolantsBuilt - t.interpolantsValid},
+                         {"cells", t.cells}};
+    const double savings =
+        t.sampleLookups ? 1.0 - double(t.samplesTraced) / double(t.sampleLookups) : 0.0;
+    f["unique_rays"] = {
+        {"lookups", t.sampleLookups}, {"traced", t.samplesTraced}, {"savings", savings}};
+    f["memory"] = {{"linetree_bytes", t.linetreeBytes},
+                   {"sample_bytes", t.sampleBytes},
+                   {"ray_tree_bytes", t.rayTreeBytes},
+                   {"ray_trees", t.rayTrees},
+                   {"total_bytes", t.linetreeBytes + t.sampleBytes + t.rayTreeBytes}};
+}
+
+nlohmann::json verifyJson(const VerifyResult& v, double baseWallMs) {
+    return {{"violations", v.violations},
+            {"violating_pixels", v.violatingPixels},
+            {"max_ratio", v.maxRatio},
+            {"psnr", std::isfinite(v.psnr) ? nlohmann::json(v.psnr) : nlohmann::json("inf")},
+            {"base_wall_ms", baseWallMs}};
+}
+
+}  // namespace irt

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+#include "interp/verify.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "util/error.h"
+
+namespace irt {
+
+VerifyResult verifyFrame(const Image& interp, const Image& base, double epsilon) {
+    if (interp.width() != base.width() || interp.height() != base.height())
+        throw Error("verify: the images differ in size");
+    VerifyResult r;
+    double squared = 0.0;
+    for (size_t p = 0; p < base.pixels().size(); ++p) {
+        bool bad = false;
+        for (int k = 0; k < 3; ++k) {
+            const double b = base.pixels()[p][k], v = interp.pixels()[p][k];
+            const double ratio = std::abs(v - b) / (epsilon * std::max(b, kErrorFloor));
+            r.maxRatio = std::max(r.maxRatio, ratio);
+            if (ratio > 1.0) {
+                ++r.violations;
+                bad = true;
+            }
+            const double d = std::clamp(v, 0.0, 1.0) - std::clamp(b, 0.0, 1.0);
+            squared += d * d;
+        }
+        r.violatingPixels += bad;
+    }
+    const double mse = squared / (3.0 * double(std::max<size_t>(1, base.pixels().size())));
+    r.psnr = mse > 0 ? 10.0 * std::log10(1.0 / mse) : std::numeric_limits<double>::infinity();
+    return r;
+}
+
+}  // namespace irt

@@ -1,0 +1,169 @@
+// SPDX-License-Identifier: MIT
+// The interpolant renderer: the error bound holds (zero violations against base), the
+// image is the same for any thread count, interpolants are actually used where radiance is
+// smooth, the cost model's footprint matches the pixels whose eye rays lie in a cell, and
+// the verify metric counts what SPEC 9 says.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "interp/cell_footprint.h"
+#include "interp/interp_renderer.h"
+#include "interp/verify.h"
+#include "linetree/face_pair.h"
+
+namespace irt {
+namespace {
+
+SceneDescription litFloorWithSphere() {
+    SceneDescription d;
+    MaterialDesc floor;
+    floor.diffuse = Color(0.6, 0.55, 0.5);
+    floor.specular = Color(0.2);
+    floor.roughness = 0.3;
+    d.materials["floor"] = floor;
+    MaterialDesc shiny;
+    shiny.diffuse = Color(0.5, 0.1, 0.1);
+    shiny.specular = Color(0.4);
+    shiny.roughness = 0.15;
+    d.materials["shiny"] = shiny;
+    ObjectDesc plane;
+    plane.material = "floor";
+    plane.shape = PolygonDesc{{{-10, 0, -10}, {-10, 0, 10}, {10, 0, 10}, {10, 0, -10}}};
+    d.objects.push_back(plane);
+    ObjectDesc ball;
+    ball.material = "shiny";
+    ball.shape = SphereDesc{{0, 1, 0}, 1.0};
+    d.objects.push_back(ball);
+    LightDesc lamp;
+    lamp.name = "lamp";
+    lamp.position = {2, 4, 3};
+    lamp.color = Color(0.8);
+    d.lights.push_back(lamp);
+    LightDesc sun;
+    sun.name = "sun";
+    sun.type = LightDesc::Type::Directional;
+    sun.direction = {-0.3, -1, -0.2};
+    sun.color = Color(0.3);
+    d.lights.push_back(sun);
+    d.settings.ambient = Color(0.05);
+    d.camera.eye = {0, 3, 8};
+    d.camera.target = {0, 0.5, 0};
+    return d;
+}
+
+TEST(Interp, ZeroViolationsAndInterpolatesSmoothRegions) {
+    const SceneDescription d = litFloorWithSphere();
+    const Scene scene(d);
+    const Camera camera(d.camera, 200, 150);
+    const FrameResult base = renderBase(scene, camera, {});
+    for (double eps : {0.05, 0.1, 0.2, 0.5}) {
+        InterpOptions o;
+        o.epsilon = eps;
+        InterpRenderer r(scene, o);
+        const InterpFrame f = r.render(camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, eps);
+        EXPECT_EQ(v.violations, 0u) << "epsilon " << eps << ", max ratio " << v.maxRatio;
+        EXPECT_LE(v.maxRatio, 1.0);
+        // The floor is smooth and lit: a good part of the image must be interpolated.
+        EXPECT_GT(f.paths[size_t(PixelPath::Interpolate)], 200u * 150u / 10) << eps;
+        const std::uint64_t all = f.paths[0] + f.paths[1] + f.paths[2];
+        EXPECT_EQ(all, 200u * 150u);
+    }
+}
+
+TEST(Interp, SameImageForAnyThreadCount) {
+    const SceneDescription d = litFloorWithSphere();
+    const Scene scene(d);
+    const Camera camera(d.camera, 120, 90);
+    RenderOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    two.tileSize = 5;
+    InterpRenderer a(scene, {}), b(scene, {});
+    const InterpFrame fa = a.render(camera, one), fb = b.render(camera, two);
+    EXPECT_EQ(fa.frame.image.pixels(), fb.frame.image.pixels());
+    EXPECT_EQ(fa.paths, fb.paths);
+    EXPECT_EQ(a.totals().interpolantsBuilt, b.totals().interpolantsBuilt);
+}
+
+TEST(Interp, UnsafeModeSkipsOnlyTheNonlinearityTest) {
+    // Without the ε test more pixels interpolate (the demonstration of SPEC 4.2); cells whose
+    // radiance cannot be bounded at all (grazing, terminator) still fail for nonlinearity.
+    const SceneDescription d = litFloorWithSphere();
+    const Scene scene(d);
+    const Camera camera(d.camera, 120, 90);
+    InterpOptions safe, unsafe;
+    unsafe.unsafeSkipNonlinearity = true;
+    InterpRenderer a(scene, safe), b(scene, unsafe);
+    const InterpFrame fa = a.render(camera, {}), fb = b.render(camera, {});
+    EXPECT_GT(fb.paths[size_t(PixelPath::Interpolate)], fa.paths[size_t(PixelPath::Interpolate)]);
+    EXPECT_LT(fb.reasons[size_t(SlowReason::Nonlinearity)],
+              fa.reasons[size_t(SlowReason::Nonlinearity)]);
+}
+
+TEST(CellFootprint, MatchesThePixelsWhoseEyeRaysLieInTheCell) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    const Bounds3 box({-1, 0, -1}, {1, 0.5, 1});
+    const auto pairs = makeFacePairs(box, 1e-3);
+    int checked = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        CameraDesc cd;
+        cd.eye = {6 * u(rng) - 3, 2 + 3 * u(rng), 6 * u(rng) - 3};
+        cd.target = {0.4 * u(rng), 0.2, 0.4 * u(rng)};
+        const Camera cam(cd, 64, 48);
+        for (const FacePair& fp : pairs) {
+            if (!eyeBeforeBack(fp, cd.eye))
+                continue;
+            RayCoords lo, hi;
+            for (int i = 0; i < 4; ++i) {
+                const double a = fp.lo[i] + (fp.hi[i] - fp.lo[i]) * u(rng);
+                const double b = fp.lo[i] + (fp.hi[i] - fp.lo[i]) * u(rng);
+                lo[i] = std::min(a, b);
+                hi[i] = std::max(a, b);
+            }
+            int inside = 0;
+            for (int j = 0; j < 48; ++j)
+                for (int i = 0; i < 64; ++i) {
+                    // Every eye ray that travels along the pair's direction and whose line
+                    // lies in the cell, whatever its dominant axis.
+                    const Ray r = cam.eyeRay(i, j);
+                    if (fp.sign * r.dir[fp.axis] <= 0)
+                        continue;
+                    const RayCoords x = toCoords(fp, r);
+                    bool in = true;
+                    for (int k = 0; k < 4; ++k) in = in && x[k] >= lo[k] && x[k] <= hi[k];
+                    inside += in;
+                }
+            const double area = footprintPixels(fp, lo, hi, cam);
+            if (!std::isfinite(area))
+                continue;
+            // Pixel centres sample the area: agree up to the pixels along its boundary.
+            const double perimeterPixels = 4.0 * std::sqrt(std::max(area, 1.0)) + 4.0;
+            EXPECT_NEAR(double(inside), area, perimeterPixels)
+                << "face pair " << fp.index << " trial " << trial;
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 40);
+}
+
+TEST(Verify, CountsChannelsOverTheRelativeBound) {
+    Image base(2, 1), interp(2, 1);
+    base.at(0, 0) = {1.0f, 0.5f, 0.0f};
+    base.at(1, 0) = {0.2f, 0.2f, 0.2f};
+    interp.at(0, 0) = {1.09f, 0.5f, 0.0039f};  // within 0.1·1; exact; 0.0039 > 0.1·τ
+    interp.at(1, 0) = {0.2f, 0.23f, 0.2f};     // 0.03 > 0.1·0.2
+    const VerifyResult v = verifyFrame(interp, base, 0.1);
+    EXPECT_EQ(v.violations, 2u);
+    EXPECT_EQ(v.violatingPixels, 2u);
+    EXPECT_NEAR(v.maxRatio, 0.0039 / (0.1 / 255.0), 1e-3);
+    const VerifyResult same = verifyFrame(base, base, 0.1);
+    EXPECT_EQ(same.violations, 0u);
+    EXPECT_TRUE(std::isinf(same.psnr));
+}
+
+}  // namespace
+}  // namespace irt
