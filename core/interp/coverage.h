@@ -26,7 +26,6 @@ struct CellRays {
     RayCoords delta{};  ///< half-widths Δ_i ≥ 0
 };
 
-
 /// The absolute coordinates of corner `i` (0..15) of the cell: bit j of i picks
 /// centre_j + delta_j (set) or centre_j − delta_j (clear), rounded to nearest.
 RayCoords cellCorner(const CellRays& cell, int i);

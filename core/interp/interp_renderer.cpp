@@ -21,6 +21,10 @@ namespace {
 /// reserve for that rounding (2^-24 relative on both images, over ε ≥ 1e-3).
 constexpr double kRoundingReserve = 1e-4;
 
+/// The interned ray tree of a record. A blocked light is recorded as blocked, not by what:
+/// when several objects share a shadow (a ceiling of beams) the 16 samples name different
+/// occluders, and the umbra proof needs only one that covers the whole cell. Each Sample
+/// keeps its own occluders for that proof.
 const RayTree* internRecord(const ShadeRecord& r, RayTreeTable& table) {
     if (r.object < 0)
         return table.background();
@@ -31,7 +35,7 @@ const RayTree* internRecord(const ShadeRecord& r, RayTreeTable& table) {
                 b.setLight(int(l), LightStatus::lit());
                 break;
             case ShadeRecord::LightStatus::Blocked:
-                b.setLight(int(l), LightStatus::blocked(r.lights[l].occluder));
+                b.setLight(int(l), LightStatus::blocked(0));
                 break;
             case ShadeRecord::LightStatus::FacingAway:
                 b.setLight(int(l), LightStatus::facingAway());
@@ -140,6 +144,12 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
         ShadeRecord record;
         s.radiance = tracer_.shade(line, hit, 0, counts, &record);
         s.tree = internRecord(record, rayTrees_);
+        for (size_t l = 0; l < record.lights.size(); ++l) {
+            if (record.lights[l].status != ShadeRecord::LightStatus::Blocked)
+                continue;
+            s.occluders.resize(record.lights.size(), -1);
+            s.occluders[l] = record.lights[l].occluder;
+        }
         s.p = hit.surface.p;
         s.uv = hit.surface.uv;
         return s;
@@ -278,7 +288,15 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
         const LightStatus st = tree->lights[l];
         const Light& light = scene_.lights()[l];
         if (st.kind() == LightStatus::Kind::Blocked) {
-            if (!umbraHolds(hitBox, light, st.occluder()))
+            // Any one of the samples' occluders whose umbra holds the whole cell will do.
+            bool umbra = false;
+            for (int k = 0; k < 16 && !umbra; ++k) {
+                const int c = s[k]->occluders[l];
+                bool tried = false;
+                for (int j = 0; j < k && !tried; ++j) tried = s[j]->occluders[l] == c;
+                umbra = !tried && umbraHolds(hitBox, light, c);
+            }
+            if (!umbra)
                 return fail(SlowReason::Shadow, "umbra unproven");
         } else if (st.kind() == LightStatus::Kind::Lit) {
             const Shaft shaft = light.type == LightDesc::Type::Point
@@ -309,9 +327,10 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     ObjectTrees& trees = *trees_[hit.object];
     const int fp = facePairIndex(ray.dir);
     Tree& tree = *trees.trees[fp];
-    auto slow = [&](SlowReason r) {
+    auto slow = [&](SlowReason r, const char* detail = nullptr) {
         info.path = PixelPath::Slow;
         info.reason = r;
+        info.detail = detail;
         return tracer_.shade(ray, hit, 0, counts);
     };
     // The linetree's lines start at the front face, the eye ray at the eye. Their first hits
@@ -358,7 +377,7 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
                     split = Split::BD;
             }
             if (!cell->canSplit(split))
-                return slow(in->reason);
+                return slow(in->reason, in->detail);
         }
         Cell* child = cell->childContaining(x);
         const Interpolant* next = child ? child->payload() : nullptr;
@@ -366,7 +385,7 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
             RayCoords lo, hi;
             cell->childBounds(split, x, &lo, &hi);
             if (!worthBuilding(lo, hi))
-                return slow(in->reason);
+                return slow(in->reason, in->detail);
             tree.ensureChildren(*cell, split);
             child = cell->childContaining(x);
             next = &interpolant(hit.object, trees, fp, *child, counts);
@@ -388,6 +407,8 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     out.frame.image = Image(w, h);
     out.pixels.assign(size_t(w) * h, {});
     std::vector<RayCounts> tileRays(tileCount);
+    using PathTimes = std::array<double, size_t(PixelPath::Count)>;
+    std::vector<PathTimes> tileTimes(tileCount, PathTimes{});
     std::mutex progressMutex;
     int tilesDone = 0;  ///< guarded by progressMutex
 
@@ -398,11 +419,16 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                 if (cancel && cancel->cancelled())
                     return;
                 const int x0 = (tile % tilesX) * ts, y0 = (tile / tilesX) * ts;
+                auto clock = std::chrono::steady_clock::now();
                 for (int j = y0; j < std::min(y0 + ts, h); ++j)
                     for (int i = x0; i < std::min(x0 + ts, w); ++i) {
                         PixelInfo& info = out.pixels[size_t(j) * w + i];
                         out.frame.image.at(i, j) =
                             glm::vec3(shadePixel(camera, i, j, tileRays[tile], info));
+                        const auto now = std::chrono::steady_clock::now();
+                        tileTimes[tile][size_t(info.path)] +=
+                            std::chrono::duration<double>(now - clock).count();
+                        clock = now;
                     }
                 if (observer) {
                     std::lock_guard lock(progressMutex);
@@ -413,10 +439,14 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     });
 
     for (const RayCounts& r : tileRays) out.frame.rays += r;
+    for (const PathTimes& t : tileTimes)
+        for (size_t p = 0; p < t.size(); ++p) out.pathSeconds[p] += t[p];
     for (const PixelInfo& p : out.pixels) {
         ++out.paths[size_t(p.path)];
-        if (p.path == PixelPath::Slow)
+        if (p.path == PixelPath::Slow) {
             ++out.reasons[size_t(p.reason)];
+            ++out.details[p.detail ? p.detail : slowReasonName(p.reason)];
+        }
     }
     out.frame.pixels.base = out.paths[size_t(PixelPath::Slow)];
     out.frame.pixels.total = std::uint64_t(w) * h;

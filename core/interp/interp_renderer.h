@@ -18,7 +18,9 @@
 #pragma once
 
 #include <atomic>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "interp/interpolant.h"
@@ -42,7 +44,8 @@ struct InterpOptions {
 struct PixelInfo {
     PixelPath path = PixelPath::Background;
     SlowReason reason = SlowReason::None;
-    float bound = 0.0f;  ///< the interpolant's error bound (interpolated pixels)
+    const char* detail = nullptr;  ///< the failing interpolant's finer reason (static)
+    float bound = 0.0f;            ///< the interpolant's error bound (interpolated pixels)
     int object = -1;
 };
 
@@ -51,7 +54,10 @@ struct InterpFrame {
     std::vector<PixelInfo> pixels;  ///< row-major
     std::array<std::uint64_t, size_t(PixelPath::Count)> paths{};
     std::array<std::uint64_t, size_t(SlowReason::Count)> reasons{};
+    std::map<std::string, std::uint64_t> details;  ///< slow pixels by finer reason
     std::uint64_t sampleRays = 0;  ///< extremal rays traced this frame (unique samples)
+    /// Thread time spent in the pixels of each path, builds included (the paper's Table I).
+    std::array<double, size_t(PixelPath::Count)> pathSeconds{};
 };
 
 /// Totals since the renderer was made (interpolants live across frames).

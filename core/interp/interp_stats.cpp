@@ -13,7 +13,14 @@ void addInterpStats(nlohmann::json& f, const InterpFrame& frame, const InterpTot
     for (int r = 1; r < int(SlowReason::Count); ++r)
         reasons[slowReasonName(SlowReason(r))] = frame.reasons[r];
     f["slow_reasons"] = reasons;
+    f["slow_details"] = frame.details;
     f["rays"]["sample"] = frame.sampleRays;
+    nlohmann::json cost = nlohmann::json::object();
+    for (int p = 0; p < int(PixelPath::Count); ++p) {
+        const double n = double(frame.paths[p]);
+        cost[pixelPathName(PixelPath(p))] = n > 0 ? 1e6 * frame.pathSeconds[p] / n : 0.0;
+    }
+    f["path_cost_us_per_pixel"] = cost;
     f["interpolants"] = {{"built", t.interpolantsBuilt},
                          {"valid", t.interpolantsValid},
                          {"invalid", t.interpolantsBuilt - t.interpolantsValid},

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "geometry/ray.h"
 #include "interp/ray_tree.h"
@@ -46,6 +47,9 @@ struct Sample {
     const RayTree* tree = nullptr;  ///< interned; background() when the line misses o
     Vec3 p{0.0};                    ///< hit point on o
     Vec2 uv{0.0};                   ///< texture coordinates at p
+    /// Per scene light, the object a blocked shadow ray found (−1 when not blocked); empty
+    /// when no light is blocked. The ray tree records only that the light is blocked.
+    std::vector<int> occluders;
 };
 
 /// The interpolant of one linetree cell: its 16 samples' radiance when valid, else why not.
