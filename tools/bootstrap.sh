@@ -25,12 +25,17 @@ render)
     ;;
 test)
     ctest --preset release -j "$jobs"
-    # The same suite under the sanitizers (docs/architecture.md, "Threads").
+    # The unit suite again under AddressSanitizer + UBSan and under ThreadSanitizer
+    # (docs/architecture.md, "Threads"), as one process each: starting ~300 sanitized
+    # processes would cost more than the tests.
     if [[ "${IRT_SKIP_SANITIZERS:-0}" != 1 ]]; then
         for preset in asan tsan; do
             cmake --preset "$preset" >/dev/null
-            cmake --build --preset "$preset" -j "$jobs"
-            ctest --preset "$preset" -j "$jobs" -L unit
+            cmake --build --preset "$preset" -j "$jobs" --target irt_unit_tests
+            echo "irt: unit tests under $preset"
+            ASAN_OPTIONS=halt_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+                TSAN_OPTIONS="suppressions=$root/tests/tsan.supp halt_on_error=1" \
+                "build/$preset/tests/irt_unit_tests" --gtest_brief=1
         done
     fi
     ;;

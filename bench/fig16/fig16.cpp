@@ -7,9 +7,8 @@
 // interval bound (the width of the same expression in plain interval arithmetic,
 // intervalLocalRadiance). Writes fig16.csv and a log-scale plot fig16.png next to itself.
 //
-// Build and run from the repository root, after building irt_core in build/:
-//   g++ -std=c++20 -O2 -DGLM_FORCE_XYZW_ONLY -Icore bench/fig16/fig16.cpp build/core/libirt_core.a
-//   $(pkg-config --cflags --libs OpenImageIO) -o build/fig16 && build/fig16 bench/fig16
+// Built with the project (target irt_fig16); run from the repository root:
+//   build/release/bench/irt_fig16 bench/fig16
 #include <algorithm>
 #include <array>
 #include <cmath>
