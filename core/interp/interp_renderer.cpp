@@ -2,17 +2,13 @@
 #include "interp/interp_renderer.h"
 
 #include <chrono>
-#include <mutex>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "interp/cell_footprint.h"
 #include "interp/coverage.h"
 #include "interp/radiance_bound.h"
 #include "interp/shaft.h"
 #include "linetree/face_pair.h"
+#include "render/tiles.h"
 
 namespace irt {
 namespace {
@@ -399,43 +395,27 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                                    RenderObserver* observer, const CancelToken* cancel) {
     const auto start = std::chrono::steady_clock::now();
     const std::uint64_t tracedBefore = traced_.load();
-    const int w = camera.width(), h = camera.height(), ts = std::max(1, options.tileSize);
-    const int tilesX = (w + ts - 1) / ts, tilesY = (h + ts - 1) / ts;
-    const int tileCount = tilesX * tilesY;
+    const int w = camera.width(), h = camera.height();
+    const int tiles = tileCount(w, h, options.tileSize);
 
     InterpFrame out;
     out.frame.image = Image(w, h);
     out.pixels.assign(size_t(w) * h, {});
-    std::vector<RayCounts> tileRays(tileCount);
+    std::vector<RayCounts> tileRays(tiles);
     using PathTimes = std::array<double, size_t(PixelPath::Count)>;
-    std::vector<PathTimes> tileTimes(tileCount, PathTimes{});
-    std::mutex progressMutex;
-    int tilesDone = 0;  ///< guarded by progressMutex
-
-    tbb::task_arena arena(effectiveThreads(options.threads));
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1), [&](const auto& range) {
-            for (int tile = range.begin(); tile != range.end(); ++tile) {
-                if (cancel && cancel->cancelled())
-                    return;
-                const int x0 = (tile % tilesX) * ts, y0 = (tile / tilesX) * ts;
-                auto clock = std::chrono::steady_clock::now();
-                for (int j = y0; j < std::min(y0 + ts, h); ++j)
-                    for (int i = x0; i < std::min(x0 + ts, w); ++i) {
-                        PixelInfo& info = out.pixels[size_t(j) * w + i];
-                        out.frame.image.at(i, j) =
-                            glm::vec3(shadePixel(camera, i, j, tileRays[tile], info));
-                        const auto now = std::chrono::steady_clock::now();
-                        tileTimes[tile][size_t(info.path)] +=
-                            std::chrono::duration<double>(now - clock).count();
-                        clock = now;
-                    }
-                if (observer) {
-                    std::lock_guard lock(progressMutex);
-                    observer->onProgress(double(++tilesDone) / tileCount);
-                }
+    std::vector<PathTimes> tileTimes(tiles, PathTimes{});
+    forEachTile(w, h, options, observer, cancel, [&](const Tile& t) {
+        auto clock = std::chrono::steady_clock::now();
+        for (int j = t.y0; j < t.y1; ++j)
+            for (int i = t.x0; i < t.x1; ++i) {
+                PixelInfo& info = out.pixels[size_t(j) * w + i];
+                out.frame.image.at(i, j) =
+                    glm::vec3(shadePixel(camera, i, j, tileRays[t.index], info));
+                const auto now = std::chrono::steady_clock::now();
+                tileTimes[t.index][size_t(info.path)] +=
+                    std::chrono::duration<double>(now - clock).count();
+                clock = now;
             }
-        });
     });
 
     for (const RayCounts& r : tileRays) out.frame.rays += r;

@@ -14,13 +14,18 @@ namespace {
 /// RTCIntersectContext extended with the double-precision query (Embree's documented way
 /// to pass per-ray data to user-geometry callbacks: the context pointer is handed back).
 struct TraceContext {
-    RTCIntersectContext embree;
+    TraceContext(const std::vector<SceneObject>& o, const Ray& r, double lo, double hi)
+        : objects(&o), ray(r), tmin(lo), tmax(hi) {
+        rtcInitIntersectContext(&embree);
+        best.t = hi;
+    }
+    RTCIntersectContext embree;  ///< first member: Embree hands back its address
     const std::vector<SceneObject>* objects;
     Ray ray;
     double tmin;
     double tmax;
     SurfaceHit best;
-    int bestObject;
+    int bestObject = -1;
 };
 
 float roundUp(double t) {
@@ -230,14 +235,7 @@ void Scene::addObject(const ObjectDesc& obj, const Transform& parent, const std:
 bool Scene::intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const {
     if (objects_.empty())
         return false;
-    TraceContext ctx;
-    rtcInitIntersectContext(&ctx.embree);
-    ctx.objects = &objects_;
-    ctx.ray = ray;
-    ctx.tmin = tmin;
-    ctx.tmax = tmax;
-    ctx.best.t = tmax;
-    ctx.bestObject = -1;
+    TraceContext ctx(objects_, ray, tmin, tmax);
     RTCRayHit rh;
     rh.ray = toEmbree(ray, tmin, tmax);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -257,13 +255,7 @@ bool Scene::intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const 
 int Scene::occluder(const Ray& ray, double tmin, double tmax) const {
     if (objects_.empty())
         return -1;
-    TraceContext ctx;
-    rtcInitIntersectContext(&ctx.embree);
-    ctx.objects = &objects_;
-    ctx.ray = ray;
-    ctx.tmin = tmin;
-    ctx.tmax = tmax;
-    ctx.bestObject = -1;
+    TraceContext ctx(objects_, ray, tmin, tmax);
     RTCRay r = toEmbree(ray, tmin, tmax);
     rtcOccluded1(embree_->scene, &ctx.embree, &r);
     return r.tfar < 0.0f ? ctx.bestObject : -1;
