@@ -86,3 +86,11 @@ irt_cli_test(bad_debug_view 2 "--debug-view" render ${IRT_SCENES}/sphere.json --
 irt_cli_test(debug_views 0 "debug view 'bound'" render ${IRT_SCENES}/sphere.json --mode interp
              --size 64x48 --out ${IRT_CLI_OUT}/views.png --debug-view paths --debug-view error
              --debug-view bound)
+
+# The committed museum is what its generator writes (scenes/gen/make_museum.py).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME scenes.museum_is_generated
+         COMMAND ${Python3_EXECUTABLE} ${IRT_SCENES}/gen/make_museum.py --check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(scenes.museum_is_generated PROPERTIES LABELS scenes TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "up to date")
