@@ -154,10 +154,26 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
 
 std::unique_ptr<Interpolant> InterpRenderer::build(int object, ObjectTrees& trees, int fp,
                                                    const Cell& cell, RayCounts& counts) {
-    std::array<const Sample*, 16> s;
-    for (int k = 0; k < 16; ++k) s[k] = &sample(object, trees, fp, cell.latticeCorner(k), counts);
+    // SPEC 4.1 first: the 16 ray trees must agree and every sample must hit o. Samples are
+    // traced corner by corner and the first disagreement ends the build, so an invalid
+    // cell does not pay for the rest of its corners (a child traces them if it needs them).
     auto in = std::make_unique<Interpolant>();
-    for (int k = 0; k < 16; ++k) in->radiance[k] = s[k]->radiance;
+    std::array<const Sample*, 16> s;
+    for (int k = 0; k < 16; ++k) {
+        s[k] = &sample(object, trees, fp, cell.latticeCorner(k), counts);
+        in->radiance[k] = s[k]->radiance;
+        in->reason = SlowReason::Silhouette;
+        if (s[k]->tree->isMiss()) {
+            in->detail = "sample misses the object";
+            return in;
+        }
+        if (s[k]->tree != s[0]->tree) {
+            in->reason = difference(*s[0]->tree, *s[k]->tree);
+            in->detail = "ray trees differ";
+            return in;
+        }
+    }
+    in->reason = SlowReason::None;
     validate(object, fp, cell, s, *in);
     return in;
 }
@@ -220,14 +236,7 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
         out.reason = r;
         out.detail = detail;
     };
-    // SPEC 4.1: the 16 ray trees must agree, and every sample must hit o.
-    const RayTree* tree = s[0]->tree;
-    for (int k = 0; k < 16; ++k) {
-        if (s[k]->tree->isMiss())
-            return fail(SlowReason::Silhouette, "sample misses the object");
-        if (s[k]->tree != tree)
-            return fail(difference(*tree, *s[k]->tree), "ray trees differ");
-    }
+    const RayTree* tree = s[0]->tree;  // all 16 agree (build checked)
     if (tree->reflected || tree->refracted || tree->tir)
         return fail(SlowReason::Unbounded, "reflection or refraction");
     const SceneObject& o = scene_.objects()[object];
@@ -441,7 +450,7 @@ InterpTotals InterpRenderer::totals() const {
     InterpTotals t;
     t.interpolantsBuilt = built_.load();
     t.interpolantsValid = valid_.load();
-    t.sampleLookups = 16 * t.interpolantsBuilt;
+    t.sampleLookups = lookups_.load();
     t.samplesTraced = traced_.load();
     for (const auto& o : trees_) {
         for (int fp = 0; fp < 6; ++fp) {

@@ -64,7 +64,7 @@ struct InterpFrame {
 struct InterpTotals {
     std::uint64_t interpolantsBuilt = 0;
     std::uint64_t interpolantsValid = 0;
-    std::uint64_t sampleLookups = 0;  ///< 16 per interpolant built
+    std::uint64_t sampleLookups = 0;  ///< corners asked for by builds (at most 16 each)
     std::uint64_t samplesTraced = 0;  ///< unique extremal rays traced
     std::size_t linetreeBytes = 0;    ///< cells and interpolants
     std::size_t sampleBytes = 0;      ///< unique-ray caches
@@ -108,7 +108,7 @@ private:
     ObjectBvh bvh_;
     RayTreeTable rayTrees_;
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
-    std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0};
+    std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};
 };
 
 }  // namespace irt

@@ -20,8 +20,12 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
         throw Error(target_.string() + ": cannot write: folder '" + dir.string() +
                     "' does not exist");
     std::random_device rd;
-    temp_ = dir / ("." + target_.stem().string() + ".tmp-" + std::to_string(rd()) +
-                   target_.extension().string());
+    std::string name = ".";  // appended piecewise: GCC 12 warns falsely on a chain of +
+    name += target_.stem().string();
+    name += ".tmp-";
+    name += std::to_string(rd());
+    name += target_.extension().string();
+    temp_ = dir / name;
 }
 
 AtomicFile::~AtomicFile() {
