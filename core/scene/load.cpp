@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 //
 // The scene loader: JSON text → nlohmann::json (syntax, nesting depth, duplicate keys) →
-// SceneDescription (every key checked against docs/scene-format.md). SceneReader walks the
-// DOM section by section in a fixed order and throws at the first problem; fail() turns a
-// JSON path into a line and column with the scanner of scene/json_locate.h.
+// SceneDescription (every key checked against docs/scene-format.md). detail::SceneReader
+// (scene/scene_reader.h) walks the DOM section by section in a fixed order and throws at the
+// first problem; this file holds the sections but `objects` (scene/load_objects.cpp).
 #include "scene/load.h"
 
 #include <algorithm>
@@ -17,303 +17,11 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/json_locate.h"
+#include "scene/scene_reader.h"
 #include "util/error.h"
 
 namespace irt {
-namespace {
-
-namespace fs = std::filesystem;
-using Json = nlohmann::json;
-
-constexpr int kMaxImageSize = 16384;
-constexpr int kMaxTraceDepth = 64;
-
-/// A JSON value and where it sits in the document.
-struct Value {
-    const Json& j;
-    JsonPath path;
-};
-
-/// Which byte of a located member an error points at.
-enum class Anchor { Value, Key };
-
-/// Thrown by the parse callback when nesting exceeds LoadOptions::maxJsonDepth.
-struct DepthExceeded {};
-
-std::string quote(const std::string& s) {
-    constexpr std::size_t kMax = 60;
-    std::string shown = s.size() > kMax ? s.substr(0, kMax) : s;
-    std::string q = Json(shown).dump(-1, ' ', false, Json::error_handler_t::replace);
-    if (s.size() > kMax)
-        q.insert(q.size() - 1, "...");
-    return q;
-}
-
-std::string formatNumber(double d) {
-    return Json(d).dump();
-}
-
-/// How a found value reads in a message after "got ".
-std::string describe(const Json& v) {
-    switch (v.type()) {
-        case Json::value_t::null:
-            return "null";
-        case Json::value_t::boolean:
-            return v.get<bool>() ? "true" : "false";
-        case Json::value_t::number_integer:
-        case Json::value_t::number_unsigned:
-            return v.dump();
-        case Json::value_t::number_float:
-            return std::isfinite(v.get<double>()) ? v.dump() : "a number out of range";
-        case Json::value_t::string:
-            return quote(v.get_ref<const std::string&>());
-        case Json::value_t::array: {
-            if (v.empty())
-                return "an empty array";
-            bool small = v.size() <= 4 && std::all_of(v.begin(), v.end(), [](const Json& e) {
-                             return e.is_primitive() && !e.is_string();
-                         });
-            if (small)
-                return v.dump();
-            return "an array of " + std::to_string(v.size()) +
-                   (v.size() == 1 ? " element" : " elements");
-        }
-        case Json::value_t::object:
-            return v.empty() ? "an empty object" : "an object";
-        default:
-            return "a value of an unsupported kind";
-    }
-}
-
-std::string joinNames(const std::vector<std::string>& names) {
-    constexpr std::size_t kShown = 12;
-    std::string s;
-    for (std::size_t i = 0; i < names.size() && i < kShown; ++i) s += (i ? ", " : "") + names[i];
-    if (names.size() > kShown)
-        s += ", ...";
-    return s;
-}
-
-template <class Map>
-std::vector<std::string> keysOf(const Map& m) {
-    std::vector<std::string> k;
-    for (const auto& [name, value] : m) k.push_back(name);
-    return k;
-}
-
-/// Whether `p` lies in the folder tree rooted at `root` (both weakly canonical).
-bool isInside(const fs::path& p, const fs::path& root) {
-    auto pi = p.begin();
-    for (auto ri = root.begin(); ri != root.end(); ++ri, ++pi) {
-        if (ri->empty())
-            continue;  // a trailing separator
-        if (pi == p.end() || *pi != *ri)
-            return false;
-    }
-    return true;
-}
-
-class SceneReader {
-public:
-    SceneReader(std::string_view text, const fs::path& file, const LoadOptions& options)
-        : text_(text), file_(file), options_(options) {}
-
-    SceneDescription read(const Json& root);
-
-private:
-    [[noreturn]] void fail(const JsonPath& at, const std::string& message,
-                           Anchor anchor = Anchor::Value) const;
-
-    void requireObject(const Value& v, const std::string& what) const;
-    void requireArray(const Value& v, const std::string& what) const;
-    void allowKeys(const Value& obj, const std::vector<std::string_view>& keys,
-                   const std::string& where) const;
-    std::optional<Value> optional(const Value& obj, const char* key) const;
-    Value required(const Value& obj, const char* key) const;
-    Value element(const Value& arr, std::size_t i) const { return {arr.j[i], arr.path.index(i)}; }
-
-    double number(const Value& v) const;
-    double positive(const Value& v) const;
-    double nonNegative(const Value& v) const;
-    int integer(const Value& v, int lo, int hi) const;
-    std::string string(const Value& v) const;
-    std::string name(const Value& v) const;
-    Vec3 vec3(const Value& v) const;
-    Vec3 nonZeroVec3(const Value& v) const;
-    Color color(const Value& v) const;
-    void unique(std::map<std::string, std::string>* seen, const Value& v, const std::string& name,
-                const char* what) const;
-    void mustName(const Value& v, const std::string& name, bool defined, const char* what,
-                  const std::vector<std::string>& names) const;
-
-    CameraDesc camera(const Value& v) const;
-    void checkView(const Value& v, const Vec3& eye, const Vec3& target,
-                   const std::optional<Vec3>& up) const;
-    SettingsDesc settings(const Value& v) const;
-    TextureDesc texture(const Value& v) const;
-    fs::path resolveTextureFile(const Value& v, const std::string& file) const;
-    MaterialDesc material(const Value& v) const;
-    LightDesc light(const Value& v) const;
-    ObjectDesc object(const Value& v, int depth, bool materialAbove, bool inCsg);
-    TransformDesc transform(const Value& v) const;
-    PolygonDesc polygon(const Value& v) const;
-    AnnotationDesc annotation(const Value& v) const;
-    PathDesc path(const Value& v) const;
-
-    std::string_view text_;
-    fs::path file_;
-    LoadOptions options_;
-    fs::path folder_;  ///< the sandbox root: the scene file's folder, weakly canonical
-    SceneDescription scene_;
-    std::map<std::string, std::string> objectNames_;  ///< name → where it was first given
-};
-
-void SceneReader::fail(const JsonPath& at, const std::string& message, Anchor anchor) const {
-    int line = 0, column = 0;
-    if (auto loc = locateJsonPath(text_, at)) {
-        bool whole = loc->stepsFound == at.steps().size();
-        std::size_t offset =
-            anchor == Anchor::Key && whole && loc->keyOffset ? *loc->keyOffset : loc->valueOffset;
-        LineColumn lc = lineColumnAt(text_, offset);
-        line = lc.line;
-        column = lc.column;
-    }
-    throw SceneError(file_, at.str(), line, column, message);
-}
-
-void SceneReader::requireObject(const Value& v, const std::string& what) const {
-    if (!v.j.is_object())
-        fail(v.path, "expected " + what + " (a JSON object), got " + describe(v.j));
-}
-
-void SceneReader::requireArray(const Value& v, const std::string& what) const {
-    if (!v.j.is_array())
-        fail(v.path, "expected " + what + " (a JSON array), got " + describe(v.j));
-}
-
-void SceneReader::allowKeys(const Value& obj, const std::vector<std::string_view>& keys,
-                            const std::string& where) const {
-    for (const auto& [key, value] : obj.j.items()) {
-        if (std::find(keys.begin(), keys.end(), key) != keys.end())
-            continue;
-        std::string allowed;
-        for (std::string_view k : keys) allowed += (allowed.empty() ? "" : ", ") + std::string(k);
-        fail(obj.path.key(key),
-             "unknown key " + quote(key) + " " + where + "; allowed keys: " + allowed, Anchor::Key);
-    }
-}
-
-std::optional<Value> SceneReader::optional(const Value& obj, const char* key) const {
-    auto it = obj.j.find(key);
-    if (it == obj.j.end())
-        return std::nullopt;
-    return Value{*it, obj.path.key(key)};
-}
-
-Value SceneReader::required(const Value& obj, const char* key) const {
-    auto it = obj.j.find(key);
-    if (it == obj.j.end())
-        fail(obj.path.key(key), "missing required key " + quote(key));
-    return Value{*it, obj.path.key(key)};
-}
-
-double SceneReader::number(const Value& v) const {
-    if (!v.j.is_number())
-        fail(v.path, "expected a number, got " + describe(v.j));
-    double d = v.j.get<double>();
-    if (!std::isfinite(d))
-        fail(v.path, "expected a finite number, got " + describe(v.j));
-    return d;
-}
-
-double SceneReader::positive(const Value& v) const {
-    if (!v.j.is_number())
-        fail(v.path, "expected a positive number, got " + describe(v.j));
-    double d = number(v);
-    if (!(d > 0.0))
-        fail(v.path, "expected a positive number, got " + describe(v.j));
-    return d;
-}
-
-double SceneReader::nonNegative(const Value& v) const {
-    if (!v.j.is_number())
-        fail(v.path, "expected a non-negative number, got " + describe(v.j));
-    double d = number(v);
-    if (d < 0.0)
-        fail(v.path, "expected a non-negative number, got " + describe(v.j));
-    return d;
-}
-
-int SceneReader::integer(const Value& v, int lo, int hi) const {
-    std::string expected = "expected an integer from " + std::to_string(lo) + " to " +
-                           std::to_string(hi) + ", got " + describe(v.j);
-    if (!v.j.is_number_integer())
-        fail(v.path, expected);
-    std::int64_t x = 0;
-    if (v.j.is_number_unsigned()) {
-        std::uint64_t u = v.j.get<std::uint64_t>();
-        if (u > static_cast<std::uint64_t>(hi))
-            fail(v.path, expected);
-        x = static_cast<std::int64_t>(u);
-    } else {
-        x = v.j.get<std::int64_t>();
-    }
-    if (x < lo || x > hi)
-        fail(v.path, expected);
-    return static_cast<int>(x);
-}
-
-std::string SceneReader::string(const Value& v) const {
-    if (!v.j.is_string())
-        fail(v.path, "expected a string, got " + describe(v.j));
-    return v.j.get<std::string>();
-}
-
-std::string SceneReader::name(const Value& v) const {
-    if (!v.j.is_string() || v.j.get_ref<const std::string&>().empty())
-        fail(v.path, "expected a non-empty name (a string), got " + describe(v.j));
-    return v.j.get<std::string>();
-}
-
-Vec3 SceneReader::vec3(const Value& v) const {
-    if (!v.j.is_array() || v.j.size() != 3)
-        fail(v.path, "expected an array of 3 numbers, got " + describe(v.j));
-    return {number(element(v, 0)), number(element(v, 1)), number(element(v, 2))};
-}
-
-Vec3 SceneReader::nonZeroVec3(const Value& v) const {
-    Vec3 r = vec3(v);
-    if (r == Vec3(0.0))
-        fail(v.path, "expected a non-zero vector, got " + describe(v.j));
-    return r;
-}
-
-Color SceneReader::color(const Value& v) const {
-    Color c = vec3(v);
-    for (std::size_t i = 0; i < 3; ++i) {
-        if (c[static_cast<int>(i)] < 0.0)
-            fail(v.path.index(i),
-                 "expected a non-negative colour component, got " + describe(v.j[i]));
-    }
-    return c;
-}
-
-void SceneReader::unique(std::map<std::string, std::string>* seen, const Value& v,
-                         const std::string& n, const char* what) const {
-    auto [it, inserted] = seen->emplace(n, v.path.str());
-    if (!inserted)
-        fail(v.path, std::string("duplicate ") + what + " name " + quote(n) + " (first used at " +
-                         it->second + ")");
-}
-
-void SceneReader::mustName(const Value& v, const std::string& n, bool defined, const char* what,
-                           const std::vector<std::string>& names) const {
-    if (defined)
-        return;
-    fail(v.path,
-         std::string("expected the name of ") + what + ", got " + quote(n) +
-             (names.empty() ? " (none are defined)" : " (defined: " + joinNames(names) + ")"));
-}
+namespace detail {
 
 SceneDescription SceneReader::read(const Json& root) {
     Value top{root, {}};
@@ -590,218 +298,6 @@ LightDesc SceneReader::light(const Value& v) const {
     return l;
 }
 
-TransformDesc SceneReader::transform(const Value& v) const {
-    requireObject(v, "a transform");
-    allowKeys(v, {"translate", "rotate_deg", "scale"}, "in a transform");
-    TransformDesc t;
-    if (auto e = optional(v, "translate"))
-        t.translate = vec3(*e);
-    if (auto e = optional(v, "rotate_deg"))
-        t.rotateDeg = vec3(*e);
-    if (auto e = optional(v, "scale")) {
-        if (e->j.is_number()) {
-            t.scale = Vec3(number(*e));
-            if (t.scale.x == 0.0)
-                fail(e->path, "expected a non-zero scale, got " + describe(e->j));
-        } else if (e->j.is_array()) {
-            t.scale = vec3(*e);
-            for (std::size_t i = 0; i < 3; ++i) {
-                if (t.scale[static_cast<int>(i)] == 0.0)
-                    fail(e->path.index(i), "expected a non-zero scale, got " + describe(e->j[i]));
-            }
-        } else {
-            fail(e->path, "expected a number or an array of 3 numbers, got " + describe(e->j));
-        }
-    }
-    return t;
-}
-
-ObjectDesc SceneReader::object(const Value& v, int depth, bool materialAbove, bool inCsg) {
-    requireObject(v, "an object");
-    if (depth > options_.maxObjectDepth)
-        fail(v.path, "objects nested deeper than " + std::to_string(options_.maxObjectDepth) +
-                         " levels of groups and CSG nodes");
-    Value typeV = required(v, "type");
-    static const std::vector<std::string> kTypes = {
-        "sphere", "box", "cylinder", "cone", "disk", "polygon", "union", "intersection", "group"};
-    if (!typeV.j.is_string() || std::find(kTypes.begin(), kTypes.end(),
-                                          typeV.j.get_ref<const std::string&>()) == kTypes.end())
-        fail(typeV.path,
-             "expected an object type (" + joinNames(kTypes) + "), got " + describe(typeV.j));
-    const std::string& type = typeV.j.get_ref<const std::string&>();
-    bool csg = type == "union" || type == "intersection";
-    bool group = type == "group";
-    bool solid = type != "disk" && type != "polygon" && !group;
-    if (inCsg && !solid)
-        fail(typeV.path, "a " + type +
-                             " cannot be a CSG operand: children of union and intersection must "
-                             "be solids (sphere, box, cylinder, cone, union or intersection)");
-
-    std::vector<std::string_view> keys = {"name", "type", "material", "transform"};
-    if (type == "sphere")
-        keys.insert(keys.end(), {"center", "radius"});
-    if (type == "box")
-        keys.insert(keys.end(), {"min", "max"});
-    if (type == "cylinder")
-        keys.insert(keys.end(), {"base", "top", "radius"});
-    if (type == "cone")
-        keys.insert(keys.end(), {"base", "top", "radius", "top_radius"});
-    if (type == "disk")
-        keys.insert(keys.end(), {"center", "normal", "radius"});
-    if (type == "polygon")
-        keys.push_back("vertices");
-    if (csg || group)
-        keys.push_back("children");
-    allowKeys(v, keys, "for a " + type);
-
-    ObjectDesc o;
-    if (auto n = optional(v, "name")) {
-        o.name = name(*n);
-        auto [it, inserted] = objectNames_.emplace(o.name, n->path.str());
-        if (!inserted)
-            fail(n->path,
-                 "duplicate object name " + quote(o.name) + " (first used at " + it->second + ")");
-    }
-    if (auto m = optional(v, "material")) {
-        o.material = name(*m);
-        mustName(*m, o.material, scene_.materials.count(o.material) > 0, "a material",
-                 keysOf(scene_.materials));
-    }
-    if (!csg && !group && o.material.empty() && !materialAbove)
-        fail(v.path.key("material"), "missing required key \"material\" (a " + type +
-                                         " needs one, on itself or on an enclosing group or "
-                                         "CSG node)");
-    if (auto t = optional(v, "transform"))
-        o.transform = transform(*t);
-
-    if (type == "sphere") {
-        SphereDesc s;
-        s.center = vec3(required(v, "center"));
-        s.radius = positive(required(v, "radius"));
-        o.shape = s;
-    } else if (type == "box") {
-        BoxDesc b;
-        b.min = vec3(required(v, "min"));
-        Value maxV = required(v, "max");
-        b.max = vec3(maxV);
-        for (int a = 0; a < 3; ++a) {
-            if (!(b.min[a] < b.max[a])) {
-                std::string axis(1, "xyz"[a]);
-                fail(maxV.path.index(static_cast<std::size_t>(a)),
-                     "expected max." + axis + " > min." + axis + ", got min." + axis + " = " +
-                         formatNumber(b.min[a]) + " and max." + axis + " = " +
-                         formatNumber(b.max[a]));
-            }
-        }
-        o.shape = b;
-    } else if (type == "cylinder" || type == "cone") {
-        Vec3 base = vec3(required(v, "base"));
-        Value topV = required(v, "top");
-        Vec3 top = vec3(topV);
-        if (base == top)
-            fail(topV.path, "expected top different from base, got the same point");
-        double radius = positive(required(v, "radius"));
-        if (type == "cylinder") {
-            o.shape = CylinderDesc{base, top, radius};
-        } else {
-            double topRadius = 0.0;
-            if (auto tr = optional(v, "top_radius"))
-                topRadius = nonNegative(*tr);
-            o.shape = ConeDesc{base, top, radius, topRadius};
-        }
-    } else if (type == "disk") {
-        DiskDesc d;
-        d.center = vec3(required(v, "center"));
-        d.normal = nonZeroVec3(required(v, "normal"));
-        d.radius = positive(required(v, "radius"));
-        o.shape = d;
-    } else if (type == "polygon") {
-        o.shape = polygon(v);
-    } else if (csg) {
-        o.shape = CsgDesc{type == "union" ? CsgOp::Union : CsgOp::Intersection};
-    } else {
-        o.shape = GroupDesc{};
-    }
-
-    if (csg || group) {
-        Value children = required(v, "children");
-        requireArray(children, "a list of child objects");
-        if (csg && children.j.size() < 2)
-            fail(children.path, "expected at least 2 children for " +
-                                    std::string(type == "union" ? "a union" : "an intersection") +
-                                    ", got " + std::to_string(children.j.size()));
-        bool material = materialAbove || !o.material.empty();
-        for (std::size_t i = 0; i < children.j.size(); ++i)
-            o.children.push_back(object(element(children, i), depth + 1, material, csg));
-    }
-    return o;
-}
-
-/// At least 3 distinct vertices, planar within 1e-6 of the polygon's size, a non-zero area
-/// and strictly convex: every corner turns the same way, none is straight, and the
-/// boundary goes around once.
-PolygonDesc SceneReader::polygon(const Value& obj) const {
-    Value vs = required(obj, "vertices");
-    requireArray(vs, "a list of vertices");
-    if (vs.j.size() < 3)
-        fail(vs.path, "expected at least 3 vertices, got " + std::to_string(vs.j.size()));
-    PolygonDesc p;
-    for (std::size_t i = 0; i < vs.j.size(); ++i) p.vertices.push_back(vec3(element(vs, i)));
-    const std::vector<Vec3>& v = p.vertices;
-    const std::size_t n = v.size();
-
-    Vec3 lo = v[0], hi = v[0], centroid(0.0);
-    for (const Vec3& q : v) {
-        lo = glm::min(lo, q);
-        hi = glm::max(hi, q);
-        centroid += q / static_cast<double>(n);
-    }
-    double size = glm::length(hi - lo);
-    if (!std::isfinite(size))
-        fail(vs.path, "expected vertex coordinates small enough to measure the polygon");
-    for (std::size_t i = 0; i < n; ++i) {
-        std::size_t j = (i + 1) % n;
-        if (glm::length(v[j] - v[i]) <= 1e-12 * size || size == 0.0)
-            fail(vs.path.index(j), "expected distinct consecutive vertices, got vertex " +
-                                       std::to_string(j) + " equal to vertex " + std::to_string(i));
-    }
-    Vec3 normal(0.0);  // Newell's method, about the centroid for precision
-    for (std::size_t i = 0; i < n; ++i)
-        normal += glm::cross(v[i] - centroid, v[(i + 1) % n] - centroid);
-    double twiceArea = glm::length(normal);
-    if (!(twiceArea > 1e-12 * size * size))
-        fail(vs.path,
-             "expected a polygon with non-zero area, got one whose vertices lie on a line");
-    normal /= twiceArea;
-    double worst = 0.0;
-    for (const Vec3& q : v) worst = std::max(worst, std::abs(glm::dot(q - centroid, normal)));
-    if (worst > 1e-6 * size)
-        fail(vs.path, "expected a planar polygon, got vertices up to " + formatNumber(worst) +
-                          " away from their mean plane (tolerance " + formatNumber(1e-6 * size) +
-                          ", 1e-6 of the polygon's size)");
-    double turning = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        Vec3 e1 = v[i] - v[(i + n - 1) % n];
-        Vec3 e2 = v[(i + 1) % n] - v[i];
-        double cr = glm::dot(glm::cross(e1, e2), normal);
-        double sine = cr / (glm::length(e1) * glm::length(e2));
-        if (std::abs(sine) <= 1e-9)
-            fail(vs.path.index(i), "expected a strictly convex polygon, got vertices " +
-                                       std::to_string((i + n - 1) % n) + ", " + std::to_string(i) +
-                                       ", " + std::to_string((i + 1) % n) + " on one line");
-        if (sine < 0.0)
-            fail(vs.path.index(i), "expected a convex polygon, got a reflex corner at vertex " +
-                                       std::to_string(i) + " (vertices must wind one way)");
-        turning += std::atan2(cr, glm::dot(e1, e2));
-    }
-    if (turning > 3.0 * std::numbers::pi)
-        fail(vs.path,
-             "expected a convex polygon, got a boundary that winds around " +
-                 std::to_string(static_cast<int>(std::lround(turning / (2.0 * std::numbers::pi)))) +
-                 " times (it crosses itself)");
-    return p;
-}
-
 AnnotationDesc SceneReader::annotation(const Value& v) const {
     requireObject(v, "an annotation");
     allowKeys(v, {"id", "text", "object", "position", "view", "author", "created"},
@@ -867,6 +363,16 @@ PathDesc SceneReader::path(const Value& v) const {
     return p;
 }
 
+}  // namespace detail
+
+namespace {
+
+using detail::Json;
+namespace fs = std::filesystem;
+
+/// Thrown by the parse callback when nesting exceeds LoadOptions::maxJsonDepth.
+struct DepthExceeded {};
+
 Json parseJson(std::string_view text, const fs::path& file, const LoadOptions& options) {
     if (text.size() > options.maxFileBytes)
         throw SceneError(file, "", 0, 0,
@@ -924,10 +430,10 @@ SceneDescription parseScene(std::string_view text, const fs::path& fileForErrors
         LineColumn lc = lineColumnAt(text, dup->keyOffset);
         const auto& last = dup->path.steps().back();
         throw SceneError(fileForErrorsAndPaths, dup->path.str(), lc.line, lc.column,
-                         "duplicate key " + quote(std::get<std::string>(last)) +
+                         "duplicate key " + detail::quote(std::get<std::string>(last)) +
                              " (each key may appear once in an object)");
     }
-    return SceneReader(text, fileForErrorsAndPaths, options).read(root);
+    return detail::SceneReader(text, fileForErrorsAndPaths, options).read(root);
 }
 
 SceneDescription loadScene(const fs::path& file, const LoadOptions& options) {

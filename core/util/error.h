@@ -40,10 +40,14 @@ public:
     static std::string format(const std::filesystem::path& file, const std::string& jsonPath,
                               int line, int column, const std::string& message) {
         std::string s = file.empty() ? std::string("<scene>") : file.string();
+        // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on ":" + to_string().
         if (line > 0) {
-            s += ":" + std::to_string(line);
-            if (column > 0)
-                s += ":" + std::to_string(column);
+            s += ':';
+            s += std::to_string(line);
+            if (column > 0) {
+                s += ':';
+                s += std::to_string(column);
+            }
         }
         s += ": ";
         if (!jsonPath.empty())
