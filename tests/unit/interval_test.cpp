@@ -7,6 +7,8 @@
 // 11 bits more than the double bounds), and it must lie inside the result interval.
 #include <gtest/gtest.h>
 
+#include "property_util.h"
+
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -24,31 +26,8 @@ namespace {
 using LD = long double;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// SplitMix64: a fast seeded generator (std::mt19937_64 took a third of the run time).
-class Rng {
-public:
-    using result_type = std::uint64_t;
-    explicit Rng(std::uint64_t seed) : state_(seed) {}
-    static constexpr result_type min() { return 0; }
-    static constexpr result_type max() { return ~result_type(0); }
-    result_type operator()() {
-        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
-    /// Uniform in [0, 1).
-    double unit() { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
-
-private:
-    std::uint64_t state_;
-};
-
-int propertyTrials() {
-    if (const char* s = std::getenv("IRT_PROPERTY_TRIALS"))
-        return std::max(1, std::atoi(s));
-    return 1'000'000;
-}
+using testing::propertyTrials;
+using testing::Rng;
 
 /// A double over many decades, or a special kind: exact halves, 0, values near 1.
 double randomValue(Rng& rng) {

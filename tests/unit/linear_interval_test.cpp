@@ -11,6 +11,8 @@
 // quadrilinear interpolation from the 16 corner samples.
 #include <gtest/gtest.h>
 
+#include "property_util.h"
+
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -32,31 +34,8 @@ using LI = LinearInterval;
 using Point = std::array<double, 4>;
 constexpr int kN = 4;
 
-/// SplitMix64: a fast seeded generator (std::mt19937_64 took a third of the run time).
-class Rng {
-public:
-    using result_type = std::uint64_t;
-    explicit Rng(std::uint64_t seed) : state_(seed) {}
-    static constexpr result_type min() { return 0; }
-    static constexpr result_type max() { return ~result_type(0); }
-    result_type operator()() {
-        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
-    /// Uniform in [0, 1).
-    double unit() { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
-
-private:
-    std::uint64_t state_;
-};
-
-int propertyTrials() {
-    if (const char* s = std::getenv("IRT_PROPERTY_TRIALS"))
-        return std::max(1, std::atoi(s));
-    return 1'000'000;
-}
+using testing::propertyTrials;
+using testing::Rng;
 
 double uniform(Rng& rng, double lo, double hi) {
     return lo + (hi - lo) * rng.unit();
