@@ -153,7 +153,8 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
 }
 
 std::unique_ptr<Interpolant> InterpRenderer::build(int object, ObjectTrees& trees, int fp,
-                                                   const Cell& cell, RayCounts& counts) {
+                                                   const Cell& cell, RayCounts& counts,
+                                                   int* asked) {
     // SPEC 4.1 first: the 16 ray trees must agree and every sample must hit o. Samples are
     // traced corner by corner and the first disagreement ends the build, so an invalid
     // cell does not pay for the rest of its corners (a child traces them if it needs them).
@@ -161,6 +162,7 @@ std::unique_ptr<Interpolant> InterpRenderer::build(int object, ObjectTrees& tree
     std::array<const Sample*, 16> s;
     for (int k = 0; k < 16; ++k) {
         s[k] = &sample(object, trees, fp, cell.latticeCorner(k), counts);
+        *asked = k + 1;
         in->radiance[k] = s[k]->radiance;
         in->reason = SlowReason::Silhouette;
         if (s[k]->tree->isMiss()) {
@@ -182,12 +184,14 @@ const Interpolant& InterpRenderer::interpolant(int object, ObjectTrees& trees, i
                                                RayCounts& counts) {
     if (const Interpolant* known = cell.payload())
         return *known;
-    std::unique_ptr<Interpolant> mine = build(object, trees, fp, cell, counts);
+    int asked = 0;
+    std::unique_ptr<Interpolant> mine = build(object, trees, fp, cell, counts, &asked);
     const Interpolant* ours = mine.get();
     const Interpolant* winner = cell.offerPayload(std::move(mine));
     // Two threads may build the same cell at once; only the installed one counts.
     if (winner == ours) {
         built_.fetch_add(1, std::memory_order_relaxed);
+        lookups_.fetch_add(std::uint64_t(asked), std::memory_order_relaxed);
         if (winner->valid)
             valid_.fetch_add(1, std::memory_order_relaxed);
     }

@@ -94,7 +94,7 @@ private:
     const Interpolant& interpolant(int object, ObjectTrees& trees, int fp, Cell& cell,
                                    RayCounts& counts);
     std::unique_ptr<Interpolant> build(int object, ObjectTrees& trees, int fp, const Cell& cell,
-                                       RayCounts& counts);
+                                       RayCounts& counts, int* asked);
     const Sample& sample(int object, ObjectTrees& trees, int fp, const LatticeKey& key,
                          RayCounts& counts);
     /// Whether every point of `hits` is shadowed from `light` by object `occluder`.

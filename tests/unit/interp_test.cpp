@@ -86,6 +86,13 @@ TEST(Interp, SameImageForAnyThreadCount) {
     EXPECT_EQ(fa.frame.image.pixels(), fb.frame.image.pixels());
     EXPECT_EQ(fa.paths, fb.paths);
     EXPECT_EQ(a.totals().interpolantsBuilt, b.totals().interpolantsBuilt);
+    // Unique rays (SPEC 6): neighbouring cells share corners, so fewer rays are traced than
+    // corners asked for, and each corner is traced once whatever the thread count.
+    const InterpTotals ta = a.totals(), tb = b.totals();
+    EXPECT_GT(ta.samplesTraced, 0u);
+    EXPECT_LT(ta.samplesTraced, ta.sampleLookups);
+    EXPECT_EQ(ta.samplesTraced, tb.samplesTraced);
+    EXPECT_EQ(ta.sampleLookups, tb.sampleLookups);
 }
 
 TEST(Interp, UnsafeModeSkipsOnlyTheNonlinearityTest) {
