@@ -5,10 +5,6 @@
 
 namespace irt {
 
-bool eyeOutsideFront(const FacePair& fp, const Vec3& eye) {
-    return fp.sign > 0 ? eye[fp.axis] <= fp.front : eye[fp.axis] >= fp.front;
-}
-
 bool eyeBeforeBack(const FacePair& fp, const Vec3& eye) {
     return fp.sign > 0 ? eye[fp.axis] < fp.back : eye[fp.axis] > fp.back;
 }

@@ -16,9 +16,6 @@
 
 namespace irt {
 
-/// Whether `eye` is on the outer side of the face pair's front face (or on it).
-bool eyeOutsideFront(const FacePair& fp, const Vec3& eye);
-
 /// Whether `eye` is before the back face, so that eye rays of this face pair can start there.
 bool eyeBeforeBack(const FacePair& fp, const Vec3& eye);
 
