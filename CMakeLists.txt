@@ -12,6 +12,7 @@ endif()
 
 option(IRT_WERROR "Treat warnings as errors" OFF)
 option(IRT_BUILD_TESTS "Build the test suite" ON)
+option(IRT_BUILD_STUDIO "Build irt-studio, the Qt 6 workstation" ON)
 option(IRT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(IRT_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address;undefined' or 'thread'")
 
@@ -32,7 +33,14 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
+if(IRT_BUILD_STUDIO)
+    find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Test)
+endif()
+
 add_subdirectory(core)
+if(IRT_BUILD_STUDIO)
+    add_subdirectory(ui)
+endif()
 add_subdirectory(app)
 add_subdirectory(bench)
 

@@ -10,6 +10,8 @@ packages=(
     libembree-dev libtbb-dev libglm-dev libopenimageio-dev openimageio-tools
     nlohmann-json3-dev libgtest-dev libcli11-dev
     clang-14 libclang-rt-14-dev
+    qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev
+    libgl-dev libegl-dev libgles-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
 )
 
 missing=()
