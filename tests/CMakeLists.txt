@@ -29,15 +29,19 @@ endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake OPTIONAL)
 
-# Studio tests: one GoogleTest binary over tests/ui/*.cpp; tests/ui/main.cpp makes the
-# QApplication (offscreen platform, so no display is needed).
-file(GLOB IRT_UI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui/*.cpp)
-if(IRT_BUILD_STUDIO AND TARGET irt_ui AND IRT_UI_TEST_SOURCES)
-    add_executable(irt_ui_tests ${IRT_UI_TEST_SOURCES})
-    set_target_properties(irt_ui_tests PROPERTIES AUTOMOC ON)
-    target_link_libraries(irt_ui_tests PRIVATE irt_ui irt_warnings GTest::gtest Qt6::Test)
-    target_compile_definitions(irt_ui_tests PRIVATE
-        IRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" IRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-    gtest_discover_tests(irt_ui_tests DISCOVERY_TIMEOUT 120
-        PROPERTIES TIMEOUT 600 LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+# Studio tests: QTest suites, one executable per tests/ui/*_test.cpp (each ends in
+# QTEST_MAIN), run headless on Qt's offscreen platform.
+file(GLOB IRT_UI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui/*_test.cpp)
+if(IRT_BUILD_STUDIO AND TARGET irt_ui)
+    foreach(src ${IRT_UI_TEST_SOURCES})
+        get_filename_component(name ${src} NAME_WE)
+        add_executable(${name} ${src})
+        set_target_properties(${name} PROPERTIES AUTOMOC ON)
+        target_link_libraries(${name} PRIVATE irt_ui irt_warnings Qt6::Test)
+        target_compile_definitions(${name} PRIVATE IRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+            IRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+        add_test(NAME ui.${name} COMMAND ${name})
+        set_tests_properties(ui.${name} PROPERTIES LABELS ui TIMEOUT 600
+            ENVIRONMENT "QT_QPA_PLATFORM=offscreen;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
+    endforeach()
 endif()
