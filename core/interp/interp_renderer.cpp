@@ -5,8 +5,6 @@
 
 #include "interp/cell_footprint.h"
 #include "interp/coverage.h"
-#include "interp/radiance_bound.h"
-#include "interp/shaft.h"
 #include "linetree/face_pair.h"
 #include "render/tiles.h"
 
@@ -68,20 +66,6 @@ SlowReason difference(const RayTree& a, const RayTree& b) {
     return SlowReason::Shadow;
 }
 
-/// Quadrilinear interpolation of the 16 corners at x.
-Color interpolate(const Interpolant& in, const RayCoords& lo, const RayCoords& hi,
-                  const RayCoords& x) {
-    double t[4];
-    for (int i = 0; i < 4; ++i) t[i] = std::clamp((x[i] - lo[i]) / (hi[i] - lo[i]), 0.0, 1.0);
-    Color c(0.0);
-    for (int k = 0; k < 16; ++k) {
-        double w = 1.0;
-        for (int i = 0; i < 4; ++i) w *= (k >> i) & 1 ? t[i] : 1.0 - t[i];
-        c += w * in.radiance[k];
-    }
-    return c;
-}
-
 }  // namespace
 
 /// The six linetrees of one object and their unique-ray caches.
@@ -91,7 +75,7 @@ struct InterpRenderer::ObjectTrees {
 };
 
 InterpRenderer::InterpRenderer(const Scene& scene, const InterpOptions& options)
-    : scene_(scene), options_(options), tracer_(scene), bvh_(scene) {
+    : scene_(scene), options_(options), tracer_(scene), bvh_(scene), bounder_(scene, bvh_) {
     const double sceneSize = std::max(1e-9, glm::length(scene.bounds().diagonal()));
     for (const SceneObject& o : scene.objects()) {
         auto t = std::make_unique<ObjectTrees>();
@@ -148,6 +132,7 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
         }
         s.p = hit.surface.p;
         s.uv = hit.surface.uv;
+        s.weight = record.diffuseWeight;
         return s;
     });
 }
@@ -198,129 +183,34 @@ const Interpolant& InterpRenderer::interpolant(int object, ObjectTrees& trees, i
     return *winner;
 }
 
-bool InterpRenderer::umbraHolds(const Bounds3& hits, const Light& light, int occluder) const {
-    // The points p whose segment to a point light meets a convex occluder C form a convex
-    // set ({Lp + λ(c − Lp) : c ∈ C, λ ≥ 1}); for a directional light, C swept along −L. So
-    // if the 8 corners of the box holding every hit point are in it, every hit point is.
-    // The box must keep a gap from C, so the base tracer's shadow ray (which starts a tiny
-    // offset from p) still meets C; and a point light must lie outside C.
-    const SceneObject& c = scene_.objects()[occluder];
-    if (c.isCsg())
-        return false;  // not convex
-    const Shape& shape = std::get<Shape>(c.geometry);
-    const Bounds3 cb = c.bounds();
-    const double gap =
-        1e3 * WhittedTracer::rayEpsilon(hits.hi) + 1e3 * WhittedTracer::rayEpsilon(hits.lo);
-    auto apart = [&](const Bounds3& a, const Bounds3& b) {
-        for (int i = 0; i < 3; ++i)
-            if (a.hi[i] + gap < b.lo[i] || b.hi[i] + gap < a.lo[i])
-                return true;
-        return false;
-    };
-    if (!apart(hits, cb))
-        return false;
-    const bool point = light.type == LightDesc::Type::Point;
-    if (point && !apart(Bounds3(light.position, light.position), cb))
-        return false;
-    for (int k = 0; k < 8; ++k) {
-        const Vec3 q = hits.corner(k);
-        SurfaceHit h;
-        const bool met = point ? shape.intersect({q, light.position - q}, 0.0, 1.0, &h)
-                               : shape.intersect({q, light.toLight}, 0.0, kInfinity, &h);
-        if (!met)
-            return false;
-    }
-    return true;
-}
-
 void InterpRenderer::validate(int object, int fp, const Cell& cell,
                               const std::array<const Sample*, 16>& s, Interpolant& out) const {
-    auto fail = [&](SlowReason r, const char* detail) {
-        out.valid = false;
-        out.reason = r;
-        out.detail = detail;
-    };
-    const RayTree* tree = s[0]->tree;  // all 16 agree (build checked)
-    if (tree->reflected || tree->refracted || tree->tir)
-        return fail(SlowReason::Unbounded, "reflection or refraction");
-    const SceneObject& o = scene_.objects()[object];
-    if (o.isCsg())
-        return fail(SlowReason::Unbounded, "CSG face");
-    const auto face = std::get<Shape>(o.geometry).faceGeometry(tree->face);
-    if (!face)
-        return fail(SlowReason::Unbounded, "curved side or non-round face");
-    const bool planar = face->kind != FaceGeometry::Kind::Sphere;
-
-    // The local shading the samples share.
-    const Material& m = scene_.materials()[o.materials[0]];
-    LocalShading shading;
-    shading.diffuse = m.diffuse;
-    shading.specular = m.specular;
-    shading.roughness = m.roughness;
-    shading.ambient = scene_.settings().ambient;
-    if (m.texture >= 0) {
-        // A checker is constant over the cell when all 16 (u,v) fall in one check: on a
-        // planar face (u,v) is affine in the hit point, and the hit points of the cell lie
-        // in the hull of the 16 corner hits (interp/coverage.h), so all (u,v) do too. Image
-        // textures are not bounded yet.
-        const Texture& tex = scene_.textures()[m.texture];
-        if (!planar || !tex.isChecker())
-            return fail(SlowReason::Unbounded, "image texture or curved textured face");
-        const auto check = tex.checkIndex(s[0]->uv);
-        for (int k = 1; k < 16; ++k)
-            if (tex.checkIndex(s[k]->uv) != check)
-                return fail(SlowReason::Silhouette, "texture edge");
-        shading.diffuse *= tex.lookup(s[0]->uv);
-    }
-
     const CellRays rays{trees_[object]->trees[fp]->facePair(), cell.centre(), cell.halfWidths()};
-    if (!proveCoverage(rays, *face))
-        return fail(SlowReason::Silhouette, "face coverage unproven");
-
-    // Lights. Lit at every sample: lit everywhere when no other object may enter the shadow
-    // shaft. Facing away at every sample: everywhere on a planar face (the sign of
-    // N·(Lp − p) is affine in p). Blocked at every sample: everywhere when provably in the
-    // umbra of that occluder (umbraHolds).
-    for (size_t l = 0; l < scene_.lights().size(); ++l) {
-        const LightStatus st = tree->lights[l];
-        if (st.kind() == LightStatus::Kind::Lit)
-            shading.litLights.push_back(scene_.lights()[l]);
-        if (st.kind() == LightStatus::Kind::FacingAway && !planar)
-            return fail(SlowReason::Shadow, "terminator on a sphere");
+    CellSamples cs;
+    for (int k = 0; k < 16; ++k) {
+        cs.uv[k] = s[k]->uv;
+        cs.occluders[k] = &s[k]->occluders;
     }
-    const CellBound bound = boundLocalRadiance(rays, *face, shading);
-    if (!bound.bounded)
-        return fail(SlowReason::Nonlinearity, bound.why);
-    const Bounds3& hitBox = bound.hitBounds;
-    const int excluded[] = {object};
-    for (size_t l = 0; l < scene_.lights().size(); ++l) {
-        const LightStatus st = tree->lights[l];
-        const Light& light = scene_.lights()[l];
-        if (st.kind() == LightStatus::Kind::Blocked) {
-            // Any one of the samples' occluders whose umbra holds the whole cell will do.
-            bool umbra = false;
-            for (int k = 0; k < 16 && !umbra; ++k) {
-                const int c = s[k]->occluders[l];
-                bool tried = false;
-                for (int j = 0; j < k && !tried; ++j) tried = s[j]->occluders[l] == c;
-                umbra = !tried && umbraHolds(hitBox, light, c);
-            }
-            if (!umbra)
-                return fail(SlowReason::Shadow, "umbra unproven");
-        } else if (st.kind() == LightStatus::Kind::Lit) {
-            const Shaft shaft = light.type == LightDesc::Type::Point
-                                    ? Shaft::towardsPoint(hitBox, light.position)
-                                    : Shaft::alongDirection(hitBox, light.toLight, scene_.bounds());
-            if (bvh_.firstBlocker(shaft, excluded) >= 0)
-                return fail(SlowReason::Shadow, "occluder in a shadow shaft");
-        }
+    const TreeBound b =
+        bounder_.bound(rays, object, *s[0]->tree, cs, options_.epsilon * (1.0 - kRoundingReserve),
+                       options_.unsafeSkipNonlinearity);
+    out.bound = b.error;
+    out.axisError = b.axisError;
+    out.valid = b.valid;
+    out.reason = b.reason;
+    out.detail = b.detail;
+    if (!b.valid || !b.texture)
+        return;
+    // The texture is looked up after interpolation: keep (u,v), W and the rest apart.
+    auto t = std::make_unique<TexturedSamples>();
+    t->texture = b.texture;
+    t->tint = b.textureTint;
+    for (int k = 0; k < 16; ++k) {
+        t->uv[k] = s[k]->uv;
+        t->weight[k] = s[k]->weight;
+        t->rest[k] = s[k]->radiance - b.texture->lookup(s[k]->uv) * b.textureTint * s[k]->weight;
     }
-    out.bound = std::max({bound.error[0], bound.error[1], bound.error[2]});
-    out.axisError = bound.axisError;
-    if (!options_.unsafeSkipNonlinearity &&
-        !withinTolerance(bound, options_.epsilon * (1.0 - kRoundingReserve)))
-        return fail(SlowReason::Nonlinearity, "bound exceeds epsilon");
-    out.valid = true;
+    out.textured = std::move(t);
 }
 
 Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& counts,
@@ -369,7 +259,7 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
         if (in->valid) {
             info.path = PixelPath::Interpolate;
             info.bound = float(in->bound);
-            return interpolate(*in, cell->corner(0), cell->corner(15), x);
+            return in->at(cell->corner(0), cell->corner(15), x);
         }
         // Subdivide: the four-way split along the axes that carry the error when the bound
         // failed (SPEC 6), all four axes otherwise; but only into a child that the cost

@@ -26,6 +26,7 @@
 #include "interp/interpolant.h"
 #include "interp/object_bvh.h"
 #include "interp/ray_tree.h"
+#include "interp/tree_bound.h"
 #include "linetree/lattice_cache.h"
 #include "linetree/linetree.h"
 #include "render/renderer.h"
@@ -97,8 +98,6 @@ private:
                                        RayCounts& counts, int* asked);
     const Sample& sample(int object, ObjectTrees& trees, int fp, const LatticeKey& key,
                          RayCounts& counts);
-    /// Whether every point of `hits` is shadowed from `light` by object `occluder`.
-    bool umbraHolds(const Bounds3& hits, const Light& light, int occluder) const;
     void validate(int object, int fp, const Cell& cell, const std::array<const Sample*, 16>& s,
                   Interpolant& out) const;
 
@@ -106,6 +105,7 @@ private:
     InterpOptions options_;
     WhittedTracer tracer_;
     ObjectBvh bvh_;
+    TreeBounder bounder_;  ///< SPEC 4 over bvh_; immutable, shared by every thread
     RayTreeTable rayTrees_;
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
     std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};

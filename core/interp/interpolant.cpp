@@ -1,7 +1,34 @@
 // SPDX-License-Identifier: MIT
 #include "interp/interpolant.h"
 
+#include <algorithm>
+
+#include "render/texture.h"
+
 namespace irt {
+
+Color Interpolant::at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x) const {
+    double t[4];
+    for (int i = 0; i < 4; ++i) t[i] = std::clamp((x[i] - lo[i]) / (hi[i] - lo[i]), 0.0, 1.0);
+    std::array<double, 16> w;
+    for (int k = 0; k < 16; ++k) {
+        w[k] = 1.0;
+        for (int i = 0; i < 4; ++i) w[k] *= (k >> i) & 1 ? t[i] : 1.0 - t[i];
+    }
+    if (!textured) {
+        Color c(0.0);
+        for (int k = 0; k < 16; ++k) c += w[k] * radiance[k];
+        return c;
+    }
+    Color weight(0.0), rest(0.0);
+    Vec2 uv(0.0);
+    for (int k = 0; k < 16; ++k) {
+        weight += w[k] * textured->weight[k];
+        rest += w[k] * textured->rest[k];
+        uv += w[k] * textured->uv[k];
+    }
+    return textured->texture->lookup(uv) * textured->tint * weight + rest;
+}
 
 const char* pixelPathName(PixelPath p) {
     switch (p) {

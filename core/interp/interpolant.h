@@ -7,13 +7,17 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "geometry/ray.h"
 #include "interp/ray_tree.h"
+#include "linetree/face_pair.h"
 #include "scene/description.h"
 
 namespace irt {
+
+class Texture;
 
 /// How a pixel got its radiance.
 enum class PixelPath : std::uint8_t {
@@ -47,19 +51,34 @@ struct Sample {
     const RayTree* tree = nullptr;  ///< interned; background() when the line misses o
     Vec3 p{0.0};                    ///< hit point on o
     Vec2 uv{0.0};                   ///< texture coordinates at p
+    Color weight{0.0};              ///< the local diffuse weight W at p (ShadeRecord)
     /// Per scene light, the object a blocked shadow ray found (−1 when not blocked); empty
     /// when no light is blocked. The ray tree records only that the light is blocked.
     std::vector<int> occluders;
+};
+
+/// A textured root face (SPEC 4.2, textures): the samples' (u,v), diffuse weight W and the
+/// rest S of their radiance, each interpolated on its own; the lookup comes after.
+struct TexturedSamples {
+    const Texture* texture = nullptr;
+    Color tint{0.0};  ///< ρ_d of the material, which the texture multiplies
+    std::array<Vec2, 16> uv{};
+    std::array<Color, 16> weight{};
+    std::array<Color, 16> rest{};
 };
 
 /// The interpolant of one linetree cell: its 16 samples' radiance when valid, else why not.
 struct Interpolant {
     bool valid = false;
     SlowReason reason = SlowReason::None;
-    const char* detail = nullptr;       ///< finer reason from the bound, for statistics
-    std::array<Color, 16> radiance{};   ///< corner k: bit i set = upper end of axis i
-    double bound = 0.0;                 ///< largest per-channel error bound e (valid cells)
-    std::array<double, 4> axisError{};  ///< per-axis error, for the four-way split
+    const char* detail = nullptr;               ///< finer reason from the bound, for statistics
+    std::array<Color, 16> radiance{};           ///< corner k: bit i set = upper end of axis i
+    double bound = 0.0;                         ///< largest per-channel error bound e (valid cells)
+    std::array<double, 4> axisError{};          ///< per-axis error, for the four-way split
+    std::unique_ptr<TexturedSamples> textured;  ///< set when the texture is looked up after
+
+    /// The interpolated radiance at x, in the cell lo..hi (quadrilinear in x's position).
+    Color at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x) const;
 };
 
 }  // namespace irt

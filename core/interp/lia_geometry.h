@@ -134,6 +134,7 @@ struct SurfacePoint {
     /// Planar faces: whether the face's stored normal faces the rays (n = normal) or not
     /// (n = −normal). Spheres: whether the rays enter (outside) or leave (inside).
     bool frontSide = true;
+    typename A::T t;  ///< the ray parameter of the hit (the distance for unit directions)
 };
 
 /// The hit of every ray of the bundle on the surface of `face` (its plane, or its sphere:
@@ -175,7 +176,7 @@ std::optional<SurfacePoint<A>> intersectFace(const A& ar, const Bundle<A>& b,
         }
         const V3<T> rel = add(w, scale(b.dir, *t));
         SurfacePoint<A> out{add(constantVec(ar, face.center), rel),
-                            scale(rel, inside ? -reciprocal(r) : reciprocal(r)), !inside};
+                            scale(rel, inside ? -reciprocal(r) : reciprocal(r)), !inside, *t};
         return out;
     }
     const bool polygon = face.kind == FaceGeometry::Kind::ConvexPolygon;
@@ -195,7 +196,8 @@ std::optional<SurfacePoint<A>> intersectFace(const A& ar, const Bundle<A>& b,
          dot(nv, b.origin)) *
         A::inverse(nI);
     const bool front = nIRange.isBelow(0.0);
-    SurfacePoint<A> out{add(b.origin, scale(b.dir, t)), constantVec(ar, front ? nf : -nf), front};
+    SurfacePoint<A> out{add(b.origin, scale(b.dir, t)), constantVec(ar, front ? nf : -nf), front,
+                        t};
     return out;
 }
 

@@ -28,12 +28,13 @@ public:
     /// Checker: the (column, row) of the check holding (u,v); lookup() is constant on each.
     std::array<long, 2> checkIndex(const Vec2& uv) const;
 
+    /// Image: texel (x, y), wrapped like lookup() wraps (row 0 at the top).
+    Color texel(int x, int y) const;
+
     int width() const { return width_; }
     int height() const { return height_; }
 
 private:
-    Color texel(int x, int y) const;
-
     TextureDesc::Kind kind_ = TextureDesc::Kind::Checker;
     int width_ = 0, height_ = 0;
     std::vector<Color> pixels_;  ///< row-major, row 0 at the top

@@ -36,6 +36,7 @@ Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, Ra
     if (m.texture >= 0)
         diffuse *= scene_.textures()[m.texture].lookup(hit.surface.uv);
     Color c = scene_.settings().ambient * diffuse;
+    Color weight = scene_.settings().ambient;
     const Vec3& p = hit.surface.p;
     const double eps = rayEpsilon(p);
     const bool specular = !isBlack(m.specular);
@@ -73,7 +74,10 @@ Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, Ra
         if (light.inverseSquare)
             lc /= distance * distance;
         c += lc * term;
+        weight += lc * nl;
     }
+    if (record)
+        record->diffuseWeight = weight;
     return c;
 }
 

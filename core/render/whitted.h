@@ -39,7 +39,10 @@ struct ShadeRecord {
     };
     int object = -1;  ///< −1: the ray hit nothing (background)
     int face = -1;
-    Vec3 p{0.0};                      ///< the hit point
+    Vec3 p{0.0};  ///< the hit point
+    /// The local shading's diffuse weight W: local = ρ_d ⊙ W + specular, with W = ambient +
+    /// Σ unshadowed light colour·N·L·falloff (ρ_d includes any texture).
+    Color diffuseWeight{0.0};
     std::vector<LightRecord> lights;  ///< one per scene light, in order
     bool tir = false;
     std::unique_ptr<ShadeRecord> reflected;

@@ -1,0 +1,628 @@
+// SPDX-License-Identifier: MIT
+#include "interp/tree_bound.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "interp/lia_geometry.h"
+#include "interp/shaft.h"
+#include "render/whitted.h"
+
+namespace irt {
+namespace {
+
+using namespace lia;
+using A = LinearArith;
+using T = LinearInterval;
+using Rgb = std::array<std::optional<T>, 3>;
+
+constexpr double kTau = 1.0 / 255.0;
+
+bool isBlack(const Color& c) {
+    return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0;
+}
+
+/// A relative pad for boxes of points computed in double: far above the few ulps of
+/// rounding in fromCoords and the plane intersection.
+constexpr double kHitPad = 1e-9;
+
+Bounds3 padded(const Bounds3& b) {
+    double size = 0.0;
+    for (int k = 0; k < 3; ++k) size = std::max({size, std::abs(b.lo[k]), std::abs(b.hi[k])});
+    const Vec3 pad(kHitPad * std::max(size, 1e-300));
+    return {b.lo - pad, b.hi + pad};
+}
+
+/// The box of the 16 exact corner hits on a planar face, padded for rounding. Every hit of
+/// the cell lies in their convex hull (coverage.cpp) when n·I keeps one strict sign.
+Bounds3 planarCornerBox(const CellRays& cell, const FaceGeometry& face) {
+    const Vec3& n = face.normal;
+    const Vec3& p0 =
+        face.kind == FaceGeometry::Kind::ConvexPolygon ? face.vertices[0] : face.center;
+    Bounds3 box;
+    for (int i = 0; i < 16; ++i) {
+        const Ray line = fromCoords(cell.fp, cellCorner(cell, i));
+        const double t = glm::dot(n, p0 - line.origin) / glm::dot(n, line.dir);
+        box.extend(line.at(t));
+        box.extend(line.origin);  // the pad scales with the inputs' magnitude too
+    }
+    Bounds3 hits;
+    for (int i = 0; i < 16; ++i) {
+        const Ray line = fromCoords(cell.fp, cellCorner(cell, i));
+        hits.extend(line.at(glm::dot(n, p0 - line.origin) / glm::dot(n, line.dir)));
+    }
+    const Bounds3 big = padded(box);
+    const Vec3 pad = (big.hi - box.hi);
+    return {hits.lo - pad, hits.hi + pad};
+}
+
+/// A box known to hold every point of the face.
+Bounds3 faceBox(const FaceGeometry& face) {
+    Bounds3 b;
+    switch (face.kind) {
+        case FaceGeometry::Kind::ConvexPolygon:
+            for (const Vec3& v : face.vertices) b.extend(v);
+            break;
+        case FaceGeometry::Kind::Disk:
+        case FaceGeometry::Kind::Sphere:
+            b = {face.center - Vec3(face.radius), face.center + Vec3(face.radius)};
+            break;
+    }
+    return padded(b);
+}
+
+Bounds3 intersectBoxes(const Bounds3& a, const Bounds3& b) {
+    Bounds3 r;
+    for (int k = 0; k < 3; ++k) {
+        r.lo[k] = std::max(a.lo[k], b.lo[k]);
+        r.hi[k] = std::min(a.hi[k], b.hi[k]);
+    }
+    return r.isEmpty() ? a : r;  // both hold every hit; only rounding could empty it
+}
+
+/// u(p) = u0 + g·(p − c) on a planar face: (u,v) of Shape::finishHit, which is affine in the
+/// local point and so in the world point.
+struct UvMap {
+    Vec3 c{0.0};
+    Vec2 uv0{0.0};
+    Vec3 gu{0.0}, gv{0.0};
+};
+
+/// Fits the (u,v) map of a planar face from the shape's own (u,v) at three interior points.
+std::optional<UvMap> planarUvMap(const Shape& shape, int faceIndex, const FaceGeometry& face) {
+    Vec3 c(0.0);
+    Vec3 e1, e2;
+    if (face.kind == FaceGeometry::Kind::ConvexPolygon) {
+        for (const Vec3& v : face.vertices) c += v;
+        c /= double(face.vertices.size());
+        e1 = 0.5 * (face.vertices[0] - c);
+        e2 = 0.5 * (face.vertices[1] - c);
+    } else if (face.kind == FaceGeometry::Kind::Disk) {
+        c = face.center;
+        const Vec3 n = face.normal;
+        const Vec3 t = std::abs(n.x) < 0.6 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+        e1 = 0.5 * face.radius * glm::normalize(glm::cross(n, t));
+        e2 = 0.5 * face.radius * glm::normalize(glm::cross(n, e1));
+    } else {
+        return std::nullopt;
+    }
+    const double size = std::max(glm::length(e1), glm::length(e2));
+    auto uvAt = [&](const Vec3& q, Vec2* uv) {
+        const Ray ray{q + face.normal * size, -face.normal};
+        SurfaceHit h;
+        if (!shape.intersect(ray, 0.0, 4.0 * size, &h) || h.face != faceIndex)
+            return false;
+        shape.finishHit(ray, &h);
+        *uv = h.uv;
+        return true;
+    };
+    Vec2 uc, u1, u2;
+    if (!uvAt(c, &uc) || !uvAt(c + e1, &u1) || !uvAt(c + e2, &u2))
+        return std::nullopt;
+    const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
+    const double det = g11 * g22 - g12 * g12;
+    if (!(det > 1e-6 * g11 * g22))
+        return std::nullopt;
+    // Dual basis: d1·e1 = 1, d1·e2 = 0, d2·e1 = 0, d2·e2 = 1, both in the plane.
+    const Vec3 d1 = (g22 * e1 - g12 * e2) / det;
+    const Vec3 d2 = (g11 * e2 - g12 * e1) / det;
+    UvMap m;
+    m.c = c;
+    m.uv0 = uc;
+    m.gu = (u1.x - uc.x) * d1 + (u2.x - uc.x) * d2;
+    m.gv = (u1.y - uc.y) * d1 + (u2.y - uc.y) * d2;
+    return m;
+}
+
+struct Failure {
+    SlowReason reason = SlowReason::None;
+    const char* detail = nullptr;
+};
+
+}  // namespace
+
+struct TreeBounder::Context {
+    const TreeBounder& self;
+    const CellRays& cell;
+    const CellSamples& samples;
+    A ar;
+    Failure failure;
+    /// The root's image texture: its diffuse weight W, kept apart from the rest.
+    const Texture* texture = nullptr;
+    Color tint{0.0};
+    std::optional<std::array<T, 3>> rootWeight;
+    std::optional<SurfacePoint<A>> rootHit;
+    std::optional<UvMap> uvMap;
+
+    bool fail(SlowReason r, const char* detail) {
+        if (failure.reason == SlowReason::None)
+            failure = {r, detail};
+        return false;
+    }
+
+    /// The radiance of the bundle b along ray tree t, or nullopt (failure set).
+    /// parent: the object the bundle leaves (−1 at the root); insideOf: the solid its
+    /// origin is inside (−1: in the open); originBox: where its origins lie.
+    std::optional<std::array<T, 3>> node(const Bundle<A>& b, const RayTree& t, int parent,
+                                         int insideOf, const Bounds3& originBox);
+    /// Inside a convex solid: whether its own boundary blocks `light` at every hit.
+    bool selfShadowed(int object, const FaceGeometry& face, const SurfacePoint<A>& hit,
+                      const Bounds3& hitBox, const Light& light) const;
+    /// Whether every light's status in t holds for every hit of the node.
+    bool lightsHold(const RayTree& t, int object, const FaceGeometry& face, bool root,
+                    bool fromInside, bool planarRoot, const SurfacePoint<A>& hit,
+                    const Bounds3& hitBox, std::vector<const Light*>* lit);
+};
+
+bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGeometry& face,
+                                      bool root, bool fromInside, bool planarRoot,
+                                      const SurfacePoint<A>& hit, const Bounds3& hitBox,
+                                      std::vector<const Light*>* lit) {
+    const Scene& scene = self.scene_;
+    // A shadow ray leaving a convex object from outside, with N·L > 0 (the shading proves
+    // it for every lit light), cannot meet the object again; from inside it can.
+    const int own[] = {object};
+    const std::span<const int> excluded =
+        fromInside ? std::span<const int>() : std::span<const int>(own);
+    for (size_t l = 0; l < scene.lights().size(); ++l) {
+        const Light& light = scene.lights()[l];
+        const bool point = light.type == LightDesc::Type::Point;
+        const LightStatus st = t.lights[l];
+        auto shadowShaft = [&] {
+            return point ? Shaft::towardsPoint(hitBox, light.position)
+                         : Shaft::alongDirection(hitBox, light.toLight, scene.bounds());
+        };
+        switch (st.kind()) {
+            case LightStatus::Kind::Lit:
+                if (self.bvh_.firstBlocker(shadowShaft(), excluded) >= 0)
+                    return fail(SlowReason::Shadow, "occluder in a shadow shaft");
+                lit->push_back(&light);
+                break;
+            case LightStatus::Kind::FacingAway: {
+                // On a planar root face the sign of N·(Lp − p) is affine in p and p lies in
+                // the hull of the 16 corner hits, where it is ≤ 0. Elsewhere: prove N·L < 0.
+                if (planarRoot)
+                    break;
+                const T nl = point ? dot(hit.n, sub(constantVec(ar, light.position), hit.p))
+                                   : dot(hit.n, constantVec(ar, light.toLight));
+                if (!A::isBounded(nl) || !A::range(nl).isBelow(0.0))
+                    return fail(SlowReason::Shadow, "terminator");
+                break;
+            }
+            case LightStatus::Kind::Blocked: {
+                // Any one occluder whose umbra holds every hit will do: at the root, the
+                // samples' own occluders; deeper, the objects the shadow shaft may meet.
+                bool umbra = false;
+                if (fromInside) {
+                    umbra = selfShadowed(object, face, hit, hitBox, light);
+                } else if (root) {
+                    for (int k = 0; k < 16 && !umbra; ++k) {
+                        const std::vector<int>& occ = *samples.occluders[k];
+                        const int c = l < occ.size() ? occ[l] : -1;
+                        bool tried = c < 0;
+                        for (int j = 0; j < k && !tried; ++j) {
+                            const std::vector<int>& o2 = *samples.occluders[j];
+                            tried = l < o2.size() && o2[l] == c;
+                        }
+                        umbra = !tried && self.umbraHolds(hitBox, light, c);
+                    }
+                } else {
+                    int tries = 0;
+                    self.bvh_.forEachCandidate(shadowShaft(), [&](int c) {
+                        umbra = c != object && self.umbraHolds(hitBox, light, c);
+                        return !umbra && ++tries < 8;
+                    });
+                }
+                if (!umbra)
+                    return fail(SlowReason::Shadow, "umbra unproven");
+                break;
+            }
+        }
+    }
+    return true;
+}
+
+bool TreeBounder::Context::selfShadowed(int object, const FaceGeometry& face,
+                                        const SurfacePoint<A>& hit, const Bounds3& hitBox,
+                                        const Light& light) const {
+    // A shadow ray from a point of the solid's boundary heading inwards (N·L > 0, N the
+    // inward normal here) must leave the solid again before it reaches a light outside it:
+    // the base tracer then finds the solid itself as the occluder, provided the way out is
+    // longer than its offset (and so is the rest of the way to the light).
+    const bool point = light.type == LightDesc::Type::Point;
+    const double eps =
+        10.0 * std::max(WhittedTracer::rayEpsilon(hitBox.lo), WhittedTracer::rayEpsilon(hitBox.hi));
+    const T nl = point ? dot(hit.n, normalized<A>(sub(constantVec(ar, light.position), hit.p)))
+                       : dot(hit.n, constantVec(ar, light.toLight));
+    if (!A::isBounded(nl))
+        return false;
+    if (face.kind == FaceGeometry::Kind::Sphere) {
+        // The way out is the chord 2r·N·L.
+        const bool outside = !point || glm::length(light.position - face.center) >
+                                           face.radius + eps + 1e-9 * glm::length(light.position);
+        return outside && A::range(nl).isAbove(eps / face.radius);
+    }
+    // A convex polyhedron (a box): the way out to the plane of face g, along a unit L, is at
+    // least the distance of the point from that plane; so it is at least the smallest
+    // distance of the hit box's corners from the planes of the other faces. The light is
+    // outside when it lies beyond one of the planes.
+    if (!A::range(nl).isAbove(0.0))
+        return false;
+    const Shape& shape = std::get<Shape>(self.scene_.objects()[object].geometry);
+    bool lightOutside = !point;
+    for (int g = 0; g < shape.faceCount(); ++g) {
+        const auto other = shape.faceGeometry(g);
+        if (!other || other->kind != FaceGeometry::Kind::ConvexPolygon || !other->solidFace)
+            return false;  // not a polyhedron
+        const double h = glm::dot(other->normal, other->vertices[0]);
+        if (point && glm::dot(other->normal, light.position) - h > eps)
+            lightOutside = true;
+        if (glm::dot(other->normal, face.normal) > 1.0 - 1e-12)
+            continue;  // the face the hits lie on
+        for (int k = 0; k < 8; ++k)
+            if (!(h - glm::dot(other->normal, hitBox.corner(k)) > eps))
+                return false;
+    }
+    return lightOutside;
+}
+
+std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, const RayTree& t,
+                                                           int parent, int insideOf,
+                                                           const Bounds3& originBox) {
+    const Scene& scene = self.scene_;
+    const bool root = parent < 0;
+    if (t.isMiss()) {
+        // Every ray of the bundle leaves the scene: nothing in the region it sweeps, which
+        // lies in the hull of the origins and the origins moved past the scene's bounds.
+        if (root)
+            return fail(SlowReason::Silhouette, "sample misses the object"), std::nullopt;
+        const Bounds3 dirs = rangeBox<A>(b.dir);
+        const double reach =
+            2.0 * glm::length(scene.bounds().diagonal()) + glm::length(originBox.diagonal()) + 1.0;
+        Bounds3 far;
+        far.extend(originBox.lo + reach * dirs.lo);
+        far.extend(originBox.lo + reach * dirs.hi);
+        far.extend(originBox.hi + reach * dirs.lo);
+        far.extend(originBox.hi + reach * dirs.hi);
+        // Each far point p + reach·d lies in originBox + reach·dirs, the box spanned by the
+        // four extreme combinations above (a Minkowski sum of boxes is a box); reach takes
+        // it past the scene's bounds for every unit d.
+        const Bounds3 farBox = {far.lo - Vec3(reach * 1e-9), far.hi + Vec3(reach * 1e-9)};
+        const int own[] = {parent};
+        if (!isBounded<A>(b.dir) ||
+            self.bvh_.firstBlocker(Shaft::between(originBox, farBox), own) >= 0)
+            return fail(SlowReason::Shadow, "object in a reflected or refracted bundle"),
+                   std::nullopt;
+        const Color bg = scene.settings().background;
+        return std::array<T, 3>{ar.constant(Interval(bg.x)), ar.constant(Interval(bg.y)),
+                                ar.constant(Interval(bg.z))};
+    }
+
+    const int object = t.object;
+    const SceneObject& obj = scene.objects()[object];
+    if (obj.isCsg())
+        return fail(SlowReason::Unbounded, "CSG face"), std::nullopt;
+    const Shape& shape = std::get<Shape>(obj.geometry);
+    const auto face = shape.faceGeometry(t.face);
+    if (!face)
+        return fail(SlowReason::Unbounded, "curved side or non-round face"), std::nullopt;
+    const bool planar = face->kind != FaceGeometry::Kind::Sphere;
+    const bool solid = shape.isSolid();
+    if (!root) {
+        if (insideOf >= 0 && insideOf != object)
+            return fail(SlowReason::Unbounded, "object inside a refracting solid"), std::nullopt;
+        if (insideOf < 0 && object == parent)
+            return fail(SlowReason::Silhouette, "bundle meets its own object"), std::nullopt;
+    }
+    const bool inside = insideOf == object;
+
+    const char* why = nullptr;
+    const auto hit = intersectFace(ar, b, *face, inside, &why);
+    if (!hit)
+        return fail(root ? SlowReason::Nonlinearity : SlowReason::Silhouette, why), std::nullopt;
+    Bounds3 hitBox;
+    if (root) {
+        if (!proveCoverage(cell, *face))
+            return fail(SlowReason::Silhouette, "face coverage unproven"), std::nullopt;
+        hitBox = intersectBoxes(planar ? planarCornerBox(cell, *face) : faceBox(*face),
+                                padded(rangeBox<A>(hit->p)));
+    } else {
+        // The bundle's first hit: on the face, on the side it comes from (a convex solid is
+        // entered through a face whose normal opposes the rays and left through one along
+        // them; a line meets it in one interval, so that point is the first), beyond the
+        // base tracer's self-intersection offset, and nothing else in between.
+        if (!provePointOnFace(ar, hit->p, *face))
+            return fail(SlowReason::Silhouette, "bundle leaves the face"), std::nullopt;
+        if (planar && (solid ? hit->frontSide == inside : inside))
+            return fail(SlowReason::Silhouette, "bundle meets the face from behind"), std::nullopt;
+        const double offset = 4.0 * std::max(WhittedTracer::rayEpsilon(originBox.lo),
+                                             WhittedTracer::rayEpsilon(originBox.hi));
+        if (!A::isBounded(hit->t) || !A::range(hit->t).isAbove(offset))
+            return fail(SlowReason::Silhouette, "bundle hit too close"), std::nullopt;
+        hitBox = intersectBoxes(faceBox(*face), padded(rangeBox<A>(hit->p)));
+        const int ends[] = {parent, object};
+        if (self.bvh_.firstBlocker(Shaft::between(originBox, hitBox), ends) >= 0)
+            return fail(SlowReason::Shadow, "object in a reflected or refracted bundle"),
+                   std::nullopt;
+    }
+
+    const Material& m = scene.materials()[obj.materials[0]];
+    LocalMaterial lm{m.diffuse, m.specular, m.roughness, scene.settings().ambient};
+    bool imageTexture = false;
+    if (m.texture >= 0) {
+        const Texture& tex = scene.textures()[m.texture];
+        if (!root)
+            return fail(SlowReason::Unbounded, "texture seen in a reflection or refraction"),
+                   std::nullopt;
+        if (!planar)
+            return fail(SlowReason::Unbounded, "texture on a curved face"), std::nullopt;
+        if (tex.isChecker()) {
+            // Constant over the cell when all 16 (u,v) fall in one check: (u,v) is affine in
+            // the hit point and the hits lie in the hull of the 16 corner hits.
+            const auto check = tex.checkIndex(samples.uv[0]);
+            for (int k = 1; k < 16; ++k)
+                if (tex.checkIndex(samples.uv[k]) != check)
+                    return fail(SlowReason::Silhouette, "texture edge"), std::nullopt;
+            lm.diffuse *= tex.lookup(samples.uv[0]);
+        } else {
+            uvMap = planarUvMap(shape, t.face, *face);
+            if (!uvMap)
+                return fail(SlowReason::Unbounded, "texture mapping"), std::nullopt;
+            imageTexture = true;
+            texture = &tex;
+            tint = m.diffuse;
+        }
+    }
+
+    std::vector<const Light*> lit;
+    if (!lightsHold(t, object, *face, root, inside, root && planar, *hit, hitBox, &lit))
+        return std::nullopt;
+    const V3<T> I = root ? normalized<A>(b.dir) : b.dir;
+    const auto local = localShading(ar, hit->p, hit->n, I, lm, lit, &why);
+    if (!local)
+        return fail(SlowReason::Nonlinearity, why), std::nullopt;
+
+    std::array<T, 3> total{*local->specular[0], *local->specular[1], *local->specular[2]};
+    if (imageTexture)
+        rootWeight = std::array<T, 3>{*local->weight[0], *local->weight[1], *local->weight[2]};
+    else
+        for (int ch = 0; ch < 3; ++ch)
+            total[ch] = total[ch] + *local->weight[ch] * Interval(lm.diffuse[ch]);
+
+    Color kr = m.reflect;
+    const Color kt = m.transmit;
+    auto addChild = [&](const Color& k, const std::array<T, 3>& c) {
+        for (int ch = 0; ch < 3; ++ch) total[ch] = total[ch] + c[ch] * Interval(k[ch]);
+    };
+    if (!isBlack(kt) && (t.tir || t.refracted)) {
+        const double eta = !solid ? 1.0 : (inside ? m.ior : 1.0 / m.ior);
+        Interval kRange;
+        std::optional<V3<T>> dir;
+        if (eta == 1.0) {
+            dir = I;  // refractDir with η = 1 returns I itself
+            kRange = Interval(1.0);
+        } else {
+            dir = refracted(ar, I, hit->n, eta, &kRange);
+        }
+        if (t.tir) {
+            // Total internal reflection at every ray: k < 0 over the cell.
+            if (!kRange.isBelow(0.0))
+                return fail(SlowReason::Tir, "critical angle inside the cell"), std::nullopt;
+            kr += kt;
+        } else {
+            if (!dir)
+                return fail(SlowReason::Tir, "critical angle inside the cell"), std::nullopt;
+            const int childInside = solid ? (inside ? -1 : object) : -1;
+            const auto child = node({hit->p, *dir}, *t.refracted, object, childInside, hitBox);
+            if (!child)
+                return std::nullopt;
+            addChild(kt, *child);
+        }
+    }
+    if (!isBlack(kr) && t.reflected) {
+        const auto child = node({hit->p, reflected<A>(I, hit->n)}, *t.reflected, object,
+                                inside ? object : -1, hitBox);
+        if (!child)
+            return std::nullopt;
+        addChild(kr, *child);
+    }
+    if (root)
+        rootHit = hit;
+    for (int ch = 0; ch < 3; ++ch)
+        if (!A::isBounded(total[ch]))
+            return fail(SlowReason::Nonlinearity, "overflow"), std::nullopt;
+    return total;
+}
+
+bool TreeBounder::umbraHolds(const Bounds3& hits, const Light& light, int occluder) const {
+    // The points p whose segment to a point light meets a convex occluder C form a convex
+    // set ({Lp + λ(c − Lp) : c ∈ C, λ ≥ 1}); for a directional light, C swept along −L. So
+    // if the 8 corners of the box holding every hit point are in it, every hit point is.
+    // The box must keep a gap from C, so the base tracer's shadow ray (which starts a tiny
+    // offset from p) still meets C; and a point light must lie outside C.
+    if (occluder < 0 || occluder >= int(scene_.objects().size()))
+        return false;
+    const SceneObject& c = scene_.objects()[occluder];
+    if (c.isCsg())
+        return false;  // not convex
+    const Shape& shape = std::get<Shape>(c.geometry);
+    const Bounds3 cb = c.bounds();
+    const double gap =
+        1e3 * WhittedTracer::rayEpsilon(hits.hi) + 1e3 * WhittedTracer::rayEpsilon(hits.lo);
+    auto apart = [&](const Bounds3& a, const Bounds3& b) {
+        for (int i = 0; i < 3; ++i)
+            if (a.hi[i] + gap < b.lo[i] || b.hi[i] + gap < a.lo[i])
+                return true;
+        return false;
+    };
+    if (!apart(hits, cb))
+        return false;
+    const bool point = light.type == LightDesc::Type::Point;
+    if (point && !apart(Bounds3(light.position, light.position), cb))
+        return false;
+    for (int k = 0; k < 8; ++k) {
+        const Vec3 q = hits.corner(k);
+        SurfaceHit h;
+        const bool met = point ? shape.intersect({q, light.position - q}, 0.0, 1.0, &h)
+                               : shape.intersect({q, light.toLight}, 0.0, kInfinity, &h);
+        if (!met)
+            return false;
+    }
+    return true;
+}
+
+namespace {
+
+/// Per channel: the texture's smallest and largest value and its largest slopes along u and
+/// v (per unit of u and v) over the bilinear patches that (u,v) in `box` reach.
+struct TexelStats {
+    Color lo{kInfinity}, hi{-kInfinity}, slopeU{0.0}, slopeV{0.0};
+};
+
+std::optional<TexelStats> texelStats(const Texture& tex, const Interval& u, const Interval& v) {
+    const int w = tex.width(), h = tex.height();
+    // lookup(): x = u·w − 0.5 and y = (1 − v)·h − 0.5, blending texels ⌊x⌋, ⌊x⌋+1 (and y).
+    const double x0 = std::floor(u.lower() * w - 0.5), x1 = std::floor(u.upper() * w - 0.5) + 1;
+    const double y0 = std::floor((1.0 - v.upper()) * h - 0.5);
+    const double y1 = std::floor((1.0 - v.lower()) * h - 0.5) + 1;
+    if (!std::isfinite(x0) || !std::isfinite(x1) || !std::isfinite(y0) || !std::isfinite(y1) ||
+        (x1 - x0 + 1) * (y1 - y0 + 1) > 4096)
+        return std::nullopt;
+    TexelStats s;
+    for (int y = int(y0); y <= int(y1); ++y)
+        for (int x = int(x0); x <= int(x1); ++x) {
+            const Color c = tex.texel(x, y);
+            s.lo = glm::min(s.lo, c);
+            s.hi = glm::max(s.hi, c);
+            if (x < int(x1))
+                s.slopeU = glm::max(s.slopeU, glm::abs(tex.texel(x + 1, y) - c) * double(w));
+            if (y < int(y1))
+                s.slopeV = glm::max(s.slopeV, glm::abs(tex.texel(x, y + 1) - c) * double(h));
+        }
+    return s;
+}
+
+}  // namespace
+
+TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tree,
+                             const CellSamples& samples, double epsilon,
+                             bool skipNonlinearity) const {
+    TreeBound out;
+    for (int i = 0; i < 4; ++i)
+        if (!(cell.delta[i] >= 0.0) || !std::isfinite(cell.delta[i]) ||
+            !std::isfinite(cell.centre[i])) {
+            out.reason = SlowReason::Unbounded;
+            out.detail = "invalid cell";
+            return out;
+        }
+    Context ctx{*this,        cell,        samples,    A{LinearDomain(cell.delta)},
+                {},           nullptr,     Color(0.0), std::nullopt,
+                std::nullopt, std::nullopt};
+    const Bundle<A> lines = cellLines(ctx.ar, cell.fp, cell.centre);
+    Bounds3 front;
+    front.extend(fromCoords(cell.fp, cellCorner(cell, 0)).origin);
+    front.extend(fromCoords(cell.fp, cellCorner(cell, 15)).origin);
+    if (tree.object != object) {
+        out.reason = SlowReason::Silhouette;
+        out.detail = "ray tree of another object";
+        return out;
+    }
+    const auto total = ctx.node(lines, tree, -1, -1, padded(front));
+    if (!total) {
+        out.reason = ctx.failure.reason;
+        out.detail = ctx.failure.detail;
+        return out;
+    }
+
+    // Per channel: the error bound e and the lower end of the exact radiance's range.
+    std::array<double, 3> error{}, lower{};
+    out.axisError.fill(0.0);
+    if (!ctx.texture) {
+        for (int ch = 0; ch < 3; ++ch) {
+            error[ch] = (*total)[ch].errorBound();
+            lower[ch] = (*total)[ch].range().lower();
+            for (int i = 0; i < 4; ++i)
+                out.axisError[i] = std::max(out.axisError[i], (*total)[ch].axisError(i));
+        }
+    } else {
+        // L = T(uv)·ρ_d·W + S, interpolated as T(ũv)·ρ_d·W̃ + S̃ (tree_bound.h).
+        const UvMap& m = *ctx.uvMap;
+        const V3<T> rel = sub(ctx.rootHit->p, constantVec(ctx.ar, m.c));
+        const T u = dot(constantVec(ctx.ar, m.gu), rel) + m.uv0.x;
+        const T v = dot(constantVec(ctx.ar, m.gv), rel) + m.uv0.y;
+        // The fitted map differs from the shape's own (u,v) by rounding only.
+        constexpr double kUvPad = 1e-9;
+        const double eu = u.errorBound() + kUvPad, ev = v.errorBound() + kUvPad;
+        const Texture& tex = *ctx.texture;
+        if (!(eu * tex.width() <= 0.5) || !(ev * tex.height() <= 0.5)) {
+            out.reason = SlowReason::Nonlinearity;
+            out.detail = "texture coordinates stray over half a texel";
+            return out;
+        }
+        const auto st = texelStats(tex, u.range() + Interval::symmetric(kUvPad),
+                                   v.range() + Interval::symmetric(kUvPad));
+        if (!st) {
+            out.reason = SlowReason::Nonlinearity;
+            out.detail = "texture region too large";
+            return out;
+        }
+        for (int ch = 0; ch < 3; ++ch) {
+            const LinearInterval& w = (*ctx.rootWeight)[ch];
+            const LinearInterval& s = (*total)[ch];
+            const Interval wr = w.range(), sr = s.range();
+            const Interval tint(ctx.tint[ch]);
+            const Interval e =
+                tint * (Interval(st->hi[ch]) * w.errorBound() +
+                        Interval(std::max(wr.upper(), 0.0)) *
+                            (Interval(st->slopeU[ch]) * eu + Interval(st->slopeV[ch]) * ev)) +
+                s.errorBound();
+            error[ch] = e.upper();
+            lower[ch] = (tint * Interval(st->lo[ch]) * Interval(wr.lower()) + sr.lower()).lower();
+            for (int i = 0; i < 4; ++i)
+                out.axisError[i] = std::max({out.axisError[i], s.axisError(i),
+                                             (tint * st->hi[ch] * w.axisError(i)).upper(),
+                                             (tint * std::max(wr.upper(), 0.0) *
+                                              (Interval(st->slopeU[ch]) * u.axisError(i) +
+                                               Interval(st->slopeV[ch]) * v.axisError(i)))
+                                                 .upper()});
+        }
+        out.texture = ctx.texture;
+        out.textureTint = ctx.tint;
+    }
+    out.error = std::max({error[0], error[1], error[2]});
+    if (!skipNonlinearity)
+        for (int ch = 0; ch < 3; ++ch) {
+            // Rounded down so that a rounding of the product cannot accept a cell. Every
+            // base radiance of the cell is ≥ lower, so this gives |L̃ − L| ≤ ε·max(L, τ).
+            const double allowed = nextDown(epsilon * std::max(lower[ch], kTau));
+            if (!(error[ch] <= allowed)) {
+                out.reason = SlowReason::Nonlinearity;
+                out.detail = "bound exceeds epsilon";
+                return out;
+            }
+        }
+    out.valid = true;
+    return out;
+}
+
+}  // namespace irt

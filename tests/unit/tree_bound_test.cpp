@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: MIT
+// The bound through the ray tree (interp/tree_bound.h): mirrors, glass and image textures
+// are interpolated where the bound proves them, and never beyond ε of the base tracer; the
+// refraction arithmetic finds total internal reflection where it happens.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "interp/interp_renderer.h"
+#include "interp/lia_geometry.h"
+#include "interp/verify.h"
+#include "property_util.h"
+
+namespace irt {
+namespace {
+
+ObjectDesc polygon(const std::string& material, std::vector<Vec3> vertices) {
+    ObjectDesc o;
+    o.material = material;
+    o.shape = PolygonDesc{std::move(vertices)};
+    return o;
+}
+
+ObjectDesc sphere(const std::string& material, const Vec3& c, double r) {
+    ObjectDesc o;
+    o.material = material;
+    o.shape = SphereDesc{c, r};
+    return o;
+}
+
+LightDesc pointLight(const Vec3& p, double power) {
+    LightDesc l;
+    l.name = "lamp";
+    l.position = p;
+    l.color = Color(power);
+    return l;
+}
+
+/// A mirror floor in front of a big matte wall, lit from above and in front.
+SceneDescription mirrorFloor() {
+    SceneDescription d;
+    MaterialDesc mirror;
+    mirror.diffuse = Color(0.05);
+    mirror.reflect = Color(0.85);
+    d.materials["mirror"] = mirror;
+    MaterialDesc wall;
+    wall.diffuse = Color(0.7, 0.6, 0.5);
+    d.materials["wall"] = wall;
+    d.objects.push_back(polygon("mirror", {{-6, 0, -6}, {-6, 0, 4}, {6, 0, 4}, {6, 0, -6}}));
+    d.objects.push_back(polygon("wall", {{-8, -1, -7}, {8, -1, -7}, {8, 9, -7}, {-8, 9, -7}}));
+    d.lights.push_back(pointLight({0, 6, 3}, 0.9));
+    d.settings.ambient = Color(0.05);
+    d.camera.eye = {0, 2.5, 6};
+    d.camera.target = {0, 0.5, -3};
+    return d;
+}
+
+/// A glass ball in front of a matte wall.
+SceneDescription glassBall() {
+    SceneDescription d;
+    MaterialDesc glass;
+    glass.diffuse = Color(0.0);
+    glass.reflect = Color(0.05);
+    glass.transmit = Color(0.9);
+    glass.ior = 1.5;
+    d.materials["glass"] = glass;
+    MaterialDesc wall;
+    wall.diffuse = Color(0.3, 0.6, 0.8);
+    d.materials["wall"] = wall;
+    d.objects.push_back(sphere("glass", {0, 0, 0}, 1.0));
+    d.objects.push_back(polygon("wall", {{-9, -9, -4}, {9, -9, -4}, {9, 9, -4}, {-9, 9, -4}}));
+    d.lights.push_back(pointLight({1, 2, 8}, 0.9));
+    d.settings.ambient = Color(0.1);
+    d.settings.background = Color(0.2, 0.2, 0.25);
+    d.camera.eye = {0, 0, 4.5};
+    d.camera.target = {0, 0, 0};
+    return d;
+}
+
+/// A tilted glass slab in front of a matte wall, lit from the side.
+SceneDescription glassSlab() {
+    SceneDescription d = glassBall();
+    d.materials["glass"].reflect = Color(0.0);
+    ObjectDesc slab;
+    slab.material = "glass";
+    slab.shape = BoxDesc{{-1.5, -1, -0.2}, {1.5, 1, 0.2}};
+    TransformDesc t;
+    t.rotateDeg = {0, 20, 0};
+    slab.transform = t;
+    d.objects[0] = slab;
+    d.lights[0].position = {7, 3, 1};
+    d.camera.fovYDeg = 40.0;
+    return d;
+}
+
+/// A floor with a smooth image texture.
+SceneDescription texturedFloor() {
+    SceneDescription d;
+    TextureDesc tex;
+    tex.kind = TextureDesc::Kind::File;
+    tex.file = "textures/sunset.png";
+    tex.resolvedPath = std::filesystem::path(IRT_SOURCE_DIR) / "scenes/textures/sunset.png";
+    d.textures["sunset"] = tex;
+    MaterialDesc floor;
+    floor.diffuse = Color(0.9);
+    floor.texture = "sunset";
+    d.materials["floor"] = floor;
+    d.objects.push_back(polygon("floor", {{-4, 0, -4}, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4}}));
+    d.lights.push_back(pointLight({1, 5, 2}, 0.9));
+    d.settings.ambient = Color(0.1);
+    d.camera.eye = {0, 3, 5};
+    d.camera.target = {0, 0, 0};
+    return d;
+}
+
+struct Outcome {
+    std::uint64_t violations = 0;
+    double maxRatio = 0.0;
+    std::uint64_t interpolatedOn = 0;  ///< interpolated pixels on the object asked about
+    std::uint64_t pixelsOn = 0;
+};
+
+Outcome renderAndVerify(const SceneDescription& d, const CameraDesc& view, double eps, int object,
+                        int w = 160, int h = 120) {
+    const Scene scene(d);
+    const Camera camera(view, w, h);
+    const FrameResult base = renderBase(scene, camera, {});
+    InterpOptions o;
+    o.epsilon = eps;
+    InterpRenderer r(scene, o);
+    const InterpFrame f = r.render(camera, {});
+    const VerifyResult v = verifyFrame(f.frame.image, base.image, eps);
+    Outcome out{v.violations, v.maxRatio, 0, 0};
+    for (const PixelInfo& p : f.pixels) {
+        if (p.object != object)
+            continue;
+        ++out.pixelsOn;
+        out.interpolatedOn += p.path == PixelPath::Interpolate;
+    }
+    return out;
+}
+
+TEST(TreeBound, MirrorReflectionsAreInterpolatedWithinEpsilon) {
+    const SceneDescription d = mirrorFloor();
+    for (double eps : {0.05, 0.1, 0.5}) {
+        const Outcome o = renderAndVerify(d, d.camera, eps, 0);
+        EXPECT_EQ(o.violations, 0u) << eps << " max ratio " << o.maxRatio;
+        EXPECT_GT(o.pixelsOn, 1000u);
+        // The wall seen in the mirror is smooth: most of the mirror can be interpolated.
+        EXPECT_GT(o.interpolatedOn, o.pixelsOn / 4) << eps;
+    }
+}
+
+TEST(TreeBound, GlassStaysWithinEpsilon) {
+    // A glass ball is a lens: over a 4D cell its refracted bundles fan out across the wall,
+    // so few of its cells are provable; whatever is interpolated must hold.
+    const SceneDescription d = glassBall();
+    for (double eps : {0.1, 0.5}) {
+        const Outcome o = renderAndVerify(d, d.camera, eps, 0);
+        EXPECT_EQ(o.violations, 0u) << eps << " max ratio " << o.maxRatio;
+        EXPECT_GT(o.pixelsOn, 1000u);
+    }
+    // Through a flat slab the refracted bundles stay tighter: at a loose ε the bound proves
+    // part of it (the self-shadowing of the slab's inside proven too). Only just: the cells
+    // the cost model lets it reach are near the limit (at a 45° field of view, none pass).
+    const SceneDescription s = glassSlab();
+    for (double eps : {0.1, 0.5}) {
+        const Outcome o = renderAndVerify(s, s.camera, eps, 0, 320, 240);
+        EXPECT_EQ(o.violations, 0u) << eps << " max ratio " << o.maxRatio;
+        if (eps == 0.5) {
+            EXPECT_GT(o.interpolatedOn, o.pixelsOn / 20);
+        }
+    }
+}
+
+TEST(TreeBound, ImageTexturesAreInterpolatedWithinEpsilon) {
+    const SceneDescription d = texturedFloor();
+    for (double eps : {0.05, 0.1, 0.5}) {
+        const Outcome o = renderAndVerify(d, d.camera, eps, 0);
+        EXPECT_EQ(o.violations, 0u) << eps << " max ratio " << o.maxRatio;
+        EXPECT_GT(o.interpolatedOn, 0u) << eps;
+    }
+}
+
+TEST(TreeBound, RandomViewsOfMirrorsAndGlassStayWithinEpsilon) {
+    // Adversarial cameras: anywhere around the objects, looking at a random point of them,
+    // so bundles graze faces, cross silhouettes and meet the wall's edges.
+    std::mt19937_64 rng(20261213);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int views = 0;
+    for (const SceneDescription& d : {mirrorFloor(), glassBall()}) {
+        for (int k = 0; k < 8; ++k) {
+            CameraDesc c = d.camera;
+            c.eye = Vec3(6 * u(rng), 0.3 + 4 * std::abs(u(rng)), 3 + 4 * std::abs(u(rng)));
+            c.target = Vec3(u(rng), 0.5 * std::abs(u(rng)), -2 * std::abs(u(rng)));
+            const double eps = k % 2 ? 0.05 : 0.2;
+            const Outcome o = renderAndVerify(d, c, eps, 0, 96, 72);
+            EXPECT_EQ(o.violations, 0u) << "view " << k << " max ratio " << o.maxRatio;
+            ++views;
+        }
+    }
+    EXPECT_EQ(views, 16);
+}
+
+TEST(TreeBound, RefractionFindsTotalInternalReflection) {
+    // Rays inside glass (η = 1.5 → 1) leaving through a plane: TIR beyond the critical angle
+    // asin(1/1.5) ≈ 41.8°. Bundles of directions well inside, well outside and across it.
+    using lia::PlainArith;
+    const PlainArith ar{RayCoords{0, 0, 0, 0}};
+    const lia::V3<Interval> n{Interval(0.0), Interval(0.0), Interval(-1.0)};  // faces −I
+    auto bundleAt = [&](double degLo, double degHi) {
+        const double lo = degLo * M_PI / 180, hi = degHi * M_PI / 180;
+        const Interval s(std::sin(lo), std::sin(hi)), c(std::cos(hi), std::cos(lo));
+        return lia::V3<Interval>{s, Interval(0.0), c};
+    };
+    Interval k;
+    EXPECT_TRUE(lia::refracted(ar, bundleAt(10, 30), n, 1.5, &k).has_value());
+    EXPECT_TRUE(k.isAbove(0.0));
+    EXPECT_FALSE(lia::refracted(ar, bundleAt(50, 70), n, 1.5, &k).has_value());
+    EXPECT_TRUE(k.isBelow(0.0));
+    EXPECT_FALSE(lia::refracted(ar, bundleAt(35, 48), n, 1.5, &k).has_value());
+    EXPECT_TRUE(k.containsZero());
+}
+
+}  // namespace
+}  // namespace irt
