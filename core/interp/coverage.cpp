@@ -1,8 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "interp/coverage.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+
+#include "geometry/shape.h"
+#include "interp/lia_geometry.h"
+#include "interp/shaft.h"
 
 namespace irt {
 namespace {
@@ -146,6 +151,10 @@ bool planarCoverage(const CellRays& cell, const FaceGeometry& face) {
                     return false;
                 sign = s;
             }
+        } else if (face.kind == FaceGeometry::Kind::Ellipse) {
+            // Inside an ellipse: in local space, inside its circle with a relative margin.
+            if (!lia::provePointOnEllipse<lia::PlainArith>(p, face))
+                return false;
         } else {
             // Inside a disk: |p − centre|² < (r − margin)² (p lies in the disk's plane).
             const IVec3 rel = sub(p, toInterval(face.center));
@@ -210,6 +219,30 @@ bool sphereCoverage(const CellRays& cell, const FaceGeometry& face) {
     return t1.isBounded() && t1.range().lower() >= 0.0;
 }
 
+// A LocalQuadric face (interp/lia_quadrics.h): the entering root of every line of the cell,
+// in linear intervals, exists and is smooth (D > 0 with a margin), lies on the face
+// (0 < z < 1 for a side, with a margin) and, by the convexity argument at the top of
+// lia_quadrics.h, is then the line's first point on the solid and on its side. It remains
+// that the cell's rays start outside, t ≥ 0: as for a round sphere, every point of the
+// solid has t ∈ [0, 1] when its bounds lie within the slab between the front and back
+// planes (always, for face pairs built from those bounds); otherwise the range of t must be
+// ≥ 0.
+bool quadricCoverage(const CellRays& cell, const FaceGeometry& face) {
+    const lia::LinearArith ar{LinearDomain(cell.delta)};
+    const lia::Bundle<lia::LinearArith> lines = lia::cellLines(ar, cell.fp, cell.centre);
+    const char* why = nullptr;
+    const auto hit =
+        lia::intersectLocalQuadric<lia::LinearArith>(lines.origin, lines.dir, face, false, &why);
+    if (!hit || !lia::onLocalQuadricFace<lia::LinearArith>(hit->local, face))
+        return false;
+    const FacePair& fp = cell.fp;
+    const double slabLo = std::min(fp.front, fp.back), slabHi = std::max(fp.front, fp.back);
+    if (!face.bounds.isEmpty() && face.bounds.lo[fp.axis] >= slabLo &&
+        face.bounds.hi[fp.axis] <= slabHi)
+        return true;
+    return hit->t.isBounded() && hit->t.range().lower() >= 0.0;
+}
+
 }  // namespace
 
 RayCoords cellCorner(const CellRays& cell, int i) {
@@ -225,11 +258,111 @@ bool proveCoverage(const CellRays& cell, const FaceGeometry& face) {
     switch (face.kind) {
         case FaceGeometry::Kind::ConvexPolygon:
         case FaceGeometry::Kind::Disk:
+        case FaceGeometry::Kind::Ellipse:
             return planarCoverage(cell, face);
         case FaceGeometry::Kind::Sphere:
             return sphereCoverage(cell, face);
+        case FaceGeometry::Kind::LocalQuadric:
+            return quadricCoverage(cell, face);
     }
     return false;
+}
+
+// CSG coverage. The solid is a monotone boolean function S = F(M_1, .., M_n) of its convex
+// leaves (union and intersection only, no complement), so along a line its membership at t
+// is F of the leaves' memberships at t, and F can only grow when a leaf's membership does.
+// Let every ray of the cell enter leaf L at p (t_p ≥ 0) through its face (proveCoverage:
+// L is out on [0, t_p) and in just after p), and split the other leaves in two:
+// - O, the leaves that miss every segment [o, p] (o the ray's front-face point): the
+//   segments lie in the convex hull of the front rectangle and the hit box H, which the
+//   shaft between them contains; a leaf whose bounds the shaft misses is out on [0, t_p]
+//   and, being closed, just after p too;
+// - I, the leaves whose interior holds p: H's 8 corners inside the convex leaf put H inside
+//   it; such a leaf is in just after p (and in or out anywhere before).
+// Before p: L = 0, O = 0, I arbitrary, so S ≤ F(L = 0, O = 0, I = 1). Just after p:
+// S = F(L = 1, O = 0, I = 1). Both numbers are fixed by the tree alone, and the exact
+// corner ray 0 reads them: it meets the same leaves in the same way, so if the tree's own
+// intersection reports its first boundary crossing at L's face, the solid was out just before
+// its p (F(0, 0, 1) = 0) and in just after (F(1, 0, 1) = 1). Then every ray of the cell
+// is outside the solid on [0, t_p) and enters it at p, through L's face: the CSG's first
+// hit. The margins (the shaft's slack, a gap of kCsgGap times the scene scale around the
+// bounds, the corners' depth inside I leaves) keep the tree's rounded spans on the same
+// side as the exact ones.
+namespace {
+
+constexpr double kCsgGap = 1e-9;
+
+/// Whether the point lies inside the solid with a margin: a line through it spends
+/// at least `margin` (in t, unit direction) on each side inside.
+bool deepInside(const Shape& shape, const Vec3& q, double margin) {
+    static const Vec3 kDirs[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (const Vec3& d : kDirs) {
+        SolidSpan s;
+        if (!shape.span({q, d}, &s) || !(s.t0 < -margin && s.t1 > margin))
+            return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+bool proveCsgCoverage(const CellRays& cell, const CsgTree& csg, int leaf, int face,
+                      Bounds3* hitBox) {
+    if (leaf < 0 || leaf >= csg.leafCount() || !validCell(cell))
+        return false;
+    const Shape& shape = csg.leaf(leaf);
+    const auto geometry = shape.faceGeometry(face);
+    if (!geometry || !proveCoverage(cell, *geometry))
+        return false;
+
+    // H: the range of the hit points, within the leaf's bounds (both hold every hit).
+    const lia::LinearArith ar{LinearDomain(cell.delta)};
+    const lia::Bundle<lia::LinearArith> lines = lia::cellLines(ar, cell.fp, cell.centre);
+    const char* why = nullptr;
+    const auto hit = lia::intersectFace(ar, lines, *geometry, false, &why);
+    if (!hit)
+        return false;
+    const Bounds3 leafBounds = shape.worldBounds();
+    const Bounds3 csgBounds = csg.worldBounds();
+    double scale = 0.0;
+    for (int k = 0; k < 3; ++k)
+        scale = std::max({scale, std::abs(csgBounds.lo[k]), std::abs(csgBounds.hi[k])});
+    const double gap = kCsgGap * scale;
+    Bounds3 h;
+    for (int k = 0; k < 3; ++k) {
+        const Interval r = hit->p[k].range();
+        h.lo[k] = std::max(r.lower(), leafBounds.lo[k] - gap) - gap;
+        h.hi[k] = std::min(r.upper(), leafBounds.hi[k] + gap) + gap;
+    }
+    if (h.isEmpty() || !std::isfinite(h.lo.x + h.lo.y + h.lo.z + h.hi.x + h.hi.y + h.hi.z))
+        return false;
+    Bounds3 front;
+    for (int i : {0, 15}) front.extend(fromCoords(cell.fp, cellCorner(cell, i)).origin);
+    front.lo -= Vec3(gap);
+    front.hi += Vec3(gap);
+    const Shaft swept = Shaft::between(front, h);
+
+    for (int m = 0; m < csg.leafCount(); ++m) {
+        if (m == leaf)
+            continue;
+        const Bounds3 b = csg.leaf(m).worldBounds();
+        const Bounds3 padded(b.lo - Vec3(gap), b.hi + Vec3(gap));
+        if (!swept.mayIntersect(padded))
+            continue;  // in O
+        bool inside = true;
+        for (int k = 0; k < 8 && inside; ++k) inside = deepInside(csg.leaf(m), h.corner(k), gap);
+        if (!inside)
+            return false;  // neither clear of the segments nor holding the hits
+    }
+
+    // The tree's truth values, read by the exact corner ray 0.
+    SurfaceHit first;
+    if (!csg.intersect(fromCoords(cell.fp, cellCorner(cell, 0)), 0.0, kInfinity, &first) ||
+        first.leaf != leaf || first.face != csg.leafFaceOffset(leaf) + face)
+        return false;
+    if (hitBox)
+        *hitBox = h;
+    return true;
 }
 
 }  // namespace irt

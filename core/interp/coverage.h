@@ -18,6 +18,8 @@
 
 namespace irt {
 
+class CsgTree;
+
 /// The rays of one linetree cell: coordinate i ranges over [centre_i − delta_i,
 /// centre_i + delta_i] (SPEC 4.2 centres them: x = coords − centre, x_i ∈ [−Δ_i, Δ_i]).
 struct CellRays {
@@ -34,12 +36,28 @@ RayCoords cellCorner(const CellRays& cell, int i);
 /// meets the object from outside (the face is its entry point):
 /// - ConvexPolygon, Disk: normal·I keeps one strict sign over the cell (negative, entering,
 ///   when `solidFace`) and the 16 corner rays hit the plane strictly inside the face;
+/// - Ellipse (a cap under a non-similarity): as a disk, tested in the cap's local space;
 /// - Sphere: the discriminant of the ray–sphere quadratic stays > 0 over the cell and the
-///   near root lies at or after the front face (t ≥ 0).
+///   near root lies at or after the front face (t ≥ 0);
+/// - LocalQuadric (an ellipsoid, or the side of a cylinder or cone under any affine map):
+///   the same in local space, and for a side the entering root's local z stays inside
+///   (0, 1), which makes it the solid's first hit (interp/lia_quadrics.h).
 /// Precondition: the face belongs to a convex object (a primitive: a lone polygon or disk,
 /// a face of a box, cylinder or cone, a sphere); for a CSG object other parts could block
 /// the face and the caller must not rely on this test alone. False for an empty or
 /// malformed description, or a non-finite or negative Δ.
 bool proveCoverage(const CellRays& cell, const FaceGeometry& face);
+
+/// Whether every ray of the cell provably meets the CSG solid `csg` first at face `face`
+/// (the leaf's own index) of leaf `leaf`, i.e. at CSG face csg.leafFaceOffset(leaf) + face.
+/// Conservative (coverage.cpp gives the argument): the rays must cover the leaf's face
+/// (proveCoverage); every other leaf must either keep clear of the whole region swept from
+/// the cell's front rectangle to its hit points (the shaft between the two boxes misses the
+/// leaf's bounds) or contain every hit point strictly (the hit box's corners lie inside
+/// it); and the exact corner ray 0 must meet the CSG first at that face. False otherwise,
+/// for instance wherever another leaf's bounds reach between the front face and the hits
+/// without containing them. hitBox, when given, receives a box holding every hit point.
+bool proveCsgCoverage(const CellRays& cell, const CsgTree& csg, int leaf, int face,
+                      Bounds3* hitBox = nullptr);
 
 }  // namespace irt

@@ -18,6 +18,7 @@
 #include <optional>
 
 #include "geometry/face_geometry.h"
+#include "interp/lia_quadrics.h"
 #include "interval/linear_interval.h"
 #include "linetree/face_pair.h"
 #include "render/scene.h"
@@ -150,6 +151,12 @@ std::optional<SurfacePoint<A>> intersectFace(const A& ar, const Bundle<A>& b,
         *why = w;
         return std::optional<SurfacePoint<A>>();
     };
+    if (face.kind == FaceGeometry::Kind::LocalQuadric) {
+        const auto q = intersectLocalQuadric<A>(b.origin, b.dir, face, inside, why);
+        if (!q)
+            return std::nullopt;
+        return SurfacePoint<A>{q->p, q->n, !inside};
+    }
     if (face.kind == FaceGeometry::Kind::Sphere) {
         // |w + tI|² = r², w = o − s: A = I·I, B = w·I, C = w·w − r², D = B² − AC =
         // r²A − |w × I|² (coverage.cpp). D > 0 keeps the roots real, apart and smooth.
@@ -208,6 +215,10 @@ bool provePointOnFace(const A& ar, const V3<typename A::T>& p, const FaceGeometr
     switch (face.kind) {
         case FaceGeometry::Kind::Sphere:
             return true;
+        case FaceGeometry::Kind::LocalQuadric:
+            return provePointOnLocalQuadric<A>(p, face);
+        case FaceGeometry::Kind::Ellipse:
+            return provePointOnEllipse<A>(p, face);
         case FaceGeometry::Kind::Disk: {
             const T d2 = norm2(sub(p, constantVec(ar, face.center)));
             return A::isBounded(d2) &&

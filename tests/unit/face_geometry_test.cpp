@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Shape::faceGeometry describes exactly the face that intersect() reports: every hit on a
 // described face lies on it, with the same normal, and non-round shapes are not described.
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -17,6 +18,25 @@ bool insideFace(const FaceGeometry& g, const Vec3& p, double tol) {
         case FaceGeometry::Kind::Disk:
             return std::abs(glm::dot(p - g.center, g.normal)) <= tol &&
                    glm::length(p - g.center) <= g.radius + tol;
+        case FaceGeometry::Kind::Ellipse: {
+            const Vec3 l = g.toWorld.inverse().point(p);
+            return std::abs(glm::dot(p - g.center, g.normal)) <= tol &&
+                   std::abs(l.z - g.localZ) <= tol && std::hypot(l.x, l.y) <= g.localRadius + tol;
+        }
+        case FaceGeometry::Kind::LocalQuadric: {
+            const Vec3 l = g.toWorld.inverse().point(p);
+            const double rho = std::hypot(l.x, l.y);
+            switch (g.quadric) {
+                case FaceGeometry::Quadric::Sphere:
+                    return std::abs(glm::length(l) - 1.0) <= tol;
+                case FaceGeometry::Quadric::Cylinder:
+                    return std::abs(rho - 1.0) <= tol && l.z >= -tol && l.z <= 1.0 + tol;
+                case FaceGeometry::Quadric::Cone:
+                    return std::abs(rho - (1.0 + (g.coneParam - 1.0) * l.z)) <= tol &&
+                           l.z >= -tol && l.z <= 1.0 + tol;
+            }
+            return false;
+        }
         case FaceGeometry::Kind::ConvexPolygon: {
             const size_t n = g.vertices.size();
             if (std::abs(glm::dot(p - g.vertices[0], g.normal)) > tol)
@@ -54,10 +74,11 @@ void checkHitsLieOnDescribedFaces(const Shape& shape, int expectDescribed) {
         ++hits;
         const double tol = 1e-9 * glm::length(b.diagonal());
         EXPECT_TRUE(insideFace(*g, hit.p, tol)) << "face " << hit.face;
-        if (g->kind != FaceGeometry::Kind::Sphere) {
+        if (g->isPlanar()) {
             EXPECT_NEAR(glm::dot(g->normal, hit.n), 1.0, 1e-9);
         }
-        if (g->solidFace || g->kind == FaceGeometry::Kind::Sphere) {
+        EXPECT_TRUE(Bounds3(g->bounds.lo - Vec3(tol), g->bounds.hi + Vec3(tol)).contains(hit.p));
+        if (g->solidFace || !g->isPlanar()) {
             EXPECT_LT(glm::dot(hit.n, ray.dir), 0.0);  // entered from outside
         }
     }
@@ -80,16 +101,37 @@ TEST(FaceGeometry, UniformlyScaledSphereIsRound) {
     checkHitsLieOnDescribedFaces(Shape::make(SphereDesc{{1, 2, 3}, 0.5}, Transform::fromDesc(t)),
                                  1);
     t.scale = {2.0, 1.0, 1.0};
-    EXPECT_FALSE(Shape::make(SphereDesc{{1, 2, 3}, 0.5}, Transform::fromDesc(t)).faceGeometry(0));
+    const Shape ellipsoid = Shape::make(SphereDesc{{1, 2, 3}, 0.5}, Transform::fromDesc(t));
+    EXPECT_EQ(ellipsoid.faceGeometry(0)->kind, FaceGeometry::Kind::LocalQuadric);
+    checkHitsLieOnDescribedFaces(ellipsoid, 1);
 }
 
-TEST(FaceGeometry, CylinderCapsAreDisksAndTheSideIsNotDescribed) {
+TEST(FaceGeometry, ShearedSphereIsNotRound) {
+    // x ⊥ y and y ⊥ z with equal lengths, but z sheared towards x: an ellipsoid.
+    glm::dmat4 m(1.0);
+    m[2] = glm::dvec4(std::sqrt(0.5), 0.0, std::sqrt(0.5), 0.0);
+    const Shape s = Shape::make(SphereDesc{{0, 0, 0}, 1.0}, Transform(m));
+    EXPECT_EQ(s.faceGeometry(0)->kind, FaceGeometry::Kind::LocalQuadric);
+    checkHitsLieOnDescribedFaces(s, 1);
+}
+
+TEST(FaceGeometry, CylinderCapsAreDisksAndTheSideIsALocalQuadric) {
     checkHitsLieOnDescribedFaces(
-        Shape::make(CylinderDesc{{0, 0, 0}, {1, 2, 0.5}, 0.7}, Transform()), 2);
+        Shape::make(CylinderDesc{{0, 0, 0}, {1, 2, 0.5}, 0.7}, Transform()), 3);
     checkHitsLieOnDescribedFaces(Shape::make(ConeDesc{{0, 0, 0}, {0, 1, 0}, 1.0, 0.4}, Transform()),
-                                 2);
+                                 3);
     checkHitsLieOnDescribedFaces(Shape::make(ConeDesc{{0, 0, 0}, {0, 1, 0}, 1.0, 0.0}, Transform()),
-                                 1);
+                                 2);
+    // Non-uniformly scaled: elliptic caps.
+    TransformDesc t;
+    t.rotateDeg = {30, -20, 50};
+    t.scale = {2.0, 0.5, 1.3};
+    const Shape squashed =
+        Shape::make(CylinderDesc{{0, 0, 0}, {0.3, 0.2, 1.0}, 0.7}, Transform::fromDesc(t));
+    EXPECT_EQ(squashed.faceGeometry(1)->kind, FaceGeometry::Kind::Ellipse);
+    checkHitsLieOnDescribedFaces(squashed, 3);
+    checkHitsLieOnDescribedFaces(
+        Shape::make(ConeDesc{{0, 0, 0}, {0, 1, 0}, 1.0, 0.4}, Transform::fromDesc(t)), 3);
 }
 
 TEST(FaceGeometry, PolygonAndDisk) {
@@ -102,8 +144,10 @@ TEST(FaceGeometry, PolygonAndDisk) {
     checkHitsLieOnDescribedFaces(Shape::make(DiskDesc{{0, 1, 0}, {1, 1, 0}, 2.0}, Transform()), 1);
     TransformDesc squash;
     squash.scale = {1.0, 1.0, 0.5};
-    EXPECT_FALSE(Shape::make(DiskDesc{{0, 0, 0}, {0, 1, 0}, 1.0}, Transform::fromDesc(squash))
-                     .faceGeometry(0));
+    const Shape ellipse =
+        Shape::make(DiskDesc{{0, 0, 0}, {0, 1, 0}, 1.0}, Transform::fromDesc(squash));
+    EXPECT_EQ(ellipse.faceGeometry(0)->kind, FaceGeometry::Kind::Ellipse);
+    checkHitsLieOnDescribedFaces(ellipse, 1);
 }
 
 }  // namespace
