@@ -156,7 +156,7 @@ std::optional<SurfacePoint<A>> intersectFace(const A& ar, const Bundle<A>& b,
         const auto q = intersectLocalQuadric<A>(b.origin, b.dir, face, inside, why);
         if (!q)
             return std::nullopt;
-        return SurfacePoint<A>{q->p, q->n, !inside};
+        return SurfacePoint<A>{q->p, q->n, !inside, q->t};
     }
     if (face.kind == FaceGeometry::Kind::Sphere) {
         // |w + tI|² = r², w = o − s: A = I·I, B = w·I, C = w·w − r², D = B² − AC =

@@ -113,6 +113,10 @@ CellBound boundLocalRadiance(const CellRays& cell, const FaceGeometry& face,
             known.lo[k] = (Interval(face.center[k]) - face.radius).lower();
             known.hi[k] = (Interval(face.center[k]) + face.radius).upper();
         }
+    } else if (face.kind == FaceGeometry::Kind::LocalQuadric) {
+        const double pad =
+            1e-9 * std::max({1.0, glm::length(face.bounds.lo), glm::length(face.bounds.hi)});
+        known = Bounds3(face.bounds.lo - Vec3(pad), face.bounds.hi + Vec3(pad));
     } else {
         known = planarCornerBox(cell, face);
     }

@@ -67,6 +67,10 @@ Bounds3 faceBox(const FaceGeometry& face) {
         case FaceGeometry::Kind::Sphere:
             b = {face.center - Vec3(face.radius), face.center + Vec3(face.radius)};
             break;
+        case FaceGeometry::Kind::Ellipse:
+        case FaceGeometry::Kind::LocalQuadric:
+            b = face.bounds;
+            break;
     }
     return padded(b);
 }
@@ -326,7 +330,7 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
     const auto face = shape.faceGeometry(t.face);
     if (!face)
         return fail(SlowReason::Unbounded, "curved side or non-round face"), std::nullopt;
-    const bool planar = face->kind != FaceGeometry::Kind::Sphere;
+    const bool planar = face->isPlanar();
     const bool solid = shape.isSolid();
     if (!root) {
         if (insideOf >= 0 && insideOf != object)
