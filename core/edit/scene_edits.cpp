@@ -1,0 +1,214 @@
+// SPDX-License-Identifier: MIT
+#include "edit/scene_edits.h"
+
+#include <algorithm>
+
+#include "util/error.h"
+
+namespace irt {
+
+namespace {
+
+void collectNames(const std::vector<ObjectDesc>& objects, std::set<std::string>* names) {
+    for (const ObjectDesc& o : objects) {
+        if (!o.name.empty())
+            names->insert(o.name);
+        collectNames(o.children, names);
+    }
+}
+
+bool findByName(const std::vector<ObjectDesc>& objects, const std::string& name, ObjectPath* path) {
+    for (size_t i = 0; i < objects.size(); ++i) {
+        path->push_back(int(i));
+        if (objects[i].name == name || findByName(objects[i].children, name, path))
+            return true;
+        path->pop_back();
+    }
+    return false;
+}
+
+/// Renames every named node of a copied subtree so that no name is taken twice.
+void renameCopy(Json& object, std::set<std::string>* taken) {
+    if (object.contains("name")) {
+        std::string name = uniqueName(object["name"].get<std::string>() + "_copy", *taken);
+        taken->insert(name);
+        object["name"] = name;
+    }
+    if (object.contains("children"))
+        for (Json& child : object["children"]) renameCopy(child, taken);
+}
+
+/// Patch operations that remove the annotations whose `object` is in `names`, last first
+/// so that earlier indices stay valid.
+void removeAnnotationsOf(const SceneDescription& scene, const std::set<std::string>& names,
+                         Json* patch) {
+    for (size_t i = scene.annotations.size(); i-- > 0;)
+        if (!scene.annotations[i].object.empty() && names.count(scene.annotations[i].object))
+            patch->push_back({{"op", "remove"}, {"path", "/annotations/" + std::to_string(i)}});
+}
+
+}  // namespace
+
+std::string childrenPointer(const ObjectPath& parent) {
+    return parent.empty() ? std::string("/objects") : objectPointer(parent) + "/children";
+}
+
+std::string objectPointer(const ObjectPath& path) {
+    std::string p = "/objects";
+    for (size_t i = 0; i < path.size(); ++i) {
+        if (i > 0)
+            p += "/children";
+        p += "/" + std::to_string(path[i]);
+    }
+    return p;
+}
+
+const ObjectDesc* findObject(const SceneDescription& scene, const ObjectPath& path) {
+    const std::vector<ObjectDesc>* list = &scene.objects;
+    const ObjectDesc* object = nullptr;
+    for (int index : path) {
+        if (index < 0 || size_t(index) >= list->size())
+            return nullptr;
+        object = &(*list)[size_t(index)];
+        list = &object->children;
+    }
+    return object;
+}
+
+std::optional<ObjectPath> findObjectByName(const SceneDescription& scene, const std::string& name) {
+    ObjectPath path;
+    if (!name.empty() && findByName(scene.objects, name, &path))
+        return path;
+    return std::nullopt;
+}
+
+std::string objectDisplayName(const SceneDescription& scene, const ObjectPath& path) {
+    if (const ObjectDesc* o = findObject(scene, path); o && !o->name.empty())
+        return o->name;
+    std::string s = "objects";
+    for (size_t i = 0; i < path.size(); ++i)
+        s += (i > 0 ? ".children[" : "[") + std::to_string(path[i]) + "]";
+    return s;
+}
+
+std::set<std::string> objectNames(const SceneDescription& scene) {
+    std::set<std::string> names;
+    collectNames(scene.objects, &names);
+    return names;
+}
+
+std::string uniqueName(const std::string& base, const std::set<std::string>& taken) {
+    if (!taken.count(base))
+        return base;
+    for (int i = 2;; ++i) {
+        std::string name = base + "_" + std::to_string(i);
+        if (!taken.count(name))
+            return name;
+    }
+}
+
+Json setValuePatch(const Json& doc, const std::string& pointer, const Json& value) {
+    Json::json_pointer ptr(pointer);
+    const char* op = doc.contains(ptr) ? "replace" : "add";
+    return Json::array({{{"op", op}, {"path", pointer}, {"value", value}}});
+}
+
+Json removeValuePatch(const Json& doc, const std::string& pointer) {
+    if (!doc.contains(Json::json_pointer(pointer)))
+        return Json::array();
+    return Json::array({{{"op", "remove"}, {"path", pointer}}});
+}
+
+Json addObjectPatch(const Json& doc, const ObjectPath& parent, const Json& object) {
+    std::string list = childrenPointer(parent);
+    if (!doc.contains(Json::json_pointer(list)))
+        return Json::array({{{"op", "add"}, {"path", list}, {"value", Json::array({object})}}});
+    return Json::array({{{"op", "add"}, {"path", list + "/-"}, {"value", object}}});
+}
+
+Json duplicateObjectPatch(const SceneDocument& doc, const ObjectPath& path) {
+    if (path.empty() || !findObject(doc.description(), path))
+        throw Error("duplicate: no object at " + objectPointer(path));
+    Json copy = doc.json().at(Json::json_pointer(objectPointer(path)));
+    std::set<std::string> taken = objectNames(doc.description());
+    renameCopy(copy, &taken);
+    ObjectPath after = path;
+    after.back() += 1;
+    return Json::array({{{"op", "add"}, {"path", objectPointer(after)}, {"value", copy}}});
+}
+
+Json deleteObjectPatch(const SceneDocument& doc, const ObjectPath& path) {
+    const ObjectDesc* object = findObject(doc.description(), path);
+    if (path.empty() || !object)
+        throw Error("delete: no object at " + objectPointer(path));
+    std::set<std::string> names;
+    if (!object->name.empty())
+        names.insert(object->name);
+    collectNames(object->children, &names);
+    Json patch = Json::array();
+    removeAnnotationsOf(doc.description(), names, &patch);
+    patch.push_back({{"op", "remove"}, {"path", objectPointer(path)}});
+    return patch;
+}
+
+Json renameObjectPatch(const SceneDocument& doc, const ObjectPath& path, const std::string& name) {
+    const ObjectDesc* object = findObject(doc.description(), path);
+    if (path.empty() || !object)
+        throw Error("rename: no object at " + objectPointer(path));
+    std::string pointer = objectPointer(path) + "/name";
+    Json patch = name.empty() ? removeValuePatch(doc.json(), pointer)
+                              : setValuePatch(doc.json(), pointer, name);
+    if (!object->name.empty()) {
+        const auto& annotations = doc.description().annotations;
+        for (size_t i = 0; i < annotations.size(); ++i) {
+            if (annotations[i].object != object->name)
+                continue;
+            std::string at = "/annotations/" + std::to_string(i);
+            if (name.empty())
+                throw Error("rename: annotation '" + annotations[i].id + "' is pinned to '" +
+                            object->name + "', so it needs a name");
+            patch.push_back({{"op", "replace"}, {"path", at + "/object"}, {"value", name}});
+        }
+    }
+    return patch;
+}
+
+Json moveObjectPatch(const Json& doc, const ObjectPath& from, const ObjectPath& newParent,
+                     int row) {
+    if (from.empty())
+        throw Error("move: no object given");
+    const size_t k = from.size() - 1;
+    bool samePrefix =
+        newParent.size() >= k && std::equal(from.begin(), from.begin() + k, newParent.begin());
+    if (samePrefix && newParent.size() > k && newParent[k] == from[k])
+        throw Error("move: an object cannot become its own descendant");
+    // Paths after `from` is removed: a later sibling of `from` on the way down shifts up.
+    ObjectPath parent = newParent;
+    if (samePrefix && parent.size() > k && parent[k] > from[k])
+        parent[k] -= 1;
+    bool sameParent = samePrefix && newParent.size() == k;
+    if (sameParent && row >= 0 && row > from[k])
+        row -= 1;
+    if (sameParent && row == from[k])
+        return Json::array();
+    Json patch = Json::array();
+    if (!doc.contains(Json::json_pointer(childrenPointer(newParent))))
+        patch.push_back(
+            {{"op", "add"}, {"path", childrenPointer(newParent)}, {"value", Json::array()}});
+    std::string target = childrenPointer(parent) + "/" + (row < 0 ? "-" : std::to_string(row));
+    patch.push_back({{"op", "move"}, {"from", objectPointer(from)}, {"path", target}});
+    return patch;
+}
+
+Json vec3Json(const Vec3& v) {
+    return Json::array({v.x, v.y, v.z});
+}
+
+Json cameraJson(const CameraDesc& camera) {
+    return {{"eye", vec3Json(camera.eye)},
+            {"target", vec3Json(camera.target)},
+            {"up", vec3Json(camera.up)},
+            {"fov_y_deg", camera.fovYDeg}};
+}
+
+}  // namespace irt

@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MIT
+//
+// SceneDocument: patches apply, validate and invert exactly; failing edits change nothing.
+#include <gtest/gtest.h>
+
+#include "edit/scene_document.h"
+#include "edit/scene_edits.h"
+#include "util/error.h"
+
+namespace irt {
+namespace {
+
+const char* kScene = R"({
+  "format": "irt-scene", "version": 1,
+  "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "fov_y_deg": 45},
+  "materials": {"red": {"diffuse": [0.8, 0.1, 0.1]}},
+  "lights": [{"name": "lamp", "type": "point", "position": [1, 2, 3], "color": [1, 1, 1]}],
+  "objects": [{"name": "ball", "type": "sphere", "material": "red", "center": [0, 0, 0], "radius": 1}]
+})";
+
+SceneDocument makeDoc() {
+    return SceneDocument::parse(kScene, "scene.json");
+}
+
+TEST(EditDocument, ParseIsCanonical) {
+    SceneDocument doc = makeDoc();
+    SceneDocument again = SceneDocument::parse(doc.text(), "scene.json");
+    EXPECT_EQ(doc.text(), again.text());
+    EXPECT_EQ(doc.json(), again.json());
+    EXPECT_EQ(doc.description().materials.at("red").diffuse, Color(0.8, 0.1, 0.1));
+}
+
+TEST(EditDocument, ApplyChangesDescriptionAndInverseRestores) {
+    SceneDocument doc = makeDoc();
+    const std::string before = doc.text();
+    AppliedEdit edit = doc.apply(setValuePatch(doc.json(), "/materials/red/roughness", 0.4));
+    EXPECT_DOUBLE_EQ(doc.description().materials.at("red").roughness, 0.4);
+    EXPECT_FALSE(edit.empty());
+    EXPECT_FALSE(edit.cameraOnly);
+    doc.apply(edit.inverse);
+    EXPECT_EQ(doc.text(), before);
+    doc.apply(edit.forward);
+    EXPECT_DOUBLE_EQ(doc.description().materials.at("red").roughness, 0.4);
+}
+
+TEST(EditDocument, InvalidResultThrowsAndLeavesDocument) {
+    SceneDocument doc = makeDoc();
+    const std::string before = doc.text();
+    auto snapshot = doc.snapshot();
+    EXPECT_THROW(doc.apply(setValuePatch(doc.json(), "/objects/0/radius", -1.0)), SceneError);
+    EXPECT_EQ(doc.text(), before);
+    EXPECT_EQ(doc.snapshot(), snapshot);
+    // A dangling material reference is refused by the loader too.
+    EXPECT_THROW(doc.apply(setValuePatch(doc.json(), "/objects/0/material", "nope")), SceneError);
+    EXPECT_EQ(doc.text(), before);
+}
+
+TEST(EditDocument, PatchThatDoesNotApplyThrowsSceneError) {
+    SceneDocument doc = makeDoc();
+    Json bad = Json::array({{{"op", "replace"}, {"path", "/objects/7/radius"}, {"value", 1}}});
+    try {
+        doc.apply(bad);
+        FAIL() << "no throw";
+    } catch (const SceneError& e) {
+        EXPECT_EQ(e.jsonPath(), "objects[7].radius");
+    }
+}
+
+TEST(EditDocument, CameraOnlyEditsAreFlagged) {
+    SceneDocument doc = makeDoc();
+    CameraDesc cam = doc.description().camera;
+    cam.eye = Vec3(1, 2, 6);
+    AppliedEdit edit = doc.apply(setValuePatch(doc.json(), "/camera", cameraJson(cam)));
+    EXPECT_TRUE(edit.cameraOnly);
+    EXPECT_EQ(doc.description().camera.eye, Vec3(1, 2, 6));
+    AppliedEdit light =
+        doc.apply(setValuePatch(doc.json(), "/lights/0/color", vec3Json(Vec3(0.5))));
+    EXPECT_FALSE(light.cameraOnly);
+    EXPECT_EQ(doc.description().lights[0].color, Color(0.5));
+}
+
+TEST(EditDocument, NoOpEditIsEmpty) {
+    SceneDocument doc = makeDoc();
+    AppliedEdit edit = doc.apply(setValuePatch(doc.json(), "/objects/0/radius", 1.0));
+    EXPECT_TRUE(edit.empty());
+}
+
+TEST(EditDocument, SetSourceFileKeepsContent) {
+    SceneDocument doc = makeDoc();
+    const std::string before = doc.text();
+    doc.setSourceFile("/tmp/elsewhere/scene.json");
+    EXPECT_EQ(doc.sourceFile(), std::filesystem::path("/tmp/elsewhere/scene.json"));
+    EXPECT_EQ(doc.text(), before);
+}
+
+TEST(EditDocument, LoadsEveryShippedScene) {
+    for (const char* name : {"museum.json", "csg.json", "textures.json"}) {
+        SceneDocument doc =
+            SceneDocument::load(std::filesystem::path(IRT_SOURCE_DIR) / "scenes" / name);
+        EXPECT_FALSE(doc.description().objects.empty()) << name;
+        EXPECT_EQ(SceneDocument::parse(doc.text(), doc.sourceFile()).text(), doc.text()) << name;
+    }
+}
+
+}  // namespace
+}  // namespace irt
