@@ -107,10 +107,37 @@ std::string uniqueName(const std::string& base, const std::set<std::string>& tak
     }
 }
 
+std::string pointerToken(const std::string& token) {
+    std::string out;
+    for (char c : token) {
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
+    }
+    return out;
+}
+
 Json setValuePatch(const Json& doc, const std::string& pointer, const Json& value) {
     Json::json_pointer ptr(pointer);
-    const char* op = doc.contains(ptr) ? "replace" : "add";
-    return Json::array({{{"op", op}, {"path", pointer}, {"value", value}}});
+    if (doc.contains(ptr))
+        return Json::array({{{"op", "replace"}, {"path", pointer}, {"value", value}}});
+    // Canonical JSON leaves out empty sections: create the missing objects on the way.
+    Json nested = value;
+    while (!ptr.empty() && !ptr.parent_pointer().empty() && !doc.contains(ptr.parent_pointer())) {
+        nested = Json{{ptr.back(), nested}};
+        ptr = ptr.parent_pointer();
+    }
+    return Json::array({{{"op", "add"}, {"path", ptr.to_string()}, {"value", nested}}});
+}
+
+Json appendPatch(const Json& doc, const std::string& listPointer, const Json& value) {
+    if (!doc.contains(Json::json_pointer(listPointer)))
+        return Json::array(
+            {{{"op", "add"}, {"path", listPointer}, {"value", Json::array({value})}}});
+    return Json::array({{{"op", "add"}, {"path", listPointer + "/-"}, {"value", value}}});
 }
 
 Json removeValuePatch(const Json& doc, const std::string& pointer) {
@@ -120,10 +147,7 @@ Json removeValuePatch(const Json& doc, const std::string& pointer) {
 }
 
 Json addObjectPatch(const Json& doc, const ObjectPath& parent, const Json& object) {
-    std::string list = childrenPointer(parent);
-    if (!doc.contains(Json::json_pointer(list)))
-        return Json::array({{{"op", "add"}, {"path", list}, {"value", Json::array({object})}}});
-    return Json::array({{{"op", "add"}, {"path", list + "/-"}, {"value", object}}});
+    return appendPatch(doc, childrenPointer(parent), object);
 }
 
 Json duplicateObjectPatch(const SceneDocument& doc, const ObjectPath& path) {

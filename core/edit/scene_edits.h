@@ -35,8 +35,14 @@ std::set<std::string> objectNames(const SceneDescription& scene);
 /// `base` if unused in `taken`, else base_2, base_3, ...
 std::string uniqueName(const std::string& base, const std::set<std::string>& taken);
 
-/// Sets the value at `pointer` (replace where it exists, add where it does not).
+/// `token` escaped for use as one JSON pointer step ("~" → "~0", "/" → "~1").
+std::string pointerToken(const std::string& token);
+
+/// Sets the value at `pointer` (replace where it exists, add where it does not, creating
+/// missing parent objects: canonical JSON leaves empty sections out).
 Json setValuePatch(const Json& doc, const std::string& pointer, const Json& value);
+/// Appends `value` to the list at `listPointer`, creating the list where it is missing.
+Json appendPatch(const Json& doc, const std::string& listPointer, const Json& value);
 /// Removes the value at `pointer` if it exists (an empty patch otherwise).
 Json removeValuePatch(const Json& doc, const std::string& pointer);
 

@@ -79,6 +79,29 @@ TEST(EditDocument, CameraOnlyEditsAreFlagged) {
     EXPECT_EQ(doc.description().lights[0].color, Color(0.5));
 }
 
+TEST(EditDocument, PointerTokensAreEscaped) {
+    EXPECT_EQ(pointerToken("a/b~c"), "a~1b~0c");
+    SceneDocument doc = makeDoc();
+    Json add = setValuePatch(doc.json(), "/materials/" + pointerToken("odd/name"), Json::object());
+    doc.apply(add);
+    EXPECT_EQ(doc.description().materials.count("odd/name"), 1u);
+}
+
+TEST(EditDocument, SetValueCreatesMissingSections) {
+    SceneDocument doc = makeDoc();
+    ASSERT_FALSE(doc.json().contains("textures"));
+    doc.apply(setValuePatch(doc.json(), "/textures/check",
+                            Json{{"checker", {{"colors", {{0, 0, 0}, {1, 1, 1}}}}}}));
+    EXPECT_EQ(doc.description().textures.count("check"), 1u);
+    ASSERT_FALSE(doc.json().contains("annotations"));
+    doc.apply(appendPatch(doc.json(), "/annotations",
+                          Json{{"id", "n"}, {"text", "t"}, {"object", "ball"}}));
+    doc.apply(appendPatch(doc.json(), "/annotations",
+                          Json{{"id", "m"}, {"text", "u"}, {"position", {0, 1, 0}}}));
+    ASSERT_EQ(doc.description().annotations.size(), 2u);
+    EXPECT_EQ(doc.description().annotations[1].position, Vec3(0, 1, 0));
+}
+
 TEST(EditDocument, NoOpEditIsEmpty) {
     SceneDocument doc = makeDoc();
     AppliedEdit edit = doc.apply(setValuePatch(doc.json(), "/objects/0/radius", 1.0));

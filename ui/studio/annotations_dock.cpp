@@ -1,0 +1,210 @@
+// SPDX-License-Identifier: MIT
+#include "studio/annotations_dock.h"
+
+#include <QDateTime>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QVBoxLayout>
+
+#include "studio/document.h"
+#include "studio/widgets.h"
+
+namespace irt::studio {
+
+AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
+    : QWidget(parent), doc_(doc) {
+    list_ = new QListWidget(this);
+    auto* addOnObject = new QPushButton(tr("Note on selection"), this);
+    auto* addAtPoint = new QPushButton(tr("Note at point"), this);
+    auto* remove = new QPushButton(tr("Delete"), this);
+    editor_ = new QWidget(this);
+    auto* form = new QFormLayout(editor_);
+    text_ = new QPlainTextEdit(editor_);
+    text_->setMaximumHeight(80);
+    auto* applyText = new QPushButton(tr("Apply text"), editor_);
+    author_ = new QLineEdit(editor_);
+    object_ = new QComboBox(editor_);
+    position_ = new Vec3Edit(editor_);
+    view_ = new QComboBox(editor_);
+    auto* saveView = new QPushButton(tr("Save current camera as view"), editor_);
+    form->addRow(tr("Text"), text_);
+    form->addRow(QString(), applyText);
+    form->addRow(tr("Author"), author_);
+    form->addRow(tr("Pinned to"), object_);
+    form->addRow(tr("Point"), position_);
+    form->addRow(tr("View"), view_);
+    form->addRow(QString(), saveView);
+
+    auto* buttons = new QHBoxLayout;
+    buttons->addWidget(addOnObject);
+    buttons->addWidget(addAtPoint);
+    buttons->addWidget(remove);
+    buttons->addStretch(1);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(2, 2, 2, 2);
+    layout->addWidget(list_, 1);
+    layout->addLayout(buttons);
+    layout->addWidget(editor_);
+
+    connect(addOnObject, &QPushButton::clicked, this, [this] {
+        if (!selectedObject_.isEmpty())
+            addNote(tr("New note"), selectedObject_, Vec3(0.0));
+    });
+    connect(addAtPoint, &QPushButton::clicked, this,
+            [this] { addNote(tr("New note"), QString(), doc_->description().camera.target); });
+    connect(remove, &QPushButton::clicked, this, [this] {
+        if (list_->currentRow() >= 0)
+            edit(removeValuePatch(doc_->json(), pointer()), tr("Delete note"));
+    });
+    connect(applyText, &QPushButton::clicked, this, [this] {
+        if (list_->currentRow() >= 0)
+            edit(setValuePatch(doc_->json(), pointer() + "/text",
+                               text_->toPlainText().toStdString()),
+                 tr("Note text"));
+    });
+    connect(author_, &QLineEdit::editingFinished, this, [this] {
+        if (list_->currentRow() < 0)
+            return;
+        std::string a = author_->text().toStdString();
+        edit(a.empty() ? removeValuePatch(doc_->json(), pointer() + "/author")
+                       : setValuePatch(doc_->json(), pointer() + "/author", a),
+             tr("Note author"));
+    });
+    connect(object_, &QComboBox::activated, this, [this](int) {
+        if (list_->currentRow() < 0)
+            return;
+        QString o = object_->currentData().toString();
+        Json note = doc_->json().at(Json::json_pointer(pointer()));
+        if (o.isEmpty()) {
+            note.erase("object");
+            note["position"] = vec3Json(position_->value());
+        } else {
+            note.erase("position");
+            note["object"] = o.toStdString();
+        }
+        edit(setValuePatch(doc_->json(), pointer(), note), tr("Note pin"));
+    });
+    connect(position_, &Vec3Edit::edited, this, [this](const Vec3& v, int) {
+        if (list_->currentRow() < 0 ||
+            !doc_->description().annotations[size_t(list_->currentRow())].position)
+            return;
+        edit(setValuePatch(doc_->json(), pointer() + "/position", vec3Json(v)), tr("Note point"));
+    });
+    connect(view_, &QComboBox::activated, this, [this](int) {
+        if (list_->currentRow() < 0)
+            return;
+        std::string v = view_->currentData().toString().toStdString();
+        edit(v.empty() ? removeValuePatch(doc_->json(), pointer() + "/view")
+                       : setValuePatch(doc_->json(), pointer() + "/view", v),
+             tr("Note view"));
+    });
+    connect(saveView, &QPushButton::clicked, this, &AnnotationsDock::saveCurrentView);
+    connect(list_, &QListWidget::currentRowChanged, this, [this] {
+        showNote();
+        emitFocus();
+    });
+    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
+        if (!cameraOnly && !editing_)
+            refreshList();
+    });
+    connect(doc_, &StudioDocument::reset, this, &AnnotationsDock::refreshList);
+    refreshList();
+}
+
+std::string AnnotationsDock::pointer() const {
+    return "/annotations/" + std::to_string(list_->currentRow());
+}
+
+bool AnnotationsDock::edit(const Json& patch, const QString& label) {
+    editing_ = true;
+    bool ok = doc_->applyEdit(patch, label);
+    editing_ = false;
+    refreshList();
+    return ok;
+}
+
+bool AnnotationsDock::addNote(const QString& text, const QString& object, const Vec3& position) {
+    std::set<std::string> taken;
+    for (const AnnotationDesc& a : doc_->description().annotations) taken.insert(a.id);
+    std::string id = uniqueName("note", taken);
+    Json note = {{"id", id}, {"text", text.toStdString()}};
+    if (object.isEmpty())
+        note["position"] = vec3Json(position);
+    else
+        note["object"] = object.toStdString();
+    note["created"] = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
+    if (!edit(appendPatch(doc_->json(), "/annotations", note), tr("Add note")))
+        return false;
+    list_->setCurrentRow(list_->count() - 1);
+    return true;
+}
+
+bool AnnotationsDock::saveCurrentView() {
+    std::set<std::string> taken;
+    for (const ViewDesc& v : doc_->description().views) taken.insert(v.name);
+    std::string name = uniqueName("view", taken);
+    Json patch =
+        appendPatch(doc_->json(), "/views",
+                    Json{{"name", name}, {"camera", cameraJson(doc_->description().camera)}});
+    if (list_->currentRow() >= 0)
+        patch.push_back({{"op", "add"}, {"path", pointer() + "/view"}, {"value", name}});
+    int row = list_->currentRow();
+    bool ok = edit(patch, tr("Save view %1").arg(QString::fromStdString(name)));
+    list_->setCurrentRow(row);
+    return ok;
+}
+
+void AnnotationsDock::refreshList() {
+    int keep = list_->currentRow();
+    {
+        QSignalBlocker block(list_);
+        list_->clear();
+        for (const AnnotationDesc& a : doc_->description().annotations)
+            list_->addItem(QString::fromStdString(a.id + ": " + a.text.substr(0, 40)));
+        list_->setCurrentRow(std::min(keep, list_->count() - 1));
+    }
+    showNote();
+}
+
+void AnnotationsDock::showNote() {
+    int row = list_->currentRow();
+    const SceneDescription& scene = doc_->description();
+    editor_->setEnabled(row >= 0 && size_t(row) < scene.annotations.size());
+    QSignalBlocker b1(object_), b2(view_), b3(author_), b4(text_);
+    object_->clear();
+    object_->addItem(tr("(a point)"), QString());
+    for (const std::string& n : objectNames(scene))
+        object_->addItem(QString::fromStdString(n), QString::fromStdString(n));
+    view_->clear();
+    view_->addItem(tr("(none)"), QString());
+    for (const ViewDesc& v : scene.views)
+        view_->addItem(QString::fromStdString(v.name), QString::fromStdString(v.name));
+    if (!editor_->isEnabled())
+        return;
+    const AnnotationDesc& a = scene.annotations[size_t(row)];
+    text_->setPlainText(QString::fromStdString(a.text));
+    author_->setText(QString::fromStdString(a.author));
+    object_->setCurrentIndex(std::max(0, object_->findData(QString::fromStdString(a.object))));
+    position_->setValue(a.position.value_or(Vec3(0.0)));
+    position_->setEnabled(a.position.has_value());
+    view_->setCurrentIndex(std::max(0, view_->findData(QString::fromStdString(a.view))));
+}
+
+void AnnotationsDock::emitFocus() {
+    int row = list_->currentRow();
+    const SceneDescription& scene = doc_->description();
+    if (row < 0 || size_t(row) >= scene.annotations.size())
+        return;
+    const AnnotationDesc& a = scene.annotations[size_t(row)];
+    AnnotationFocus focus;
+    focus.id = QString::fromStdString(a.id);
+    if (const ViewDesc* v = scene.findView(a.view))
+        focus.view = v->camera;
+    focus.object = QString::fromStdString(a.object);
+    focus.position = a.position;
+    emit annotationSelected(focus);
+}
+
+}  // namespace irt::studio

@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+//
+// AnnotationsDock: notes pinned to an object or to a world point, each with an optional
+// saved view (an entry of the scene's `views`). Notes can be added on the selected object
+// or at a point, edited, given the current camera as their view, and deleted; they are
+// saved in the scene file. Selecting one emits annotationSelected for the viewport to fly
+// to its view and highlight its pin.
+#pragma once
+
+#include <QComboBox>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QPlainTextEdit>
+#include <QWidget>
+
+#include "edit/scene_edits.h"
+#include "studio/viewport_link.h"
+
+namespace irt::studio {
+
+class StudioDocument;
+class Vec3Edit;
+
+class AnnotationsDock : public QWidget {
+    Q_OBJECT
+public:
+    AnnotationsDock(StudioDocument* doc, QWidget* parent = nullptr);
+
+    QListWidget* list() const { return list_; }
+    /// Adds a note pinned to `object` (a name), or at `position` when `object` is empty.
+    bool addNote(const QString& text, const QString& object, const Vec3& position);
+    /// Saves the document's camera as a new view and makes it the current note's view.
+    bool saveCurrentView();
+
+public slots:
+    /// The object new notes are pinned to (the Scene panel's selection).
+    void setSelectedObject(const QString& name) { selectedObject_ = name; }
+
+signals:
+    void annotationSelected(const irt::studio::AnnotationFocus& focus);
+
+private:
+    void refreshList();
+    void showNote();
+    void emitFocus();
+    bool edit(const Json& patch, const QString& label);
+    std::string pointer() const;
+
+    StudioDocument* doc_;
+    QListWidget* list_;
+    QWidget* editor_;
+    QPlainTextEdit* text_;
+    QLineEdit* author_;
+    QComboBox *object_, *view_;
+    Vec3Edit* position_;
+    QString selectedObject_;
+    bool editing_ = false;
+};
+
+}  // namespace irt::studio

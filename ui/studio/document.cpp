@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MIT
+#include "studio/document.h"
+
+#include "scene/save.h"
+#include "studio/patch_command.h"
+#include "util/error.h"
+
+namespace irt::studio {
+
+StudioDocument::StudioDocument(QObject* parent) : QObject(parent) {
+    connect(&undo_, &QUndoStack::cleanChanged, this,
+            [this](bool) { emit modifiedChanged(isModified()); });
+}
+
+bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QString& mergeKey) {
+    AppliedEdit edit;
+    try {
+        edit = doc_.apply(patch);
+    } catch (const Error& e) {
+        emit errorOccurred(label + ": " + QString::fromStdString(e.what()));
+        return false;
+    }
+    if (edit.empty())
+        return true;
+    bool cameraOnly = edit.cameraOnly;
+    undo_.push(new PatchCommand(this, std::move(edit), label, mergeKey));
+    emit changed(cameraOnly);
+    return true;
+}
+
+void StudioDocument::applyRecorded(const Json& patch) {
+    try {
+        AppliedEdit edit = doc_.apply(patch);
+        emit changed(edit.cameraOnly);
+    } catch (const Error& e) {
+        // A recorded patch is the exact inverse of an applied one; failing here is a bug.
+        emit errorOccurred(tr("Undo failed: %1").arg(QString::fromStdString(e.what())));
+    }
+}
+
+void StudioDocument::replace(SceneDocument doc, const QString& path, bool recovered) {
+    doc_ = std::move(doc);
+    undo_.clear();
+    undo_.setClean();
+    recovered_ = recovered;
+    bool pathChanged = path != filePath_;
+    filePath_ = path;
+    emit reset();
+    if (pathChanged)
+        emit filePathChanged(filePath_);
+    emit modifiedChanged(isModified());
+}
+
+void StudioDocument::newScene() {
+    replace(SceneDocument(), QString(), false);
+}
+
+bool StudioDocument::open(const QString& path, QString* error) {
+    try {
+        SceneDocument doc = SceneDocument::load(path.toStdString());
+        replace(std::move(doc), path, false);
+        emit message(tr("Opened %1").arg(path));
+        return true;
+    } catch (const Error& e) {
+        if (error)
+            *error = QString::fromStdString(e.what());
+        return false;
+    }
+}
+
+bool StudioDocument::save(QString* error) {
+    if (filePath_.isEmpty()) {
+        if (error)
+            *error = tr("The scene has no file yet; use Save As.");
+        return false;
+    }
+    return saveAs(filePath_, error);
+}
+
+bool StudioDocument::saveAs(const QString& path, QString* error) {
+    std::filesystem::path old = doc_.sourceFile();
+    try {
+        if (std::filesystem::path(path.toStdString()) != old)
+            doc_.setSourceFile(path.toStdString());
+        saveScene(doc_.description(), path.toStdString());
+    } catch (const Error& e) {
+        if (doc_.sourceFile() != old)
+            doc_.setSourceFile(old);
+        if (error)
+            *error = QString::fromStdString(e.what());
+        return false;
+    }
+    recovered_ = false;
+    undo_.setClean();
+    if (path != filePath_) {
+        filePath_ = path;
+        emit filePathChanged(filePath_);
+    }
+    emit modifiedChanged(false);
+    emit message(tr("Saved %1").arg(path));
+    return true;
+}
+
+void StudioDocument::restore(SceneDocument doc, const QString& path) {
+    replace(std::move(doc), path, true);
+}
+
+}  // namespace irt::studio

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: MIT
+//
+// StudioDocument: the open scene as the studio sees it. It owns the core SceneDocument
+// (edit/scene_document.h), the QUndoStack whose commands wrap its JSON patches, and the
+// file the scene came from. Every widget edits through applyEdit(); every change comes
+// back as changed() (or reset() for a new or opened scene), so docks and the viewport
+// never hold state of their own that could go stale.
+#pragma once
+
+#include <QObject>
+#include <QString>
+#include <QUndoStack>
+#include <memory>
+
+#include "edit/scene_document.h"
+
+namespace irt::studio {
+
+class StudioDocument : public QObject {
+    Q_OBJECT
+public:
+    explicit StudioDocument(QObject* parent = nullptr);
+
+    const SceneDocument& scene() const { return doc_; }
+    const SceneDescription& description() const { return doc_.description(); }
+    std::shared_ptr<const SceneDescription> snapshot() const { return doc_.snapshot(); }
+    const Json& json() const { return doc_.json(); }
+    QUndoStack* undoStack() { return &undo_; }
+
+    /// The scene file, or empty for an untitled scene.
+    QString filePath() const { return filePath_; }
+    /// Unsaved changes (edits since the last save, or a scene restored from recovery).
+    bool isModified() const { return recovered_ || !undo_.isClean(); }
+
+    /// Applies `patch` as one undoable step named `label`. Consecutive edits with the same
+    /// non-empty `mergeKey` merge into one step (one slider drag). Returns false, and emits
+    /// errorOccurred, when the edit is refused; the scene is then unchanged.
+    bool applyEdit(const Json& patch, const QString& label, const QString& mergeKey = {});
+
+    /// An empty untitled scene.
+    void newScene();
+    /// Replaces the scene by `path`. On failure returns false with the loader's message
+    /// (file:line:col: path: what) in `error`, and the open scene is untouched.
+    bool open(const QString& path, QString* error);
+    /// Saves atomically to filePath(); false with a message on failure.
+    bool save(QString* error);
+    /// Saves atomically to `path`, which becomes filePath(); false with a message on failure.
+    bool saveAs(const QString& path, QString* error);
+    /// Takes `doc` as the scene of `path` with unsaved changes (crash recovery).
+    void restore(SceneDocument doc, const QString& path);
+
+    /// Used by the undo commands: applies a recorded patch and announces it.
+    void applyRecorded(const Json& patch);
+
+signals:
+    /// The scene changed by an edit, undo or redo; cameraOnly when only `/camera` did.
+    void changed(bool cameraOnly);
+    /// A different scene (new, open, restore) replaced the document.
+    void reset();
+    void filePathChanged(const QString& path);
+    void modifiedChanged(bool modified);
+    void errorOccurred(const QString& message);
+    void message(const QString& text);
+
+private:
+    void replace(SceneDocument doc, const QString& path, bool recovered);
+
+    SceneDocument doc_;
+    QUndoStack undo_;
+    QString filePath_;
+    bool recovered_ = false;
+};
+
+}  // namespace irt::studio

@@ -1,0 +1,465 @@
+// SPDX-License-Identifier: MIT
+#include "studio/main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDir>
+#include <QDockWidget>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QResizeEvent>
+#include <QSaveFile>
+#include <QSettings>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QUndoStack>
+
+#include "image/image.h"
+#include "studio/annotations_dock.h"
+#include "studio/lights_dock.h"
+#include "studio/log_dock.h"
+#include "studio/materials_dock.h"
+#include "studio/preview_renderer.h"
+#include "studio/properties_dock.h"
+#include "studio/scene_dock.h"
+#include "studio/stats_dock.h"
+#include "util/error.h"
+
+namespace irt::studio {
+
+namespace {
+
+constexpr int kPreviewWidth = 480;
+constexpr int kMaxRecent = 8;
+
+/// The preview label: keeps the last frame scaled to fit, aspect kept.
+class PreviewLabel : public QLabel {
+public:
+    using QLabel::QLabel;
+    void setFrame(const QImage& image) {
+        frame_ = image;
+        rescale();
+    }
+
+protected:
+    void resizeEvent(QResizeEvent* e) override {
+        QLabel::resizeEvent(e);
+        rescale();
+    }
+
+private:
+    void rescale() {
+        if (!frame_.isNull())
+            setPixmap(QPixmap::fromImage(
+                frame_.scaled(size(), Qt::KeepAspectRatio, Qt::SmoothTransformation)));
+    }
+    QImage frame_;
+};
+
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), doc_(new StudioDocument(this)) {
+    qRegisterMetaType<RenderStats>();
+    qRegisterMetaType<AnnotationFocus>();
+    setObjectName("MainWindow");
+    setAcceptDrops(true);
+    setDockNestingEnabled(true);
+    prefs_ = Preferences::load();
+
+    preview_ = new PreviewLabel(tr("Rendering…"), this);
+    preview_->setAlignment(Qt::AlignCenter);
+    preview_->setMinimumSize(320, 240);
+    preview_->setStyleSheet("background-color: #202020; color: #c0c0c0;");
+    setCentralWidget(preview_);
+    renderer_ = std::make_unique<PreviewRenderer>();
+    connect(renderer_.get(), &PreviewRenderer::frameReady, this, &MainWindow::onPreviewFrame);
+    connect(renderer_.get(), &PreviewRenderer::failed, this,
+            [this](const QString& m) { logError(tr("preview: %1").arg(m)); });
+
+    buildDocks();
+    buildMenus();
+
+    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
+        emit documentChanged(doc_->snapshot(), cameraOnly);
+        requestPreview();
+    });
+    connect(doc_, &StudioDocument::reset, this, [this] {
+        emit documentChanged(doc_->snapshot(), false);
+        requestPreview();
+        updateTitle();
+    });
+    connect(doc_, &StudioDocument::modifiedChanged, this, [this](bool) { updateTitle(); });
+    connect(doc_, &StudioDocument::filePathChanged, this,
+            [this](const QString&) { updateTitle(); });
+    connect(doc_, &StudioDocument::errorOccurred, this, [this](const QString& m) {
+        logError(m);
+        statusBar()->showMessage(m, 8000);
+    });
+    connect(doc_, &StudioDocument::message, this, &MainWindow::logInfo);
+
+    QSettings settings;
+    restoreGeometry(settings.value("window/geometry").toByteArray());
+    restoreState(settings.value("window/state").toByteArray());
+    if (settings.value("window/geometry").isNull())
+        resize(1400, 900);
+
+    connect(&autosaveTimer_, &QTimer::timeout, this, &MainWindow::autosave);
+    if (prefs_.autosaveSeconds > 0)
+        autosaveTimer_.start(prefs_.autosaveSeconds * 1000);
+    updateTitle();
+    requestPreview();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildDocks() {
+    sceneDock_ = new SceneDock(doc_, this);
+    propertiesDock_ = new PropertiesDock(doc_, this);
+    materialsDock_ = new MaterialsDock(doc_, this);
+    lightsDock_ = new LightsDock(doc_, this);
+    annotationsDock_ = new AnnotationsDock(doc_, this);
+    statsDock_ = new StatsDock(this);
+    logDock_ = new LogDock(this);
+    viewMenu_ = new QMenu(tr("&View"), this);
+    auto dock = [this](QWidget* w, const QString& title, const QString& name,
+                       Qt::DockWidgetArea area) {
+        auto* d = new QDockWidget(title, this);
+        d->setObjectName(name);  // saveState() keys docks by object name
+        d->setWidget(w);
+        addDockWidget(area, d);
+        viewMenu_->addAction(d->toggleViewAction());
+        return d;
+    };
+    auto* scene = dock(sceneDock_, tr("Scene"), "SceneDock", Qt::LeftDockWidgetArea);
+    auto* annotations =
+        dock(annotationsDock_, tr("Annotations"), "AnnotationsDock", Qt::LeftDockWidgetArea);
+    auto* properties =
+        dock(propertiesDock_, tr("Properties"), "PropertiesDock", Qt::RightDockWidgetArea);
+    auto* materials =
+        dock(materialsDock_, tr("Materials"), "MaterialsDock", Qt::RightDockWidgetArea);
+    auto* lights = dock(lightsDock_, tr("Lights"), "LightsDock", Qt::RightDockWidgetArea);
+    auto* stats = dock(statsDock_, tr("Render statistics"), "StatsDock", Qt::BottomDockWidgetArea);
+    auto* log = dock(logDock_, tr("Log"), "LogDock", Qt::BottomDockWidgetArea);
+    splitDockWidget(scene, annotations, Qt::Vertical);
+    tabifyDockWidget(properties, materials);
+    tabifyDockWidget(materials, lights);
+    properties->raise();
+    tabifyDockWidget(stats, log);
+    log->raise();
+
+    connect(sceneDock_, &SceneDock::objectSelected, this, [this](const QString& name) {
+        propertiesDock_->showObject(name);
+        annotationsDock_->setSelectedObject(name);
+        emit selectionChanged(name);
+    });
+    connect(annotationsDock_, &AnnotationsDock::annotationSelected, this,
+            &MainWindow::annotationSelected);
+}
+
+void MainWindow::buildMenus() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    file->addAction(tr("&New"), QKeySequence::New, this, [this] {
+        if (maybeSave())
+            doc_->newScene();
+    });
+    file->addAction(tr("&Open…"), QKeySequence::Open, this, [this] {
+        if (!maybeSave())
+            return;
+        QString start = doc_->filePath().isEmpty() ? QDir::currentPath()
+                                                   : QFileInfo(doc_->filePath()).absolutePath();
+        QString path = QFileDialog::getOpenFileName(this, tr("Open scene"), start,
+                                                    tr("Scenes (*.json);;All files (*)"));
+        if (!path.isEmpty())
+            openFile(path, false);
+    });
+    recentMenu_ = file->addMenu(tr("Open &Recent"));
+    rebuildRecentMenu();
+    file->addSeparator();
+    file->addAction(tr("&Save"), QKeySequence::Save, this, [this] {
+        if (doc_->filePath().isEmpty()) {
+            QString path = QFileDialog::getSaveFileName(this, tr("Save scene"), QString(),
+                                                        tr("Scenes (*.json)"));
+            if (!path.isEmpty())
+                saveFile(path);
+        } else {
+            saveFile(doc_->filePath());
+        }
+    });
+    file->addAction(tr("Save &As…"), QKeySequence::SaveAs, this, [this] {
+        QString path = QFileDialog::getSaveFileName(this, tr("Save scene as"), doc_->filePath(),
+                                                    tr("Scenes (*.json)"));
+        if (!path.isEmpty())
+            saveFile(path);
+    });
+    file->addAction(tr("&Export Image…"), QKeySequence(tr("Ctrl+E")), this, [this] {
+        QString path = QFileDialog::getSaveFileName(this, tr("Export image"), QString(),
+                                                    tr("PNG (*.png);;OpenEXR (*.exr)"));
+        if (!path.isEmpty())
+            exportImage(path);
+    });
+    file->addSeparator();
+    file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setShortcut(QKeySequence::Redo);
+    edit->addAction(undo);
+    edit->addAction(redo);
+    edit->addSeparator();
+    edit->addAction(tr("&Preferences…"), QKeySequence::Preferences, this, [this] {
+        PreferencesDialog dialog(prefs_, this);
+        if (dialog.exec() != QDialog::Accepted)
+            return;
+        prefs_ = dialog.preferences();
+        prefs_.save();
+        autosaveTimer_.stop();
+        if (prefs_.autosaveSeconds > 0)
+            autosaveTimer_.start(prefs_.autosaveSeconds * 1000);
+        emit preferencesChanged(prefs_);
+        requestPreview();
+    });
+    menuBar()->addMenu(viewMenu_);
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&About irt-studio"), this, [this] {
+        QMessageBox::about(this, tr("About irt-studio"),
+                           tr("irt-studio: the workstation of irt, an interpolant ray tracer "
+                              "after Bala, Dorsey and Teller (1999)."));
+    });
+}
+
+void MainWindow::setViewport(QWidget* viewport) {
+    renderer_->stop();
+    viewportInstalled_ = true;
+    setCentralWidget(viewport);  // deletes the preview label
+    preview_ = nullptr;
+    emit documentChanged(doc_->snapshot(), false);
+    emit preferencesChanged(prefs_);
+}
+
+void MainWindow::requestPreview() {
+    if (viewportInstalled_)
+        return;
+    renderer_->request(doc_->snapshot(), kPreviewWidth, prefs_.threads);
+}
+
+void MainWindow::onPreviewFrame(const QImage& image, std::shared_ptr<const Image> linear,
+                                double ms) {
+    if (viewportInstalled_)
+        return;
+    previewImage_ = image;
+    shownImage_ = std::move(linear);
+    static_cast<PreviewLabel*>(preview_)->setFrame(image);
+    RenderStats stats;
+    stats.renderer = tr("base preview");
+    stats.frameMs = ms;
+    stats.fps = ms > 0.0 ? 1000.0 / ms : 0.0;
+    stats.width = image.width();
+    stats.height = image.height();
+    stats.pathFractions = {{tr("base"), 1.0}};
+    stats.epsilon = prefs_.epsilon;
+    stats.memoryBytes = double(image.width()) * image.height() * sizeof(glm::vec3);
+    setRenderStats(stats);
+    emit previewFrameShown();
+}
+
+void MainWindow::selectObject(const QString& objectName) {
+    sceneDock_->selectObject(objectName);
+}
+
+void MainWindow::setRenderStats(const RenderStats& stats) {
+    statsDock_->setStats(stats);
+}
+
+void MainWindow::setDisplayedImage(std::shared_ptr<const Image> image) {
+    shownImage_ = std::move(image);
+}
+
+bool MainWindow::setCamera(const CameraDesc& camera, int gesture) {
+    return doc_->applyEdit(setValuePatch(doc_->json(), "/camera", cameraJson(camera)), tr("Camera"),
+                           gesture ? QString("camera#%1").arg(gesture) : QString());
+}
+
+void MainWindow::logInfo(const QString& text) {
+    logDock_->info(text);
+}
+void MainWindow::logError(const QString& text) {
+    logDock_->error(text);
+}
+
+void MainWindow::showError(const QString& title, const QString& text) {
+    logError(text);
+    // Window-modal and non-blocking: the scene stays usable behind it, and tests can run.
+    auto* box = new QMessageBox(QMessageBox::Warning, title, text, QMessageBox::Ok, this);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->setObjectName("errorBox");
+    box->open();
+}
+
+bool MainWindow::openFile(const QString& path, bool askToSave) {
+    if (askToSave && !maybeSave())
+        return false;
+    QString error;
+    if (!doc_->open(QFileInfo(path).absoluteFilePath(), &error)) {
+        showError(tr("Cannot open scene"), error);
+        return false;
+    }
+    addRecent(QFileInfo(path).absoluteFilePath());
+    return true;
+}
+
+bool MainWindow::saveFile(const QString& path) {
+    QString error;
+    if (!doc_->saveAs(QFileInfo(path).absoluteFilePath(), &error)) {
+        showError(tr("Cannot save scene"), error);
+        return false;
+    }
+    QFile::remove(recoveryPath());
+    addRecent(QFileInfo(path).absoluteFilePath());
+    return true;
+}
+
+bool MainWindow::exportImage(const QString& path) {
+    if (!shownImage_) {
+        showError(tr("Cannot export image"), tr("No image has been rendered yet."));
+        return false;
+    }
+    try {
+        writeImage(*shownImage_, path.toStdString());
+    } catch (const Error& e) {
+        showError(tr("Cannot export image"), QString::fromStdString(e.what()));
+        return false;
+    }
+    logInfo(tr("Exported %1").arg(path));
+    return true;
+}
+
+bool MainWindow::maybeSave() {
+    if (!doc_->isModified())
+        return true;
+    auto answer = QMessageBox::question(
+        this, tr("Unsaved changes"), tr("The scene has unsaved changes. Save them first?"),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    if (answer == QMessageBox::Cancel)
+        return false;
+    if (answer == QMessageBox::Discard)
+        return true;
+    if (doc_->filePath().isEmpty()) {
+        QString path =
+            QFileDialog::getSaveFileName(this, tr("Save scene"), QString(), tr("Scenes (*.json)"));
+        return !path.isEmpty() && saveFile(path);
+    }
+    return saveFile(doc_->filePath());
+}
+
+void MainWindow::updateTitle() {
+    QString name =
+        doc_->filePath().isEmpty() ? tr("untitled") : QFileInfo(doc_->filePath()).fileName();
+    setWindowTitle(QString("%1%2 — irt-studio").arg(name, doc_->isModified() ? "*" : ""));
+}
+
+void MainWindow::addRecent(const QString& path) {
+    QSettings s;
+    QStringList recent = s.value("recentFiles").toStringList();
+    recent.removeAll(path);
+    recent.prepend(path);
+    while (recent.size() > kMaxRecent) recent.removeLast();
+    s.setValue("recentFiles", recent);
+    rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+    recentMenu_->clear();
+    const QStringList recent = QSettings().value("recentFiles").toStringList();
+    for (const QString& path : recent)
+        recentMenu_->addAction(QFileInfo(path).fileName(), this, [this, path] { openFile(path); })
+            ->setToolTip(path);
+    recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+QString MainWindow::recoveryPath() {
+    QString dir = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation);
+    QDir().mkpath(dir);
+    return dir + "/recovery.json";
+}
+
+void MainWindow::autosave() {
+    if (!doc_->isModified())
+        return;
+    // The first line names the scene's file, so that textures resolve on recovery.
+    QSaveFile file(recoveryPath());
+    if (!file.open(QIODevice::WriteOnly)) {
+        logError(tr("autosave: cannot write %1").arg(recoveryPath()));
+        return;
+    }
+    file.write((doc_->filePath() + "\n").toUtf8());
+    file.write(QByteArray::fromStdString(doc_->scene().text()));
+    if (!file.commit())
+        logError(tr("autosave: cannot write %1").arg(recoveryPath()));
+}
+
+bool MainWindow::offerRecovery() {
+    QFile file(recoveryPath());
+    if (!file.exists() || !file.open(QIODevice::ReadOnly))
+        return false;
+    QString original = QString::fromUtf8(file.readLine()).trimmed();
+    QByteArray text = file.readAll();
+    file.close();
+    if (qEnvironmentVariableIsSet("IRT_STUDIO_NO_AUTOSAVE_PROMPT"))
+        return false;
+    auto answer = QMessageBox::question(
+        this, tr("Recover unsaved changes"),
+        tr("irt-studio did not close normally. Restore the unsaved changes to %1?")
+            .arg(original.isEmpty() ? tr("an untitled scene") : original),
+        QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
+    if (answer != QMessageBox::Yes) {
+        QFile::remove(recoveryPath());
+        return false;
+    }
+    try {
+        std::filesystem::path where =
+            original.isEmpty() ? std::filesystem::path("recovered.json")
+                               : std::filesystem::path(original.toStdString());
+        doc_->restore(SceneDocument::parse(text.toStdString(), where), original);
+        logInfo(tr("Restored unsaved changes from %1").arg(recoveryPath()));
+        return true;
+    } catch (const Error& e) {
+        showError(tr("Cannot recover"), QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+    if (!maybeSave()) {
+        event->ignore();
+        return;
+    }
+    QSettings settings;
+    settings.setValue("window/geometry", saveGeometry());
+    settings.setValue("window/state", saveState());
+    QFile::remove(recoveryPath());
+    renderer_->stop();
+    event->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+    const auto urls = event->mimeData()->urls();
+    if (urls.size() == 1 && urls.first().isLocalFile())
+        event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+    const auto urls = event->mimeData()->urls();
+    if (urls.size() == 1 && urls.first().isLocalFile()) {
+        event->acceptProposedAction();
+        openFile(urls.first().toLocalFile());
+    }
+}
+
+}  // namespace irt::studio

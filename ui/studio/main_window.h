@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+//
+// MainWindow: the studio's shell. It owns the StudioDocument and arranges the panels
+// around a central area: Scene, Properties, Materials, Lights, Annotations, Render
+// statistics and Log as dock widgets whose layout QSettings remembers, and the File and
+// Edit menus (open, save, recent files, autosave with crash recovery, image export,
+// undo and redo, preferences). The central area shows a base-renderer preview until the
+// interactive viewport is installed with setViewport(); the viewport then talks to the
+// window only through the signals and slots below.
+#pragma once
+
+#include <QLabel>
+#include <QMainWindow>
+#include <QTimer>
+#include <memory>
+
+#include "image/image.h"
+#include "studio/document.h"
+#include "studio/preferences.h"
+#include "studio/viewport_link.h"
+
+class QMenu;
+
+namespace irt::studio {
+
+class SceneDock;
+class PropertiesDock;
+class MaterialsDock;
+class LightsDock;
+class AnnotationsDock;
+class StatsDock;
+class LogDock;
+class PreviewRenderer;
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    explicit MainWindow(QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    StudioDocument* document() { return doc_; }
+    SceneDock* sceneDock() const { return sceneDock_; }
+    MaterialsDock* materialsDock() const { return materialsDock_; }
+    LightsDock* lightsDock() const { return lightsDock_; }
+    AnnotationsDock* annotationsDock() const { return annotationsDock_; }
+    StatsDock* statsDock() const { return statsDock_; }
+    LogDock* logDock() const { return logDock_; }
+    const Preferences& preferences() const { return prefs_; }
+
+    /// Installs the interactive viewport as the central widget (the window takes
+    /// ownership) and stops the preview renderer.
+    void setViewport(QWidget* viewport);
+
+    /// Opens `path` (asking about unsaved changes first when `askToSave`). A bad file
+    /// shows its error in a message box and the log, and the open scene stays as it was.
+    bool openFile(const QString& path, bool askToSave = true);
+    bool saveFile(const QString& path);
+    /// Writes the image last shown (viewport or preview) as PNG or EXR.
+    bool exportImage(const QString& path);
+    /// The recovery file autosave writes to.
+    static QString recoveryPath();
+    /// Writes the recovery file now (when there are unsaved changes).
+    void autosave();
+    /// Offers to restore a recovery file left by a crash; true if one was restored.
+    bool offerRecovery();
+
+signals:
+    /// The scene changed (edit, undo, redo, open); cameraOnly when only the camera did.
+    void documentChanged(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly);
+    /// The selected object's display name (empty: none).
+    void selectionChanged(const QString& objectName);
+    /// An annotation was selected: fly to its view, highlight its pin.
+    void annotationSelected(const irt::studio::AnnotationFocus& focus);
+    void preferencesChanged(const irt::studio::Preferences& prefs);
+    /// The preview rendered a frame (used by --screenshot before the viewport exists).
+    void previewFrameShown();
+
+public slots:
+    /// Selects an object by display name (a pick in the viewport).
+    void selectObject(const QString& objectName);
+    /// Shows a frame's statistics in the Render statistics panel.
+    void setRenderStats(const irt::studio::RenderStats& stats);
+    /// The image the viewport shows now, for File ▸ Export Image.
+    void setDisplayedImage(std::shared_ptr<const irt::Image> image);
+    /// Sets the scene camera as an undoable edit; edits with the same gesture merge.
+    bool setCamera(const irt::CameraDesc& camera, int gesture = 0);
+    void logInfo(const QString& text);
+    void logError(const QString& text);
+
+protected:
+    void closeEvent(QCloseEvent* event) override;
+    void dragEnterEvent(QDragEnterEvent* event) override;
+    void dropEvent(QDropEvent* event) override;
+
+private:
+    void buildDocks();
+    void buildMenus();
+    bool maybeSave();
+    void showError(const QString& title, const QString& text);
+    void updateTitle();
+    void addRecent(const QString& path);
+    void rebuildRecentMenu();
+    void requestPreview();
+    void onPreviewFrame(const QImage& image, std::shared_ptr<const Image> linear, double ms);
+
+    StudioDocument* doc_;
+    Preferences prefs_;
+    SceneDock* sceneDock_;
+    PropertiesDock* propertiesDock_;
+    MaterialsDock* materialsDock_;
+    LightsDock* lightsDock_;
+    AnnotationsDock* annotationsDock_;
+    StatsDock* statsDock_;
+    LogDock* logDock_;
+    QMenu* recentMenu_ = nullptr;
+    QMenu* viewMenu_ = nullptr;
+    QLabel* preview_ = nullptr;
+    std::unique_ptr<PreviewRenderer> renderer_;
+    QImage previewImage_;
+    std::shared_ptr<const Image> shownImage_;
+    QTimer autosaveTimer_;
+    bool viewportInstalled_ = false;
+};
+
+}  // namespace irt::studio

@@ -1,0 +1,183 @@
+// SPDX-License-Identifier: MIT
+#include "studio/materials_dock.h"
+
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QInputDialog>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QVBoxLayout>
+
+#include "studio/document.h"
+#include "studio/widgets.h"
+
+namespace irt::studio {
+
+MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+    list_ = new QListWidget(this);
+    auto* add = new QPushButton(tr("Add"), this);
+    auto* remove = new QPushButton(tr("Delete"), this);
+    editor_ = new QWidget(this);
+    auto* form = new QFormLayout(editor_);
+    diffuse_ = new ColorEdit(editor_);
+    specular_ = new ColorEdit(editor_);
+    reflect_ = new ColorEdit(editor_);
+    transmit_ = new ColorEdit(editor_);
+    roughness_ = new SliderSpin(0.001, 1.0, editor_);
+    ior_ = new SliderSpin(1.0, 3.0, editor_);
+    texture_ = new QComboBox(editor_);
+    auto* textureFile = new QPushButton(tr("File…"), editor_);
+    auto* textureRow = new QHBoxLayout;
+    textureRow->addWidget(texture_, 1);
+    textureRow->addWidget(textureFile);
+    form->addRow(tr("Diffuse ρd"), diffuse_);
+    form->addRow(tr("Specular ρs"), specular_);
+    form->addRow(tr("Roughness σ"), roughness_);
+    form->addRow(tr("Reflect kr"), reflect_);
+    form->addRow(tr("Transmit kt"), transmit_);
+    form->addRow(tr("Index η"), ior_);
+    form->addRow(tr("Texture"), textureRow);
+
+    auto* buttons = new QHBoxLayout;
+    buttons->addWidget(add);
+    buttons->addWidget(remove);
+    buttons->addStretch(1);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(2, 2, 2, 2);
+    layout->addWidget(list_, 1);
+    layout->addLayout(buttons);
+    layout->addWidget(editor_);
+
+    auto colour = [this](ColorEdit* edit, const char* key) {
+        connect(edit, &ColorEdit::edited, this,
+                [this, key](const Color& c, int gesture) { setKey(key, vec3Json(c), gesture); });
+    };
+    colour(diffuse_, "diffuse");
+    colour(specular_, "specular");
+    colour(reflect_, "reflect");
+    colour(transmit_, "transmit");
+    connect(roughness_, &SliderSpin::edited, this,
+            [this](double v, int gesture) { setKey("roughness", v, gesture); });
+    connect(ior_, &SliderSpin::edited, this,
+            [this](double v, int gesture) { setKey("ior", v, gesture); });
+    connect(texture_, &QComboBox::activated, this, [this](int) {
+        QString t = texture_->currentData().toString();
+        setKey("texture", t.isEmpty() ? Json() : Json(t.toStdString()), nextGesture());
+    });
+    connect(textureFile, &QPushButton::clicked, this, &MaterialsDock::addTextureFile);
+    connect(add, &QPushButton::clicked, this, [this] {
+        std::set<std::string> taken;
+        for (const auto& [m, _] : doc_->description().materials) taken.insert(m);
+        std::string name = uniqueName("material", taken);
+        if (doc_->applyEdit(
+                setValuePatch(doc_->json(), "/materials/" + pointerToken(name), Json::object()),
+                tr("Add material %1").arg(QString::fromStdString(name))))
+            selectMaterial(QString::fromStdString(name));
+    });
+    connect(remove, &QPushButton::clicked, this, [this] {
+        QString m = currentMaterial();
+        if (!m.isEmpty())
+            doc_->applyEdit(
+                removeValuePatch(doc_->json(), "/materials/" + pointerToken(m.toStdString())),
+                tr("Delete material %1").arg(m));
+    });
+    connect(list_, &QListWidget::currentRowChanged, this, &MaterialsDock::showMaterial);
+    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
+        if (!cameraOnly && !editing_)
+            refreshList();
+    });
+    connect(doc_, &StudioDocument::reset, this, &MaterialsDock::refreshList);
+    refreshList();
+}
+
+QString MaterialsDock::currentMaterial() const {
+    return list_->currentItem() ? list_->currentItem()->text() : QString();
+}
+
+void MaterialsDock::selectMaterial(const QString& name) {
+    auto found = list_->findItems(name, Qt::MatchExactly);
+    if (!found.isEmpty())
+        list_->setCurrentItem(found.first());
+}
+
+void MaterialsDock::refreshList() {
+    QString keep = currentMaterial();
+    {
+        QSignalBlocker block(list_);
+        list_->clear();
+        for (const auto& [name, _] : doc_->description().materials)
+            list_->addItem(QString::fromStdString(name));
+        auto found = list_->findItems(keep, Qt::MatchExactly);
+        list_->setCurrentRow(found.isEmpty() ? (list_->count() ? 0 : -1)
+                                             : list_->row(found.first()));
+    }
+    showMaterial();
+}
+
+void MaterialsDock::showMaterial() {
+    QString name = currentMaterial();
+    auto it = doc_->description().materials.find(name.toStdString());
+    editor_->setEnabled(it != doc_->description().materials.end());
+    {
+        QSignalBlocker block(texture_);
+        texture_->clear();
+        texture_->addItem(tr("(none)"), QString());
+        for (const auto& [t, _] : doc_->description().textures)
+            texture_->addItem(QString::fromStdString(t), QString::fromStdString(t));
+    }
+    if (!editor_->isEnabled())
+        return;
+    const MaterialDesc& m = it->second;
+    diffuse_->setValue(m.diffuse);
+    specular_->setValue(m.specular);
+    reflect_->setValue(m.reflect);
+    transmit_->setValue(m.transmit);
+    roughness_->setValue(m.roughness);
+    ior_->setValue(m.ior);
+    QSignalBlocker block(texture_);
+    texture_->setCurrentIndex(std::max(0, texture_->findData(QString::fromStdString(m.texture))));
+}
+
+void MaterialsDock::setKey(const char* key, const Json& value, int gesture) {
+    QString name = currentMaterial();
+    if (name.isEmpty())
+        return;
+    std::string pointer = "/materials/" + pointerToken(name.toStdString()) + "/" + key;
+    Json patch = value.is_null() ? removeValuePatch(doc_->json(), pointer)
+                                 : setValuePatch(doc_->json(), pointer, value);
+    editing_ = true;
+    bool ok = doc_->applyEdit(patch, tr("%1 of %2").arg(key, name),
+                              QString::fromStdString(pointer) + "#" + QString::number(gesture));
+    editing_ = false;
+    if (!ok)
+        showMaterial();
+}
+
+void MaterialsDock::addTextureFile() {
+    QString sceneFile = doc_->filePath();
+    QString folder =
+        sceneFile.isEmpty() ? QDir::currentPath() : QFileInfo(sceneFile).absolutePath();
+    QString file = QFileDialog::getOpenFileName(
+        this, tr("Texture image"), folder, tr("Images (*.png *.jpg *.jpeg *.exr *.tif *.tiff)"));
+    if (file.isEmpty())
+        return;
+    // Texture paths are relative to the scene's folder, which they may not leave.
+    QString relative = QDir(folder).relativeFilePath(file);
+    std::set<std::string> taken;
+    for (const auto& [t, _] : doc_->description().textures) taken.insert(t);
+    std::string name = uniqueName(QFileInfo(file).baseName().toStdString(), taken);
+    Json patch = setValuePatch(doc_->json(), "/textures/" + pointerToken(name),
+                               Json{{"file", relative.toStdString()}});
+    if (!currentMaterial().isEmpty())
+        patch.push_back(
+            {{"op", "add"},
+             {"path", "/materials/" + pointerToken(currentMaterial().toStdString()) + "/texture"},
+             {"value", name}});
+    doc_->applyEdit(patch, tr("Texture %1").arg(QString::fromStdString(name)));
+    showMaterial();
+}
+
+}  // namespace irt::studio

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+#include "studio/preferences.h"
+
+#include <QDialogButtonBox>
+#include <QFormLayout>
+#include <QSettings>
+#include <QThread>
+
+namespace irt::studio {
+
+Preferences Preferences::load() {
+    QSettings s;
+    Preferences p;
+    p.threads = s.value("preferences/threads", p.threads).toInt();
+    p.epsilon = s.value("preferences/epsilon", p.epsilon).toDouble();
+    p.memoryCapMiB = s.value("preferences/memoryCapMiB", p.memoryCapMiB).toInt();
+    p.navigationSpeed = s.value("preferences/navigationSpeed", p.navigationSpeed).toDouble();
+    p.autosaveSeconds = s.value("preferences/autosaveSeconds", p.autosaveSeconds).toInt();
+    return p;
+}
+
+void Preferences::save() const {
+    QSettings s;
+    s.setValue("preferences/threads", threads);
+    s.setValue("preferences/epsilon", epsilon);
+    s.setValue("preferences/memoryCapMiB", memoryCapMiB);
+    s.setValue("preferences/navigationSpeed", navigationSpeed);
+    s.setValue("preferences/autosaveSeconds", autosaveSeconds);
+}
+
+PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QDialog(parent) {
+    setWindowTitle(tr("Preferences"));
+    threads_ = new QSpinBox(this);
+    threads_->setRange(0, 4 * std::max(1, QThread::idealThreadCount()));
+    threads_->setSpecialValueText(tr("every core"));
+    threads_->setValue(p.threads);
+    epsilon_ = new QDoubleSpinBox(this);
+    epsilon_->setRange(0.001, 1.0);
+    epsilon_->setDecimals(3);
+    epsilon_->setSingleStep(0.01);
+    epsilon_->setValue(p.epsilon);
+    memory_ = new QSpinBox(this);
+    memory_->setRange(64, 1 << 20);
+    memory_->setSuffix(" MiB");
+    memory_->setValue(p.memoryCapMiB);
+    speed_ = new QDoubleSpinBox(this);
+    speed_->setRange(0.05, 20.0);
+    speed_->setValue(p.navigationSpeed);
+    autosave_ = new QSpinBox(this);
+    autosave_->setRange(0, 3600);
+    autosave_->setSuffix(" s");
+    autosave_->setSpecialValueText(tr("off"));
+    autosave_->setValue(p.autosaveSeconds);
+    auto* form = new QFormLayout(this);
+    form->addRow(tr("Render threads"), threads_);
+    form->addRow(tr("Error bound ε"), epsilon_);
+    form->addRow(tr("Memory cap"), memory_);
+    form->addRow(tr("Navigation speed"), speed_);
+    form->addRow(tr("Autosave every"), autosave_);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
+    connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+    form->addRow(buttons);
+}
+
+Preferences PreferencesDialog::preferences() const {
+    Preferences p;
+    p.threads = threads_->value();
+    p.epsilon = epsilon_->value();
+    p.memoryCapMiB = memory_->value();
+    p.navigationSpeed = speed_->value();
+    p.autosaveSeconds = autosave_->value();
+    return p;
+}
+
+}  // namespace irt::studio

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+//
+// The studio's preferences (threads, ε, memory cap, navigation speed, autosave interval),
+// stored in QSettings, and the dialog that edits them.
+#pragma once
+
+#include <QDialog>
+#include <QDoubleSpinBox>
+#include <QSpinBox>
+
+namespace irt::studio {
+
+struct Preferences {
+    int threads = 0;               ///< render threads, 0 = every core
+    double epsilon = 0.1;          ///< the viewport's refinement target (SPEC 3)
+    int memoryCapMiB = 2048;       ///< interpolant and linetree memory cap
+    double navigationSpeed = 1.0;  ///< multiplier on orbit, pan, dolly and walk speed
+    int autosaveSeconds = 60;      ///< 0 disables autosave
+
+    static Preferences load();
+    void save() const;
+    bool operator==(const Preferences&) const = default;
+};
+
+class PreferencesDialog : public QDialog {
+    Q_OBJECT
+public:
+    explicit PreferencesDialog(const Preferences& prefs, QWidget* parent = nullptr);
+    Preferences preferences() const;
+
+private:
+    QSpinBox *threads_, *memory_, *autosave_;
+    QDoubleSpinBox *epsilon_, *speed_;
+};
+
+}  // namespace irt::studio

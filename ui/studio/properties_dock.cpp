@@ -1,0 +1,200 @@
+// SPDX-License-Identifier: MIT
+#include "studio/properties_dock.h"
+
+#include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QScrollArea>
+#include <QVBoxLayout>
+
+#include "studio/document.h"
+#include "studio/widgets.h"
+#include "util/error.h"
+
+namespace irt::studio {
+
+namespace {
+
+bool isVec3(const Json& v) {
+    return v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() &&
+           v[2].is_number();
+}
+
+Vec3 toVec3(const Json& v) {
+    return Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+}
+
+/// Resolves a display name to an object path (named objects, then objects[i].children[j]).
+std::optional<ObjectPath> resolve(const SceneDescription& scene, const std::string& name) {
+    if (auto p = findObjectByName(scene, name))
+        return p;
+    if (name.rfind("objects[", 0) != 0)
+        return std::nullopt;
+    ObjectPath path;
+    size_t pos = 0;
+    while ((pos = name.find('[', pos)) != std::string::npos) {
+        size_t end = name.find(']', pos);
+        if (end == std::string::npos)
+            return std::nullopt;
+        path.push_back(std::stoi(name.substr(pos + 1, end - pos - 1)));
+        pos = end;
+    }
+    if (!findObject(scene, path))
+        return std::nullopt;
+    return path;
+}
+
+}  // namespace
+
+PropertiesDock::PropertiesDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    auto* scroll = new QScrollArea(this);
+    scroll->setWidgetResizable(true);
+    layout->addWidget(scroll);
+    form_ = new QWidget(scroll);
+    layout_ = new QFormLayout(form_);
+    scroll->setWidget(form_);
+    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
+        if (!cameraOnly && !editing_)
+            rebuild();
+    });
+    connect(doc_, &StudioDocument::reset, this, [this] { showObject(QString()); });
+    rebuild();
+}
+
+void PropertiesDock::showObject(const QString& name) {
+    name_ = name;
+    rebuild();
+}
+
+void PropertiesDock::addRow(const QString& label, QWidget* field) {
+    layout_->addRow(label, field);
+}
+
+void PropertiesDock::edit(const std::string& pointer, const Json& value, const QString& label) {
+    editing_ = true;
+    doc_->applyEdit(setValuePatch(doc_->json(), pointer, value), label);
+    editing_ = false;
+    // A rename changes how the selection is addressed.
+    if (path_)
+        name_ = QString::fromStdString(objectDisplayName(doc_->description(), *path_));
+}
+
+void PropertiesDock::rebuild() {
+    while (layout_->rowCount() > 0) layout_->removeRow(0);
+    path_ = resolve(doc_->description(), name_.toStdString());
+    if (!path_) {
+        addRow(QString(), new QLabel(tr("Select an object in the Scene panel."), form_));
+        return;
+    }
+    const std::string base = objectPointer(*path_);
+    const Json& object = doc_->json().at(Json::json_pointer(base));
+    const QString title = QString::fromStdString(objectDisplayName(doc_->description(), *path_));
+
+    auto* name = new QLineEdit(QString::fromStdString(object.value("name", "")), form_);
+    connect(name, &QLineEdit::editingFinished, this, [this, name, base, title] {
+        std::string text = name->text().trimmed().toStdString();
+        if (text == doc_->json().at(Json::json_pointer(base)).value("name", ""))
+            return;
+        editing_ = true;
+        try {
+            doc_->applyEdit(renameObjectPatch(doc_->scene(), *path_, text),
+                            tr("Rename %1").arg(title));
+        } catch (const Error& e) {
+            emit doc_->errorOccurred(QString::fromStdString(e.what()));
+        }
+        editing_ = false;
+        name_ = QString::fromStdString(objectDisplayName(doc_->description(), *path_));
+        rebuild();
+    });
+    addRow(tr("Name"), name);
+    addRow(tr("Type"), new QLabel(QString::fromStdString(object.value("type", "")), form_));
+
+    auto* material = new QComboBox(form_);
+    material->addItem(tr("(inherited)"), QString());
+    for (const auto& [m, _] : doc_->description().materials)
+        material->addItem(QString::fromStdString(m), QString::fromStdString(m));
+    material->setCurrentIndex(
+        std::max(0, material->findData(QString::fromStdString(object.value("material", "")))));
+    connect(material, &QComboBox::activated, this, [this, material, base, title](int) {
+        QString m = material->currentData().toString();
+        editing_ = true;
+        if (m.isEmpty())
+            doc_->applyEdit(removeValuePatch(doc_->json(), base + "/material"),
+                            tr("Material of %1").arg(title));
+        else
+            doc_->applyEdit(setValuePatch(doc_->json(), base + "/material", m.toStdString()),
+                            tr("Material of %1").arg(title));
+        editing_ = false;
+    });
+    addRow(tr("Material"), material);
+
+    // Transform: the three parts, written back as one object.
+    Json transform = object.value("transform", Json::object());
+    auto part = [&](const char* key, Vec3 fallback) {
+        if (!transform.contains(key))
+            return fallback;
+        const Json& v = transform[key];
+        return v.is_number() ? Vec3(v.get<double>()) : toVec3(v);
+    };
+    struct Part {
+        const char* key;
+        QString label;
+        Vec3 value;
+    };
+    for (const Part& p : {Part{"translate", tr("Translate"), part("translate", Vec3(0.0))},
+                          Part{"rotate_deg", tr("Rotate (°)"), part("rotate_deg", Vec3(0.0))},
+                          Part{"scale", tr("Scale"), part("scale", Vec3(1.0))}}) {
+        auto* field = new Vec3Edit(form_);
+        field->setValue(p.value);
+        std::string key = p.key;
+        // The whole transform is written back, so an object without one gets it here.
+        connect(field, &Vec3Edit::edited, this, [this, base, key, title](const Vec3& v, int) {
+            Json t = doc_->json().at(Json::json_pointer(base)).value("transform", Json::object());
+            t[key] = vec3Json(v);
+            edit(base + "/transform", t, tr("Transform of %1").arg(title));
+        });
+        addRow(p.label, field);
+    }
+
+    for (const auto& [key, value] : object.items()) {
+        if (key == "name" || key == "type" || key == "material" || key == "transform" ||
+            key == "children")
+            continue;
+        const std::string pointer = base + "/" + pointerToken(key);
+        const QString label = QString::fromStdString(key);
+        if (value.is_number()) {
+            auto* field = makeNumberField(-1e6, 1e6, form_);
+            field->setValue(value.get<double>());
+            connect(field, &QDoubleSpinBox::valueChanged, this,
+                    [this, pointer, label, title](double v) {
+                        edit(pointer, v, tr("%1 of %2").arg(label, title));
+                    });
+            addRow(label, field);
+        } else if (isVec3(value)) {
+            auto* field = new Vec3Edit(form_);
+            field->setValue(toVec3(value));
+            connect(field, &Vec3Edit::edited, this,
+                    [this, pointer, label, title](const Vec3& v, int) {
+                        edit(pointer, vec3Json(v), tr("%1 of %2").arg(label, title));
+                    });
+            addRow(label, field);
+        } else if (value.is_array()) {
+            for (size_t i = 0; i < value.size(); ++i) {
+                if (!isVec3(value[i]))
+                    continue;
+                auto* field = new Vec3Edit(form_);
+                field->setValue(toVec3(value[i]));
+                std::string at = pointer + "/" + std::to_string(i);
+                connect(field, &Vec3Edit::edited, this,
+                        [this, at, label, title](const Vec3& v, int) {
+                            edit(at, vec3Json(v), tr("%1 of %2").arg(label, title));
+                        });
+                addRow(QString("%1[%2]").arg(label).arg(i), field);
+            }
+        }
+    }
+}
+
+}  // namespace irt::studio

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+//
+// PropertiesDock: a generic editor for the selected object, built from its JSON: name,
+// material, transform, then every parameter of its type (numbers as fields, vectors as
+// three fields, polygon vertices one row each). Each field edit is one document edit of
+// the key it shows, so the editor needs no knowledge of the individual shapes.
+#pragma once
+
+#include <QFormLayout>
+#include <QWidget>
+
+#include "edit/scene_edits.h"
+
+namespace irt::studio {
+
+class StudioDocument;
+
+class PropertiesDock : public QWidget {
+    Q_OBJECT
+public:
+    PropertiesDock(StudioDocument* doc, QWidget* parent = nullptr);
+
+public slots:
+    /// Shows the object with this display name (empty: nothing).
+    void showObject(const QString& name);
+
+private:
+    void rebuild();
+    void edit(const std::string& pointer, const Json& value, const QString& label);
+    void addRow(const QString& label, QWidget* field);
+
+    StudioDocument* doc_;
+    QString name_;
+    std::optional<ObjectPath> path_;
+    QWidget* form_ = nullptr;
+    QFormLayout* layout_ = nullptr;
+    bool editing_ = false;  ///< the change being announced is our own edit
+};
+
+}  // namespace irt::studio

@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: MIT
+#include "studio/scene_dock.h"
+
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QMenu>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include "studio/document.h"
+
+namespace irt::studio {
+
+SceneDock::SceneDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+    model_ = new SceneTreeModel(doc, this);
+    proxy_ = new QSortFilterProxyModel(this);
+    proxy_->setSourceModel(model_);
+    proxy_->setRecursiveFilteringEnabled(true);
+    proxy_->setFilterCaseSensitivity(Qt::CaseInsensitive);
+    proxy_->setFilterKeyColumn(-1);
+
+    filter_ = new QLineEdit(this);
+    filter_->setPlaceholderText(tr("Filter by name, type or material"));
+    filter_->setClearButtonEnabled(true);
+    connect(filter_, &QLineEdit::textChanged, proxy_, &QSortFilterProxyModel::setFilterFixedString);
+
+    view_ = new QTreeView(this);
+    view_->setModel(proxy_);
+    view_->setHeaderHidden(false);
+    view_->setSelectionMode(QAbstractItemView::SingleSelection);
+    view_->setDragDropMode(QAbstractItemView::InternalMove);
+    view_->setDefaultDropAction(Qt::MoveAction);
+    view_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
+    view_->header()->setSectionResizeMode(0, QHeaderView::Stretch);
+    view_->header()->setStretchLastSection(false);
+
+    auto* add = new QToolButton(this);
+    add->setText(tr("Add"));
+    add->setPopupMode(QToolButton::InstantPopup);
+    auto* addMenu = new QMenu(add);
+    for (const QString& type : SceneTreeModel::objectTypes())
+        addMenu->addAction(type, this, [this, type] {
+            QModelIndex added = model_->addObject(type, selectedSource());
+            if (added.isValid())
+                view_->setCurrentIndex(proxy_->mapFromSource(added));
+        });
+    add->setMenu(addMenu);
+    auto* duplicate = new QToolButton(this);
+    duplicate->setText(tr("Duplicate"));
+    connect(duplicate, &QToolButton::clicked, this,
+            [this] { model_->duplicateObject(selectedSource()); });
+    auto* remove = new QToolButton(this);
+    remove->setText(tr("Delete"));
+    connect(remove, &QToolButton::clicked, this,
+            [this] { model_->removeObject(selectedSource()); });
+
+    auto* buttons = new QHBoxLayout;
+    buttons->addWidget(add);
+    buttons->addWidget(duplicate);
+    buttons->addWidget(remove);
+    buttons->addStretch(1);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(2, 2, 2, 2);
+    layout->addWidget(filter_);
+    layout->addWidget(view_, 1);
+    layout->addLayout(buttons);
+
+    connect(view_->selectionModel(), &QItemSelectionModel::currentChanged, this,
+            &SceneDock::emitSelection);
+    // After a rebuild the selection is gone; put it back on the same name where it still is.
+    connect(model_, &QAbstractItemModel::modelReset, this, [this] {
+        QString keep = selected_;
+        selected_.clear();
+        selectObject(keep);
+        if (selected_.isEmpty() && !keep.isEmpty())
+            emit objectSelected(QString());
+    });
+}
+
+QModelIndex SceneDock::selectedSource() const {
+    return proxy_->mapToSource(view_->currentIndex()).siblingAtColumn(0);
+}
+
+ObjectPath SceneDock::selectedPath() const {
+    return model_->pathOf(selectedSource());
+}
+
+void SceneDock::emitSelection() {
+    QString name = model_->objectName(selectedSource());
+    if (name == selected_)
+        return;
+    selected_ = name;
+    emit objectSelected(name);
+}
+
+void SceneDock::selectObject(const QString& name) {
+    if (name.isEmpty()) {
+        view_->clearSelection();
+        view_->setCurrentIndex({});
+        return;
+    }
+    const auto& scene = doc_->description();
+    std::optional<ObjectPath> path = findObjectByName(scene, name.toStdString());
+    // Unnamed objects go by their render-scene name, objects[2].children[0].
+    if (!path) {
+        for (int i = 0; i < model_->rowCount(); ++i) {
+            std::vector<QModelIndex> stack{model_->index(i, 0)};
+            while (!stack.empty() && !path) {
+                QModelIndex at = stack.back();
+                stack.pop_back();
+                if (model_->objectName(at) == name)
+                    path = model_->pathOf(at);
+                for (int r = 0; r < model_->rowCount(at); ++r)
+                    stack.push_back(model_->index(r, 0, at));
+            }
+        }
+    }
+    if (!path)
+        return;
+    QModelIndex at = proxy_->mapFromSource(model_->indexOf(*path));
+    if (!at.isValid())
+        return;
+    view_->setCurrentIndex(at);
+    view_->scrollTo(at);
+}
+
+}  // namespace irt::studio

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+//
+// SceneDock: the Scene panel. A filterable tree over SceneTreeModel (through a recursive
+// QSortFilterProxyModel) with add, duplicate and delete buttons, in-place rename and
+// drag-and-drop reparenting. It reports the selected object by name and follows selection
+// requests from elsewhere (a pick in the viewport).
+#pragma once
+
+#include <QLineEdit>
+#include <QSortFilterProxyModel>
+#include <QTreeView>
+#include <QWidget>
+
+#include "studio/scene_tree_model.h"
+
+namespace irt::studio {
+
+class SceneDock : public QWidget {
+    Q_OBJECT
+public:
+    SceneDock(StudioDocument* doc, QWidget* parent = nullptr);
+
+    SceneTreeModel* model() const { return model_; }
+    QSortFilterProxyModel* proxy() const { return proxy_; }
+    QTreeView* view() const { return view_; }
+    QLineEdit* filter() const { return filter_; }
+    /// The selected object's path, or {} when nothing is selected.
+    ObjectPath selectedPath() const;
+
+public slots:
+    /// Selects the object with this display name (empty clears the selection).
+    void selectObject(const QString& name);
+
+signals:
+    void objectSelected(const QString& name);
+
+private:
+    QModelIndex selectedSource() const;
+    void emitSelection();
+
+    StudioDocument* doc_;
+    SceneTreeModel* model_;
+    QSortFilterProxyModel* proxy_;
+    QTreeView* view_;
+    QLineEdit* filter_;
+    QString selected_;
+};
+
+}  // namespace irt::studio

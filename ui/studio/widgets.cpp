@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: MIT
+#include "studio/widgets.h"
+
+#include <QColorDialog>
+#include <QHBoxLayout>
+#include <QSignalBlocker>
+#include <algorithm>
+#include <cmath>
+
+#include "image/image.h"
+
+namespace irt::studio {
+
+int nextGesture() {
+    static int counter = 0;
+    return ++counter;
+}
+
+QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent) {
+    auto* field = new QDoubleSpinBox(parent);
+    field->setRange(min, max);
+    field->setDecimals(6);
+    field->setSingleStep(0.05);
+    field->setKeyboardTracking(false);
+    field->setMinimumWidth(70);
+    return field;
+}
+
+Vec3Edit::Vec3Edit(QWidget* parent, double min, double max) : QWidget(parent) {
+    auto* layout = new QHBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    for (auto& field : fields_) {
+        field = makeNumberField(min, max, this);
+        layout->addWidget(field);
+        connect(field, &QDoubleSpinBox::valueChanged, this,
+                [this] { emit edited(value(), nextGesture()); });
+    }
+}
+
+Vec3 Vec3Edit::value() const {
+    return Vec3(fields_[0]->value(), fields_[1]->value(), fields_[2]->value());
+}
+
+void Vec3Edit::setValue(const Vec3& v) {
+    for (int i = 0; i < 3; ++i) {
+        QSignalBlocker block(fields_[i]);
+        fields_[i]->setValue(v[i]);
+    }
+}
+
+ColorEdit::ColorEdit(QWidget* parent) : QWidget(parent) {
+    auto* layout = new QHBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    swatch_ = new QToolButton(this);
+    swatch_->setToolTip(tr("Pick a colour"));
+    swatch_->setFixedWidth(32);
+    fields_ = new Vec3Edit(this, 0.0, 1e3);
+    layout->addWidget(swatch_);
+    layout->addWidget(fields_, 1);
+    connect(swatch_, &QToolButton::clicked, this, &ColorEdit::pick);
+    connect(fields_, &Vec3Edit::edited, this, [this](const Vec3& v, int gesture) {
+        updateSwatch();
+        emit edited(v, gesture);
+    });
+    updateSwatch();
+}
+
+void ColorEdit::setValue(const Color& c) {
+    fields_->setValue(c);
+    updateSwatch();
+}
+
+void ColorEdit::updateSwatch() {
+    Color c = value();
+    QColor shown(encodeSrgb8(float(c.x)), encodeSrgb8(float(c.y)), encodeSrgb8(float(c.z)));
+    swatch_->setStyleSheet(QString("background-color: %1;").arg(shown.name()));
+}
+
+void ColorEdit::pick() {
+    Color c = value();
+    // The dialog works in display (sRGB) values; the scene holds linear ones.
+    auto toDisplay = [](double v) { return int(encodeSrgb8(float(v))); };
+    QColor initial(toDisplay(c.x), toDisplay(c.y), toDisplay(c.z));
+    QColor picked = QColorDialog::getColor(initial, this, tr("Colour"));
+    if (!picked.isValid())
+        return;
+    auto toLinear = [](double s) {
+        return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+    };
+    Color linear(toLinear(picked.redF()), toLinear(picked.greenF()), toLinear(picked.blueF()));
+    setValue(linear);
+    emit edited(linear, nextGesture());
+}
+
+SliderSpin::SliderSpin(double min, double max, QWidget* parent)
+    : QWidget(parent), min_(min), max_(max) {
+    auto* layout = new QHBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    slider_ = new QSlider(Qt::Horizontal, this);
+    slider_->setRange(0, 1000);
+    field_ = makeNumberField(min, max, this);
+    field_->setSingleStep((max - min) / 100.0);
+    layout->addWidget(slider_, 1);
+    layout->addWidget(field_);
+    connect(slider_, &QSlider::sliderPressed, this, [this] { gesture_ = nextGesture(); });
+    connect(slider_, &QSlider::valueChanged, this, [this](int s) {
+        if (setting_)
+            return;
+        double v = fromSlider(s);
+        {
+            QSignalBlocker block(field_);
+            field_->setValue(v);
+        }
+        // A drag keeps one gesture; a click on the groove or a key press is its own.
+        emit edited(v, slider_->isSliderDown() ? gesture_ : nextGesture());
+    });
+    connect(field_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        if (setting_)
+            return;
+        setting_ = true;
+        slider_->setValue(toSlider(v));
+        setting_ = false;
+        emit edited(v, nextGesture());
+    });
+}
+
+void SliderSpin::setValue(double v) {
+    setting_ = true;
+    {
+        QSignalBlocker block(field_);
+        field_->setValue(v);
+    }
+    slider_->setValue(toSlider(v));
+    setting_ = false;
+}
+
+int SliderSpin::toSlider(double v) const {
+    return int(std::lround(std::clamp((v - min_) / (max_ - min_), 0.0, 1.0) * 1000.0));
+}
+
+double SliderSpin::fromSlider(int s) const {
+    return min_ + (max_ - min_) * s / 1000.0;
+}
+
+}  // namespace irt::studio

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+//
+// Small editors shared by the docks: a vector of three numbers, an RGB colour (a swatch
+// that opens QColorDialog plus three numeric fields, so values above 1 stay editable), and
+// a slider coupled to a numeric field. Each reports user edits only (never the values set
+// from code) with a gesture number: every value of one slider drag carries the same
+// number, so the document can merge the drag into one undo step.
+#pragma once
+
+#include <QColor>
+#include <QDoubleSpinBox>
+#include <QSlider>
+#include <QToolButton>
+#include <QWidget>
+#include <array>
+
+#include "scene/description.h"
+
+namespace irt::studio {
+
+/// A fresh gesture number (one per discrete edit or per slider drag).
+int nextGesture();
+
+/// A numeric field with the studio's defaults: no keyboard tracking, 6 decimals.
+QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent);
+
+class Vec3Edit : public QWidget {
+    Q_OBJECT
+public:
+    explicit Vec3Edit(QWidget* parent = nullptr, double min = -1e6, double max = 1e6);
+    Vec3 value() const;
+    void setValue(const Vec3& v);
+
+signals:
+    void edited(const irt::Vec3& value, int gesture);
+
+private:
+    std::array<QDoubleSpinBox*, 3> fields_{};
+};
+
+class ColorEdit : public QWidget {
+    Q_OBJECT
+public:
+    explicit ColorEdit(QWidget* parent = nullptr);
+    Color value() const { return fields_->value(); }
+    void setValue(const Color& c);
+
+signals:
+    void edited(const irt::Color& value, int gesture);
+
+private:
+    void pick();
+    void updateSwatch();
+
+    QToolButton* swatch_;
+    Vec3Edit* fields_;
+};
+
+class SliderSpin : public QWidget {
+    Q_OBJECT
+public:
+    SliderSpin(double min, double max, QWidget* parent = nullptr);
+    double value() const { return field_->value(); }
+    void setValue(double v);
+    QSlider* slider() const { return slider_; }
+    QDoubleSpinBox* field() const { return field_; }
+
+signals:
+    void edited(double value, int gesture);
+
+private:
+    int toSlider(double v) const;
+    double fromSlider(int s) const;
+
+    QSlider* slider_;
+    QDoubleSpinBox* field_;
+    double min_, max_;
+    int gesture_ = 0;
+    bool setting_ = false;
+};
+
+}  // namespace irt::studio
