@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+//
+// The studio's edits: tree-model operations and their undo, and material and light edits
+// that reach the SceneDescription and the rendered image; one slider drag is one step.
+#include <QMimeData>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTest>
+
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+#include "studio/document.h"
+#include "studio/lights_dock.h"
+#include "studio/materials_dock.h"
+#include "studio/scene_tree_model.h"
+#include "studio/widgets.h"
+
+using namespace irt;
+using namespace irt::studio;
+
+namespace {
+const QString kScenes = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
+
+double meanRadiance(const SceneDescription& desc) {
+    Scene scene(desc);
+    FrameResult f = renderBase(scene, Camera(desc.camera, 32, 24), RenderOptions{});
+    double sum = 0.0;
+    for (const auto& p : f.image.pixels()) sum += p.x + p.y + p.z;
+    return sum / double(f.image.pixels().size());
+}
+}  // namespace
+
+class StudioEditTest : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void treeOperationsUndo() {
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(kScenes + "museum.json", &error), qPrintable(error));
+        SceneTreeModel model(&doc);
+        const std::string original = doc.scene().text();
+        const int top = model.rowCount();
+        QCOMPARE(top, int(doc.description().objects.size()));
+
+        QModelIndex added = model.addObject("sphere", {});
+        QVERIFY(added.isValid());
+        QCOMPARE(model.rowCount(), top + 1);
+        QCOMPARE(model.data(added).toString(), QString("sphere"));
+
+        QVERIFY(model.renameObject(added, "ball"));
+        QCOMPARE(QString::fromStdString(doc.description().objects.back().name), QString("ball"));
+        QVERIFY(!model.renameObject(model.index(top, 0), "floor"));  // taken: refused
+
+        QVERIFY(model.duplicateObject(model.index(top, 0)));
+        QCOMPARE(model.rowCount(), top + 2);
+        QCOMPARE(model.data(model.index(top + 1, 0)).toString(), QString("ball_copy"));
+
+        // Reparent the copy into the first group, as a drop does.
+        QModelIndex group = model.index(0, 0);
+        int inGroup = model.rowCount(group);
+        QVERIFY(model.moveObject(model.index(top + 1, 0), group, 0));
+        QCOMPARE(model.rowCount(), top + 1);
+        QCOMPARE(model.rowCount(model.index(0, 0)), inGroup + 1);
+        QCOMPARE(model.data(model.index(0, 0, model.index(0, 0))).toString(), QString("ball_copy"));
+
+        QVERIFY(model.removeObject(model.index(top, 0)));
+        QCOMPARE(model.rowCount(), top);
+
+        QCOMPARE(doc.undoStack()->count(), 5);
+        while (doc.undoStack()->canUndo()) doc.undoStack()->undo();
+        QCOMPARE(doc.scene().text(), original);
+        QCOMPARE(model.rowCount(), top);
+        QVERIFY(!doc.isModified());
+        for (int i = 0; i < 5; ++i) doc.undoStack()->redo();
+        QCOMPARE(model.rowCount(), top);
+        QCOMPARE(model.rowCount(model.index(0, 0)), inGroup + 1);
+        QVERIFY(doc.isModified());
+    }
+
+    void dropMimeDataMoves() {
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "csg.json", &error));
+        SceneTreeModel model(&doc);
+        QVERIFY(model.rowCount() >= 2);
+        QString second = model.data(model.index(1, 0)).toString();
+        std::unique_ptr<QMimeData> mime(model.mimeData({model.index(1, 0)}));
+        QVERIFY(model.dropMimeData(mime.get(), Qt::MoveAction, 0, 0, {}) == false);
+        QCOMPARE(model.data(model.index(0, 0)).toString(), second);
+        doc.undoStack()->undo();
+        QCOMPARE(model.data(model.index(1, 0)).toString(), second);
+    }
+
+    void materialEditReachesSceneAndRenderer() {
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "sphere.json", &error));
+        MaterialsDock dock(&doc);
+        QVERIFY(dock.list()->count() > 0);
+        dock.list()->setCurrentRow(0);
+        std::string name = dock.currentMaterial().toStdString();
+        double before = meanRadiance(doc.description());
+
+        // A drag: many values, one undo step.
+        SliderSpin* rough = dock.roughness();
+        rough->slider()->setSliderDown(true);
+        emit rough->slider()->sliderPressed();
+        for (int v : {100, 300, 500, 700}) rough->slider()->setValue(v);
+        rough->slider()->setSliderDown(false);
+        QCOMPARE(doc.undoStack()->count(), 1);
+        QCOMPARE(doc.description().materials.at(name).roughness, rough->value());
+
+        // Diffuse to black through the colour fields: the image gets darker.
+        dock.diffuse()->setValue(Color(0.0));
+        emit dock.diffuse()->edited(Color(0.0), nextGesture());
+        QCOMPARE(doc.description().materials.at(name).diffuse, Color(0.0));
+        QCOMPARE(Scene(doc.description()).materials()[0].diffuse, Color(0.0));
+        QVERIFY(meanRadiance(doc.description()) < before);
+        QCOMPARE(doc.undoStack()->count(), 2);
+        doc.undoStack()->undo();
+        doc.undoStack()->undo();
+        QCOMPARE(meanRadiance(doc.description()), before);
+    }
+
+    void lightEditReachesSceneAndRenderer() {
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "sphere.json", &error));
+        LightsDock dock(&doc);
+        QVERIFY(dock.list()->count() > 0);
+        dock.list()->setCurrentRow(0);
+        double before = meanRadiance(doc.description());
+        emit dock.color()->edited(Color(0.0), nextGesture());
+        QCOMPARE(doc.description().lights[0].color, Color(0.0));
+        QCOMPARE(Scene(doc.description()).lights()[0].color, Color(0.0));
+        QVERIFY(meanRadiance(doc.description()) < before);
+        // A refused edit (negative colour) changes nothing and says why.
+        QSignalSpy errors(&doc, &StudioDocument::errorOccurred);
+        QVERIFY(!doc.applyEdit(setValuePatch(doc.json(), "/lights/0/color", vec3Json(Vec3(-1.0))),
+                               "bad"));
+        QCOMPARE(errors.count(), 1);
+        QCOMPARE(doc.description().lights[0].color, Color(0.0));
+        doc.undoStack()->undo();
+        QCOMPARE(meanRadiance(doc.description()), before);
+    }
+};
+
+QTEST_MAIN(StudioEditTest)
+#include "studio_edit_test.moc"

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MIT
+//
+// The studio's files: save, load and save again is byte-stable with annotations and views;
+// a bad file shows its error and leaves the open scene untouched; the main window shows a
+// rendered preview and exports it.
+#include <QFile>
+#include <QMessageBox>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "image/image.h"
+#include "studio/annotations_dock.h"
+#include "studio/log_dock.h"
+#include "studio/main_window.h"
+#include "studio/stats_dock.h"
+
+using namespace irt;
+using namespace irt::studio;
+
+namespace {
+const QString kScenes = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
+QByteArray readAll(const QString& path) {
+    QFile f(path);
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+}  // namespace
+
+class StudioFilesTest : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void saveLoadSaveIsByteStable() {
+        QTemporaryDir dir;
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "sphere.json", &error));
+        AnnotationsDock notes(&doc);
+        const size_t n0 = doc.description().annotations.size();
+        QVERIFY(notes.addNote("pinned",
+                              QString::fromStdString(doc.description().objects[0].name.empty()
+                                                         ? std::string()
+                                                         : doc.description().objects[0].name),
+                              Vec3(1, 2, 3)));
+        QVERIFY(notes.addNote("at a point", QString(), Vec3(0.5, 0.25, -1)));
+        QVERIFY(notes.saveCurrentView());
+        QCOMPARE(doc.description().annotations.size(), n0 + 2);
+        QCOMPARE(doc.description().annotations[n0 + 1].view, std::string("view"));
+
+        const QString a = dir.filePath("a.json"), b = dir.filePath("b.json");
+        QVERIFY2(doc.saveAs(a, &error), qPrintable(error));
+        QVERIFY(!doc.isModified());
+        StudioDocument again;
+        QVERIFY2(again.open(a, &error), qPrintable(error));
+        QVERIFY(again.saveAs(b, &error));
+        QCOMPARE(readAll(a), readAll(b));
+        QVERIFY(!readAll(a).isEmpty());
+        QCOMPARE(again.description().annotations.size(), n0 + 2);
+        QCOMPARE(again.description().annotations[n0 + 1].position,
+                 std::optional<Vec3>(Vec3(0.5, 0.25, -1)));
+        QCOMPARE(again.description().views.size(), doc.description().views.size());
+    }
+
+    void badFileLeavesSceneUntouched() {
+        QTemporaryDir dir;
+        MainWindow window;
+        QVERIFY(window.openFile(kScenes + "csg.json", false));
+        const std::string before = window.document()->scene().text();
+        const QString path = window.document()->filePath();
+        // An edit, so that there is unsaved work to lose.
+        QVERIFY(window.setCamera([&] {
+            CameraDesc c = window.document()->description().camera;
+            c.fovYDeg = 30.0;
+            return c;
+        }()));
+        const std::string edited = window.document()->scene().text();
+        QVERIFY(edited != before);
+
+        const QString bad = dir.filePath("bad.json");
+        {
+            QFile f(bad);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(
+                "{\n  \"format\": \"irt-scene\",\n  \"version\": 1,\n  \"objects\": [\n"
+                "    {\"type\": \"sphere\", \"radius\": -2}\n  ]\n}\n");
+        }
+        QVERIFY(!window.openFile(bad, false));
+        QCOMPARE(window.document()->scene().text(), edited);
+        QCOMPARE(window.document()->filePath(), path);
+        QVERIFY(window.document()->isModified());
+        QVERIFY(window.document()->undoStack()->canUndo());
+        QVERIFY(window.logDock()->toPlainText().contains("bad.json:"));
+        auto* box = window.findChild<QMessageBox*>("errorBox");
+        QVERIFY(box);
+        QVERIFY(box->text().contains("bad.json:5"));
+        box->close();
+        // Neither does a missing file.
+        QVERIFY(!window.openFile(dir.filePath("missing.json"), false));
+        QCOMPARE(window.document()->scene().text(), edited);
+    }
+
+    void previewRendersAndExports() {
+        QTemporaryDir dir;
+        MainWindow window;
+        QSignalSpy shown(&window, &MainWindow::previewFrameShown);
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        QVERIFY(shown.wait(60000));
+        // A frame of the opened scene (the start-up scene may have come first).
+        while (window.statsDock()->stats().width == 0) QVERIFY(shown.wait(60000));
+        const QString png = dir.filePath("out.png");
+        QVERIFY(window.exportImage(png));
+        Image image = readImage(png.toStdString());
+        QVERIFY(image.width() > 0);
+        double sum = 0.0;
+        for (const auto& p : image.pixels()) sum += p.x + p.y + p.z;
+        QVERIFY(sum > 0.0);
+        QVERIFY(window.exportImage(dir.filePath("out.exr")));
+        QVERIFY(QFile::exists(dir.filePath("out.exr")));
+    }
+
+    void autosaveWritesRecovery() {
+        MainWindow window;
+        QFile::remove(MainWindow::recoveryPath());
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        window.autosave();
+        QVERIFY(!QFile::exists(MainWindow::recoveryPath()));  // nothing unsaved yet
+        CameraDesc c = window.document()->description().camera;
+        c.fovYDeg = 20.0;
+        QVERIFY(window.setCamera(c));
+        window.autosave();
+        QByteArray text = readAll(MainWindow::recoveryPath());
+        QVERIFY(text.startsWith((window.document()->filePath() + "\n").toUtf8()));
+        QVERIFY(text.contains("\"fov_y_deg\": 20"));
+        QFile::remove(MainWindow::recoveryPath());
+    }
+};
+
+QTEST_MAIN(StudioFilesTest)
+#include "studio_files_test.moc"
