@@ -12,6 +12,7 @@ packages=(
     clang-14 libclang-rt-14-dev
     qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev
     libgl-dev libegl-dev libgles-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
+    xvfb xauth
 )
 
 missing=()

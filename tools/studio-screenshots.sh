@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Screenshots of irt-studio on the museum scene under Xvfb, into docs/images/.
+# Usage: tools/studio-screenshots.sh [build-dir]   (default: build)
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${1:-$root/build}"
+studio="$build/app/irt-studio"
+[ -x "$studio" ] || { echo "no $studio; build the irt-studio target first" >&2; exit 1; }
+command -v xvfb-run >/dev/null || { echo "xvfb-run missing (tools/install-deps.sh installs it)" >&2; exit 1; }
+mkdir -p "$root/docs/images"
+# A private settings folder, so the grab shows the default layout and no recovery prompt.
+export XDG_CONFIG_HOME="$(mktemp -d)" XDG_DATA_HOME="$(mktemp -d)"
+trap 'rm -rf "$XDG_CONFIG_HOME" "$XDG_DATA_HOME"' EXIT
+cd "$root"
+xvfb-run -a -s "-screen 0 1600x1000x24" \
+    "$studio" scenes/museum.json --screenshot "$root/docs/images/studio-main.png"
+echo "wrote docs/images/studio-main.png"
