@@ -468,4 +468,19 @@ InterpTotals InterpRenderer::totals() const {
     return t;
 }
 
+void InterpRenderer::forEachLeafCell(
+    int object,
+    const std::function<void(int, const FacePair&, const RayCoords&, const RayCoords&, bool)>& f)
+    const {
+    if (object < 0 || size_t(object) >= trees_.size())
+        return;
+    for (int fp = 0; fp < 6; ++fp) {
+        const Tree& tree = *trees_[size_t(object)]->trees[fp];
+        tree.forEachLeaf([&](const Cell& c) {
+            const Interpolant* in = c.payload();
+            f(fp, tree.facePair(), c.corner(0), c.corner(15), in && in->valid);
+        });
+    }
+}
+
 }  // namespace irt

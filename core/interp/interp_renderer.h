@@ -18,6 +18,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -82,6 +83,12 @@ public:
                        RenderObserver* observer = nullptr, const CancelToken* cancel = nullptr);
     InterpTotals totals() const;
     const InterpOptions& options() const { return options_; }
+    /// Calls f for every leaf cell of `object`'s six linetrees (the studio's linetree view):
+    /// its face pair, the cell's box lo..hi in ray coordinates, and whether it holds a valid
+    /// interpolant. Safe while another thread renders (Linetree::forEachLeaf).
+    void forEachLeafCell(
+        int object, const std::function<void(int facePair, const FacePair&, const RayCoords& lo,
+                                             const RayCoords& hi, bool validInterpolant)>& f) const;
 
 private:
     struct ObjectTrees;
