@@ -1,0 +1,535 @@
+// SPDX-License-Identifier: MIT
+#include "viewport/viewport.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QAction>
+#include <QActionGroup>
+#include <QHBoxLayout>
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QToolBar>
+#include <QVBoxLayout>
+#include <QWheelEvent>
+
+#include "interp/debug_views.h"
+#include "viewport/gl_view.h"
+#include "viewport/linetree_geometry.h"
+#include "viewport/navigation.h"
+#include "viewport/pixel_inspector.h"
+#include "viewport/render_controller.h"
+
+namespace irt::ui {
+namespace {
+
+struct DebugViewInfo {
+    DebugView view;
+    const char* label;
+    const char* key;
+    const char* tip;
+};
+
+const DebugViewInfo kDebugViews[] = {
+    {DebugView::None, "Image", "0", "The rendered image"},
+    {DebugView::Paths, "Paths", "1",
+     "Error-coded paths: blue-gray interpolated, green shadows, yellow silhouettes, pink "
+     "nonlinear, orange TIR, dark gray cost model, red not bounded, cyan eye inside"},
+    {DebugView::Error, "Error", "2",
+     "|interp − base| / (ε·max(base, τ)); white is the bound (renders base on demand)"},
+    {DebugView::Bound, "Bound", "3", "The interpolant's error bound over ε·max(L, τ)"},
+    {DebugView::Reprojection, "Reprojection", "4", ""},
+    {DebugView::Spans, "Spans", "5", ""},
+    {DebugView::Linetree, "Linetree", "6",
+     "The selected object's linetree cells: front faces blue, back faces pink (Figs. 13–14)"},
+};
+
+constexpr int kClickSlop = 4;  ///< pixels a press may move and still be a click
+
+}  // namespace
+
+bool Viewport::debugViewAvailable(DebugView view, QString* why) {
+    if (view == DebugView::Reprojection || view == DebugView::Spans) {
+        if (why)
+            *why =
+                "Needs the reprojection renderer (the fast path of SPEC 5), which the core "
+                "does not provide yet";
+        return false;
+    }
+    return true;
+}
+
+Viewport::Viewport(QWidget* parent) : QWidget(parent) {
+    qRegisterMetaType<irt::CameraDesc>();
+    qRegisterMetaType<ViewportStats>();
+    qRegisterMetaType<PixelReport>();
+    setFocusPolicy(Qt::StrongFocus);
+    clock_.start();
+
+    controller_ = new RenderController(this);
+    connect(controller_, &RenderController::frameReady, this, &Viewport::onFrame,
+            Qt::QueuedConnection);
+    connect(controller_, &RenderController::baseReady, this, &Viewport::onBase,
+            Qt::QueuedConnection);
+    connect(controller_, &RenderController::message, this, &Viewport::message,
+            Qt::QueuedConnection);
+
+    toolbar_ = new QToolBar(this);
+    toolbar_->setIconSize({16, 16});
+    debugActions_ = new QActionGroup(this);
+    for (const DebugViewInfo& d : kDebugViews) {
+        QAction* a = toolbar_->addAction(d.label);
+        a->setCheckable(true);
+        a->setData(int(d.view));
+        a->setShortcut(QKeySequence(d.key));
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+        QString why;
+        if (debugViewAvailable(d.view, &why)) {
+            a->setToolTip(QString("%1 (%2)").arg(d.tip, d.key));
+        } else {
+            a->setEnabled(false);
+            a->setToolTip(why);
+        }
+        a->setChecked(d.view == DebugView::None);
+        debugActions_->addAction(a);
+        addAction(a);
+        connect(a, &QAction::triggered, this, [this, v = d.view] { setDebugView(v); });
+    }
+    toolbar_->addSeparator();
+    sideAction_ = toolbar_->addAction("Side by side");
+    sideAction_->setCheckable(true);
+    sideAction_->setShortcut(QKeySequence("B"));
+    sideAction_->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    sideAction_->setToolTip("Show the debug view beside the image (B)");
+    addAction(sideAction_);
+    connect(sideAction_, &QAction::toggled, this, &Viewport::setSideBySide);
+
+    main_ = new GlView(this);
+    side_ = new GlView(this);
+    side_->hide();
+    for (GlView* pane : {main_, side_}) {
+        pane->setFocusProxy(this);
+        pane->setMouseTracking(false);
+        pane->installEventFilter(this);
+    }
+    auto* panes = new QHBoxLayout;
+    panes->setContentsMargins(0, 0, 0, 0);
+    panes->setSpacing(2);
+    panes->addWidget(main_, 1);
+    panes->addWidget(side_, 1);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(0);
+    layout->addWidget(toolbar_);
+    layout->addLayout(panes, 1);
+
+    resizeTimer_.setSingleShot(true);
+    resizeTimer_.setInterval(60);
+    connect(&resizeTimer_, &QTimer::timeout, this, &Viewport::restart);
+
+    fly_.setDuration(450);
+    fly_.setStartValue(0.0);
+    fly_.setEndValue(1.0);
+    connect(&fly_, &QVariantAnimation::valueChanged, this, [this](const QVariant& t) {
+        moveCamera(interpolateCamera(flyFrom_, flyTo_, t.toDouble()), true);
+    });
+
+    walkTimer_.setInterval(16);
+    connect(&walkTimer_, &QTimer::timeout, this, &Viewport::walkStep);
+}
+
+Viewport::~Viewport() = default;
+
+void Viewport::setScene(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly) {
+    if (!scene)
+        return;
+    scene_ = scene;
+    const bool adopt = !documentCamera_ || !(*documentCamera_ == scene->camera);
+    documentCamera_ = scene->camera;
+    if (adopt) {
+        fly_.stop();
+        camera_ = scene->camera;
+    }
+    const std::uint64_t id = controller_->setScene(scene, cameraOnly);
+    if (!cameraOnly)
+        sceneRequest_ = id;
+    restart();
+}
+
+void Viewport::setCamera(const irt::CameraDesc& camera) {
+    fly_.stop();
+    moveCamera(camera, false);
+}
+
+void Viewport::moveCamera(const irt::CameraDesc& camera, bool notify) {
+    if (camera == camera_)
+        return;
+    camera_ = camera;
+    restart();
+    if (notify)
+        Q_EMIT cameraChanged(camera_);
+}
+
+void Viewport::flyTo(const irt::CameraDesc& camera) {
+    fly_.stop();
+    flyFrom_ = camera_;
+    flyTo_ = camera;
+    fly_.start();
+}
+
+void Viewport::setPin(std::optional<irt::Vec3> position) {
+    pin_ = position;
+    main_->setPin(pin_);
+    side_->setPin(pin_);
+}
+
+void Viewport::setSelectedObject(const QString& name) {
+    if (name == selected_)
+        return;
+    selected_ = name;
+    updateSelectionBox();
+    updateLinetree();
+    updatePanes();
+}
+
+void Viewport::setSettings(const ViewportSettings& settings) {
+    if (settings == settings_)
+        return;
+    settings_ = settings;
+    controller_->setSettings(settings_);
+    updatePanes();
+}
+
+void Viewport::setDebugView(DebugView view) {
+    QString why;
+    if (!debugViewAvailable(view, &why)) {
+        Q_EMIT message("Viewport: " + why + ".");
+        view = debugView_;
+    }
+    debugView_ = view;
+    for (QAction* a : debugActions_->actions())
+        if (a->data().toInt() == int(view))
+            a->setChecked(true);
+    controller_->setWantBase(view == DebugView::Error);
+    updateLinetree();
+    updatePanes();
+}
+
+void Viewport::setSideBySide(bool on) {
+    sideBySide_ = on;
+    {
+        const QSignalBlocker block(sideAction_);
+        sideAction_->setChecked(on);
+    }
+    side_->setVisible(on);
+    updatePanes();
+    resizeTimer_.start();  // the main pane changed size
+}
+
+irt::Image Viewport::currentImage() const {
+    if (latestFull_)
+        return latestFull_->frame.frame.image;
+    return latest_ ? latest_->frame.frame.image : Image();
+}
+
+QSize Viewport::renderSize() const {
+    const QSize s = main_->size();
+    return {std::max(16, s.width()), std::max(16, s.height())};
+}
+
+void Viewport::restart() {
+    const QSize s = renderSize();
+    controller_->setView(camera_, s.width(), s.height());
+}
+
+void Viewport::resizeEvent(QResizeEvent* event) {
+    QWidget::resizeEvent(event);
+    resizeTimer_.start();
+}
+
+void Viewport::onFrame(std::shared_ptr<const ViewportFrame> frame) {
+    if (frame->request < sceneRequest_)
+        return;  // renders a state older than the last edit
+    if (latest_ && frame->id < latest_->id)
+        return;
+    latest_ = frame;
+    if (!frame->preview)
+        latestFull_ = frame;
+    updateSelectionBox();
+    updateLinetree();
+    updatePanes();
+
+    const qint64 now = clock_.elapsed();
+    if (!frame->preview)
+        frameTimes_.append(now);
+    while (!frameTimes_.isEmpty() && frameTimes_.front() < now - 1000) frameTimes_.removeFirst();
+
+    ViewportStats s;
+    const FrameResult& f = frame->frame.frame;
+    s.fps = frameTimes_.size();
+    s.frameMs = f.wallMs;
+    s.width = f.image.width();
+    s.height = f.image.height();
+    s.epsilon = frame->epsilon;
+    s.preview = frame->preview;
+    s.refined = frame->refined;
+    const double total = std::max<double>(1.0, double(s.width) * s.height);
+    if (frame->mode == RenderMode::Interp) {
+        s.interpolated = double(frame->frame.paths[size_t(PixelPath::Interpolate)]) / total;
+        s.slow = double(frame->frame.paths[size_t(PixelPath::Slow)]) / total;
+        s.background = double(frame->frame.paths[size_t(PixelPath::Background)]) / total;
+        s.interpolantsBuilt = frame->totals.interpolantsBuilt;
+        s.interpolantsValid = frame->totals.interpolantsValid;
+        s.linetreeBytes = frame->totals.linetreeBytes;
+        s.cells = frame->totals.cells;
+    } else {
+        s.slow = double(f.pixels.base) / total;
+        s.background = 1.0 - s.slow;
+    }
+    Q_EMIT frameStats(s);
+}
+
+void Viewport::onBase(quint64 frameId, std::shared_ptr<const irt::Image> base) {
+    if (!latestFull_ || latestFull_->id != frameId)
+        return;
+    base_ = std::move(base);
+    baseFrame_ = frameId;
+    updatePanes();
+}
+
+void Viewport::updateSelectionBox() {
+    std::optional<Bounds3> box;
+    if (latest_ && !selected_.isEmpty())
+        for (const SceneObject& o : latest_->state->scene().objects())
+            if (QString::fromStdString(o.name) == selected_)
+                box = o.bounds();
+    main_->setSelectionBox(box);
+    side_->setSelectionBox(box);
+}
+
+void Viewport::updateLinetree() {
+    linetree_.reset();
+    if (debugView_ != DebugView::Linetree || !latestFull_ || !latestFull_->renderer)
+        return;
+    const auto& objects = latestFull_->state->scene().objects();
+    for (size_t i = 0; i < objects.size(); ++i)
+        if (QString::fromStdString(objects[i].name) == selected_)
+            linetree_ = std::make_shared<LinetreeGeometry>(
+                linetreeGeometry(*latestFull_->renderer, int(i)));
+}
+
+QString Viewport::frameCaption() const {
+    if (!latest_)
+        return "rendering…";
+    if (latest_->preview)
+        return "preview";
+    if (latest_->mode == RenderMode::Base)
+        return "base";
+    return QString("ε %1%2").arg(latest_->epsilon).arg(latest_->refined ? "" : " (refining)");
+}
+
+void Viewport::updatePanes() {
+    if (!latest_)
+        return;
+    const ViewportFrame& f = *latest_;
+    // The debug image, and what to say when there is none for this frame.
+    std::optional<Image> debug;
+    QString caption;
+    const ViewportFrame* full = latestFull_.get();
+    const bool interp = full && full->mode == RenderMode::Interp && full == &f;
+    switch (debugView_) {
+        case DebugView::None:
+            break;
+        case DebugView::Paths:
+        case DebugView::Bound:
+            if (interp) {
+                debug = irt::debugView(debugView_ == DebugView::Paths ? "paths" : "bound",
+                                       full->frame, nullptr, full->epsilon);
+                caption = debugView_ == DebugView::Paths ? "paths" : "bound";
+            } else {
+                caption = "waits for an interp frame";
+            }
+            break;
+        case DebugView::Error:
+            if (interp && base_ && baseFrame_ == full->id) {
+                debug = irt::debugView("error", full->frame, base_.get(), full->epsilon);
+                caption = "error against base";
+            } else {
+                caption = interp ? "error: rendering base…" : "waits for an interp frame";
+            }
+            break;
+        case DebugView::Linetree:
+            caption = selected_.isEmpty() ? "linetree: select an object"
+                      : !linetree_        ? "linetree: waits for an interp frame"
+                                          : QString("linetree of %1: %2 cells, %3 valid")
+                                         .arg(selected_)
+                                         .arg(linetree_->cells)
+                                         .arg(linetree_->validCells);
+            break;
+        case DebugView::Reprojection:
+        case DebugView::Spans:
+            break;
+    }
+    const bool overlay = debugView_ == DebugView::Linetree;
+    GlView* debugPane = sideBySide_ ? side_ : main_;
+    main_->setCamera(f.camera);
+    side_->setCamera(f.camera);
+    main_->setImage(f.frame.frame.image);
+    main_->setLinetree(nullptr);
+    main_->setCaption(frameCaption());
+    if (debugView_ != DebugView::None) {
+        if (sideBySide_)
+            side_->setImage(f.frame.frame.image);
+        if (debug)
+            debugPane->setImage(*debug);
+        debugPane->setLinetree(overlay ? linetree_ : nullptr);
+        debugPane->setCaption(sideBySide_ ? caption : frameCaption() + " · " + caption);
+    } else if (sideBySide_) {
+        side_->setImage(f.frame.frame.image);
+        side_->setLinetree(nullptr);
+        side_->setCaption("no debug view");
+    }
+}
+
+double Viewport::sceneSize() const {
+    if (latest_) {
+        const Bounds3 b = latest_->state->scene().bounds();
+        if (!b.isEmpty())
+            return std::max(1e-3, glm::length(b.diagonal()));
+    }
+    return std::max(1e-3, glm::length(camera_.eye - camera_.target));
+}
+
+void Viewport::setWalkMode(bool on) {
+    if (on == walk_)
+        return;
+    walk_ = on;
+    keys_.clear();
+    if (on) {
+        walkClock_.start();
+        walkTimer_.start();
+        Q_EMIT message("Walk mode: W A S D move, Q E down and up, drag to look; F or Esc leaves.");
+    } else {
+        walkTimer_.stop();
+    }
+}
+
+void Viewport::walkStep() {
+    const double dt = std::min(0.1, walkClock_.restart() / 1000.0);
+    double f = 0, r = 0, u = 0;
+    if (keys_.count(Qt::Key_W))
+        f += 1;
+    if (keys_.count(Qt::Key_S))
+        f -= 1;
+    if (keys_.count(Qt::Key_D))
+        r += 1;
+    if (keys_.count(Qt::Key_A))
+        r -= 1;
+    if (keys_.count(Qt::Key_E))
+        u += 1;
+    if (keys_.count(Qt::Key_Q))
+        u -= 1;
+    if (f == 0 && r == 0 && u == 0)
+        return;
+    // A quarter of the scene's diagonal per second at speed 1.
+    moveCamera(walk(camera_, f, r, u, 0.25 * sceneSize() * settings_.navigationSpeed * dt), true);
+}
+
+void Viewport::keyPressEvent(QKeyEvent* event) {
+    const int k = event->key();
+    if (k == Qt::Key_F && !event->isAutoRepeat()) {
+        setWalkMode(!walk_);
+        return;
+    }
+    if (walk_ && k == Qt::Key_Escape) {
+        setWalkMode(false);
+        return;
+    }
+    if (walk_ && (k == Qt::Key_W || k == Qt::Key_A || k == Qt::Key_S || k == Qt::Key_D ||
+                  k == Qt::Key_Q || k == Qt::Key_E)) {
+        keys_.insert(k);
+        return;
+    }
+    QWidget::keyPressEvent(event);
+}
+
+void Viewport::keyReleaseEvent(QKeyEvent* event) {
+    if (walk_ && !event->isAutoRepeat())
+        keys_.erase(event->key());
+    QWidget::keyReleaseEvent(event);
+}
+
+bool Viewport::eventFilter(QObject* watched, QEvent* event) {
+    if (watched != main_ && watched != side_)
+        return QWidget::eventFilter(watched, event);
+    auto* pane = static_cast<GlView*>(watched);
+    switch (event->type()) {
+        case QEvent::MouseButtonPress: {
+            auto* e = static_cast<QMouseEvent*>(event);
+            setFocus();
+            fly_.stop();
+            press_ = last_ = e->position().toPoint();
+            button_ = e->button();
+            dragged_ = false;
+            return true;
+        }
+        case QEvent::MouseMove: {
+            auto* e = static_cast<QMouseEvent*>(event);
+            if (button_ == Qt::NoButton)
+                return false;
+            const QPoint p = e->position().toPoint();
+            if ((p - press_).manhattanLength() > kClickSlop)
+                dragged_ = true;
+            if (!dragged_)
+                return true;
+            const QPoint d = p - last_;
+            last_ = p;
+            const double speed = settings_.navigationSpeed;
+            const bool shift = e->modifiers() & Qt::ShiftModifier;
+            if (walk_)
+                moveCamera(look(camera_, d.x(), d.y(), speed), true);
+            else if (button_ == Qt::MiddleButton || (button_ == Qt::LeftButton && shift))
+                moveCamera(pan(camera_, d.x(), d.y(), pane->height(), speed), true);
+            else if (button_ == Qt::LeftButton)
+                moveCamera(orbit(camera_, d.x(), d.y(), speed), true);
+            return true;
+        }
+        case QEvent::MouseButtonRelease: {
+            auto* e = static_cast<QMouseEvent*>(event);
+            if (e->button() != button_)
+                return true;
+            button_ = Qt::NoButton;
+            if (!dragged_ && e->button() == Qt::LeftButton && pane == main_)
+                clicked(e->position().toPoint());
+            return true;
+        }
+        case QEvent::Wheel: {
+            auto* e = static_cast<QWheelEvent*>(event);
+            fly_.stop();
+            const double steps = e->angleDelta().y() / 120.0;
+            if (steps != 0.0)
+                moveCamera(dolly(camera_, steps, settings_.navigationSpeed), true);
+            return true;
+        }
+        default:
+            return QWidget::eventFilter(watched, event);
+    }
+}
+
+void Viewport::clicked(const QPoint& panePos) {
+    if (!latest_)
+        return;
+    const QSize render = renderSize();
+    const double x = (panePos.x() + 0.5) * render.width() / std::max(1, main_->width());
+    const double y = (panePos.y() + 0.5) * render.height() / std::max(1, main_->height());
+    Q_EMIT objectPicked(
+        pickObject(latest_->state->scene(), camera_, render.width(), render.height(), x, y));
+    if (latestFull_ && latestFull_->camera == camera_) {
+        const Image& image = latestFull_->frame.frame.image;
+        const int px = std::clamp(int(x * image.width() / render.width()), 0, image.width() - 1);
+        const int py = std::clamp(int(y * image.height() / render.height()), 0, image.height() - 1);
+        Q_EMIT pixelInspected(inspectPixel(*latestFull_, px, py));
+    }
+}
+
+}  // namespace irt::ui

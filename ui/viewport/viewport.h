@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: MIT
+//
+// The studio's ray-traced viewport. It shows the interpolant (or base) render of the
+// document as it refines, lets the user navigate and pick, and shows the debug views.
+//
+// How it fits. The main window hands it each new document state (setScene) and the user's
+// preferences (setSettings); the viewport answers with Qt signals only: the picked object,
+// the camera after a navigation, each frame's statistics, pixel-inspector reports and log
+// messages. Rendering happens on RenderController's worker thread; the GUI thread only
+// uploads finished frames as textures (GlView) and never waits for a render.
+//
+// Navigation (main pane): orbit = left drag, pan = middle drag or Shift + left drag,
+// dolly = wheel; F toggles walk mode (W A S D move, Q E down and up, drag to look, Esc
+// leaves). A click without a drag picks the object under the cursor and inspects the
+// pixel. Debug views: the toolbar or the keys 0–6 (None, Paths, Error, Bound,
+// Reprojection, Spans, Linetree); B toggles the side-by-side pane.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <set>
+
+// Core headers come before Qt's: oneTBB (under the linetree caches) declares members named
+// `emit`, which Qt's keyword macro would break.
+#include "viewport/render_controller.h"
+#include "viewport/viewport_types.h"
+
+#include <QElapsedTimer>
+#include <QList>
+#include <QPoint>
+#include <QTimer>
+#include <QVariantAnimation>
+#include <QWidget>
+
+class QAction;
+class QActionGroup;
+class QToolBar;
+
+namespace irt::ui {
+
+class GlView;
+struct LinetreeGeometry;
+
+class Viewport : public QWidget {
+    Q_OBJECT
+
+public:
+    explicit Viewport(QWidget* parent = nullptr);
+    ~Viewport() override;
+
+    /// A new document state. Unless cameraOnly, the render Scene and every renderer are
+    /// rebuilt (all interpolants dropped), so no frame shown afterwards holds radiance of
+    /// the old state; frames of the old state still in flight are discarded. The frame in
+    /// flight is cancelled and rendering restarts. The viewport takes scene->camera when
+    /// it differs from the previous state's camera (or for the first scene); otherwise it
+    /// keeps the camera the user navigated to.
+    void setScene(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly);
+    /// Moves the camera at once (no cameraChanged signal) and restarts rendering.
+    void setCamera(const irt::CameraDesc& camera);
+    irt::CameraDesc camera() const { return camera_; }
+    /// Flies to `camera` in a short eased animation (cameraChanged on every step).
+    void flyTo(const irt::CameraDesc& camera);
+    /// Highlights an annotation pin at a world position; nullopt hides it.
+    void setPin(std::optional<irt::Vec3> position);
+    /// Outlines the object named `name` and shows its linetree in the Linetree view;
+    /// empty for none.
+    void setSelectedObject(const QString& name);
+    void setSettings(const ViewportSettings& settings);
+    const ViewportSettings& settings() const { return settings_; }
+
+    /// Shows a debug view (in the main pane, or beside the image when side by side).
+    /// Views the renderer cannot provide (see debugViewAvailable) are refused with a message.
+    void setDebugView(DebugView view);
+    DebugView debugView() const { return debugView_; }
+    void setSideBySide(bool on);
+    bool sideBySide() const { return sideBySide_; }
+    /// Whether the renderer provides `view`; if not, why (the Reprojection and Spans views
+    /// wait for the reprojection renderer).
+    static bool debugViewAvailable(DebugView view, QString* why = nullptr);
+
+    /// The latest full-size image (linear radiance), for export; empty before the first.
+    irt::Image currentImage() const;
+    /// The size frames are rendered at: the main pane's size in pixels.
+    QSize renderSize() const;
+    bool walkMode() const { return walk_; }
+    void setWalkMode(bool on);
+
+    QSize sizeHint() const override { return {640, 480}; }
+
+Q_SIGNALS:
+    /// The object a click picked (SceneObject::name), or an empty string for background.
+    void objectPicked(const QString& name);
+    /// The camera after the user navigated, or during flyTo; not after setCamera/setScene.
+    void cameraChanged(const irt::CameraDesc& camera);
+    /// After every frame shown.
+    void frameStats(const irt::ui::ViewportStats& stats);
+    /// The pixel a click inspected.
+    void pixelInspected(const irt::ui::PixelReport& report);
+    /// A line for the log.
+    void message(const QString& text);
+
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
+    void keyReleaseEvent(QKeyEvent* event) override;
+    void resizeEvent(QResizeEvent* event) override;
+
+private:
+    void onFrame(std::shared_ptr<const ViewportFrame> frame);
+    void onBase(quint64 frameId, std::shared_ptr<const irt::Image> base);
+    /// Sets the camera, restarts rendering and optionally tells the world.
+    void moveCamera(const irt::CameraDesc& camera, bool notify);
+    void restart();
+    /// Puts the latest frame and the chosen debug view into the panes.
+    void updatePanes();
+    void updateLinetree();
+    void updateSelectionBox();
+    void clicked(const QPoint& panePos);
+    void walkStep();
+    double sceneSize() const;
+    QString frameCaption() const;
+
+    RenderController* controller_ = nullptr;
+    QToolBar* toolbar_ = nullptr;
+    QActionGroup* debugActions_ = nullptr;
+    QAction* sideAction_ = nullptr;
+    GlView* main_ = nullptr;
+    GlView* side_ = nullptr;
+
+    std::shared_ptr<const irt::SceneDescription> scene_;
+    std::optional<irt::CameraDesc> documentCamera_;
+    irt::CameraDesc camera_;
+    ViewportSettings settings_;
+    DebugView debugView_ = DebugView::None;
+    bool sideBySide_ = false;
+    QString selected_;
+    std::optional<irt::Vec3> pin_;
+
+    std::uint64_t sceneRequest_ = 0;  ///< frames answering older requests show an old scene
+    std::shared_ptr<const ViewportFrame> latest_;      ///< the newest frame shown
+    std::shared_ptr<const ViewportFrame> latestFull_;  ///< the newest non-preview frame
+    std::shared_ptr<const irt::Image> base_;           ///< base render of baseFrame_
+    quint64 baseFrame_ = 0;
+    std::shared_ptr<const LinetreeGeometry> linetree_;
+    QList<qint64> frameTimes_;  ///< ms since clock_ of recent frames, for fps
+    QElapsedTimer clock_;
+
+    QTimer resizeTimer_;
+    QVariantAnimation fly_;
+    irt::CameraDesc flyFrom_, flyTo_;
+    // Mouse state.
+    QPoint press_, last_;
+    Qt::MouseButton button_ = Qt::NoButton;
+    bool dragged_ = false;
+    // Walk mode.
+    bool walk_ = false;
+    std::set<int> keys_;
+    QTimer walkTimer_;
+    QElapsedTimer walkClock_;
+};
+
+}  // namespace irt::ui

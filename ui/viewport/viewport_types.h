@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: MIT
+//
+// The plain values the viewport exchanges with the rest of the studio: its settings (from
+// the preferences), the statistics of each frame (for the statistics dock), the report of
+// the pixel inspector, and the debug views it can show. All are registered Qt metatypes so
+// they travel through queued signals.
+#pragma once
+
+#include <QMetaType>
+#include <QString>
+
+#include "scene/description.h"
+
+namespace irt::ui {
+
+/// Which renderer the viewport runs.
+enum class RenderMode { Base, Interp };
+
+/// What the viewport shows instead of (or beside) the image.
+enum class DebugView { None, Paths, Error, Bound, Reprojection, Spans, Linetree };
+
+struct ViewportSettings {
+    RenderMode mode = RenderMode::Interp;
+    double epsilon = 0.1;          ///< the user's error bound (SPEC 9); refinement ends here
+    int threads = 0;               ///< render threads, 0: every core
+    double navigationSpeed = 1.0;  ///< scales orbit, pan, dolly and walk
+    bool operator==(const ViewportSettings&) const = default;
+};
+
+/// The statistics of one finished frame.
+struct ViewportStats {
+    double fps = 0.0;      ///< finished frames per second over the last second
+    double frameMs = 0.0;  ///< wall time of this frame
+    int width = 0, height = 0;
+    double epsilon = 0.0;  ///< the ε this frame was rendered at (0 for base frames)
+    bool preview = false;  ///< the quick quarter-size base frame that opens each request
+    bool refined = false;  ///< the frame is at the user's ε (or a base frame): nothing follows
+    double interpolated = 0.0;  ///< fraction of pixels from an interpolant
+    double slow = 0.0;          ///< fraction of pixels shaded by the base tracer
+    double background = 0.0;    ///< fraction of pixels that hit nothing
+    quint64 interpolantsBuilt = 0;
+    quint64 interpolantsValid = 0;
+    quint64 linetreeBytes = 0;  ///< cells and interpolants of the renderer that made the frame
+    quint64 cells = 0;
+};
+
+/// What the pixel inspector found at one pixel.
+struct PixelReport {
+    int x = -1, y = -1;  ///< pixel of the rendered image
+    QString object;      ///< the object the eye ray hit, empty for background
+    QString path;        ///< "interpolate", "slow", "background" (or "base" in base mode)
+    QString reason;      ///< slow reason and detail, empty otherwise
+    QString cell;        ///< face pair, box and interpolant state of the leaf holding the ray
+    double bound = 0.0;  ///< the interpolant's error bound (interpolated pixels)
+    QString rayTree;     ///< the eye ray's ray tree, indented text
+};
+
+}  // namespace irt::ui
+
+Q_DECLARE_METATYPE(irt::CameraDesc)
+Q_DECLARE_METATYPE(irt::ui::ViewportStats)
+Q_DECLARE_METATYPE(irt::ui::PixelReport)
