@@ -3,8 +3,6 @@
 
 #include <QPainter>
 
-#include <glm/ext/matrix_clip_space.hpp>
-#include <glm/ext/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 namespace irt::ui {
@@ -38,9 +36,8 @@ void main() { gl_FragColor = colour; })";
 
 }  // namespace
 
-GlView::GlView(QWidget* parent) : QOpenGLWidget(parent) {
-    setMinimumSize(64, 48);
-}
+GlView::GlView(const PaneContent* content, QWidget* parent)
+    : QOpenGLWidget(parent), content_(content) {}
 
 GlView::~GlView() {
     makeCurrent();
@@ -48,57 +45,6 @@ GlView::~GlView() {
     quad_.destroy();
     lines_.destroy();
     doneCurrent();
-}
-
-void GlView::setImage(const Image& image) {
-    QImage q(image.width(), image.height(), QImage::Format_RGBA8888);
-    for (int j = 0; j < image.height(); ++j) {
-        uchar* row = q.scanLine(j);
-        for (int i = 0; i < image.width(); ++i) {
-            const glm::vec3& c = image.at(i, j);
-            row[4 * i + 0] = encodeSrgb8(c.x);
-            row[4 * i + 1] = encodeSrgb8(c.y);
-            row[4 * i + 2] = encodeSrgb8(c.z);
-            row[4 * i + 3] = 255;
-        }
-    }
-    image_ = std::move(q);
-    imageDirty_ = true;
-    update();
-}
-
-void GlView::setCamera(const CameraDesc& camera) {
-    camera_ = camera;
-    update();
-}
-
-void GlView::setLinetree(std::shared_ptr<const LinetreeGeometry> geometry) {
-    linetree_ = std::move(geometry);
-    update();
-}
-
-void GlView::setSelectionBox(std::optional<Bounds3> box) {
-    box_ = box;
-    update();
-}
-
-void GlView::setPin(std::optional<Vec3> pin) {
-    pin_ = pin;
-    update();
-}
-
-void GlView::setCaption(const QString& caption) {
-    caption_ = caption;
-    update();
-}
-
-glm::mat4 GlView::viewProjection(const CameraDesc& c, double aspect) {
-    // The same pinhole as irt::Camera: look from eye at target, vertical fov, square pixels.
-    const double dist = std::max(glm::length(c.eye - c.target), 1e-6);
-    const glm::dmat4 view = glm::lookAt(c.eye, c.target, c.up);
-    const glm::dmat4 proj =
-        glm::perspective(glm::radians(c.fovYDeg), aspect, 1e-3 * dist, 1e4 * dist);
-    return glm::mat4(proj * view);
 }
 
 void GlView::initializeGL() {
@@ -118,7 +64,7 @@ void GlView::initializeGL() {
     imageDirty_ = true;
 }
 
-void GlView::drawLines(const std::vector<glm::vec3>& lines, const glm::vec4& colour, float width) {
+void GlView::drawLines(const std::vector<glm::vec3>& lines, const glm::vec4& colour) {
     if (lines.empty())
         return;
     lines_.bind();
@@ -127,7 +73,6 @@ void GlView::drawLines(const std::vector<glm::vec3>& lines, const glm::vec4& col
     const int loc = lineProgram_.attributeLocation("position");
     lineProgram_.enableAttributeArray(loc);
     lineProgram_.setAttributeBuffer(loc, GL_FLOAT, 0, 3);
-    glLineWidth(width);
     glDrawArrays(GL_LINES, 0, GLsizei(lines.size()));
     lineProgram_.disableAttributeArray(loc);
     lines_.release();
@@ -138,12 +83,17 @@ void GlView::paintGL() {
     glClear(GL_COLOR_BUFFER_BIT);
     if (!glReady_)
         return;
-    if (imageDirty_ && !image_.isNull()) {
-        texture_ = std::make_unique<QOpenGLTexture>(image_, QOpenGLTexture::DontGenerateMipMaps);
-        texture_->setMinificationFilter(QOpenGLTexture::Linear);
-        // Nearest when magnified: a preview's pixels stay visible as pixels.
-        texture_->setMagnificationFilter(QOpenGLTexture::Nearest);
-        texture_->setWrapMode(QOpenGLTexture::ClampToEdge);
+    const PaneContent& c = *content_;
+    if (imageDirty_) {
+        texture_.reset();
+        if (!c.image.isNull()) {
+            texture_ =
+                std::make_unique<QOpenGLTexture>(c.image, QOpenGLTexture::DontGenerateMipMaps);
+            texture_->setMinificationFilter(QOpenGLTexture::Linear);
+            // Nearest when magnified: a preview's pixels stay visible as pixels.
+            texture_->setMagnificationFilter(QOpenGLTexture::Nearest);
+            texture_->setWrapMode(QOpenGLTexture::ClampToEdge);
+        }
         imageDirty_ = false;
     }
     if (texture_) {
@@ -162,48 +112,23 @@ void GlView::paintGL() {
     }
 
     const double aspect = height() > 0 ? double(width()) / height() : 1.0;
-    const glm::mat4 vp = viewProjection(camera_, aspect);
+    const glm::mat4 vp = viewProjection(c.camera, aspect);
     lineProgram_.bind();
     lineProgram_.setUniformValue("viewProjection", QMatrix4x4(glm::value_ptr(vp)).transposed());
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE);  // additive: overlapping cells add up
-    if (linetree_) {
-        drawLines(linetree_->front, {0.25f, 0.45f, 1.0f, 0.55f}, 1.0f);
-        drawLines(linetree_->back, {1.0f, 0.45f, 0.75f, 0.55f}, 1.0f);
+    if (c.linetree) {
+        drawLines(c.linetree->front, kFrontColour);
+        drawLines(c.linetree->back, kBackColour);
     }
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    if (box_) {
-        std::vector<glm::vec3> edges;
-        for (int a = 0; a < 8; ++a)
-            for (int axis = 0; axis < 3; ++axis)
-                if (!((a >> axis) & 1)) {
-                    edges.emplace_back(box_->corner(a));
-                    edges.emplace_back(box_->corner(a | (1 << axis)));
-                }
-        drawLines(edges, {1.0f, 0.85f, 0.2f, 0.9f}, 1.5f);
-    }
+    if (c.box)
+        drawLines(boxEdges(*c.box), kBoxColour);
     glDisable(GL_BLEND);
     lineProgram_.release();
 
-    if (pin_ || !caption_.isEmpty()) {
-        QPainter p(this);
-        p.setRenderHint(QPainter::Antialiasing);
-        if (pin_) {
-            const glm::vec4 clip = vp * glm::vec4(glm::vec3(*pin_), 1.0f);
-            if (clip.w > 0.0f) {
-                const QPointF at((clip.x / clip.w * 0.5 + 0.5) * width(),
-                                 (0.5 - clip.y / clip.w * 0.5) * height());
-                p.setPen(QPen(Qt::black, 3));
-                p.setBrush(QColor(255, 210, 40));
-                p.drawEllipse(at, 7, 7);
-                p.drawLine(at + QPointF(0, 7), at + QPointF(0, 18));
-            }
-        }
-        if (!caption_.isEmpty()) {
-            p.setPen(Qt::white);
-            p.drawText(QPointF(8, 18), caption_);
-        }
-    }
+    QPainter p(this);
+    paintMarks(p, c, size());
 }
 
 }  // namespace irt::ui

@@ -1,25 +1,15 @@
 // SPDX-License-Identifier: MIT
 //
-// One pane of the viewport: a QOpenGLWidget that draws an image (the render or a debug
-// view) as a texture filling the pane, and over it, in 3D with the camera the image was
-// rendered with, the linetree cells (front faces blue, back faces pink, blended so that
-// dense subdivision shows as stronger colour), the selected object's bounding box and the
-// annotation pin.
+// The OpenGL drawing of a viewport pane: the image as a texture filling the widget, then
+// the linetree cells and the selection box as 3D lines with the image's camera (additive
+// blending for the cells, so dense subdivision shows), then the pin and caption with
+// QPainter. It draws the PaneContent its ViewPane owns.
 #pragma once
 
-#include <optional>
-#include <vector>
+#include <memory>
 
-#include <glm/mat4x4.hpp>
+#include "viewport/pane_content.h"
 
-// Core headers come before Qt's: oneTBB (under the linetree caches) declares members named
-// `emit`, which Qt's keyword macro would break.
-#include "geometry/ray.h"
-#include "image/image.h"
-#include "scene/description.h"
-#include "viewport/linetree_geometry.h"
-
-#include <QImage>
 #include <QOpenGLBuffer>
 #include <QOpenGLFunctions>
 #include <QOpenGLShaderProgram>
@@ -32,40 +22,21 @@ class GlView : public QOpenGLWidget, protected QOpenGLFunctions {
     Q_OBJECT
 
 public:
-    explicit GlView(QWidget* parent = nullptr);
+    GlView(const PaneContent* content, QWidget* parent);
     ~GlView() override;
 
-    /// The image to show (linear radiance; shown clamped and sRGB-encoded).
-    void setImage(const Image& image);
-    /// The camera the image was rendered with; the overlays are drawn with it.
-    void setCamera(const CameraDesc& camera);
-    /// Linetree cells to draw over the image; null for none.
-    void setLinetree(std::shared_ptr<const LinetreeGeometry> geometry);
-    void setSelectionBox(std::optional<Bounds3> box);
-    void setPin(std::optional<Vec3> pin);
-    /// A line of text drawn in the top-left corner (e.g. what the pane shows).
-    void setCaption(const QString& caption);
-
-    /// The 8-bit image last set (what the pane shows under the overlays).
-    const QImage& image() const { return image_; }
-    /// The combined projection · view matrix of `camera` for a pane aspect `aspect`.
-    static glm::mat4 viewProjection(const CameraDesc& camera, double aspect);
+    /// The content's image changed: upload it again at the next paint.
+    void imageChanged() { imageDirty_ = true; }
 
 protected:
     void initializeGL() override;
     void paintGL() override;
 
 private:
-    void drawLines(const std::vector<glm::vec3>& lines, const glm::vec4& colour, float width);
+    void drawLines(const std::vector<glm::vec3>& lines, const glm::vec4& colour);
 
-    QImage image_;
-    bool imageDirty_ = false;
-    CameraDesc camera_;
-    std::shared_ptr<const LinetreeGeometry> linetree_;
-    std::optional<Bounds3> box_;
-    std::optional<Vec3> pin_;
-    QString caption_;
-
+    const PaneContent* content_;
+    bool imageDirty_ = true;
     bool glReady_ = false;
     std::unique_ptr<QOpenGLTexture> texture_;
     QOpenGLShaderProgram imageProgram_, lineProgram_;

@@ -14,11 +14,11 @@
 #include <QWheelEvent>
 
 #include "interp/debug_views.h"
-#include "viewport/gl_view.h"
 #include "viewport/linetree_geometry.h"
 #include "viewport/navigation.h"
 #include "viewport/pixel_inspector.h"
 #include "viewport/render_controller.h"
+#include "viewport/view_pane.h"
 
 namespace irt::ui {
 namespace {
@@ -104,10 +104,12 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
     addAction(sideAction_);
     connect(sideAction_, &QAction::toggled, this, &Viewport::setSideBySide);
 
-    main_ = new GlView(this);
-    side_ = new GlView(this);
+    main_ = new ViewPane(this);
+    side_ = new ViewPane(this);
+    main_->setObjectName("viewportMainPane");
+    side_->setObjectName("viewportSidePane");
     side_->hide();
-    for (GlView* pane : {main_, side_}) {
+    for (ViewPane* pane : {main_, side_}) {
         pane->setFocusProxy(this);
         pane->setMouseTracking(false);
         pane->installEventFilter(this);
@@ -371,7 +373,7 @@ void Viewport::updatePanes() {
             break;
     }
     const bool overlay = debugView_ == DebugView::Linetree;
-    GlView* debugPane = sideBySide_ ? side_ : main_;
+    ViewPane* debugPane = sideBySide_ ? side_ : main_;
     main_->setCamera(f.camera);
     side_->setCamera(f.camera);
     main_->setImage(f.frame.frame.image);
@@ -462,7 +464,7 @@ void Viewport::keyReleaseEvent(QKeyEvent* event) {
 bool Viewport::eventFilter(QObject* watched, QEvent* event) {
     if (watched != main_ && watched != side_)
         return QWidget::eventFilter(watched, event);
-    auto* pane = static_cast<GlView*>(watched);
+    auto* pane = static_cast<ViewPane*>(watched);
     switch (event->type()) {
         case QEvent::MouseButtonPress: {
             auto* e = static_cast<QMouseEvent*>(event);

@@ -38,7 +38,7 @@ class QToolBar;
 
 namespace irt::ui {
 
-class GlView;
+class ViewPane;
 struct LinetreeGeometry;
 
 class Viewport : public QWidget {
@@ -124,8 +124,8 @@ private:
     QToolBar* toolbar_ = nullptr;
     QActionGroup* debugActions_ = nullptr;
     QAction* sideAction_ = nullptr;
-    GlView* main_ = nullptr;
-    GlView* side_ = nullptr;
+    ViewPane* main_ = nullptr;
+    ViewPane* side_ = nullptr;
 
     std::shared_ptr<const irt::SceneDescription> scene_;
     std::optional<irt::CameraDesc> documentCamera_;

@@ -1,0 +1,216 @@
+// SPDX-License-Identifier: MIT
+//
+// The viewport's render controller without a window: it produces images, cancels and
+// restarts on a camera change, refines down to the user's ε, never shows the old scene
+// after an edit; picking, the pixel inspector and the linetree geometry on the sphere.
+#include "scene/load.h"
+#include "viewport/linetree_geometry.h"
+#include "viewport/pixel_inspector.h"
+#include "viewport/render_controller.h"
+
+#include <QSignalSpy>
+#include <QTest>
+
+using namespace irt;
+using namespace irt::ui;
+
+namespace {
+
+std::shared_ptr<const SceneDescription> sphere() {
+    return std::make_shared<const SceneDescription>(
+        loadScene(std::string(IRT_SOURCE_DIR) + "/scenes/sphere.json"));
+}
+
+using FramePtr = std::shared_ptr<const ViewportFrame>;
+
+/// Collects frames until one answers `request` and is refined (or the time runs out).
+std::vector<FramePtr> framesUntilRefined(RenderController& c, std::uint64_t request,
+                                         int timeoutMs = 60000) {
+    std::vector<FramePtr> frames;
+    bool done = false;
+    auto conn = QObject::connect(&c, &RenderController::frameReady, [&](FramePtr f) {
+        frames.push_back(f);
+        if (f->request >= request && f->refined)
+            done = true;
+    });
+    QElapsedTimer t;
+    t.start();
+    while (!done && t.elapsed() < timeoutMs) QTest::qWait(10);
+    QObject::disconnect(conn);
+    return frames;
+}
+
+}  // namespace
+
+class ViewportControllerTest : public QObject {
+    Q_OBJECT
+
+private Q_SLOTS:
+    void producesNonEmptyImageAndRefinesToUserEpsilon() {
+        RenderController c;
+        auto scene = sphere();
+        ViewportSettings s;
+        s.epsilon = 0.2;
+        c.setSettings(s);
+        c.setScene(scene, false);
+        const auto id = c.setView(scene->camera, 160, 120);
+        const auto frames = framesUntilRefined(c, id);
+        QVERIFY(!frames.empty());
+        const FramePtr last = frames.back();
+        QVERIFY(last->refined);
+        QCOMPARE(last->mode, RenderMode::Interp);
+        QCOMPARE(last->epsilon, 0.2);  // ends at the user's ε
+        const Image& img = last->frame.frame.image;
+        QCOMPARE(img.width(), 160);
+        QCOMPARE(img.height(), 120);
+        const glm::vec3 centre = img.at(80, 60);
+        QVERIFY(centre.x > 0.05f && centre.x > centre.y);  // the red ball
+        // The frames of the last request: a preview, then ε strictly tightening.
+        std::vector<double> eps;
+        bool sawPreview = false;
+        for (const FramePtr& f : frames) {
+            if (f->request != last->request)
+                continue;
+            if (f->preview) {
+                QVERIFY(eps.empty());
+                QCOMPARE(f->frame.frame.image.width(), 40);
+                sawPreview = true;
+            } else {
+                eps.push_back(f->epsilon);
+            }
+        }
+        QVERIFY(sawPreview);
+        QCOMPARE(eps, RenderController::epsilonSteps(0.2));
+        QVERIFY(eps.front() > eps.back());
+        // Interpolants were built and used at the final ε.
+        QVERIFY(last->totals.interpolantsValid > 0);
+        QVERIFY(last->frame.paths[size_t(PixelPath::Interpolate)] > 0);
+    }
+
+    void cameraChangeCancelsAndRestarts() {
+        RenderController c;
+        auto scene = sphere();
+        ViewportSettings s;
+        s.threads = 1;  // a long frame, so the first one is surely in flight
+        c.setSettings(s);
+        c.setScene(scene, false);
+        CameraDesc a = scene->camera;
+        QSignalSpy progress(&c, &RenderController::progress);
+        std::vector<FramePtr> frames;
+        connect(&c, &RenderController::frameReady, [&](FramePtr f) { frames.push_back(f); });
+        c.setView(a, 1280, 960);
+        QVERIFY(progress.wait(20000));  // a full-size frame of camera a is rendering
+        CameraDesc b = a;
+        b.eye.x += 0.5;
+        const auto idB = c.setView(b, 160, 120);
+        QTRY_VERIFY_WITH_TIMEOUT(
+            std::any_of(frames.begin(), frames.end(),
+                        [&](const FramePtr& f) { return f->request == idB && f->refined; }),
+            60000);
+        QVERIFY(c.cancelledFrames() >= 1);
+        for (const FramePtr& f : frames) {
+            // Camera a's render was cut short: none of its full-size frames came out.
+            QVERIFY(!(f->camera == a && !f->preview));
+            if (f->request == idB)
+                QVERIFY(f->camera == b);
+        }
+    }
+
+    void editNeverShowsTheOldScene() {
+        RenderController c;
+        auto scene = sphere();
+        c.setScene(scene, false);
+        const auto first = c.setView(scene->camera, 80, 60);
+        const auto before = framesUntilRefined(c, first);
+        QVERIFY(!before.empty() && before.back()->refined);
+        auto edited = std::make_shared<SceneDescription>(*scene);
+        edited->materials.begin()->second.diffuse = Color(0.05, 0.6, 0.05);  // red → green
+        const auto editId = c.setScene(edited, false);
+        const auto after = framesUntilRefined(c, editId);
+        QVERIFY(!after.empty());
+        for (const FramePtr& f : after) {
+            if (f->request < editId)
+                continue;  // a viewport discards these (Viewport::onFrame)
+            QVERIFY(f->generation > before.back()->generation);
+            const Image& img = f->frame.frame.image;
+            const glm::vec3 centre = img.at(img.width() / 2, img.height() / 2);
+            QVERIFY2(centre.y > centre.x, "a frame after the edit shows the old material");
+        }
+    }
+
+    void pickingNamesTheSphere() {
+        auto scene = sphere();
+        Scene built(*scene);
+        QCOMPARE(pickObject(built, scene->camera, 320, 240, 160, 120), QString("ball"));
+        QCOMPARE(pickObject(built, scene->camera, 320, 240, 2, 2), QString());
+    }
+
+    void pixelInspectorAndLinetreeGeometry() {
+        RenderController c;
+        auto scene = sphere();
+        c.setScene(scene, false);
+        const auto id = c.setView(scene->camera, 160, 120);
+        const auto frames = framesUntilRefined(c, id);
+        QVERIFY(!frames.empty() && frames.back()->renderer);
+        const ViewportFrame& f = *frames.back();
+
+        const PixelReport r = inspectPixel(f, 80, 60);
+        QCOMPARE(r.object, QString("ball"));
+        QVERIFY(r.path == "interpolate" || r.path == "slow");
+        QVERIFY(r.rayTree.startsWith("ball, face 0"));
+        QVERIFY(r.rayTree.contains("light 0: lit"));
+        QVERIFY(r.cell.startsWith("face pair -z"));  // the camera looks down −z
+        const PixelReport bg = inspectPixel(f, 1, 1);
+        QCOMPARE(bg.path, QString("background"));
+        QVERIFY(bg.object.isEmpty());
+
+        const LinetreeGeometry g = linetreeGeometry(*f.renderer, 0);
+        QVERIFY(!g.empty());
+        QVERIFY(g.validCells > 0);
+        QCOMPARE(g.front.size(), g.cells * 8);
+        QCOMPARE(g.back.size(), g.cells * 8);
+        // Every vertex lies on its face pair's front or back face, inside the face pair's
+        // box; the face pairs are the sphere's (bounding planes at ±1).
+        int checked = 0;
+        for (int fp = 0; fp < 6; ++fp) {
+            if (!g.shown[size_t(fp)])
+                continue;
+            const FacePair& p = g.facePairs[size_t(fp)];
+            QVERIFY(std::abs(std::abs(p.front) - 1.0) < 1e-3);
+            QVERIFY(std::abs(std::abs(p.back) - 1.0) < 1e-3);
+            QVERIFY(p.front * p.back < 0);
+        }
+        auto onFace = [&](const glm::vec3& v, bool front) {
+            for (int fp = 0; fp < 6; ++fp) {
+                if (!g.shown[size_t(fp)])
+                    continue;
+                const FacePair& p = g.facePairs[size_t(fp)];
+                const double plane = front ? p.front : p.back;
+                const double tol = 1e-4;
+                if (std::abs(v[p.axis] - plane) > tol)
+                    continue;
+                const int o = front ? 0 : 2;
+                if (v[p.u] >= p.lo[size_t(o)] - tol && v[p.u] <= p.hi[size_t(o)] + tol &&
+                    v[p.v] >= p.lo[size_t(o + 1)] - tol && v[p.v] <= p.hi[size_t(o + 1)] + tol)
+                    return true;
+            }
+            return false;
+        };
+        for (const glm::vec3& v : g.front) {
+            QVERIFY(onFace(v, true));
+            ++checked;
+        }
+        for (const glm::vec3& v : g.back) {
+            QVERIFY(onFace(v, false));
+            ++checked;
+        }
+        QVERIFY(checked > 0);
+        // Subdivision happened: more cells than the root of each shown face pair.
+        int shown = 0;
+        for (bool s : g.shown) shown += s;
+        QVERIFY(g.cells > size_t(shown));
+    }
+};
+
+QTEST_MAIN(ViewportControllerTest)
+#include "viewport_controller_test.moc"

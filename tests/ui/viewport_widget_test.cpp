@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: MIT
+//
+// The Viewport widget on Qt's offscreen platform: it renders the sphere to a non-empty
+// image that its GL pane shows, a click picks the ball and inspects the pixel, a drag
+// orbits (cameraChanged) and rendering restarts and refines to the user's ε, the debug
+// views change what the panes show (the linetree overlay in blue and pink), and the
+// reprojection views are refused.
+#include "scene/load.h"
+#include "viewport/view_pane.h"
+#include "viewport/viewport.h"
+
+#include <QAction>
+#include <QSignalSpy>
+#include <QTest>
+
+using namespace irt;
+using namespace irt::ui;
+
+Q_DECLARE_METATYPE(irt::ui::DebugView)
+
+namespace {
+
+std::shared_ptr<const SceneDescription> sphere() {
+    return std::make_shared<const SceneDescription>(
+        loadScene(std::string(IRT_SOURCE_DIR) + "/scenes/sphere.json"));
+}
+
+/// Waits for a refined frame; returns its statistics.
+bool waitRefined(QSignalSpy& spy, ViewportStats* out, int timeoutMs = 60000) {
+    QElapsedTimer t;
+    t.start();
+    int seen = 0;
+    while (t.elapsed() < timeoutMs) {
+        for (; seen < spy.count(); ++seen) {
+            const auto s = spy.at(seen).at(0).value<ViewportStats>();
+            if (s.refined) {
+                *out = s;
+                return true;
+            }
+        }
+        spy.wait(100);
+    }
+    return false;
+}
+
+/// Pixels of `img` that are clearly blue (front faces) or pink (back faces).
+int tinted(const QImage& img, bool pink) {
+    int n = 0;
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x) {
+            const QColor c = img.pixelColor(x, y);
+            if (!pink && c.blue() > 80 && c.blue() > c.red() + 40)
+                ++n;
+            if (pink && c.red() > 80 && c.blue() > 60 && c.green() + 30 < c.blue())
+                ++n;
+        }
+    return n;
+}
+
+}  // namespace
+
+class ViewportWidgetTest : public QObject {
+    Q_OBJECT
+
+private Q_SLOTS:
+    void rendersPicksNavigatesAndShowsDebugViews() {
+        QElapsedTimer phase;
+        phase.start();
+        auto mark = [&](const char* what) {
+            if (qEnvironmentVariableIsSet("IRT_TEST_DUMP"))
+                qDebug() << what << phase.restart() << "ms";
+        };
+        Viewport v;
+        v.resize(420, 340);
+        v.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&v));
+        auto* pane = v.findChild<ViewPane*>("viewportMainPane");
+        auto* side = v.findChild<ViewPane*>("viewportSidePane");
+        QVERIFY(pane && side);
+
+        QSignalSpy stats(&v, &Viewport::frameStats);
+        v.setScene(sphere(), false);
+        ViewportStats s;
+        QVERIFY(waitRefined(stats, &s));
+        QCOMPARE(s.epsilon, v.settings().epsilon);
+        QVERIFY(s.interpolantsBuilt > 0);
+        const Image img = v.currentImage();
+        QCOMPARE(QSize(img.width(), img.height()), v.renderSize());
+        QCOMPARE(v.renderSize(), pane->size());
+        const glm::vec3 c = img.at(img.width() / 2, img.height() / 2);
+        QVERIFY(c.x > 0.05f && c.x > c.y);
+
+        mark("The pane shows it");
+        // The pane shows it (drawn with QPainter here: Qt 6.4's offscreen platform has no
+        // OpenGL; under Xvfb the same test runs the GL drawing).
+        QCOMPARE(pane->usesOpenGl(), ViewPane::openGlAvailable());
+        const QImage shown = pane->grabPane();
+        const QColor mid = shown.pixelColor(shown.width() / 2, shown.height() / 2);
+        QVERIFY(mid.red() > 60 && mid.red() > mid.green() + 30);
+
+        mark("A click without a");
+        // A click without a drag picks the ball and inspects its pixel.
+        QSignalSpy picked(&v, &Viewport::objectPicked);
+        QSignalSpy inspected(&v, &Viewport::pixelInspected);
+        QTest::mouseClick(pane, Qt::LeftButton, {}, pane->rect().center());
+        QCOMPARE(picked.count(), 1);
+        QCOMPARE(picked.at(0).at(0).toString(), QString("ball"));
+        QCOMPARE(inspected.count(), 1);
+        const auto report = inspected.at(0).at(0).value<PixelReport>();
+        QCOMPARE(report.object, QString("ball"));
+        QVERIFY(!report.rayTree.isEmpty());
+        QTest::mouseClick(pane, Qt::LeftButton, {}, QPoint(3, 3));
+        QCOMPARE(picked.count(), 2);
+        QCOMPARE(picked.at(1).at(0).toString(), QString());
+
+        mark("A drag orbits");
+        // A drag orbits: cameraChanged, and rendering restarts and refines again.
+        QSignalSpy moved(&v, &Viewport::cameraChanged);
+        const CameraDesc before = v.camera();
+        const QPoint p0 = pane->rect().center();
+        QTest::mousePress(pane, Qt::LeftButton, {}, p0);
+        for (int k = 1; k <= 5; ++k) QTest::mouseMove(pane, p0 + QPoint(10 * k, 0));
+        QTest::mouseRelease(pane, Qt::LeftButton, {}, p0 + QPoint(50, 0));
+        QVERIFY(moved.count() >= 1);
+        QVERIFY(!(v.camera() == before));
+        QCOMPARE(moved.last().at(0).value<CameraDesc>(), v.camera());
+        QCOMPARE(picked.count(), 2);  // a drag is not a click
+        stats.clear();
+        QVERIFY(waitRefined(stats, &s));
+        QCOMPARE(s.epsilon, v.settings().epsilon);
+
+        mark("The reprojection ");
+        // The reprojection views wait for their renderer: refused, disabled, explained.
+        QSignalSpy messages(&v, &Viewport::message);
+        v.setDebugView(DebugView::Reprojection);
+        QCOMPARE(v.debugView(), DebugView::None);
+        QCOMPARE(messages.count(), 1);
+        bool found = false;
+        for (QAction* a : v.actions())
+            if (a->text() == "Spans") {
+                found = true;
+                QVERIFY(!a->isEnabled());
+                QVERIFY(a->toolTip().contains("reprojection"));
+            }
+        QVERIFY(found);
+
+        mark("Paths view");
+        // Paths view in the main pane replaces the image.
+        const QImage plain = pane->grabPane();
+        v.setDebugView(DebugView::Paths);
+        QTRY_VERIFY(pane->grabPane() != plain);
+
+        mark("Linetree beside");
+        // Linetree beside the image: the side pane shows blue and pink cell outlines.
+        v.setSelectedObject("ball");
+        v.setDebugView(DebugView::Linetree);
+        v.setSideBySide(true);
+        stats.clear();
+        QVERIFY(waitRefined(stats, &s));  // the narrower pane renders again
+        QTRY_VERIFY(side->isVisible());
+        if (qEnvironmentVariableIsSet("IRT_TEST_DUMP")) {
+            side->grabPane().save("/tmp/vp_side.png");
+            qDebug() << side->content().caption;
+        }
+        QTRY_VERIFY_WITH_TIMEOUT(tinted(side->grabPane(), false) > 50, 10000);
+        QVERIFY(tinted(side->grabPane(), true) > 50);
+        QVERIFY(tinted(pane->grabPane(), false) < tinted(side->grabPane(), false));
+
+        mark("Error view");
+        // Error view: base is rendered on demand and the view appears.
+        v.setSideBySide(false);
+        stats.clear();
+        QVERIFY(waitRefined(stats, &s));
+        v.setDebugView(DebugView::Error);
+        const QImage beforeError = pane->grabPane();
+        QTRY_VERIFY_WITH_TIMEOUT(pane->grabPane() != beforeError, 30000);
+    }
+
+    void editShowsNewMaterial() {
+        Viewport v;
+        v.resize(320, 260);
+        v.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&v));
+        QSignalSpy stats(&v, &Viewport::frameStats);
+        auto scene = sphere();
+        v.setScene(scene, false);
+        ViewportStats s;
+        QVERIFY(waitRefined(stats, &s));
+        const CameraDesc navigated = orbitCamera(v);
+        auto edited = std::make_shared<SceneDescription>(*scene);
+        edited->materials.begin()->second.diffuse = Color(0.05, 0.6, 0.05);
+        stats.clear();
+        v.setScene(edited, false);
+        // Every frame shown after the edit has the new material.
+        QVERIFY(waitRefined(stats, &s));
+        const Image img = v.currentImage();
+        const glm::vec3 c = img.at(img.width() / 2, img.height() / 2);
+        QVERIFY(c.y > c.x);
+        // The document's camera did not change, so the navigated camera stays.
+        QCOMPARE(v.camera(), navigated);
+    }
+
+private:
+    static CameraDesc orbitCamera(Viewport& v) {
+        auto* pane = v.findChild<ViewPane*>("viewportMainPane");
+        const QPoint p0 = pane->rect().center();
+        QTest::mousePress(pane, Qt::LeftButton, {}, p0);
+        QTest::mouseMove(pane, p0 + QPoint(20, 0));
+        QTest::mouseRelease(pane, Qt::LeftButton, {}, p0 + QPoint(20, 0));
+        return v.camera();
+    }
+};
+
+QTEST_MAIN(ViewportWidgetTest)
+#include "viewport_widget_test.moc"
