@@ -160,7 +160,7 @@ private Q_SLOTS:
         QTRY_VERIFY(side->isVisible());
         if (qEnvironmentVariableIsSet("IRT_TEST_DUMP")) {
             side->grabPane().save("/tmp/vp_side.png");
-            qDebug() << side->content().caption;
+            qDebug() << side->content().caption << "OpenGL:" << side->usesOpenGl();
         }
         QTRY_VERIFY_WITH_TIMEOUT(tinted(side->grabPane(), false) > 50, 10000);
         QVERIFY(tinted(side->grabPane(), true) > 50);

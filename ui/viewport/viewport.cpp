@@ -317,7 +317,7 @@ void Viewport::updateLinetree() {
     for (size_t i = 0; i < objects.size(); ++i)
         if (QString::fromStdString(objects[i].name) == selected_)
             linetree_ = std::make_shared<LinetreeGeometry>(
-                linetreeGeometry(*latestFull_->renderer, int(i)));
+                linetreeGeometry(*latestFull_->renderer, int(i), true));
 }
 
 QString Viewport::frameCaption() const {
@@ -363,10 +363,9 @@ void Viewport::updatePanes() {
         case DebugView::Linetree:
             caption = selected_.isEmpty() ? "linetree: select an object"
                       : !linetree_        ? "linetree: waits for an interp frame"
-                                          : QString("linetree of %1: %2 cells, %3 valid")
+                                   : QString("linetree of %1: %2 cells with a valid interpolant")
                                          .arg(selected_)
-                                         .arg(linetree_->cells)
-                                         .arg(linetree_->validCells);
+                                         .arg(linetree_->cells);
             break;
         case DebugView::Reprojection:
         case DebugView::Spans:
