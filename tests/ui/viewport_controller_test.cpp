@@ -75,6 +75,9 @@ private Q_SLOTS:
                 QVERIFY(eps.empty());
                 QCOMPARE(f->frame.frame.image.width(), 40);
                 sawPreview = true;
+            } else if (f->mode == RenderMode::Base) {
+                QVERIFY(sawPreview && eps.empty());  // a new scene: exact base frame first
+                QCOMPARE(f->frame.frame.image.width(), 160);
             } else {
                 eps.push_back(f->epsilon);
             }

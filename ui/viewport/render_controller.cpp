@@ -135,6 +135,7 @@ void RenderController::run() {
         }
         if (!r.scene)
             continue;
+        const bool fresh = !state_;
         if (r.rebuild || !state_) {
             // Never render the old scene after an edit: drop it before building the new one.
             state_.reset();
@@ -145,11 +146,11 @@ void RenderController::run() {
                 continue;
             }
         }
-        renderRequest(r);
+        renderRequest(r, r.rebuild || fresh);
     }
 }
 
-bool RenderController::renderRequest(const Request& r) {
+bool RenderController::renderRequest(const Request& r, bool rebuilt) {
     std::shared_ptr<CancelToken> cancel;
     {
         std::lock_guard lock(mutex_);
@@ -188,12 +189,18 @@ bool RenderController::renderRequest(const Request& r) {
             return false;
     }
     const Camera camera(r.camera, r.width, r.height);
-    if (r.settings.mode == RenderMode::Base) {
+    // Base mode; and after an edit, whose renderers start without interpolants, a full-size
+    // base frame first: it is exact and, with no interpolant to reuse, quicker than the
+    // first interp frame (bench/studio_latency.cpp).
+    if (r.settings.mode == RenderMode::Base || rebuilt) {
         auto f = std::make_shared<ViewportFrame>();
         f->mode = RenderMode::Base;
-        f->refined = true;
+        f->refined = r.settings.mode == RenderMode::Base;
         f->frame.frame = renderBase(state_->scene(), camera, options, &observer, cancel.get());
-        return handOut(f);
+        if (!handOut(f))
+            return false;
+        if (f->refined)
+            return true;
     }
 
     // 2. Progressive refinement down to the user's ε.

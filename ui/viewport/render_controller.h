@@ -10,8 +10,10 @@
 // never handed out. A job renders, in order:
 //   1. a preview: the base tracer at a quarter of the size, so an edit or a camera move
 //      shows on screen quickly;
-//   2. interp mode: frames at ε·4, ε·2, then the user's ε (progressive refinement, SPEC 3),
-//      each one shown as it finishes; base mode: one full-size base frame.
+//   2. base mode, or interp mode after a scene (re)build: a full-size base frame (after an
+//      edit no interpolant is left to reuse, so base is the quicker first full frame);
+//   3. interp mode: frames at ε·4, ε·2, then the user's ε (progressive refinement, SPEC 3),
+//      each one shown as it finishes.
 // InterpOptions::epsilon is fixed when an InterpRenderer is made and an interpolant's
 // validity depends on it, so each ε step has its own renderer. The renderers live as long
 // as the scene: a camera move keeps every step's interpolants (they are functions of the
@@ -126,8 +128,9 @@ private:
     /// Stores the request and cancels the frame in flight; call with mutex_ held.
     void submitLocked();
     void run();
-    /// Renders one request; false when a newer one cancelled it.
-    bool renderRequest(const Request& r);
+    /// Renders one request (`rebuilt`: its renderers are new); false when a newer one
+    /// cancelled it.
+    bool renderRequest(const Request& r, bool rebuilt);
     bool superseded(std::uint64_t request) const;
 
     mutable std::mutex mutex_;
