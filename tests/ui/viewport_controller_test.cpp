@@ -8,7 +8,6 @@
 #include "viewport/pixel_inspector.h"
 #include "viewport/render_controller.h"
 
-#include <QSignalSpy>
 #include <QTest>
 
 using namespace irt;
@@ -28,7 +27,8 @@ std::vector<FramePtr> framesUntilRefined(RenderController& c, std::uint64_t requ
                                          int timeoutMs = 60000) {
     std::vector<FramePtr> frames;
     bool done = false;
-    auto conn = QObject::connect(&c, &RenderController::frameReady, [&](FramePtr f) {
+    // The controller as context: the lambda runs queued on this (the GUI) thread.
+    auto conn = QObject::connect(&c, &RenderController::frameReady, &c, [&](FramePtr f) {
         frames.push_back(f);
         if (f->request >= request && f->refined)
             done = true;
@@ -96,16 +96,21 @@ private Q_SLOTS:
         ViewportSettings s;
         s.threads = 1;  // a long frame, so the first one is surely in flight
         c.setSettings(s);
-        c.setScene(scene, false);
         CameraDesc a = scene->camera;
-        QSignalSpy progress(&c, &RenderController::progress);
-        std::vector<FramePtr> frames;
-        connect(&c, &RenderController::frameReady, [&](FramePtr f) { frames.push_back(f); });
-        c.setView(a, 1280, 960);
-        QVERIFY(progress.wait(20000));  // a full-size frame of camera a is rendering
+        c.setView(a, 2048, 1536);  // nothing renders before the scene comes
         CameraDesc b = a;
         b.eye.x += 0.5;
-        const auto idB = c.setView(b, 160, 120);
+        std::uint64_t idB = 0;
+        std::vector<FramePtr> frames;
+        // The first progress of camera a's full-size frame: request camera b at once, from
+        // the GUI thread, while that frame is surely still rendering.
+        connect(&c, &RenderController::progress, &c, [&](double) {
+            if (idB == 0)
+                idB = c.setView(b, 160, 120);
+        });
+        connect(&c, &RenderController::frameReady, &c, [&](FramePtr f) { frames.push_back(f); });
+        c.setScene(scene, false);
+        QTRY_VERIFY_WITH_TIMEOUT(idB != 0, 20000);
         QTRY_VERIFY_WITH_TIMEOUT(
             std::any_of(frames.begin(), frames.end(),
                         [&](const FramePtr& f) { return f->request == idB && f->refined; }),
