@@ -64,12 +64,6 @@ class ViewportWidgetTest : public QObject {
 
 private Q_SLOTS:
     void rendersPicksNavigatesAndShowsDebugViews() {
-        QElapsedTimer phase;
-        phase.start();
-        auto mark = [&](const char* what) {
-            if (qEnvironmentVariableIsSet("IRT_TEST_DUMP"))
-                qDebug() << what << phase.restart() << "ms";
-        };
         Viewport v;
         v.resize(420, 340);
         v.show();
@@ -90,7 +84,6 @@ private Q_SLOTS:
         const glm::vec3 c = img.at(img.width() / 2, img.height() / 2);
         QVERIFY(c.x > 0.05f && c.x > c.y);
 
-        mark("The pane shows it");
         // The pane shows it (drawn with QPainter here: Qt 6.4's offscreen platform has no
         // OpenGL; under Xvfb the same test runs the GL drawing).
         QCOMPARE(pane->usesOpenGl(), ViewPane::openGlAvailable());
@@ -98,7 +91,6 @@ private Q_SLOTS:
         const QColor mid = shown.pixelColor(shown.width() / 2, shown.height() / 2);
         QVERIFY(mid.red() > 60 && mid.red() > mid.green() + 30);
 
-        mark("A click without a");
         // A click without a drag picks the ball and inspects its pixel.
         QSignalSpy picked(&v, &Viewport::objectPicked);
         QSignalSpy inspected(&v, &Viewport::pixelInspected);
@@ -113,7 +105,6 @@ private Q_SLOTS:
         QCOMPARE(picked.count(), 2);
         QCOMPARE(picked.at(1).at(0).toString(), QString());
 
-        mark("A drag orbits");
         // A drag orbits: cameraChanged, and rendering restarts and refines again.
         QSignalSpy moved(&v, &Viewport::cameraChanged);
         const CameraDesc before = v.camera();
@@ -129,7 +120,6 @@ private Q_SLOTS:
         QVERIFY(waitRefined(stats, &s));
         QCOMPARE(s.epsilon, v.settings().epsilon);
 
-        mark("The reprojection ");
         // The reprojection views wait for their renderer: refused, disabled, explained.
         QSignalSpy messages(&v, &Viewport::message);
         v.setDebugView(DebugView::Reprojection);
@@ -144,13 +134,11 @@ private Q_SLOTS:
             }
         QVERIFY(found);
 
-        mark("Paths view");
         // Paths view in the main pane replaces the image.
         const QImage plain = pane->grabPane();
         v.setDebugView(DebugView::Paths);
         QTRY_VERIFY(pane->grabPane() != plain);
 
-        mark("Linetree beside");
         // Linetree beside the image: the side pane shows blue and pink cell outlines.
         v.setSelectedObject("ball");
         v.setDebugView(DebugView::Linetree);
@@ -158,15 +146,10 @@ private Q_SLOTS:
         stats.clear();
         QVERIFY(waitRefined(stats, &s));  // the narrower pane renders again
         QTRY_VERIFY(side->isVisible());
-        if (qEnvironmentVariableIsSet("IRT_TEST_DUMP")) {
-            side->grabPane().save("/tmp/vp_side.png");
-            qDebug() << side->content().caption << "OpenGL:" << side->usesOpenGl();
-        }
         QTRY_VERIFY_WITH_TIMEOUT(tinted(side->grabPane(), false) > 50, 10000);
         QVERIFY(tinted(side->grabPane(), true) > 50);
         QVERIFY(tinted(pane->grabPane(), false) < tinted(side->grabPane(), false));
 
-        mark("Error view");
         // Error view: base is rendered on demand and the view appears.
         v.setSideBySide(false);
         stats.clear();
