@@ -11,6 +11,8 @@ endif()
 add_library(irt_ui STATIC ${IRT_UI_SOURCES} ${IRT_UI_RESOURCES})
 set_target_properties(irt_ui PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(irt_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# oneTBB has members named emit: Qt must not define it (use Q_EMIT, Q_SIGNALS, Q_SLOTS).
+target_compile_definitions(irt_ui PUBLIC QT_NO_KEYWORDS)
 target_link_libraries(irt_ui
     PUBLIC irt_core Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets
     PRIVATE irt_warnings)

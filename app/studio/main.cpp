@@ -1,13 +1,18 @@
 // SPDX-License-Identifier: MIT
 //
-// irt-studio: opens the main window, optionally on a scene file. `--screenshot FILE`
-// waits for the first rendered frame, saves a grab of the window and quits (for
-// tools/studio-screenshots.sh). Without a display it says so and exits non-zero.
+// irt-studio: opens the main window with its ray-traced viewport, optionally on a scene
+// file. `--screenshot FILE` waits for the first frame refined to ε, saves a grab of the
+// window and quits (for tools/studio-screenshots.sh); `--debug-view NAME` and
+// `--side-by-side` pick what the viewport shows first. Without a display it says so and
+// exits non-zero.
+#include "viewport/viewport.h"  // before Qt's keywords: its core headers include oneTBB
+
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QTimer>
 #include <cstdio>
 
+#include "studio/attach_viewport.h"
 #include "studio/main_window.h"
 
 int main(int argc, char** argv) {
@@ -29,10 +34,43 @@ int main(int argc, char** argv) {
     QCommandLineOption screenshot("screenshot", "Save a grab of the window to FILE and quit.",
                                   "FILE");
     parser.addOption(screenshot);
+    QCommandLineOption debugView(
+        "debug-view", "Start with a debug view: paths, error, bound or linetree.", "NAME");
+    parser.addOption(debugView);
+    QCommandLineOption sideBySide("side-by-side", "Show the debug view next to the image.");
+    parser.addOption(sideBySide);
     parser.addPositionalArgument("scene", "A scene file to open.", "[scene]");
     parser.process(app);
 
+    using irt::ui::DebugView;
+    const std::pair<const char*, DebugView> views[] = {{"none", DebugView::None},
+                                                        {"paths", DebugView::Paths},
+                                                        {"error", DebugView::Error},
+                                                        {"bound", DebugView::Bound},
+                                                        {"linetree", DebugView::Linetree}};
+    DebugView initialView = DebugView::None;
+    if (parser.isSet(debugView)) {
+        const QString name = parser.value(debugView);
+        bool known = false;
+        for (const auto& [n, v] : views)
+            if (name == n) {
+                initialView = v;
+                known = true;
+            }
+        if (!known) {
+            std::fprintf(stderr,
+                         "irt-studio: --debug-view: unknown view '%s' (paths, error, bound, "
+                         "linetree or none)\n",
+                         qPrintable(name));
+            return 2;
+        }
+    }
+
     irt::studio::MainWindow window;
+    auto* viewport = new irt::ui::Viewport;
+    irt::studio::attachViewport(window, viewport);
+    viewport->setSideBySide(parser.isSet(sideBySide));
+    viewport->setDebugView(initialView);
     window.show();
     bool shooting = parser.isSet(screenshot);
     if (!shooting)

@@ -33,7 +33,7 @@ double meanRadiance(const SceneDescription& desc) {
 
 class StudioEditTest : public QObject {
     Q_OBJECT
-private slots:
+private Q_SLOTS:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
 
     void treeOperationsUndo() {
@@ -107,7 +107,7 @@ private slots:
         // A drag: many values, one undo step.
         SliderSpin* rough = dock.roughness();
         rough->slider()->setSliderDown(true);
-        emit rough->slider()->sliderPressed();
+        Q_EMIT rough->slider()->sliderPressed();
         for (int v : {100, 300, 500, 700}) rough->slider()->setValue(v);
         rough->slider()->setSliderDown(false);
         QCOMPARE(doc.undoStack()->count(), 1);
@@ -115,7 +115,7 @@ private slots:
 
         // Diffuse to black through the colour fields: the image gets darker.
         dock.diffuse()->setValue(Color(0.0));
-        emit dock.diffuse()->edited(Color(0.0), nextGesture());
+        Q_EMIT dock.diffuse()->edited(Color(0.0), nextGesture());
         QCOMPARE(doc.description().materials.at(name).diffuse, Color(0.0));
         QCOMPARE(Scene(doc.description()).materials()[0].diffuse, Color(0.0));
         QVERIFY(meanRadiance(doc.description()) < before);
@@ -133,7 +133,7 @@ private slots:
         QVERIFY(dock.list()->count() > 0);
         dock.list()->setCurrentRow(0);
         double before = meanRadiance(doc.description());
-        emit dock.color()->edited(Color(0.0), nextGesture());
+        Q_EMIT dock.color()->edited(Color(0.0), nextGesture());
         QCOMPARE(doc.description().lights[0].color, Color(0.0));
         QCOMPARE(Scene(doc.description()).lights()[0].color, Color(0.0));
         QVERIFY(meanRadiance(doc.description()) < before);

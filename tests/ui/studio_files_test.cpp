@@ -29,7 +29,7 @@ QByteArray readAll(const QString& path) {
 
 class StudioFilesTest : public QObject {
     Q_OBJECT
-private slots:
+private Q_SLOTS:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
 
     void saveLoadSaveIsByteStable() {

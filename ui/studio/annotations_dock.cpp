@@ -204,7 +204,7 @@ void AnnotationsDock::emitFocus() {
         focus.view = v->camera;
     focus.object = QString::fromStdString(a.object);
     focus.position = a.position;
-    emit annotationSelected(focus);
+    Q_EMIT annotationSelected(focus);
 }
 
 }  // namespace irt::studio

@@ -32,11 +32,11 @@ public:
     /// Saves the document's camera as a new view and makes it the current note's view.
     bool saveCurrentView();
 
-public slots:
+public Q_SLOTS:
     /// The object new notes are pinned to (the Scene panel's selection).
     void setSelectedObject(const QString& name) { selectedObject_ = name; }
 
-signals:
+Q_SIGNALS:
     void annotationSelected(const irt::studio::AnnotationFocus& focus);
 
 private:

@@ -9,7 +9,7 @@ namespace irt::studio {
 
 StudioDocument::StudioDocument(QObject* parent) : QObject(parent) {
     connect(&undo_, &QUndoStack::cleanChanged, this,
-            [this](bool) { emit modifiedChanged(isModified()); });
+            [this](bool) { Q_EMIT modifiedChanged(isModified()); });
 }
 
 bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QString& mergeKey) {
@@ -17,24 +17,24 @@ bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QS
     try {
         edit = doc_.apply(patch);
     } catch (const Error& e) {
-        emit errorOccurred(label + ": " + QString::fromStdString(e.what()));
+        Q_EMIT errorOccurred(label + ": " + QString::fromStdString(e.what()));
         return false;
     }
     if (edit.empty())
         return true;
     bool cameraOnly = edit.cameraOnly;
     undo_.push(new PatchCommand(this, std::move(edit), label, mergeKey));
-    emit changed(cameraOnly);
+    Q_EMIT changed(cameraOnly);
     return true;
 }
 
 void StudioDocument::applyRecorded(const Json& patch) {
     try {
         AppliedEdit edit = doc_.apply(patch);
-        emit changed(edit.cameraOnly);
+        Q_EMIT changed(edit.cameraOnly);
     } catch (const Error& e) {
         // A recorded patch is the exact inverse of an applied one; failing here is a bug.
-        emit errorOccurred(tr("Undo failed: %1").arg(QString::fromStdString(e.what())));
+        Q_EMIT errorOccurred(tr("Undo failed: %1").arg(QString::fromStdString(e.what())));
     }
 }
 
@@ -45,10 +45,10 @@ void StudioDocument::replace(SceneDocument doc, const QString& path, bool recove
     recovered_ = recovered;
     bool pathChanged = path != filePath_;
     filePath_ = path;
-    emit reset();
+    Q_EMIT reset();
     if (pathChanged)
-        emit filePathChanged(filePath_);
-    emit modifiedChanged(isModified());
+        Q_EMIT filePathChanged(filePath_);
+    Q_EMIT modifiedChanged(isModified());
 }
 
 void StudioDocument::newScene() {
@@ -59,7 +59,7 @@ bool StudioDocument::open(const QString& path, QString* error) {
     try {
         SceneDocument doc = SceneDocument::load(path.toStdString());
         replace(std::move(doc), path, false);
-        emit message(tr("Opened %1").arg(path));
+        Q_EMIT message(tr("Opened %1").arg(path));
         return true;
     } catch (const Error& e) {
         if (error)
@@ -94,10 +94,10 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
     undo_.setClean();
     if (path != filePath_) {
         filePath_ = path;
-        emit filePathChanged(filePath_);
+        Q_EMIT filePathChanged(filePath_);
     }
-    emit modifiedChanged(false);
-    emit message(tr("Saved %1").arg(path));
+    Q_EMIT modifiedChanged(false);
+    Q_EMIT message(tr("Saved %1").arg(path));
     return true;
 }
 

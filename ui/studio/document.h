@@ -52,7 +52,7 @@ public:
     /// Used by the undo commands: applies a recorded patch and announces it.
     void applyRecorded(const Json& patch);
 
-signals:
+Q_SIGNALS:
     /// The scene changed by an edit, undo or redo; cameraOnly when only `/camera` did.
     void changed(bool cameraOnly);
     /// A different scene (new, open, restore) replaced the document.

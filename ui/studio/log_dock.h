@@ -13,7 +13,7 @@ class LogDock : public QPlainTextEdit {
 public:
     explicit LogDock(QWidget* parent = nullptr);
 
-public slots:
+public Q_SLOTS:
     void info(const QString& text);
     void error(const QString& text);
 };

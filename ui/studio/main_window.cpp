@@ -85,11 +85,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), doc_(new StudioDo
     buildMenus();
 
     connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
-        emit documentChanged(doc_->snapshot(), cameraOnly);
+        Q_EMIT documentChanged(doc_->snapshot(), cameraOnly);
         requestPreview();
     });
     connect(doc_, &StudioDocument::reset, this, [this] {
-        emit documentChanged(doc_->snapshot(), false);
+        Q_EMIT documentChanged(doc_->snapshot(), false);
         requestPreview();
         updateTitle();
     });
@@ -155,7 +155,7 @@ void MainWindow::buildDocks() {
     connect(sceneDock_, &SceneDock::objectSelected, this, [this](const QString& name) {
         propertiesDock_->showObject(name);
         annotationsDock_->setSelectedObject(name);
-        emit selectionChanged(name);
+        Q_EMIT selectionChanged(name);
     });
     connect(annotationsDock_, &AnnotationsDock::annotationSelected, this,
             &MainWindow::annotationSelected);
@@ -222,7 +222,7 @@ void MainWindow::buildMenus() {
         autosaveTimer_.stop();
         if (prefs_.autosaveSeconds > 0)
             autosaveTimer_.start(prefs_.autosaveSeconds * 1000);
-        emit preferencesChanged(prefs_);
+        Q_EMIT preferencesChanged(prefs_);
         requestPreview();
     });
     menuBar()->addMenu(viewMenu_);
@@ -239,8 +239,8 @@ void MainWindow::setViewport(QWidget* viewport) {
     viewportInstalled_ = true;
     setCentralWidget(viewport);  // deletes the preview label
     preview_ = nullptr;
-    emit documentChanged(doc_->snapshot(), false);
-    emit preferencesChanged(prefs_);
+    Q_EMIT documentChanged(doc_->snapshot(), false);
+    Q_EMIT preferencesChanged(prefs_);
 }
 
 void MainWindow::requestPreview() {
@@ -266,7 +266,7 @@ void MainWindow::onPreviewFrame(const QImage& image, std::shared_ptr<const Image
     stats.epsilon = prefs_.epsilon;
     stats.memoryBytes = double(image.width()) * image.height() * sizeof(glm::vec3);
     setRenderStats(stats);
-    emit previewFrameShown();
+    Q_EMIT previewFrameShown();
 }
 
 void MainWindow::selectObject(const QString& objectName) {

@@ -64,7 +64,7 @@ public:
     /// Offers to restore a recovery file left by a crash; true if one was restored.
     bool offerRecovery();
 
-signals:
+Q_SIGNALS:
     /// The scene changed (edit, undo, redo, open); cameraOnly when only the camera did.
     void documentChanged(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly);
     /// The selected object's display name (empty: none).
@@ -75,7 +75,7 @@ signals:
     /// The preview rendered a frame (used by --screenshot before the viewport exists).
     void previewFrameShown();
 
-public slots:
+public Q_SLOTS:
     /// Selects an object by display name (a pick in the viewport).
     void selectObject(const QString& objectName);
     /// Shows a frame's statistics in the Render statistics panel.

@@ -86,12 +86,12 @@ void PreviewRenderer::run() {
             QImage shown = toQImage(*linear);
             double ms = frame.wallMs;
             QMetaObject::invokeMethod(
-                this, [this, shown, linear, ms] { emit frameReady(shown, linear, ms); },
+                this, [this, shown, linear, ms] { Q_EMIT frameReady(shown, linear, ms); },
                 Qt::QueuedConnection);
         } catch (const Error& e) {
             QString message = QString::fromStdString(e.what());
             QMetaObject::invokeMethod(
-                this, [this, message] { emit failed(message); }, Qt::QueuedConnection);
+                this, [this, message] { Q_EMIT failed(message); }, Qt::QueuedConnection);
         }
     }
 }

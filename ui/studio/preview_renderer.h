@@ -31,7 +31,7 @@ public:
     /// Stops rendering (the frame in progress is cancelled).
     void stop();
 
-signals:
+Q_SIGNALS:
     /// A finished frame: the display image, the linear image, and its wall time.
     void frameReady(const QImage& image, std::shared_ptr<const irt::Image> linear, double ms);
     void failed(const QString& message);

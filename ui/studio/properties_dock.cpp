@@ -102,7 +102,7 @@ void PropertiesDock::rebuild() {
             doc_->applyEdit(renameObjectPatch(doc_->scene(), *path_, text),
                             tr("Rename %1").arg(title));
         } catch (const Error& e) {
-            emit doc_->errorOccurred(QString::fromStdString(e.what()));
+            Q_EMIT doc_->errorOccurred(QString::fromStdString(e.what()));
         }
         editing_ = false;
         name_ = QString::fromStdString(objectDisplayName(doc_->description(), *path_));

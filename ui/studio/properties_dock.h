@@ -20,7 +20,7 @@ class PropertiesDock : public QWidget {
 public:
     PropertiesDock(StudioDocument* doc, QWidget* parent = nullptr);
 
-public slots:
+public Q_SLOTS:
     /// Shows the object with this display name (empty: nothing).
     void showObject(const QString& name);
 

@@ -73,7 +73,7 @@ SceneDock::SceneDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
         selected_.clear();
         selectObject(keep);
         if (selected_.isEmpty() && !keep.isEmpty())
-            emit objectSelected(QString());
+            Q_EMIT objectSelected(QString());
     });
 }
 
@@ -90,7 +90,7 @@ void SceneDock::emitSelection() {
     if (name == selected_)
         return;
     selected_ = name;
-    emit objectSelected(name);
+    Q_EMIT objectSelected(name);
 }
 
 void SceneDock::selectObject(const QString& name) {

@@ -27,11 +27,11 @@ public:
     /// The selected object's path, or {} when nothing is selected.
     ObjectPath selectedPath() const;
 
-public slots:
+public Q_SLOTS:
     /// Selects the object with this display name (empty clears the selection).
     void selectObject(const QString& name);
 
-signals:
+Q_SIGNALS:
     void objectSelected(const QString& name);
 
 private:

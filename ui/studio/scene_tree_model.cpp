@@ -108,11 +108,11 @@ void SceneTreeModel::refresh() {
     for (size_t i = 0; sameShape && i < old.size(); ++i) sameShape = old[i].path == nodes_[i].path;
     if (sameShape) {
         if (!nodes_.empty())
-            emit dataChanged(index(0, 0), index(rowCount() - 1, ColumnCount - 1));
+            Q_EMIT dataChanged(index(0, 0), index(rowCount() - 1, ColumnCount - 1));
         for (size_t i = 0; i < nodes_.size(); ++i)
             if (!nodes_[i].children.empty()) {
                 QModelIndex p = indexOf(nodes_[i].path);
-                emit dataChanged(index(0, 0, p),
+                Q_EMIT dataChanged(index(0, 0, p),
                                  index(int(nodes_[i].children.size()) - 1, ColumnCount - 1, p));
             }
         return;
@@ -294,7 +294,7 @@ QModelIndex SceneTreeModel::addObject(const QString& type, const QModelIndex& pa
     try {
         object = defaultObject(type);
     } catch (const Error& e) {
-        emit doc_->errorOccurred(QString::fromStdString(e.what()));
+        Q_EMIT doc_->errorOccurred(QString::fromStdString(e.what()));
         return {};
     }
     object["name"] = uniqueName(type.toStdString(), objectNames(doc_->description()));
@@ -329,7 +329,7 @@ bool SceneTreeModel::renameObject(const QModelIndex& index, const QString& name)
     try {
         patch = renameObjectPatch(doc_->scene(), pathOf(index), name.trimmed().toStdString());
     } catch (const Error& e) {
-        emit doc_->errorOccurred(QString::fromStdString(e.what()));
+        Q_EMIT doc_->errorOccurred(QString::fromStdString(e.what()));
         return false;
     }
     return doc_->applyEdit(patch, tr("Rename %1 to %2").arg(objectName(index), name));
@@ -342,7 +342,7 @@ bool SceneTreeModel::moveObject(const QModelIndex& index, const QModelIndex& new
     try {
         patch = moveObjectPatch(doc_->json(), pathOf(index), pathOf(newParent), row);
     } catch (const Error& e) {
-        emit doc_->errorOccurred(QString::fromStdString(e.what()));
+        Q_EMIT doc_->errorOccurred(QString::fromStdString(e.what()));
         return false;
     }
     if (patch.empty())

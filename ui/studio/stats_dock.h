@@ -19,7 +19,7 @@ public:
     const RenderStats& stats() const { return stats_; }
     QString text() const { return label_->text(); }
 
-public slots:
+public Q_SLOTS:
     void setStats(const irt::studio::RenderStats& stats);
 
 private:

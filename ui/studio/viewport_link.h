@@ -10,6 +10,7 @@
 #include <optional>
 #include <utility>
 
+#include "metatypes.h"
 #include "scene/description.h"
 
 namespace irt::studio {

@@ -33,7 +33,7 @@ Vec3Edit::Vec3Edit(QWidget* parent, double min, double max) : QWidget(parent) {
         field = makeNumberField(min, max, this);
         layout->addWidget(field);
         connect(field, &QDoubleSpinBox::valueChanged, this,
-                [this] { emit edited(value(), nextGesture()); });
+                [this] { Q_EMIT edited(value(), nextGesture()); });
     }
 }
 
@@ -60,7 +60,7 @@ ColorEdit::ColorEdit(QWidget* parent) : QWidget(parent) {
     connect(swatch_, &QToolButton::clicked, this, &ColorEdit::pick);
     connect(fields_, &Vec3Edit::edited, this, [this](const Vec3& v, int gesture) {
         updateSwatch();
-        emit edited(v, gesture);
+        Q_EMIT edited(v, gesture);
     });
     updateSwatch();
 }
@@ -89,7 +89,7 @@ void ColorEdit::pick() {
     };
     Color linear(toLinear(picked.redF()), toLinear(picked.greenF()), toLinear(picked.blueF()));
     setValue(linear);
-    emit edited(linear, nextGesture());
+    Q_EMIT edited(linear, nextGesture());
 }
 
 SliderSpin::SliderSpin(double min, double max, QWidget* parent)
@@ -112,7 +112,7 @@ SliderSpin::SliderSpin(double min, double max, QWidget* parent)
             field_->setValue(v);
         }
         // A drag keeps one gesture; a click on the groove or a key press is its own.
-        emit edited(v, slider_->isSliderDown() ? gesture_ : nextGesture());
+        Q_EMIT edited(v, slider_->isSliderDown() ? gesture_ : nextGesture());
     });
     connect(field_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
         if (setting_)
@@ -120,7 +120,7 @@ SliderSpin::SliderSpin(double min, double max, QWidget* parent)
         setting_ = true;
         slider_->setValue(toSlider(v));
         setting_ = false;
-        emit edited(v, nextGesture());
+        Q_EMIT edited(v, nextGesture());
     });
 }
 

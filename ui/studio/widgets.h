@@ -31,7 +31,7 @@ public:
     Vec3 value() const;
     void setValue(const Vec3& v);
 
-signals:
+Q_SIGNALS:
     void edited(const irt::Vec3& value, int gesture);
 
 private:
@@ -45,7 +45,7 @@ public:
     Color value() const { return fields_->value(); }
     void setValue(const Color& c);
 
-signals:
+Q_SIGNALS:
     void edited(const irt::Color& value, int gesture);
 
 private:
@@ -65,7 +65,7 @@ public:
     QSlider* slider() const { return slider_; }
     QDoubleSpinBox* field() const { return field_; }
 
-signals:
+Q_SIGNALS:
     void edited(double value, int gesture);
 
 private:

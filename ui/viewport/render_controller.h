@@ -33,6 +33,7 @@
 // Core headers come before Qt's: oneTBB (under the linetree caches) declares members named
 // `emit`, which Qt's keyword macro would break.
 #include "interp/interp_renderer.h"
+#include "metatypes.h"
 #include "render/scene.h"
 #include "viewport/viewport_types.h"
 
@@ -150,4 +151,4 @@ private:
 }  // namespace irt::ui
 
 Q_DECLARE_METATYPE(std::shared_ptr<const irt::ui::ViewportFrame>)
-Q_DECLARE_METATYPE(std::shared_ptr<const irt::Image>)
+

@@ -9,6 +9,7 @@
 #include <QMetaType>
 #include <QString>
 
+#include "metatypes.h"
 #include "scene/description.h"
 
 namespace irt::ui {
@@ -57,6 +58,6 @@ struct PixelReport {
 
 }  // namespace irt::ui
 
-Q_DECLARE_METATYPE(irt::CameraDesc)
+
 Q_DECLARE_METATYPE(irt::ui::ViewportStats)
 Q_DECLARE_METATYPE(irt::ui::PixelReport)

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+// The viewport first: its core headers (oneTBB) must come before Qt defines `emit`.
+#include "viewport/viewport.h"
+
+#include <QElapsedTimer>
+#include <memory>
+
+#include "studio/attach_viewport.h"
+#include "studio/main_window.h"
+
+namespace irt::studio {
+
+void attachViewport(MainWindow& window, ui::Viewport* viewport) {
+    QObject::connect(&window, &MainWindow::documentChanged, viewport,
+                     [viewport](std::shared_ptr<const SceneDescription> scene, bool cameraOnly) {
+                         viewport->setScene(std::move(scene), cameraOnly);
+                     });
+    QObject::connect(&window, &MainWindow::selectionChanged, viewport,
+                     &ui::Viewport::setSelectedObject);
+    QObject::connect(&window, &MainWindow::annotationSelected, viewport,
+                     [viewport](const AnnotationFocus& focus) {
+                         if (focus.view)
+                             viewport->flyTo(*focus.view);
+                         viewport->setPin(focus.position);
+                     });
+    QObject::connect(&window, &MainWindow::preferencesChanged, viewport,
+                     [viewport](const Preferences& p) {
+                         ui::ViewportSettings s = viewport->settings();
+                         s.epsilon = p.epsilon;
+                         s.threads = p.threads;
+                         s.navigationSpeed = p.navigationSpeed;
+                         viewport->setSettings(s);
+                     });
+
+    QObject::connect(viewport, &ui::Viewport::objectPicked, &window, &MainWindow::selectObject);
+    QObject::connect(viewport, &ui::Viewport::message, &window, &MainWindow::logInfo);
+    QObject::connect(viewport, &ui::Viewport::pixelInspected, &window,
+                     [&window](const ui::PixelReport& r) {
+                         window.logInfo(QStringLiteral("pixel (%1, %2): %3 %4 %5 bound %6\n%7%8")
+                                            .arg(r.x)
+                                            .arg(r.y)
+                                            .arg(r.object.isEmpty() ? "background" : r.object,
+                                                 r.path, r.reason)
+                                            .arg(r.bound)
+                                            .arg(r.cell.isEmpty() ? QString() : r.cell + "\n",
+                                                 r.rayTree));
+                     });
+    // Navigation is one undo step per gesture.
+    auto gesture = std::make_shared<int>(0);
+    auto lastMove = std::make_shared<QElapsedTimer>();
+    QObject::connect(viewport, &ui::Viewport::cameraChanged, &window,
+                     [&window, gesture, lastMove](const CameraDesc& camera) {
+                         if (!lastMove->isValid() || lastMove->elapsed() > kGesturePauseMs)
+                             ++*gesture;
+                         lastMove->start();
+                         window.setCamera(camera, *gesture);
+                     });
+    QObject::connect(viewport, &ui::Viewport::frameStats, &window,
+                     [&window, viewport](const ui::ViewportStats& s) {
+                         RenderStats r;
+                         r.renderer = s.preview          ? QObject::tr("base preview")
+                                      : s.epsilon > 0.0 ? QObject::tr("interpolants")
+                                                        : QObject::tr("base ray tracer");
+                         r.fps = s.fps;
+                         r.frameMs = s.frameMs;
+                         r.width = s.width;
+                         r.height = s.height;
+                         r.pathFractions = {{QObject::tr("interpolate"), s.interpolated},
+                                            {QObject::tr("slow"), s.slow},
+                                            {QObject::tr("background"), s.background}};
+                         r.epsilon = s.epsilon;
+                         r.memoryBytes = double(s.linetreeBytes);
+                         r.interpolants = qint64(s.interpolantsBuilt);
+                         window.setRenderStats(r);
+                         window.setDisplayedImage(
+                             std::make_shared<const Image>(viewport->currentImage()));
+                         if (s.refined)
+                             Q_EMIT window.previewFrameShown();
+                     });
+    window.setViewport(viewport);
+}
+
+}  // namespace irt::studio
