@@ -13,6 +13,14 @@ mkdir -p "$root/docs/images"
 export XDG_CONFIG_HOME="$(mktemp -d)" XDG_DATA_HOME="$(mktemp -d)"
 trap 'rm -rf "$XDG_CONFIG_HOME" "$XDG_DATA_HOME"' EXIT
 cd "$root"
-xvfb-run -a -s "-screen 0 1600x1000x24" \
-    "$studio" scenes/museum.json --screenshot "$root/docs/images/studio-main.png"
-echo "wrote docs/images/studio-main.png"
+shoot() {
+    local name=$1
+    shift
+    rm -rf "$XDG_CONFIG_HOME"/* "$XDG_DATA_HOME"/*
+    xvfb-run -a -s "-screen 0 1600x1000x24" \
+        "$studio" scenes/museum.json --screenshot "$root/docs/images/$name.png" "$@"
+    echo "wrote docs/images/$name.png"
+}
+shoot studio-main
+shoot studio-paths --debug-view paths --side-by-side
+shoot studio-linetree --debug-view linetree --side-by-side --select painting_still_life

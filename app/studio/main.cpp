@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
     parser.addOption(debugView);
     QCommandLineOption sideBySide("side-by-side", "Show the debug view next to the image.");
     parser.addOption(sideBySide);
+    QCommandLineOption select("select", "Select the object NAME once the scene is open.", "NAME");
+    parser.addOption(select);
     parser.addPositionalArgument("scene", "A scene file to open.", "[scene]");
     parser.process(app);
 
@@ -80,6 +82,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "irt-studio: cannot open %s\n", qPrintable(args.first()));
         return 1;
     }
+    if (parser.isSet(select))
+        window.selectObject(parser.value(select));
     if (shooting) {
         QString file = parser.value(screenshot);
         int status = 1;

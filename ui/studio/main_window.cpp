@@ -105,8 +105,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), doc_(new StudioDo
     QSettings settings;
     restoreGeometry(settings.value("window/geometry").toByteArray());
     restoreState(settings.value("window/state").toByteArray());
-    if (settings.value("window/geometry").isNull())
+    if (settings.value("window/state").isNull()) {
+        // First run: the image gets most of the window; the docks keep to the sides.
         resize(1400, 900);
+        QTimer::singleShot(0, this, [this] {  // once the window has its size
+            resizeDocks(findChildren<QDockWidget*>(QStringLiteral("SceneDock")) +
+                            findChildren<QDockWidget*>(QStringLiteral("PropertiesDock")),
+                        {300, 320}, Qt::Horizontal);
+            resizeDocks(findChildren<QDockWidget*>(QStringLiteral("LogDock")), {140},
+                        Qt::Vertical);
+        });
+    }
 
     connect(&autosaveTimer_, &QTimer::timeout, this, &MainWindow::autosave);
     if (prefs_.autosaveSeconds > 0)
