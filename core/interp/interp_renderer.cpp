@@ -205,6 +205,7 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
     auto t = std::make_unique<TexturedSamples>();
     t->texture = b.texture;
     t->tint = b.textureTint;
+    t->uvError = b.uvError;
     for (int k = 0; k < 16; ++k) {
         t->uv[k] = s[k]->uv;
         t->weight[k] = s[k]->weight;
@@ -257,9 +258,12 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     }
     for (;;) {
         if (in->valid) {
+            const auto c = in->at(cell->corner(0), cell->corner(15), x);
+            if (!c)
+                return slow(SlowReason::Silhouette, "texture edge near the pixel");
             info.path = PixelPath::Interpolate;
             info.bound = float(in->bound);
-            return in->at(cell->corner(0), cell->corner(15), x);
+            return *c;
         }
         // Subdivide: the four-way split along the axes that carry the error when the bound
         // failed (SPEC 6), all four axes otherwise; but only into a child that the cost

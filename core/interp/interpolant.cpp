@@ -7,7 +7,8 @@
 
 namespace irt {
 
-Color Interpolant::at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x) const {
+std::optional<Color> Interpolant::at(const RayCoords& lo, const RayCoords& hi,
+                                     const RayCoords& x) const {
     double t[4];
     for (int i = 0; i < 4; ++i) t[i] = std::clamp((x[i] - lo[i]) / (hi[i] - lo[i]), 0.0, 1.0);
     std::array<double, 16> w;
@@ -26,6 +27,13 @@ Color Interpolant::at(const RayCoords& lo, const RayCoords& hi, const RayCoords&
         weight += w[k] * textured->weight[k];
         rest += w[k] * textured->rest[k];
         uv += w[k] * textured->uv[k];
+    }
+    const Texture& tex = *textured->texture;
+    if (tex.isChecker()) {
+        // The exact (u,v) is within uvError of uv: the same check unless an edge is nearer.
+        const Vec2& e = textured->uvError;
+        if (tex.checkIndex(uv - e) != tex.checkIndex(uv + e))  // both components
+            return std::nullopt;
     }
     return textured->texture->lookup(uv) * textured->tint * weight + rest;
 }

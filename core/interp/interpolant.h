@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "geometry/ray.h"
@@ -65,6 +66,8 @@ struct TexturedSamples {
     std::array<Vec2, 16> uv{};
     std::array<Color, 16> weight{};
     std::array<Color, 16> rest{};
+    /// A checker: the bound on |ũv − uv|; zero for images (no per-pixel test).
+    Vec2 uvError{0.0};
 };
 
 /// The interpolant of one linetree cell: its 16 samples' radiance when valid, else why not.
@@ -77,8 +80,10 @@ struct Interpolant {
     std::array<double, 4> axisError{};          ///< per-axis error, for the four-way split
     std::unique_ptr<TexturedSamples> textured;  ///< set when the texture is looked up after
 
-    /// The interpolated radiance at x, in the cell lo..hi (quadrilinear in x's position).
-    Color at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x) const;
+    /// The interpolated radiance at x, in the cell lo..hi (quadrilinear in x's position);
+    /// nullopt where a checker's edge may lie between the interpolated and the exact (u,v)
+    /// (that ray must be traced).
+    std::optional<Color> at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x) const;
 };
 
 }  // namespace irt

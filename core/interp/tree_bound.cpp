@@ -380,15 +380,17 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
                    std::nullopt;
         if (!planar)
             return fail(SlowReason::Unbounded, "texture on a curved face"), std::nullopt;
-        if (tex.isChecker()) {
+        bool oneCheck = tex.isChecker();
+        for (int k = 1; k < 16 && oneCheck; ++k)
+            oneCheck = tex.checkIndex(samples.uv[k]) == tex.checkIndex(samples.uv[0]);
+        if (oneCheck) {
             // Constant over the cell when all 16 (u,v) fall in one check: (u,v) is affine in
             // the hit point and the hits lie in the hull of the 16 corner hits.
-            const auto check = tex.checkIndex(samples.uv[0]);
-            for (int k = 1; k < 16; ++k)
-                if (tex.checkIndex(samples.uv[k]) != check)
-                    return fail(SlowReason::Silhouette, "texture edge"), std::nullopt;
             lm.diffuse *= tex.lookup(samples.uv[0]);
         } else {
+            // Looked up after interpolation. For a checker across an edge, each pixel whose
+            // interpolated (u,v) lies farther than the (u,v) error from every edge sees the
+            // check the exact (u,v) is in (Interpolant::at); the others are ray-traced.
             uvMap = planarUvMap(shape, t.face, *face);
             if (!uvMap)
                 return fail(SlowReason::Unbounded, "texture mapping"), std::nullopt;
@@ -578,13 +580,27 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
         constexpr double kUvPad = 1e-9;
         const double eu = u.errorBound() + kUvPad, ev = v.errorBound() + kUvPad;
         const Texture& tex = *ctx.texture;
-        if (!(eu * tex.width() <= 0.5) || !(ev * tex.height() <= 0.5)) {
-            out.reason = SlowReason::Nonlinearity;
-            out.detail = "texture coordinates stray over half a texel";
-            return out;
+        std::optional<TexelStats> st;
+        if (tex.isChecker()) {
+            // A band of width 2e around each edge is ray-traced per pixel: keep it narrow.
+            if (!(eu * tex.checkerScale() <= 0.25) || !(ev * tex.checkerScale() <= 0.25)) {
+                out.reason = SlowReason::Silhouette;
+                out.detail = "texture edge";
+                return out;
+            }
+            // Within a check the texture is constant: no slope, either colour.
+            const auto& c = tex.checkerColors();
+            st = TexelStats{glm::min(c[0], c[1]), glm::max(c[0], c[1]), Color(0.0), Color(0.0)};
+            out.uvError = {eu, ev};
+        } else {
+            if (!(eu * tex.width() <= 0.5) || !(ev * tex.height() <= 0.5)) {
+                out.reason = SlowReason::Nonlinearity;
+                out.detail = "texture coordinates stray over half a texel";
+                return out;
+            }
+            st = texelStats(tex, u.range() + Interval::symmetric(kUvPad),
+                            v.range() + Interval::symmetric(kUvPad));
         }
-        const auto st = texelStats(tex, u.range() + Interval::symmetric(kUvPad),
-                                   v.range() + Interval::symmetric(kUvPad));
         if (!st) {
             out.reason = SlowReason::Nonlinearity;
             out.detail = "texture region too large";

@@ -52,6 +52,9 @@ struct TreeBound {
     /// interpolant must store the samples' diffuse weight, rest and (u,v) separately.
     const Texture* texture = nullptr;
     Color textureTint{0.0};  ///< ρ_d of the root's material (the texture multiplies it)
+    /// A checker across an edge: the bound on |ũv − uv| per component; pixels whose ũv lies
+    /// closer than this to an edge must be ray-traced (Interpolant::at refuses them).
+    Vec2 uvError{0.0};
 };
 
 /// What the bound needs of the 16 samples beyond their shared ray tree.

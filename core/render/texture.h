@@ -31,6 +31,10 @@ public:
     /// Image: texel (x, y), wrapped like lookup() wraps (row 0 at the top).
     Color texel(int x, int y) const;
 
+    /// Checker: its two colours and checks per unit of (u,v).
+    const std::array<Color, 2>& checkerColors() const { return checker_; }
+    double checkerScale() const { return checkerScale_; }
+
     int width() const { return width_; }
     int height() const { return height_; }
 

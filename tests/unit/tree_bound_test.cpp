@@ -10,6 +10,7 @@
 #include "interp/lia_geometry.h"
 #include "interp/verify.h"
 #include "property_util.h"
+#include "render/texture.h"
 
 namespace irt {
 namespace {
@@ -180,6 +181,47 @@ TEST(TreeBound, ImageTexturesAreInterpolatedWithinEpsilon) {
         EXPECT_EQ(o.violations, 0u) << eps << " max ratio " << o.maxRatio;
         EXPECT_GT(o.interpolatedOn, 0u) << eps;
     }
+}
+
+TEST(TreeBound, CheckerEdgesAreRayTracedPixelByPixel) {
+    // Cells across a check edge stay valid; only pixels whose interpolated (u,v) may lie on
+    // the other side of an edge from the exact one are traced.
+    SceneDescription d = texturedFloor();
+    TextureDesc checker;
+    checker.kind = TextureDesc::Kind::Checker;
+    checker.checkerColors = {Color(0.9, 0.85, 0.8), Color(0.2, 0.25, 0.3)};
+    checker.checkerScale = 6.0;
+    d.textures["sunset"] = checker;
+    for (double eps : {0.05, 0.2}) {
+        const Outcome o = renderAndVerify(d, d.camera, eps, 0, 240, 180);
+        EXPECT_EQ(o.violations, 0u) << eps << " max ratio " << o.maxRatio;
+        EXPECT_GT(o.interpolatedOn, o.pixelsOn / 2) << eps;
+    }
+
+    // Interpolant::at itself: u runs 0.1 → 0.3 along axis 0 across the edge at u = 1/6.
+    TextureDesc td = checker;
+    const Texture tex = Texture::make("checker", td);
+    Interpolant in;
+    in.valid = true;
+    in.textured = std::make_unique<TexturedSamples>();
+    in.textured->texture = &tex;
+    in.textured->tint = Color(1.0);
+    in.textured->uvError = {0.01, 0.01};
+    for (int k = 0; k < 16; ++k) {
+        in.textured->uv[k] = {k & 1 ? 0.3 : 0.1, 0.55};
+        in.textured->weight[k] = Color(1.0);
+        in.textured->rest[k] = Color(0.0);
+    }
+    const RayCoords lo{0, 0, 0, 0}, hi{1, 1, 1, 1};
+    auto at = [&](double t) { return in.at(lo, hi, {t, 0.5, 0.5, 0.5}); };
+    // u = 0.1 + 0.2·t: the edge 1/6 lies at t = 1/3.
+    ASSERT_TRUE(at(0.1).has_value());
+    EXPECT_EQ(*at(0.1), tex.lookup({0.12, 0.55}));
+    ASSERT_TRUE(at(0.9).has_value());
+    EXPECT_EQ(*at(0.9), tex.lookup({0.28, 0.55}));
+    EXPECT_FALSE(at(1.0 / 3.0).has_value());
+    EXPECT_FALSE(at(1.0 / 3.0 + 0.04).has_value());  // u within 0.01 of the edge
+    EXPECT_TRUE(at(1.0 / 3.0 + 0.06).has_value());   // u 0.012 past it
 }
 
 TEST(TreeBound, RandomViewsOfMirrorsAndGlassStayWithinEpsilon) {
