@@ -359,7 +359,9 @@ private:
     double halfLatticeToWorld(int axis, std::uint64_t twice) const {
         if (twice >= 2 * std::uint64_t(kLatticeSize))
             return fp_.hi[axis];
-        return fp_.lo[axis] + width_[axis] * std::ldexp(double(twice), -(kLatticeBits + 1));
+        // twice·2^-(bits+1), exactly (a power of two; ldexp is several times slower).
+        constexpr double kScale = 1.0 / double(std::uint64_t(1) << (kLatticeBits + 1));
+        return fp_.lo[axis] + width_[axis] * (double(twice) * kScale);
     }
 
     /// Depth-first walk calling f(cell, isLeaf); each cell's children pointer is read
