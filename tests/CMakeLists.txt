@@ -45,3 +45,10 @@ if(IRT_BUILD_STUDIO AND TARGET irt_ui)
             ENVIRONMENT "QT_QPA_PLATFORM=offscreen;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
     endforeach()
 endif()
+
+# The Debian package (CPack) holds what it should.
+if(IRT_BUILD_STUDIO)
+    add_test(NAME packaging.deb
+        COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging_test.sh ${PROJECT_BINARY_DIR})
+    set_tests_properties(packaging.deb PROPERTIES LABELS packaging TIMEOUT 300 RUN_SERIAL ON)
+endif()
