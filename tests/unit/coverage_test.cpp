@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "property_util.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -63,29 +65,7 @@ RayCoords absolute(const CellRays& cell, const RayCoords& x) {
             cell.centre[3] + x[3]};
 }
 
-class Random {
-public:
-    explicit Random(std::uint64_t seed) : rng_(seed) {}
-    double uniform(double lo, double hi) {
-        return std::uniform_real_distribution<double>(lo, hi)(rng_);
-    }
-    Vec3 unitVector() {
-        for (;;) {
-            const Vec3 v(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-            const double l = glm::length(v);
-            if (l > 0.1 && l <= 1.0)
-                return v / l;
-        }
-    }
-    RayCoords point(const RayCoords& delta) {
-        RayCoords x;
-        for (int j = 0; j < 4; ++j) x[j] = delta[j] * uniform(-1, 1);
-        return x;
-    }
-
-private:
-    std::mt19937_64 rng_;
-};
+using Random = testing::Draw;
 
 /// A random face (kind given) with its bounds, and a cell aimed at a point of it at
 /// fraction `reach` of its radius from the centre (spheres: anywhere on the side facing
@@ -173,8 +153,8 @@ TEST(Coverage, AcceptedCellsHitTheFaceEverywhere) {
             for (int i = 0; i < 16 && !anyMiss; ++i)
                 anyMiss = !hitsFace(c.face, fromCoords(c.cell.fp, cellCorner(c.cell, i)));
             for (int s = 0; s < 300 && !anyMiss; ++s)
-                anyMiss = !hitsFace(c.face,
-                                    fromCoords(c.cell.fp, absolute(c.cell, rnd.point(c.cell.delta))));
+                anyMiss = !hitsFace(
+                    c.face, fromCoords(c.cell.fp, absolute(c.cell, rnd.point(c.cell.delta))));
             ASSERT_FALSE(ok && anyMiss) << "accepted a cell with a missing ray, kind "
                                         << static_cast<int>(kind) << " case " << n;
             accepted += ok;

@@ -10,6 +10,8 @@
 // silhouette must be refused. The leaving root (rays inside the solid) is checked likewise.
 #include <gtest/gtest.h>
 
+#include "property_util.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -26,27 +28,7 @@
 namespace irt {
 namespace {
 
-class Random {
-public:
-    explicit Random(std::uint64_t seed) : rng_(seed) {}
-    double uniform(double lo, double hi) {
-        return std::uniform_real_distribution<double>(lo, hi)(rng_);
-    }
-    Vec3 unitVector() {
-        for (;;) {
-            const Vec3 v(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-            const double l = glm::length(v);
-            if (l > 0.1 && l <= 1.0)
-                return v / l;
-        }
-    }
-    Color color(double lo, double hi) {
-        return {uniform(lo, hi), uniform(lo, hi), uniform(lo, hi)};
-    }
-
-private:
-    std::mt19937_64 rng_;
-};
+using Random = testing::Draw;
 
 enum class Solid { Cylinder, Cone, PointedCone, Sphere };
 constexpr Solid kSolids[] = {Solid::Cylinder, Solid::Cone, Solid::PointedCone, Solid::Sphere};
@@ -145,30 +127,7 @@ Color exactRadiance(const Shape& shape, const LocalShading& sh, const Ray& line,
     const Vec3 N = glm::dot(hit.n, I) < 0.0 ? hit.n : -hit.n;
     *p = hit.p;
     *n = N;
-    Color c = sh.ambient * sh.diffuse;
-    const bool specular = sh.specular.x > 0.0 || sh.specular.y > 0.0 || sh.specular.z > 0.0;
-    for (const Light& light : sh.litLights) {
-        Vec3 L;
-        double distance = kInfinity;
-        if (light.type == LightDesc::Type::Point) {
-            const Vec3 d = light.position - hit.p;
-            distance = glm::length(d);
-            L = d / distance;
-        } else {
-            L = light.toLight;
-        }
-        const double nl = wardDiffuse(N, I, L);
-        if (nl <= 0.0)
-            continue;
-        Color term = sh.diffuse * nl;
-        if (specular)
-            term += sh.specular * wardSpecular(N, I, L, sh.roughness);
-        Color lc = light.color;
-        if (light.inverseSquare)
-            lc /= distance * distance;
-        c += lc * term;
-    }
-    return c;
+    return testing::referenceLocalShading(hit.p, N, I, sh);
 }
 
 LocalShading randomShading(Random& rnd, const Bounds3& b) {

@@ -1,12 +1,19 @@
 // SPDX-License-Identifier: MIT
 //
 // What the property tests share: a fast seeded generator and the trial count (10⁶ per
-// operation unless IRT_PROPERTY_TRIALS lowers it for a slow build).
+// operation unless IRT_PROPERTY_TRIALS lowers it for a slow build); the seeded draws of the
+// geometric tests (points of a cell, directions, colours); and the base tracer's local
+// shading written out once more, independently, as the reference the bounds must contain.
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <random>
+
+#include "interp/radiance_bound.h"
+#include "linetree/face_pair.h"
+#include "render/shading.h"
 
 namespace irt::testing {
 
@@ -29,6 +36,67 @@ public:
 private:
     std::uint64_t state_;
 };
+
+/// Seeded draws for the geometric property tests (std::mt19937_64, so a seed always gives
+/// the same cases).
+class Draw {
+public:
+    explicit Draw(std::uint64_t seed) : rng_(seed) {}
+    double uniform(double lo, double hi) {
+        return std::uniform_real_distribution<double>(lo, hi)(rng_);
+    }
+    /// A uniformly distributed unit vector.
+    Vec3 unitVector() {
+        for (;;) {
+            const Vec3 v(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+            const double l = glm::length(v);
+            if (l > 0.1 && l <= 1.0)
+                return v / l;
+        }
+    }
+    Color color(double lo, double hi) {
+        return {uniform(lo, hi), uniform(lo, hi), uniform(lo, hi)};
+    }
+    /// A point of the centred cell box Π[−Δ_j, Δ_j].
+    RayCoords point(const RayCoords& delta) {
+        RayCoords x;
+        for (int j = 0; j < 4; ++j) x[j] = delta[j] * uniform(-1, 1);
+        return x;
+    }
+
+private:
+    std::mt19937_64 rng_;
+};
+
+/// WhittedTracer::shadeLocal at a point p with shading normal N (facing −I), every light of
+/// `sh` lit: the exact value the radiance bounds must contain.
+inline Color referenceLocalShading(const Vec3& p, const Vec3& N, const Vec3& I,
+                                   const LocalShading& sh) {
+    Color c = sh.ambient * sh.diffuse;
+    const bool specular = sh.specular.x > 0.0 || sh.specular.y > 0.0 || sh.specular.z > 0.0;
+    for (const Light& light : sh.litLights) {
+        Vec3 L;
+        double distance = kInfinity;
+        if (light.type == LightDesc::Type::Point) {
+            const Vec3 d = light.position - p;
+            distance = glm::length(d);
+            L = d / distance;
+        } else {
+            L = light.toLight;
+        }
+        const double nl = wardDiffuse(N, I, L);
+        if (nl <= 0.0)
+            continue;
+        Color term = sh.diffuse * nl;
+        if (specular)
+            term += sh.specular * wardSpecular(N, I, L, sh.roughness);
+        Color lc = light.color;
+        if (light.inverseSquare)
+            lc /= distance * distance;
+        c += lc * term;
+    }
+    return c;
+}
 
 inline int propertyTrials() {
     if (const char* s = std::getenv("IRT_PROPERTY_TRIALS"))

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "property_util.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -59,30 +61,7 @@ Color exactRadiance(const FaceGeometry& face, const LocalShading& sh, const Ray&
         face.kind == FaceGeometry::Kind::Sphere ? (p - face.center) / face.radius : face.normal;
     const Vec3 I = glm::normalize(line.dir);
     const Vec3 N = glm::dot(n, I) < 0.0 ? n : -n;
-    Color c = sh.ambient * sh.diffuse;
-    const bool specular = sh.specular.x > 0.0 || sh.specular.y > 0.0 || sh.specular.z > 0.0;
-    for (const Light& light : sh.litLights) {
-        Vec3 L;
-        double distance = kInfinity;
-        if (light.type == LightDesc::Type::Point) {
-            const Vec3 d = light.position - p;
-            distance = glm::length(d);
-            L = d / distance;
-        } else {
-            L = light.toLight;
-        }
-        const double nl = wardDiffuse(N, I, L);
-        if (nl <= 0.0)
-            continue;
-        Color term = sh.diffuse * nl;
-        if (specular)
-            term += sh.specular * wardSpecular(N, I, L, sh.roughness);
-        Color lc = light.color;
-        if (light.inverseSquare)
-            lc /= distance * distance;
-        c += lc * term;
-    }
-    return c;
+    return testing::referenceLocalShading(p, N, I, sh);
 }
 
 /// The quadrilinear interpolation at centred x of the 16 corner samples (bit j of the
@@ -110,24 +89,9 @@ struct Case {
     double scale = 0.0;  ///< the cell's half-width, before the per-axis factors
 };
 
-class CaseGenerator {
+class CaseGenerator : public testing::Draw {
 public:
-    explicit CaseGenerator(std::uint64_t seed) : rng_(seed) {}
-
-    double uniform(double lo, double hi) {
-        return std::uniform_real_distribution<double>(lo, hi)(rng_);
-    }
-    Vec3 unitVector() {
-        for (;;) {
-            const Vec3 v(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-            const double l = glm::length(v);
-            if (l > 0.1 && l <= 1.0)
-                return v / l;
-        }
-    }
-    Color color(double lo, double hi) {
-        return {uniform(lo, hi), uniform(lo, hi), uniform(lo, hi)};
-    }
+    using Draw::Draw;
 
     /// A cell of half-width size·10^[logLo, logHi] aimed at a random point of a random face.
     Case make(FaceGeometry::Kind kind, double logLo, double logHi) {
@@ -233,14 +197,6 @@ public:
     }
 
     /// A random centred point of the cell's domain.
-    RayCoords point(const RayCoords& delta) {
-        RayCoords x;
-        for (int j = 0; j < 4; ++j) x[j] = delta[j] * uniform(-1, 1);
-        return x;
-    }
-
-private:
-    std::mt19937_64 rng_;
 };
 
 RayCoords absolute(const CellRays& cell, const RayCoords& x) {
@@ -300,8 +256,8 @@ TEST(RadianceBound, ContainsExactRadianceAndInterpolationError) {
                 // random rays.
                 const RayCoords x = s == 0 ? RayCoords{} : gen.point(c.cell.delta);
                 Vec3 p;
-                const Color f =
-                    exactRadiance(c.face, c.shading, fromCoords(c.cell.fp, absolute(c.cell, x)), &p);
+                const Color f = exactRadiance(c.face, c.shading,
+                                              fromCoords(c.cell.fp, absolute(c.cell, x)), &p);
                 const Color interp = quadrilinear(corners, x, c.cell.delta);
                 for (int k = 0; k < 3; ++k) {
                     ASSERT_GE(p[k], b.hitBounds.lo[k] - slack(p[k])) << name << " cell " << n;
