@@ -300,6 +300,8 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
         // lies in the hull of the origins and the origins moved past the scene's bounds.
         if (root)
             return fail(SlowReason::Silhouette, "sample misses the object"), std::nullopt;
+        if (insideOf >= 0)  // a bundle inside a solid must meet its boundary
+            return fail(SlowReason::Silhouette, "bundle inside a solid misses it"), std::nullopt;
         const Bounds3 dirs = rangeBox<A>(b.dir);
         const double reach =
             2.0 * glm::length(scene.bounds().diagonal()) + glm::length(originBox.diagonal()) + 1.0;
