@@ -240,6 +240,15 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     const bool solid = object.isCsg() || std::get<Shape>(object.geometry).isSolid();
     if (solid && glm::dot(hit.surface.n, ray.dir) >= 0.0)
         return slow(SlowReason::EyeInside);
+    // A CSG solid is not convex: a line may leave and re-enter it. An eye outside its
+    // bounds still agrees with the line, whose part before the eye misses the bounds.
+    if (object.isCsg()) {
+        const Bounds3 b = object.bounds();
+        const Vec3& e = ray.origin;
+        if (e.x >= b.lo.x && e.x <= b.hi.x && e.y >= b.lo.y && e.y <= b.hi.y && e.z >= b.lo.z &&
+            e.z <= b.hi.z)
+            return slow(SlowReason::EyeInside);
+    }
     const RayCoords x = toCoords(tree.facePair(), ray);
     Cell* cell = &tree.root();
     if (!cell->contains(x))

@@ -36,9 +36,9 @@ enum class SlowReason : std::uint8_t {
     Nonlinearity,  ///< the radiance bound exceeds ε, or cannot be bounded (grazing, terminator)
     Tir,           ///< samples disagree about total internal reflection
     CostModel,     ///< the object's cell is expected to cover fewer pixels than a build costs
-    Unbounded,     ///< a part the bound does not cover yet: CSG faces, textures seen in a
-                   ///< child bundle or on a curved face, nested media (ray-traced, never
-                   ///< interpolated unbounded)
+    Unbounded,     ///< a part the bound does not cover yet: reflecting CSG faces, CSG or
+                   ///< textures seen in a child bundle, textures on curved faces, nested
+                   ///< media (ray-traced, never interpolated unbounded)
     EyeInside,     ///< the eye ray leaves a solid (the eye is inside it): the lines of the
                    ///< linetree, which start outside, would see its entry instead
     Count

@@ -157,6 +157,9 @@ struct TreeBounder::Context {
     std::optional<std::array<T, 3>> rootWeight;
     std::optional<SurfacePoint<A>> rootHit;
     std::optional<UvMap> uvMap;
+    /// The root's CSG object and the leaf its face belongs to (null for a primitive).
+    const CsgTree* rootCsg = nullptr;
+    int rootLeaf = -1;
 
     bool fail(SlowReason r, const char* detail) {
         if (failure.reason == SlowReason::None)
@@ -197,11 +200,20 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
                          : Shaft::alongDirection(hitBox, light.toLight, scene.bounds());
         };
         switch (st.kind()) {
-            case LightStatus::Kind::Lit:
-                if (self.bvh_.firstBlocker(shadowShaft(), excluded) >= 0)
+            case LightStatus::Kind::Lit: {
+                const Shaft shaft = shadowShaft();
+                if (self.bvh_.firstBlocker(shaft, excluded) >= 0)
                     return fail(SlowReason::Shadow, "occluder in a shadow shaft");
+                // A CSG object may shadow itself: the shadow ray leaves the (convex) leaf it
+                // starts on for good, so only the other leaves could block it.
+                if (root && rootCsg)
+                    for (int j = 0; j < rootCsg->leafCount(); ++j)
+                        if (j != rootLeaf &&
+                            shaft.mayIntersect(padded(rootCsg->leaf(j).worldBounds())))
+                            return fail(SlowReason::Shadow, "CSG shadows itself");
                 lit->push_back(&light);
                 break;
+            }
             case LightStatus::Kind::FacingAway: {
                 // On a planar root face the sign of N·(Lp − p) is affine in p and p lies in
                 // the hull of the 16 corner hits, where it is ≤ 0. Elsewhere: prove N·L < 0.
@@ -326,10 +338,24 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
 
     const int object = t.object;
     const SceneObject& obj = scene.objects()[object];
-    if (obj.isCsg())
-        return fail(SlowReason::Unbounded, "CSG face"), std::nullopt;
-    const Shape& shape = std::get<Shape>(obj.geometry);
-    const auto face = shape.faceGeometry(t.face);
+    // A CSG object's face is a face of one of its leaves (convex primitives).
+    const CsgTree* csg = obj.isCsg() ? &std::get<CsgTree>(obj.geometry) : nullptr;
+    int leaf = 0, leafFace = t.face;
+    if (csg) {
+        if (!root)
+            return fail(SlowReason::Unbounded, "CSG face seen in a reflection or refraction"),
+                   std::nullopt;
+        leaf = -1;
+        for (int i = 0; i < csg->leafCount() && leaf < 0; ++i)
+            if (t.face >= csg->leafFaceOffset(i) &&
+                t.face < csg->leafFaceOffset(i) + csg->leaf(i).faceCount())
+                leaf = i;
+        if (leaf < 0)
+            return fail(SlowReason::Unbounded, "CSG face"), std::nullopt;
+        leafFace = t.face - csg->leafFaceOffset(leaf);
+    }
+    const Shape& shape = csg ? csg->leaf(leaf) : std::get<Shape>(obj.geometry);
+    const auto face = shape.faceGeometry(leafFace);
     if (!face)
         return fail(SlowReason::Unbounded, "curved side or non-round face"), std::nullopt;
     const bool planar = face->isPlanar();
@@ -348,10 +374,19 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
         return fail(root ? SlowReason::Nonlinearity : SlowReason::Silhouette, why), std::nullopt;
     Bounds3 hitBox;
     if (root) {
-        if (!proveCoverage(cell, *face))
-            return fail(SlowReason::Silhouette, "face coverage unproven"), std::nullopt;
-        hitBox = intersectBoxes(planar ? planarCornerBox(cell, *face) : faceBox(*face),
-                                padded(rangeBox<A>(hit->p)));
+        if (csg) {
+            Bounds3 box;
+            if (!proveCsgCoverage(cell, *csg, leaf, leafFace, &box))
+                return fail(SlowReason::Silhouette, "CSG face coverage unproven"), std::nullopt;
+            hitBox = intersectBoxes(padded(box), padded(rangeBox<A>(hit->p)));
+            rootCsg = csg;
+            rootLeaf = leaf;
+        } else {
+            if (!proveCoverage(cell, *face))
+                return fail(SlowReason::Silhouette, "face coverage unproven"), std::nullopt;
+            hitBox = intersectBoxes(planar ? planarCornerBox(cell, *face) : faceBox(*face),
+                                    padded(rangeBox<A>(hit->p)));
+        }
     } else {
         // The bundle's first hit: on the face, on the side it comes from (a convex solid is
         // entered through a face whose normal opposes the rays and left through one along
@@ -372,7 +407,9 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
                    std::nullopt;
     }
 
-    const Material& m = scene.materials()[obj.materials[0]];
+    const Material& m = scene.materials()[obj.materials[csg ? leaf : 0]];
+    if (csg && (t.reflected || t.refracted || t.tir))
+        return fail(SlowReason::Unbounded, "reflection or refraction off a CSG face"), std::nullopt;
     LocalMaterial lm{m.diffuse, m.specular, m.roughness, scene.settings().ambient};
     bool imageTexture = false;
     if (m.texture >= 0) {
@@ -543,9 +580,9 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
             out.detail = "invalid cell";
             return out;
         }
-    Context ctx{*this,        cell,        samples,    A{LinearDomain(cell.delta)},
-                {},           nullptr,     Color(0.0), std::nullopt,
-                std::nullopt, std::nullopt};
+    Context ctx{*this,        cell,         samples,    A{LinearDomain(cell.delta)},
+                {},           nullptr,      Color(0.0), std::nullopt,
+                std::nullopt, std::nullopt, nullptr,    -1};
     const Bundle<A> lines = cellLines(ctx.ar, cell.fp, cell.centre);
     Bounds3 front;
     front.extend(fromCoords(cell.fp, cellCorner(cell, 0)).origin);

@@ -11,6 +11,7 @@
 #include "interp/verify.h"
 #include "property_util.h"
 #include "render/texture.h"
+#include "scene/load.h"
 
 namespace irt {
 namespace {
@@ -222,6 +223,32 @@ TEST(TreeBound, CheckerEdgesAreRayTracedPixelByPixel) {
     EXPECT_FALSE(at(1.0 / 3.0).has_value());
     EXPECT_FALSE(at(1.0 / 3.0 + 0.04).has_value());  // u within 0.01 of the edge
     EXPECT_TRUE(at(1.0 / 3.0 + 0.06).has_value());   // u 0.012 past it
+}
+
+TEST(TreeBound, CsgFacesAreInterpolatedWithinEpsilon) {
+    const SceneDescription d = loadScene(std::filesystem::path(IRT_SOURCE_DIR) / "scenes/csg.json");
+    const Scene scene(d);
+    // Small CSG objects: the cost model lets cells get fine enough only at a larger size.
+    const Camera camera(d.camera, 480, 360);
+    const FrameResult base = renderBase(scene, camera, {});
+    for (double eps : {0.05, 0.2}) {
+        InterpOptions o;
+        o.epsilon = eps;
+        InterpRenderer r(scene, o);
+        const InterpFrame f = r.render(camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, eps);
+        EXPECT_EQ(v.violations, 0u) << eps << " max ratio " << v.maxRatio;
+        std::uint64_t onCsg = 0, interpolatedOnCsg = 0;
+        for (const PixelInfo& p : f.pixels) {
+            if (p.object < 0 || !scene.objects()[p.object].isCsg())
+                continue;
+            ++onCsg;
+            interpolatedOnCsg += p.path == PixelPath::Interpolate;
+        }
+        EXPECT_GT(onCsg, 4000u);
+        // Most of the CSG in this scene reflects (not followed yet); some faces are proven.
+        EXPECT_GT(interpolatedOnCsg, 100u) << eps;
+    }
 }
 
 TEST(TreeBound, RandomViewsOfMirrorsAndGlassStayWithinEpsilon) {
