@@ -21,7 +21,10 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                      [viewport](const AnnotationFocus& focus) {
                          if (focus.view)
                              viewport->flyTo(*focus.view);
+                         // A note on an object highlights the object; on a point, the pin.
                          viewport->setPin(focus.position);
+                         if (!focus.object.isEmpty())
+                             viewport->setSelectedObject(focus.object);
                      });
     QObject::connect(&window, &MainWindow::preferencesChanged, viewport,
                      [viewport](const Preferences& p) {
