@@ -24,6 +24,8 @@ struct RenderArgs {
     bool verify = false;
     std::vector<std::string> debugViews;
     bool unsafeNoNonlinearity = false;
+    double memoryLimitMb = 0.0;  ///< interp cache cap (0: none)
+    int evictAge = 2;            ///< frames a cell or sample must go unused to be evicted
     bool allowOutsidePaths = false;
     bool quiet = false;
 };

@@ -60,6 +60,13 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
     cmd->add_flag("--unsafe-no-nonlinearity", args.unsafeNoNonlinearity,
                   "UNSAFE demonstration only: skip the nonlinearity test, so interpolated "
                   "pixels may exceed epsilon");
+    cmd->add_option("--memory-limit", args.memoryLimitMb,
+                    "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
+                    "recent frames did not use (default: no cap)")
+        ->check(CLI::Range(0.0, 1e9));
+    cmd->add_option("--evict-age", args.evictAge,
+                    "Interp: evict only cells and samples unused for this many frames (default 2)")
+        ->check(CLI::Range(1, 1000000));
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
     cmd->add_flag("-q,--quiet", args.quiet, "No progress display");
@@ -103,6 +110,8 @@ int runRender(const RenderArgs& args) {
         InterpOptions io;
         io.epsilon = epsilon;
         io.unsafeSkipNonlinearity = args.unsafeNoNonlinearity;
+        io.memoryLimitBytes = std::size_t(args.memoryLimitMb * 1024.0 * 1024.0);
+        io.evictAge = args.evictAge;
         if (io.unsafeSkipNonlinearity && !args.quiet)
             std::fprintf(stderr,
                          "irt: WARNING: --unsafe-no-nonlinearity: interpolated pixels "

@@ -2,11 +2,13 @@
 #include "interp/interp_renderer.h"
 
 #include <chrono>
+#include <new>
 
 #include "interp/cell_footprint.h"
 #include "interp/coverage.h"
 #include "linetree/face_pair.h"
 #include "render/tiles.h"
+#include "util/error.h"
 
 namespace irt {
 namespace {
@@ -75,7 +77,16 @@ struct InterpRenderer::ObjectTrees {
 };
 
 InterpRenderer::InterpRenderer(const Scene& scene, const InterpOptions& options)
-    : scene_(scene), options_(options), tracer_(scene), bvh_(scene), bounder_(scene, bvh_) {
+    : scene_(scene),
+      options_(options),
+      tracer_(scene),
+      bvh_(scene),
+      bounder_(scene, bvh_),
+      cells16_(16 * sizeof(Cell), alignof(Cell)),
+      cells4_(4 * sizeof(Cell), alignof(Cell)),
+      interpolantPool_(sizeof(Interpolant), alignof(Interpolant)) {
+    if (options_.evictAge < 1)
+        throw Error("InterpOptions: evictAge must be at least 1 frame");
     const double sceneSize = std::max(1e-9, glm::length(scene.bounds().diagonal()));
     for (const SceneObject& o : scene.objects()) {
         auto t = std::make_unique<ObjectTrees>();
@@ -83,8 +94,9 @@ InterpRenderer::InterpRenderer(const Scene& scene, const InterpOptions& options)
         const double thickness = 1e-3 * std::max(glm::length(b.diagonal()), 1e-6 * sceneSize);
         const auto pairs = makeFacePairs(b, thickness);
         for (int fp = 0; fp < 6; ++fp) {
-            t->trees[fp] = std::make_unique<Tree>(pairs[fp]);
-            t->samples[fp] = std::make_unique<LatticeCache<Sample>>();
+            t->trees[fp] = std::make_unique<Tree>(pairs[fp], LinetreeBlocks{&cells16_, &cells4_},
+                                                  InterpolantDelete{this});
+            t->samples[fp] = std::make_unique<LatticeCache<Sample>>(&sampleArena_);
         }
         trees_.push_back(std::move(t));
     }
@@ -94,56 +106,61 @@ InterpRenderer::~InterpRenderer() = default;
 
 const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, const LatticeKey& key,
                                      RayCounts& counts) {
-    if (const Sample* known = trees.samples[fp]->find(key))
+    if (const Sample* known = trees.samples[fp]->find(key, frame_))
         return *known;
-    return trees.samples[fp]->getOrCompute(key, [&] {
-        traced_.fetch_add(1, std::memory_order_relaxed);
-        ++counts.secondary;  // counted with the child rays: an extremal ray is not an eye ray
-        const Tree& tree = *trees.trees[fp];
-        const Ray line = fromCoords(tree.facePair(), tree.toWorld(key));
-        const SceneObject& o = scene_.objects()[object];
-        Sample s;
-        Hit hit;
-        hit.object = object;
-        // The object lies between the face pair's planes, t ∈ [0, 1] along the line; the
-        // margins only absorb rounding.
-        const bool found = std::visit(
-            [&](const auto& g) {
-                if (!g.intersect(line, -0.5, 1.5, &hit.surface))
-                    return false;
-                g.finishHit(line, &hit.surface);
-                return true;
-            },
-            o.geometry);
-        if (!found) {
-            s.tree = rayTrees_.background();
+    return trees.samples[fp]->getOrCompute(
+        key,
+        [&] {
+            traced_.fetch_add(1, std::memory_order_relaxed);
+            ++counts.secondary;  // counted with the child rays: an extremal ray is not an eye ray
+            const Tree& tree = *trees.trees[fp];
+            const Ray line = fromCoords(tree.facePair(), tree.toWorld(key));
+            const SceneObject& o = scene_.objects()[object];
+            Sample s;
+            Hit hit;
+            hit.object = object;
+            // The object lies between the face pair's planes, t ∈ [0, 1] along the line; the
+            // margins only absorb rounding.
+            const bool found = std::visit(
+                [&](const auto& g) {
+                    if (!g.intersect(line, -0.5, 1.5, &hit.surface))
+                        return false;
+                    g.finishHit(line, &hit.surface);
+                    return true;
+                },
+                o.geometry);
+            if (!found) {
+                s.tree = rayTrees_.background();
+                return s;
+            }
+            hit.face = hit.surface.face;
+            hit.material = o.materials[o.isCsg() ? hit.surface.leaf : 0];
+            ShadeRecord record;
+            s.radiance = tracer_.shade(line, hit, 0, counts, &record);
+            s.tree = internRecord(record, rayTrees_);
+            for (size_t l = 0; l < record.lights.size(); ++l) {
+                if (record.lights[l].status != ShadeRecord::LightStatus::Blocked)
+                    continue;
+                s.occluders.resize(record.lights.size(), -1);
+                s.occluders[l] = record.lights[l].occluder;
+            }
+            s.p = hit.surface.p;
+            s.uv = hit.surface.uv;
+            s.weight = record.diffuseWeight;
+            occluderBytes_.fetch_add(s.occluders.capacity() * sizeof(int),
+                                     std::memory_order_relaxed);
             return s;
-        }
-        hit.face = hit.surface.face;
-        hit.material = o.materials[o.isCsg() ? hit.surface.leaf : 0];
-        ShadeRecord record;
-        s.radiance = tracer_.shade(line, hit, 0, counts, &record);
-        s.tree = internRecord(record, rayTrees_);
-        for (size_t l = 0; l < record.lights.size(); ++l) {
-            if (record.lights[l].status != ShadeRecord::LightStatus::Blocked)
-                continue;
-            s.occluders.resize(record.lights.size(), -1);
-            s.occluders[l] = record.lights[l].occluder;
-        }
-        s.p = hit.surface.p;
-        s.uv = hit.surface.uv;
-        s.weight = record.diffuseWeight;
-        return s;
-    });
+        },
+        frame_);
 }
 
-std::unique_ptr<Interpolant> InterpRenderer::build(int object, ObjectTrees& trees, int fp,
-                                                   const Cell& cell, RayCounts& counts,
-                                                   int* asked) {
+InterpRenderer::Tree::PayloadPtr InterpRenderer::build(int object, ObjectTrees& trees, int fp,
+                                                       const Cell& cell, RayCounts& counts,
+                                                       int* asked) {
     // SPEC 4.1 first: the 16 ray trees must agree and every sample must hit o. Samples are
     // traced corner by corner and the first disagreement ends the build, so an invalid
     // cell does not pay for the rest of its corners (a child traces them if it needs them).
-    auto in = std::make_unique<Interpolant>();
+    Tree::PayloadPtr in(new (interpolantPool_.allocate()) Interpolant(), InterpolantDelete{this});
     std::array<const Sample*, 16> s;
     for (int k = 0; k < 16; ++k) {
         s[k] = &sample(object, trees, fp, cell.latticeCorner(k), counts);
@@ -162,6 +179,8 @@ std::unique_ptr<Interpolant> InterpRenderer::build(int object, ObjectTrees& tree
     }
     in->reason = SlowReason::None;
     validate(object, fp, cell, s, *in);
+    if (in->textured)
+        texturedBytes_.fetch_add(sizeof(TexturedSamples), std::memory_order_relaxed);
     return in;
 }
 
@@ -170,7 +189,7 @@ const Interpolant& InterpRenderer::interpolant(int object, ObjectTrees& trees, i
     if (const Interpolant* known = cell.payload())
         return *known;
     int asked = 0;
-    std::unique_ptr<Interpolant> mine = build(object, trees, fp, cell, counts, &asked);
+    Tree::PayloadPtr mine = build(object, trees, fp, cell, counts, &asked);
     const Interpolant* ours = mine.get();
     const Interpolant* winner = cell.offerPayload(std::move(mine));
     // Two threads may build the same cell at once; only the installed one counts.
@@ -257,6 +276,7 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
         in = &interpolant(hit.object, trees, fp, *cell, counts);
     }
     for (;;) {
+        cell->touch(frame_);  // SPEC 7: eviction keeps what recent frames walked
         if (in->valid) {
             const auto c = in->at(cell->corner(0), cell->corner(15), x);
             if (!c)
@@ -300,6 +320,7 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
 
 InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& options,
                                    RenderObserver* observer, const CancelToken* cancel) {
+    beginFrame();
     const auto start = std::chrono::steady_clock::now();
     const std::uint64_t tracedBefore = traced_.load();
     const int w = camera.width(), h = camera.height();
@@ -339,9 +360,128 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     out.frame.pixels.total = std::uint64_t(w) * h;
     out.sampleRays = traced_.load() - tracedBefore;
     out.frame.cancelled = cancel && cancel->cancelled();
+    out.memory = finishFrame();
     out.frame.wallMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return out;
+}
+
+void InterpRenderer::InterpolantDelete::operator()(Interpolant* p) const {
+    if (p->textured)
+        renderer->texturedBytes_.fetch_sub(sizeof(TexturedSamples), std::memory_order_relaxed);
+    p->~Interpolant();
+    renderer->interpolantPool_.deallocate(p);
+}
+
+void InterpRenderer::beginFrame() {
+    ++frame_;
+}
+
+std::size_t InterpRenderer::cellAndInterpolantLiveBytes() const {
+    return cells16_.liveBytes() + cells4_.liveBytes() + interpolantPool_.liveBytes() +
+           texturedBytes_.load(std::memory_order_relaxed);
+}
+
+CacheMemory InterpRenderer::memory() const {
+    CacheMemory m;
+    m.cells.live = cells16_.liveBytes() + cells4_.liveBytes();
+    m.cells.reserved = cells16_.reservedBytes() + cells4_.reservedBytes();
+    const std::size_t textured = texturedBytes_.load(std::memory_order_relaxed);
+    m.interpolants.live = interpolantPool_.liveBytes() + textured;
+    m.interpolants.reserved = interpolantPool_.reservedBytes() + textured;
+    const std::size_t heap =
+        sampleArena_.arrayBytes() + occluderBytes_.load(std::memory_order_relaxed);
+    m.samples.live = sampleArena_.liveNodeBytes() + heap;
+    m.samples.reserved = sampleArena_.reservedNodeBytes() + heap;
+    m.rayTrees.live = m.rayTrees.reserved = rayTrees_.bytes();
+    return m;
+}
+
+MemoryFrameStats InterpRenderer::finishFrame() {
+    const auto start = std::chrono::steady_clock::now();
+    MemoryFrameStats st;
+    st.limit = options_.memoryLimitBytes;
+    st.after = memory();
+    st.peakLive = st.after.live();
+    const auto age = std::uint32_t(options_.evictAge);
+    if (st.limit == 0 || st.peakLive <= st.limit || frame_ < age)
+        return st;
+    st.swept = true;
+    // Stamps below `oldest` are at least evictAge frames old; this frame's are frame_.
+    const std::uint32_t oldest = frame_ - age + 1;
+
+    // Samples first: after its builds a sample is needed only by a neighbour's build, and
+    // costs at most one ray to bring back, less than any interpolant.
+    std::size_t fixed = st.after.rayTrees.live;
+    std::size_t samples = st.after.samples.live;
+    auto onEvict = [&](const Sample& s) {
+        occluderBytes_.fetch_sub(s.occluders.capacity() * sizeof(int), std::memory_order_relaxed);
+    };
+    for (auto& o : trees_) {
+        for (auto& cache : o->samples) {
+            if (fixed + samples + cellAndInterpolantLiveBytes() <= st.limit)
+                break;
+            st.evictedSamples += cache->evictUnusedSince(oldest, onEvict);
+            samples = sampleArena_.liveNodeBytes() + sampleArena_.arrayBytes() +
+                      occluderBytes_.load(std::memory_order_relaxed);
+        }
+    }
+    fixed += samples;
+
+    // Then the clock over whole cell blocks: tree by tree from where the last sweep
+    // stopped, each tree's blocks children first, so that a block freed makes its parent a
+    // leaf before the parent's own block is looked at. The order is the trees' (not the
+    // pools'), so what is evicted does not depend on allocation order or thread count.
+    auto underCap = [&] { return fixed + cellAndInterpolantLiveBytes() <= st.limit; };
+    auto visit = [&](auto& self, Tree& tree, Cell& parent) -> bool {
+        const int n = parent.childCount();
+        Cell* block = parent.child(0);
+        for (int k = 0; k < n; ++k)
+            if (!block[k].isLeaf() && self(self, tree, block[k]))
+                return true;
+        bool allOld = true;
+        for (int k = 0; k < n; ++k)
+            allOld = allOld && block[k].isLeaf() && block[k].lastTouched() < oldest;
+        if (allOld) {
+            for (int k = 0; k < n; ++k) st.evictedInterpolants += block[k].payload() ? 1 : 0;
+            st.evictedCells += tree.evictChildren(parent);
+        } else {
+            for (int k = 0; k < n; ++k)
+                if (block[k].isLeaf() && block[k].lastTouched() < oldest)
+                    st.evictedInterpolants += tree.evictPayload(block[k]) ? 1 : 0;
+        }
+        return underCap();
+    };
+    const std::size_t treeCount = trees_.size() * 6;
+    for (std::size_t step = 0; step < treeCount && !underCap(); ++step) {
+        const std::size_t t = (clockHand_ + step) % treeCount;
+        Tree& tree = *trees_[t / 6]->trees[t % 6];
+        if (!tree.root().isLeaf() && visit(visit, tree, tree.root())) {
+            clockHand_ = t;
+            break;
+        }
+    }
+    st.after = memory();
+    st.sweepMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return st;
+}
+
+CacheCensus InterpRenderer::census() const {
+    CacheCensus c;
+    for (const auto& o : trees_)
+        for (const auto& tree : o->trees)
+            tree->forEachCell([&](const Cell& cell) {
+                if (const Interpolant* in = cell.payload()) {
+                    ++c.payloads;
+                    c.textured += in->textured ? 1 : 0;
+                }
+                const int n = cell.childCount();
+                (n == 16 ? c.blocks16 : c.blocks4) += n ? 1 : 0;
+            });
+    c.cellBytes = (16 * c.blocks16 + 4 * c.blocks4) * sizeof(Cell);
+    c.interpolantBytes = c.payloads * sizeof(Interpolant) + c.textured * sizeof(TexturedSamples);
+    return c;
 }
 
 InterpTotals InterpRenderer::totals() const {

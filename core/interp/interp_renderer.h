@@ -15,6 +15,17 @@
 // Shared structures: each object's linetrees (lock-free, interp/../linetree/linetree.h),
 // their sample caches (concurrent hash maps, one compute per key) and the ray-tree table
 // (sharded locks). Counters are relaxed atomics or per-tile values summed in tile order.
+//
+// Memory (SPEC 7). Cell blocks, interpolants and sample-map nodes come from block pools, so
+// their bytes are exact (memory()). Each frame stamps the cells its pixels walk and the
+// samples its builds ask for. With InterpOptions::memoryLimitBytes set, the end of render()
+// (after the walkers are done, before render returns) sweeps when the live bytes exceed
+// the cap: first the samples no build asked for in evictAge frames, then a clock over the
+// cell blocks (in tree order, children first, so eviction is deterministic) that drops the
+// interpolants of leaves untouched for evictAge frames and frees a block whose cells are all such
+// leaves (its parent becomes a leaf, and goes the same way later). Everything is rebuilt on demand,
+// bit for bit the same (cells and interpolants are functions of their lattice position). Eviction
+// must not overlap any other call on the renderer (forEachLeafCell included).
 #pragma once
 
 #include <atomic>
@@ -30,6 +41,8 @@
 #include "interp/tree_bound.h"
 #include "linetree/lattice_cache.h"
 #include "linetree/linetree.h"
+#include "memory/block_pool.h"
+#include "memory/node_arena.h"
 #include "render/renderer.h"
 
 namespace irt {
@@ -40,6 +53,52 @@ struct InterpOptions {
     /// UNSAFE, for the demonstration of SPEC 4.2 only: skip the nonlinearity test, so
     /// interpolants may exceed ε where radiance is nonlinear.
     bool unsafeSkipNonlinearity = false;
+    /// The cache's cap in bytes (SPEC 7); 0: no cap, nothing is ever evicted.
+    std::size_t memoryLimitBytes = 0;
+    /// Eviction takes only what no frame touched in the last evictAge frames (≥ 1; the
+    /// frame just rendered is always kept).
+    int evictAge = 2;
+};
+
+/// Bytes of one kind of cache memory: reserved from the system (whole slabs, exact), and
+/// the part of it in use.
+struct MemoryKindBytes {
+    std::size_t live = 0;
+    std::size_t reserved = 0;
+    std::size_t free() const { return reserved - live; }
+};
+
+/// The interp cache's memory by kind. cells: 16- and 4-cell blocks; interpolants: their
+/// slots plus the textured parts (sizeof each, on the heap); samples: the unique-ray maps'
+/// nodes, bucket arrays and occluder lists; rayTrees: the hash-consed table (arena chunks
+/// exact, its hash sets estimated; never evicted).
+struct CacheMemory {
+    MemoryKindBytes cells, interpolants, samples, rayTrees;
+    std::size_t live() const {
+        return cells.live + interpolants.live + samples.live + rayTrees.live;
+    }
+    std::size_t reserved() const {
+        return cells.reserved + interpolants.reserved + samples.reserved + rayTrees.reserved;
+    }
+};
+
+/// What the cache did at the end of one frame.
+struct MemoryFrameStats {
+    CacheMemory after;         ///< after the sweep
+    std::size_t peakLive = 0;  ///< live bytes before the sweep (the frame's high-water)
+    std::size_t limit = 0;     ///< the cap (0: none)
+    bool swept = false;        ///< whether usage was over the cap
+    std::uint64_t evictedCells = 0;
+    std::uint64_t evictedInterpolants = 0;
+    std::uint64_t evictedSamples = 0;
+    double sweepMs = 0.0;
+};
+
+/// A walk of the cache's trees, for checking memory() against what is really there.
+struct CacheCensus {
+    std::size_t blocks16 = 0, blocks4 = 0, payloads = 0, textured = 0;
+    std::size_t cellBytes = 0;         ///< blocks × their cells × sizeof(cell)
+    std::size_t interpolantBytes = 0;  ///< payloads × sizeof(Interpolant) + textured parts
 };
 
 /// Per-pixel detail of an interp frame, for the debug views and the verify statistics.
@@ -60,6 +119,7 @@ struct InterpFrame {
     std::uint64_t sampleRays = 0;  ///< extremal rays traced this frame (unique samples)
     /// Thread time spent in the pixels of each path, builds included (the paper's Table I).
     std::array<double, size_t(PixelPath::Count)> pathSeconds{};
+    MemoryFrameStats memory;  ///< the cache after this frame
 };
 
 /// Totals since the renderer was made (interpolants live across frames).
@@ -84,6 +144,12 @@ public:
                        RenderObserver* observer = nullptr, const CancelToken* cancel = nullptr);
     InterpTotals totals() const;
     const InterpOptions& options() const { return options_; }
+    /// The cache's bytes by kind, exact between frames.
+    CacheMemory memory() const;
+    /// Walks every tree and counts blocks and payloads (slow; for tests).
+    CacheCensus census() const;
+    /// The number of frames rendered.
+    std::uint32_t frame() const { return frame_; }
     /// Calls f for every leaf cell of `object`'s six linetrees (the studio's linetree view):
     /// its face pair, the cell's box lo..hi in ray coordinates, and whether it holds a valid
     /// interpolant. Safe while another thread renders (Linetree::forEachLeaf).
@@ -93,16 +159,28 @@ public:
 
 private:
     struct ObjectTrees;
-    using Tree = Linetree<Interpolant>;
+    /// Returns an interpolant to the renderer's pool.
+    struct InterpolantDelete {
+        InterpRenderer* renderer = nullptr;
+        void operator()(Interpolant* p) const;
+    };
+    using Tree = Linetree<Interpolant, InterpolantDelete>;
     using Cell = Tree::Cell;
+
+    /// Starts a frame: advances the stamp that cells and samples are touched with.
+    void beginFrame();
+    /// Ends a frame (no walker running): measures the cache and sweeps it if over the cap.
+    MemoryFrameStats finishFrame();
+    /// Live bytes of cells and interpolants (cheap: atomics only).
+    std::size_t cellAndInterpolantLiveBytes() const;
 
     /// One pixel: its radiance and what happened.
     Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info);
     /// The cell's interpolant, built and installed if it has none.
     const Interpolant& interpolant(int object, ObjectTrees& trees, int fp, Cell& cell,
                                    RayCounts& counts);
-    std::unique_ptr<Interpolant> build(int object, ObjectTrees& trees, int fp, const Cell& cell,
-                                       RayCounts& counts, int* asked);
+    Tree::PayloadPtr build(int object, ObjectTrees& trees, int fp, const Cell& cell,
+                           RayCounts& counts, int* asked);
     const Sample& sample(int object, ObjectTrees& trees, int fp, const LatticeKey& key,
                          RayCounts& counts);
     void validate(int object, int fp, const Cell& cell, const std::array<const Sample*, 16>& s,
@@ -114,6 +192,12 @@ private:
     ObjectBvh bvh_;
     TreeBounder bounder_;  ///< SPEC 4 over bvh_; immutable, shared by every thread
     RayTreeTable rayTrees_;
+    // The pools outlive the trees and maps that allocate from them (declared first).
+    BlockPool cells16_, cells4_, interpolantPool_;
+    NodeArena sampleArena_;
+    std::atomic<std::size_t> texturedBytes_{0}, occluderBytes_{0};
+    std::uint32_t frame_ = 0;    ///< frames begun; written only between frames
+    std::size_t clockHand_ = 0;  ///< the tree (object·6 + face pair) the last sweep stopped in
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
     std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};
 };

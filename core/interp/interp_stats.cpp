@@ -34,6 +34,28 @@ void addInterpStats(nlohmann::json& f, const InterpFrame& frame, const InterpTot
                    {"ray_tree_bytes", t.rayTreeBytes},
                    {"ray_trees", t.rayTrees},
                    {"total_bytes", t.linetreeBytes + t.sampleBytes + t.rayTreeBytes}};
+    addMemoryStats(f, frame.memory);
+}
+
+void addMemoryStats(nlohmann::json& f, const MemoryFrameStats& m) {
+    auto kinds = [](const CacheMemory& c, std::size_t MemoryKindBytes::*field) {
+        return nlohmann::json{{"cells", c.cells.*field},
+                              {"interpolants", c.interpolants.*field},
+                              {"samples", c.samples.*field},
+                              {"ray_trees", c.rayTrees.*field}};
+    };
+    nlohmann::json live = kinds(m.after, &MemoryKindBytes::live);
+    live["total"] = m.after.live();
+    nlohmann::json reserved = kinds(m.after, &MemoryKindBytes::reserved);
+    reserved["total"] = m.after.reserved();
+    f["memory_bytes"] = live;
+    f["memory_reserved_bytes"] = reserved;
+    f["memory_peak_bytes"] = m.peakLive;
+    f["memory_limit_bytes"] = m.limit;
+    f["evicted_cells"] = m.evictedCells;
+    f["evicted_interpolants"] = m.evictedInterpolants;
+    f["evicted_samples"] = m.evictedSamples;
+    f["sweep_ms"] = m.sweepMs;
 }
 
 nlohmann::json verifyJson(const VerifyResult& v, double baseWallMs) {

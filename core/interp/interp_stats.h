@@ -2,7 +2,10 @@
 //
 // The interp additions to a frame's `--stats` JSON (render/stats.h has the base keys):
 // pixels.{interpolate, slow, background}, slow_reasons, interpolants, unique_rays, memory,
-// and verify when the frame was checked against the base tracer.
+// and verify when the frame was checked against the base tracer; and the cache's memory
+// after the frame (SPEC 7): memory_bytes (live, by kind and total), memory_reserved_bytes,
+// memory_peak_bytes (before the sweep), memory_limit_bytes, evicted_cells,
+// evicted_interpolants, evicted_samples and sweep_ms.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -15,6 +18,9 @@ namespace irt {
 /// Adds the interp keys to `frameJson` (from frameStatsJson).
 void addInterpStats(nlohmann::json& frameJson, const InterpFrame& frame,
                     const InterpTotals& totals);
+
+/// Adds the memory keys of one frame (also part of addInterpStats).
+void addMemoryStats(nlohmann::json& frameJson, const MemoryFrameStats& memory);
 
 nlohmann::json verifyJson(const VerifyResult& v, double baseWallMs);
 

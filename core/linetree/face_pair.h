@@ -19,12 +19,12 @@ namespace irt {
 using RayCoords = std::array<double, 4>;
 
 struct FacePair {
-    int index = 0;    ///< 0..5: +x, −x, +y, −y, +z, −z (2·axis + (sign < 0))
-    int axis = 2;     ///< principal axis k
-    int sign = 1;     ///< +1: rays travel towards +k
-    int u = 0, v = 1; ///< transverse axes: (k+1) % 3 and (k+2) % 3
-    double front = 0; ///< plane coordinate (along k) of the front face
-    double back = 1;  ///< plane coordinate of the back face
+    int index = 0;     ///< 0..5: +x, −x, +y, −y, +z, −z (2·axis + (sign < 0))
+    int axis = 2;      ///< principal axis k
+    int sign = 1;      ///< +1: rays travel towards +k
+    int u = 0, v = 1;  ///< transverse axes: (k+1) % 3 and (k+2) % 3
+    double front = 0;  ///< plane coordinate (along k) of the front face
+    double back = 1;   ///< plane coordinate of the back face
     /// Extents of the (expanded) faces along u and v: lo[0..1] = (u, v) of the front face,
     /// lo[2..3] = (u, v) of the back face; the same for hi. The linetree's root cell.
     RayCoords lo{}, hi{};

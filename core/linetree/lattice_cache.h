@@ -18,6 +18,12 @@
 // ThreadSanitizer's pthread_once.) Entries are never removed while the cache lives, so
 // returned references stay valid until the cache is destroyed (or cleared, which must
 // not overlap any other call). compute must not ask the same cache for the same key.
+//
+// Memory (SPEC 7). Given a NodeArena, the map's nodes (entry and sample inline) come from
+// its block pools and its bucket arrays are counted, so the memo's bytes are exact. A
+// request may carry a frame stamp; evictUnusedSince drops the entries not asked for since
+// a frame, between frames (it must not overlap any other call; references to dropped
+// samples die with them).
 #pragma once
 
 #include <array>
@@ -26,8 +32,11 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <oneapi/tbb/concurrent_hash_map.h>
+
+#include "memory/node_arena.h"
 
 namespace irt {
 
@@ -52,14 +61,18 @@ template <typename Sample>
 class LatticeCache {
 public:
     LatticeCache() = default;
+    /// Nodes from `arena` (which must outlive the cache); null: the standard allocator.
+    explicit LatticeCache(NodeArena* arena) : map_(typename Map::allocator_type(arena)) {}
     LatticeCache(const LatticeCache&) = delete;
     LatticeCache& operator=(const LatticeCache&) = delete;
 
     /// The sample of `key`, computing it with compute() (which returns a Sample) on the
-    /// first request. Thread-safe; compute runs once per key.
+    /// first request. Thread-safe; compute runs once per key. A non-zero frame stamps
+    /// the entry as used in that frame.
     template <typename F>
-    const Sample& getOrCompute(const LatticeKey& key, F&& compute) {
+    const Sample& getOrCompute(const LatticeKey& key, F&& compute, std::uint32_t frame = 0) {
         const Entry& e = entry(key);
+        stamp(e, frame);
         std::uint8_t state = e.state.load(std::memory_order_acquire);
         while (state != kReady) {
             if (state == kBusy) {
@@ -84,11 +97,28 @@ public:
     }
 
     /// The sample of `key` if it has been computed, else null (never waits).
-    const Sample* find(const LatticeKey& key) const {
+    const Sample* find(const LatticeKey& key, std::uint32_t frame = 0) const {
         typename Map::const_accessor acc;
         if (!map_.find(acc, key) || acc->second.state.load(std::memory_order_acquire) != kReady)
             return nullptr;
+        stamp(acc->second, frame);
         return &*acc->second.value;
+    }
+
+    /// Drops every entry last stamped before frame `oldest` (unstamped entries included),
+    /// calling onEvict(sample) for each computed one first; returns how many were dropped.
+    /// Must not run concurrently with any other call.
+    template <typename F>
+    std::size_t evictUnusedSince(std::uint32_t oldest, F&& onEvict) {
+        std::vector<LatticeKey> old;
+        for (auto it = map_.begin(); it != map_.end(); ++it)
+            if (it->second.stamp.load(std::memory_order_relaxed) < oldest) {
+                if (it->second.state.load(std::memory_order_relaxed) == kReady)
+                    onEvict(*it->second.value);
+                old.push_back(it->first);
+            }
+        for (const LatticeKey& k : old) map_.erase(k);
+        return old.size();
     }
 
     /// Keys held (including any whose first compute threw).
@@ -115,12 +145,19 @@ private:
     /// state from kEmpty to kBusy (hence mutable: the map hands out const entries).
     struct Entry {
         mutable std::atomic<std::uint8_t> state{kEmpty};  ///< kReady: value is set
+        mutable std::atomic<std::uint32_t> stamp{0};      ///< the last frame that asked
         mutable std::optional<Sample> value;
     };
-    // std::allocator rather than TBB's (which may be tbbmalloc): keeps ThreadSanitizer's
-    // view of the memory exact.
+    // The standard allocator (or block pools) rather than TBB's, which may be tbbmalloc:
+    // keeps ThreadSanitizer's view of the memory exact.
     using Map = tbb::concurrent_hash_map<LatticeKey, Entry, LatticeKeyHashCompare,
-                                         std::allocator<std::pair<const LatticeKey, Entry>>>;
+                                         ArenaAllocator<std::pair<const LatticeKey, Entry>>>;
+
+    /// Raises e's stamp to frame (a load first: most requests find it already there).
+    static void stamp(const Entry& e, std::uint32_t frame) {
+        if (frame != 0 && e.stamp.load(std::memory_order_relaxed) < frame)
+            e.stamp.store(frame, std::memory_order_relaxed);
+    }
 
     /// The entry of key, inserted empty if missing. The accessor (a read lock on the
     /// element) is released on return; the entry itself stays put while the map lives.

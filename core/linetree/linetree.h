@@ -31,8 +31,14 @@
 // - The payload slot is an atomic pointer installed once by CAS (offerPayload). Payloads
 //   are deterministic functions of the cell, so the loser's is simply dropped and every
 //   thread sees the winner's. Payloads are immutable once installed.
-// - Nothing is freed while the tree lives (eviction, SPEC 7, is a later step and must
-//   stop the walkers first); destroying the tree frees every cell and payload.
+// - Nothing is freed while walkers may run. Eviction (SPEC 7: evictPayload, evictChildren)
+//   must not overlap any other use of the tree; the renderer runs it between frames.
+//   Destroying the tree frees every cell and payload.
+//
+// Memory. Given LinetreeBlocks, child blocks come from two BlockPools (blocks of 16 and of
+// 4 cells) instead of the heap, and payloads are destroyed by PayloadDeleter (which may
+// return them to a pool of their own). Each cell has a frame stamp (touch), which the
+// eviction sweep reads to find the cells no recent frame used.
 #pragma once
 
 #include <algorithm>
@@ -43,10 +49,12 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "linetree/face_pair.h"
+#include "memory/block_pool.h"
 #include "util/error.h"
 
 namespace irt {
@@ -86,7 +94,15 @@ constexpr int splitChildAxis(Split s, int bit) {
     }
 }
 
-template <typename Payload>
+/// Where a linetree's child blocks come from: pools of 16-cell and 4-cell blocks (slots of
+/// at least 16·sizeof(Cell) and 4·sizeof(Cell)), shared by any number of trees; null
+/// pointers: the heap.
+struct LinetreeBlocks {
+    BlockPool* sixteen = nullptr;
+    BlockPool* four = nullptr;
+};
+
+template <typename Payload, typename PayloadDeleter = std::default_delete<Payload>>
 class Linetree {
 public:
     static constexpr int kLatticeBits = 20;
@@ -94,15 +110,13 @@ public:
     static constexpr std::uint32_t kLatticeSize = std::uint32_t(1) << kLatticeBits;
     /// A point of the lattice: one integer in [0, kLatticeSize] per axis.
     using Lattice = std::array<std::uint32_t, 4>;
+    using PayloadPtr = std::unique_ptr<Payload, PayloadDeleter>;
 
     class Cell {
     public:
         Cell(const Cell&) = delete;
         Cell& operator=(const Cell&) = delete;
-        ~Cell() {
-            delete[] children_.load(std::memory_order_relaxed);
-            delete payload_.load(std::memory_order_relaxed);
-        }
+        ~Cell() = default;
 
         bool isLeaf() const { return children_.load(std::memory_order_acquire) == nullptr; }
         /// How this cell was subdivided (None for a leaf).
@@ -200,12 +214,21 @@ public:
             return true;
         }
 
+        /// Records that frame `frame` used this cell (a relaxed load, and a store only when
+        /// the stamp changes, so that the pixels of one cell do not fight over its line).
+        void touch(std::uint32_t frame) const {
+            if (stamp_.load(std::memory_order_relaxed) != frame)
+                stamp_.store(frame, std::memory_order_relaxed);
+        }
+        /// The last frame that touched the cell (0: none).
+        std::uint32_t lastTouched() const { return stamp_.load(std::memory_order_relaxed); }
+
         /// The installed payload, or null.
         const Payload* payload() const { return payload_.load(std::memory_order_acquire); }
         /// Installs p if the slot is empty and returns the installed payload (p, or the one
         /// another thread installed first, in which case p is destroyed). A null p only
         /// reads the slot.
-        const Payload* offerPayload(std::unique_ptr<Payload> p) {
+        const Payload* offerPayload(PayloadPtr p) {
             if (!p)
                 return payload();
             Payload* expected = nullptr;
@@ -238,12 +261,20 @@ public:
         Lattice lo_{}, hi_{};
         std::uint8_t depth_ = 0;
         Split createdBy_ = Split::None;
+        mutable std::atomic<std::uint32_t> stamp_{0};
         std::atomic<Cell*> children_{nullptr};
         std::atomic<Payload*> payload_{nullptr};
     };
 
     /// The tree of face pair fp; its root is fp.lo..fp.hi, which must be finite, lo < hi.
-    explicit Linetree(const FacePair& fp) : fp_(fp) {
+    explicit Linetree(const FacePair& fp, LinetreeBlocks blocks = {},
+                      PayloadDeleter deleter = PayloadDeleter())
+        : fp_(fp), blocks_(blocks), deleter_(std::move(deleter)) {
+        const std::size_t need[2] = {16 * sizeof(Cell), 4 * sizeof(Cell)};
+        const BlockPool* pools[2] = {blocks_.sixteen, blocks_.four};
+        for (int k = 0; k < 2; ++k)
+            if (pools[k] && pools[k]->slotBytes() < need[k])
+                throw Error("Linetree: a block pool's slots are too small for its cells");
         for (int i = 0; i < 4; ++i) {
             width_[i] = fp.hi[i] - fp.lo[i];
             if (!std::isfinite(fp.lo[i]) || !std::isfinite(fp.hi[i]) || !(width_[i] > 0) ||
@@ -254,6 +285,7 @@ public:
         root_.tree_ = this;
         root_.hi_ = {kLatticeSize, kLatticeSize, kLatticeSize, kLatticeSize};
     }
+    ~Linetree() { freeBelow(root_); }
     Linetree(const Linetree&) = delete;
     Linetree& operator=(const Linetree&) = delete;
 
@@ -295,7 +327,7 @@ public:
         if (!cell.canSplit(split))
             throw Error("Linetree::ensureChildren: the cell cannot be split further");
         const int n = splitChildCount(split);
-        std::unique_ptr<Cell[]> block(new Cell[n]);
+        Cell* block = allocateBlock(n);
         for (int j = 0; j < n; ++j) {
             Cell& c = block[j];
             c.tree_ = this;
@@ -310,12 +342,39 @@ public:
             }
         }
         Cell* expected = nullptr;
-        if (cell.children_.compare_exchange_strong(expected, block.get(), std::memory_order_acq_rel,
-                                                   std::memory_order_acquire)) {
-            block.release();
+        if (cell.children_.compare_exchange_strong(expected, block, std::memory_order_acq_rel,
+                                                   std::memory_order_acquire))
             cells_.fetch_add(std::size_t(n), std::memory_order_relaxed);
-        }
+        else
+            freeBlock(block, n);
         return cell;
+    }
+
+    /// Destroys the cell's payload, if any; returns whether there was one. Eviction: must
+    /// not overlap any other use of the tree.
+    bool evictPayload(Cell& cell) {
+        Payload* p = cell.payload_.exchange(nullptr, std::memory_order_relaxed);
+        if (!p)
+            return false;
+        deleter_(p);
+        payloads_.fetch_sub(1, std::memory_order_relaxed);
+        return true;
+    }
+    /// Frees the cell's children (which must all be leaves) with their payloads, making it
+    /// a leaf; returns the number of cells freed. Eviction: must not overlap any other use.
+    std::size_t evictChildren(Cell& cell) {
+        Cell* kids = cell.children_.load(std::memory_order_relaxed);
+        if (!kids)
+            return 0;
+        const int n = splitChildCount(kids[0].createdBy_);
+        for (int i = 0; i < n; ++i)
+            if (!kids[i].isLeaf())
+                throw Error("Linetree::evictChildren: a child has children of its own");
+        for (int i = 0; i < n; ++i) evictPayload(kids[i]);
+        cell.children_.store(nullptr, std::memory_order_relaxed);
+        freeBlock(kids, n);
+        cells_.fetch_sub(std::size_t(n), std::memory_order_relaxed);
+        return std::size_t(n);
     }
 
     /// Cells in the tree, the root included (exact once subdividing threads are done).
@@ -380,7 +439,39 @@ private:
         }
     }
 
+    /// Storage for n (16 or 4) default-constructed cells.
+    Cell* allocateBlock(int n) {
+        BlockPool* pool = n == 16 ? blocks_.sixteen : blocks_.four;
+        if (!pool)
+            return new Cell[std::size_t(n)];
+        Cell* block = static_cast<Cell*>(pool->allocate());
+        for (int i = 0; i < n; ++i) new (block + i) Cell();
+        return block;
+    }
+    void freeBlock(Cell* block, int n) {
+        BlockPool* pool = n == 16 ? blocks_.sixteen : blocks_.four;
+        if (!pool) {
+            delete[] block;
+            return;
+        }
+        for (int i = 0; i < n; ++i) block[i].~Cell();
+        pool->deallocate(block);
+    }
+    /// Frees c's payload and everything below c (the destructor's work).
+    void freeBelow(Cell& c) {
+        if (Payload* p = c.payload_.exchange(nullptr, std::memory_order_relaxed))
+            deleter_(p);
+        Cell* kids = c.children_.exchange(nullptr, std::memory_order_relaxed);
+        if (!kids)
+            return;
+        const int n = splitChildCount(kids[0].createdBy_);
+        for (int i = 0; i < n; ++i) freeBelow(kids[i]);
+        freeBlock(kids, n);
+    }
+
     FacePair fp_;
+    LinetreeBlocks blocks_;
+    PayloadDeleter deleter_;
     RayCoords width_{};
     std::atomic<std::size_t> cells_{1};
     std::atomic<std::size_t> payloads_{0};

@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+//
+// Fixed-size slots carved from large slabs (SPEC 7): the linetree cache's cells,
+// interpolants and samples live in these, so the memory they hold is known exactly (the
+// slabs allocated) and a clock sweep can visit them block by block. A pool hands out slots
+// of one size; freed slots go on a free list and are reused before a new slab is made.
+// Slabs are kept until the pool dies, so reservedBytes() is the high-water mark of
+// liveBytes() rounded up to slabs, and it stays flat once eviction holds the live bytes.
+//
+// Concurrency. allocate and deallocate take the pool's mutex (they run once per cell block,
+// interpolant or traced sample, never per pixel); the byte counters are relaxed atomics,
+// exact whenever no allocation is in flight. forEachLive and slot enumeration must not
+// overlap allocate or deallocate (the renderer calls them between frames).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+namespace irt {
+
+class BlockPool {
+public:
+    static constexpr std::size_t kDefaultSlabBytes = std::size_t(1) << 18;
+
+    /// Slots of slotBytes (rounded up to a multiple of alignment, at least a pointer), in
+    /// slabs of about slabBytes (at least one slot).
+    BlockPool(std::size_t slotBytes, std::size_t alignment,
+              std::size_t slabBytes = kDefaultSlabBytes);
+    ~BlockPool();
+    BlockPool(const BlockPool&) = delete;
+    BlockPool& operator=(const BlockPool&) = delete;
+
+    /// An uninitialised slot. Thread-safe.
+    void* allocate();
+    /// Returns a slot from allocate() (its object already destroyed). Thread-safe.
+    void deallocate(void* p);
+
+    std::size_t slotBytes() const { return slotBytes_; }
+    std::size_t slotsPerSlab() const { return slotsPerSlab_; }
+    /// Bytes of every slab allocated: what the pool holds from the system.
+    std::size_t reservedBytes() const {
+        return slabs_.load(std::memory_order_relaxed) * slabBytes_;
+    }
+    /// Bytes of the slots in use.
+    std::size_t liveBytes() const { return live_.load(std::memory_order_relaxed) * slotBytes_; }
+    /// reservedBytes() − liveBytes(): slots on the free list and slab tails.
+    std::size_t freeBytes() const { return reservedBytes() - liveBytes(); }
+    std::size_t liveSlots() const { return live_.load(std::memory_order_relaxed); }
+    /// Slots in all slabs (live or not): the range of slot(i).
+    std::size_t slotCapacity() const {
+        return slabs_.load(std::memory_order_relaxed) * slotsPerSlab_;
+    }
+    /// Slot i in slab order (i < slotCapacity()) if it is live, else null. Not thread-safe
+    /// against allocate/deallocate.
+    void* liveSlot(std::size_t i) const;
+
+private:
+    /// Sets p's live flag (the mutex held).
+    void setLive(void* p, bool live);
+
+    struct Slab {
+        std::unique_ptr<std::byte[]> memory;
+        std::vector<std::uint8_t> live;  ///< one flag per slot
+        std::byte* base = nullptr;       ///< memory aligned up
+    };
+
+    std::size_t slotBytes_, alignment_, slotsPerSlab_, slabBytes_;
+    std::mutex mutex_;
+    std::vector<Slab> slabList_;
+    std::map<std::uintptr_t, std::size_t> slabOf_;  ///< aligned base → index in slabList_
+    void* free_ = nullptr;                          ///< free list through the slots
+    std::atomic<std::size_t> slabs_{0}, live_{0};
+};
+
+}  // namespace irt
