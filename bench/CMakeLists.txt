@@ -11,3 +11,7 @@ if(TARGET irt_ui)
     add_executable(irt_bench_studio_latency studio_latency.cpp)
     target_link_libraries(irt_bench_studio_latency PRIVATE irt_ui irt_warnings)
 endif()
+
+# The walkthrough under a memory cap (SPEC 7, Fig. 25): driven by bench/memory_bench.py.
+add_executable(irt_bench_memory memory_walk.cpp)
+target_link_libraries(irt_bench_memory PRIVATE irt_core irt_warnings)

@@ -94,3 +94,11 @@ add_test(NAME scenes.museum_is_generated
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(scenes.museum_is_generated PROPERTIES LABELS scenes TIMEOUT 120
                      PASS_REGULAR_EXPRESSION "up to date")
+
+# The capped interp cache (SPEC 7): a tight --memory-limit still verifies with zero
+# violations, and the stats report the cache's memory and the sweep.
+irt_cli_test(interp_memory_limit 0 "verify: 0 violations" render ${IRT_SCENES}/museum.json
+             --mode interp --verify --size 96x72 --memory-limit 0.05 --evict-age 1
+             --out ${IRT_CLI_OUT}/memory-limit.png --stats ${IRT_CLI_OUT}/memory-limit.json)
+irt_cli_test(bad_evict_age 2 "--evict-age" render ${IRT_SCENES}/sphere.json --mode interp
+             --evict-age 0)
