@@ -6,6 +6,7 @@
 #include "interp/cell_footprint.h"
 #include "interp/coverage.h"
 #include "interp/radiance_bound.h"
+#include "interp/reprojection.h"
 #include "interp/shaft.h"
 #include "linetree/face_pair.h"
 #include "render/tiles.h"
@@ -324,7 +325,16 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
 }
 
 Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& counts,
-                                 PixelInfo& info) {
+                                 PixelInfo& info, const Cell** used, double* buildSeconds) {
+    *used = nullptr;
+    auto timedInterpolant = [&](int object, ObjectTrees& trees, int fp,
+                                Cell& cell) -> const Interpolant& {
+        const auto t0 = std::chrono::steady_clock::now();
+        const Interpolant& in = interpolant(object, trees, fp, cell, counts);
+        *buildSeconds +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return in;
+    };
     const Ray ray = camera.eyeRay(i, j);
     ++counts.eye;
     Hit hit;
@@ -363,12 +373,13 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     if (!in) {
         if (!worthBuilding(cell->corner(0), cell->corner(15)))
             return slow(SlowReason::CostModel);
-        in = &interpolant(hit.object, trees, fp, *cell, counts);
+        in = &timedInterpolant(hit.object, trees, fp, *cell);
     }
     for (;;) {
         if (in->valid) {
             info.path = PixelPath::Interpolate;
             info.bound = float(in->bound);
+            *used = cell;
             return interpolate(*in, cell->corner(0), cell->corner(15), x);
         }
         // Subdivide: the four-way split along the axes that carry the error when the bound
@@ -397,16 +408,114 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
                 return slow(in->reason, in->detail);
             tree.ensureChildren(*cell, split);
             child = cell->childContaining(x);
-            next = &interpolant(hit.object, trees, fp, *child, counts);
+            next = &timedInterpolant(hit.object, trees, fp, *child);
         }
         cell = child;
         in = next;
     }
 }
 
+namespace {
+
+/// The eye-ray directions of a camera as an affine map of the image point: every eye
+/// direction, unnormalised, is −w + sx·u + sy·v with sx, sy affine in (x, y), so
+/// d(x, y) = d00 + x·dx + y·dy. Dividing each normalised direction by its component along
+/// the view direction recovers that scale; toCoords needs only ratios of components, so
+/// the ray coordinates of a pixel follow from d without a square root (SPEC 5: exact
+/// (a, b, c, d) per pixel, computed incrementally along a span).
+struct EyeDirections {
+    Vec3 d00, dx, dy;
+
+    explicit EyeDirections(const Camera& camera) {
+        const double w = camera.width(), h = camera.height();
+        const Vec3 forward = camera.eyeRay(0.5 * w, 0.5 * h).dir;
+        auto at = [&](double x, double y) {
+            const Vec3 d = camera.eyeRay(x, y).dir;
+            return d / glm::dot(d, forward);
+        };
+        d00 = at(0.0, 0.0);
+        dx = (at(w, 0.0) - d00) / w;
+        dy = (at(0.0, h) - d00) / h;
+    }
+    /// The direction through the centre of pixel (i, j).
+    Vec3 operator()(int i, int j) const { return d00 + (i + 0.5) * dx + (j + 0.5) * dy; }
+};
+
+/// Orders covered cells by object, face pair and lattice position: a total order that does
+/// not depend on where the cells live in memory.
+template <typename Covered>
+bool coveredBefore(const Covered& a, const Covered& b) {
+    if (a.object != b.object)
+        return a.object < b.object;
+    if (a.fp != b.fp)
+        return a.fp < b.fp;
+    if (a.cell->latticeLo() != b.cell->latticeLo())
+        return a.cell->latticeLo() < b.cell->latticeLo();
+    return a.cell->latticeHi() < b.cell->latticeHi();
+}
+
+}  // namespace
+
+void InterpRenderer::setIdRasterizer(std::unique_ptr<IdRasterizer> rasterizer) {
+    rasterizer_ = std::move(rasterizer);
+}
+
+void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
+                               std::vector<CoveredCell>& table) {
+    ReprojectionStats& st = out.reprojection;
+    st.lastCells = lastCells_.size();
+    const Vec3 eye = camera.eye();
+    std::vector<CullItem> items;
+    std::vector<std::array<Vec3, 4>> faces;
+    std::vector<CoveredCell> candidates;
+    for (const CoveredCell& c : lastCells_) {
+        const FacePair& fp = trees_[c.object]->trees[c.fp]->facePair();
+        const auto face = reprojectedFace(fp, c.cell->corner(0), c.cell->corner(15), eye);
+        if (!face)
+            continue;
+        Bounds3 box;
+        for (const Vec3& q : *face) box.extend(q);
+        items.push_back({c.object, &fp, box});
+        faces.push_back(*face);
+        candidates.push_back(c);
+    }
+    st.faces = items.size();
+    CullStats cull;
+    const std::vector<char> keep = cullAdaptive(bvh_, eye, items, &cull);
+    st.shaftCulls = cull.shaftTests;
+    st.boxTests = cull.boxTests;
+    st.culledCells = cull.rejected;
+    std::vector<IdPolygon> polygons;
+    for (size_t k = 0; k < items.size(); ++k) {
+        if (!keep[k])
+            continue;
+        const IdPolygon p = pixelPolygon(faces[k], camera, std::uint32_t(table.size() + 1));
+        if (p.count == 0)
+            continue;
+        polygons.push_back(p);
+        table.push_back(candidates[k]);
+    }
+    st.reprojectedCells = table.size();
+    try {
+        out.ids = rasterizer_->rasterize(camera.width(), camera.height(), polygons);
+        st.available = true;
+    } catch (const Error& e) {
+        // The frame goes on without the fast path, and so do the next ones.
+        st.failure = e.what();
+        rasterizer_.reset();
+        out.ids.clear();
+        table.clear();
+        st.reprojectedCells = 0;
+        return;
+    }
+    st.idPixels = std::uint64_t(out.ids.size() - std::count(out.ids.begin(), out.ids.end(), 0u));
+}
+
 InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& options,
                                    RenderObserver* observer, const CancelToken* cancel) {
-    const auto start = std::chrono::steady_clock::now();
+    using Clock = std::chrono::steady_clock;
+    auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
+    const auto start = Clock::now();
     const std::uint64_t tracedBefore = traced_.load();
     const int w = camera.width(), h = camera.height();
     const int tiles = tileCount(w, h, options.tileSize);
@@ -414,26 +523,95 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     InterpFrame out;
     out.frame.image = Image(w, h);
     out.pixels.assign(size_t(w) * h, {});
+
+    // SPEC 5: reproject the last frame's cells into the id buffer.
+    std::vector<CoveredCell> table;
+    if (rasterizer_ && !lastCells_.empty())
+        reproject(camera, out, table);
+    else
+        out.reprojection.available = rasterizer_ != nullptr;
+    out.reprojectSeconds = seconds(Clock::now() - start);
+    const bool haveIds = !out.ids.empty();
+    const EyeDirections directions(camera);
+
+    std::vector<const Cell*> used(size_t(w) * h, nullptr);
     std::vector<RayCounts> tileRays(tiles);
     using PathTimes = std::array<double, size_t(PixelPath::Count)>;
     std::vector<PathTimes> tileTimes(tiles, PathTimes{});
+    std::vector<double> tileBuild(tiles, 0.0);
+    std::vector<std::uint64_t> tileSpans(tiles, 0);
     forEachTile(w, h, options, observer, cancel, [&](const Tile& t) {
-        auto clock = std::chrono::steady_clock::now();
-        for (int j = t.y0; j < t.y1; ++j)
-            for (int i = t.x0; i < t.x1; ++i) {
-                PixelInfo& info = out.pixels[size_t(j) * w + i];
-                out.frame.image.at(i, j) =
-                    glm::vec3(shadePixel(camera, i, j, tileRays[t.index], info));
-                const auto now = std::chrono::steady_clock::now();
-                tileTimes[t.index][size_t(info.path)] +=
-                    std::chrono::duration<double>(now - clock).count();
-                clock = now;
+        RayCounts& counts = tileRays[t.index];
+        PathTimes& times = tileTimes[t.index];
+        // The usual paths (interpolate, slow, background) for one pixel, timed.
+        auto shade = [&](int i, int j) {
+            const size_t p = size_t(j) * w + i;
+            const auto t0 = Clock::now();
+            out.frame.image.at(i, j) = glm::vec3(
+                shadePixel(camera, i, j, counts, out.pixels[p], &used[p], &tileBuild[t.index]));
+            const double dt = seconds(Clock::now() - t0);
+            times[size_t(out.pixels[p].path)] += dt;
+            return dt;
+        };
+        for (int j = t.y0; j < t.y1; ++j) {
+            const std::uint32_t* rowIds = haveIds ? &out.ids[size_t(j) * w] : nullptr;
+            for (int i = t.x0; i < t.x1;) {
+                const std::uint32_t id = rowIds ? rowIds[i] : 0;
+                if (id == 0) {
+                    shade(i++, j);
+                    continue;
+                }
+                // A span: the pixels of this row (and tile) with the same id share the
+                // cell, its interpolant and its face pair; each pixel is interpolated at
+                // its own eye ray's coordinates, and one whose ray is not in the cell (an
+                // edge pixel GL rounded in) or leads away from it takes the usual paths.
+                int end = i + 1;
+                while (end < t.x1 && rowIds[end] == id) ++end;
+                ++tileSpans[t.index];
+                const auto spanStart = Clock::now();
+                double others = 0.0;
+                const CoveredCell& c = table[id - 1];
+                const FacePair& fp = trees_[c.object]->trees[c.fp]->facePair();
+                const Interpolant& in = *c.cell->payload();
+                const RayCoords lo = c.cell->corner(0), hi = c.cell->corner(15);
+                const Vec3& eye = camera.eye();
+                const double ek = eye[fp.axis], tf = fp.front - ek, tb = fp.back - ek;
+                const Vec3 rowStart = directions(0, j);
+                for (; i < end; ++i) {
+                    const Vec3 d = rowStart + double(i) * directions.dx;
+                    const double dk = d[fp.axis];
+                    bool inside = dk * fp.sign > 0.0;
+                    RayCoords x{};
+                    if (inside) {
+                        const double ru = d[fp.u] / dk, rv = d[fp.v] / dk;
+                        x = {std::fma(tf, ru, eye[fp.u]), std::fma(tf, rv, eye[fp.v]),
+                             std::fma(tb, ru, eye[fp.u]), std::fma(tb, rv, eye[fp.v])};
+                        for (int k = 0; k < 4 && inside; ++k)
+                            inside = x[k] >= lo[k] && x[k] <= hi[k];
+                    }
+                    if (!inside) {
+                        others += shade(i, j);
+                        continue;
+                    }
+                    const size_t p = size_t(j) * w + i;
+                    PixelInfo& info = out.pixels[p];
+                    info.path = PixelPath::Fast;
+                    info.object = c.object;
+                    info.bound = float(in.bound);
+                    used[p] = c.cell;
+                    out.frame.image.at(i, j) = glm::vec3(interpolate(in, lo, hi, x));
+                }
+                times[size_t(PixelPath::Fast)] += seconds(Clock::now() - spanStart) - others;
             }
+        }
     });
 
     for (const RayCounts& r : tileRays) out.frame.rays += r;
-    for (const PathTimes& t : tileTimes)
-        for (size_t p = 0; p < t.size(); ++p) out.pathSeconds[p] += t[p];
+    for (int t = 0; t < tiles; ++t) {
+        for (size_t p = 0; p < tileTimes[t].size(); ++p) out.pathSeconds[p] += tileTimes[t][p];
+        out.buildSeconds += tileBuild[t];
+        out.reprojection.spans += tileSpans[t];
+    }
     for (const PixelInfo& p : out.pixels) {
         ++out.paths[size_t(p.path)];
         if (p.path == PixelPath::Slow) {
@@ -445,8 +623,24 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     out.frame.pixels.total = std::uint64_t(w) * h;
     out.sampleRays = traced_.load() - tracedBefore;
     out.frame.cancelled = cancel && cancel->cancelled();
-    out.frame.wallMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+    // The cells this frame's pixels used are the next frame's to reproject (a cancelled
+    // frame's are only a part: keep them, they are still valid cells).
+    lastCells_.clear();
+    const Cell* previous = nullptr;
+    for (size_t p = 0; p < used.size(); ++p) {
+        if (!used[p] || used[p] == previous)
+            continue;
+        previous = used[p];
+        lastCells_.push_back({out.pixels[p].object, used[p]->tree().facePair().index, used[p]});
+    }
+    std::sort(lastCells_.begin(), lastCells_.end(), coveredBefore<CoveredCell>);
+    lastCells_.erase(std::unique(lastCells_.begin(), lastCells_.end(),
+                                 [](const CoveredCell& a, const CoveredCell& b) {
+                                     return a.cell == b.cell;
+                                 }),
+                     lastCells_.end());
+    out.frame.wallMs = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     return out;
 }
 

@@ -15,6 +15,17 @@
 // Shared structures: each object's linetrees (lock-free, interp/../linetree/linetree.h),
 // their sample caches (concurrent hash maps, one compute per key) and the ray-tree table
 // (sharded locks). Counters are relaxed atomics or per-tile values summed in tile order.
+//
+// Fast path (SPEC 5). With an id rasterizer (setIdRasterizer), each frame first reprojects
+// the cells that covered pixels in the last frame (interp/reprojection.h: clipped back
+// faces, adaptive shaft culling, the GL id buffer); a pixel whose id names a cell, and
+// whose own eye ray lies in that cell and travels into it, takes the cell's interpolant at
+// its exact ray coordinates, scanline span by span, without tracing a ray. Whether a pixel
+// is fast depends on the last frame's cells (a deterministic set, sorted by lattice
+// position, so ids are the same for any thread count) and on this camera only.
+// render() is not reentrant: the last frame's cells and the rasterizer belong to the thread
+// calling it, outside the tile loop; the workers only read the id buffer and the cell table
+// of the frame and write their own pixels.
 #pragma once
 
 #include <atomic>
@@ -23,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "gl/id_buffer.h"
 #include "interp/interpolant.h"
 #include "interp/object_bvh.h"
 #include "interp/ray_tree.h"
@@ -49,6 +61,20 @@ struct PixelInfo {
     int object = -1;
 };
 
+/// What the reprojection of one frame did (SPEC 5).
+struct ReprojectionStats {
+    bool available = false;            ///< an id rasterizer was set and worked
+    std::uint64_t lastCells = 0;       ///< cells that covered pixels in the last frame
+    std::uint64_t faces = 0;           ///< of those, with the eye outside the front face
+    std::uint64_t shaftCulls = 0;      ///< shafts tested by adaptive culling
+    std::uint64_t boxTests = 0;        ///< object-BVH box tests inside them
+    std::uint64_t culledCells = 0;     ///< faces another object may hide: not drawn
+    std::uint64_t reprojectedCells = 0;  ///< faces drawn into the id buffer (in view)
+    std::uint64_t idPixels = 0;        ///< pixels the id buffer covers
+    std::uint64_t spans = 0;           ///< scanline spans of one id (within a tile)
+    std::string failure;               ///< why the rasterizer stopped working, if it did
+};
+
 struct InterpFrame {
     FrameResult frame;              ///< the image, eye/shadow/secondary rays, wall time
     std::vector<PixelInfo> pixels;  ///< row-major
@@ -56,8 +82,15 @@ struct InterpFrame {
     std::array<std::uint64_t, size_t(SlowReason::Count)> reasons{};
     std::map<std::string, std::uint64_t> details;  ///< slow pixels by finer reason
     std::uint64_t sampleRays = 0;  ///< extremal rays traced this frame (unique samples)
-    /// Thread time spent in the pixels of each path, builds included (the paper's Table I).
+    /// Thread time spent in the pixels of each path, builds included (the paper's Table I);
+    /// the fast path's is the span fill.
     std::array<double, size_t(PixelPath::Count)> pathSeconds{};
+    double buildSeconds = 0.0;      ///< thread time in interpolant builds (within pathSeconds)
+    double reprojectSeconds = 0.0;  ///< wall time of the reprojection, id buffer included
+    ReprojectionStats reprojection;
+    /// The id buffer, row-major: 0 or 1 + the index of a reprojected cell; empty when the
+    /// frame had no reprojection.
+    std::vector<std::uint32_t> ids;
 };
 
 /// Totals since the renderer was made (interpolants live across frames).
@@ -80,6 +113,10 @@ public:
 
     InterpFrame render(const Camera& camera, const RenderOptions& options,
                        RenderObserver* observer = nullptr, const CancelToken* cancel = nullptr);
+    /// Enables the fast path (SPEC 5) through `rasterizer` (null disables it). The next
+    /// frame reprojects the cells of the last one.
+    void setIdRasterizer(std::unique_ptr<IdRasterizer> rasterizer);
+    bool hasFastPath() const { return rasterizer_ != nullptr; }
     InterpTotals totals() const;
     const InterpOptions& options() const { return options_; }
 
@@ -88,8 +125,20 @@ private:
     using Tree = Linetree<Interpolant>;
     using Cell = Tree::Cell;
 
-    /// One pixel: its radiance and what happened.
-    Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info);
+    /// A cell that covered pixels in the last frame (interpolated or fast).
+    struct CoveredCell {
+        int object = 0;
+        int fp = 0;
+        const Cell* cell = nullptr;
+    };
+
+    /// One pixel: its radiance and what happened; *used = the cell interpolated (or null),
+    /// *buildSeconds += the time spent building interpolants.
+    Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info,
+                     const Cell** used, double* buildSeconds);
+    /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
+    /// (id − 1 → cell).
+    void reproject(const Camera& camera, InterpFrame& out, std::vector<CoveredCell>& table);
     /// The cell's interpolant, built and installed if it has none.
     const Interpolant& interpolant(int object, ObjectTrees& trees, int fp, Cell& cell,
                                    RayCounts& counts);
@@ -109,6 +158,8 @@ private:
     RayTreeTable rayTrees_;
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
     std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};
+    std::unique_ptr<IdRasterizer> rasterizer_;  ///< null: no fast path
+    std::vector<CoveredCell> lastCells_;  ///< sorted by object, face pair, lattice position
 };
 
 }  // namespace irt

@@ -11,6 +11,8 @@ const char* pixelPathName(PixelPath p) {
             return "interpolate";
         case PixelPath::Slow:
             return "slow";
+        case PixelPath::Fast:
+            return "fast";
         case PixelPath::Count:
             break;
     }

@@ -20,6 +20,7 @@ enum class PixelPath : std::uint8_t {
     Background,   ///< the eye ray hit nothing
     Interpolate,  ///< a valid interpolant of the hit object's linetree
     Slow,         ///< the base ray tracer (see SlowReason)
+    Fast,         ///< a cell reprojected from the last frame, span-filled (SPEC 5): no ray
     Count
 };
 

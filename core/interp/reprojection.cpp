@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: MIT
+#include "interp/reprojection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "interp/cell_footprint.h"
+
+namespace irt {
+
+bool eyeOutsideFront(const FacePair& fp, const Vec3& eye) {
+    return fp.sign > 0 ? eye[fp.axis] < fp.front : eye[fp.axis] > fp.front;
+}
+
+std::optional<std::array<Vec3, 4>> reprojectedFace(const FacePair& fp, const RayCoords& lo,
+                                                   const RayCoords& hi, const Vec3& eye) {
+    if (!eyeOutsideFront(fp, eye))
+        return std::nullopt;
+    return clippedBackFace(fp, lo, hi, eye);
+}
+
+namespace {
+
+/// Sutherland–Hodgman against the half-plane a·x + b·y ≤ c, for pixel polygons.
+IdPolygon clip2(const IdPolygon& poly, double a, double b, double c) {
+    IdPolygon out;
+    out.id = poly.id;
+    for (int i = 0; i < poly.count; ++i) {
+        const Vec2& p = poly.v[i];
+        const Vec2& q = poly.v[(i + 1) % poly.count];
+        const double dp = a * p.x + b * p.y - c, dq = a * q.x + b * q.y - c;
+        if (dp <= 0 && out.count < IdPolygon::kMaxVertices)
+            out.v[out.count++] = p;
+        if ((dp <= 0) != (dq <= 0) && out.count < IdPolygon::kMaxVertices)
+            out.v[out.count++] = p + (q - p) * (dp / (dp - dq));
+    }
+    return out;
+}
+
+}  // namespace
+
+IdPolygon pixelPolygon(const std::array<Vec3, 4>& face, const Camera& camera, std::uint32_t id) {
+    IdPolygon out;
+    out.id = id;
+    // The camera's view direction is the eye ray through the image centre (sx = sy = 0).
+    const Vec3 eye = camera.eye();
+    const Vec3 forward = camera.eyeRay(0.5 * camera.width(), 0.5 * camera.height()).dir;
+    double far = 0.0;
+    std::array<double, 4> depth;
+    for (int k = 0; k < 4; ++k) {
+        depth[k] = glm::dot(face[k] - eye, forward);
+        far = std::max(far, glm::length(face[k] - eye));
+    }
+    // Keep the part in front of a near plane just off the eye: what lies closer projects
+    // far outside the image unless it is within 1e-7 of the face's distance from the eye,
+    // and a pixel lost there only loses the fast path.
+    const double near = 1e-7 * far;
+    std::array<Vec3, 8> kept;
+    int n = 0;
+    for (int k = 0; k < 4; ++k) {
+        const int l = (k + 1) % 4;
+        const bool inK = depth[k] >= near, inL = depth[l] >= near;
+        if (inK)
+            kept[n++] = face[k];
+        if (inK != inL)
+            kept[n++] = face[k] + (face[l] - face[k]) * ((depth[k] - near) / (depth[k] - depth[l]));
+    }
+    if (n < 3)
+        return out;
+    for (int k = 0; k < n; ++k)
+        if (!camera.project(kept[k], &out.v[k]))
+            return IdPolygon{id, 0, {}};
+    out.count = n;
+    const double w = camera.width(), h = camera.height();
+    out = clip2(out, -1, 0, 1);
+    out = clip2(out, 1, 0, w + 1);
+    out = clip2(out, 0, -1, 1);
+    out = clip2(out, 0, 1, h + 1);
+    if (out.count < 3)
+        out.count = 0;
+    return out;
+}
+
+bool polygonContains(const IdPolygon& polygon, const Vec2& p) {
+    if (polygon.count < 3)
+        return false;
+    bool pos = false, neg = false;
+    for (int k = 0; k < polygon.count; ++k) {
+        const Vec2& a = polygon.v[k];
+        const Vec2& b = polygon.v[(k + 1) % polygon.count];
+        const double c = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+        pos |= c > 0;
+        neg |= c < 0;
+    }
+    return !(pos && neg);
+}
+
+namespace {
+
+class Culler {
+public:
+    Culler(const ObjectBvh& bvh, const Vec3& eye, std::span<const CullItem> items, CullStats* stats)
+        : bvh_(bvh), eye_(eye), items_(items), stats_(stats), keep_(items.size(), 0),
+          order_(items.size()) {
+        std::iota(order_.begin(), order_.end(), 0);
+    }
+
+    std::vector<char> adaptive() {
+        for (std::size_t b = 0; b < items_.size();) {
+            std::size_t e = b;
+            while (e < items_.size() && items_[e].object == items_[b].object) ++e;
+            if (!clear(b, e) && e - b > 1) {
+                // Then per face pair, splitting on failure.
+                std::size_t groups = 0;
+                for (std::size_t f = b; f < e; ++groups) {
+                    std::size_t g = f;
+                    while (g < e && items_[g].facePair == items_[f].facePair) ++g;
+                    f = g;
+                }
+                for (std::size_t f = b; f < e;) {
+                    std::size_t g = f;
+                    while (g < e && items_[g].facePair == items_[f].facePair) ++g;
+                    split(f, g, groups == 1);
+                    f = g;
+                }
+            }
+            b = e;
+        }
+        return finish();
+    }
+
+    std::vector<char> each() {
+        for (std::size_t i = 0; i < items_.size(); ++i) clear(i, i + 1);
+        return finish();
+    }
+
+private:
+    std::vector<char> finish() {
+        stats_->rejected += std::uint64_t(std::count(keep_.begin(), keep_.end(), 0));
+        return std::move(keep_);
+    }
+
+    /// Whether no other object may meet the shaft of order_[b, e); marks them kept if so.
+    bool clear(std::size_t b, std::size_t e) {
+        Bounds3 box;
+        for (std::size_t i = b; i < e; ++i) box.extend(items_[order_[i]].box);
+        const Shaft shaft = Shaft::between(Bounds3(eye_, eye_), box);
+        const int excluded[] = {items_[order_[b]].object};
+        ++stats_->shaftTests;
+        if (bvh_.firstBlocker(shaft, excluded, &stats_->boxTests) >= 0)
+            return false;
+        for (std::size_t i = b; i < e; ++i) keep_[order_[i]] = 1;
+        stats_->accepted += e - b;
+        return true;
+    }
+
+    /// Adaptive culling of order_[b, e), one face pair; `failed`: its shaft is known blocked.
+    void split(std::size_t b, std::size_t e, bool failed) {
+        if (!failed && clear(b, e))
+            return;
+        if (e - b == 1)
+            return;
+        const FacePair& fp = *items_[order_[b]].facePair;
+        double lo[2] = {kInfinity, kInfinity}, hi[2] = {-kInfinity, -kInfinity};
+        for (std::size_t i = b; i < e; ++i) {
+            const Vec3 c = items_[order_[i]].box.center();
+            for (int t = 0; t < 2; ++t) {
+                lo[t] = std::min(lo[t], c[t ? fp.v : fp.u]);
+                hi[t] = std::max(hi[t], c[t ? fp.v : fp.u]);
+            }
+        }
+        const int axis = hi[1] - lo[1] > hi[0] - lo[0] ? fp.v : fp.u;
+        const std::size_t m = (b + e) / 2;
+        std::nth_element(order_.begin() + std::ptrdiff_t(b), order_.begin() + std::ptrdiff_t(m),
+                         order_.begin() + std::ptrdiff_t(e), [&](int x, int y) {
+                             const double cx = items_[x].box.center()[axis];
+                             const double cy = items_[y].box.center()[axis];
+                             return cx < cy || (cx == cy && x < y);
+                         });
+        split(b, m, false);
+        split(m, e, false);
+    }
+
+    const ObjectBvh& bvh_;
+    Vec3 eye_;
+    std::span<const CullItem> items_;
+    CullStats* stats_;
+    std::vector<char> keep_;
+    std::vector<int> order_;
+};
+
+}  // namespace
+
+std::vector<char> cullAdaptive(const ObjectBvh& bvh, const Vec3& eye,
+                               std::span<const CullItem> items, CullStats* stats) {
+    CullStats local;
+    return Culler(bvh, eye, items, stats ? stats : &local).adaptive();
+}
+
+std::vector<char> cullEach(const ObjectBvh& bvh, const Vec3& eye, std::span<const CullItem> items,
+                           CullStats* stats) {
+    CullStats local;
+    return Culler(bvh, eye, items, stats ? stats : &local).each();
+}
+
+}  // namespace irt
