@@ -30,6 +30,25 @@ struct RenderArgs {
 void addRenderCommand(CLI::App& app, RenderArgs& args);
 int runRender(const RenderArgs& args);
 
+struct WalkArgs {
+    std::string scene;
+    std::string path;
+    int frames = 0;  ///< 0: one frame per unit of the path's keyframe times
+    std::string size;
+    std::string mode = "interp";
+    std::optional<double> epsilon;
+    bool verify = false;
+    std::string outDir;
+    std::string stats;
+    int threads = 0;
+    std::vector<std::string> debugViews;
+    bool noFastPath = false;
+    bool allowOutsidePaths = false;
+    bool quiet = false;
+};
+void addWalkCommand(CLI::App& app, WalkArgs& args);
+int runWalk(const WalkArgs& args);
+
 struct ValidateArgs {
     std::string scene;
     bool allowOutsidePaths = false;

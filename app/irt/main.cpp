@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
 
     RenderArgs render;
     addRenderCommand(app, render);
+    WalkArgs walk;
+    addWalkCommand(app, walk);
     ValidateArgs validate;
     addValidateCommand(app, validate);
 
@@ -41,6 +43,8 @@ int main(int argc, char** argv) {
     try {
         if (app.got_subcommand("render"))
             return runRender(render);
+        if (app.got_subcommand("walk"))
+            return runWalk(walk);
         if (app.got_subcommand("validate"))
             return runValidate(validate);
     } catch (const UsageError& e) {

@@ -4,10 +4,15 @@
 //   paths  the paper's error-coded image: blue-gray interpolated; green failed for
 //          occluders or shadows; yellow at a silhouette; pink for nonlinear radiance;
 //          orange TIR; dark gray cost model; red not bounded yet (no interpolant);
-//          cyan eye inside the face pair; black background;
+//          cyan eye inside the face pair; purple fast path (reprojected, SPEC 5, as in the
+//          paper's Fig. 21); black background;
 //   error  |interp − base| / (ε·max(base, τ)) per pixel (largest channel): 1.0 (white) is
 //          the bound, so any pixel at full white is a violation (Fig. 15);
-//   bound  the interpolant's error bound e over ε·max(L, τ) per interpolated pixel.
+//   bound  the interpolant's error bound e over ε·max(L, τ) per interpolated pixel;
+//   reprojection  the id buffer in false colour (one colour per reprojected cell, black
+//          where no cell was drawn);
+//   spans  fast-path pixels in purple, each scanline span's first pixel green and last red
+//          (a one-pixel span is yellow); other pixels the image at a quarter brightness.
 #pragma once
 
 #include <string>

@@ -538,7 +538,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     std::vector<RayCounts> tileRays(tiles);
     using PathTimes = std::array<double, size_t(PixelPath::Count)>;
     std::vector<PathTimes> tileTimes(tiles, PathTimes{});
-    std::vector<double> tileBuild(tiles, 0.0);
+    std::vector<PathTimes> tileBuildByPath(tiles, PathTimes{});
     std::vector<std::uint64_t> tileSpans(tiles, 0);
     forEachTile(w, h, options, observer, cancel, [&](const Tile& t) {
         RayCounts& counts = tileRays[t.index];
@@ -547,10 +547,12 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         auto shade = [&](int i, int j) {
             const size_t p = size_t(j) * w + i;
             const auto t0 = Clock::now();
-            out.frame.image.at(i, j) = glm::vec3(
-                shadePixel(camera, i, j, counts, out.pixels[p], &used[p], &tileBuild[t.index]));
+            double build = 0.0;
+            out.frame.image.at(i, j) =
+                glm::vec3(shadePixel(camera, i, j, counts, out.pixels[p], &used[p], &build));
             const double dt = seconds(Clock::now() - t0);
             times[size_t(out.pixels[p].path)] += dt;
+            tileBuildByPath[t.index][size_t(out.pixels[p].path)] += build;
             return dt;
         };
         for (int j = t.y0; j < t.y1; ++j) {
@@ -609,7 +611,8 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     for (const RayCounts& r : tileRays) out.frame.rays += r;
     for (int t = 0; t < tiles; ++t) {
         for (size_t p = 0; p < tileTimes[t].size(); ++p) out.pathSeconds[p] += tileTimes[t][p];
-        out.buildSeconds += tileBuild[t];
+        for (size_t p = 0; p < tileTimes[t].size(); ++p)
+            out.buildSeconds[p] += tileBuildByPath[t][p];
         out.reprojection.spans += tileSpans[t];
     }
     for (const PixelInfo& p : out.pixels) {

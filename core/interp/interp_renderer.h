@@ -85,7 +85,8 @@ struct InterpFrame {
     /// Thread time spent in the pixels of each path, builds included (the paper's Table I);
     /// the fast path's is the span fill.
     std::array<double, size_t(PixelPath::Count)> pathSeconds{};
-    double buildSeconds = 0.0;      ///< thread time in interpolant builds (within pathSeconds)
+    /// Of pathSeconds, the thread time spent building interpolants, by the pixel's path.
+    std::array<double, size_t(PixelPath::Count)> buildSeconds{};
     double reprojectSeconds = 0.0;  ///< wall time of the reprojection, id buffer included
     ReprojectionStats reprojection;
     /// The id buffer, row-major: 0 or 1 + the index of a reprojected cell; empty when the

@@ -21,6 +21,32 @@ void addInterpStats(nlohmann::json& f, const InterpFrame& frame, const InterpTot
         cost[pixelPathName(PixelPath(p))] = n > 0 ? 1e6 * frame.pathSeconds[p] / n : 0.0;
     }
     f["path_cost_us_per_pixel"] = cost;
+    // SPEC 5 and the paper's Table I: where the frame's time went. Reprojection is wall
+    // time (it runs before the tiles, on one thread); the rest is thread time summed over
+    // the workers, builds taken out of the path that needed them.
+    auto pathMs = [&](PixelPath p) {
+        return 1e3 * (frame.pathSeconds[size_t(p)] - frame.buildSeconds[size_t(p)]);
+    };
+    double buildMs = 0.0;
+    for (double b : frame.buildSeconds) buildMs += 1e3 * b;
+    f["time_split_ms"] = {{"reprojection", 1e3 * frame.reprojectSeconds},
+                          {"span_fill", pathMs(PixelPath::Fast)},
+                          {"interpolation", pathMs(PixelPath::Interpolate)},
+                          {"slow_path", pathMs(PixelPath::Slow)},
+                          {"background", pathMs(PixelPath::Background)},
+                          {"build", buildMs}};
+    const ReprojectionStats& r = frame.reprojection;
+    f["reprojection"] = {{"available", r.available},
+                         {"last_cells", r.lastCells},
+                         {"faces", r.faces},
+                         {"shaft_culls", r.shaftCulls},
+                         {"shaft_box_tests", r.boxTests},
+                         {"culled_cells", r.culledCells},
+                         {"reprojected_cells", r.reprojectedCells},
+                         {"id_pixels", r.idPixels},
+                         {"spans", r.spans}};
+    if (!r.failure.empty())
+        f["reprojection"]["failure"] = r.failure;
     f["interpolants"] = {{"built", t.interpolantsBuilt},
                          {"valid", t.interpolantsValid},
                          {"invalid", t.interpolantsBuilt - t.interpolantsValid},

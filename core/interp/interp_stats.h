@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 //
 // The interp additions to a frame's `--stats` JSON (render/stats.h has the base keys):
-// pixels.{interpolate, slow, background}, slow_reasons, interpolants, unique_rays, memory,
-// and verify when the frame was checked against the base tracer.
+// pixels.{interpolate, slow, fast, background}, slow_reasons, interpolants, unique_rays,
+// memory, time_split_ms and reprojection (the fast path, SPEC 5), and verify when the frame
+// was checked against the base tracer.
 #pragma once
 
 #include <nlohmann/json.hpp>

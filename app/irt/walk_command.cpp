@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: MIT
+//
+// `irt walk`: a camera path of a scene rendered frame by frame, by the base tracer or
+// through interpolants with the fast path of SPEC 5 (reprojection through a headless GL id
+// buffer; without a GL context the frames still render, without it, after one warning).
+// Writes frames and debug views to --out-dir, per-frame statistics to --stats, and with
+// --verify checks every frame against base (exit status 3 on any violation).
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "gl/id_buffer.h"
+#include "interp/debug_views.h"
+#include "interp/interp_stats.h"
+#include "render/camera_path.h"
+#include "render/stats.h"
+#include "scene/load.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace irt::cli {
+
+void addWalkCommand(CLI::App& app, WalkArgs& args) {
+    CLI::App* cmd = app.add_subcommand("walk", "Render a camera path of a scene (a walkthrough)");
+    cmd->add_option("SCENE", args.scene, "Scene file (.json)")->required();
+    cmd->add_option("--path", args.path, "Camera path of the scene (default: its first)");
+    cmd->add_option("--frames", args.frames,
+                    "Frames, spread evenly over the path (default: one per keyframe unit)")
+        ->check(CLI::Range(1, 100000));
+    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)");
+    cmd->add_option("--mode", args.mode,
+                    "base: the reference Whitted tracer; interp: interpolants within epsilon of "
+                    "base, with the reprojection fast path (default)")
+        ->check(CLI::IsMember({"base", "interp"}));
+    cmd->add_option("--epsilon", args.epsilon,
+                    "Interp error bound (default: the scene's settings)")
+        ->check(CLI::Range(1e-3, 10.0));
+    cmd->add_flag("--verify", args.verify,
+                  "Interp: also render base for every frame and count pixels over the bound "
+                  "(exit status 3 if any)");
+    cmd->add_option("--out-dir", args.outDir,
+                    "Write frame-NNNN.png (and debug views frame-NNNN.VIEW.png) into this folder");
+    cmd->add_option("--stats", args.stats, "Write per-frame statistics as JSON to this file");
+    cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
+        ->check(CLI::Range(1, 1024));
+    cmd->add_option("--debug-view", args.debugViews,
+                    "Interp, with --out-dir: also write a debug view per frame (paths, error, "
+                    "bound, reprojection, spans); repeatable")
+        ->check(CLI::IsMember(debugViewNames()));
+    cmd->add_flag("--no-fast-path", args.noFastPath,
+                  "Interp: no reprojection (every pixel takes the interpolate or slow path)");
+    cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
+                  "Let the scene read texture files outside its own folder tree");
+    cmd->add_flag("-q,--quiet", args.quiet, "Only warnings and the final summary");
+}
+
+int runWalk(const WalkArgs& args) {
+    namespace fs = std::filesystem;
+    const bool interp = args.mode == "interp";
+    if (!interp && (args.verify || !args.debugViews.empty() || args.noFastPath))
+        throw UsageError{"--verify, --debug-view and --no-fast-path need --mode interp"};
+    if (!args.debugViews.empty() && args.outDir.empty())
+        throw UsageError{"--debug-view needs --out-dir"};
+    if (!args.outDir.empty() && !fs::is_directory(args.outDir))
+        throw UsageError{"--out-dir: '" + args.outDir + "' is not a folder"};
+    std::optional<std::pair<int, int>> size;
+    if (!args.size.empty())
+        size = parseSize(args.size);
+
+    LoadOptions load;
+    load.allowOutsidePaths = args.allowOutsidePaths;
+    const SceneDescription desc = loadScene(args.scene, load);
+    if (desc.paths.empty())
+        throw UsageError{"the scene has no camera paths (see 'paths' in docs/scene-format.md)"};
+    const PathDesc* path = args.path.empty() ? &desc.paths.front() : desc.findPath(args.path);
+    if (!path) {
+        std::string names;
+        for (const PathDesc& p : desc.paths) names += (names.empty() ? "" : ", ") + p.name;
+        throw UsageError{"--path: the scene has no path '" + args.path + "' (paths: " + names + ")"};
+    }
+    const int frames = args.frames > 0 ? args.frames : defaultFrameCount(*path);
+    const int width = size ? size->first : desc.settings.width;
+    const int height = size ? size->second : desc.settings.height;
+    const double epsilon = args.epsilon.value_or(desc.settings.epsilon);
+
+    const Scene scene(desc);
+    RenderOptions options;
+    options.threads = args.threads;
+    std::optional<InterpRenderer> renderer;
+    std::string fastPath = "off";
+    if (interp) {
+        InterpOptions io;
+        io.epsilon = epsilon;
+        renderer.emplace(scene, io);
+        if (!args.noFastPath) {
+            std::string why;
+            if (auto r = createHeadlessIdRasterizer(&why)) {
+                fastPath = r->description();
+                renderer->setIdRasterizer(std::move(r));
+            } else {
+                std::fprintf(stderr,
+                             "irt: warning: no OpenGL context for the id buffer (%s); the fast "
+                             "path is off, frames take the interpolate and slow paths only\n",
+                             why.c_str());
+            }
+        }
+        if (!args.quiet)
+            std::fprintf(stderr, "walk '%s': %d frames at %dx%d, interp (epsilon %g), fast path: %s\n",
+                         path->name.c_str(), frames, width, height, epsilon, fastPath.c_str());
+    } else if (!args.quiet) {
+        std::fprintf(stderr, "walk '%s': %d frames at %dx%d, base\n", path->name.c_str(), frames,
+                     width, height);
+    }
+
+    nlohmann::json framesJson = nlohmann::json::array();
+    std::uint64_t violations = 0, violatingPixels = 0;
+    double worstRatio = 0.0, wallMs = 0.0, baseMs = 0.0;
+    bool warnedFailure = false;
+    for (int k = 0; k < frames; ++k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame-%04d", k + 1);
+        const Camera camera(cameraOnPath(*path, desc.camera, pathTime(*path, k, frames)), width,
+                            height);
+        nlohmann::json fj;
+        FrameResult frame;
+        std::string line;
+        if (!interp) {
+            frame = renderBase(scene, camera, options);
+            fj = frameStatsJson(k, frame);
+        } else {
+            const InterpFrame f = renderer->render(camera, options);
+            frame = f.frame;
+            fj = frameStatsJson(k, frame);
+            addInterpStats(fj, f, renderer->totals());
+            fj["epsilon"] = epsilon;
+            if (!f.reprojection.failure.empty() && !warnedFailure) {
+                std::fprintf(stderr, "irt: warning: the id buffer failed (%s); the fast path is off\n",
+                             f.reprojection.failure.c_str());
+                warnedFailure = true;
+            }
+            std::optional<FrameResult> base;
+            if (args.verify ||
+                std::count(args.debugViews.begin(), args.debugViews.end(), "error") > 0)
+                base = renderBase(scene, camera, options);
+            const double n = double(width) * height;
+            char buf[160];
+            std::snprintf(buf, sizeof buf, ", %.1f%% fast, %.1f%% interpolated, %.1f%% slow",
+                          100.0 * f.paths[size_t(PixelPath::Fast)] / n,
+                          100.0 * f.paths[size_t(PixelPath::Interpolate)] / n,
+                          100.0 * f.paths[size_t(PixelPath::Slow)] / n);
+            line = buf;
+            if (args.verify) {
+                const VerifyResult v = verifyFrame(frame.image, base->image, epsilon);
+                fj["verify"] = verifyJson(v, base->wallMs);
+                violations += v.violations;
+                violatingPixels += v.violatingPixels;
+                worstRatio = std::max(worstRatio, v.maxRatio);
+                baseMs += base->wallMs;
+                std::snprintf(buf, sizeof buf, "; base %.1f ms (%.2fx); %llu violations",
+                              base->wallMs, base->wallMs / frame.wallMs,
+                              (unsigned long long)v.violations);
+                line += buf;
+            }
+            for (const std::string& view : args.debugViews)
+                writeImage(debugView(view, f, base ? &base->image : nullptr, epsilon),
+                           fs::path(args.outDir) / (std::string(name) + "." + view + ".png"));
+        }
+        if (!args.outDir.empty())
+            writeImage(frame.image, fs::path(args.outDir) / (std::string(name) + ".png"));
+        wallMs += frame.wallMs;
+        framesJson.push_back(fj);
+        if (!args.quiet)
+            std::fprintf(stderr, "frame %d/%d: %.1f ms%s\n", k + 1, frames, frame.wallMs,
+                         line.c_str());
+    }
+
+    if (!args.stats.empty()) {
+        nlohmann::json stats = {{"scene", args.scene},
+                                {"path", path->name},
+                                {"mode", args.mode},
+                                {"width", width},
+                                {"height", height},
+                                {"threads", effectiveThreads(args.threads)},
+                                {"fast_path", fastPath},
+                                {"frames", framesJson},
+                                {"summary", summaryJson(framesJson)}};
+        if (interp)
+            stats["epsilon"] = epsilon;
+        writeFileAtomic(args.stats, stats.dump(2) + "\n");
+    }
+    std::fprintf(stderr, "walk: %d frames in %.1f ms (%.1f ms per frame)\n", frames, wallMs,
+                 wallMs / frames);
+    if (args.verify) {
+        std::fprintf(stderr,
+                     "verify: %llu violations (%llu pixels) over %d frames, max ratio %.4f; base "
+                     "%.1f ms in all (%.2fx)\n",
+                     (unsigned long long)violations, (unsigned long long)violatingPixels, frames,
+                     worstRatio, baseMs, baseMs / wallMs);
+        if (violations > 0)
+            return kViolations;
+    }
+    return kOk;
+}
+
+}  // namespace irt::cli
