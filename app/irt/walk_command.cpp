@@ -34,8 +34,7 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
                     "base: the reference Whitted tracer; interp: interpolants within epsilon of "
                     "base, with the reprojection fast path (default)")
         ->check(CLI::IsMember({"base", "interp"}));
-    cmd->add_option("--epsilon", args.epsilon,
-                    "Interp error bound (default: the scene's settings)")
+    cmd->add_option("--epsilon", args.epsilon, "Interp error bound (default: the scene's settings)")
         ->check(CLI::Range(1e-3, 10.0));
     cmd->add_flag("--verify", args.verify,
                   "Interp: also render base for every frame and count pixels over the bound "
@@ -78,7 +77,8 @@ int runWalk(const WalkArgs& args) {
     if (!path) {
         std::string names;
         for (const PathDesc& p : desc.paths) names += (names.empty() ? "" : ", ") + p.name;
-        throw UsageError{"--path: the scene has no path '" + args.path + "' (paths: " + names + ")"};
+        throw UsageError{"--path: the scene has no path '" + args.path + "' (paths: " + names +
+                         ")"};
     }
     const int frames = args.frames > 0 ? args.frames : defaultFrameCount(*path);
     const int width = size ? size->first : desc.settings.width;
@@ -107,7 +107,8 @@ int runWalk(const WalkArgs& args) {
             }
         }
         if (!args.quiet)
-            std::fprintf(stderr, "walk '%s': %d frames at %dx%d, interp (epsilon %g), fast path: %s\n",
+            std::fprintf(stderr,
+                         "walk '%s': %d frames at %dx%d, interp (epsilon %g), fast path: %s\n",
                          path->name.c_str(), frames, width, height, epsilon, fastPath.c_str());
     } else if (!args.quiet) {
         std::fprintf(stderr, "walk '%s': %d frames at %dx%d, base\n", path->name.c_str(), frames,
@@ -136,7 +137,8 @@ int runWalk(const WalkArgs& args) {
             addInterpStats(fj, f, renderer->totals());
             fj["epsilon"] = epsilon;
             if (!f.reprojection.failure.empty() && !warnedFailure) {
-                std::fprintf(stderr, "irt: warning: the id buffer failed (%s); the fast path is off\n",
+                std::fprintf(stderr,
+                             "irt: warning: the id buffer failed (%s); the fast path is off\n",
                              f.reprojection.failure.c_str());
                 warnedFailure = true;
             }

@@ -96,7 +96,8 @@ public:
     }
     GlLoader loader() const override {
         const EglApi* api = &api_;
-        return [api](const char* name) { return reinterpret_cast<GlProc>(api->getProcAddress(name)); };
+        return
+            [api](const char* name) { return reinterpret_cast<GlProc>(api->getProcAddress(name)); };
     }
     std::string description() const override { return "EGL surfaceless: " + renderer_; }
     std::string renderer_;
@@ -148,7 +149,8 @@ public:
     void doneCurrent() override { api_.makeCurrent(nullptr, nullptr, 0, 0, 0); }
     GlLoader loader() const override {
         const OsMesaApi* api = &api_;
-        return [api](const char* name) { return reinterpret_cast<GlProc>(api->getProcAddress(name)); };
+        return
+            [api](const char* name) { return reinterpret_cast<GlProc>(api->getProcAddress(name)); };
     }
     std::string description() const override { return "OSMesa: " + renderer_; }
     std::string renderer_;
@@ -189,17 +191,20 @@ std::unique_ptr<GlContext> createEglSurfacelessContext(std::string* why) {
     EGLint configs = 0;
     if (!api->chooseConfig(display, configAttribs, &config, 1, &configs) || configs < 1)
         config = nullptr;  // EGL_KHR_no_config_context: the id buffer brings its own FBO
-    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
+    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                     3,
+                                     EGL_CONTEXT_MINOR_VERSION,
+                                     3,
                                      EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                     EGL_NONE};
     EGLContext context = api->createContext(display, config, EGL_NO_CONTEXT, contextAttribs);
     if (context == EGL_NO_CONTEXT) {
-        *why = "eglCreateContext (OpenGL 3.3 core) failed, error 0x" +
-               [](unsigned e) {
-                   char b[16];
-                   std::snprintf(b, sizeof b, "%04x", e);
-                   return std::string(b);
-               }(unsigned(api->getError()));
+        *why = "eglCreateContext (OpenGL 3.3 core) failed, error 0x" + [](unsigned e) {
+            char b[16];
+            std::snprintf(b, sizeof b, "%04x", e);
+            return std::string(b);
+        }(unsigned(api->getError()));
         return nullptr;
     }
     auto out = std::make_unique<EglContext>(*api, display, context);

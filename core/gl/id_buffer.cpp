@@ -9,57 +9,57 @@ namespace irt {
 
 /// The GL 3.3 core entry points the id buffer uses.
 struct IdBuffer::Gl {
-#define IRT_GL_FUNCTIONS(X)                                                                    \
-    X(PFNGLGETERRORPROC, GetError)                                                             \
-    X(PFNGLVIEWPORTPROC, Viewport)                                                             \
-    X(PFNGLCLEARCOLORPROC, ClearColor)                                                         \
-    X(PFNGLCLEARPROC, Clear)                                                                   \
-    X(PFNGLDISABLEPROC, Disable)                                                               \
-    X(PFNGLPIXELSTOREIPROC, PixelStorei)                                                       \
-    X(PFNGLREADPIXELSPROC, ReadPixels)                                                         \
-    X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                         \
-    X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                                               \
-    X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                                         \
-    X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                                               \
-    X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)                                 \
-    X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)                               \
-    X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                                             \
-    X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                                       \
-    X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                                             \
-    X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)                                       \
-    X(PFNGLCREATESHADERPROC, CreateShader)                                                     \
-    X(PFNGLSHADERSOURCEPROC, ShaderSource)                                                     \
-    X(PFNGLCOMPILESHADERPROC, CompileShader)                                                   \
-    X(PFNGLGETSHADERIVPROC, GetShaderiv)                                                       \
-    X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                                             \
-    X(PFNGLDELETESHADERPROC, DeleteShader)                                                     \
-    X(PFNGLCREATEPROGRAMPROC, CreateProgram)                                                   \
-    X(PFNGLATTACHSHADERPROC, AttachShader)                                                     \
-    X(PFNGLLINKPROGRAMPROC, LinkProgram)                                                       \
-    X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                                                     \
-    X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                                           \
-    X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                                                   \
-    X(PFNGLUSEPROGRAMPROC, UseProgram)                                                         \
-    X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                                         \
-    X(PFNGLUNIFORM2FPROC, Uniform2f)                                                           \
-    X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                               \
-    X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                                         \
-    X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                                               \
-    X(PFNGLGENBUFFERSPROC, GenBuffers)                                                         \
-    X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                                   \
-    X(PFNGLBINDBUFFERPROC, BindBuffer)                                                         \
-    X(PFNGLBUFFERDATAPROC, BufferData)                                                         \
-    X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                                       \
-    X(PFNGLVERTEXATTRIBIPOINTERPROC, VertexAttribIPointer)                                     \
+#define IRT_GL_FUNCTIONS(X)                                      \
+    X(PFNGLGETERRORPROC, GetError)                               \
+    X(PFNGLVIEWPORTPROC, Viewport)                               \
+    X(PFNGLCLEARCOLORPROC, ClearColor)                           \
+    X(PFNGLCLEARPROC, Clear)                                     \
+    X(PFNGLDISABLEPROC, Disable)                                 \
+    X(PFNGLPIXELSTOREIPROC, PixelStorei)                         \
+    X(PFNGLREADPIXELSPROC, ReadPixels)                           \
+    X(PFNGLDRAWARRAYSPROC, DrawArrays)                           \
+    X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                 \
+    X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)           \
+    X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                 \
+    X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)   \
+    X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer) \
+    X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)               \
+    X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)         \
+    X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)               \
+    X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)         \
+    X(PFNGLCREATESHADERPROC, CreateShader)                       \
+    X(PFNGLSHADERSOURCEPROC, ShaderSource)                       \
+    X(PFNGLCOMPILESHADERPROC, CompileShader)                     \
+    X(PFNGLGETSHADERIVPROC, GetShaderiv)                         \
+    X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)               \
+    X(PFNGLDELETESHADERPROC, DeleteShader)                       \
+    X(PFNGLCREATEPROGRAMPROC, CreateProgram)                     \
+    X(PFNGLATTACHSHADERPROC, AttachShader)                       \
+    X(PFNGLLINKPROGRAMPROC, LinkProgram)                         \
+    X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                       \
+    X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)             \
+    X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                     \
+    X(PFNGLUSEPROGRAMPROC, UseProgram)                           \
+    X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)           \
+    X(PFNGLUNIFORM2FPROC, Uniform2f)                             \
+    X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                 \
+    X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)           \
+    X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                 \
+    X(PFNGLGENBUFFERSPROC, GenBuffers)                           \
+    X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                     \
+    X(PFNGLBINDBUFFERPROC, BindBuffer)                           \
+    X(PFNGLBUFFERDATAPROC, BufferData)                           \
+    X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)         \
+    X(PFNGLVERTEXATTRIBIPOINTERPROC, VertexAttribIPointer)       \
     X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)
 #define IRT_GL_MEMBER(type, name) type name = nullptr;
     IRT_GL_FUNCTIONS(IRT_GL_MEMBER)
 #undef IRT_GL_MEMBER
 
     explicit Gl(const GlLoader& loader) {
-#define IRT_GL_LOAD(type, name)                                                                \
-    name = reinterpret_cast<type>(loader("gl" #name));                                         \
-    if (!name)                                                                                 \
+#define IRT_GL_LOAD(type, name)                        \
+    name = reinterpret_cast<type>(loader("gl" #name)); \
+    if (!name)                                         \
         throw Error("id buffer: the GL context has no gl" #name);
         IRT_GL_FUNCTIONS(IRT_GL_LOAD)
 #undef IRT_GL_LOAD

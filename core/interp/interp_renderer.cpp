@@ -470,30 +470,68 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
     std::vector<CoveredCell> candidates;
     for (const CoveredCell& c : lastCells_) {
         const FacePair& fp = trees_[c.object]->trees[c.fp]->facePair();
-        const auto face = reprojectedFace(fp, c.cell->corner(0), c.cell->corner(15), eye);
+        const auto face = reprojectedFace(fp, c.cell->corner(0), c.cell->corner(15), eye,
+                                          options_.reprojectBetweenPlanes);
         if (!face)
             continue;
+        if (const auto behind = behindEye(fp, *face, eye)) {
+            ++st.faces;
+            ++st.shaftCulls;
+            if (hullMayMeetBox(eye, *behind, bvh_.objectBounds(c.object))) {
+                ++st.behindCulled;
+                continue;
+            }
+            --st.faces;  // counted with the others below
+        }
         Bounds3 box;
         for (const Vec3& q : *face) box.extend(q);
         items.push_back({c.object, &fp, box});
         faces.push_back(*face);
         candidates.push_back(c);
     }
-    st.faces = items.size();
+    st.faces += items.size();
     CullStats cull;
-    const std::vector<char> keep = cullAdaptive(bvh_, eye, items, &cull);
-    st.shaftCulls = cull.shaftTests;
+    std::vector<CullPiece> pieces;
+    const std::vector<char> keep =
+        cullAdaptive(bvh_, eye, items, &cull, &pieces, options_.reprojectPieceDepth);
+    st.shaftCulls += cull.shaftTests;
     st.boxTests = cull.boxTests;
-    st.culledCells = cull.rejected;
+    st.culledCells += cull.rejected;
+    st.pieces = cull.pieces;
+    // Whole faces, then the clear pieces of the others (in item order), each cell one id.
+    std::vector<std::vector<Bounds3>> partial(items.size());
+    for (const CullPiece& p : pieces) partial[p.item].push_back(p.box);
     std::vector<IdPolygon> polygons;
     for (size_t k = 0; k < items.size(); ++k) {
-        if (!keep[k])
-            continue;
-        const IdPolygon p = pixelPolygon(faces[k], camera, std::uint32_t(table.size() + 1));
-        if (p.count == 0)
-            continue;
-        polygons.push_back(p);
-        table.push_back(candidates[k]);
+        const std::uint32_t id = std::uint32_t(table.size() + 1);
+        bool drawn = false;
+        auto draw = [&](const std::array<Vec3, 4>& quad) {
+            const IdPolygon p = pixelPolygon(quad, camera, id);
+            if (p.count > 0) {
+                polygons.push_back(p);
+                drawn = true;
+            }
+        };
+        if (keep[k]) {
+            draw(faces[k]);
+        } else {
+            const FacePair& fp = *items[k].facePair;
+            for (const Bounds3& b : partial[k]) {
+                std::array<Vec3, 4> quad;
+                const double uv[4][2] = {{b.lo[fp.u], b.lo[fp.v]},
+                                         {b.hi[fp.u], b.lo[fp.v]},
+                                         {b.hi[fp.u], b.hi[fp.v]},
+                                         {b.lo[fp.u], b.hi[fp.v]}};
+                for (int i = 0; i < 4; ++i) {
+                    quad[i][fp.axis] = fp.back;
+                    quad[i][fp.u] = uv[i][0];
+                    quad[i][fp.v] = uv[i][1];
+                }
+                draw(quad);
+            }
+        }
+        if (drawn)
+            table.push_back(candidates[k]);
     }
     st.reprojectedCells = table.size();
     try {
@@ -638,11 +676,10 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         lastCells_.push_back({out.pixels[p].object, used[p]->tree().facePair().index, used[p]});
     }
     std::sort(lastCells_.begin(), lastCells_.end(), coveredBefore<CoveredCell>);
-    lastCells_.erase(std::unique(lastCells_.begin(), lastCells_.end(),
-                                 [](const CoveredCell& a, const CoveredCell& b) {
-                                     return a.cell == b.cell;
-                                 }),
-                     lastCells_.end());
+    lastCells_.erase(
+        std::unique(lastCells_.begin(), lastCells_.end(),
+                    [](const CoveredCell& a, const CoveredCell& b) { return a.cell == b.cell; }),
+        lastCells_.end());
     out.frame.wallMs = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     return out;
 }

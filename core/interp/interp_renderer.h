@@ -50,6 +50,13 @@ struct InterpOptions {
     /// UNSAFE, for the demonstration of SPEC 4.2 only: skip the nonlinearity test, so
     /// interpolants may exceed ε where radiance is nonlinear.
     bool unsafeSkipNonlinearity = false;
+    /// Fast path: also reproject cells whose face pair's planes the eye is between, after a
+    /// second shaft test (interp/reprojection.h, behindEye). False: SPEC 5's eyes outside
+    /// the front face only.
+    bool reprojectBetweenPlanes = true;
+    /// Fast path: how many times a cell's face whose shaft is blocked may be halved to keep
+    /// its clear parts (0: a blocked cell is not reprojected at all).
+    int reprojectPieceDepth = 4;
 };
 
 /// Per-pixel detail of an interp frame, for the debug views and the verify statistics.
@@ -63,16 +70,18 @@ struct PixelInfo {
 
 /// What the reprojection of one frame did (SPEC 5).
 struct ReprojectionStats {
-    bool available = false;            ///< an id rasterizer was set and worked
-    std::uint64_t lastCells = 0;       ///< cells that covered pixels in the last frame
-    std::uint64_t faces = 0;           ///< of those, with the eye outside the front face
-    std::uint64_t shaftCulls = 0;      ///< shafts tested by adaptive culling
-    std::uint64_t boxTests = 0;        ///< object-BVH box tests inside them
-    std::uint64_t culledCells = 0;     ///< faces another object may hide: not drawn
+    bool available = false;              ///< an id rasterizer was set and worked
+    std::uint64_t lastCells = 0;         ///< cells that covered pixels in the last frame
+    std::uint64_t faces = 0;             ///< of those, with the eye placed to reproject them
+    std::uint64_t behindCulled = 0;      ///< faces whose own object may lie behind the eye
+    std::uint64_t shaftCulls = 0;        ///< shafts tested by adaptive culling
+    std::uint64_t boxTests = 0;          ///< object-BVH box tests inside them
+    std::uint64_t culledCells = 0;       ///< faces another object may hide: not drawn whole
+    std::uint64_t pieces = 0;            ///< clear pieces of those faces, drawn instead
     std::uint64_t reprojectedCells = 0;  ///< faces drawn into the id buffer (in view)
-    std::uint64_t idPixels = 0;        ///< pixels the id buffer covers
-    std::uint64_t spans = 0;           ///< scanline spans of one id (within a tile)
-    std::string failure;               ///< why the rasterizer stopped working, if it did
+    std::uint64_t idPixels = 0;          ///< pixels the id buffer covers
+    std::uint64_t spans = 0;             ///< scanline spans of one id (within a tile)
+    std::string failure;                 ///< why the rasterizer stopped working, if it did
 };
 
 struct InterpFrame {
@@ -160,7 +169,7 @@ private:
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
     std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};
     std::unique_ptr<IdRasterizer> rasterizer_;  ///< null: no fast path
-    std::vector<CoveredCell> lastCells_;  ///< sorted by object, face pair, lattice position
+    std::vector<CoveredCell> lastCells_;        ///< sorted by object, face pair, lattice position
 };
 
 }  // namespace irt

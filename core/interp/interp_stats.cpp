@@ -29,12 +29,10 @@ void addInterpStats(nlohmann::json& f, const InterpFrame& frame, const InterpTot
     };
     double buildMs = 0.0;
     for (double b : frame.buildSeconds) buildMs += 1e3 * b;
-    f["time_split_ms"] = {{"reprojection", 1e3 * frame.reprojectSeconds},
-                          {"span_fill", pathMs(PixelPath::Fast)},
-                          {"interpolation", pathMs(PixelPath::Interpolate)},
-                          {"slow_path", pathMs(PixelPath::Slow)},
-                          {"background", pathMs(PixelPath::Background)},
-                          {"build", buildMs}};
+    f["time_split_ms"] = {
+        {"reprojection", 1e3 * frame.reprojectSeconds},    {"span_fill", pathMs(PixelPath::Fast)},
+        {"interpolation", pathMs(PixelPath::Interpolate)}, {"slow_path", pathMs(PixelPath::Slow)},
+        {"background", pathMs(PixelPath::Background)},     {"build", buildMs}};
     const ReprojectionStats& r = frame.reprojection;
     f["reprojection"] = {{"available", r.available},
                          {"last_cells", r.lastCells},
@@ -42,6 +40,8 @@ void addInterpStats(nlohmann::json& f, const InterpFrame& frame, const InterpTot
                          {"shaft_culls", r.shaftCulls},
                          {"shaft_box_tests", r.boxTests},
                          {"culled_cells", r.culledCells},
+                         {"behind_eye_culled", r.behindCulled},
+                         {"culled_pieces_drawn", r.pieces},
                          {"reprojected_cells", r.reprojectedCells},
                          {"id_pixels", r.idPixels},
                          {"spans", r.spans}};

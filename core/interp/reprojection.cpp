@@ -14,10 +14,34 @@ bool eyeOutsideFront(const FacePair& fp, const Vec3& eye) {
 }
 
 std::optional<std::array<Vec3, 4>> reprojectedFace(const FacePair& fp, const RayCoords& lo,
-                                                   const RayCoords& hi, const Vec3& eye) {
-    if (!eyeOutsideFront(fp, eye))
+                                                   const RayCoords& hi, const Vec3& eye,
+                                                   bool betweenPlanes) {
+    if (!eyeOutsideFront(fp, eye) && !(betweenPlanes && eyeBeforeBack(fp, eye)))
         return std::nullopt;
     return clippedBackFace(fp, lo, hi, eye);
+}
+
+std::optional<Bounds3> behindEye(const FacePair& fp, const std::array<Vec3, 4>& face,
+                                 const Vec3& eye) {
+    if (eyeOutsideFront(fp, eye))
+        return std::nullopt;
+    const double ek = eye[fp.axis];
+    if (ek == fp.front)
+        return Bounds3(eye, eye);  // every line through the eye crosses the front plane there
+    // The line through the eye and back-plane point q crosses the front plane at
+    // eye + (q − eye)·s, s = (front − ek)/(back − ek) < 0; the corners map to the corners.
+    const double s = (fp.front - ek) / (fp.back - ek);
+    Bounds3 box;
+    for (const Vec3& q : face) {
+        Vec3 p = eye + (q - eye) * s;
+        p[fp.axis] = fp.front;
+        box.extend(p);
+    }
+    // Rounding of the map: grow by a relative 1e-9 of the coordinates' magnitude.
+    const double m = 1e-9 * (1.0 + glm::length(glm::max(glm::abs(box.lo), glm::abs(box.hi))));
+    box.lo -= Vec3(m);
+    box.hi += Vec3(m);
+    return box;
 }
 
 namespace {
@@ -96,12 +120,61 @@ bool polygonContains(const IdPolygon& polygon, const Vec2& p) {
     return !(pos && neg);
 }
 
+bool hullMayMeetBox(const Vec3& p, const Bounds3& q, const Bounds3& r) {
+    if (q.isEmpty() || r.isEmpty())
+        return false;
+    const double scale =
+        1.0 +
+        glm::length(glm::max(glm::max(glm::abs(q.lo), glm::abs(q.hi)),
+                             glm::max(glm::max(glm::abs(r.lo), glm::abs(r.hi)), glm::abs(p))));
+    const Vec3 rc = r.center(), rh = 0.5 * r.diagonal();
+    // Separated along axis n when r's interval and the hull's (p and q's corners) are apart.
+    auto separates = [&](const Vec3& n) {
+        const double len = std::abs(n.x) + std::abs(n.y) + std::abs(n.z);
+        if (!(len > 0.0))
+            return false;
+        const double c = glm::dot(n, rc);
+        const double e = std::abs(n.x) * rh.x + std::abs(n.y) * rh.y + std::abs(n.z) * rh.z;
+        double lo = glm::dot(n, p), hi = lo;
+        for (int k = 0; k < 8; ++k) {
+            const double d = glm::dot(n, q.corner(k));
+            lo = std::min(lo, d);
+            hi = std::max(hi, d);
+        }
+        const double slack = 1e-9 * len * scale;
+        return c - e > hi + slack || c + e < lo - slack;
+    };
+    for (int a = 0; a < 3; ++a) {
+        Vec3 axis(0.0);
+        axis[a] = 1.0;
+        if (separates(axis))
+            return false;
+    }
+    for (int k = 0; k < 8; ++k) {
+        const Vec3 edge = q.corner(k) - p;
+        for (int a = 0; a < 3; ++a) {
+            Vec3 axis(0.0);
+            axis[a] = 1.0;
+            if (separates(glm::cross(edge, axis)))
+                return false;
+        }
+    }
+    return true;
+}
+
 namespace {
 
 class Culler {
 public:
-    Culler(const ObjectBvh& bvh, const Vec3& eye, std::span<const CullItem> items, CullStats* stats)
-        : bvh_(bvh), eye_(eye), items_(items), stats_(stats), keep_(items.size(), 0),
+    Culler(const ObjectBvh& bvh, const Vec3& eye, std::span<const CullItem> items, CullStats* stats,
+           std::vector<CullPiece>* pieces, int pieceDepth)
+        : bvh_(bvh),
+          eye_(eye),
+          items_(items),
+          stats_(stats),
+          pieces_(pieces),
+          pieceDepth_(pieces ? pieceDepth : 0),
+          keep_(items.size(), 0),
           order_(items.size()) {
         std::iota(order_.begin(), order_.end(), 0);
     }
@@ -110,7 +183,9 @@ public:
         for (std::size_t b = 0; b < items_.size();) {
             std::size_t e = b;
             while (e < items_.size() && items_[e].object == items_[b].object) ++e;
-            if (!clear(b, e) && e - b > 1) {
+            if (!clear(b, e) && e - b == 1) {
+                subdivide(int(b), items_[b].box, 0);
+            } else if (e - b > 1 && !keep_[b]) {
                 // Then per face pair, splitting on failure.
                 std::size_t groups = 0;
                 for (std::size_t f = b; f < e; ++groups) {
@@ -141,14 +216,61 @@ private:
         return std::move(keep_);
     }
 
+    /// Whether no object but `excluded` may meet the hull of the eye and box.
+    bool clearBox(const Bounds3& box, int excluded) {
+        const Shaft shaft = Shaft::between(Bounds3(eye_, eye_), box);
+        ++stats_->shaftTests;
+        bool blocked = false;
+        bvh_.forEachCandidate(
+            shaft,
+            [&](int object) {
+                blocked =
+                    object != excluded && hullMayMeetBox(eye_, box, bvh_.objectBounds(object));
+                return !blocked;
+            },
+            &stats_->boxTests);
+        return !blocked;
+    }
+
+    /// A single item whose own shaft is blocked: halves of its face, along the wider of the
+    /// face pair's transverse axes, down to pieceDepth_ halvings; the eye rays through a
+    /// piece are eye rays of the cell, so a clear piece is as good as a clear cell.
+    void subdivide(int item, const Bounds3& box, int depth) {
+        if (depth >= pieceDepth_)
+            return;
+        const FacePair& fp = *items_[item].facePair;
+        const int axis = box.hi[fp.v] - box.lo[fp.v] > box.hi[fp.u] - box.lo[fp.u] ? fp.v : fp.u;
+        const double mid = 0.5 * (box.lo[axis] + box.hi[axis]);
+        Bounds3 halves[2] = {box, box};
+        halves[0].hi[axis] = mid;
+        halves[1].lo[axis] = mid;
+        for (const Bounds3& h : halves) {
+            if (clearBox(h, items_[item].object)) {
+                pieces_->push_back({item, h});
+                ++stats_->pieces;
+            } else {
+                subdivide(item, h, depth + 1);
+            }
+        }
+    }
+
     /// Whether no other object may meet the shaft of order_[b, e); marks them kept if so.
     bool clear(std::size_t b, std::size_t e) {
         Bounds3 box;
         for (std::size_t i = b; i < e; ++i) box.extend(items_[order_[i]].box);
         const Shaft shaft = Shaft::between(Bounds3(eye_, eye_), box);
-        const int excluded[] = {items_[order_[b]].object};
+        const int excluded = items_[order_[b]].object;
         ++stats_->shaftTests;
-        if (bvh_.firstBlocker(shaft, excluded, &stats_->boxTests) >= 0)
+        bool blocked = false;
+        bvh_.forEachCandidate(
+            shaft,
+            [&](int object) {
+                blocked =
+                    object != excluded && hullMayMeetBox(eye_, box, bvh_.objectBounds(object));
+                return !blocked;
+            },
+            &stats_->boxTests);
+        if (blocked)
             return false;
         for (std::size_t i = b; i < e; ++i) keep_[order_[i]] = 1;
         stats_->accepted += e - b;
@@ -159,8 +281,10 @@ private:
     void split(std::size_t b, std::size_t e, bool failed) {
         if (!failed && clear(b, e))
             return;
-        if (e - b == 1)
+        if (e - b == 1) {
+            subdivide(order_[b], items_[order_[b]].box, 0);
             return;
+        }
         const FacePair& fp = *items_[order_[b]].facePair;
         double lo[2] = {kInfinity, kInfinity}, hi[2] = {-kInfinity, -kInfinity};
         for (std::size_t i = b; i < e; ++i) {
@@ -186,6 +310,8 @@ private:
     Vec3 eye_;
     std::span<const CullItem> items_;
     CullStats* stats_;
+    std::vector<CullPiece>* pieces_;
+    int pieceDepth_;
     std::vector<char> keep_;
     std::vector<int> order_;
 };
@@ -193,15 +319,16 @@ private:
 }  // namespace
 
 std::vector<char> cullAdaptive(const ObjectBvh& bvh, const Vec3& eye,
-                               std::span<const CullItem> items, CullStats* stats) {
+                               std::span<const CullItem> items, CullStats* stats,
+                               std::vector<CullPiece>* pieces, int pieceDepth) {
     CullStats local;
-    return Culler(bvh, eye, items, stats ? stats : &local).adaptive();
+    return Culler(bvh, eye, items, stats ? stats : &local, pieces, pieceDepth).adaptive();
 }
 
 std::vector<char> cullEach(const ObjectBvh& bvh, const Vec3& eye, std::span<const CullItem> items,
                            CullStats* stats) {
     CullStats local;
-    return Culler(bvh, eye, items, stats ? stats : &local).each();
+    return Culler(bvh, eye, items, stats ? stats : &local, nullptr, 0).each();
 }
 
 }  // namespace irt

@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+//
+// The fast path in the renderer (SPEC 5): over a walk in which an occluder comes into
+// view, fast pixels appear from the second frame on, cells the occluder hides are culled,
+// every frame stays within ε of base, and the frames are the same for any thread count.
+// Skipped where no GL context can be made.
+#include <gtest/gtest.h>
+
+#include "gl/id_buffer.h"
+#include "interp/interp_renderer.h"
+#include "interp/verify.h"
+#include "render/camera_path.h"
+#include "scene/load.h"
+
+namespace irt {
+namespace {
+
+struct Walk {
+    std::vector<InterpFrame> frames;
+};
+
+Walk walk(const SceneDescription& d, const Scene& scene, int threads, int tileSize,
+          bool betweenPlanes = true) {
+    std::string why;
+    auto r = createHeadlessIdRasterizer(&why);
+    if (!r)
+        return {};
+    InterpOptions o;
+    o.epsilon = 0.1;
+    o.reprojectBetweenPlanes = betweenPlanes;
+    InterpRenderer renderer(scene, o);
+    renderer.setIdRasterizer(std::move(r));
+    RenderOptions ro;
+    ro.threads = threads;
+    ro.tileSize = tileSize;
+    Walk w;
+    const PathDesc& path = d.paths.front();
+    for (int k = 0; k < 5; ++k) {
+        const Camera camera(cameraOnPath(path, d.camera, pathTime(path, k, 5)), 160, 120);
+        w.frames.push_back(renderer.render(camera, ro));
+    }
+    return w;
+}
+
+TEST(ReprojRenderer, OccluderComingIntoViewStaysWithinEpsilon) {
+    const SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/occluder_walk.json");
+    const Scene scene(d);
+    const Walk w = walk(d, scene, 2, 16);
+    if (w.frames.empty())
+        GTEST_SKIP() << "no GL context";
+    const PathDesc& path = d.paths.front();
+    std::uint64_t fast = 0, culled = 0;
+    for (int k = 0; k < 5; ++k) {
+        const InterpFrame& f = w.frames[k];
+        const Camera camera(cameraOnPath(path, d.camera, pathTime(path, k, 5)), 160, 120);
+        const FrameResult base = renderBase(scene, camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, 0.1);
+        EXPECT_EQ(v.violations, 0u) << "frame " << k << ", max ratio " << v.maxRatio;
+        const std::uint64_t nFast = f.paths[size_t(PixelPath::Fast)];
+        if (k == 0)
+            EXPECT_EQ(nFast, 0u);
+        else
+            EXPECT_GT(nFast, 0u) << "frame " << k;
+        EXPECT_TRUE(f.reprojection.available);
+        EXPECT_EQ(f.ids.size(), k == 0 ? 0u : 160u * 120u);
+        // Every fast pixel's object is the one the base eye ray sees first.
+        for (int j = 0; j < 120; ++j)
+            for (int i = 0; i < 160; ++i) {
+                const PixelInfo& p = f.pixels[size_t(j) * 160 + i];
+                if (p.path != PixelPath::Fast)
+                    continue;
+                const Ray ray = camera.eyeRay(i, j);
+                Hit hit;
+                ASSERT_TRUE(
+                    scene.intersect(ray, WhittedTracer::rayEpsilon(ray.origin), kInfinity, &hit));
+                ASSERT_EQ(hit.object, p.object) << "frame " << k << " pixel " << i << "," << j;
+            }
+        fast += nFast;
+        culled += f.reprojection.culledCells;
+    }
+    EXPECT_GT(fast, 160u * 120u / 10);
+    EXPECT_GT(culled, 0u);  // the hurdle hides floor cells of the last frame
+}
+
+TEST(ReprojRenderer, SameFramesForAnyThreadCount) {
+    const SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/occluder_walk.json");
+    const Scene scene(d);
+    const Walk a = walk(d, scene, 1, 16), b = walk(d, scene, 2, 7);
+    if (a.frames.empty())
+        GTEST_SKIP() << "no GL context";
+    for (int k = 0; k < 5; ++k) {
+        EXPECT_EQ(a.frames[k].frame.image.pixels(), b.frames[k].frame.image.pixels()) << k;
+        EXPECT_EQ(a.frames[k].paths, b.frames[k].paths) << k;
+        EXPECT_EQ(a.frames[k].ids, b.frames[k].ids) << k;
+    }
+}
+
+TEST(ReprojRenderer, SpecOnlyModeReprojectsEyesOutsideTheFrontFaceOnly) {
+    const SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/occluder_walk.json");
+    const Scene scene(d);
+    const Walk spec = walk(d, scene, 2, 16, false), wide = walk(d, scene, 2, 16, true);
+    if (spec.frames.empty())
+        GTEST_SKIP() << "no GL context";
+    std::uint64_t fastSpec = 0, fastWide = 0;
+    for (int k = 1; k < 5; ++k) {
+        fastSpec += spec.frames[k].paths[size_t(PixelPath::Fast)];
+        fastWide += wide.frames[k].paths[size_t(PixelPath::Fast)];
+        EXPECT_EQ(spec.frames[k].reprojection.behindCulled, 0u);
+    }
+    // The floor's dominant face pair (−z) has the eye between its planes.
+    EXPECT_GT(fastWide, fastSpec);
+}
+
+}  // namespace
+}  // namespace irt
