@@ -94,3 +94,35 @@ add_test(NAME scenes.museum_is_generated
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(scenes.museum_is_generated PROPERTIES LABELS scenes TIMEOUT 120
                      PASS_REGULAR_EXPRESSION "up to date")
+
+# Walkthroughs (SPEC 5): camera paths with the fast path, every frame verified against base
+# (exit 3 on any violation). Reduced versions of the 60-frame museum walk at 1200x900, and
+# the occluder_walk path, where a box comes into view and hides floor the last frame showed.
+# Where no GL context exists the fast path is off (one warning) and the frames still verify.
+set(IRT_WALK_FAST "([1-9][0-9]*\\.[0-9]% fast|fast path is off)")
+irt_cli_test(walk_help 0 "--frames" walk --help)
+foreach(eps 0.1 0.5)
+    irt_cli_test(walk.museum.eps${eps} 0 "verify: 0 violations" walk ${IRT_SCENES}/museum.json
+                 --frames 4 --size 160x120 --epsilon ${eps} --verify
+                 --stats ${IRT_CLI_OUT}/walk-museum-${eps}.json)
+endforeach()
+file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-occluder)
+irt_cli_test(walk.occluder 0 "frame 5/5: [0-9.]+ ms, ${IRT_WALK_FAST}.*verify: 0 violations"
+             walk ${IRT_SCENES}/occluder_walk.json --path back --size 160x120 --verify
+             --out-dir ${IRT_CLI_OUT}/walk-occluder --debug-view paths --debug-view reprojection
+             --debug-view spans --stats ${IRT_CLI_OUT}/walk-occluder.json)
+irt_cli_test(walk.occluder_one_thread 0 "verify: 0 violations" walk
+             ${IRT_SCENES}/occluder_walk.json --frames 3 --size 96x72 --threads 1 --verify)
+irt_cli_test(walk.base 0 "walk: 2 frames" walk ${IRT_SCENES}/occluder_walk.json --mode base
+             --frames 2 --size 64x48)
+irt_cli_test(walk.no_fast_path 0 "fast path: off.*verify: 0 violations" walk
+             ${IRT_SCENES}/occluder_walk.json --frames 2 --size 64x48 --verify --no-fast-path)
+irt_cli_test(walk.no_gl 0 "warning: no OpenGL context.*verify: 0 violations" walk
+             ${IRT_SCENES}/occluder_walk.json --frames 2 --size 64x48 --verify)
+set_tests_properties(cli.walk.no_gl PROPERTIES ENVIRONMENT IRT_GL=none)
+irt_cli_test(walk.bad_path 2 "no path 'nope'" walk ${IRT_SCENES}/occluder_walk.json --path nope)
+irt_cli_test(walk.no_paths 2 "no camera paths" walk ${IRT_SCENES}/sphere.json)
+irt_cli_test(walk.verify_needs_interp 2 "need --mode interp" walk
+             ${IRT_SCENES}/occluder_walk.json --mode base --verify)
+irt_cli_test(walk.views_need_out_dir 2 "needs --out-dir" walk ${IRT_SCENES}/occluder_walk.json
+             --debug-view spans)

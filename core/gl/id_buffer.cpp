@@ -222,6 +222,13 @@ GlIdRasterizer::GlIdRasterizer(std::unique_ptr<GlContext> context) : context_(st
         throw Error("id buffer: cannot make the GL context current");
     try {
         buffer_ = std::make_unique<IdBuffer>(context_->loader());
+        // Drivers compile shaders lazily, at the first draw: pay for it here, not in a frame.
+        IdPolygon warm;
+        warm.id = 1;
+        warm.count = 3;
+        warm.v[1] = {1, 0};
+        warm.v[2] = {0, 1};
+        buffer_->draw(1, 1, std::span<const IdPolygon>(&warm, 1));
     } catch (...) {
         context_->doneCurrent();
         throw;
