@@ -359,7 +359,9 @@ private:
     double halfLatticeToWorld(int axis, std::uint64_t twice) const {
         if (twice >= 2 * std::uint64_t(kLatticeSize))
             return fp_.hi[axis];
-        return fp_.lo[axis] + width_[axis] * std::ldexp(double(twice), -(kLatticeBits + 1));
+        // Multiplying by the power of two is exact, as ldexp is, and several times cheaper.
+        constexpr double kStep = 1.0 / double(std::uint64_t(2) << kLatticeBits);
+        return fp_.lo[axis] + width_[axis] * (double(twice) * kStep);
     }
 
     /// Depth-first walk calling f(cell, isLeaf); each cell's children pointer is read
