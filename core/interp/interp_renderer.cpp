@@ -581,17 +581,22 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     forEachTile(w, h, options, observer, cancel, [&](const Tile& t) {
         RayCounts& counts = tileRays[t.index];
         PathTimes& times = tileTimes[t.index];
+        // One clock read per pixel: each pixel's time runs from the last read to the next.
+        auto clock = Clock::now();
+        auto lap = [&] {
+            const auto now = Clock::now();
+            const double dt = seconds(now - clock);
+            clock = now;
+            return dt;
+        };
         // The usual paths (interpolate, slow, background) for one pixel, timed.
         auto shade = [&](int i, int j) {
             const size_t p = size_t(j) * w + i;
-            const auto t0 = Clock::now();
             double build = 0.0;
             out.frame.image.at(i, j) =
                 glm::vec3(shadePixel(camera, i, j, counts, out.pixels[p], &used[p], &build));
-            const double dt = seconds(Clock::now() - t0);
-            times[size_t(out.pixels[p].path)] += dt;
+            times[size_t(out.pixels[p].path)] += lap();
             tileBuildByPath[t.index][size_t(out.pixels[p].path)] += build;
-            return dt;
         };
         for (int j = t.y0; j < t.y1; ++j) {
             const std::uint32_t* rowIds = haveIds ? &out.ids[size_t(j) * w] : nullptr;
@@ -608,8 +613,6 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                 int end = i + 1;
                 while (end < t.x1 && rowIds[end] == id) ++end;
                 ++tileSpans[t.index];
-                const auto spanStart = Clock::now();
-                double others = 0.0;
                 const CoveredCell& c = table[id - 1];
                 const FacePair& fp = trees_[c.object]->trees[c.fp]->facePair();
                 const Interpolant& in = *c.cell->payload();
@@ -630,7 +633,8 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                             inside = x[k] >= lo[k] && x[k] <= hi[k];
                     }
                     if (!inside) {
-                        others += shade(i, j);
+                        times[size_t(PixelPath::Fast)] += lap();
+                        shade(i, j);
                         continue;
                     }
                     const size_t p = size_t(j) * w + i;
@@ -641,7 +645,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                     used[p] = c.cell;
                     out.frame.image.at(i, j) = glm::vec3(interpolate(in, lo, hi, x));
                 }
-                times[size_t(PixelPath::Fast)] += seconds(Clock::now() - spanStart) - others;
+                times[size_t(PixelPath::Fast)] += lap();
             }
         }
     });
