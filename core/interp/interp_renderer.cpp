@@ -324,8 +324,30 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
     out.valid = true;
 }
 
+/// The last few footprints a tile asked for, by face pair and cell bounds: neighbouring
+/// pixels ask about the same cells, and a footprint costs a clip and four projections.
+struct InterpRenderer::FootprintMemo {
+    struct Entry {
+        const FacePair* fp = nullptr;
+        RayCoords lo{}, hi{};
+        double pixels = 0.0;
+    };
+    std::array<Entry, 16> entries{};
+    unsigned next = 0;
+
+    double get(const FacePair& fp, const RayCoords& lo, const RayCoords& hi, const Camera& camera) {
+        for (const Entry& e : entries)
+            if (e.fp == &fp && e.lo == lo && e.hi == hi)
+                return e.pixels;
+        Entry& e = entries[next++ % entries.size()];
+        e = {&fp, lo, hi, footprintPixels(fp, lo, hi, camera)};
+        return e.pixels;
+    }
+};
+
 Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& counts,
-                                 PixelInfo& info, const Cell** used, double* buildSeconds) {
+                                 PixelInfo& info, const Cell** used, double* buildSeconds,
+                                 FootprintMemo& memo) {
     *used = nullptr;
     auto timedInterpolant = [&](int object, ObjectTrees& trees, int fp,
                                 Cell& cell) -> const Interpolant& {
@@ -367,7 +389,7 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     // is used whatever its footprint. Whether a cell gets built depends on the cell and the
     // camera alone, so the frame is the same whichever pixel reaches it first.
     auto worthBuilding = [&](const RayCoords& lo, const RayCoords& hi) {
-        return footprintPixels(tree.facePair(), lo, hi, camera) >= options_.minPixels;
+        return memo.get(tree.facePair(), lo, hi, camera) >= options_.minPixels;
     };
     const Interpolant* in = cell->payload();
     if (!in) {
@@ -581,6 +603,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     forEachTile(w, h, options, observer, cancel, [&](const Tile& t) {
         RayCounts& counts = tileRays[t.index];
         PathTimes& times = tileTimes[t.index];
+        FootprintMemo memo;
         // One clock read per pixel: each pixel's time runs from the last read to the next.
         auto clock = Clock::now();
         auto lap = [&] {
@@ -594,7 +617,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
             const size_t p = size_t(j) * w + i;
             double build = 0.0;
             out.frame.image.at(i, j) =
-                glm::vec3(shadePixel(camera, i, j, counts, out.pixels[p], &used[p], &build));
+                glm::vec3(shadePixel(camera, i, j, counts, out.pixels[p], &used[p], &build, memo));
             times[size_t(out.pixels[p].path)] += lap();
             tileBuildByPath[t.index][size_t(out.pixels[p].path)] += build;
         };

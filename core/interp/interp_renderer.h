@@ -142,10 +142,13 @@ private:
         const Cell* cell = nullptr;
     };
 
+    /// A tile's memo of the cost model's footprints (a pure function of cell and camera).
+    struct FootprintMemo;
+
     /// One pixel: its radiance and what happened; *used = the cell interpolated (or null),
     /// *buildSeconds += the time spent building interpolants.
     Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info,
-                     const Cell** used, double* buildSeconds);
+                     const Cell** used, double* buildSeconds, FootprintMemo& memo);
     /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
     /// (id − 1 → cell).
     void reproject(const Camera& camera, InterpFrame& out, std::vector<CoveredCell>& table);
