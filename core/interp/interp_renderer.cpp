@@ -557,7 +557,10 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
     }
     st.reprojectedCells = table.size();
     try {
+        const auto t0 = std::chrono::steady_clock::now();
         out.ids = rasterizer_->rasterize(camera.width(), camera.height(), polygons);
+        st.idBufferSeconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         st.available = true;
     } catch (const Error& e) {
         // The frame goes on without the fast path, and so do the next ones.

@@ -81,6 +81,7 @@ struct ReprojectionStats {
     std::uint64_t reprojectedCells = 0;  ///< faces drawn into the id buffer (in view)
     std::uint64_t idPixels = 0;          ///< pixels the id buffer covers
     std::uint64_t spans = 0;             ///< scanline spans of one id (within a tile)
+    double idBufferSeconds = 0.0;        ///< of the reprojection, the GL draw and read-back
     std::string failure;                 ///< why the rasterizer stopped working, if it did
 };
 

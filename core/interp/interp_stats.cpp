@@ -44,7 +44,8 @@ void addInterpStats(nlohmann::json& f, const InterpFrame& frame, const InterpTot
                          {"culled_pieces_drawn", r.pieces},
                          {"reprojected_cells", r.reprojectedCells},
                          {"id_pixels", r.idPixels},
-                         {"spans", r.spans}};
+                         {"spans", r.spans},
+                         {"id_buffer_ms", 1e3 * r.idBufferSeconds}};
     if (!r.failure.empty())
         f["reprojection"]["failure"] = r.failure;
     f["interpolants"] = {{"built", t.interpolantsBuilt},
