@@ -589,9 +589,11 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
 
     // SPEC 5: reproject the last frame's cells into the id buffer.
     std::vector<CoveredCell> table;
-    if (rasterizer_ && !lastCells_.empty())
-        reproject(camera, out, table);
-    else
+    if (rasterizer_ && !lastCells_.empty()) {
+        // Culling runs one task per object, on as many threads as the tiles will.
+        tbb::task_arena arena(effectiveThreads(options.threads));
+        arena.execute([&] { reproject(camera, out, table); });
+    } else
         out.reprojection.available = rasterizer_ != nullptr;
     out.reprojectSeconds = seconds(Clock::now() - start);
     const bool haveIds = !out.ids.empty();

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <numeric>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "interp/cell_footprint.h"
 
 namespace irt {
@@ -321,8 +324,40 @@ private:
 std::vector<char> cullAdaptive(const ObjectBvh& bvh, const Vec3& eye,
                                std::span<const CullItem> items, CullStats* stats,
                                std::vector<CullPiece>* pieces, int pieceDepth) {
-    CullStats local;
-    return Culler(bvh, eye, items, stats ? stats : &local, pieces, pieceDepth).adaptive();
+    // Objects are culled independently: one task per object, results joined in item order,
+    // so the answer and the counts are those of a serial run.
+    std::vector<std::size_t> begins;
+    for (std::size_t b = 0; b < items.size(); ++b)
+        if (b == 0 || items[b].object != items[b - 1].object)
+            begins.push_back(b);
+    begins.push_back(items.size());
+    const std::size_t groups = begins.size() - 1;
+    std::vector<char> keep(items.size(), 0);
+    std::vector<CullStats> groupStats(groups);
+    std::vector<std::vector<CullPiece>> groupPieces(groups);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, groups), [&](const auto& range) {
+        for (std::size_t g = range.begin(); g != range.end(); ++g) {
+            const std::size_t b = begins[g], e = begins[g + 1];
+            const auto sub = items.subspan(b, e - b);
+            const std::vector<char> k = Culler(bvh, eye, sub, &groupStats[g],
+                                               pieces ? &groupPieces[g] : nullptr, pieceDepth)
+                                            .adaptive();
+            std::copy(k.begin(), k.end(), keep.begin() + std::ptrdiff_t(b));
+            for (CullPiece& p : groupPieces[g]) p.item += int(b);
+        }
+    });
+    for (std::size_t g = 0; g < groups; ++g) {
+        if (stats) {
+            stats->shaftTests += groupStats[g].shaftTests;
+            stats->boxTests += groupStats[g].boxTests;
+            stats->accepted += groupStats[g].accepted;
+            stats->rejected += groupStats[g].rejected;
+            stats->pieces += groupStats[g].pieces;
+        }
+        if (pieces)
+            pieces->insert(pieces->end(), groupPieces[g].begin(), groupPieces[g].end());
+    }
+    return keep;
 }
 
 std::vector<char> cullEach(const ObjectBvh& bvh, const Vec3& eye, std::span<const CullItem> items,
