@@ -43,6 +43,7 @@ struct WalkArgs {
     int threads = 0;
     std::vector<std::string> debugViews;
     bool noFastPath = false;
+    bool specReprojection = false;
     bool allowOutsidePaths = false;
     bool quiet = false;
 };

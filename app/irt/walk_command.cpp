@@ -50,6 +50,9 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
         ->check(CLI::IsMember(debugViewNames()));
     cmd->add_flag("--no-fast-path", args.noFastPath,
                   "Interp: no reprojection (every pixel takes the interpolate or slow path)");
+    cmd->add_flag("--spec-reprojection", args.specReprojection,
+                  "Interp: reproject only cells whose front face the eye is outside of (SPEC 5 "
+                  "as written), not also those whose face pair's planes it is between");
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
     cmd->add_flag("-q,--quiet", args.quiet, "Only warnings and the final summary");
@@ -58,8 +61,10 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
 int runWalk(const WalkArgs& args) {
     namespace fs = std::filesystem;
     const bool interp = args.mode == "interp";
-    if (!interp && (args.verify || !args.debugViews.empty() || args.noFastPath))
-        throw UsageError{"--verify, --debug-view and --no-fast-path need --mode interp"};
+    if (!interp &&
+        (args.verify || !args.debugViews.empty() || args.noFastPath || args.specReprojection))
+        throw UsageError{
+            "--verify, --debug-view, --no-fast-path and --spec-reprojection need --mode interp"};
     if (!args.debugViews.empty() && args.outDir.empty())
         throw UsageError{"--debug-view needs --out-dir"};
     if (!args.outDir.empty() && !fs::is_directory(args.outDir))
@@ -93,6 +98,7 @@ int runWalk(const WalkArgs& args) {
     if (interp) {
         InterpOptions io;
         io.epsilon = epsilon;
+        io.reprojectBetweenPlanes = !args.specReprojection;
         renderer.emplace(scene, io);
         if (!args.noFastPath) {
             std::string why;
