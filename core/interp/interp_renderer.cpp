@@ -589,13 +589,14 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
 
     // SPEC 5: reproject the last frame's cells into the id buffer.
     std::vector<CoveredCell> table;
+    const auto reprojectStart = Clock::now();
     if (rasterizer_ && !lastCells_.empty()) {
         // Culling runs one task per object, on as many threads as the tiles will.
         tbb::task_arena arena(effectiveThreads(options.threads));
         arena.execute([&] { reproject(camera, out, table); });
     } else
         out.reprojection.available = rasterizer_ != nullptr;
-    out.reprojectSeconds = seconds(Clock::now() - start);
+    out.reprojectSeconds = seconds(Clock::now() - reprojectStart);
     const bool haveIds = !out.ids.empty();
     const EyeDirections directions(camera);
 

@@ -56,7 +56,7 @@ struct InterpOptions {
     bool reprojectBetweenPlanes = true;
     /// Fast path: how many times a cell's face whose shaft is blocked may be halved to keep
     /// its clear parts (0: a blocked cell is not reprojected at all).
-    int reprojectPieceDepth = 4;
+    int reprojectPieceDepth = 2;
 };
 
 /// Per-pixel detail of an interp frame, for the debug views and the verify statistics.
