@@ -118,7 +118,7 @@ def main():
                        ("shaft_culls", "shaft culls per frame (adaptive)")):
         row(label, lambda r, key=key: f"{sum(f['reprojection'][key] for f in frames(r, 1, n)) / (n - 1):.0f}")
     print()
-    print(f"Time split, frames 2–{n}, ms per frame (reprojection: wall time on the calling thread; "
+    print(f"Time split, frames 2–{n}, ms per frame (reprojection: wall time, before the tiles start; "
           f"the others: thread time summed over the {first['threads']} workers, builds apart):\n")
     keys = ["reprojection", "span_fill", "interpolation", "slow_path", "build", "background"]
     print("| ε | " + " | ".join(keys) + " |")
