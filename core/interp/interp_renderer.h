@@ -26,6 +26,17 @@
 // leaves (its parent becomes a leaf, and goes the same way later). Everything is rebuilt on demand,
 // bit for bit the same (cells and interpolants are functions of their lattice position). Eviction
 // must not overlap any other call on the renderer (forEachLeafCell included).
+//
+// Fast path (SPEC 5). With an id rasterizer (setIdRasterizer), each frame first reprojects
+// the cells that covered pixels in the last frame (interp/reprojection.h: clipped back
+// faces, adaptive shaft culling, the GL id buffer); a pixel whose id names a cell, and
+// whose own eye ray lies in that cell and travels into it, takes the cell's interpolant at
+// its exact ray coordinates, scanline span by span, without tracing a ray. Whether a pixel
+// is fast depends on the last frame's cells (a deterministic set, sorted by lattice
+// position, so ids are the same for any thread count) and on this camera only.
+// render() is not reentrant: the last frame's cells and the rasterizer belong to the thread
+// calling it, outside the tile loop; the workers only read the id buffer and the cell table
+// of the frame and write their own pixels.
 #pragma once
 
 #include <atomic>
@@ -35,6 +46,7 @@
 #include <string>
 #include <vector>
 
+#include "gl/id_buffer.h"
 #include "interp/interpolant.h"
 #include "interp/object_bvh.h"
 #include "interp/ray_tree.h"
@@ -58,6 +70,13 @@ struct InterpOptions {
     /// Eviction takes only what no frame touched in the last evictAge frames (≥ 1; the
     /// frame just rendered is always kept).
     int evictAge = 2;
+    /// Fast path: also reproject cells whose face pair's planes the eye is between, after a
+    /// second shaft test (interp/reprojection.h, behindEye). False: SPEC 5's eyes outside
+    /// the front face only.
+    bool reprojectBetweenPlanes = true;
+    /// Fast path: how many times a cell's face whose shaft is blocked may be halved to keep
+    /// its clear parts (0: a blocked cell is not reprojected at all).
+    int reprojectPieceDepth = 2;
 };
 
 /// Bytes of one kind of cache memory: reserved from the system (whole slabs, exact), and
@@ -110,6 +129,23 @@ struct PixelInfo {
     int object = -1;
 };
 
+/// What the reprojection of one frame did (SPEC 5).
+struct ReprojectionStats {
+    bool available = false;              ///< an id rasterizer was set and worked
+    std::uint64_t lastCells = 0;         ///< cells that covered pixels in the last frame
+    std::uint64_t faces = 0;             ///< of those, with the eye placed to reproject them
+    std::uint64_t behindCulled = 0;      ///< faces whose own object may lie behind the eye
+    std::uint64_t shaftCulls = 0;        ///< shafts tested by adaptive culling
+    std::uint64_t boxTests = 0;          ///< object-BVH box tests inside them
+    std::uint64_t culledCells = 0;       ///< faces another object may hide: not drawn whole
+    std::uint64_t pieces = 0;            ///< clear pieces of those faces, drawn instead
+    std::uint64_t reprojectedCells = 0;  ///< faces drawn into the id buffer (in view)
+    std::uint64_t idPixels = 0;          ///< pixels the id buffer covers
+    std::uint64_t spans = 0;             ///< scanline spans of one id (within a tile)
+    double idBufferSeconds = 0.0;        ///< of the reprojection, the GL draw and read-back
+    std::string failure;                 ///< why the rasterizer stopped working, if it did
+};
+
 struct InterpFrame {
     FrameResult frame;              ///< the image, eye/shadow/secondary rays, wall time
     std::vector<PixelInfo> pixels;  ///< row-major
@@ -117,9 +153,17 @@ struct InterpFrame {
     std::array<std::uint64_t, size_t(SlowReason::Count)> reasons{};
     std::map<std::string, std::uint64_t> details;  ///< slow pixels by finer reason
     std::uint64_t sampleRays = 0;  ///< extremal rays traced this frame (unique samples)
-    /// Thread time spent in the pixels of each path, builds included (the paper's Table I).
+    /// Thread time spent in the pixels of each path, builds included (the paper's Table I);
+    /// the fast path's is the span fill.
     std::array<double, size_t(PixelPath::Count)> pathSeconds{};
     MemoryFrameStats memory;  ///< the cache after this frame
+    /// Of pathSeconds, the thread time spent building interpolants, by the pixel's path.
+    std::array<double, size_t(PixelPath::Count)> buildSeconds{};
+    double reprojectSeconds = 0.0;  ///< wall time of the reprojection, id buffer included
+    ReprojectionStats reprojection;
+    /// The id buffer, row-major: 0 or 1 + the index of a reprojected cell; empty when the
+    /// frame had no reprojection.
+    std::vector<std::uint32_t> ids;
 };
 
 /// Totals since the renderer was made (interpolants live across frames).
@@ -142,6 +186,10 @@ public:
 
     InterpFrame render(const Camera& camera, const RenderOptions& options,
                        RenderObserver* observer = nullptr, const CancelToken* cancel = nullptr);
+    /// Enables the fast path (SPEC 5) through `rasterizer` (null disables it). The next
+    /// frame reprojects the cells of the last one.
+    void setIdRasterizer(std::unique_ptr<IdRasterizer> rasterizer);
+    bool hasFastPath() const { return rasterizer_ != nullptr; }
     InterpTotals totals() const;
     const InterpOptions& options() const { return options_; }
     /// The cache's bytes by kind, exact between frames.
@@ -174,8 +222,23 @@ private:
     /// Live bytes of cells and interpolants (cheap: atomics only).
     std::size_t cellAndInterpolantLiveBytes() const;
 
-    /// One pixel: its radiance and what happened.
-    Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info);
+    /// A cell that covered pixels in the last frame (interpolated or fast).
+    struct CoveredCell {
+        int object = 0;
+        int fp = 0;
+        const Cell* cell = nullptr;
+    };
+
+    /// A tile's memo of the cost model's footprints (a pure function of cell and camera).
+    struct FootprintMemo;
+
+    /// One pixel: its radiance and what happened; *used = the cell interpolated (or null),
+    /// *buildSeconds += the time spent building interpolants.
+    Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info,
+                     const Cell** used, double* buildSeconds, FootprintMemo& memo);
+    /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
+    /// (id − 1 → cell).
+    void reproject(const Camera& camera, InterpFrame& out, std::vector<CoveredCell>& table);
     /// The cell's interpolant, built and installed if it has none.
     const Interpolant& interpolant(int object, ObjectTrees& trees, int fp, Cell& cell,
                                    RayCounts& counts);
@@ -200,6 +263,8 @@ private:
     std::size_t clockHand_ = 0;  ///< the tree (object·6 + face pair) the last sweep stopped in
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
     std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};
+    std::unique_ptr<IdRasterizer> rasterizer_;  ///< null: no fast path
+    std::vector<CoveredCell> lastCells_;        ///< sorted by object, face pair, lattice position
 };
 
 }  // namespace irt

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 //
 // The interp additions to a frame's `--stats` JSON (render/stats.h has the base keys):
-// pixels.{interpolate, slow, background}, slow_reasons, interpolants, unique_rays, memory,
-// and verify when the frame was checked against the base tracer; and the cache's memory
-// after the frame (SPEC 7): memory_bytes (live, by kind and total), memory_reserved_bytes,
-// memory_peak_bytes (before the sweep), memory_limit_bytes, evicted_cells,
-// evicted_interpolants, evicted_samples and sweep_ms.
+// pixels.{interpolate, slow, fast, background}, slow_reasons, interpolants, unique_rays,
+// memory, time_split_ms and reprojection (the fast path, SPEC 5), and verify when the frame
+// was checked against the base tracer; and the cache's memory after the frame (SPEC 7):
+// memory_bytes (live, by kind and total), memory_reserved_bytes, memory_peak_bytes (before
+// the sweep), memory_limit_bytes, evicted_cells, evicted_interpolants, evicted_samples and
+// sweep_ms.
 #pragma once
 
 #include <nlohmann/json.hpp>
