@@ -247,8 +247,12 @@ struct InterpRenderer::FootprintMemo {
     unsigned next = 0;
 
     double get(const FacePair& fp, const RayCoords& lo, const RayCoords& hi, const Camera& camera) {
+        // Compared field by field: std::array's == calls memcmp, 2% of a walk frame.
+        auto same = [](const RayCoords& a, const RayCoords& b) {
+            return a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3];
+        };
         for (const Entry& e : entries)
-            if (e.fp == &fp && e.lo == lo && e.hi == hi)
+            if (e.fp == &fp && same(e.lo, lo) && same(e.hi, hi))
                 return e.pixels;
         Entry& e = entries[next++ % entries.size()];
         e = {&fp, lo, hi, footprintPixels(fp, lo, hi, camera)};
