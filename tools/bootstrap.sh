@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 #
 # Sets up a fresh Debian 12 machine for irt and runs one job:
-#   bash tools/bootstrap.sh render   install what is missing, build, render the museum
+#   bash tools/bootstrap.sh render   install what is missing, build, open irt-studio on the
+#                                    museum (without a display: render its walkthrough)
 #   bash tools/bootstrap.sh test     install what is missing, build, run the whole test suite
 # The README's two set-up commands are exactly these; .ci/run calls the second.
 set -euo pipefail
@@ -19,9 +20,16 @@ cmake --build --preset release -j "$jobs"
 
 case "$job" in
 render)
-    mkdir -p out
-    ./build/release/app/irt render scenes/museum.json --out out/museum.png --stats out/museum-stats.json
-    echo "irt: the museum is in out/museum.png (statistics in out/museum-stats.json)"
+    if [[ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]]; then
+        echo "irt: opening irt-studio on the museum"
+        exec ./build/release/app/irt-studio scenes/museum.json
+    fi
+    echo "irt: no display (DISPLAY and WAYLAND_DISPLAY are unset), so no studio: rendering" \
+        "the museum walkthrough headless with irt instead"
+    mkdir -p out/walk
+    ./build/release/app/irt walk scenes/museum.json --path walk --out-dir out/walk \
+        --stats out/walk-stats.json
+    echo "irt: the walkthrough's frames are in out/walk/ (statistics in out/walk-stats.json)"
     ;;
 test)
     ctest --preset release -j "$jobs"

@@ -636,9 +636,15 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     out.sampleRays = traced_.load() - tracedBefore;
     out.frame.cancelled = cancel && cancel->cancelled();
 
-    // The cells this frame's pixels used are the next frame's to reproject (a cancelled
-    // frame's are only a part: keep them, they are still valid cells).
-    lastCells_.clear();
+    // The cells this frame's pixels used are the next frame's to reproject. A cancelled
+    // frame used only part of what it would have: keep the last frame's cells too (an
+    // interactive viewer cancels often; its next frame should still find them), touched
+    // now so that the sweep below keeps them as it keeps this frame's.
+    if (out.frame.cancelled) {
+        for (const CoveredCell& c : lastCells_) c.cell->touch(frame_);
+    } else {
+        lastCells_.clear();
+    }
     const Cell* previous = nullptr;
     for (size_t p = 0; p < used.size(); ++p) {
         if (!used[p] || used[p] == previous)

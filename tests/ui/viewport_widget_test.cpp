@@ -5,6 +5,7 @@
 // orbits (cameraChanged) and rendering restarts and refines to the user's ε, the debug
 // views change what the panes show (the linetree overlay in blue and pink), and the
 // reprojection views are refused.
+#include "gl/id_buffer.h"
 #include "scene/load.h"
 #include "viewport/view_pane.h"
 #include "viewport/viewport.h"
@@ -120,19 +121,35 @@ private Q_SLOTS:
         QVERIFY(waitRefined(stats, &s));
         QCOMPARE(s.epsilon, v.settings().epsilon);
 
-        // The reprojection views wait for their renderer: refused, disabled, explained.
-        QSignalSpy messages(&v, &Viewport::message);
-        v.setDebugView(DebugView::Reprojection);
-        QCOMPARE(v.debugView(), DebugView::None);
-        QCOMPARE(messages.count(), 1);
+        // A small step of the camera: the refined frame reprojects the last one's cells and
+        // some pixels take the fast path (where any OpenGL context can be had, as on every
+        // machine with Mesa; without one the viewport logs that it has no fast path).
+        std::string why;
+        const bool gl = createHeadlessIdRasterizer(&why) != nullptr;
+        CameraDesc step = v.camera();
+        step.eye += 0.01 * (step.target - step.eye);
+        stats.clear();
+        v.setCamera(step);
+        QVERIFY(waitRefined(stats, &s));
+        if (gl)
+            QVERIFY2(s.fast > 0.0, "no fast-path pixel after a small camera move");
+
+        // The reprojection views are there, enabled, and show the id buffer.
         bool found = false;
         for (QAction* a : v.actions())
             if (a->text() == "Spans") {
                 found = true;
-                QVERIFY(!a->isEnabled());
-                QVERIFY(a->toolTip().contains("reprojection"));
+                QVERIFY(a->isEnabled());
             }
         QVERIFY(found);
+        if (gl) {
+            const QImage image = pane->grabPane();
+            v.setDebugView(DebugView::Reprojection);
+            QCOMPARE(v.debugView(), DebugView::Reprojection);
+            QTRY_VERIFY(pane->grabPane() != image);
+            v.setDebugView(DebugView::None);
+            QTRY_VERIFY(pane->grabPane() == image);
+        }
 
         // Paths view in the main pane replaces the image.
         const QImage plain = pane->grabPane();

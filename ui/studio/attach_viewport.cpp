@@ -37,17 +37,15 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
 
     QObject::connect(viewport, &ui::Viewport::objectPicked, &window, &MainWindow::selectObject);
     QObject::connect(viewport, &ui::Viewport::message, &window, &MainWindow::logInfo);
-    QObject::connect(viewport, &ui::Viewport::pixelInspected, &window,
-                     [&window](const ui::PixelReport& r) {
-                         window.logInfo(QStringLiteral("pixel (%1, %2): %3 %4 %5 bound %6\n%7%8")
-                                            .arg(r.x)
-                                            .arg(r.y)
-                                            .arg(r.object.isEmpty() ? "background" : r.object,
-                                                 r.path, r.reason)
-                                            .arg(r.bound)
-                                            .arg(r.cell.isEmpty() ? QString() : r.cell + "\n",
-                                                 r.rayTree));
-                     });
+    QObject::connect(
+        viewport, &ui::Viewport::pixelInspected, &window, [&window](const ui::PixelReport& r) {
+            window.logInfo(QStringLiteral("pixel (%1, %2): %3 %4 %5 bound %6\n%7%8")
+                               .arg(r.x)
+                               .arg(r.y)
+                               .arg(r.object.isEmpty() ? "background" : r.object, r.path, r.reason)
+                               .arg(r.bound)
+                               .arg(r.cell.isEmpty() ? QString() : r.cell + "\n", r.rayTree));
+        });
     // Navigation is one undo step per gesture.
     auto gesture = std::make_shared<int>(0);
     auto lastMove = std::make_shared<QElapsedTimer>();
@@ -58,28 +56,29 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                          lastMove->start();
                          window.setCamera(camera, *gesture);
                      });
-    QObject::connect(viewport, &ui::Viewport::frameStats, &window,
-                     [&window, viewport](const ui::ViewportStats& s) {
-                         RenderStats r;
-                         r.renderer = s.preview          ? QObject::tr("base preview")
-                                      : s.epsilon > 0.0 ? QObject::tr("interpolants")
-                                                        : QObject::tr("base ray tracer");
-                         r.fps = s.fps;
-                         r.frameMs = s.frameMs;
-                         r.width = s.width;
-                         r.height = s.height;
-                         r.pathFractions = {{QObject::tr("interpolate"), s.interpolated},
-                                            {QObject::tr("slow"), s.slow},
-                                            {QObject::tr("background"), s.background}};
-                         r.epsilon = s.epsilon;
-                         r.memoryBytes = double(s.linetreeBytes);
-                         r.interpolants = qint64(s.interpolantsBuilt);
-                         window.setRenderStats(r);
-                         window.setDisplayedImage(
-                             std::make_shared<const Image>(viewport->currentImage()));
-                         if (s.refined)
-                             Q_EMIT window.previewFrameShown();
-                     });
+    QObject::connect(
+        viewport, &ui::Viewport::frameStats, &window,
+        [&window, viewport](const ui::ViewportStats& s) {
+            RenderStats r;
+            r.renderer = s.preview         ? QObject::tr("base preview")
+                         : s.epsilon > 0.0 ? QObject::tr("interpolants")
+                                           : QObject::tr("base ray tracer");
+            r.fps = s.fps;
+            r.frameMs = s.frameMs;
+            r.width = s.width;
+            r.height = s.height;
+            r.pathFractions = {{QObject::tr("fast"), s.fast},
+                               {QObject::tr("interpolate"), s.interpolated},
+                               {QObject::tr("slow"), s.slow},
+                               {QObject::tr("background"), s.background}};
+            r.epsilon = s.epsilon;
+            r.memoryBytes = double(s.linetreeBytes);
+            r.interpolants = qint64(s.interpolantsBuilt);
+            window.setRenderStats(r);
+            window.setDisplayedImage(std::make_shared<const Image>(viewport->currentImage()));
+            if (s.refined)
+                Q_EMIT window.previewFrameShown();
+        });
     window.setViewport(viewport);
 }
 

@@ -20,6 +20,10 @@ std::shared_ptr<InterpRenderer> RenderState::renderer(double epsilon) {
         // The renderer refers to the scene: it holds a reference to the Scene this state
         // keeps alive, and every holder of the renderer also holds the state.
         r = std::make_shared<InterpRenderer>(*scene_, options);
+        std::string why;
+        if (rasterizers_)
+            if (auto ids = rasterizers_(&why))
+                r->setIdRasterizer(std::move(ids));
     }
     return r;
 }
@@ -120,7 +124,65 @@ bool RenderController::superseded(std::uint64_t request) const {
     return quit_ || (dirty_ && pending_.id != request);
 }
 
+namespace {
+
+/// The renderers' handle on the worker's rasterizer: it never owns the GL context, so a
+/// renderer may be destroyed on any thread (frames keep them alive on the GUI thread).
+class SharedRasterizer final : public IdRasterizer {
+public:
+    explicit SharedRasterizer(const std::shared_ptr<IdRasterizer>& r)
+        : real_(r), description_(r->description()) {}
+    std::vector<std::uint32_t> rasterize(int width, int height,
+                                         std::span<const IdPolygon> polygons) override {
+        const auto r = real_.lock();
+        if (!r)
+            throw Error("the viewport's OpenGL context is gone");
+        return r->rasterize(width, height, polygons);
+    }
+    std::string description() const override { return description_; }
+
+private:
+    std::weak_ptr<IdRasterizer> real_;
+    std::string description_;
+};
+
+}  // namespace
+
+void RenderController::setRasterizerFactory(RenderState::RasterizerFactory f) {
+    std::lock_guard lock(mutex_);
+    makeRasterizer_ = std::move(f);
+}
+
+std::unique_ptr<IdRasterizer> RenderController::fastPathRasterizer(std::string* why) {
+    if (!triedRasterizer_) {
+        triedRasterizer_ = true;
+        RenderState::RasterizerFactory make;
+        {
+            std::lock_guard lock(mutex_);
+            make = makeRasterizer_;
+        }
+        std::string reason = "no OpenGL id rasterizer was set up";
+        if (make)
+            rasterizer_ = make(&reason);
+        Q_EMIT message(rasterizer_ ? QString("Viewport: fast path (reprojection) on %1")
+                                         .arg(QString::fromStdString(rasterizer_->description()))
+                                   : QString("Viewport: WARNING: no fast path, no OpenGL: %1")
+                                         .arg(QString::fromStdString(reason)));
+    }
+    if (!rasterizer_) {
+        *why = "no OpenGL";
+        return nullptr;
+    }
+    return std::make_unique<SharedRasterizer>(rasterizer_);
+}
+
 void RenderController::run() {
+    loop();
+    state_.reset();
+    rasterizer_.reset();  // on the thread that made its context
+}
+
+void RenderController::loop() {
     for (;;) {
         Request r;
         {
@@ -141,6 +203,8 @@ void RenderController::run() {
             state_.reset();
             try {
                 state_ = std::make_shared<RenderState>(r.scene, ++generation_);
+                state_->setRasterizerFactory(
+                    [this](std::string* why) { return fastPathRasterizer(why); });
             } catch (const std::exception& e) {
                 Q_EMIT message(QString("Viewport: cannot build the scene: %1").arg(e.what()));
                 continue;

@@ -52,7 +52,10 @@ public:
     const Scene& scene() const { return *scene_; }
     /// Counts setScene calls that rebuilt the scene.
     std::uint64_t generation() const { return generation_; }
-    /// The renderer of ε, made on first use.
+    /// Makes the id rasterizer of each new renderer (the fast path, SPEC 5); null: none.
+    using RasterizerFactory = std::function<std::unique_ptr<IdRasterizer>(std::string* why)>;
+    void setRasterizerFactory(RasterizerFactory f) { rasterizers_ = std::move(f); }
+    /// The renderer of ε, made on first use (with the fast path when a rasterizer can be had).
     std::shared_ptr<InterpRenderer> renderer(double epsilon);
     /// Drops the renderers of every ε not in `keep` (frames still hold theirs).
     void retain(const std::vector<double>& keep);
@@ -63,6 +66,7 @@ private:
     std::shared_ptr<const Scene> scene_;
     std::mutex mutex_;
     std::map<double, std::shared_ptr<InterpRenderer>> renderers_;
+    RasterizerFactory rasterizers_;
 };
 
 /// A finished frame, as the GUI thread receives it.
@@ -100,6 +104,9 @@ public:
     std::uint64_t setSettings(const ViewportSettings& settings);
     /// Also render a base frame after each refined interp frame, for the error view.
     void setWantBase(bool want);
+    /// How the worker makes its OpenGL id rasterizer for the fast path (called once, on
+    /// the worker thread). Set before the first scene; without it there is no fast path.
+    void setRasterizerFactory(RenderState::RasterizerFactory f);
 
     /// Frames cancelled by a newer request so far.
     std::uint64_t cancelledFrames() const;
@@ -129,6 +136,9 @@ private:
     /// Stores the request and cancels the frame in flight; call with mutex_ held.
     void submitLocked();
     void run();
+    void loop();
+    /// A forwarder to the worker's one id rasterizer, made on first use (worker thread).
+    std::unique_ptr<IdRasterizer> fastPathRasterizer(std::string* why);
     /// Renders one request (`rebuilt`: its renderers are new); false when a newer one
     /// cancelled it.
     bool renderRequest(const Request& r, bool rebuilt);
@@ -139,6 +149,12 @@ private:
     Request pending_;
     bool dirty_ = false;
     bool quit_ = false;
+    /// Makes the worker's id rasterizer (set by the viewport before the first scene).
+    RenderState::RasterizerFactory makeRasterizer_;
+    /// Worker thread only: the GL id rasterizer every renderer shares, made and destroyed on
+    /// the worker thread (a Qt context must be used on the thread that made it).
+    std::shared_ptr<IdRasterizer> rasterizer_;
+    bool triedRasterizer_ = false;
     std::shared_ptr<CancelToken> cancel_;
     std::uint64_t cancelled_ = 0;
     std::uint64_t nextFrame_ = 1;
@@ -151,4 +167,3 @@ private:
 }  // namespace irt::ui
 
 Q_DECLARE_METATYPE(std::shared_ptr<const irt::ui::ViewportFrame>)
-

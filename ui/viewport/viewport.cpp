@@ -9,14 +9,17 @@
 #include <QHBoxLayout>
 #include <QKeyEvent>
 #include <QMouseEvent>
+#include <QOffscreenSurface>
 #include <QToolBar>
 #include <QVBoxLayout>
 #include <QWheelEvent>
 
+#include "gl/id_buffer.h"
 #include "interp/debug_views.h"
 #include "viewport/linetree_geometry.h"
 #include "viewport/navigation.h"
 #include "viewport/pixel_inspector.h"
+#include "viewport/qt_gl_context.h"
 #include "viewport/render_controller.h"
 #include "viewport/view_pane.h"
 
@@ -38,8 +41,10 @@ const DebugViewInfo kDebugViews[] = {
     {DebugView::Error, "Error", "2",
      "|interp − base| / (ε·max(base, τ)); white is the bound (renders base on demand)"},
     {DebugView::Bound, "Bound", "3", "The interpolant's error bound over ε·max(L, τ)"},
-    {DebugView::Reprojection, "Reprojection", "4", ""},
-    {DebugView::Spans, "Spans", "5", ""},
+    {DebugView::Reprojection, "Reprojection", "4",
+     "The reprojection buffer: one false colour per cell reprojected from the last frame"},
+    {DebugView::Spans, "Spans", "5",
+     "Fast-path pixels in purple, each scanline span's first pixel green and last red"},
     {DebugView::Linetree, "Linetree", "6",
      "The selected object's linetree cells: front faces blue, back faces pink (Figs. 13–14)"},
 };
@@ -48,14 +53,9 @@ constexpr int kClickSlop = 4;  ///< pixels a press may move and still be a click
 
 }  // namespace
 
-bool Viewport::debugViewAvailable(DebugView view, QString* why) {
-    if (view == DebugView::Reprojection || view == DebugView::Spans) {
-        if (why)
-            *why =
-                "Needs the reprojection renderer (the fast path of SPEC 5), which the core "
-                "does not provide yet";
-        return false;
-    }
+bool Viewport::debugViewAvailable(DebugView, QString* why) {
+    if (why)
+        why->clear();
     return true;
 }
 
@@ -73,6 +73,22 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
             Qt::QueuedConnection);
     connect(controller_, &RenderController::message, this, &Viewport::message,
             Qt::QueuedConnection);
+    // The fast path's id buffer (SPEC 5) is drawn in a Qt OpenGL context of the viewport,
+    // made on the render thread on this offscreen surface (created here: Qt wants surfaces
+    // made on the GUI thread). Where Qt has no OpenGL (the offscreen platform of the
+    // tests), irt's own headless EGL or OSMesa context serves; with neither there is no
+    // fast path, and the log says so once.
+    auto* surface = new QOffscreenSurface(nullptr, this);
+    surface->create();
+    controller_->setRasterizerFactory([surface](std::string* why) -> std::unique_ptr<IdRasterizer> {
+        std::string qtWhy, headlessWhy;
+        if (auto r = createQtIdRasterizer(surface, &qtWhy))
+            return r;
+        if (auto r = createHeadlessIdRasterizer(&headlessWhy))
+            return r;
+        *why = qtWhy + "; " + headlessWhy;
+        return nullptr;
+    });
 
     toolbar_ = new QToolBar(this);
     toolbar_->setIconSize({16, 16});
@@ -140,7 +156,11 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
     connect(&walkTimer_, &QTimer::timeout, this, &Viewport::walkStep);
 }
 
-Viewport::~Viewport() = default;
+Viewport::~Viewport() {
+    // The render thread first: it uses the offscreen surface (a child, deleted after this).
+    delete controller_;
+    controller_ = nullptr;
+}
 
 void Viewport::setScene(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly) {
     if (!scene)
@@ -279,6 +299,7 @@ void Viewport::onFrame(std::shared_ptr<const ViewportFrame> frame) {
     if (frame->mode == RenderMode::Interp) {
         s.interpolated = double(frame->frame.paths[size_t(PixelPath::Interpolate)]) / total;
         s.slow = double(frame->frame.paths[size_t(PixelPath::Slow)]) / total;
+        s.fast = double(frame->frame.paths[size_t(PixelPath::Fast)]) / total;
         s.background = double(frame->frame.paths[size_t(PixelPath::Background)]) / total;
         s.interpolantsBuilt = frame->totals.interpolantsBuilt;
         s.interpolantsValid = frame->totals.interpolantsValid;
@@ -368,8 +389,19 @@ void Viewport::updatePanes() {
                                          .arg(linetree_->cells);
             break;
         case DebugView::Reprojection:
-        case DebugView::Spans:
+        case DebugView::Spans: {
+            const bool spans = debugView_ == DebugView::Spans;
+            if (!interp) {
+                caption = "waits for an interp frame";
+            } else if (full->frame.ids.empty() && !spans) {
+                caption = "reprojection: nothing reprojected yet (move the camera)";
+            } else {
+                debug = irt::debugView(spans ? "spans" : "reprojection", full->frame, nullptr,
+                                       full->epsilon);
+                caption = spans ? "spans" : "reprojection buffer";
+            }
             break;
+        }
     }
     const bool overlay = debugView_ == DebugView::Linetree;
     ViewPane* debugPane = sideBySide_ ? side_ : main_;

@@ -38,6 +38,7 @@ struct ViewportStats {
     bool refined = false;  ///< the frame is at the user's ε (or a base frame): nothing follows
     double interpolated = 0.0;  ///< fraction of pixels from an interpolant
     double slow = 0.0;          ///< fraction of pixels shaded by the base tracer
+    double fast = 0.0;          ///< fraction of pixels from a reprojected cell (SPEC 5)
     double background = 0.0;    ///< fraction of pixels that hit nothing
     quint64 interpolantsBuilt = 0;
     quint64 interpolantsValid = 0;
@@ -57,7 +58,6 @@ struct PixelReport {
 };
 
 }  // namespace irt::ui
-
 
 Q_DECLARE_METATYPE(irt::ui::ViewportStats)
 Q_DECLARE_METATYPE(irt::ui::PixelReport)
