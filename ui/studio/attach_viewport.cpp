@@ -32,6 +32,7 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                          s.epsilon = p.epsilon;
                          s.threads = p.threads;
                          s.navigationSpeed = p.navigationSpeed;
+                         s.memoryLimitBytes = std::size_t(p.memoryCapMiB) << 20;
                          viewport->setSettings(s);
                      });
 

@@ -11,12 +11,15 @@ namespace irt::ui {
 RenderState::RenderState(std::shared_ptr<const SceneDescription> desc, std::uint64_t generation)
     : desc_(std::move(desc)), generation_(generation), scene_(std::make_shared<Scene>(*desc_)) {}
 
-std::shared_ptr<InterpRenderer> RenderState::renderer(double epsilon) {
+std::shared_ptr<InterpRenderer> RenderState::renderer(double epsilon, std::size_t memoryLimit) {
     std::lock_guard lock(mutex_);
     auto& r = renderers_[epsilon];
+    if (r && r->options().memoryLimitBytes != memoryLimit)
+        r.reset();  // frames still holding it keep it alive
     if (!r) {
         InterpOptions options;
         options.epsilon = epsilon;
+        options.memoryLimitBytes = memoryLimit;
         // The renderer refers to the scene: it holds a reference to the Scene this state
         // keeps alive, and every holder of the renderer also holds the state.
         r = std::make_shared<InterpRenderer>(*scene_, options);
@@ -276,8 +279,13 @@ bool RenderController::renderRequest(const Request& r, bool rebuilt) {
         f->mode = RenderMode::Interp;
         f->epsilon = steps[k];
         f->refined = k + 1 == steps.size();
-        std::shared_ptr<InterpRenderer> renderer = state_->renderer(steps[k]);
-        f->frame = renderer->render(camera, options, &observer, cancel.get());
+        // The cap is shared by the renderers of the ε steps.
+        std::shared_ptr<InterpRenderer> renderer =
+            state_->renderer(steps[k], r.settings.memoryLimitBytes / steps.size());
+        {
+            std::lock_guard rendering(state_->renderMutex());
+            f->frame = renderer->render(camera, options, &observer, cancel.get());
+        }
         f->totals = renderer->totals();
         f->renderer = renderer;
         if (!handOut(f))

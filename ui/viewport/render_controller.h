@@ -55,8 +55,13 @@ public:
     /// Makes the id rasterizer of each new renderer (the fast path, SPEC 5); null: none.
     using RasterizerFactory = std::function<std::unique_ptr<IdRasterizer>(std::string* why)>;
     void setRasterizerFactory(RasterizerFactory f) { rasterizers_ = std::move(f); }
-    /// The renderer of ε, made on first use (with the fast path when a rasterizer can be had).
-    std::shared_ptr<InterpRenderer> renderer(double epsilon);
+    /// The renderer of ε with a cache cap of memoryLimit bytes (0: none), made on first use
+    /// (with the fast path when a rasterizer can be had); remade when the cap changes.
+    std::shared_ptr<InterpRenderer> renderer(double epsilon, std::size_t memoryLimit = 0);
+    /// Held by the render thread while a renderer of this state renders. With a memory cap
+    /// a frame may free cells at its end, so a reader of the linetrees on another thread
+    /// (the linetree view) must hold it too, and should only try (the GUI never waits).
+    std::mutex& renderMutex() { return renderMutex_; }
     /// Drops the renderers of every ε not in `keep` (frames still hold theirs).
     void retain(const std::vector<double>& keep);
 
@@ -67,6 +72,7 @@ private:
     std::mutex mutex_;
     std::map<double, std::shared_ptr<InterpRenderer>> renderers_;
     RasterizerFactory rasterizers_;
+    std::mutex renderMutex_;
 };
 
 /// A finished frame, as the GUI thread receives it.

@@ -10,6 +10,7 @@
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QOffscreenSurface>
+#include <QTimer>
 #include <QToolBar>
 #include <QVBoxLayout>
 #include <QWheelEvent>
@@ -331,9 +332,21 @@ void Viewport::updateSelectionBox() {
 }
 
 void Viewport::updateLinetree() {
-    linetree_.reset();
-    if (debugView_ != DebugView::Linetree || !latestFull_ || !latestFull_->renderer)
+    if (debugView_ != DebugView::Linetree || !latestFull_ || !latestFull_->renderer) {
+        linetree_.reset();
         return;
+    }
+    // The render thread may be rendering with this renderer (and, under a memory cap,
+    // freeing cells at the end of its frame): read only while it is not, and never wait.
+    std::unique_lock reading(latestFull_->state->renderMutex(), std::try_to_lock);
+    if (!reading.owns_lock()) {
+        QTimer::singleShot(30, this, [this] {
+            updateLinetree();
+            updatePanes();
+        });
+        return;
+    }
+    linetree_.reset();
     const auto& objects = latestFull_->state->scene().objects();
     for (size_t i = 0; i < objects.size(); ++i)
         if (QString::fromStdString(objects[i].name) == selected_)

@@ -22,9 +22,10 @@ enum class DebugView { None, Paths, Error, Bound, Reprojection, Spans, Linetree 
 
 struct ViewportSettings {
     RenderMode mode = RenderMode::Interp;
-    double epsilon = 0.1;          ///< the user's error bound (SPEC 9); refinement ends here
-    int threads = 0;               ///< render threads, 0: every core
-    double navigationSpeed = 1.0;  ///< scales orbit, pan, dolly and walk
+    double epsilon = 0.1;              ///< the user's error bound (SPEC 9); refinement ends here
+    int threads = 0;                   ///< render threads, 0: every core
+    double navigationSpeed = 1.0;      ///< scales orbit, pan, dolly and walk
+    std::size_t memoryLimitBytes = 0;  ///< interpolant cache cap, all ε steps together (0: none)
     bool operator==(const ViewportSettings&) const = default;
 };
 
