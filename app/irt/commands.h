@@ -52,6 +52,9 @@ struct WalkArgs {
     bool quiet = false;
 };
 void addWalkCommand(CLI::App& app, WalkArgs& args);
+
+/// --memory-limit MB and --evict-age N (SPEC 7), shared by render and walk.
+void addMemoryOptions(CLI::App* cmd, double& memoryLimitMb, int& evictAge);
 int runWalk(const WalkArgs& args);
 
 struct ValidateArgs {

@@ -60,16 +60,20 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
     cmd->add_flag("--unsafe-no-nonlinearity", args.unsafeNoNonlinearity,
                   "UNSAFE demonstration only: skip the nonlinearity test, so interpolated "
                   "pixels may exceed epsilon");
-    cmd->add_option("--memory-limit", args.memoryLimitMb,
-                    "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
-                    "recent frames did not use (default: no cap)")
-        ->check(CLI::Range(0.0, 1e9));
-    cmd->add_option("--evict-age", args.evictAge,
-                    "Interp: evict only cells and samples unused for this many frames (default 2)")
-        ->check(CLI::Range(1, 1000000));
+    addMemoryOptions(cmd, args.memoryLimitMb, args.evictAge);
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
     cmd->add_flag("-q,--quiet", args.quiet, "No progress display");
+}
+
+void addMemoryOptions(CLI::App* cmd, double& memoryLimitMb, int& evictAge) {
+    cmd->add_option("--memory-limit", memoryLimitMb,
+                    "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
+                    "recent frames did not use (default: no cap)")
+        ->check(CLI::Range(0.0, 1e9));
+    cmd->add_option("--evict-age", evictAge,
+                    "Interp: evict only cells and samples unused for this many frames (default 2)")
+        ->check(CLI::Range(1, 1000000));
 }
 
 int runRender(const RenderArgs& args) {

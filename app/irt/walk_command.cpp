@@ -53,13 +53,7 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
     cmd->add_flag("--spec-reprojection", args.specReprojection,
                   "Interp: reproject only cells whose front face the eye is outside of (SPEC 5 "
                   "as written), not also those whose face pair's planes it is between");
-    cmd->add_option("--memory-limit", args.memoryLimitMb,
-                    "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
-                    "recent frames did not use (default: no cap)")
-        ->check(CLI::Range(0.0, 1e9));
-    cmd->add_option("--evict-age", args.evictAge,
-                    "Interp: evict only cells and samples unused for this many frames (default 2)")
-        ->check(CLI::Range(1, 1000000));
+    addMemoryOptions(cmd, args.memoryLimitMb, args.evictAge);
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
     cmd->add_flag("-q,--quiet", args.quiet, "Only warnings and the final summary");

@@ -37,16 +37,7 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
     form->addRow(tr("View"), view_);
     form->addRow(QString(), saveView);
 
-    auto* buttons = new QHBoxLayout;
-    buttons->addWidget(addOnObject);
-    buttons->addWidget(addAtPoint);
-    buttons->addWidget(remove);
-    buttons->addStretch(1);
-    auto* layout = new QVBoxLayout(this);
-    layout->setContentsMargins(2, 2, 2, 2);
-    layout->addWidget(list_, 1);
-    layout->addLayout(buttons);
-    layout->addWidget(editor_);
+    layOutListDock(this, list_, {addOnObject, addAtPoint, remove}, editor_);
 
     connect(addOnObject, &QPushButton::clicked, this, [this] {
         if (!selectedObject_.isEmpty())

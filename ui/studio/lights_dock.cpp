@@ -34,16 +34,7 @@ LightsDock::LightsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), 
     form->addRow(tr("Colour"), color_);
     form->addRow(tr("Falloff"), falloff_);
 
-    auto* buttons = new QHBoxLayout;
-    buttons->addWidget(addPoint);
-    buttons->addWidget(addSun);
-    buttons->addWidget(remove);
-    buttons->addStretch(1);
-    auto* layout = new QVBoxLayout(this);
-    layout->setContentsMargins(2, 2, 2, 2);
-    layout->addWidget(list_, 1);
-    layout->addLayout(buttons);
-    layout->addWidget(editor_);
+    layOutListDock(this, list_, {addPoint, addSun, remove}, editor_);
 
     auto add = [this](bool point) {
         std::set<std::string> taken;

@@ -112,8 +112,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), doc_(new StudioDo
             resizeDocks(findChildren<QDockWidget*>(QStringLiteral("SceneDock")) +
                             findChildren<QDockWidget*>(QStringLiteral("PropertiesDock")),
                         {300, 320}, Qt::Horizontal);
-            resizeDocks(findChildren<QDockWidget*>(QStringLiteral("LogDock")), {140},
-                        Qt::Vertical);
+            resizeDocks(findChildren<QDockWidget*>(QStringLiteral("LogDock")), {140}, Qt::Vertical);
         });
     }
 
@@ -432,9 +431,9 @@ bool MainWindow::offerRecovery() {
         return false;
     }
     try {
-        std::filesystem::path where =
-            original.isEmpty() ? std::filesystem::path("recovered.json")
-                               : std::filesystem::path(original.toStdString());
+        std::filesystem::path where = original.isEmpty()
+                                          ? std::filesystem::path("recovered.json")
+                                          : std::filesystem::path(original.toStdString());
         doc_->restore(SceneDocument::parse(text.toStdString(), where), original);
         logInfo(tr("Restored unsaved changes from %1").arg(recoveryPath()));
         return true;

@@ -41,15 +41,7 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
     form->addRow(tr("Index η"), ior_);
     form->addRow(tr("Texture"), textureRow);
 
-    auto* buttons = new QHBoxLayout;
-    buttons->addWidget(add);
-    buttons->addWidget(remove);
-    buttons->addStretch(1);
-    auto* layout = new QVBoxLayout(this);
-    layout->setContentsMargins(2, 2, 2, 2);
-    layout->addWidget(list_, 1);
-    layout->addLayout(buttons);
-    layout->addWidget(editor_);
+    layOutListDock(this, list_, {add, remove}, editor_);
 
     auto colour = [this](ColorEdit* edit, const char* key) {
         connect(edit, &ColorEdit::edited, this,

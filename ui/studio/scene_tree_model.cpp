@@ -113,7 +113,7 @@ void SceneTreeModel::refresh() {
             if (!nodes_[i].children.empty()) {
                 QModelIndex p = indexOf(nodes_[i].path);
                 Q_EMIT dataChanged(index(0, 0, p),
-                                 index(int(nodes_[i].children.size()) - 1, ColumnCount - 1, p));
+                                   index(int(nodes_[i].children.size()) - 1, ColumnCount - 1, p));
             }
         return;
     }

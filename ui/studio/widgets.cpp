@@ -16,6 +16,18 @@ int nextGesture() {
     return ++counter;
 }
 
+void layOutListDock(QWidget* dock, QWidget* list, std::initializer_list<QWidget*> buttons,
+                    QWidget* editor) {
+    auto* row = new QHBoxLayout;
+    for (QWidget* b : buttons) row->addWidget(b);
+    row->addStretch(1);
+    auto* layout = new QVBoxLayout(dock);
+    layout->setContentsMargins(2, 2, 2, 2);
+    layout->addWidget(list, 1);
+    layout->addLayout(row);
+    layout->addWidget(editor);
+}
+
 QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent) {
     auto* field = new QDoubleSpinBox(parent);
     field->setRange(min, max);

@@ -13,6 +13,7 @@
 #include <QToolButton>
 #include <QWidget>
 #include <array>
+#include <initializer_list>
 
 #include "scene/description.h"
 
@@ -23,6 +24,11 @@ int nextGesture();
 
 /// A numeric field with the studio's defaults: no keyboard tracking, 6 decimals.
 QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent);
+
+/// The layout the list docks share: the list on top (taking the spare height), a row of
+/// buttons, then the editor of the selected entry.
+void layOutListDock(QWidget* dock, QWidget* list, std::initializer_list<QWidget*> buttons,
+                    QWidget* editor);
 
 class Vec3Edit : public QWidget {
     Q_OBJECT
