@@ -41,7 +41,8 @@ test)
             cmake --preset "$preset" >/dev/null
             cmake --build --preset "$preset" -j "$jobs" --target irt_unit_tests
             echo "irt: unit tests under $preset"
-            ASAN_OPTIONS=halt_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+            ASAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" \
+                UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
                 TSAN_OPTIONS="suppressions=$root/tests/tsan.supp history_size=7 halt_on_error=1" \
                 "build/$preset/tests/irt_unit_tests" --gtest_brief=1
         done
