@@ -35,13 +35,15 @@ test)
     ctest --preset release -j "$jobs"
     # The unit suite again under AddressSanitizer + UBSan and under ThreadSanitizer
     # (docs/architecture.md, "Threads"), as one process each: starting ~300 sanitized
-    # processes would cost more than the tests.
+    # processes would cost more than the tests. The property tests' 10^6 trials per
+    # operation ran above; sanitized, 10^5 keep the run short (TSan is ~10x slower).
     if [[ "${IRT_SKIP_SANITIZERS:-0}" != 1 ]]; then
         for preset in asan tsan; do
             cmake --preset "$preset" >/dev/null
             cmake --build --preset "$preset" -j "$jobs" --target irt_unit_tests
             echo "irt: unit tests under $preset"
-            ASAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" \
+            IRT_PROPERTY_TRIALS=100000 \
+                ASAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" \
                 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
                 TSAN_OPTIONS="suppressions=$root/tests/tsan.supp history_size=7 halt_on_error=1" \
                 "build/$preset/tests/irt_unit_tests" --gtest_brief=1
