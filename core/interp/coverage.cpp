@@ -77,19 +77,6 @@ void cornerPoints(const CellRays& cell, int i, IVec3* o, IVec3* q) {
     (*q)[fp.v] = x[3];
 }
 
-bool validCell(const CellRays& cell) {
-    const FacePair& fp = cell.fp;
-    if (fp.axis < 0 || fp.axis > 2 || fp.u < 0 || fp.u > 2 || fp.v < 0 || fp.v > 2 ||
-        fp.u == fp.v || fp.u == fp.axis || fp.v == fp.axis || !(fp.front != fp.back) ||
-        !std::isfinite(fp.front) || !std::isfinite(fp.back))
-        return false;
-    for (int i = 0; i < 4; ++i)
-        if (!std::isfinite(cell.centre[i]) || !(cell.delta[i] >= 0.0) ||
-            !std::isfinite(cell.delta[i]))
-            return false;
-    return true;
-}
-
 /// n·I over the cell as a linear interval: affine in x, so its range is exact up to rounding.
 Interval normalDotDirRange(const CellRays& cell, const Vec3& n) {
     const LinearDomain dom(cell.delta);
@@ -245,6 +232,62 @@ bool quadricCoverage(const CellRays& cell, const FaceGeometry& face) {
 
 }  // namespace
 
+bool isValidCell(const CellRays& cell) {
+    const FacePair& fp = cell.fp;
+    if (fp.axis < 0 || fp.axis > 2 || fp.u < 0 || fp.u > 2 || fp.v < 0 || fp.v > 2 ||
+        fp.u == fp.v || fp.u == fp.axis || fp.v == fp.axis || !(fp.front != fp.back) ||
+        !std::isfinite(fp.front) || !std::isfinite(fp.back))
+        return false;
+    for (int i = 0; i < 4; ++i)
+        if (!std::isfinite(cell.centre[i]) || !(cell.delta[i] >= 0.0) ||
+            !std::isfinite(cell.delta[i]))
+            return false;
+    return true;
+}
+
+Bounds3 paddedForRounding(const Bounds3& b) {
+    double size = 0.0;
+    for (int k = 0; k < 3; ++k) size = std::max({size, std::abs(b.lo[k]), std::abs(b.hi[k])});
+    const Vec3 pad(1e-9 * size);
+    return {b.lo - pad, b.hi + pad};
+}
+
+Bounds3 planarCornerHitBox(const CellRays& cell, const FaceGeometry& face) {
+    const Vec3& n = face.normal;
+    const Vec3& p0 =
+        face.kind == FaceGeometry::Kind::ConvexPolygon ? face.vertices[0] : face.center;
+    Bounds3 box;
+    double size = 0.0;
+    for (int i = 0; i < 16; ++i) {
+        const Ray line = fromCoords(cell.fp, cellCorner(cell, i));
+        const Vec3 p = line.at(glm::dot(n, p0 - line.origin) / glm::dot(n, line.dir));
+        box.extend(p);
+        for (int k = 0; k < 3; ++k)
+            size = std::max({size, std::abs(p[k]), std::abs(line.origin[k]), std::abs(p0[k])});
+    }
+    // The pad scales with the inputs' magnitude too, not only the hits'.
+    const Vec3 pad(1e-9 * size);
+    return {box.lo - pad, box.hi + pad};
+}
+
+Bounds3 faceHitBox(const FaceGeometry& face) {
+    Bounds3 b;
+    switch (face.kind) {
+        case FaceGeometry::Kind::ConvexPolygon:
+            for (const Vec3& v : face.vertices) b.extend(v);
+            break;
+        case FaceGeometry::Kind::Disk:
+        case FaceGeometry::Kind::Sphere:
+            b = {face.center - Vec3(face.radius), face.center + Vec3(face.radius)};
+            break;
+        case FaceGeometry::Kind::Ellipse:
+        case FaceGeometry::Kind::LocalQuadric:
+            b = face.bounds;
+            break;
+    }
+    return paddedForRounding(b);
+}
+
 RayCoords cellCorner(const CellRays& cell, int i) {
     RayCoords x;
     for (int j = 0; j < 4; ++j)
@@ -253,7 +296,7 @@ RayCoords cellCorner(const CellRays& cell, int i) {
 }
 
 bool proveCoverage(const CellRays& cell, const FaceGeometry& face) {
-    if (!validCell(cell))
+    if (!isValidCell(cell))
         return false;
     switch (face.kind) {
         case FaceGeometry::Kind::ConvexPolygon:
@@ -308,7 +351,7 @@ bool deepInside(const Shape& shape, const Vec3& q, double margin) {
 
 bool proveCsgCoverage(const CellRays& cell, const CsgTree& csg, int leaf, int face,
                       Bounds3* hitBox) {
-    if (leaf < 0 || leaf >= csg.leafCount() || !validCell(cell))
+    if (leaf < 0 || leaf >= csg.leafCount() || !isValidCell(cell))
         return false;
     const Shape& shape = csg.leaf(leaf);
     const auto geometry = shape.faceGeometry(face);

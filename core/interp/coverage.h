@@ -32,6 +32,23 @@ struct CellRays {
 /// centre_j + delta_j (set) or centre_j − delta_j (clear), rounded to nearest.
 RayCoords cellCorner(const CellRays& cell, int i);
 
+/// A well-formed face pair (three distinct axes, distinct finite planes), a finite centre
+/// and finite Δ ≥ 0: what every proof and bound over the cell requires first.
+bool isValidCell(const CellRays& cell);
+
+/// The box of the 16 exact corner hits on a planar face's plane, padded for rounding. When
+/// n·I keeps one strict sign over the cell (proveCoverage checks it), every hit of the cell
+/// lies in their convex hull, so in this box.
+Bounds3 planarCornerHitBox(const CellRays& cell, const FaceGeometry& face);
+
+/// A box holding every point of the face (padded for rounding): the polygon's vertices, the
+/// disk's or sphere's centre ± radius, the shape's bounds for ellipses and local quadrics.
+Bounds3 faceHitBox(const FaceGeometry& face);
+
+/// A box padded outward by 1e-9 of its coordinates' magnitude: room for the rounding of
+/// points computed in double (fromCoords, plane intersections).
+Bounds3 paddedForRounding(const Bounds3& box);
+
 /// Whether every ray of the cell provably hits `face`, and hits it where its line first
 /// meets the object from outside (the face is its entry point):
 /// - ConvexPolygon, Disk: normal·I keeps one strict sign over the cell (negative, entering,

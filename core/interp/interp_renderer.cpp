@@ -6,8 +6,6 @@
 
 #include "interp/cell_footprint.h"
 #include "interp/coverage.h"
-#include "interp/reprojection.h"
-#include "interp/shaft.h"
 #include "linetree/face_pair.h"
 #include "render/tiles.h"
 #include "util/error.h"
@@ -71,12 +69,6 @@ SlowReason difference(const RayTree& a, const RayTree& b) {
 }
 
 }  // namespace
-
-/// The six linetrees of one object and their unique-ray caches.
-struct InterpRenderer::ObjectTrees {
-    std::array<std::unique_ptr<Tree>, 6> trees;
-    std::array<std::unique_ptr<LatticeCache<Sample>>, 6> samples;
-};
 
 InterpRenderer::InterpRenderer(const Scene& scene, const InterpOptions& options)
     : scene_(scene),
@@ -391,116 +383,7 @@ struct EyeDirections {
     Vec3 operator()(int i, int j) const { return d00 + (i + 0.5) * dx + (j + 0.5) * dy; }
 };
 
-/// Orders covered cells by object, face pair and lattice position: a total order that does
-/// not depend on where the cells live in memory.
-template <typename Covered>
-bool coveredBefore(const Covered& a, const Covered& b) {
-    if (a.object != b.object)
-        return a.object < b.object;
-    if (a.fp != b.fp)
-        return a.fp < b.fp;
-    if (a.cell->latticeLo() != b.cell->latticeLo())
-        return a.cell->latticeLo() < b.cell->latticeLo();
-    return a.cell->latticeHi() < b.cell->latticeHi();
-}
-
 }  // namespace
-
-void InterpRenderer::setIdRasterizer(std::unique_ptr<IdRasterizer> rasterizer) {
-    rasterizer_ = std::move(rasterizer);
-}
-
-void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
-                               std::vector<CoveredCell>& table) {
-    ReprojectionStats& st = out.reprojection;
-    st.lastCells = lastCells_.size();
-    const Vec3 eye = camera.eye();
-    std::vector<CullItem> items;
-    std::vector<std::array<Vec3, 4>> faces;
-    std::vector<CoveredCell> candidates;
-    for (const CoveredCell& c : lastCells_) {
-        const FacePair& fp = trees_[c.object]->trees[c.fp]->facePair();
-        const auto face = reprojectedFace(fp, c.cell->corner(0), c.cell->corner(15), eye,
-                                          options_.reprojectBetweenPlanes);
-        if (!face)
-            continue;
-        if (const auto behind = behindEye(fp, *face, eye)) {
-            ++st.faces;
-            ++st.shaftCulls;
-            if (hullMayMeetBox(eye, *behind, bvh_.objectBounds(c.object))) {
-                ++st.behindCulled;
-                continue;
-            }
-            --st.faces;  // counted with the others below
-        }
-        Bounds3 box;
-        for (const Vec3& q : *face) box.extend(q);
-        items.push_back({c.object, &fp, box});
-        faces.push_back(*face);
-        candidates.push_back(c);
-    }
-    st.faces += items.size();
-    CullStats cull;
-    std::vector<CullPiece> pieces;
-    const std::vector<char> keep =
-        cullAdaptive(bvh_, eye, items, &cull, &pieces, options_.reprojectPieceDepth);
-    st.shaftCulls += cull.shaftTests;
-    st.boxTests = cull.boxTests;
-    st.culledCells += cull.rejected;
-    st.pieces = cull.pieces;
-    // Whole faces, then the clear pieces of the others (in item order), each cell one id.
-    std::vector<std::vector<Bounds3>> partial(items.size());
-    for (const CullPiece& p : pieces) partial[p.item].push_back(p.box);
-    std::vector<IdPolygon> polygons;
-    for (size_t k = 0; k < items.size(); ++k) {
-        const std::uint32_t id = std::uint32_t(table.size() + 1);
-        bool drawn = false;
-        auto draw = [&](const std::array<Vec3, 4>& quad) {
-            const IdPolygon p = pixelPolygon(quad, camera, id);
-            if (p.count > 0) {
-                polygons.push_back(p);
-                drawn = true;
-            }
-        };
-        if (keep[k]) {
-            draw(faces[k]);
-        } else {
-            const FacePair& fp = *items[k].facePair;
-            for (const Bounds3& b : partial[k]) {
-                std::array<Vec3, 4> quad;
-                const double uv[4][2] = {{b.lo[fp.u], b.lo[fp.v]},
-                                         {b.hi[fp.u], b.lo[fp.v]},
-                                         {b.hi[fp.u], b.hi[fp.v]},
-                                         {b.lo[fp.u], b.hi[fp.v]}};
-                for (int i = 0; i < 4; ++i) {
-                    quad[i][fp.axis] = fp.back;
-                    quad[i][fp.u] = uv[i][0];
-                    quad[i][fp.v] = uv[i][1];
-                }
-                draw(quad);
-            }
-        }
-        if (drawn)
-            table.push_back(candidates[k]);
-    }
-    st.reprojectedCells = table.size();
-    try {
-        const auto t0 = std::chrono::steady_clock::now();
-        out.ids = rasterizer_->rasterize(camera.width(), camera.height(), polygons);
-        st.idBufferSeconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        st.available = true;
-    } catch (const Error& e) {
-        // The frame goes on without the fast path, and so do the next ones.
-        st.failure = e.what();
-        rasterizer_.reset();
-        out.ids.clear();
-        table.clear();
-        st.reprojectedCells = 0;
-        return;
-    }
-    st.idPixels = std::uint64_t(out.ids.size() - std::count(out.ids.begin(), out.ids.end(), 0u));
-}
 
 InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& options,
                                    RenderObserver* observer, const CancelToken* cancel) {
@@ -636,150 +519,12 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     out.sampleRays = traced_.load() - tracedBefore;
     out.frame.cancelled = cancel && cancel->cancelled();
 
-    // The cells this frame's pixels used are the next frame's to reproject. A cancelled
-    // frame used only part of what it would have: keep the last frame's cells too (an
-    // interactive viewer cancels often; its next frame should still find them), touched
-    // now so that the sweep below keeps them as it keeps this frame's.
-    if (out.frame.cancelled) {
-        for (const CoveredCell& c : lastCells_) c.cell->touch(frame_);
-    } else {
-        lastCells_.clear();
-    }
-    const Cell* previous = nullptr;
-    for (size_t p = 0; p < used.size(); ++p) {
-        if (!used[p] || used[p] == previous)
-            continue;
-        previous = used[p];
-        lastCells_.push_back({out.pixels[p].object, used[p]->tree().facePair().index, used[p]});
-    }
-    std::sort(lastCells_.begin(), lastCells_.end(), coveredBefore<CoveredCell>);
-    lastCells_.erase(
-        std::unique(lastCells_.begin(), lastCells_.end(),
-                    [](const CoveredCell& a, const CoveredCell& b) { return a.cell == b.cell; }),
-        lastCells_.end());
+    rememberCoveredCells(used, out);
     // Between frames, no walker running: measure the cache and sweep it if over the cap.
     // The cells just used were touched this frame, so lastCells_ stays valid.
     out.memory = finishFrame();
     out.frame.wallMs = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     return out;
-}
-
-void InterpRenderer::InterpolantDelete::operator()(Interpolant* p) const {
-    if (p->textured)
-        renderer->texturedBytes_.fetch_sub(sizeof(TexturedSamples), std::memory_order_relaxed);
-    p->~Interpolant();
-    renderer->interpolantPool_.deallocate(p);
-}
-
-void InterpRenderer::beginFrame() {
-    ++frame_;
-}
-
-std::size_t InterpRenderer::cellAndInterpolantLiveBytes() const {
-    return cells16_.liveBytes() + cells4_.liveBytes() + interpolantPool_.liveBytes() +
-           texturedBytes_.load(std::memory_order_relaxed);
-}
-
-CacheMemory InterpRenderer::memory() const {
-    CacheMemory m;
-    m.cells.live = cells16_.liveBytes() + cells4_.liveBytes();
-    m.cells.reserved = cells16_.reservedBytes() + cells4_.reservedBytes();
-    const std::size_t textured = texturedBytes_.load(std::memory_order_relaxed);
-    m.interpolants.live = interpolantPool_.liveBytes() + textured;
-    m.interpolants.reserved = interpolantPool_.reservedBytes() + textured;
-    const std::size_t heap =
-        sampleArena_.arrayBytes() + occluderBytes_.load(std::memory_order_relaxed);
-    m.samples.live = sampleArena_.liveNodeBytes() + heap;
-    m.samples.reserved = sampleArena_.reservedNodeBytes() + heap;
-    m.rayTrees.live = m.rayTrees.reserved = rayTrees_.bytes();
-    return m;
-}
-
-MemoryFrameStats InterpRenderer::finishFrame() {
-    const auto start = std::chrono::steady_clock::now();
-    MemoryFrameStats st;
-    st.limit = options_.memoryLimitBytes;
-    st.after = memory();
-    st.peakLive = st.after.live();
-    const auto age = std::uint32_t(options_.evictAge);
-    if (st.limit == 0 || st.peakLive <= st.limit || frame_ < age)
-        return st;
-    st.swept = true;
-    // Stamps below `oldest` are at least evictAge frames old; this frame's are frame_.
-    const std::uint32_t oldest = frame_ - age + 1;
-
-    // Samples first: after its builds a sample is needed only by a neighbour's build, and
-    // costs at most one ray to bring back, less than any interpolant.
-    std::size_t fixed = st.after.rayTrees.live;
-    std::size_t samples = st.after.samples.live;
-    auto onEvict = [&](const Sample& s) {
-        occluderBytes_.fetch_sub(s.occluders.capacity() * sizeof(int), std::memory_order_relaxed);
-    };
-    for (auto& o : trees_) {
-        for (auto& cache : o->samples) {
-            if (fixed + samples + cellAndInterpolantLiveBytes() <= st.limit)
-                break;
-            st.evictedSamples += cache->evictUnusedSince(oldest, onEvict);
-            samples = sampleArena_.liveNodeBytes() + sampleArena_.arrayBytes() +
-                      occluderBytes_.load(std::memory_order_relaxed);
-        }
-    }
-    fixed += samples;
-
-    // Then the clock over whole cell blocks: tree by tree from where the last sweep
-    // stopped, each tree's blocks children first, so that a block freed makes its parent a
-    // leaf before the parent's own block is looked at. The order is the trees' (not the
-    // pools'), so what is evicted does not depend on allocation order or thread count.
-    auto underCap = [&] { return fixed + cellAndInterpolantLiveBytes() <= st.limit; };
-    auto visit = [&](auto& self, Tree& tree, Cell& parent) -> bool {
-        const int n = parent.childCount();
-        Cell* block = parent.child(0);
-        for (int k = 0; k < n; ++k)
-            if (!block[k].isLeaf() && self(self, tree, block[k]))
-                return true;
-        bool allOld = true;
-        for (int k = 0; k < n; ++k)
-            allOld = allOld && block[k].isLeaf() && block[k].lastTouched() < oldest;
-        if (allOld) {
-            for (int k = 0; k < n; ++k) st.evictedInterpolants += block[k].payload() ? 1 : 0;
-            st.evictedCells += tree.evictChildren(parent);
-        } else {
-            for (int k = 0; k < n; ++k)
-                if (block[k].isLeaf() && block[k].lastTouched() < oldest)
-                    st.evictedInterpolants += tree.evictPayload(block[k]) ? 1 : 0;
-        }
-        return underCap();
-    };
-    const std::size_t treeCount = trees_.size() * 6;
-    for (std::size_t step = 0; step < treeCount && !underCap(); ++step) {
-        const std::size_t t = (clockHand_ + step) % treeCount;
-        Tree& tree = *trees_[t / 6]->trees[t % 6];
-        if (!tree.root().isLeaf() && visit(visit, tree, tree.root())) {
-            clockHand_ = t;
-            break;
-        }
-    }
-    st.after = memory();
-    st.sweepMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return st;
-}
-
-CacheCensus InterpRenderer::census() const {
-    CacheCensus c;
-    for (const auto& o : trees_)
-        for (const auto& tree : o->trees)
-            tree->forEachCell([&](const Cell& cell) {
-                if (const Interpolant* in = cell.payload()) {
-                    ++c.payloads;
-                    c.textured += in->textured ? 1 : 0;
-                }
-                const int n = cell.childCount();
-                (n == 16 ? c.blocks16 : c.blocks4) += n ? 1 : 0;
-            });
-    c.cellBytes = (16 * c.blocks16 + 4 * c.blocks4) * sizeof(Cell);
-    c.interpolantBytes = c.payloads * sizeof(Interpolant) + c.textured * sizeof(TexturedSamples);
-    return c;
 }
 
 InterpTotals InterpRenderer::totals() const {

@@ -200,13 +200,15 @@ public:
     std::uint32_t frame() const { return frame_; }
     /// Calls f for every leaf cell of `object`'s six linetrees (the studio's linetree view):
     /// its face pair, the cell's box lo..hi in ray coordinates, and whether it holds a valid
-    /// interpolant. Safe while another thread renders (Linetree::forEachLeaf).
+    /// interpolant. Safe while another thread renders without a memory cap (the walk is
+    /// lock-free, Linetree::forEachLeaf); with a cap, the sweep at the end of render() frees
+    /// cells, so a caller on another thread must not overlap render() (the studio holds a
+    /// lock around both).
     void forEachLeafCell(
         int object, const std::function<void(int facePair, const FacePair&, const RayCoords& lo,
                                              const RayCoords& hi, bool validInterpolant)>& f) const;
 
 private:
-    struct ObjectTrees;
     /// Returns an interpolant to the renderer's pool.
     struct InterpolantDelete {
         InterpRenderer* renderer = nullptr;
@@ -214,6 +216,11 @@ private:
     };
     using Tree = Linetree<Interpolant, InterpolantDelete>;
     using Cell = Tree::Cell;
+    /// The six linetrees of one object and their unique-ray caches.
+    struct ObjectTrees {
+        std::array<std::unique_ptr<Tree>, 6> trees;
+        std::array<std::unique_ptr<LatticeCache<Sample>>, 6> samples;
+    };
 
     /// Starts a frame: advances the stamp that cells and samples are touched with.
     void beginFrame();
@@ -239,6 +246,9 @@ private:
     /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
     /// (id − 1 → cell).
     void reproject(const Camera& camera, InterpFrame& out, std::vector<CoveredCell>& table);
+    /// After a frame: the cells its pixels used (`used`, per pixel) become lastCells_, the
+    /// next frame's to reproject; a cancelled frame keeps the last ones too.
+    void rememberCoveredCells(const std::vector<const Cell*>& used, const InterpFrame& out);
     /// The cell's interpolant, built and installed if it has none.
     const Interpolant& interpolant(int object, ObjectTrees& trees, int fp, Cell& cell,
                                    RayCounts& counts);

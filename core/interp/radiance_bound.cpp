@@ -47,45 +47,12 @@ LocalRadiance<typename A::T> evaluate(const A& ar, const CellRays& cell, const F
     return out;
 }
 
-/// A relative pad for a box of points computed in double from inputs of size `scale`:
-/// far above the few ulps of rounding in fromCoords and the plane intersection.
-constexpr double kHitPad = 1e-9;
-
-/// The box of the 16 exact corner hits on the face's plane, padded for rounding. Every hit
-/// of the cell lies in their convex hull (coverage.cpp) when n·I keeps one strict sign.
-Bounds3 planarCornerBox(const CellRays& cell, const FaceGeometry& face) {
-    const Vec3& n = face.normal;
-    const Vec3& p0 =
-        face.kind == FaceGeometry::Kind::ConvexPolygon ? face.vertices[0] : face.center;
-    Bounds3 box;
-    double size = 0.0;
-    for (int i = 0; i < 16; ++i) {
-        const Ray line = fromCoords(cell.fp, cellCorner(cell, i));
-        const double t = glm::dot(n, p0 - line.origin) / glm::dot(n, line.dir);
-        const Vec3 p = line.at(t);
-        box.extend(p);
-        for (int k = 0; k < 3; ++k)
-            size = std::max({size, std::abs(p[k]), std::abs(line.origin[k]), std::abs(p0[k])});
-    }
-    const Vec3 pad(kHitPad * size);
-    return {box.lo - pad, box.hi + pad};
-}
-
-/// Finite centre, finite Δ ≥ 0 (the LinearDomain would throw otherwise).
-bool validCell(const CellRays& cell) {
-    for (int i = 0; i < 4; ++i)
-        if (!(cell.delta[i] >= 0.0) || !std::isfinite(cell.delta[i]) ||
-            !std::isfinite(cell.centre[i]))
-            return false;
-    return std::isfinite(cell.fp.front) && std::isfinite(cell.fp.back);
-}
-
 }  // namespace
 
 CellBound boundLocalRadiance(const CellRays& cell, const FaceGeometry& face,
                              const LocalShading& shading) {
     CellBound bound;
-    if (!validCell(cell)) {
+    if (!isValidCell(cell)) {
         bound.why = "invalid cell";
         return bound;
     }
@@ -106,20 +73,8 @@ CellBound boundLocalRadiance(const CellRays& cell, const FaceGeometry& face,
     }
 
     // hitBounds: the range of p, intersected with a box known to hold every hit (the 16
-    // corners' box for a plane, the sphere's bounding box).
-    Bounds3 known;
-    if (face.kind == FaceGeometry::Kind::Sphere) {
-        for (int k = 0; k < 3; ++k) {
-            known.lo[k] = (Interval(face.center[k]) - face.radius).lower();
-            known.hi[k] = (Interval(face.center[k]) + face.radius).upper();
-        }
-    } else if (face.kind == FaceGeometry::Kind::LocalQuadric) {
-        const double pad =
-            1e-9 * std::max({1.0, glm::length(face.bounds.lo), glm::length(face.bounds.hi)});
-        known = Bounds3(face.bounds.lo - Vec3(pad), face.bounds.hi + Vec3(pad));
-    } else {
-        known = planarCornerBox(cell, face);
-    }
+    // corners' box for a plane, the face's box otherwise).
+    const Bounds3 known = face.isPlanar() ? planarCornerHitBox(cell, face) : faceHitBox(face);
     for (int k = 0; k < 3; ++k) {
         const Interval pk = (*r.hit)[k].range();
         bound.hitBounds.lo[k] = std::max(known.lo[k], pk.lower());
@@ -134,7 +89,7 @@ CellBound boundLocalRadiance(const CellRays& cell, const FaceGeometry& face,
 std::optional<std::array<Interval, 3>> intervalLocalRadiance(const CellRays& cell,
                                                              const FaceGeometry& face,
                                                              const LocalShading& shading) {
-    if (!validCell(cell))
+    if (!isValidCell(cell))
         return std::nullopt;
     const PlainArith ar{cell.delta};
     const LocalRadiance<Interval> r = evaluate(ar, cell, face, shading);

@@ -6,6 +6,7 @@
 
 #include "interp/lia_geometry.h"
 #include "interp/shaft.h"
+#include "interp/texture_bound.h"
 #include "render/whitted.h"
 
 namespace irt {
@@ -22,59 +23,6 @@ bool isBlack(const Color& c) {
     return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0;
 }
 
-/// A relative pad for boxes of points computed in double: far above the few ulps of
-/// rounding in fromCoords and the plane intersection.
-constexpr double kHitPad = 1e-9;
-
-Bounds3 padded(const Bounds3& b) {
-    double size = 0.0;
-    for (int k = 0; k < 3; ++k) size = std::max({size, std::abs(b.lo[k]), std::abs(b.hi[k])});
-    const Vec3 pad(kHitPad * std::max(size, 1e-300));
-    return {b.lo - pad, b.hi + pad};
-}
-
-/// The box of the 16 exact corner hits on a planar face, padded for rounding. Every hit of
-/// the cell lies in their convex hull (coverage.cpp) when n·I keeps one strict sign.
-Bounds3 planarCornerBox(const CellRays& cell, const FaceGeometry& face) {
-    const Vec3& n = face.normal;
-    const Vec3& p0 =
-        face.kind == FaceGeometry::Kind::ConvexPolygon ? face.vertices[0] : face.center;
-    Bounds3 box;
-    for (int i = 0; i < 16; ++i) {
-        const Ray line = fromCoords(cell.fp, cellCorner(cell, i));
-        const double t = glm::dot(n, p0 - line.origin) / glm::dot(n, line.dir);
-        box.extend(line.at(t));
-        box.extend(line.origin);  // the pad scales with the inputs' magnitude too
-    }
-    Bounds3 hits;
-    for (int i = 0; i < 16; ++i) {
-        const Ray line = fromCoords(cell.fp, cellCorner(cell, i));
-        hits.extend(line.at(glm::dot(n, p0 - line.origin) / glm::dot(n, line.dir)));
-    }
-    const Bounds3 big = padded(box);
-    const Vec3 pad = (big.hi - box.hi);
-    return {hits.lo - pad, hits.hi + pad};
-}
-
-/// A box known to hold every point of the face.
-Bounds3 faceBox(const FaceGeometry& face) {
-    Bounds3 b;
-    switch (face.kind) {
-        case FaceGeometry::Kind::ConvexPolygon:
-            for (const Vec3& v : face.vertices) b.extend(v);
-            break;
-        case FaceGeometry::Kind::Disk:
-        case FaceGeometry::Kind::Sphere:
-            b = {face.center - Vec3(face.radius), face.center + Vec3(face.radius)};
-            break;
-        case FaceGeometry::Kind::Ellipse:
-        case FaceGeometry::Kind::LocalQuadric:
-            b = face.bounds;
-            break;
-    }
-    return padded(b);
-}
-
 Bounds3 intersectBoxes(const Bounds3& a, const Bounds3& b) {
     Bounds3 r;
     for (int k = 0; k < 3; ++k) {
@@ -82,60 +30,6 @@ Bounds3 intersectBoxes(const Bounds3& a, const Bounds3& b) {
         r.hi[k] = std::min(a.hi[k], b.hi[k]);
     }
     return r.isEmpty() ? a : r;  // both hold every hit; only rounding could empty it
-}
-
-/// u(p) = u0 + g·(p − c) on a planar face: (u,v) of Shape::finishHit, which is affine in the
-/// local point and so in the world point.
-struct UvMap {
-    Vec3 c{0.0};
-    Vec2 uv0{0.0};
-    Vec3 gu{0.0}, gv{0.0};
-};
-
-/// Fits the (u,v) map of a planar face from the shape's own (u,v) at three interior points.
-std::optional<UvMap> planarUvMap(const Shape& shape, int faceIndex, const FaceGeometry& face) {
-    Vec3 c(0.0);
-    Vec3 e1, e2;
-    if (face.kind == FaceGeometry::Kind::ConvexPolygon) {
-        for (const Vec3& v : face.vertices) c += v;
-        c /= double(face.vertices.size());
-        e1 = 0.5 * (face.vertices[0] - c);
-        e2 = 0.5 * (face.vertices[1] - c);
-    } else if (face.kind == FaceGeometry::Kind::Disk) {
-        c = face.center;
-        const Vec3 n = face.normal;
-        const Vec3 t = std::abs(n.x) < 0.6 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
-        e1 = 0.5 * face.radius * glm::normalize(glm::cross(n, t));
-        e2 = 0.5 * face.radius * glm::normalize(glm::cross(n, e1));
-    } else {
-        return std::nullopt;
-    }
-    const double size = std::max(glm::length(e1), glm::length(e2));
-    auto uvAt = [&](const Vec3& q, Vec2* uv) {
-        const Ray ray{q + face.normal * size, -face.normal};
-        SurfaceHit h;
-        if (!shape.intersect(ray, 0.0, 4.0 * size, &h) || h.face != faceIndex)
-            return false;
-        shape.finishHit(ray, &h);
-        *uv = h.uv;
-        return true;
-    };
-    Vec2 uc, u1, u2;
-    if (!uvAt(c, &uc) || !uvAt(c + e1, &u1) || !uvAt(c + e2, &u2))
-        return std::nullopt;
-    const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
-    const double det = g11 * g22 - g12 * g12;
-    if (!(det > 1e-6 * g11 * g22))
-        return std::nullopt;
-    // Dual basis: d1·e1 = 1, d1·e2 = 0, d2·e1 = 0, d2·e2 = 1, both in the plane.
-    const Vec3 d1 = (g22 * e1 - g12 * e2) / det;
-    const Vec3 d2 = (g11 * e2 - g12 * e1) / det;
-    UvMap m;
-    m.c = c;
-    m.uv0 = uc;
-    m.gu = (u1.x - uc.x) * d1 + (u2.x - uc.x) * d2;
-    m.gv = (u1.y - uc.y) * d1 + (u2.y - uc.y) * d2;
-    return m;
 }
 
 struct Failure {
@@ -146,6 +40,9 @@ struct Failure {
 }  // namespace
 
 struct TreeBounder::Context {
+    Context(const TreeBounder& bounder, const CellRays& rays, const CellSamples& s)
+        : self(bounder), cell(rays), samples(s), ar{LinearDomain(rays.delta)} {}
+
     const TreeBounder& self;
     const CellRays& cell;
     const CellSamples& samples;
@@ -209,7 +106,7 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
                 if (root && rootCsg)
                     for (int j = 0; j < rootCsg->leafCount(); ++j)
                         if (j != rootLeaf &&
-                            shaft.mayIntersect(padded(rootCsg->leaf(j).worldBounds())))
+                            shaft.mayIntersect(paddedForRounding(rootCsg->leaf(j).worldBounds())))
                             return fail(SlowReason::Shadow, "CSG shadows itself");
                 lit->push_back(&light);
                 break;
@@ -378,14 +275,14 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
             Bounds3 box;
             if (!proveCsgCoverage(cell, *csg, leaf, leafFace, &box))
                 return fail(SlowReason::Silhouette, "CSG face coverage unproven"), std::nullopt;
-            hitBox = intersectBoxes(padded(box), padded(rangeBox<A>(hit->p)));
+            hitBox = intersectBoxes(paddedForRounding(box), paddedForRounding(rangeBox<A>(hit->p)));
             rootCsg = csg;
             rootLeaf = leaf;
         } else {
             if (!proveCoverage(cell, *face))
                 return fail(SlowReason::Silhouette, "face coverage unproven"), std::nullopt;
-            hitBox = intersectBoxes(planar ? planarCornerBox(cell, *face) : faceBox(*face),
-                                    padded(rangeBox<A>(hit->p)));
+            hitBox = intersectBoxes(planar ? planarCornerHitBox(cell, *face) : faceHitBox(*face),
+                                    paddedForRounding(rangeBox<A>(hit->p)));
         }
     } else {
         // The bundle's first hit: on the face, on the side it comes from (a convex solid is
@@ -400,7 +297,7 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
                                              WhittedTracer::rayEpsilon(originBox.hi));
         if (!A::isBounded(hit->t) || !A::range(hit->t).isAbove(offset))
             return fail(SlowReason::Silhouette, "bundle hit too close"), std::nullopt;
-        hitBox = intersectBoxes(faceBox(*face), padded(rangeBox<A>(hit->p)));
+        hitBox = intersectBoxes(faceHitBox(*face), paddedForRounding(rangeBox<A>(hit->p)));
         const int ends[] = {parent, object};
         if (self.bvh_.firstBlocker(Shaft::between(originBox, hitBox), ends) >= 0)
             return fail(SlowReason::Shadow, "object in a reflected or refracted bundle"),
@@ -536,53 +433,16 @@ bool TreeBounder::umbraHolds(const Bounds3& hits, const Light& light, int occlud
     return true;
 }
 
-namespace {
-
-/// Per channel: the texture's smallest and largest value and its largest slopes along u and
-/// v (per unit of u and v) over the bilinear patches that (u,v) in `box` reach.
-struct TexelStats {
-    Color lo{kInfinity}, hi{-kInfinity}, slopeU{0.0}, slopeV{0.0};
-};
-
-std::optional<TexelStats> texelStats(const Texture& tex, const Interval& u, const Interval& v) {
-    const int w = tex.width(), h = tex.height();
-    // lookup(): x = u·w − 0.5 and y = (1 − v)·h − 0.5, blending texels ⌊x⌋, ⌊x⌋+1 (and y).
-    const double x0 = std::floor(u.lower() * w - 0.5), x1 = std::floor(u.upper() * w - 0.5) + 1;
-    const double y0 = std::floor((1.0 - v.upper()) * h - 0.5);
-    const double y1 = std::floor((1.0 - v.lower()) * h - 0.5) + 1;
-    if (!std::isfinite(x0) || !std::isfinite(x1) || !std::isfinite(y0) || !std::isfinite(y1) ||
-        (x1 - x0 + 1) * (y1 - y0 + 1) > 4096)
-        return std::nullopt;
-    TexelStats s;
-    for (int y = int(y0); y <= int(y1); ++y)
-        for (int x = int(x0); x <= int(x1); ++x) {
-            const Color c = tex.texel(x, y);
-            s.lo = glm::min(s.lo, c);
-            s.hi = glm::max(s.hi, c);
-            if (x < int(x1))
-                s.slopeU = glm::max(s.slopeU, glm::abs(tex.texel(x + 1, y) - c) * double(w));
-            if (y < int(y1))
-                s.slopeV = glm::max(s.slopeV, glm::abs(tex.texel(x, y + 1) - c) * double(h));
-        }
-    return s;
-}
-
-}  // namespace
-
 TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tree,
                              const CellSamples& samples, double epsilon,
                              bool skipNonlinearity) const {
     TreeBound out;
-    for (int i = 0; i < 4; ++i)
-        if (!(cell.delta[i] >= 0.0) || !std::isfinite(cell.delta[i]) ||
-            !std::isfinite(cell.centre[i])) {
-            out.reason = SlowReason::Unbounded;
-            out.detail = "invalid cell";
-            return out;
-        }
-    Context ctx{*this,        cell,         samples,    A{LinearDomain(cell.delta)},
-                {},           nullptr,      Color(0.0), std::nullopt,
-                std::nullopt, std::nullopt, nullptr,    -1};
+    if (!isValidCell(cell)) {
+        out.reason = SlowReason::Unbounded;
+        out.detail = "invalid cell";
+        return out;
+    }
+    Context ctx(*this, cell, samples);
     const Bundle<A> lines = cellLines(ctx.ar, cell.fp, cell.centre);
     Bounds3 front;
     front.extend(fromCoords(cell.fp, cellCorner(cell, 0)).origin);
@@ -592,7 +452,7 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
         out.detail = "ray tree of another object";
         return out;
     }
-    const auto total = ctx.node(lines, tree, -1, -1, padded(front));
+    const auto total = ctx.node(lines, tree, -1, -1, paddedForRounding(front));
     if (!total) {
         out.reason = ctx.failure.reason;
         out.detail = ctx.failure.detail;

@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: MIT
+//
+// The interpolant renderer's cache memory (SPEC 7): exact accounting of its block pools,
+// the frame stamps, and the sweep between frames that keeps the cache under its cap
+// (interp_renderer.h, "Memory").
+#include <algorithm>
+#include <chrono>
+
+#include "interp/interp_renderer.h"
+
+namespace irt {
+
+void InterpRenderer::InterpolantDelete::operator()(Interpolant* p) const {
+    if (p->textured)
+        renderer->texturedBytes_.fetch_sub(sizeof(TexturedSamples), std::memory_order_relaxed);
+    p->~Interpolant();
+    renderer->interpolantPool_.deallocate(p);
+}
+
+void InterpRenderer::beginFrame() {
+    ++frame_;
+}
+
+std::size_t InterpRenderer::cellAndInterpolantLiveBytes() const {
+    return cells16_.liveBytes() + cells4_.liveBytes() + interpolantPool_.liveBytes() +
+           texturedBytes_.load(std::memory_order_relaxed);
+}
+
+CacheMemory InterpRenderer::memory() const {
+    CacheMemory m;
+    m.cells.live = cells16_.liveBytes() + cells4_.liveBytes();
+    m.cells.reserved = cells16_.reservedBytes() + cells4_.reservedBytes();
+    const std::size_t textured = texturedBytes_.load(std::memory_order_relaxed);
+    m.interpolants.live = interpolantPool_.liveBytes() + textured;
+    m.interpolants.reserved = interpolantPool_.reservedBytes() + textured;
+    const std::size_t heap =
+        sampleArena_.arrayBytes() + occluderBytes_.load(std::memory_order_relaxed);
+    m.samples.live = sampleArena_.liveNodeBytes() + heap;
+    m.samples.reserved = sampleArena_.reservedNodeBytes() + heap;
+    m.rayTrees.live = m.rayTrees.reserved = rayTrees_.bytes();
+    return m;
+}
+
+MemoryFrameStats InterpRenderer::finishFrame() {
+    const auto start = std::chrono::steady_clock::now();
+    MemoryFrameStats st;
+    st.limit = options_.memoryLimitBytes;
+    st.after = memory();
+    st.peakLive = st.after.live();
+    const auto age = std::uint32_t(options_.evictAge);
+    if (st.limit == 0 || st.peakLive <= st.limit || frame_ < age)
+        return st;
+    st.swept = true;
+    // Stamps below `oldest` are at least evictAge frames old; this frame's are frame_.
+    const std::uint32_t oldest = frame_ - age + 1;
+
+    // Samples first: after its builds a sample is needed only by a neighbour's build, and
+    // costs at most one ray to bring back, less than any interpolant.
+    std::size_t fixed = st.after.rayTrees.live;
+    std::size_t samples = st.after.samples.live;
+    auto onEvict = [&](const Sample& s) {
+        occluderBytes_.fetch_sub(s.occluders.capacity() * sizeof(int), std::memory_order_relaxed);
+    };
+    for (auto& o : trees_) {
+        for (auto& cache : o->samples) {
+            if (fixed + samples + cellAndInterpolantLiveBytes() <= st.limit)
+                break;
+            st.evictedSamples += cache->evictUnusedSince(oldest, onEvict);
+            samples = sampleArena_.liveNodeBytes() + sampleArena_.arrayBytes() +
+                      occluderBytes_.load(std::memory_order_relaxed);
+        }
+    }
+    fixed += samples;
+
+    // Then the clock over whole cell blocks: tree by tree from where the last sweep
+    // stopped, each tree's blocks children first, so that a block freed makes its parent a
+    // leaf before the parent's own block is looked at. The order is the trees' (not the
+    // pools'), so what is evicted does not depend on allocation order or thread count.
+    auto underCap = [&] { return fixed + cellAndInterpolantLiveBytes() <= st.limit; };
+    auto visit = [&](auto& self, Tree& tree, Cell& parent) -> bool {
+        const int n = parent.childCount();
+        Cell* block = parent.child(0);
+        for (int k = 0; k < n; ++k)
+            if (!block[k].isLeaf() && self(self, tree, block[k]))
+                return true;
+        bool allOld = true;
+        for (int k = 0; k < n; ++k)
+            allOld = allOld && block[k].isLeaf() && block[k].lastTouched() < oldest;
+        if (allOld) {
+            for (int k = 0; k < n; ++k) st.evictedInterpolants += block[k].payload() ? 1 : 0;
+            st.evictedCells += tree.evictChildren(parent);
+        } else {
+            for (int k = 0; k < n; ++k)
+                if (block[k].isLeaf() && block[k].lastTouched() < oldest)
+                    st.evictedInterpolants += tree.evictPayload(block[k]) ? 1 : 0;
+        }
+        return underCap();
+    };
+    const std::size_t treeCount = trees_.size() * 6;
+    for (std::size_t step = 0; step < treeCount && !underCap(); ++step) {
+        const std::size_t t = (clockHand_ + step) % treeCount;
+        Tree& tree = *trees_[t / 6]->trees[t % 6];
+        if (!tree.root().isLeaf() && visit(visit, tree, tree.root())) {
+            clockHand_ = t;
+            break;
+        }
+    }
+    st.after = memory();
+    st.sweepMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return st;
+}
+
+CacheCensus InterpRenderer::census() const {
+    CacheCensus c;
+    for (const auto& o : trees_)
+        for (const auto& tree : o->trees)
+            tree->forEachCell([&](const Cell& cell) {
+                if (const Interpolant* in = cell.payload()) {
+                    ++c.payloads;
+                    c.textured += in->textured ? 1 : 0;
+                }
+                const int n = cell.childCount();
+                (n == 16 ? c.blocks16 : c.blocks4) += n ? 1 : 0;
+            });
+    c.cellBytes = (16 * c.blocks16 + 4 * c.blocks4) * sizeof(Cell);
+    c.interpolantBytes = c.payloads * sizeof(Interpolant) + c.textured * sizeof(TexturedSamples);
+    return c;
+}
+
+}  // namespace irt
