@@ -261,19 +261,7 @@ private:
     bool clear(std::size_t b, std::size_t e) {
         Bounds3 box;
         for (std::size_t i = b; i < e; ++i) box.extend(items_[order_[i]].box);
-        const Shaft shaft = Shaft::between(Bounds3(eye_, eye_), box);
-        const int excluded = items_[order_[b]].object;
-        ++stats_->shaftTests;
-        bool blocked = false;
-        bvh_.forEachCandidate(
-            shaft,
-            [&](int object) {
-                blocked =
-                    object != excluded && hullMayMeetBox(eye_, box, bvh_.objectBounds(object));
-                return !blocked;
-            },
-            &stats_->boxTests);
-        if (blocked)
+        if (!clearBox(box, items_[order_[b]].object))
             return false;
         for (std::size_t i = b; i < e; ++i) keep_[order_[i]] = 1;
         stats_->accepted += e - b;

@@ -256,7 +256,6 @@ TEST(TreeBound, RandomViewsOfMirrorsAndGlassStayWithinEpsilon) {
     // so bundles graze faces, cross silhouettes and meet the wall's edges.
     std::mt19937_64 rng(20261213);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    int views = 0;
     for (const SceneDescription& d : {mirrorFloor(), glassBall()}) {
         for (int k = 0; k < 8; ++k) {
             CameraDesc c = d.camera;
@@ -265,10 +264,8 @@ TEST(TreeBound, RandomViewsOfMirrorsAndGlassStayWithinEpsilon) {
             const double eps = k % 2 ? 0.05 : 0.2;
             const Outcome o = renderAndVerify(d, c, eps, 0, 96, 72);
             EXPECT_EQ(o.violations, 0u) << "view " << k << " max ratio " << o.maxRatio;
-            ++views;
         }
     }
-    EXPECT_EQ(views, 16);
 }
 
 TEST(TreeBound, RefractionFindsTotalInternalReflection) {
