@@ -46,6 +46,7 @@
 #include <string>
 #include <vector>
 
+#include "edit/scene_change.h"
 #include "gl/id_buffer.h"
 #include "interp/interpolant.h"
 #include "interp/object_bvh.h"
@@ -77,6 +78,23 @@ struct InterpOptions {
     /// Fast path: how many times a cell's face whose shaft is blocked may be halved to keep
     /// its clear parts (0: a blocked cell is not reprojected at all).
     int reprojectPieceDepth = 2;
+    /// Editing (SPEC 8): a light colour edit re-weights the per-light parts of the stored
+    /// samples and bounds instead of dropping the interpolants that see the light.
+    bool reweightLights = true;
+};
+
+/// What InterpRenderer::applyEdit did (SPEC 8).
+struct EditStats {
+    std::string kind;         ///< SceneChange::kind()
+    double findMs = 0.0;      ///< finding the affected interpolants
+    double applyMs = 0.0;     ///< all of applyEdit: finding, dropping, re-weighting, rebuilding
+    std::uint64_t alive = 0;  ///< valid interpolants before the edit
+    std::uint64_t invalidated = 0;    ///< of those, dropped (to be rebuilt when a pixel needs them)
+    std::uint64_t reweighted = 0;     ///< of those, kept by re-weighting their per-light parts
+    std::uint64_t segmentTests = 0;   ///< segment shafts tested against the changed regions
+    std::uint64_t treesDropped = 0;   ///< linetrees of changed or deleted objects
+    std::uint64_t lastCellsKept = 0;  ///< of the last frame's cells, kept for reprojection
+    bool reset = false;               ///< nothing could be kept (SceneChange::everything)
 };
 
 /// Bytes of one kind of cache memory: reserved from the system (whole slabs, exact), and
@@ -186,6 +204,18 @@ public:
 
     InterpFrame render(const Camera& camera, const RenderOptions& options,
                        RenderObserver* observer = nullptr, const CancelToken* cancel = nullptr);
+    /// Moves the renderer onto `scene`, the scene after an edit (SPEC 8), keeping every
+    /// interpolant that `change` (diffScenes of the two) provably leaves as it was: valid
+    /// interpolants record the objects of their ray trees, the lights they see and the
+    /// shafts their bound proved clear (interp/segment_tree.h), and an interpolant is
+    /// dropped when its ray trees name a changed object or a changed material's object,
+    /// when one of its shafts may meet a changed region, or when it sees a light whose
+    /// colour changed (unless re-weighted). The linetrees of changed objects go whole; the
+    /// sample caches and ray trees are dropped (a sample of an invalid cell proved nothing),
+    /// as are the last frame's cells that lost their interpolant. `scene` must outlive the
+    /// renderer (or the next applyEdit); the old scene may go once this returns. Between
+    /// frames only, like render().
+    EditStats applyEdit(const Scene& scene, const SceneChange& change);
     /// Enables the fast path (SPEC 5) through `rasterizer` (null disables it). The next
     /// frame reprojects the cells of the last one.
     void setIdRasterizer(std::unique_ptr<IdRasterizer> rasterizer);

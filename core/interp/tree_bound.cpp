@@ -40,12 +40,15 @@ struct Failure {
 }  // namespace
 
 struct TreeBounder::Context {
-    Context(const TreeBounder& bounder, const CellRays& rays, const CellSamples& s)
-        : self(bounder), cell(rays), samples(s), ar{LinearDomain(rays.delta)} {}
+    Context(const TreeBounder& bounder, const CellRays& rays, const CellSamples& s,
+            std::vector<RaySegment>* segs)
+        : self(bounder), cell(rays), samples(s), segments(segs), ar{LinearDomain(rays.delta)} {}
 
     const TreeBounder& self;
     const CellRays& cell;
     const CellSamples& samples;
+    /// Where the shafts proven clear (or blocked) go, for the dependencies (SPEC 8); or null.
+    std::vector<RaySegment>* segments;
     A ar;
     Failure failure;
     /// The root's image texture: its diffuse weight W, kept apart from the rest.
@@ -58,6 +61,10 @@ struct TreeBounder::Context {
     const CsgTree* rootCsg = nullptr;
     int rootLeaf = -1;
 
+    void record(const RaySegment& s) {
+        if (segments)
+            segments->push_back(s);
+    }
     bool fail(SlowReason r, const char* detail) {
         if (failure.reason == SlowReason::None)
             failure = {r, detail};
@@ -96,6 +103,12 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
             return point ? Shaft::towardsPoint(hitBox, light.position)
                          : Shaft::alongDirection(hitBox, light.toLight, scene.bounds());
         };
+        // A lit light's shaft must stay clear and a blocked one's occluder stay put: an
+        // edit that moves an object into or out of the region invalidates the cell.
+        auto recordShadow = [&] {
+            record(point ? RaySegment::toPoint(hitBox, light.position)
+                         : RaySegment::sweep(hitBox, Bounds3(light.toLight, light.toLight)));
+        };
         switch (st.kind()) {
             case LightStatus::Kind::Lit: {
                 const Shaft shaft = shadowShaft();
@@ -109,6 +122,7 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
                             shaft.mayIntersect(paddedForRounding(rootCsg->leaf(j).worldBounds())))
                             return fail(SlowReason::Shadow, "CSG shadows itself");
                 lit->push_back(&light);
+                recordShadow();
                 break;
             }
             case LightStatus::Kind::FacingAway: {
@@ -148,6 +162,7 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
                 }
                 if (!umbra)
                     return fail(SlowReason::Shadow, "umbra unproven");
+                recordShadow();
                 break;
             }
         }
@@ -228,6 +243,7 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
             self.bvh_.firstBlocker(Shaft::between(originBox, farBox), own) >= 0)
             return fail(SlowReason::Shadow, "object in a reflected or refracted bundle"),
                    std::nullopt;
+        record(RaySegment::sweep(originBox, dirs));
         const Color bg = scene.settings().background;
         return std::array<T, 3>{ar.constant(Interval(bg.x)), ar.constant(Interval(bg.y)),
                                 ar.constant(Interval(bg.z))};
@@ -302,6 +318,7 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
         if (self.bvh_.firstBlocker(Shaft::between(originBox, hitBox), ends) >= 0)
             return fail(SlowReason::Shadow, "object in a reflected or refracted bundle"),
                    std::nullopt;
+        record(RaySegment::between(originBox, hitBox));
     }
 
     const Material& m = scene.materials()[obj.materials[csg ? leaf : 0]];
@@ -434,15 +451,15 @@ bool TreeBounder::umbraHolds(const Bounds3& hits, const Light& light, int occlud
 }
 
 TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tree,
-                             const CellSamples& samples, double epsilon,
-                             bool skipNonlinearity) const {
+                             const CellSamples& samples, double epsilon, bool skipNonlinearity,
+                             std::vector<RaySegment>* segments) const {
     TreeBound out;
     if (!isValidCell(cell)) {
         out.reason = SlowReason::Unbounded;
         out.detail = "invalid cell";
         return out;
     }
-    Context ctx(*this, cell, samples);
+    Context ctx(*this, cell, samples, segments);
     const Bundle<A> lines = cellLines(ctx.ar, cell.fp, cell.centre);
     Bounds3 front;
     front.extend(fromCoords(cell.fp, cellCorner(cell, 0)).origin);

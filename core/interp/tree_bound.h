@@ -35,6 +35,7 @@
 #include "interp/interpolant.h"
 #include "interp/object_bvh.h"
 #include "interp/ray_tree.h"
+#include "interp/segment_tree.h"
 #include "render/scene.h"
 
 namespace irt {
@@ -71,8 +72,12 @@ public:
     /// The bound for `cell` of `object`, whose samples all have ray tree `tree`. epsilon is
     /// the relative tolerance of SPEC 9 (already reduced by any reserve); with
     /// skipNonlinearity (UNSAFE, a demonstration only) the tolerance test is skipped.
+    /// With `segments`, appends the world-space regions the verdict relies on (the shadow
+    /// shafts of lit and blocked lights, the reflected and refracted bundles' shafts) for
+    /// the dependency index (SPEC 8, interp/segment_tree.h); complete when valid.
     TreeBound bound(const CellRays& cell, int object, const RayTree& tree,
-                    const CellSamples& samples, double epsilon, bool skipNonlinearity) const;
+                    const CellSamples& samples, double epsilon, bool skipNonlinearity,
+                    std::vector<RaySegment>* segments = nullptr) const;
 
     /// Whether every point of `hits` is shadowed from `light` by object `occluder`.
     bool umbraHolds(const Bounds3& hits, const Light& light, int occluder) const;

@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: MIT
+#include "edit/scene_change.h"
+
+#include <algorithm>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "scene/save.h"
+#include "util/error.h"
+
+namespace irt {
+namespace {
+
+using Json = nlohmann::json;
+
+/// One render object as the description makes it: its render name and what its geometry
+/// is made of (see scene_change.h).
+struct ObjectSignature {
+    std::string name;
+    std::string geometry;
+};
+
+/// The render objects of `desc` in Scene's order (Scene::addObject: depth first, groups
+/// flattened, a CSG one object).
+void signatures(const ObjectDesc& obj, const Json& j, const Json& parents,
+                const std::string& material, const std::string& path,
+                std::vector<ObjectSignature>* out) {
+    const std::string mat = obj.material.empty() ? material : obj.material;
+    if (obj.isGroup()) {
+        Json chain = parents;
+        chain.push_back(j.contains("transform") ? j["transform"] : Json());
+        const Json& children = j.at("children");
+        for (size_t i = 0; i < obj.children.size(); ++i)
+            signatures(obj.children[i], children.at(i), chain, mat,
+                       path + ".children[" + std::to_string(i) + "]", out);
+        return;
+    }
+    Json sig = Json::object();
+    sig["object"] = j;
+    sig["parents"] = parents;
+    sig["material"] = mat;
+    out->push_back({obj.name.empty() ? path : obj.name, sig.dump()});
+}
+
+std::vector<ObjectSignature> signatures(const SceneDescription& desc, const Json& doc) {
+    std::vector<ObjectSignature> out;
+    const Json& objects = doc.contains("objects") ? doc["objects"] : Json::array();
+    for (size_t i = 0; i < desc.objects.size(); ++i)
+        signatures(desc.objects[i], objects.at(i), Json::array(), "",
+                   "objects[" + std::to_string(i) + "]", &out);
+    return out;
+}
+
+const Json& section(const Json& doc, const char* key, const std::string& name) {
+    static const Json none;
+    if (!doc.contains(key) || !doc[key].contains(name))
+        return none;
+    return doc[key][name];
+}
+
+/// Outward by the coordinates' magnitude, as the object BVH pads its boxes.
+Bounds3 padded(const Bounds3& b) {
+    const Vec3 pad = 1e-9 * (glm::abs(b.lo) + glm::abs(b.hi)) + Vec3(1e-12);
+    return {b.lo - pad, b.hi + pad};
+}
+
+}  // namespace
+
+bool SceneChange::any() const {
+    if (resetsEverything() || !regions.empty())
+        return true;
+    for (bool s : shadingChanged)
+        if (s)
+            return true;
+    return std::any_of(lights.begin(), lights.end(),
+                       [](LightChange c) { return c != LightChange::None; });
+}
+
+std::string SceneChange::kind() const {
+    std::vector<std::string> parts;
+    if (resetsEverything())
+        parts.push_back(everything);
+    if (objectsChanged)
+        parts.push_back("object changed");
+    if (objectsAdded)
+        parts.push_back("object added");
+    if (objectsDeleted)
+        parts.push_back("object deleted");
+    if (materialsChanged)
+        parts.push_back("material");
+    if (texturesChanged)
+        parts.push_back("texture");
+    if (lightsChanged && !resetsEverything())
+        parts.push_back("light colour");
+    if (parts.empty())
+        return "none";
+    std::string s = parts[0];
+    for (size_t i = 1; i < parts.size(); ++i) s += ", " + parts[i];
+    return s;
+}
+
+SceneChange diffScenes(const SceneDescription& before, const Scene& beforeScene,
+                       const SceneDescription& after, const Scene& afterScene) {
+    const Json a = Json::parse(sceneToJson(before));
+    const Json b = Json::parse(sceneToJson(after));
+    SceneChange c;
+
+    // Radiance settings and the set of lights: every ray tree records every light, so a
+    // light added, removed or moved leaves no interpolant provably unchanged.
+    const SettingsDesc &sa = before.settings, &sb = after.settings;
+    if (sa.maxDepth != sb.maxDepth || sa.background != sb.background || sa.ambient != sb.ambient)
+        c.everything = "radiance settings";
+    c.lights.assign(before.lights.size(), SceneChange::LightChange::None);
+    if (before.lights.size() != after.lights.size()) {
+        c.everything = before.lights.size() < after.lights.size() ? "light added" : "light removed";
+        c.lightsChanged = 1;
+    } else {
+        for (size_t l = 0; l < before.lights.size(); ++l) {
+            LightDesc la = before.lights[l], lb = after.lights[l];
+            if (la == lb)
+                continue;
+            ++c.lightsChanged;
+            la.color = lb.color;
+            la.name = lb.name;
+            if (la == lb) {
+                c.lights[l] = SceneChange::LightChange::Power;
+            } else {
+                c.lights[l] = SceneChange::LightChange::Geometry;
+                c.everything = "light moved";
+            }
+        }
+    }
+
+    // Textures and materials, matched by name (the scenes index them in name order).
+    std::vector<std::string> textureNames;
+    for (const auto& [name, t] : before.textures) {
+        (void)t;
+        textureNames.push_back(name);
+    }
+    std::map<std::string, int> newTexture;
+    {
+        int i = 0;
+        for (const auto& [name, t] : after.textures) {
+            (void)t;
+            newTexture[name] = i++;
+        }
+    }
+    std::map<std::string, bool> textureChanged;
+    for (const std::string& name : textureNames) {
+        auto it = newTexture.find(name);
+        const bool same =
+            it != newTexture.end() &&
+            section(a, "textures", name) == section(b, "textures", name) &&
+            before.textures.at(name).resolvedPath == after.textures.at(name).resolvedPath;
+        textureChanged[name] = !same;
+        c.textureMap.push_back(same ? it->second : -1);
+        c.texturesChanged += same ? 0 : 1;
+    }
+    std::vector<bool> materialChanged;
+    for (const auto& [name, m] : before.materials) {
+        bool changed = section(a, "materials", name) != section(b, "materials", name);
+        if (!m.texture.empty() && textureChanged.count(m.texture) && textureChanged[m.texture])
+            changed = true;
+        materialChanged.push_back(changed);
+        c.materialsChanged += changed ? 1 : 0;
+    }
+
+    // Objects, matched by render name and compared by their geometry's description.
+    const auto oldObjects = signatures(before, a), newObjects = signatures(after, b);
+    if (oldObjects.size() != beforeScene.objects().size() ||
+        newObjects.size() != afterScene.objects().size())
+        throw Error("diffScenes: the scenes were not built from these descriptions");
+    std::multimap<std::string, int> oldByName;
+    for (size_t i = 0; i < oldObjects.size(); ++i) oldByName.emplace(oldObjects[i].name, int(i));
+    c.objectMap.assign(oldObjects.size(), -1);
+    std::vector<bool> newMatched(newObjects.size(), false);
+    for (size_t j = 0; j < newObjects.size(); ++j) {
+        auto [lo, hi] = oldByName.equal_range(newObjects[j].name);
+        for (auto it = lo; it != hi; ++it) {
+            const int i = it->second;
+            if (c.objectMap[i] < 0 && oldObjects[i].geometry == newObjects[j].geometry) {
+                c.objectMap[i] = int(j);
+                newMatched[j] = true;
+                break;
+            }
+        }
+    }
+    std::multimap<std::string, int> newByName;
+    for (size_t j = 0; j < newObjects.size(); ++j) newByName.emplace(newObjects[j].name, int(j));
+    for (size_t i = 0; i < oldObjects.size(); ++i) {
+        if (c.objectMap[i] >= 0)
+            continue;
+        c.regions.push_back(padded(beforeScene.objects()[i].bounds()));
+        ++(newByName.count(oldObjects[i].name) ? c.objectsChanged : c.objectsDeleted);
+    }
+    for (size_t j = 0; j < newObjects.size(); ++j) {
+        if (newMatched[j])
+            continue;
+        c.regions.push_back(padded(afterScene.objects()[j].bounds()));
+        if (!oldByName.count(newObjects[j].name))
+            ++c.objectsAdded;
+    }
+
+    c.shadingChanged.assign(oldObjects.size(), false);
+    for (size_t i = 0; i < oldObjects.size(); ++i)
+        for (int m : beforeScene.objects()[i].materials)
+            if (m >= 0 && size_t(m) < materialChanged.size() && materialChanged[m])
+                c.shadingChanged[i] = true;
+    return c;
+}
+
+}  // namespace irt

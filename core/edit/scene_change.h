@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+//
+// What an edit changed, worked out by comparing two scene descriptions (SPEC 8). The
+// renderer is never told what the user did: it gets the scene before and after, and this
+// says, in the render scenes' terms (object, material, light and texture indices), what
+// differs and where.
+//
+// Objects are matched by their render name (the file's name, or "objects[2].children[0]"
+// for an unnamed one) and compared by everything that makes their geometry: the object's
+// own JSON (shape, transform, CSG children and their materials), the transforms of the
+// groups above it and the material it inherits. An object whose JSON differs in any way is
+// "changed": its old bounds and its new bounds are both regions where geometry changed. A
+// material is changed when its JSON or its texture's JSON differs; a light when its JSON
+// does (Power when only its colour differs, Geometry otherwise). The camera, views,
+// annotations, paths and the image settings (size, ε) change nothing; the radiance
+// settings (background, ambient, depth) and the number of lights change everything.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "geometry/ray.h"
+#include "render/scene.h"
+#include "scene/description.h"
+
+namespace irt {
+
+struct SceneChange {
+    enum class LightChange : std::uint8_t { None, Power, Geometry };
+
+    /// Nothing of the old radiance can be kept: why (empty when something can).
+    std::string everything;
+    /// Old object → its new index, or −1 when it changed or was deleted.
+    std::vector<int> objectMap;
+    /// Old objects whose shading changed: one of their materials (or its texture) differs.
+    std::vector<bool> shadingChanged;
+    /// Per old light (same count as the new scene's unless `everything`).
+    std::vector<LightChange> lights;
+    /// Old texture → its new index (−1: gone or changed).
+    std::vector<int> textureMap;
+    /// World boxes where geometry changed: the old bounds of changed and deleted objects, the
+    /// new bounds of changed and added ones.
+    std::vector<Bounds3> regions;
+
+    // What kind of edit it was, for the statistics.
+    int objectsChanged = 0, objectsAdded = 0, objectsDeleted = 0;
+    int materialsChanged = 0, texturesChanged = 0, lightsChanged = 0;
+
+    bool resetsEverything() const { return !everything.empty(); }
+    /// Whether the radiance of any ray may differ.
+    bool any() const;
+    /// A short description ("material", "light colour", "object moved", ...) for the stats.
+    std::string kind() const;
+};
+
+/// The change from `before` (built as `beforeScene`) to `after` (built as `afterScene`).
+SceneChange diffScenes(const SceneDescription& before, const Scene& beforeScene,
+                       const SceneDescription& after, const Scene& afterScene);
+
+}  // namespace irt
