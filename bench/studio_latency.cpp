@@ -1,25 +1,36 @@
 // SPDX-License-Identifier: MIT
 //
-// Edit latency of the studio viewport: change a material (a new SceneDescription, as a
-// material slider does), then time until the viewport hands the first updated frame to its
-// pane, at the default render size of 640 × 480. Reports three moments per edit: the
-// quarter-size preview, the first full-size frame (interp at ε·4, or base), and the frame
-// refined to the user's ε. Each edit rebuilds the Scene and the renderers (the viewport
-// drops every interpolant on an edit until the editing issue lands).
+// Edit latency of the studio viewport: edit the scene (a new SceneDescription, as a slider
+// step does), then time until the viewport hands the updated frames to its pane. Reports
+// three moments per edit: the quarter-size preview, the first full-size frame (base, or
+// interp at the user's ε when the edit kept most interpolants) and the frame refined to the
+// user's ε, with the edit's statistics (interpolants invalidated of those alive, re-weighted,
+// the time to find them). Edits are incremental (SPEC 8): the viewport moves its renderers
+// onto the edited scene and keeps every interpolant the edit provably leaves alone.
 //
-//   irt_bench_studio_latency [scene.json] [edits] [base|interp]
-// Runs on Qt's offscreen platform unless QT_QPA_PLATFORM says otherwise.
+//   irt_bench_studio_latency [scene.json] [edits] [base|interp|light] [WxH]
+//
+// base, interp: each edit scales the first material's diffuse colour, in that render mode,
+// at 640 × 480 by default. light: each edit scales /lights/0/color through the studio's
+// document (as the light colour slider does), in interp mode, once with light re-weighting
+// on and once with it off (a fresh viewport each), at 1200 × 900 by default; the two are
+// printed side by side. Runs on Qt's offscreen platform unless QT_QPA_PLATFORM says
+// otherwise.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "edit/scene_edits.h"
 #include "scene/load.h"
 #include "viewport/viewport.h"
 
 #include <QApplication>
 #include <QElapsedTimer>
+
+#include "studio/document.h"
 
 using namespace irt;
 using namespace irt::ui;
@@ -31,16 +42,106 @@ double median(std::vector<double> v) {
     return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-}  // namespace
+/// One edit's figures.
+struct EditTiming {
+    double previewMs = 0, fullMs = 0, refinedMs = 0;
+    ViewportStats refined;  ///< the refined frame's statistics (edit figures included)
+};
 
-int main(int argc, char** argv) {
-    if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
-        qputenv("QT_QPA_PLATFORM", "offscreen");
-    QApplication app(argc, argv);
-    const std::string path = argc > 1 ? argv[1] : "scenes/museum.json";
-    const int edits = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
-    const bool base = argc > 3 && std::string(argv[3]) == "base";
+/// The medians of a run of edits.
+struct Medians {
+    double preview = 0, full = 0, refined = 0, find = 0, invalidatedPercent = 0, reweighted = 0;
+    int direct = 0;  ///< edits whose first full frame was interp at ε
+};
 
+Medians medians(const std::vector<EditTiming>& t) {
+    std::vector<double> p, f, r, find, inv, rw;
+    Medians m;
+    for (const EditTiming& e : t) {
+        p.push_back(e.previewMs);
+        f.push_back(e.fullMs);
+        r.push_back(e.refinedMs);
+        find.push_back(e.refined.editFindMs);
+        inv.push_back(e.refined.editAlive > 0
+                          ? 100.0 * double(e.refined.editInvalidated) / double(e.refined.editAlive)
+                          : 100.0);
+        rw.push_back(double(e.refined.editReweighted));
+        m.direct += e.refined.editDirect;
+    }
+    m.preview = median(p);
+    m.full = median(f);
+    m.refined = median(r);
+    m.find = median(find);
+    m.invalidatedPercent = median(inv);
+    m.reweighted = median(rw);
+    return m;
+}
+
+/// A viewport whose render size (its main pane) is width × height, timing each request.
+class Timed {
+public:
+    Timed(QApplication& app, const ViewportSettings& settings, int width, int height)
+        : app_(app), width_(width), height_(height) {
+        viewport_.setSettings(settings);
+        viewport_.show();
+        viewport_.resize(width, height);
+        app.processEvents();
+        const QSize pane = viewport_.renderSize();
+        viewport_.resize(width + (width - pane.width()), height + (height - pane.height()));
+        app.processEvents();
+        QObject::connect(&viewport_, &Viewport::frameStats, [this](const ViewportStats& s) {
+            const double t = double(clock_.nsecsElapsed()) / 1e6;
+            if (s.preview && !sawPreview_) {
+                sawPreview_ = true;
+                t_.previewMs = t;
+            } else if (!s.preview && !sawFull_) {
+                sawFull_ = true;
+                t_.fullMs = t;
+            }
+            if (s.refined && s.width == width_ && s.height == height_ && (!wantEdit_ || s.edit)) {
+                refined_ = true;
+                t_.refinedMs = t;
+                t_.refined = s;
+            }
+        });
+    }
+    Viewport& viewport() { return viewport_; }
+    QSize renderSize() const { return viewport_.renderSize(); }
+    /// Runs `act` (which hands the viewport a new scene) and waits for its refined frame;
+    /// `edit`: the refined frame must be one that follows an edit.
+    EditTiming time(const std::function<void()>& act, bool edit) {
+        sawPreview_ = sawFull_ = refined_ = false;
+        wantEdit_ = edit;
+        t_ = EditTiming{};
+        clock_.start();
+        act();
+        while (!refined_) app_.processEvents(QEventLoop::WaitForMoreEvents);
+        return t_;
+    }
+
+private:
+    QApplication& app_;
+    int width_, height_;
+    Viewport viewport_;
+    QElapsedTimer clock_;
+    bool sawPreview_ = false, sawFull_ = false, refined_ = false, wantEdit_ = false;
+    EditTiming t_;
+};
+
+void printEdit(int k, const EditTiming& e) {
+    const ViewportStats& s = e.refined;
+    std::printf(
+        "edit %d: preview %.1f ms, first full-size frame %.1f ms (%s), refined %.1f ms; "
+        "%s: %llu of %llu interpolants invalidated, %llu re-weighted, found in %.2f ms\n",
+        k, e.previewMs, e.fullMs, s.editDirect ? "interp at eps" : "base", e.refinedMs,
+        s.editKind.toUtf8().constData(), static_cast<unsigned long long>(s.editInvalidated),
+        static_cast<unsigned long long>(s.editAlive),
+        static_cast<unsigned long long>(s.editReweighted), s.editFindMs);
+}
+
+/// Material edits in base or interp mode (the original benchmark).
+int materialRun(QApplication& app, const std::string& path, int edits, bool base, int width,
+                int height) {
     std::shared_ptr<const SceneDescription> scene;
     try {
         scene = std::make_shared<const SceneDescription>(loadScene(path));
@@ -53,67 +154,114 @@ int main(int argc, char** argv) {
                      path.c_str());
         return 1;
     }
-
-    Viewport viewport;
     ViewportSettings settings;
     settings.mode = base ? RenderMode::Base : RenderMode::Interp;
     settings.epsilon = scene->settings.epsilon;
-    viewport.setSettings(settings);
-    viewport.show();
-    // Size the window so that the render size (the main pane) is 640 × 480.
-    viewport.resize(640, 480);
-    app.processEvents();
-    const QSize pane = viewport.renderSize();
-    viewport.resize(640 + (640 - pane.width()), 480 + (480 - pane.height()));
-    app.processEvents();
-
-    bool sawPreview = false, sawFull = false, refined = false;
-    double previewMs = 0, fullMs = 0, refinedMs = 0;
-    QElapsedTimer clock;
-    QObject::connect(&viewport, &Viewport::frameStats, [&](const ViewportStats& s) {
-        const double t = double(clock.nsecsElapsed()) / 1e6;
-        if (s.preview && !sawPreview) {
-            sawPreview = true;
-            previewMs = t;
-        } else if (!s.preview && !sawFull) {
-            sawFull = true;
-            fullMs = t;
-        }
-        if (s.refined && s.width == 640 && s.height == 480) {
-            refined = true;
-            refinedMs = t;
-        }
-    });
-    auto waitRefined = [&] {
-        while (!refined) app.processEvents(QEventLoop::WaitForMoreEvents);
-    };
-
-    clock.start();
-    viewport.setScene(scene, false);
-    waitRefined();
+    Timed timed(app, settings, width, height);
+    const EditTiming load = timed.time([&] { timed.viewport().setScene(scene, false); }, false);
     std::printf("scene %s, %s, render %dx%d, eps %g: first refined frame after load %.1f ms\n",
-                path.c_str(), base ? "base" : "interp", viewport.renderSize().width(),
-                viewport.renderSize().height(), settings.epsilon, refinedMs);
+                path.c_str(), base ? "base" : "interp", timed.renderSize().width(),
+                timed.renderSize().height(), settings.epsilon, load.refinedMs);
 
-    std::vector<double> previews, fulls, refineds;
+    std::vector<EditTiming> times;
     auto edited = std::make_shared<SceneDescription>(*scene);
     for (int k = 0; k < edits; ++k) {
         MaterialDesc& m = edited->materials.begin()->second;
         m.diffuse *= (k % 2 == 0) ? 0.8 : 1.25;  // a slider step
-        sawPreview = sawFull = refined = false;
         auto next = std::make_shared<const SceneDescription>(*edited);
-        clock.restart();
-        viewport.setScene(next, false);
-        waitRefined();
-        previews.push_back(previewMs);
-        fulls.push_back(fullMs);
-        refineds.push_back(refinedMs);
-        std::printf("edit %d: preview %.1f ms, first full-size frame %.1f ms, refined %.1f ms\n",
-                    k + 1, previewMs, fullMs, refinedMs);
+        times.push_back(timed.time([&] { timed.viewport().setScene(next, false); }, true));
+        printEdit(k + 1, times.back());
     }
+    const Medians m = medians(times);
     std::printf(
         "median of %d edits: preview %.1f ms, first full-size frame %.1f ms, refined "
         "%.1f ms\n",
-        edits, median(previews), median(fulls), median(refineds));
+        edits, m.preview, m.full, m.refined);
     return 0;
+}
+
+/// Light colour edits through the document, re-weighting on and off.
+int lightRun(QApplication& app, const std::string& path, int edits, int width, int height) {
+    std::vector<Medians> results;
+    for (const bool reweight : {true, false}) {
+        studio::StudioDocument doc;
+        QString error;
+        if (!doc.open(QString::fromStdString(path), &error)) {
+            std::fprintf(stderr, "irt_bench_studio_latency: %s\n", qPrintable(error));
+            return 1;
+        }
+        if (doc.description().lights.empty()) {
+            std::fprintf(stderr, "irt_bench_studio_latency: %s has no light to edit\n",
+                         path.c_str());
+            return 1;
+        }
+        ViewportSettings settings;
+        settings.epsilon = doc.description().settings.epsilon;
+        settings.reweightLights = reweight;
+        Timed timed(app, settings, width, height);
+        // As the main window does: every document state goes to the viewport.
+        QObject::connect(
+            &doc, &studio::StudioDocument::changed, &timed.viewport(),
+            [&](bool cameraOnly) { timed.viewport().setScene(doc.snapshot(), cameraOnly); });
+        const EditTiming load =
+            timed.time([&] { timed.viewport().setScene(doc.snapshot(), false); }, false);
+        std::printf(
+            "scene %s, interp, render %dx%d, eps %g, re-weighting %s: first refined frame "
+            "after load %.1f ms\n",
+            path.c_str(), timed.renderSize().width(), timed.renderSize().height(), settings.epsilon,
+            reweight ? "on" : "off", load.refinedMs);
+        std::vector<EditTiming> times;
+        for (int k = 0; k < edits; ++k) {
+            const Color c = doc.description().lights[0].color * ((k % 2 == 0) ? 0.8 : 1.25);
+            times.push_back(timed.time(
+                [&] {
+                    // One slider drag: every step is a document edit, merged into one undo step.
+                    doc.applyEdit(setValuePatch(doc.json(), "/lights/0/color", vec3Json(c)),
+                                  "Light colour", "bench-light-slider");
+                },
+                true));
+            printEdit(k + 1, times.back());
+        }
+        results.push_back(medians(times));
+    }
+    std::printf(
+        "\nlight colour edits (/lights/0/color), median of %d, render %dx%d:\n"
+        "| re-weighting | preview | first full-size frame | refined to eps | invalidated | "
+        "re-weighted | find | first full frame at eps |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- |\n",
+        edits, width, height);
+    for (size_t i = 0; i < results.size(); ++i) {
+        const Medians& m = results[i];
+        std::printf("| %s | %.1f ms | %.1f ms | %.1f ms | %.1f %% | %.0f | %.2f ms | %d of %d |\n",
+                    i == 0 ? "on" : "off", m.preview, m.full, m.refined, m.invalidatedPercent,
+                    m.reweighted, m.find, m.direct, edits);
+    }
+    return 0;
+}
+
+bool parseSize(const std::string& s, int* w, int* h) {
+    return std::sscanf(s.c_str(), "%dx%d", w, h) == 2 && *w > 0 && *h > 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+    QApplication app(argc, argv);
+    const std::string path = argc > 1 ? argv[1] : "scenes/museum.json";
+    const int edits = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
+    const std::string mode = argc > 3 ? argv[3] : "interp";
+    if (mode != "base" && mode != "interp" && mode != "light") {
+        std::fprintf(stderr, "irt_bench_studio_latency: mode is base, interp or light\n");
+        return 2;
+    }
+    int width = mode == "light" ? 1200 : 640, height = mode == "light" ? 900 : 480;
+    if (argc > 4 && !parseSize(argv[4], &width, &height)) {
+        std::fprintf(stderr, "irt_bench_studio_latency: size is WxH\n");
+        return 2;
+    }
+    if (mode == "light")
+        return lightRun(app, path, edits, width, height);
+    return materialRun(app, path, edits, mode == "base", width, height);
 }

@@ -3,12 +3,30 @@
 #include "viewport/viewport.h"
 
 #include <QElapsedTimer>
+#include <QStatusBar>
 #include <memory>
 
 #include "studio/attach_viewport.h"
 #include "studio/main_window.h"
 
 namespace irt::studio {
+namespace {
+
+/// The status bar's line for an edit's refined frame.
+QString editMessage(const EditSummary& e) {
+    const QString what =
+        e.kept ? QObject::tr("%1 of %2 interpolants invalidated, %3 re-weighted (found in %4 ms)")
+                     .arg(e.invalidated)
+                     .arg(e.alive)
+                     .arg(e.reweighted)
+                     .arg(e.findMs, 0, 'f', 2)
+               : QObject::tr("interpolants rebuilt");
+    return QObject::tr("Edit (%1): %2; refined frame %3 ms after the edit")
+        .arg(e.kind, what)
+        .arg(e.latencyMs, 0, 'f', 0);
+}
+
+}  // namespace
 
 void attachViewport(MainWindow& window, ui::Viewport* viewport) {
     QObject::connect(&window, &MainWindow::documentChanged, viewport,
@@ -33,6 +51,7 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                          s.threads = p.threads;
                          s.navigationSpeed = p.navigationSpeed;
                          s.memoryLimitBytes = std::size_t(p.memoryCapMiB) << 20;
+                         s.reweightLights = p.reweightLights;
                          viewport->setSettings(s);
                      });
 
@@ -75,6 +94,22 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
             r.epsilon = s.epsilon;
             r.memoryBytes = double(s.linetreeBytes);
             r.interpolants = qint64(s.interpolantsBuilt);
+            if (s.edit) {
+                EditSummary e;
+                e.kind = s.editKind;
+                e.kept = s.editKept;
+                e.direct = s.editDirect;
+                e.findMs = s.editFindMs;
+                e.applyMs = s.editApplyMs;
+                e.alive = qint64(s.editAlive);
+                e.invalidated = qint64(s.editInvalidated);
+                e.reweighted = qint64(s.editReweighted);
+                e.latencyMs = s.sinceEditMs;
+                e.refined = s.refined;
+                r.edit = e;
+                if (s.refined)
+                    window.statusBar()->showMessage(editMessage(e), 8000);
+            }
             window.setRenderStats(r);
             window.setDisplayedImage(std::make_shared<const Image>(viewport->currentImage()));
             if (s.refined)

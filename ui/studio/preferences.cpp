@@ -14,6 +14,7 @@ Preferences Preferences::load() {
     p.threads = s.value("preferences/threads", p.threads).toInt();
     p.epsilon = s.value("preferences/epsilon", p.epsilon).toDouble();
     p.memoryCapMiB = s.value("preferences/memoryCapMiB", p.memoryCapMiB).toInt();
+    p.reweightLights = s.value("preferences/reweightLights", p.reweightLights).toBool();
     p.navigationSpeed = s.value("preferences/navigationSpeed", p.navigationSpeed).toDouble();
     p.autosaveSeconds = s.value("preferences/autosaveSeconds", p.autosaveSeconds).toInt();
     return p;
@@ -24,6 +25,7 @@ void Preferences::save() const {
     s.setValue("preferences/threads", threads);
     s.setValue("preferences/epsilon", epsilon);
     s.setValue("preferences/memoryCapMiB", memoryCapMiB);
+    s.setValue("preferences/reweightLights", reweightLights);
     s.setValue("preferences/navigationSpeed", navigationSpeed);
     s.setValue("preferences/autosaveSeconds", autosaveSeconds);
 }
@@ -43,6 +45,12 @@ PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QD
     memory_->setRange(64, 1 << 20);
     memory_->setSuffix(" MiB");
     memory_->setValue(p.memoryCapMiB);
+    reweight_ = new QCheckBox(tr("Re-weight light colour edits"), this);
+    reweight_->setObjectName("reweightLights");
+    reweight_->setToolTip(
+        tr("A light colour or intensity edit re-weights the stored per-light radiance of the "
+           "interpolants instead of rebuilding the ones that see the light"));
+    reweight_->setChecked(p.reweightLights);
     speed_ = new QDoubleSpinBox(this);
     speed_->setRange(0.05, 20.0);
     speed_->setValue(p.navigationSpeed);
@@ -55,6 +63,7 @@ PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QD
     form->addRow(tr("Render threads"), threads_);
     form->addRow(tr("Error bound ε"), epsilon_);
     form->addRow(tr("Memory cap"), memory_);
+    form->addRow(QString(), reweight_);
     form->addRow(tr("Navigation speed"), speed_);
     form->addRow(tr("Autosave every"), autosave_);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
@@ -68,6 +77,7 @@ Preferences PreferencesDialog::preferences() const {
     p.threads = threads_->value();
     p.epsilon = epsilon_->value();
     p.memoryCapMiB = memory_->value();
+    p.reweightLights = reweight_->isChecked();
     p.navigationSpeed = speed_->value();
     p.autosaveSeconds = autosave_->value();
     return p;

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 //
-// The studio's preferences (threads, ε, memory cap, navigation speed, autosave interval),
+// The studio's preferences (threads, ε, memory cap, light re-weighting on edits, navigation
+// speed, autosave interval),
 // stored in QSettings, and the dialog that edits them.
 #pragma once
 
+#include <QCheckBox>
 #include <QDialog>
 #include <QDoubleSpinBox>
 #include <QSpinBox>
@@ -11,9 +13,12 @@
 namespace irt::studio {
 
 struct Preferences {
-    int threads = 0;               ///< render threads, 0 = every core
-    double epsilon = 0.1;          ///< the viewport's refinement target (SPEC 3)
-    int memoryCapMiB = 2048;       ///< interpolant and linetree memory cap
+    int threads = 0;          ///< render threads, 0 = every core
+    double epsilon = 0.1;     ///< the viewport's refinement target (SPEC 3)
+    int memoryCapMiB = 2048;  ///< interpolant and linetree memory cap
+    /// Light colour edits re-weight the stored per-light radiance instead of dropping the
+    /// interpolants that see the light (InterpOptions::reweightLights).
+    bool reweightLights = true;
     double navigationSpeed = 1.0;  ///< multiplier on orbit, pan, dolly and walk speed
     int autosaveSeconds = 60;      ///< 0 disables autosave
 
@@ -31,6 +36,7 @@ public:
 private:
     QSpinBox *threads_, *memory_, *autosave_;
     QDoubleSpinBox *epsilon_, *speed_;
+    QCheckBox* reweight_;
 };
 
 }  // namespace irt::studio

@@ -31,6 +31,28 @@ void StatsDock::setStats(const RenderStats& s) {
     row(tr("ε"), QString::number(s.epsilon, 'g', 4));
     row(tr("Memory"), QString("%1 MiB").arg(s.memoryBytes / (1024.0 * 1024.0), 0, 'f', 1));
     row(tr("Interpolants"), QString::number(s.interpolants));
+    if (s.edit)
+        lastEdit_ = s.edit;
+    if (lastEdit_) {
+        const EditSummary& e = *lastEdit_;
+        row(tr("Last edit"), e.kind.toHtmlEscaped());
+        if (e.kept) {
+            row(tr("Invalidated"),
+                QString("%1 of %2 (%3 %)")
+                    .arg(e.invalidated)
+                    .arg(e.alive)
+                    .arg(e.alive > 0 ? 100.0 * double(e.invalidated) / double(e.alive) : 0.0, 0,
+                         'f', 1));
+            row(tr("Re-weighted"), QString::number(e.reweighted));
+            row(tr("Found in"), QString("%1 ms").arg(e.findMs, 0, 'f', 2));
+        } else {
+            row(tr("Invalidated"), tr("all (renderers made afresh)"));
+        }
+        row(e.refined ? tr("Refined after") : tr("Updated after"),
+            QString("%1 ms%2")
+                .arg(e.latencyMs, 0, 'f', 0)
+                .arg(e.direct ? tr(", at ε directly") : QString()));
+    }
     label_->setText("<table>" + rows + "</table>");
 }
 

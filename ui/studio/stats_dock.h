@@ -2,11 +2,13 @@
 //
 // StatsDock: the Render statistics panel. It shows the last RenderStats it was given:
 // renderer, fps, frame time and size, the fraction of pixels per path, ε, memory and the
-// interpolants built.
+// interpolants built, and what the last edit did (kind, interpolants invalidated and
+// re-weighted, the time to find them, the latency from the edit to its refined frame).
 #pragma once
 
 #include <QLabel>
 #include <QWidget>
+#include <optional>
 
 #include "studio/viewport_link.h"
 
@@ -24,6 +26,7 @@ public Q_SLOTS:
 
 private:
     RenderStats stats_;
+    std::optional<EditSummary> lastEdit_;  ///< kept after the edit's frames have passed
     QLabel* label_;
 };
 

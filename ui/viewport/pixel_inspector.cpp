@@ -102,29 +102,36 @@ PixelReport inspectPixel(const ViewportFrame& frame, int x, int y) {
             r.reason += QString(" (%1)").arg(info.detail);
     }
     r.bound = info.bound;
-    if (frame.renderer && info.object >= 0) {
+    // The renderer's linetrees, unless it is rendering (the GUI never waits) or an edit
+    // has moved it to a newer scene than this frame's.
+    std::unique_lock<std::mutex> reading;
+    bool busy = false;
+    const InterpRenderer* renderer =
+        info.object >= 0 ? frame.lockRenderer(reading, &busy) : nullptr;
+    if (busy)
+        r.cell = "not read: the renderer is busy (click again)";
+    if (renderer) {
         const int fp = facePairIndex(ray.dir);
-        frame.renderer->forEachLeafCell(
-            info.object,
-            [&](int pair, const FacePair& p, const RayCoords& lo, const RayCoords& hi, bool valid) {
-                if (pair != fp || !r.cell.isEmpty())
+        renderer->forEachLeafCell(info.object, [&](int pair, const FacePair& p, const RayCoords& lo,
+                                                   const RayCoords& hi, bool valid) {
+            if (pair != fp || !r.cell.isEmpty())
+                return;
+            const RayCoords c = toCoords(p, ray);
+            for (int i = 0; i < 4; ++i)
+                if (!(c[i] >= lo[i] && c[i] <= hi[i]))
                     return;
-                const RayCoords c = toCoords(p, ray);
-                for (int i = 0; i < 4; ++i)
-                    if (!(c[i] >= lo[i] && c[i] <= hi[i]))
-                        return;
-                r.cell = QString("face pair %1: a [%2, %3] b [%4, %5] c [%6, %7] d [%8, %9]; %10")
-                             .arg(kFacePairNames[fp])
-                             .arg(lo[0], 0, 'g', 4)
-                             .arg(hi[0], 0, 'g', 4)
-                             .arg(lo[1], 0, 'g', 4)
-                             .arg(hi[1], 0, 'g', 4)
-                             .arg(lo[2], 0, 'g', 4)
-                             .arg(hi[2], 0, 'g', 4)
-                             .arg(lo[3], 0, 'g', 4)
-                             .arg(hi[3], 0, 'g', 4)
-                             .arg(valid ? "valid interpolant" : "no valid interpolant");
-            });
+            r.cell = QString("face pair %1: a [%2, %3] b [%4, %5] c [%6, %7] d [%8, %9]; %10")
+                         .arg(kFacePairNames[fp])
+                         .arg(lo[0], 0, 'g', 4)
+                         .arg(hi[0], 0, 'g', 4)
+                         .arg(lo[1], 0, 'g', 4)
+                         .arg(hi[1], 0, 'g', 4)
+                         .arg(lo[2], 0, 'g', 4)
+                         .arg(hi[2], 0, 'g', 4)
+                         .arg(lo[3], 0, 'g', 4)
+                         .arg(hi[3], 0, 'g', 4)
+                         .arg(valid ? "valid interpolant" : "no valid interpolant");
+        });
     }
     return r;
 }

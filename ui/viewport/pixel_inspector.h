@@ -4,7 +4,9 @@
 // through the pixel is traced again against the frame's scene (an immutable Scene, safe to
 // trace from the GUI thread while the worker renders); the path, slow reason and bound
 // come from the frame's per-pixel record (InterpFrame::pixels), the cell from the
-// renderer's linetree, and the ray tree from the base tracer's shading record.
+// renderer's linetree (through ViewportFrame::lockRenderer: not while the worker renders
+// with it, and not once an edit has moved it to a newer scene), and the ray tree from the
+// base tracer's shading record.
 #pragma once
 
 #include "viewport/render_controller.h"

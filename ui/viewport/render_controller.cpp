@@ -8,27 +8,87 @@
 
 namespace irt::ui {
 
+/// A renderer and the Scene it refers to: whoever holds the renderer (through an aliasing
+/// shared_ptr) holds the box, so the Scene lives as long as the renderer. `scene` is
+/// declared first, so the renderer goes first. While an edit moves the renderer, `previous`
+/// keeps the scene it came from; it stays set only when the edit failed half-way (the
+/// renderer may then refer to either scene).
+struct RenderState::Box {
+    Box(std::shared_ptr<const Scene> s, const InterpOptions& options)
+        : scene(std::move(s)), renderer(*scene, options) {}
+    std::shared_ptr<const Scene> scene;
+    std::shared_ptr<const Scene> previous;
+    InterpRenderer renderer;
+};
+
 RenderState::RenderState(std::shared_ptr<const SceneDescription> desc, std::uint64_t generation)
     : desc_(std::move(desc)), generation_(generation), scene_(std::make_shared<Scene>(*desc_)) {}
 
-std::shared_ptr<InterpRenderer> RenderState::renderer(double epsilon, std::size_t memoryLimit) {
+namespace {
+
+bool sameOptions(const InterpOptions& o, std::size_t memoryLimit, bool reweightLights) {
+    return o.memoryLimitBytes == memoryLimit && o.reweightLights == reweightLights;
+}
+
+}  // namespace
+
+std::shared_ptr<InterpRenderer> RenderState::renderer(double epsilon, std::size_t memoryLimit,
+                                                      bool reweightLights) {
     std::lock_guard lock(mutex_);
-    auto& r = renderers_[epsilon];
-    if (r && r->options().memoryLimitBytes != memoryLimit)
-        r.reset();  // frames still holding it keep it alive
-    if (!r) {
+    auto& box = renderers_[epsilon];
+    if (box && !sameOptions(box->renderer.options(), memoryLimit, reweightLights))
+        box.reset();  // frames still holding it keep it (and its scene) alive
+    if (!box) {
         InterpOptions options;
         options.epsilon = epsilon;
         options.memoryLimitBytes = memoryLimit;
-        // The renderer refers to the scene: it holds a reference to the Scene this state
-        // keeps alive, and every holder of the renderer also holds the state.
-        r = std::make_shared<InterpRenderer>(*scene_, options);
+        options.reweightLights = reweightLights;
+        box = std::make_shared<Box>(scene_, options);
         std::string why;
         if (rasterizers_)
             if (auto ids = rasterizers_(&why))
-                r->setIdRasterizer(std::move(ids));
+                box->renderer.setIdRasterizer(std::move(ids));
     }
-    return r;
+    return std::shared_ptr<InterpRenderer>(box, &box->renderer);
+}
+
+bool RenderState::hasRenderer(double epsilon, std::size_t memoryLimit, bool reweightLights) {
+    std::lock_guard lock(mutex_);
+    const auto it = renderers_.find(epsilon);
+    return it != renderers_.end() && it->second &&
+           sameOptions(it->second->renderer.options(), memoryLimit, reweightLights);
+}
+
+std::map<double, EditStats> RenderState::adoptRenderers(RenderState& old, const SceneChange& change,
+                                                        std::string* failure) {
+    std::map<double, std::shared_ptr<Box>> moved;
+    {
+        // No frame of `old` reads a renderer from here on (ViewportFrame::lockRenderer).
+        std::scoped_lock lock(old.renderMutex_, old.mutex_);
+        old.handedOn_ = true;
+        moved.swap(old.renderers_);
+    }
+    std::map<double, EditStats> stats;
+    std::lock_guard rendering(renderMutex_);
+    for (auto it = moved.begin(); it != moved.end();) {
+        Box& box = *it->second;
+        box.previous = box.scene;
+        box.scene = scene_;
+        try {
+            stats[it->first] = box.renderer.applyEdit(*scene_, change);
+            box.previous.reset();  // `old` still holds that scene: it outlived applyEdit
+            ++it;
+        } catch (const std::exception& e) {
+            // Its interpolants are in doubt: the box (both scenes kept) goes with the frames
+            // that hold it, and renderer() makes a fresh one.
+            if (failure)
+                *failure = e.what();
+            it = moved.erase(it);
+        }
+    }
+    std::lock_guard lock(mutex_);
+    renderers_ = std::move(moved);
+    return stats;
 }
 
 void RenderState::retain(const std::vector<double>& keep) {
@@ -36,6 +96,25 @@ void RenderState::retain(const std::vector<double>& keep) {
     std::erase_if(renderers_, [&](const auto& kv) {
         return std::find(keep.begin(), keep.end(), kv.first) == keep.end();
     });
+}
+
+const InterpRenderer* ViewportFrame::lockRenderer(std::unique_lock<std::mutex>& lock,
+                                                  bool* busy) const {
+    if (busy)
+        *busy = false;
+    if (!renderer || !state)
+        return nullptr;
+    lock = std::unique_lock(state->renderMutex(), std::try_to_lock);
+    if (!lock.owns_lock()) {
+        if (busy)
+            *busy = true;
+        return nullptr;
+    }
+    if (state->handedOn()) {
+        lock.unlock();
+        return nullptr;
+    }
+    return renderer.get();
 }
 
 /// Forwards tile progress as a queued signal, at most every 2%.
@@ -87,7 +166,10 @@ std::uint64_t RenderController::setScene(std::shared_ptr<const SceneDescription>
                                          bool cameraOnly) {
     std::lock_guard lock(mutex_);
     pending_.scene = std::move(scene);
-    pending_.rebuild = pending_.rebuild || !cameraOnly;
+    if (!cameraOnly) {
+        pending_.rebuild = true;
+        pending_.edited = std::chrono::steady_clock::now();
+    }
     submitLocked();
     return pending_.id;
 }
@@ -200,21 +282,79 @@ void RenderController::loop() {
         }
         if (!r.scene)
             continue;
-        const bool fresh = !state_;
-        if (r.rebuild || !state_) {
-            // Never render the old scene after an edit: drop it before building the new one.
-            state_.reset();
-            try {
-                state_ = std::make_shared<RenderState>(r.scene, ++generation_);
-                state_->setRasterizerFactory(
-                    [this](std::string* why) { return fastPathRasterizer(why); });
-            } catch (const std::exception& e) {
-                Q_EMIT message(QString("Viewport: cannot build the scene: %1").arg(e.what()));
-                continue;
-            }
-        }
-        renderRequest(r, r.rebuild || fresh);
+        const bool rebuilt = r.rebuild || !state_;
+        if (rebuilt && !rebuild(r))
+            continue;
+        renderRequest(r, rebuilt);
     }
+}
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+bool RenderController::rebuild(const Request& r) {
+    auto report = std::make_shared<EditReport>();
+    report->requested = r.edited;
+    std::shared_ptr<RenderState> next;
+    try {
+        const auto t = std::chrono::steady_clock::now();
+        next = std::make_shared<RenderState>(r.scene, ++generation_);
+        report->buildMs = msSince(t);
+        next->setRasterizerFactory([this](std::string* why) { return fastPathRasterizer(why); });
+    } catch (const std::exception& e) {
+        // Never render the old scene after an edit.
+        state_.reset();
+        edit_.reset();
+        Q_EMIT message(QString("Viewport: cannot build the scene: %1").arg(e.what()));
+        return false;
+    }
+    if (!state_) {
+        // The first scene (or the first after one that could not be built): nothing to keep.
+        state_ = std::move(next);
+        edit_.reset();
+        return true;
+    }
+    try {
+        auto t = std::chrono::steady_clock::now();
+        const SceneChange change =
+            diffScenes(state_->description(), state_->scene(), next->description(), next->scene());
+        report->diffMs = msSince(t);
+        report->kind = change.kind();
+        t = std::chrono::steady_clock::now();
+        std::string failure;
+        const std::map<double, EditStats> stats = next->adoptRenderers(*state_, change, &failure);
+        report->applyMs = msSince(t);
+        report->renderers = int(stats.size());
+        if (!failure.empty())
+            Q_EMIT message(
+                QString("Viewport: an edit could not keep a renderer's interpolants (%1); it "
+                        "starts afresh")
+                    .arg(QString::fromStdString(failure)));
+        const double eps = r.settings.epsilon;
+        const auto mine = stats.find(eps);
+        if (mine != stats.end()) {
+            report->stats = mine->second;
+            const EditStats& e = mine->second;
+            const std::size_t cap = r.settings.memoryLimitBytes / epsilonSteps(eps).size();
+            // Most interpolants survived: the user's ε straight away (see the header).
+            report->direct = r.settings.mode == RenderMode::Interp && !e.reset && e.alive > 0 &&
+                             2 * e.invalidated < e.alive &&
+                             next->hasRenderer(eps, cap, r.settings.reweightLights);
+        }
+    } catch (const std::exception& e) {
+        // diffScenes failed: the old renderers stay with the old state; new ones are made.
+        report->stats.reset();
+        report->direct = false;
+        Q_EMIT message(QString("Viewport: cannot compare the edited scene: %1").arg(e.what()));
+    }
+    state_ = std::move(next);  // the old state goes once no frame holds it
+    edit_ = std::move(report);
+    return true;
 }
 
 bool RenderController::renderRequest(const Request& r, bool rebuilt) {
@@ -241,7 +381,10 @@ bool RenderController::renderRequest(const Request& r, bool rebuilt) {
         f->generation = state_->generation();
         f->camera = r.camera;
         f->state = state_;
+        f->edit = edit_;
         Q_EMIT frameReady(f);
+        if (f->refined)
+            edit_.reset();  // shown: the frames after this one answer later requests
         return true;
     };
 
@@ -256,10 +399,12 @@ bool RenderController::renderRequest(const Request& r, bool rebuilt) {
             return false;
     }
     const Camera camera(r.camera, r.width, r.height);
-    // Base mode; and after an edit, whose renderers start without interpolants, a full-size
-    // base frame first: it is exact and, with no interpolant to reuse, quicker than the
-    // first interp frame (bench/studio_latency.cpp).
-    if (r.settings.mode == RenderMode::Base || rebuilt) {
+    // After an edit that kept most interpolants, the user's ε at once (see the header).
+    const bool direct = rebuilt && edit_ && edit_->direct && r.settings.mode == RenderMode::Interp;
+    // Base mode; and for a new scene, or after an edit that left little to reuse, a
+    // full-size base frame first: it is exact and, with few interpolants to reuse, quicker
+    // than the first interp frame (bench/studio_latency.cpp).
+    if (r.settings.mode == RenderMode::Base || (rebuilt && !direct)) {
         auto f = std::make_shared<ViewportFrame>();
         f->mode = RenderMode::Base;
         f->refined = r.settings.mode == RenderMode::Base;
@@ -271,17 +416,19 @@ bool RenderController::renderRequest(const Request& r, bool rebuilt) {
     }
 
     // 2. Progressive refinement down to the user's ε.
-    const std::vector<double> steps = epsilonSteps(r.settings.epsilon);
-    state_->retain(steps);
+    const std::vector<double> all = epsilonSteps(r.settings.epsilon);
+    const std::vector<double> steps = direct ? std::vector<double>{all.back()} : all;
+    state_->retain(all);
+    // The cap is shared by the renderers of the ε steps.
+    const std::size_t cap = r.settings.memoryLimitBytes / all.size();
     std::uint64_t lastId = 0;
     for (size_t k = 0; k < steps.size(); ++k) {
         auto f = std::make_shared<ViewportFrame>();
         f->mode = RenderMode::Interp;
         f->epsilon = steps[k];
         f->refined = k + 1 == steps.size();
-        // The cap is shared by the renderers of the ε steps.
         std::shared_ptr<InterpRenderer> renderer =
-            state_->renderer(steps[k], r.settings.memoryLimitBytes / steps.size());
+            state_->renderer(steps[k], cap, r.settings.reweightLights);
         {
             std::lock_guard rendering(state_->renderMutex());
             f->frame = renderer->render(camera, options, &observer, cancel.get());

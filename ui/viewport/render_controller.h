@@ -10,28 +10,59 @@
 // never handed out. A job renders, in order:
 //   1. a preview: the base tracer at a quarter of the size, so an edit or a camera move
 //      shows on screen quickly;
-//   2. base mode, or interp mode after a scene (re)build: a full-size base frame (after an
-//      edit no interpolant is left to reuse, so base is the quicker first full frame);
+//   2. base mode, or interp mode for a new scene or after an edit that kept few
+//      interpolants: a full-size base frame (with little to reuse, base is the quicker
+//      first full frame);
 //   3. interp mode: frames at ε·4, ε·2, then the user's ε (progressive refinement, SPEC 3),
-//      each one shown as it finishes.
+//      each one shown as it finishes. After an edit whose renderer at the user's ε kept
+//      most of its interpolants (EditStats: invalidated < alive / 2), steps 2 and 3 are
+//      one frame at the user's ε: it reuses the survivors, so it is exact to ε and comes
+//      sooner than a base frame, and a loose 4ε frame would only show a worse image first.
 // InterpOptions::epsilon is fixed when an InterpRenderer is made and an interpolant's
-// validity depends on it, so each ε step has its own renderer. The renderers live as long
-// as the scene: a camera move keeps every step's interpolants (they are functions of the
-// cell, not of the view). A scene edit builds a new Scene and new renderers, so no frame
-// after an edit holds radiance of the old scene.
+// validity depends on it, so each ε step has its own renderer. A camera move keeps every
+// step's interpolants (they are functions of the cell, not of the view).
+//
+// Edits (SPEC 8). setScene(desc, false) builds the new Scene on the worker, compares it
+// with the current state's (diffScenes) and moves the current state's renderers onto it
+// (InterpRenderer::applyEdit, which drops exactly the interpolants the edit may change), so
+// no frame after an edit holds radiance of the old scene and the rest is kept.
+//
+// Ownership. A RenderState holds one description, its Scene and the renderers now on that
+// Scene. Each renderer sits in a box with a shared_ptr to the Scene it refers to, and
+// whoever holds the renderer (a state, or a frame through an aliasing shared_ptr) holds the
+// box: a renderer never outlives its scene. On an edit the worker
+//   a. builds the new state (new Scene) while the old one stays current;
+//   b. locks the old state's renderMutex, marks the old state handedOn and takes its
+//      renderers (so no reader of an old frame is inside a renderer as it moves);
+//   c. under the new state's renderMutex, calls applyEdit on each renderer, and only then
+//      points the box at the new Scene (the old Scene, held by the old state, lives until
+//      every applyEdit has returned);
+//   d. makes the new state current and drops the old one (frames may still hold it).
+// Frames handed to the GUI hold a shared_ptr to their RenderState (its Scene and
+// description stay valid for picking and the pixel inspector) and to the renderer that
+// made them. After an edit that renderer belongs to a newer state and refers to a newer
+// scene, so the GUI reads a frame's renderer (its linetrees) only through
+// ViewportFrame::lockRenderer: under the frame's state's renderMutex, tried, never waited
+// for, and null once the state is handedOn. The worker renders with a renderer only under
+// the renderMutex of the state that owns it, so the GUI's reads never overlap a frame, an
+// eviction sweep or an applyEdit.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
 // Core headers come before Qt's: oneTBB (under the linetree caches) declares members named
 // `emit`, which Qt's keyword macro would break.
+#include "edit/scene_change.h"
 #include "interp/interp_renderer.h"
 #include "metatypes.h"
 #include "render/scene.h"
@@ -42,10 +73,11 @@
 
 namespace irt::ui {
 
-/// One built scene and the renderers of its ε steps. Shared with the GUI thread (picking,
-/// the pixel inspector, the linetree view), which only reads it.
+/// One built scene and the renderers now on it. Shared with the GUI thread (picking, the
+/// pixel inspector, the linetree view), which only reads it.
 class RenderState {
 public:
+    /// Builds the Scene of `desc` (on the worker: it may take a while).
     RenderState(std::shared_ptr<const SceneDescription> desc, std::uint64_t generation);
 
     const SceneDescription& description() const { return *desc_; }
@@ -55,24 +87,59 @@ public:
     /// Makes the id rasterizer of each new renderer (the fast path, SPEC 5); null: none.
     using RasterizerFactory = std::function<std::unique_ptr<IdRasterizer>(std::string* why)>;
     void setRasterizerFactory(RasterizerFactory f) { rasterizers_ = std::move(f); }
-    /// The renderer of ε with a cache cap of memoryLimit bytes (0: none), made on first use
-    /// (with the fast path when a rasterizer can be had); remade when the cap changes.
-    std::shared_ptr<InterpRenderer> renderer(double epsilon, std::size_t memoryLimit = 0);
-    /// Held by the render thread while a renderer of this state renders. With a memory cap
-    /// a frame may free cells at its end, so a reader of the linetrees on another thread
-    /// (the linetree view) must hold it too, and should only try (the GUI never waits).
+    /// The renderer of ε with a cache cap of memoryLimit bytes (0: none) and light
+    /// re-weighting on edits as given, made on first use (with the fast path when a
+    /// rasterizer can be had); remade when the cap or the re-weighting differ.
+    std::shared_ptr<InterpRenderer> renderer(double epsilon, std::size_t memoryLimit = 0,
+                                             bool reweightLights = true);
+    /// Whether renderer(epsilon, memoryLimit, reweightLights) would return one already made.
+    bool hasRenderer(double epsilon, std::size_t memoryLimit, bool reweightLights);
+    /// Moves the renderers of `old`, the state before an edit, onto this state's scene
+    /// (InterpRenderer::applyEdit with `change`, diffScenes of the two states): takes them
+    /// under old's renderMutex and marks old handedOn, then applies the edit under this
+    /// state's renderMutex. Returns each moved renderer's EditStats by ε. A renderer whose
+    /// applyEdit throws is left out (a fresh one is made on first use); *failure says why.
+    std::map<double, EditStats> adoptRenderers(RenderState& old, const SceneChange& change,
+                                               std::string* failure);
+    /// Held by the render thread while a renderer of this state renders or takes an edit.
+    /// With a memory cap a frame may free cells at its end, so a reader of the linetrees on
+    /// another thread (the linetree view) must hold it too, and should only try (the GUI
+    /// never waits).
     std::mutex& renderMutex() { return renderMutex_; }
+    /// Whether this state's renderers went to a newer state (an edit): they then refer to
+    /// that state's scene, and frames of this one must not read them. Read under
+    /// renderMutex.
+    bool handedOn() const { return handedOn_; }
     /// Drops the renderers of every ε not in `keep` (frames still hold theirs).
     void retain(const std::vector<double>& keep);
 
 private:
+    struct Box;
+
     std::shared_ptr<const SceneDescription> desc_;
     std::uint64_t generation_;
     std::shared_ptr<const Scene> scene_;
-    std::mutex mutex_;
-    std::map<double, std::shared_ptr<InterpRenderer>> renderers_;
+    std::mutex mutex_;  ///< guards renderers_
+    std::map<double, std::shared_ptr<Box>> renderers_;
     RasterizerFactory rasterizers_;
     std::mutex renderMutex_;
+    bool handedOn_ = false;  ///< guarded by renderMutex_
+};
+
+/// What an edit did, carried by the frames that follow it up to the refined one.
+struct EditReport {
+    std::string kind;  ///< SceneChange::kind() ("material", "light colour", ...)
+    /// The EditStats of the renderer at the user's ε; none when there was none to move (a
+    /// new scene, base mode so far, or an edit the renderer could not take).
+    std::optional<EditStats> stats;
+    int renderers = 0;     ///< renderers moved onto the new scene (one per ε step made)
+    double buildMs = 0.0;  ///< building the new Scene
+    double diffMs = 0.0;   ///< diffScenes
+    double applyMs = 0.0;  ///< every renderer's applyEdit together
+    /// The first full frame is interp at the user's ε (most interpolants survived), not
+    /// base followed by the ε steps.
+    bool direct = false;
+    std::chrono::steady_clock::time_point requested;  ///< when setScene was called
 };
 
 /// A finished frame, as the GUI thread receives it.
@@ -87,10 +154,21 @@ struct ViewportFrame {
     bool refined = false;  ///< the last frame of its request
     InterpFrame frame;     ///< image and (interp frames) per-pixel paths
     InterpTotals totals;
-    /// Keeps the scene alive for whoever holds the frame; declared before renderer, so the
-    /// renderer (which refers to the scene) goes first.
+    /// The edit this frame follows (every frame from the edit up to its first refined
+    /// frame); null otherwise.
+    std::shared_ptr<const EditReport> edit;
+    /// Keeps the scene alive for whoever holds the frame.
     std::shared_ptr<RenderState> state;
-    std::shared_ptr<const InterpRenderer> renderer;  ///< interp frames
+    /// The renderer of interp frames (it keeps the scene it refers to alive). After an edit
+    /// it refers to a newer scene than `state`'s: read it only through lockRenderer.
+    std::shared_ptr<const InterpRenderer> renderer;
+
+    /// The renderer for reading its linetrees on the GUI thread, with `lock` holding
+    /// state->renderMutex() (tried, never waited for): null when the frame has none, when
+    /// the lock is busy (*busy = true: try again later), or when an edit has since moved
+    /// the renderer to a newer scene (state->handedOn()).
+    const InterpRenderer* lockRenderer(std::unique_lock<std::mutex>& lock,
+                                       bool* busy = nullptr) const;
 };
 
 class RenderController : public QObject {
@@ -136,6 +214,7 @@ private:
         int width = 640, height = 480;
         ViewportSettings settings;
         bool wantBase = false;
+        std::chrono::steady_clock::time_point edited;  ///< the last setScene that rebuilds
     };
     class Observer;
 
@@ -145,8 +224,11 @@ private:
     void loop();
     /// A forwarder to the worker's one id rasterizer, made on first use (worker thread).
     std::unique_ptr<IdRasterizer> fastPathRasterizer(std::string* why);
-    /// Renders one request (`rebuilt`: its renderers are new); false when a newer one
-    /// cancelled it.
+    /// Makes state_ the state of r.scene: moves the renderers of the current state onto
+    /// it (an edit) or makes it afresh; sets edit_. False when the scene cannot be built.
+    bool rebuild(const Request& r);
+    /// Renders one request (`rebuilt`: it is the first after a new scene or an edit); false
+    /// when a newer one cancelled it.
     bool renderRequest(const Request& r, bool rebuilt);
     bool superseded(std::uint64_t request) const;
 
@@ -166,7 +248,9 @@ private:
     std::uint64_t nextFrame_ = 1;
 
     std::shared_ptr<RenderState> state_;  ///< worker thread only
-    std::uint64_t generation_ = 0;        ///< worker thread only
+    /// Worker thread only: the last edit, until a refined frame after it is handed out.
+    std::shared_ptr<const EditReport> edit_;
+    std::uint64_t generation_ = 0;  ///< worker thread only
     std::thread worker_;
 };
 

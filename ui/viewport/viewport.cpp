@@ -2,6 +2,7 @@
 #include "viewport/viewport.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <QAction>
@@ -310,6 +311,22 @@ void Viewport::onFrame(std::shared_ptr<const ViewportFrame> frame) {
         s.slow = double(f.pixels.base) / total;
         s.background = 1.0 - s.slow;
     }
+    if (const EditReport* e = frame->edit.get()) {
+        s.edit = true;
+        s.editKind = QString::fromStdString(e->kind);
+        s.editKept = e->stats.has_value();
+        s.editDirect = e->direct;
+        s.editApplyMs = e->diffMs + e->applyMs;
+        if (e->stats) {
+            s.editFindMs = e->stats->findMs;
+            s.editAlive = e->stats->alive;
+            s.editInvalidated = e->stats->invalidated;
+            s.editReweighted = e->stats->reweighted;
+        }
+        s.sinceEditMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                                  e->requested)
+                            .count();
+    }
     Q_EMIT frameStats(s);
 }
 
@@ -338,8 +355,11 @@ void Viewport::updateLinetree() {
     }
     // The render thread may be rendering with this renderer (and, under a memory cap,
     // freeing cells at the end of its frame): read only while it is not, and never wait.
-    std::unique_lock reading(latestFull_->state->renderMutex(), std::try_to_lock);
-    if (!reading.owns_lock()) {
+    // After an edit the renderer has moved to the new scene: no linetree until its frame.
+    std::unique_lock<std::mutex> reading;
+    bool busy = false;
+    const InterpRenderer* renderer = latestFull_->lockRenderer(reading, &busy);
+    if (busy) {
         QTimer::singleShot(30, this, [this] {
             updateLinetree();
             updatePanes();
@@ -347,11 +367,13 @@ void Viewport::updateLinetree() {
         return;
     }
     linetree_.reset();
+    if (!renderer)
+        return;
     const auto& objects = latestFull_->state->scene().objects();
     for (size_t i = 0; i < objects.size(); ++i)
         if (QString::fromStdString(objects[i].name) == selected_)
-            linetree_ = std::make_shared<LinetreeGeometry>(
-                linetreeGeometry(*latestFull_->renderer, int(i), true));
+            linetree_ =
+                std::make_shared<LinetreeGeometry>(linetreeGeometry(*renderer, int(i), true));
 }
 
 QString Viewport::frameCaption() const {

@@ -48,9 +48,11 @@ public:
     explicit Viewport(QWidget* parent = nullptr);
     ~Viewport() override;
 
-    /// A new document state. Unless cameraOnly, the render Scene and every renderer are
-    /// rebuilt (all interpolants dropped), so no frame shown afterwards holds radiance of
-    /// the old state; frames of the old state still in flight are discarded. The frame in
+    /// A new document state (an edit, an undo or a redo). Unless cameraOnly, the render
+    /// Scene is rebuilt and the renderers are moved onto it, dropping exactly the
+    /// interpolants the edit may change (RenderController), so no frame shown afterwards
+    /// holds radiance of the old state; frames of the old state still in flight are
+    /// discarded. The frame in
     /// flight is cancelled and rendering restarts. The viewport takes scene->camera when
     /// it differs from the previous state's camera (or for the first scene); otherwise it
     /// keeps the camera the user navigated to.
@@ -80,6 +82,9 @@ public:
 
     /// The latest full-size image (linear radiance), for export; empty before the first.
     irt::Image currentImage() const;
+    /// The newest full-size frame shown (null before the first): its image, camera, state
+    /// and renderer (read the renderer through ViewportFrame::lockRenderer).
+    std::shared_ptr<const ViewportFrame> latestFullFrame() const { return latestFull_; }
     /// The size frames are rendered at: the main pane's size in pixels.
     QSize renderSize() const;
     bool walkMode() const { return walk_; }

@@ -26,6 +26,10 @@ struct ViewportSettings {
     int threads = 0;                   ///< render threads, 0: every core
     double navigationSpeed = 1.0;      ///< scales orbit, pan, dolly and walk
     std::size_t memoryLimitBytes = 0;  ///< interpolant cache cap, all ε steps together (0: none)
+    /// A light colour edit re-weights the stored per-light radiance instead of dropping the
+    /// interpolants that see the light (InterpOptions::reweightLights); a change remakes
+    /// the renderers.
+    bool reweightLights = true;
     bool operator==(const ViewportSettings&) const = default;
 };
 
@@ -45,6 +49,18 @@ struct ViewportStats {
     quint64 interpolantsValid = 0;
     quint64 linetreeBytes = 0;  ///< cells and interpolants of the renderer that made the frame
     quint64 cells = 0;
+    /// The frame follows a scene edit (undo and redo included): every frame from the edit
+    /// up to the first refined one after it says what the edit did.
+    bool edit = false;
+    QString editKind;             ///< "material", "light colour", "object moved", ...
+    bool editKept = false;        ///< the renderer at the user's ε was moved onto the new scene
+    bool editDirect = false;      ///< the first full frame was interp at ε (no base frame)
+    double editFindMs = 0.0;      ///< finding the affected interpolants (user's ε renderer)
+    double editApplyMs = 0.0;     ///< diff plus applyEdit of every renderer
+    quint64 editAlive = 0;        ///< valid interpolants before the edit (user's ε renderer)
+    quint64 editInvalidated = 0;  ///< of those, dropped
+    quint64 editReweighted = 0;   ///< of those, kept by re-weighting light colours
+    double sinceEditMs = 0.0;     ///< from the edit (Viewport::setScene) to this frame's arrival
 };
 
 /// What the pixel inspector found at one pixel.

@@ -1,0 +1,286 @@
+// SPDX-License-Identifier: MIT
+//
+// The studio re-renders an edit incrementally (SPEC 8): a material colour edit made through
+// the document, and its undo, keep the viewport's renderer (its interpolants move onto the
+// edited scene), most interpolants survive, the statistics dock and status bar say so, and
+// the refined frame equals a fresh base render of the edited scene within ε. Frames of the
+// old scene no longer read the renderer. A light colour edit re-weights with the
+// preference on and does not with it off; the preference persists and remakes renderers.
+#include "interp/verify.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+#include "viewport/pixel_inspector.h"
+#include "viewport/viewport.h"
+
+#include <QCheckBox>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QTest>
+
+#include "edit/scene_edits.h"
+#include "studio/attach_viewport.h"
+#include "studio/main_window.h"
+#include "studio/preferences.h"
+#include "studio/stats_dock.h"
+
+using namespace irt;
+using namespace irt::ui;
+using namespace irt::studio;
+
+namespace {
+
+const QString kScenes = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
+using FramePtr = std::shared_ptr<const ViewportFrame>;
+
+/// The statistics of the frames since `from`, up to the first refined one that `accept`
+/// takes (false when none came in time).
+bool waitRefined(QSignalSpy& spy, int from, const std::function<bool(const ViewportStats&)>& accept,
+                 std::vector<ViewportStats>* seen, int timeoutMs = 120000) {
+    QElapsedTimer t;
+    t.start();
+    int next = from;
+    while (t.elapsed() < timeoutMs) {
+        for (; next < spy.count(); ++next) {
+            const auto s = spy.at(next).at(0).value<ViewportStats>();
+            seen->push_back(s);
+            if (s.refined && accept(s))
+                return true;
+        }
+        spy.wait(50);
+    }
+    return false;
+}
+
+/// Zero ε violations of `f` against a fresh base render of `desc` at its camera and size.
+VerifyResult againstFreshBase(const ViewportFrame& f, const SceneDescription& desc) {
+    const Image& image = f.frame.frame.image;
+    const Scene fresh(desc);
+    const FrameResult base =
+        renderBase(fresh, Camera(f.camera, image.width(), image.height()), RenderOptions{});
+    return verifyFrame(image, base.image, f.epsilon);
+}
+
+/// One studio window with the viewport, showing `scene`.
+struct Studio {
+    MainWindow window;
+    Viewport* viewport = new Viewport;
+    std::unique_ptr<QSignalSpy> stats;
+
+    explicit Studio(const QString& scene) {
+        attachViewport(window, viewport);
+        stats = std::make_unique<QSignalSpy>(viewport, &Viewport::frameStats);
+        window.resize(900, 650);
+        window.show();
+        QString error;
+        if (!window.document()->open(scene, &error))
+            qFatal("cannot open %s: %s", qPrintable(scene), qPrintable(error));
+    }
+    /// Waits until a refined frame of the current document state is on screen and the
+    /// worker has nothing left to do (no frame for a moment).
+    bool settle() {
+        std::vector<ViewportStats> seen;
+        if (!waitRefined(
+                *stats, 0, [](const ViewportStats&) { return true; }, &seen))
+            return false;
+        for (;;) {
+            const int n = stats->count();
+            QTest::qWait(300);
+            if (stats->count() == n)
+                return latestRefined();
+        }
+    }
+    bool latestRefined() const {
+        const FramePtr f = viewport->latestFullFrame();
+        return f && f->refined && f->mode == RenderMode::Interp;
+    }
+};
+
+}  // namespace
+
+class StudioIncrementalEditTest : public QObject {
+    Q_OBJECT
+
+    /// Edits (or undoes) through `act`, waits for the edit's refined frame and checks that
+    /// the renderer was kept, the edit kept most interpolants, and the image is within ε of
+    /// a fresh base render of the document. Returns the frame.
+    FramePtr checkIncremental(Studio& studio, const std::function<void()>& act,
+                              const QString& kind) {
+        const FramePtr before = studio.viewport->latestFullFrame();
+        if (!before || !before->renderer)
+            return nullptr;
+        std::uint32_t framesBefore = 0;
+        {
+            std::unique_lock<std::mutex> lock;
+            const InterpRenderer* r = before->lockRenderer(lock);
+            if (!r)
+                return nullptr;
+            framesBefore = r->frame();
+        }
+        const int from = int(studio.stats->count());
+        act();
+        std::vector<ViewportStats> seen;
+        if (!waitRefined(
+                *studio.stats, from, [](const ViewportStats& s) { return s.edit; }, &seen))
+            return nullptr;
+        const ViewportStats s = seen.back();
+        const FramePtr after = studio.viewport->latestFullFrame();
+        [&] {
+            QVERIFY(after && after->refined && after->edit);
+            QCOMPARE(after->epsilon, studio.viewport->settings().epsilon);
+            QVERIFY(after->generation > before->generation);
+            QVERIFY(after->state != before->state);
+            // (a) The same renderer object (`before` holds it, so its address cannot have
+            // been reused), which went on rendering: its frame count continues.
+            QCOMPARE(after->renderer.get(), before->renderer.get());
+            {
+                std::unique_lock<std::mutex> lock;
+                const InterpRenderer* r = after->lockRenderer(lock);
+                QVERIFY(r);
+                QVERIFY(r->frame() > framesBefore);
+            }
+            // The old frame no longer reads it: it refers to the edited scene now.
+            {
+                std::unique_lock<std::mutex> lock;
+                bool busy = true;
+                QVERIFY(!before->lockRenderer(lock, &busy));
+                QVERIFY(!busy);
+                const Image& img = before->frame.frame.image;
+                QVERIFY(inspectPixel(*before, img.width() / 2, img.height() / 2).cell.isEmpty());
+            }
+            // (b) The edit's statistics: kept, most interpolants alive.
+            QVERIFY(s.edit && s.editKept);
+            QCOMPARE(s.editKind, kind);
+            QVERIFY(s.editAlive > 0);
+            QVERIFY2(s.editInvalidated < s.editAlive,
+                     qPrintable(
+                         QString("%1 of %2 invalidated").arg(s.editInvalidated).arg(s.editAlive)));
+            QVERIFY(s.sinceEditMs > 0.0);
+            // The first full frame: interp at ε straight away when most survived, else base.
+            QCOMPARE(s.editDirect, 2 * s.editInvalidated < s.editAlive);
+            bool sawBase = false;
+            for (const ViewportStats& x : seen)
+                if (x.edit && !x.preview && x.epsilon == 0.0)
+                    sawBase = true;
+            QCOMPARE(sawBase, !s.editDirect);
+            const QString dock = studio.window.statsDock()->text();
+            QVERIFY2(dock.contains("Invalidated") && dock.contains(kind), qPrintable(dock));
+            const QString status = studio.window.statusBar()->currentMessage();
+            QVERIFY2(status.startsWith("Edit (" + kind + ")"), qPrintable(status));
+            // (c) Within ε of a fresh base render of the edited document.
+            const VerifyResult v =
+                againstFreshBase(*after, studio.window.document()->description());
+            QVERIFY2(v.violations == 0,
+                     qPrintable(
+                         QString("%1 violations, max ratio %2").arg(v.violations).arg(v.maxRatio)));
+        }();
+        return QTest::currentTestFailed() ? nullptr : after;
+    }
+
+private Q_SLOTS:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QSettings().clear();
+    }
+
+    void materialEditAndUndoAreIncremental() {
+        Studio studio(kScenes + "shadows.json");
+        QVERIFY(studio.settle());
+        StudioDocument* doc = studio.window.document();
+        const Color original = doc->description().materials.at("red").diffuse;
+
+        const FramePtr edited = checkIncremental(
+            studio,
+            [&] {
+                QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/materials/red/diffuse",
+                                                     vec3Json(Vec3(0.1, 0.6, 0.1))),
+                                       "Diffuse"));
+            },
+            "material");
+        QVERIFY(edited);
+        QCOMPARE(doc->description().materials.at("red").diffuse, Color(0.1, 0.6, 0.1));
+        QVERIFY(studio.settle());
+
+        const FramePtr undone = checkIncremental(
+            studio, [&] { doc->undoStack()->undo(); }, "material");
+        QVERIFY(undone);
+        QCOMPARE(doc->description().materials.at("red").diffuse, original);
+        QCOMPARE(undone->renderer.get(), edited->renderer.get());
+    }
+
+    void lightColourEditReweightsOnlyWhenAsked() {
+        Studio studio(kScenes + "shadows.json");
+        QVERIFY(studio.settle());
+        StudioDocument* doc = studio.window.document();
+        auto lightEdit = [&](double scale) {
+            const Color c = doc->description().lights[0].color * scale;
+            QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/lights/0/color", vec3Json(c)),
+                                   "Light colour"));
+        };
+        std::vector<ViewportStats> seen;
+        int from = int(studio.stats->count());
+        lightEdit(0.7);
+        QVERIFY(waitRefined(
+            *studio.stats, from, [](const ViewportStats& s) { return s.edit; }, &seen));
+        const ViewportStats on = seen.back();
+        QCOMPARE(on.editKind, QString("light colour"));
+        QVERIFY(on.editKept && on.editAlive > 0 && on.editReweighted > 0);
+        const FramePtr onFrame = studio.viewport->latestFullFrame();
+        QCOMPARE(againstFreshBase(*onFrame, doc->description()).violations, quint64(0));
+        QVERIFY(studio.settle());
+
+        // The preference off: new renderers (the setting remakes them), no re-weighting.
+        Preferences p = studio.window.preferences();
+        p.reweightLights = false;
+        from = int(studio.stats->count());
+        Q_EMIT studio.window.preferencesChanged(p);
+        QVERIFY(!studio.viewport->settings().reweightLights);
+        QVERIFY(studio.settle());
+        const FramePtr remade = studio.viewport->latestFullFrame();
+        QVERIFY(remade->renderer != onFrame->renderer);
+        QVERIFY(!remade->renderer->options().reweightLights);
+
+        seen.clear();
+        from = int(studio.stats->count());
+        lightEdit(1.3);
+        QVERIFY(waitRefined(
+            *studio.stats, from, [](const ViewportStats& s) { return s.edit; }, &seen));
+        const ViewportStats off = seen.back();
+        QCOMPARE(off.editKind, QString("light colour"));
+        QVERIFY(off.editKept);
+        QCOMPARE(off.editReweighted, quint64(0));
+        QVERIFY(off.editInvalidated > 0);  // the interpolants that see the light go
+        // Re-weighting keeps a larger share of the interpolants than dropping does.
+        QVERIFY2(double(on.editInvalidated) / double(on.editAlive) <
+                     double(off.editInvalidated) / double(off.editAlive),
+                 qPrintable(QString("on: %1 of %2, off: %3 of %4 invalidated")
+                                .arg(on.editInvalidated)
+                                .arg(on.editAlive)
+                                .arg(off.editInvalidated)
+                                .arg(off.editAlive)));
+        QCOMPARE(studio.viewport->latestFullFrame()->renderer.get(), remade->renderer.get());
+        QCOMPARE(
+            againstFreshBase(*studio.viewport->latestFullFrame(), doc->description()).violations,
+            quint64(0));
+    }
+
+    void reweightPreferencePersists() {
+        Preferences p;
+        QVERIFY(p.reweightLights);  // on by default
+        p.reweightLights = false;
+        p.save();
+        QVERIFY(!Preferences::load().reweightLights);
+        PreferencesDialog dialog(Preferences::load());
+        auto* box = dialog.findChild<QCheckBox*>("reweightLights");
+        QVERIFY(box && !box->isChecked());
+        box->setChecked(true);
+        QVERIFY(dialog.preferences().reweightLights);
+        dialog.preferences().save();
+        QVERIFY(Preferences::load().reweightLights);
+    }
+};
+
+QTEST_MAIN(StudioIncrementalEditTest)
+#include "studio_incremental_edit_test.moc"
