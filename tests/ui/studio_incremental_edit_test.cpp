@@ -78,23 +78,25 @@ struct Studio {
         if (!window.document()->open(scene, &error))
             qFatal("cannot open %s: %s", qPrintable(scene), qPrintable(error));
     }
-    /// Waits until a refined frame of the current document state is on screen and the
-    /// worker has nothing left to do (no frame for a moment).
-    bool settle() {
+    /// Waits for a refined interp frame of the current document state that arrived after
+    /// frame statistics number `from`, then until the worker is quiet (no frame for a
+    /// moment).
+    bool settle(int from = 0) {
         std::vector<ViewportStats> seen;
+        const auto current = [this] {
+            const FramePtr f = viewport->latestFullFrame();
+            return f && f->refined && f->mode == RenderMode::Interp &&
+                   &f->state->description() == window.document()->snapshot().get();
+        };
         if (!waitRefined(
-                *stats, 0, [](const ViewportStats&) { return true; }, &seen))
+                *stats, from, [&](const ViewportStats&) { return current(); }, &seen))
             return false;
         for (;;) {
-            const int n = stats->count();
+            const int n = int(stats->count());
             QTest::qWait(300);
             if (stats->count() == n)
-                return latestRefined();
+                return current();
         }
-    }
-    bool latestRefined() const {
-        const FramePtr f = viewport->latestFullFrame();
-        return f && f->refined && f->mode == RenderMode::Interp;
     }
 };
 
@@ -237,7 +239,7 @@ private Q_SLOTS:
         from = int(studio.stats->count());
         Q_EMIT studio.window.preferencesChanged(p);
         QVERIFY(!studio.viewport->settings().reweightLights);
-        QVERIFY(studio.settle());
+        QVERIFY(studio.settle(from));
         const FramePtr remade = studio.viewport->latestFullFrame();
         QVERIFY(remade->renderer != onFrame->renderer);
         QVERIFY(!remade->renderer->options().reweightLights);
