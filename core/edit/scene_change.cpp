@@ -186,6 +186,22 @@ SceneChange diffScenes(const SceneDescription& before, const Scene& beforeScene,
             }
         }
     }
+    // Then by geometry alone: an unnamed object's render name is its path, which shifts when
+    // an earlier sibling goes; identical geometry and material make identical radiance.
+    std::multimap<std::string, int> oldByGeometry;
+    for (size_t i = 0; i < oldObjects.size(); ++i)
+        if (c.objectMap[i] < 0)
+            oldByGeometry.emplace(oldObjects[i].geometry, int(i));
+    for (size_t j = 0; j < newObjects.size(); ++j) {
+        if (newMatched[j])
+            continue;
+        auto it = oldByGeometry.find(newObjects[j].geometry);
+        if (it == oldByGeometry.end())
+            continue;
+        c.objectMap[it->second] = int(j);
+        newMatched[j] = true;
+        oldByGeometry.erase(it);
+    }
     std::multimap<std::string, int> newByName;
     for (size_t j = 0; j < newObjects.size(); ++j) newByName.emplace(newObjects[j].name, int(j));
     for (size_t i = 0; i < oldObjects.size(); ++i) {

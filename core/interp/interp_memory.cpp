@@ -13,6 +13,10 @@ namespace irt {
 void InterpRenderer::InterpolantDelete::operator()(Interpolant* p) const {
     if (p->textured)
         renderer->texturedBytes_.fetch_sub(sizeof(TexturedSamples), std::memory_order_relaxed);
+    if (p->lightSplit)
+        renderer->texturedBytes_.fetch_sub(p->lightSplit->bytes(), std::memory_order_relaxed);
+    if (p->dependency)
+        renderer->releaseDependency(p->dependency);
     p->~Interpolant();
     renderer->interpolantPool_.deallocate(p);
 }
@@ -37,12 +41,15 @@ CacheMemory InterpRenderer::memory() const {
         sampleArena_.arrayBytes() + occluderBytes_.load(std::memory_order_relaxed);
     m.samples.live = sampleArena_.liveNodeBytes() + heap;
     m.samples.reserved = sampleArena_.reservedNodeBytes() + heap;
-    m.rayTrees.live = m.rayTrees.reserved = rayTrees_.bytes();
+    m.rayTrees.live = m.rayTrees.reserved = rayTrees_->bytes();
+    m.dependencies.live = m.dependencies.reserved =
+        dependencyBytes_.load(std::memory_order_relaxed) + segmentTree_.bytes();
     return m;
 }
 
 MemoryFrameStats InterpRenderer::finishFrame() {
     const auto start = std::chrono::steady_clock::now();
+    indexDependencies();
     MemoryFrameStats st;
     st.limit = options_.memoryLimitBytes;
     st.after = memory();
@@ -57,13 +64,19 @@ MemoryFrameStats InterpRenderer::finishFrame() {
     // Samples first: after its builds a sample is needed only by a neighbour's build, and
     // costs at most one ray to bring back, less than any interpolant.
     std::size_t fixed = st.after.rayTrees.live;
+    // Dependencies shrink with the interpolants evicted (their entries are released).
+    auto dependencies = [&] {
+        return dependencyBytes_.load(std::memory_order_relaxed) + segmentTree_.bytes();
+    };
     std::size_t samples = st.after.samples.live;
     auto onEvict = [&](const Sample& s) {
-        occluderBytes_.fetch_sub(s.occluders.capacity() * sizeof(int), std::memory_order_relaxed);
+        occluderBytes_.fetch_sub(
+            s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color),
+            std::memory_order_relaxed);
     };
     for (auto& o : trees_) {
         for (auto& cache : o->samples) {
-            if (fixed + samples + cellAndInterpolantLiveBytes() <= st.limit)
+            if (fixed + samples + dependencies() + cellAndInterpolantLiveBytes() <= st.limit)
                 break;
             st.evictedSamples += cache->evictUnusedSince(oldest, onEvict);
             samples = sampleArena_.liveNodeBytes() + sampleArena_.arrayBytes() +
@@ -76,7 +89,9 @@ MemoryFrameStats InterpRenderer::finishFrame() {
     // stopped, each tree's blocks children first, so that a block freed makes its parent a
     // leaf before the parent's own block is looked at. The order is the trees' (not the
     // pools'), so what is evicted does not depend on allocation order or thread count.
-    auto underCap = [&] { return fixed + cellAndInterpolantLiveBytes() <= st.limit; };
+    auto underCap = [&] {
+        return fixed + dependencies() + cellAndInterpolantLiveBytes() <= st.limit;
+    };
     auto visit = [&](auto& self, Tree& tree, Cell& parent) -> bool {
         const int n = parent.childCount();
         Cell* block = parent.child(0);
@@ -119,12 +134,14 @@ CacheCensus InterpRenderer::census() const {
                 if (const Interpolant* in = cell.payload()) {
                     ++c.payloads;
                     c.textured += in->textured ? 1 : 0;
+                    c.splitBytes += in->lightSplit ? in->lightSplit->bytes() : 0;
                 }
                 const int n = cell.childCount();
                 (n == 16 ? c.blocks16 : c.blocks4) += n ? 1 : 0;
             });
     c.cellBytes = (16 * c.blocks16 + 4 * c.blocks4) * sizeof(Cell);
-    c.interpolantBytes = c.payloads * sizeof(Interpolant) + c.textured * sizeof(TexturedSamples);
+    c.interpolantBytes =
+        c.payloads * sizeof(Interpolant) + c.textured * sizeof(TexturedSamples) + c.splitBytes;
     return c;
 }
 

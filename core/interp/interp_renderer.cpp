@@ -71,29 +71,32 @@ SlowReason difference(const RayTree& a, const RayTree& b) {
 }  // namespace
 
 InterpRenderer::InterpRenderer(const Scene& scene, const InterpOptions& options)
-    : scene_(scene),
+    : scene_(&scene),
       options_(options),
-      tracer_(scene),
+      tracer_(std::in_place, scene),
       bvh_(scene),
-      bounder_(scene, bvh_),
+      bounder_(std::in_place, scene, bvh_),
+      rayTrees_(std::make_unique<RayTreeTable>()),
       cells16_(16 * sizeof(Cell), alignof(Cell)),
       cells4_(4 * sizeof(Cell), alignof(Cell)),
       interpolantPool_(sizeof(Interpolant), alignof(Interpolant)) {
     if (options_.evictAge < 1)
         throw Error("InterpOptions: evictAge must be at least 1 frame");
-    const double sceneSize = std::max(1e-9, glm::length(scene.bounds().diagonal()));
-    for (const SceneObject& o : scene.objects()) {
-        auto t = std::make_unique<ObjectTrees>();
-        const Bounds3 b = o.bounds();
-        const double thickness = 1e-3 * std::max(glm::length(b.diagonal()), 1e-6 * sceneSize);
-        const auto pairs = makeFacePairs(b, thickness);
-        for (int fp = 0; fp < 6; ++fp) {
-            t->trees[fp] = std::make_unique<Tree>(pairs[fp], LinetreeBlocks{&cells16_, &cells4_},
-                                                  InterpolantDelete{this});
-            t->samples[fp] = std::make_unique<LatticeCache<Sample>>(&sampleArena_);
-        }
-        trees_.push_back(std::move(t));
+    for (const SceneObject& o : scene.objects()) trees_.push_back(makeTrees(o));
+}
+
+std::unique_ptr<InterpRenderer::ObjectTrees> InterpRenderer::makeTrees(const SceneObject& o) {
+    const double sceneSize = std::max(1e-9, glm::length(scene_->bounds().diagonal()));
+    auto t = std::make_unique<ObjectTrees>();
+    const Bounds3 b = o.bounds();
+    const double thickness = 1e-3 * std::max(glm::length(b.diagonal()), 1e-6 * sceneSize);
+    const auto pairs = makeFacePairs(b, thickness);
+    for (int fp = 0; fp < 6; ++fp) {
+        t->trees[fp] = std::make_unique<Tree>(pairs[fp], LinetreeBlocks{&cells16_, &cells4_},
+                                              InterpolantDelete{this});
+        t->samples[fp] = std::make_unique<LatticeCache<Sample>>(&sampleArena_);
     }
+    return t;
 }
 
 InterpRenderer::~InterpRenderer() = default;
@@ -109,7 +112,7 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
             ++counts.secondary;  // counted with the child rays: an extremal ray is not an eye ray
             const Tree& tree = *trees.trees[fp];
             const Ray line = fromCoords(tree.facePair(), tree.toWorld(key));
-            const SceneObject& o = scene_.objects()[object];
+            const SceneObject& o = scene_->objects()[object];
             Sample s;
             Hit hit;
             hit.object = object;
@@ -124,14 +127,14 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
                 },
                 o.geometry);
             if (!found) {
-                s.tree = rayTrees_.background();
+                s.tree = rayTrees_->background();
                 return s;
             }
             hit.face = hit.surface.face;
             hit.material = o.materials[o.isCsg() ? hit.surface.leaf : 0];
             ShadeRecord record;
-            s.radiance = tracer_.shade(line, hit, 0, counts, &record);
-            s.tree = internRecord(record, rayTrees_);
+            s.radiance = tracer_->shade(line, hit, 0, counts, &record);
+            s.tree = internRecord(record, *rayTrees_);
             for (size_t l = 0; l < record.lights.size(); ++l) {
                 if (record.lights[l].status != ShadeRecord::LightStatus::Blocked)
                     continue;
@@ -141,8 +144,11 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
             s.p = hit.surface.p;
             s.uv = hit.surface.uv;
             s.weight = record.diffuseWeight;
-            occluderBytes_.fetch_add(s.occluders.capacity() * sizeof(int),
-                                     std::memory_order_relaxed);
+            if (options_.reweightLights)
+                s.unitByLight = unitRadianceByLight(record, *scene_);
+            occluderBytes_.fetch_add(
+                s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color),
+                std::memory_order_relaxed);
             return s;
         },
         frame_);
@@ -150,7 +156,7 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
 
 InterpRenderer::Tree::PayloadPtr InterpRenderer::build(int object, ObjectTrees& trees, int fp,
                                                        const Cell& cell, RayCounts& counts,
-                                                       int* asked) {
+                                                       int* asked, Dependency* dep) {
     // SPEC 4.1 first: the 16 ray trees must agree and every sample must hit o. Samples are
     // traced corner by corner and the first disagreement ends the build, so an invalid
     // cell does not pay for the rest of its corners (a child traces them if it needs them).
@@ -172,9 +178,29 @@ InterpRenderer::Tree::PayloadPtr InterpRenderer::build(int object, ObjectTrees& 
         }
     }
     in->reason = SlowReason::None;
-    validate(object, fp, cell, s, *in);
+    validate(object, fp, cell, s, *in, dep);
     if (in->textured)
         texturedBytes_.fetch_add(sizeof(TexturedSamples), std::memory_order_relaxed);
+    if (in->lightSplit)
+        texturedBytes_.fetch_add(in->lightSplit->bytes(), std::memory_order_relaxed);
+    if (in->valid) {
+        // The objects and lights of the (shared) ray tree, for editing (SPEC 8).
+        auto walk = [&](auto& self, const RayTree* t) -> void {
+            if (!t || t->isMiss())
+                return;
+            dep->objects.push_back(t->object);
+            for (size_t l = 0; l < t->lights.size(); ++l)
+                if (t->lights[l].kind() == LightStatus::Kind::Lit)
+                    dep->lights.push_back(int(l));
+            self(self, t->reflected);
+            self(self, t->refracted);
+        };
+        walk(walk, s[0]->tree);
+        for (std::vector<int>* v : {&dep->objects, &dep->lights}) {
+            std::sort(v->begin(), v->end());
+            v->erase(std::unique(v->begin(), v->end()), v->end());
+        }
+    }
     return in;
 }
 
@@ -183,7 +209,15 @@ const Interpolant& InterpRenderer::interpolant(int object, ObjectTrees& trees, i
     if (const Interpolant* known = cell.payload())
         return *known;
     int asked = 0;
-    Tree::PayloadPtr mine = build(object, trees, fp, cell, counts, &asked);
+    Dependency dep;
+    Tree::PayloadPtr mine = build(object, trees, fp, cell, counts, &asked, &dep);
+    if (mine->valid) {
+        // Registered before the install: a loser's deleter releases its entry again.
+        dep.cell = &cell;
+        dep.object = object;
+        dep.fp = fp;
+        mine->dependency = registerDependency(std::move(dep));
+    }
     const Interpolant* ours = mine.get();
     const Interpolant* winner = cell.offerPayload(std::move(mine));
     // Two threads may build the same cell at once; only the installed one counts.
@@ -197,7 +231,8 @@ const Interpolant& InterpRenderer::interpolant(int object, ObjectTrees& trees, i
 }
 
 void InterpRenderer::validate(int object, int fp, const Cell& cell,
-                              const std::array<const Sample*, 16>& s, Interpolant& out) const {
+                              const std::array<const Sample*, 16>& s, Interpolant& out,
+                              Dependency* dep) const {
     const CellRays rays{trees_[object]->trees[fp]->facePair(), cell.centre(), cell.halfWidths()};
     CellSamples cs;
     for (int k = 0; k < 16; ++k) {
@@ -205,13 +240,29 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
         cs.occluders[k] = &s[k]->occluders;
     }
     const TreeBound b =
-        bounder_.bound(rays, object, *s[0]->tree, cs, options_.epsilon * (1.0 - kRoundingReserve),
-                       options_.unsafeSkipNonlinearity);
+        bounder_->bound(rays, object, *s[0]->tree, cs, options_.epsilon * (1.0 - kRoundingReserve),
+                        options_.unsafeSkipNonlinearity, &dep->segments, options_.reweightLights);
     out.bound = b.error;
     out.axisError = b.axisError;
     out.valid = b.valid;
     out.reason = b.reason;
     out.detail = b.detail;
+    if (b.valid && b.lightSplit) {
+        // Every sample has the same tree, so the same lit lights; their unit parts become
+        // the split's samples (a sample without them leaves the interpolant unsplit).
+        auto split = std::make_unique<LightSplit>(*b.lightSplit);
+        bool complete = true;
+        for (int l : split->lights) {
+            std::array<Color, 16> unit{};
+            for (int k = 0; k < 16; ++k) {
+                complete = complete && size_t(l) < s[k]->unitByLight.size();
+                unit[k] = complete ? s[k]->unitByLight[l] : Color(0.0);
+            }
+            split->unit.push_back(unit);
+        }
+        if (complete)
+            out.lightSplit = std::move(split);
+    }
     if (!b.valid || !b.texture)
         return;
     // The texture is looked up after interpolation: keep (u,v), W and the rest apart.
@@ -267,9 +318,9 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     const Ray ray = camera.eyeRay(i, j);
     ++counts.eye;
     Hit hit;
-    if (!scene_.intersect(ray, WhittedTracer::rayEpsilon(ray.origin), kInfinity, &hit)) {
+    if (!scene_->intersect(ray, WhittedTracer::rayEpsilon(ray.origin), kInfinity, &hit)) {
         info.path = PixelPath::Background;
-        return scene_.settings().background;
+        return scene_->settings().background;
     }
     info.object = hit.object;
     ObjectTrees& trees = *trees_[hit.object];
@@ -279,12 +330,12 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
         info.path = PixelPath::Slow;
         info.reason = r;
         info.detail = detail;
-        return tracer_.shade(ray, hit, 0, counts);
+        return tracer_->shade(ray, hit, 0, counts);
     };
     // The linetree's lines start at the front face, the eye ray at the eye. Their first hits
     // on o agree when the eye ray enters o (o is a primitive, hence convex, or flat): the
     // line meets a convex solid in one interval and the eye lies outside it.
-    const SceneObject& object = scene_.objects()[hit.object];
+    const SceneObject& object = scene_->objects()[hit.object];
     const bool solid = object.isCsg() || std::get<Shape>(object.geometry).isSolid();
     if (solid && glm::dot(hit.surface.n, ray.dir) >= 0.0)
         return slow(SlowReason::EyeInside);
@@ -540,8 +591,8 @@ InterpTotals InterpRenderer::totals() const {
             t.sampleBytes += o->samples[fp]->bytes();
         }
     }
-    t.rayTreeBytes = rayTrees_.bytes();
-    t.rayTrees = rayTrees_.size();
+    t.rayTreeBytes = rayTrees_->bytes();
+    t.rayTrees = rayTrees_->size();
     return t;
 }
 

@@ -40,9 +40,12 @@
 #pragma once
 
 #include <atomic>
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -106,16 +109,18 @@ struct MemoryKindBytes {
 };
 
 /// The interp cache's memory by kind. cells: 16- and 4-cell blocks; interpolants: their
-/// slots plus the textured parts (sizeof each, on the heap); samples: the unique-ray maps'
+/// slots plus the textured parts and light splits (on the heap); samples: the unique-ray maps'
 /// nodes, bucket arrays and occluder lists; rayTrees: the hash-consed table (arena chunks
-/// exact, its hash sets estimated; never evicted).
+/// exact, its hash sets estimated; never evicted); dependencies: what valid interpolants
+/// record for editing (SPEC 8) and the segment tree over it (heap, exact capacities).
 struct CacheMemory {
-    MemoryKindBytes cells, interpolants, samples, rayTrees;
+    MemoryKindBytes cells, interpolants, samples, rayTrees, dependencies;
     std::size_t live() const {
-        return cells.live + interpolants.live + samples.live + rayTrees.live;
+        return cells.live + interpolants.live + samples.live + rayTrees.live + dependencies.live;
     }
     std::size_t reserved() const {
-        return cells.reserved + interpolants.reserved + samples.reserved + rayTrees.reserved;
+        return cells.reserved + interpolants.reserved + samples.reserved + rayTrees.reserved +
+               dependencies.reserved;
     }
 };
 
@@ -134,8 +139,9 @@ struct MemoryFrameStats {
 /// A walk of the cache's trees, for checking memory() against what is really there.
 struct CacheCensus {
     std::size_t blocks16 = 0, blocks4 = 0, payloads = 0, textured = 0;
+    std::size_t splitBytes = 0;        ///< the payloads' light splits (LightSplit::bytes)
     std::size_t cellBytes = 0;         ///< blocks × their cells × sizeof(cell)
-    std::size_t interpolantBytes = 0;  ///< payloads × sizeof(Interpolant) + textured parts
+    std::size_t interpolantBytes = 0;  ///< payloads × sizeof(Interpolant) + textured, splits
 };
 
 /// Per-pixel detail of an interp frame, for the debug views and the verify statistics.
@@ -252,6 +258,30 @@ private:
         std::array<std::unique_ptr<LatticeCache<Sample>>, 6> samples;
     };
 
+    /// What a valid interpolant's radiance depends on (SPEC 8): entry i belongs to the
+    /// interpolant whose `dependency` is i + 1.
+    struct Dependency {
+        Cell* cell = nullptr;
+        int object = 0, fp = 0;
+        std::vector<int> objects;          ///< the objects of its ray tree (sorted, unique)
+        std::vector<int> lights;           ///< the lights lit at some node of it (sorted)
+        std::vector<RaySegment> segments;  ///< the shafts its bound relies on
+        std::uint32_t generation = 0;      ///< bumped when the entry is released
+        bool alive = false;
+        std::size_t heapBytes() const;
+    };
+    /// Registers a valid interpolant's dependencies; returns its `dependency` value.
+    std::uint32_t registerDependency(Dependency d);
+    /// Called when the interpolant holding entry `dependency` − 1 is destroyed.
+    void releaseDependency(std::uint32_t dependency);
+    /// Between frames: puts the entries registered since the last call into the segment tree.
+    void indexDependencies();
+    /// A fresh ObjectTrees for `object` of the current scene.
+    std::unique_ptr<ObjectTrees> makeTrees(const SceneObject& object);
+    /// Re-weights `in` for the light colours of `scene` (was: of scene_); false when its
+    /// bound no longer holds.
+    bool reweight(Interpolant& in, const Scene& scene) const;
+
     /// Starts a frame: advances the stamp that cells and samples are touched with.
     void beginFrame();
     /// Ends a frame (no walker running): measures the cache and sweeps it if over the cap.
@@ -283,22 +313,34 @@ private:
     const Interpolant& interpolant(int object, ObjectTrees& trees, int fp, Cell& cell,
                                    RayCounts& counts);
     Tree::PayloadPtr build(int object, ObjectTrees& trees, int fp, const Cell& cell,
-                           RayCounts& counts, int* asked);
+                           RayCounts& counts, int* asked, Dependency* dep);
     const Sample& sample(int object, ObjectTrees& trees, int fp, const LatticeKey& key,
                          RayCounts& counts);
     void validate(int object, int fp, const Cell& cell, const std::array<const Sample*, 16>& s,
-                  Interpolant& out) const;
+                  Interpolant& out, Dependency* dep) const;
 
-    const Scene& scene_;
+    const Scene* scene_;  ///< changed only by applyEdit
     InterpOptions options_;
-    WhittedTracer tracer_;
+    std::optional<WhittedTracer> tracer_;
     ObjectBvh bvh_;
-    TreeBounder bounder_;  ///< SPEC 4 over bvh_; immutable, shared by every thread
-    RayTreeTable rayTrees_;
+    std::optional<TreeBounder> bounder_;  ///< SPEC 4 over bvh_; immutable, shared by every thread
+    std::unique_ptr<RayTreeTable> rayTrees_;
     // The pools outlive the trees and maps that allocate from them (declared first).
     BlockPool cells16_, cells4_, interpolantPool_;
     NodeArena sampleArena_;
-    std::atomic<std::size_t> texturedBytes_{0}, occluderBytes_{0};
+    /// Heap bytes beside the pools: textured parts and light splits of interpolants; the
+    /// samples' occluder and per-light lists; the dependency entries' lists.
+    std::atomic<std::size_t> texturedBytes_{0}, occluderBytes_{0}, dependencyBytes_{0};
+    // Dependencies (SPEC 8), declared before the trees whose interpolants release them.
+    // Builds register entries and interpolants release them from any thread (a loser of an
+    // install race is destroyed at once), under depsMutex_; the segment tree and the
+    // entries' contents are read and changed only between frames.
+    std::mutex depsMutex_;
+    std::deque<Dependency> deps_;
+    std::vector<std::uint32_t> freeDeps_;   ///< released entries, for reuse
+    std::vector<std::uint32_t> unindexed_;  ///< registered since the last indexDependencies
+    std::size_t liveDeps_ = 0;
+    SegmentTree segmentTree_;
     std::uint32_t frame_ = 0;    ///< frames begun; written only between frames
     std::size_t clockHand_ = 0;  ///< the tree (object·6 + face pair) the last sweep stopped in
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object

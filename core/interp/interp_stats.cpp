@@ -69,7 +69,8 @@ void addMemoryStats(nlohmann::json& f, const MemoryFrameStats& m) {
         return nlohmann::json{{"cells", c.cells.*field},
                               {"interpolants", c.interpolants.*field},
                               {"samples", c.samples.*field},
-                              {"ray_trees", c.rayTrees.*field}};
+                              {"ray_trees", c.rayTrees.*field},
+                              {"dependencies", c.dependencies.*field}};
     };
     nlohmann::json live = kinds(m.after, &MemoryKindBytes::live);
     live["total"] = m.after.live();

@@ -79,3 +79,12 @@ const char* slowReasonName(SlowReason r) {
 }
 
 }  // namespace irt
+
+namespace irt {
+
+std::size_t LightSplit::bytes() const {
+    return sizeof(LightSplit) + lights.capacity() * sizeof(int) + parts.capacity() * sizeof(Part) +
+           unit.capacity() * sizeof(std::array<Color, 16>);
+}
+
+}  // namespace irt

@@ -58,6 +58,10 @@ struct Sample {
     /// Per scene light, the object a blocked shadow ray found (−1 when not blocked); empty
     /// when no light is blocked. The ray tree records only that the light is blocked.
     std::vector<int> occluders;
+    /// Per scene light, its part of `radiance` for a light of unit colour (the radiance is
+    /// the light-independent rest plus Σ colour_l ⊙ unitByLight[l]); empty when no light
+    /// reaches any node of the ray tree. For re-weighting after a light colour edit (SPEC 8).
+    std::vector<Color> unitByLight;
 };
 
 /// A textured root face (SPEC 4.2, textures): the samples' (u,v), diffuse weight W and the
@@ -72,6 +76,24 @@ struct TexturedSamples {
     Vec2 uvError{0.0};
 };
 
+/// A valid interpolant's radiance and bound split by light (SPEC 8, going beyond the paper):
+/// both are linear in each light's colour c_l, L = R + Σ_l c_l ⊙ U_l, so a colour edit
+/// re-weights them instead of re-tracing. Per channel, the bound of the sum is at most the
+/// sum of the parts' bounds: e ≤ e_R + Σ c_l·e_l, and the radiance over the cell is at
+/// least lower_R + Σ c_l·lower_l.
+struct LightSplit {
+    struct Part {
+        std::array<double, 3> error{};                ///< per channel, errorBound()
+        std::array<double, 3> lower{};                ///< per channel, the range's lower end
+        std::array<std::array<double, 4>, 3> axis{};  ///< per channel and axis, axisError
+    };
+    Part rest;                                ///< R: ambient and background, through the tree
+    std::vector<int> lights;                  ///< the lights that reach some node, in scene order
+    std::vector<Part> parts;                  ///< one per entry of `lights`, for a unit colour
+    std::vector<std::array<Color, 16>> unit;  ///< U_l at the 16 samples, per entry of `lights`
+    std::size_t bytes() const;
+};
+
 /// The interpolant of one linetree cell: its 16 samples' radiance when valid, else why not.
 struct Interpolant {
     bool valid = false;
@@ -81,6 +103,9 @@ struct Interpolant {
     double bound = 0.0;                         ///< largest per-channel error bound e (valid cells)
     std::array<double, 4> axisError{};          ///< per-axis error, for the four-way split
     std::unique_ptr<TexturedSamples> textured;  ///< set when the texture is looked up after
+    std::unique_ptr<LightSplit> lightSplit;     ///< set when a light colour edit can re-weight it
+    /// 1 + the renderer's dependency entry for a valid interpolant (SPEC 8); 0: none.
+    std::uint32_t dependency = 0;
 
     /// The interpolated radiance at x, in the cell lo..hi (quadrilinear in x's position);
     /// nullopt where a checker's edge may lie between the interpolated and the exact (u,v)

@@ -290,7 +290,9 @@ struct LocalMaterial {
 /// The local shading of WhittedTracer::shadeLocal split as L = ρ_d ⊙ W + S, where W is the
 /// diffuse weight (ambient + Σ colour·N·L·falloff, without ρ_d) and S the specular part, so
 /// that a texture multiplying ρ_d can be applied after interpolation. `lit` are the lights
-/// that reach every hit. Refuses where a clamp of shading.h could act over the cell.
+/// that reach every hit. Refuses where a clamp of shading.h could act over the cell. With
+/// `unitByLit`, also each lit light's part for a unit colour, ρ_d ⊙ D_l + ρ_s ⊙ S_l (one
+/// entry per entry of `lit`), so that L = ρ_d ⊙ ambient + Σ colour_l ⊙ part_l.
 template <typename A>
 struct LocalTerms {
     std::array<std::optional<typename A::T>, 3> weight;    ///< W
@@ -298,10 +300,10 @@ struct LocalTerms {
 };
 
 template <typename A>
-std::optional<LocalTerms<A>> localShading(const A& ar, const V3<typename A::T>& P,
-                                          const V3<typename A::T>& N, const V3<typename A::T>& I,
-                                          const LocalMaterial& m,
-                                          const std::vector<const Light*>& lit, const char** why) {
+std::optional<LocalTerms<A>> localShading(
+    const A& ar, const V3<typename A::T>& P, const V3<typename A::T>& N, const V3<typename A::T>& I,
+    const LocalMaterial& m, const std::vector<const Light*>& lit, const char** why,
+    std::vector<std::array<typename A::T, 3>>* unitByLit = nullptr) {
     using T = typename A::T;
     auto refuse = [&](const char* w) {
         *why = w;
@@ -365,6 +367,15 @@ std::optional<LocalTerms<A>> localShading(const A& ar, const V3<typename A::T>& 
             *out.weight[ch] = *out.weight[ch] + diffuseTerm * lc;
             if (specularTerm)
                 *out.specular[ch] = *out.specular[ch] + *specularTerm * (lc * m.specular[ch]);
+        }
+        if (unitByLit) {
+            std::array<T, 3> unit{diffuseTerm, diffuseTerm, diffuseTerm};
+            for (int ch = 0; ch < 3; ++ch) {
+                unit[ch] = diffuseTerm * Interval(m.diffuse[ch]);
+                if (specularTerm)
+                    unit[ch] = unit[ch] + *specularTerm * Interval(m.specular[ch]);
+            }
+            unitByLit->push_back(unit);
         }
     }
     for (int ch = 0; ch < 3; ++ch)

@@ -112,8 +112,7 @@ void SegmentTree::add(std::vector<Item> items) {
     batches_.push_back(build(std::move(items)));
 }
 
-void SegmentTree::query(const Bounds3& box,
-                        const std::function<void(std::uint32_t, std::uint32_t)>& f) const {
+void SegmentTree::query(const Bounds3& box, const std::function<void(const Item&)>& f) const {
     std::vector<std::uint32_t> stack;
     for (const Batch& b : batches_) {
         if (b.nodes.empty())
@@ -131,16 +130,16 @@ void SegmentTree::query(const Bounds3& box,
             }
             for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
                 if (overlaps(b.items[i].box, box))
-                    f(b.items[i].entry, b.items[i].segment);
+                    f(b.items[i]);
         }
     }
 }
 
-void SegmentTree::compact(const std::function<bool(std::uint32_t)>& keep) {
+void SegmentTree::compact(const std::function<bool(const Item&)>& keep) {
     std::vector<Item> live;
     for (const Batch& b : batches_)
         for (const Item& it : b.items)
-            if (keep(it.entry))
+            if (keep(it))
                 live.push_back(it);
     batches_.clear();
     if (!live.empty())

@@ -59,19 +59,19 @@ public:
     /// One segment of one registered interpolant.
     struct Item {
         Bounds3 box;
-        Vec3 centre{0.0};         ///< where the build sorts it (finite even for sweeps)
-        std::uint32_t entry = 0;  ///< the interpolant's entry (the renderer's index)
-        std::uint32_t segment = 0;
+        Vec3 centre{0.0};              ///< where the build sorts it (finite even for sweeps)
+        std::uint32_t entry = 0;       ///< the interpolant's entry (the renderer's index)
+        std::uint32_t segment = 0;     ///< which of the entry's segments
+        std::uint32_t generation = 0;  ///< the entry's generation when added (entries are reused)
     };
 
     /// Adds a batch (one frame's new segments) and merges batches as the counter rule says.
     void add(std::vector<Item> items);
-    /// Calls f(entry, segment) for every item whose box overlaps `box` (each at most once per
-    /// batch; an entry may come up once per segment).
-    void query(const Bounds3& box,
-               const std::function<void(std::uint32_t, std::uint32_t)>& f) const;
-    /// Rebuilds one batch from the items for which keep(entry) holds.
-    void compact(const std::function<bool(std::uint32_t)>& keep);
+    /// Calls f(item) for every item whose box overlaps `box` (an entry may come up once per
+    /// segment).
+    void query(const Bounds3& box, const std::function<void(const Item&)>& f) const;
+    /// Rebuilds one batch from the items for which keep(item) holds.
+    void compact(const std::function<bool(const Item&)>& keep);
     void clear() { batches_.clear(); }
 
     std::size_t size() const;

@@ -37,6 +37,18 @@ struct Failure {
     const char* detail = nullptr;
 };
 
+/// A bundle's radiance, and with the light split (SPEC 8) its light-independent part R and
+/// each light's part U_l for a unit colour: total = R + Σ colour_l ⊙ U_l.
+struct Radiance {
+    std::array<T, 3> total;
+    std::optional<std::array<T, 3>> rest;
+    std::vector<std::optional<std::array<T, 3>>> unit;  ///< per scene light; nullopt: none
+};
+
+std::array<T, 3> constantRgb(const A& ar, const Color& c) {
+    return {ar.constant(Interval(c.x)), ar.constant(Interval(c.y)), ar.constant(Interval(c.z))};
+}
+
 }  // namespace
 
 struct TreeBounder::Context {
@@ -49,6 +61,9 @@ struct TreeBounder::Context {
     const CellSamples& samples;
     /// Where the shafts proven clear (or blocked) go, for the dependencies (SPEC 8); or null.
     std::vector<RaySegment>* segments;
+    /// Whether to split the radiance by light (TreeBounder::bound's lightSplit); cleared
+    /// when a part of the tree cannot be split.
+    bool split = false;
     A ar;
     Failure failure;
     /// The root's image texture: its diffuse weight W, kept apart from the rest.
@@ -74,8 +89,8 @@ struct TreeBounder::Context {
     /// The radiance of the bundle b along ray tree t, or nullopt (failure set).
     /// parent: the object the bundle leaves (−1 at the root); insideOf: the solid its
     /// origin is inside (−1: in the open); originBox: where its origins lie.
-    std::optional<std::array<T, 3>> node(const Bundle<A>& b, const RayTree& t, int parent,
-                                         int insideOf, const Bounds3& originBox);
+    std::optional<Radiance> node(const Bundle<A>& b, const RayTree& t, int parent, int insideOf,
+                                 const Bounds3& originBox);
     /// Inside a convex solid: whether its own boundary blocks `light` at every hit.
     bool selfShadowed(int object, const FaceGeometry& face, const SurfacePoint<A>& hit,
                       const Bounds3& hitBox, const Light& light) const;
@@ -214,9 +229,8 @@ bool TreeBounder::Context::selfShadowed(int object, const FaceGeometry& face,
     return lightOutside;
 }
 
-std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, const RayTree& t,
-                                                           int parent, int insideOf,
-                                                           const Bounds3& originBox) {
+std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const RayTree& t, int parent,
+                                                   int insideOf, const Bounds3& originBox) {
     const Scene& scene = self.scene_;
     const bool root = parent < 0;
     if (t.isMiss()) {
@@ -245,8 +259,12 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
                    std::nullopt;
         record(RaySegment::sweep(originBox, dirs));
         const Color bg = scene.settings().background;
-        return std::array<T, 3>{ar.constant(Interval(bg.x)), ar.constant(Interval(bg.y)),
-                                ar.constant(Interval(bg.z))};
+        Radiance r{constantRgb(ar, bg), std::nullopt, {}};
+        if (split) {
+            r.rest = r.total;
+            r.unit.resize(scene.lights().size());
+        }
+        return r;
     }
 
     const int object = t.object;
@@ -357,21 +375,49 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
     if (!lightsHold(t, object, *face, root, inside, root && planar, *hit, hitBox, &lit))
         return std::nullopt;
     const V3<T> I = root ? normalized<A>(b.dir) : b.dir;
-    const auto local = localShading(ar, hit->p, hit->n, I, lm, lit, &why);
+    // A texture looked up after interpolation keeps W apart; its interpolants are not split.
+    if (imageTexture)
+        split = false;
+    std::vector<std::array<T, 3>> unitByLit;
+    const auto local =
+        localShading(ar, hit->p, hit->n, I, lm, lit, &why, split ? &unitByLit : nullptr);
     if (!local)
         return fail(SlowReason::Nonlinearity, why), std::nullopt;
 
-    std::array<T, 3> total{*local->specular[0], *local->specular[1], *local->specular[2]};
+    Radiance out{{*local->specular[0], *local->specular[1], *local->specular[2]}, std::nullopt, {}};
+    std::array<T, 3>& total = out.total;
     if (imageTexture)
         rootWeight = std::array<T, 3>{*local->weight[0], *local->weight[1], *local->weight[2]};
     else
         for (int ch = 0; ch < 3; ++ch)
             total[ch] = total[ch] + *local->weight[ch] * Interval(lm.diffuse[ch]);
+    if (split) {
+        std::array<T, 3> rest = constantRgb(ar, Color(0.0));
+        for (int ch = 0; ch < 3; ++ch)
+            rest[ch] = ar.constant(Interval(lm.ambient[ch]) * Interval(lm.diffuse[ch]));
+        out.rest = rest;
+        out.unit.resize(scene.lights().size());
+        for (size_t i = 0; i < lit.size(); ++i)
+            out.unit[size_t(lit[i] - scene.lights().data())] = unitByLit[i];
+    }
 
     Color kr = m.reflect;
     const Color kt = m.transmit;
-    auto addChild = [&](const Color& k, const std::array<T, 3>& c) {
-        for (int ch = 0; ch < 3; ++ch) total[ch] = total[ch] + c[ch] * Interval(k[ch]);
+    auto addChild = [&](const Color& k, const Radiance& c) {
+        auto add = [&](std::array<T, 3>& to, const std::array<T, 3>& from) {
+            for (int ch = 0; ch < 3; ++ch) to[ch] = to[ch] + from[ch] * Interval(k[ch]);
+        };
+        add(total, c.total);
+        if (!split || !out.rest || !c.rest)
+            return;
+        add(*out.rest, *c.rest);
+        for (size_t l = 0; l < out.unit.size(); ++l) {
+            if (!c.unit[l])
+                continue;
+            if (!out.unit[l])
+                out.unit[l] = constantRgb(ar, Color(0.0));
+            add(*out.unit[l], *c.unit[l]);
+        }
     };
     if (!isBlack(kt) && (t.tir || t.refracted)) {
         const double eta = !solid ? 1.0 : (inside ? m.ior : 1.0 / m.ior);
@@ -410,7 +456,7 @@ std::optional<std::array<T, 3>> TreeBounder::Context::node(const Bundle<A>& b, c
     for (int ch = 0; ch < 3; ++ch)
         if (!A::isBounded(total[ch]))
             return fail(SlowReason::Nonlinearity, "overflow"), std::nullopt;
-    return total;
+    return out;
 }
 
 bool TreeBounder::umbraHolds(const Bounds3& hits, const Light& light, int occluder) const {
@@ -452,7 +498,7 @@ bool TreeBounder::umbraHolds(const Bounds3& hits, const Light& light, int occlud
 
 TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tree,
                              const CellSamples& samples, double epsilon, bool skipNonlinearity,
-                             std::vector<RaySegment>* segments) const {
+                             std::vector<RaySegment>* segments, bool splitLights) const {
     TreeBound out;
     if (!isValidCell(cell)) {
         out.reason = SlowReason::Unbounded;
@@ -460,6 +506,7 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
         return out;
     }
     Context ctx(*this, cell, samples, segments);
+    ctx.split = splitLights;
     const Bundle<A> lines = cellLines(ctx.ar, cell.fp, cell.centre);
     Bounds3 front;
     front.extend(fromCoords(cell.fp, cellCorner(cell, 0)).origin);
@@ -481,10 +528,10 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
     out.axisError.fill(0.0);
     if (!ctx.texture) {
         for (int ch = 0; ch < 3; ++ch) {
-            error[ch] = (*total)[ch].errorBound();
-            lower[ch] = (*total)[ch].range().lower();
+            error[ch] = total->total[ch].errorBound();
+            lower[ch] = total->total[ch].range().lower();
             for (int i = 0; i < 4; ++i)
-                out.axisError[i] = std::max(out.axisError[i], (*total)[ch].axisError(i));
+                out.axisError[i] = std::max(out.axisError[i], total->total[ch].axisError(i));
         }
     } else {
         // L = T(uv)·ρ_d·W + S, interpolated as T(ũv)·ρ_d·W̃ + S̃ (tree_bound.h).
@@ -524,7 +571,7 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
         }
         for (int ch = 0; ch < 3; ++ch) {
             const LinearInterval& w = (*ctx.rootWeight)[ch];
-            const LinearInterval& s = (*total)[ch];
+            const LinearInterval& s = total->total[ch];
             const Interval wr = w.range(), sr = s.range();
             const Interval tint(ctx.tint[ch]);
             const Interval e =
@@ -546,6 +593,26 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
         out.textureTint = ctx.tint;
     }
     out.error = std::max({error[0], error[1], error[2]});
+    if (ctx.split && total->rest) {
+        auto part = [](const std::array<T, 3>& f) {
+            LightSplit::Part p;
+            for (int ch = 0; ch < 3; ++ch) {
+                p.error[ch] = f[ch].errorBound();
+                p.lower[ch] = f[ch].range().lower();
+                for (int i = 0; i < 4; ++i) p.axis[ch][i] = f[ch].axisError(i);
+            }
+            return p;
+        };
+        LightSplit ls;
+        ls.rest = part(*total->rest);
+        for (size_t l = 0; l < total->unit.size(); ++l) {
+            if (!total->unit[l])
+                continue;
+            ls.lights.push_back(int(l));
+            ls.parts.push_back(part(*total->unit[l]));
+        }
+        out.lightSplit = std::move(ls);
+    }
     if (!skipNonlinearity)
         for (int ch = 0; ch < 3; ++ch) {
             // Rounded down so that a rounding of the product cannot accept a cell. Every

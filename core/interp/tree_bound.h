@@ -56,6 +56,10 @@ struct TreeBound {
     /// A checker across an edge: the bound on |ũv − uv| per component; pixels whose ũv lies
     /// closer than this to an edge must be ray-traced (Interpolant::at refuses them).
     Vec2 uvError{0.0};
+    /// With splitLights, the radiance's parts by light (LightSplit without its samples);
+    /// absent where the tree cannot be split (an image texture looked up after
+    /// interpolation).
+    std::optional<LightSplit> lightSplit;
 };
 
 /// What the bound needs of the 16 samples beyond their shared ray tree.
@@ -74,10 +78,11 @@ public:
     /// skipNonlinearity (UNSAFE, a demonstration only) the tolerance test is skipped.
     /// With `segments`, appends the world-space regions the verdict relies on (the shadow
     /// shafts of lit and blocked lights, the reflected and refracted bundles' shafts) for
-    /// the dependency index (SPEC 8, interp/segment_tree.h); complete when valid.
+    /// the dependency index (SPEC 8, interp/segment_tree.h); complete when valid. With
+    /// splitLights, also the bound's parts by light (TreeBound::lightSplit).
     TreeBound bound(const CellRays& cell, int object, const RayTree& tree,
                     const CellSamples& samples, double epsilon, bool skipNonlinearity,
-                    std::vector<RaySegment>* segments = nullptr) const;
+                    std::vector<RaySegment>* segments = nullptr, bool splitLights = false) const;
 
     /// Whether every point of `hits` is shadowed from `light` by object `occluder`.
     bool umbraHolds(const Bounds3& hits, const Light& light, int occluder) const;

@@ -73,6 +73,8 @@ Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, Ra
         Color lc = light.color;
         if (light.inverseSquare)
             lc /= distance * distance;
+        if (record)
+            record->lights[li].unit = light.inverseSquare ? term / (distance * distance) : term;
         c += lc * term;
         weight += lc * nl;
     }
@@ -89,6 +91,34 @@ Color WhittedTracer::radiance(const Ray& ray, int depth, RayCounts& counts,
     return shade(ray, hit, depth, counts, record);
 }
 
+namespace {
+
+void addUnitRadiance(const ShadeRecord& r, const Scene& scene, const Color& weight,
+                     std::vector<Color>* out) {
+    if (r.object < 0)
+        return;
+    for (size_t l = 0; l < r.lights.size(); ++l) {
+        if (r.lights[l].status != ShadeRecord::LightStatus::Lit)
+            continue;
+        out->resize(r.lights.size(), Color(0.0));
+        (*out)[l] += weight * r.lights[l].unit;
+    }
+    const Material& m = scene.materials()[r.material];
+    if (r.refracted)
+        addUnitRadiance(*r.refracted, scene, weight * m.transmit, out);
+    if (r.reflected)
+        addUnitRadiance(*r.reflected, scene, weight * (r.tir ? m.reflect + m.transmit : m.reflect),
+                        out);
+}
+
+}  // namespace
+
+std::vector<Color> unitRadianceByLight(const ShadeRecord& record, const Scene& scene) {
+    std::vector<Color> out;
+    addUnitRadiance(record, scene, Color(1.0), &out);
+    return out;
+}
+
 Color WhittedTracer::shade(const Ray& ray, const Hit& hit, int depth, RayCounts& counts,
                            ShadeRecord* record) const {
     const Vec3 I = glm::normalize(ray.dir);
@@ -98,6 +128,7 @@ Color WhittedTracer::shade(const Ray& ray, const Hit& hit, int depth, RayCounts&
     if (record) {
         record->object = hit.object;
         record->face = hit.face;
+        record->material = hit.material;
         record->p = hit.surface.p;
     }
     Color c = shadeLocal(hit, I, N, counts, record);

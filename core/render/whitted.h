@@ -36,9 +36,13 @@ struct ShadeRecord {
     struct LightRecord {
         LightStatus status = LightStatus::FacingAway;
         int occluder = -1;  ///< Blocked: the object the shadow ray found
+        /// Lit: the light's local contribution for a light of unit colour (its falloff,
+        /// N·L and the BRDF): the node's local radiance is ambient·ρ_d + Σ colour ⊙ unit.
+        Color unit{0.0};
     };
     int object = -1;  ///< −1: the ray hit nothing (background)
     int face = -1;
+    int material = -1;
     Vec3 p{0.0};  ///< the hit point
     /// The local shading's diffuse weight W: local = ρ_d ⊙ W + specular, with W = ambient +
     /// Σ unshadowed light colour·N·L·falloff (ρ_d includes any texture).
@@ -48,6 +52,11 @@ struct ShadeRecord {
     std::unique_ptr<ShadeRecord> reflected;
     std::unique_ptr<ShadeRecord> refracted;
 };
+
+/// Per scene light, its part of the radiance `record` describes for a light of unit colour:
+/// the local contributions of the whole ray tree, each times the reflectances on the way
+/// (SPEC 8, light re-weighting). Empty when no light reaches any node.
+std::vector<Color> unitRadianceByLight(const ShadeRecord& record, const Scene& scene);
 
 class WhittedTracer {
 public:

@@ -1,0 +1,258 @@
+// SPDX-License-Identifier: MIT
+//
+// Editing (SPEC 8): the interpolant renderer's dependency entries, the segment tree over
+// them, light re-weighting, and applyEdit, which moves the renderer onto the edited scene
+// keeping every interpolant the edit provably leaves alone (interp_renderer.h).
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+#include "interp/interp_renderer.h"
+#include "interval/interval.h"
+
+namespace irt {
+namespace {
+
+/// As in interp_renderer.cpp: ε held back for the float images' rounding.
+constexpr double kRoundingReserve = 1e-4;
+constexpr double kTau = 1.0 / 255.0;
+
+double msSince(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+std::size_t InterpRenderer::Dependency::heapBytes() const {
+    return objects.capacity() * sizeof(int) + lights.capacity() * sizeof(int) +
+           segments.capacity() * sizeof(RaySegment);
+}
+
+std::uint32_t InterpRenderer::registerDependency(Dependency d) {
+    d.alive = true;
+    const std::size_t heap = d.heapBytes();
+    std::lock_guard lock(depsMutex_);
+    std::uint32_t index;
+    if (!freeDeps_.empty()) {
+        index = freeDeps_.back();
+        freeDeps_.pop_back();
+        d.generation = deps_[index].generation;
+        deps_[index] = std::move(d);
+    } else {
+        index = std::uint32_t(deps_.size());
+        deps_.push_back(std::move(d));
+        dependencyBytes_.fetch_add(sizeof(Dependency), std::memory_order_relaxed);
+    }
+    dependencyBytes_.fetch_add(heap, std::memory_order_relaxed);
+    unindexed_.push_back(index);
+    ++liveDeps_;
+    return index + 1;
+}
+
+void InterpRenderer::releaseDependency(std::uint32_t dependency) {
+    std::lock_guard lock(depsMutex_);
+    Dependency& d = deps_[dependency - 1];
+    dependencyBytes_.fetch_sub(d.heapBytes(), std::memory_order_relaxed);
+    const std::uint32_t generation = d.generation + 1;
+    d = Dependency();
+    d.generation = generation;
+    freeDeps_.push_back(dependency - 1);
+    --liveDeps_;
+}
+
+void InterpRenderer::indexDependencies() {
+    // Between frames: no build registers or releases anything now.
+    std::vector<SegmentTree::Item> items;
+    for (std::uint32_t e : unindexed_) {
+        const Dependency& d = deps_[e];
+        if (!d.alive)
+            continue;
+        for (size_t k = 0; k < d.segments.size(); ++k) {
+            const RaySegment& s = d.segments[k];
+            items.push_back({s.bounds(), s.from.center(), e, std::uint32_t(k), d.generation});
+        }
+    }
+    unindexed_.clear();
+    segmentTree_.add(std::move(items));
+    // Released entries leave their items behind; rebuild once they outnumber the live ones.
+    std::size_t liveSegments = 0;
+    for (const Dependency& d : deps_) liveSegments += d.alive ? d.segments.size() : 0;
+    if (segmentTree_.size() > 2 * liveSegments + 4096)
+        segmentTree_.compact([&](const SegmentTree::Item& it) {
+            return deps_[it.entry].alive && deps_[it.entry].generation == it.generation;
+        });
+}
+
+bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
+    LightSplit& ls = *in.lightSplit;
+    const auto& before = scene_->lights();
+    const auto& after = scene.lights();
+    // The samples: L' = L + Σ (c'_l − c_l) ⊙ U_l.
+    for (size_t j = 0; j < ls.lights.size(); ++j) {
+        const int l = ls.lights[j];
+        const Color delta = after[l].color - before[l].color;
+        if (delta == Color(0.0))
+            continue;
+        for (int k = 0; k < 16; ++k) in.radiance[k] += delta * ls.unit[j][k];
+    }
+    // The bound, per channel, in outward-rounded interval arithmetic.
+    const double epsilon = options_.epsilon * (1.0 - kRoundingReserve);
+    double largest = 0.0;
+    std::array<double, 4> axis{};
+    bool holds = true;
+    for (int ch = 0; ch < 3; ++ch) {
+        Interval error(ls.rest.error[ch]), lower(ls.rest.lower[ch]);
+        std::array<Interval, 4> ax;
+        for (int i = 0; i < 4; ++i) ax[i] = Interval(ls.rest.axis[ch][i]);
+        for (size_t j = 0; j < ls.lights.size(); ++j) {
+            const Interval c(after[ls.lights[j]].color[ch]);
+            const LightSplit::Part& p = ls.parts[j];
+            error = error + c * Interval(p.error[ch]);
+            lower = lower + c * Interval(p.lower[ch]);
+            for (int i = 0; i < 4; ++i) ax[i] = ax[i] + c * Interval(p.axis[ch][i]);
+        }
+        largest = std::max(largest, error.upper());
+        for (int i = 0; i < 4; ++i) axis[i] = std::max(axis[i], ax[i].upper());
+        const double allowed = nextDown(epsilon * std::max(lower.lower(), kTau));
+        if (!options_.unsafeSkipNonlinearity && !(error.upper() <= allowed))
+            holds = false;
+    }
+    in.bound = largest;
+    in.axisError = axis;
+    return holds;
+}
+
+EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& change) {
+    const auto start = std::chrono::steady_clock::now();
+    indexDependencies();  // a cancelled or interrupted frame may have left some unindexed
+    EditStats st;
+    st.kind = change.kind();
+    st.reset = change.resetsEverything();
+    st.alive = liveDeps_;
+    if (change.objectMap.size() != trees_.size())
+        throw Error("applyEdit: the change was not made against this renderer's scene");
+
+    // 1. Find the affected interpolants: 1 = drop, 2 = re-weight.
+    std::vector<std::uint8_t> verdict(deps_.size(), 0);
+    if (st.reset) {
+        for (size_t e = 0; e < deps_.size(); ++e) verdict[e] = deps_[e].alive ? 1 : 0;
+    } else if (change.any()) {
+        std::vector<bool> objectChanged(trees_.size());
+        for (size_t i = 0; i < trees_.size(); ++i)
+            objectChanged[i] = change.objectMap[i] < 0 || change.shadingChanged[i];
+        for (size_t e = 0; e < deps_.size(); ++e) {
+            const Dependency& d = deps_[e];
+            if (!d.alive)
+                continue;
+            for (int o : d.objects)
+                if (objectChanged[size_t(o)])
+                    verdict[e] = 1;
+            if (verdict[e])
+                continue;
+            for (int l : d.lights)
+                if (change.lights[size_t(l)] != SceneChange::LightChange::None)
+                    verdict[e] = options_.reweightLights && d.cell->payload()->lightSplit ? 2 : 1;
+        }
+        // Where geometry changed: the segment tree gives the candidates, their shafts decide.
+        for (const Bounds3& region : change.regions)
+            segmentTree_.query(region, [&](const SegmentTree::Item& it) {
+                const Dependency& d = deps_[it.entry];
+                if (verdict[it.entry] == 1 || !d.alive || d.generation != it.generation)
+                    return;
+                ++st.segmentTests;
+                if (d.segments[it.segment].mayIntersect(region))
+                    verdict[it.entry] = 1;
+            });
+    }
+    st.findMs = msSince(start);
+
+    // 2. Re-weight or drop them (dropping releases the entry, so collect first).
+    std::vector<std::uint32_t> drop;
+    for (size_t e = 0; e < verdict.size(); ++e) {
+        if (verdict[e] == 2) {
+            auto* in = const_cast<Interpolant*>(deps_[e].cell->payload());
+            if (reweight(*in, scene)) {
+                ++st.reweighted;
+                continue;
+            }
+        }
+        if (verdict[e])
+            drop.push_back(std::uint32_t(e));
+    }
+    for (std::uint32_t e : drop) {
+        const Dependency& d = deps_[e];
+        trees_[size_t(d.object)]->trees[size_t(d.fp)]->evictPayload(*d.cell);
+    }
+    st.invalidated = drop.size();
+
+    // 3. The last frame's cells that keep their interpolant stay for reprojection, in the
+    // order of their new object indices (and within a tree the old lattice order).
+    std::vector<CoveredCell> kept;
+    for (const CoveredCell& c : lastCells_) {
+        const int to = change.objectMap[size_t(c.object)];
+        const Interpolant* in = c.cell->payload();
+        if (to >= 0 && in && in->valid)
+            kept.push_back({to, c.fp, c.cell});
+    }
+    std::stable_sort(kept.begin(), kept.end(), [](const CoveredCell& a, const CoveredCell& b) {
+        return a.object != b.object ? a.object < b.object : a.fp < b.fp;
+    });
+    lastCells_ = std::move(kept);
+    st.lastCellsKept = lastCells_.size();
+
+    // 4. Samples: a sample of an invalid cell proved nothing about the edit, so none is
+    // trusted; nor their ray trees, which name objects by their old indices.
+    bool remapped = false;
+    for (size_t i = 0; i < trees_.size(); ++i) remapped = remapped || change.objectMap[i] != int(i);
+    const bool samplesStale = change.any() || remapped || trees_.size() != scene.objects().size();
+    if (samplesStale) {
+        auto onEvict = [&](const Sample& s) {
+            occluderBytes_.fetch_sub(
+                s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color),
+                std::memory_order_relaxed);
+        };
+        for (auto& o : trees_)
+            for (auto& cache : o->samples)
+                cache->evictUnusedSince(std::numeric_limits<std::uint32_t>::max(), onEvict);
+    }
+
+    // 5. The trees move to their objects' new indices; changed objects' trees go whole.
+    std::vector<std::unique_ptr<ObjectTrees>> moved(scene.objects().size());
+    for (size_t i = 0; i < trees_.size(); ++i) {
+        const int to = change.objectMap[i];
+        if (to >= 0)
+            moved[size_t(to)] = std::move(trees_[i]);
+        else
+            ++st.treesDropped;
+    }
+    trees_.clear();  // the changed objects' trees: their interpolants release their entries
+    for (Dependency& d : deps_) {
+        if (!d.alive)
+            continue;
+        d.object = change.objectMap[size_t(d.object)];
+        for (int& o : d.objects) o = change.objectMap[size_t(o)];
+        // Textured interpolants point at the scene's texture (unchanged, or they'd be gone).
+        auto* in = const_cast<Interpolant*>(d.cell->payload());
+        if (in->textured) {
+            const int t = int(in->textured->texture - scene_->textures().data());
+            in->textured->texture = &scene.textures()[size_t(change.textureMap[size_t(t)])];
+        }
+    }
+
+    // 6. The renderer's view of the scene; new objects get fresh trees.
+    scene_ = &scene;
+    tracer_.emplace(scene);
+    bvh_ = ObjectBvh(scene);
+    bounder_.emplace(scene, bvh_);
+    for (size_t j = 0; j < moved.size(); ++j)
+        if (!moved[j])
+            moved[j] = makeTrees(scene.objects()[j]);
+    trees_ = std::move(moved);
+    clockHand_ = 0;
+    if (samplesStale)
+        rayTrees_ = std::make_unique<RayTreeTable>();
+    st.applyMs = msSince(start);
+    return st;
+}
+
+}  // namespace irt

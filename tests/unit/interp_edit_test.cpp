@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: MIT
+// Editing with precise invalidation (SPEC 8): what diffScenes reports for each kind of
+// edit, the segment tree against a brute-force search, and InterpRenderer::applyEdit —
+// every frame after an edit within ε of a fresh base render of the edited scene (zero
+// violations), interpolants the edit cannot reach kept, light colour edits re-weighted.
+#include <algorithm>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "edit/scene_change.h"
+#include "edit/scene_document.h"
+#include "interp/interp_renderer.h"
+#include "interp/segment_tree.h"
+#include "interp/verify.h"
+
+namespace irt {
+namespace {
+
+constexpr int kWidth = 96, kHeight = 72;
+
+/// A document and its built scene, edited by patches; the renderer follows with applyEdit.
+class Session {
+public:
+    explicit Session(const std::string& file, InterpOptions options = {})
+        : doc_(SceneDocument::load(IRT_SOURCE_DIR "/scenes/" + file)),
+          scene_(std::make_unique<Scene>(doc_.description())),
+          renderer_(*scene_, options) {}
+
+    /// Applies `patch` and moves the renderer onto the result.
+    EditStats edit(const Json& patch) {
+        const SceneDescription before = doc_.description();
+        doc_.apply(patch);
+        auto next = std::make_unique<Scene>(doc_.description());
+        lastChange_ = diffScenes(before, *scene_, doc_.description(), *next);
+        const EditStats st = renderer_.applyEdit(*next, lastChange_);
+        scene_ = std::move(next);  // the old scene may go once applyEdit returns
+        return st;
+    }
+    /// Renders the document's camera and checks it against a fresh base render.
+    InterpFrame renderAndVerify(const char* what) {
+        const Camera camera(doc_.description().camera, kWidth, kHeight);
+        InterpFrame f = renderer_.render(camera, {});
+        const FrameResult base = renderBase(*scene_, camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, renderer_.options().epsilon);
+        EXPECT_EQ(v.violations, 0u) << what << ": max ratio " << v.maxRatio;
+        return f;
+    }
+    const SceneChange& lastChange() const { return lastChange_; }
+    const SceneDocument& doc() const { return doc_; }
+
+private:
+    SceneDocument doc_;
+    std::unique_ptr<Scene> scene_;
+    InterpRenderer renderer_;
+    SceneChange lastChange_;
+};
+
+Json replace(const std::string& path, const Json& value) {
+    return Json::array({{{"op", "replace"}, {"path", path}, {"value", value}}});
+}
+
+TEST(SceneChange, TellsEachKindOfEditApart) {
+    SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/shadows.json");
+    const SceneDescription a = doc.description();
+    const Scene sa(a);
+    auto diff = [&](const Json& patch) {
+        SceneDocument d = doc;
+        d.apply(patch);
+        const Scene sb(d.description());
+        return diffScenes(a, sa, d.description(), sb);
+    };
+    const SceneChange camera = diff(replace("/camera/eye", {0.0, 3.5, 6.0}));
+    EXPECT_FALSE(camera.any());
+    const SceneChange material = diff(replace("/materials/red/diffuse", {0.1, 0.6, 0.1}));
+    EXPECT_TRUE(material.any());
+    EXPECT_EQ(material.materialsChanged, 1);
+    EXPECT_TRUE(material.regions.empty());
+    // The red cone, the red pebble and the table's red top; not the floor.
+    EXPECT_EQ(std::count(material.shadingChanged.begin(), material.shadingChanged.end(), true), 3);
+    EXPECT_FALSE(material.shadingChanged[0]);
+    const SceneChange colour = diff(replace("/lights/0/color", {0.9, 0.2, 0.2}));
+    EXPECT_FALSE(colour.resetsEverything());
+    EXPECT_EQ(colour.lights[0], SceneChange::LightChange::Power);
+    EXPECT_EQ(colour.lights[1], SceneChange::LightChange::None);
+    const SceneChange moved = diff(replace("/lights/0/position", {-1.0, 3.0, 2.0}));
+    EXPECT_TRUE(moved.resetsEverything());
+    const SceneChange removed = diff(Json::array({{{"op", "remove"}, {"path", "/objects/1"}}}));
+    EXPECT_EQ(removed.objectsDeleted, 1);
+    EXPECT_EQ(removed.objectMap[1], -1);
+    EXPECT_EQ(removed.objectMap[0], 0);
+    EXPECT_EQ(removed.objectMap[2], 1);  // shifted down, unchanged
+    EXPECT_EQ(removed.regions.size(), 1u);
+    const SceneChange box = diff(replace("/objects/8/max", {0.5, 1.5, 0.5}));
+    EXPECT_EQ(box.objectsChanged, 1);
+    EXPECT_EQ(box.regions.size(), 2u);  // old and new bounds
+    EXPECT_EQ(box.kind(), "object changed");
+}
+
+TEST(SegmentTree, FindsWhatBruteForceFinds) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-10.0, 10.0), size(0.0, 2.0), dir(-1.0, 1.0);
+    auto randomBox = [&] {
+        const Vec3 lo(u(rng), u(rng), u(rng));
+        return Bounds3(lo, lo + Vec3(size(rng), size(rng), size(rng)));
+    };
+    std::vector<RaySegment> segments;
+    for (int i = 0; i < 600; ++i) {
+        const int kind = i % 3;
+        if (kind == 0)
+            segments.push_back(RaySegment::between(randomBox(), randomBox()));
+        else if (kind == 1)
+            segments.push_back(RaySegment::toPoint(randomBox(), {u(rng), u(rng), u(rng)}));
+        else {
+            const Vec3 d = glm::normalize(Vec3(dir(rng), dir(rng), dir(rng)));
+            segments.push_back(RaySegment::sweep(randomBox(), Bounds3(d, d)));
+        }
+    }
+    SegmentTree tree;
+    // Three batches of different sizes, merged by the counter rule.
+    for (auto [first, last] : {std::pair{0, 300}, std::pair{300, 450}, std::pair{450, 600}}) {
+        std::vector<SegmentTree::Item> items;
+        for (int i = first; i < last; ++i)
+            items.push_back(
+                {segments[i].bounds(), segments[i].from.center(), std::uint32_t(i), 0, 0});
+        tree.add(std::move(items));
+    }
+    EXPECT_EQ(tree.size(), 600u);
+    EXPECT_GE(tree.batchCount(), 1u);
+    for (int q = 0; q < 200; ++q) {
+        const Bounds3 box = randomBox();
+        std::vector<bool> found(segments.size(), false);
+        tree.query(box, [&](const SegmentTree::Item& it) {
+            if (segments[it.entry].mayIntersect(box))
+                found[it.entry] = true;
+        });
+        for (size_t i = 0; i < segments.size(); ++i)
+            EXPECT_EQ(found[i], segments[i].mayIntersect(box))
+                << "segment " << i << ", query " << q;
+    }
+}
+
+TEST(RaySegment, SweepReachesFarBoxesAheadOnly) {
+    const Bounds3 from(Vec3(0.0), Vec3(1.0));
+    const RaySegment s = RaySegment::sweep(from, Bounds3(Vec3(1, 0, 0), Vec3(1, 0, 0)));
+    EXPECT_TRUE(s.mayIntersect(Bounds3(Vec3(1000, 0.2, 0.2), Vec3(1001, 0.4, 0.4))));
+    EXPECT_FALSE(s.mayIntersect(Bounds3(Vec3(-1001, 0.2, 0.2), Vec3(-1000, 0.4, 0.4))));
+    EXPECT_FALSE(s.mayIntersect(Bounds3(Vec3(1000, 5, 5), Vec3(1001, 6, 6))));
+    EXPECT_TRUE(s.mayIntersect(Bounds3(Vec3(0.5, 0.5, 0.5), Vec3(0.6, 0.6, 0.6))));
+}
+
+TEST(ApplyEdit, MaterialEditKeepsWhatItCannotReach) {
+    Session s("shadows.json");
+    s.renderAndVerify("first frame");
+    const EditStats st = s.edit(replace("/materials/red/diffuse", {0.1, 0.6, 0.1}));
+    EXPECT_GT(st.alive, 0u);
+    EXPECT_LT(st.invalidated, st.alive);
+    EXPECT_EQ(st.treesDropped, 0u);
+    s.renderAndVerify("after a material edit");
+}
+
+TEST(ApplyEdit, LightColourEditsAreReweighted) {
+    Session s("shadows.json");
+    s.renderAndVerify("first frame");
+    const EditStats st = s.edit(replace("/lights/0/color", {0.9, 0.3, 0.1}));
+    EXPECT_GT(st.reweighted, 0u);
+    EXPECT_EQ(st.findMs >= 0.0, true);
+    const InterpFrame f = s.renderAndVerify("after a light colour edit");
+    // Darker, then brighter again, then off: every re-weighted frame stays within ε.
+    s.edit(replace("/lights/0/color", {0.05, 0.05, 0.05}));
+    s.renderAndVerify("dimmed");
+    s.edit(replace("/lights/0/color", {1.5, 1.4, 1.2}));
+    s.renderAndVerify("brightened");
+    s.edit(replace("/lights/1/color", {0.0, 0.0, 0.0}));
+    s.renderAndVerify("sun off");
+    EXPECT_GT(f.paths[size_t(PixelPath::Interpolate)] + f.paths[size_t(PixelPath::Fast)], 0u);
+
+    InterpOptions o;
+    o.reweightLights = false;
+    Session plain("shadows.json", o);
+    plain.renderAndVerify("first frame, no re-weighting");
+    const EditStats p = plain.edit(replace("/lights/0/color", {0.9, 0.3, 0.1}));
+    EXPECT_EQ(p.reweighted, 0u);
+    EXPECT_GT(p.invalidated, 0u);
+    plain.renderAndVerify("after a light colour edit, no re-weighting");
+}
+
+TEST(ApplyEdit, StaleRadianceIsNeverShown) {
+    Session s("shadows.json");
+    s.renderAndVerify("first frame");
+    // The pillar grows: it now shadows more of the floor.
+    s.edit(replace("/objects/8/max", {0.5, 2.0, 0.5}));
+    s.renderAndVerify("pillar grown");
+    // The mirror goes: its reflection of the room must go too.
+    const EditStats del = s.edit(Json::array({{{"op", "remove"}, {"path", "/objects/1"}}}));
+    EXPECT_EQ(del.treesDropped, 1u);
+    s.renderAndVerify("mirror deleted");
+    // A new box in the bulb's light.
+    const Json box = {{"name", "newcomer"},
+                      {"material", "red"},
+                      {"type", "box"},
+                      {"min", {0.8, 0.0, 0.8}},
+                      {"max", {1.2, 0.6, 1.2}}};
+    s.edit(Json::array({{{"op", "add"}, {"path", "/objects/-"}, {"value", box}}}));
+    s.renderAndVerify("box added");
+    // The bulb moves behind the pillar: everything is redone.
+    const EditStats moved = s.edit(replace("/lights/0/position", {0.0, 1.5, -1.5}));
+    EXPECT_TRUE(moved.reset);
+    s.renderAndVerify("bulb behind the pillar");
+    // The camera moves: no edit at all, and the frame still verifies.
+    Json cam = replace("/camera/eye", {1.0, 2.5, 6.0});
+    const EditStats none = s.edit(cam);
+    EXPECT_EQ(none.invalidated, 0u);
+    s.renderAndVerify("camera moved");
+}
+
+}  // namespace
+}  // namespace irt
