@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 //
-// The studio re-renders an edit incrementally (SPEC 8): a material colour edit made through
-// the document, and its undo, keep the viewport's renderer (its interpolants move onto the
-// edited scene), most interpolants survive, the statistics dock and status bar say so, and
-// the refined frame equals a fresh base render of the edited scene within ε. Frames of the
-// old scene no longer read the renderer. A light colour edit re-weights with the
-// preference on and does not with it off; the preference persists and remakes renderers.
+// The studio re-renders an edit incrementally (SPEC 8): a material colour edit made
+// through the document (the museum's wall plaster), and its undo, keep the viewport's
+// renderer (its interpolants move onto the edited scene), most interpolants survive, the
+// statistics dock and status bar say so, and the refined frame equals a fresh base render
+// of the edited scene within ε. Frames of the old scene no longer read the renderer. A
+// light colour edit re-weights with the preference on and does not with it off; the
+// preference persists and remakes renderers.
 #include "interp/verify.h"
 #include "render/camera.h"
 #include "render/renderer.h"
@@ -156,6 +157,7 @@ class StudioIncrementalEditTest : public QObject {
             QVERIFY(s.edit && s.editKept);
             QCOMPARE(s.editKind, kind);
             QVERIFY(s.editAlive > 0);
+            QVERIFY(s.editInvalidated > 0);  // the edit reaches some: the walls' interpolants
             QVERIFY2(s.editInvalidated < s.editAlive,
                      qPrintable(
                          QString("%1 of %2 invalidated").arg(s.editInvalidated).arg(s.editAlive)));
@@ -174,6 +176,14 @@ class StudioIncrementalEditTest : public QObject {
             // (c) Within ε of a fresh base render of the edited document.
             const VerifyResult v =
                 againstFreshBase(*after, studio.window.document()->description());
+            qInfo(
+                "%s at %dx%d: %llu of %llu interpolants invalidated, %llu re-weighted, first "
+                "full frame %s, refined %.0f ms after the edit; %llu violations",
+                qPrintable(kind), after->frame.frame.image.width(),
+                after->frame.frame.image.height(), (unsigned long long)s.editInvalidated,
+                (unsigned long long)s.editAlive, (unsigned long long)s.editReweighted,
+                s.editDirect ? "interp at eps" : "base", s.sinceEditMs,
+                (unsigned long long)v.violations);
             QVERIFY2(v.violations == 0,
                      qPrintable(
                          QString("%1 violations, max ratio %2").arg(v.violations).arg(v.maxRatio)));
@@ -188,27 +198,27 @@ private Q_SLOTS:
     }
 
     void materialEditAndUndoAreIncremental() {
-        Studio studio(kScenes + "shadows.json");
+        Studio studio(kScenes + "museum.json");
         QVERIFY(studio.settle());
         StudioDocument* doc = studio.window.document();
-        const Color original = doc->description().materials.at("red").diffuse;
+        const Color original = doc->description().materials.at("plaster").diffuse;
 
         const FramePtr edited = checkIncremental(
             studio,
             [&] {
-                QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/materials/red/diffuse",
+                QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/materials/plaster/diffuse",
                                                      vec3Json(Vec3(0.1, 0.6, 0.1))),
                                        "Diffuse"));
             },
             "material");
         QVERIFY(edited);
-        QCOMPARE(doc->description().materials.at("red").diffuse, Color(0.1, 0.6, 0.1));
+        QCOMPARE(doc->description().materials.at("plaster").diffuse, Color(0.1, 0.6, 0.1));
         QVERIFY(studio.settle());
 
         const FramePtr undone = checkIncremental(
             studio, [&] { doc->undoStack()->undo(); }, "material");
         QVERIFY(undone);
-        QCOMPARE(doc->description().materials.at("red").diffuse, original);
+        QCOMPARE(doc->description().materials.at("plaster").diffuse, original);
         QCOMPARE(undone->renderer.get(), edited->renderer.get());
     }
 
@@ -250,6 +260,12 @@ private Q_SLOTS:
         QVERIFY(waitRefined(
             *studio.stats, from, [](const ViewportStats& s) { return s.edit; }, &seen));
         const ViewportStats off = seen.back();
+        qInfo(
+            "light colour: re-weighting on %llu of %llu invalidated (%llu re-weighted), off "
+            "%llu of %llu",
+            (unsigned long long)on.editInvalidated, (unsigned long long)on.editAlive,
+            (unsigned long long)on.editReweighted, (unsigned long long)off.editInvalidated,
+            (unsigned long long)off.editAlive);
         QCOMPARE(off.editKind, QString("light colour"));
         QVERIFY(off.editKept);
         QCOMPARE(off.editReweighted, quint64(0));

@@ -282,10 +282,9 @@ void RenderController::loop() {
         }
         if (!r.scene)
             continue;
-        const bool rebuilt = r.rebuild || !state_;
-        if (rebuilt && !rebuild(r))
+        if ((r.rebuild || !state_) && !rebuild(r))
             continue;
-        renderRequest(r, rebuilt);
+        renderRequest(r);
     }
 }
 
@@ -317,6 +316,7 @@ bool RenderController::rebuild(const Request& r) {
         // The first scene (or the first after one that could not be built): nothing to keep.
         state_ = std::move(next);
         edit_.reset();
+        firstFullFrame_ = true;
         return true;
     }
     try {
@@ -354,10 +354,11 @@ bool RenderController::rebuild(const Request& r) {
     }
     state_ = std::move(next);  // the old state goes once no frame holds it
     edit_ = std::move(report);
+    firstFullFrame_ = true;
     return true;
 }
 
-bool RenderController::renderRequest(const Request& r, bool rebuilt) {
+bool RenderController::renderRequest(const Request& r) {
     std::shared_ptr<CancelToken> cancel;
     {
         std::lock_guard lock(mutex_);
@@ -382,6 +383,8 @@ bool RenderController::renderRequest(const Request& r, bool rebuilt) {
         f->camera = r.camera;
         f->state = state_;
         f->edit = edit_;
+        if (!f->preview)
+            firstFullFrame_ = false;
         Q_EMIT frameReady(f);
         if (f->refined)
             edit_.reset();  // shown: the frames after this one answer later requests
@@ -399,8 +402,16 @@ bool RenderController::renderRequest(const Request& r, bool rebuilt) {
             return false;
     }
     const Camera camera(r.camera, r.width, r.height);
-    // After an edit that kept most interpolants, the user's ε at once (see the header).
-    const bool direct = rebuilt && edit_ && edit_->direct && r.settings.mode == RenderMode::Interp;
+    const std::vector<double> all = epsilonSteps(r.settings.epsilon);
+    // The cap is shared by the renderers of the ε steps.
+    const std::size_t cap = r.settings.memoryLimitBytes / all.size();
+    // The first full frame after an edit that kept most interpolants: the user's ε at once
+    // (see the header). `rebuilt`: no full frame of this state has been shown yet (the
+    // request that brought the edit may have been cancelled by a camera move).
+    const bool rebuilt = firstFullFrame_;
+    const bool direct = rebuilt && edit_ && edit_->direct &&
+                        r.settings.mode == RenderMode::Interp &&
+                        state_->hasRenderer(all.back(), cap, r.settings.reweightLights);
     // Base mode; and for a new scene, or after an edit that left little to reuse, a
     // full-size base frame first: it is exact and, with few interpolants to reuse, quicker
     // than the first interp frame (bench/studio_latency.cpp).
@@ -416,11 +427,8 @@ bool RenderController::renderRequest(const Request& r, bool rebuilt) {
     }
 
     // 2. Progressive refinement down to the user's ε.
-    const std::vector<double> all = epsilonSteps(r.settings.epsilon);
     const std::vector<double> steps = direct ? std::vector<double>{all.back()} : all;
     state_->retain(all);
-    // The cap is shared by the renderers of the ε steps.
-    const std::size_t cap = r.settings.memoryLimitBytes / all.size();
     std::uint64_t lastId = 0;
     for (size_t k = 0; k < steps.size(); ++k) {
         auto f = std::make_shared<ViewportFrame>();

@@ -227,9 +227,8 @@ private:
     /// Makes state_ the state of r.scene: moves the renderers of the current state onto
     /// it (an edit) or makes it afresh; sets edit_. False when the scene cannot be built.
     bool rebuild(const Request& r);
-    /// Renders one request (`rebuilt`: it is the first after a new scene or an edit); false
-    /// when a newer one cancelled it.
-    bool renderRequest(const Request& r, bool rebuilt);
+    /// Renders one request; false when a newer one cancelled it.
+    bool renderRequest(const Request& r);
     bool superseded(std::uint64_t request) const;
 
     mutable std::mutex mutex_;
@@ -250,6 +249,9 @@ private:
     std::shared_ptr<RenderState> state_;  ///< worker thread only
     /// Worker thread only: the last edit, until a refined frame after it is handed out.
     std::shared_ptr<const EditReport> edit_;
+    /// Worker thread only: no full-size frame of state_ has been handed out yet (so the next
+    /// request opens with base, or with the user's ε after an edit that kept most).
+    bool firstFullFrame_ = false;
     std::uint64_t generation_ = 0;  ///< worker thread only
     std::thread worker_;
 };
