@@ -8,10 +8,11 @@
 // the time to find them). Edits are incremental (SPEC 8): the viewport moves its renderers
 // onto the edited scene and keeps every interpolant the edit provably leaves alone.
 //
-//   irt_bench_studio_latency [scene.json] [edits] [base|interp|light] [WxH]
+//   irt_bench_studio_latency [scene.json] [edits] [base|interp|light] [WxH] [light index]
 //
 // base, interp: each edit scales the first material's diffuse colour, in that render mode,
-// at 640 × 480 by default. light: each edit scales /lights/0/color through the studio's
+// at 640 × 480 by default. light: each edit scales /lights/N/color (N = the light index, 0 by
+// default) through the studio's
 // document (as the light colour slider does), in interp mode, once with light re-weighting
 // on and once with it off (a fresh viewport each), at 1200 × 900 by default; the two are
 // printed side by side. Runs on Qt's offscreen platform unless QT_QPA_PLATFORM says
@@ -89,6 +90,9 @@ public:
         const QSize pane = viewport_.renderSize();
         viewport_.resize(width + (width - pane.width()), height + (height - pane.height()));
         app.processEvents();
+        // The viewport's log (whether the fast path has OpenGL, refused edits) to stderr.
+        QObject::connect(&viewport_, &Viewport::message,
+                         [](const QString& m) { std::fprintf(stderr, "%s\n", qPrintable(m)); });
         QObject::connect(&viewport_, &Viewport::frameStats, [this](const ViewportStats& s) {
             const double t = double(clock_.nsecsElapsed()) / 1e6;
             if (s.preview && !sawPreview_) {
@@ -181,8 +185,10 @@ int materialRun(QApplication& app, const std::string& path, int edits, bool base
 }
 
 /// Light colour edits through the document, re-weighting on and off.
-int lightRun(QApplication& app, const std::string& path, int edits, int width, int height) {
+int lightRun(QApplication& app, const std::string& path, int edits, int width, int height,
+             int light) {
     std::vector<Medians> results;
+    std::string name;
     for (const bool reweight : {true, false}) {
         studio::StudioDocument doc;
         QString error;
@@ -190,11 +196,12 @@ int lightRun(QApplication& app, const std::string& path, int edits, int width, i
             std::fprintf(stderr, "irt_bench_studio_latency: %s\n", qPrintable(error));
             return 1;
         }
-        if (doc.description().lights.empty()) {
-            std::fprintf(stderr, "irt_bench_studio_latency: %s has no light to edit\n",
-                         path.c_str());
+        if (size_t(light) >= doc.description().lights.size()) {
+            std::fprintf(stderr, "irt_bench_studio_latency: %s has no light %d to edit\n",
+                         path.c_str(), light);
             return 1;
         }
+        name = doc.description().lights[size_t(light)].name;
         ViewportSettings settings;
         settings.epsilon = doc.description().settings.epsilon;
         settings.reweightLights = reweight;
@@ -210,14 +217,16 @@ int lightRun(QApplication& app, const std::string& path, int edits, int width, i
             "after load %.1f ms\n",
             path.c_str(), timed.renderSize().width(), timed.renderSize().height(), settings.epsilon,
             reweight ? "on" : "off", load.refinedMs);
+        const std::string pointer = "/lights/" + std::to_string(light) + "/color";
         std::vector<EditTiming> times;
         for (int k = 0; k < edits; ++k) {
-            const Color c = doc.description().lights[0].color * ((k % 2 == 0) ? 0.8 : 1.25);
+            const Color c =
+                doc.description().lights[size_t(light)].color * ((k % 2 == 0) ? 0.8 : 1.25);
             times.push_back(timed.time(
                 [&] {
                     // One slider drag: every step is a document edit, merged into one undo step.
-                    doc.applyEdit(setValuePatch(doc.json(), "/lights/0/color", vec3Json(c)),
-                                  "Light colour", "bench-light-slider");
+                    doc.applyEdit(setValuePatch(doc.json(), pointer, vec3Json(c)), "Light colour",
+                                  "bench-light-slider");
                 },
                 true));
             printEdit(k + 1, times.back());
@@ -225,11 +234,11 @@ int lightRun(QApplication& app, const std::string& path, int edits, int width, i
         results.push_back(medians(times));
     }
     std::printf(
-        "\nlight colour edits (/lights/0/color), median of %d, render %dx%d:\n"
+        "\nlight colour edits (/lights/%d/color, %s), median of %d, render %dx%d:\n"
         "| re-weighting | preview | first full-size frame | refined to eps | invalidated | "
         "re-weighted | find | first full frame at eps |\n"
         "| --- | --- | --- | --- | --- | --- | --- | --- |\n",
-        edits, width, height);
+        light, name.c_str(), edits, width, height);
     for (size_t i = 0; i < results.size(); ++i) {
         const Medians& m = results[i];
         std::printf("| %s | %.1f ms | %.1f ms | %.1f ms | %.1f %% | %.0f | %.2f ms | %d of %d |\n",
@@ -261,7 +270,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "irt_bench_studio_latency: size is WxH\n");
         return 2;
     }
+    const int light = argc > 5 ? std::max(0, std::atoi(argv[5])) : 0;
     if (mode == "light")
-        return lightRun(app, path, edits, width, height);
+        return lightRun(app, path, edits, width, height, light);
     return materialRun(app, path, edits, mode == "base", width, height);
 }
