@@ -15,3 +15,8 @@ endif()
 # The walkthrough under a memory cap (SPEC 7, Fig. 25): driven by bench/memory_bench.py.
 add_executable(irt_bench_memory memory_walk.cpp)
 target_link_libraries(irt_bench_memory PRIVATE irt_core irt_warnings)
+
+# Editing with precise invalidation (SPEC 8) on the museum, every kind of edit.
+add_executable(irt_bench_edits edit_bench.cpp)
+target_link_libraries(irt_bench_edits PRIVATE irt_core irt_warnings)
+target_compile_definitions(irt_bench_edits PRIVATE IRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

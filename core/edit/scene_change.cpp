@@ -102,8 +102,12 @@ std::string SceneChange::kind() const {
 
 SceneChange diffScenes(const SceneDescription& before, const Scene& beforeScene,
                        const SceneDescription& after, const Scene& afterScene) {
-    const Json a = Json::parse(sceneToJson(before));
-    const Json b = Json::parse(sceneToJson(after));
+    return diffScenes(Json::parse(sceneToJson(before)), before, beforeScene,
+                      Json::parse(sceneToJson(after)), after, afterScene);
+}
+
+SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scene& beforeScene,
+                       const Json& b, const SceneDescription& after, const Scene& afterScene) {
     SceneChange c;
 
     // Radiance settings and the set of lights: every ray tree records every light, so a

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "geometry/ray.h"
 #include "render/scene.h"
 #include "scene/description.h"
@@ -56,6 +58,11 @@ struct SceneChange {
 
 /// The change from `before` (built as `beforeScene`) to `after` (built as `afterScene`).
 SceneChange diffScenes(const SceneDescription& before, const Scene& beforeScene,
+                       const SceneDescription& after, const Scene& afterScene);
+/// The same, given each description's canonical JSON as well (SceneDocument::json), which
+/// saves writing and parsing both.
+SceneChange diffScenes(const nlohmann::json& beforeJson, const SceneDescription& before,
+                       const Scene& beforeScene, const nlohmann::json& afterJson,
                        const SceneDescription& after, const Scene& afterScene);
 
 }  // namespace irt

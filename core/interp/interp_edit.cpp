@@ -5,7 +5,6 @@
 // keeping every interpolant the edit provably leaves alone (interp_renderer.h).
 #include <algorithm>
 #include <chrono>
-#include <limits>
 
 #include "interp/interp_renderer.h"
 #include "interval/interval.h"
@@ -213,7 +212,7 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
         };
         for (auto& o : trees_)
             for (auto& cache : o->samples)
-                cache->evictUnusedSince(std::numeric_limits<std::uint32_t>::max(), onEvict);
+                cache->evictAll(onEvict);
     }
 
     // 5. The trees move to their objects' new indices; changed objects' trees go whole.

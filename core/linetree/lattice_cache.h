@@ -132,6 +132,18 @@ public:
     std::size_t bytes() const {
         return sizeof(*this) + size() * (sizeof(Entry) + sizeof(LatticeKey) + 4 * sizeof(void*));
     }
+    /// Drops every entry, calling onEvict(sample) for each computed one first; returns how
+    /// many were dropped (evictUnusedSince for all, without erasing key by key). Must not
+    /// run concurrently with any other call.
+    template <typename F>
+    std::size_t evictAll(F&& onEvict) {
+        for (auto it = map_.begin(); it != map_.end(); ++it)
+            if (it->second.state.load(std::memory_order_relaxed) == kReady)
+                onEvict(*it->second.value);
+        const std::size_t n = map_.size();
+        map_.clear();
+        return n;
+    }
     /// Drops every entry; must not run concurrently with any other call.
     void clear() {
         map_.clear();

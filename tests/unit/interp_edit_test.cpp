@@ -30,9 +30,14 @@ public:
     /// Applies `patch` and moves the renderer onto the result.
     EditStats edit(const Json& patch) {
         const SceneDescription before = doc_.description();
+        const Json beforeJson = doc_.json();
         doc_.apply(patch);
         auto next = std::make_unique<Scene>(doc_.description());
-        lastChange_ = diffScenes(before, *scene_, doc_.description(), *next);
+        lastChange_ =
+            diffScenes(beforeJson, before, *scene_, doc_.json(), doc_.description(), *next);
+        // The JSON overload and the description-only one agree.
+        EXPECT_EQ(diffScenes(before, *scene_, doc_.description(), *next).kind(),
+                  lastChange_.kind());
         const EditStats st = renderer_.applyEdit(*next, lastChange_);
         scene_ = std::move(next);  // the old scene may go once applyEdit returns
         return st;

@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: MIT
+//
+// Editing with precise invalidation (SPEC 8) on the museum: for each kind of edit, a warm
+// interp renderer (two frames of the scene camera, so the second one reprojects) takes the
+// edit (diffScenes + applyEdit), renders the frame after it, and the base tracer renders
+// the edited scene right after, side by side. Prints, per edit: the time to find the
+// affected interpolants, the fraction of live interpolants dropped (and re-weighted), the
+// frame after the edit against base, and the verify result of that frame.
+//
+//   irt_bench_edits [--size WxH] [--epsilon E] [--no-fast-path] [--json FILE]
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "edit/scene_change.h"
+#include "edit/scene_document.h"
+#include "gl/id_buffer.h"
+#include "interp/interp_renderer.h"
+#include "interp/verify.h"
+
+using namespace irt;
+
+namespace {
+
+struct EditCase {
+    const char* name;
+    Json patch;
+    bool reweight = true;
+};
+
+Json op(const char* kind, const char* path, const Json& value = nullptr) {
+    Json o = {{"op", kind}, {"path", path}};
+    if (!value.is_null())
+        o["value"] = value;
+    return Json::array({o});
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int width = 1200, height = 900;
+    double epsilon = 0.1;
+    bool fastPath = true;
+    std::string jsonOut;
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--size") && i + 1 < argc)
+            std::sscanf(argv[++i], "%dx%d", &width, &height);
+        else if (!std::strcmp(argv[i], "--epsilon") && i + 1 < argc)
+            epsilon = std::atof(argv[++i]);
+        else if (!std::strcmp(argv[i], "--no-fast-path"))
+            fastPath = false;
+        else if (!std::strcmp(argv[i], "--json") && i + 1 < argc)
+            jsonOut = argv[++i];
+        else {
+            std::fprintf(stderr,
+                         "usage: irt_bench_edits [--size WxH] [--epsilon E] "
+                         "[--no-fast-path] [--json FILE]\n");
+            return 2;
+        }
+    }
+    const std::vector<EditCase> cases = {
+        {"material (bronze sculpture)",
+         op("replace", "/materials/bronze/diffuse", {0.2, 0.5, 0.3})},
+        {"material (floor)", op("replace", "/materials/floor/diffuse", {0.5, 0.45, 0.4})},
+        {"light colour (lamp_west)", op("replace", "/lights/1/color", {0.4, 0.2, 0.1})},
+        {"light colour (lamp_west), no re-weighting",
+         op("replace", "/lights/1/color", {0.4, 0.2, 0.1}), false},
+        {"light colour (sun)", op("replace", "/lights/0/color", {0.7, 0.6, 0.4})},
+        {"light moved (lamp_west)", op("replace", "/lights/1/position", {-4.5, 5.0, 1.5})},
+        {"object moved (pedestal_1)",
+         op("add", "/objects/8/children/0/transform", {{"translate", {0.0, 0.0, 0.3}}})},
+        {"object added (sphere)", op("add", "/objects/-",
+                                     {{"name", "ball"},
+                                      {"material", "chrome"},
+                                      {"type", "sphere"},
+                                      {"center", {2.0, 0.5, 2.0}},
+                                      {"radius", 0.4}})},
+        {"object deleted (bench_1)", op("remove", "/objects/7/children/0")},
+        {"texture (floor checker colours)", op("replace", "/textures/floor_tiles/checker/colors",
+                                               {{0.7, 0.7, 0.75}, {0.3, 0.3, 0.35}})},
+        {"CSG (sculpture foot radius)",
+         op("replace", "/objects/10/children/0/children/0/radius", 0.14)},
+    };
+
+    const SceneDocument original = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");
+    const Camera camera(original.description().camera, width, height);
+    std::printf("Scene scenes/museum.json at %dx%d, epsilon %.3g, scene camera, fast path %s.\n\n",
+                width, height, epsilon, fastPath ? "on" : "off");
+    std::printf(
+        "| edit | find ms | invalidated / alive | re-weighted | frame after edit s | "
+        "base s | base / after | violations |\n| --- | --- | --- | --- | --- | --- | --- "
+        "| --- |\n");
+    Json all = Json::array();
+    for (const EditCase& c : cases) {
+        SceneDocument doc = original;
+        auto scene = std::make_unique<Scene>(doc.description());
+        InterpOptions o;
+        o.epsilon = epsilon;
+        o.reweightLights = c.reweight;
+        InterpRenderer renderer(*scene, o);
+        std::string fast = "off";
+        if (fastPath) {
+            std::string why;
+            if (auto r = createHeadlessIdRasterizer(&why)) {
+                fast = r->description();
+                renderer.setIdRasterizer(std::move(r));
+            }
+        }
+        const InterpFrame first = renderer.render(camera, {});
+        const InterpFrame warm = renderer.render(camera, {});
+
+        const SceneDescription before = doc.description();
+        const Json beforeJson = doc.json();
+        doc.apply(c.patch);
+        auto next = std::make_unique<Scene>(doc.description());
+        const auto t0 = std::chrono::steady_clock::now();
+        const SceneChange change =
+            diffScenes(beforeJson, before, *scene, doc.json(), doc.description(), *next);
+        const double diffMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
+        const EditStats st = renderer.applyEdit(*next, change);
+        scene = std::move(next);
+        const InterpFrame after = renderer.render(camera, {});
+        const FrameResult base = renderBase(*scene, camera, {});
+        const VerifyResult v = verifyFrame(after.frame.image, base.image, epsilon);
+
+        const double frac = st.alive ? double(st.invalidated) / double(st.alive) : 0.0;
+        std::printf("| %s | %.2f | %llu / %llu (%.1f%%) | %llu | %.3f | %.3f | %.2fx | %llu |\n",
+                    c.name, st.findMs, (unsigned long long)st.invalidated,
+                    (unsigned long long)st.alive, 100.0 * frac, (unsigned long long)st.reweighted,
+                    after.frame.wallMs / 1e3, base.wallMs / 1e3, base.wallMs / after.frame.wallMs,
+                    (unsigned long long)v.violations);
+        std::fflush(stdout);
+        const double pixels = double(width) * height;
+        all.push_back({{"edit", c.name},
+                       {"kind", st.kind},
+                       {"diff_ms", diffMs},
+                       {"find_ms", st.findMs},
+                       {"apply_ms", st.applyMs},
+                       {"alive", st.alive},
+                       {"invalidated", st.invalidated},
+                       {"reweighted", st.reweighted},
+                       {"segment_tests", st.segmentTests},
+                       {"trees_dropped", st.treesDropped},
+                       {"first_frame_s", first.frame.wallMs / 1e3},
+                       {"warm_frame_s", warm.frame.wallMs / 1e3},
+                       {"after_s", after.frame.wallMs / 1e3},
+                       {"base_s", base.wallMs / 1e3},
+                       {"fast", after.paths[size_t(PixelPath::Fast)] / pixels},
+                       {"interpolate", after.paths[size_t(PixelPath::Interpolate)] / pixels},
+                       {"slow", after.paths[size_t(PixelPath::Slow)] / pixels},
+                       {"violations", v.violations},
+                       {"max_ratio", v.maxRatio},
+                       {"fast_path", fast}});
+    }
+    std::printf(
+        "\nPer edit, the frame before it (the second of the camera, warm) and the paths "
+        "of the frame after it:\n\n| edit | warm frame s | after: fast | interpolate | "
+        "slow | apply ms | diff ms |\n| --- | --- | --- | --- | --- | --- | --- |\n");
+    for (const Json& r : all)
+        std::printf("| %s | %.3f | %.1f%% | %.1f%% | %.1f%% | %.1f | %.1f |\n",
+                    r["edit"].get<std::string>().c_str(), r["warm_frame_s"].get<double>(),
+                    100 * r["fast"].get<double>(), 100 * r["interpolate"].get<double>(),
+                    100 * r["slow"].get<double>(), r["apply_ms"].get<double>(),
+                    r["diff_ms"].get<double>());
+    if (!jsonOut.empty())
+        std::ofstream(jsonOut) << all.dump(1) << "\n";
+    return 0;
+}
