@@ -7,7 +7,11 @@
 // affected interpolants, the fraction of live interpolants dropped (and re-weighted), the
 // frame after the edit against base, and the verify result of that frame.
 //
-//   irt_bench_edits [--size WxH] [--epsilon E] [--no-fast-path] [--json FILE]
+// With --reuse-pixels, the renderer also keeps each pixel and what it depends on
+// (InterpOptions::reusePixels, as the studio and `irt replay` run it), so the frame after the
+// edit renders only the pixels the edit can reach.
+//
+//   irt_bench_edits [--size WxH] [--epsilon E] [--no-fast-path] [--reuse-pixels] [--json FILE]
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -45,7 +49,7 @@ Json op(const char* kind, const char* path, const Json& value = nullptr) {
 int main(int argc, char** argv) {
     int width = 1200, height = 900;
     double epsilon = 0.1;
-    bool fastPath = true;
+    bool fastPath = true, reusePixels = false;
     std::string jsonOut;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--size") && i + 1 < argc)
@@ -54,12 +58,14 @@ int main(int argc, char** argv) {
             epsilon = std::atof(argv[++i]);
         else if (!std::strcmp(argv[i], "--no-fast-path"))
             fastPath = false;
+        else if (!std::strcmp(argv[i], "--reuse-pixels"))
+            reusePixels = true;
         else if (!std::strcmp(argv[i], "--json") && i + 1 < argc)
             jsonOut = argv[++i];
         else {
             std::fprintf(stderr,
                          "usage: irt_bench_edits [--size WxH] [--epsilon E] "
-                         "[--no-fast-path] [--json FILE]\n");
+                         "[--no-fast-path] [--reuse-pixels] [--json FILE]\n");
             return 2;
         }
     }
@@ -89,8 +95,10 @@ int main(int argc, char** argv) {
 
     const SceneDocument original = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");
     const Camera camera(original.description().camera, width, height);
-    std::printf("Scene scenes/museum.json at %dx%d, epsilon %.3g, scene camera, fast path %s.\n\n",
-                width, height, epsilon, fastPath ? "on" : "off");
+    std::printf(
+        "Scene scenes/museum.json at %dx%d, epsilon %.3g, scene camera, fast path %s, "
+        "pixel cache %s.\n\n",
+        width, height, epsilon, fastPath ? "on" : "off", reusePixels ? "on" : "off");
     std::printf(
         "| edit | find ms | invalidated / alive | re-weighted | frame after edit s | "
         "base s | base / after | violations |\n| --- | --- | --- | --- | --- | --- | --- "
@@ -102,6 +110,7 @@ int main(int argc, char** argv) {
         InterpOptions o;
         o.epsilon = epsilon;
         o.reweightLights = c.reweight;
+        o.reusePixels = reusePixels;
         InterpRenderer renderer(*scene, o);
         std::string fast = "off";
         if (fastPath) {
@@ -155,6 +164,9 @@ int main(int argc, char** argv) {
                        {"fast", after.paths[size_t(PixelPath::Fast)] / pixels},
                        {"interpolate", after.paths[size_t(PixelPath::Interpolate)] / pixels},
                        {"slow", after.paths[size_t(PixelPath::Slow)] / pixels},
+                       {"reused", after.reusedPixels / pixels},
+                       {"pixels_kept", st.pixelsKept},
+                       {"pixels_ms", st.pixelsMs},
                        {"violations", v.violations},
                        {"max_ratio", v.maxRatio},
                        {"fast_path", fast}});
@@ -162,12 +174,15 @@ int main(int argc, char** argv) {
     std::printf(
         "\nPer edit, the frame before it (the second of the camera, warm) and the paths "
         "of the frame after it:\n\n| edit | warm frame s | after: fast | interpolate | "
-        "slow | apply ms | diff ms |\n| --- | --- | --- | --- | --- | --- | --- |\n");
+        "slow | reused | pixels ms | apply ms | diff ms |\n| --- | --- | --- | --- | --- | --- | "
+        "--- | "
+        "--- | --- |\n");
     for (const Json& r : all)
-        std::printf("| %s | %.3f | %.1f%% | %.1f%% | %.1f%% | %.1f | %.1f |\n",
+        std::printf("| %s | %.3f | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f | %.1f | %.1f |\n",
                     r["edit"].get<std::string>().c_str(), r["warm_frame_s"].get<double>(),
                     100 * r["fast"].get<double>(), 100 * r["interpolate"].get<double>(),
-                    100 * r["slow"].get<double>(), r["apply_ms"].get<double>(),
+                    100 * r["slow"].get<double>(), 100 * r["reused"].get<double>(),
+                    r["pixels_ms"].get<double>(), r["apply_ms"].get<double>(),
                     r["diff_ms"].get<double>());
     if (!jsonOut.empty())
         std::ofstream(jsonOut) << all.dump(1) << "\n";

@@ -171,6 +171,7 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
         if (verdict[e] == 2) {
             auto* in = const_cast<Interpolant*>(deps_[e].cell->payload());
             if (reweight(*in, scene)) {
+                in->revision = revisions_.fetch_add(1, std::memory_order_relaxed) + 1;
                 ++st.reweighted;
                 continue;
             }
@@ -183,6 +184,11 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
         trees_[size_t(d.object)]->trees[size_t(d.fp)]->evictPayload(*d.cell);
     }
     st.invalidated = drop.size();
+
+    // The pixel cache (before the renderer moves onto the new scene: it needs the old lights).
+    const auto pixelsStart = std::chrono::steady_clock::now();
+    st.pixelsKept = invalidatePixels(change, scene);
+    st.pixelsMs = msSince(pixelsStart);
 
     // 3. The last frame's cells that keep their interpolant stay for reprojection, in the
     // order of their new object indices (and within a tree the old lattice order).
@@ -211,8 +217,7 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
                 std::memory_order_relaxed);
         };
         for (auto& o : trees_)
-            for (auto& cache : o->samples)
-                cache->evictAll(onEvict);
+            for (auto& cache : o->samples) cache->evictAll(onEvict);
     }
 
     // 5. The trees move to their objects' new indices; changed objects' trees go whole.

@@ -43,7 +43,7 @@ CacheMemory InterpRenderer::memory() const {
     m.samples.reserved = sampleArena_.reservedNodeBytes() + heap;
     m.rayTrees.live = m.rayTrees.reserved = rayTrees_->bytes();
     m.dependencies.live = m.dependencies.reserved =
-        dependencyBytes_.load(std::memory_order_relaxed) + segmentTree_.bytes();
+        dependencyBytes_.load(std::memory_order_relaxed) + segmentTree_.bytes() + pixels_.bytes();
     return m;
 }
 
@@ -66,7 +66,8 @@ MemoryFrameStats InterpRenderer::finishFrame() {
     std::size_t fixed = st.after.rayTrees.live;
     // Dependencies shrink with the interpolants evicted (their entries are released).
     auto dependencies = [&] {
-        return dependencyBytes_.load(std::memory_order_relaxed) + segmentTree_.bytes();
+        return dependencyBytes_.load(std::memory_order_relaxed) + segmentTree_.bytes() +
+               pixels_.bytes();
     };
     std::size_t samples = st.after.samples.live;
     auto onEvict = [&](const Sample& s) {

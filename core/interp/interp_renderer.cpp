@@ -6,6 +6,7 @@
 
 #include "interp/cell_footprint.h"
 #include "interp/coverage.h"
+#include "interp/eye_directions.h"
 #include "linetree/face_pair.h"
 #include "render/tiles.h"
 #include "util/error.h"
@@ -161,6 +162,7 @@ InterpRenderer::Tree::PayloadPtr InterpRenderer::build(int object, ObjectTrees& 
     // traced corner by corner and the first disagreement ends the build, so an invalid
     // cell does not pay for the rest of its corners (a child traces them if it needs them).
     Tree::PayloadPtr in(new (interpolantPool_.allocate()) Interpolant(), InterpolantDelete{this});
+    in->revision = revisions_.fetch_add(1, std::memory_order_relaxed) + 1;
     std::array<const Sample*, 16> s;
     for (int k = 0; k < 16; ++k) {
         s[k] = &sample(object, trees, fp, cell.latticeCorner(k), counts);
@@ -305,7 +307,8 @@ struct InterpRenderer::FootprintMemo {
 
 Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& counts,
                                  PixelInfo& info, const Cell** used, double* buildSeconds,
-                                 FootprintMemo& memo) {
+                                 FootprintMemo& memo, PixelRecord* record,
+                                 std::array<float, 3>* recordUnits) {
     *used = nullptr;
     auto timedInterpolant = [&](int object, ObjectTrees& trees, int fp,
                                 Cell& cell) -> const Interpolant& {
@@ -320,6 +323,8 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     Hit hit;
     if (!scene_->intersect(ray, WhittedTracer::rayEpsilon(ray.origin), kInfinity, &hit)) {
         info.path = PixelPath::Background;
+        if (record)
+            *record = PixelRecord{};
         return scene_->settings().background;
     }
     info.object = hit.object;
@@ -330,7 +335,16 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
         info.path = PixelPath::Slow;
         info.reason = r;
         info.detail = detail;
-        return tracer_->shade(ray, hit, 0, counts);
+        if (!record)
+            return tracer_->shade(ray, hit, 0, counts);
+        // Reused per thread: assign() keeps the light list's capacity.
+        thread_local ShadeRecord sr;
+        sr.reflected.reset();
+        sr.refracted.reset();
+        sr.tir = false;
+        const Color c = tracer_->shade(ray, hit, 0, counts, &sr);
+        recordTraced(sr, hit, c, record, recordUnits);
+        return c;
     };
     // The linetree's lines start at the front face, the eye ray at the eye. Their first hits
     // on o agree when the eye ray enters o (o is a primitive, hence convex, or flat): the
@@ -373,6 +387,8 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
             info.path = PixelPath::Interpolate;
             info.bound = float(in->bound);
             *used = cell;
+            if (record)
+                recordInterpolated(hit.object, fp, *in, hit.surface.p, record);
             return *c;
         }
         // Subdivide: the four-way split along the axes that carry the error when the bound
@@ -408,34 +424,6 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     }
 }
 
-namespace {
-
-/// The eye-ray directions of a camera as an affine map of the image point: every eye
-/// direction, unnormalised, is −w + sx·u + sy·v with sx, sy affine in (x, y), so
-/// d(x, y) = d00 + x·dx + y·dy. Dividing each normalised direction by its component along
-/// the view direction recovers that scale; toCoords needs only ratios of components, so
-/// the ray coordinates of a pixel follow from d without a square root (SPEC 5: exact
-/// (a, b, c, d) per pixel, computed incrementally along a span).
-struct EyeDirections {
-    Vec3 d00, dx, dy;
-
-    explicit EyeDirections(const Camera& camera) {
-        const double w = camera.width(), h = camera.height();
-        const Vec3 forward = camera.eyeRay(0.5 * w, 0.5 * h).dir;
-        auto at = [&](double x, double y) {
-            const Vec3 d = camera.eyeRay(x, y).dir;
-            return d / glm::dot(d, forward);
-        };
-        d00 = at(0.0, 0.0);
-        dx = (at(w, 0.0) - d00) / w;
-        dy = (at(0.0, h) - d00) / h;
-    }
-    /// The direction through the centre of pixel (i, j).
-    Vec3 operator()(int i, int j) const { return d00 + (i + 0.5) * dx + (j + 0.5) * dy; }
-};
-
-}  // namespace
-
 InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& options,
                                    RenderObserver* observer, const CancelToken* cancel) {
     beginFrame();
@@ -450,10 +438,27 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     out.frame.image = Image(w, h);
     out.pixels.assign(size_t(w) * h, {});
 
+    // The pixel cache: the last frame's pixels are reused when the camera has not moved
+    // (interp_pixels.cpp); then nothing is reprojected, every other pixel is rendered.
+    const bool recording = options_.reusePixels;
+    const bool reuse = recording && pixelCacheMatches(camera);
+    const int pixelLights = int(scene_->lights().size());
+    if (recording && !reuse) {
+        pixels_.valid = false;
+        pixels_.width = w;
+        pixels_.height = h;
+        pixels_.lights = pixelLights;
+        pixels_.records.assign(size_t(w) * h, PixelRecord{});
+        pixels_.cells.assign(size_t(w) * h, nullptr);
+        pixels_.units.assign(
+            pixelLights <= kMaxPixelLights ? size_t(w) * h * size_t(pixelLights) : 0, {});
+    }
+    std::vector<std::uint64_t> tileReused(tiles, 0);
+
     // SPEC 5: reproject the last frame's cells into the id buffer.
     std::vector<CoveredCell> table;
     const auto reprojectStart = Clock::now();
-    if (rasterizer_ && !lastCells_.empty()) {
+    if (rasterizer_ && !lastCells_.empty() && !reuse) {
         // Culling runs one task per object, on as many threads as the tiles will.
         tbb::task_arena arena(effectiveThreads(options.threads));
         arena.execute([&] { reproject(camera, out, table); });
@@ -485,8 +490,25 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         auto shade = [&](int i, int j) {
             const size_t p = size_t(j) * w + i;
             double build = 0.0;
-            out.frame.image.at(i, j) =
-                glm::vec3(shadePixel(camera, i, j, counts, out.pixels[p], &used[p], &build, memo));
+            Color c;
+            if (reuse && reusePixel(camera, i, j, &c, out.pixels[p], &used[p])) {
+                ++tileReused[t.index];
+            } else {
+                PixelRecord* rec = recording ? &pixels_.records[p] : nullptr;
+                std::array<float, 3>* units =
+                    rec && pixelLights <= kMaxPixelLights && pixelLights > 0
+                        ? &pixels_.units[p * size_t(pixelLights)]
+                        : nullptr;
+                c = shadePixel(camera, i, j, counts, out.pixels[p], &used[p], &build, memo, rec,
+                               units);
+                if (rec) {
+                    pixels_.cells[p] = used[p];
+                    rec->path = std::uint8_t(out.pixels[p].path);
+                    rec->reason = std::uint8_t(out.pixels[p].reason);
+                    rec->dirty = false;
+                }
+            }
+            out.frame.image.at(i, j) = glm::vec3(c);
             times[size_t(out.pixels[p].path)] += lap();
             tileBuildByPath[t.index][size_t(out.pixels[p].path)] += build;
         };
@@ -545,6 +567,19 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                     used[p] = c.cell;
                     c.cell->touch(frame_);  // SPEC 7: keep what this frame used
                     out.frame.image.at(i, j) = glm::vec3(*radiance);
+                    if (recording) {
+                        // The hit lies before the back plane: the eye segment to x's back
+                        // point holds the eye segment to the hit.
+                        Vec3 back;
+                        back[fp.axis] = fp.back;
+                        back[fp.u] = x[2];
+                        back[fp.v] = x[3];
+                        PixelRecord& rec = pixels_.records[p];
+                        recordInterpolated(c.object, c.fp, in, back, &rec);
+                        rec.path = std::uint8_t(PixelPath::Fast);
+                        rec.dirty = false;
+                        pixels_.cells[p] = c.cell;
+                    }
                 }
                 times[size_t(PixelPath::Fast)] += lap();
             }
@@ -557,6 +592,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         for (size_t p = 0; p < tileTimes[t].size(); ++p)
             out.buildSeconds[p] += tileBuildByPath[t][p];
         out.reprojection.spans += tileSpans[t];
+        out.reusedPixels += tileReused[t];
     }
     for (const PixelInfo& p : out.pixels) {
         ++out.paths[size_t(p.path)];
@@ -570,6 +606,17 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     out.sampleRays = traced_.load() - tracedBefore;
     out.frame.cancelled = cancel && cancel->cancelled();
 
+    if (recording) {
+        pixels_.valid = !out.frame.cancelled;
+        if (pixels_.valid) {
+            const EyeDirections d(camera);
+            pixels_.eye = camera.eye();
+            pixels_.d00 = d.d00;
+            pixels_.dx = d.dx;
+            pixels_.dy = d.dy;
+            pixels_.image = out.frame.image;
+        }
+    }
     rememberCoveredCells(used, out);
     // Between frames, no walker running: measure the cache and sweep it if over the cap.
     // The cells just used were touched this frame, so lastCells_ stays valid.

@@ -51,6 +51,7 @@
 
 #include "edit/scene_change.h"
 #include "gl/id_buffer.h"
+#include "image/image.h"
 #include "interp/interpolant.h"
 #include "interp/object_bvh.h"
 #include "interp/ray_tree.h"
@@ -84,6 +85,11 @@ struct InterpOptions {
     /// Editing (SPEC 8): a light colour edit re-weights the per-light parts of the stored
     /// samples and bounds instead of dropping the interpolants that see the light.
     bool reweightLights = true;
+    /// Editing (SPEC 8, beyond the paper): keep each pixel's radiance and what it depends on
+    /// (its eye ray's hit, the lights lit and blocked there, its interpolant), so that a
+    /// frame after an edit from the same camera re-renders only the pixels the edit can
+    /// reach. Costs about 90 bytes a pixel; off for walkthroughs, where the camera moves.
+    bool reusePixels = false;
 };
 
 /// What InterpRenderer::applyEdit did (SPEC 8).
@@ -97,6 +103,8 @@ struct EditStats {
     std::uint64_t segmentTests = 0;   ///< segment shafts tested against the changed regions
     std::uint64_t treesDropped = 0;   ///< linetrees of changed or deleted objects
     std::uint64_t lastCellsKept = 0;  ///< of the last frame's cells, kept for reprojection
+    std::uint64_t pixelsKept = 0;     ///< reusePixels: of the last frame's pixels, still exact
+    double pixelsMs = 0.0;            ///< reusePixels: testing the last frame's pixels
     bool reset = false;               ///< nothing could be kept (SceneChange::everything)
 };
 
@@ -188,6 +196,9 @@ struct InterpFrame {
     /// The id buffer, row-major: 0 or 1 + the index of a reprojected cell; empty when the
     /// frame had no reprojection.
     std::vector<std::uint32_t> ids;
+    /// InterpOptions::reusePixels: pixels taken from the last frame (same camera, not
+    /// reached by the edits since); each keeps its path in `pixels` and `paths`.
+    std::uint64_t reusedPixels = 0;
 };
 
 /// Totals since the renderer was made (interpolants live across frames).
@@ -270,6 +281,44 @@ private:
         bool alive = false;
         std::size_t heapBytes() const;
     };
+    /// What one pixel of the last frame depends on (InterpOptions::reusePixels).
+    struct PixelRecord {
+        enum Kind : std::uint8_t {
+            Background,    ///< the eye ray left the scene
+            Interpolated,  ///< from the interpolant of `cell` (interpolate or fast path)
+            Local,         ///< traced, no reflected or refracted ray: rest + Σ lit colour ⊙ unit
+            Traced         ///< traced with reflected or refracted rays: redone on any edit
+        };
+        std::array<float, 3> p{};     ///< the eye ray's hit (Interpolated: or a point past it)
+        std::array<float, 3> rest{};  ///< Local: the radiance less its lights' parts
+        std::int32_t object = -1;
+        std::uint64_t revision = 0;  ///< Interpolated: the interpolant's revision
+        Kind kind = Background;
+        std::uint8_t path = 0;              ///< PixelPath
+        std::uint8_t reason = 0;            ///< SlowReason
+        std::uint8_t fp = 0;                ///< Interpolated: the face pair
+        std::uint8_t lit = 0, blocked = 0;  ///< Local: light bits at the hit
+        bool dirty = true;                  ///< an edit since may have changed it
+    };
+    /// The last frame's pixels and the camera they were rendered from.
+    struct PixelCache {
+        bool valid = false;
+        int width = 0, height = 0;
+        Vec3 eye{0.0}, d00{0.0}, dx{0.0}, dy{0.0};
+        std::vector<PixelRecord> records;
+        std::vector<const Cell*> cells;           ///< Interpolated pixels' cells
+        std::vector<std::array<float, 3>> units;  ///< Local: per pixel × light, unit parts
+        int lights = 0;
+        Image image;
+        std::size_t bytes() const;
+    };
+    static constexpr int kMaxPixelLights = 8;
+    /// Whether the cache holds this camera's pixels.
+    bool pixelCacheMatches(const Camera& camera) const;
+    /// applyEdit's part for the pixel cache: marks what the change may reach, refreshes Local
+    /// pixels for light colours, remaps object indices; returns the pixels still exact.
+    std::uint64_t invalidatePixels(const SceneChange& change, const Scene& scene);
+
     /// Registers a valid interpolant's dependencies; returns its `dependency` value.
     std::uint32_t registerDependency(Dependency d);
     /// Called when the interpolant holding entry `dependency` − 1 is destroyed.
@@ -302,7 +351,18 @@ private:
     /// One pixel: its radiance and what happened; *used = the cell interpolated (or null),
     /// *buildSeconds += the time spent building interpolants.
     Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info,
-                     const Cell** used, double* buildSeconds, FootprintMemo& memo);
+                     const Cell** used, double* buildSeconds, FootprintMemo& memo,
+                     PixelRecord* record, std::array<float, 3>* recordUnits);
+    /// Fills a pixel record from a traced pixel (units: its Local light parts).
+    void recordTraced(const ShadeRecord& sr, const Hit& hit, const Color& radiance,
+                      PixelRecord* record, std::array<float, 3>* units) const;
+    /// Fills a pixel record from an interpolated pixel (p: its hit, or a point past it).
+    static void recordInterpolated(int object, int fp, const Interpolant& in, const Vec3& p,
+                                   PixelRecord* record);
+    /// Takes pixel p = (i, j) from the last frame if it is still exact (or re-interpolates
+    /// it after a re-weighting); false: it must be rendered.
+    bool reusePixel(const Camera& camera, int i, int j, Color* radiance, PixelInfo& info,
+                    const Cell** used);
     /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
     /// (id − 1 → cell).
     void reproject(const Camera& camera, InterpFrame& out, std::vector<CoveredCell>& table);
@@ -341,10 +401,12 @@ private:
     std::vector<std::uint32_t> unindexed_;  ///< registered since the last indexDependencies
     std::size_t liveDeps_ = 0;
     SegmentTree segmentTree_;
-    std::uint32_t frame_ = 0;    ///< frames begun; written only between frames
+    PixelCache pixels_;        ///< InterpOptions::reusePixels; the thread calling render() owns it
+    std::uint32_t frame_ = 0;  ///< frames begun; written only between frames
     std::size_t clockHand_ = 0;  ///< the tree (object·6 + face pair) the last sweep stopped in
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
     std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};
+    std::atomic<std::uint64_t> revisions_{0};   ///< the last Interpolant::revision handed out
     std::unique_ptr<IdRasterizer> rasterizer_;  ///< null: no fast path
     std::vector<CoveredCell> lastCells_;        ///< sorted by object, face pair, lattice position
 };

@@ -106,6 +106,9 @@ struct Interpolant {
     std::unique_ptr<LightSplit> lightSplit;     ///< set when a light colour edit can re-weight it
     /// 1 + the renderer's dependency entry for a valid interpolant (SPEC 8); 0: none.
     std::uint32_t dependency = 0;
+    /// Which radiance it holds: unique per renderer, new at each build and each re-weighting
+    /// (the pixel cache takes a pixel's value only from the revision it was made with).
+    std::uint64_t revision = 0;
 
     /// The interpolated radiance at x, in the cell lo..hi (quadrilinear in x's position);
     /// nullopt where a checker's edge may lie between the interpolated and the exact (u,v)

@@ -221,3 +221,94 @@ TEST(ApplyEdit, StaleRadianceIsNeverShown) {
 
 }  // namespace
 }  // namespace irt
+
+namespace irt {
+namespace {
+
+// The pixel cache: every edit kind, each frame from the same camera within ε of a fresh base
+// render, with the pixels the edit cannot reach taken from the last frame.
+TEST(PixelCache, ReusesOnlyWhatTheEditCannotReach) {
+    InterpOptions o;
+    o.reusePixels = true;
+    Session s("shadows.json", o);
+    const InterpFrame first = s.renderAndVerify("first frame");
+    EXPECT_EQ(first.reusedPixels, 0u);
+    const InterpFrame again = s.renderAndVerify("same camera, no edit");
+    EXPECT_EQ(again.reusedPixels, std::uint64_t(kWidth) * kHeight);
+
+    const EditStats mat = s.edit(replace("/materials/red/diffuse", {0.1, 0.6, 0.1}));
+    EXPECT_GT(mat.pixelsKept, 0u);
+    EXPECT_LT(mat.pixelsKept, std::uint64_t(kWidth) * kHeight);  // the red objects are seen
+    const InterpFrame afterMat = s.renderAndVerify("material edit");
+    EXPECT_EQ(afterMat.reusedPixels, mat.pixelsKept);
+
+    s.edit(replace("/lights/0/color", {0.9, 0.3, 0.1}));
+    const InterpFrame afterColour = s.renderAndVerify("light colour edit");
+    EXPECT_GT(afterColour.reusedPixels, 0u);
+    s.edit(replace("/lights/0/color", {0.02, 0.02, 0.02}));
+    s.renderAndVerify("light dimmed");
+
+    s.edit(replace("/objects/8/max", {0.5, 2.0, 0.5}));
+    const InterpFrame grown = s.renderAndVerify("pillar grown");
+    EXPECT_GT(grown.reusedPixels, 0u);
+    s.edit(Json::array({{{"op", "remove"}, {"path", "/objects/1"}}}));
+    s.renderAndVerify("mirror deleted");
+    const Json box = {{"name", "newcomer"},
+                      {"material", "red"},
+                      {"type", "box"},
+                      {"min", {0.8, 0.0, 0.8}},
+                      {"max", {1.2, 0.6, 1.2}}};
+    s.edit(Json::array({{{"op", "add"}, {"path", "/objects/-"}, {"value", box}}}));
+    s.renderAndVerify("box added");
+    // Two edits between frames: both are applied to the cache.
+    s.edit(replace("/materials/floor/diffuse", {0.3, 0.3, 0.5}));
+    s.edit(replace("/objects/6/radius", 0.6));  // the cone (the mirror went)
+    s.renderAndVerify("two edits, one frame");
+
+    const EditStats moved = s.edit(replace("/lights/0/position", {0.0, 1.5, -1.5}));
+    EXPECT_EQ(moved.pixelsKept, 0u);
+    const InterpFrame afterMove = s.renderAndVerify("light moved");
+    EXPECT_EQ(afterMove.reusedPixels, 0u);
+    s.edit(replace("/camera/eye", {1.0, 2.5, 6.0}));
+    const InterpFrame newCamera = s.renderAndVerify("camera moved");
+    EXPECT_EQ(newCamera.reusedPixels, 0u);
+}
+
+}  // namespace
+}  // namespace irt
+
+namespace irt {
+namespace {
+
+// Regression: a pixel whose interpolant an edit dropped must not take its old value when
+// another pixel of the frame rebuilds that cell first (the museum's lamp, without
+// re-weighting, dropped half of the interpolants; their rebuilt successors were valid and
+// the pixel cache took the old radiance of the old ones: 79 974 violations at 600x450).
+TEST(PixelCache, RebuiltInterpolantsAreNotMistakenForKeptOnes) {
+    for (bool reweight : {false, true}) {
+        InterpOptions o;
+        o.reusePixels = true;
+        o.reweightLights = reweight;
+        SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");
+        auto scene = std::make_unique<Scene>(doc.description());
+        InterpRenderer r(*scene, o);
+        const Camera camera(doc.description().camera, 200, 150);
+        r.render(camera, {});
+        const SceneDescription before = doc.description();
+        const Json beforeJson = doc.json();
+        doc.apply(replace("/lights/1/color", {0.4, 0.2, 0.1}));
+        auto next = std::make_unique<Scene>(doc.description());
+        const EditStats st = r.applyEdit(
+            *next, diffScenes(beforeJson, before, *scene, doc.json(), doc.description(), *next));
+        scene = std::move(next);
+        EXPECT_GT(reweight ? st.reweighted : st.invalidated, 0u);
+        const InterpFrame f = r.render(camera, {});
+        EXPECT_GT(f.reusedPixels, 0u);
+        const FrameResult base = renderBase(*scene, camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, o.epsilon);
+        EXPECT_EQ(v.violations, 0u) << "re-weighting " << reweight << ", max ratio " << v.maxRatio;
+    }
+}
+
+}  // namespace
+}  // namespace irt

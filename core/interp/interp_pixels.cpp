@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: MIT
+//
+// The pixel cache (InterpOptions::reusePixels; SPEC 8, beyond the paper). An edit in the
+// studio is made while the camera stands still, and most of the image does not depend on
+// it. Each pixel of a frame keeps its radiance and what that radiance depends on: where
+// its eye ray hit (and which object); for a traced pixel without reflected or refracted
+// rays, which lights were lit and which blocked at the hit, and each lit light's part for
+// a unit colour; for an interpolated pixel, its cell. After an edit (applyEdit), a pixel
+// is still exact unless
+//   - its object changed, or its object's shading did;
+//   - a changed region meets its eye segment (the eye to the hit; the eye ray itself for
+//     the background), or the segment from its hit to a lit or blocked light;
+//   - it was traced with reflected or refracted rays (those are redone on any edit);
+//   - its interpolant was dropped (then it is rendered again) or re-weighted (then it is
+//     interpolated again at its own ray);
+// and a light colour edit moves a traced pixel to rest + Σ colour ⊙ unit with the new
+// colours (exact: its radiance is linear in each light's colour). A frame from the same
+// camera takes such pixels as they are and renders only the others; a camera move starts
+// afresh. Hit points are kept as floats, so the segment tests pad by float rounding.
+#include <algorithm>
+#include <chrono>
+
+#include <oneapi/tbb/parallel_for.h>
+
+#include "interp/eye_directions.h"
+#include "interp/interp_renderer.h"
+
+namespace irt {
+namespace {
+
+/// Whether the segment a + t·(b − a), t ∈ [0, tmax] (tmax = ∞ for a ray), may meet box.
+bool segmentMayMeet(const Vec3& a, const Vec3& d, double tmax, const Bounds3& box) {
+    double t0 = 0.0, t1 = tmax;
+    for (int k = 0; k < 3; ++k) {
+        if (d[k] == 0.0) {
+            if (a[k] < box.lo[k] || a[k] > box.hi[k])
+                return false;
+            continue;
+        }
+        double ta = (box.lo[k] - a[k]) / d[k], tb = (box.hi[k] - a[k]) / d[k];
+        if (ta > tb)
+            std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        if (t0 > t1 * (1.0 + 1e-12) + 1e-300)
+            return false;
+    }
+    return true;
+}
+
+/// The box grown by the rounding of float hit points near it.
+Bounds3 forFloatPoints(const Bounds3& b) {
+    const Vec3 pad = 1e-6 * (glm::abs(b.lo) + glm::abs(b.hi) + Vec3(1.0));
+    return {b.lo - pad, b.hi + pad};
+}
+
+Vec3 toVec(const std::array<float, 3>& f) {
+    return {f[0], f[1], f[2]};
+}
+
+std::array<float, 3> toFloats(const Vec3& v) {
+    return {float(v.x), float(v.y), float(v.z)};
+}
+
+}  // namespace
+
+std::size_t InterpRenderer::PixelCache::bytes() const {
+    return records.capacity() * sizeof(PixelRecord) + cells.capacity() * sizeof(const Cell*) +
+           units.capacity() * sizeof(std::array<float, 3>) +
+           std::size_t(image.width()) * image.height() * sizeof(glm::vec3);
+}
+
+bool InterpRenderer::pixelCacheMatches(const Camera& camera) const {
+    if (!pixels_.valid || camera.width() != pixels_.width || camera.height() != pixels_.height ||
+        camera.eye() != pixels_.eye)
+        return false;
+    const EyeDirections d(camera);
+    return d.d00 == pixels_.d00 && d.dx == pixels_.dx && d.dy == pixels_.dy;
+}
+
+void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const Color& radiance,
+                                  PixelRecord* r, std::array<float, 3>* units) const {
+    *r = PixelRecord{};
+    r->object = hit.object;
+    r->p = toFloats(hit.surface.p);
+    r->path = std::uint8_t(PixelPath::Slow);
+    const int lights = int(scene_->lights().size());
+    if (sr.reflected || sr.refracted || lights > kMaxPixelLights) {
+        r->kind = PixelRecord::Traced;
+        return;
+    }
+    r->kind = PixelRecord::Local;
+    Color rest = radiance;
+    for (int l = 0; l < lights; ++l) {
+        const ShadeRecord::LightRecord& lr = sr.lights[size_t(l)];
+        units[l] = {0.0f, 0.0f, 0.0f};
+        if (lr.status == ShadeRecord::LightStatus::Lit) {
+            r->lit |= std::uint8_t(1u << l);
+            units[l] = toFloats(lr.unit);
+            rest -= scene_->lights()[size_t(l)].color * lr.unit;
+        } else if (lr.status == ShadeRecord::LightStatus::Blocked) {
+            r->blocked |= std::uint8_t(1u << l);
+        }
+    }
+    r->rest = toFloats(glm::max(rest, Color(0.0)));
+}
+
+void InterpRenderer::recordInterpolated(int object, int fp, const Interpolant& in, const Vec3& p,
+                                        PixelRecord* r) {
+    *r = PixelRecord{};
+    r->kind = PixelRecord::Interpolated;
+    r->object = object;
+    r->fp = std::uint8_t(fp);
+    r->revision = in.revision;
+    r->p = toFloats(p);
+}
+
+bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radiance,
+                                PixelInfo& info, const Cell** used) {
+    const size_t p = size_t(j) * size_t(pixels_.width) + size_t(i);
+    PixelRecord& r = pixels_.records[p];
+    if (r.dirty)
+        return false;
+    info.path = PixelPath(r.path);
+    info.reason = SlowReason(r.reason);
+    info.object = r.object;
+    if (r.kind != PixelRecord::Interpolated) {
+        *radiance = Color(pixels_.image.at(i, j));
+        return true;
+    }
+    const Cell* cell = pixels_.cells[p];
+    const Interpolant* in = cell->payload();
+    if (!in || !in->valid)
+        return false;  // dropped by an edit
+    if (in->revision != r.revision) {
+        // Re-weighted since: interpolate again at this pixel's own ray.
+        const FacePair& fp = trees_[size_t(r.object)]->trees[r.fp]->facePair();
+        const auto c = in->at(cell->corner(0), cell->corner(15), toCoords(fp, camera.eyeRay(i, j)));
+        if (!c)
+            return false;
+        *radiance = *c;
+        r.revision = in->revision;
+    } else {
+        *radiance = Color(pixels_.image.at(i, j));
+    }
+    info.bound = float(in->bound);
+    *used = cell;
+    cell->touch(frame_);
+    return true;
+}
+
+std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const Scene& scene) {
+    if (!pixels_.valid)
+        return 0;
+    if (change.resetsEverything() || int(scene.lights().size()) != pixels_.lights) {
+        pixels_.valid = false;
+        return 0;
+    }
+    const auto& oldLights = scene_->lights();
+    std::uint8_t recolored = 0;
+    for (size_t l = 0; l < change.lights.size(); ++l)
+        if (change.lights[l] == SceneChange::LightChange::Power)
+            recolored |= std::uint8_t(1u << l);
+    std::vector<Bounds3> regions;
+    for (const Bounds3& b : change.regions) regions.push_back(forFloatPoints(b));
+    const bool any = change.any();
+    const int w = pixels_.width, h = pixels_.height, lights = pixels_.lights;
+    const Vec3 eye = pixels_.eye;
+    std::vector<std::uint64_t> keptRows(size_t(h), 0);
+    tbb::parallel_for(0, h, [&](int j) {
+        for (int i = 0; i < w; ++i) {
+            const size_t p = size_t(j) * size_t(w) + size_t(i);
+            PixelRecord& r = pixels_.records[p];
+            if (r.dirty)
+                continue;
+            bool dirty = false;
+            const Vec3 hit = toVec(r.p);
+            if (r.kind == PixelRecord::Background) {
+                const Vec3 d = pixels_.d00 + (i + 0.5) * pixels_.dx + (j + 0.5) * pixels_.dy;
+                for (const Bounds3& b : regions)
+                    dirty = dirty || segmentMayMeet(eye, d, kInfinity, b);
+            } else {
+                const int o = r.object;
+                dirty = change.objectMap[size_t(o)] < 0 || change.shadingChanged[size_t(o)] ||
+                        (r.kind == PixelRecord::Traced && any);
+                for (const Bounds3& b : regions)
+                    dirty = dirty || segmentMayMeet(eye, hit - eye, 1.0, b);
+                if (!dirty && r.kind == PixelRecord::Local) {
+                    for (int l = 0; l < lights && !dirty; ++l) {
+                        if (!((r.lit | r.blocked) >> l & 1u))
+                            continue;
+                        const Light& light = oldLights[size_t(l)];
+                        for (const Bounds3& b : regions)
+                            dirty =
+                                dirty || (light.type == LightDesc::Type::Point
+                                              ? segmentMayMeet(hit, light.position - hit, 1.0, b)
+                                              : segmentMayMeet(hit, light.toLight, kInfinity, b));
+                    }
+                    if (!dirty && (r.lit & recolored)) {
+                        // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh.
+                        Color c = toVec(r.rest);
+                        for (int l = 0; l < lights; ++l)
+                            if (r.lit >> l & 1u)
+                                c += scene.lights()[size_t(l)].color *
+                                     toVec(pixels_.units[p * size_t(lights) + size_t(l)]);
+                        pixels_.image.at(i, j) = glm::vec3(c);
+                    }
+                }
+                if (!dirty)
+                    r.object = change.objectMap[size_t(o)];
+            }
+            r.dirty = dirty;
+            keptRows[size_t(j)] += dirty ? 0 : 1;
+        }
+    });
+    std::uint64_t kept = 0;
+    for (std::uint64_t k : keptRows) kept += k;
+    return kept;
+}
+
+}  // namespace irt
