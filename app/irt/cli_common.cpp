@@ -5,6 +5,9 @@
 
 #include <charconv>
 
+#include "gl/id_buffer.h"
+#include "interp/interp_renderer.h"
+
 namespace irt::cli {
 
 std::pair<int, int> parseSize(const std::string& text) {
@@ -32,6 +35,31 @@ CameraDesc selectView(const SceneDescription& scene, const std::string& view) {
     for (const ViewDesc& v : scene.views) names += (names.empty() ? "" : ", ") + v.name;
     throw UsageError{"--view: the scene has no view '" + view +
                      "' (views: " + (names.empty() ? std::string("none") : names) + ")"};
+}
+
+std::string enableFastPath(InterpRenderer& renderer) {
+    std::string why;
+    std::unique_ptr<IdRasterizer> r = createHeadlessIdRasterizer(&why);
+    if (!r) {
+        std::fprintf(stderr,
+                     "irt: warning: no OpenGL context for the id buffer (%s); the fast path is "
+                     "off, frames take the interpolate and slow paths only\n",
+                     why.c_str());
+        return "off";
+    }
+    std::string description = r->description();
+    renderer.setIdRasterizer(std::move(r));
+    return description;
+}
+
+std::string pathShares(const InterpFrame& frame, int width, int height) {
+    const double n = double(width) * height;
+    char buf[128];
+    std::snprintf(buf, sizeof buf, ", %.1f%% fast, %.1f%% interpolated, %.1f%% slow",
+                  100.0 * frame.paths[size_t(PixelPath::Fast)] / n,
+                  100.0 * frame.paths[size_t(PixelPath::Interpolate)] / n,
+                  100.0 * frame.paths[size_t(PixelPath::Slow)] / n);
+    return buf;
 }
 
 TerminalProgress::TerminalProgress(std::string label, bool quiet)

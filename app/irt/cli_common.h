@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 //
 // What the `irt` subcommands share: exit codes, scene loading with the sandbox flag,
-// argument parsing helpers and the terminal progress display.
+// argument parsing helpers, the terminal progress display, and the interp fast path's
+// set-up and per-frame summary (walk and replay).
 #pragma once
 
 #include <cstdio>
@@ -11,6 +12,11 @@
 
 #include "render/renderer.h"
 #include "scene/description.h"
+
+namespace irt {
+class InterpRenderer;
+struct InterpFrame;
+}  // namespace irt
 
 namespace irt::cli {
 
@@ -29,6 +35,14 @@ std::pair<int, int> parseSize(const std::string& text);
 /// The camera of `view` ("" = the scene's default camera); throws UsageError naming the
 /// views that exist.
 CameraDesc selectView(const SceneDescription& scene, const std::string& view);
+
+/// Gives `renderer` the fast path (SPEC 5) through a headless GL id rasterizer and returns
+/// the rasterizer's description; where no GL context can be made, prints one warning and
+/// returns "off".
+std::string enableFastPath(InterpRenderer& renderer);
+
+/// ", F% fast, I% interpolated, S% slow" of an interp frame of width × height pixels.
+std::string pathShares(const InterpFrame& frame, int width, int height);
 
 /// Prints a progress bar to stderr: redrawn in place on a terminal, a line per quarter
 /// otherwise, nothing when quiet.

@@ -57,6 +57,25 @@ void addWalkCommand(CLI::App& app, WalkArgs& args);
 void addMemoryOptions(CLI::App* cmd, double& memoryLimitMb, int& evictAge);
 int runWalk(const WalkArgs& args);
 
+struct ReplayArgs {
+    std::string scene;
+    std::string script;  ///< the edit script (core/edit/edit_script.h)
+    std::string size;
+    std::string mode = "interp";
+    std::optional<double> epsilon;
+    bool verify = false;
+    std::string outDir;
+    std::string stats;
+    int threads = 0;
+    bool noFastPath = false;
+    double memoryLimitMb = 0.0;  ///< interp cache cap (0: none)
+    int evictAge = 2;            ///< frames a cell or sample must go unused to be evicted
+    bool allowOutsidePaths = false;
+    bool quiet = false;
+};
+void addReplayCommand(CLI::App& app, ReplayArgs& args);
+int runReplay(const ReplayArgs& args);
+
 struct ValidateArgs {
     std::string scene;
     bool allowOutsidePaths = false;

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
     addRenderCommand(app, render);
     WalkArgs walk;
     addWalkCommand(app, walk);
+    ReplayArgs replay;
+    addReplayCommand(app, replay);
     ValidateArgs validate;
     addValidateCommand(app, validate);
 
@@ -45,6 +47,8 @@ int main(int argc, char** argv) {
             return runRender(render);
         if (app.got_subcommand("walk"))
             return runWalk(walk);
+        if (app.got_subcommand("replay"))
+            return runReplay(replay);
         if (app.got_subcommand("validate"))
             return runValidate(validate);
     } catch (const UsageError& e) {

@@ -11,7 +11,6 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "gl/id_buffer.h"
 #include "interp/debug_views.h"
 #include "interp/interp_stats.h"
 #include "render/camera_path.h"
@@ -103,18 +102,8 @@ int runWalk(const WalkArgs& args) {
         io.memoryLimitBytes = std::size_t(args.memoryLimitMb * 1024.0 * 1024.0);
         io.evictAge = args.evictAge;
         renderer.emplace(scene, io);
-        if (!args.noFastPath) {
-            std::string why;
-            if (auto r = createHeadlessIdRasterizer(&why)) {
-                fastPath = r->description();
-                renderer->setIdRasterizer(std::move(r));
-            } else {
-                std::fprintf(stderr,
-                             "irt: warning: no OpenGL context for the id buffer (%s); the fast "
-                             "path is off, frames take the interpolate and slow paths only\n",
-                             why.c_str());
-            }
-        }
+        if (!args.noFastPath)
+            fastPath = enableFastPath(*renderer);
         if (!args.quiet)
             std::fprintf(stderr,
                          "walk '%s': %d frames at %dx%d, interp (epsilon %g), fast path: %s\n",
@@ -155,13 +144,7 @@ int runWalk(const WalkArgs& args) {
             if (args.verify ||
                 std::count(args.debugViews.begin(), args.debugViews.end(), "error") > 0)
                 base = renderBase(scene, camera, options);
-            const double n = double(width) * height;
-            char buf[160];
-            std::snprintf(buf, sizeof buf, ", %.1f%% fast, %.1f%% interpolated, %.1f%% slow",
-                          100.0 * f.paths[size_t(PixelPath::Fast)] / n,
-                          100.0 * f.paths[size_t(PixelPath::Interpolate)] / n,
-                          100.0 * f.paths[size_t(PixelPath::Slow)] / n);
-            line = buf;
+            line = pathShares(f, width, height);
             if (args.verify) {
                 const VerifyResult v = verifyFrame(frame.image, base->image, epsilon);
                 fj["verify"] = verifyJson(v, base->wallMs);
@@ -169,6 +152,7 @@ int runWalk(const WalkArgs& args) {
                 violatingPixels += v.violatingPixels;
                 worstRatio = std::max(worstRatio, v.maxRatio);
                 baseMs += base->wallMs;
+                char buf[96];
                 std::snprintf(buf, sizeof buf, "; base %.1f ms (%.2fx); %llu violations",
                               base->wallMs, base->wallMs / frame.wallMs,
                               (unsigned long long)v.violations);

@@ -1,0 +1,266 @@
+// SPDX-License-Identifier: MIT
+//
+// `irt replay`: an edit script (core/edit/edit_script.h) replayed on a scene, one frame
+// after each step (SPEC 8). Frame 0 is the scene as loaded; frame k follows step k. In
+// interp mode one InterpRenderer lives across the steps: after a patch the edited scene is
+// built, diffScenes works out what changed from the two descriptions, applyEdit keeps the
+// interpolants the change provably leaves alone, and only then does the old scene go. A
+// camera step changes only the camera. Every step is applied once to a copy of the document
+// before anything renders, so a bad script fails (exit 2, naming the file and the step)
+// before a frame or the stats file is written. With --verify every frame is compared with a
+// fresh base render of the edited scene (exit status 3 on any violation).
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "edit/edit_script.h"
+#include "edit/scene_change.h"
+#include "edit/scene_document.h"
+#include "interp/interp_stats.h"
+#include "render/stats.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace irt::cli {
+namespace {
+
+/// The edited scene's render structures; a build failure is reported as the step's.
+std::unique_ptr<Scene> buildEditedScene(const SceneDescription& desc, const EditScript& script,
+                                        std::size_t step) {
+    try {
+        return std::make_unique<Scene>(desc);
+    } catch (const SceneError&) {
+        throw;
+    } catch (const Error& e) {
+        const EditStep& s = script.steps[step];
+        throw SceneError(
+            script.file, s.where, s.line, s.column,
+            stepLabel(script, step) + ": the edited scene cannot be built: " + e.what());
+    }
+}
+
+/// The edit keys of a frame's stats (zeros for frames that made no applyEdit).
+void addEditStats(nlohmann::json& fj, const EditStats& e) {
+    fj["find_ms"] = e.findMs;
+    fj["apply_ms"] = e.applyMs;
+    fj["alive"] = e.alive;
+    fj["invalidated"] = e.invalidated;
+    fj["reweighted"] = e.reweighted;
+    fj["segment_tests"] = e.segmentTests;
+    fj["trees_dropped"] = e.treesDropped;
+    fj["last_cells_kept"] = e.lastCellsKept;
+    fj["reset"] = e.reset;
+}
+
+}  // namespace
+
+void addReplayCommand(CLI::App& app, ReplayArgs& args) {
+    CLI::App* cmd =
+        app.add_subcommand("replay", "Replay an edit script on a scene, a frame after each edit");
+    cmd->add_option("SCENE", args.scene, "Scene file (.json)")->required();
+    cmd->add_option("EDITS", args.script,
+                    "Edit script (.json): {\"steps\": [{\"patch\": [...]} or {\"camera\": "
+                    "{...}}, ...]}")
+        ->required();
+    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)");
+    cmd->add_option("--mode", args.mode,
+                    "base: the reference Whitted tracer for every frame; interp: one "
+                    "interpolant cache kept across the edits (default)")
+        ->check(CLI::IsMember({"base", "interp"}));
+    cmd->add_option("--epsilon", args.epsilon, "Interp error bound (default: the scene's settings)")
+        ->check(CLI::Range(1e-3, 10.0));
+    cmd->add_flag("--verify", args.verify,
+                  "Interp: also render base for every frame of the edited scene and count "
+                  "pixels over the bound (exit status 3 if any)");
+    cmd->add_option("--out-dir", args.outDir, "Write frame_000.png, frame_001.png, ... here");
+    cmd->add_option("--stats", args.stats, "Write per-step statistics as JSON to this file");
+    cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
+        ->check(CLI::Range(1, 1024));
+    cmd->add_flag("--no-fast-path", args.noFastPath,
+                  "Interp: no reprojection (every pixel takes the interpolate or slow path)");
+    addMemoryOptions(cmd, args.memoryLimitMb, args.evictAge);
+    cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
+                  "Let the scene read texture files outside its own folder tree");
+    cmd->add_flag("-q,--quiet", args.quiet, "Only warnings and the final summary");
+}
+
+int runReplay(const ReplayArgs& args) {
+    namespace fs = std::filesystem;
+    const bool interp = args.mode == "interp";
+    if (!interp && (args.verify || args.noFastPath))
+        throw UsageError{"--verify and --no-fast-path need --mode interp"};
+    if (!args.outDir.empty() && !fs::is_directory(args.outDir))
+        throw UsageError{"--out-dir: '" + args.outDir + "' is not a folder"};
+    std::optional<std::pair<int, int>> size;
+    if (!args.size.empty())
+        size = parseSize(args.size);
+
+    LoadOptions load;
+    load.allowOutsidePaths = args.allowOutsidePaths;
+    SceneDocument doc = SceneDocument::load(args.scene, load);
+    const EditScript script = loadEditScript(args.script);
+    {
+        // Every step must apply (and validate) before anything renders or is written.
+        SceneDocument trial = doc;
+        for (std::size_t i = 0; i < script.steps.size(); ++i) applyEditStep(trial, script, i);
+    }
+    const SettingsDesc& settings = doc.description().settings;
+    const int width = size ? size->first : settings.width;
+    const int height = size ? size->second : settings.height;
+    const double epsilon = args.epsilon.value_or(settings.epsilon);
+    const int frames = int(script.steps.size()) + 1;
+
+    // The description `scene` was built from; the document's may be ahead by camera moves.
+    std::shared_ptr<const SceneDescription> desc = doc.snapshot();
+    std::unique_ptr<Scene> scene = std::make_unique<Scene>(*desc);
+    RenderOptions options;
+    options.threads = args.threads;
+    std::optional<InterpRenderer> renderer;
+    std::string fastPath = "off";
+    if (interp) {
+        InterpOptions io;
+        io.epsilon = epsilon;
+        io.memoryLimitBytes = std::size_t(args.memoryLimitMb * 1024.0 * 1024.0);
+        io.evictAge = args.evictAge;
+        renderer.emplace(*scene, io);
+        if (!args.noFastPath)
+            fastPath = enableFastPath(*renderer);
+        if (!args.quiet)
+            std::printf("replay %s: %d steps at %dx%d, interp (epsilon %g), fast path: %s\n",
+                        args.script.c_str(), frames - 1, width, height, epsilon, fastPath.c_str());
+    } else if (!args.quiet) {
+        std::printf("replay %s: %d steps at %dx%d, base\n", args.script.c_str(), frames - 1, width,
+                    height);
+    }
+
+    nlohmann::json framesJson = nlohmann::json::array();
+    std::uint64_t violations = 0, violatingPixels = 0;
+    double worstRatio = 0.0, wallMs = 0.0, baseMs = 0.0, applyMs = 0.0;
+    bool warnedFailure = false;
+    for (int k = 0; k < frames; ++k) {
+        std::string kind = "load", name = "load";
+        EditStats edit;
+        if (k > 0) {
+            const std::size_t s = std::size_t(k - 1);
+            const EditStep& step = script.steps[s];
+            name = step.name;
+            const AppliedEdit applied = applyEditStep(doc, script, s);
+            if (step.kind == EditStep::Kind::Camera || applied.cameraOnly) {
+                kind = "camera";  // the render scene holds no camera: it stays
+            } else {
+                std::shared_ptr<const SceneDescription> next = doc.snapshot();
+                std::unique_ptr<Scene> nextScene = buildEditedScene(*next, script, s);
+                const SceneChange change = diffScenes(*desc, *scene, *next, *nextScene);
+                kind = change.kind();
+                // No ray's radiance differs: the scene (and the description it was built
+                // from, which the next diff starts from) stays.
+                if (change.any()) {
+                    if (renderer)
+                        edit = renderer->applyEdit(*nextScene, change);
+                    scene = std::move(nextScene);  // the old scene goes only now
+                    desc = std::move(next);
+                }
+            }
+        }
+        const Camera camera(doc.description().camera, width, height);
+        nlohmann::json fj;
+        FrameResult frame;
+        std::string line;
+        if (!interp) {
+            frame = renderBase(*scene, camera, options);
+            fj = frameStatsJson(k, frame);
+        } else {
+            const InterpFrame f = renderer->render(camera, options);
+            frame = f.frame;
+            fj = frameStatsJson(k, frame);
+            addInterpStats(fj, f, renderer->totals());
+            fj["epsilon"] = epsilon;
+            addEditStats(fj, edit);
+            applyMs += edit.applyMs;
+            if (!f.reprojection.failure.empty() && !warnedFailure) {
+                std::fprintf(stderr,
+                             "irt: warning: the id buffer failed (%s); the fast path is off\n",
+                             f.reprojection.failure.c_str());
+                warnedFailure = true;
+            }
+            char buf[160];
+            if (k > 0 && kind != "camera") {
+                std::snprintf(buf, sizeof buf,
+                              "; apply %.2f ms (find %.2f ms): %llu of %llu invalidated, %llu "
+                              "re-weighted",
+                              edit.applyMs, edit.findMs, (unsigned long long)edit.invalidated,
+                              (unsigned long long)edit.alive, (unsigned long long)edit.reweighted);
+                line += buf;
+            }
+            line += pathShares(f, width, height);
+            if (args.verify) {
+                const FrameResult base = renderBase(*scene, camera, options);
+                const VerifyResult v = verifyFrame(frame.image, base.image, epsilon);
+                fj["verify"] = verifyJson(v, base.wallMs);
+                fj["verify"]["speedup"] = frame.wallMs > 0.0 ? base.wallMs / frame.wallMs : 0.0;
+                violations += v.violations;
+                violatingPixels += v.violatingPixels;
+                worstRatio = std::max(worstRatio, v.maxRatio);
+                baseMs += base.wallMs;
+                std::snprintf(buf, sizeof buf, "; base %.1f ms (%.2fx); %llu violations",
+                              base.wallMs, base.wallMs / frame.wallMs,
+                              (unsigned long long)v.violations);
+                line += buf;
+            }
+        }
+        fj["name"] = name;
+        fj["kind"] = kind;
+        fj["render_ms"] = frame.wallMs;
+        if (!args.outDir.empty()) {
+            char file[32];
+            std::snprintf(file, sizeof file, "frame_%03d.png", k);
+            writeImage(frame.image, fs::path(args.outDir) / file);
+        }
+        wallMs += frame.wallMs;
+        framesJson.push_back(fj);
+        if (!args.quiet) {
+            const std::string label =
+                k == 0 ? std::string("load") : stepLabel(script, std::size_t(k - 1));
+            std::printf("frame %d/%d, %s [%s]: %.1f ms%s\n", k, frames - 1, label.c_str(),
+                        kind.c_str(), frame.wallMs, line.c_str());
+            std::fflush(stdout);
+        }
+    }
+
+    if (!args.stats.empty()) {
+        nlohmann::json summary = summaryJson(framesJson);
+        if (interp)
+            summary["apply_ms_total"] = applyMs;
+        if (args.verify) {
+            summary["violations"] = violations;
+            summary["violating_pixels"] = violatingPixels;
+            summary["max_ratio"] = worstRatio;
+            summary["base_wall_ms_total"] = baseMs;
+        }
+        nlohmann::json stats = {
+            {"scene", args.scene},   {"script", args.script},
+            {"mode", args.mode},     {"width", width},
+            {"height", height},      {"threads", effectiveThreads(args.threads)},
+            {"fast_path", fastPath}, {"frames", framesJson},
+            {"summary", summary}};
+        if (interp)
+            stats["epsilon"] = epsilon;
+        writeFileAtomic(args.stats, stats.dump(2) + "\n");
+    }
+    std::fprintf(stderr, "replay: %d steps, %d frames in %.1f ms (%.1f ms per frame)\n", frames - 1,
+                 frames, wallMs, wallMs / frames);
+    if (args.verify) {
+        std::fprintf(stderr,
+                     "verify: %llu violations (%llu pixels) over %d frames, max ratio %.4f; base "
+                     "%.1f ms in all (%.2fx)\n",
+                     (unsigned long long)violations, (unsigned long long)violatingPixels, frames,
+                     worstRatio, baseMs, baseMs / wallMs);
+        if (violations > 0)
+            return kViolations;
+    }
+    return kOk;
+}
+
+}  // namespace irt::cli
