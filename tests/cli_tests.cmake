@@ -134,3 +134,44 @@ irt_cli_test(walk.verify_needs_interp 2 "need --mode interp" walk
              ${IRT_SCENES}/occluder_walk.json --mode base --verify)
 irt_cli_test(walk.views_need_out_dir 2 "needs --out-dir" walk ${IRT_SCENES}/occluder_walk.json
              --debug-view spans)
+
+# Edit scripts (SPEC 8): `irt replay` keeps one interpolant cache across the edits of a
+# script (applyEdit after each) and verifies every frame against a fresh base render of the
+# edited scene; any violation (stale radiance) exits 3. SCRIPT:SCENE pairs.
+set(IRT_EDITS ${CMAKE_CURRENT_SOURCE_DIR}/data/edits)
+set(IRT_REPLAYS moved_caster:edit_stale delete_mirror:edit_stale
+                light_behind_occluder:edit_stale every_kind_museum:museum csg_edits:csg
+                texture_edits:textures)
+file(MAKE_DIRECTORY ${IRT_CLI_OUT}/replay)
+irt_cli_test(replay_help 0 "EDITS" replay --help)
+foreach(pair ${IRT_REPLAYS})
+    string(REPLACE ":" ";" pair ${pair})
+    list(GET pair 0 script)
+    list(GET pair 1 scene)
+    foreach(eps 0.1 0.5)
+        irt_cli_test(replay.${script}.eps${eps} 0 "verify: 0 violations" replay
+                     ${IRT_SCENES}/${scene}.json ${IRT_EDITS}/${script}.json --mode interp --verify
+                     --size 128x96 --epsilon ${eps}
+                     --stats ${IRT_CLI_OUT}/replay/${script}-${eps}.json)
+    endforeach()
+endforeach()
+irt_cli_test(replay.out_dir 0 "frame 6/6, step 6 .*verify: 0 violations" replay
+             ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/moved_caster.json --verify --size 64x48
+             --no-fast-path --threads 1 --out-dir ${IRT_CLI_OUT}/replay)
+irt_cli_test(replay.base 0 "replay: 5 steps, 6 frames" replay ${IRT_SCENES}/edit_stale.json
+             ${IRT_EDITS}/delete_mirror.json --mode base --size 64x48)
+irt_cli_test(replay.missing_script 2 "does-not-exist.json: cannot open edit script" replay
+             ${IRT_SCENES}/edit_stale.json ${IRT_CLI_OUT}/does-not-exist.json)
+irt_cli_test(replay.missing_scene 2 "does-not-exist.json" replay
+             ${IRT_CLI_OUT}/does-not-exist.json ${IRT_EDITS}/moved_caster.json)
+irt_cli_test(replay.bad_patch 2 "bad_patch.json:[0-9]+:[0-9]+: steps\\[1\\].patch: step 2 .*objects\\[9\\]"
+             replay ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_patch.json
+             --stats ${IRT_CLI_OUT}/replay-bad.json KEEP ${IRT_CLI_OUT}/replay-bad.json)
+irt_cli_test(replay.bad_camera 2 "bad_camera.json:[0-9]+:[0-9]+: steps\\[0\\].camera: step 1 .*target"
+             replay ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_camera.json)
+irt_cli_test(replay.bad_step 2 "bad_step.json:[0-9]+:[0-9]+: steps\\[0\\].camera.eye: expected a vec3"
+             replay ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_step.json)
+irt_cli_test(replay.bad_json 2 "bad_json.json:[0-9]+:[0-9]+: invalid JSON" replay
+             ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_json.json)
+irt_cli_test(replay.verify_needs_interp 2 "need --mode interp" replay
+             ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/moved_caster.json --mode base --verify)
