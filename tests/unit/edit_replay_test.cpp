@@ -44,10 +44,19 @@ constexpr const char* kScript = R"({"steps": [
     {"op": "replace", "path": "/lights/1/position", "value": [3.4, 1.0, -0.7]}]}
 ]})";
 
-constexpr int kWidth = 64, kHeight = 48;
+// Large enough that cells pass the cost model (at 64x48 the first frames interpolate nothing).
+constexpr int kWidth = 96, kHeight = 72;
 
-TEST(EditReplay, IncrementalMatchesFreshAndBaseAfterEveryStep) {
-    const double epsilon = 0.1;
+/// ε, and whether light colour edits re-weight (else they drop what sees the light).
+struct ReplayCase {
+    double epsilon;
+    bool reweight;
+};
+
+class EditReplay : public testing::TestWithParam<ReplayCase> {};
+
+TEST_P(EditReplay, IncrementalMatchesFreshAndBaseAfterEveryStep) {
+    const double epsilon = GetParam().epsilon;
     SceneDocument doc = SceneDocument::load(kStaleScene);
     const EditScript script = parseEditScript(kScript, "inline.json");
     ASSERT_EQ(script.steps.size(), 8u);
@@ -56,9 +65,11 @@ TEST(EditReplay, IncrementalMatchesFreshAndBaseAfterEveryStep) {
     std::unique_ptr<Scene> scene = std::make_unique<Scene>(*desc);
     InterpOptions io;
     io.epsilon = epsilon;
+    io.reweightLights = GetParam().reweight;
     InterpRenderer renderer(*scene, io);
     RenderOptions ro;
 
+    std::uint64_t kept = 0, interpolated = 0;
     for (std::size_t k = 0; k <= script.steps.size(); ++k) {
         SCOPED_TRACE(k == 0 ? std::string("frame 0 (load)") : stepLabel(script, k - 1));
         std::unique_ptr<Scene> old;  // kept to check that the edit shows
@@ -75,6 +86,7 @@ TEST(EditReplay, IncrementalMatchesFreshAndBaseAfterEveryStep) {
                 const EditStats stats = renderer.applyEdit(*nextScene, change);
                 EXPECT_LE(stats.invalidated, stats.alive);
                 EXPECT_LE(stats.reweighted, stats.alive);
+                kept += stats.alive - stats.invalidated;
                 old = std::move(scene);
                 scene = std::move(nextScene);
                 desc = std::move(next);
@@ -96,10 +108,20 @@ TEST(EditReplay, IncrementalMatchesFreshAndBaseAfterEveryStep) {
             verifyFrame(incremental.frame.image, fresh.frame.image, epsilon);
         EXPECT_EQ(vsFresh.violations, 0u) << "max ratio " << vsFresh.maxRatio;
         EXPECT_EQ(verifyFrame(fresh.frame.image, base.image, epsilon).violations, 0u);
-        // The incremental renderer still interpolates after the edits.
-        EXPECT_GT(incremental.paths[size_t(PixelPath::Interpolate)], 0u);
+        interpolated += incremental.paths[size_t(PixelPath::Interpolate)];
     }
+    // The replay really kept interpolants across edits and interpolated with them.
+    EXPECT_GT(kept, 0u);
+    EXPECT_GT(interpolated, 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Cases, EditReplay,
+                         testing::Values(ReplayCase{0.1, true}, ReplayCase{0.5, true},
+                                         ReplayCase{0.1, false}),
+                         [](const testing::TestParamInfo<ReplayCase>& c) {
+                             return std::string(c.param.epsilon < 0.2 ? "eps0_1" : "eps0_5") +
+                                    (c.param.reweight ? "_reweight" : "_drop");
+                         });
 
 TEST(EditScript, LoadsTheBundledScripts) {
     const EditScript s =
