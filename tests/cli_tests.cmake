@@ -155,6 +155,14 @@ foreach(pair ${IRT_REPLAYS})
                      --stats ${IRT_CLI_OUT}/replay/${script}-${eps}.json)
     endforeach()
 endforeach()
+# At 128x96 the museum's cells mostly fail the cost model; 320x240 keeps some thousand
+# interpolants across its edits. And replay under a tight cache cap (eviction between edits).
+irt_cli_test(replay.every_kind_museum.320x240 0 "verify: 0 violations" replay
+             ${IRT_SCENES}/museum.json ${IRT_EDITS}/every_kind_museum.json --verify --size 320x240
+             --epsilon 0.1 --stats ${IRT_CLI_OUT}/replay/every_kind_museum-320x240.json)
+irt_cli_test(replay.memory_limit 0 "verify: 0 violations" replay ${IRT_SCENES}/edit_stale.json
+             ${IRT_EDITS}/light_behind_occluder.json --verify --size 160x120 --memory-limit 0.05
+             --evict-age 1)
 irt_cli_test(replay.out_dir 0 "frame 6/6, step 6 .*verify: 0 violations" replay
              ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/moved_caster.json --verify --size 64x48
              --no-fast-path --threads 1 --out-dir ${IRT_CLI_OUT}/replay)
