@@ -114,6 +114,7 @@ int runReplay(const ReplayArgs& args) {
 
     // The description `scene` was built from; the document's may be ahead by camera moves.
     std::shared_ptr<const SceneDescription> desc = doc.snapshot();
+    nlohmann::json descJson = doc.json();  // its canonical JSON, for diffScenes
     std::unique_ptr<Scene> scene = std::make_unique<Scene>(*desc);
     RenderOptions options;
     options.threads = args.threads;
@@ -152,7 +153,8 @@ int runReplay(const ReplayArgs& args) {
             } else {
                 std::shared_ptr<const SceneDescription> next = doc.snapshot();
                 std::unique_ptr<Scene> nextScene = buildEditedScene(*next, script, s);
-                const SceneChange change = diffScenes(*desc, *scene, *next, *nextScene);
+                const SceneChange change =
+                    diffScenes(descJson, *desc, *scene, doc.json(), *next, *nextScene);
                 kind = change.kind();
                 // No ray's radiance differs: the scene (and the description it was built
                 // from, which the next diff starts from) stays.
@@ -161,6 +163,7 @@ int runReplay(const ReplayArgs& args) {
                         edit = renderer->applyEdit(*nextScene, change);
                     scene = std::move(nextScene);  // the old scene goes only now
                     desc = std::move(next);
+                    descJson = doc.json();
                 }
             }
         }
