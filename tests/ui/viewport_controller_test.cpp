@@ -22,17 +22,23 @@ std::shared_ptr<const SceneDescription> sphere() {
 
 using FramePtr = std::shared_ptr<const ViewportFrame>;
 
-/// Collects frames until one answers `request` and is refined (or the time runs out).
-std::vector<FramePtr> framesUntilRefined(RenderController& c, std::uint64_t request,
+/// Calls `start` (which makes requests and returns the last one's id), then collects frames
+/// until one answers that request and is refined (or the time runs out). The collector is
+/// connected first: a queued signal emitted before a connection exists reaches nobody, and
+/// small frames may all be out before a late connect.
+std::vector<FramePtr> framesUntilRefined(RenderController& c,
+                                         const std::function<std::uint64_t()>& start,
                                          int timeoutMs = 60000) {
     std::vector<FramePtr> frames;
+    std::uint64_t request = 0;
     bool done = false;
     // The controller as context: the lambda runs queued on this (the GUI) thread.
     auto conn = QObject::connect(&c, &RenderController::frameReady, &c, [&](FramePtr f) {
         frames.push_back(f);
-        if (f->request >= request && f->refined)
+        if (request != 0 && f->request >= request && f->refined)
             done = true;
     });
+    request = start();
     QElapsedTimer t;
     t.start();
     while (!done && t.elapsed() < timeoutMs) QTest::qWait(10);
@@ -52,9 +58,10 @@ private Q_SLOTS:
         ViewportSettings s;
         s.epsilon = 0.2;
         c.setSettings(s);
-        c.setScene(scene, false);
-        const auto id = c.setView(scene->camera, 160, 120);
-        const auto frames = framesUntilRefined(c, id);
+        const auto frames = framesUntilRefined(c, [&] {
+            c.setScene(scene, false);
+            return c.setView(scene->camera, 160, 120);
+        });
         QVERIFY(!frames.empty());
         const FramePtr last = frames.back();
         QVERIFY(last->refined);
@@ -127,14 +134,16 @@ private Q_SLOTS:
     void editNeverShowsTheOldScene() {
         RenderController c;
         auto scene = sphere();
-        c.setScene(scene, false);
-        const auto first = c.setView(scene->camera, 80, 60);
-        const auto before = framesUntilRefined(c, first);
+        const auto before = framesUntilRefined(c, [&] {
+            c.setScene(scene, false);
+            return c.setView(scene->camera, 80, 60);
+        });
         QVERIFY(!before.empty() && before.back()->refined);
         auto edited = std::make_shared<SceneDescription>(*scene);
         edited->materials.begin()->second.diffuse = Color(0.05, 0.6, 0.05);  // red → green
-        const auto editId = c.setScene(edited, false);
-        const auto after = framesUntilRefined(c, editId);
+        std::uint64_t editId = 0;
+        const auto after =
+            framesUntilRefined(c, [&] { return editId = c.setScene(edited, false); });
         QVERIFY(!after.empty());
         for (const FramePtr& f : after) {
             if (f->request < editId)
@@ -156,9 +165,10 @@ private Q_SLOTS:
     void pixelInspectorAndLinetreeGeometry() {
         RenderController c;
         auto scene = sphere();
-        c.setScene(scene, false);
-        const auto id = c.setView(scene->camera, 160, 120);
-        const auto frames = framesUntilRefined(c, id);
+        const auto frames = framesUntilRefined(c, [&] {
+            c.setScene(scene, false);
+            return c.setView(scene->camera, 160, 120);
+        });
         QVERIFY(!frames.empty() && frames.back()->renderer);
         const ViewportFrame& f = *frames.back();
 
