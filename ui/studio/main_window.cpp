@@ -123,7 +123,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), doc_(new StudioDo
     requestPreview();
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+    // The document is a child, so ~QObject deletes it after this class is gone; its undo
+    // stack then clears (cleanChanged → modifiedChanged) and must not reach this window.
+    QObject::disconnect(doc_, nullptr, this, nullptr);
+}
 
 void MainWindow::buildDocks() {
     sceneDock_ = new SceneDock(doc_, this);
