@@ -12,6 +12,7 @@
 // edit renders only the pixels the edit can reach.
 //
 //   irt_bench_edits [--size WxH] [--epsilon E] [--no-fast-path] [--reuse-pixels] [--json FILE]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -26,6 +27,7 @@
 #include "gl/id_buffer.h"
 #include "interp/interp_renderer.h"
 #include "interp/verify.h"
+#include "util/allocator.h"
 
 using namespace irt;
 
@@ -47,6 +49,7 @@ Json op(const char* kind, const char* path, const Json& value = nullptr) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    irt::keepFreedFrameMemory();
     int width = 1200, height = 900;
     double epsilon = 0.1;
     bool fastPath = true, reusePixels = false;
@@ -120,8 +123,10 @@ int main(int argc, char** argv) {
                 renderer.setIdRasterizer(std::move(r));
             }
         }
-        const InterpFrame first = renderer.render(camera, {});
-        const InterpFrame warm = renderer.render(camera, {});
+        // Each frame is dropped before the next, as a viewer does: frames held at once would
+        // each need fresh memory (tens of MB), and its page faults are not the renderer's.
+        const double firstMs = renderer.render(camera, {}).frame.wallMs;
+        const double warmMs = renderer.render(camera, {}).frame.wallMs;
 
         const SceneDescription before = doc.description();
         const Json beforeJson = doc.json();
@@ -136,7 +141,10 @@ int main(int argc, char** argv) {
         const EditStats st = renderer.applyEdit(*next, change);
         scene = std::move(next);
         const InterpFrame after = renderer.render(camera, {});
-        const FrameResult base = renderBase(*scene, camera, {});
+        // Base twice, and its faster time: the ratio is not helped by a cold base frame.
+        const double baseFirstMs = renderBase(*scene, camera, {}).wallMs;
+        FrameResult base = renderBase(*scene, camera, {});
+        base.wallMs = std::min(base.wallMs, baseFirstMs);
         const VerifyResult v = verifyFrame(after.frame.image, base.image, epsilon);
 
         const double frac = st.alive ? double(st.invalidated) / double(st.alive) : 0.0;
@@ -157,8 +165,8 @@ int main(int argc, char** argv) {
                        {"reweighted", st.reweighted},
                        {"segment_tests", st.segmentTests},
                        {"trees_dropped", st.treesDropped},
-                       {"first_frame_s", first.frame.wallMs / 1e3},
-                       {"warm_frame_s", warm.frame.wallMs / 1e3},
+                       {"first_frame_s", firstMs / 1e3},
+                       {"warm_frame_s", warmMs / 1e3},
                        {"after_s", after.frame.wallMs / 1e3},
                        {"base_s", base.wallMs / 1e3},
                        {"fast", after.paths[size_t(PixelPath::Fast)] / pixels},

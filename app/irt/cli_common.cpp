@@ -59,7 +59,12 @@ std::string pathShares(const InterpFrame& frame, int width, int height) {
                   100.0 * frame.paths[size_t(PixelPath::Fast)] / n,
                   100.0 * frame.paths[size_t(PixelPath::Interpolate)] / n,
                   100.0 * frame.paths[size_t(PixelPath::Slow)] / n);
-    return buf;
+    std::string out = buf;
+    if (frame.reusedPixels) {
+        std::snprintf(buf, sizeof buf, " (%.1f%% reused)", 100.0 * frame.reusedPixels / n);
+        out += buf;
+    }
+    return out;
 }
 
 TerminalProgress::TerminalProgress(std::string label, bool quiet)

@@ -68,6 +68,8 @@ struct ReplayArgs {
     std::string stats;
     int threads = 0;
     bool noFastPath = false;
+    bool noPixelCache = false;   ///< InterpOptions::reusePixels off
+    bool noReweight = false;     ///< InterpOptions::reweightLights off
     double memoryLimitMb = 0.0;  ///< interp cache cap (0: none)
     int evictAge = 2;            ///< frames a cell or sample must go unused to be evicted
     bool allowOutsidePaths = false;

@@ -11,9 +11,11 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "util/allocator.h"
 #include "util/error.h"
 
 int main(int argc, char** argv) {
+    irt::keepFreedFrameMemory();
     using namespace irt::cli;
     CLI::App app{"irt: the interpolant ray tracer (Bala, Dorsey & Teller 1999)", "irt"};
     app.set_version_flag("--version", std::string("irt 0.1.0"));

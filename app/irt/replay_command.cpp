@@ -51,6 +51,8 @@ void addEditStats(nlohmann::json& fj, const EditStats& e) {
     fj["segment_tests"] = e.segmentTests;
     fj["trees_dropped"] = e.treesDropped;
     fj["last_cells_kept"] = e.lastCellsKept;
+    fj["pixels_kept"] = e.pixelsKept;
+    fj["pixels_ms"] = e.pixelsMs;
     fj["reset"] = e.reset;
 }
 
@@ -80,6 +82,12 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
         ->check(CLI::Range(1, 1024));
     cmd->add_flag("--no-fast-path", args.noFastPath,
                   "Interp: no reprojection (every pixel takes the interpolate or slow path)");
+    cmd->add_flag("--no-pixel-cache", args.noPixelCache,
+                  "Interp: render every pixel of each frame (no reuse of the pixels an edit "
+                  "cannot reach when the camera stays)");
+    cmd->add_flag("--no-reweight", args.noReweight,
+                  "Interp: a light colour edit drops the interpolants that see the light "
+                  "instead of re-weighting them");
     addMemoryOptions(cmd, args.memoryLimitMb, args.evictAge);
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
@@ -89,8 +97,9 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
 int runReplay(const ReplayArgs& args) {
     namespace fs = std::filesystem;
     const bool interp = args.mode == "interp";
-    if (!interp && (args.verify || args.noFastPath))
-        throw UsageError{"--verify and --no-fast-path need --mode interp"};
+    if (!interp && (args.verify || args.noFastPath || args.noPixelCache || args.noReweight))
+        throw UsageError{
+            "--verify, --no-fast-path, --no-pixel-cache and --no-reweight need --mode interp"};
     if (!args.outDir.empty() && !fs::is_directory(args.outDir))
         throw UsageError{"--out-dir: '" + args.outDir + "' is not a folder"};
     std::optional<std::pair<int, int>> size;
@@ -125,6 +134,8 @@ int runReplay(const ReplayArgs& args) {
         io.epsilon = epsilon;
         io.memoryLimitBytes = std::size_t(args.memoryLimitMb * 1024.0 * 1024.0);
         io.evictAge = args.evictAge;
+        io.reusePixels = !args.noPixelCache;
+        io.reweightLights = !args.noReweight;
         renderer.emplace(*scene, io);
         if (!args.noFastPath)
             fastPath = enableFastPath(*renderer);

@@ -14,8 +14,10 @@
 
 #include "studio/attach_viewport.h"
 #include "studio/main_window.h"
+#include "util/allocator.h"
 
 int main(int argc, char** argv) {
+    irt::keepFreedFrameMemory();
     if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY") &&
         qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
         std::fprintf(stderr,
@@ -46,10 +48,10 @@ int main(int argc, char** argv) {
 
     using irt::ui::DebugView;
     const std::pair<const char*, DebugView> views[] = {{"none", DebugView::None},
-                                                        {"paths", DebugView::Paths},
-                                                        {"error", DebugView::Error},
-                                                        {"bound", DebugView::Bound},
-                                                        {"linetree", DebugView::Linetree}};
+                                                       {"paths", DebugView::Paths},
+                                                       {"error", DebugView::Error},
+                                                       {"bound", DebugView::Bound},
+                                                       {"linetree", DebugView::Linetree}};
     DebugView initialView = DebugView::None;
     if (parser.isSet(debugView)) {
         const QString name = parser.value(debugView);

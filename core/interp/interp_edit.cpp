@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include <oneapi/tbb/parallel_for.h>
+
 #include "interp/interp_renderer.h"
 #include "interval/interval.h"
 
@@ -211,13 +213,15 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
     for (size_t i = 0; i < trees_.size(); ++i) remapped = remapped || change.objectMap[i] != int(i);
     const bool samplesStale = change.any() || remapped || trees_.size() != scene.objects().size();
     if (samplesStale) {
-        auto onEvict = [&](const Sample& s) {
-            occluderBytes_.fetch_sub(
-                s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color),
-                std::memory_order_relaxed);
-        };
-        for (auto& o : trees_)
-            for (auto& cache : o->samples) cache->evictAll(onEvict);
+        // Cache by cache in parallel (no frame runs; the node arena is thread-safe).
+        tbb::parallel_for(std::size_t(0), trees_.size() * 6, [&](std::size_t k) {
+            std::size_t heap = 0;
+            trees_[k / 6]->samples[k % 6]->evictAll([&](const Sample& s) {
+                heap +=
+                    s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color);
+            });
+            occluderBytes_.fetch_sub(heap, std::memory_order_relaxed);
+        });
     }
 
     // 5. The trees move to their objects' new indices; changed objects' trees go whole.

@@ -112,6 +112,7 @@ void InterpRenderer::recordInterpolated(int object, int fp, const Interpolant& i
     r->object = object;
     r->fp = std::uint8_t(fp);
     r->revision = in.revision;
+    r->bound = float(in.bound);
     r->p = toFloats(p);
 }
 
@@ -123,29 +124,33 @@ bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radia
         return false;
     info.path = PixelPath(r.path);
     info.reason = SlowReason(r.reason);
+    info.detail = r.detail;
     info.object = r.object;
     if (r.kind != PixelRecord::Interpolated) {
         *radiance = Color(pixels_.image.at(i, j));
         return true;
     }
+    // Whether the interpolant is still there, and unchanged, was settled by the edit
+    // (invalidatePixels); with no edit since, it is as the last frame left it.
     const Cell* cell = pixels_.cells[p];
-    const Interpolant* in = cell->payload();
-    if (!in || !in->valid)
-        return false;  // dropped by an edit
-    if (in->revision != r.revision) {
-        // Re-weighted since: interpolate again at this pixel's own ray.
+    if (r.reinterpolate) {
+        const Interpolant* in = cell->payload();
         const FacePair& fp = trees_[size_t(r.object)]->trees[r.fp]->facePair();
         const auto c = in->at(cell->corner(0), cell->corner(15), toCoords(fp, camera.eyeRay(i, j)));
         if (!c)
             return false;
         *radiance = *c;
         r.revision = in->revision;
+        r.reinterpolate = false;
+        r.bound = float(in->bound);
     } else {
         *radiance = Color(pixels_.image.at(i, j));
     }
-    info.bound = float(in->bound);
+    info.bound = r.bound;
     *used = cell;
-    cell->touch(frame_);
+    // Neighbours share cells: touch each once per run (SPEC 7 keeps what a frame used).
+    if (i == 0 || pixels_.cells[p - 1] != cell)
+        cell->touch(frame_);
     return true;
 }
 
@@ -205,6 +210,15 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                                      toVec(pixels_.units[p * size_t(lights) + size_t(l)]);
                         pixels_.image.at(i, j) = glm::vec3(c);
                     }
+                }
+                if (!dirty && r.kind == PixelRecord::Interpolated) {
+                    // Its interpolant: dropped (render it again) or re-weighted (interpolate
+                    // it again); trees are still the old ones here.
+                    const Interpolant* in = pixels_.cells[p]->payload();
+                    if (!in || !in->valid)
+                        dirty = true;
+                    else if (in->revision != r.revision)
+                        r.reinterpolate = true;
                 }
                 if (!dirty)
                     r.object = change.objectMap[size_t(o)];

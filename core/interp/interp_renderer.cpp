@@ -369,13 +369,16 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     // The cost model (SPEC 6) decides only whether to build: a cell whose interpolant exists
     // is used whatever its footprint. Whether a cell gets built depends on the cell and the
     // camera alone, so the frame is the same whichever pixel reaches it first.
+    // A frame that reuses the last one's pixels builds nothing: its few other pixels are
+    // traced at once, and the interpolants come back when the camera moves (interp_pixels).
     auto worthBuilding = [&](const RayCoords& lo, const RayCoords& hi) {
-        return memo.get(tree.facePair(), lo, hi, camera) >= options_.minPixels;
+        return buildsAllowed_ && memo.get(tree.facePair(), lo, hi, camera) >= options_.minPixels;
     };
     const Interpolant* in = cell->payload();
     if (!in) {
         if (!worthBuilding(cell->corner(0), cell->corner(15)))
-            return slow(SlowReason::CostModel);
+            return slow(SlowReason::CostModel,
+                        buildsAllowed_ ? nullptr : "traced in a frame that reuses pixels");
         in = &timedInterpolant(hit.object, trees, fp, *cell);
     }
     for (;;) {
@@ -453,7 +456,9 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         pixels_.units.assign(
             pixelLights <= kMaxPixelLights ? size_t(w) * h * size_t(pixelLights) : 0, {});
     }
+    buildsAllowed_ = !reuse;
     std::vector<std::uint64_t> tileReused(tiles, 0);
+    std::vector<double> tileReuseTime(tiles, 0.0);
 
     // SPEC 5: reproject the last frame's cells into the id buffer.
     std::vector<CoveredCell> table;
@@ -486,14 +491,24 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
             clock = now;
             return dt;
         };
+        bool reusing = false;  ///< the last pixels were reused, their time not yet read
         // The usual paths (interpolate, slow, background) for one pixel, timed.
         auto shade = [&](int i, int j) {
             const size_t p = size_t(j) * w + i;
             double build = 0.0;
             Color c;
             if (reuse && reusePixel(camera, i, j, &c, out.pixels[p], &used[p])) {
+                // Timed in runs (a clock read per pixel would cost more than the copy).
                 ++tileReused[t.index];
-            } else {
+                reusing = true;
+                out.frame.image.at(i, j) = glm::vec3(c);
+                return;
+            }
+            if (reusing) {
+                tileReuseTime[t.index] += lap();
+                reusing = false;
+            }
+            {
                 PixelRecord* rec = recording ? &pixels_.records[p] : nullptr;
                 std::array<float, 3>* units =
                     rec && pixelLights <= kMaxPixelLights && pixelLights > 0
@@ -505,6 +520,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                     pixels_.cells[p] = used[p];
                     rec->path = std::uint8_t(out.pixels[p].path);
                     rec->reason = std::uint8_t(out.pixels[p].reason);
+                    rec->detail = out.pixels[p].detail;
                     rec->dirty = false;
                 }
             }
@@ -513,6 +529,10 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
             tileBuildByPath[t.index][size_t(out.pixels[p].path)] += build;
         };
         for (int j = t.y0; j < t.y1; ++j) {
+            if (reusing) {
+                tileReuseTime[t.index] += lap();
+                reusing = false;
+            }
             const std::uint32_t* rowIds = haveIds ? &out.ids[size_t(j) * w] : nullptr;
             for (int i = t.x0; i < t.x1;) {
                 const std::uint32_t id = rowIds ? rowIds[i] : 0;
@@ -584,6 +604,8 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                 times[size_t(PixelPath::Fast)] += lap();
             }
         }
+        if (reusing)
+            tileReuseTime[t.index] += lap();
     });
 
     for (const RayCounts& r : tileRays) out.frame.rays += r;
@@ -593,14 +615,27 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
             out.buildSeconds[p] += tileBuildByPath[t][p];
         out.reprojection.spans += tileSpans[t];
         out.reusedPixels += tileReused[t];
+        out.reuseSeconds += tileReuseTime[t];
     }
+    // Details are static strings: count them by address (a string map per slow pixel cost
+    // a tenth of a frame), then by text.
+    std::vector<std::pair<const char*, std::uint64_t>> details;
+    size_t lastDetail = 0;
     for (const PixelInfo& p : out.pixels) {
         ++out.paths[size_t(p.path)];
-        if (p.path == PixelPath::Slow) {
-            ++out.reasons[size_t(p.reason)];
-            ++out.details[p.detail ? p.detail : slowReasonName(p.reason)];
+        if (p.path != PixelPath::Slow)
+            continue;
+        ++out.reasons[size_t(p.reason)];
+        const char* d = p.detail ? p.detail : slowReasonName(p.reason);
+        if (lastDetail >= details.size() || details[lastDetail].first != d) {
+            lastDetail = 0;
+            while (lastDetail < details.size() && details[lastDetail].first != d) ++lastDetail;
+            if (lastDetail == details.size())
+                details.push_back({d, 0});
         }
+        ++details[lastDetail].second;
     }
+    for (const auto& [d, n] : details) out.details[d] += n;
     out.frame.pixels.base = out.paths[size_t(PixelPath::Slow)];
     out.frame.pixels.total = std::uint64_t(w) * h;
     out.sampleRays = traced_.load() - tracedBefore;

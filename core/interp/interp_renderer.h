@@ -199,6 +199,7 @@ struct InterpFrame {
     /// InterpOptions::reusePixels: pixels taken from the last frame (same camera, not
     /// reached by the edits since); each keeps its path in `pixels` and `paths`.
     std::uint64_t reusedPixels = 0;
+    double reuseSeconds = 0.0;  ///< thread time spent taking them (not in pathSeconds)
 };
 
 /// Totals since the renderer was made (interpolants live across frames).
@@ -292,13 +293,16 @@ private:
         std::array<float, 3> p{};     ///< the eye ray's hit (Interpolated: or a point past it)
         std::array<float, 3> rest{};  ///< Local: the radiance less its lights' parts
         std::int32_t object = -1;
-        std::uint64_t revision = 0;  ///< Interpolated: the interpolant's revision
+        std::uint64_t revision = 0;    ///< Interpolated: the interpolant's revision
+        float bound = 0.0f;            ///< Interpolated: its error bound (PixelInfo::bound)
+        const char* detail = nullptr;  ///< the slow path's finer reason (static)
         Kind kind = Background;
         std::uint8_t path = 0;              ///< PixelPath
         std::uint8_t reason = 0;            ///< SlowReason
         std::uint8_t fp = 0;                ///< Interpolated: the face pair
         std::uint8_t lit = 0, blocked = 0;  ///< Local: light bits at the hit
         bool dirty = true;                  ///< an edit since may have changed it
+        bool reinterpolate = false;         ///< Interpolated: re-weighted since: interpolate again
     };
     /// The last frame's pixels and the camera they were rendered from.
     struct PixelCache {
@@ -401,8 +405,9 @@ private:
     std::vector<std::uint32_t> unindexed_;  ///< registered since the last indexDependencies
     std::size_t liveDeps_ = 0;
     SegmentTree segmentTree_;
-    PixelCache pixels_;        ///< InterpOptions::reusePixels; the thread calling render() owns it
-    std::uint32_t frame_ = 0;  ///< frames begun; written only between frames
+    PixelCache pixels_;  ///< InterpOptions::reusePixels; the thread calling render() owns it
+    bool buildsAllowed_ = true;  ///< false in a frame that reuses pixels (set before the tiles)
+    std::uint32_t frame_ = 0;    ///< frames begun; written only between frames
     std::size_t clockHand_ = 0;  ///< the tree (object·6 + face pair) the last sweep stopped in
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
     std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};

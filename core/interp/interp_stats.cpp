@@ -9,6 +9,8 @@ void addInterpStats(nlohmann::json& f, const InterpFrame& frame, const InterpTot
     auto& pixels = f["pixels"];
     for (int p = 0; p < int(PixelPath::Count); ++p)
         pixels[pixelPathName(PixelPath(p))] = frame.paths[p];
+    // The pixels taken from the last frame (InterpOptions::reusePixels), of those above.
+    pixels["reused"] = frame.reusedPixels;
     nlohmann::json reasons = nlohmann::json::object();
     for (int r = 1; r < int(SlowReason::Count); ++r)
         reasons[slowReasonName(SlowReason(r))] = frame.reasons[r];
