@@ -166,6 +166,7 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
             });
     }
     st.findMs = msSince(start);
+    editedSinceFrame_ = editedSinceFrame_ || change.any();
 
     // 2. Re-weight or drop them (dropping releases the entry, so collect first).
     std::vector<std::uint32_t> drop;

@@ -71,7 +71,11 @@ std::size_t InterpRenderer::PixelCache::bytes() const {
 }
 
 bool InterpRenderer::pixelCacheMatches(const Camera& camera) const {
-    if (!pixels_.valid || camera.width() != pixels_.width || camera.height() != pixels_.height ||
+    return pixels_.valid && sameCameraAsCache(camera);
+}
+
+bool InterpRenderer::sameCameraAsCache(const Camera& camera) const {
+    if (camera.width() != pixels_.width || camera.height() != pixels_.height ||
         camera.eye() != pixels_.eye)
         return false;
     const EyeDirections d(camera);

@@ -456,7 +456,10 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         pixels_.units.assign(
             pixelLights <= kMaxPixelLights ? size_t(w) * h * size_t(pixelLights) : 0, {});
     }
-    buildsAllowed_ = !reuse;
+    // After an edit, with the camera where it was (the studio's slider), the pixels the edit
+    // reached are traced rather than interpolants built for them: also when the edit left
+    // no pixel to reuse (a light moved).
+    buildsAllowed_ = !(recording && (reuse || (editedSinceFrame_ && sameCameraAsCache(camera))));
     std::vector<std::uint64_t> tileReused(tiles, 0);
     std::vector<double> tileReuseTime(tiles, 0.0);
 
@@ -641,6 +644,8 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     out.sampleRays = traced_.load() - tracedBefore;
     out.frame.cancelled = cancel && cancel->cancelled();
 
+    if (!out.frame.cancelled)
+        editedSinceFrame_ = false;
     if (recording) {
         pixels_.valid = !out.frame.cancelled;
         if (pixels_.valid) {

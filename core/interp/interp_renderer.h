@@ -319,6 +319,8 @@ private:
     static constexpr int kMaxPixelLights = 8;
     /// Whether the cache holds this camera's pixels.
     bool pixelCacheMatches(const Camera& camera) const;
+    /// Whether the camera is the one the cache's last complete frame was rendered from.
+    bool sameCameraAsCache(const Camera& camera) const;
     /// applyEdit's part for the pixel cache: marks what the change may reach, refreshes Local
     /// pixels for light colours, remaps object indices; returns the pixels still exact.
     std::uint64_t invalidatePixels(const SceneChange& change, const Scene& scene);
@@ -406,9 +408,10 @@ private:
     std::size_t liveDeps_ = 0;
     SegmentTree segmentTree_;
     PixelCache pixels_;  ///< InterpOptions::reusePixels; the thread calling render() owns it
-    bool buildsAllowed_ = true;  ///< false in a frame that reuses pixels (set before the tiles)
-    std::uint32_t frame_ = 0;    ///< frames begun; written only between frames
-    std::size_t clockHand_ = 0;  ///< the tree (object·6 + face pair) the last sweep stopped in
+    bool editedSinceFrame_ = false;  ///< applyEdit changed something since the last frame
+    bool buildsAllowed_ = true;      ///< false in a frame that reuses pixels (set before the tiles)
+    std::uint32_t frame_ = 0;        ///< frames begun; written only between frames
+    std::size_t clockHand_ = 0;      ///< the tree (object·6 + face pair) the last sweep stopped in
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
     std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};
     std::atomic<std::uint64_t> revisions_{0};   ///< the last Interpolant::revision handed out
