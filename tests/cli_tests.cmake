@@ -160,6 +160,11 @@ endforeach()
 irt_cli_test(replay.every_kind_museum.320x240 0 "verify: 0 violations" replay
              ${IRT_SCENES}/museum.json ${IRT_EDITS}/every_kind_museum.json --verify --size 320x240
              --epsilon 0.1 --stats ${IRT_CLI_OUT}/replay/every_kind_museum-320x240.json)
+# The museum without the pixel cache and without re-weighting: every edit through the
+# interpolants alone.
+irt_cli_test(replay.every_kind_museum.no_pixel_cache 0 "verify: 0 violations" replay
+             ${IRT_SCENES}/museum.json ${IRT_EDITS}/every_kind_museum.json --verify --size 320x240
+             --epsilon 0.1 --no-pixel-cache --no-reweight)
 irt_cli_test(replay.memory_limit 0 "verify: 0 violations" replay ${IRT_SCENES}/edit_stale.json
              ${IRT_EDITS}/light_behind_occluder.json --verify --size 160x120 --memory-limit 0.05
              --evict-age 1)
