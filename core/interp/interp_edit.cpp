@@ -84,6 +84,22 @@ void InterpRenderer::indexDependencies() {
         });
 }
 
+void InterpRenderer::evictSamples(LatticeCache<Sample>& cache) {
+    std::size_t heap = 0;
+    cache.evictAll([&](const Sample& s) {
+        heap += s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color);
+    });
+    occluderBytes_.fetch_sub(heap, std::memory_order_relaxed);
+}
+
+void InterpRenderer::dropStaleSamples() {
+    // Cache by cache in parallel (no frame runs; the node arena is thread-safe).
+    tbb::parallel_for(std::size_t(0), trees_.size() * 6,
+                      [&](std::size_t k) { evictSamples(*trees_[k / 6]->samples[k % 6]); });
+    rayTrees_ = std::make_unique<RayTreeTable>();
+    samplesStale_ = false;
+}
+
 bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
     LightSplit& ls = *in.lightSplit;
     const auto& before = scene_->lights();
@@ -209,21 +225,17 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
     st.lastCellsKept = lastCells_.size();
 
     // 4. Samples: a sample of an invalid cell proved nothing about the edit, so none is
-    // trusted; nor their ray trees, which name objects by their old indices.
+    // trusted; nor their ray trees, which name objects by their old indices. Only builds ask
+    // for samples, and a frame that reuses pixels builds nothing, so they go before the next
+    // frame that builds (dropStaleSamples): an edit with the camera still does not wait for
+    // them. The changed objects' samples go now, with their trees.
     bool remapped = false;
     for (size_t i = 0; i < trees_.size(); ++i) remapped = remapped || change.objectMap[i] != int(i);
-    const bool samplesStale = change.any() || remapped || trees_.size() != scene.objects().size();
-    if (samplesStale) {
-        // Cache by cache in parallel (no frame runs; the node arena is thread-safe).
-        tbb::parallel_for(std::size_t(0), trees_.size() * 6, [&](std::size_t k) {
-            std::size_t heap = 0;
-            trees_[k / 6]->samples[k % 6]->evictAll([&](const Sample& s) {
-                heap +=
-                    s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color);
-            });
-            occluderBytes_.fetch_sub(heap, std::memory_order_relaxed);
-        });
-    }
+    samplesStale_ =
+        samplesStale_ || change.any() || remapped || trees_.size() != scene.objects().size();
+    for (size_t i = 0; i < trees_.size(); ++i)
+        if (change.objectMap[i] < 0)
+            for (auto& cache : trees_[i]->samples) evictSamples(*cache);
 
     // 5. The trees move to their objects' new indices; changed objects' trees go whole.
     std::vector<std::unique_ptr<ObjectTrees>> moved(scene.objects().size());
@@ -258,8 +270,6 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
             moved[j] = makeTrees(scene.objects()[j]);
     trees_ = std::move(moved);
     clockHand_ = 0;
-    if (samplesStale)
-        rayTrees_ = std::make_unique<RayTreeTable>();
     st.applyMs = msSince(start);
     return st;
 }

@@ -460,6 +460,8 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     // reached are traced rather than interpolants built for them: also when the edit left
     // no pixel to reuse (a light moved).
     buildsAllowed_ = !(recording && (reuse || (editedSinceFrame_ && sameCameraAsCache(camera))));
+    if (buildsAllowed_ && samplesStale_)
+        dropStaleSamples();
     std::vector<std::uint64_t> tileReused(tiles, 0);
     std::vector<double> tileReuseTime(tiles, 0.0);
 

@@ -317,6 +317,10 @@ private:
         std::size_t bytes() const;
     };
     static constexpr int kMaxPixelLights = 8;
+    /// Drops every sample of `cache`, keeping the byte count.
+    void evictSamples(LatticeCache<Sample>& cache);
+    /// Drops every sample and ray tree after an edit (before the next frame that builds).
+    void dropStaleSamples();
     /// Whether the cache holds this camera's pixels.
     bool pixelCacheMatches(const Camera& camera) const;
     /// Whether the camera is the one the cache's last complete frame was rendered from.
@@ -408,6 +412,7 @@ private:
     std::size_t liveDeps_ = 0;
     SegmentTree segmentTree_;
     PixelCache pixels_;  ///< InterpOptions::reusePixels; the thread calling render() owns it
+    bool samplesStale_ = false;      ///< an edit left samples to drop before the next build
     bool editedSinceFrame_ = false;  ///< applyEdit changed something since the last frame
     bool buildsAllowed_ = true;      ///< false in a frame that reuses pixels (set before the tiles)
     std::uint32_t frame_ = 0;        ///< frames begun; written only between frames
