@@ -109,8 +109,8 @@ class StudioIncrementalEditTest : public QObject {
     /// Edits (or undoes) through `act`, waits for the edit's refined frame and checks that
     /// the renderer was kept, the edit kept most interpolants, and the image is within ε of
     /// a fresh base render of the document. Returns the frame.
-    FramePtr checkIncremental(Studio& studio, const std::function<void()>& act,
-                              const QString& kind) {
+    FramePtr checkIncremental(Studio& studio, const std::function<void()>& act, const QString& kind,
+                              bool expectInvalidated = true) {
         const FramePtr before = studio.viewport->latestFullFrame();
         if (!before || !before->renderer)
             return nullptr;
@@ -157,13 +157,21 @@ class StudioIncrementalEditTest : public QObject {
             QVERIFY(s.edit && s.editKept);
             QCOMPARE(s.editKind, kind);
             QVERIFY(s.editAlive > 0);
-            QVERIFY(s.editInvalidated > 0);  // the edit reaches some: the walls' interpolants
+            // The first edit reaches the walls' interpolants. The frame after it traced the
+            // walls from its pixel cache instead of rebuilding them, so an undo from the same
+            // camera finds fewer (or none) to drop, and keeps pixels instead.
+            if (expectInvalidated)
+                QVERIFY(s.editInvalidated > 0);
+            QVERIFY(s.editPixelsKept > 0);
             QVERIFY2(s.editInvalidated < s.editAlive,
                      qPrintable(
                          QString("%1 of %2 invalidated").arg(s.editInvalidated).arg(s.editAlive)));
             QVERIFY(s.sinceEditMs > 0.0);
             // The first full frame: interp at ε straight away when most survived, else base.
-            QCOMPARE(s.editDirect, 2 * s.editInvalidated < s.editAlive);
+            const quint64 pixels = quint64(after->frame.frame.image.width()) *
+                                   quint64(after->frame.frame.image.height());
+            QCOMPARE(s.editDirect,
+                     2 * s.editInvalidated < s.editAlive || 2 * s.editPixelsKept > pixels);
             bool sawBase = false;
             for (const ViewportStats& x : seen)
                 if (x.edit && !x.preview && x.epsilon == 0.0)
@@ -216,7 +224,7 @@ private Q_SLOTS:
         QVERIFY(studio.settle());
 
         const FramePtr undone = checkIncremental(
-            studio, [&] { doc->undoStack()->undo(); }, "material");
+            studio, [&] { doc->undoStack()->undo(); }, "material", false);
         QVERIFY(undone);
         QCOMPARE(doc->description().materials.at("plaster").diffuse, original);
         QCOMPARE(undone->renderer.get(), edited->renderer.get());

@@ -104,6 +104,7 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                 e.alive = qint64(s.editAlive);
                 e.invalidated = qint64(s.editInvalidated);
                 e.reweighted = qint64(s.editReweighted);
+                e.pixelsKept = qint64(s.editPixelsKept);
                 e.latencyMs = s.sinceEditMs;
                 e.refined = s.refined;
                 r.edit = e;

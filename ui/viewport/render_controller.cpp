@@ -43,6 +43,9 @@ std::shared_ptr<InterpRenderer> RenderState::renderer(double epsilon, std::size_
         options.epsilon = epsilon;
         options.memoryLimitBytes = memoryLimit;
         options.reweightLights = reweightLights;
+        // Edits come with the camera still: keep each pixel and what it depends on, so the
+        // frame after an edit renders only what the edit reached (interp_pixels.cpp).
+        options.reusePixels = true;
         box = std::make_shared<Box>(scene_, options);
         std::string why;
         if (rasterizers_)
@@ -341,10 +344,13 @@ bool RenderController::rebuild(const Request& r) {
             report->stats = mine->second;
             const EditStats& e = mine->second;
             const std::size_t cap = r.settings.memoryLimitBytes / epsilonSteps(eps).size();
-            // Most interpolants survived: the user's ε straight away (see the header).
-            report->direct = r.settings.mode == RenderMode::Interp && !e.reset && e.alive > 0 &&
-                             2 * e.invalidated < e.alive &&
-                             next->hasRenderer(eps, cap, r.settings.reweightLights);
+            // Most interpolants, or most of the last frame's pixels, survived: the user's ε
+            // straight away (see the header).
+            const std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
+            report->direct =
+                r.settings.mode == RenderMode::Interp && !e.reset &&
+                ((e.alive > 0 && 2 * e.invalidated < e.alive) || 2 * e.pixelsKept > pixels) &&
+                next->hasRenderer(eps, cap, r.settings.reweightLights);
         }
     } catch (const std::exception& e) {
         // diffScenes failed: the old renderers stay with the old state; new ones are made.

@@ -307,6 +307,7 @@ void Viewport::onFrame(std::shared_ptr<const ViewportFrame> frame) {
         s.interpolantsValid = frame->totals.interpolantsValid;
         s.linetreeBytes = frame->totals.linetreeBytes;
         s.cells = frame->totals.cells;
+        s.reusedPixels = frame->frame.reusedPixels;
     } else {
         s.slow = double(f.pixels.base) / total;
         s.background = 1.0 - s.slow;
@@ -322,6 +323,7 @@ void Viewport::onFrame(std::shared_ptr<const ViewportFrame> frame) {
             s.editAlive = e->stats->alive;
             s.editInvalidated = e->stats->invalidated;
             s.editReweighted = e->stats->reweighted;
+            s.editPixelsKept = e->stats->pixelsKept;
         }
         s.sinceEditMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
                                                                   e->requested)
