@@ -6,7 +6,7 @@ target_link_libraries(irt_bench_rays PRIVATE irt_core irt_warnings)
 add_executable(irt_fig16 fig16/fig16.cpp)
 target_link_libraries(irt_fig16 PRIVATE irt_core irt_warnings PkgConfig::OIIO)
 
-# Studio edit latency: a material change to the first updated viewport frame.
+# Studio edit latency: a material or light colour change to the updated viewport frames.
 if(TARGET irt_ui)
     add_executable(irt_bench_studio_latency studio_latency.cpp)
     target_link_libraries(irt_bench_studio_latency PRIVATE irt_ui irt_warnings)
