@@ -107,14 +107,21 @@ private Q_SLOTS:
         QSignalSpy shown(&window, &MainWindow::previewFrameShown);
         QVERIFY(window.openFile(kScenes + "sphere.json", false));
         QVERIFY(shown.wait(60000));
-        // A frame of the opened scene (the start-up scene may have come first).
-        while (window.statsDock()->stats().width == 0) QVERIFY(shown.wait(60000));
+        // Frames of the start-up scene (empty: black) may come first; the sphere's frame is
+        // lit. Export each frame shown until one is, or no further frame comes.
         const QString png = dir.filePath("out.png");
-        QVERIFY(window.exportImage(png));
-        Image image = readImage(png.toStdString());
-        QVERIFY(image.width() > 0);
         double sum = 0.0;
-        for (const auto& p : image.pixels()) sum += p.x + p.y + p.z;
+        for (;;) {
+            while (window.statsDock()->stats().width == 0) QVERIFY(shown.wait(60000));
+            QVERIFY(window.exportImage(png));
+            Image image = readImage(png.toStdString());
+            QVERIFY(image.width() > 0);
+            sum = 0.0;
+            for (const auto& p : image.pixels()) sum += p.x + p.y + p.z;
+            if (sum > 0.0)
+                break;
+            QVERIFY(shown.wait(60000));
+        }
         QVERIFY(sum > 0.0);
         QVERIFY(window.exportImage(dir.filePath("out.exr")));
         QVERIFY(QFile::exists(dir.filePath("out.exr")));
