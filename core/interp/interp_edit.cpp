@@ -9,14 +9,11 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include "interp/interp_renderer.h"
+#include "interp/radiance_bound.h"
 #include "interval/interval.h"
 
 namespace irt {
 namespace {
-
-/// As in interp_renderer.cpp: ε held back for the float images' rounding.
-constexpr double kRoundingReserve = 1e-4;
-constexpr double kTau = 1.0 / 255.0;
 
 double msSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -130,8 +127,8 @@ bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
         }
         largest = std::max(largest, error.upper());
         for (int i = 0; i < 4; ++i) axis[i] = std::max(axis[i], ax[i].upper());
-        const double allowed = nextDown(epsilon * std::max(lower.lower(), kTau));
-        if (!options_.unsafeSkipNonlinearity && !(error.upper() <= allowed))
+        if (!options_.unsafeSkipNonlinearity &&
+            !channelWithinTolerance(error.upper(), lower.lower(), epsilon))
             holds = false;
     }
     in.bound = largest;

@@ -14,10 +14,6 @@
 namespace irt {
 namespace {
 
-/// The float images hold radiance rounded to 24 bits; interpolants keep this much of ε in
-/// reserve for that rounding (2^-24 relative on both images, over ε ≥ 1e-3).
-constexpr double kRoundingReserve = 1e-4;
-
 /// The interned ray tree of a record. A blocked light is recorded as blocked, not by what:
 /// when several objects share a shadow (a ceiling of beams) the 16 samples name different
 /// occluders, and the umbra proof needs only one that covers the whole cell. Each Sample

@@ -99,15 +99,11 @@ std::optional<std::array<Interval, 3>> intervalLocalRadiance(const CellRays& cel
 }
 
 bool withinTolerance(const CellBound& bound, double epsilon) {
-    constexpr double kTau = 1.0 / 255.0;
     if (!bound.bounded || !(epsilon > 0.0))
         return false;
-    for (int ch = 0; ch < 3; ++ch) {
-        // Rounded down so that a rounding of the product cannot accept a cell.
-        const double allowed = nextDown(epsilon * std::max(bound.range[ch].lower(), kTau));
-        if (!(bound.error[ch] <= allowed))
+    for (int ch = 0; ch < 3; ++ch)
+        if (!channelWithinTolerance(bound.error[ch], bound.range[ch].lower(), epsilon))
             return false;
-    }
     return true;
 }
 

@@ -20,6 +20,7 @@
 // bounded here (the caller must not interpolate cells whose ray trees have them).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <vector>
@@ -71,5 +72,15 @@ std::optional<std::array<Interval, 3>> intervalLocalRadiance(const CellRays& cel
 /// τ = 1/255. Since every base radiance L of the cell is ≥ lower(range), this implies
 /// |L_interp − L| ≤ ε·max(L, τ) at every ray of the cell.
 bool withinTolerance(const CellBound& bound, double epsilon);
+
+/// The radiance floor τ of SPEC 9's metric.
+constexpr double kTau = 1.0 / 255.0;
+
+/// SPEC 9 for one channel: an error bound `error` is allowed where every base radiance of
+/// the cell is at least `lower`. Rounded down, so that a rounding of the product cannot
+/// accept a cell; this gives |L̃ − L| ≤ ε·max(L, τ).
+inline bool channelWithinTolerance(double error, double lower, double epsilon) {
+    return error <= nextDown(epsilon * std::max(lower, kTau));
+}
 
 }  // namespace irt

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "interp/lia_geometry.h"
+#include "interp/radiance_bound.h"
 #include "interp/shaft.h"
 #include "interp/texture_bound.h"
 #include "render/whitted.h"
@@ -16,8 +17,6 @@ using namespace lia;
 using A = LinearArith;
 using T = LinearInterval;
 using Rgb = std::array<std::optional<T>, 3>;
-
-constexpr double kTau = 1.0 / 255.0;
 
 bool isBlack(const Color& c) {
     return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0;
@@ -615,10 +614,8 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
     }
     if (!skipNonlinearity)
         for (int ch = 0; ch < 3; ++ch) {
-            // Rounded down so that a rounding of the product cannot accept a cell. Every
-            // base radiance of the cell is ≥ lower, so this gives |L̃ − L| ≤ ε·max(L, τ).
-            const double allowed = nextDown(epsilon * std::max(lower[ch], kTau));
-            if (!(error[ch] <= allowed)) {
+            // Every base radiance of the cell is ≥ lower.
+            if (!channelWithinTolerance(error[ch], lower[ch], epsilon)) {
                 out.reason = SlowReason::Nonlinearity;
                 out.detail = "bound exceeds epsilon";
                 return out;

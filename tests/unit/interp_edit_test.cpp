@@ -169,7 +169,6 @@ TEST(ApplyEdit, LightColourEditsAreReweighted) {
     s.renderAndVerify("first frame");
     const EditStats st = s.edit(replace("/lights/0/color", {0.9, 0.3, 0.1}));
     EXPECT_GT(st.reweighted, 0u);
-    EXPECT_EQ(st.findMs >= 0.0, true);
     const InterpFrame f = s.renderAndVerify("after a light colour edit");
     // Darker, then brighter again, then off: every re-weighted frame stays within ε.
     s.edit(replace("/lights/0/color", {0.05, 0.05, 0.05}));
