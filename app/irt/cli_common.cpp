@@ -67,6 +67,16 @@ std::string pathShares(const InterpFrame& frame, int width, int height) {
     return out;
 }
 
+int reportVerify(std::uint64_t violations, std::uint64_t violatingPixels, int frames,
+                 double worstRatio, double baseMs, double wallMs) {
+    std::fprintf(stderr,
+                 "verify: %llu violations (%llu pixels) over %d frames, max ratio %.4f; base "
+                 "%.1f ms in all (%.2fx)\n",
+                 (unsigned long long)violations, (unsigned long long)violatingPixels, frames,
+                 worstRatio, baseMs, baseMs / wallMs);
+    return violations > 0 ? kViolations : kOk;
+}
+
 TerminalProgress::TerminalProgress(std::string label, bool quiet)
     : label_(std::move(label)), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
 

@@ -5,6 +5,7 @@
 // set-up and per-frame summary (walk and replay).
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -43,6 +44,11 @@ std::string enableFastPath(InterpRenderer& renderer);
 
 /// ", F% fast, I% interpolated, S% slow" of an interp frame of width × height pixels.
 std::string pathShares(const InterpFrame& frame, int width, int height);
+
+/// The closing "verify: ..." line of a verified sequence of frames (walk, replay) on stderr,
+/// and its exit status: kViolations if any frame had one, else kOk.
+int reportVerify(std::uint64_t violations, std::uint64_t violatingPixels, int frames,
+                 double worstRatio, double baseMs, double wallMs);
 
 /// Prints a progress bar to stderr: redrawn in place on a terminal, a line per quarter
 /// otherwise, nothing when quiet.

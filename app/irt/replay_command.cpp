@@ -265,15 +265,8 @@ int runReplay(const ReplayArgs& args) {
     }
     std::fprintf(stderr, "replay: %d steps, %d frames in %.1f ms (%.1f ms per frame)\n", frames - 1,
                  frames, wallMs, wallMs / frames);
-    if (args.verify) {
-        std::fprintf(stderr,
-                     "verify: %llu violations (%llu pixels) over %d frames, max ratio %.4f; base "
-                     "%.1f ms in all (%.2fx)\n",
-                     (unsigned long long)violations, (unsigned long long)violatingPixels, frames,
-                     worstRatio, baseMs, baseMs / wallMs);
-        if (violations > 0)
-            return kViolations;
-    }
+    if (args.verify)
+        return reportVerify(violations, violatingPixels, frames, worstRatio, baseMs, wallMs);
     return kOk;
 }
 

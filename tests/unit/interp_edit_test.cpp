@@ -65,6 +65,21 @@ Json replace(const std::string& path, const Json& value) {
     return Json::array({{{"op", "replace"}, {"path", path}, {"value", value}}});
 }
 
+/// shadows.json: deletes the mirror (objects[1]).
+Json removeMirror() {
+    return Json::array({{{"op", "remove"}, {"path", "/objects/1"}}});
+}
+
+/// shadows.json: adds a red box in the bulb's light.
+Json addNewcomer() {
+    const Json box = {{"name", "newcomer"},
+                      {"material", "red"},
+                      {"type", "box"},
+                      {"min", {0.8, 0.0, 0.8}},
+                      {"max", {1.2, 0.6, 1.2}}};
+    return Json::array({{{"op", "add"}, {"path", "/objects/-"}, {"value", box}}});
+}
+
 TEST(SceneChange, TellsEachKindOfEditApart) {
     SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/shadows.json");
     const SceneDescription a = doc.description();
@@ -90,7 +105,7 @@ TEST(SceneChange, TellsEachKindOfEditApart) {
     EXPECT_EQ(colour.lights[1], SceneChange::LightChange::None);
     const SceneChange moved = diff(replace("/lights/0/position", {-1.0, 3.0, 2.0}));
     EXPECT_TRUE(moved.resetsEverything());
-    const SceneChange removed = diff(Json::array({{{"op", "remove"}, {"path", "/objects/1"}}}));
+    const SceneChange removed = diff(removeMirror());
     EXPECT_EQ(removed.objectsDeleted, 1);
     EXPECT_EQ(removed.objectMap[1], -1);
     EXPECT_EQ(removed.objectMap[0], 0);
@@ -196,16 +211,11 @@ TEST(ApplyEdit, StaleRadianceIsNeverShown) {
     s.edit(replace("/objects/8/max", {0.5, 2.0, 0.5}));
     s.renderAndVerify("pillar grown");
     // The mirror goes: its reflection of the room must go too.
-    const EditStats del = s.edit(Json::array({{{"op", "remove"}, {"path", "/objects/1"}}}));
+    const EditStats del = s.edit(removeMirror());
     EXPECT_EQ(del.treesDropped, 1u);
     s.renderAndVerify("mirror deleted");
     // A new box in the bulb's light.
-    const Json box = {{"name", "newcomer"},
-                      {"material", "red"},
-                      {"type", "box"},
-                      {"min", {0.8, 0.0, 0.8}},
-                      {"max", {1.2, 0.6, 1.2}}};
-    s.edit(Json::array({{{"op", "add"}, {"path", "/objects/-"}, {"value", box}}}));
+    s.edit(addNewcomer());
     s.renderAndVerify("box added");
     // The bulb moves behind the pillar: everything is redone.
     const EditStats moved = s.edit(replace("/lights/0/position", {0.0, 1.5, -1.5}));
@@ -250,14 +260,9 @@ TEST(PixelCache, ReusesOnlyWhatTheEditCannotReach) {
     s.edit(replace("/objects/8/max", {0.5, 2.0, 0.5}));
     const InterpFrame grown = s.renderAndVerify("pillar grown");
     EXPECT_GT(grown.reusedPixels, 0u);
-    s.edit(Json::array({{{"op", "remove"}, {"path", "/objects/1"}}}));
+    s.edit(removeMirror());
     s.renderAndVerify("mirror deleted");
-    const Json box = {{"name", "newcomer"},
-                      {"material", "red"},
-                      {"type", "box"},
-                      {"min", {0.8, 0.0, 0.8}},
-                      {"max", {1.2, 0.6, 1.2}}};
-    s.edit(Json::array({{{"op", "add"}, {"path", "/objects/-"}, {"value", box}}}));
+    s.edit(addNewcomer());
     s.renderAndVerify("box added");
     // Two edits between frames: both are applied to the cache.
     s.edit(replace("/materials/floor/diffuse", {0.3, 0.3, 0.5}));
