@@ -47,6 +47,17 @@ CacheMemory InterpRenderer::memory() const {
     return m;
 }
 
+std::size_t InterpRenderer::compactRayTrees() {
+    const std::size_t before = rayTrees_->size();
+    auto fresh = std::make_unique<RayTreeTable>();
+    RayTreeCopier copy(*fresh);
+    for (auto& o : trees_)
+        for (auto& cache : o->samples)
+            cache->forEachSample([&](Sample& s) { s.tree = copy(s.tree); });
+    rayTrees_ = std::move(fresh);
+    return before - rayTrees_->size();
+}
+
 MemoryFrameStats InterpRenderer::finishFrame() {
     const auto start = std::chrono::steady_clock::now();
     indexDependencies();
@@ -54,73 +65,82 @@ MemoryFrameStats InterpRenderer::finishFrame() {
     st.limit = options_.memoryLimitBytes;
     st.after = memory();
     st.peakLive = st.after.live();
-    const auto age = std::uint32_t(options_.evictAge);
-    if (st.limit == 0 || st.peakLive <= st.limit || frame_ < age)
+    if (st.limit == 0 || st.peakLive <= st.limit)
         return st;
     st.swept = true;
-    // Stamps below `oldest` are at least evictAge frames old; this frame's are frame_.
-    const std::uint32_t oldest = frame_ - age + 1;
-
-    // Samples first: after its builds a sample is needed only by a neighbour's build, and
-    // costs at most one ray to bring back, less than any interpolant.
-    std::size_t fixed = st.after.rayTrees.live;
-    // Dependencies shrink with the interpolants evicted (their entries are released).
     auto dependencies = [&] {
         return dependencyBytes_.load(std::memory_order_relaxed) + segmentTree_.bytes() +
                pixels_.bytes();
     };
-    std::size_t samples = st.after.samples.live;
+    auto samples = [&] {
+        return sampleArena_.liveNodeBytes() + sampleArena_.arrayBytes() +
+               occluderBytes_.load(std::memory_order_relaxed);
+    };
+    std::size_t fixed = 0;  // samples and ray trees, once they have been swept
+    auto underCap = [&] {
+        return fixed + dependencies() + cellAndInterpolantLiveBytes() <= st.limit;
+    };
     auto onEvict = [&](const Sample& s) {
         occluderBytes_.fetch_sub(
             s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color),
             std::memory_order_relaxed);
     };
-    for (auto& o : trees_) {
-        for (auto& cache : o->samples) {
-            if (fixed + samples + dependencies() + cellAndInterpolantLiveBytes() <= st.limit)
-                break;
-            st.evictedSamples += cache->evictUnusedSince(oldest, onEvict);
-            samples = sampleArena_.liveNodeBytes() + sampleArena_.arrayBytes() +
-                      occluderBytes_.load(std::memory_order_relaxed);
-        }
-    }
-    fixed += samples;
 
-    // Then the clock over whole cell blocks: tree by tree from where the last sweep
-    // stopped, each tree's blocks children first, so that a block freed makes its parent a
-    // leaf before the parent's own block is looked at. The order is the trees' (not the
-    // pools'), so what is evicted does not depend on allocation order or thread count.
-    auto underCap = [&] {
-        return fixed + dependencies() + cellAndInterpolantLiveBytes() <= st.limit;
-    };
-    auto visit = [&](auto& self, Tree& tree, Cell& parent) -> bool {
-        const int n = parent.childCount();
-        Cell* block = parent.child(0);
-        for (int k = 0; k < n; ++k)
-            if (!block[k].isLeaf() && self(self, tree, block[k]))
-                return true;
-        bool allOld = true;
-        for (int k = 0; k < n; ++k)
-            allOld = allOld && block[k].isLeaf() && block[k].lastTouched() < oldest;
-        if (allOld) {
-            for (int k = 0; k < n; ++k) st.evictedInterpolants += block[k].payload() ? 1 : 0;
-            st.evictedCells += tree.evictChildren(parent);
-        } else {
+    // One pass evicts what no frame touched since frame `oldest`. The first takes what
+    // evictAge frames left alone; while the cache is still over the cap, a second takes
+    // whatever the frame just rendered did not touch. The age orders what goes first; the
+    // cap holds unless this one frame's own cells and interpolants exceed it.
+    auto pass = [&](std::uint32_t oldest) {
+        st.sweptToAge = frame_ + 1 - oldest;
+        // Samples first: after its builds a sample is needed only by a neighbour's build,
+        // and costs at most one ray to bring back, less than any interpolant. Then the ray
+        // trees that only evicted samples pointed to: the live ones move to a fresh table.
+        const std::uint64_t evictedBefore = st.evictedSamples;
+        for (auto& o : trees_)
+            for (auto& cache : o->samples)
+                st.evictedSamples += cache->evictUnusedSince(oldest, onEvict);
+        if (st.evictedSamples != evictedBefore)
+            st.freedRayTrees += compactRayTrees();
+        fixed = samples() + rayTrees_->bytes();
+
+        // Then the clock over whole cell blocks: tree by tree from where the last sweep
+        // stopped, each tree's blocks children first, so that a block freed makes its parent
+        // a leaf before the parent's own block is looked at. The order is the trees' (not
+        // the pools'), so what is evicted does not depend on allocation order or threads.
+        auto visit = [&](auto& self, Tree& tree, Cell& parent) -> bool {
+            const int n = parent.childCount();
+            Cell* block = parent.child(0);
             for (int k = 0; k < n; ++k)
-                if (block[k].isLeaf() && block[k].lastTouched() < oldest)
-                    st.evictedInterpolants += tree.evictPayload(block[k]) ? 1 : 0;
+                if (!block[k].isLeaf() && self(self, tree, block[k]))
+                    return true;
+            bool allOld = true;
+            for (int k = 0; k < n; ++k)
+                allOld = allOld && block[k].isLeaf() && block[k].lastTouched() < oldest;
+            if (allOld) {
+                for (int k = 0; k < n; ++k) st.evictedInterpolants += block[k].payload() ? 1 : 0;
+                st.evictedCells += tree.evictChildren(parent);
+            } else {
+                for (int k = 0; k < n; ++k)
+                    if (block[k].isLeaf() && block[k].lastTouched() < oldest)
+                        st.evictedInterpolants += tree.evictPayload(block[k]) ? 1 : 0;
+            }
+            return underCap();
+        };
+        const std::size_t treeCount = trees_.size() * 6;
+        for (std::size_t step = 0; step < treeCount && !underCap(); ++step) {
+            const std::size_t t = (clockHand_ + step) % treeCount;
+            Tree& tree = *trees_[t / 6]->trees[t % 6];
+            if (!tree.root().isLeaf() && visit(visit, tree, tree.root())) {
+                clockHand_ = t;
+                break;
+            }
         }
-        return underCap();
     };
-    const std::size_t treeCount = trees_.size() * 6;
-    for (std::size_t step = 0; step < treeCount && !underCap(); ++step) {
-        const std::size_t t = (clockHand_ + step) % treeCount;
-        Tree& tree = *trees_[t / 6]->trees[t % 6];
-        if (!tree.root().isLeaf() && visit(visit, tree, tree.root())) {
-            clockHand_ = t;
-            break;
-        }
-    }
+    // Stamps below `oldest` are at least that many frames old; this frame's are frame_.
+    const std::uint32_t age = std::min(std::uint32_t(std::max(options_.evictAge, 1)), frame_);
+    pass(frame_ + 1 - age);
+    if (!underCap() && age > 1)
+        pass(frame_);
     st.after = memory();
     st.sweepMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

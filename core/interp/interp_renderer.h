@@ -20,10 +20,12 @@
 // their bytes are exact (memory()). Each frame stamps the cells its pixels walk and the
 // samples its builds ask for. With InterpOptions::memoryLimitBytes set, the end of render()
 // (after the walkers are done, before render returns) sweeps when the live bytes exceed
-// the cap: first the samples no build asked for in evictAge frames, then a clock over the
-// cell blocks (in tree order, children first, so eviction is deterministic) that drops the
-// interpolants of leaves untouched for evictAge frames and frees a block whose cells are all such
-// leaves (its parent becomes a leaf, and goes the same way later). Everything is rebuilt on demand,
+// the cap: first the samples no build asked for in evictAge frames (and the ray trees only they
+// pointed to: the table is compacted), then a clock over the cell blocks (in tree order,
+// children first, so eviction is deterministic) that drops the interpolants of leaves untouched
+// for evictAge frames and frees a block whose cells are all such leaves (its parent becomes a
+// leaf, and goes the same way later). If that is not enough, the same again for age 1: whatever
+// the frame just rendered did not touch. Everything is rebuilt on demand,
 // bit for bit the same (cells and interpolants are functions of their lattice position). Eviction
 // must not overlap any other call on the renderer (forEachLeafCell included).
 //
@@ -72,8 +74,9 @@ struct InterpOptions {
     bool unsafeSkipNonlinearity = false;
     /// The cache's cap in bytes (SPEC 7); 0: no cap, nothing is ever evicted.
     std::size_t memoryLimitBytes = 0;
-    /// Eviction takes only what no frame touched in the last evictAge frames (≥ 1; the
-    /// frame just rendered is always kept).
+    /// Eviction takes first what no frame touched in the last evictAge frames (≥ 1), then,
+    /// if the cache is still over the cap, whatever the frame just rendered did not touch
+    /// (that frame's own cells are always kept).
     int evictAge = 2;
     /// Fast path: also reproject cells whose face pair's planes the eye is between, after a
     /// second shaft test (interp/reprojection.h, behindEye). False: SPEC 5's eyes outside
@@ -119,8 +122,8 @@ struct MemoryKindBytes {
 /// The interp cache's memory by kind. cells: 16- and 4-cell blocks; interpolants: their
 /// slots plus the textured parts and light splits (on the heap); samples: the unique-ray maps'
 /// nodes, bucket arrays and occluder lists; rayTrees: the hash-consed table (arena chunks
-/// exact, its hash sets estimated; never evicted); dependencies: what valid interpolants
-/// record for editing (SPEC 8) and the segment tree over it (heap, exact capacities).
+/// exact, its hash sets estimated; compacted when samples are evicted); dependencies: what valid
+/// interpolants record for editing (SPEC 8) and the segment tree over it (heap, exact capacities).
 struct CacheMemory {
     MemoryKindBytes cells, interpolants, samples, rayTrees, dependencies;
     std::size_t live() const {
@@ -141,6 +144,10 @@ struct MemoryFrameStats {
     std::uint64_t evictedCells = 0;
     std::uint64_t evictedInterpolants = 0;
     std::uint64_t evictedSamples = 0;
+    std::uint64_t freedRayTrees = 0;  ///< ray trees only evicted samples pointed to
+    /// The age the sweep went down to: InterpOptions::evictAge, or 1 (whatever the frame
+    /// just rendered did not touch) when the cap could not be met otherwise; 0: no sweep.
+    std::uint32_t sweptToAge = 0;
     double sweepMs = 0.0;
 };
 
@@ -321,6 +328,9 @@ private:
     void evictSamples(LatticeCache<Sample>& cache);
     /// Drops every sample and ray tree after an edit (before the next frame that builds).
     void dropStaleSamples();
+    /// Moves the ray trees that samples still point to into a fresh table and drops the old
+    /// one (no walker running); returns how many trees were freed.
+    std::size_t compactRayTrees();
     /// Whether the cache holds this camera's pixels.
     bool pixelCacheMatches(const Camera& camera) const;
     /// Whether the camera is the one the cache's last complete frame was rendered from.

@@ -85,6 +85,8 @@ void addMemoryStats(nlohmann::json& f, const MemoryFrameStats& m) {
     f["evicted_cells"] = m.evictedCells;
     f["evicted_interpolants"] = m.evictedInterpolants;
     f["evicted_samples"] = m.evictedSamples;
+    f["freed_ray_trees"] = m.freedRayTrees;
+    f["sweep_age"] = m.sweptToAge;
     f["sweep_ms"] = m.sweepMs;
 }
 

@@ -48,15 +48,19 @@ struct NodeEqual {
 }  // namespace
 
 /// One lock, one hash set and one bump arena (nodes and their light arrays, never freed
-/// until the table is). Aligned apart so that shards do not share cache lines.
+/// until the table is). Aligned apart so that shards do not share cache lines. Chunks
+/// double from kFirstChunkBytes up to kChunkBytes, so that a small table (a small image,
+/// or one just compacted) does not hold 64 shards' worth of large chunks.
 struct alignas(64) RayTreeTable::Shard {
+    static constexpr std::size_t kFirstChunkBytes = 1024;
     static constexpr std::size_t kChunkBytes = 64 * 1024;
 
     std::mutex mutex;
     std::unordered_set<const RayTree*, NodeHash, NodeEqual> set;
     std::vector<std::unique_ptr<std::byte[]>> chunks;
     std::vector<std::unique_ptr<std::byte[]>> large;  ///< nodes with very many lights
-    std::size_t used = kChunkBytes;                   ///< bytes used in chunks.back()
+    std::size_t chunkBytes = 0;                       ///< the size of chunks.back()
+    std::size_t used = 0;                             ///< bytes used in chunks.back()
     std::size_t arenaBytes = 0;
 
     void* allocate(std::size_t size) {
@@ -66,9 +70,11 @@ struct alignas(64) RayTreeTable::Shard {
             arenaBytes += size;
             return large.back().get();
         }
-        if (used + size > kChunkBytes) {
-            chunks.push_back(std::make_unique<std::byte[]>(kChunkBytes));
-            arenaBytes += kChunkBytes;
+        if (used + size > chunkBytes) {
+            chunkBytes = chunkBytes ? std::min(2 * chunkBytes, kChunkBytes) : kFirstChunkBytes;
+            while (chunkBytes < size) chunkBytes *= 2;
+            chunks.push_back(std::make_unique<std::byte[]>(chunkBytes));
+            arenaBytes += chunkBytes;
             used = 0;
         }
         void* p = chunks.back().get() + used;
@@ -127,6 +133,21 @@ std::size_t RayTreeTable::bytes() const {
                  sizeof(std::unique_ptr<std::byte[]>);
     }
     return n;
+}
+
+const RayTree* RayTreeCopier::operator()(const RayTree* tree) {
+    if (!tree)
+        return nullptr;
+    if (auto it = memo_.find(tree); it != memo_.end())
+        return it->second;
+    // Children first, so that the node is interned with the new table's child pointers;
+    // the structural hash is the same, as children contribute hashes, not addresses.
+    RayTree node = *tree;
+    node.reflected = (*this)(tree->reflected);
+    node.refracted = (*this)(tree->refracted);
+    const RayTree* copy = into_.intern(node);
+    memo_.emplace(tree, copy);
+    return copy;
 }
 
 RayTreeBuilder::RayTreeBuilder(int object, int face, int lightCount) {

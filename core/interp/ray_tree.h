@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 namespace irt {
@@ -74,7 +75,7 @@ struct RayTree {
 
 /// The hash-consing store of ray trees. Thread-safe: any number of threads may intern at
 /// once (the table is split into independently locked shards). Pointers stay valid for the
-/// table's lifetime; nothing is ever removed.
+/// table's lifetime; nothing is ever removed (RayTreeCopier compacts into a fresh table).
 class RayTreeTable {
 public:
     RayTreeTable();
@@ -99,6 +100,24 @@ private:
 
     std::unique_ptr<Shard[]> shards_;
     const RayTree* background_ = nullptr;
+};
+
+/// Copies trees of another table into `into`, each distinct node once (a memo from the
+/// other table's nodes to the copies). This is how a table is compacted: the trees still
+/// pointed to are copied into a fresh table, and the old one, with every tree nothing
+/// points to any more, is dropped. The source table must outlive the copier's use.
+class RayTreeCopier {
+public:
+    explicit RayTreeCopier(RayTreeTable& into) : into_(into) {}
+    RayTreeCopier(const RayTreeCopier&) = delete;
+    RayTreeCopier& operator=(const RayTreeCopier&) = delete;
+
+    /// The copy of tree in `into` (null stays null).
+    const RayTree* operator()(const RayTree* tree);
+
+private:
+    RayTreeTable& into_;
+    std::unordered_map<const RayTree*, const RayTree*> memo_;
 };
 
 /// Collects one node while the tracer shades a hit, then interns it once its children are

@@ -23,11 +23,14 @@
 // its block pools and its bucket arrays are counted, so the memo's bytes are exact. A
 // request may carry a frame stamp; evictUnusedSince drops the entries not asked for since
 // a frame, between frames (it must not overlap any other call; references to dropped
-// samples die with them).
+// samples die with them, and a map it leaves sparse is rebuilt to give back its buckets,
+// which moves the surviving samples too).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -118,7 +121,18 @@ public:
                 old.push_back(it->first);
             }
         for (const LatticeKey& k : old) map_.erase(k);
+        if (!old.empty())
+            shrink();
         return old.size();
+    }
+
+    /// Calls f(sample) on every computed sample; f may change it in place (say, to point it
+    /// into a compacted table). Must not run concurrently with any other call.
+    template <typename F>
+    void forEachSample(F&& f) {
+        for (auto it = map_.begin(); it != map_.end(); ++it)
+            if (it->second.state.load(std::memory_order_relaxed) == kReady)
+                f(*it->second.value);
     }
 
     /// Keys held (including any whose first compute threw).
@@ -164,6 +178,33 @@ private:
     // keeps ThreadSanitizer's view of the memory exact.
     using Map = tbb::concurrent_hash_map<LatticeKey, Entry, LatticeKeyHashCompare,
                                          ArenaAllocator<std::pair<const LatticeKey, Entry>>>;
+
+    /// Gives back the bucket array of a map that eviction left sparse: the map never shrinks
+    /// by itself, and its arrays would keep evicted entries' memory alive. A map of n keys
+    /// grows to at least max(n, 256) buckets (TBB's first segment past the embedded ones;
+    /// 2 embedded ones serve n ≤ 2), so it is rebuilt when it holds more than twice that.
+    void shrink() {
+        const std::size_t n = map_.size();
+        if (n == 0) {
+            map_.clear();  // frees every segment but the embedded one
+            return;
+        }
+        const std::size_t fresh = n <= 2 ? 2 : std::max<std::size_t>(256, std::bit_ceil(n));
+        if (map_.bucket_count() <= 2 * fresh)
+            return;
+        Map rebuilt(map_.get_allocator());
+        for (auto it = map_.begin(); it != map_.end(); ++it) {
+            typename Map::accessor acc;
+            rebuilt.insert(acc, it->first);
+            Entry& e = acc->second;
+            e.state.store(it->second.state.load(std::memory_order_relaxed),
+                          std::memory_order_relaxed);
+            e.stamp.store(it->second.stamp.load(std::memory_order_relaxed),
+                          std::memory_order_relaxed);
+            e.value = std::move(it->second.value);
+        }
+        map_.swap(rebuilt);
+    }
 
     /// Raises e's stamp to frame (a load first: most requests find it already there).
     static void stamp(const Entry& e, std::uint32_t frame) {

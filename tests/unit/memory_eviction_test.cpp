@@ -68,6 +68,8 @@ TEST(MemoryEviction, AccountingIsExact) {
 }
 
 TEST(MemoryEviction, CapHoldsAfterEveryFrameOfTheWalk) {
+    // The cap at the first frame's memory, the tightest of Fig. 25, with the default age:
+    // what two frames left alone is not enough there, so the sweep must go on to age 1.
     const Scene scene(museum());
     const std::vector<Camera> cams = walk(20, 4.0);
     // The uncapped run: the first frame's memory and the whole walk's.
@@ -78,25 +80,32 @@ TEST(MemoryEviction, CapHoldsAfterEveryFrameOfTheWalk) {
         first = first ? first : f.memory.after.live();
         EXPECT_FALSE(f.memory.swept);
     }
-    const std::size_t cap = first + first / 4;
-    ASSERT_GT(free.memory().live(), cap + cap / 4) << "the walk must outgrow the cap";
+    const std::size_t cap = first;
+    ASSERT_GT(free.memory().live(), cap + cap / 2) << "the walk must outgrow the cap";
 
     InterpOptions o;
     o.memoryLimitBytes = cap;
-    o.evictAge = 1;
+    ASSERT_EQ(o.evictAge, 2);
     InterpRenderer capped(scene, o);
-    std::uint64_t evicted = 0;
+    std::uint64_t evicted = 0, freedTrees = 0;
+    int toAgeOne = 0;
     for (const Camera& c : cams) {
         const InterpFrame f = capped.render(c, {});
         EXPECT_LE(f.memory.after.live(), cap) << "frame " << capped.frame();
         EXPECT_EQ(f.memory.after.live(), capped.memory().live());
         evicted += f.memory.evictedCells;
+        freedTrees += f.memory.freedRayTrees;
+        toAgeOne += f.memory.sweptToAge == 1 ? 1 : 0;
+        EXPECT_EQ(f.memory.sweptToAge, f.memory.swept ? f.memory.sweptToAge : 0u);
         // Exact accounting holds after eviction too.
         const CacheCensus census = capped.census();
         EXPECT_EQ(f.memory.after.cells.live, census.cellBytes);
         EXPECT_EQ(f.memory.after.interpolants.live, census.interpolantBytes);
     }
     EXPECT_GT(evicted, 0u);
+    EXPECT_GT(toAgeOne, 0) << "the cap was met at the default age throughout; tighten it";
+    // Evicted samples take their ray trees with them (the table is compacted).
+    EXPECT_GT(freedTrees, 0u);
 }
 
 TEST(MemoryEviction, TightCapHasZeroViolations) {

@@ -2,7 +2,8 @@
 // The block pools of the linetree cache (SPEC 7): bytes reported are exactly the slabs
 // allocated and the slots in use, freed slots are reused before a new slab, allocation is
 // thread-safe; a pooled linetree returns its blocks and payloads, eviction included; a
-// pooled unique-ray memo frees its nodes when entries are evicted by age.
+// pooled unique-ray memo frees its nodes when entries are evicted by age, and gives back
+// the bucket arrays that eviction leaves sparse.
 #include <set>
 #include <thread>
 #include <vector>
@@ -147,6 +148,33 @@ TEST(PooledLatticeCache, NodesAreAccountedAndEvictedByAge) {
         EXPECT_NE(cache.find({9, 0, 0, 0}), nullptr);
     }
     EXPECT_EQ(arena.liveNodeBytes(), 0u);
+    EXPECT_EQ(arena.arrayBytes(), 0u);
+}
+
+TEST(PooledLatticeCache, EvictionGivesBackBucketArrays) {
+    // The map never shrinks by itself: without a rebuild, its buckets would keep evicted
+    // entries' memory alive (SPEC 7: hash tables must not).
+    NodeArena arena;
+    LatticeCache<int> cache(&arena);
+    for (std::uint32_t k = 0; k < 20000; ++k)
+        cache.getOrCompute(
+            {k, 1, 2, 3}, [&] { return int(k); }, k < 100 ? 2 : 1);
+    const std::size_t full = arena.arrayBytes();
+    EXPECT_GT(full, 20000u * sizeof(void*));
+    EXPECT_EQ(cache.evictUnusedSince(2, [](int) {}), 19900u);
+    EXPECT_LT(arena.arrayBytes(), full / 8);
+    // The survivors moved with the rebuild: found, with their values and stamps.
+    for (std::uint32_t k = 0; k < 100; ++k) {
+        const int* v = cache.find({k, 1, 2, 3});
+        ASSERT_NE(v, nullptr);
+        EXPECT_EQ(*v, int(k));
+    }
+    EXPECT_EQ(cache.evictUnusedSince(2, [](int) {}), 0u);
+    int computed = 0;
+    EXPECT_EQ(cache.getOrCompute({5, 1, 2, 3}, [&] { return ++computed; }), 5);
+    EXPECT_EQ(computed, 0);
+    // Emptied, the map holds no array at all.
+    EXPECT_EQ(cache.evictUnusedSince(3, [](int) {}), 100u);
     EXPECT_EQ(arena.arrayBytes(), 0u);
 }
 

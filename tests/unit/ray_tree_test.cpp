@@ -4,8 +4,10 @@
 // random trees agree with a structural reference (pointers equal exactly when the trees'
 // serialisations are); concurrent interning from several threads, in different orders,
 // yields the same canonical pointers and the same table size (also run under TSan);
-// pointers stay valid while the table grows; the builder's inline and heap light storage.
+// pointers stay valid while the table grows; a small table is small; copying into a fresh
+// table (compaction) keeps structure and sharing; the builder's inline and heap light storage.
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <memory>
 #include <random>
@@ -269,6 +271,69 @@ TEST(RayTreeTable, PointersStayValidAsTheTableGrows) {
     // 100000 nodes of 56 + 12 bytes, plus the sets.
     EXPECT_GT(table.bytes(), 100000u * (sizeof(RayTree) + 12));
     EXPECT_LT(table.bytes(), 100000u * (sizeof(RayTree) + 12) * 4);
+}
+
+TEST(RayTreeTable, ASmallTableIsSmall) {
+    // Chunks start small: a table of a few trees holds kilobytes, not 64 shards' chunks.
+    RayTreeTable table;
+    std::vector<LightStatus> lights(2, LightStatus::lit());
+    for (int i = 0; i < 64; ++i) {
+        RayTree n;
+        n.object = i;
+        n.lights = lights;
+        table.intern(n);
+    }
+    EXPECT_LT(table.bytes(), 256u * 1024);
+}
+
+TEST(RayTreeCopier, CopiesKeepStructureAndSharing) {
+    // Trees copied into a fresh table equal their originals' serialisations, equal subtrees
+    // share one pointer there too, the background maps to the new background, and only
+    // what was copied is stored (compaction drops the rest).
+    std::mt19937_64 rng(7);
+    RayTreeTable from;
+    std::vector<std::unique_ptr<TreeDesc>> descs;
+    std::vector<const RayTree*> trees;
+    for (int i = 0; i < 400; ++i) {
+        descs.push_back(randomTree(rng, 3, 2));
+        trees.push_back(internDesc(from, descs.back().get()));
+    }
+    trees.push_back(from.background());
+    RayTreeTable into;
+    RayTreeCopier copy(into);
+    std::map<const RayTree*, const RayTree*> copies;
+    std::set<std::string> kept;
+    for (std::size_t i = 0; i < trees.size(); i += 2) {  // every other tree survives
+        copies[trees[i]] = copy(trees[i]);
+        if (i < descs.size())
+            collectSubtrees(descs[i].get(), &kept);
+    }
+    EXPECT_EQ(copy(nullptr), nullptr);
+    EXPECT_EQ(copy(from.background()), into.background());
+    // Stored: every subtree of a kept tree, and the background, which a fresh table holds.
+    const TreeDesc miss;
+    kept.insert(serialize(&miss));
+    EXPECT_EQ(into.size(), kept.size());
+    EXPECT_LT(into.size(), from.size());
+    std::function<void(const RayTree*, const RayTree*)> same = [&](const RayTree* a,
+                                                                   const RayTree* b) {
+        ASSERT_EQ(a == nullptr, b == nullptr);
+        if (!a)
+            return;
+        EXPECT_NE(a, b);
+        EXPECT_EQ(a->object, b->object);
+        EXPECT_EQ(a->face, b->face);
+        EXPECT_EQ(a->tir, b->tir);
+        EXPECT_EQ(a->hash, b->hash);
+        EXPECT_TRUE(
+            std::equal(a->lights.begin(), a->lights.end(), b->lights.begin(), b->lights.end()));
+        same(a->reflected, b->reflected);
+        same(a->refracted, b->refracted);
+    };
+    for (const auto& [original, copied] : copies) same(original, copied);
+    // Interning in the new table finds the copies: a copied tree is canonical there.
+    for (std::size_t i = 0; i < descs.size(); i += 2)
+        EXPECT_EQ(internDesc(into, descs[i].get()), copies[trees[i]]);
 }
 
 TEST(RayTreeBuilder, InlineAndHeapLights) {
