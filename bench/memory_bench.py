@@ -2,10 +2,10 @@
 # SPDX-License-Identifier: MIT
 """The paper's Fig. 25 for the museum (SPEC 7): average time per frame under a memory cap,
 normalised to no cap, for caps from the first frame's memory to no cap; and a long looped
-run that must stay flat in memory under the cap. Runs build/bench/irt_bench_memory, writes
+run that must stay flat in memory under the cap. Runs build/release/bench/irt_bench_memory, writes
 bench/memory/fig25.json, fig25.svg and long_run.json, and prints a Markdown summary.
 
-    python3 bench/memory_bench.py [--frames 60] [--size 160x120] [--long 600] [--threads 0]
+    python3 bench/memory_bench.py [--frames 60] [--size 400x300] [--long 600] [--threads 0]
 """
 import argparse
 import json
@@ -52,13 +52,13 @@ def svg(points, path):
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--frames", type=int, default=60)
-    p.add_argument("--size", default="160x120")
+    p.add_argument("--size", default="400x300")
     p.add_argument("--long", type=int, default=600)
-    p.add_argument("--long-size", default="96x72")
+    p.add_argument("--long-size", default="160x120")
     p.add_argument("--threads", type=int, default=0)
     p.add_argument("--evict-age", type=int, default=2)
     p.add_argument("--repeat", type=int, default=2)
-    p.add_argument("--exe", default=os.path.join(ROOT, "build/bench/irt_bench_memory"))
+    p.add_argument("--exe", default=os.path.join(ROOT, "build/release/bench/irt_bench_memory"))
     args = p.parse_args()
     outdir = os.path.join(ROOT, "bench/memory")
     os.makedirs(outdir, exist_ok=True)
@@ -75,6 +75,9 @@ def main():
         rows.append({"cap_mb": cap, "ratio": mean_ms(best) / base,
                      "max_live_mb": max(f["memory_bytes"]["total"] for f in best) / 2**20,
                      "evicted_cells": sum(f["evicted_cells"] for f in best),
+                     "frames_over_cap": sum(f["memory_bytes"]["total"] > f["memory_limit_bytes"]
+                                            for f in best),
+                     "frames_to_age_1": sum(f.get("sweep_age") == 1 for f in best),
                      "sweep_ms_mean": statistics.mean(f["sweep_ms"] for f in best),
                      "peak_rss_mb": best[-1]["peak_rss_bytes"] / 2**20})
     rows.append({"cap_mb": None, "ratio": 1.0, "max_live_mb": last,
@@ -95,20 +98,22 @@ def main():
     tenth = max(1, len(lr) // 10)
     print("## Fig. 25: museum, %d frames at %s, evict age %d" % (args.frames, args.size,
                                                                    args.evict_age))
-    print("first frame %.2f MB, no cap %.2f MB (cache live bytes); no-cap mean %.1f ms/frame\n"
-          % (first, last, base))
-    print("| cap (MB) | time / no cap | max live (MB) | evicted cells | mean sweep (ms) | peak RSS (MB) |")
-    print("|---|---|---|---|---|---|")
+    print("first frame %.2f MB, no cap %.2f MB (cache live bytes); no-cap mean %.1f ms/frame; "
+          "fast path: %s\n" % (first, last, base, free[0][0].get("fast_path", "off")))
+    print("| cap (MB) | time / no cap | max live (MB) | frames over cap | frames swept to age 1 "
+          "| evicted cells | mean sweep (ms) | peak RSS (MB) |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print("| %s | %.3f | %.2f | %s | %s | %.0f |" % (
+        print("| %s | %.3f | %.2f | %s | %s | %s | %s | %.0f |" % (
             "none" if r["cap_mb"] is None else "%.2f" % r["cap_mb"], r["ratio"], r["max_live_mb"],
+            r.get("frames_over_cap", "-"), r.get("frames_to_age_1", "-"),
             r.get("evicted_cells", "-"),
             "%.2f" % r["sweep_ms_mean"] if "sweep_ms_mean" in r else "-", r["peak_rss_mb"]))
     live = [x["memory_bytes"]["total"] / 2**20 for x in lr]
     print("\n## Long run: %d frames at %s, cap %.2f MB" % (args.long, args.long_size, cap))
-    print("max live after any frame %.2f MB; mean ms/frame first tenth %.1f, last tenth %.1f; "
-          "RSS first tenth end %.0f MB, end %.0f MB" % (
-              max(live), statistics.mean(x["wall_ms"] for x in lr[1:tenth]),
+    print("max live after any frame %.2f MB (frames over the cap: %d); mean ms/frame first tenth "
+          "%.1f, last tenth %.1f; RSS first tenth end %.0f MB, end %.0f MB" % (
+              max(live), sum(x["memory_bytes"]["total"] > x["memory_limit_bytes"] for x in lr), statistics.mean(x["wall_ms"] for x in lr[1:tenth]),
               statistics.mean(x["wall_ms"] for x in lr[-tenth:]),
               lr[tenth]["rss_bytes"] / 2**20, lr[-1]["rss_bytes"] / 2**20))
 

@@ -3,10 +3,11 @@
 // The museum walkthrough under a memory cap (SPEC 7, the paper's Fig. 25): renders frames
 // of a scene's camera path through one InterpRenderer (the path looped to reach --frames)
 // and prints one JSON object per frame: wall time, the cache's live and reserved bytes,
-// evictions, sweep time and the process's RSS and peak RSS. bench/memory_bench.py drives it.
+// evictions, sweep time and the process's RSS and peak RSS. The fast path is on, as in
+// `irt walk`, when a headless GL context can be had. bench/memory_bench.py drives it.
 //
 //   irt_bench_memory SCENE [--path walk] [--frames N] [--size WxH] [--limit-mb MB]
-//                    [--evict-age N] [--threads N]
+//                    [--evict-age N] [--threads N] [--fast-path on|off]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,9 +17,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gl/id_buffer.h"
 #include "interp/interp_renderer.h"
 #include "interp/interp_stats.h"
 #include "scene/load.h"
+#include "util/allocator.h"
 
 namespace {
 
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
         }
         std::string pathName = "walk";
         int frames = 60, width = 320, height = 240, threads = 0, age = 2;
+        bool fastPath = true;
         double limitMb = 0.0;
         for (int i = 2; i + 1 < argc; i += 2) {
             const std::string a = argv[i], v = argv[i + 1];
@@ -80,6 +84,8 @@ int main(int argc, char** argv) {
                 age = std::stoi(v);
             else if (a == "--threads")
                 threads = std::stoi(v);
+            else if (a == "--fast-path")
+                fastPath = v == "on";
             else
                 throw Error("unknown option " + a);
         }
@@ -95,7 +101,16 @@ int main(int argc, char** argv) {
         o.epsilon = d.settings.epsilon;
         o.memoryLimitBytes = std::size_t(limitMb * 1024 * 1024);
         o.evictAge = age;
+        irt::keepFreedFrameMemory();  // as irt walk does
         InterpRenderer r(scene, o);
+        std::string fast = "off";
+        if (fastPath) {
+            std::string why;
+            if (auto ids = createHeadlessIdRasterizer(&why)) {
+                fast = ids->description();
+                r.setIdRasterizer(std::move(ids));
+            }
+        }
         RenderOptions ro;
         ro.threads = threads;
         const double last = path->keyframes.back().frame;
@@ -110,6 +125,7 @@ int main(int argc, char** argv) {
             nlohmann::json j;
             j["frame"] = f;
             j["wall_ms"] = fr.frame.wallMs;
+            j["fast_path"] = fast;
             addMemoryStats(j, fr.memory);
             const auto [now, peak] = rss();
             j["rss_bytes"] = now;
