@@ -9,6 +9,7 @@ bench/memory/fig25.json, fig25.svg and long_run.json, and prints a Markdown summ
 """
 import argparse
 import json
+import math
 import os
 import subprocess
 import statistics
@@ -20,7 +21,7 @@ def run(args, limit_mb, frames, size):
     cmd = [args.exe, os.path.join(ROOT, "scenes/museum.json"), "--frames", str(frames),
            "--size", size, "--evict-age", str(args.evict_age), "--threads", str(args.threads)]
     if limit_mb:
-        cmd += ["--limit-mb", "%.6f" % limit_mb]
+        cmd += ["--limit-mb", "%.6f" % (math.ceil(limit_mb * 1e6) / 1e6)]  # not under it
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return [json.loads(line) for line in out.splitlines() if line.strip()]
 
@@ -79,9 +80,19 @@ def main():
                                             for f in best),
                      "frames_to_age_1": sum(f.get("sweep_age") == 1 for f in best),
                      "sweep_ms_mean": statistics.mean(f["sweep_ms"] for f in best),
-                     "peak_rss_mb": best[-1]["peak_rss_bytes"] / 2**20})
+                     "max_high_water_mb": max(f["memory_peak_bytes"] for f in best) / 2**20,
+                     "max_reserved_mb": max(f["memory_reserved_bytes"]["total"]
+                                            for f in best) / 2**20,
+                     "peak_rss_mb": best[-1]["peak_rss_bytes"] / 2**20,
+                     "rss_growth_mb": (best[-1]["peak_rss_bytes"] -
+                                       best[-1]["rss_start_bytes"]) / 2**20})
     rows.append({"cap_mb": None, "ratio": 1.0, "max_live_mb": last,
-                 "peak_rss_mb": free[0][-1]["peak_rss_bytes"] / 2**20})
+                 "max_high_water_mb": last,
+                 "max_reserved_mb": max(f["memory_reserved_bytes"]["total"]
+                                        for f in free[0]) / 2**20,
+                 "peak_rss_mb": free[0][-1]["peak_rss_bytes"] / 2**20,
+                 "rss_growth_mb": (free[0][-1]["peak_rss_bytes"] -
+                                   free[0][-1]["rss_start_bytes"]) / 2**20})
     with open(os.path.join(outdir, "fig25.json"), "w") as f:
         json.dump({"first_frame_mb": first, "no_cap_mb": last, "rows": rows}, f, indent=2)
     svg([(r["cap_mb"] if r["cap_mb"] else last * 1.1, r["ratio"]) for r in rows],
@@ -100,15 +111,17 @@ def main():
                                                                    args.evict_age))
     print("first frame %.2f MB, no cap %.2f MB (cache live bytes); no-cap mean %.1f ms/frame; "
           "fast path: %s\n" % (first, last, base, free[0][0].get("fast_path", "off")))
-    print("| cap (MB) | time / no cap | max live (MB) | frames over cap | frames swept to age 1 "
-          "| evicted cells | mean sweep (ms) | peak RSS (MB) |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| cap (MB) | time / no cap | max live after a frame (MB) | frames over cap "
+          "| frames swept to age 1 | evicted cells | mean sweep (ms) | max in-frame high-water (MB) "
+          "| max reserved (MB) | peak RSS (MB) | peak RSS − RSS before frame 1 (MB) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print("| %s | %.3f | %.2f | %s | %s | %s | %s | %.0f |" % (
+        print("| %s | %.3f | %.2f | %s | %s | %s | %s | %.2f | %.2f | %.0f | %.1f |" % (
             "none" if r["cap_mb"] is None else "%.2f" % r["cap_mb"], r["ratio"], r["max_live_mb"],
             r.get("frames_over_cap", "-"), r.get("frames_to_age_1", "-"),
             r.get("evicted_cells", "-"),
-            "%.2f" % r["sweep_ms_mean"] if "sweep_ms_mean" in r else "-", r["peak_rss_mb"]))
+            "%.2f" % r["sweep_ms_mean"] if "sweep_ms_mean" in r else "-",
+            r["max_high_water_mb"], r["max_reserved_mb"], r["peak_rss_mb"], r["rss_growth_mb"]))
     live = [x["memory_bytes"]["total"] / 2**20 for x in lr]
     print("\n## Long run: %d frames at %s, cap %.2f MB" % (args.long, args.long_size, cap))
     print("max live after any frame %.2f MB (frames over the cap: %d); mean ms/frame first tenth "

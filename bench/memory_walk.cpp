@@ -108,9 +108,18 @@ int main(int argc, char** argv) {
             std::string why;
             if (auto ids = createHeadlessIdRasterizer(&why)) {
                 fast = ids->description();
+                // One draw first, so that RSS before frame 1 includes the GL driver's own
+                // memory (llvmpipe: ~80 MB of JIT and buffers), which is not the cache's.
+                IdPolygon triangle;
+                triangle.id = 1;
+                triangle.count = 3;
+                triangle.v[1] = Vec2(width, 0.0);
+                triangle.v[2] = Vec2(0.0, height);
+                ids->rasterize(width, height, std::span<const IdPolygon>(&triangle, 1));
                 r.setIdRasterizer(std::move(ids));
             }
         }
+        const long rssStart = rss().first;  // scene, BVH, GL context: before any frame
         RenderOptions ro;
         ro.threads = threads;
         const double last = path->keyframes.back().frame;
@@ -129,6 +138,7 @@ int main(int argc, char** argv) {
             addMemoryStats(j, fr.memory);
             const auto [now, peak] = rss();
             j["rss_bytes"] = now;
+            j["rss_start_bytes"] = rssStart;
             j["peak_rss_bytes"] = peak;
             std::printf("%s\n", j.dump().c_str());
             std::fflush(stdout);

@@ -94,6 +94,8 @@ void InterpRenderer::dropStaleSamples() {
     tbb::parallel_for(std::size_t(0), trees_.size() * 6,
                       [&](std::size_t k) { evictSamples(*trees_[k / 6]->samples[k % 6]); });
     rayTrees_ = std::make_unique<RayTreeTable>();
+    evictedSinceCompaction_ = 0;
+    compactedTreeBytes_ = rayTrees_->bytes();
     samplesStale_ = false;
 }
 

@@ -4,7 +4,10 @@
 // the frame stamps, and the sweep between frames that keeps the cache under its cap
 // (interp_renderer.h, "Memory").
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+
+#include <oneapi/tbb/parallel_for.h>
 
 #include "interp/interp_renderer.h"
 
@@ -58,6 +61,13 @@ std::size_t InterpRenderer::compactRayTrees() {
     return before - rayTrees_->size();
 }
 
+std::size_t InterpRenderer::sampleCount() const {
+    std::size_t n = 0;
+    for (const auto& o : trees_)
+        for (const auto& cache : o->samples) n += cache->size();
+    return n;
+}
+
 MemoryFrameStats InterpRenderer::finishFrame() {
     const auto start = std::chrono::steady_clock::now();
     indexDependencies();
@@ -93,15 +103,21 @@ MemoryFrameStats InterpRenderer::finishFrame() {
     auto pass = [&](std::uint32_t oldest) {
         st.sweptToAge = frame_ + 1 - oldest;
         // Samples first: after its builds a sample is needed only by a neighbour's build,
-        // and costs at most one ray to bring back, less than any interpolant. Then the ray
-        // trees that only evicted samples pointed to: the live ones move to a fresh table.
+        // and costs at most one ray to bring back, less than any interpolant. All of them
+        // that are old, cache by cache in parallel: scanning the maps is most of a sweep's
+        // time, and a scan that stopped at the cap would leave them full, to be scanned
+        // again next frame. (Every sample is stamped ≥ 1: none is older than 1.)
         const std::uint64_t evictedBefore = st.evictedSamples;
-        for (auto& o : trees_)
-            for (auto& cache : o->samples)
-                st.evictedSamples += cache->evictUnusedSince(oldest, onEvict);
-        if (st.evictedSamples != evictedBefore)
-            st.freedRayTrees += compactRayTrees();
+        if (oldest > 1) {
+            std::atomic<std::uint64_t> evicted{0};
+            tbb::parallel_for(std::size_t(0), trees_.size() * 6, [&](std::size_t k) {
+                evicted.fetch_add(trees_[k / 6]->samples[k % 6]->evictUnusedSince(oldest, onEvict),
+                                  std::memory_order_relaxed);
+            });
+            st.evictedSamples += evicted.load(std::memory_order_relaxed);
+        }
         fixed = samples() + rayTrees_->bytes();
+        evictedSinceCompaction_ += st.evictedSamples - evictedBefore;
 
         // Then the clock over whole cell blocks: tree by tree from where the last sweep
         // stopped, each tree's blocks children first, so that a block freed makes its parent
@@ -126,14 +142,26 @@ MemoryFrameStats InterpRenderer::finishFrame() {
             }
             return underCap();
         };
-        const std::size_t treeCount = trees_.size() * 6;
-        for (std::size_t step = 0; step < treeCount && !underCap(); ++step) {
-            const std::size_t t = (clockHand_ + step) % treeCount;
+        const std::size_t linetrees = trees_.size() * 6;
+        for (std::size_t step = 0; step < linetrees && !underCap(); ++step) {
+            const std::size_t t = (clockHand_ + step) % linetrees;
             Tree& tree = *trees_[t / 6]->trees[t % 6];
             if (!tree.root().isLeaf() && visit(visit, tree, tree.root())) {
                 clockHand_ = t;
                 break;
             }
+        }
+
+        // Last, the ray trees that only evicted samples pointed to: the live ones move to a
+        // fresh table. That walks every live sample (milliseconds) to free a table that is
+        // about 1% of the cache, so it waits until the table has doubled since it was last
+        // compacted, unless nothing else brought the cache under the cap.
+        const std::size_t treeBytes = rayTrees_->bytes();
+        if (evictedSinceCompaction_ > 0 && (!underCap() || treeBytes > 2 * compactedTreeBytes_)) {
+            st.freedRayTrees += compactRayTrees();
+            evictedSinceCompaction_ = 0;
+            compactedTreeBytes_ = rayTrees_->bytes();
+            fixed = samples() + compactedTreeBytes_;
         }
     };
     // Stamps below `oldest` are at least that many frames old; this frame's are frame_.

@@ -331,6 +331,8 @@ private:
     /// Moves the ray trees that samples still point to into a fresh table and drops the old
     /// one (no walker running); returns how many trees were freed.
     std::size_t compactRayTrees();
+    /// Samples held by every cache (keys, a few of which may be uncomputed).
+    std::size_t sampleCount() const;
     /// Whether the cache holds this camera's pixels.
     bool pixelCacheMatches(const Camera& camera) const;
     /// Whether the camera is the one the cache's last complete frame was rendered from.
@@ -430,7 +432,10 @@ private:
     bool editedSinceFrame_ = false;  ///< applyEdit changed something since the last frame
     bool buildsAllowed_ = true;      ///< false in a frame that reuses pixels (set before the tiles)
     std::uint32_t frame_ = 0;        ///< frames begun; written only between frames
-    std::size_t clockHand_ = 0;      ///< the tree (object·6 + face pair) the last sweep stopped in
+    std::size_t evictedSinceCompaction_ = 0;  ///< samples evicted since compactRayTrees
+    std::size_t compactedTreeBytes_ = 0;      ///< the ray-tree table's bytes after it
+    std::size_t sampleHand_ = 0;              ///< the sample cache the last sweep stopped in
+    std::size_t clockHand_ = 0;  ///< the tree (object·6 + face pair) the last sweep stopped in
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
     std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};
     std::atomic<std::uint64_t> revisions_{0};   ///< the last Interpolant::revision handed out
