@@ -119,6 +119,11 @@ irt_cli_test(walk.occluder 0 "frame 5/5: [0-9.]+ ms, ${IRT_WALK_FAST}.*verify: 0
              walk ${IRT_SCENES}/occluder_walk.json --path back --size 160x120 --verify
              --out-dir ${IRT_CLI_OUT}/walk-occluder --debug-view paths --debug-view reprojection
              --debug-view spans --stats ${IRT_CLI_OUT}/walk-occluder.json)
+# A walk under a cap below its first frame's memory: every frame sweeps (to age 1), the
+# fast path reprojects what the sweep kept, and every frame still verifies.
+irt_cli_test(walk.memory_limit 0 "verify: 0 violations" walk ${IRT_SCENES}/museum.json
+             --frames 8 --size 96x72 --memory-limit 0.5 --verify
+             --stats ${IRT_CLI_OUT}/walk-memory-limit.json)
 irt_cli_test(walk.occluder_one_thread 0 "verify: 0 violations" walk
              ${IRT_SCENES}/occluder_walk.json --frames 3 --size 96x72 --threads 1 --verify)
 irt_cli_test(walk.base 0 "walk: 2 frames" walk ${IRT_SCENES}/occluder_walk.json --mode base
