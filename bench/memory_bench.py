@@ -26,8 +26,9 @@ def run(args, limit_mb, frames, size):
     return [json.loads(line) for line in out.splitlines() if line.strip()]
 
 
-def mean_ms(frames):
-    return statistics.mean(f["wall_ms"] for f in frames[1:])  # frame 0 is the same for all
+def fastest_frames_ms(runs):
+    """Mean over frames 2.. (frame 1 is the same for every cap) of each frame's fastest run."""
+    return statistics.mean(min(r[i]["wall_ms"] for r in runs) for i in range(1, len(runs[0])))
 
 
 def svg(points, path):
@@ -58,22 +59,31 @@ def main():
     p.add_argument("--long-size", default="160x120")
     p.add_argument("--threads", type=int, default=0)
     p.add_argument("--evict-age", type=int, default=2)
-    p.add_argument("--repeat", type=int, default=2)
+    p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--exe", default=os.path.join(ROOT, "build/release/bench/irt_bench_memory"))
     args = p.parse_args()
     outdir = os.path.join(ROOT, "bench/memory")
     os.makedirs(outdir, exist_ok=True)
 
-    free = [run(args, 0, args.frames, args.size) for _ in range(args.repeat)]
-    first = free[0][0]["memory_bytes"]["total"] / 2**20
-    last = free[0][-1]["memory_bytes"]["total"] / 2**20
-    base = min(mean_ms(r) for r in free)
+    # One uncapped run sets the caps; then the repeats go round all configurations in turn,
+    # so that the machine's drift falls on all of them alike. A configuration's time is the
+    # mean over frames 2.. of each frame's fastest run: robust to a spike in any one run.
+    first_run = run(args, 0, args.frames, args.size)
+    first = first_run[0]["memory_bytes"]["total"] / 2**20
+    last = first_run[-1]["memory_bytes"]["total"] / 2**20
     caps = [first + (last - first) * k for k in (0.0, 0.25, 0.5, 0.75)]
+    runs = {cap: [] for cap in caps}
+    free = [first_run]
+    for rep in range(args.repeat):
+        if rep > 0:
+            free.append(run(args, 0, args.frames, args.size))
+        for cap in caps:
+            runs[cap].append(run(args, cap, args.frames, args.size))
+    base = fastest_frames_ms(free)
     rows = []
     for cap in caps:
-        runs = [run(args, cap, args.frames, args.size) for _ in range(args.repeat)]
-        best = min(runs, key=mean_ms)
-        rows.append({"cap_mb": cap, "ratio": mean_ms(best) / base,
+        best = runs[cap][0]  # the sweep is deterministic: memory figures agree across runs
+        rows.append({"cap_mb": cap, "ratio": fastest_frames_ms(runs[cap]) / base,
                      "max_live_mb": max(f["memory_bytes"]["total"] for f in best) / 2**20,
                      "evicted_cells": sum(f["evicted_cells"] for f in best),
                      "frames_over_cap": sum(f["memory_bytes"]["total"] > f["memory_limit_bytes"]
@@ -83,16 +93,16 @@ def main():
                      "max_high_water_mb": max(f["memory_peak_bytes"] for f in best) / 2**20,
                      "max_reserved_mb": max(f["memory_reserved_bytes"]["total"]
                                             for f in best) / 2**20,
-                     "peak_rss_mb": best[-1]["peak_rss_bytes"] / 2**20,
-                     "rss_growth_mb": (best[-1]["peak_rss_bytes"] -
-                                       best[-1]["rss_start_bytes"]) / 2**20})
+                     "peak_rss_mb": max(r[-1]["peak_rss_bytes"] for r in runs[cap]) / 2**20,
+                     "rss_growth_mb": max(r[-1]["peak_rss_bytes"] - r[-1]["rss_start_bytes"]
+                                          for r in runs[cap]) / 2**20})
     rows.append({"cap_mb": None, "ratio": 1.0, "max_live_mb": last,
                  "max_high_water_mb": last,
                  "max_reserved_mb": max(f["memory_reserved_bytes"]["total"]
                                         for f in free[0]) / 2**20,
-                 "peak_rss_mb": free[0][-1]["peak_rss_bytes"] / 2**20,
-                 "rss_growth_mb": (free[0][-1]["peak_rss_bytes"] -
-                                   free[0][-1]["rss_start_bytes"]) / 2**20})
+                 "peak_rss_mb": max(r[-1]["peak_rss_bytes"] for r in free) / 2**20,
+                 "rss_growth_mb": max(r[-1]["peak_rss_bytes"] - r[-1]["rss_start_bytes"]
+                                      for r in free) / 2**20})
     with open(os.path.join(outdir, "fig25.json"), "w") as f:
         json.dump({"first_frame_mb": first, "no_cap_mb": last, "rows": rows}, f, indent=2)
     svg([(r["cap_mb"] if r["cap_mb"] else last * 1.1, r["ratio"]) for r in rows],

@@ -122,7 +122,7 @@ struct MemoryKindBytes {
 /// The interp cache's memory by kind. cells: 16- and 4-cell blocks; interpolants: their
 /// slots plus the textured parts and light splits (on the heap); samples: the unique-ray maps'
 /// nodes, bucket arrays and occluder lists; rayTrees: the hash-consed table (arena chunks
-/// exact, its hash sets estimated; compacted when samples are evicted); dependencies: what valid
+/// and hash sets, exact; compacted when samples are evicted); dependencies: what valid
 /// interpolants record for editing (SPEC 8) and the segment tree over it (heap, exact capacities).
 struct CacheMemory {
     MemoryKindBytes cells, interpolants, samples, rayTrees, dependencies;

@@ -45,6 +45,31 @@ struct NodeEqual {
     bool operator()(const RayTree* a, const RayTree* b) const { return sameNode(*a, *b); }
 };
 
+/// The standard allocator, adding what it hands out to a byte count (a shard's, read and
+/// written under the shard's lock), so that the sets' nodes and buckets are counted exactly.
+template <typename T>
+struct CountingAllocator {
+    using value_type = T;
+    std::size_t* bytes;
+
+    explicit CountingAllocator(std::size_t* count) : bytes(count) {}
+    template <typename U>
+    CountingAllocator(const CountingAllocator<U>& other) : bytes(other.bytes) {}
+
+    T* allocate(std::size_t n) {
+        *bytes += n * sizeof(T);
+        return std::allocator<T>().allocate(n);
+    }
+    void deallocate(T* p, std::size_t n) {
+        *bytes -= n * sizeof(T);
+        std::allocator<T>().deallocate(p, n);
+    }
+    template <typename U>
+    bool operator==(const CountingAllocator<U>& other) const {
+        return bytes == other.bytes;
+    }
+};
+
 }  // namespace
 
 /// One lock, one hash set and one bump arena (nodes and their light arrays, never freed
@@ -56,7 +81,9 @@ struct alignas(64) RayTreeTable::Shard {
     static constexpr std::size_t kChunkBytes = 64 * 1024;
 
     std::mutex mutex;
-    std::unordered_set<const RayTree*, NodeHash, NodeEqual> set;
+    std::size_t setBytes = 0;  ///< the set's nodes and bucket array, exactly
+    std::unordered_set<const RayTree*, NodeHash, NodeEqual, CountingAllocator<const RayTree*>> set{
+        0, NodeHash(), NodeEqual(), CountingAllocator<const RayTree*>(&setBytes)};
     std::vector<std::unique_ptr<std::byte[]>> chunks;
     std::vector<std::unique_ptr<std::byte[]>> large;  ///< nodes with very many lights
     std::size_t chunkBytes = 0;                       ///< the size of chunks.back()
@@ -120,15 +147,11 @@ std::size_t RayTreeTable::size() const {
 }
 
 std::size_t RayTreeTable::bytes() const {
-    // Per set entry: a node of next pointer, value and cached hash, plus the allocator's
-    // header; per bucket: one pointer.
-    constexpr std::size_t kEntryBytes = 4 * sizeof(void*);
     std::size_t n = sizeof(*this) + (std::size_t{1} << kShardBits) * sizeof(Shard);
     for (std::size_t s = 0; s < (std::size_t{1} << kShardBits); ++s) {
         Shard& shard = shards_[s];
         std::lock_guard lock(shard.mutex);
-        n += shard.arenaBytes + shard.set.size() * kEntryBytes +
-             shard.set.bucket_count() * sizeof(void*) +
+        n += shard.arenaBytes + shard.setBytes +
              (shard.chunks.capacity() + shard.large.capacity()) *
                  sizeof(std::unique_ptr<std::byte[]>);
     }

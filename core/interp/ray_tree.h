@@ -91,7 +91,7 @@ public:
 
     /// Distinct nodes stored, background() included.
     std::size_t size() const;
-    /// Memory held: the nodes and light arrays exactly, the hash sets estimated.
+    /// Memory held, exactly: the arena chunks (nodes and light arrays) and the hash sets.
     std::size_t bytes() const;
 
 private:

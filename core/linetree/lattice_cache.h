@@ -113,17 +113,32 @@ public:
     /// Must not run concurrently with any other call.
     template <typename F>
     std::size_t evictUnusedSince(std::uint32_t oldest, F&& onEvict) {
-        std::vector<LatticeKey> old;
+        auto isOld = [&](const Entry& e) {
+            return e.stamp.load(std::memory_order_relaxed) < oldest;
+        };
+        std::size_t count = 0;
         for (auto it = map_.begin(); it != map_.end(); ++it)
-            if (it->second.stamp.load(std::memory_order_relaxed) < oldest) {
+            if (isOld(it->second)) {
                 if (it->second.state.load(std::memory_order_relaxed) == kReady)
                     onEvict(*it->second.value);
-                old.push_back(it->first);
+                ++count;
             }
+        if (count == 0)
+            return 0;
+        if (2 * count >= map_.size()) {
+            // Most go: moving the rest into a fresh map beats erasing key by key (a lookup
+            // and a bucket lock each), and leaves no sparse bucket array behind.
+            rebuild([&](const Entry& e) { return !isOld(e); });
+            return count;
+        }
+        std::vector<LatticeKey> old;
+        old.reserve(count);
+        for (auto it = map_.begin(); it != map_.end(); ++it)
+            if (isOld(it->second))
+                old.push_back(it->first);
         for (const LatticeKey& k : old) map_.erase(k);
-        if (!old.empty())
-            shrink();
-        return old.size();
+        shrink();
+        return count;
     }
 
     /// Calls f(sample) on every computed sample; f may change it in place (say, to point it
@@ -185,17 +200,21 @@ private:
     /// 2 embedded ones serve n ≤ 2), so it is rebuilt when it holds more than twice that.
     void shrink() {
         const std::size_t n = map_.size();
-        if (n == 0) {
-            map_.clear();  // frees every segment but the embedded one
-            return;
-        }
         const std::size_t fresh = n <= 2 ? 2 : std::max<std::size_t>(256, std::bit_ceil(n));
-        if (map_.bucket_count() <= 2 * fresh)
-            return;
-        Map rebuilt(map_.get_allocator());
+        if (map_.bucket_count() > 2 * fresh)
+            rebuild([](const Entry&) { return true; });
+    }
+
+    /// Moves the entries that keep(entry) accepts into a fresh map and drops the old one with
+    /// the rest (an empty result clears the map: every segment but the embedded one goes).
+    template <typename Keep>
+    void rebuild(Keep&& keep) {
+        Map fresh(map_.get_allocator());
         for (auto it = map_.begin(); it != map_.end(); ++it) {
+            if (!keep(it->second))
+                continue;
             typename Map::accessor acc;
-            rebuilt.insert(acc, it->first);
+            fresh.insert(acc, it->first);
             Entry& e = acc->second;
             e.state.store(it->second.state.load(std::memory_order_relaxed),
                           std::memory_order_relaxed);
@@ -203,7 +222,7 @@ private:
                           std::memory_order_relaxed);
             e.value = std::move(it->second.value);
         }
-        map_.swap(rebuilt);
+        map_.swap(fresh);
     }
 
     /// Raises e's stamp to frame (a load first: most requests find it already there).
