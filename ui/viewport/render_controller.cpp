@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <exception>
 
+#include "scene/save.h"
 #include "util/error.h"
 
 namespace irt::ui {
@@ -22,7 +23,10 @@ struct RenderState::Box {
 };
 
 RenderState::RenderState(std::shared_ptr<const SceneDescription> desc, std::uint64_t generation)
-    : desc_(std::move(desc)), generation_(generation), scene_(std::make_shared<Scene>(*desc_)) {}
+    : desc_(std::move(desc)),
+      json_(nlohmann::json::parse(sceneToJson(*desc_))),
+      generation_(generation),
+      scene_(std::make_shared<Scene>(*desc_)) {}
 
 namespace {
 
@@ -325,7 +329,8 @@ bool RenderController::rebuild(const Request& r) {
     try {
         auto t = std::chrono::steady_clock::now();
         const SceneChange change =
-            diffScenes(state_->description(), state_->scene(), next->description(), next->scene());
+            diffScenes(state_->json(), state_->description(), state_->scene(), next->json(),
+                       next->description(), next->scene());
         report->diffMs = msSince(t);
         report->kind = change.kind();
         t = std::chrono::steady_clock::now();

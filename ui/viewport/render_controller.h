@@ -83,6 +83,9 @@ public:
     RenderState(std::shared_ptr<const SceneDescription> desc, std::uint64_t generation);
 
     const SceneDescription& description() const { return *desc_; }
+    /// The description's canonical JSON, written once with the scene, for diffScenes: a
+    /// state is compared twice, after its edit and before the next.
+    const nlohmann::json& json() const { return json_; }
     const Scene& scene() const { return *scene_; }
     /// Counts setScene calls that rebuilt the scene.
     std::uint64_t generation() const { return generation_; }
@@ -119,6 +122,7 @@ private:
     struct Box;
 
     std::shared_ptr<const SceneDescription> desc_;
+    nlohmann::json json_;
     std::uint64_t generation_;
     std::shared_ptr<const Scene> scene_;
     std::mutex mutex_;  ///< guards renderers_
@@ -135,7 +139,7 @@ struct EditReport {
     /// new scene, base mode so far, or an edit the renderer could not take).
     std::optional<EditStats> stats;
     int renderers = 0;     ///< renderers moved onto the new scene (one per ε step made)
-    double buildMs = 0.0;  ///< building the new Scene
+    double buildMs = 0.0;  ///< building the new Scene (and its canonical JSON)
     double diffMs = 0.0;   ///< diffScenes
     double applyMs = 0.0;  ///< every renderer's applyEdit together
     /// The first full frame is interp at the user's ε (most interpolants survived), not
