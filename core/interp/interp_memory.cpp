@@ -61,13 +61,6 @@ std::size_t InterpRenderer::compactRayTrees() {
     return before - rayTrees_->size();
 }
 
-std::size_t InterpRenderer::sampleCount() const {
-    std::size_t n = 0;
-    for (const auto& o : trees_)
-        for (const auto& cache : o->samples) n += cache->size();
-    return n;
-}
-
 MemoryFrameStats InterpRenderer::finishFrame() {
     const auto start = std::chrono::steady_clock::now();
     indexDependencies();

@@ -331,8 +331,6 @@ private:
     /// Moves the ray trees that samples still point to into a fresh table and drops the old
     /// one (no walker running); returns how many trees were freed.
     std::size_t compactRayTrees();
-    /// Samples held by every cache (keys, a few of which may be uncomputed).
-    std::size_t sampleCount() const;
     /// Whether the cache holds this camera's pixels.
     bool pixelCacheMatches(const Camera& camera) const;
     /// Whether the camera is the one the cache's last complete frame was rendered from.

@@ -15,9 +15,9 @@
 // release store of "ready" publishes the value to them. If compute throws, the exception
 // reaches its caller, the entry is empty again and one waiting or later caller computes
 // it with its own compute. (Not std::call_once: with an exception it deadlocks under
-// ThreadSanitizer's pthread_once.) Entries are never removed while the cache lives, so
-// returned references stay valid until the cache is destroyed (or cleared, which must
-// not overlap any other call). compute must not ask the same cache for the same key.
+// ThreadSanitizer's pthread_once.) Entries are removed or moved only by the calls that
+// must not overlap any other (eviction, clear), so returned references stay valid until
+// one of those. compute must not ask the same cache for the same key.
 //
 // Memory (SPEC 7). Given a NodeArena, the map's nodes (entry and sample inline) come from
 // its block pools and its bucket arrays are counted, so the memo's bytes are exact. A
@@ -110,7 +110,9 @@ public:
 
     /// Drops every entry last stamped before frame `oldest` (unstamped entries included),
     /// calling onEvict(sample) for each computed one first; returns how many were dropped.
-    /// Must not run concurrently with any other call.
+    /// The survivors may move (the map is rebuilt when most entries go, or when it is left
+    /// sparse), so no reference into the cache outlives the call. Must not run concurrently
+    /// with any other call.
     template <typename F>
     std::size_t evictUnusedSince(std::uint32_t oldest, F&& onEvict) {
         auto isOld = [&](const Entry& e) {
