@@ -33,6 +33,15 @@ std::size_t InterpRenderer::cellAndInterpolantLiveBytes() const {
            texturedBytes_.load(std::memory_order_relaxed);
 }
 
+std::size_t InterpRenderer::sampleHeapBytes() const {
+    return sampleArena_.arrayBytes() + occluderBytes_.load(std::memory_order_relaxed);
+}
+
+std::size_t InterpRenderer::dependencyLiveBytes() const {
+    return dependencyBytes_.load(std::memory_order_relaxed) + segmentTree_.bytes() +
+           pixels_.bytes();
+}
+
 CacheMemory InterpRenderer::memory() const {
     CacheMemory m;
     m.cells.live = cells16_.liveBytes() + cells4_.liveBytes();
@@ -40,13 +49,11 @@ CacheMemory InterpRenderer::memory() const {
     const std::size_t textured = texturedBytes_.load(std::memory_order_relaxed);
     m.interpolants.live = interpolantPool_.liveBytes() + textured;
     m.interpolants.reserved = interpolantPool_.reservedBytes() + textured;
-    const std::size_t heap =
-        sampleArena_.arrayBytes() + occluderBytes_.load(std::memory_order_relaxed);
+    const std::size_t heap = sampleHeapBytes();
     m.samples.live = sampleArena_.liveNodeBytes() + heap;
     m.samples.reserved = sampleArena_.reservedNodeBytes() + heap;
     m.rayTrees.live = m.rayTrees.reserved = rayTrees_->bytes();
-    m.dependencies.live = m.dependencies.reserved =
-        dependencyBytes_.load(std::memory_order_relaxed) + segmentTree_.bytes() + pixels_.bytes();
+    m.dependencies.live = m.dependencies.reserved = dependencyLiveBytes();
     return m;
 }
 
@@ -71,17 +78,9 @@ MemoryFrameStats InterpRenderer::finishFrame() {
     if (st.limit == 0 || st.peakLive <= st.limit)
         return st;
     st.swept = true;
-    auto dependencies = [&] {
-        return dependencyBytes_.load(std::memory_order_relaxed) + segmentTree_.bytes() +
-               pixels_.bytes();
-    };
-    auto samples = [&] {
-        return sampleArena_.liveNodeBytes() + sampleArena_.arrayBytes() +
-               occluderBytes_.load(std::memory_order_relaxed);
-    };
     std::size_t fixed = 0;  // samples and ray trees, once they have been swept
     auto underCap = [&] {
-        return fixed + dependencies() + cellAndInterpolantLiveBytes() <= st.limit;
+        return fixed + dependencyLiveBytes() + cellAndInterpolantLiveBytes() <= st.limit;
     };
     auto onEvict = [&](const Sample& s) {
         occluderBytes_.fetch_sub(
@@ -109,7 +108,7 @@ MemoryFrameStats InterpRenderer::finishFrame() {
             });
             st.evictedSamples += evicted.load(std::memory_order_relaxed);
         }
-        fixed = samples() + rayTrees_->bytes();
+        fixed = sampleArena_.liveNodeBytes() + sampleHeapBytes() + rayTrees_->bytes();
         evictedSinceCompaction_ += st.evictedSamples - evictedBefore;
 
         // Then the clock over whole cell blocks: tree by tree from where the last sweep
@@ -154,7 +153,7 @@ MemoryFrameStats InterpRenderer::finishFrame() {
             st.freedRayTrees += compactRayTrees();
             evictedSinceCompaction_ = 0;
             compactedTreeBytes_ = rayTrees_->bytes();
-            fixed = samples() + compactedTreeBytes_;
+            fixed = sampleArena_.liveNodeBytes() + sampleHeapBytes() + compactedTreeBytes_;
         }
     };
     // Stamps below `oldest` are at least that many frames old; this frame's are frame_.

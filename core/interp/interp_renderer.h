@@ -357,6 +357,10 @@ private:
     MemoryFrameStats finishFrame();
     /// Live bytes of cells and interpolants (cheap: atomics only).
     std::size_t cellAndInterpolantLiveBytes() const;
+    /// The unique-ray maps' bucket arrays and the samples' heap lists (exact).
+    std::size_t sampleHeapBytes() const;
+    /// Dependency entries, the segment tree and the pixel cache (memory().dependencies).
+    std::size_t dependencyLiveBytes() const;
 
     /// A cell that covered pixels in the last frame (interpolated or fast).
     struct CoveredCell {
