@@ -99,7 +99,7 @@ TEST(MemoryEviction, CapHoldsAfterEveryFrameOfTheWalk) {
         evicted += f.memory.evictedCells;
         freedTrees += f.memory.freedRayTrees;
         toAgeOne += f.memory.sweptToAge == 1 ? 1 : 0;
-        EXPECT_EQ(f.memory.sweptToAge, f.memory.swept ? f.memory.sweptToAge : 0u);
+        EXPECT_EQ(f.memory.swept, f.memory.sweptToAge != 0);  // a sweep reports its age
         // Exact accounting holds after eviction too.
         const CacheCensus census = capped.census();
         EXPECT_EQ(f.memory.after.cells.live, census.cellBytes);
