@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
                 age = std::stoi(v);
             else if (a == "--threads")
                 threads = std::stoi(v);
-            else if (a == "--fast-path")
+            else if (a == "--fast-path" && (v == "on" || v == "off"))
                 fastPath = v == "on";
             else
                 throw Error("unknown option " + a);
