@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <new>
 
 #include "util/error.h"
 
@@ -13,46 +14,54 @@ BlockPool::BlockPool(std::size_t slotBytes, std::size_t alignment, std::size_t s
         throw Error("BlockPool: alignment must be a power of two");
     alignment_ = std::max(alignment, alignof(void*));
     slotBytes_ = (std::max(slotBytes, sizeof(void*)) + alignment_ - 1) & ~(alignment_ - 1);
-    slotsPerSlab_ = std::max<std::size_t>(1, slabBytes / slotBytes_);
-    // The allocation itself, its alignment slack included.
-    slabBytes_ = slotsPerSlab_ * slotBytes_ + alignment_;
+    // A power of two, each slab aligned to its size: a slot's slab is its address rounded
+    // down, found in one hash lookup.
+    slabBytes_ = std::bit_ceil(std::max(slabBytes, slotBytes_));
+    slotsPerSlab_ = slabBytes_ / slotBytes_;
 }
 
 BlockPool::~BlockPool() = default;
 
+void BlockPool::SlabDelete::operator()(std::byte* p) const {
+    ::operator delete(p, std::align_val_t(bytes));
+}
+
 void BlockPool::setLive(void* p, bool live) {
     const auto addr = reinterpret_cast<std::uintptr_t>(p);
-    auto it = slabOf_.upper_bound(addr);
-    if (it == slabOf_.begin())
+    const std::uintptr_t base = addr & ~std::uintptr_t(slabBytes_ - 1);
+    const auto it = slabOf_.find(base);
+    if (it == slabOf_.end())
         throw Error("BlockPool: a pointer outside the pool");
-    --it;
-    const std::size_t i = (addr - it->first) / slotBytes_;
+    const std::size_t i = (addr - base) / slotBytes_;
     Slab& s = slabList_[it->second];
-    if (i >= slotsPerSlab_ || (addr - it->first) % slotBytes_ != 0 || s.live[i] == live)
+    if (i >= slotsPerSlab_ || (addr - base) % slotBytes_ != 0 || s.live[i] == live)
         throw Error("BlockPool: a pointer that is not a slot of this pool, or freed twice");
     s.live[i] = live;
 }
 
 void* BlockPool::allocate() {
     std::lock_guard lock(mutex_);
-    if (!free_) {
-        Slab s;
-        s.memory = std::make_unique<std::byte[]>(slabBytes_);
-        const auto raw = reinterpret_cast<std::uintptr_t>(s.memory.get());
-        s.base = s.memory.get() + ((alignment_ - raw % alignment_) % alignment_);
-        s.live.assign(slotsPerSlab_, 0);
-        slabOf_[reinterpret_cast<std::uintptr_t>(s.base)] = slabList_.size();
-        // Thread the new slots onto the free list, the first slot on top.
-        for (std::size_t i = slotsPerSlab_; i-- > 0;) {
-            void* slot = s.base + i * slotBytes_;
-            *static_cast<void**>(slot) = free_;
-            free_ = slot;
-        }
-        slabList_.push_back(std::move(s));
-        slabs_.fetch_add(1, std::memory_order_relaxed);
-    }
     void* p = free_;
-    free_ = *static_cast<void**>(p);
+    if (p) {
+        free_ = *static_cast<void**>(p);
+    } else {
+        // The newest slab's untouched slots go in order, so a new slab costs one allocation
+        // (not zeroed, not threaded onto the free list) and its pages are touched as used.
+        if (bump_ == bumpEnd_) {
+            Slab s;
+            s.base =
+                static_cast<std::byte*>(::operator new(slabBytes_, std::align_val_t(slabBytes_)));
+            s.memory = std::unique_ptr<std::byte, SlabDelete>(s.base, SlabDelete{slabBytes_});
+            s.live.assign(slotsPerSlab_, 0);
+            slabOf_[reinterpret_cast<std::uintptr_t>(s.base)] = slabList_.size();
+            bump_ = s.base;
+            bumpEnd_ = s.base + slotsPerSlab_ * slotBytes_;
+            slabList_.push_back(std::move(s));
+            slabs_.fetch_add(1, std::memory_order_relaxed);
+        }
+        p = bump_;
+        bump_ += slotBytes_;
+    }
     setLive(p, true);
     live_.fetch_add(1, std::memory_order_relaxed);
     return p;

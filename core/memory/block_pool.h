@@ -3,12 +3,16 @@
 // Fixed-size slots carved from large slabs (SPEC 7): the linetree cache's cells,
 // interpolants and samples live in these, so the memory they hold is known exactly (the
 // slabs allocated) and a clock sweep can visit them block by block. A pool hands out slots
-// of one size; freed slots go on a free list and are reused before a new slab is made.
+// of one size; freed slots go on a free list and are reused before the newest slab's unused
+// slots, and those before a new slab is made.
 // Slabs are kept until the pool dies, so reservedBytes() is the high-water mark of
 // liveBytes() rounded up to slabs, and it stays flat once eviction holds the live bytes.
 //
-// Concurrency. allocate and deallocate take the pool's mutex (they run once per cell block,
-// interpolant or traced sample, never per pixel); the byte counters are relaxed atomics,
+// Concurrency. allocate and deallocate take the pool's lock (they run once per cell block,
+// interpolant or traced sample, never per pixel). It is a spin lock (oneTBB's, which yields
+// when it has to wait long): what it guards takes tens of nanoseconds, and with a futex
+// mutex two threads freeing samples in a sweep spent more time in futex system calls than
+// in the pool itself. The byte counters are relaxed atomics,
 // exact whenever no allocation is in flight. forEachLive and slot enumeration must not
 // overlap allocate or deallocate (the renderer calls them between frames).
 #pragma once
@@ -16,10 +20,12 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <mutex>
+#include <unordered_map>
 #include <vector>
+
+#include <oneapi/tbb/spin_mutex.h>
 
 namespace irt {
 
@@ -28,7 +34,7 @@ public:
     static constexpr std::size_t kDefaultSlabBytes = std::size_t(1) << 18;
 
     /// Slots of slotBytes (rounded up to a multiple of alignment, at least a pointer), in
-    /// slabs of about slabBytes (at least one slot).
+    /// slabs of slabBytes rounded up to a power of two (at least one slot).
     BlockPool(std::size_t slotBytes, std::size_t alignment,
               std::size_t slabBytes = kDefaultSlabBytes);
     ~BlockPool();
@@ -63,17 +69,22 @@ private:
     /// Sets p's live flag (the mutex held).
     void setLive(void* p, bool live);
 
+    struct SlabDelete {
+        std::size_t bytes;  // (no initialiser: Slab's unique_ptr needs it default-constructible)
+        void operator()(std::byte* p) const;
+    };
     struct Slab {
-        std::unique_ptr<std::byte[]> memory;
-        std::vector<std::uint8_t> live;  ///< one flag per slot
-        std::byte* base = nullptr;       ///< memory aligned up
+        std::unique_ptr<std::byte, SlabDelete> memory;  ///< aligned to its size
+        std::vector<std::uint8_t> live;                 ///< one flag per slot
+        std::byte* base = nullptr;                      ///< memory.get()
     };
 
     std::size_t slotBytes_, alignment_, slotsPerSlab_, slabBytes_;
-    std::mutex mutex_;
+    tbb::spin_mutex mutex_;
     std::vector<Slab> slabList_;
-    std::map<std::uintptr_t, std::size_t> slabOf_;  ///< aligned base → index in slabList_
-    void* free_ = nullptr;                          ///< free list through the slots
+    std::unordered_map<std::uintptr_t, std::size_t> slabOf_;  ///< base → index in slabList_
+    void* free_ = nullptr;                                    ///< free list through the slots
+    std::byte *bump_ = nullptr, *bumpEnd_ = nullptr;          ///< the newest slab's unused slots
     std::atomic<std::size_t> slabs_{0}, live_{0};
 };
 

@@ -7,11 +7,13 @@
 // std::allocator.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <memory>
 #include <mutex>
 #include <new>
+#include <stdexcept>
 #include <vector>
 
 #include "memory/block_pool.h"
@@ -49,27 +51,41 @@ public:
     std::size_t arrayBytes() const { return arrays_.load(std::memory_order_relaxed); }
 
 private:
+    static constexpr int kMaxPools = 8;
+
+    /// The pool of that size, made on first use. The pools made so far are published by
+    /// count_ (release), and an entry never changes once published, so finding one takes no
+    /// lock: every node allocation asks.
     BlockPool& pool(std::size_t bytes, std::size_t alignment) {
+        const int known = count_.load(std::memory_order_acquire);
+        for (int i = 0; i < known; ++i)
+            if (pools_[i].bytes == bytes && pools_[i].alignment == alignment)
+                return *pools_[i].pool;
         std::lock_guard lock(mutex_);
-        for (const auto& p : pools_)
-            if (p.bytes == bytes && p.alignment == alignment)
-                return *p.pool;
-        pools_.push_back({bytes, alignment, std::make_unique<BlockPool>(bytes, alignment)});
-        return *pools_.back().pool;
+        const int n = count_.load(std::memory_order_relaxed);
+        for (int i = known; i < n; ++i)
+            if (pools_[i].bytes == bytes && pools_[i].alignment == alignment)
+                return *pools_[i].pool;
+        if (n == kMaxPools)
+            throw std::length_error("NodeArena: more node sizes than it has pools for");
+        pools_[n] = {bytes, alignment, std::make_unique<BlockPool>(bytes, alignment)};
+        count_.store(n + 1, std::memory_order_release);
+        return *pools_[n].pool;
     }
     std::size_t sum(std::size_t (BlockPool::*f)() const) const {
-        std::lock_guard lock(mutex_);
-        std::size_t n = 0;
-        for (const auto& p : pools_) n += ((*p.pool).*f)();
-        return n;
+        const int n = count_.load(std::memory_order_acquire);
+        std::size_t total = 0;
+        for (int i = 0; i < n; ++i) total += ((*pools_[i].pool).*f)();
+        return total;
     }
 
     struct Pool {
-        std::size_t bytes, alignment;
+        std::size_t bytes = 0, alignment = 0;
         std::unique_ptr<BlockPool> pool;
     };
-    mutable std::mutex mutex_;
-    std::vector<Pool> pools_;
+    std::mutex mutex_;  ///< held to add a pool
+    std::array<Pool, kMaxPools> pools_;
+    std::atomic<int> count_{0};  ///< pools_[0, count_) are made
     std::atomic<std::size_t> arrays_{0};
 };
 

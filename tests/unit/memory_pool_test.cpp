@@ -19,13 +19,13 @@ namespace irt {
 namespace {
 
 TEST(BlockPool, AccountsSlabsAndSlotsExactly) {
-    BlockPool pool(100, 8, 1000);  // slots of 104 bytes, 9 to a slab
+    BlockPool pool(100, 8, 1000);  // slots of 104 bytes in slabs of 1024: 9 to a slab
     EXPECT_EQ(pool.slotBytes(), 104u);
     EXPECT_EQ(pool.slotsPerSlab(), 9u);
     EXPECT_EQ(pool.reservedBytes(), 0u);
     std::vector<void*> slots;
     for (int i = 0; i < 10; ++i) slots.push_back(pool.allocate());
-    const std::size_t slab = 9 * 104 + 8;
+    const std::size_t slab = 1024;
     EXPECT_EQ(pool.reservedBytes(), 2 * slab);
     EXPECT_EQ(pool.liveBytes(), 10 * 104u);
     EXPECT_EQ(pool.freeBytes(), 2 * slab - 10 * 104u);
