@@ -59,7 +59,7 @@ def main():
     p.add_argument("--long-size", default="160x120")
     p.add_argument("--threads", type=int, default=0)
     p.add_argument("--evict-age", type=int, default=2)
-    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--exe", default=os.path.join(ROOT, "build/release/bench/irt_bench_memory"))
     args = p.parse_args()
     outdir = os.path.join(ROOT, "bench/memory")

@@ -91,8 +91,9 @@ void InterpRenderer::evictSamples(LatticeCache<Sample>& cache) {
 
 void InterpRenderer::dropStaleSamples() {
     // Cache by cache in parallel (no frame runs; the node arena is thread-safe).
-    tbb::parallel_for(std::size_t(0), trees_.size() * 6,
-                      [&](std::size_t k) { evictSamples(*trees_[k / 6]->samples[k % 6]); });
+    tbb::parallel_for(std::size_t(0), listedSamples_.size(),
+                      [&](std::size_t k) { evictSamples(listedSamples_[k].cache()); });
+    unlistSamples();
     rayTrees_ = std::make_unique<RayTreeTable>();
     evictedSinceCompaction_ = 0;
     compactedTreeBytes_ = rayTrees_->bytes();
@@ -235,6 +236,7 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
     for (size_t i = 0; i < trees_.size(); ++i)
         if (change.objectMap[i] < 0)
             for (auto& cache : trees_[i]->samples) evictSamples(*cache);
+    unlistSamples();  // the maps just emptied go off the list before step 5 drops them
 
     // 5. The trees move to their objects' new indices; changed objects' trees go whole.
     std::vector<std::unique_ptr<ObjectTrees>> moved(scene.objects().size());

@@ -7,8 +7,6 @@
 #include <atomic>
 #include <chrono>
 
-#include <oneapi/tbb/parallel_for.h>
-
 #include "interp/interp_renderer.h"
 
 namespace irt {
@@ -61,16 +59,28 @@ std::size_t InterpRenderer::compactRayTrees() {
     const std::size_t before = rayTrees_->size();
     auto fresh = std::make_unique<RayTreeTable>();
     RayTreeCopier copy(*fresh);
-    for (auto& o : trees_)
-        for (auto& cache : o->samples)
-            cache->forEachSample([&](Sample& s) { s.tree = copy(s.tree); });
+    for (const ListedSamples& l : listedSamples_)
+        l.cache().forEachSample([&](Sample& s) { s.tree = copy(s.tree); });
     rayTrees_ = std::move(fresh);
     return before - rayTrees_->size();
 }
 
+void InterpRenderer::unlistSamples() {
+    std::vector<ListedSamples> keep;
+    keep.reserve(listedSamples_.size());
+    for (const ListedSamples& l : listedSamples_) {
+        if (l.cache().size() == 0)
+            l.trees->listed[size_t(l.fp)].store(false, std::memory_order_relaxed);
+        else
+            keep.push_back(l);
+    }
+    listedSamples_.clear();
+    for (const ListedSamples& l : keep) listedSamples_.push_back(l);
+}
+
 MemoryFrameStats InterpRenderer::finishFrame() {
+    indexDependencies();  // every frame, cap or not: not the sweep's time
     const auto start = std::chrono::steady_clock::now();
-    indexDependencies();
     MemoryFrameStats st;
     st.limit = options_.memoryLimitBytes;
     st.after = memory();
@@ -96,17 +106,17 @@ MemoryFrameStats InterpRenderer::finishFrame() {
         st.sweptToAge = frame_ + 1 - oldest;
         // Samples first: after its builds a sample is needed only by a neighbour's build,
         // and costs at most one ray to bring back, less than any interpolant. All of them
-        // that are old, cache by cache in parallel: scanning the maps is most of a sweep's
-        // time, and a scan that stopped at the cap would leave them full, to be scanned
-        // again next frame. (Every sample is stamped ≥ 1: none is older than 1.)
+        // that are old, in the caches that hold any (listedSamples_): a scan that stopped at
+        // the cap would leave the maps full, to be scanned again next frame. (Every sample
+        // is stamped ≥ 1: none is older than 1.)
         const std::uint64_t evictedBefore = st.evictedSamples;
         if (oldest > 1) {
-            std::atomic<std::uint64_t> evicted{0};
-            tbb::parallel_for(std::size_t(0), trees_.size() * 6, [&](std::size_t k) {
-                evicted.fetch_add(trees_[k / 6]->samples[k % 6]->evictUnusedSince(oldest, onEvict),
-                                  std::memory_order_relaxed);
-            });
-            st.evictedSamples += evicted.load(std::memory_order_relaxed);
+            // One cache after another on this thread: two threads freeing into the one
+            // sample pool and into each other's malloc arenas spent longer waiting than
+            // freeing, and a scan on one core and the frees on another missed twice.
+            for (const ListedSamples& l : listedSamples_)
+                st.evictedSamples += l.cache().evictUnusedSince(oldest, onEvict);
+            unlistSamples();
         }
         fixed = sampleArena_.liveNodeBytes() + sampleHeapBytes() + rayTrees_->bytes();
         evictedSinceCompaction_ += st.evictedSamples - evictedBefore;

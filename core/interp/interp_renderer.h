@@ -51,6 +51,8 @@
 #include <string>
 #include <vector>
 
+#include <oneapi/tbb/concurrent_vector.h>
+
 #include "edit/scene_change.h"
 #include "gl/id_buffer.h"
 #include "image/image.h"
@@ -148,7 +150,7 @@ struct MemoryFrameStats {
     /// The age the sweep went down to: InterpOptions::evictAge, or 1 (whatever the frame
     /// just rendered did not touch) when the cap could not be met otherwise; 0: no sweep.
     std::uint32_t sweptToAge = 0;
-    double sweepMs = 0.0;
+    double sweepMs = 0.0;  ///< the sweep's time: measuring and evicting, not the indexing
 };
 
 /// A walk of the cache's trees, for checking memory() against what is really there.
@@ -275,6 +277,14 @@ private:
     struct ObjectTrees {
         std::array<std::unique_ptr<Tree>, 6> trees;
         std::array<std::unique_ptr<LatticeCache<Sample>>, 6> samples;
+        /// samples[fp] is in listedSamples_ (set by the build that lists it).
+        std::array<std::atomic<bool>, 6> listed{};
+    };
+    /// A unique-ray cache that may hold samples.
+    struct ListedSamples {
+        ObjectTrees* trees = nullptr;
+        int fp = 0;
+        LatticeCache<Sample>& cache() const { return *trees->samples[size_t(fp)]; }
     };
 
     /// What a valid interpolant's radiance depends on (SPEC 8): entry i belongs to the
@@ -326,6 +336,9 @@ private:
     static constexpr int kMaxPixelLights = 8;
     /// Drops every sample of `cache`, keeping the byte count.
     void evictSamples(LatticeCache<Sample>& cache);
+    /// Between frames: takes the caches that are empty now off listedSamples_ (a cache must
+    /// be empty, and so unlisted, before its trees are destroyed).
+    void unlistSamples();
     /// Drops every sample and ray tree after an edit (before the next frame that builds).
     void dropStaleSamples();
     /// Moves the ray trees that samples still point to into a fresh table and drops the old
@@ -436,9 +449,14 @@ private:
     std::uint32_t frame_ = 0;        ///< frames begun; written only between frames
     std::size_t evictedSinceCompaction_ = 0;  ///< samples evicted since compactRayTrees
     std::size_t compactedTreeBytes_ = 0;      ///< the ray-tree table's bytes after it
-    std::size_t sampleHand_ = 0;              ///< the sample cache the last sweep stopped in
     std::size_t clockHand_ = 0;  ///< the tree (object·6 + face pair) the last sweep stopped in
     std::vector<std::unique_ptr<ObjectTrees>> trees_;  ///< one per scene object
+    /// Every unique-ray cache that holds samples, so that a sweep need not visit the
+    /// thousands of empty ones (a scene has six per object, and most hold nothing between
+    /// frames). The build that inserts a cache's first sample lists it (ObjectTrees::listed
+    /// makes that once); only calls between frames unlist caches, once they are empty
+    /// (unlistSamples).
+    tbb::concurrent_vector<ListedSamples> listedSamples_;
     std::atomic<std::uint64_t> built_{0}, valid_{0}, traced_{0}, lookups_{0};
     std::atomic<std::uint64_t> revisions_{0};   ///< the last Interpolant::revision handed out
     std::unique_ptr<IdRasterizer> rasterizer_;  ///< null: no fast path

@@ -110,37 +110,29 @@ public:
 
     /// Drops every entry last stamped before frame `oldest` (unstamped entries included),
     /// calling onEvict(sample) for each computed one first; returns how many were dropped.
-    /// The survivors may move (the map is rebuilt when most entries go, or when it is left
-    /// sparse), so no reference into the cache outlives the call. Must not run concurrently
-    /// with any other call.
+    /// A map left sparse is rebuilt, so the survivors may move: no reference into the cache
+    /// outlives the call. Must not run concurrently with any other call.
     template <typename F>
     std::size_t evictUnusedSince(std::uint32_t oldest, F&& onEvict) {
-        auto isOld = [&](const Entry& e) {
-            return e.stamp.load(std::memory_order_relaxed) < oldest;
-        };
-        std::size_t count = 0;
-        for (auto it = map_.begin(); it != map_.end(); ++it)
-            if (isOld(it->second)) {
-                if (it->second.state.load(std::memory_order_relaxed) == kReady)
-                    onEvict(*it->second.value);
-                ++count;
-            }
-        if (count == 0)
-            return 0;
-        if (2 * count >= map_.size()) {
-            // Most go: moving the rest into a fresh map beats erasing key by key (a lookup
-            // and a bucket lock each), and leaves no sparse bucket array behind.
-            rebuild([&](const Entry& e) { return !isOld(e); });
-            return count;
-        }
         std::vector<LatticeKey> old;
-        old.reserve(count);
         for (auto it = map_.begin(); it != map_.end(); ++it)
-            if (isOld(it->second))
+            if (it->second.stamp.load(std::memory_order_relaxed) < oldest)
                 old.push_back(it->first);
-        for (const LatticeKey& k : old) map_.erase(k);
+        if (old.empty())
+            return 0;
+        if (old.size() == map_.size())
+            return evictAll(onEvict);  // every segment but the embedded one goes
+        // Key by key: a rebuild would move (allocate and free) every survivor too.
+        for (const LatticeKey& k : old) {
+            typename Map::accessor acc;
+            if (!map_.find(acc, k))
+                continue;
+            if (acc->second.state.load(std::memory_order_relaxed) == kReady)
+                onEvict(*acc->second.value);
+            map_.erase(acc);
+        }
         shrink();
-        return count;
+        return old.size();
     }
 
     /// Calls f(sample) on every computed sample; f may change it in place (say, to point it

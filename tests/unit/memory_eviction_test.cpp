@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "edit/scene_change.h"
 #include "interp/interp_renderer.h"
 #include "interp/verify.h"
 #include "scene/load.h"
@@ -155,6 +156,36 @@ TEST(MemoryEviction, NeverEvictsWhatTheLastFrameUsed) {
     EXPECT_GT(r.totals().interpolantsBuilt, built);
     const FrameResult base = renderBase(scene, cam, {});
     EXPECT_EQ(verifyFrame(d.frame.image, base.image, o.epsilon).violations, 0u);
+}
+
+TEST(MemoryEviction, SweepsAfterAnEditThatDropsTreesHoldingSamples) {
+    // The sweep visits only the sample caches that hold samples (a list kept by the builds).
+    // Deleting an object drops its trees, caches and all, while they are on that list; the
+    // frames after must sweep the rest and nothing else (ASan would see a dropped cache read)
+    // and keep both the cap and the bound.
+    const SceneDescription& before = museum();
+    const Scene scene(before);
+    InterpOptions o;
+    o.memoryLimitBytes = 2 * 1024 * 1024;
+    InterpRenderer r(scene, o);
+    for (int k = 0; k < 3; ++k) r.render(walkCamera(4.0 * k), {});
+    SceneDescription after = before;
+    after.objects.erase(after.objects.begin());  // the first object: every index shifts
+    const Scene edited(after);
+    const SceneChange change = diffScenes(before, scene, after, edited);
+    ASSERT_TRUE(change.any());
+    EXPECT_GT(r.applyEdit(edited, change).treesDropped, 0u);
+    std::uint64_t evicted = 0;
+    for (int k = 3; k < 7; ++k) {
+        const Camera cam = walkCamera(4.0 * k);
+        const InterpFrame f = r.render(cam, {});
+        EXPECT_LE(f.memory.after.live(), o.memoryLimitBytes) << "frame " << r.frame();
+        evicted += f.memory.evictedSamples;
+        const FrameResult base = renderBase(edited, cam, {});
+        EXPECT_EQ(verifyFrame(f.frame.image, base.image, o.epsilon).violations, 0u)
+            << "frame " << r.frame();
+    }
+    EXPECT_GT(evicted, 0u);  // samples listed before or after the edit were swept
 }
 
 TEST(MemoryEviction, SameImagesForAnyThreadCountUnderACap) {
