@@ -53,11 +53,14 @@ void* BlockPool::allocate() {
                 static_cast<std::byte*>(::operator new(slabBytes_, std::align_val_t(slabBytes_)));
             s.memory = std::unique_ptr<std::byte, SlabDelete>(s.base, SlabDelete{slabBytes_});
             s.live.assign(slotsPerSlab_, 0);
-            slabOf_[reinterpret_cast<std::uintptr_t>(s.base)] = slabList_.size();
-            bump_ = s.base;
-            bumpEnd_ = s.base + slotsPerSlab_ * slotBytes_;
+            std::byte* base = s.base;
+            // Listed, then mapped, then used: a throw on the way leaves no slot handed out
+            // from a slab the pool cannot find.
             slabList_.push_back(std::move(s));
             slabs_.fetch_add(1, std::memory_order_relaxed);
+            slabOf_.emplace(reinterpret_cast<std::uintptr_t>(base), slabList_.size() - 1);
+            bump_ = base;
+            bumpEnd_ = base + slotsPerSlab_ * slotBytes_;
         }
         p = bump_;
         bump_ += slotBytes_;
