@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "util/allocator.h"
 
+#include <cstdlib>  // defines __GLIBC__ (through <features.h>) before the test below
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif

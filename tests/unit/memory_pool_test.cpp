@@ -4,6 +4,9 @@
 // thread-safe; a pooled linetree returns its blocks and payloads, eviction included; a
 // pooled unique-ray memo frees its nodes when entries are evicted by age, and gives back
 // the bucket arrays that eviction leaves sparse.
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <set>
 #include <thread>
 #include <vector>
@@ -14,6 +17,7 @@
 #include "linetree/linetree.h"
 #include "memory/block_pool.h"
 #include "memory/node_arena.h"
+#include "util/allocator.h"
 
 namespace irt {
 namespace {
@@ -176,6 +180,28 @@ TEST(PooledLatticeCache, EvictionGivesBackBucketArrays) {
     // Emptied, the map holds no array at all.
     EXPECT_EQ(cache.evictUnusedSince(3, [](int) {}), 100u);
     EXPECT_EQ(arena.arrayBytes(), 0u);
+}
+
+TEST(Allocator, KeepFreedFrameMemoryTakesFrameSizedBlocksFromTheHeap) {
+    // A frame's per-pixel arrays (26 MB at 1200x900) must come from the heap and stay there
+    // when freed; glibc's defaults mmap each and fault its pages in again every frame. The
+    // setting once compiled to nothing (its #if looked for __GLIBC__ before any header had
+    // defined it), so check its effect: a 31 MiB block, above anything glibc's own
+    // threshold reaches unless a freed mmapped block that large raised it, is not mmapped.
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+    keepFreedFrameMemory();
+    void* p = std::malloc(std::size_t(31) << 20);
+    ASSERT_NE(p, nullptr);
+    // glibc keeps a chunk's size, with its IS_MMAPPED bit (2), in the word before it.
+    std::size_t size = 0;
+    const auto header = reinterpret_cast<std::uintptr_t>(p) - sizeof(std::size_t);
+    std::memcpy(&size, reinterpret_cast<const void*>(header), sizeof size);
+    const bool mmapped = (size & 2) != 0;
+    std::free(p);
+    EXPECT_FALSE(mmapped);
+#else
+    GTEST_SKIP() << "glibc's chunk header is checked only without a sanitizer's allocator";
+#endif
 }
 
 }  // namespace
