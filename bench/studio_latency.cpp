@@ -26,6 +26,7 @@
 
 #include "edit/scene_edits.h"
 #include "scene/load.h"
+#include "util/allocator.h"
 #include "viewport/viewport.h"
 
 #include <QApplication>
@@ -255,6 +256,7 @@ bool parseSize(const std::string& s, int* w, int* h) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    irt::keepFreedFrameMemory();  // as irt-studio does
     if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
         qputenv("QT_QPA_PLATFORM", "offscreen");
     QApplication app(argc, argv);
