@@ -72,7 +72,8 @@ void addMemoryOptions(CLI::App* cmd, double& memoryLimitMb, int& evictAge) {
                     "recent frames did not use (default: no cap)")
         ->check(CLI::Range(0.0, 1e9));
     cmd->add_option("--evict-age", evictAge,
-                    "Interp: evict only cells and samples unused for this many frames (default 2)")
+                    "Interp: evict first the cells and samples unused for this many frames; "
+                    "if the cap needs more, whatever the last frame did not use (default 2)")
         ->check(CLI::Range(1, 1000000));
 }
 
