@@ -66,16 +66,19 @@ std::size_t InterpRenderer::compactRayTrees() {
 }
 
 void InterpRenderer::unlistSamples() {
-    std::vector<ListedSamples> keep;
-    keep.reserve(listedSamples_.size());
+    // The survivors go into a fresh list that is swapped in (no throw), and only then are
+    // the emptied caches' flags cleared: a throw on the way leaves the old list whole.
+    tbb::concurrent_vector<ListedSamples> keep;
+    std::vector<ListedSamples> emptied;
     for (const ListedSamples& l : listedSamples_) {
         if (l.cache().size() == 0)
-            l.trees->listed[size_t(l.fp)].store(false, std::memory_order_relaxed);
+            emptied.push_back(l);
         else
             keep.push_back(l);
     }
-    listedSamples_.clear();
-    for (const ListedSamples& l : keep) listedSamples_.push_back(l);
+    listedSamples_.swap(keep);
+    for (const ListedSamples& l : emptied)
+        l.trees->listed[size_t(l.fp)].store(false, std::memory_order_relaxed);
 }
 
 MemoryFrameStats InterpRenderer::finishFrame() {

@@ -108,8 +108,14 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
             // The cache's first sample since it was last emptied lists it for the sweep.
             std::atomic<bool>& listed = trees.listed[size_t(fp)];
             if (!listed.load(std::memory_order_relaxed) &&
-                !listed.exchange(true, std::memory_order_relaxed))
-                listedSamples_.push_back({&trees, fp});
+                !listed.exchange(true, std::memory_order_relaxed)) {
+                try {
+                    listedSamples_.push_back({&trees, fp});
+                } catch (...) {
+                    listed.store(false, std::memory_order_relaxed);  // the next miss lists it
+                    throw;
+                }
+            }
             traced_.fetch_add(1, std::memory_order_relaxed);
             ++counts.secondary;  // counted with the child rays: an extremal ray is not an eye ray
             const Tree& tree = *trees.trees[fp];
