@@ -13,8 +13,8 @@
 // when it has to wait long): what it guards takes tens of nanoseconds, and with a futex
 // mutex two threads freeing samples in a sweep spent more time in futex system calls than
 // in the pool itself. The byte counters are relaxed atomics,
-// exact whenever no allocation is in flight. forEachLive and slot enumeration must not
-// overlap allocate or deallocate (the renderer calls them between frames).
+// exact whenever no allocation is in flight. Slot enumeration (liveSlot) must not overlap
+// allocate or deallocate.
 #pragma once
 
 #include <atomic>
@@ -54,7 +54,8 @@ public:
     }
     /// Bytes of the slots in use.
     std::size_t liveBytes() const { return live_.load(std::memory_order_relaxed) * slotBytes_; }
-    /// reservedBytes() − liveBytes(): slots on the free list and slab tails.
+    /// reservedBytes() − liveBytes(): slots on the free list, the newest slab's slots not
+    /// yet handed out, and slab tails.
     std::size_t freeBytes() const { return reservedBytes() - liveBytes(); }
     std::size_t liveSlots() const { return live_.load(std::memory_order_relaxed); }
     /// Slots in all slabs (live or not): the range of slot(i).
@@ -70,7 +71,7 @@ private:
     void setLive(void* p, bool live);
 
     struct SlabDelete {
-        std::size_t bytes;  // (no initialiser: Slab's unique_ptr needs it default-constructible)
+        std::size_t bytes;  ///< the slab's size, which is also its alignment
         void operator()(std::byte* p) const;
     };
     struct Slab {

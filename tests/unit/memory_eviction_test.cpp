@@ -165,18 +165,41 @@ TEST(MemoryEviction, SweepsAfterAnEditThatDropsTreesHoldingSamples) {
     // and keep both the cap and the bound.
     const SceneDescription& before = museum();
     const Scene scene(before);
+    const Camera cams[] = {walkCamera(0), walkCamera(4), walkCamera(8)};
+    // The cap just above what these frames hold uncapped, so that nothing is swept before
+    // the edit (every sample traced so far is still in its cache) and the frames after it
+    // sweep. (+1%: a frame's bytes may differ by a few KB between runs, MemoryEviction.Cap…)
+    std::size_t held = 0;
+    {
+        InterpRenderer free(scene, {});
+        for (const Camera& c : cams) held = free.render(c, {}).memory.after.live();
+    }
     InterpOptions o;
-    o.memoryLimitBytes = 2 * 1024 * 1024;
+    o.memoryLimitBytes = held + held / 100;
     InterpRenderer r(scene, o);
-    for (int k = 0; k < 3; ++k) r.render(walkCamera(4.0 * k), {});
+    for (const Camera& c : cams) EXPECT_FALSE(r.render(c, {}).memory.swept);
+    // The walls: at this size the group with the most valid interpolants; the objects after
+    // it shift their indices.
     SceneDescription after = before;
-    after.objects.erase(after.objects.begin());  // the first object: every index shifts
+    const auto walls = std::find_if(after.objects.begin(), after.objects.end(),
+                                    [](const ObjectDesc& d) { return d.name == "walls"; });
+    ASSERT_NE(walls, after.objects.end());
+    after.objects.erase(walls);
     const Scene edited(after);
     const SceneChange change = diffScenes(before, scene, after, edited);
     ASSERT_TRUE(change.any());
+    // The objects deleted have valid interpolants, so their caches hold the samples those
+    // were built from.
+    int valid = 0;
+    for (size_t i = 0; i < change.objectMap.size(); ++i)
+        if (change.objectMap[i] < 0)
+            r.forEachLeafCell(int(i), [&](int, const FacePair&, const RayCoords&, const RayCoords&,
+                                          bool v) { valid += v ? 1 : 0; });
+    ASSERT_GT(valid, 0);
     EXPECT_GT(r.applyEdit(edited, change).treesDropped, 0u);
     std::uint64_t evicted = 0;
-    for (int k = 3; k < 7; ++k) {
+    // The edit drops every stale sample, so the walk goes on until the cache is over the cap.
+    for (int k = 3; k < 16; ++k) {
         const Camera cam = walkCamera(4.0 * k);
         const InterpFrame f = r.render(cam, {});
         EXPECT_LE(f.memory.after.live(), o.memoryLimitBytes) << "frame " << r.frame();
@@ -185,7 +208,7 @@ TEST(MemoryEviction, SweepsAfterAnEditThatDropsTreesHoldingSamples) {
         EXPECT_EQ(verifyFrame(f.frame.image, base.image, o.epsilon).violations, 0u)
             << "frame " << r.frame();
     }
-    EXPECT_GT(evicted, 0u);  // samples listed before or after the edit were swept
+    EXPECT_GT(evicted, 0u);  // the frames after the edit swept samples
 }
 
 TEST(MemoryEviction, SameImagesForAnyThreadCountUnderACap) {

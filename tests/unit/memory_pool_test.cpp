@@ -189,7 +189,7 @@ TEST(Allocator, KeepFreedFrameMemoryTakesFrameSizedBlocksFromTheHeap) {
     // defined it), so check its effect: a 31 MiB block, above anything glibc's own
     // threshold reaches unless a freed mmapped block that large raised it, is not mmapped.
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-    keepFreedFrameMemory();
+    keepFreedFrameMemory();  // for the rest of this process too, as in irt and irt-studio
     void* p = std::malloc(std::size_t(31) << 20);
     ASSERT_NE(p, nullptr);
     // glibc keeps a chunk's size, with its IS_MMAPPED bit (2), in the word before it.
