@@ -4,6 +4,11 @@
 #include <chrono>
 #include <new>
 
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/enumerable_thread_specific.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
 #include "interp/cell_footprint.h"
 #include "interp/coverage.h"
 #include "interp/eye_directions.h"
@@ -63,6 +68,47 @@ SlowReason difference(const RayTree& a, const RayTree& b) {
         }
     }
     return SlowReason::Shadow;
+}
+
+/// Counts a frame's pixels by path, and its slow pixels by reason and finer reason, rows in
+/// parallel. Details are static strings: counted by address (a string map per slow pixel
+/// cost a tenth of a frame), then by text.
+void countPaths(InterpFrame& out, int width) {
+    struct Counts {
+        std::array<std::uint64_t, size_t(PixelPath::Count)> paths{};
+        std::array<std::uint64_t, size_t(SlowReason::Count)> reasons{};
+        std::vector<std::pair<const char*, std::uint64_t>> details;
+    };
+    tbb::enumerable_thread_specific<Counts> counts;
+    const int height = width > 0 ? int(out.pixels.size() / size_t(width)) : 0;
+    tbb::parallel_for(tbb::blocked_range<int>(0, height, 16),
+                      [&](const tbb::blocked_range<int>& rows) {
+                          Counts& c = counts.local();
+                          size_t last = 0;
+                          for (size_t p = size_t(rows.begin()) * size_t(width),
+                                      end = size_t(rows.end()) * size_t(width);
+                               p < end; ++p) {
+                              const PixelInfo& px = out.pixels[p];
+                              ++c.paths[size_t(px.path)];
+                              if (px.path != PixelPath::Slow)
+                                  continue;
+                              ++c.reasons[size_t(px.reason)];
+                              const char* d = px.detail ? px.detail : slowReasonName(px.reason);
+                              if (last >= c.details.size() || c.details[last].first != d) {
+                                  last = 0;
+                                  while (last < c.details.size() && c.details[last].first != d)
+                                      ++last;
+                                  if (last == c.details.size())
+                                      c.details.push_back({d, 0});
+                              }
+                              ++c.details[last].second;
+                          }
+                      });
+    for (const Counts& c : counts) {
+        for (size_t k = 0; k < c.paths.size(); ++k) out.paths[k] += c.paths[k];
+        for (size_t k = 0; k < c.reasons.size(); ++k) out.reasons[k] += c.reasons[k];
+        for (const auto& [d, n] : c.details) out.details[d] += n;
+    }
 }
 
 }  // namespace
@@ -629,25 +675,8 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         out.reusedPixels += tileReused[t];
         out.reuseSeconds += tileReuseTime[t];
     }
-    // Details are static strings: count them by address (a string map per slow pixel cost
-    // a tenth of a frame), then by text.
-    std::vector<std::pair<const char*, std::uint64_t>> details;
-    size_t lastDetail = 0;
-    for (const PixelInfo& p : out.pixels) {
-        ++out.paths[size_t(p.path)];
-        if (p.path != PixelPath::Slow)
-            continue;
-        ++out.reasons[size_t(p.reason)];
-        const char* d = p.detail ? p.detail : slowReasonName(p.reason);
-        if (lastDetail >= details.size() || details[lastDetail].first != d) {
-            lastDetail = 0;
-            while (lastDetail < details.size() && details[lastDetail].first != d) ++lastDetail;
-            if (lastDetail == details.size())
-                details.push_back({d, 0});
-        }
-        ++details[lastDetail].second;
-    }
-    for (const auto& [d, n] : details) out.details[d] += n;
+    tbb::task_arena after(effectiveThreads(options.threads));
+    after.execute([&] { countPaths(out, w); });
     out.frame.pixels.base = out.paths[size_t(PixelPath::Slow)];
     out.frame.pixels.total = std::uint64_t(w) * h;
     out.sampleRays = traced_.load() - tracedBefore;
@@ -666,7 +695,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
             pixels_.image = out.frame.image;
         }
     }
-    rememberCoveredCells(used, out);
+    after.execute([&] { rememberCoveredCells(used, out); });
     // Between frames, no walker running: measure the cache and sweep it if over the cap.
     // The cells just used were touched this frame, so lastCells_ stays valid.
     out.memory = finishFrame();

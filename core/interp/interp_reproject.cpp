@@ -7,28 +7,17 @@
 // (interp_renderer.cpp).
 #include <algorithm>
 #include <chrono>
+#include <tuple>
+
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/enumerable_thread_specific.h>
+#include <oneapi/tbb/parallel_for.h>
 
 #include "interp/interp_renderer.h"
 #include "interp/reprojection.h"
 #include "util/error.h"
 
 namespace irt {
-namespace {
-
-/// Orders covered cells by object, face pair and lattice position: a total order that does
-/// not depend on where the cells live in memory.
-template <typename Covered>
-bool coveredBefore(const Covered& a, const Covered& b) {
-    if (a.object != b.object)
-        return a.object < b.object;
-    if (a.fp != b.fp)
-        return a.fp < b.fp;
-    if (a.cell->latticeLo() != b.cell->latticeLo())
-        return a.cell->latticeLo() < b.cell->latticeLo();
-    return a.cell->latticeHi() < b.cell->latticeHi();
-}
-
-}  // namespace
 
 void InterpRenderer::setIdRasterizer(std::unique_ptr<IdRasterizer> rasterizer) {
     rasterizer_ = std::move(rasterizer);
@@ -137,18 +126,60 @@ void InterpRenderer::rememberCoveredCells(const std::vector<const Cell*>& used,
     } else {
         lastCells_.clear();
     }
-    const Cell* previous = nullptr;
-    for (size_t p = 0; p < used.size(); ++p) {
-        if (!used[p] || used[p] == previous)
-            continue;
-        previous = used[p];
-        lastCells_.push_back({out.pixels[p].object, used[p]->tree().facePair().index, used[p]});
-    }
-    std::sort(lastCells_.begin(), lastCells_.end(), coveredBefore<CoveredCell>);
-    lastCells_.erase(
-        std::unique(lastCells_.begin(), lastCells_.end(),
-                    [](const CoveredCell& a, const CoveredCell& b) { return a.cell == b.cell; }),
-        lastCells_.end());
+    // Rows in parallel, each block with its cells once by pointer (a block's rows see few
+    // cells); then the blocks' cells once, and only the ~10⁴ left are looked at and sorted
+    // by the order the id buffer needs, on keys read out of the cells first. Sorting every
+    // run of the image's pixels by that order, through the cells, took a fifth of a frame
+    // that reuses pixels.
+    struct Run {
+        const Cell* cell;
+        int object;
+    };
+    auto uniqueRuns = [](std::vector<Run>& runs) {
+        std::sort(runs.begin(), runs.end(),
+                  [](const Run& a, const Run& b) { return a.cell < b.cell; });
+        runs.erase(std::unique(runs.begin(), runs.end(),
+                               [](const Run& a, const Run& b) { return a.cell == b.cell; }),
+                   runs.end());
+    };
+    const int w = out.frame.image.width(), h = out.frame.image.height();
+    tbb::enumerable_thread_specific<std::vector<Run>> found;
+    tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& rows) {
+        std::vector<Run> block;
+        const Cell* previous = nullptr;
+        for (size_t p = size_t(rows.begin()) * size_t(w), end = size_t(rows.end()) * size_t(w);
+             p < end; ++p) {
+            if (!used[p] || used[p] == previous)
+                continue;
+            previous = used[p];
+            block.push_back({used[p], out.pixels[p].object});
+        }
+        uniqueRuns(block);
+        std::vector<Run>& mine = found.local();
+        mine.insert(mine.end(), block.begin(), block.end());
+    });
+    std::vector<Run> runs;
+    for (const CoveredCell& c : lastCells_) runs.push_back({c.cell, c.object});
+    for (const std::vector<Run>& mine : found) runs.insert(runs.end(), mine.begin(), mine.end());
+    uniqueRuns(runs);
+
+    // By object, face pair and lattice position: a total order that does not depend on
+    // where the cells live in memory.
+    struct Keyed {
+        int object, fp;
+        LatticeKey lo, hi;
+        const Cell* cell;
+    };
+    std::vector<Keyed> keyed;
+    keyed.reserve(runs.size());
+    for (const Run& r : runs)
+        keyed.push_back({r.object, r.cell->tree().facePair().index, r.cell->latticeLo(),
+                         r.cell->latticeHi(), r.cell});
+    std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
+        return std::tie(a.object, a.fp, a.lo, a.hi) < std::tie(b.object, b.fp, b.lo, b.hi);
+    });
+    lastCells_.clear();
+    for (const Keyed& k : keyed) lastCells_.push_back({k.object, k.fp, k.cell});
 }
 
 }  // namespace irt
