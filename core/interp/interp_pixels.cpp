@@ -3,14 +3,16 @@
 // The pixel cache (InterpOptions::reusePixels; SPEC 8, beyond the paper). An edit in the
 // studio is made while the camera stands still, and most of the image does not depend on
 // it. Each pixel of a frame keeps its radiance and what that radiance depends on: where
-// its eye ray hit (and which object); for a traced pixel without reflected or refracted
-// rays, which lights were lit and which blocked at the hit, and each lit light's part for
-// a unit colour; for an interpolated pixel, its cell. After an edit (applyEdit), a pixel
-// is still exact unless
-//   - its object changed, or its object's shading did;
+// its eye ray hit (and which object); for a traced pixel, which lights were lit and which
+// blocked at the hit, each light's part for a unit colour (through the reflectances of its
+// whole ray tree), and, when it has reflected or refracted rays, the hits of that tree (up
+// to PixelTree::kNodes; a larger tree is redone on any edit); for an interpolated pixel,
+// its cell. After an edit (applyEdit), a pixel is still exact unless
+//   - its object changed, or its object's shading did, or those of a hit of its tree;
 //   - a changed region meets its eye segment (the eye to the hit; the eye ray itself for
-//     the background), or the segment from its hit to a lit or blocked light;
-//   - it was traced with reflected or refracted rays (those are redone on any edit);
+//     the background), a segment between two hits of its tree, or the segment from a hit
+//     to a lit or blocked light; a reflected or refracted ray that left the scene may meet
+//     any region;
 //   - its interpolant was dropped (then it is rendered again) or re-weighted (then it is
 //     interpolated again at its own ray);
 // and a light colour edit moves a traced pixel to rest + Σ colour ⊙ unit with the new
@@ -66,7 +68,7 @@ std::array<float, 3> toFloats(const Vec3& v) {
 
 std::size_t InterpRenderer::PixelCache::bytes() const {
     return records.capacity() * sizeof(PixelRecord) + cells.capacity() * sizeof(const Cell*) +
-           units.capacity() * sizeof(std::array<float, 3>) +
+           units.capacity() * sizeof(std::array<float, 3>) + trees.capacity() * sizeof(PixelTree) +
            std::size_t(image.width()) * image.height() * sizeof(glm::vec3);
 }
 
@@ -83,35 +85,78 @@ bool InterpRenderer::sameCameraAsCache(const Camera& camera) const {
 }
 
 void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const Color& radiance,
-                                  PixelRecord* r, std::array<float, 3>* units) const {
+                                  PixelRecord* r, std::array<float, 3>* units) {
+    const std::uint32_t slot = r->tree;
     *r = PixelRecord{};
+    r->tree = slot;
     r->object = hit.object;
     r->p = toFloats(hit.surface.p);
     r->path = std::uint8_t(PixelPath::Slow);
+    r->kind = PixelRecord::Traced;
     const int lights = int(scene_->lights().size());
-    if (sr.reflected || sr.refracted || lights > kMaxPixelLights) {
-        r->kind = PixelRecord::Traced;
+    if (lights > kMaxPixelLights)
         return;
-    }
-    r->kind = PixelRecord::Local;
+    auto lightBits = [](const ShadeRecord& n, ShadeRecord::LightStatus status) {
+        std::uint8_t bits = 0;
+        for (size_t l = 0; l < n.lights.size(); ++l)
+            if (n.lights[l].status == status)
+                bits |= std::uint8_t(1u << l);
+        return bits;
+    };
+    r->lit = lightBits(sr, ShadeRecord::LightStatus::Lit);
+    r->blocked = lightBits(sr, ShadeRecord::LightStatus::Blocked);
+    // The hits after the eye ray's, depth first; a tree too large to keep stays Traced.
+    PixelTree tree;
+    auto add = [&](auto& self, const ShadeRecord& n, int parent) -> bool {
+        for (const ShadeRecord* child : {n.refracted.get(), n.reflected.get()}) {
+            if (!child)
+                continue;
+            if (tree.count == PixelTree::kNodes)
+                return false;
+            const int k = tree.count++;
+            PixelTree::Node& node = tree.nodes[size_t(k)];
+            node.parent = std::int8_t(parent);
+            node.object = child->object;
+            if (child->object < 0)
+                continue;
+            node.p = toFloats(child->p);
+            node.lights = std::uint8_t(lightBits(*child, ShadeRecord::LightStatus::Lit) |
+                                       lightBits(*child, ShadeRecord::LightStatus::Blocked));
+            if (!self(self, *child, k))
+                return false;
+        }
+        return true;
+    };
+    if (!add(add, sr, -1))
+        return;
+    // Linear in each light's colour, through the reflectances of the whole tree.
+    const std::vector<Color> unit =
+        tree.count > 0 ? unitRadianceByLight(sr, *scene_) : std::vector<Color>();
     Color rest = radiance;
     for (int l = 0; l < lights; ++l) {
-        const ShadeRecord::LightRecord& lr = sr.lights[size_t(l)];
-        units[l] = {0.0f, 0.0f, 0.0f};
-        if (lr.status == ShadeRecord::LightStatus::Lit) {
-            r->lit |= std::uint8_t(1u << l);
-            units[l] = toFloats(lr.unit);
-            rest -= scene_->lights()[size_t(l)].color * lr.unit;
-        } else if (lr.status == ShadeRecord::LightStatus::Blocked) {
-            r->blocked |= std::uint8_t(1u << l);
-        }
+        const Color u = tree.count > 0 ? (size_t(l) < unit.size() ? unit[size_t(l)] : Color(0.0))
+                        : r->lit >> l & 1u ? sr.lights[size_t(l)].unit
+                                           : Color(0.0);
+        units[l] = toFloats(u);
+        rest -= scene_->lights()[size_t(l)].color * u;
     }
     r->rest = toFloats(glm::max(rest, Color(0.0)));
+    if (tree.count == 0) {
+        r->kind = PixelRecord::Local;
+        return;
+    }
+    r->kind = PixelRecord::Tree;
+    if (r->tree == 0)
+        r->tree = std::uint32_t(pixels_.trees.push_back(tree) - pixels_.trees.begin()) + 1;
+    else
+        pixels_.trees[r->tree - 1] = tree;
 }
 
 void InterpRenderer::recordInterpolated(int object, int fp, const Interpolant& in, const Vec3& p,
                                         PixelRecord* r) {
+    const std::uint32_t slot = r->tree;
     *r = PixelRecord{};
+    r->tree = slot;
     r->kind = PixelRecord::Interpolated;
     r->object = object;
     r->fp = std::uint8_t(fp);
@@ -190,30 +235,53 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                     dirty = dirty || segmentMayMeet(eye, d, kInfinity, b);
             } else {
                 const int o = r.object;
-                dirty = change.objectMap[size_t(o)] < 0 || change.shadingChanged[size_t(o)] ||
-                        (r.kind == PixelRecord::Traced && any);
-                for (const Bounds3& b : regions)
-                    dirty = dirty || segmentMayMeet(eye, hit - eye, 1.0, b);
-                if (!dirty && r.kind == PixelRecord::Local) {
-                    for (int l = 0; l < lights && !dirty; ++l) {
-                        if (!((r.lit | r.blocked) >> l & 1u))
+                auto changed = [&](int object) {
+                    return change.objectMap[size_t(object)] < 0 ||
+                           change.shadingChanged[size_t(object)];
+                };
+                // Whether a region meets the segment a→b, or the segments from a to the
+                // lights in `bits`.
+                auto meets = [&](const Vec3& a, const Vec3& b) {
+                    for (const Bounds3& box : regions)
+                        if (segmentMayMeet(a, b - a, 1.0, box))
+                            return true;
+                    return false;
+                };
+                auto meetsLights = [&](const Vec3& a, unsigned bits) {
+                    for (int l = 0; l < lights; ++l) {
+                        if (!(bits >> l & 1u))
                             continue;
                         const Light& light = oldLights[size_t(l)];
-                        for (const Bounds3& b : regions)
-                            dirty =
-                                dirty || (light.type == LightDesc::Type::Point
-                                              ? segmentMayMeet(hit, light.position - hit, 1.0, b)
-                                              : segmentMayMeet(hit, light.toLight, kInfinity, b));
+                        for (const Bounds3& box : regions)
+                            if (light.type == LightDesc::Type::Point
+                                    ? segmentMayMeet(a, light.position - a, 1.0, box)
+                                    : segmentMayMeet(a, light.toLight, kInfinity, box))
+                                return true;
                     }
-                    if (!dirty && (r.lit & recolored)) {
-                        // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh.
-                        Color c = toVec(r.rest);
-                        for (int l = 0; l < lights; ++l)
-                            if (r.lit >> l & 1u)
-                                c += scene.lights()[size_t(l)].color *
-                                     toVec(pixels_.units[p * size_t(lights) + size_t(l)]);
-                        pixels_.image.at(i, j) = glm::vec3(c);
-                    }
+                    return false;
+                };
+                const PixelTree* tree =
+                    r.kind == PixelRecord::Tree ? &pixels_.trees[r.tree - 1] : nullptr;
+                dirty = changed(o) || (r.kind == PixelRecord::Traced && any) || meets(eye, hit);
+                if (!dirty && (r.kind == PixelRecord::Local || tree))
+                    dirty = meetsLights(hit, r.lit | r.blocked);
+                std::uint8_t lit = r.lit;
+                for (int k = 0; tree && k < tree->count && !dirty; ++k) {
+                    const PixelTree::Node& n = tree->nodes[size_t(k)];
+                    const Vec3 from = n.parent < 0 ? hit : toVec(tree->nodes[size_t(n.parent)].p);
+                    // A ray that left the scene may meet any region.
+                    dirty = n.object < 0 ? !regions.empty()
+                                         : changed(n.object) || meets(from, toVec(n.p)) ||
+                                               meetsLights(toVec(n.p), n.lights);
+                    lit |= n.lights;  // a superset of the lit ones: recolouring is exact anyway
+                }
+                if (!dirty && (lit & recolored) && (r.kind == PixelRecord::Local || tree)) {
+                    // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh.
+                    Color c = toVec(r.rest);
+                    for (int l = 0; l < lights; ++l)
+                        c += scene.lights()[size_t(l)].color *
+                             toVec(pixels_.units[p * size_t(lights) + size_t(l)]);
+                    pixels_.image.at(i, j) = glm::vec3(c);
                 }
                 if (!dirty && r.kind == PixelRecord::Interpolated) {
                     // Its interpolant: dropped (render it again) or re-weighted (interpolate
@@ -224,8 +292,16 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                     else if (in->revision != r.revision)
                         r.reinterpolate = true;
                 }
-                if (!dirty)
+                if (!dirty) {
                     r.object = change.objectMap[size_t(o)];
+                    if (tree)
+                        for (int k = 0; k < tree->count; ++k) {
+                            std::int32_t& object =
+                                pixels_.trees[r.tree - 1].nodes[size_t(k)].object;
+                            if (object >= 0)
+                                object = change.objectMap[size_t(object)];
+                        }
+                }
             }
             r.dirty = dirty;
             keptRows[size_t(j)] += dirty ? 0 : 1;

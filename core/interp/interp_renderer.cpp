@@ -376,8 +376,11 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     Hit hit;
     if (!scene_->intersect(ray, WhittedTracer::rayEpsilon(ray.origin), kInfinity, &hit)) {
         info.path = PixelPath::Background;
-        if (record)
+        if (record) {
+            const std::uint32_t slot = record->tree;  // a Tree pixel's slot stays its own
             *record = PixelRecord{};
+            record->tree = slot;
+        }
         return scene_->settings().background;
     }
     info.object = hit.object;
@@ -506,6 +509,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         pixels_.lights = pixelLights;
         pixels_.records.assign(size_t(w) * h, PixelRecord{});
         pixels_.cells.assign(size_t(w) * h, nullptr);
+        pixels_.trees.clear();
         pixels_.units.assign(
             pixelLights <= kMaxPixelLights ? size_t(w) * h * size_t(pixelLights) : 0, {});
     }

@@ -305,11 +305,13 @@ private:
             Background,    ///< the eye ray left the scene
             Interpolated,  ///< from the interpolant of `cell` (interpolate or fast path)
             Local,         ///< traced, no reflected or refracted ray: rest + Σ lit colour ⊙ unit
-            Traced         ///< traced with reflected or refracted rays: redone on any edit
+            Tree,          ///< traced with reflected or refracted rays: Local, and its `tree`
+            Traced         ///< traced, its ray tree too large to keep: redone on any edit
         };
         std::array<float, 3> p{};     ///< the eye ray's hit (Interpolated: or a point past it)
-        std::array<float, 3> rest{};  ///< Local: the radiance less its lights' parts
+        std::array<float, 3> rest{};  ///< Local, Tree: the radiance less its lights' parts
         std::int32_t object = -1;
+        std::uint32_t tree = 0;        ///< 1 + its PixelCache::trees slot (kept across kinds)
         std::uint64_t revision = 0;    ///< Interpolated: the interpolant's revision
         float bound = 0.0f;            ///< Interpolated: its error bound (PixelInfo::bound)
         const char* detail = nullptr;  ///< the slow path's finer reason (static)
@@ -317,9 +319,24 @@ private:
         std::uint8_t path = 0;              ///< PixelPath
         std::uint8_t reason = 0;            ///< SlowReason
         std::uint8_t fp = 0;                ///< Interpolated: the face pair
-        std::uint8_t lit = 0, blocked = 0;  ///< Local: light bits at the hit
+        std::uint8_t lit = 0, blocked = 0;  ///< Local: light bits at the hit (Tree: any node)
         bool dirty = true;                  ///< an edit since may have changed it
         bool reinterpolate = false;         ///< Interpolated: re-weighted since: interpolate again
+    };
+    static_assert(sizeof(PixelRecord) <= 64, "a pixel record is read per pixel of every frame");
+    /// The hits of a Tree pixel's ray tree after the eye ray's (which is the record's own):
+    /// the segments between them and from each to its lit or blocked lights are what an
+    /// edit's regions are tested against, and their objects whose shading it may change.
+    struct PixelTree {
+        static constexpr int kNodes = 6;
+        struct Node {
+            std::array<float, 3> p{};  ///< the hit (object ≥ 0)
+            std::int32_t object = -1;  ///< −1: the ray left the scene
+            std::int8_t parent = -1;   ///< the node the ray left from; −1: the eye ray's hit
+            std::uint8_t lights = 0;   ///< lit or blocked lights at the hit
+        };
+        std::array<Node, kNodes> nodes;
+        std::uint8_t count = 0;
     };
     /// The last frame's pixels and the camera they were rendered from.
     struct PixelCache {
@@ -328,7 +345,10 @@ private:
         Vec3 eye{0.0}, d00{0.0}, dx{0.0}, dy{0.0};
         std::vector<PixelRecord> records;
         std::vector<const Cell*> cells;           ///< Interpolated pixels' cells
-        std::vector<std::array<float, 3>> units;  ///< Local: per pixel × light, unit parts
+        std::vector<std::array<float, 3>> units;  ///< Local, Tree: per pixel × light, unit parts
+        /// Tree pixels' trees. A pixel keeps its slot while the camera stays: slots are
+        /// added while tiles run (stable addresses), and cleared with the records.
+        tbb::concurrent_vector<PixelTree> trees;
         int lights = 0;
         Image image;
         std::size_t bytes() const;
@@ -390,9 +410,9 @@ private:
     Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info,
                      const Cell** used, double* buildSeconds, FootprintMemo& memo,
                      PixelRecord* record, std::array<float, 3>* recordUnits);
-    /// Fills a pixel record from a traced pixel (units: its Local light parts).
+    /// Fills a pixel record from a traced pixel (units: its light parts).
     void recordTraced(const ShadeRecord& sr, const Hit& hit, const Color& radiance,
-                      PixelRecord* record, std::array<float, 3>* units) const;
+                      PixelRecord* record, std::array<float, 3>* units);
     /// Fills a pixel record from an interpolated pixel (p: its hit, or a point past it).
     static void recordInterpolated(int object, int fp, const Interpolant& in, const Vec3& p,
                                    PixelRecord* record);

@@ -52,6 +52,7 @@ public:
         return f;
     }
     const SceneChange& lastChange() const { return lastChange_; }
+    const Scene& scene() const { return *scene_; }
     const SceneDocument& doc() const { return doc_; }
 
 private:
@@ -276,6 +277,44 @@ TEST(PixelCache, ReusesOnlyWhatTheEditCannotReach) {
     s.edit(replace("/camera/eye", {1.0, 2.5, 6.0}));
     const InterpFrame newCamera = s.renderAndVerify("camera moved");
     EXPECT_EQ(newCamera.reusedPixels, 0u);
+}
+
+// A pixel seen in the mirror keeps the hits of its ray tree: an edit its reflection cannot
+// see keeps it, one it can see redoes it, and a light colour edit recolours it. (Before,
+// every pixel with a reflected ray was traced again after any edit.)
+TEST(PixelCache, MirrorPixelsRedoOnlyWhatTheirReflectionSees) {
+    InterpOptions o;
+    o.reusePixels = true;
+    Session s("shadows.json", o);
+    s.renderAndVerify("first frame");
+    const InterpFrame f = s.renderAndVerify("same camera, no edit");
+    auto on = [&](std::initializer_list<std::string> names) {
+        std::uint64_t n = 0;
+        for (const PixelInfo& p : f.pixels)
+            if (p.object >= 0 && std::find(names.begin(), names.end(),
+                                           s.scene().objects()[size_t(p.object)].name) !=
+                                     names.end())
+                ++n;
+        return n;
+    };
+    const std::uint64_t total = std::uint64_t(kWidth) * kHeight;
+    const std::uint64_t mirror = on({"mirror"}), red = on({"leaning_cone", "pebble"});
+    ASSERT_GT(mirror, 0u);
+    ASSERT_GT(red, 0u);
+    const EditStats st = s.edit(replace("/materials/red/diffuse", {0.1, 0.6, 0.1}));
+    EXPECT_GT(st.pixelsKept, total - red - mirror) << "no mirror pixel kept";
+    s.renderAndVerify("red material");
+    for (const char* m : {"floor", "white", "dark"}) {
+        s.edit(replace(std::string("/materials/") + m + "/diffuse", {0.2, 0.3, 0.4}));
+        s.renderAndVerify(m);
+    }
+    const EditStats colour = s.edit(replace("/lights/0/color", {0.9, 0.3, 0.1}));
+    EXPECT_GT(colour.pixelsKept, total - mirror) << "mirror pixels not recoloured";
+    s.renderAndVerify("light colour, mirror pixels recoloured");
+    s.edit(replace("/objects/8/max", {0.5, 2.0, 0.5}));
+    s.renderAndVerify("pillar grown");
+    s.edit(addNewcomer());
+    s.renderAndVerify("box added");
 }
 
 }  // namespace
