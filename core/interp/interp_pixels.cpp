@@ -60,6 +60,28 @@ Vec3 toVec(const std::array<float, 3>& f) {
     return {f[0], f[1], f[2]};
 }
 
+bool boxesMeet(const Bounds3& a, const Bounds3& b) {
+    return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+           a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+}
+
+/// Whether `box` may meet a segment from a point of `from` to `to`: the segments lie in the
+/// box of both.
+bool segmentsMayMeet(const Bounds3& from, const Vec3& to, const Bounds3& box) {
+    Bounds3 hull = from;
+    hull.extend(to);
+    return boxesMeet(hull, box);
+}
+
+/// Whether `box` may meet a ray from a point of `from` along `dir`: h + t·dir ∈ box for some
+/// h ∈ from, t ≥ 0, that is the ray from the origin meets box − from (grown by its rounding).
+bool raysMayMeet(const Bounds3& from, const Vec3& dir, const Bounds3& box) {
+    Bounds3 diff{box.lo - from.hi, box.hi - from.lo};
+    const Vec3 pad = 1e-9 * (glm::abs(diff.lo) + glm::abs(diff.hi) + Vec3(1.0));
+    diff = {diff.lo - pad, diff.hi + pad};
+    return segmentMayMeet(Vec3(0.0), dir, kInfinity, diff);
+}
+
 std::array<float, 3> toFloats(const Vec3& v) {
     return {float(v.x), float(v.y), float(v.z)};
 }
@@ -215,15 +237,67 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
     for (size_t l = 0; l < change.lights.size(); ++l)
         if (change.lights[l] == SceneChange::LightChange::Power)
             recolored |= std::uint8_t(1u << l);
-    std::vector<Bounds3> regions;
-    for (const Bounds3& b : change.regions) regions.push_back(forFloatPoints(b));
+    std::vector<Bounds3> allRegions;
+    for (const Bounds3& b : change.regions) allRegions.push_back(forFloatPoints(b));
     const bool any = change.any();
     const int w = pixels_.width, h = pixels_.height, lights = pixels_.lights;
     const Vec3 eye = pixels_.eye;
     std::vector<std::uint64_t> keptRows(size_t(h), 0);
+    // Whether a region may meet any segment of pixels [p0, p1): the eye segments and those
+    // between a tree's hits lie in the box of the eye and the hits; a point light's, in the
+    // box of the light and the hits; a directional light's rays leave the hits' box along
+    // it. Runs that no region may meet skip the segment tests of their pixels.
+    const std::vector<Bounds3> none;
+    auto regionsNear = [&](size_t p0, size_t p1) -> const std::vector<Bounds3>& {
+        if (allRegions.empty())
+            return none;
+        Bounds3 hits;
+        unsigned bits = 0;
+        for (size_t p = p0; p < p1; ++p) {
+            const PixelRecord& r = pixels_.records[p];
+            if (r.dirty || r.kind == PixelRecord::Traced)
+                continue;  // redone anyway: regions make a change
+            if (r.kind == PixelRecord::Background)
+                return allRegions;
+            hits.extend(toVec(r.p));
+            if (r.kind == PixelRecord::Interpolated)
+                continue;
+            bits |= r.lit | r.blocked;
+            if (r.kind != PixelRecord::Tree)
+                continue;
+            const PixelTree& t = pixels_.trees[r.tree - 1];
+            for (int k = 0; k < t.count; ++k) {
+                if (t.nodes[size_t(k)].object < 0)
+                    return allRegions;
+                hits.extend(toVec(t.nodes[size_t(k)].p));
+                bits |= t.nodes[size_t(k)].lights;
+            }
+        }
+        if (hits.isEmpty())
+            return none;
+        for (const Bounds3& box : allRegions) {
+            if (segmentsMayMeet(hits, eye, box))
+                return allRegions;
+            for (int l = 0; l < lights; ++l) {
+                if (!(bits >> l & 1u))
+                    continue;
+                const Light& light = oldLights[size_t(l)];
+                if (light.type == LightDesc::Type::Point
+                        ? segmentsMayMeet(hits, light.position, box)
+                        : raysMayMeet(hits, light.toLight, box))
+                    return allRegions;
+            }
+        }
+        return none;
+    };
+    constexpr int kRun = 32;
     tbb::parallel_for(0, h, [&](int j) {
+        const std::vector<Bounds3>* near = &none;
         for (int i = 0; i < w; ++i) {
             const size_t p = size_t(j) * size_t(w) + size_t(i);
+            if (i % kRun == 0)
+                near = &regionsNear(p, p + size_t(std::min(kRun, w - i)));
+            const std::vector<Bounds3>& regions = *near;
             PixelRecord& r = pixels_.records[p];
             if (r.dirty)
                 continue;
