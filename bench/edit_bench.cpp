@@ -5,7 +5,8 @@
 // edit (diffScenes + applyEdit), renders the frame after it, and the base tracer renders
 // the edited scene right after, side by side. Prints, per edit: the time to find the
 // affected interpolants, the fraction of live interpolants dropped (and re-weighted), the
-// frame after the edit against base, and the verify result of that frame.
+// frame after the edit against base, and the verify result of that frame; then the frame
+// after the same edit made again once undone (a slider's later steps), against the same base.
 //
 // With --reuse-pixels, the renderer also keeps each pixel and what it depends on
 // (InterpOptions::reusePixels, as the studio and `irt replay` run it), so the frame after the
@@ -147,6 +148,23 @@ int main(int argc, char** argv) {
         base.wallMs = std::min(base.wallMs, baseFirstMs);
         const VerifyResult v = verifyFrame(after.frame.image, base.image, epsilon);
 
+        // The same edit once more after undoing it (the studio's undo, then redo): the frame
+        // after an edit once the renderer's buffers and caches are warm, as a slider's second
+        // step finds them. Checked against the same base frame.
+        auto moveTo = [&](const SceneDocument& target) {
+            auto n = std::make_unique<Scene>(target.description());
+            renderer.applyEdit(*n, diffScenes(doc.json(), doc.description(), *scene, target.json(),
+                                              target.description(), *n));
+            scene = std::move(n);
+            doc = target;
+        };
+        const SceneDocument edited = doc;
+        moveTo(original);
+        renderer.render(camera, {});
+        moveTo(edited);
+        const InterpFrame redo = renderer.render(camera, {});
+        const VerifyResult redoVerify = verifyFrame(redo.frame.image, base.image, epsilon);
+
         const double frac = st.alive ? double(st.invalidated) / double(st.alive) : 0.0;
         std::printf("| %s | %.2f | %llu / %llu (%.1f%%) | %llu | %.3f | %.3f | %.2fx | %llu |\n",
                     c.name, st.findMs, (unsigned long long)st.invalidated,
@@ -176,22 +194,28 @@ int main(int argc, char** argv) {
                        {"pixels_kept", st.pixelsKept},
                        {"pixels_ms", st.pixelsMs},
                        {"violations", v.violations},
+                       {"redo_s", redo.frame.wallMs / 1e3},
+                       {"redo_violations", redoVerify.violations},
                        {"max_ratio", v.maxRatio},
                        {"fast_path", fast}});
     }
     std::printf(
         "\nPer edit, the frame before it (the second of the camera, warm) and the paths "
-        "of the frame after it:\n\n| edit | warm frame s | after: fast | interpolate | "
-        "slow | reused | pixels ms | apply ms | diff ms |\n| --- | --- | --- | --- | --- | --- | "
-        "--- | "
-        "--- | --- |\n");
+        "of the frame after it; then the frame after the same edit again, once undone (its "
+        "violations against the same base frame):\n\n| edit | warm frame s | after: fast | "
+        "interpolate | slow | reused | pixels ms | apply ms | diff ms | after redo s | base / "
+        "redo | violations |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
+        "| --- |\n");
     for (const Json& r : all)
-        std::printf("| %s | %.3f | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f | %.1f | %.1f |\n",
-                    r["edit"].get<std::string>().c_str(), r["warm_frame_s"].get<double>(),
-                    100 * r["fast"].get<double>(), 100 * r["interpolate"].get<double>(),
-                    100 * r["slow"].get<double>(), 100 * r["reused"].get<double>(),
-                    r["pixels_ms"].get<double>(), r["apply_ms"].get<double>(),
-                    r["diff_ms"].get<double>());
+        std::printf(
+            "| %s | %.3f | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.1f | %.1f | %.1f | %.3f | "
+            "%.2fx | %llu |\n",
+            r["edit"].get<std::string>().c_str(), r["warm_frame_s"].get<double>(),
+            100 * r["fast"].get<double>(), 100 * r["interpolate"].get<double>(),
+            100 * r["slow"].get<double>(), 100 * r["reused"].get<double>(),
+            r["pixels_ms"].get<double>(), r["apply_ms"].get<double>(), r["diff_ms"].get<double>(),
+            r["redo_s"].get<double>(), r["base_s"].get<double>() / r["redo_s"].get<double>(),
+            (unsigned long long)r["redo_violations"].get<std::uint64_t>());
     if (!jsonOut.empty())
         std::ofstream(jsonOut) << all.dump(1) << "\n";
     return 0;
