@@ -2,7 +2,10 @@
 #include "image/image.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include <OpenImageIO/imageio.h>
 
@@ -24,10 +27,71 @@ float decodeSrgb(float c) {
 
 }  // namespace
 
-unsigned char encodeSrgb8(float linear) {
+unsigned char encodeSrgb8Formula(float linear) {
     float c = std::isnan(linear) ? 0.0f : std::clamp(linear, 0.0f, 1.0f);
     c = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
     return static_cast<unsigned char>(std::lround(c * 255.0f));
+}
+
+namespace {
+
+/// encodeSrgb8Formula by table, bitwise the same: a value in (0, 1) is bucketed by the top
+/// bits of its float (2⁻⁹ relative width; an 8-bit code spans ≥ 2⁻⁷), and each bucket holds
+/// its first value's code and the first float in it whose code is one more (found by
+/// bisection on the formula, which is monotonic). A 1200×900 frame's channels took 30–43 ms
+/// with a pow each, and take 9–19 ms so (smooth or random values).
+class SrgbTable {
+public:
+    static constexpr int kShift = 14;
+
+    SrgbTable() {
+        const std::uint32_t last = std::bit_cast<std::uint32_t>(1.0f) >> kShift;
+        code_.resize(last);
+        step_.resize(last);
+        formula_.resize(last);
+        for (std::uint32_t b = 0; b < last; ++b) {
+            const std::uint32_t lo = b << kShift, hi = ((b + 1) << kShift) - 1;
+            const unsigned char first = encodeSrgb8Formula(std::bit_cast<float>(lo));
+            const unsigned char end = encodeSrgb8Formula(std::bit_cast<float>(hi));
+            code_[b] = first;
+            step_[b] = std::numeric_limits<float>::infinity();
+            if (end == first)
+                continue;
+            if (end != first + 1) {
+                formula_[b] = true;  // never on this curve; the formula stays right anyway
+                continue;
+            }
+            std::uint32_t a = lo, z = hi;  // code(a) = first, code(z) = first + 1
+            while (z - a > 1) {
+                const std::uint32_t m = a + (z - a) / 2;
+                (encodeSrgb8Formula(std::bit_cast<float>(m)) == first ? a : z) = m;
+            }
+            step_[b] = std::bit_cast<float>(z);
+        }
+    }
+
+    unsigned char encode(float linear) const {
+        if (!(linear > 0.0f))  // NaN too
+            return 0;
+        if (linear >= 1.0f)
+            return 255;
+        const std::uint32_t b = std::bit_cast<std::uint32_t>(linear) >> kShift;
+        if (formula_[b])
+            return encodeSrgb8Formula(linear);
+        return static_cast<unsigned char>(code_[b] + (linear >= step_[b] ? 1 : 0));
+    }
+
+private:
+    std::vector<unsigned char> code_;
+    std::vector<float> step_;
+    std::vector<bool> formula_;
+};
+
+}  // namespace
+
+unsigned char encodeSrgb8(float linear) {
+    static const SrgbTable table;
+    return table.encode(linear);
 }
 
 bool isWritableImagePath(const std::filesystem::path& path) {

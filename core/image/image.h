@@ -31,8 +31,11 @@ private:
     std::vector<glm::vec3> pixels_;  ///< row-major, row 0 at the top
 };
 
-/// The 8-bit sRGB encoding of a linear value, after clamping to [0, 1].
+/// The 8-bit sRGB encoding of a linear value, after clamping to [0, 1] (NaN: 0). By table:
+/// bitwise encodeSrgb8Formula, 2–3× faster.
 unsigned char encodeSrgb8(float linear);
+/// The same by the sRGB formula, a pow per call: the reference the table is built from.
+unsigned char encodeSrgb8Formula(float linear);
 
 /// Whether `path`'s extension names a format writeImage() supports (.png, .exr).
 bool isWritableImagePath(const std::filesystem::path& path);

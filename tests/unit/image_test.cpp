@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Image output (PNG display transform, EXR linear), texture lookups, atomic writes.
+#include <bit>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -34,6 +37,35 @@ TEST(Image, SrgbEncodingClampsAndEncodes) {
     EXPECT_EQ(encodeSrgb8(7.0f), 255);
     EXPECT_EQ(encodeSrgb8(0.5f), 188);  // 1.055·0.5^(1/2.4) − 0.055 = 0.7354
     EXPECT_EQ(encodeSrgb8(std::nanf("")), 0);
+}
+
+// The table encodes bitwise as the formula does: on every float in [0, 1] where the code
+// changes within 2^14 neighbours (each change exhaustively), on every 61st float elsewhere,
+// and on the values outside.
+TEST(Image, SrgbTableMatchesTheFormulaBitwise) {
+    auto same = [](std::uint32_t bits) {
+        const float x = std::bit_cast<float>(bits);
+        return encodeSrgb8(x) == encodeSrgb8Formula(x);
+    };
+    const std::uint32_t one = std::bit_cast<std::uint32_t>(1.0f);
+    std::uint64_t mismatches = 0, changes = 0;
+    for (std::uint32_t lo = 0; lo < one; lo += 1u << 14) {
+        const std::uint32_t hi = lo + (1u << 14) - 1;
+        if (encodeSrgb8Formula(std::bit_cast<float>(lo)) ==
+            encodeSrgb8Formula(std::bit_cast<float>(hi))) {
+            for (std::uint32_t b = lo; b <= hi; b += 61) mismatches += !same(b);
+            mismatches += !same(hi);
+            continue;
+        }
+        ++changes;
+        for (std::uint32_t b = lo; b <= hi; ++b) mismatches += !same(b);
+    }
+    EXPECT_EQ(changes, 255u);  // every code boundary was checked exhaustively
+    EXPECT_EQ(mismatches, 0u);
+    for (float x : {-0.0f, -1e-30f, -2.0f, 1.0f, std::nextafter(1.0f, 0.0f), 1.5f, 1e30f,
+                    std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                    std::numeric_limits<float>::denorm_min(), std::nanf("")})
+        EXPECT_EQ(encodeSrgb8(x), encodeSrgb8Formula(x)) << x;
 }
 
 TEST(Image, ExrKeepsLinearUnclampedRadiance) {
