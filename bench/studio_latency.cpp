@@ -2,8 +2,7 @@
 //
 // Edit latency of the studio viewport: edit the scene (a new SceneDescription, as a slider
 // step does), then time until the viewport hands the updated frames to its pane. Reports
-// three moments per edit: the first frame shown (the quarter-size preview, or after a slider
-// step that keeps most pixels the frame at ε itself), the first full-size frame (base, or
+// three moments per edit: the quarter-size preview, the first full-size frame (base, or
 // interp at the user's ε when the edit kept most interpolants) and the frame refined to the
 // user's ε, with the edit's statistics (interpolants invalidated of those alive, re-weighted,
 // the time to find them). Edits are incremental (SPEC 8): the viewport moves its renderers
@@ -47,13 +46,13 @@ double median(std::vector<double> v) {
 
 /// One edit's figures.
 struct EditTiming {
-    double firstMs = 0, fullMs = 0, refinedMs = 0;
+    double previewMs = 0, fullMs = 0, refinedMs = 0;
     ViewportStats refined;  ///< the refined frame's statistics (edit figures included)
 };
 
 /// The medians of a run of edits.
 struct Medians {
-    double first = 0, full = 0, refined = 0, find = 0, invalidatedPercent = 0, reweighted = 0;
+    double preview = 0, full = 0, refined = 0, find = 0, invalidatedPercent = 0, reweighted = 0;
     int direct = 0;  ///< edits whose first full frame was interp at ε
 };
 
@@ -61,7 +60,7 @@ Medians medians(const std::vector<EditTiming>& t) {
     std::vector<double> p, f, r, find, inv, rw;
     Medians m;
     for (const EditTiming& e : t) {
-        p.push_back(e.firstMs);
+        p.push_back(e.previewMs);
         f.push_back(e.fullMs);
         r.push_back(e.refinedMs);
         find.push_back(e.refined.editFindMs);
@@ -71,7 +70,7 @@ Medians medians(const std::vector<EditTiming>& t) {
         rw.push_back(double(e.refined.editReweighted));
         m.direct += e.refined.editDirect;
     }
-    m.first = median(p);
+    m.preview = median(p);
     m.full = median(f);
     m.refined = median(r);
     m.find = median(find);
@@ -97,11 +96,10 @@ public:
                          [](const QString& m) { std::fprintf(stderr, "%s\n", qPrintable(m)); });
         QObject::connect(&viewport_, &Viewport::frameStats, [this](const ViewportStats& s) {
             const double t = double(clock_.nsecsElapsed()) / 1e6;
-            if (!sawFirst_) {  // the preview, or (a slider step) the frame at ε itself
-                sawFirst_ = true;
-                t_.firstMs = t;
-            }
-            if (!s.preview && !sawFull_) {
+            if (s.preview && !sawPreview_) {
+                sawPreview_ = true;
+                t_.previewMs = t;
+            } else if (!s.preview && !sawFull_) {
                 sawFull_ = true;
                 t_.fullMs = t;
             }
@@ -117,7 +115,7 @@ public:
     /// Runs `act` (which hands the viewport a new scene) and waits for its refined frame;
     /// `edit`: the refined frame must be one that follows an edit.
     EditTiming time(const std::function<void()>& act, bool edit) {
-        sawFirst_ = sawFull_ = refined_ = false;
+        sawPreview_ = sawFull_ = refined_ = false;
         wantEdit_ = edit;
         t_ = EditTiming{};
         clock_.start();
@@ -131,16 +129,16 @@ private:
     int width_, height_;
     Viewport viewport_;
     QElapsedTimer clock_;
-    bool sawFirst_ = false, sawFull_ = false, refined_ = false, wantEdit_ = false;
+    bool sawPreview_ = false, sawFull_ = false, refined_ = false, wantEdit_ = false;
     EditTiming t_;
 };
 
 void printEdit(int k, const EditTiming& e) {
     const ViewportStats& s = e.refined;
     std::printf(
-        "edit %d: first frame shown %.1f ms, first full-size frame %.1f ms (%s), refined %.1f ms; "
+        "edit %d: preview %.1f ms, first full-size frame %.1f ms (%s), refined %.1f ms; "
         "%s: %llu of %llu interpolants invalidated, %llu re-weighted, found in %.2f ms\n",
-        k, e.firstMs, e.fullMs, s.editDirect ? "interp at eps" : "base", e.refinedMs,
+        k, e.previewMs, e.fullMs, s.editDirect ? "interp at eps" : "base", e.refinedMs,
         s.editKind.toUtf8().constData(), static_cast<unsigned long long>(s.editInvalidated),
         static_cast<unsigned long long>(s.editAlive),
         static_cast<unsigned long long>(s.editReweighted), s.editFindMs);
@@ -181,9 +179,9 @@ int materialRun(QApplication& app, const std::string& path, int edits, bool base
     }
     const Medians m = medians(times);
     std::printf(
-        "median of %d edits: first frame shown %.1f ms, first full-size frame %.1f ms, refined "
+        "median of %d edits: preview %.1f ms, first full-size frame %.1f ms, refined "
         "%.1f ms\n",
-        edits, m.first, m.full, m.refined);
+        edits, m.preview, m.full, m.refined);
     return 0;
 }
 
@@ -238,15 +236,14 @@ int lightRun(QApplication& app, const std::string& path, int edits, int width, i
     }
     std::printf(
         "\nlight colour edits (/lights/%d/color, %s), median of %d, render %dx%d:\n"
-        "| re-weighting | first frame shown | first full-size frame | refined to eps | invalidated "
-        "| "
+        "| re-weighting | preview | first full-size frame | refined to eps | invalidated | "
         "re-weighted | find | first full frame at eps |\n"
         "| --- | --- | --- | --- | --- | --- | --- | --- |\n",
         light, name.c_str(), edits, width, height);
     for (size_t i = 0; i < results.size(); ++i) {
         const Medians& m = results[i];
         std::printf("| %s | %.1f ms | %.1f ms | %.1f ms | %.1f %% | %.0f | %.2f ms | %d of %d |\n",
-                    i == 0 ? "on" : "off", m.first, m.full, m.refined, m.invalidatedPercent,
+                    i == 0 ? "on" : "off", m.preview, m.full, m.refined, m.invalidatedPercent,
                     m.reweighted, m.find, m.direct, edits);
     }
     return 0;

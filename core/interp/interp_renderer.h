@@ -249,11 +249,6 @@ public:
     bool hasFastPath() const { return rasterizer_ != nullptr; }
     InterpTotals totals() const;
     const InterpOptions& options() const { return options_; }
-    /// Whether a frame from `camera` would take the last frame's pixels that are still exact
-    /// (InterpOptions::reusePixels, the camera of the last complete frame, no reset since).
-    bool reusesPixelsFor(const Camera& camera) const {
-        return options_.reusePixels && pixelCacheMatches(camera);
-    }
     /// The cache's bytes by kind, exact between frames.
     CacheMemory memory() const;
     /// Walks every tree and counts blocks and payloads (slow; for tests).

@@ -155,46 +155,6 @@ private Q_SLOTS:
         }
     }
 
-    // A slider step (an edit with the camera where it was) that leaves most of the pixels
-    // exact: its frame at the user's ε comes first, with no preview before it; a camera move
-    // brings the preview back.
-    void sliderStepSkipsThePreview() {
-        RenderController c;
-        auto scene = sphere();
-        framesUntilRefined(c, [&] {
-            c.setScene(scene, false);
-            return c.setView(scene->camera, 80, 60);
-        });
-        auto edited = std::make_shared<SceneDescription>(*scene);
-        edited->materials.begin()->second.diffuse = Color(0.05, 0.6, 0.05);
-        std::uint64_t editId = 0;
-        auto mine = [](const std::vector<FramePtr>& frames, std::uint64_t id) {
-            std::vector<FramePtr> out;
-            for (const FramePtr& f : frames)
-                if (f->request >= id)
-                    out.push_back(f);
-            return out;
-        };
-        const auto after =
-            mine(framesUntilRefined(c, [&] { return editId = c.setScene(edited, false); }), editId);
-        QVERIFY(!after.empty());
-        const FramePtr first = after.front();
-        QVERIFY(first->edit && first->edit->stats);
-        QVERIFY(2 * first->edit->stats->pixelsKept > 80u * 60u);  // the ball is under half
-        QVERIFY(!first->preview);
-        QCOMPARE(first->mode, RenderMode::Interp);
-        QVERIFY(first->refined);
-        QVERIFY(first->frame.reusedPixels > 0);
-
-        CameraDesc moved = scene->camera;
-        moved.eye.x += 0.3;
-        std::uint64_t moveId = 0;
-        const auto later =
-            mine(framesUntilRefined(c, [&] { return moveId = c.setView(moved, 80, 60); }), moveId);
-        QVERIFY(!later.empty());
-        QVERIFY(later.front()->preview);
-    }
-
     void pickingNamesTheSphere() {
         auto scene = sphere();
         Scene built(*scene);

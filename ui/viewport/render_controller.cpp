@@ -402,6 +402,16 @@ bool RenderController::renderRequest(const Request& r) {
         return true;
     };
 
+    // 1. The preview.
+    {
+        const Camera small(r.camera, std::max(1, r.width / 4), std::max(1, r.height / 4));
+        auto f = std::make_shared<ViewportFrame>();
+        f->mode = RenderMode::Base;
+        f->preview = true;
+        f->frame.frame = renderBase(state_->scene(), small, options, nullptr, cancel.get());
+        if (!handOut(f))
+            return false;
+    }
     const Camera camera(r.camera, r.width, r.height);
     const std::vector<double> all = epsilonSteps(r.settings.epsilon);
     // The cap is shared by the renderers of the ε steps.
@@ -413,23 +423,6 @@ bool RenderController::renderRequest(const Request& r) {
     const bool direct = rebuilt && edit_ && edit_->direct &&
                         r.settings.mode == RenderMode::Interp &&
                         state_->hasRenderer(all.back(), cap, r.settings.reweightLights);
-    // ... and when that frame takes most of its pixels from the last one (the camera where
-    // it was: a slider step), it comes sooner than a preview would, and exact: no preview.
-    const std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
-    const bool fromPixels =
-        direct && edit_->stats && 2 * edit_->stats->pixelsKept > pixels &&
-        state_->renderer(all.back(), cap, r.settings.reweightLights)->reusesPixelsFor(camera);
-
-    // 1. The preview.
-    if (!fromPixels) {
-        const Camera small(r.camera, std::max(1, r.width / 4), std::max(1, r.height / 4));
-        auto f = std::make_shared<ViewportFrame>();
-        f->mode = RenderMode::Base;
-        f->preview = true;
-        f->frame.frame = renderBase(state_->scene(), small, options, nullptr, cancel.get());
-        if (!handOut(f))
-            return false;
-    }
     // Base mode; and for a new scene, or after an edit that left little to reuse, a
     // full-size base frame first: it is exact and, with few interpolants to reuse, quicker
     // than the first interp frame (bench/studio_latency.cpp).

@@ -9,9 +9,7 @@
 // new request cancels the frame in flight (irt::CancelToken), and a cancelled frame is
 // never handed out. A job renders, in order:
 //   1. a preview: the base tracer at a quarter of the size, so an edit or a camera move
-//      shows on screen quickly; but not after an edit that left most of the last frame's
-//      pixels exact with the camera where it was (a slider step), whose frame at the user's
-//      ε takes them and comes sooner than the preview would;
+//      shows on screen quickly;
 //   2. base mode, or interp mode for a new scene or after an edit that kept few
 //      interpolants: a full-size base frame (with little to reuse, base is the quicker
 //      first full frame);
