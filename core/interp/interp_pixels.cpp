@@ -167,11 +167,12 @@ void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const C
         r->kind = PixelRecord::Local;
         return;
     }
-    r->kind = PixelRecord::Tree;
+    // The slot first: if taking one throws, the pixel stays Traced (redone on any edit).
     if (r->tree == 0)
         r->tree = std::uint32_t(pixels_.trees.push_back(tree) - pixels_.trees.begin()) + 1;
     else
         pixels_.trees[r->tree - 1] = tree;
+    r->kind = PixelRecord::Tree;
 }
 
 void InterpRenderer::recordInterpolated(int object, int fp, const Interpolant& in, const Vec3& p,

@@ -319,7 +319,7 @@ private:
         std::uint8_t path = 0;              ///< PixelPath
         std::uint8_t reason = 0;            ///< SlowReason
         std::uint8_t fp = 0;                ///< Interpolated: the face pair
-        std::uint8_t lit = 0, blocked = 0;  ///< Local: light bits at the hit (Tree: any node)
+        std::uint8_t lit = 0, blocked = 0;  ///< Local, Tree: light bits at the eye ray's hit
         bool dirty = true;                  ///< an edit since may have changed it
         bool reinterpolate = false;         ///< Interpolated: re-weighted since: interpolate again
     };

@@ -7,6 +7,7 @@
 // (interp_renderer.cpp).
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <tuple>
 
 #include <oneapi/tbb/blocked_range.h>
@@ -136,8 +137,9 @@ void InterpRenderer::rememberCoveredCells(const std::vector<const Cell*>& used,
         int object;
     };
     auto uniqueRuns = [](std::vector<Run>& runs) {
-        std::sort(runs.begin(), runs.end(),
-                  [](const Run& a, const Run& b) { return a.cell < b.cell; });
+        std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
+            return std::less<const Cell*>()(a.cell, b.cell);
+        });
         runs.erase(std::unique(runs.begin(), runs.end(),
                                [](const Run& a, const Run& b) { return a.cell == b.cell; }),
                    runs.end());

@@ -287,29 +287,38 @@ TEST(PixelCache, MirrorPixelsRedoOnlyWhatTheirReflectionSees) {
     o.reusePixels = true;
     Session s("shadows.json", o);
     s.renderAndVerify("first frame");
-    const InterpFrame f = s.renderAndVerify("same camera, no edit");
-    auto on = [&](std::initializer_list<std::string> names) {
+    InterpFrame f = s.renderAndVerify("same camera, no edit");
+    const std::uint64_t total = std::uint64_t(kWidth) * kHeight;
+    // The mirror's traced pixels in frame `f`: before, every one was traced again after any
+    // edit, so at most total − (pixels on changed objects) − (these) were kept.
+    auto mirrorTraced = [&](const InterpFrame& frame) {
         std::uint64_t n = 0;
-        for (const PixelInfo& p : f.pixels)
-            if (p.object >= 0 && std::find(names.begin(), names.end(),
-                                           s.scene().objects()[size_t(p.object)].name) !=
-                                     names.end())
-                ++n;
+        for (const PixelInfo& p : frame.pixels)
+            n += p.object >= 0 && p.path == PixelPath::Slow &&
+                 s.scene().objects()[size_t(p.object)].name == "mirror";
         return n;
     };
-    const std::uint64_t total = std::uint64_t(kWidth) * kHeight;
-    const std::uint64_t mirror = on({"mirror"}), red = on({"leaning_cone", "pebble"});
-    ASSERT_GT(mirror, 0u);
-    ASSERT_GT(red, 0u);
+    auto onChanged = [&](const InterpFrame& frame) {
+        std::uint64_t n = 0;
+        for (const PixelInfo& p : frame.pixels)
+            n += p.object >= 0 && s.lastChange().shadingChanged[size_t(p.object)];
+        return n;
+    };
+    const std::uint64_t traced = mirrorTraced(f);
+    ASSERT_GT(traced, 0u);
     const EditStats st = s.edit(replace("/materials/red/diffuse", {0.1, 0.6, 0.1}));
-    EXPECT_GT(st.pixelsKept, total - red - mirror) << "no mirror pixel kept";
+    const std::uint64_t changed = onChanged(f);
+    ASSERT_GT(changed, 0u);
+    EXPECT_GT(st.pixelsKept, total - changed - traced) << "no traced mirror pixel kept";
     s.renderAndVerify("red material");
     for (const char* m : {"floor", "white", "dark"}) {
         s.edit(replace(std::string("/materials/") + m + "/diffuse", {0.2, 0.3, 0.4}));
-        s.renderAndVerify(m);
+        f = s.renderAndVerify(m);
     }
+    const std::uint64_t tracedNow = mirrorTraced(f);
+    ASSERT_GT(tracedNow, 0u);
     const EditStats colour = s.edit(replace("/lights/0/color", {0.9, 0.3, 0.1}));
-    EXPECT_GT(colour.pixelsKept, total - mirror) << "mirror pixels not recoloured";
+    EXPECT_GT(colour.pixelsKept, total - tracedNow) << "traced mirror pixels not recoloured";
     s.renderAndVerify("light colour, mirror pixels recoloured");
     s.edit(replace("/objects/8/max", {0.5, 2.0, 0.5}));
     s.renderAndVerify("pillar grown");
