@@ -33,6 +33,11 @@ struct Bounds3 {
     Bounds3(const Vec3& a, const Vec3& b) : lo(glm::min(a, b)), hi(glm::max(a, b)) {}
 
     bool isEmpty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
+    /// Whether the two boxes share a point (closed boxes; false if either is empty).
+    bool overlaps(const Bounds3& b) const {
+        return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y &&
+               lo.z <= b.hi.z && b.lo.z <= hi.z;
+    }
     void extend(const Vec3& p) {
         lo = glm::min(lo, p);
         hi = glm::max(hi, p);

@@ -60,17 +60,12 @@ Vec3 toVec(const std::array<float, 3>& f) {
     return {f[0], f[1], f[2]};
 }
 
-bool boxesMeet(const Bounds3& a, const Bounds3& b) {
-    return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
-           a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
-}
-
 /// Whether `box` may meet a segment from a point of `from` to `to`: the segments lie in the
 /// box of both.
 bool segmentsMayMeet(const Bounds3& from, const Vec3& to, const Bounds3& box) {
     Bounds3 hull = from;
     hull.extend(to);
-    return boxesMeet(hull, box);
+    return hull.overlaps(box);
 }
 
 /// Whether `box` may meet a ray from a point of `from` along `dir`: h + t·dir ∈ box for some

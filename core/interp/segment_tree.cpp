@@ -8,11 +8,6 @@
 namespace irt {
 namespace {
 
-bool overlaps(const Bounds3& a, const Bounds3& b) {
-    return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
-           a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
-}
-
 constexpr std::uint32_t kLeafItems = 4;
 
 }  // namespace
@@ -121,7 +116,7 @@ void SegmentTree::query(const Bounds3& box, const std::function<void(const Item&
         while (!stack.empty()) {
             const Node& n = b.nodes[stack.back()];
             stack.pop_back();
-            if (!overlaps(n.box, box))
+            if (!n.box.overlaps(box))
                 continue;
             if (n.count == 0) {
                 stack.push_back(n.first);
@@ -129,7 +124,7 @@ void SegmentTree::query(const Bounds3& box, const std::function<void(const Item&
                 continue;
             }
             for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
-                if (overlaps(b.items[i].box, box))
+                if (b.items[i].box.overlaps(box))
                     f(b.items[i]);
         }
     }
