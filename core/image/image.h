@@ -11,6 +11,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "util/frame_memory.h"
+
 namespace irt {
 
 class Image {
@@ -23,12 +25,12 @@ public:
     int height() const { return height_; }
     glm::vec3& at(int i, int j) { return pixels_[size_t(j) * width_ + i]; }
     const glm::vec3& at(int i, int j) const { return pixels_[size_t(j) * width_ + i]; }
-    const std::vector<glm::vec3>& pixels() const { return pixels_; }
-    std::vector<glm::vec3>& pixels() { return pixels_; }
+    const FrameVector<glm::vec3>& pixels() const { return pixels_; }
+    FrameVector<glm::vec3>& pixels() { return pixels_; }
 
 private:
     int width_ = 0, height_ = 0;
-    std::vector<glm::vec3> pixels_;  ///< row-major, row 0 at the top
+    FrameVector<glm::vec3> pixels_;  ///< row-major, row 0 at the top
 };
 
 /// The 8-bit sRGB encoding of a linear value, after clamping to [0, 1] (NaN: 0). By table:

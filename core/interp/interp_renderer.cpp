@@ -535,7 +535,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     const bool haveIds = !out.ids.empty();
     const EyeDirections directions(camera);
 
-    std::vector<const Cell*> used(size_t(w) * h, nullptr);
+    FrameVector<const Cell*> used(size_t(w) * h, nullptr);
     std::vector<RayCounts> tileRays(tiles);
     using PathTimes = std::array<double, size_t(PixelPath::Count)>;
     std::vector<PathTimes> tileTimes(tiles, PathTimes{});

@@ -189,7 +189,7 @@ struct ReprojectionStats {
 
 struct InterpFrame {
     FrameResult frame;              ///< the image, eye/shadow/secondary rays, wall time
-    std::vector<PixelInfo> pixels;  ///< row-major
+    FrameVector<PixelInfo> pixels;  ///< row-major
     std::array<std::uint64_t, size_t(PixelPath::Count)> paths{};
     std::array<std::uint64_t, size_t(SlowReason::Count)> reasons{};
     std::map<std::string, std::uint64_t> details;  ///< slow pixels by finer reason
@@ -425,7 +425,7 @@ private:
     void reproject(const Camera& camera, InterpFrame& out, std::vector<CoveredCell>& table);
     /// After a frame: the cells its pixels used (`used`, per pixel) become lastCells_, the
     /// next frame's to reproject; a cancelled frame keeps the last ones too.
-    void rememberCoveredCells(const std::vector<const Cell*>& used, const InterpFrame& out);
+    void rememberCoveredCells(const FrameVector<const Cell*>& used, const InterpFrame& out);
     /// The cell's interpolant, built and installed if it has none.
     const Interpolant& interpolant(int object, ObjectTrees& trees, int fp, Cell& cell,
                                    RayCounts& counts);

@@ -116,7 +116,7 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
     st.idPixels = std::uint64_t(out.ids.size() - std::count(out.ids.begin(), out.ids.end(), 0u));
 }
 
-void InterpRenderer::rememberCoveredCells(const std::vector<const Cell*>& used,
+void InterpRenderer::rememberCoveredCells(const FrameVector<const Cell*>& used,
                                           const InterpFrame& out) {
     // The cells this frame's pixels used are the next frame's to reproject. A cancelled
     // frame used only part of what it would have: keep the last frame's cells too (an

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: MIT
+#include "util/frame_memory.h"
+
+#include <deque>
+#include <mutex>
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/asan_interface.h>
+#define IRT_POISON(p, n) ASAN_POISON_MEMORY_REGION(p, n)
+#define IRT_UNPOISON(p, n) ASAN_UNPOISON_MEMORY_REGION(p, n)
+#else
+#define IRT_POISON(p, n) ((void)(p), (void)(n))
+#define IRT_UNPOISON(p, n) ((void)(p), (void)(n))
+#endif
+
+namespace irt {
+namespace {
+
+struct KeptBlock {
+    void* p;
+    std::size_t bytes;
+};
+
+struct FrameBlockCache {
+    std::mutex mutex;
+    std::deque<KeptBlock> kept;  ///< oldest first
+    std::size_t bytes = 0;
+};
+
+FrameBlockCache& cache() {
+    // Never destroyed: an image in static storage may be freed after main returns.
+    static FrameBlockCache* c = new FrameBlockCache;
+    return *c;
+}
+
+}  // namespace
+
+void* allocateFrameBlock(std::size_t bytes) {
+    if (bytes >= kFrameBlockMin) {
+        FrameBlockCache& c = cache();
+        std::lock_guard lock(c.mutex);
+        // The newest of the size: the likeliest to be in the cache and the TLB still.
+        for (auto it = c.kept.rbegin(); it != c.kept.rend(); ++it) {
+            if (it->bytes != bytes)
+                continue;
+            void* p = it->p;
+            c.bytes -= bytes;
+            c.kept.erase(std::next(it).base());
+            IRT_UNPOISON(p, bytes);
+            return p;
+        }
+    }
+    return ::operator new(bytes);
+}
+
+void freeFrameBlock(void* p, std::size_t bytes) noexcept {
+    if (!p)
+        return;
+    if (bytes < kFrameBlockMin || bytes > kFrameCacheMax) {
+        ::operator delete(p);
+        return;
+    }
+    FrameBlockCache& c = cache();
+    std::lock_guard lock(c.mutex);
+    while (c.bytes + bytes > kFrameCacheMax) {
+        const KeptBlock oldest = c.kept.front();
+        c.kept.pop_front();
+        c.bytes -= oldest.bytes;
+        IRT_UNPOISON(oldest.p, oldest.bytes);
+        ::operator delete(oldest.p);
+    }
+    try {
+        c.kept.push_back({p, bytes});
+    } catch (...) {  // no memory for the list: not kept
+        ::operator delete(p);
+        return;
+    }
+    c.bytes += bytes;
+    IRT_POISON(p, bytes);
+}
+
+std::size_t frameBlocksKept() {
+    FrameBlockCache& c = cache();
+    std::lock_guard lock(c.mutex);
+    return c.bytes;
+}
+
+void releaseFrameBlocks() noexcept {
+    std::deque<KeptBlock> kept;
+    {
+        FrameBlockCache& c = cache();
+        std::lock_guard lock(c.mutex);
+        kept.swap(c.kept);
+        c.bytes = 0;
+    }
+    for (const KeptBlock& b : kept) {
+        IRT_UNPOISON(b.p, b.bytes);
+        ::operator delete(b.p);
+    }
+}
+
+}  // namespace irt
