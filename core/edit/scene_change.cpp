@@ -19,6 +19,8 @@ using Json = nlohmann::json;
 struct ObjectSignature {
     std::string name;
     std::string geometry;
+    const Json* object = nullptr;  ///< its JSON, in the document diffScenes was given
+    std::string context;           ///< the transforms above it and the material it inherits
 };
 
 /// The render objects of `desc` in Scene's order (Scene::addObject: depth first, groups
@@ -36,16 +38,19 @@ void signatures(const ObjectDesc& obj, const Json& j, const Json& parents,
                        path + ".children[" + std::to_string(i) + "]", out);
         return;
     }
-    Json sig = Json::object();
+    Json context = Json::object();
+    context["parents"] = parents;
+    context["material"] = mat;
+    Json sig = context;
     sig["object"] = j;
-    sig["parents"] = parents;
-    sig["material"] = mat;
-    out->push_back({obj.name.empty() ? path : obj.name, sig.dump()});
+    out->push_back({obj.name.empty() ? path : obj.name, sig.dump(), &j, context.dump()});
 }
 
 std::vector<ObjectSignature> signatures(const SceneDescription& desc, const Json& doc) {
     std::vector<ObjectSignature> out;
-    const Json& objects = doc.contains("objects") ? doc["objects"] : Json::array();
+    static const Json none = Json::array();
+    // Not a ?: of doc["objects"] and a temporary, which copies: `out` points into `doc`.
+    const Json& objects = doc.contains("objects") ? doc["objects"] : none;
     for (size_t i = 0; i < desc.objects.size(); ++i)
         signatures(desc.objects[i], objects.at(i), Json::array(), "",
                    "objects[" + std::to_string(i) + "]", &out);
@@ -63,6 +68,33 @@ const Json& section(const Json& doc, const char* key, const std::string& name) {
 Bounds3 padded(const Bounds3& b) {
     const Vec3 pad = 1e-9 * (glm::abs(b.lo) + glm::abs(b.hi)) + Vec3(1e-12);
     return {b.lo - pad, b.hi + pad};
+}
+
+/// Walks two CSG descriptions side by side, numbering leaves depth-first as CsgTree does:
+/// appends the leaves that differ to `changed`; false when anything but leaves differs (an
+/// operation, a transform or material of an inner node, the number of children).
+bool changedCsgLeaves(const Json& a, const Json& b, int* leaf, std::vector<int>* changed) {
+    const bool innerA = a.contains("children"), innerB = b.contains("children");
+    if (innerA != innerB)
+        return false;
+    if (!innerA) {
+        if (a != b)
+            changed->push_back(*leaf);
+        ++*leaf;
+        return true;
+    }
+    const Json &ca = a["children"], &cb = b["children"];
+    if (!ca.is_array() || !cb.is_array() || ca.size() != cb.size())
+        return false;
+    Json ra = a, rb = b;
+    ra.erase("children");
+    rb.erase("children");
+    if (ra != rb)
+        return false;
+    for (size_t k = 0; k < ca.size(); ++k)
+        if (!changedCsgLeaves(ca[k], cb[k], leaf, changed))
+            return false;
+    return true;
 }
 
 }  // namespace
@@ -208,14 +240,59 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
     }
     std::multimap<std::string, int> newByName;
     for (size_t j = 0; j < newObjects.size(); ++j) newByName.emplace(newObjects[j].name, int(j));
+    // A CSG object changed in some leaves only (the same operations, and the same transforms
+    // and materials above the leaves): whether a point is inside the solid can change only
+    // where it changed for one of those leaves, inside their old or new boxes, so a segment
+    // that misses those boxes meets the solid as before. Those boxes are the regions, not
+    // the whole object's (the sculpture's foot, not the sculpture). The object itself is
+    // still changed: what it cached, and what cached a hit on it, goes.
+    std::vector<bool> newCovered(newObjects.size(), false);
+    auto csgLeafRegions = [&](size_t i) {
+        const SceneObject& oldObject = beforeScene.objects()[i];
+        if (!oldObject.isCsg())
+            return false;
+        auto [lo, hi] = newByName.equal_range(oldObjects[i].name);
+        for (auto it = lo; it != hi; ++it) {
+            const size_t j = size_t(it->second);
+            const SceneObject& newObject = afterScene.objects()[j];
+            if (newMatched[j] || newCovered[j] || !newObject.isCsg() ||
+                oldObjects[i].context != newObjects[j].context)
+                continue;
+            int leaf = 0;
+            std::vector<int> leaves;
+            if (!changedCsgLeaves(*oldObjects[i].object, *newObjects[j].object, &leaf, &leaves))
+                continue;
+            const CsgTree& was = std::get<CsgTree>(oldObject.geometry);
+            const CsgTree& is = std::get<CsgTree>(newObject.geometry);
+            if (was.leafCount() != leaf || is.leafCount() != leaf)
+                continue;
+            // A changed point lies in the solid before or after, so in one of the object's
+            // boxes too (a leaf's box may be the looser of the two).
+            Bounds3 hull = oldObject.bounds();
+            hull.extend(newObject.bounds());
+            for (int k : leaves)
+                for (const Bounds3& box : {was.leaf(k).worldBounds(), is.leaf(k).worldBounds()}) {
+                    const Bounds3 r(glm::max(box.lo, hull.lo), glm::min(box.hi, hull.hi));
+                    if (glm::all(glm::lessThanEqual(r.lo, r.hi)))
+                        c.regions.push_back(padded(r));
+                }
+            newCovered[j] = true;
+            return true;
+        }
+        return false;
+    };
     for (size_t i = 0; i < oldObjects.size(); ++i) {
         if (c.objectMap[i] >= 0)
             continue;
+        if (csgLeafRegions(i)) {
+            ++c.objectsChanged;
+            continue;
+        }
         c.regions.push_back(padded(beforeScene.objects()[i].bounds()));
         ++(newByName.count(oldObjects[i].name) ? c.objectsChanged : c.objectsDeleted);
     }
     for (size_t j = 0; j < newObjects.size(); ++j) {
-        if (newMatched[j])
+        if (newMatched[j] || newCovered[j])
             continue;
         c.regions.push_back(padded(afterScene.objects()[j].bounds()));
         if (!oldByName.count(newObjects[j].name))

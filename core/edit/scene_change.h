@@ -9,7 +9,10 @@
 // for an unnamed one) and compared by everything that makes their geometry: the object's
 // own JSON (shape, transform, CSG children and their materials), the transforms of the
 // groups above it and the material it inherits. An object whose JSON differs in any way is
-// "changed": its old bounds and its new bounds are both regions where geometry changed. A
+// "changed": its old bounds and its new bounds are both regions where geometry changed;
+// for a CSG object that differs only in some leaves (the same operations, transforms and
+// materials above them), those leaves' old and new bounds are, since the solid can differ
+// only where one of them does. A
 // material is changed when its JSON or its texture's JSON differs; a light when its JSON
 // does (Power when only its colour differs, Geometry otherwise). The camera, views,
 // annotations, paths and the image settings (size, ε) change nothing; the radiance
@@ -42,7 +45,7 @@ struct SceneChange {
     /// Old texture → its new index (−1: gone or changed).
     std::vector<int> textureMap;
     /// World boxes where geometry changed: the old bounds of changed and deleted objects, the
-    /// new bounds of changed and added ones.
+    /// new bounds of changed and added ones (of a CSG object's changed leaves only, see above).
     std::vector<Bounds3> regions;
 
     // What kind of edit it was, for the statistics.

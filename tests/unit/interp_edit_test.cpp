@@ -118,6 +118,63 @@ TEST(SceneChange, TellsEachKindOfEditApart) {
     EXPECT_EQ(box.kind(), "object changed");
 }
 
+TEST(SceneChange, ACsgLeafEditChangesOnlyThatLeafsBoxes) {
+    SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/csg.json");
+    const SceneDescription a = doc.description();
+    const Scene sa(a);
+    auto diff = [&](const Json& patch, std::unique_ptr<Scene>* edited) {
+        SceneDocument d = doc;
+        d.apply(patch);
+        *edited = std::make_unique<Scene>(d.description());
+        return diffScenes(a, sa, d.description(), **edited);
+    };
+    auto contains = [](const Bounds3& outer, const Bounds3& inner) {  // up to the padding
+        return glm::all(glm::lessThanEqual(outer.lo - 1e-6, inner.lo)) &&
+               glm::all(glm::greaterThanEqual(outer.hi + 1e-6, inner.hi));
+    };
+    auto volume = [](const Bounds3& b) {
+        const Vec3 d = b.hi - b.lo;
+        return d.x * d.y * d.z;
+    };
+    // The capsule (object 4) is a union of a cylinder and two spheres: grow one sphere.
+    std::unique_ptr<Scene> sb;
+    const SceneChange leaf = diff(replace("/objects/4/children/1/radius", 0.45), &sb);
+    EXPECT_EQ(leaf.objectsChanged, 1);
+    EXPECT_EQ(leaf.objectMap[4], -1);  // still changed: what it cached goes
+    ASSERT_EQ(leaf.regions.size(), 2u);
+    // The sphere's old and new boxes, within the capsule's: a fraction of its volume.
+    Bounds3 hull = sa.objects()[4].bounds();
+    hull.extend(sb->objects()[4].bounds());
+    const Bounds3 was = std::get<CsgTree>(sa.objects()[4].geometry).leaf(1).worldBounds();
+    const Bounds3 is = std::get<CsgTree>(sb->objects()[4].geometry).leaf(1).worldBounds();
+    EXPECT_TRUE(contains(leaf.regions[0], was));
+    EXPECT_TRUE(contains(leaf.regions[1], is));
+    for (const Bounds3& r : leaf.regions) {
+        EXPECT_TRUE(contains(hull, r));
+        EXPECT_LT(volume(r), 0.5 * volume(hull));
+    }
+    EXPECT_EQ(leaf.kind(), "object changed");
+
+    // Anything but a leaf: an operation, an inner transform, an operand removed. The
+    // regions are the whole object's boxes.
+    for (const Json& patch :
+         {replace("/objects/5/type", "union"),
+          replace("/objects/2/transform/rotate_deg", {0.0, 60.0, 0.0}),
+          Json::array({{{"op", "remove"}, {"path", "/objects/4/children/1"}}})}) {
+        SCOPED_TRACE(patch.dump());
+        const SceneChange whole = diff(patch, &sb);
+        EXPECT_EQ(whole.objectsChanged, 1);
+        ASSERT_EQ(whole.regions.size(), 2u);
+        int object = -1;
+        for (int i = 0; i < int(sa.objects().size()); ++i)
+            if (whole.objectMap[size_t(i)] < 0)
+                object = i;
+        ASSERT_GE(object, 0);
+        EXPECT_TRUE(contains(whole.regions[0], sa.objects()[size_t(object)].bounds()));
+        EXPECT_TRUE(contains(whole.regions[1], sb->objects()[size_t(object)].bounds()));
+    }
+}
+
 TEST(SegmentTree, FindsWhatBruteForceFinds) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-10.0, 10.0), size(0.0, 2.0), dir(-1.0, 1.0);
