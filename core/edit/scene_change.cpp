@@ -193,13 +193,35 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
         c.textureMap.push_back(same ? it->second : -1);
         c.texturesChanged += same ? 0 : 1;
     }
-    std::vector<bool> materialChanged;
+    std::map<std::string, int> newMaterial;
+    {
+        int i = 0;
+        for (const auto& [name, m] : after.materials) {
+            (void)m;
+            newMaterial[name] = i++;
+        }
+    }
+    std::vector<bool> materialChanged, diffuseOnly;
     for (const auto& [name, m] : before.materials) {
-        bool changed = section(a, "materials", name) != section(b, "materials", name);
+        const Json &ma = section(a, "materials", name), &mb = section(b, "materials", name);
+        bool changed = ma != mb;
         if (!m.texture.empty() && textureChanged.count(m.texture) && textureChanged[m.texture])
             changed = true;
         materialChanged.push_back(changed);
         c.materialsChanged += changed ? 1 : 0;
+        const auto it = newMaterial.find(name);
+        c.materialMap.push_back(it != newMaterial.end() ? it->second : -1);
+        // Only ρ_d: the diffuse colour, which texture, or the texture's content.
+        bool diffuse = !changed;
+        if (changed && it != newMaterial.end() && ma.is_object() && mb.is_object()) {
+            Json ra = ma, rb = mb;
+            for (Json* r : {&ra, &rb}) {
+                r->erase("diffuse");
+                r->erase("texture");
+            }
+            diffuse = ra == rb;
+        }
+        diffuseOnly.push_back(diffuse);
     }
 
     // Objects, matched by render name and compared by their geometry's description.
@@ -300,10 +322,16 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
     }
 
     c.shadingChanged.assign(oldObjects.size(), false);
-    for (size_t i = 0; i < oldObjects.size(); ++i)
+    c.diffuseOnly.assign(oldObjects.size(), false);
+    for (size_t i = 0; i < oldObjects.size(); ++i) {
+        bool diffuse = true;
         for (int m : beforeScene.objects()[i].materials)
-            if (m >= 0 && size_t(m) < materialChanged.size() && materialChanged[m])
+            if (m >= 0 && size_t(m) < materialChanged.size() && materialChanged[m]) {
                 c.shadingChanged[i] = true;
+                diffuse = diffuse && diffuseOnly[m];
+            }
+        c.diffuseOnly[i] = c.shadingChanged[i] && diffuse;
+    }
     return c;
 }
 

@@ -40,6 +40,12 @@ struct SceneChange {
     std::vector<int> objectMap;
     /// Old objects whose shading changed: one of their materials (or its texture) differs.
     std::vector<bool> shadingChanged;
+    /// Of those, the ones whose materials changed only in the diffuse reflectance ρ_d: the
+    /// diffuse colour, which texture, or the texture's content. A traced pixel's radiance is
+    /// linear in ρ_d at its hit, so it can be moved to the new ρ_d without a ray.
+    std::vector<bool> diffuseOnly;
+    /// Old material → its new index (matched by name), −1 when it is gone.
+    std::vector<int> materialMap;
     /// Per old light (same count as the new scene's unless `everything`).
     std::vector<LightChange> lights;
     /// Old texture → its new index (−1: gone or changed).

@@ -16,7 +16,11 @@
 //   - its interpolant was dropped (then it is rendered again) or re-weighted (then it is
 //     interpolated again at its own ray);
 // and a light colour edit moves a traced pixel to rest + Σ colour ⊙ unit with the new
-// colours (exact: its radiance is linear in each light's colour). A frame from the same
+// colours (exact: its radiance is linear in each light's colour). An edit of the diffuse
+// reflectance ρ_d alone (a diffuse colour, a texture, a texture's content) moves a traced
+// pixel without reflected or refracted rays to the new ρ_d at its hit, also exactly: rest
+// is ambient·ρ_d and each unit part ρ_d·diffuse_l + a specular part, so both move by
+// Δρ_d (its hit's texture coordinates and material are kept for this). A frame from the same
 // camera takes such pixels as they are and renders only the others; a camera move starts
 // afresh. Hit points are kept as floats, so the segment tests pad by float rounding.
 #include <algorithm>
@@ -85,7 +89,8 @@ std::array<float, 3> toFloats(const Vec3& v) {
 
 std::size_t InterpRenderer::PixelCache::bytes() const {
     return records.capacity() * sizeof(PixelRecord) + cells.capacity() * sizeof(const Cell*) +
-           units.capacity() * sizeof(std::array<float, 3>) + trees.capacity() * sizeof(PixelTree) +
+           units.capacity() * sizeof(PixelLightPart) + uv.capacity() * sizeof(uv[0]) +
+           trees.capacity() * sizeof(PixelTree) +
            std::size_t(image.width()) * image.height() * sizeof(glm::vec3);
 }
 
@@ -102,7 +107,7 @@ bool InterpRenderer::sameCameraAsCache(const Camera& camera) const {
 }
 
 void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const Color& radiance,
-                                  PixelRecord* r, std::array<float, 3>* units) {
+                                  PixelRecord* r, PixelLightPart* units) {
     const std::uint32_t slot = r->tree;
     *r = PixelRecord{};
     r->tree = slot;
@@ -151,15 +156,18 @@ void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const C
         tree.count > 0 ? unitRadianceByLight(sr, *scene_) : std::vector<Color>();
     Color rest = radiance;
     for (int l = 0; l < lights; ++l) {
+        const bool lit = tree.count == 0 && (r->lit >> l & 1u);
         const Color u = tree.count > 0 ? (size_t(l) < unit.size() ? unit[size_t(l)] : Color(0.0))
-                        : r->lit >> l & 1u ? sr.lights[size_t(l)].unit
-                                           : Color(0.0);
-        units[l] = toFloats(u);
+                        : lit          ? sr.lights[size_t(l)].unit
+                                       : Color(0.0);
+        units[l] = {toFloats(u), lit ? float(sr.lights[size_t(l)].diffuse) : 0.0f};
         rest -= scene_->lights()[size_t(l)].color * u;
     }
     r->rest = toFloats(glm::max(rest, Color(0.0)));
     if (tree.count == 0) {
         r->kind = PixelRecord::Local;
+        r->material = hit.material <= INT16_MAX ? std::int16_t(hit.material) : std::int16_t(-1);
+        pixels_.uv[size_t(r - pixels_.records.data())] = {hit.surface.uv.x, hit.surface.uv.y};
         return;
     }
     // The slot first: if taking one throws, the pixel stays Traced (redone on any edit).
@@ -332,7 +340,18 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                 };
                 const PixelTree* tree =
                     r.kind == PixelRecord::Tree ? &pixels_.trees[r.tree - 1] : nullptr;
-                dirty = changed(o) || (r.kind == PixelRecord::Traced && any) || meets(eye, hit);
+                // A Local pixel of an object whose materials changed only in ρ_d is moved to
+                // the new ρ_d at its hit (below), if nothing else reaches it.
+                // (A Local record has its light parts whenever the scene has lights.)
+                PixelLightPart* parts = lights > 0 && !pixels_.units.empty()
+                                            ? &pixels_.units[p * size_t(lights)]
+                                            : nullptr;
+                const bool retint = r.kind == PixelRecord::Local && (parts || lights == 0) &&
+                                    change.objectMap[size_t(o)] >= 0 &&
+                                    change.diffuseOnly[size_t(o)] && r.material >= 0 &&
+                                    change.materialMap[size_t(r.material)] >= 0;
+                dirty = (changed(o) && !retint) || (r.kind == PixelRecord::Traced && any) ||
+                        meets(eye, hit);
                 if (!dirty && (r.kind == PixelRecord::Local || tree))
                     dirty = meetsLights(hit, r.lit | r.blocked);
                 std::uint8_t lit = r.lit;
@@ -345,12 +364,25 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                                                meetsLights(toVec(n.p), n.lights);
                     lit |= n.lights;  // a superset of the lit ones: recolouring is exact anyway
                 }
-                if (!dirty && (lit & recolored) && (r.kind == PixelRecord::Local || tree)) {
+                if (!dirty && retint) {
+                    // Linear in ρ_d: rest = ambient·ρ_d, unit_l = ρ_d·diffuse_l + specular.
+                    const Vec2 uv(pixels_.uv[p][0], pixels_.uv[p][1]);
+                    const Color delta =
+                        diffuseReflectance(scene, change.materialMap[size_t(r.material)], uv) -
+                        diffuseReflectance(*scene_, r.material, uv);
+                    r.rest = toFloats(
+                        glm::max(toVec(r.rest) + scene_->settings().ambient * delta, Color(0.0)));
+                    for (int l = 0; l < lights; ++l)
+                        parts[l].unit =
+                            toFloats(toVec(parts[l].unit) + delta * double(parts[l].diffuse));
+                    r.material = std::int16_t(change.materialMap[size_t(r.material)]);
+                }
+                if (!dirty && ((lit & recolored) || retint) && (parts || lights == 0) &&
+                    (r.kind == PixelRecord::Local || tree)) {
                     // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh.
                     Color c = toVec(r.rest);
                     for (int l = 0; l < lights; ++l)
-                        c += scene.lights()[size_t(l)].color *
-                             toVec(pixels_.units[p * size_t(lights) + size_t(l)]);
+                        c += scene.lights()[size_t(l)].color * toVec(parts[l].unit);
                     pixels_.image.at(i, j) = glm::vec3(c);
                 }
                 if (!dirty && r.kind == PixelRecord::Interpolated) {

@@ -361,7 +361,7 @@ struct InterpRenderer::FootprintMemo {
 Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& counts,
                                  PixelInfo& info, const Cell** used, double* buildSeconds,
                                  FootprintMemo& memo, PixelRecord* record,
-                                 std::array<float, 3>* recordUnits) {
+                                 PixelLightPart* recordUnits) {
     *used = nullptr;
     auto timedInterpolant = [&](int object, ObjectTrees& trees, int fp,
                                 Cell& cell) -> const Interpolant& {
@@ -512,6 +512,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         pixels_.trees.clear();
         pixels_.units.assign(
             pixelLights <= kMaxPixelLights ? size_t(w) * h * size_t(pixelLights) : 0, {});
+        pixels_.uv.assign(size_t(w) * h, {});
     }
     // After an edit, with the camera where it was (the studio's slider), the pixels the edit
     // reached are traced rather than interpolants built for them: also when the edit left
@@ -572,10 +573,9 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
             }
             {
                 PixelRecord* rec = recording ? &pixels_.records[p] : nullptr;
-                std::array<float, 3>* units =
-                    rec && pixelLights <= kMaxPixelLights && pixelLights > 0
-                        ? &pixels_.units[p * size_t(pixelLights)]
-                        : nullptr;
+                PixelLightPart* units = rec && pixelLights <= kMaxPixelLights && pixelLights > 0
+                                            ? &pixels_.units[p * size_t(pixelLights)]
+                                            : nullptr;
                 c = shadePixel(camera, i, j, counts, out.pixels[p], &used[p], &build, memo, rec,
                                units);
                 if (rec) {

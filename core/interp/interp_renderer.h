@@ -312,8 +312,9 @@ private:
         std::array<float, 3> rest{};  ///< Local, Tree: the radiance less its lights' parts
         std::int32_t object = -1;
         std::uint32_t tree = 0;        ///< 1 + its PixelCache::trees slot (kept across kinds)
-        std::uint64_t revision = 0;    ///< Interpolated: the interpolant's revision
         float bound = 0.0f;            ///< Interpolated: its error bound (PixelInfo::bound)
+        std::int16_t material = -1;    ///< Local: the material at the hit
+        std::uint64_t revision = 0;    ///< Interpolated: the interpolant's revision
         const char* detail = nullptr;  ///< the slow path's finer reason (static)
         Kind kind = Background;
         std::uint8_t path = 0;              ///< PixelPath
@@ -338,14 +339,23 @@ private:
         std::array<Node, kNodes> nodes;
         std::uint8_t count = 0;
     };
+    /// A traced pixel's part of one light, for a light of unit colour: its radiance is
+    /// rest + Σ colour_l ⊙ unit_l. Local: `diffuse` is the diffuse reflectance's weight in
+    /// unit (ShadeRecord::LightRecord::diffuse), so a new ρ_d at the hit moves unit by
+    /// Δρ_d·diffuse without a ray.
+    struct PixelLightPart {
+        std::array<float, 3> unit{};
+        float diffuse = 0.0f;
+    };
     /// The last frame's pixels and the camera they were rendered from.
     struct PixelCache {
         bool valid = false;
         int width = 0, height = 0;
         Vec3 eye{0.0}, d00{0.0}, dx{0.0}, dy{0.0};
         std::vector<PixelRecord> records;
-        std::vector<const Cell*> cells;           ///< Interpolated pixels' cells
-        std::vector<std::array<float, 3>> units;  ///< Local, Tree: per pixel × light, unit parts
+        std::vector<const Cell*> cells;         ///< Interpolated pixels' cells
+        std::vector<PixelLightPart> units;      ///< Local, Tree: per pixel × light
+        std::vector<std::array<double, 2>> uv;  ///< Local: the hit's texture coordinates
         /// Tree pixels' trees. A pixel keeps its slot while the camera stays: slots are
         /// added while tiles run (stable addresses), and cleared with the records.
         tbb::concurrent_vector<PixelTree> trees;
@@ -409,10 +419,10 @@ private:
     /// *buildSeconds += the time spent building interpolants.
     Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info,
                      const Cell** used, double* buildSeconds, FootprintMemo& memo,
-                     PixelRecord* record, std::array<float, 3>* recordUnits);
+                     PixelRecord* record, PixelLightPart* recordUnits);
     /// Fills a pixel record from a traced pixel (units: its light parts).
     void recordTraced(const ShadeRecord& sr, const Hit& hit, const Color& radiance,
-                      PixelRecord* record, std::array<float, 3>* units);
+                      PixelRecord* record, PixelLightPart* units);
     /// Fills a pixel record from an interpolated pixel (p: its hit, or a point past it).
     static void recordInterpolated(int object, int fp, const Interpolant& in, const Vec3& p,
                                    PixelRecord* record);

@@ -29,12 +29,17 @@ Color WhittedTracer::traceEye(const Ray& ray, RayCounts& counts) const {
     return radiance(ray, 0, counts);
 }
 
+Color diffuseReflectance(const Scene& scene, int material, const Vec2& uv) {
+    const Material& m = scene.materials()[size_t(material)];
+    if (m.texture < 0)
+        return m.diffuse;
+    return m.diffuse * scene.textures()[size_t(m.texture)].lookup(uv);
+}
+
 Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, RayCounts& counts,
                                 ShadeRecord* record) const {
     const Material& m = scene_.materials()[hit.material];
-    Color diffuse = m.diffuse;
-    if (m.texture >= 0)
-        diffuse *= scene_.textures()[m.texture].lookup(hit.surface.uv);
+    const Color diffuse = diffuseReflectance(scene_, hit.material, hit.surface.uv);
     Color c = scene_.settings().ambient * diffuse;
     Color weight = scene_.settings().ambient;
     const Vec3& p = hit.surface.p;
@@ -73,8 +78,11 @@ Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, Ra
         Color lc = light.color;
         if (light.inverseSquare)
             lc /= distance * distance;
-        if (record)
+        if (record) {
+            const double falloff = light.inverseSquare ? 1.0 / (distance * distance) : 1.0;
             record->lights[li].unit = light.inverseSquare ? term / (distance * distance) : term;
+            record->lights[li].diffuse = nl * falloff;
+        }
         c += lc * term;
         weight += lc * nl;
     }

@@ -39,6 +39,9 @@ struct ShadeRecord {
         /// Lit: the light's local contribution for a light of unit colour (its falloff,
         /// N·L and the BRDF): the node's local radiance is ambient·ρ_d + Σ colour ⊙ unit.
         Color unit{0.0};
+        /// Lit: of `unit`, the diffuse reflectance's weight (N·L and falloff): unit =
+        /// ρ_d·diffuse + the specular part, so a new ρ_d moves unit by Δρ_d·diffuse.
+        double diffuse = 0.0;
     };
     int object = -1;  ///< −1: the ray hit nothing (background)
     int face = -1;
@@ -52,6 +55,10 @@ struct ShadeRecord {
     std::unique_ptr<ShadeRecord> reflected;
     std::unique_ptr<ShadeRecord> refracted;
 };
+
+/// The diffuse reflectance ρ_d of `material` at texture coordinates uv: its diffuse colour
+/// times its texture's value there, if it has one.
+Color diffuseReflectance(const Scene& scene, int material, const Vec2& uv);
 
 /// Per scene light, its part of the radiance `record` describes for a light of unit colour:
 /// the local contributions of the whole ray tree, each times the reflectances on the way

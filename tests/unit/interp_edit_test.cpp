@@ -383,6 +383,71 @@ TEST(PixelCache, MirrorPixelsRedoOnlyWhatTheirReflectionSees) {
     s.renderAndVerify("box added");
 }
 
+// A change of ρ_d alone (a diffuse colour, a texture, a texture's colours) moves a traced
+// pixel to the new ρ_d at its hit instead of tracing it again. That is exact, so every
+// traced pixel after the edit matches a fresh base render up to float rounding; a specular
+// change is not linear that way, and its traced pixels are redone.
+TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
+    InterpOptions o;
+    o.reusePixels = true;
+    Session s("textures.json", o);  // ambient, checkers, images, a shiny textured box
+    s.renderAndVerify("first frame");
+    InterpFrame f = s.renderAndVerify("same camera, no edit");
+    const std::uint64_t total = std::uint64_t(kWidth) * kHeight;
+    enum class Expect { Retinted, Redone, Unchecked };
+    struct Step {
+        const char* what;
+        Json patch;
+        Expect expect;
+    };
+    const std::vector<Step> steps = {
+        {"floor checker colours",
+         replace("/textures/floor_checker/checker/colors", {{0.6, 0.2, 0.2}, {0.1, 0.1, 0.4}}),
+         Expect::Retinted},
+        {"shiny uv grid's diffuse colour",
+         replace("/materials/uvgrid_shiny/diffuse", {0.5, 0.9, 0.4}), Expect::Retinted},
+        {"wood drum's texture", replace("/materials/tinted_wood/texture", "uvgrid"),
+         Expect::Retinted},
+        {"ball's specular", replace("/materials/ball/specular", {0.1, 0.1, 0.1}), Expect::Redone},
+        {"floor diffuse and a light's colour at once",
+         Json::array(
+             {{{"op", "replace"}, {"path", "/materials/floor/diffuse"}, {"value", {0.9, 0.8, 0.5}}},
+              {{"op", "replace"}, {"path", "/lights/0/color"}, {"value", {0.5, 0.7, 0.9}}}}),
+         Expect::Unchecked},
+    };
+    for (const Step& step : steps) {
+        SCOPED_TRACE(step.what);
+        const EditStats st = s.edit(step.patch);
+        const SceneChange& change = s.lastChange();
+        std::uint64_t interpolated = 0, traced = 0;  // of frame f, on objects the edit shades anew
+        for (const PixelInfo& p : f.pixels) {
+            if (p.object < 0 || !change.shadingChanged[size_t(p.object)])
+                continue;
+            ++(p.path == PixelPath::Slow ? traced : interpolated);
+        }
+        ASSERT_GT(traced, 0u);
+        // No reflections here: every traced pixel is Local, and only the interpolated
+        // pixels of the changed objects (and, for ρ_d edits, nothing traced) are redone.
+        if (step.expect == Expect::Retinted)
+            EXPECT_EQ(st.pixelsKept, total - interpolated);
+        if (step.expect == Expect::Redone)
+            EXPECT_EQ(st.pixelsKept, total - interpolated - traced);
+        f = s.renderAndVerify(step.what);
+        const Camera camera(s.doc().description().camera, kWidth, kHeight);
+        const FrameResult base = renderBase(s.scene(), camera, {});
+        std::uint64_t slow = 0, off = 0;
+        for (size_t p = 0; p < f.pixels.size(); ++p) {
+            if (f.pixels[p].path != PixelPath::Slow)
+                continue;
+            ++slow;
+            const glm::vec3 d = glm::abs(f.frame.image.pixels()[p] - base.image.pixels()[p]);
+            off += std::max({d.x, d.y, d.z}) > 1e-4f ? 1 : 0;
+        }
+        EXPECT_GT(slow, 0u);
+        EXPECT_EQ(off, 0u) << "traced pixels away from the base tracer's radiance";
+    }
+}
+
 }  // namespace
 }  // namespace irt
 
