@@ -4,8 +4,9 @@
 // interp renderer (two frames of the scene camera, so the second one reprojects) takes the
 // edit (diffScenes + applyEdit), renders the frame after it, and the base tracer renders
 // the edited scene right after, side by side. Prints, per edit: the time to find the
-// affected interpolants, the fraction of live interpolants dropped (and re-weighted), the
-// frame after the edit against base, and the verify result of that frame; then the frame
+// affected interpolants, the fraction of live interpolants dropped (and re-weighted or
+// retinted), the frame after the edit against base, and the verify result of that frame;
+// then the frame
 // after the same edit made again once undone (a slider's later steps), against the same base.
 //
 // With --reuse-pixels, the renderer also keeps each pixel and what it depends on
@@ -104,7 +105,7 @@ int main(int argc, char** argv) {
         "pixel cache %s.\n\n",
         width, height, epsilon, fastPath ? "on" : "off", reusePixels ? "on" : "off");
     std::printf(
-        "| edit | find ms | invalidated / alive | re-weighted | frame after edit s | "
+        "| edit | find ms | invalidated / alive | re-weighted, retinted | frame after edit s | "
         "base s | base / after | violations |\n| --- | --- | --- | --- | --- | --- | --- "
         "| --- |\n");
     Json all = Json::array();
@@ -166,11 +167,12 @@ int main(int argc, char** argv) {
         const VerifyResult redoVerify = verifyFrame(redo.frame.image, base.image, epsilon);
 
         const double frac = st.alive ? double(st.invalidated) / double(st.alive) : 0.0;
-        std::printf("| %s | %.2f | %llu / %llu (%.1f%%) | %llu | %.3f | %.3f | %.2fx | %llu |\n",
-                    c.name, st.findMs, (unsigned long long)st.invalidated,
-                    (unsigned long long)st.alive, 100.0 * frac, (unsigned long long)st.reweighted,
-                    after.frame.wallMs / 1e3, base.wallMs / 1e3, base.wallMs / after.frame.wallMs,
-                    (unsigned long long)v.violations);
+        std::printf(
+            "| %s | %.2f | %llu / %llu (%.1f%%) | %llu, %llu | %.3f | %.3f | %.2fx | %llu |\n",
+            c.name, st.findMs, (unsigned long long)st.invalidated, (unsigned long long)st.alive,
+            100.0 * frac, (unsigned long long)st.reweighted, (unsigned long long)st.retinted,
+            after.frame.wallMs / 1e3, base.wallMs / 1e3, base.wallMs / after.frame.wallMs,
+            (unsigned long long)v.violations);
         std::fflush(stdout);
         const double pixels = double(width) * height;
         all.push_back({{"edit", c.name},
@@ -181,6 +183,7 @@ int main(int argc, char** argv) {
                        {"alive", st.alive},
                        {"invalidated", st.invalidated},
                        {"reweighted", st.reweighted},
+                       {"retinted", st.retinted},
                        {"segment_tests", st.segmentTests},
                        {"trees_dropped", st.treesDropped},
                        {"first_frame_s", firstMs / 1e3},

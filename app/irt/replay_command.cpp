@@ -48,6 +48,7 @@ void addEditStats(nlohmann::json& fj, const EditStats& e) {
     fj["alive"] = e.alive;
     fj["invalidated"] = e.invalidated;
     fj["reweighted"] = e.reweighted;
+    fj["retinted"] = e.retinted;
     fj["segment_tests"] = e.segmentTests;
     fj["trees_dropped"] = e.treesDropped;
     fj["last_cells_kept"] = e.lastCellsKept;
@@ -203,9 +204,10 @@ int runReplay(const ReplayArgs& args) {
             if (k > 0 && kind != "camera") {
                 std::snprintf(buf, sizeof buf,
                               "; apply %.2f ms (find %.2f ms): %llu of %llu invalidated, %llu "
-                              "re-weighted",
+                              "re-weighted, %llu retinted",
                               edit.applyMs, edit.findMs, (unsigned long long)edit.invalidated,
-                              (unsigned long long)edit.alive, (unsigned long long)edit.reweighted);
+                              (unsigned long long)edit.alive, (unsigned long long)edit.reweighted,
+                              (unsigned long long)edit.retinted);
                 line += buf;
             }
             line += pathShares(f, width, height);

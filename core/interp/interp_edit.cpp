@@ -139,6 +139,32 @@ bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
     return holds;
 }
 
+bool InterpRenderer::retint(Interpolant& in, const Scene& scene, const SceneChange& change) const {
+    TexturedSamples& t = *in.textured;
+    const int material = t.material >= 0 ? change.materialMap[size_t(t.material)] : -1;
+    if (material < 0)
+        return false;
+    const Material& m = scene.materials()[size_t(material)];
+    if (m.texture < 0)
+        return false;
+    const Texture& texture = scene.textures()[size_t(m.texture)];
+    const TextureBound b = boundTexture(t.parts, texture, m.diffuse);
+    if (!b.ok)
+        return false;
+    const double epsilon = options_.epsilon * (1.0 - kRoundingReserve);
+    for (int ch = 0; ch < 3; ++ch)
+        if (!options_.unsafeSkipNonlinearity &&
+            !channelWithinTolerance(b.error[ch], b.lower[ch], epsilon))
+            return false;
+    t.texture = &texture;
+    t.tint = m.diffuse;
+    t.material = material;
+    t.uvError = b.uvError;
+    in.bound = std::max({b.error[0], b.error[1], b.error[2]});
+    in.axisError = b.axisError;
+    return true;
+}
+
 EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& change) {
     const auto start = std::chrono::steady_clock::now();
     indexDependencies();  // a cancelled or interrupted frame may have left some unindexed
@@ -149,7 +175,8 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
     if (change.objectMap.size() != trees_.size())
         throw Error("applyEdit: the change was not made against this renderer's scene");
 
-    // 1. Find the affected interpolants: 1 = drop, 2 = re-weight.
+    // 1. Find the affected interpolants: 1 = drop, 2 = re-weight, 3 = retint (a textured
+    // root whose object's materials changed only in ρ_d, and nothing else of its tree).
     std::vector<std::uint8_t> verdict(deps_.size(), 0);
     if (st.reset) {
         for (size_t e = 0; e < deps_.size(); ++e) verdict[e] = deps_[e].alive ? 1 : 0;
@@ -161,14 +188,22 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
             const Dependency& d = deps_[e];
             if (!d.alive)
                 continue;
-            for (int o : d.objects)
-                if (objectChanged[size_t(o)])
-                    verdict[e] = 1;
-            if (verdict[e])
-                continue;
-            for (int l : d.lights)
-                if (change.lights[size_t(l)] != SceneChange::LightChange::None)
+            for (int o : d.objects) {
+                if (!objectChanged[size_t(o)])
+                    continue;
+                const bool tint = o == d.object && d.rootObjectOnce &&
+                                  change.objectMap[size_t(o)] >= 0 &&
+                                  change.diffuseOnly[size_t(o)] && d.cell->payload()->textured;
+                verdict[e] = tint && verdict[e] != 1 ? 3 : 1;
+            }
+            for (int l : d.lights) {
+                if (change.lights[size_t(l)] == SceneChange::LightChange::None)
+                    continue;
+                if (verdict[e] == 0)
                     verdict[e] = options_.reweightLights && d.cell->payload()->lightSplit ? 2 : 1;
+                else if (verdict[e] == 3)
+                    verdict[e] = 1;  // not both at once
+            }
         }
         // Where geometry changed: the segment tree gives the candidates, their shafts decide.
         for (const Bounds3& region : change.regions)
@@ -186,12 +221,14 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
 
     // 2. Re-weight or drop them (dropping releases the entry, so collect first).
     std::vector<std::uint32_t> drop;
+    std::vector<bool> retinted(deps_.size(), false);
     for (size_t e = 0; e < verdict.size(); ++e) {
-        if (verdict[e] == 2) {
+        if (verdict[e] == 2 || verdict[e] == 3) {
             auto* in = const_cast<Interpolant*>(deps_[e].cell->payload());
-            if (reweight(*in, scene)) {
+            if (verdict[e] == 2 ? reweight(*in, scene) : retint(*in, scene, change)) {
                 in->revision = revisions_.fetch_add(1, std::memory_order_relaxed) + 1;
-                ++st.reweighted;
+                ++(verdict[e] == 2 ? st.reweighted : st.retinted);
+                retinted[e] = verdict[e] == 3;
                 continue;
             }
         }
@@ -248,16 +285,20 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
             ++st.treesDropped;
     }
     trees_.clear();  // the changed objects' trees: their interpolants release their entries
-    for (Dependency& d : deps_) {
+    for (size_t e = 0; e < deps_.size(); ++e) {
+        Dependency& d = deps_[e];
         if (!d.alive)
             continue;
         d.object = change.objectMap[size_t(d.object)];
         for (int& o : d.objects) o = change.objectMap[size_t(o)];
-        // Textured interpolants point at the scene's texture (unchanged, or they'd be gone).
+        // Textured interpolants point at the scene's texture and material (unchanged, or
+        // they'd be gone; a retinted one points at the new scene's already).
         auto* in = const_cast<Interpolant*>(d.cell->payload());
-        if (in->textured) {
+        if (in->textured && !(e < retinted.size() && retinted[e])) {
             const int t = int(in->textured->texture - scene_->textures().data());
             in->textured->texture = &scene.textures()[size_t(change.textureMap[size_t(t)])];
+            int& material = in->textured->material;
+            material = material >= 0 ? change.materialMap[size_t(material)] : -1;
         }
     }
 

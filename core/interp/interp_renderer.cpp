@@ -240,10 +240,12 @@ InterpRenderer::Tree::PayloadPtr InterpRenderer::build(int object, ObjectTrees& 
         texturedBytes_.fetch_add(in->lightSplit->bytes(), std::memory_order_relaxed);
     if (in->valid) {
         // The objects and lights of the (shared) ray tree, for editing (SPEC 8).
+        int rootObjectHits = 0;
         auto walk = [&](auto& self, const RayTree* t) -> void {
             if (!t || t->isMiss())
                 return;
             dep->objects.push_back(t->object);
+            rootObjectHits += t->object == object ? 1 : 0;
             for (size_t l = 0; l < t->lights.size(); ++l)
                 if (t->lights[l].kind() == LightStatus::Kind::Lit)
                     dep->lights.push_back(int(l));
@@ -251,6 +253,7 @@ InterpRenderer::Tree::PayloadPtr InterpRenderer::build(int object, ObjectTrees& 
             self(self, t->refracted);
         };
         walk(walk, s[0]->tree);
+        dep->rootObjectOnce = rootObjectHits == 1;
         for (std::vector<int>* v : {&dep->objects, &dep->lights}) {
             std::sort(v->begin(), v->end());
             v->erase(std::unique(v->begin(), v->end()), v->end());
@@ -324,6 +327,8 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
     auto t = std::make_unique<TexturedSamples>();
     t->texture = b.texture;
     t->tint = b.textureTint;
+    t->material = b.textureMaterial;
+    t->parts = b.textureParts;
     t->uvError = b.uvError;
     for (int k = 0; k < 16; ++k) {
         t->uv[k] = s[k]->uv;

@@ -105,6 +105,7 @@ struct EditStats {
     std::uint64_t alive = 0;  ///< valid interpolants before the edit
     std::uint64_t invalidated = 0;    ///< of those, dropped (to be rebuilt when a pixel needs them)
     std::uint64_t reweighted = 0;     ///< of those, kept by re-weighting their per-light parts
+    std::uint64_t retinted = 0;       ///< of those, kept by bounding them for a new ρ_d
     std::uint64_t segmentTests = 0;   ///< segment shafts tested against the changed regions
     std::uint64_t treesDropped = 0;   ///< linetrees of changed or deleted objects
     std::uint64_t lastCellsKept = 0;  ///< of the last frame's cells, kept for reprojection
@@ -295,7 +296,10 @@ private:
         std::vector<int> objects;          ///< the objects of its ray tree (sorted, unique)
         std::vector<int> lights;           ///< the lights lit at some node of it (sorted)
         std::vector<RaySegment> segments;  ///< the shafts its bound relies on
-        std::uint32_t generation = 0;      ///< bumped when the entry is released
+        /// Its object is hit once in its ray tree, at the root: an edit of the root's ρ_d
+        /// reaches the radiance only through the root's diffuse term.
+        bool rootObjectOnce = false;
+        std::uint32_t generation = 0;  ///< bumped when the entry is released
         bool alive = false;
         std::size_t heapBytes() const;
     };
@@ -393,6 +397,11 @@ private:
     /// Re-weights `in` for the light colours of `scene` (was: of scene_); false when its
     /// bound no longer holds.
     bool reweight(Interpolant& in, const Scene& scene) const;
+    /// Moves textured `in` to its root material's new ρ_d (its diffuse colour and texture in
+    /// `scene`, old material → new by `change`): the texture is looked up after
+    /// interpolation and W and S do not depend on ρ_d, so only the bound is redone; false
+    /// when it no longer holds, or the material lost its texture.
+    bool retint(Interpolant& in, const Scene& scene, const SceneChange& change) const;
 
     /// Starts a frame: advances the stamp that cells and samples are touched with.
     void beginFrame();

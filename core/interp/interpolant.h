@@ -64,11 +64,25 @@ struct Sample {
     std::vector<Color> unitByLight;
 };
 
+/// What the bound of a textured root face's interpolant takes from its ray tree, apart
+/// from the texture and the tint it multiplies (tree_bound.h, boundTexture): kept so that
+/// an edit of either bounds the interpolant again without its samples.
+struct TextureBoundParts {
+    double eu = 0.0, ev = 0.0;               ///< bounds on the fitted (u,v)'s error
+    std::array<double, 2> u{}, v{};          ///< the ranges of (u,v) over the cell, padded
+    std::array<double, 4> uAxis{}, vAxis{};  ///< per axis, (u,v)'s axis errors
+    /// Per channel: W's error bound, the ends of its range, and S's error bound and lower end.
+    std::array<double, 3> wError{}, wLower{}, wUpper{}, sError{}, sLower{};
+    std::array<std::array<double, 4>, 3> wAxis{}, sAxis{};  ///< per channel and axis
+};
+
 /// A textured root face (SPEC 4.2, textures): the samples' (u,v), diffuse weight W and the
 /// rest S of their radiance, each interpolated on its own; the lookup comes after.
 struct TexturedSamples {
     const Texture* texture = nullptr;
-    Color tint{0.0};  ///< ρ_d of the material, which the texture multiplies
+    Color tint{0.0};    ///< ρ_d of the material, which the texture multiplies
+    int material = -1;  ///< the root's material (of the renderer's scene)
+    TextureBoundParts parts;
     std::array<Vec2, 16> uv{};
     std::array<Color, 16> weight{};
     std::array<Color, 16> rest{};

@@ -68,6 +68,7 @@ struct TreeBounder::Context {
     /// The root's image texture: its diffuse weight W, kept apart from the rest.
     const Texture* texture = nullptr;
     Color tint{0.0};
+    int material = -1;  ///< with `texture`: the root's material
     std::optional<std::array<T, 3>> rootWeight;
     std::optional<SurfacePoint<A>> rootHit;
     std::optional<UvMap> uvMap;
@@ -367,6 +368,7 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
             imageTexture = true;
             texture = &tex;
             tint = m.diffuse;
+            material = obj.materials[csg ? leaf : 0];
         }
     }
 
@@ -495,6 +497,56 @@ bool TreeBounder::umbraHolds(const Bounds3& hits, const Light& light, int occlud
     return true;
 }
 
+TextureBound boundTexture(const TextureBoundParts& parts, const Texture& tex, const Color& tint) {
+    TextureBound out;
+    const double eu = parts.eu, ev = parts.ev;
+    std::optional<TexelStats> st;
+    if (tex.isChecker()) {
+        // A band of width 2e around each edge is ray-traced per pixel: keep it narrow.
+        if (!(eu * tex.checkerScale() <= 0.25) || !(ev * tex.checkerScale() <= 0.25)) {
+            out.reason = SlowReason::Silhouette;
+            out.detail = "texture edge";
+            return out;
+        }
+        // Within a check the texture is constant: no slope, either colour.
+        const auto& c = tex.checkerColors();
+        st = TexelStats{glm::min(c[0], c[1]), glm::max(c[0], c[1]), Color(0.0), Color(0.0)};
+        out.uvError = {eu, ev};
+    } else {
+        if (!(eu * tex.width() <= 0.5) || !(ev * tex.height() <= 0.5)) {
+            out.reason = SlowReason::Nonlinearity;
+            out.detail = "texture coordinates stray over half a texel";
+            return out;
+        }
+        st = texelStats(tex, Interval(parts.u[0], parts.u[1]), Interval(parts.v[0], parts.v[1]));
+    }
+    if (!st) {
+        out.reason = SlowReason::Nonlinearity;
+        out.detail = "texture region too large";
+        return out;
+    }
+    for (int ch = 0; ch < 3; ++ch) {
+        const Interval t(tint[ch]);
+        const double wUpper = std::max(parts.wUpper[ch], 0.0);
+        const Interval e = t * (Interval(st->hi[ch]) * parts.wError[ch] +
+                                Interval(wUpper) * (Interval(st->slopeU[ch]) * eu +
+                                                    Interval(st->slopeV[ch]) * ev)) +
+                           parts.sError[ch];
+        out.error[ch] = e.upper();
+        out.lower[ch] =
+            (t * Interval(st->lo[ch]) * Interval(parts.wLower[ch]) + parts.sLower[ch]).lower();
+        for (int i = 0; i < 4; ++i)
+            out.axisError[i] = std::max({out.axisError[i], parts.sAxis[ch][i],
+                                         (t * st->hi[ch] * parts.wAxis[ch][i]).upper(),
+                                         (t * wUpper *
+                                          (Interval(st->slopeU[ch]) * parts.uAxis[i] +
+                                           Interval(st->slopeV[ch]) * parts.vAxis[i]))
+                                             .upper()});
+    }
+    out.ok = true;
+    return out;
+}
+
 TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tree,
                              const CellSamples& samples, double epsilon, bool skipNonlinearity,
                              std::vector<RaySegment>* segments, bool splitLights) const {
@@ -540,54 +592,42 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
         const T v = dot(constantVec(ctx.ar, m.gv), rel) + m.uv0.y;
         // The fitted map differs from the shape's own (u,v) by rounding only.
         constexpr double kUvPad = 1e-9;
-        const double eu = u.errorBound() + kUvPad, ev = v.errorBound() + kUvPad;
-        const Texture& tex = *ctx.texture;
-        std::optional<TexelStats> st;
-        if (tex.isChecker()) {
-            // A band of width 2e around each edge is ray-traced per pixel: keep it narrow.
-            if (!(eu * tex.checkerScale() <= 0.25) || !(ev * tex.checkerScale() <= 0.25)) {
-                out.reason = SlowReason::Silhouette;
-                out.detail = "texture edge";
-                return out;
-            }
-            // Within a check the texture is constant: no slope, either colour.
-            const auto& c = tex.checkerColors();
-            st = TexelStats{glm::min(c[0], c[1]), glm::max(c[0], c[1]), Color(0.0), Color(0.0)};
-            out.uvError = {eu, ev};
-        } else {
-            if (!(eu * tex.width() <= 0.5) || !(ev * tex.height() <= 0.5)) {
-                out.reason = SlowReason::Nonlinearity;
-                out.detail = "texture coordinates stray over half a texel";
-                return out;
-            }
-            st = texelStats(tex, u.range() + Interval::symmetric(kUvPad),
-                            v.range() + Interval::symmetric(kUvPad));
-        }
-        if (!st) {
-            out.reason = SlowReason::Nonlinearity;
-            out.detail = "texture region too large";
-            return out;
+        TextureBoundParts& parts = out.textureParts;
+        parts.eu = u.errorBound() + kUvPad;
+        parts.ev = v.errorBound() + kUvPad;
+        const Interval ur = u.range() + Interval::symmetric(kUvPad),
+                       vr = v.range() + Interval::symmetric(kUvPad);
+        parts.u = {ur.lower(), ur.upper()};
+        parts.v = {vr.lower(), vr.upper()};
+        for (int i = 0; i < 4; ++i) {
+            parts.uAxis[i] = u.axisError(i);
+            parts.vAxis[i] = v.axisError(i);
         }
         for (int ch = 0; ch < 3; ++ch) {
             const LinearInterval& w = (*ctx.rootWeight)[ch];
             const LinearInterval& s = total->total[ch];
             const Interval wr = w.range(), sr = s.range();
-            const Interval tint(ctx.tint[ch]);
-            const Interval e =
-                tint * (Interval(st->hi[ch]) * w.errorBound() +
-                        Interval(std::max(wr.upper(), 0.0)) *
-                            (Interval(st->slopeU[ch]) * eu + Interval(st->slopeV[ch]) * ev)) +
-                s.errorBound();
-            error[ch] = e.upper();
-            lower[ch] = (tint * Interval(st->lo[ch]) * Interval(wr.lower()) + sr.lower()).lower();
-            for (int i = 0; i < 4; ++i)
-                out.axisError[i] = std::max({out.axisError[i], s.axisError(i),
-                                             (tint * st->hi[ch] * w.axisError(i)).upper(),
-                                             (tint * std::max(wr.upper(), 0.0) *
-                                              (Interval(st->slopeU[ch]) * u.axisError(i) +
-                                               Interval(st->slopeV[ch]) * v.axisError(i)))
-                                                 .upper()});
+            parts.wError[ch] = w.errorBound();
+            parts.wLower[ch] = wr.lower();
+            parts.wUpper[ch] = wr.upper();
+            parts.sError[ch] = s.errorBound();
+            parts.sLower[ch] = sr.lower();
+            for (int i = 0; i < 4; ++i) {
+                parts.wAxis[ch][i] = w.axisError(i);
+                parts.sAxis[ch][i] = s.axisError(i);
+            }
         }
+        const TextureBound tb = boundTexture(parts, *ctx.texture, ctx.tint);
+        if (!tb.ok) {
+            out.reason = tb.reason;
+            out.detail = tb.detail;
+            return out;
+        }
+        error = tb.error;
+        lower = tb.lower;
+        out.axisError = tb.axisError;
+        out.uvError = tb.uvError;
+        out.textureMaterial = ctx.material;
         out.texture = ctx.texture;
         out.textureTint = ctx.tint;
     }

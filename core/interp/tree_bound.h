@@ -56,11 +56,28 @@ struct TreeBound {
     /// A checker across an edge: the bound on |ũv − uv| per component; pixels whose ũv lies
     /// closer than this to an edge must be ray-traced (Interpolant::at refuses them).
     Vec2 uvError{0.0};
+    int textureMaterial = -1;        ///< with `texture`: the root's material
+    TextureBoundParts textureParts;  ///< with `texture`: what boundTexture takes
     /// With splitLights, the radiance's parts by light (LightSplit without its samples);
     /// absent where the tree cannot be split (an image texture looked up after
     /// interpolation).
     std::optional<LightSplit> lightSplit;
 };
+
+/// The texture part of a bound: for a root face whose texture `tex`, times `tint`, is
+/// looked up after interpolation, per channel the error bound and the lower end of the
+/// radiance over the cell, and per axis the largest error. Not ok (with the reason) when
+/// the (u,v) error is too large for the texture: a checker's edge band wider than a
+/// quarter check, or over half a texel of an image, or too many texels to bound.
+struct TextureBound {
+    bool ok = false;
+    SlowReason reason = SlowReason::None;
+    const char* detail = nullptr;
+    std::array<double, 3> error{}, lower{};
+    std::array<double, 4> axisError{};
+    Vec2 uvError{0.0};  ///< a checker's: the band Interpolant::at traces
+};
+TextureBound boundTexture(const TextureBoundParts& parts, const Texture& tex, const Color& tint);
 
 /// What the bound needs of the 16 samples beyond their shared ray tree.
 struct CellSamples {

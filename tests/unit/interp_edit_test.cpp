@@ -428,6 +428,7 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
         ASSERT_GT(traced, 0u);
         // No reflections here: every traced pixel is Local, and only the interpolated
         // pixels of the changed objects (and, for ρ_d edits, nothing traced) are redone.
+        // (At this size no interpolant of theirs is valid: the next test has some.)
         if (step.expect == Expect::Retinted)
             EXPECT_EQ(st.pixelsKept, total - interpolated);
         if (step.expect == Expect::Redone)
@@ -445,6 +446,51 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
         }
         EXPECT_GT(slow, 0u);
         EXPECT_EQ(off, 0u) << "traced pixels away from the base tracer's radiance";
+    }
+}
+
+// A textured interpolant looks its texture up after interpolation, and its W and S do not
+// depend on ρ_d: after an edit of the diffuse colour or the texture alone it is bounded
+// again (retint) and kept where the bound still holds, dropped where it does not, and its
+// pixels are interpolated again. Every frame stays within ε of base.
+TEST(InterpEdit, ARhoDEditBoundsTexturedInterpolantsAgain) {
+    for (bool reusePixels : {true, false}) {
+        SCOPED_TRACE(reusePixels ? "pixel cache" : "no pixel cache");
+        SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/textures.json");
+        auto scene = std::make_unique<Scene>(doc.description());
+        InterpOptions o;
+        o.reusePixels = reusePixels;
+        InterpRenderer renderer(*scene, o);
+        const Camera camera(doc.description().camera, 320, 240);
+        renderer.render(camera, {});
+        const InterpFrame before = renderer.render(camera, {});
+        int step = 0;
+        // Checker colours of about the same contrast, a tint, then black and white checks:
+        // the dark check's radiance is near 0 and the relative bounds mostly fail.
+        for (const Json& patch : {replace("/textures/floor_checker/checker/colors",
+                                          {{0.7, 0.8, 0.9}, {0.35, 0.3, 0.3}}),
+                                  replace("/materials/floor/diffuse", {0.4, 0.6, 0.9}),
+                                  replace("/textures/floor_checker/checker/colors",
+                                          {{1.0, 1.0, 1.0}, {0.0, 0.0, 0.0}})}) {
+            SCOPED_TRACE(patch.dump());
+            const SceneDescription was = doc.description();
+            const Json wasJson = doc.json();
+            doc.apply(patch);
+            auto next = std::make_unique<Scene>(doc.description());
+            const SceneChange change =
+                diffScenes(wasJson, was, *scene, doc.json(), doc.description(), *next);
+            EXPECT_TRUE(std::count(change.diffuseOnly.begin(), change.diffuseOnly.end(), true) > 0);
+            const EditStats st = renderer.applyEdit(*next, change);
+            if (++step < 3)
+                EXPECT_GT(st.retinted, 0u);
+            else
+                EXPECT_GT(st.invalidated, 2 * st.retinted) << st.retinted << " retinted";
+            scene = std::move(next);
+            const InterpFrame after = renderer.render(camera, {});
+            const FrameResult base = renderBase(*scene, camera, {});
+            const VerifyResult v = verifyFrame(after.frame.image, base.image, o.epsilon);
+            EXPECT_EQ(v.violations, 0u) << "max ratio " << v.maxRatio;
+        }
     }
 }
 

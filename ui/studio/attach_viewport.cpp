@@ -104,6 +104,7 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                 e.alive = qint64(s.editAlive);
                 e.invalidated = qint64(s.editInvalidated);
                 e.reweighted = qint64(s.editReweighted);
+                e.retinted = qint64(s.editRetinted);
                 e.pixelsKept = qint64(s.editPixelsKept);
                 e.latencyMs = s.sinceEditMs;
                 e.refined = s.refined;

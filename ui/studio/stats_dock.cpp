@@ -44,6 +44,7 @@ void StatsDock::setStats(const RenderStats& s) {
                     .arg(e.alive > 0 ? 100.0 * double(e.invalidated) / double(e.alive) : 0.0, 0,
                          'f', 1));
             row(tr("Re-weighted"), QString::number(e.reweighted));
+            row(tr("Retinted"), QString::number(e.retinted));
             row(tr("Pixels kept"), QString::number(e.pixelsKept));
             row(tr("Found in"), QString("%1 ms").arg(e.findMs, 0, 'f', 2));
         } else {

@@ -25,6 +25,7 @@ struct EditSummary {
     qint64 alive = 0;        ///< valid interpolants before the edit
     qint64 invalidated = 0;  ///< of those, dropped
     qint64 reweighted = 0;   ///< of those, kept by re-weighting light colours
+    qint64 retinted = 0;     ///< of those, kept by bounding them for a new diffuse colour
     qint64 pixelsKept = 0;   ///< of the last frame's pixels, still exact (taken as they are)
     double latencyMs = 0.0;  ///< from the edit to this frame
     bool refined = false;    ///< the frame is the refined one: latencyMs is the final figure

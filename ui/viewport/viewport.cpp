@@ -323,6 +323,7 @@ void Viewport::onFrame(std::shared_ptr<const ViewportFrame> frame) {
             s.editAlive = e->stats->alive;
             s.editInvalidated = e->stats->invalidated;
             s.editReweighted = e->stats->reweighted;
+            s.editRetinted = e->stats->retinted;
             s.editPixelsKept = e->stats->pixelsKept;
         }
         s.sinceEditMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -

@@ -60,6 +60,7 @@ struct ViewportStats {
     quint64 editAlive = 0;        ///< valid interpolants before the edit (user's ε renderer)
     quint64 editInvalidated = 0;  ///< of those, dropped
     quint64 editReweighted = 0;   ///< of those, kept by re-weighting light colours
+    quint64 editRetinted = 0;     ///< of those, kept by bounding them for a new ρ_d
     quint64 editPixelsKept = 0;   ///< of the last frame's pixels, still exact after it
     quint64 reusedPixels = 0;     ///< of this frame's pixels, taken from the last frame
     double sinceEditMs = 0.0;     ///< from the edit (Viewport::setScene) to this frame's arrival
