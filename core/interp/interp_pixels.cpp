@@ -108,9 +108,7 @@ bool InterpRenderer::sameCameraAsCache(const Camera& camera) const {
 
 void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const Color& radiance,
                                   PixelRecord* r, PixelLightPart* units) {
-    const std::uint32_t slot = r->tree;
-    *r = PixelRecord{};
-    r->tree = slot;
+    r->reset();
     r->object = hit.object;
     r->p = toFloats(hit.surface.p);
     r->path = std::uint8_t(PixelPath::Slow);
@@ -180,9 +178,7 @@ void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const C
 
 void InterpRenderer::recordInterpolated(int object, int fp, const Interpolant& in, const Vec3& p,
                                         PixelRecord* r) {
-    const std::uint32_t slot = r->tree;
-    *r = PixelRecord{};
-    r->tree = slot;
+    r->reset();
     r->kind = PixelRecord::Interpolated;
     r->object = object;
     r->fp = std::uint8_t(fp);

@@ -381,11 +381,8 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     Hit hit;
     if (!scene_->intersect(ray, WhittedTracer::rayEpsilon(ray.origin), kInfinity, &hit)) {
         info.path = PixelPath::Background;
-        if (record) {
-            const std::uint32_t slot = record->tree;  // a Tree pixel's slot stays its own
-            *record = PixelRecord{};
-            record->tree = slot;
-        }
+        if (record)
+            record->reset();
         return scene_->settings().background;
     }
     info.object = hit.object;

@@ -327,6 +327,13 @@ private:
         std::uint8_t lit = 0, blocked = 0;  ///< Local, Tree: light bits at the eye ray's hit
         bool dirty = true;                  ///< an edit since may have changed it
         bool reinterpolate = false;         ///< Interpolated: re-weighted since: interpolate again
+
+        /// Empties the record for the pixel's new value; a Tree pixel's slot stays its own.
+        void reset() {
+            const std::uint32_t slot = tree;
+            *this = PixelRecord{};
+            tree = slot;
+        }
     };
     static_assert(sizeof(PixelRecord) <= 64, "a pixel record is read per pixel of every frame");
     /// The hits of a Tree pixel's ray tree after the eye ray's (which is the record's own):
