@@ -376,7 +376,6 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                     for (int l = 0; l < lights; ++l)
                         parts[l].unit =
                             toFloats(toVec(parts[l].unit) + delta * double(parts[l].diffuse));
-                    r.material = std::int16_t(change.materialMap[size_t(r.material)]);
                 }
                 if (!dirty && ((lit & recolored) || retint) && (parts || lights == 0) &&
                     (r.kind == PixelRecord::Local || tree)) {
@@ -397,6 +396,12 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                 }
                 if (!dirty) {
                     r.object = change.objectMap[size_t(o)];
+                    // Materials are indexed in name order: one added or removed shifts the
+                    // others, whichever objects use them.
+                    if (r.material >= 0) {
+                        const int m = change.materialMap[size_t(r.material)];
+                        r.material = m >= 0 && m <= INT16_MAX ? std::int16_t(m) : std::int16_t(-1);
+                    }
                     if (tree)
                         for (int k = 0; k < tree->count; ++k) {
                             std::int32_t& object =

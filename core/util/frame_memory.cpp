@@ -4,7 +4,12 @@
 #include <deque>
 #include <mutex>
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)  // clang before 21 does not define __SANITIZE_ADDRESS__
+#define IRT_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(IRT_ASAN)
 #include <sanitizer/asan_interface.h>
 #define IRT_POISON(p, n) ASAN_POISON_MEMORY_REGION(p, n)
 #define IRT_UNPOISON(p, n) ASAN_UNPOISON_MEMORY_REGION(p, n)

@@ -409,6 +409,15 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
         {"wood drum's texture", replace("/materials/tinted_wood/texture", "uvgrid"),
          Expect::Retinted},
         {"ball's specular", replace("/materials/ball/specular", {0.1, 0.1, 0.1}), Expect::Redone},
+        // Regression: a material added (or removed) shifts the others' indices, which a
+        // kept pixel's record must follow, or the next ρ_d edit misses it.
+        {"a material added, first by name",
+         Json::array({{{"op", "add"},
+                       {"path", "/materials/aaa"},
+                       {"value", {{"diffuse", {0.5, 0.5, 0.5}}}}}}),
+         Expect::Unchecked},
+        {"floor diffuse, its index shifted", replace("/materials/floor/diffuse", {0.3, 0.9, 0.6}),
+         Expect::Retinted},
         {"floor diffuse and a light's colour at once",
          Json::array(
              {{{"op", "replace"}, {"path", "/materials/floor/diffuse"}, {"value", {0.9, 0.8, 0.5}}},
@@ -425,7 +434,8 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
                 continue;
             ++(p.path == PixelPath::Slow ? traced : interpolated);
         }
-        ASSERT_GT(traced, 0u);
+        if (step.expect != Expect::Unchecked)
+            ASSERT_GT(traced, 0u);
         // No reflections here: every traced pixel is Local, and only the interpolated
         // pixels of the changed objects (and, for ρ_d edits, nothing traced) are redone.
         // (At this size no interpolant of theirs is valid: the next test has some.)
