@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "util/frame_memory.h"
 
+#include <cstdint>
 #include <deque>
 #include <mutex>
 
@@ -24,13 +25,24 @@ namespace {
 struct KeptBlock {
     void* p;
     std::size_t bytes;
+    std::uint64_t freedAt;  ///< FrameBlockCache::requests when it was freed
 };
 
 struct FrameBlockCache {
     std::mutex mutex;
     std::deque<KeptBlock> kept;  ///< oldest first
     std::size_t bytes = 0;
+    std::uint64_t requests = 0;  ///< requests for frame-sized blocks so far
 };
+
+/// Hands the front block back to the heap (c's lock held).
+void releaseOldest(FrameBlockCache& c) {
+    const KeptBlock oldest = c.kept.front();
+    c.kept.pop_front();
+    c.bytes -= oldest.bytes;
+    IRT_UNPOISON(oldest.p, oldest.bytes);
+    ::operator delete(oldest.p);
+}
 
 FrameBlockCache& cache() {
     // Never destroyed: an image in static storage may be freed after main returns.
@@ -44,6 +56,11 @@ void* allocateFrameBlock(std::size_t bytes) {
     if (bytes >= kFrameBlockMin) {
         FrameBlockCache& c = cache();
         std::lock_guard lock(c.mutex);
+        ++c.requests;
+        // Blocks no request has wanted for a while (the sizes of a window before a resize)
+        // go back to the heap.
+        while (!c.kept.empty() && c.kept.front().freedAt + kFrameBlockAge < c.requests)
+            releaseOldest(c);
         // The newest of the size: the likeliest to be in the cache and the TLB still.
         for (auto it = c.kept.rbegin(); it != c.kept.rend(); ++it) {
             if (it->bytes != bytes)
@@ -67,15 +84,9 @@ void freeFrameBlock(void* p, std::size_t bytes) noexcept {
     }
     FrameBlockCache& c = cache();
     std::lock_guard lock(c.mutex);
-    while (c.bytes + bytes > kFrameCacheMax) {
-        const KeptBlock oldest = c.kept.front();
-        c.kept.pop_front();
-        c.bytes -= oldest.bytes;
-        IRT_UNPOISON(oldest.p, oldest.bytes);
-        ::operator delete(oldest.p);
-    }
+    while (c.bytes + bytes > kFrameCacheMax) releaseOldest(c);
     try {
-        c.kept.push_back({p, bytes});
+        c.kept.push_back({p, bytes, c.requests});
     } catch (...) {  // no memory for the list: not kept
         ::operator delete(p);
         return;

@@ -11,12 +11,13 @@
 // So blocks of at least kFrameBlockMin bytes are kept here when freed, up to
 // kFrameCacheMax bytes in all, and handed out again to a request of exactly the same size:
 // frames of one size ask for the same sizes. The oldest kept blocks go back to the heap
-// first. Smaller blocks go straight to operator new / delete. Thread-safe (a mutex, taken
-// twice a frame per array). Under AddressSanitizer a kept block is poisoned, so a use after
-// free is still caught.
+// first, and any block not taken again within kFrameBlockAge requests. Smaller blocks go straight
+// to operator new / delete. Thread-safe (a mutex, taken twice a frame per array). Under
+// AddressSanitizer a kept block is poisoned, so a use after free is still caught.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <new>
 #include <vector>
 
@@ -24,6 +25,10 @@ namespace irt {
 
 inline constexpr std::size_t kFrameBlockMin = std::size_t(1) << 20;  ///< 1 MiB
 inline constexpr std::size_t kFrameCacheMax = std::size_t(256) << 20;
+/// A kept block goes back to the heap once this many requests for frame-sized blocks have
+/// come since it was freed (a frame makes three or four): sizes no longer asked for (a
+/// window resized) are not held for good.
+inline constexpr std::uint64_t kFrameBlockAge = 32;
 
 /// A block of `bytes`, aligned for any standard type: a kept one of that size if any.
 void* allocateFrameBlock(std::size_t bytes);

@@ -54,6 +54,17 @@ TEST_F(FrameMemory, TheOldestBlocksGoBackWhenTheCapIsReached) {
     freeFrameBlock(last, bytes + 4);
 }
 
+TEST_F(FrameMemory, ABlockNoRequestWantsGoesBackInTime) {
+    // The sizes of a window before it was resized: kept a while, not for good.
+    const std::size_t before = 3 * kFrameBlockMin, after = 2 * kFrameBlockMin;
+    freeFrameBlock(allocateFrameBlock(before), before);
+    for (std::uint64_t k = 0; k < kFrameBlockAge; ++k)
+        freeFrameBlock(allocateFrameBlock(after), after);
+    EXPECT_EQ(frameBlocksKept(), before + after);  // not yet
+    freeFrameBlock(allocateFrameBlock(after), after);
+    EXPECT_EQ(frameBlocksKept(), after);
+}
+
 TEST_F(FrameMemory, AnImageOfTheLastSizeTakesTheLastImagesPixels) {
     const glm::vec3* first = nullptr;
     {
