@@ -434,15 +434,18 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
                 continue;
             ++(p.path == PixelPath::Slow ? traced : interpolated);
         }
-        if (step.expect != Expect::Unchecked)
+        if (step.expect != Expect::Unchecked) {
             ASSERT_GT(traced, 0u);
+        }
         // No reflections here: every traced pixel is Local, and only the interpolated
         // pixels of the changed objects (and, for ρ_d edits, nothing traced) are redone.
         // (At this size no interpolant of theirs is valid: the next test has some.)
-        if (step.expect == Expect::Retinted)
+        if (step.expect == Expect::Retinted) {
             EXPECT_EQ(st.pixelsKept, total - interpolated);
-        if (step.expect == Expect::Redone)
+        }
+        if (step.expect == Expect::Redone) {
             EXPECT_EQ(st.pixelsKept, total - interpolated - traced);
+        }
         f = s.renderAndVerify(step.what);
         const Camera camera(s.doc().description().camera, kWidth, kHeight);
         const FrameResult base = renderBase(s.scene(), camera, {});
@@ -491,10 +494,11 @@ TEST(InterpEdit, ARhoDEditBoundsTexturedInterpolantsAgain) {
                 diffScenes(wasJson, was, *scene, doc.json(), doc.description(), *next);
             EXPECT_TRUE(std::count(change.diffuseOnly.begin(), change.diffuseOnly.end(), true) > 0);
             const EditStats st = renderer.applyEdit(*next, change);
-            if (++step < 3)
+            if (++step < 3) {
                 EXPECT_GT(st.retinted, 0u);
-            else
+            } else {
                 EXPECT_GT(st.invalidated, 2 * st.retinted) << st.retinted << " retinted";
+            }
             scene = std::move(next);
             const InterpFrame after = renderer.render(camera, {});
             const FrameResult base = renderBase(*scene, camera, {});
