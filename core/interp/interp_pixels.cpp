@@ -348,10 +348,10 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                                     change.materialMap[size_t(r.material)] >= 0;
                 // An interpolated pixel of such an object keeps its interpolant if that was
                 // retinted (its revision is new: interpolated again below).
-                const bool retinted = r.kind == PixelRecord::Interpolated &&
-                                      change.objectMap[size_t(o)] >= 0 &&
-                                      change.diffuseOnly[size_t(o)];
-                dirty = (changed(o) && !retint && !retinted) ||
+                const bool mayBeRetinted = r.kind == PixelRecord::Interpolated &&
+                                           change.objectMap[size_t(o)] >= 0 &&
+                                           change.diffuseOnly[size_t(o)];
+                dirty = (changed(o) && !retint && !mayBeRetinted) ||
                         (r.kind == PixelRecord::Traced && any) || meets(eye, hit);
                 if (!dirty && (r.kind == PixelRecord::Local || tree))
                     dirty = meetsLights(hit, r.lit | r.blocked);
@@ -389,7 +389,7 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                     // Its interpolant: dropped (render it again) or re-weighted (interpolate
                     // it again); trees are still the old ones here.
                     const Interpolant* in = pixels_.cells[p]->payload();
-                    if (!in || !in->valid || (retinted && in->revision == r.revision))
+                    if (!in || !in->valid || (mayBeRetinted && in->revision == r.revision))
                         dirty = true;
                     else if (in->revision != r.revision)
                         r.reinterpolate = true;
