@@ -83,9 +83,7 @@ void InterpRenderer::indexDependencies() {
 
 void InterpRenderer::evictSamples(LatticeCache<Sample>& cache) {
     std::size_t heap = 0;
-    cache.evictAll([&](const Sample& s) {
-        heap += s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color);
-    });
+    cache.evictAll([&](const Sample& s) { heap += s.heapBytes(); });
     occluderBytes_.fetch_sub(heap, std::memory_order_relaxed);
 }
 
@@ -101,6 +99,8 @@ void InterpRenderer::dropStaleSamples() {
 }
 
 bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
+    if (in.textured)
+        return reweightTextured(in, scene);
     LightSplit& ls = *in.lightSplit;
     const auto& before = scene_->lights();
     const auto& after = scene.lights();
@@ -139,6 +139,62 @@ bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
     return holds;
 }
 
+bool InterpRenderer::reweightTextured(Interpolant& in, const Scene& scene) const {
+    LightSplit& ls = *in.lightSplit;
+    TexturedSamples& t = *in.textured;
+    if (!ls.weight)
+        return false;
+    const LightSplit::Weight& w = *ls.weight;
+    const auto& before = scene_->lights();
+    const auto& after = scene.lights();
+    // The samples: W' = W + Σ (c'_l − c_l)·W_l and S' = S + Σ (c'_l − c_l) ⊙ U_l.
+    for (size_t j = 0; j < ls.lights.size(); ++j) {
+        const int l = ls.lights[j];
+        const Color delta = after[l].color - before[l].color;
+        if (delta == Color(0.0))
+            continue;
+        for (int k = 0; k < 16; ++k) {
+            t.weight[k] += delta * w.unit[j][k];
+            t.rest[k] += delta * ls.unit[j][k];
+        }
+    }
+    for (int k = 0; k < 16; ++k)
+        in.radiance[k] = t.texture->lookup(t.uv[k]) * t.tint * t.weight[k] + t.rest[k];
+    // The parts of the bound for W and S, per channel, each a sum over the lights in
+    // outward-rounded interval arithmetic; the (u,v) parts do not depend on the lights.
+    TextureBoundParts& p = t.parts;
+    for (int ch = 0; ch < 3; ++ch) {
+        Interval wError(0.0), wLower(w.ambient[ch]), wUpper(w.ambient[ch]);
+        Interval sError(ls.rest.error[ch]), sLower(ls.rest.lower[ch]);
+        std::array<Interval, 4> wAxis, sAxis;
+        for (int i = 0; i < 4; ++i) sAxis[i] = Interval(ls.rest.axis[ch][i]);
+        for (size_t j = 0; j < ls.lights.size(); ++j) {
+            const Interval c(after[ls.lights[j]].color[ch]);
+            const LightSplit::WeightPart& wp = w.parts[j];
+            const LightSplit::Part& sp = ls.parts[j];
+            wError = wError + c * Interval(wp.error);
+            wLower = wLower + c * Interval(wp.lower);
+            wUpper = wUpper + c * Interval(wp.upper);
+            sError = sError + c * Interval(sp.error[ch]);
+            sLower = sLower + c * Interval(sp.lower[ch]);
+            for (int i = 0; i < 4; ++i) {
+                wAxis[i] = wAxis[i] + c * Interval(wp.axis[i]);
+                sAxis[i] = sAxis[i] + c * Interval(sp.axis[ch][i]);
+            }
+        }
+        p.wError[ch] = wError.upper();
+        p.wLower[ch] = wLower.lower();
+        p.wUpper[ch] = wUpper.upper();
+        p.sError[ch] = sError.upper();
+        p.sLower[ch] = sLower.lower();
+        for (int i = 0; i < 4; ++i) {
+            p.wAxis[ch][i] = wAxis[i].upper();
+            p.sAxis[ch][i] = sAxis[i].upper();
+        }
+    }
+    return boundTextured(in);
+}
+
 bool InterpRenderer::retint(Interpolant& in, const Scene& scene, const SceneChange& change) const {
     TexturedSamples& t = *in.textured;
     const int material = t.material >= 0 ? change.materialMap[size_t(t.material)] : -1;
@@ -147,8 +203,15 @@ bool InterpRenderer::retint(Interpolant& in, const Scene& scene, const SceneChan
     const Material& m = scene.materials()[size_t(material)];
     if (m.texture < 0)
         return false;
-    const Texture& texture = scene.textures()[size_t(m.texture)];
-    const TextureBound b = boundTexture(t.parts, texture, m.diffuse);
+    t.texture = &scene.textures()[size_t(m.texture)];
+    t.tint = m.diffuse;
+    t.material = material;
+    return boundTextured(in);
+}
+
+bool InterpRenderer::boundTextured(Interpolant& in) const {
+    TexturedSamples& t = *in.textured;
+    const TextureBound b = boundTexture(t.parts, *t.texture, t.tint);
     if (!b.ok)
         return false;
     const double epsilon = options_.epsilon * (1.0 - kRoundingReserve);
@@ -156,9 +219,6 @@ bool InterpRenderer::retint(Interpolant& in, const Scene& scene, const SceneChan
         if (!options_.unsafeSkipNonlinearity &&
             !channelWithinTolerance(b.error[ch], b.lower[ch], epsilon))
             return false;
-    t.texture = &texture;
-    t.tint = m.diffuse;
-    t.material = material;
     t.uvError = b.uvError;
     in.bound = std::max({b.error[0], b.error[1], b.error[2]});
     in.axisError = b.axisError;

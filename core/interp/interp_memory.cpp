@@ -96,9 +96,7 @@ MemoryFrameStats InterpRenderer::finishFrame() {
         return fixed + dependencyLiveBytes() + cellAndInterpolantLiveBytes() <= st.limit;
     };
     auto onEvict = [&](const Sample& s) {
-        occluderBytes_.fetch_sub(
-            s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color),
-            std::memory_order_relaxed);
+        occluderBytes_.fetch_sub(s.heapBytes(), std::memory_order_relaxed);
     };
 
     // One pass evicts what no frame touched since frame `oldest`. The first takes what

@@ -198,11 +198,14 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
             s.p = hit.surface.p;
             s.uv = hit.surface.uv;
             s.weight = record.diffuseWeight;
-            if (options_.reweightLights)
-                s.unitByLight = unitRadianceByLight(record, *scene_);
-            occluderBytes_.fetch_add(
-                s.occluders.capacity() * sizeof(int) + s.unitByLight.capacity() * sizeof(Color),
-                std::memory_order_relaxed);
+            if (options_.reweightLights) {
+                const std::vector<Color> unit = unitRadianceByLight(record, *scene_);
+                s.unitByLight.resize(unit.size());
+                for (size_t l = 0; l < unit.size(); ++l)
+                    s.unitByLight[l] = {unit[l],
+                                        l < record.lights.size() ? record.lights[l].diffuse : 0.0};
+            }
+            occluderBytes_.fetch_add(s.heapBytes(), std::memory_order_relaxed);
             return s;
         },
         frame_);
@@ -307,16 +310,27 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
     out.detail = b.detail;
     if (b.valid && b.lightSplit) {
         // Every sample has the same tree, so the same lit lights; their unit parts become
-        // the split's samples (a sample without them leaves the interpolant unsplit).
+        // the split's samples (a sample without them leaves the interpolant unsplit). A
+        // textured root's part is T(uv)·ρ_d·W_l + U_l, kept as W_l and U_l.
         auto split = std::make_unique<LightSplit>(*b.lightSplit);
         bool complete = true;
         for (int l : split->lights) {
             std::array<Color, 16> unit{};
+            std::array<double, 16> weight{};
             for (int k = 0; k < 16; ++k) {
                 complete = complete && size_t(l) < s[k]->unitByLight.size();
-                unit[k] = complete ? s[k]->unitByLight[l] : Color(0.0);
+                if (!complete)
+                    break;
+                const Sample::LightPart& part = s[k]->unitByLight[size_t(l)];
+                unit[k] = part.radiance;
+                if (b.texture) {
+                    weight[k] = part.rootDiffuse;
+                    unit[k] -= b.texture->lookup(s[k]->uv) * b.textureTint * part.rootDiffuse;
+                }
             }
             split->unit.push_back(unit);
+            if (split->weight)
+                split->weight->unit.push_back(weight);
         }
         if (complete)
             out.lightSplit = std::move(split);

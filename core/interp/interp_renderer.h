@@ -404,11 +404,16 @@ private:
     /// Re-weights `in` for the light colours of `scene` (was: of scene_); false when its
     /// bound no longer holds.
     bool reweight(Interpolant& in, const Scene& scene) const;
+    /// reweight() for a textured `in`: its samples' W and S, and their bounds' parts.
+    bool reweightTextured(Interpolant& in, const Scene& scene) const;
     /// Moves textured `in` to its root material's new ρ_d (its diffuse colour and texture in
     /// `scene`, old material → new by `change`): the texture is looked up after
     /// interpolation and W and S do not depend on ρ_d, so only the bound is redone; false
     /// when it no longer holds, or the material lost its texture.
     bool retint(Interpolant& in, const Scene& scene, const SceneChange& change) const;
+    /// Bounds textured `in` again from its TextureBoundParts, texture and tint; false when
+    /// the bound fails or no longer holds.
+    bool boundTextured(Interpolant& in) const;
 
     /// Starts a frame: advances the stamp that cells and samples are touched with.
     void beginFrame();

@@ -83,8 +83,12 @@ const char* slowReasonName(SlowReason r) {
 namespace irt {
 
 std::size_t LightSplit::bytes() const {
-    return sizeof(LightSplit) + lights.capacity() * sizeof(int) + parts.capacity() * sizeof(Part) +
-           unit.capacity() * sizeof(std::array<Color, 16>);
+    std::size_t n = sizeof(LightSplit) + lights.capacity() * sizeof(int) +
+                    parts.capacity() * sizeof(Part) + unit.capacity() * sizeof(unit[0]);
+    if (weight)
+        n += weight->parts.capacity() * sizeof(WeightPart) +
+             weight->unit.capacity() * sizeof(weight->unit[0]);
+    return n;
 }
 
 }  // namespace irt

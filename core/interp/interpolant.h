@@ -58,10 +58,21 @@ struct Sample {
     /// Per scene light, the object a blocked shadow ray found (−1 when not blocked); empty
     /// when no light is blocked. The ray tree records only that the light is blocked.
     std::vector<int> occluders;
-    /// Per scene light, its part of `radiance` for a light of unit colour (the radiance is
-    /// the light-independent rest plus Σ colour_l ⊙ unitByLight[l]); empty when no light
-    /// reaches any node of the ray tree. For re-weighting after a light colour edit (SPEC 8).
-    std::vector<Color> unitByLight;
+    /// A scene light's part of `radiance`, for a light of unit colour.
+    struct LightPart {
+        Color radiance{0.0};
+        /// Of it, the root hit's diffuse weight (ShadeRecord::LightRecord::diffuse): the
+        /// part is ρ_d(uv)·rootDiffuse + the rest, which a textured root keeps apart.
+        double rootDiffuse = 0.0;
+    };
+    /// Per scene light, its part (the radiance is the light-independent rest plus
+    /// Σ colour_l ⊙ unitByLight[l].radiance); empty when no light reaches any node of the
+    /// ray tree. For re-weighting after a light colour edit (SPEC 8).
+    std::vector<LightPart> unitByLight;
+
+    std::size_t heapBytes() const {
+        return occluders.capacity() * sizeof(int) + unitByLight.capacity() * sizeof(LightPart);
+    }
 };
 
 /// What the bound of a textured root face's interpolant takes from its ray tree, apart
@@ -105,6 +116,19 @@ struct LightSplit {
     std::vector<int> lights;                  ///< the lights that reach some node, in scene order
     std::vector<Part> parts;                  ///< one per entry of `lights`, for a unit colour
     std::vector<std::array<Color, 16>> unit;  ///< U_l at the 16 samples, per entry of `lights`
+    /// A textured root (TexturedSamples) splits its diffuse weight W and its rest S each:
+    /// W = ambient + Σ c_l·W_l and S = R + Σ c_l ⊙ U_l (the parts above are S's). W_l, the
+    /// light's N·L and falloff at the root, is the same in every channel.
+    struct WeightPart {
+        double error = 0.0, lower = 0.0, upper = 0.0;  ///< errorBound() and the range's ends
+        std::array<double, 4> axis{};                  ///< per axis, axisError
+    };
+    struct Weight {
+        Color ambient{0.0};                        ///< W's light-independent part (constant)
+        std::vector<WeightPart> parts;             ///< one per entry of `lights`
+        std::vector<std::array<double, 16>> unit;  ///< W_l at the 16 samples, likewise
+    };
+    std::optional<Weight> weight;  ///< set for a textured root only
     std::size_t bytes() const;
 };
 

@@ -291,19 +291,25 @@ struct LocalMaterial {
 /// diffuse weight (ambient + Σ colour·N·L·falloff, without ρ_d) and S the specular part, so
 /// that a texture multiplying ρ_d can be applied after interpolation. `lit` are the lights
 /// that reach every hit. Refuses where a clamp of shading.h could act over the cell. With
-/// `unitByLit`, also each lit light's part for a unit colour, ρ_d ⊙ D_l + ρ_s ⊙ S_l (one
-/// entry per entry of `lit`), so that L = ρ_d ⊙ ambient + Σ colour_l ⊙ part_l.
+/// `byLit`, also each lit light's terms for a unit colour, D_l and ρ_s ⊙ S_l (one entry per
+/// entry of `lit`), so that L = ρ_d ⊙ (ambient + Σ colour_l·D_l) + Σ colour_l ⊙ ρ_s ⊙ S_l.
 template <typename A>
 struct LocalTerms {
     std::array<std::optional<typename A::T>, 3> weight;    ///< W
     std::array<std::optional<typename A::T>, 3> specular;  ///< S
 };
+template <typename A>
+struct LitTerms {
+    typename A::T diffuse;                  ///< D_l: N·L and falloff
+    std::array<typename A::T, 3> specular;  ///< ρ_s ⊙ S_l
+};
 
 template <typename A>
-std::optional<LocalTerms<A>> localShading(
-    const A& ar, const V3<typename A::T>& P, const V3<typename A::T>& N, const V3<typename A::T>& I,
-    const LocalMaterial& m, const std::vector<const Light*>& lit, const char** why,
-    std::vector<std::array<typename A::T, 3>>* unitByLit = nullptr) {
+std::optional<LocalTerms<A>> localShading(const A& ar, const V3<typename A::T>& P,
+                                          const V3<typename A::T>& N, const V3<typename A::T>& I,
+                                          const LocalMaterial& m,
+                                          const std::vector<const Light*>& lit, const char** why,
+                                          std::vector<LitTerms<A>>* byLit = nullptr) {
     using T = typename A::T;
     auto refuse = [&](const char* w) {
         *why = w;
@@ -368,14 +374,13 @@ std::optional<LocalTerms<A>> localShading(
             if (specularTerm)
                 *out.specular[ch] = *out.specular[ch] + *specularTerm * (lc * m.specular[ch]);
         }
-        if (unitByLit) {
-            std::array<T, 3> unit{diffuseTerm, diffuseTerm, diffuseTerm};
-            for (int ch = 0; ch < 3; ++ch) {
-                unit[ch] = diffuseTerm * Interval(m.diffuse[ch]);
-                if (specularTerm)
-                    unit[ch] = unit[ch] + *specularTerm * Interval(m.specular[ch]);
-            }
-            unitByLit->push_back(unit);
+        if (byLit) {
+            const T zero = ar.constant(Interval(0.0));
+            LitTerms<A> terms{diffuseTerm, {zero, zero, zero}};
+            if (specularTerm)
+                for (int ch = 0; ch < 3; ++ch)
+                    terms.specular[ch] = *specularTerm * Interval(m.specular[ch]);
+            byLit->push_back(terms);
         }
     }
     for (int ch = 0; ch < 3; ++ch)

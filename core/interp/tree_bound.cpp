@@ -70,6 +70,9 @@ struct TreeBounder::Context {
     Color tint{0.0};
     int material = -1;  ///< with `texture`: the root's material
     std::optional<std::array<T, 3>> rootWeight;
+    /// With the split and `texture`: per scene light, its part of W for a unit colour
+    /// (nullopt: the light does not reach the root).
+    std::vector<std::optional<T>> rootWeightByLight;
     std::optional<SurfacePoint<A>> rootHit;
     std::optional<UvMap> uvMap;
     /// The root's CSG object and the leaf its face belongs to (null for a primitive).
@@ -376,12 +379,8 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
     if (!lightsHold(t, object, *face, root, inside, root && planar, *hit, hitBox, &lit))
         return std::nullopt;
     const V3<T> I = root ? normalized<A>(b.dir) : b.dir;
-    // A texture looked up after interpolation keeps W apart; its interpolants are not split.
-    if (imageTexture)
-        split = false;
-    std::vector<std::array<T, 3>> unitByLit;
-    const auto local =
-        localShading(ar, hit->p, hit->n, I, lm, lit, &why, split ? &unitByLit : nullptr);
+    std::vector<LitTerms<A>> byLit;
+    const auto local = localShading(ar, hit->p, hit->n, I, lm, lit, &why, split ? &byLit : nullptr);
     if (!local)
         return fail(SlowReason::Nonlinearity, why), std::nullopt;
 
@@ -393,13 +392,26 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
         for (int ch = 0; ch < 3; ++ch)
             total[ch] = total[ch] + *local->weight[ch] * Interval(lm.diffuse[ch]);
     if (split) {
+        // A texture looked up after interpolation keeps W apart: its parts by light go to
+        // rootWeightByLight, and out's parts are of the rest S only.
         std::array<T, 3> rest = constantRgb(ar, Color(0.0));
-        for (int ch = 0; ch < 3; ++ch)
-            rest[ch] = ar.constant(Interval(lm.ambient[ch]) * Interval(lm.diffuse[ch]));
+        if (!imageTexture)
+            for (int ch = 0; ch < 3; ++ch)
+                rest[ch] = ar.constant(Interval(lm.ambient[ch]) * Interval(lm.diffuse[ch]));
         out.rest = rest;
         out.unit.resize(scene.lights().size());
-        for (size_t i = 0; i < lit.size(); ++i)
-            out.unit[size_t(lit[i] - scene.lights().data())] = unitByLit[i];
+        if (imageTexture)
+            rootWeightByLight.assign(scene.lights().size(), std::nullopt);
+        for (size_t i = 0; i < lit.size(); ++i) {
+            const size_t l = size_t(lit[i] - scene.lights().data());
+            std::array<T, 3> unit = byLit[i].specular;
+            if (imageTexture)
+                rootWeightByLight[l] = byLit[i].diffuse;
+            else
+                for (int ch = 0; ch < 3; ++ch)
+                    unit[ch] = byLit[i].diffuse * Interval(lm.diffuse[ch]) + unit[ch];
+            out.unit[l] = unit;
+        }
     }
 
     Color kr = m.reflect;
@@ -649,6 +661,19 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
                 continue;
             ls.lights.push_back(int(l));
             ls.parts.push_back(part(*total->unit[l]));
+        }
+        if (ctx.texture) {
+            LightSplit::Weight& w = ls.weight.emplace();
+            w.ambient = scene_.settings().ambient;
+            for (int l : ls.lights) {
+                LightSplit::WeightPart p;  // zero where the light reaches deeper nodes only
+                if (const std::optional<T>& f = ctx.rootWeightByLight[size_t(l)]) {
+                    const Interval r = f->range();
+                    p = {f->errorBound(), r.lower(), r.upper(), {}};
+                    for (int i = 0; i < 4; ++i) p.axis[i] = f->axisError(i);
+                }
+                w.parts.push_back(p);
+            }
         }
         out.lightSplit = std::move(ls);
     }

@@ -508,6 +508,51 @@ TEST(InterpEdit, ARhoDEditBoundsTexturedInterpolantsAgain) {
     }
 }
 
+// A textured interpolant splits its W and its S by light too: a light colour edit re-weights
+// both and bounds it again, rather than dropping it. textures.json is textured almost
+// everywhere (checkers across edges, images, shiny images), so before the split a light
+// colour edit dropped most of what it reached. Every frame stays within ε of base.
+TEST(InterpEdit, ALightColourEditReweightsTexturedInterpolants) {
+    for (bool reusePixels : {false, true}) {
+        SCOPED_TRACE(reusePixels ? "pixel cache" : "no pixel cache");
+        SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/textures.json");
+        auto scene = std::make_unique<Scene>(doc.description());
+        InterpOptions o;
+        o.reusePixels = reusePixels;
+        InterpRenderer renderer(*scene, o);
+        const Camera camera(doc.description().camera, 320, 240);
+        auto interpolated = [](const InterpFrame& f) {
+            return f.paths[size_t(PixelPath::Interpolate)] + f.paths[size_t(PixelPath::Fast)];
+        };
+        renderer.render(camera, {});
+        const std::uint64_t before = interpolated(renderer.render(camera, {}));
+        // Warmer, then the sky darker and bluer, then the key light back.
+        for (const Json& patch : {replace("/lights/0/color", {0.9, 0.5, 0.2}),
+                                  replace("/lights/1/color", {0.1, 0.15, 0.4}),
+                                  replace("/lights/0/color", {0.6, 0.6, 0.6})}) {
+            SCOPED_TRACE(patch.dump());
+            const SceneDescription was = doc.description();
+            const Json wasJson = doc.json();
+            doc.apply(patch);
+            auto next = std::make_unique<Scene>(doc.description());
+            const SceneChange change =
+                diffScenes(wasJson, was, *scene, doc.json(), doc.description(), *next);
+            const EditStats st = renderer.applyEdit(*next, change);
+            scene = std::move(next);
+            EXPECT_GT(st.reweighted, 0u);
+            EXPECT_LT(20 * st.invalidated, st.reweighted) << st.invalidated << " dropped";
+            const InterpFrame after = renderer.render(camera, {});
+            const FrameResult base = renderBase(*scene, camera, {});
+            const VerifyResult v = verifyFrame(after.frame.image, base.image, o.epsilon);
+            EXPECT_EQ(v.violations, 0u) << "max ratio " << v.maxRatio;
+            if (!reusePixels) {  // the kept interpolants serve about the same pixels
+                EXPECT_GT(10 * interpolated(after), 9 * before)
+                    << interpolated(after) << " vs " << before;
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace irt
 
