@@ -279,21 +279,27 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
     st.findMs = msSince(start);
     editedSinceFrame_ = editedSinceFrame_ || change.any();
 
-    // 2. Re-weight or drop them (dropping releases the entry, so collect first).
+    // 2. Re-weight or retint them, each interpolant on its own (in parallel: a textured
+    // one's bound looks at its texels), then drop the rest (dropping releases the entry, so
+    // collect first).
     std::vector<std::uint32_t> drop;
     std::vector<bool> retinted(deps_.size(), false);
+    tbb::parallel_for(std::size_t(0), verdict.size(), [&](std::size_t e) {
+        if (verdict[e] != 2 && verdict[e] != 3)
+            return;
+        auto* in = const_cast<Interpolant*>(deps_[e].cell->payload());
+        if (verdict[e] == 2 ? reweight(*in, scene) : retint(*in, scene, change))
+            verdict[e] += 2;  // 4: re-weighted, 5: retinted
+    });
     for (size_t e = 0; e < verdict.size(); ++e) {
-        if (verdict[e] == 2 || verdict[e] == 3) {
+        if (verdict[e] >= 4) {
             auto* in = const_cast<Interpolant*>(deps_[e].cell->payload());
-            if (verdict[e] == 2 ? reweight(*in, scene) : retint(*in, scene, change)) {
-                in->revision = revisions_.fetch_add(1, std::memory_order_relaxed) + 1;
-                ++(verdict[e] == 2 ? st.reweighted : st.retinted);
-                retinted[e] = verdict[e] == 3;
-                continue;
-            }
-        }
-        if (verdict[e])
+            in->revision = revisions_.fetch_add(1, std::memory_order_relaxed) + 1;
+            ++(verdict[e] == 4 ? st.reweighted : st.retinted);
+            retinted[e] = verdict[e] == 5;
+        } else if (verdict[e]) {
             drop.push_back(std::uint32_t(e));
+        }
     }
     for (std::uint32_t e : drop) {
         const Dependency& d = deps_[e];
