@@ -225,6 +225,12 @@ bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radia
     return true;
 }
 
+void InterpRenderer::setReusePixels(bool on) {
+    options_.reusePixels = on;
+    if (!on)
+        pixels_ = PixelCache();
+}
+
 std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const Scene& scene) {
     if (!pixels_.valid)
         return 0;

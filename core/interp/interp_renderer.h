@@ -250,6 +250,9 @@ public:
     bool hasFastPath() const { return rasterizer_ != nullptr; }
     InterpTotals totals() const;
     const InterpOptions& options() const { return options_; }
+    /// Turns the pixel cache (InterpOptions::reusePixels) on or off; off frees it. Between
+    /// frames only, like render().
+    void setReusePixels(bool on);
     /// The cache's bytes by kind, exact between frames.
     CacheMemory memory() const;
     /// Walks every tree and counts blocks and payloads (slow; for tests).

@@ -559,6 +559,31 @@ TEST(InterpEdit, ALightColourEditReweightsTexturedInterpolants) {
 namespace irt {
 namespace {
 
+// The studio turns the pixel cache off for the renderers of its coarser ε steps: off frees
+// it (nothing is reused), on again starts it afresh from the next frame.
+TEST(PixelCache, CanBeTurnedOffAndOnBetweenFrames) {
+    SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/shadows.json");
+    const Scene scene(doc.description());
+    InterpOptions o;
+    o.reusePixels = true;
+    InterpRenderer renderer(scene, o);
+    const Camera camera(doc.description().camera, kWidth, kHeight);
+    const std::uint64_t all = std::uint64_t(kWidth) * kHeight;
+    renderer.render(camera, {});
+    EXPECT_EQ(renderer.render(camera, {}).reusedPixels, all);
+    renderer.setReusePixels(false);
+    EXPECT_FALSE(renderer.options().reusePixels);
+    EXPECT_EQ(renderer.render(camera, {}).reusedPixels, 0u);
+    EXPECT_EQ(renderer.render(camera, {}).reusedPixels, 0u);
+    renderer.setReusePixels(true);
+    EXPECT_EQ(renderer.render(camera, {}).reusedPixels, 0u);
+    const InterpFrame again = renderer.render(camera, {});
+    EXPECT_EQ(again.reusedPixels, all);
+    const VerifyResult v =
+        verifyFrame(again.frame.image, renderBase(scene, camera, {}).image, o.epsilon);
+    EXPECT_EQ(v.violations, 0u);
+}
+
 // Regression: a pixel whose interpolant an edit dropped must not take its old value when
 // another pixel of the frame rebuilds that cell first (the museum's lamp, without
 // re-weighting, dropped half of the interpolants; their rebuilt successors were valid and

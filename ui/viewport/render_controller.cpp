@@ -49,6 +49,7 @@ std::shared_ptr<InterpRenderer> RenderState::renderer(double epsilon, std::size_
         options.reweightLights = reweightLights;
         // Edits come with the camera still: keep each pixel and what it depends on, so the
         // frame after an edit renders only what the edit reached (interp_pixels.cpp).
+        // renderRequest turns it off for the coarser ε steps.
         options.reusePixels = true;
         box = std::make_shared<Box>(scene_, options);
         std::string why;
@@ -450,6 +451,10 @@ bool RenderController::renderRequest(const Request& r) {
             state_->renderer(steps[k], cap, r.settings.reweightLights);
         {
             std::lock_guard rendering(state_->renderMutex());
+            // Only the user's ε renders the frames after an edit (`direct`), so only its
+            // renderer keeps a pixel cache: the coarser steps' would cost every edit a pass
+            // over their pixels, and each about 90 bytes a pixel, for frames they never draw.
+            renderer->setReusePixels(steps[k] == all.back());
             f->frame = renderer->render(camera, options, &observer, cancel.get());
         }
         f->totals = renderer->totals();
