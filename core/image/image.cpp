@@ -140,8 +140,18 @@ Image readImage(const std::filesystem::path& path) {
     if (size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels) > (size_t(1) << 28))
         throw ImageError(path.string() + ": image is too large (" + std::to_string(spec.width) +
                          "x" + std::to_string(spec.height) + ")");
-    std::vector<float> raw(size_t(spec.width) * spec.height * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, raw.data()))
+    // Read in the file's own format, then convert: a read that converts makes OIIO allocate
+    // a 64 MB buffer of scanlines, whatever the image's height (ImageInput::read_scanlines).
+    const size_t values = size_t(spec.width) * spec.height * spec.nchannels;
+    std::vector<float> raw(values);
+    const bool oneFormat = spec.channelformats.empty();
+    std::vector<unsigned char> native(oneFormat ? spec.image_bytes() : 0);
+    const bool read =
+        oneFormat ? in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeUnknown, native.data()) &&
+                        OIIO::convert_pixel_values(spec.format, native.data(),
+                                                   OIIO::TypeDesc::FLOAT, raw.data(), int(values))
+                  : in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, raw.data());
+    if (!read)
         throw ImageError(path.string() + ": cannot read image: " + in->geterror());
     const bool encoded = !spec.format.is_floating_point();
     Image img(spec.width, spec.height);
