@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Image output (PNG display transform, EXR linear), texture lookups, atomic writes.
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include "image/image.h"
@@ -92,6 +94,35 @@ TEST(Image, PngRoundTripsThroughSrgb) {
     for (int i = 0; i < 2; ++i)
         for (int k = 0; k < 3; ++k)
             EXPECT_NEAR(back.at(i, 0)[k], std::min(img.at(i, 0)[k], 1.0f), 0.01f);
+    fs::remove_all(dir);
+}
+
+// Textures come in the file's own format, converted after the read: 16-bit and grey PNGs
+// decode like 8-bit RGB ones.
+TEST(Image, SixteenBitAndGreyPngsDecode) {
+    const fs::path dir = tempDir("png16");
+    for (const int channels : {1, 3}) {
+        const std::string file = (dir / ("c" + std::to_string(channels) + ".png")).string();
+        auto out = OIIO::ImageOutput::create(file);
+        ASSERT_TRUE(out);
+        const OIIO::ImageSpec spec(2, 1, channels, OIIO::TypeDesc::UINT16);
+        ASSERT_TRUE(out->open(file, spec));
+        std::vector<std::uint16_t> values(size_t(2 * channels));
+        for (size_t v = 0; v < values.size(); ++v)
+            values[v] = std::uint16_t(v % 2 == 0 ? 65535 : 32768 + 1000 * v);
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, values.data()));
+        out->close();
+        const Image back = readImage(file);
+        ASSERT_EQ(back.width(), 2);
+        for (int i = 0; i < 2; ++i)
+            for (int k = 0; k < 3; ++k) {
+                const std::uint16_t v = values[size_t(i * channels + std::min(k, channels - 1))];
+                const float c = float(v) / 65535.0f;  // sRGB-encoded, as PNGs are
+                const float linear =
+                    c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+                EXPECT_NEAR(back.at(i, 0)[k], linear, 1e-5f);
+            }
+    }
     fs::remove_all(dir);
 }
 
