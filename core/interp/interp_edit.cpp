@@ -19,6 +19,18 @@ double msSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
+/// Calls f(j, c'_l − c_l) for each entry j of ls.lights (light l) whose colour differs
+/// between the lights `before` and `after`.
+template <typename Lights, typename F>
+void forEachColourChange(const LightSplit& ls, const Lights& before, const Lights& after, F&& f) {
+    for (size_t j = 0; j < ls.lights.size(); ++j) {
+        const size_t l = size_t(ls.lights[j]);
+        const Color delta = after[l].color - before[l].color;
+        if (delta != Color(0.0))
+            f(j, delta);
+    }
+}
+
 }  // namespace
 
 std::size_t InterpRenderer::Dependency::heapBytes() const {
@@ -105,13 +117,9 @@ bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
     const auto& before = scene_->lights();
     const auto& after = scene.lights();
     // The samples: L' = L + Σ (c'_l − c_l) ⊙ U_l.
-    for (size_t j = 0; j < ls.lights.size(); ++j) {
-        const int l = ls.lights[j];
-        const Color delta = after[l].color - before[l].color;
-        if (delta == Color(0.0))
-            continue;
+    forEachColourChange(ls, before, after, [&](size_t j, const Color& delta) {
         for (int k = 0; k < 16; ++k) in.radiance[k] += delta * ls.unit[j][k];
-    }
+    });
     // The bound, per channel, in outward-rounded interval arithmetic.
     const double epsilon = options_.epsilon * (1.0 - kRoundingReserve);
     double largest = 0.0;
@@ -148,16 +156,12 @@ bool InterpRenderer::reweightTextured(Interpolant& in, const Scene& scene) const
     const auto& before = scene_->lights();
     const auto& after = scene.lights();
     // The samples: W' = W + Σ (c'_l − c_l)·W_l and S' = S + Σ (c'_l − c_l) ⊙ U_l.
-    for (size_t j = 0; j < ls.lights.size(); ++j) {
-        const int l = ls.lights[j];
-        const Color delta = after[l].color - before[l].color;
-        if (delta == Color(0.0))
-            continue;
+    forEachColourChange(ls, before, after, [&](size_t j, const Color& delta) {
         for (int k = 0; k < 16; ++k) {
             t.weight[k] += delta * w.unit[j][k];
             t.rest[k] += delta * ls.unit[j][k];
         }
-    }
+    });
     for (int k = 0; k < 16; ++k)
         in.radiance[k] = t.texture->lookup(t.uv[k]) * t.tint * t.weight[k] + t.rest[k];
     // The parts of the bound for W and S, per channel, each a sum over the lights in

@@ -22,10 +22,13 @@ constexpr int kWidth = 96, kHeight = 72;
 /// A document and its built scene, edited by patches; the renderer follows with applyEdit.
 class Session {
 public:
-    explicit Session(const std::string& file, InterpOptions options = {})
+    explicit Session(const std::string& file, InterpOptions options = {}, int width = kWidth,
+                     int height = kHeight)
         : doc_(SceneDocument::load(IRT_SOURCE_DIR "/scenes/" + file)),
           scene_(std::make_unique<Scene>(doc_.description())),
-          renderer_(*scene_, options) {}
+          renderer_(*scene_, options),
+          width_(width),
+          height_(height) {}
 
     /// Applies `patch` and moves the renderer onto the result.
     EditStats edit(const Json& patch) {
@@ -44,7 +47,7 @@ public:
     }
     /// Renders the document's camera and checks it against a fresh base render.
     InterpFrame renderAndVerify(const char* what) {
-        const Camera camera(doc_.description().camera, kWidth, kHeight);
+        const Camera camera(doc_.description().camera, width_, height_);
         InterpFrame f = renderer_.render(camera, {});
         const FrameResult base = renderBase(*scene_, camera, {});
         const VerifyResult v = verifyFrame(f.frame.image, base.image, renderer_.options().epsilon);
@@ -59,6 +62,7 @@ private:
     SceneDocument doc_;
     std::unique_ptr<Scene> scene_;
     InterpRenderer renderer_;
+    int width_, height_;
     SceneChange lastChange_;
 };
 
@@ -515,36 +519,23 @@ TEST(InterpEdit, ARhoDEditBoundsTexturedInterpolantsAgain) {
 TEST(InterpEdit, ALightColourEditReweightsTexturedInterpolants) {
     for (bool reusePixels : {false, true}) {
         SCOPED_TRACE(reusePixels ? "pixel cache" : "no pixel cache");
-        SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/textures.json");
-        auto scene = std::make_unique<Scene>(doc.description());
         InterpOptions o;
         o.reusePixels = reusePixels;
-        InterpRenderer renderer(*scene, o);
-        const Camera camera(doc.description().camera, 320, 240);
+        Session s("textures.json", o, 320, 240);
         auto interpolated = [](const InterpFrame& f) {
             return f.paths[size_t(PixelPath::Interpolate)] + f.paths[size_t(PixelPath::Fast)];
         };
-        renderer.render(camera, {});
-        const std::uint64_t before = interpolated(renderer.render(camera, {}));
+        s.renderAndVerify("first frame");
+        const std::uint64_t before = interpolated(s.renderAndVerify("again"));
         // Warmer, then the sky darker and bluer, then the key light back.
         for (const Json& patch : {replace("/lights/0/color", {0.9, 0.5, 0.2}),
                                   replace("/lights/1/color", {0.1, 0.15, 0.4}),
                                   replace("/lights/0/color", {0.6, 0.6, 0.6})}) {
             SCOPED_TRACE(patch.dump());
-            const SceneDescription was = doc.description();
-            const Json wasJson = doc.json();
-            doc.apply(patch);
-            auto next = std::make_unique<Scene>(doc.description());
-            const SceneChange change =
-                diffScenes(wasJson, was, *scene, doc.json(), doc.description(), *next);
-            const EditStats st = renderer.applyEdit(*next, change);
-            scene = std::move(next);
+            const EditStats st = s.edit(patch);
             EXPECT_GT(st.reweighted, 0u);
             EXPECT_LT(20 * st.invalidated, st.reweighted) << st.invalidated << " dropped";
-            const InterpFrame after = renderer.render(camera, {});
-            const FrameResult base = renderBase(*scene, camera, {});
-            const VerifyResult v = verifyFrame(after.frame.image, base.image, o.epsilon);
-            EXPECT_EQ(v.violations, 0u) << "max ratio " << v.maxRatio;
+            const InterpFrame after = s.renderAndVerify("after the edit");
             if (!reusePixels) {  // the kept interpolants serve about the same pixels
                 EXPECT_GT(10 * interpolated(after), 9 * before)
                     << interpolated(after) << " vs " << before;
