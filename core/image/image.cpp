@@ -131,12 +131,19 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
 }
 
 Image readImage(const std::filesystem::path& path) {
-    auto in = OIIO::ImageInput::open(path.string());
+    // A texture's colour is its own, whatever its alpha: read it unpremultiplied (OIIO
+    // multiplies a PNG's colour by its alpha unless told not to).
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path.string(), &config);
     if (!in)
         throw ImageError(path.string() + ": cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
         throw ImageError(path.string() + ": image has no pixels");
+    if (spec.depth != 1)
+        throw ImageError(path.string() + ": a volume image (depth " + std::to_string(spec.depth) +
+                         ") is not a texture");
     if (size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels) > (size_t(1) << 28))
         throw ImageError(path.string() + ": image is too large (" + std::to_string(spec.width) +
                          "x" + std::to_string(spec.height) + ")");
@@ -147,17 +154,21 @@ Image readImage(const std::filesystem::path& path) {
     const bool oneFormat = spec.channelformats.empty();
     std::vector<unsigned char> native(oneFormat ? spec.image_bytes() : 0);
     const bool read =
-        oneFormat ? in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeUnknown, native.data()) &&
-                        OIIO::convert_pixel_values(spec.format, native.data(),
-                                                   OIIO::TypeDesc::FLOAT, raw.data(), int(values))
+        oneFormat ? in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeUnknown, native.data())
                   : in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, raw.data());
     if (!read)
         throw ImageError(path.string() + ": cannot read image: " + in->geterror());
+    if (oneFormat && !OIIO::convert_pixel_values(spec.format, native.data(), OIIO::TypeDesc::FLOAT,
+                                                 raw.data(), int(values)))
+        throw ImageError(path.string() + ": cannot convert its pixels from " + spec.format.c_str() +
+                         " to float");
     const bool encoded = !spec.format.is_floating_point();
+    // Grey (and grey with alpha) gives all three channels its one value; alpha is ignored.
+    const bool grey = spec.nchannels < 3;
     Image img(spec.width, spec.height);
     for (size_t p = 0; p < img.pixels().size(); ++p)
         for (int k = 0; k < 3; ++k) {
-            const float v = raw[p * spec.nchannels + std::min(k, spec.nchannels - 1)];
+            const float v = raw[p * spec.nchannels + (grey ? 0 : k)];
             img.pixels()[p][k] = encoded ? decodeSrgb(v) : v;
         }
     return img;

@@ -93,7 +93,8 @@ struct InterpOptions {
     /// Editing (SPEC 8, beyond the paper): keep each pixel's radiance and what it depends on
     /// (its eye ray's hit, the lights lit and blocked there, its interpolant), so that a
     /// frame after an edit from the same camera re-renders only the pixels the edit can
-    /// reach. Costs about 90 bytes a pixel; off for walkthroughs, where the camera moves.
+    /// reach. Costs about 100 bytes a pixel and 16 more per light (interp_pixels.cpp); off for
+    /// walkthroughs, where the camera moves.
     bool reusePixels = false;
 };
 
@@ -405,7 +406,8 @@ private:
     /// A fresh ObjectTrees for `object` of the current scene.
     std::unique_ptr<ObjectTrees> makeTrees(const SceneObject& object);
     /// Re-weights `in` for the light colours of `scene` (was: of scene_); false when its
-    /// bound no longer holds.
+    /// bound no longer holds. Like retint, a false leaves `in` half-changed: the caller
+    /// drops it.
     bool reweight(Interpolant& in, const Scene& scene) const;
     /// reweight() for a textured `in`: its samples' W and S, and their bounds' parts.
     bool reweightTextured(Interpolant& in, const Scene& scene) const;

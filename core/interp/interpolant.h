@@ -113,6 +113,7 @@ struct LightSplit {
         std::array<std::array<double, 4>, 3> axis{};  ///< per channel and axis, axisError
     };
     Part rest;                                ///< R: ambient and background, through the tree
+                                              ///< (a textured root's ambient is in W)
     std::vector<int> lights;                  ///< the lights that reach some node, in scene order
     std::vector<Part> parts;                  ///< one per entry of `lights`, for a unit colour
     std::vector<std::array<Color, 16>> unit;  ///< U_l at the 16 samples, per entry of `lights`

@@ -60,8 +60,7 @@ struct TreeBounder::Context {
     const CellSamples& samples;
     /// Where the shafts proven clear (or blocked) go, for the dependencies (SPEC 8); or null.
     std::vector<RaySegment>* segments;
-    /// Whether to split the radiance by light (TreeBounder::bound's lightSplit); cleared
-    /// when a part of the tree cannot be split.
+    /// Whether to split the radiance by light (TreeBounder::bound's lightSplit).
     bool split = false;
     A ar;
     Failure failure;

@@ -58,9 +58,8 @@ struct TreeBound {
     Vec2 uvError{0.0};
     int textureMaterial = -1;        ///< with `texture`: the root's material
     TextureBoundParts textureParts;  ///< with `texture`: what boundTexture takes
-    /// With splitLights, the radiance's parts by light (LightSplit without its samples);
-    /// absent where the tree cannot be split (an image texture looked up after
-    /// interpolation).
+    /// With splitLights, the radiance's parts by light (LightSplit without its samples;
+    /// with `texture`, W's and S's parts apart).
     std::optional<LightSplit> lightSplit;
 };
 

@@ -98,10 +98,11 @@ TEST(Image, PngRoundTripsThroughSrgb) {
 }
 
 // Textures come in the file's own format, converted after the read: 16-bit and grey PNGs
-// decode like 8-bit RGB ones.
+// decode like 8-bit RGB ones, and grey with alpha is grey (alpha ignored, colour not
+// multiplied by it).
 TEST(Image, SixteenBitAndGreyPngsDecode) {
     const fs::path dir = tempDir("png16");
-    for (const int channels : {1, 3}) {
+    for (const int channels : {1, 2, 3}) {
         const std::string file = (dir / ("c" + std::to_string(channels) + ".png")).string();
         auto out = OIIO::ImageOutput::create(file);
         ASSERT_TRUE(out);
@@ -116,7 +117,7 @@ TEST(Image, SixteenBitAndGreyPngsDecode) {
         ASSERT_EQ(back.width(), 2);
         for (int i = 0; i < 2; ++i)
             for (int k = 0; k < 3; ++k) {
-                const std::uint16_t v = values[size_t(i * channels + std::min(k, channels - 1))];
+                const std::uint16_t v = values[size_t(i * channels + (channels < 3 ? 0 : k))];
                 const float c = float(v) / 65535.0f;  // sRGB-encoded, as PNGs are
                 const float linear =
                     c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);

@@ -453,7 +453,7 @@ bool RenderController::renderRequest(const Request& r) {
             std::lock_guard rendering(state_->renderMutex());
             // Only the user's ε renders the frames after an edit (`direct`), so only its
             // renderer keeps a pixel cache: the coarser steps' would cost every edit a pass
-            // over their pixels, and each about 90 bytes a pixel, for frames they never draw.
+            // over their pixels, and each 100 bytes a pixel and more, for frames they never draw.
             renderer->setReusePixels(steps[k] == all.back());
             f->frame = renderer->render(camera, options, &observer, cancel.get());
         }

@@ -16,10 +16,10 @@
 //   3. interp mode: frames at ε·4, ε·2, then the user's ε (progressive refinement, SPEC 3),
 //      each one shown as it finishes. After an edit whose renderer at the user's ε kept
 //      most of its interpolants (EditStats: invalidated < alive / 2) or most of the last
-//      frame's pixels (the renderers keep them, InterpOptions::reusePixels: pixelsKept over
-//      half the image), steps 2 and 3 are one frame at the user's ε: it reuses the
-//      survivors, so it is exact to ε and comes sooner than a base frame, and a loose 4ε
-//      frame would only show a worse image first.
+//      frame's pixels (the user's-ε renderer keeps them, InterpOptions::reusePixels:
+//      pixelsKept over half the image), steps 2 and 3 are one frame at the user's ε: it
+//      reuses the survivors, so it is exact to ε and comes sooner than a base frame, and a
+//      loose 4ε frame would only show a worse image first.
 // InterpOptions::epsilon is fixed when an InterpRenderer is made and an interpolant's
 // validity depends on it, so each ε step has its own renderer. A camera move keeps every
 // step's interpolants (they are functions of the cell, not of the view).
