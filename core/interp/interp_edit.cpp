@@ -31,6 +31,27 @@ void forEachColourChange(const LightSplit& ls, const Lights& before, const Light
     }
 }
 
+/// Channel ch of a split's light-dependent sum R + Σ c_l ⊙ U_l for the colours of `after`:
+/// per channel, the error bound, the range's lower end and the axis errors, each a sum of
+/// the parts' in outward-rounded interval arithmetic.
+struct PartSum {
+    Interval error, lower;
+    std::array<Interval, 4> axis;
+};
+template <typename Lights>
+PartSum sumParts(const LightSplit& ls, const Lights& after, int ch) {
+    PartSum sum{Interval(ls.rest.error[ch]), Interval(ls.rest.lower[ch]), {}};
+    for (int i = 0; i < 4; ++i) sum.axis[i] = Interval(ls.rest.axis[ch][i]);
+    for (size_t j = 0; j < ls.lights.size(); ++j) {
+        const Interval c(after[size_t(ls.lights[j])].color[ch]);
+        const LightSplit::Part& p = ls.parts[j];
+        sum.error = sum.error + c * Interval(p.error[ch]);
+        sum.lower = sum.lower + c * Interval(p.lower[ch]);
+        for (int i = 0; i < 4; ++i) sum.axis[i] = sum.axis[i] + c * Interval(p.axis[ch][i]);
+    }
+    return sum;
+}
+
 }  // namespace
 
 std::size_t InterpRenderer::Dependency::heapBytes() const {
@@ -126,20 +147,11 @@ bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
     std::array<double, 4> axis{};
     bool holds = true;
     for (int ch = 0; ch < 3; ++ch) {
-        Interval error(ls.rest.error[ch]), lower(ls.rest.lower[ch]);
-        std::array<Interval, 4> ax;
-        for (int i = 0; i < 4; ++i) ax[i] = Interval(ls.rest.axis[ch][i]);
-        for (size_t j = 0; j < ls.lights.size(); ++j) {
-            const Interval c(after[ls.lights[j]].color[ch]);
-            const LightSplit::Part& p = ls.parts[j];
-            error = error + c * Interval(p.error[ch]);
-            lower = lower + c * Interval(p.lower[ch]);
-            for (int i = 0; i < 4; ++i) ax[i] = ax[i] + c * Interval(p.axis[ch][i]);
-        }
-        largest = std::max(largest, error.upper());
-        for (int i = 0; i < 4; ++i) axis[i] = std::max(axis[i], ax[i].upper());
+        const PartSum sum = sumParts(ls, after, ch);
+        largest = std::max(largest, sum.error.upper());
+        for (int i = 0; i < 4; ++i) axis[i] = std::max(axis[i], sum.axis[i].upper());
         if (!options_.unsafeSkipNonlinearity &&
-            !channelWithinTolerance(error.upper(), lower.lower(), epsilon))
+            !channelWithinTolerance(sum.error.upper(), sum.lower.lower(), epsilon))
             holds = false;
     }
     in.bound = largest;
@@ -169,31 +181,24 @@ bool InterpRenderer::reweightTextured(Interpolant& in, const Scene& scene) const
     TextureBoundParts& p = t.parts;
     for (int ch = 0; ch < 3; ++ch) {
         Interval wError(0.0), wLower(w.ambient[ch]), wUpper(w.ambient[ch]);
-        Interval sError(ls.rest.error[ch]), sLower(ls.rest.lower[ch]);
-        std::array<Interval, 4> wAxis, sAxis;
-        for (int i = 0; i < 4; ++i) sAxis[i] = Interval(ls.rest.axis[ch][i]);
+        std::array<Interval, 4> wAxis;
         for (size_t j = 0; j < ls.lights.size(); ++j) {
-            const Interval c(after[ls.lights[j]].color[ch]);
+            const Interval c(after[size_t(ls.lights[j])].color[ch]);
             const LightSplit::WeightPart& wp = w.parts[j];
-            const LightSplit::Part& sp = ls.parts[j];
             wError = wError + c * Interval(wp.error);
             wLower = wLower + c * Interval(wp.lower);
             wUpper = wUpper + c * Interval(wp.upper);
-            sError = sError + c * Interval(sp.error[ch]);
-            sLower = sLower + c * Interval(sp.lower[ch]);
-            for (int i = 0; i < 4; ++i) {
-                wAxis[i] = wAxis[i] + c * Interval(wp.axis[i]);
-                sAxis[i] = sAxis[i] + c * Interval(sp.axis[ch][i]);
-            }
+            for (int i = 0; i < 4; ++i) wAxis[i] = wAxis[i] + c * Interval(wp.axis[i]);
         }
+        const PartSum s = sumParts(ls, after, ch);  // S = R + Σ c_l ⊙ U_l
         p.wError[ch] = wError.upper();
         p.wLower[ch] = wLower.lower();
         p.wUpper[ch] = wUpper.upper();
-        p.sError[ch] = sError.upper();
-        p.sLower[ch] = sLower.lower();
+        p.sError[ch] = s.error.upper();
+        p.sLower[ch] = s.lower.lower();
         for (int i = 0; i < 4; ++i) {
             p.wAxis[ch][i] = wAxis[i].upper();
-            p.sAxis[ch][i] = sAxis[i].upper();
+            p.sAxis[ch][i] = s.axis[i].upper();
         }
     }
     return boundTextured(in);
