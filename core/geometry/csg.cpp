@@ -98,6 +98,54 @@ Bounds3 CsgTree::addNode(const ObjectDesc& obj, const Transform& toWorld,
     return bounds;
 }
 
+std::vector<Bounds3> CsgTree::coverBoxes() const {
+    Bounds3 bounds;
+    std::vector<Bounds3> boxes = cover(0, &bounds);
+    if (boxes.empty())  // an intersection whose children's bounds do not overlap
+        boxes.push_back(bounds_);
+    return boxes;
+}
+
+std::vector<Bounds3> CsgTree::cover(int index, Bounds3* bounds) const {
+    const Node& node = nodes_[index];
+    if (node.leaf >= 0) {
+        *bounds = leaves_[node.leaf].worldBounds();
+        return {*bounds};
+    }
+    std::vector<std::vector<Bounds3>> covers;
+    std::vector<Bounds3> childBounds;
+    for (const int child : node.children) {
+        childBounds.emplace_back();
+        covers.push_back(cover(child, &childBounds.back()));
+    }
+    std::vector<Bounds3> boxes;
+    Bounds3& b = *bounds;
+    b = childBounds[0];
+    if (node.op == CsgOp::Union) {
+        for (size_t i = 0; i < covers.size(); ++i) {
+            b.extend(childBounds[i]);
+            boxes.insert(boxes.end(), covers[i].begin(), covers[i].end());
+        }
+        return boxes;
+    }
+    // A point of an intersection is in every child: in one box of the smallest child's
+    // cover and in every other child's bounds.
+    size_t fewest = 0;
+    for (size_t i = 0; i < covers.size(); ++i) {
+        b.lo = glm::max(b.lo, childBounds[i].lo);
+        b.hi = glm::min(b.hi, childBounds[i].hi);
+        if (covers[i].size() < covers[fewest].size())
+            fewest = i;
+    }
+    for (Bounds3 box : covers[fewest]) {
+        box.lo = glm::max(box.lo, b.lo);
+        box.hi = glm::min(box.hi, b.hi);
+        if (!box.isEmpty())
+            boxes.push_back(box);
+    }
+    return boxes;
+}
+
 size_t CsgTree::SpanStack::mergeUnion(size_t begin, size_t end) {
     SpanStack& s = *this;
     for (size_t i = begin + 1; i < end; ++i) {  // insertion sort: lists are short

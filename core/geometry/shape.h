@@ -117,6 +117,10 @@ public:
     /// NOT required; the tree stores leaf material names itself).
     const std::string& leafMaterial(int i) const { return leafMaterial_[i]; }
     Bounds3 worldBounds() const { return bounds_; }
+    /// Boxes whose union holds the solid, tighter than worldBounds(): a union's boxes are
+    /// its children's, an intersection's are those of its child with the fewest, each cut
+    /// to the other children's bounds. Leaves contribute their worldBounds(). Never empty.
+    std::vector<Bounds3> coverBoxes() const;
 
     /// Nearest boundary crossing of the CSG solid with tmin < t < tmax: hit->face is the
     /// tree-wide face index, hit->leaf the leaf primitive.
@@ -129,6 +133,8 @@ private:
     class SpanStack;
     /// Adds obj (placed by toWorld) and its subtree; returns the subtree's world bounds.
     Bounds3 addNode(const ObjectDesc& obj, const Transform& toWorld, const std::string& inherited);
+    /// The cover of `node`'s subtree (coverBoxes()), with the subtree's bounds in *bounds.
+    std::vector<Bounds3> cover(int node, Bounds3* bounds) const;
     /// Appends the sorted, disjoint spans of `node` along the ray to s.
     void evaluate(int node, const Ray& ray, SpanStack& s) const;
 

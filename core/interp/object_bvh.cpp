@@ -44,23 +44,61 @@ ObjectBvh::ObjectBvh(std::span<const Bounds3> bounds) : bounds_(bounds.begin(), 
     order_ = std::move(order);
 }
 
+namespace {
+
+/// b padded outward by 1e-9 of its coordinates' magnitude (see the Scene constructor).
+Bounds3 padded(Bounds3 b) {
+    if (!b.isEmpty()) {
+        const Vec3 mag = glm::max(glm::abs(b.lo), glm::abs(b.hi));
+        const double pad = 1e-9 * std::max({mag.x, mag.y, mag.z, glm::length(b.diagonal())});
+        b.lo -= pad;
+        b.hi += pad;
+    }
+    return b;
+}
+
+}  // namespace
+
 ObjectBvh::ObjectBvh(const Scene& scene)
     : ObjectBvh([&] {
           std::vector<Bounds3> boxes;
           boxes.reserve(scene.objects().size());
-          for (const SceneObject& o : scene.objects()) {
-              Bounds3 b = o.bounds();
-              if (!b.isEmpty()) {
-                  const Vec3 mag = glm::max(glm::abs(b.lo), glm::abs(b.hi));
-                  const double pad =
-                      1e-9 * std::max({mag.x, mag.y, mag.z, glm::length(b.diagonal())});
-                  b.lo -= pad;
-                  b.hi += pad;
-              }
-              boxes.push_back(b);
-          }
+          for (const SceneObject& o : scene.objects()) boxes.push_back(padded(o.bounds()));
           return boxes;
-      }()) {}
+      }()) {
+    coverBegin_.assign(bounds_.size() + 1, 0);
+    for (size_t i = 0; i < bounds_.size(); ++i) {
+        coverBegin_[i] = static_cast<int>(covers_.size());
+        const SceneObject& o = scene.objects()[i];
+        if (!o.isCsg())
+            continue;
+        const std::vector<Bounds3> cover = std::get<CsgTree>(o.geometry).coverBoxes();
+        if (cover.size() > 1)
+            for (const Bounds3& b : cover) covers_.push_back(padded(b));
+    }
+    coverBegin_.back() = static_cast<int>(covers_.size());
+}
+
+std::span<const Bounds3> ObjectBvh::objectCover(int object) const {
+    if (coverBegin_.empty() || coverBegin_[object] == coverBegin_[object + 1])
+        return {&bounds_[object], 1};
+    return {covers_.data() + coverBegin_[object],
+            size_t(coverBegin_[object + 1] - coverBegin_[object])};
+}
+
+bool ObjectBvh::coverMayMeet(const Shaft& shaft, int object, std::uint64_t* tests) const {
+    if (coverBegin_.empty())
+        return true;
+    const int end = coverBegin_[object + 1];
+    if (coverBegin_[object] == end)
+        return true;  // the box, already tested, is the object's cover
+    for (int k = coverBegin_[object]; k < end; ++k) {
+        ++*tests;
+        if (shaft.mayIntersect(covers_[k]))
+            return true;
+    }
+    return false;
+}
 
 int ObjectBvh::build(std::vector<int>& order, int begin, int end, int depth) {
     depth_ = std::max(depth_, depth);
@@ -190,6 +228,8 @@ int ObjectBvh::firstBlocker(const Shaft& shaft, std::span<const int> excluded,
                 if (!shaft.mayIntersect(bounds_[object]))
                     continue;
             }
+            if (!coverMayMeet(shaft, object, &tests))
+                continue;
             best = object;
         }
     }

@@ -227,8 +227,10 @@ private:
         bvh_.forEachCandidate(
             shaft,
             [&](int object) {
-                blocked =
-                    object != excluded && hullMayMeetBox(eye_, box, bvh_.objectBounds(object));
+                if (object == excluded)
+                    return true;
+                for (const Bounds3& part : bvh_.objectCover(object))
+                    blocked = blocked || hullMayMeetBox(eye_, box, part);
                 return !blocked;
             },
             &stats_->boxTests);

@@ -256,6 +256,75 @@ TEST(GeometryCsg, RefusesWhatIsNotASolidTree) {
                  Error);
 }
 
+TEST(GeometryCsg, CoverBoxesAreTighterThanTheBounds) {
+    // Two spheres far apart: one box each, and the gap between them in neither.
+    const CsgTree apart = CsgTree::make(
+        node(CsgOp::Union, {prim(SphereDesc{{-3, 0, 0}, 1.0}), prim(SphereDesc{{3, 0, 0}, 1.0})}),
+        Transform());
+    const std::vector<Bounds3> two = apart.coverBoxes();
+    ASSERT_EQ(two.size(), 2u);
+    EXPECT_VEC_NEAR(two[0].lo, Vec3(-4, -1, -1), 1e-12);
+    EXPECT_VEC_NEAR(two[1].hi, Vec3(4, 1, 1), 1e-12);
+    EXPECT_TRUE(apart.worldBounds().contains(Vec3(0.0)));
+    // (A ∪ B) ∩ box: the union's two boxes, each cut to the box's x ∈ [−1, 1].
+    const CsgTree cut =
+        CsgTree::make(node(CsgOp::Intersection,
+                           {twoSpheres(CsgOp::Union), prim(BoxDesc{{-1, -2, -2}, {1, 2, 2}})}),
+                      Transform());
+    const std::vector<Bounds3> halves = cut.coverBoxes();
+    ASSERT_EQ(halves.size(), 1u);  // the box is the child with the fewest boxes
+    EXPECT_VEC_NEAR(halves[0].lo, Vec3(-1, -1, -1), 1e-12);
+    EXPECT_VEC_NEAR(halves[0].hi, Vec3(1, 1, 1), 1e-12);
+    // Disjoint children of an intersection: an empty solid, covered by its (empty) bounds.
+    const CsgTree none =
+        CsgTree::make(node(CsgOp::Intersection,
+                           {prim(SphereDesc{{-3, 0, 0}, 1.0}), prim(SphereDesc{{3, 0, 0}, 1.0})}),
+                      Transform());
+    ASSERT_EQ(none.coverBoxes().size(), 1u);
+    EXPECT_TRUE(none.coverBoxes()[0].isEmpty());
+}
+
+TEST(GeometryCsg, CoverBoxesHoldEveryPointOfTheSolid) {
+    // Random trees (A op B) op C of spheres, boxes, cylinders and cones under random
+    // placements: every sampled point inside the solid lies in one of its cover boxes.
+    std::mt19937_64 rng(20261214);
+    int inside = 0;
+    for (int i = 0; i < 200; ++i) {
+        const CsgOp inner = i % 2 ? CsgOp::Union : CsgOp::Intersection;
+        const CsgOp outer = (i / 2) % 2 ? CsgOp::Union : CsgOp::Intersection;
+        const Transform place = test::randomPlacement(rng);
+        std::vector<test::Reference> refs;
+        std::vector<ObjectDesc> leaves;
+        for (int k = 0; k < 3; ++k) {
+            const ShapeDesc shape = test::randomShape(rng, static_cast<int>(rng() % 4));
+            refs.emplace_back(shape, place);
+            leaves.push_back(prim(shape));
+        }
+        ObjectDesc pair = node(inner, {leaves[0], leaves[1]});
+        const CsgTree tree = CsgTree::make(node(outer, {pair, leaves[2]}), place);
+        auto combine = [](CsgOp op, double a, double b) {
+            return op == CsgOp::Union ? std::min(a, b) : std::max(a, b);
+        };
+        const auto f = [&](const Vec3& p) {
+            return combine(outer, combine(inner, refs[0].implicit(p), refs[1].implicit(p)),
+                           refs[2].implicit(p));
+        };
+        const std::vector<Bounds3> cover = tree.coverBoxes();
+        Bounds3 all;
+        for (const test::Reference& r : refs) all.extend(r.shape().worldBounds());
+        for (int j = 0; j < 400; ++j) {
+            const Vec3 p = all.lo + all.diagonal() * test::uniformVec(rng, 0, 1);
+            if (!(f(p) < -1e-9))
+                continue;
+            ++inside;
+            const bool covered = std::any_of(cover.begin(), cover.end(),
+                                             [&](const Bounds3& b) { return b.contains(p); });
+            EXPECT_TRUE(covered) << "tree " << i << " point " << j;
+        }
+    }
+    EXPECT_GT(inside, 2000);
+}
+
 TEST(GeometryCsg, RandomRaysAgainstSampledInsideTest) {
     // Random two-leaf trees (sphere/box/cylinder/cone) under random placements: the hit is
     // on the named leaf's surface and on the boundary of the combined solid, and no point

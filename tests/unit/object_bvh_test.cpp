@@ -231,5 +231,41 @@ TEST(ObjectBvh, FromSceneFindsTheBlockerOfAShadow) {
     EXPECT_EQ(bvh.firstBlocker(Shaft::alongDirection(open, up, scene.bounds()), {}), 0);
 }
 
+TEST(ObjectBvh, ACsgObjectBlocksOnlyWhereItsPartsAre) {
+    // A dumbbell without a bar (two spheres in one union) over a floor, light above: a
+    // shadow shaft through the gap between the spheres meets the union's box, not its
+    // parts; one under a sphere meets that part.
+    SceneDescription d;
+    d.materials["m"] = MaterialDesc();
+    ObjectDesc floor;
+    floor.shape = BoxDesc{{-10, -1, -10}, {10, 0, 10}};
+    floor.material = "m";
+    d.objects.push_back(floor);
+    ObjectDesc dumbbell;
+    dumbbell.shape = CsgDesc{CsgOp::Union};
+    dumbbell.material = "m";
+    for (double x : {-3.0, 3.0}) {
+        ObjectDesc ball;
+        ball.shape = SphereDesc{{x, 2, 0}, 1.0};
+        dumbbell.children.push_back(ball);
+    }
+    d.objects.push_back(dumbbell);
+    const Scene scene(d);
+    const ObjectBvh bvh(scene);
+    ASSERT_EQ(bvh.objectCover(0).size(), 1u);
+    ASSERT_EQ(bvh.objectCover(1).size(), 2u);
+    const int own[] = {0};
+    const Vec3 up(0, 1, 0);
+    const Bounds3 gap({-0.5, 0, -0.5}, {0.5, 0, 0.5});
+    const Bounds3 underBall({2.5, 0, -0.5}, {3.5, 0, 0.5});
+    EXPECT_TRUE(Shaft::alongDirection(gap, up, scene.bounds()).mayIntersect(bvh.objectBounds(1)));
+    EXPECT_EQ(bvh.firstBlocker(Shaft::alongDirection(gap, up, scene.bounds()), own), -1);
+    EXPECT_EQ(bvh.firstBlocker(Shaft::alongDirection(underBall, up, scene.bounds()), own), 1);
+    int candidates = 0;
+    bvh.forEachCandidate(Shaft::alongDirection(gap, up, scene.bounds()),
+                         [&](int object) { candidates += object == 1; });
+    EXPECT_EQ(candidates, 0);
+}
+
 }  // namespace
 }  // namespace irt
