@@ -44,11 +44,24 @@ struct Radiance {
     std::vector<std::optional<std::array<T, 3>>> unit;  ///< per scene light; nullopt: none
 };
 
+/// The shaft of the shadow rays from the points of box to light.
+Shaft shadowShaft(const Bounds3& box, const Light& light, const Scene& scene) {
+    return light.type == LightDesc::Type::Point
+               ? Shaft::towardsPoint(box, light.position)
+               : Shaft::alongDirection(box, light.toLight, scene.bounds());
+}
+
 std::array<T, 3> constantRgb(const A& ar, const Color& c) {
     return {ar.constant(Interval(c.x)), ar.constant(Interval(c.y)), ar.constant(Interval(c.z))};
 }
 
 }  // namespace
+
+/// How many times a blocked light's hit box may be halved to prove it shadowed, each part
+/// by its own occluder (TreeBounder::Context::umbraCovers): at most 2^5 parts. On the
+/// museum walk, 3 halvings left 3.3% of the pixels "umbra unproven", 5 left 2.6%, with no
+/// more build time; a cell really half lit fails sooner, its samples disagreeing.
+constexpr int kUmbraSplits = 5;
 
 struct TreeBounder::Context {
     Context(const TreeBounder& bounder, const CellRays& rays, const CellSamples& s,
@@ -93,6 +106,14 @@ struct TreeBounder::Context {
     /// origin is inside (−1: in the open); originBox: where its origins lie.
     std::optional<Radiance> node(const Bundle<A>& b, const RayTree& t, int parent, int insideOf,
                                  const Bounds3& originBox);
+    /// Whether every point of box lies in the umbra of some convex occluder of light l (not
+    /// `object`): of one for the whole box, or else of one for each half of it, halving
+    /// the longer sides up to `splits` times. A ceiling of panels shades a floor cell so:
+    /// no one panel holds the cell's whole shadow shaft, but each holds a part's.
+    bool umbraCovers(const Bounds3& box, size_t l, int object, bool root, int splits) const;
+    /// Whether one occluder's umbra holds all of box: at the root, one of the samples'
+    /// own occluders; else (or when none does) one of the first objects its shaft may meet.
+    bool oneUmbraHolds(const Bounds3& box, size_t l, int object, bool root) const;
     /// Inside a convex solid: whether its own boundary blocks `light` at every hit.
     bool selfShadowed(int object, const FaceGeometry& face, const SurfacePoint<A>& hit,
                       const Bounds3& hitBox, const Light& light) const;
@@ -116,10 +137,6 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
         const Light& light = scene.lights()[l];
         const bool point = light.type == LightDesc::Type::Point;
         const LightStatus st = t.lights[l];
-        auto shadowShaft = [&] {
-            return point ? Shaft::towardsPoint(hitBox, light.position)
-                         : Shaft::alongDirection(hitBox, light.toLight, scene.bounds());
-        };
         // A lit light's shaft must stay clear and a blocked one's occluder stay put: an
         // edit that moves an object into or out of the region invalidates the cell.
         auto recordShadow = [&] {
@@ -128,7 +145,7 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
         };
         switch (st.kind()) {
             case LightStatus::Kind::Lit: {
-                const Shaft shaft = shadowShaft();
+                const Shaft shaft = shadowShaft(hitBox, light, scene);
                 if (self.bvh_.firstBlocker(shaft, excluded) >= 0)
                     return fail(SlowReason::Shadow, "occluder in a shadow shaft");
                 // A CSG object may shadow itself: the shadow ray leaves the (convex) leaf it
@@ -154,29 +171,8 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
                 break;
             }
             case LightStatus::Kind::Blocked: {
-                // Any one occluder whose umbra holds every hit will do: at the root, the
-                // samples' own occluders; deeper, the objects the shadow shaft may meet.
-                bool umbra = false;
-                if (fromInside) {
-                    umbra = selfShadowed(object, face, hit, hitBox, light);
-                } else if (root) {
-                    for (int k = 0; k < 16 && !umbra; ++k) {
-                        const std::vector<int>& occ = *samples.occluders[k];
-                        const int c = l < occ.size() ? occ[l] : -1;
-                        bool tried = c < 0;
-                        for (int j = 0; j < k && !tried; ++j) {
-                            const std::vector<int>& o2 = *samples.occluders[j];
-                            tried = l < o2.size() && o2[l] == c;
-                        }
-                        umbra = !tried && self.umbraHolds(hitBox, light, c);
-                    }
-                } else {
-                    int tries = 0;
-                    self.bvh_.forEachCandidate(shadowShaft(), [&](int c) {
-                        umbra = c != object && self.umbraHolds(hitBox, light, c);
-                        return !umbra && ++tries < 8;
-                    });
-                }
+                const bool umbra = fromInside ? selfShadowed(object, face, hit, hitBox, light)
+                                              : umbraCovers(hitBox, l, object, root, kUmbraSplits);
                 if (!umbra)
                     return fail(SlowReason::Shadow, "umbra unproven");
                 recordShadow();
@@ -185,6 +181,48 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
         }
     }
     return true;
+}
+
+bool TreeBounder::Context::umbraCovers(const Bounds3& box, size_t l, int object, bool root,
+                                       int splits) const {
+    if (oneUmbraHolds(box, l, object, root))
+        return true;
+    const Vec3 d = box.diagonal();
+    const int axis = d.x >= d.y && d.x >= d.z ? 0 : d.y >= d.z ? 1 : 2;
+    if (splits == 0 || !(d[axis] > 0.0))
+        return false;
+    // The halves share the plane at mid, so together they hold every point of box.
+    const double mid = 0.5 * (box.lo[axis] + box.hi[axis]);
+    Bounds3 lower = box, upper = box;
+    lower.hi[axis] = mid;
+    upper.lo[axis] = mid;
+    return umbraCovers(lower, l, object, root, splits - 1) &&
+           umbraCovers(upper, l, object, root, splits - 1);
+}
+
+bool TreeBounder::Context::oneUmbraHolds(const Bounds3& box, size_t l, int object,
+                                         bool root) const {
+    const Light& light = self.scene_.lights()[l];
+    if (root) {
+        for (int k = 0; k < 16; ++k) {
+            const std::vector<int>& occ = *samples.occluders[k];
+            const int c = l < occ.size() ? occ[l] : -1;
+            bool tried = c < 0;
+            for (int j = 0; j < k && !tried; ++j) {
+                const std::vector<int>& o2 = *samples.occluders[j];
+                tried = l < o2.size() && o2[l] == c;
+            }
+            if (!tried && self.umbraHolds(box, light, c))
+                return true;
+        }
+    }
+    bool umbra = false;
+    int tries = 0;
+    self.bvh_.forEachCandidate(shadowShaft(box, light, self.scene_), [&](int c) {
+        umbra = c != object && self.umbraHolds(box, light, c);
+        return !umbra && ++tries < 8;
+    });
+    return umbra;
 }
 
 bool TreeBounder::Context::selfShadowed(int object, const FaceGeometry& face,

@@ -268,6 +268,58 @@ TEST(TreeBound, RandomViewsOfMirrorsAndGlassStayWithinEpsilon) {
     }
 }
 
+TEST(TreeBound, AShadowSharedByTwoOccludersIsProvenPartByPart) {
+    // A floor under a ceiling of two overlapping slabs, the sun above them and a lamp
+    // below. Where a floor cell's shaft to the sun crosses the seam, neither slab alone
+    // holds the cell's shadow; each half (or quarter) of the cell lies in one's.
+    SceneDescription d;
+    MaterialDesc matte;
+    matte.diffuse = Color(0.7, 0.6, 0.5);
+    d.materials["matte"] = matte;
+    d.objects.push_back(polygon("matte", {{-4, 0, -4}, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4}}));
+    for (const auto& [lo, hi] : {std::pair{Vec3(-12, 6, -12), Vec3(0.2, 6.2, 12)},
+                                 std::pair{Vec3(-0.2, 6, -12), Vec3(12, 6.2, 12)}}) {
+        ObjectDesc slab;
+        slab.material = "matte";
+        slab.shape = BoxDesc{lo, hi};
+        d.objects.push_back(slab);
+    }
+    LightDesc sun;
+    sun.name = "sun";
+    sun.type = LightDesc::Type::Directional;
+    sun.direction = glm::normalize(Vec3(-0.3, -1.0, -0.2));
+    d.lights.push_back(sun);
+    d.lights.push_back(pointLight({1, 4.5, 1}, 0.6));
+    d.settings.ambient = Color(0.1);
+    CameraDesc view = d.camera;
+    view.eye = {0, 2.2, 4.5};
+    view.target = {0, 0, -0.5};
+    for (double eps : {0.05, 0.2}) {
+        const Scene scene(d);
+        const Camera camera(view, 160, 120);
+        const FrameResult base = renderBase(scene, camera, {});
+        InterpOptions o;
+        o.epsilon = eps;
+        InterpRenderer r(scene, o);
+        const InterpFrame f = r.render(camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, eps);
+        EXPECT_EQ(v.violations, 0u) << eps << " max ratio " << v.maxRatio;
+        std::uint64_t onFloor = 0, interpolated = 0, unproven = 0;
+        for (const PixelInfo& p : f.pixels) {
+            if (p.object != 0)
+                continue;
+            ++onFloor;
+            interpolated += p.path == PixelPath::Interpolate;
+            unproven += p.detail && std::string(p.detail) == "umbra unproven";
+        }
+        EXPECT_GT(onFloor, 12000u);
+        // One slab per cell left 346 pixels over the seam's shadow unproven, three halvings
+        // of the cell 12.
+        EXPECT_EQ(unproven, 0u) << eps;
+        EXPECT_GT(interpolated, onFloor * 8 / 10) << eps;
+    }
+}
+
 TEST(TreeBound, RefractionFindsTotalInternalReflection) {
     // Rays inside glass (η = 1.5 → 1) leaving through a plane: TIR beyond the critical angle
     // asin(1/1.5) ≈ 41.8°. Bundles of directions well inside, well outside and across it.
