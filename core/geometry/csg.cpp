@@ -55,6 +55,7 @@ CsgTree CsgTree::make(const ObjectDesc& csg, const Transform& objectToWorld) {
         throw Error("CsgTree::make needs a union or intersection object");
     CsgTree tree;
     tree.bounds_ = tree.addNode(csg, objectToWorld, std::string());
+    tree.findConvexParts(0);
     return tree;
 }
 
@@ -96,6 +97,34 @@ Bounds3 CsgTree::addNode(const ObjectDesc& obj, const Transform& toWorld,
         }
     }
     return bounds;
+}
+
+bool CsgTree::isConvex(int index) const {
+    const Node& node = nodes_[index];
+    if (node.leaf >= 0)
+        return true;  // every primitive is convex
+    if (node.op != CsgOp::Intersection)
+        return false;
+    return std::all_of(node.children.begin(), node.children.end(),
+                       [&](int child) { return isConvex(child); });
+}
+
+void CsgTree::findConvexParts(int index) {
+    if (isConvex(index)) {
+        convexParts_.push_back(index);
+        return;
+    }
+    if (nodes_[index].op == CsgOp::Union)
+        for (const int child : nodes_[index].children) findConvexParts(child);
+}
+
+double CsgTree::partChord(int part, const Ray& worldRay, double tmin, double tmax) const {
+    SpanStack s;
+    evaluate(part, worldRay, s);
+    double longest = 0.0;
+    for (size_t i = 0; i < s.size(); ++i)
+        longest = std::max(longest, std::min(s[i].t1, tmax) - std::max(s[i].t0, tmin));
+    return longest;
 }
 
 std::vector<Bounds3> CsgTree::coverBoxes() const {

@@ -121,6 +121,13 @@ public:
     /// its children's, an intersection's are those of its child with the fewest, each cut
     /// to the other children's bounds. Leaves contribute their worldBounds(). Never empty.
     std::vector<Bounds3> coverBoxes() const;
+    /// The convex parts of the solid that lie in it whole: the leaves and intersections of
+    /// convex parts reached from the root through unions only (none when the root is an
+    /// intersection of a non-convex child). Node indices, for partChord.
+    const std::vector<int>& convexParts() const { return convexParts_; }
+    /// The longest stretch of the line worldRay(t), tmin < t < tmax, inside convex part
+    /// `part` (a node of convexParts()); 0 if it misses.
+    double partChord(int part, const Ray& worldRay, double tmin, double tmax) const;
 
     /// Nearest boundary crossing of the CSG solid with tmin < t < tmax: hit->face is the
     /// tree-wide face index, hit->leaf the leaf primitive.
@@ -135,6 +142,10 @@ private:
     Bounds3 addNode(const ObjectDesc& obj, const Transform& toWorld, const std::string& inherited);
     /// The cover of `node`'s subtree (coverBoxes()), with the subtree's bounds in *bounds.
     std::vector<Bounds3> cover(int node, Bounds3* bounds) const;
+    /// Whether node's solid is convex (a leaf, or an intersection of convex nodes).
+    bool isConvex(int node) const;
+    /// Appends to convexParts_ the convex nodes reached from node through unions only.
+    void findConvexParts(int node);
     /// Appends the sorted, disjoint spans of `node` along the ray to s.
     void evaluate(int node, const Ray& ray, SpanStack& s) const;
 
@@ -149,6 +160,7 @@ private:
     std::vector<std::string> leafMaterial_;
     int faceCount_ = 0;
     Bounds3 bounds_;
+    std::vector<int> convexParts_;
 };
 
 }  // namespace irt

@@ -518,9 +518,6 @@ bool TreeBounder::umbraHolds(const Bounds3& hits, const Light& light, int occlud
     if (occluder < 0 || occluder >= int(scene_.objects().size()))
         return false;
     const SceneObject& c = scene_.objects()[occluder];
-    if (c.isCsg())
-        return false;  // not convex
-    const Shape& shape = std::get<Shape>(c.geometry);
     const Bounds3 cb = c.bounds();
     const double gap =
         1e3 * WhittedTracer::rayEpsilon(hits.hi) + 1e3 * WhittedTracer::rayEpsilon(hits.lo);
@@ -535,15 +532,33 @@ bool TreeBounder::umbraHolds(const Bounds3& hits, const Light& light, int occlud
     const bool point = light.type == LightDesc::Type::Point;
     if (point && !apart(Bounds3(light.position, light.position), cb))
         return false;
-    for (int k = 0; k < 8; ++k) {
+    auto shadowRay = [&](int k) {
         const Vec3 q = hits.corner(k);
-        SurfaceHit h;
-        const bool met = point ? shape.intersect({q, light.position - q}, 0.0, 1.0, &h)
-                               : shape.intersect({q, light.toLight}, 0.0, kInfinity, &h);
-        if (!met)
-            return false;
+        return point ? Ray{q, light.position - q} : Ray{q, light.toLight};
+    };
+    const double tmax = point ? 1.0 : kInfinity;
+    if (!c.isCsg()) {
+        const Shape& shape = std::get<Shape>(c.geometry);
+        for (int k = 0; k < 8; ++k) {
+            SurfaceHit h;
+            if (!shape.intersect(shadowRay(k), 0.0, tmax, &h))
+                return false;
+        }
+        return true;
     }
-    return true;
+    // A CSG solid is not convex, but a convex part of it that lies in it whole (a leaf or
+    // an intersection under unions) is. The corners' segments must cross the part's inside
+    // (a chord, not a graze): then every hit's segment does, enters the solid and, both its
+    // ends lying outside the solid's box, crosses its boundary where the base tracer finds it.
+    const CsgTree& csg = std::get<CsgTree>(c.geometry);
+    const double minChord = 1e-6 * (point ? 1.0 : glm::length(cb.diagonal()));
+    for (const int part : csg.convexParts()) {
+        int k = 0;
+        while (k < 8 && csg.partChord(part, shadowRay(k), 0.0, tmax) > minChord) ++k;
+        if (k == 8)
+            return true;
+    }
+    return false;
 }
 
 TextureBound boundTexture(const TextureBoundParts& parts, const Texture& tex, const Color& tint) {

@@ -284,6 +284,29 @@ TEST(GeometryCsg, CoverBoxesAreTighterThanTheBounds) {
     EXPECT_TRUE(none.coverBoxes()[0].isEmpty());
 }
 
+TEST(GeometryCsg, ConvexPartsAreLeavesAndIntersectionsUnderUnions) {
+    // ∪{sphere, box ∩ sphere, (A ∪ B) ∩ box}: the sphere and the box ∩ sphere are convex
+    // parts; the last child is not convex (a union inside) and holds none reached through
+    // unions only.
+    const ObjectDesc rounded = node(CsgOp::Intersection, {prim(BoxDesc{{2, -1, -1}, {4, 1, 1}}),
+                                                          prim(SphereDesc{{3, 0, 0}, 1.3})});
+    const ObjectDesc trimmed = node(
+        CsgOp::Intersection, {twoSpheres(CsgOp::Union), prim(BoxDesc{{-1, -2, -2}, {1, 2, 2}})});
+    const CsgTree tree = CsgTree::make(
+        node(CsgOp::Union, {prim(SphereDesc{{-4, 0, 0}, 1.0}), rounded, trimmed}), Transform());
+    ASSERT_EQ(tree.convexParts().size(), 2u);
+    // A line along x through the first part (x ∈ [−5, −3]) and the second ([2, 4], cut to
+    // the sphere's x ∈ [1.7, 4.3]).
+    const Ray line{{-10, 0, 0}, {1, 0, 0}};
+    EXPECT_NEAR(tree.partChord(tree.convexParts()[0], line, 0.0, kInfinity), 2.0, 1e-12);
+    EXPECT_NEAR(tree.partChord(tree.convexParts()[1], line, 0.0, kInfinity), 2.0, 1e-12);
+    EXPECT_NEAR(tree.partChord(tree.convexParts()[1], line, 0.0, 13.0), 1.0, 1e-12);
+    EXPECT_EQ(tree.partChord(tree.convexParts()[0], {{-10, 3, 0}, {1, 0, 0}}, 0.0, kInfinity), 0.0);
+    // An intersection at the root of convex leaves is one convex part.
+    EXPECT_EQ(CsgTree::make(rounded, Transform()).convexParts().size(), 1u);
+    EXPECT_TRUE(CsgTree::make(trimmed, Transform()).convexParts().empty());
+}
+
 TEST(GeometryCsg, CoverBoxesHoldEveryPointOfTheSolid) {
     // Random trees (A op B) op C of spheres, boxes, cylinders and cones under random
     // placements: every sampled point inside the solid lies in one of its cover boxes.

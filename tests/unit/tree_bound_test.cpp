@@ -268,21 +268,33 @@ TEST(TreeBound, RandomViewsOfMirrorsAndGlassStayWithinEpsilon) {
     }
 }
 
-TEST(TreeBound, AShadowSharedByTwoOccludersIsProvenPartByPart) {
-    // A floor under a ceiling of two overlapping slabs, the sun above them and a lamp
-    // below. Where a floor cell's shaft to the sun crosses the seam, neither slab alone
-    // holds the cell's shadow; each half (or quarter) of the cell lies in one's.
+/// A floor under a ceiling of two overlapping slabs (or one CSG union of them, the second
+/// slab cut by a large sphere), the sun above them and a lamp below.
+SceneDescription floorUnderSlabs(bool csg) {
     SceneDescription d;
     MaterialDesc matte;
     matte.diffuse = Color(0.7, 0.6, 0.5);
     d.materials["matte"] = matte;
     d.objects.push_back(polygon("matte", {{-4, 0, -4}, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4}}));
+    std::vector<ObjectDesc> slabs;
     for (const auto& [lo, hi] : {std::pair{Vec3(-12, 6, -12), Vec3(0.2, 6.2, 12)},
                                  std::pair{Vec3(-0.2, 6, -12), Vec3(12, 6.2, 12)}}) {
         ObjectDesc slab;
         slab.material = "matte";
         slab.shape = BoxDesc{lo, hi};
-        d.objects.push_back(slab);
+        slabs.push_back(slab);
+    }
+    if (csg) {
+        ObjectDesc cut;
+        cut.shape = CsgDesc{CsgOp::Intersection};
+        cut.children = {slabs[1], sphere("matte", {6, 6.1, 0}, 30.0)};
+        ObjectDesc roof;
+        roof.material = "matte";
+        roof.shape = CsgDesc{CsgOp::Union};
+        roof.children = {slabs[0], cut};
+        d.objects.push_back(roof);
+    } else {
+        d.objects.insert(d.objects.end(), slabs.begin(), slabs.end());
     }
     LightDesc sun;
     sun.name = "sun";
@@ -291,32 +303,41 @@ TEST(TreeBound, AShadowSharedByTwoOccludersIsProvenPartByPart) {
     d.lights.push_back(sun);
     d.lights.push_back(pointLight({1, 4.5, 1}, 0.6));
     d.settings.ambient = Color(0.1);
-    CameraDesc view = d.camera;
-    view.eye = {0, 2.2, 4.5};
-    view.target = {0, 0, -0.5};
-    for (double eps : {0.05, 0.2}) {
-        const Scene scene(d);
-        const Camera camera(view, 160, 120);
-        const FrameResult base = renderBase(scene, camera, {});
-        InterpOptions o;
-        o.epsilon = eps;
-        InterpRenderer r(scene, o);
-        const InterpFrame f = r.render(camera, {});
-        const VerifyResult v = verifyFrame(f.frame.image, base.image, eps);
-        EXPECT_EQ(v.violations, 0u) << eps << " max ratio " << v.maxRatio;
-        std::uint64_t onFloor = 0, interpolated = 0, unproven = 0;
-        for (const PixelInfo& p : f.pixels) {
-            if (p.object != 0)
-                continue;
-            ++onFloor;
-            interpolated += p.path == PixelPath::Interpolate;
-            unproven += p.detail && std::string(p.detail) == "umbra unproven";
+    d.camera.eye = {0, 2.2, 4.5};
+    d.camera.target = {0, 0, -0.5};
+    return d;
+}
+
+TEST(TreeBound, AShadowSharedByTwoOccludersIsProvenPartByPart) {
+    // Where a floor cell's shaft to the sun crosses the seam, neither slab alone holds the
+    // cell's shadow; each half (or quarter) of the cell lies in one's. The same holds for
+    // the convex parts of one CSG roof.
+    for (bool csg : {false, true}) {
+        const SceneDescription d = floorUnderSlabs(csg);
+        for (double eps : {0.05, 0.2}) {
+            const Scene scene(d);
+            const Camera camera(d.camera, 160, 120);
+            const FrameResult base = renderBase(scene, camera, {});
+            InterpOptions o;
+            o.epsilon = eps;
+            InterpRenderer r(scene, o);
+            const InterpFrame f = r.render(camera, {});
+            const VerifyResult v = verifyFrame(f.frame.image, base.image, eps);
+            EXPECT_EQ(v.violations, 0u) << csg << " " << eps << " max ratio " << v.maxRatio;
+            std::uint64_t onFloor = 0, interpolated = 0, unproven = 0;
+            for (const PixelInfo& p : f.pixels) {
+                if (p.object != 0)
+                    continue;
+                ++onFloor;
+                interpolated += p.path == PixelPath::Interpolate;
+                unproven += p.detail && std::string(p.detail) == "umbra unproven";
+            }
+            EXPECT_GT(onFloor, 12000u);
+            // One slab per cell left 346 pixels over the seam's shadow unproven, three
+            // halvings of the cell 12; a CSG roof, not convex, left every shadowed cell.
+            EXPECT_EQ(unproven, 0u) << csg << " " << eps;
+            EXPECT_GT(interpolated, onFloor * 8 / 10) << csg << " " << eps;
         }
-        EXPECT_GT(onFloor, 12000u);
-        // One slab per cell left 346 pixels over the seam's shadow unproven, three halvings
-        // of the cell 12.
-        EXPECT_EQ(unproven, 0u) << eps;
-        EXPECT_GT(interpolated, onFloor * 8 / 10) << eps;
     }
 }
 
