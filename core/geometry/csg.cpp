@@ -150,29 +150,35 @@ std::vector<Bounds3> CsgTree::cover(int index, Bounds3* bounds) const {
     std::vector<Bounds3> boxes;
     Bounds3& b = *bounds;
     b = childBounds[0];
-    if (node.op == CsgOp::Union) {
-        for (size_t i = 0; i < covers.size(); ++i) {
-            b.extend(childBounds[i]);
-            boxes.insert(boxes.end(), covers[i].begin(), covers[i].end());
+    switch (node.op) {
+        case CsgOp::Union:
+            for (size_t i = 0; i < covers.size(); ++i) {
+                b.extend(childBounds[i]);
+                boxes.insert(boxes.end(), covers[i].begin(), covers[i].end());
+            }
+            return boxes;
+        case CsgOp::Intersection: {
+            // A point of an intersection is in every child: in one box of the smallest
+            // child's cover and in every other child's bounds.
+            size_t fewest = 0;
+            for (size_t i = 0; i < covers.size(); ++i) {
+                b.lo = glm::max(b.lo, childBounds[i].lo);
+                b.hi = glm::min(b.hi, childBounds[i].hi);
+                if (covers[i].size() < covers[fewest].size())
+                    fewest = i;
+            }
+            for (Bounds3 box : covers[fewest]) {
+                box.lo = glm::max(box.lo, b.lo);
+                box.hi = glm::min(box.hi, b.hi);
+                if (!box.isEmpty())
+                    boxes.push_back(box);
+            }
+            return boxes;
         }
-        return boxes;
     }
-    // A point of an intersection is in every child: in one box of the smallest child's
-    // cover and in every other child's bounds.
-    size_t fewest = 0;
-    for (size_t i = 0; i < covers.size(); ++i) {
-        b.lo = glm::max(b.lo, childBounds[i].lo);
-        b.hi = glm::min(b.hi, childBounds[i].hi);
-        if (covers[i].size() < covers[fewest].size())
-            fewest = i;
-    }
-    for (Bounds3 box : covers[fewest]) {
-        box.lo = glm::max(box.lo, b.lo);
-        box.hi = glm::min(box.hi, b.hi);
-        if (!box.isEmpty())
-            boxes.push_back(box);
-    }
-    return boxes;
+    // A new operation (a difference) needs its own rule: the smallest child's boxes would
+    // not hold it.
+    throw Error("CsgTree::coverBoxes: an operation it does not know");
 }
 
 size_t CsgTree::SpanStack::mergeUnion(size_t begin, size_t end) {

@@ -264,9 +264,13 @@ TEST(GeometryCsg, CoverBoxesAreTighterThanTheBounds) {
     const std::vector<Bounds3> two = apart.coverBoxes();
     ASSERT_EQ(two.size(), 2u);
     EXPECT_VEC_NEAR(two[0].lo, Vec3(-4, -1, -1), 1e-12);
+    EXPECT_VEC_NEAR(two[0].hi, Vec3(-2, 1, 1), 1e-12);
+    EXPECT_VEC_NEAR(two[1].lo, Vec3(2, -1, -1), 1e-12);
     EXPECT_VEC_NEAR(two[1].hi, Vec3(4, 1, 1), 1e-12);
     EXPECT_TRUE(apart.worldBounds().contains(Vec3(0.0)));
-    // (A ∪ B) ∩ box: the union's two boxes, each cut to the box's x ∈ [−1, 1].
+    EXPECT_FALSE(two[0].contains(Vec3(0.0)) || two[1].contains(Vec3(0.0)));
+    // (A ∪ B) ∩ box: the box, the child with the fewest boxes (one against the union's
+    // two), cut to the union's bounds.
     const CsgTree cut =
         CsgTree::make(node(CsgOp::Intersection,
                            {twoSpheres(CsgOp::Union), prim(BoxDesc{{-1, -2, -2}, {1, 2, 2}})}),

@@ -287,7 +287,9 @@ SceneDescription floorUnderSlabs(bool csg) {
     if (csg) {
         ObjectDesc cut;
         cut.shape = CsgDesc{CsgOp::Intersection};
-        cut.children = {slabs[1], sphere("matte", {6, 6.1, 0}, 30.0)};
+        // The sphere cuts the slab's far corners (13.4 from its centre), not the part
+        // above the floor's shadow shafts (within 8.1).
+        cut.children = {slabs[1], sphere("matte", {6, 6.1, 0}, 9.0)};
         ObjectDesc roof;
         roof.material = "matte";
         roof.shape = CsgDesc{CsgOp::Union};
