@@ -227,10 +227,11 @@ private:
         bvh_.forEachCandidate(
             shaft,
             [&](int object) {
-                if (object == excluded)
-                    return true;
-                for (const Bounds3& part : bvh_.objectCover(object))
-                    blocked = blocked || hullMayMeetBox(eye_, box, part);
+                const std::span<const Bounds3> cover = bvh_.objectCover(object);
+                blocked = object != excluded &&
+                          std::any_of(cover.begin(), cover.end(), [&](const Bounds3& part) {
+                              return hullMayMeetBox(eye_, box, part);
+                          });
                 return !blocked;
             },
             &stats_->boxTests);

@@ -110,10 +110,12 @@ struct TreeBounder::Context {
     /// `object`): of one for the whole box, or else of one for each half of it, halving
     /// the longer sides up to `splits` times. A ceiling of panels shades a floor cell so:
     /// no one panel holds the cell's whole shadow shaft, but each holds a part's.
-    bool umbraCovers(const Bounds3& box, size_t l, int object, bool root, int splits) const;
-    /// Whether one occluder's umbra holds all of box: at the root, one of the samples'
-    /// own occluders; else (or when none does) one of the first objects its shaft may meet.
-    bool oneUmbraHolds(const Bounds3& box, size_t l, int object, bool root) const;
+    bool umbraCovers(const Bounds3& box, size_t l, int object, std::span<const int> sampled,
+                     int splits) const;
+    /// Whether one occluder's umbra holds all of box: one of `sampled` (the samples' own
+    /// occluders, at the root), or else one of the first objects its shaft may meet.
+    bool oneUmbraHolds(const Bounds3& box, size_t l, int object,
+                       std::span<const int> sampled) const;
     /// Inside a convex solid: whether its own boundary blocks `light` at every hit.
     bool selfShadowed(int object, const FaceGeometry& face, const SurfacePoint<A>& hit,
                       const Bounds3& hitBox, const Light& light) const;
@@ -171,8 +173,19 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
                 break;
             }
             case LightStatus::Kind::Blocked: {
-                const bool umbra = fromInside ? selfShadowed(object, face, hit, hitBox, light)
-                                              : umbraCovers(hitBox, l, object, root, kUmbraSplits);
+                // At the root, the samples' own occluders are tried first, each once.
+                std::array<int, 16> sampled;
+                size_t n = 0;
+                for (int k = 0; k < 16 && root; ++k) {
+                    const std::vector<int>& occ = *samples.occluders[k];
+                    const int c = l < occ.size() ? occ[l] : -1;
+                    if (c >= 0 &&
+                        std::find(sampled.begin(), sampled.begin() + n, c) == sampled.begin() + n)
+                        sampled[n++] = c;
+                }
+                const bool umbra =
+                    fromInside ? selfShadowed(object, face, hit, hitBox, light)
+                               : umbraCovers(hitBox, l, object, {sampled.data(), n}, kUmbraSplits);
                 if (!umbra)
                     return fail(SlowReason::Shadow, "umbra unproven");
                 recordShadow();
@@ -183,9 +196,9 @@ bool TreeBounder::Context::lightsHold(const RayTree& t, int object, const FaceGe
     return true;
 }
 
-bool TreeBounder::Context::umbraCovers(const Bounds3& box, size_t l, int object, bool root,
-                                       int splits) const {
-    if (oneUmbraHolds(box, l, object, root))
+bool TreeBounder::Context::umbraCovers(const Bounds3& box, size_t l, int object,
+                                       std::span<const int> sampled, int splits) const {
+    if (oneUmbraHolds(box, l, object, sampled))
         return true;
     const Vec3 d = box.diagonal();
     const int axis = d.x >= d.y && d.x >= d.z ? 0 : d.y >= d.z ? 1 : 2;
@@ -196,26 +209,16 @@ bool TreeBounder::Context::umbraCovers(const Bounds3& box, size_t l, int object,
     Bounds3 lower = box, upper = box;
     lower.hi[axis] = mid;
     upper.lo[axis] = mid;
-    return umbraCovers(lower, l, object, root, splits - 1) &&
-           umbraCovers(upper, l, object, root, splits - 1);
+    return umbraCovers(lower, l, object, sampled, splits - 1) &&
+           umbraCovers(upper, l, object, sampled, splits - 1);
 }
 
 bool TreeBounder::Context::oneUmbraHolds(const Bounds3& box, size_t l, int object,
-                                         bool root) const {
+                                         std::span<const int> sampled) const {
     const Light& light = self.scene_.lights()[l];
-    if (root) {
-        for (int k = 0; k < 16; ++k) {
-            const std::vector<int>& occ = *samples.occluders[k];
-            const int c = l < occ.size() ? occ[l] : -1;
-            bool tried = c < 0;
-            for (int j = 0; j < k && !tried; ++j) {
-                const std::vector<int>& o2 = *samples.occluders[j];
-                tried = l < o2.size() && o2[l] == c;
-            }
-            if (!tried && self.umbraHolds(box, light, c))
-                return true;
-        }
-    }
+    for (const int c : sampled)
+        if (self.umbraHolds(box, light, c))
+            return true;
     bool umbra = false;
     int tries = 0;
     self.bvh_.forEachCandidate(shadowShaft(box, light, self.scene_), [&](int c) {
