@@ -120,6 +120,7 @@ struct Outcome {
     double maxRatio = 0.0;
     std::uint64_t interpolatedOn = 0;  ///< interpolated pixels on the object asked about
     std::uint64_t pixelsOn = 0;
+    std::uint64_t umbraUnprovenOn = 0;  ///< of those, slow because a shadow was unproven
 };
 
 Outcome renderAndVerify(const SceneDescription& d, const CameraDesc& view, double eps, int object,
@@ -132,12 +133,13 @@ Outcome renderAndVerify(const SceneDescription& d, const CameraDesc& view, doubl
     InterpRenderer r(scene, o);
     const InterpFrame f = r.render(camera, {});
     const VerifyResult v = verifyFrame(f.frame.image, base.image, eps);
-    Outcome out{v.violations, v.maxRatio, 0, 0};
+    Outcome out{v.violations, v.maxRatio, 0, 0, 0};
     for (const PixelInfo& p : f.pixels) {
         if (p.object != object)
             continue;
         ++out.pixelsOn;
         out.interpolatedOn += p.path == PixelPath::Interpolate;
+        out.umbraUnprovenOn += p.detail && std::string(p.detail) == "umbra unproven";
     }
     return out;
 }
@@ -317,28 +319,13 @@ TEST(TreeBound, AShadowSharedByTwoOccludersIsProvenPartByPart) {
     for (bool csg : {false, true}) {
         const SceneDescription d = floorUnderSlabs(csg);
         for (double eps : {0.05, 0.2}) {
-            const Scene scene(d);
-            const Camera camera(d.camera, 160, 120);
-            const FrameResult base = renderBase(scene, camera, {});
-            InterpOptions o;
-            o.epsilon = eps;
-            InterpRenderer r(scene, o);
-            const InterpFrame f = r.render(camera, {});
-            const VerifyResult v = verifyFrame(f.frame.image, base.image, eps);
-            EXPECT_EQ(v.violations, 0u) << csg << " " << eps << " max ratio " << v.maxRatio;
-            std::uint64_t onFloor = 0, interpolated = 0, unproven = 0;
-            for (const PixelInfo& p : f.pixels) {
-                if (p.object != 0)
-                    continue;
-                ++onFloor;
-                interpolated += p.path == PixelPath::Interpolate;
-                unproven += p.detail && std::string(p.detail) == "umbra unproven";
-            }
-            EXPECT_GT(onFloor, 12000u);
+            const Outcome o = renderAndVerify(d, d.camera, eps, 0);
+            EXPECT_EQ(o.violations, 0u) << csg << " " << eps << " max ratio " << o.maxRatio;
+            EXPECT_GT(o.pixelsOn, 12000u);
             // One slab per cell left 346 pixels over the seam's shadow unproven, three
             // halvings of the cell 12; a CSG roof, not convex, left every shadowed cell.
-            EXPECT_EQ(unproven, 0u) << csg << " " << eps;
-            EXPECT_GT(interpolated, onFloor * 8 / 10) << csg << " " << eps;
+            EXPECT_EQ(o.umbraUnprovenOn, 0u) << csg << " " << eps;
+            EXPECT_GT(o.interpolatedOn, o.pixelsOn * 8 / 10) << csg << " " << eps;
         }
     }
 }
