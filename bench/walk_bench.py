@@ -11,7 +11,8 @@ the time split and the shaft-culling counts) and writes a per-frame timing plot
 installed).
 
 Usage: bench/walk_bench.py [--scene scenes/museum.json] [--size 1200x900]
-                           [--epsilon 0.1 0.5] [--frames N] [--irt build/app/irt]
+                           [--epsilon 0.1 0.5] [--frames N] [--min-pixels N]
+                           [--irt build/app/irt]
 """
 import argparse
 import json
@@ -75,6 +76,8 @@ def main():
     ap.add_argument("--size", default="1200x900")
     ap.add_argument("--epsilon", type=float, nargs="+", default=[0.1, 0.5])
     ap.add_argument("--frames", type=int, default=0)
+    ap.add_argument("--min-pixels", type=float, default=None,
+                    help="the cost model's threshold (default: irt's)")
     ap.add_argument("--irt", default=os.path.join(ROOT, "build/app/irt"))
     ap.add_argument("--plot-dir", default=os.path.join(ROOT, "bench/walk"))
     args = ap.parse_args()
@@ -82,12 +85,14 @@ def main():
     runs = {}
     with tempfile.TemporaryDirectory() as tmp:
         for eps in args.epsilon:
-            runs[eps] = walk(args.irt, args.scene, args.size, eps, args.frames, tmp)
+            extra = ["--min-pixels", str(args.min_pixels)] if args.min_pixels is not None else []
+            runs[eps] = walk(args.irt, args.scene, args.size, eps, args.frames, tmp, extra)
 
     first = runs[args.epsilon[0]]
     n = len(first["frames"])
     print(f"Scene `{args.scene}` at {args.size}, path `{first['path']}`, {n} frames, "
-          f"{first['threads']} threads, fast path: {first['fast_path']}.\n")
+          f"{first['threads']} threads, fast path: {first['fast_path']}, "
+          f"min pixels {first.get('min_pixels', '?')}.\n")
     print("| measure | " + " | ".join(f"ε = {e}" for e in args.epsilon) + " |")
     print("| --- |" + " --- |" * len(args.epsilon))
     def row(label, f):

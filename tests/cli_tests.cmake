@@ -102,21 +102,24 @@ irt_cli_test(interp_memory_limit 0 "verify: 0 violations" render ${IRT_SCENES}/m
              --out ${IRT_CLI_OUT}/memory-limit.png --stats ${IRT_CLI_OUT}/memory-limit.json)
 irt_cli_test(bad_evict_age 2 "--evict-age" render ${IRT_SCENES}/sphere.json --mode interp
              --evict-age 0)
+irt_cli_test(bad_min_pixels 2 "--min-pixels" walk ${IRT_SCENES}/sphere.json --min-pixels -1)
 
 # Walkthroughs (SPEC 5): camera paths with the fast path, every frame verified against base
 # (exit 3 on any violation). Reduced versions of the 60-frame museum walk at 1200x900, and
 # the occluder_walk path, where a box comes into view and hides floor the last frame showed.
+# At these small sizes the walks take the paper's cost-model threshold (--min-pixels 12):
+# the default, set for full-size frames, would build too few cells to reproject.
 # Where no GL context exists the fast path is off (one warning) and the frames still verify.
 set(IRT_WALK_FAST "([1-9][0-9]*\\.[0-9]% fast|fast path is off)")
 irt_cli_test(walk_help 0 "--frames" walk --help)
 foreach(eps 0.1 0.5)
     irt_cli_test(walk.museum.eps${eps} 0 "verify: 0 violations" walk ${IRT_SCENES}/museum.json
-                 --frames 4 --size 160x120 --epsilon ${eps} --verify
+                 --frames 4 --size 160x120 --epsilon ${eps} --verify --min-pixels 12
                  --stats ${IRT_CLI_OUT}/walk-museum-${eps}.json)
 endforeach()
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-occluder)
 irt_cli_test(walk.occluder 0 "frame 5/5: [0-9.]+ ms, ${IRT_WALK_FAST}.*verify: 0 violations"
-             walk ${IRT_SCENES}/occluder_walk.json --path back --size 160x120 --verify
+             walk ${IRT_SCENES}/occluder_walk.json --path back --size 160x120 --verify --min-pixels 12
              --out-dir ${IRT_CLI_OUT}/walk-occluder --debug-view paths --debug-view reprojection
              --debug-view spans --stats ${IRT_CLI_OUT}/walk-occluder.json)
 # A walk under a cap below its first frame's memory: every frame sweeps (to age 1), the

@@ -10,7 +10,23 @@
 
 #include <CLI/App.hpp>
 
+namespace irt {
+struct InterpOptions;
+}
+
 namespace irt::cli {
+
+/// The interpolant cache's flags (SPEC 6 and 7), shared by render, walk and replay.
+struct CacheArgs {
+    double memoryLimitMb = 0.0;       ///< interp cache cap (0: none)
+    int evictAge = 2;                 ///< frames a cell or sample must go unused to be evicted
+    std::optional<double> minPixels;  ///< the cost model's threshold (default: InterpOptions')
+
+    /// Registers --memory-limit, --evict-age and --min-pixels on `cmd`.
+    void addTo(CLI::App* cmd);
+    /// Copies the flags into `options`, leaving the defaults of those not given.
+    void applyTo(InterpOptions& options) const;
+};
 
 struct RenderArgs {
     std::string scene;
@@ -24,8 +40,7 @@ struct RenderArgs {
     bool verify = false;
     std::vector<std::string> debugViews;
     bool unsafeNoNonlinearity = false;
-    double memoryLimitMb = 0.0;  ///< interp cache cap (0: none)
-    int evictAge = 2;            ///< frames a cell or sample must go unused to be evicted
+    CacheArgs cache;
     bool allowOutsidePaths = false;
     bool quiet = false;
 };
@@ -46,15 +61,12 @@ struct WalkArgs {
     std::vector<std::string> debugViews;
     bool noFastPath = false;
     bool specReprojection = false;
-    double memoryLimitMb = 0.0;  ///< interp cache cap (0: none)
-    int evictAge = 2;            ///< frames a cell or sample must go unused to be evicted
+    CacheArgs cache;
     bool allowOutsidePaths = false;
     bool quiet = false;
 };
 void addWalkCommand(CLI::App& app, WalkArgs& args);
 
-/// --memory-limit MB and --evict-age N (SPEC 7), shared by render and walk.
-void addMemoryOptions(CLI::App* cmd, double& memoryLimitMb, int& evictAge);
 int runWalk(const WalkArgs& args);
 
 struct ReplayArgs {
@@ -68,10 +80,9 @@ struct ReplayArgs {
     std::string stats;
     int threads = 0;
     bool noFastPath = false;
-    bool noPixelCache = false;   ///< InterpOptions::reusePixels off
-    bool noReweight = false;     ///< InterpOptions::reweightLights off
-    double memoryLimitMb = 0.0;  ///< interp cache cap (0: none)
-    int evictAge = 2;            ///< frames a cell or sample must go unused to be evicted
+    bool noPixelCache = false;  ///< InterpOptions::reusePixels off
+    bool noReweight = false;    ///< InterpOptions::reweightLights off
+    CacheArgs cache;
     bool allowOutsidePaths = false;
     bool quiet = false;
 };

@@ -60,13 +60,13 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
     cmd->add_flag("--unsafe-no-nonlinearity", args.unsafeNoNonlinearity,
                   "UNSAFE demonstration only: skip the nonlinearity test, so interpolated "
                   "pixels may exceed epsilon");
-    addMemoryOptions(cmd, args.memoryLimitMb, args.evictAge);
+    args.cache.addTo(cmd);
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
     cmd->add_flag("-q,--quiet", args.quiet, "No progress display");
 }
 
-void addMemoryOptions(CLI::App* cmd, double& memoryLimitMb, int& evictAge) {
+void CacheArgs::addTo(CLI::App* cmd) {
     cmd->add_option("--memory-limit", memoryLimitMb,
                     "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
                     "recent frames did not use (default: no cap)")
@@ -75,6 +75,18 @@ void addMemoryOptions(CLI::App* cmd, double& memoryLimitMb, int& evictAge) {
                     "Interp: evict first the cells and samples unused for this many frames; "
                     "if the cap needs more, whatever the last frame did not use (default 2)")
         ->check(CLI::Range(1, 1000000));
+    cmd->add_option("--min-pixels", minPixels,
+                    "Interp cost model: build an interpolant only for a cell expected to cover "
+                    "at least this many pixels; fewer are traced (default " +
+                        std::to_string(int(InterpOptions{}.minPixels)) + ")")
+        ->check(CLI::Range(0.0, 1e9));
+}
+
+void CacheArgs::applyTo(InterpOptions& options) const {
+    options.memoryLimitBytes = std::size_t(memoryLimitMb * 1024.0 * 1024.0);
+    options.evictAge = evictAge;
+    if (minPixels)
+        options.minPixels = *minPixels;
 }
 
 int runRender(const RenderArgs& args) {
@@ -115,8 +127,7 @@ int runRender(const RenderArgs& args) {
         InterpOptions io;
         io.epsilon = epsilon;
         io.unsafeSkipNonlinearity = args.unsafeNoNonlinearity;
-        io.memoryLimitBytes = std::size_t(args.memoryLimitMb * 1024.0 * 1024.0);
-        io.evictAge = args.evictAge;
+        args.cache.applyTo(io);
         if (io.unsafeSkipNonlinearity && !args.quiet)
             std::fprintf(stderr,
                          "irt: WARNING: --unsafe-no-nonlinearity: interpolated pixels "

@@ -89,7 +89,7 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
     cmd->add_flag("--no-reweight", args.noReweight,
                   "Interp: a light colour edit drops the interpolants that see the light "
                   "instead of re-weighting them");
-    addMemoryOptions(cmd, args.memoryLimitMb, args.evictAge);
+    args.cache.addTo(cmd);
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
     cmd->add_flag("-q,--quiet", args.quiet, "Only warnings and the final summary");
@@ -133,8 +133,7 @@ int runReplay(const ReplayArgs& args) {
     if (interp) {
         InterpOptions io;
         io.epsilon = epsilon;
-        io.memoryLimitBytes = std::size_t(args.memoryLimitMb * 1024.0 * 1024.0);
-        io.evictAge = args.evictAge;
+        args.cache.applyTo(io);
         io.reusePixels = !args.noPixelCache;
         io.reweightLights = !args.noReweight;
         renderer.emplace(*scene, io);
@@ -261,8 +260,10 @@ int runReplay(const ReplayArgs& args) {
             {"height", height},      {"threads", effectiveThreads(args.threads)},
             {"fast_path", fastPath}, {"frames", framesJson},
             {"summary", summary}};
-        if (interp)
+        if (interp) {
             stats["epsilon"] = epsilon;
+            stats["min_pixels"] = renderer->options().minPixels;
+        }
         writeFileAtomic(args.stats, stats.dump(2) + "\n");
     }
     std::fprintf(stderr, "replay: %d steps, %d frames in %.1f ms (%.1f ms per frame)\n", frames - 1,

@@ -52,7 +52,7 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
     cmd->add_flag("--spec-reprojection", args.specReprojection,
                   "Interp: reproject only cells whose front face the eye is outside of (SPEC 5 "
                   "as written), not also those whose face pair's planes it is between");
-    addMemoryOptions(cmd, args.memoryLimitMb, args.evictAge);
+    args.cache.addTo(cmd);
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
     cmd->add_flag("-q,--quiet", args.quiet, "Only warnings and the final summary");
@@ -99,8 +99,7 @@ int runWalk(const WalkArgs& args) {
         InterpOptions io;
         io.epsilon = epsilon;
         io.reprojectBetweenPlanes = !args.specReprojection;
-        io.memoryLimitBytes = std::size_t(args.memoryLimitMb * 1024.0 * 1024.0);
-        io.evictAge = args.evictAge;
+        args.cache.applyTo(io);
         renderer.emplace(scene, io);
         if (!args.noFastPath)
             fastPath = enableFastPath(*renderer);
@@ -181,8 +180,10 @@ int runWalk(const WalkArgs& args) {
                                 {"fast_path", fastPath},
                                 {"frames", framesJson},
                                 {"summary", summaryJson(framesJson)}};
-        if (interp)
+        if (interp) {
             stats["epsilon"] = epsilon;
+            stats["min_pixels"] = renderer->options().minPixels;
+        }
         writeFileAtomic(args.stats, stats.dump(2) + "\n");
     }
     std::fprintf(stderr, "walk: %d frames in %.1f ms (%.1f ms per frame)\n", frames, wallMs,

@@ -30,23 +30,28 @@ RenderState::RenderState(std::shared_ptr<const SceneDescription> desc, std::uint
 
 namespace {
 
-bool sameOptions(const InterpOptions& o, std::size_t memoryLimit, bool reweightLights) {
-    return o.memoryLimitBytes == memoryLimit && o.reweightLights == reweightLights;
+bool sameOptions(const InterpOptions& o, std::size_t memoryLimit, bool reweightLights,
+                 std::optional<double> minPixels) {
+    return o.memoryLimitBytes == memoryLimit && o.reweightLights == reweightLights &&
+           o.minPixels == minPixels.value_or(InterpOptions{}.minPixels);
 }
 
 }  // namespace
 
 std::shared_ptr<InterpRenderer> RenderState::renderer(double epsilon, std::size_t memoryLimit,
-                                                      bool reweightLights) {
+                                                      bool reweightLights,
+                                                      std::optional<double> minPixels) {
     std::lock_guard lock(mutex_);
     auto& box = renderers_[epsilon];
-    if (box && !sameOptions(box->renderer.options(), memoryLimit, reweightLights))
+    if (box && !sameOptions(box->renderer.options(), memoryLimit, reweightLights, minPixels))
         box.reset();  // frames still holding it keep it (and its scene) alive
     if (!box) {
         InterpOptions options;
         options.epsilon = epsilon;
         options.memoryLimitBytes = memoryLimit;
         options.reweightLights = reweightLights;
+        if (minPixels)
+            options.minPixels = *minPixels;
         // Edits come with the camera still: keep each pixel and what it depends on, so the
         // frame after an edit renders only what the edit reached (interp_pixels.cpp).
         // renderRequest turns it off for the coarser ε steps.
@@ -60,11 +65,12 @@ std::shared_ptr<InterpRenderer> RenderState::renderer(double epsilon, std::size_
     return std::shared_ptr<InterpRenderer>(box, &box->renderer);
 }
 
-bool RenderState::hasRenderer(double epsilon, std::size_t memoryLimit, bool reweightLights) {
+bool RenderState::hasRenderer(double epsilon, std::size_t memoryLimit, bool reweightLights,
+                              std::optional<double> minPixels) {
     std::lock_guard lock(mutex_);
     const auto it = renderers_.find(epsilon);
     return it != renderers_.end() && it->second &&
-           sameOptions(it->second->renderer.options(), memoryLimit, reweightLights);
+           sameOptions(it->second->renderer.options(), memoryLimit, reweightLights, minPixels);
 }
 
 std::map<double, EditStats> RenderState::adoptRenderers(RenderState& old, const SceneChange& change,
@@ -356,7 +362,7 @@ bool RenderController::rebuild(const Request& r) {
             report->direct =
                 r.settings.mode == RenderMode::Interp && !e.reset &&
                 ((e.alive > 0 && 2 * e.invalidated < e.alive) || 2 * e.pixelsKept > pixels) &&
-                next->hasRenderer(eps, cap, r.settings.reweightLights);
+                next->hasRenderer(eps, cap, r.settings.reweightLights, r.settings.minPixels);
         }
     } catch (const std::exception& e) {
         // diffScenes failed: the old renderers stay with the old state; new ones are made.
@@ -421,9 +427,9 @@ bool RenderController::renderRequest(const Request& r) {
     // (see the header). `rebuilt`: no full frame of this state has been shown yet (the
     // request that brought the edit may have been cancelled by a camera move).
     const bool rebuilt = firstFullFrame_;
-    const bool direct = rebuilt && edit_ && edit_->direct &&
-                        r.settings.mode == RenderMode::Interp &&
-                        state_->hasRenderer(all.back(), cap, r.settings.reweightLights);
+    const bool direct =
+        rebuilt && edit_ && edit_->direct && r.settings.mode == RenderMode::Interp &&
+        state_->hasRenderer(all.back(), cap, r.settings.reweightLights, r.settings.minPixels);
     // Base mode; and for a new scene, or after an edit that left little to reuse, a
     // full-size base frame first: it is exact and, with few interpolants to reuse, quicker
     // than the first interp frame (bench/studio_latency.cpp).
@@ -448,7 +454,7 @@ bool RenderController::renderRequest(const Request& r) {
         f->epsilon = steps[k];
         f->refined = k + 1 == steps.size();
         std::shared_ptr<InterpRenderer> renderer =
-            state_->renderer(steps[k], cap, r.settings.reweightLights);
+            state_->renderer(steps[k], cap, r.settings.reweightLights, r.settings.minPixels);
         {
             std::lock_guard rendering(state_->renderMutex());
             // Only the user's ε renders the frames after an edit (`direct`), so only its

@@ -92,13 +92,17 @@ public:
     /// Makes the id rasterizer of each new renderer (the fast path, SPEC 5); null: none.
     using RasterizerFactory = std::function<std::unique_ptr<IdRasterizer>(std::string* why)>;
     void setRasterizerFactory(RasterizerFactory f) { rasterizers_ = std::move(f); }
-    /// The renderer of ε with a cache cap of memoryLimit bytes (0: none) and light
-    /// re-weighting on edits as given, made on first use (with the fast path when a
-    /// rasterizer can be had); remade when the cap or the re-weighting differ.
+    /// The renderer of ε with a cache cap of memoryLimit bytes (0: none), light
+    /// re-weighting on edits and the cost model's threshold (empty: InterpOptions' default)
+    /// as given, made on first use (with the fast path when a rasterizer can be had);
+    /// remade when the cap, the re-weighting or the threshold differ.
     std::shared_ptr<InterpRenderer> renderer(double epsilon, std::size_t memoryLimit = 0,
-                                             bool reweightLights = true);
-    /// Whether renderer(epsilon, memoryLimit, reweightLights) would return one already made.
-    bool hasRenderer(double epsilon, std::size_t memoryLimit, bool reweightLights);
+                                             bool reweightLights = true,
+                                             std::optional<double> minPixels = {});
+    /// Whether renderer(epsilon, memoryLimit, reweightLights, minPixels) would return one
+    /// already made.
+    bool hasRenderer(double epsilon, std::size_t memoryLimit, bool reweightLights,
+                     std::optional<double> minPixels = {});
     /// Moves the renderers of `old`, the state before an edit, onto this state's scene
     /// (InterpRenderer::applyEdit with `change`, diffScenes of the two states): takes them
     /// under old's renderMutex and marks old handedOn, then applies the edit under this

@@ -6,6 +6,8 @@
 // they travel through queued signals.
 #pragma once
 
+#include <optional>
+
 #include <QMetaType>
 #include <QString>
 
@@ -30,6 +32,9 @@ struct ViewportSettings {
     /// interpolants that see the light (InterpOptions::reweightLights); a change remakes
     /// the renderers.
     bool reweightLights = true;
+    /// The cost model's threshold in pixels (InterpOptions::minPixels; empty: its default);
+    /// a change remakes the renderers.
+    std::optional<double> minPixels;
     bool operator==(const ViewportSettings&) const = default;
 };
 
