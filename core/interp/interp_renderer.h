@@ -70,7 +70,13 @@ namespace irt {
 
 struct InterpOptions {
     double epsilon = 0.1;
-    double minPixels = 12.0;  ///< cost model: build only cells expected to cover this many
+    /// The cost model (SPEC 6): build an interpolant only for a cell expected to cover this
+    /// many pixels. The paper's 12 was its build's cost in rays; a build here costs about
+    /// 40 pixels' tracing (25 µs against 0.6 µs, museum walk), and 48 made the walk 1.3×
+    /// faster than 12 with a quarter of the memory (bench/RESULTS.md, "The cost model").
+    double minPixels = 48.0;
+    /// The paper's threshold: the tests of the bound use it, as their images are small.
+    static constexpr double kPaperMinPixels = 12.0;
     /// UNSAFE, for the demonstration of SPEC 4.2 only: skip the nonlinearity test, so
     /// interpolants may exceed ε where radiance is nonlinear.
     bool unsafeSkipNonlinearity = false;

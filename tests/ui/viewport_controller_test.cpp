@@ -48,6 +48,10 @@ std::vector<FramePtr> framesUntilRefined(RenderController& c,
 
 }  // namespace
 
+/// The paper's cost-model threshold: the views here are 160×120, where the default (set for
+/// full-size frames) builds too few cells to show interpolants.
+constexpr double kSmallViewMinPixels = InterpOptions::kPaperMinPixels;
+
 class ViewportControllerTest : public QObject {
     Q_OBJECT
 
@@ -57,6 +61,7 @@ private Q_SLOTS:
         auto scene = sphere();
         ViewportSettings s;
         s.epsilon = 0.2;
+        s.minPixels = kSmallViewMinPixels;
         c.setSettings(s);
         const auto frames = framesUntilRefined(c, [&] {
             c.setScene(scene, false);
@@ -164,6 +169,9 @@ private Q_SLOTS:
 
     void pixelInspectorAndLinetreeGeometry() {
         RenderController c;
+        ViewportSettings settings;
+        settings.minPixels = kSmallViewMinPixels;
+        c.setSettings(settings);
         auto scene = sphere();
         const auto frames = framesUntilRefined(c, [&] {
             c.setScene(scene, false);

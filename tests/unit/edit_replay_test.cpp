@@ -15,6 +15,7 @@
 #include "edit/scene_change.h"
 #include "interp/interp_renderer.h"
 #include "interp/verify.h"
+#include "interp_test_util.h"
 #include "render/camera.h"
 #include "render/scene.h"
 #include "util/error.h"
@@ -63,7 +64,7 @@ TEST_P(EditReplay, IncrementalMatchesFreshAndBaseAfterEveryStep) {
 
     std::shared_ptr<const SceneDescription> desc = doc.snapshot();
     std::unique_ptr<Scene> scene = std::make_unique<Scene>(*desc);
-    InterpOptions io;
+    InterpOptions io = smallImageOptions();
     io.epsilon = epsilon;
     io.reweightLights = GetParam().reweight;
     InterpRenderer renderer(*scene, io);

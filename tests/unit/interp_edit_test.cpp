@@ -13,6 +13,7 @@
 #include "interp/interp_renderer.h"
 #include "interp/segment_tree.h"
 #include "interp/verify.h"
+#include "interp_test_util.h"
 
 namespace irt {
 namespace {
@@ -22,8 +23,8 @@ constexpr int kWidth = 96, kHeight = 72;
 /// A document and its built scene, edited by patches; the renderer follows with applyEdit.
 class Session {
 public:
-    explicit Session(const std::string& file, InterpOptions options = {}, int width = kWidth,
-                     int height = kHeight)
+    explicit Session(const std::string& file, InterpOptions options = smallImageOptions(),
+                     int width = kWidth, int height = kHeight)
         : doc_(SceneDocument::load(IRT_SOURCE_DIR "/scenes/" + file)),
           scene_(std::make_unique<Scene>(doc_.description())),
           renderer_(*scene_, options),
@@ -256,7 +257,7 @@ TEST(ApplyEdit, LightColourEditsAreReweighted) {
     s.renderAndVerify("sun off");
     EXPECT_GT(f.paths[size_t(PixelPath::Interpolate)] + f.paths[size_t(PixelPath::Fast)], 0u);
 
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.reweightLights = false;
     Session plain("shadows.json", o);
     plain.renderAndVerify("first frame, no re-weighting");
@@ -299,7 +300,7 @@ namespace {
 // The pixel cache: every edit kind, each frame from the same camera within ε of a fresh base
 // render, with the pixels the edit cannot reach taken from the last frame.
 TEST(PixelCache, ReusesOnlyWhatTheEditCannotReach) {
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.reusePixels = true;
     Session s("shadows.json", o);
     const InterpFrame first = s.renderAndVerify("first frame");
@@ -344,7 +345,7 @@ TEST(PixelCache, ReusesOnlyWhatTheEditCannotReach) {
 // see keeps it, one it can see redoes it, and a light colour edit recolours it. (Before,
 // every pixel with a reflected ray was traced again after any edit.)
 TEST(PixelCache, MirrorPixelsRedoOnlyWhatTheirReflectionSees) {
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.reusePixels = true;
     Session s("shadows.json", o);
     s.renderAndVerify("first frame");
@@ -392,7 +393,7 @@ TEST(PixelCache, MirrorPixelsRedoOnlyWhatTheirReflectionSees) {
 // traced pixel after the edit matches a fresh base render up to float rounding; a specular
 // change is not linear that way, and its traced pixels are redone.
 TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.reusePixels = true;
     Session s("textures.json", o);  // ambient, checkers, images, a shiny textured box
     s.renderAndVerify("first frame");
@@ -475,7 +476,7 @@ TEST(InterpEdit, ARhoDEditBoundsTexturedInterpolantsAgain) {
         SCOPED_TRACE(reusePixels ? "pixel cache" : "no pixel cache");
         SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/textures.json");
         auto scene = std::make_unique<Scene>(doc.description());
-        InterpOptions o;
+        InterpOptions o = smallImageOptions();
         o.reusePixels = reusePixels;
         InterpRenderer renderer(*scene, o);
         const Camera camera(doc.description().camera, 320, 240);
@@ -519,7 +520,7 @@ TEST(InterpEdit, ARhoDEditBoundsTexturedInterpolantsAgain) {
 TEST(InterpEdit, ALightColourEditReweightsTexturedInterpolants) {
     for (bool reusePixels : {false, true}) {
         SCOPED_TRACE(reusePixels ? "pixel cache" : "no pixel cache");
-        InterpOptions o;
+        InterpOptions o = smallImageOptions();
         o.reusePixels = reusePixels;
         Session s("textures.json", o, 320, 240);
         auto interpolated = [](const InterpFrame& f) {
@@ -555,7 +556,7 @@ namespace {
 TEST(PixelCache, CanBeTurnedOffAndOnBetweenFrames) {
     SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/shadows.json");
     const Scene scene(doc.description());
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.reusePixels = true;
     InterpRenderer renderer(scene, o);
     const Camera camera(doc.description().camera, kWidth, kHeight);
@@ -581,7 +582,7 @@ TEST(PixelCache, CanBeTurnedOffAndOnBetweenFrames) {
 // the pixel cache took the old radiance of the old ones: 79 974 violations at 600x450).
 TEST(PixelCache, RebuiltInterpolantsAreNotMistakenForKeptOnes) {
     for (bool reweight : {false, true}) {
-        InterpOptions o;
+        InterpOptions o = smallImageOptions();
         o.reusePixels = true;
         o.reweightLights = reweight;
         SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");

@@ -11,6 +11,7 @@
 #include "interp/cell_footprint.h"
 #include "interp/interp_renderer.h"
 #include "interp/verify.h"
+#include "interp_test_util.h"
 #include "linetree/face_pair.h"
 
 namespace irt {
@@ -59,7 +60,7 @@ TEST(Interp, ZeroViolationsAndInterpolatesSmoothRegions) {
     const Camera camera(d.camera, 200, 150);
     const FrameResult base = renderBase(scene, camera, {});
     for (double eps : {0.05, 0.1, 0.2, 0.5}) {
-        InterpOptions o;
+        InterpOptions o = smallImageOptions();
         o.epsilon = eps;
         InterpRenderer r(scene, o);
         const InterpFrame f = r.render(camera, {});
@@ -81,7 +82,7 @@ TEST(Interp, SameImageForAnyThreadCount) {
     one.threads = 1;
     two.threads = 2;
     two.tileSize = 5;
-    InterpRenderer a(scene, {}), b(scene, {});
+    InterpRenderer a(scene, smallImageOptions()), b(scene, smallImageOptions());
     const InterpFrame fa = a.render(camera, one), fb = b.render(camera, two);
     EXPECT_EQ(fa.frame.image.pixels(), fb.frame.image.pixels());
     EXPECT_EQ(fa.paths, fb.paths);
@@ -101,7 +102,7 @@ TEST(Interp, UnsafeModeSkipsOnlyTheNonlinearityTest) {
     const SceneDescription d = litFloorWithSphere();
     const Scene scene(d);
     const Camera camera(d.camera, 120, 90);
-    InterpOptions safe, unsafe;
+    InterpOptions safe = smallImageOptions(), unsafe = smallImageOptions();
     unsafe.unsafeSkipNonlinearity = true;
     InterpRenderer a(scene, safe), b(scene, unsafe);
     const InterpFrame fa = a.render(camera, {}), fb = b.render(camera, {});

@@ -10,6 +10,7 @@
 #include "edit/scene_change.h"
 #include "interp/interp_renderer.h"
 #include "interp/verify.h"
+#include "interp_test_util.h"
 #include "scene/load.h"
 
 namespace irt {
@@ -53,7 +54,7 @@ std::vector<Camera> walk(int count, double stride) {
 
 TEST(MemoryEviction, AccountingIsExact) {
     const Scene scene(museum());
-    InterpRenderer r(scene, {});
+    InterpRenderer r(scene, smallImageOptions());
     r.render(walkCamera(0), {});
     const CacheMemory m = r.memory();
     const CacheCensus c = r.census();
@@ -74,7 +75,7 @@ TEST(MemoryEviction, CapHoldsAfterEveryFrameOfTheWalk) {
     const Scene scene(museum());
     const std::vector<Camera> cams = walk(20, 4.0);
     // The uncapped run: the first frame's memory and the whole walk's.
-    InterpRenderer free(scene, {});
+    InterpRenderer free(scene, smallImageOptions());
     std::size_t first = 0;
     for (const Camera& c : cams) {
         const InterpFrame f = free.render(c, {});
@@ -87,7 +88,7 @@ TEST(MemoryEviction, CapHoldsAfterEveryFrameOfTheWalk) {
     const std::size_t cap = first + first / 100;
     ASSERT_GT(free.memory().live(), cap + cap / 2) << "the walk must outgrow the cap";
 
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.memoryLimitBytes = cap;
     ASSERT_EQ(o.evictAge, 2);
     InterpRenderer capped(scene, o);
@@ -115,7 +116,7 @@ TEST(MemoryEviction, CapHoldsAfterEveryFrameOfTheWalk) {
 TEST(MemoryEviction, TightCapHasZeroViolations) {
     const Scene scene(museum());
     const std::vector<Camera> cams = walk(8, 8.0);
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.memoryLimitBytes = 64 * 1024;  // far under one frame's working set
     o.evictAge = 1;
     InterpRenderer r(scene, o);
@@ -135,7 +136,7 @@ TEST(MemoryEviction, TightCapHasZeroViolations) {
 
 TEST(MemoryEviction, NeverEvictsWhatTheLastFrameUsed) {
     const Scene scene(museum());
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.memoryLimitBytes = 1;  // sweep everything evictable after every frame
     o.evictAge = 1;
     InterpRenderer r(scene, o);
@@ -171,10 +172,10 @@ TEST(MemoryEviction, SweepsAfterAnEditThatDropsTreesHoldingSamples) {
     // sweep. (+1%: a frame's bytes may differ by a few KB between runs, MemoryEviction.Cap…)
     std::size_t held = 0;
     {
-        InterpRenderer free(scene, {});
+        InterpRenderer free(scene, smallImageOptions());
         for (const Camera& c : cams) held = free.render(c, {}).memory.after.live();
     }
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.memoryLimitBytes = held + held / 100;
     InterpRenderer r(scene, o);
     for (const Camera& c : cams) EXPECT_FALSE(r.render(c, {}).memory.swept);
@@ -214,7 +215,7 @@ TEST(MemoryEviction, SweepsAfterAnEditThatDropsTreesHoldingSamples) {
 TEST(MemoryEviction, SameImagesForAnyThreadCountUnderACap) {
     const Scene scene(museum());
     const std::vector<Camera> cams = walk(6, 10.0);
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.memoryLimitBytes = 256 * 1024;
     o.evictAge = 1;
     RenderOptions one, two;

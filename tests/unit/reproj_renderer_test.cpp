@@ -9,6 +9,7 @@
 #include "gl/id_buffer.h"
 #include "interp/interp_renderer.h"
 #include "interp/verify.h"
+#include "interp_test_util.h"
 #include "render/camera_path.h"
 #include "scene/load.h"
 
@@ -25,7 +26,7 @@ Walk walk(const SceneDescription& d, const Scene& scene, int threads, int tileSi
     auto r = createHeadlessIdRasterizer(&why);
     if (!r)
         return {};
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.epsilon = 0.1;
     o.reprojectBetweenPlanes = betweenPlanes;
     InterpRenderer renderer(scene, o);

@@ -9,6 +9,7 @@
 #include "interp/interp_renderer.h"
 #include "interp/lia_geometry.h"
 #include "interp/verify.h"
+#include "interp_test_util.h"
 #include "property_util.h"
 #include "render/texture.h"
 #include "scene/load.h"
@@ -128,7 +129,7 @@ Outcome renderAndVerify(const SceneDescription& d, const CameraDesc& view, doubl
     const Scene scene(d);
     const Camera camera(view, w, h);
     const FrameResult base = renderBase(scene, camera, {});
-    InterpOptions o;
+    InterpOptions o = smallImageOptions();
     o.epsilon = eps;
     InterpRenderer r(scene, o);
     const InterpFrame f = r.render(camera, {});
@@ -234,7 +235,7 @@ TEST(TreeBound, CsgFacesAreInterpolatedWithinEpsilon) {
     const Camera camera(d.camera, 480, 360);
     const FrameResult base = renderBase(scene, camera, {});
     for (double eps : {0.05, 0.2}) {
-        InterpOptions o;
+        InterpOptions o = smallImageOptions();
         o.epsilon = eps;
         InterpRenderer r(scene, o);
         const InterpFrame f = r.render(camera, {});
