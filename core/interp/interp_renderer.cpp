@@ -352,9 +352,11 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
     out.textured = std::move(t);
 }
 
+namespace {
+
 /// The last few footprints a tile asked for, by face pair and cell bounds: neighbouring
 /// pixels ask about the same cells, and a footprint costs a clip and four projections.
-struct InterpRenderer::FootprintMemo {
+struct FootprintMemo {
     struct Entry {
         const FacePair* fp = nullptr;
         RayCoords lo{}, hi{};
@@ -377,10 +379,47 @@ struct InterpRenderer::FootprintMemo {
     }
 };
 
+}  // namespace
+
+/// The deepest cells the tile's last few walks reached. A walk from the root ends where the
+/// last walk through the same cells did, so a pixel whose ray lies in such a cell starts
+/// there: every cell above it has an interpolant that failed and children, so the root's
+/// walk would go down the same way (payloads and children are only added during a frame,
+/// and each cell above was touched by that walk, in this frame). Neighbouring pixels mostly
+/// end in one cell, and the walk down to it, a cache miss or two per level, was a large
+/// part of a slow pixel's time.
+struct InterpRenderer::WalkHints {
+    std::array<Cell*, 4> cells{};
+    unsigned next = 0;
+
+    /// The deepest remembered cell of `tree` that holds x on the side the walk would take at
+    /// every split: lo <= x < hi on each axis (a point on a cell's upper face belongs to its
+    /// neighbour, or is the root's own face; either way the walk starts from the root).
+    int find(const void* tree, const RayCoords& x) const {
+        int best = -1;
+        for (int k = 0; k < int(cells.size()); ++k) {
+            const Cell* c = cells[k];
+            if (!c || &c->tree() != tree || (best >= 0 && c->depth() <= cells[best]->depth()))
+                continue;
+            bool in = true;
+            for (int a = 0; a < 4 && in; ++a) in = x[a] >= c->worldLo(a) && x[a] < c->worldHi(a);
+            if (in)
+                best = k;
+        }
+        return best;
+    }
+    /// A slot for a new walk: the oldest.
+    int claim() { return int(next++ % cells.size()); }
+};
+
+struct InterpRenderer::TileMemo {
+    FootprintMemo footprints;
+    WalkHints walks;
+};
+
 Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& counts,
                                  PixelInfo& info, const Cell** used, double* buildSeconds,
-                                 FootprintMemo& memo, PixelRecord* record,
-                                 PixelLightPart* recordUnits) {
+                                 TileMemo& memo, PixelRecord* record, PixelLightPart* recordUnits) {
     *used = nullptr;
     auto timedInterpolant = [&](int object, ObjectTrees& trees, int fp,
                                 Cell& cell) -> const Interpolant& {
@@ -436,15 +475,22 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     }
     const RayCoords x = toCoords(tree.facePair(), ray);
     Cell* cell = &tree.root();
-    if (!cell->contains(x))
+    // Where a walk of this tile already went (WalkHints): that cell has its payload.
+    int hint = memo.walks.find(&tree, x);
+    if (hint >= 0)
+        cell = memo.walks.cells[size_t(hint)];
+    else if (!cell->contains(x))
         return slow(SlowReason::Unbounded);
+    else
+        hint = memo.walks.claim();
     // The cost model (SPEC 6) decides only whether to build: a cell whose interpolant exists
     // is used whatever its footprint. Whether a cell gets built depends on the cell and the
     // camera alone, so the frame is the same whichever pixel reaches it first.
     // A frame that reuses the last one's pixels builds nothing: its few other pixels are
     // traced at once, and the interpolants come back when the camera moves (interp_pixels).
     auto worthBuilding = [&](const RayCoords& lo, const RayCoords& hi) {
-        return buildsAllowed_ && memo.get(tree.facePair(), lo, hi, camera) >= options_.minPixels;
+        return buildsAllowed_ &&
+               memo.footprints.get(tree.facePair(), lo, hi, camera) >= options_.minPixels;
     };
     const Interpolant* in = cell->payload();
     if (!in) {
@@ -455,6 +501,7 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     }
     for (;;) {
         cell->touch(frame_);  // SPEC 7: eviction keeps what recent frames walked
+        memo.walks.cells[size_t(hint)] = cell;
         if (in->valid) {
             const auto c = in->at(cell->corner(0), cell->corner(15), x);
             if (!c)
@@ -561,7 +608,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     forEachTile(w, h, options, observer, cancel, [&](const Tile& t) {
         RayCounts& counts = tileRays[t.index];
         PathTimes& times = tileTimes[t.index];
-        FootprintMemo memo;
+        TileMemo memo;
         // One clock read per pixel: each pixel's time runs from the last read to the next.
         auto clock = Clock::now();
         auto lap = [&] {

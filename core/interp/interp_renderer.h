@@ -444,14 +444,16 @@ private:
         const Cell* cell = nullptr;
     };
 
-    /// A tile's memo of the cost model's footprints (a pure function of cell and camera).
-    struct FootprintMemo;
+    /// What one tile's pixels remember for the next: the cost model's footprints (a pure
+    /// function of cell and camera) and where the last walks down the linetrees ended.
+    struct TileMemo;
+    struct WalkHints;
 
     /// One pixel: its radiance and what happened; *used = the cell interpolated (or null),
     /// *buildSeconds += the time spent building interpolants.
     Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info,
-                     const Cell** used, double* buildSeconds, FootprintMemo& memo,
-                     PixelRecord* record, PixelLightPart* recordUnits);
+                     const Cell** used, double* buildSeconds, TileMemo& memo, PixelRecord* record,
+                     PixelLightPart* recordUnits);
     /// Fills a pixel record from a traced pixel (units: its light parts).
     void recordTraced(const ShadeRecord& sr, const Hit& hit, const Color& radiance,
                       PixelRecord* record, PixelLightPart* units);

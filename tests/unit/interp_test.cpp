@@ -13,6 +13,8 @@
 #include "interp/verify.h"
 #include "interp_test_util.h"
 #include "linetree/face_pair.h"
+#include "render/camera_path.h"
+#include "scene/load.h"
 
 namespace irt {
 namespace {
@@ -86,6 +88,9 @@ TEST(Interp, SameImageForAnyThreadCount) {
     const InterpFrame fa = a.render(camera, one), fb = b.render(camera, two);
     EXPECT_EQ(fa.frame.image.pixels(), fb.frame.image.pixels());
     EXPECT_EQ(fa.paths, fb.paths);
+    // Each tile's walks start where its last ones ended (WalkHints): other tiles, other
+    // starts, the same cells and reasons.
+    EXPECT_EQ(fa.reasons, fb.reasons);
     EXPECT_EQ(a.totals().interpolantsBuilt, b.totals().interpolantsBuilt);
     // Unique rays (SPEC 6): neighbouring cells share corners, so fewer rays are traced than
     // corners asked for, and each corner is traced once whatever the thread count.
@@ -94,6 +99,34 @@ TEST(Interp, SameImageForAnyThreadCount) {
     EXPECT_LT(ta.samplesTraced, ta.sampleLookups);
     EXPECT_EQ(ta.samplesTraced, tb.samplesTraced);
     EXPECT_EQ(ta.sampleLookups, tb.sampleLookups);
+}
+
+TEST(Interp, WalksThatStartAtAHintEndWhereTheRootsWalksEnd) {
+    // One-pixel tiles: every walk starts at the root (WalkHints live per tile). Against
+    // 16-pixel tiles, where most walks start at the cell the last one ended in, the pixels'
+    // paths, reasons, cells and radiance must all agree, frame after frame of a walk.
+    const SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/museum.json");
+    const Scene scene(d);
+    RenderOptions single, tiles;
+    single.tileSize = 1;
+    single.threads = tiles.threads = 1;
+    InterpRenderer a(scene, smallImageOptions()), b(scene, smallImageOptions());
+    const PathDesc& path = d.paths.front();
+    std::uint64_t fromHints = 0;
+    for (int k = 0; k < 3; ++k) {
+        const Camera camera(cameraOnPath(path, d.camera, pathTime(path, k, 3)), 96, 72);
+        const InterpFrame fa = a.render(camera, single), fb = b.render(camera, tiles);
+        ASSERT_EQ(fa.frame.image.pixels(), fb.frame.image.pixels()) << "frame " << k;
+        EXPECT_EQ(fa.paths, fb.paths) << k;
+        EXPECT_EQ(fa.reasons, fb.reasons) << k;
+        for (size_t p = 0; p < fa.pixels.size(); ++p) {
+            EXPECT_EQ(fa.pixels[p].path, fb.pixels[p].path) << k << " " << p;
+            EXPECT_EQ(fa.pixels[p].detail, fb.pixels[p].detail) << k << " " << p;
+        }
+        fromHints += fb.paths[size_t(PixelPath::Interpolate)] + fb.paths[size_t(PixelPath::Slow)];
+    }
+    EXPECT_EQ(a.totals().interpolantsBuilt, b.totals().interpolantsBuilt);
+    EXPECT_GT(fromHints, 0u);
 }
 
 TEST(Interp, UnsafeModeSkipsOnlyTheNonlinearityTest) {
