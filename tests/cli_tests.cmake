@@ -7,12 +7,13 @@ set(IRT_CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT})
 
 function(irt_cli_test name code regex)
-    cmake_parse_arguments(T "" "KEEP;STATS" "" ${ARGN})
+    cmake_parse_arguments(T "" "KEEP;STATS;BUILT;MIN_PIXELS" "" ${ARGN})
     set(cmd $<TARGET_FILE:irt> ${T_UNPARSED_ARGUMENTS})
     list(JOIN cmd "|" cmd_joined)
     add_test(NAME cli.${name}
              COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd_joined}" -DCODE=${code} "-DREGEX=${regex}"
-                     -DKEEP=${T_KEEP} -DSTATS=${T_STATS} -P ${IRT_EXPECT})
+                     -DKEEP=${T_KEEP} -DSTATS=${T_STATS} -DBUILT=${T_BUILT}
+                     -DMIN_PIXELS=${T_MIN_PIXELS} -P ${IRT_EXPECT})
     set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
 endfunction()
 
@@ -70,12 +71,15 @@ foreach(ref ${IRT_REFERENCES})
 endforeach()
 
 # The error bound (SPEC 9): every bundled scene, at four ε, interpolated and verified
-# against base at a reduced size; any violation exits 3 and fails the case.
+# against base at a reduced size; any violation exits 3 and fails the case. The cases at
+# reduced sizes take the paper's cost-model threshold (--min-pixels 12): the default, set
+# for full-size frames, would build few interpolants in a 128x96 image.
 foreach(scene ${IRT_GOOD_SCENES})
     get_filename_component(stem ${scene} NAME_WE)
     foreach(eps 0.05 0.1 0.2 0.5)
         irt_cli_test(interp.${stem}.eps${eps} 0 "verify: 0 violations" render ${scene} --mode interp
-                     --epsilon ${eps} --verify --size 128x96 --out ${IRT_CLI_OUT}/interp-${stem}-${eps}.png
+                     --epsilon ${eps} --verify --size 128x96 --min-pixels 12
+                     --out ${IRT_CLI_OUT}/interp-${stem}-${eps}.png
                      --stats ${IRT_CLI_OUT}/interp-${stem}-${eps}.json)
     endforeach()
 endforeach()
@@ -98,11 +102,16 @@ set_tests_properties(scenes.museum_is_generated PROPERTIES LABELS scenes TIMEOUT
 # The capped interp cache (SPEC 7): a tight --memory-limit still verifies with zero
 # violations, and the stats report the cache's memory and the sweep.
 irt_cli_test(interp_memory_limit 0 "verify: 0 violations" render ${IRT_SCENES}/museum.json
-             --mode interp --verify --size 96x72 --memory-limit 0.05 --evict-age 1
-             --out ${IRT_CLI_OUT}/memory-limit.png --stats ${IRT_CLI_OUT}/memory-limit.json)
+             --mode interp --verify --size 96x72 --memory-limit 0.05 --evict-age 1 --min-pixels 12
+             --out ${IRT_CLI_OUT}/memory-limit.png --stats ${IRT_CLI_OUT}/memory-limit.json
+             BUILT ${IRT_CLI_OUT}/memory-limit.json MIN_PIXELS 12)
 irt_cli_test(bad_evict_age 2 "--evict-age" render ${IRT_SCENES}/sphere.json --mode interp
              --evict-age 0)
 irt_cli_test(bad_min_pixels 2 "--min-pixels" walk ${IRT_SCENES}/sphere.json --min-pixels -1)
+irt_cli_test(nan_min_pixels 2 "--min-pixels.*not a number" walk ${IRT_SCENES}/sphere.json
+             --min-pixels nan)
+irt_cli_test(nan_epsilon 2 "--epsilon.*not a number" render ${IRT_SCENES}/sphere.json
+             --mode interp --epsilon nan)
 
 # Walkthroughs (SPEC 5): camera paths with the fast path, every frame verified against base
 # (exit 3 on any violation). Reduced versions of the 60-frame museum walk at 1200x900, and
@@ -115,8 +124,14 @@ irt_cli_test(walk_help 0 "--frames" walk --help)
 foreach(eps 0.1 0.5)
     irt_cli_test(walk.museum.eps${eps} 0 "verify: 0 violations" walk ${IRT_SCENES}/museum.json
                  --frames 4 --size 160x120 --epsilon ${eps} --verify --min-pixels 12
-                 --stats ${IRT_CLI_OUT}/walk-museum-${eps}.json)
+                 --stats ${IRT_CLI_OUT}/walk-museum-${eps}.json
+                 BUILT ${IRT_CLI_OUT}/walk-museum-${eps}.json MIN_PIXELS 12)
 endforeach()
+# The shipped default threshold (48), at a size where it builds interpolants.
+irt_cli_test(walk.museum.default_min_pixels 0 "verify: 0 violations" walk
+             ${IRT_SCENES}/museum.json --frames 3 --size 320x240 --verify
+             --stats ${IRT_CLI_OUT}/walk-museum-default.json
+             BUILT ${IRT_CLI_OUT}/walk-museum-default.json MIN_PIXELS 48)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-occluder)
 irt_cli_test(walk.occluder 0 "frame 5/5: [0-9.]+ ms, ${IRT_WALK_FAST}.*verify: 0 violations"
              walk ${IRT_SCENES}/occluder_walk.json --path back --size 160x120 --verify --min-pixels 12
@@ -125,10 +140,11 @@ irt_cli_test(walk.occluder 0 "frame 5/5: [0-9.]+ ms, ${IRT_WALK_FAST}.*verify: 0
 # A walk under a cap below its first frame's memory: every frame sweeps (to age 1), the
 # fast path reprojects what the sweep kept, and every frame still verifies.
 irt_cli_test(walk.memory_limit 0 "verify: 0 violations" walk ${IRT_SCENES}/museum.json
-             --frames 8 --size 96x72 --memory-limit 0.5 --verify
-             --stats ${IRT_CLI_OUT}/walk-memory-limit.json)
+             --frames 8 --size 96x72 --memory-limit 0.5 --verify --min-pixels 12
+             --stats ${IRT_CLI_OUT}/walk-memory-limit.json BUILT ${IRT_CLI_OUT}/walk-memory-limit.json)
 irt_cli_test(walk.occluder_one_thread 0 "verify: 0 violations" walk
-             ${IRT_SCENES}/occluder_walk.json --frames 3 --size 96x72 --threads 1 --verify)
+             ${IRT_SCENES}/occluder_walk.json --frames 3 --size 96x72 --threads 1 --verify
+             --min-pixels 12)
 irt_cli_test(walk.base 0 "walk: 2 frames" walk ${IRT_SCENES}/occluder_walk.json --mode base
              --frames 2 --size 64x48)
 irt_cli_test(walk.no_fast_path 0 "fast path: off.*verify: 0 violations" walk
@@ -159,15 +175,17 @@ foreach(pair ${IRT_REPLAYS})
     foreach(eps 0.1 0.5)
         irt_cli_test(replay.${script}.eps${eps} 0 "verify: 0 violations" replay
                      ${IRT_SCENES}/${scene}.json ${IRT_EDITS}/${script}.json --mode interp --verify
-                     --size 128x96 --epsilon ${eps}
+                     --size 128x96 --epsilon ${eps} --min-pixels 12
                      --stats ${IRT_CLI_OUT}/replay/${script}-${eps}.json)
     endforeach()
 endforeach()
-# At 128x96 the museum's cells mostly fail the cost model; 320x240 keeps some thousand
-# interpolants across its edits. And replay under a tight cache cap (eviction between edits).
+# At 128x96 the museum's cells mostly fail the cost model; 320x240 keeps interpolants
+# across its edits, at the default threshold. And replay under a tight cache cap (eviction
+# between edits).
 irt_cli_test(replay.every_kind_museum.320x240 0 "verify: 0 violations" replay
              ${IRT_SCENES}/museum.json ${IRT_EDITS}/every_kind_museum.json --verify --size 320x240
-             --epsilon 0.1 --stats ${IRT_CLI_OUT}/replay/every_kind_museum-320x240.json)
+             --epsilon 0.1 --stats ${IRT_CLI_OUT}/replay/every_kind_museum-320x240.json
+             BUILT ${IRT_CLI_OUT}/replay/every_kind_museum-320x240.json MIN_PIXELS 48)
 # The museum without the pixel cache and without re-weighting: every edit through the
 # interpolants alone.
 irt_cli_test(replay.every_kind_museum.no_pixel_cache 0 "verify: 0 violations" replay
@@ -175,10 +193,10 @@ irt_cli_test(replay.every_kind_museum.no_pixel_cache 0 "verify: 0 violations" re
              --epsilon 0.1 --no-pixel-cache --no-reweight)
 irt_cli_test(replay.memory_limit 0 "verify: 0 violations" replay ${IRT_SCENES}/edit_stale.json
              ${IRT_EDITS}/light_behind_occluder.json --verify --size 160x120 --memory-limit 0.05
-             --evict-age 1)
+             --evict-age 1 --min-pixels 12)
 irt_cli_test(replay.out_dir 0 "frame 6/6, step 6 .*verify: 0 violations" replay
              ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/moved_caster.json --verify --size 64x48
-             --no-fast-path --threads 1 --out-dir ${IRT_CLI_OUT}/replay)
+             --no-fast-path --threads 1 --min-pixels 12 --out-dir ${IRT_CLI_OUT}/replay)
 irt_cli_test(replay.base 0 "replay: 5 steps, 6 frames" replay ${IRT_SCENES}/edit_stale.json
              ${IRT_EDITS}/delete_mirror.json --mode base --size 64x48)
 irt_cli_test(replay.missing_script 2 "does-not-exist.json: cannot open edit script" replay

@@ -4,11 +4,30 @@
 #include <unistd.h>
 
 #include <charconv>
+#include <cmath>
 
 #include "gl/id_buffer.h"
 #include "interp/interp_renderer.h"
 
 namespace irt::cli {
+
+std::string formatReal(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
+}
+
+CLI::Validator realRange(double lo, double hi) {
+    const CLI::Range range(lo, hi);
+    return CLI::Validator(
+        [range](std::string& text) {
+            double v = 0.0;
+            if (CLI::detail::lexical_cast(text, v) && std::isnan(v))
+                return "Value " + text + " is not a number";
+            return range(text);
+        },
+        range.get_description());
+}
 
 std::pair<int, int> parseSize(const std::string& text) {
     const auto x = text.find('x');

@@ -11,6 +11,8 @@
 #include <optional>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "render/renderer.h"
 #include "scene/description.h"
 
@@ -29,6 +31,13 @@ enum Exit { kOk = 0, kFailure = 1, kBadInput = 2, kViolations = 3 };
 struct UsageError {
     std::string message;
 };
+
+/// A real flag's check: in [lo, hi], and a number (CLI::Range lets NaN through, as it
+/// compares false with both bounds).
+CLI::Validator realRange(double lo, double hi);
+
+/// A real as printf's %g writes it (48, 12.5, 1e+09).
+std::string formatReal(double v);
 
 /// Parses "WxH" (e.g. "1200x900"); throws UsageError.
 std::pair<int, int> parseSize(const std::string& text);

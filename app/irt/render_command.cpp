@@ -49,7 +49,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
     cmd->add_option("--epsilon", args.epsilon,
                     "Interp error bound: |interp - base| <= epsilon * max(base, 1/255) "
                     "(default: the scene's settings)")
-        ->check(CLI::Range(1e-3, 10.0));
+        ->check(realRange(1e-3, 10.0));
     cmd->add_flag("--verify", args.verify,
                   "Interp: also render base and count pixels over the bound (exit status 3 if "
                   "any)");
@@ -70,7 +70,7 @@ void CacheArgs::addTo(CLI::App* cmd) {
     cmd->add_option("--memory-limit", memoryLimitMb,
                     "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
                     "recent frames did not use (default: no cap)")
-        ->check(CLI::Range(0.0, 1e9));
+        ->check(realRange(0.0, 1e9));
     cmd->add_option("--evict-age", evictAge,
                     "Interp: evict first the cells and samples unused for this many frames; "
                     "if the cap needs more, whatever the last frame did not use (default 2)")
@@ -78,8 +78,8 @@ void CacheArgs::addTo(CLI::App* cmd) {
     cmd->add_option("--min-pixels", minPixels,
                     "Interp cost model: build an interpolant only for a cell expected to cover "
                     "at least this many pixels; fewer are traced (default " +
-                        std::to_string(int(InterpOptions{}.minPixels)) + ")")
-        ->check(CLI::Range(0.0, 1e9));
+                        formatReal(InterpOptions{}.minPixels) + ")")
+        ->check(realRange(0.0, 1e9));
 }
 
 void CacheArgs::applyTo(InterpOptions& options) const {
@@ -143,6 +143,7 @@ int runRender(const RenderArgs& args) {
         frameJson = frameStatsJson(0, frame);
         addInterpStats(frameJson, f, renderer.totals());
         frameJson["epsilon"] = epsilon;
+        frameJson["min_pixels"] = renderer.options().minPixels;
         std::optional<FrameResult> base;
         const bool needBase =
             args.verify || std::count(args.debugViews.begin(), args.debugViews.end(), "error") > 0;

@@ -73,7 +73,7 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
                     "interpolant cache kept across the edits (default)")
         ->check(CLI::IsMember({"base", "interp"}));
     cmd->add_option("--epsilon", args.epsilon, "Interp error bound (default: the scene's settings)")
-        ->check(CLI::Range(1e-3, 10.0));
+        ->check(realRange(1e-3, 10.0));
     cmd->add_flag("--verify", args.verify,
                   "Interp: also render base for every frame of the edited scene and count "
                   "pixels over the bound (exit status 3 if any)");

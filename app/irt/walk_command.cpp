@@ -34,7 +34,7 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
                     "base, with the reprojection fast path (default)")
         ->check(CLI::IsMember({"base", "interp"}));
     cmd->add_option("--epsilon", args.epsilon, "Interp error bound (default: the scene's settings)")
-        ->check(CLI::Range(1e-3, 10.0));
+        ->check(realRange(1e-3, 10.0));
     cmd->add_flag("--verify", args.verify,
                   "Interp: also render base for every frame and count pixels over the bound "
                   "(exit status 3 if any)");

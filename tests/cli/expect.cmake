@@ -1,7 +1,10 @@
 # SPDX-License-Identifier: MIT
 # Runs one command and checks its exit status and output; optionally that a file kept its
 # contents (bad input must leave existing files untouched).
-#   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DKEEP=path] [-DSTATS=file.json] -P expect.cmake
+# With BUILT, that an interp run built valid interpolants (at the cost-model threshold
+# MIN_PIXELS, when given).
+#   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DKEEP=path] [-DSTATS=file.json]
+#         [-DBUILT=stats.json [-DMIN_PIXELS=N]] -P expect.cmake
 if(KEEP)
     file(WRITE ${KEEP} "sentinel contents")
 endif()
@@ -28,6 +31,26 @@ if(STATS)
     string(JSON frames GET "${json}" summary frames)
     if(NOT eye GREATER 0 OR NOT eye EQUAL total OR NOT frames EQUAL 1)
         message(FATAL_ERROR "${STATS}: unexpected statistics\n${json}")
+    endif()
+endif()
+if(BUILT)
+    # The last frame's totals count interpolants since the renderer was made.
+    file(READ ${BUILT} json)
+    string(JSON n LENGTH "${json}" frames)
+    math(EXPR last "${n} - 1")
+    string(JSON valid GET "${json}" frames ${last} interpolants valid)
+    if(NOT valid GREATER 0)
+        message(FATAL_ERROR "${BUILT}: no valid interpolant was built\n--- output ---\n${all}")
+    endif()
+    if(MIN_PIXELS)
+        # walk and replay write it at the top level, render in its frame.
+        string(JSON mp ERROR_VARIABLE missing GET "${json}" min_pixels)
+        if(missing)
+            string(JSON mp GET "${json}" frames 0 min_pixels)
+        endif()
+        if(NOT mp MATCHES "^${MIN_PIXELS}(\\.0*)?$")
+            message(FATAL_ERROR "${BUILT}: min_pixels is ${mp}, not ${MIN_PIXELS}")
+        endif()
     endif()
 endif()
 message(STATUS "ok: exit ${rc}")
