@@ -391,6 +391,7 @@ struct FootprintMemo {
 struct InterpRenderer::WalkHints {
     std::array<Cell*, 4> cells{};
     unsigned next = 0;
+    std::uint64_t hinted = 0;  ///< walks that started at a hint
 
     /// The deepest remembered cell of `tree` that holds x on the side the walk would take at
     /// every split: lo <= x < hi on each axis (a point on a cell's upper face belongs to its
@@ -477,12 +478,12 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     Cell* cell = &tree.root();
     // Where a walk of this tile already went (WalkHints): that cell has its payload.
     int hint = memo.walks.find(&tree, x);
-    if (hint >= 0)
+    if (hint >= 0) {
         cell = memo.walks.cells[size_t(hint)];
-    else if (!cell->contains(x))
+        ++memo.walks.hinted;
+    } else if (!cell->contains(x)) {
         return slow(SlowReason::Unbounded);
-    else
-        hint = memo.walks.claim();
+    }
     // The cost model (SPEC 6) decides only whether to build: a cell whose interpolant exists
     // is used whatever its footprint. Whether a cell gets built depends on the cell and the
     // camera alone, so the frame is the same whichever pixel reaches it first.
@@ -501,6 +502,8 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     }
     for (;;) {
         cell->touch(frame_);  // SPEC 7: eviction keeps what recent frames walked
+        if (hint < 0)
+            hint = memo.walks.claim();  // only for a walk that reaches a payload
         memo.walks.cells[size_t(hint)] = cell;
         if (in->valid) {
             const auto c = in->at(cell->corner(0), cell->corner(15), x);
@@ -605,6 +608,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     std::vector<PathTimes> tileTimes(tiles, PathTimes{});
     std::vector<PathTimes> tileBuildByPath(tiles, PathTimes{});
     std::vector<std::uint64_t> tileSpans(tiles, 0);
+    std::vector<std::uint64_t> tileHinted(tiles, 0);
     forEachTile(w, h, options, observer, cancel, [&](const Tile& t) {
         RayCounts& counts = tileRays[t.index];
         PathTimes& times = tileTimes[t.index];
@@ -731,6 +735,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         }
         if (reusing)
             tileReuseTime[t.index] += lap();
+        tileHinted[t.index] = memo.walks.hinted;
     });
 
     for (const RayCounts& r : tileRays) out.frame.rays += r;
@@ -739,6 +744,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         for (size_t p = 0; p < tileTimes[t].size(); ++p)
             out.buildSeconds[p] += tileBuildByPath[t][p];
         out.reprojection.spans += tileSpans[t];
+        out.hintedWalks += tileHinted[t];
         out.reusedPixels += tileReused[t];
         out.reuseSeconds += tileReuseTime[t];
     }

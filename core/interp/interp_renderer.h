@@ -73,7 +73,8 @@ struct InterpOptions {
     /// The cost model (SPEC 6): build an interpolant only for a cell expected to cover this
     /// many pixels. The paper's 12 was its build's cost in rays; a build here costs about
     /// 40 pixels' tracing (25 µs against 0.6 µs, museum walk), and 48 made the walk 1.3×
-    /// faster than 12 with a quarter of the memory (bench/RESULTS.md, "The cost model").
+    /// faster than 12 with a quarter of the memory (bench/RESULTS.md, "The cost model's
+    /// threshold").
     double minPixels = 48.0;
     /// The paper's threshold: the tests of the bound use it, as their images are small.
     static constexpr double kPaperMinPixels = 12.0;
@@ -202,6 +203,9 @@ struct InterpFrame {
     std::array<std::uint64_t, size_t(SlowReason::Count)> reasons{};
     std::map<std::string, std::uint64_t> details;  ///< slow pixels by finer reason
     std::uint64_t sampleRays = 0;  ///< extremal rays traced this frame (unique samples)
+    /// Pixels whose linetree walk started at a cell an earlier walk of the tile ended in
+    /// (interp_renderer.cpp, WalkHints), not at the root.
+    std::uint64_t hintedWalks = 0;
     /// Thread time spent in the pixels of each path, builds included (the paper's Table I);
     /// the fast path's is the span fill.
     std::array<double, size_t(PixelPath::Count)> pathSeconds{};

@@ -56,6 +56,7 @@ void addInterpStats(nlohmann::json& f, const InterpFrame& frame, const InterpTot
                          {"cells", t.cells}};
     const double savings =
         t.sampleLookups ? 1.0 - double(t.samplesTraced) / double(t.sampleLookups) : 0.0;
+    f["hinted_walks"] = frame.hintedWalks;
     f["unique_rays"] = {
         {"lookups", t.sampleLookups}, {"traced", t.samplesTraced}, {"savings", savings}};
     f["memory"] = {{"linetree_bytes", t.linetreeBytes},

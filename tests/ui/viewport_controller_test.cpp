@@ -160,6 +160,18 @@ private Q_SLOTS:
         }
     }
 
+    void renderersAreRemadeWhenTheCostModelsThresholdChanges() {
+        RenderState state(sphere(), 1);
+        const auto paper = state.renderer(0.1, 0, true, kSmallViewMinPixels);
+        QCOMPARE(paper->options().minPixels, kSmallViewMinPixels);
+        QVERIFY(state.hasRenderer(0.1, 0, true, kSmallViewMinPixels));
+        QVERIFY(!state.hasRenderer(0.1, 0, true, {}));  // {}: InterpOptions' default
+        const auto fresh = state.renderer(0.1, 0, true, {});
+        QVERIFY(fresh != paper);
+        QCOMPARE(fresh->options().minPixels, InterpOptions{}.minPixels);
+        QVERIFY(state.renderer(0.1, 0, true, {}) == fresh);  // kept while the setting holds
+    }
+
     void pickingNamesTheSphere() {
         auto scene = sphere();
         Scene built(*scene);

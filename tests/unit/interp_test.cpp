@@ -104,7 +104,7 @@ TEST(Interp, SameImageForAnyThreadCount) {
 TEST(Interp, WalksThatStartAtAHintEndWhereTheRootsWalksEnd) {
     // One-pixel tiles: every walk starts at the root (WalkHints live per tile). Against
     // 16-pixel tiles, where most walks start at the cell the last one ended in, the pixels'
-    // paths, reasons, cells and radiance must all agree, frame after frame of a walk.
+    // paths, reasons, objects, bounds and radiance must all agree, frame after frame.
     const SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/museum.json");
     const Scene scene(d);
     RenderOptions single, tiles;
@@ -112,21 +112,26 @@ TEST(Interp, WalksThatStartAtAHintEndWhereTheRootsWalksEnd) {
     single.threads = tiles.threads = 1;
     InterpRenderer a(scene, smallImageOptions()), b(scene, smallImageOptions());
     const PathDesc& path = d.paths.front();
-    std::uint64_t fromHints = 0;
     for (int k = 0; k < 3; ++k) {
         const Camera camera(cameraOnPath(path, d.camera, pathTime(path, k, 3)), 96, 72);
         const InterpFrame fa = a.render(camera, single), fb = b.render(camera, tiles);
+        EXPECT_EQ(fa.hintedWalks, 0u) << k;
+        // Most walks of a tile start at a hint (the frame's slow and interpolated pixels).
+        EXPECT_GT(
+            fb.hintedWalks,
+            (fb.paths[size_t(PixelPath::Interpolate)] + fb.paths[size_t(PixelPath::Slow)]) / 2)
+            << k;
         ASSERT_EQ(fa.frame.image.pixels(), fb.frame.image.pixels()) << "frame " << k;
         EXPECT_EQ(fa.paths, fb.paths) << k;
         EXPECT_EQ(fa.reasons, fb.reasons) << k;
         for (size_t p = 0; p < fa.pixels.size(); ++p) {
-            EXPECT_EQ(fa.pixels[p].path, fb.pixels[p].path) << k << " " << p;
-            EXPECT_EQ(fa.pixels[p].detail, fb.pixels[p].detail) << k << " " << p;
+            const PixelInfo &x = fa.pixels[p], &y = fb.pixels[p];
+            EXPECT_TRUE(x.path == y.path && x.reason == y.reason && x.detail == y.detail &&
+                        x.object == y.object && x.bound == y.bound)
+                << "frame " << k << ", pixel " << p;
         }
-        fromHints += fb.paths[size_t(PixelPath::Interpolate)] + fb.paths[size_t(PixelPath::Slow)];
     }
     EXPECT_EQ(a.totals().interpolantsBuilt, b.totals().interpolantsBuilt);
-    EXPECT_GT(fromHints, 0u);
 }
 
 TEST(Interp, UnsafeModeSkipsOnlyTheNonlinearityTest) {
