@@ -34,19 +34,39 @@ render)
 test)
     ctest --preset release -j "$jobs"
     # The unit suite again under AddressSanitizer + UBSan and under ThreadSanitizer
-    # (docs/architecture.md, "Threads"), as one process each: starting ~300 sanitized
-    # processes would cost more than the tests. The property tests' 10^6 trials per
-    # operation ran above; sanitized, 10^5 keep the run short (TSan is ~10x slower).
+    # (docs/architecture.md, "Threads"). Starting ~400 sanitized processes would cost more
+    # than the tests, so the suite runs as one gtest shard per core: the tests are
+    # single-threaded but for a few, so the shards share the cores without waiting. Each
+    # shard writes its per-test times to build/<preset>/unit-shard-<i>.json. The property
+    # tests' 10^6 trials per operation ran above; sanitized, 10^5 keep the run short.
+    # suppress_equal_addresses=0: TSan otherwise keeps every address of a suppressed race
+    # (Embree's, Mesa's) in a list it scans linearly for each new one, which made the TSan
+    # suite take an hour; a race not suppressed halts the run either way.
     if [[ "${IRT_SKIP_SANITIZERS:-0}" != 1 ]]; then
         for preset in asan tsan; do
             cmake --preset "$preset" >/dev/null
             cmake --build --preset "$preset" -j "$jobs" --target irt_unit_tests
-            echo "irt: unit tests under $preset"
-            IRT_PROPERTY_TRIALS=100000 \
-                ASAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" \
-                UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-                TSAN_OPTIONS="suppressions=$root/tests/tsan.supp history_size=7 halt_on_error=1" \
-                "build/$preset/tests/irt_unit_tests" --gtest_brief=1
+            echo "irt: unit tests under $preset, $jobs shards"
+            pids=()
+            for ((shard = 0; shard < jobs; ++shard)); do
+                IRT_PROPERTY_TRIALS=100000 GTEST_TOTAL_SHARDS=$jobs GTEST_SHARD_INDEX=$shard \
+                    ASAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" \
+                    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+                    TSAN_OPTIONS="suppressions=$root/tests/tsan.supp history_size=7 halt_on_error=1 suppress_equal_addresses=0" \
+                    "build/$preset/tests/irt_unit_tests" --gtest_brief=1 \
+                    --gtest_output="json:build/$preset/unit-shard-$shard.json" \
+                    >"build/$preset/unit-shard-$shard.log" 2>&1 &
+                pids+=($!)
+            done
+            failed=0
+            for ((shard = 0; shard < jobs; ++shard)); do
+                rc=0
+                wait "${pids[shard]}" || rc=$?
+                echo "irt: $preset shard $shard of $jobs (exit status $rc):"
+                cat "build/$preset/unit-shard-$shard.log"
+                [[ $rc == 0 ]] || failed=1
+            done
+            [[ $failed == 0 ]] || exit 1
         done
     fi
     ;;

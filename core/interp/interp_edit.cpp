@@ -11,6 +11,7 @@
 #include "interp/interp_renderer.h"
 #include "interp/radiance_bound.h"
 #include "interval/interval.h"
+#include "util/parallel.h"
 
 namespace irt {
 namespace {
@@ -122,8 +123,8 @@ void InterpRenderer::evictSamples(LatticeCache<Sample>& cache) {
 
 void InterpRenderer::dropStaleSamples() {
     // Cache by cache in parallel (no frame runs; the node arena is thread-safe).
-    tbb::parallel_for(std::size_t(0), listedSamples_.size(),
-                      [&](std::size_t k) { evictSamples(listedSamples_[k].cache()); });
+    parallelFor(std::size_t(0), listedSamples_.size(),
+                [&](std::size_t k) { evictSamples(listedSamples_[k].cache()); });
     unlistSamples();
     rayTrees_ = std::make_unique<RayTreeTable>();
     evictedSinceCompaction_ = 0;
@@ -293,7 +294,7 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
     // collect first).
     std::vector<std::uint32_t> drop;
     std::vector<bool> retinted(deps_.size(), false);
-    tbb::parallel_for(std::size_t(0), verdict.size(), [&](std::size_t e) {
+    parallelFor(std::size_t(0), verdict.size(), [&](std::size_t e) {
         if (verdict[e] != 2 && verdict[e] != 3)
             return;
         auto* in = const_cast<Interpolant*>(deps_[e].cell->payload());

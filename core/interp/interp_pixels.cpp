@@ -30,6 +30,7 @@
 
 #include "interp/eye_directions.h"
 #include "interp/interp_renderer.h"
+#include "util/parallel.h"
 
 namespace irt {
 namespace {
@@ -188,7 +189,7 @@ void InterpRenderer::recordInterpolated(int object, int fp, const Interpolant& i
 }
 
 bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radiance,
-                                PixelInfo& info, const Cell** used) {
+                                PixelInfo& info, const Cell** used, const Cell** touched) {
     const size_t p = size_t(j) * size_t(pixels_.width) + size_t(i);
     PixelRecord& r = pixels_.records[p];
     if (r.dirty)
@@ -220,8 +221,10 @@ bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radia
     info.bound = r.bound;
     *used = cell;
     // Neighbours share cells: touch each once per run (SPEC 7 keeps what a frame used).
-    if (i == 0 || pixels_.cells[p - 1] != cell)
+    if (*touched != cell) {
         cell->touch(frame_);
+        *touched = cell;
+    }
     return true;
 }
 
@@ -297,7 +300,7 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
         return none;
     };
     constexpr int kRun = 32;
-    tbb::parallel_for(0, h, [&](int j) {
+    parallelFor(0, h, [&](int j) {
         const std::vector<Bounds3>* near = &none;
         for (int i = 0; i < w; ++i) {
             const size_t p = size_t(j) * size_t(w) + size_t(i);

@@ -15,6 +15,7 @@
 #include "linetree/face_pair.h"
 #include "render/tiles.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 namespace irt {
 namespace {
@@ -81,29 +82,27 @@ void countPaths(InterpFrame& out, int width) {
     };
     tbb::enumerable_thread_specific<Counts> counts;
     const int height = width > 0 ? int(out.pixels.size() / size_t(width)) : 0;
-    tbb::parallel_for(tbb::blocked_range<int>(0, height, 16),
-                      [&](const tbb::blocked_range<int>& rows) {
-                          Counts& c = counts.local();
-                          size_t last = 0;
-                          for (size_t p = size_t(rows.begin()) * size_t(width),
-                                      end = size_t(rows.end()) * size_t(width);
-                               p < end; ++p) {
-                              const PixelInfo& px = out.pixels[p];
-                              ++c.paths[size_t(px.path)];
-                              if (px.path != PixelPath::Slow)
-                                  continue;
-                              ++c.reasons[size_t(px.reason)];
-                              const char* d = px.detail ? px.detail : slowReasonName(px.reason);
-                              if (last >= c.details.size() || c.details[last].first != d) {
-                                  last = 0;
-                                  while (last < c.details.size() && c.details[last].first != d)
-                                      ++last;
-                                  if (last == c.details.size())
-                                      c.details.push_back({d, 0});
-                              }
-                              ++c.details[last].second;
-                          }
-                      });
+    parallelFor(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& rows) {
+        Counts& c = counts.local();
+        size_t last = 0;
+        for (size_t p = size_t(rows.begin()) * size_t(width),
+                    end = size_t(rows.end()) * size_t(width);
+             p < end; ++p) {
+            const PixelInfo& px = out.pixels[p];
+            ++c.paths[size_t(px.path)];
+            if (px.path != PixelPath::Slow)
+                continue;
+            ++c.reasons[size_t(px.reason)];
+            const char* d = px.detail ? px.detail : slowReasonName(px.reason);
+            if (last >= c.details.size() || c.details[last].first != d) {
+                last = 0;
+                while (last < c.details.size() && c.details[last].first != d) ++last;
+                if (last == c.details.size())
+                    c.details.push_back({d, 0});
+            }
+            ++c.details[last].second;
+        }
+    });
     for (const Counts& c : counts) {
         for (size_t k = 0; k < c.paths.size(); ++k) out.paths[k] += c.paths[k];
         for (size_t k = 0; k < c.reasons.size(); ++k) out.reasons[k] += c.reasons[k];
@@ -595,7 +594,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     if (rasterizer_ && !lastCells_.empty() && !reuse) {
         // Culling runs one task per object, on as many threads as the tiles will.
         tbb::task_arena arena(effectiveThreads(options.threads));
-        arena.execute([&] { reproject(camera, out, table); });
+        arenaExecute(arena, [&] { reproject(camera, out, table); });
     } else
         out.reprojection.available = rasterizer_ != nullptr;
     out.reprojectSeconds = seconds(Clock::now() - reprojectStart);
@@ -622,12 +621,13 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
             return dt;
         };
         bool reusing = false;  ///< the last pixels were reused, their time not yet read
+        const Cell* reuseTouched = nullptr;  ///< the cell the last reused pixel touched
         // The usual paths (interpolate, slow, background) for one pixel, timed.
         auto shade = [&](int i, int j) {
             const size_t p = size_t(j) * w + i;
             double build = 0.0;
             Color c;
-            if (reuse && reusePixel(camera, i, j, &c, out.pixels[p], &used[p])) {
+            if (reuse && reusePixel(camera, i, j, &c, out.pixels[p], &used[p], &reuseTouched)) {
                 // Timed in runs (a clock read per pixel would cost more than the copy).
                 ++tileReused[t.index];
                 reusing = true;
@@ -749,7 +749,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         out.reuseSeconds += tileReuseTime[t];
     }
     tbb::task_arena after(effectiveThreads(options.threads));
-    after.execute([&] { countPaths(out, w); });
+    arenaExecute(after, [&] { countPaths(out, w); });
     out.frame.pixels.base = out.paths[size_t(PixelPath::Slow)];
     out.frame.pixels.total = std::uint64_t(w) * h;
     out.sampleRays = traced_.load() - tracedBefore;
@@ -768,7 +768,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
             pixels_.image = out.frame.image;
         }
     }
-    after.execute([&] { rememberCoveredCells(used, out); });
+    arenaExecute(after, [&] { rememberCoveredCells(used, out); });
     // Between frames, no walker running: measure the cache and sweep it if over the cap.
     // The cells just used were touched this frame, so lastCells_ stays valid.
     out.memory = finishFrame();

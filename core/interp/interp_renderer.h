@@ -465,9 +465,11 @@ private:
     static void recordInterpolated(int object, int fp, const Interpolant& in, const Vec3& p,
                                    PixelRecord* record);
     /// Takes pixel p = (i, j) from the last frame if it is still exact (or re-interpolates
-    /// it after a re-weighting); false: it must be rendered.
+    /// it after a re-weighting); false: it must be rendered. `touched` is the cell the tile
+    /// last touched (SPEC 7) for a reused pixel, the tile's own: a neighbour in another
+    /// tile is another thread's to write.
     bool reusePixel(const Camera& camera, int i, int j, Color* radiance, PixelInfo& info,
-                    const Cell** used);
+                    const Cell** used, const Cell** touched);
     /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
     /// (id − 1 → cell).
     void reproject(const Camera& camera, InterpFrame& out, std::vector<CoveredCell>& table);

@@ -17,6 +17,7 @@
 #include "interp/interp_renderer.h"
 #include "interp/reprojection.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 namespace irt {
 
@@ -146,7 +147,7 @@ void InterpRenderer::rememberCoveredCells(const FrameVector<const Cell*>& used,
     };
     const int w = out.frame.image.width(), h = out.frame.image.height();
     tbb::enumerable_thread_specific<std::vector<Run>> found;
-    tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& rows) {
+    parallelFor(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& rows) {
         std::vector<Run> block;
         const Cell* previous = nullptr;
         for (size_t p = size_t(rows.begin()) * size_t(w), end = size_t(rows.end()) * size_t(w);

@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "interp/cell_footprint.h"
+#include "util/parallel.h"
 
 namespace irt {
 
@@ -326,7 +327,7 @@ std::vector<char> cullAdaptive(const ObjectBvh& bvh, const Vec3& eye,
     std::vector<char> keep(items.size(), 0);
     std::vector<CullStats> groupStats(groups);
     std::vector<std::vector<CullPiece>> groupPieces(groups);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, groups), [&](const auto& range) {
+    parallelFor(tbb::blocked_range<std::size_t>(0, groups), [&](const auto& range) {
         for (std::size_t g = range.begin(); g != range.end(); ++g) {
             const std::size_t b = begins[g], e = begins[g + 1];
             const auto sub = items.subspan(b, e - b);

@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "render/renderer.h"
+#include "util/parallel.h"
 
 namespace irt {
 
@@ -38,8 +39,8 @@ void forEachTile(int width, int height, const RenderOptions& options, RenderObse
     std::mutex progressMutex;
     int done = 0;  ///< guarded by progressMutex
     tbb::task_arena arena(effectiveThreads(options.threads));
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, count, 1), [&](const auto& range) {
+    arenaExecute(arena, [&] {
+        parallelFor(tbb::blocked_range<int>(0, count, 1), [&](const auto& range) {
             for (int t = range.begin(); t != range.end(); ++t) {
                 if (cancel && cancel->cancelled())
                     return;
