@@ -292,6 +292,42 @@ private Q_SLOTS:
             quint64(0));
     }
 
+    void minPixelsPreferenceReachesTheRenderers() {
+        QCOMPARE(Preferences{}.minPixels, InterpOptions{}.minPixels);  // one default
+        Studio studio(kScenes + "shadows.json");
+        QVERIFY(studio.settle());
+        const FramePtr before = studio.viewport->latestFullFrame();
+        QCOMPARE(before->renderer->options().minPixels, InterpOptions{}.minPixels);
+
+        Preferences p = studio.window.preferences();
+        p.minPixels = 200;
+        const int from = int(studio.stats->count());
+        Q_EMIT studio.window.preferencesChanged(p);
+        QCOMPARE(studio.viewport->settings().minPixels, std::optional<double>(200.0));
+        QVERIFY(studio.settle(from));
+        const FramePtr after = studio.viewport->latestFullFrame();
+        QVERIFY(after->renderer != before->renderer);  // the setting remakes the renderers
+        QCOMPARE(after->renderer->options().minPixels, 200.0);
+        QCOMPARE(againstFreshBase(*after, studio.window.document()->description()).violations,
+                 quint64(0));
+    }
+
+    void minPixelsPreferencePersists() {
+        PreferencesDialog dialog(Preferences::load());
+        auto* box = dialog.findChild<QDoubleSpinBox*>("minPixels");
+        QVERIFY(box);
+        QCOMPARE(box->value(), Preferences{}.minPixels);
+        box->setValue(96);
+        dialog.preferences().save();
+        QCOMPARE(Preferences::load().minPixels, 96.0);
+        // A hand-edited settings file: what is not a threshold falls back to the default.
+        for (const QVariant& bad : {QVariant(-5.0), QVariant(0.0), QVariant("many")}) {
+            QSettings().setValue("preferences/minPixels", bad);
+            QCOMPARE(Preferences::load().minPixels, Preferences{}.minPixels);
+        }
+        Preferences{}.save();
+    }
+
     void reweightPreferencePersists() {
         Preferences p;
         QVERIFY(p.reweightLights);  // on by default

@@ -52,6 +52,7 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                          s.navigationSpeed = p.navigationSpeed;
                          s.memoryLimitBytes = std::size_t(p.memoryCapMiB) << 20;
                          s.reweightLights = p.reweightLights;
+                         s.minPixels = p.minPixels;
                          viewport->setSettings(s);
                      });
 

@@ -1,12 +1,22 @@
 // SPDX-License-Identifier: MIT
 #include "studio/preferences.h"
 
+#include <cmath>
+
 #include <QDialogButtonBox>
 #include <QFormLayout>
 #include <QSettings>
 #include <QThread>
 
 namespace irt::studio {
+namespace {
+
+// The threshold's range: a cell of under a pixel is never worth an interpolant's 16 samples,
+// and a cell of a million pixels is most of a frame.
+constexpr double kMinPixelsLow = 1.0;
+constexpr double kMinPixelsHigh = 1e6;
+
+}  // namespace
 
 Preferences Preferences::load() {
     QSettings s;
@@ -14,6 +24,9 @@ Preferences Preferences::load() {
     p.threads = s.value("preferences/threads", p.threads).toInt();
     p.epsilon = s.value("preferences/epsilon", p.epsilon).toDouble();
     p.memoryCapMiB = s.value("preferences/memoryCapMiB", p.memoryCapMiB).toInt();
+    p.minPixels = s.value("preferences/minPixels", p.minPixels).toDouble();
+    if (!std::isfinite(p.minPixels) || p.minPixels < kMinPixelsLow || p.minPixels > kMinPixelsHigh)
+        p.minPixels = Preferences{}.minPixels;  // a hand-edited settings file
     p.reweightLights = s.value("preferences/reweightLights", p.reweightLights).toBool();
     p.navigationSpeed = s.value("preferences/navigationSpeed", p.navigationSpeed).toDouble();
     p.autosaveSeconds = s.value("preferences/autosaveSeconds", p.autosaveSeconds).toInt();
@@ -25,6 +38,7 @@ void Preferences::save() const {
     s.setValue("preferences/threads", threads);
     s.setValue("preferences/epsilon", epsilon);
     s.setValue("preferences/memoryCapMiB", memoryCapMiB);
+    s.setValue("preferences/minPixels", minPixels);
     s.setValue("preferences/reweightLights", reweightLights);
     s.setValue("preferences/navigationSpeed", navigationSpeed);
     s.setValue("preferences/autosaveSeconds", autosaveSeconds);
@@ -45,6 +59,17 @@ PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QD
     memory_->setRange(64, 1 << 20);
     memory_->setSuffix(" MiB");
     memory_->setValue(p.memoryCapMiB);
+    minPixels_ = new QDoubleSpinBox(this);
+    minPixels_->setObjectName("minPixels");
+    minPixels_->setRange(kMinPixelsLow, kMinPixelsHigh);
+    minPixels_->setDecimals(0);
+    minPixels_->setSuffix(tr(" pixels"));
+    minPixels_->setToolTip(
+        tr("The cost model: an interpolant is built only for a linetree cell expected to cover "
+           "at least this many pixels; smaller cells are traced. Lower interpolates more pixels "
+           "and uses more memory. The paper used 12; %1 is the default.")
+            .arg(Preferences{}.minPixels));
+    minPixels_->setValue(p.minPixels);
     reweight_ = new QCheckBox(tr("Re-weight light colour edits"), this);
     reweight_->setObjectName("reweightLights");
     reweight_->setToolTip(
@@ -63,6 +88,7 @@ PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QD
     form->addRow(tr("Render threads"), threads_);
     form->addRow(tr("Error bound ε"), epsilon_);
     form->addRow(tr("Memory cap"), memory_);
+    form->addRow(tr("Build interpolants for cells of"), minPixels_);
     form->addRow(QString(), reweight_);
     form->addRow(tr("Navigation speed"), speed_);
     form->addRow(tr("Autosave every"), autosave_);
@@ -77,6 +103,7 @@ Preferences PreferencesDialog::preferences() const {
     p.threads = threads_->value();
     p.epsilon = epsilon_->value();
     p.memoryCapMiB = memory_->value();
+    p.minPixels = minPixels_->value();
     p.reweightLights = reweight_->isChecked();
     p.navigationSpeed = speed_->value();
     p.autosaveSeconds = autosave_->value();

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 //
-// The studio's preferences (threads, ε, memory cap, light re-weighting on edits, navigation
-// speed, autosave interval),
-// stored in QSettings, and the dialog that edits them.
+// The studio's preferences (threads, ε, memory cap, the cost model's threshold, light
+// re-weighting on edits, navigation speed, autosave interval), stored in QSettings, and the
+// dialog that edits them.
 #pragma once
 
 #include <QCheckBox>
@@ -16,6 +16,10 @@ struct Preferences {
     int threads = 0;          ///< render threads, 0 = every core
     double epsilon = 0.1;     ///< the viewport's refinement target (SPEC 3)
     int memoryCapMiB = 2048;  ///< interpolant and linetree memory cap
+    /// The cost model's threshold (SPEC 6): build an interpolant only for a cell expected to
+    /// cover this many pixels. InterpOptions::minPixels' default; a change remakes the
+    /// viewport's renderers.
+    double minPixels = 48.0;
     /// Light colour edits re-weight the stored per-light radiance instead of dropping the
     /// interpolants that see the light (InterpOptions::reweightLights).
     bool reweightLights = true;
@@ -35,7 +39,7 @@ public:
 
 private:
     QSpinBox *threads_, *memory_, *autosave_;
-    QDoubleSpinBox *epsilon_, *speed_;
+    QDoubleSpinBox *epsilon_, *minPixels_, *speed_;
     QCheckBox* reweight_;
 };
 
