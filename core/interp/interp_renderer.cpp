@@ -395,11 +395,11 @@ struct InterpRenderer::WalkHints {
     /// The deepest remembered cell of `tree` that holds x on the side the walk would take at
     /// every split: lo <= x < hi on each axis (a point on a cell's upper face belongs to its
     /// neighbour, or is the root's own face; either way the walk starts from the root).
-    int find(const void* tree, const RayCoords& x) const {
+    int find(const Tree& tree, const RayCoords& x) const {
         int best = -1;
         for (int k = 0; k < int(cells.size()); ++k) {
             const Cell* c = cells[k];
-            if (!c || &c->tree() != tree || (best >= 0 && c->depth() <= cells[best]->depth()))
+            if (!c || &c->tree() != &tree || (best >= 0 && c->depth() <= cells[best]->depth()))
                 continue;
             bool in = true;
             for (int a = 0; a < 4 && in; ++a) in = x[a] >= c->worldLo(a) && x[a] < c->worldHi(a);
@@ -476,7 +476,7 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     const RayCoords x = toCoords(tree.facePair(), ray);
     Cell* cell = &tree.root();
     // Where a walk of this tile already went (WalkHints): that cell has its payload.
-    int hint = memo.walks.find(&tree, x);
+    int hint = memo.walks.find(tree, x);
     if (hint >= 0) {
         cell = memo.walks.cells[size_t(hint)];
         ++memo.walks.hinted;
