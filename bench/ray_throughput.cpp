@@ -10,11 +10,11 @@
 #include <vector>
 
 #include <tbb/info.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "render/renderer.h"
 #include "scene/load.h"
+#include "util/parallel.h"
 
 namespace {
 
@@ -51,7 +51,7 @@ int main(int argc, char** argv) try {
     double best = 1e30;
     for (int r = 0; r < repeats; ++r) {
         const auto t = Clock::now();
-        tbb::parallel_for(0, h, [&](int j) {
+        parallelFor(0, h, [&](int j) {
             for (int i = 0; i < w; ++i)
                 hit[size_t(j) * w + i] =
                     scene.intersect(camera.eyeRay(i, j), 0.0, kInfinity, &hits[size_t(j) * w + i]);
@@ -66,7 +66,7 @@ int main(int argc, char** argv) try {
     for (int r = 0; r < repeats; ++r) {
         shadowRays = 0;
         const auto t = Clock::now();
-        tbb::parallel_for(0, h, [&](int j) {
+        parallelFor(0, h, [&](int j) {
             long n = 0;
             for (int i = 0; i < w; ++i) {
                 if (!hit[size_t(j) * w + i])

@@ -41,13 +41,16 @@ test)
     # tests' 10^6 trials per operation ran above; sanitized, 10^5 keep the run short.
     # suppress_equal_addresses=0: TSan otherwise keeps every address of a suppressed race
     # (Embree's, Mesa's) in a list it scans linearly for each new one, which made the TSan
-    # suite take an hour; a race not suppressed halts the run either way.
+    # suite take an hour, and drops without a word a later race on an address in that list;
+    # 0 is the stricter setting too.
     if [[ "${IRT_SKIP_SANITIZERS:-0}" != 1 ]]; then
         for preset in asan tsan; do
             cmake --preset "$preset" >/dev/null
             cmake --build --preset "$preset" -j "$jobs" --target irt_unit_tests
             echo "irt: unit tests under $preset, $jobs shards"
             pids=()
+            # An interrupted run takes its shards with it.
+            trap 'kill "${pids[@]}" 2>/dev/null || true' EXIT INT TERM
             for ((shard = 0; shard < jobs; ++shard)); do
                 IRT_PROPERTY_TRIALS=100000 GTEST_TOTAL_SHARDS=$jobs GTEST_SHARD_INDEX=$shard \
                     ASAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" \
@@ -66,6 +69,7 @@ test)
                 cat "build/$preset/unit-shard-$shard.log"
                 [[ $rc == 0 ]] || failed=1
             done
+            trap - EXIT INT TERM
             [[ $failed == 0 ]] || exit 1
         done
     fi

@@ -48,6 +48,9 @@ inline int& arenaThreads() {
 /// Runs body(piece) for the pieces of `range` (split as far as it is divisible, as TBB's
 /// simple partitioner would) on the caller and arenaThreads() - 1 std::threads. The first
 /// exception stops the handing out of pieces and is rethrown after the join, as TBB does.
+/// The pieces are handed out by a relaxed counter: TSan draws no edge through a relaxed
+/// atomic, where a seq_cst one would order every piece a thread finished before another
+/// thread's next claim, and hide a race between pieces that TBB could run at once.
 template <typename Range, typename Body>
 void threadedFor(const Range& range, const Body& body) {
     std::vector<Range> pieces;
@@ -56,7 +59,7 @@ void threadedFor(const Range& range, const Body& body) {
         Range r = todo.back();
         todo.pop_back();
         if (r.is_divisible()) {
-            Range right(r, tbb::split());
+            Range right(r, tbb::split());  // r keeps the left half
             todo.push_back(right);
             todo.push_back(r);
         } else if (!r.empty()) {
@@ -68,28 +71,50 @@ void threadedFor(const Range& range, const Body& body) {
         1, std::min(arena > 0 ? arena : tbb::info::default_concurrency(), int(pieces.size())));
     std::atomic<std::size_t> next{0};
     std::atomic<bool> failed{false};
-    std::exception_ptr error;
+    std::exception_ptr error;  ///< guarded by errorMutex until the join
     std::mutex errorMutex;
+    auto fail = [&](std::exception_ptr e) {
+        std::lock_guard lock(errorMutex);
+        if (!error)
+            error = std::move(e);
+        failed.store(true, std::memory_order_relaxed);
+    };
     auto work = [&] {
         arenaThreads() = arena;  // a loop nested in a body keeps the arena's thread count
-        for (std::size_t k; !failed.load() && (k = next.fetch_add(1)) < pieces.size();) {
+        while (!failed.load(std::memory_order_relaxed)) {
+            const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
+            if (k >= pieces.size())
+                break;
             try {
                 body(pieces[k]);
             } catch (...) {
-                std::lock_guard lock(errorMutex);
-                if (!error)
-                    error = std::current_exception();
-                failed = true;
+                fail(std::current_exception());
             }
         }
     };
     std::vector<std::thread> helpers;
-    for (int t = 1; t < threads; ++t) helpers.emplace_back(work);
+    try {
+        for (int t = 1; t < threads; ++t) helpers.emplace_back(work);
+    } catch (...) {
+        fail(std::current_exception());  // no thread: the started ones finish, then it throws
+    }
     work();
     for (std::thread& t : helpers) t.join();
     if (error)
         std::rethrow_exception(error);
 }
+
+/// Sets this thread's arenaThreads() for a scope.
+class ArenaThreadsScope {
+public:
+    explicit ArenaThreadsScope(int threads) : outer_(arenaThreads()) { arenaThreads() = threads; }
+    ~ArenaThreadsScope() { arenaThreads() = outer_; }
+    ArenaThreadsScope(const ArenaThreadsScope&) = delete;
+    ArenaThreadsScope& operator=(const ArenaThreadsScope&) = delete;
+
+private:
+    int outer_;
+};
 
 }  // namespace detail
 #endif
@@ -108,6 +133,8 @@ void parallelFor(const Range& range, const Body& body) {
 template <typename Index, typename Body>
 void parallelFor(Index first, Index last, const Body& body) {
 #if defined(IRT_TSAN_THREADS)
+    if (!(first < last))
+        return;  // as tbb::parallel_for does
     detail::threadedFor(tbb::blocked_range<Index>(first, last),
                         [&body](const tbb::blocked_range<Index>& r) {
                             for (Index i = r.begin(); i != r.end(); ++i) body(i);
@@ -121,16 +148,8 @@ void parallelFor(Index first, Index last, const Body& body) {
 template <typename F>
 void arenaExecute(tbb::task_arena& arena, F&& f) {
 #if defined(IRT_TSAN_THREADS)
-    int& threads = detail::arenaThreads();
-    const int outer = threads;
-    threads = arena.max_concurrency();
-    try {
-        std::forward<F>(f)();
-    } catch (...) {
-        threads = outer;
-        throw;
-    }
-    threads = outer;
+    const detail::ArenaThreadsScope scope(arena.max_concurrency());
+    std::forward<F>(f)();
 #else
     arena.execute(std::forward<F>(f));
 #endif
