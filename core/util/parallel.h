@@ -54,14 +54,14 @@ inline int& arenaThreads() {
 template <typename Range, typename Body>
 void threadedFor(const Range& range, const Body& body) {
     std::vector<Range> pieces;
-    std::vector<Range> todo{range};
-    while (!todo.empty()) {
-        Range r = todo.back();
-        todo.pop_back();
+    std::vector<Range> unsplit{range};
+    while (!unsplit.empty()) {
+        Range r = unsplit.back();
+        unsplit.pop_back();
         if (r.is_divisible()) {
             Range right(r, tbb::split());  // r keeps the left half
-            todo.push_back(right);
-            todo.push_back(r);
+            unsplit.push_back(right);
+            unsplit.push_back(r);
         } else if (!r.empty()) {
             pieces.push_back(r);
         }
