@@ -305,6 +305,12 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
     out.bound = b.error;
     out.axisError = b.axisError;
     out.valid = b.valid;
+    if (b.valid && !b.rootHits.isEmpty()) {
+        // The far side of the hits along the pair's direction, never beyond the back plane.
+        const FacePair& pair = rays.fp;
+        out.hitPlane = pair.sign > 0 ? std::min(b.rootHits.hi[pair.axis], pair.back)
+                                     : std::max(b.rootHits.lo[pair.axis], pair.back);
+    }
     out.reason = b.reason;
     out.detail = b.detail;
     if (b.valid && b.lightSplit) {

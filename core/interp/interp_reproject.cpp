@@ -32,6 +32,7 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
     const Vec3 eye = camera.eye();
     std::vector<CullItem> items;
     std::vector<std::array<Vec3, 4>> faces;
+    std::vector<double> scales;  ///< each item's CullSection::scale
     std::vector<CoveredCell> candidates;
     for (const CoveredCell& c : lastCells_) {
         const FacePair& fp = trees_[c.object]->trees[c.fp]->facePair();
@@ -48,9 +49,9 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
             }
             --st.faces;  // counted with the others below
         }
-        Bounds3 box;
-        for (const Vec3& q : *face) box.extend(q);
-        items.push_back({c.object, &fp, box});
+        const CullSection section = cullSection(fp, *face, eye, c.cell->payload()->hitPlane);
+        items.push_back({c.object, &fp, section.box});
+        scales.push_back(section.scale);
         faces.push_back(*face);
         candidates.push_back(c);
     }
@@ -80,7 +81,9 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
         if (keep[k]) {
             draw(faces[k]);
         } else {
+            // A clear piece of the section, drawn where its eye rays cross the back plane.
             const FacePair& fp = *items[k].facePair;
+            const double s = scales[k];
             for (const Bounds3& b : partial[k]) {
                 std::array<Vec3, 4> quad;
                 const double uv[4][2] = {{b.lo[fp.u], b.lo[fp.v]},
@@ -89,8 +92,8 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
                                          {b.lo[fp.u], b.hi[fp.v]}};
                 for (int i = 0; i < 4; ++i) {
                     quad[i][fp.axis] = fp.back;
-                    quad[i][fp.u] = uv[i][0];
-                    quad[i][fp.v] = uv[i][1];
+                    quad[i][fp.u] = eye[fp.u] + (uv[i][0] - eye[fp.u]) / s;
+                    quad[i][fp.v] = eye[fp.v] + (uv[i][1] - eye[fp.v]) / s;
                 }
                 draw(quad);
             }

@@ -137,10 +137,14 @@ struct LightSplit {
 struct Interpolant {
     bool valid = false;
     SlowReason reason = SlowReason::None;
-    const char* detail = nullptr;               ///< finer reason from the bound, for statistics
-    std::array<Color, 16> radiance{};           ///< corner k: bit i set = upper end of axis i
-    double bound = 0.0;                         ///< largest per-channel error bound e (valid cells)
-    std::array<double, 4> axisError{};          ///< per-axis error, for the four-way split
+    const char* detail = nullptr;       ///< finer reason from the bound, for statistics
+    std::array<Color, 16> radiance{};   ///< corner k: bit i set = upper end of axis i
+    double bound = 0.0;                 ///< largest per-channel error bound e (valid cells)
+    std::array<double, 4> axisError{};  ///< per-axis error, for the four-way split
+    /// Valid cells: the coordinate along the face pair's axis that no ray of the cell goes
+    /// beyond before its hit on the object (the back plane when unknown); the reprojection's
+    /// shaft ends there (interp/reprojection.h).
+    double hitPlane = kInfinity;
     std::unique_ptr<TexturedSamples> textured;  ///< set when the texture is looked up after
     std::unique_ptr<LightSplit> lightSplit;     ///< set when a light colour edit can re-weight it
     /// 1 + the renderer's dependency entry for a valid interpolant (SPEC 8); 0: none.

@@ -48,6 +48,29 @@ std::optional<Bounds3> behindEye(const FacePair& fp, const std::array<Vec3, 4>& 
     return box;
 }
 
+CullSection cullSection(const FacePair& fp, const std::array<Vec3, 4>& face, const Vec3& eye,
+                        double plane) {
+    CullSection out;
+    const double ek = eye[fp.axis];
+    const double toPlane = (plane - ek) * fp.sign, toBack = (fp.back - ek) * fp.sign;
+    if (!(std::isfinite(plane) && toPlane > 0.0 && toPlane < toBack)) {
+        for (const Vec3& q : face) out.box.extend(q);
+        return out;
+    }
+    out.scale = toPlane / toBack;
+    for (const Vec3& q : face) {
+        Vec3 p = eye + (q - eye) * out.scale;
+        p[fp.axis] = plane;
+        out.box.extend(p);
+    }
+    // Rounding of the map: grow by a relative 1e-9 of the coordinates' magnitude.
+    const double m =
+        1e-9 * (1.0 + glm::length(glm::max(glm::abs(out.box.lo), glm::abs(out.box.hi))));
+    out.box.lo -= Vec3(m);
+    out.box.hi += Vec3(m);
+    return out;
+}
+
 namespace {
 
 /// Sutherland–Hodgman against the half-plane a·x + b·y ≤ c, for pixel polygons.

@@ -57,6 +57,23 @@ std::optional<std::array<Vec3, 4>> reprojectedFace(const FacePair& fp, const Ray
 std::optional<Bounds3> behindEye(const FacePair& fp, const std::array<Vec3, 4>& face,
                                  const Vec3& eye);
 
+/// Where the shaft of a reprojected face ends (decision, tighter than SPEC 5's shaft to the
+/// back face): the eye rays of a cell with a valid interpolant hit the object before they
+/// pass `plane` along the pair's axis (the cell's Interpolant::hitPlane), so whatever could
+/// hide a hit lies in the hull of the eye and the pyramid's section there, the back face
+/// scaled about the eye by `scale`. The part of the pair beyond the hits, where boxes of
+/// neighbouring objects often reach (a wall's floor and its neighbour walls, a panel's
+/// neighbours, a pedestal's stacked boxes), needs no test.
+struct CullSection {
+    Bounds3 box;         ///< the section's box, grown for rounding
+    double scale = 1.0;  ///< section point = eye + (back-face point − eye)·scale
+};
+
+/// The section of the eye's pyramid through `face` at `plane`; the face's own box (scale
+/// 1) when the plane is not strictly between the eye and the back plane.
+CullSection cullSection(const FacePair& fp, const std::array<Vec3, 4>& face, const Vec3& eye,
+                        double plane);
+
 /// The clipped back face as the camera sees it: clipped to the camera's front half-space,
 /// projected to pixels and clipped to the image (grown by one pixel); count = 0 when none
 /// of it is in view.

@@ -86,6 +86,7 @@ struct TreeBounder::Context {
     /// (nullopt: the light does not reach the root).
     std::vector<std::optional<T>> rootWeightByLight;
     std::optional<SurfacePoint<A>> rootHit;
+    Bounds3 rootHitBox;  ///< the root hits' box (the shadow shafts' start)
     std::optional<UvMap> uvMap;
     /// The root's CSG object and the leaf its face belongs to (null for a primitive).
     const CsgTree* rootCsg = nullptr;
@@ -504,8 +505,10 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
             return std::nullopt;
         addChild(kr, *child);
     }
-    if (root)
+    if (root) {
         rootHit = hit;
+        rootHitBox = hitBox;
+    }
     for (int ch = 0; ch < 3; ++ch)
         if (!A::isBounded(total[ch]))
             return fail(SlowReason::Nonlinearity, "overflow"), std::nullopt;
@@ -742,6 +745,7 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
             }
         }
     out.valid = true;
+    out.rootHits = ctx.rootHitBox;
     return out;
 }
 

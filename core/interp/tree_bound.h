@@ -61,6 +61,8 @@ struct TreeBound {
     /// With splitLights, the radiance's parts by light (LightSplit without its samples;
     /// with `texture`, W's and S's parts apart).
     std::optional<LightSplit> lightSplit;
+    /// A box holding the first hit on the object of every ray of the cell (valid bounds).
+    Bounds3 rootHits;
 };
 
 /// The texture part of a bound: for a root face whose texture `tex`, times `tint`, is

@@ -83,6 +83,50 @@ TEST(ReprojRenderer, OccluderComingIntoViewStaysWithinEpsilon) {
     EXPECT_GT(culled, 0u);  // the hurdle hides floor cells of the last frame
 }
 
+// A box hidden inside a wall's thickness lies in the shaft from the eye to the wall cells'
+// back faces, but beyond every hit on the wall: it must not cull them (the shaft ends at
+// the cells' hit plane, CullSection), and the frames stay within ε.
+TEST(ReprojRenderer, AnObjectBeyondTheHitsCullsNothing) {
+    const SceneDescription d = parseScene(R"({
+      "format": "irt-scene", "version": 1,
+      "camera": {"eye": [1.0, 1.5, 4.0], "target": [0.0, 1.5, -0.6], "up": [0, 1, 0], "fov_y_deg": 40},
+      "settings": {"width": 160, "height": 120, "epsilon": 0.1, "max_depth": 2,
+                   "background": [0.3, 0.4, 0.6], "ambient": [0.05, 0.05, 0.05]},
+      "materials": {"plaster": {"diffuse": [0.7, 0.68, 0.62]}},
+      "lights": [{"name": "lamp", "type": "point", "position": [1.0, 2.5, 3.0], "color": [0.9, 0.9, 0.85]}],
+      "objects": [
+        {"name": "wall", "material": "plaster", "type": "box", "min": [-4, 0, -1.0], "max": [4, 3, -0.6]},
+        {"name": "inside", "material": "plaster", "type": "box", "min": [-2, 0.5, -0.95], "max": [2, 2.5, -0.65]}
+      ],
+      "paths": [{"name": "pan", "keyframes": [
+        {"frame": 0, "eye": [1.0, 1.5, 4.0], "target": [0.0, 1.5, -0.6]},
+        {"frame": 4, "eye": [0.8, 1.5, 4.0], "target": [-0.2, 1.5, -0.6]}]}]
+    })",
+                                          "inside_wall.json");
+    const Scene scene(d);
+    const Walk w = walk(d, scene, 2, 16);
+    if (w.frames.empty())
+        GTEST_SKIP() << "no GL context";
+    const PathDesc& path = d.paths.front();
+    std::uint64_t fast = 0, wall = 0;
+    for (int k = 0; k < 5; ++k) {
+        const InterpFrame& f = w.frames[k];
+        const Camera camera(cameraOnPath(path, d.camera, pathTime(path, k, 5)), 160, 120);
+        const FrameResult base = renderBase(scene, camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, 0.1);
+        EXPECT_EQ(v.violations, 0u) << "frame " << k << ", max ratio " << v.maxRatio;
+        if (k == 0)
+            continue;
+        for (const PixelInfo& p : f.pixels) {
+            wall += p.object == 0;
+            fast += p.object == 0 && p.path == PixelPath::Fast;
+        }
+    }
+    EXPECT_GT(wall, 4u * 160u * 120u / 2);
+    // Most of the wall's pixels come from the last frame's cells.
+    EXPECT_GT(fast, wall / 2) << fast << " of " << wall;
+}
+
 TEST(ReprojRenderer, SameFramesForAnyThreadCount) {
     const SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/occluder_walk.json");
     const Scene scene(d);

@@ -2,7 +2,8 @@
 //
 // Adaptive shaft culling (SPEC 5): a face with any other object in the hull of the eye and
 // the face is never kept, whatever the clustering; the cell's own object never culls it;
-// clustering keeps exactly what culling each face alone keeps, with fewer shaft tests.
+// clustering keeps exactly what culling each face alone keeps, with fewer shaft tests; the
+// section of the eye's pyramid at a cell's hit plane holds each of its eye rays up to there.
 #include <gtest/gtest.h>
 
 #include "interp/reprojection.h"
@@ -11,6 +12,9 @@
 namespace irt {
 namespace {
 
+using testing::RandomView;
+using testing::randomView;
+using testing::rayInCell;
 using testing::Rng;
 using testing::uniform;
 
@@ -118,6 +122,44 @@ TEST(ReprojShaft, ClusteringKeepsWhatSingleCullsKeepWithFewerTests) {
     EXPECT_GT(culled, 0u);
     // One small occluder: most clusters are clear, so clustering saves most of the tests.
     EXPECT_LT(2 * adaptiveTests, eachTests);
+}
+
+TEST(ReprojShaft, SectionHoldsEachEyeRayOfTheCellUpToTheHitPlane) {
+    Rng rng(19);
+    int checked = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const RandomView v = randomView(rng, 48, 36);
+        const Vec3 eye = v.camera.eye();
+        const auto face = reprojectedFace(v.fp, v.lo, v.hi, eye);
+        if (!face)
+            continue;
+        const double plane = v.fp.front + (v.fp.back - v.fp.front) * uniform(rng, 0.0, 0.999);
+        const CullSection sec = cullSection(v.fp, *face, eye, plane);
+        ASSERT_GT(sec.scale, 0.0);
+        ASSERT_LT(sec.scale, 1.0);
+        for (int j = 0; j < 36; ++j)
+            for (int i = 0; i < 48; ++i) {
+                if (!rayInCell(v.fp, v.lo, v.hi, v.camera, i, j))
+                    continue;
+                // Where the eye ray crosses the plane: every hit before it lies on the
+                // segment from the eye to there, inside the hull of the eye and the box.
+                const Ray r = v.camera.eyeRay(i, j);
+                const Vec3 p = r.at((plane - eye[v.fp.axis]) / r.dir[v.fp.axis]);
+                ASSERT_TRUE(sec.box.contains(p)) << "trial " << trial << " pixel " << i << "," << j;
+                ++checked;
+            }
+        // Planes the eye rays do not reach before the back plane: the face's own box.
+        Bounds3 faceBox;
+        for (const Vec3& q : *face) faceBox.extend(q);
+        for (const double far : {kInfinity, v.fp.back + (v.fp.back - v.fp.front),
+                                 eye[v.fp.axis] - (v.fp.back - v.fp.front)}) {
+            const CullSection none = cullSection(v.fp, *face, eye, far);
+            EXPECT_EQ(none.scale, 1.0);
+            EXPECT_EQ(none.box.lo, faceBox.lo);
+            EXPECT_EQ(none.box.hi, faceBox.hi);
+        }
+    }
+    EXPECT_GT(checked, 1000);
 }
 
 }  // namespace
