@@ -16,6 +16,7 @@
 #include "render/tiles.h"
 #include "util/error.h"
 #include "util/parallel.h"
+#include "util/tick_clock.h"
 
 namespace irt {
 namespace {
@@ -394,7 +395,15 @@ struct FootprintMemo {
 /// end in one cell, and the walk down to it, a cache miss or two per level, was a large
 /// part of a slow pixel's time.
 struct InterpRenderer::WalkHints {
-    std::array<Cell*, 4> cells{};
+    /// A remembered cell with its tree, depth and world bounds, so that finding one reads
+    /// none of the cells (their coordinates would cost a lattice-to-world map per axis).
+    struct Hint {
+        Cell* cell = nullptr;
+        const Tree* tree = nullptr;
+        int depth = -1;
+        RayCoords lo{}, hi{};
+    };
+    std::array<Hint, 4> hints{};
     unsigned next = 0;
     std::uint64_t hinted = 0;  ///< walks that started at a hint
 
@@ -403,19 +412,25 @@ struct InterpRenderer::WalkHints {
     /// neighbour, or is the root's own face; either way the walk starts from the root).
     int find(const Tree& tree, const RayCoords& x) const {
         int best = -1;
-        for (int k = 0; k < int(cells.size()); ++k) {
-            const Cell* c = cells[k];
-            if (!c || &c->tree() != &tree || (best >= 0 && c->depth() <= cells[best]->depth()))
+        for (int k = 0; k < int(hints.size()); ++k) {
+            const Hint& h = hints[size_t(k)];
+            if (h.tree != &tree || (best >= 0 && h.depth <= hints[size_t(best)].depth))
                 continue;
-            bool in = true;
-            for (int a = 0; a < 4 && in; ++a) in = x[a] >= c->worldLo(a) && x[a] < c->worldHi(a);
-            if (in)
+            if (x[0] >= h.lo[0] && x[0] < h.hi[0] && x[1] >= h.lo[1] && x[1] < h.hi[1] &&
+                x[2] >= h.lo[2] && x[2] < h.hi[2] && x[3] >= h.lo[3] && x[3] < h.hi[3])
                 best = k;
         }
         return best;
     }
     /// A slot for a new walk: the oldest.
-    int claim() { return int(next++ % cells.size()); }
+    int claim() { return int(next++ % hints.size()); }
+    /// The walk of `slot` reached `cell`.
+    void set(int slot, Cell* cell) {
+        Hint& h = hints[size_t(slot)];
+        if (h.cell == cell)
+            return;
+        h = {cell, &cell->tree(), cell->depth(), cell->corner(0), cell->corner(15)};
+    }
 };
 
 struct InterpRenderer::TileMemo {
@@ -484,7 +499,7 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     // Where a walk of this tile already went (WalkHints): that cell has its payload.
     int hint = memo.walks.find(tree, x);
     if (hint >= 0) {
-        cell = memo.walks.cells[size_t(hint)];
+        cell = memo.walks.hints[size_t(hint)].cell;
         ++memo.walks.hinted;
     } else if (!cell->contains(x)) {
         return slow(SlowReason::Unbounded);
@@ -509,7 +524,7 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
         cell->touch(frame_);  // SPEC 7: eviction keeps what recent frames walked
         if (hint < 0)
             hint = memo.walks.claim();  // only for a walk that reaches a payload
-        memo.walks.cells[size_t(hint)] = cell;
+        memo.walks.set(hint, cell);
         if (in->valid) {
             const auto c = in->at(cell->corner(0), cell->corner(15), x);
             if (!c)
@@ -618,12 +633,14 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         RayCounts& counts = tileRays[t.index];
         PathTimes& times = tileTimes[t.index];
         TileMemo memo;
-        // One clock read per pixel: each pixel's time runs from the last read to the next.
-        auto clock = Clock::now();
+        // One tick read per pixel: each pixel's time runs from the last read to the next.
+        // The tile's times are kept in ticks and turned into seconds at its end.
+        const TickTimer timer;
+        std::uint64_t tick = readTicks();
         auto lap = [&] {
-            const auto now = Clock::now();
-            const double dt = seconds(now - clock);
-            clock = now;
+            const std::uint64_t now = readTicks();
+            const double dt = double(now - tick);
+            tick = now;
             return dt;
         };
         bool reusing = false;  ///< the last pixels were reused, their time not yet read
@@ -741,6 +758,9 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         }
         if (reusing)
             tileReuseTime[t.index] += lap();
+        const double perTick = timer.secondsPerTick();
+        for (double& ticks : times) ticks *= perTick;
+        tileReuseTime[t.index] *= perTick;
         tileHinted[t.index] = memo.walks.hinted;
     });
 
