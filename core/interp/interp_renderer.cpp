@@ -445,9 +445,9 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
         cell->touch(frame_);  // SPEC 7: eviction keeps what recent frames walked
         if (hint < 0)
             hint = memo.walks.claim();  // only for a walk that reaches a payload
-        memo.walks.set(hint, cell);
+        WalkHints::Hint& here = memo.walks.set(hint, cell);
         if (in->valid) {
-            const auto c = in->at(cell->corner(0), cell->corner(15), x);
+            const auto c = in->at(here.lo, here.hi, x);
             if (!c)
                 return slow(SlowReason::Silhouette, "texture edge near the pixel");
             info.path = PixelPath::Interpolate;
@@ -477,10 +477,16 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
         Cell* child = cell->childContaining(x);
         const Interpolant* next = child ? child->payload() : nullptr;
         if (!next) {
+            // Neighbouring pixels ask about the same few children.
+            const unsigned bit = 1u << here.childIndex(split, x);
+            if (here.unworthy & bit)
+                return slow(in->reason, in->detail);
             RayCoords lo, hi;
             cell->childBounds(split, x, &lo, &hi);
-            if (!worthBuilding(lo, hi))
+            if (!worthBuilding(lo, hi)) {
+                here.unworthy = std::uint16_t(here.unworthy | bit);
                 return slow(in->reason, in->detail);
+            }
             tree.ensureChildren(*cell, split);
             child = cell->childContaining(x);
             next = &timedInterpolant(hit.object, trees, fp, *child);

@@ -48,12 +48,28 @@ struct FootprintMemo {
 /// part of a slow pixel's time.
 struct InterpRenderer::WalkHints {
     /// A remembered cell with its tree, depth and world bounds, so that finding one reads
-    /// none of the cells (their coordinates would cost a lattice-to-world map per axis).
+    /// none of the cells (their coordinates would cost a lattice-to-world map per axis);
+    /// and the children the cost model turned down this frame.
     struct Hint {
         Cell* cell = nullptr;
         const Tree* tree = nullptr;
         int depth = -1;
         RayCoords lo{}, hi{};
+        RayCoords mid{};  ///< where the children split (the centre, bitwise)
+        /// Bit k: child k of the split the cell has or would get is not worth building
+        /// (the answer depends on the child and the camera alone, so it holds all frame).
+        std::uint16_t unworthy = 0;
+
+        /// The child of split s that holds x: Cell::childContaining's index, from `mid`.
+        int childIndex(Split s, const RayCoords& x) const {
+            int index = 0;
+            for (int bit = 0; bit < (s == Split::All16 ? 4 : 2); ++bit) {
+                const int axis = splitChildAxis(s, bit);
+                if (x[axis] >= mid[axis])
+                    index |= 1 << bit;
+            }
+            return index;
+        }
     };
     std::array<Hint, 4> hints{};
     unsigned next = 0;
@@ -77,11 +93,13 @@ struct InterpRenderer::WalkHints {
     /// A slot for a new walk: the oldest.
     int claim() { return int(next++ % hints.size()); }
     /// The walk of `slot` reached `cell`.
-    void set(int slot, Cell* cell) {
+    Hint& set(int slot, Cell* cell) {
         Hint& h = hints[size_t(slot)];
         if (h.cell == cell)
-            return;
-        h = {cell, &cell->tree(), cell->depth(), cell->corner(0), cell->corner(15)};
+            return h;
+        h = {cell, &cell->tree(), cell->depth(), cell->corner(0), cell->corner(15), cell->centre(),
+             0};
+        return h;
     }
 };
 
