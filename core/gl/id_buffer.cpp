@@ -152,8 +152,7 @@ IdBuffer::~IdBuffer() {
     gl.DeleteProgram(program_);
 }
 
-std::vector<std::uint32_t> IdBuffer::draw(int width, int height,
-                                          std::span<const IdPolygon> polygons) {
+IdImage IdBuffer::draw(int width, int height, std::span<const IdPolygon> polygons) {
     Gl& gl = *gl_;
     if (width != width_ || height != height_) {
         if (fbo_) {
@@ -198,14 +197,14 @@ std::vector<std::uint32_t> IdBuffer::draw(int width, int height,
         gl.DrawArrays(GL_TRIANGLES, 0, GLsizei(vertices.size()));
         gl.BindVertexArray(0);
     }
-    std::vector<std::uint8_t> rgba(std::size_t(width) * height * 4);
+    FrameVector<std::uint8_t> rgba(std::size_t(width) * height * 4);
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
     gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     if (gl.GetError() != GL_NO_ERROR)
         throw Error("id buffer: GL error while drawing");
     // GL's rows run bottom to top.
-    std::vector<std::uint32_t> ids(std::size_t(width) * height);
+    IdImage ids(std::size_t(width) * height);
     for (int j = 0; j < height; ++j) {
         const std::uint8_t* row = &rgba[std::size_t(height - 1 - j) * width * 4];
         for (int i = 0; i < width; ++i) {
@@ -245,8 +244,7 @@ GlIdRasterizer::~GlIdRasterizer() {
     }
 }
 
-std::vector<std::uint32_t> GlIdRasterizer::rasterize(int width, int height,
-                                                     std::span<const IdPolygon> polygons) {
+IdImage GlIdRasterizer::rasterize(int width, int height, std::span<const IdPolygon> polygons) {
     std::lock_guard lock(mutex_);
     if (!context_->makeCurrent())
         throw Error("id buffer: cannot make the GL context current");

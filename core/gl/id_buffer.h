@@ -28,6 +28,7 @@
 
 #include "geometry/ray.h"
 #include "gl/gl_context.h"
+#include "util/frame_memory.h"
 
 namespace irt {
 
@@ -39,12 +40,15 @@ struct IdPolygon {
     std::array<Vec2, kMaxVertices> v{};
 };
 
-/// Anything that turns id polygons into an id image (row-major, top row first).
+/// One id per pixel, row-major, top row first. Frame-sized: its block is kept for the next
+/// frame's (util/frame_memory.h), whose pages then need not fault in again.
+using IdImage = FrameVector<std::uint32_t>;
+
+/// Anything that turns id polygons into an id image.
 class IdRasterizer {
 public:
     virtual ~IdRasterizer() = default;
-    virtual std::vector<std::uint32_t> rasterize(int width, int height,
-                                                 std::span<const IdPolygon> polygons) = 0;
+    virtual IdImage rasterize(int width, int height, std::span<const IdPolygon> polygons) = 0;
     virtual std::string description() const = 0;
 };
 
@@ -60,7 +64,7 @@ public:
 
     /// Clears a width × height framebuffer to 0, draws the polygons in order and reads the
     /// ids back, row-major with the top row first.
-    std::vector<std::uint32_t> draw(int width, int height, std::span<const IdPolygon> polygons);
+    IdImage draw(int width, int height, std::span<const IdPolygon> polygons);
 
 private:
     struct Gl;
@@ -76,8 +80,7 @@ public:
     /// Throws irt::Error when the context cannot be made current or lacks GL 3.3.
     explicit GlIdRasterizer(std::unique_ptr<GlContext> context);
     ~GlIdRasterizer() override;
-    std::vector<std::uint32_t> rasterize(int width, int height,
-                                         std::span<const IdPolygon> polygons) override;
+    IdImage rasterize(int width, int height, std::span<const IdPolygon> polygons) override;
     std::string description() const override { return context_->description(); }
 
 private:

@@ -216,7 +216,7 @@ struct InterpFrame {
     ReprojectionStats reprojection;
     /// The id buffer, row-major: 0 or 1 + the index of a reprojected cell; empty when the
     /// frame had no reprojection.
-    std::vector<std::uint32_t> ids;
+    IdImage ids;
     /// InterpOptions::reusePixels: pixels taken from the last frame (same camera, not
     /// reached by the edits since); each keeps its path in `pixels` and `paths`.
     std::uint64_t reusedPixels = 0;

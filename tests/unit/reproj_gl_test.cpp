@@ -112,14 +112,14 @@ TEST(ReprojGl, SizeChangesAndEmptyFrames) {
     auto r = createHeadlessIdRasterizer(&why);
     if (!r)
         GTEST_SKIP() << "no GL context: " << why;
-    EXPECT_EQ(r->rasterize(5, 3, {}), std::vector<std::uint32_t>(15, 0u));
+    EXPECT_EQ(r->rasterize(5, 3, {}), IdImage(15, 0u));
     IdPolygon all;
     all.id = 7;
     all.count = 4;
     all.v = {Vec2{-1, -1}, Vec2{40, -1}, Vec2{40, 40}, Vec2{-1, 40}};
     const std::vector<IdPolygon> one{all};
-    EXPECT_EQ(r->rasterize(33, 17, one), std::vector<std::uint32_t>(33 * 17, 7u));
-    EXPECT_EQ(r->rasterize(5, 3, one), std::vector<std::uint32_t>(15, 7u));
+    EXPECT_EQ(r->rasterize(33, 17, one), IdImage(33 * 17, 7u));
+    EXPECT_EQ(r->rasterize(5, 3, one), IdImage(15, 7u));
 }
 
 }  // namespace

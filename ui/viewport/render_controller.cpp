@@ -231,8 +231,7 @@ class SharedRasterizer final : public IdRasterizer {
 public:
     explicit SharedRasterizer(const std::shared_ptr<IdRasterizer>& r)
         : real_(r), description_(r->description()) {}
-    std::vector<std::uint32_t> rasterize(int width, int height,
-                                         std::span<const IdPolygon> polygons) override {
+    IdImage rasterize(int width, int height, std::span<const IdPolygon> polygons) override {
         const auto r = real_.lock();
         if (!r)
             throw Error("the viewport's OpenGL context is gone");
