@@ -50,8 +50,9 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
     cmd->add_flag("--no-fast-path", args.noFastPath,
                   "Interp: no reprojection (every pixel takes the interpolate or slow path)");
     cmd->add_flag("--spec-reprojection", args.specReprojection,
-                  "Interp: reproject only cells whose front face the eye is outside of (SPEC 5 "
-                  "as written), not also those whose face pair's planes it is between");
+                  "Interp: reprojection as SPEC 5 is written: only cells whose front face the "
+                  "eye is outside of (not also those whose face pair's planes it is between), "
+                  "each shaft-culled up to its clipped back face (not its hit plane)");
     args.cache.addTo(cmd);
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
@@ -99,6 +100,7 @@ int runWalk(const WalkArgs& args) {
         InterpOptions io;
         io.epsilon = epsilon;
         io.reprojectBetweenPlanes = !args.specReprojection;
+        io.reprojectToHitPlane = !args.specReprojection;
         args.cache.applyTo(io);
         renderer.emplace(scene, io);
         if (!args.noFastPath)

@@ -91,6 +91,9 @@ struct InterpOptions {
     /// second shaft test (interp/reprojection.h, behindEye). False: SPEC 5's eyes outside
     /// the front face only.
     bool reprojectBetweenPlanes = true;
+    /// Fast path: a cell's shaft ends at its hit plane (interp/reprojection.h, CullSection).
+    /// False: SPEC 5's shaft to the clipped back face.
+    bool reprojectToHitPlane = true;
     /// Fast path: how many times a cell's face whose shaft is blocked may be halved to keep
     /// its clear parts (0: a blocked cell is not reprojected at all).
     int reprojectPieceDepth = 2;

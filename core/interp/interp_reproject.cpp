@@ -49,7 +49,8 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
             }
             --st.faces;  // counted with the others below
         }
-        const CullSection section = cullSection(fp, *face, eye, c.cell->payload()->hitPlane);
+        const double plane = options_.reprojectToHitPlane ? c.cell->payload()->hitPlane : kInfinity;
+        const CullSection section = cullSection(fp, *face, eye, plane);
         items.push_back({c.object, &fp, section.box});
         scales.push_back(section.scale);
         faces.push_back(*face);

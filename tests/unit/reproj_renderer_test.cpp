@@ -21,7 +21,7 @@ struct Walk {
 };
 
 Walk walk(const SceneDescription& d, const Scene& scene, int threads, int tileSize,
-          bool betweenPlanes = true) {
+          bool betweenPlanes = true, bool toHitPlane = true) {
     std::string why;
     auto r = createHeadlessIdRasterizer(&why);
     if (!r)
@@ -29,6 +29,7 @@ Walk walk(const SceneDescription& d, const Scene& scene, int threads, int tileSi
     InterpOptions o = smallImageOptions();
     o.epsilon = 0.1;
     o.reprojectBetweenPlanes = betweenPlanes;
+    o.reprojectToHitPlane = toHitPlane;
     InterpRenderer renderer(scene, o);
     renderer.setIdRasterizer(std::move(r));
     RenderOptions ro;
@@ -104,27 +105,37 @@ TEST(ReprojRenderer, AnObjectBeyondTheHitsCullsNothing) {
     })",
                                           "inside_wall.json");
     const Scene scene(d);
-    const Walk w = walk(d, scene, 2, 16);
-    if (w.frames.empty())
-        GTEST_SKIP() << "no GL context";
     const PathDesc& path = d.paths.front();
-    std::uint64_t fast = 0, wall = 0;
-    for (int k = 0; k < 5; ++k) {
-        const InterpFrame& f = w.frames[k];
-        const Camera camera(cameraOnPath(path, d.camera, pathTime(path, k, 5)), 160, 120);
-        const FrameResult base = renderBase(scene, camera, {});
-        const VerifyResult v = verifyFrame(f.frame.image, base.image, 0.1);
-        EXPECT_EQ(v.violations, 0u) << "frame " << k << ", max ratio " << v.maxRatio;
-        if (k == 0)
-            continue;
-        for (const PixelInfo& p : f.pixels) {
-            wall += p.object == 0;
-            fast += p.object == 0 && p.path == PixelPath::Fast;
+    // Fast and all pixels of the wall in frames 2–5, with the shafts to the hit plane or, as
+    // SPEC 5 is written, to the back face.
+    auto wallPixels = [&](bool toHitPlane) -> std::pair<std::uint64_t, std::uint64_t> {
+        const Walk w = walk(d, scene, 2, 16, true, toHitPlane);
+        std::uint64_t fast = 0, wall = 0;
+        for (size_t k = 0; k < w.frames.size(); ++k) {
+            const InterpFrame& f = w.frames[k];
+            const Camera camera(cameraOnPath(path, d.camera, pathTime(path, int(k), 5)), 160, 120);
+            const FrameResult base = renderBase(scene, camera, {});
+            const VerifyResult v = verifyFrame(f.frame.image, base.image, 0.1);
+            EXPECT_EQ(v.violations, 0u) << "frame " << k << ", max ratio " << v.maxRatio;
+            if (k == 0)
+                continue;
+            for (const PixelInfo& p : f.pixels) {
+                wall += p.object == 0;
+                fast += p.object == 0 && p.path == PixelPath::Fast;
+            }
         }
-    }
+        return {fast, wall};
+    };
+    const auto [fast, wall] = wallPixels(true);
+    if (wall == 0)
+        GTEST_SKIP() << "no GL context";
     EXPECT_GT(wall, 4u * 160u * 120u / 2);
-    // Most of the wall's pixels come from the last frame's cells.
+    // Most of the wall's pixels come from the last frame's cells; with the back-face shaft,
+    // which the hidden box meets, few do.
     EXPECT_GT(fast, wall / 2) << fast << " of " << wall;
+    const auto [specFast, specWall] = wallPixels(false);
+    EXPECT_EQ(specWall, wall);
+    EXPECT_LT(specFast, wall / 4) << specFast << " of " << wall;
 }
 
 TEST(ReprojRenderer, SameFramesForAnyThreadCount) {
