@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "interp/interp_renderer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <new>
 
@@ -537,7 +538,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     std::vector<double> tileReuseTime(tiles, 0.0);
 
     // SPEC 5: reproject the last frame's cells into the id buffer.
-    std::vector<CoveredCell> table;
+    std::vector<ReprojectedCell> table;
     const auto reprojectStart = Clock::now();
     if (rasterizer_ && !lastCells_.empty() && !reuse) {
         // Culling runs one task per object, on as many threads as the tiles will.
@@ -626,7 +627,8 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                 int end = i + 1;
                 while (end < t.x1 && rowIds[end] == id) ++end;
                 ++tileSpans[t.index];
-                const CoveredCell& c = table[id - 1];
+                const ReprojectedCell& drawn = table[id - 1];
+                const CoveredCell& c = drawn.covered;
                 const FacePair& fp = trees_[c.object]->trees[c.fp]->facePair();
                 const Interpolant& in = *c.cell->payload();
                 const RayCoords lo = c.cell->corner(0), hi = c.cell->corner(15);
@@ -644,6 +646,13 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                              std::fma(tb, ru, eye[fp.u]), std::fma(tb, rv, eye[fp.v])};
                         for (int k = 0; k < 4 && inside; ++k)
                             inside = x[k] >= lo[k] && x[k] <= hi[k];
+                        // (x[2], x[3]): where the ray crosses the back plane.
+                        if (inside && !drawn.pieces.empty())
+                            inside = std::any_of(drawn.pieces.begin(), drawn.pieces.end(),
+                                                 [&](const auto& r) {
+                                                     return x[2] >= r[0] && x[3] >= r[1] &&
+                                                            x[2] <= r[2] && x[3] <= r[3];
+                                                 });
                     }
                     if (!inside) {
                         times[size_t(PixelPath::Fast)] += lap();

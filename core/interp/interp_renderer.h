@@ -41,6 +41,7 @@
 // of the frame and write their own pixels.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <deque>
 #include <functional>
@@ -450,6 +451,15 @@ private:
         int fp = 0;
         const Cell* cell = nullptr;
     };
+    /// A cell drawn into the id buffer: whole, or as the clear pieces of a face whose shaft
+    /// was blocked. A piece's pixels are fast only if their eye rays cross the back plane
+    /// inside it, tested in double: GL may round a pixel centre on a piece's edge in, and
+    /// beside a clear piece lies a blocked one.
+    struct ReprojectedCell {
+        CoveredCell covered;
+        /// Back-plane rectangles (u0, v0, u1, v1) of the clear pieces; empty: drawn whole.
+        std::vector<std::array<double, 4>> pieces;
+    };
 
     /// What one tile's pixels remember for the next: the cost model's footprints (a pure
     /// function of cell and camera) and where the last walks down the linetrees ended.
@@ -475,7 +485,7 @@ private:
                     const Cell** used, const Cell** touched);
     /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
     /// (id − 1 → cell).
-    void reproject(const Camera& camera, InterpFrame& out, std::vector<CoveredCell>& table);
+    void reproject(const Camera& camera, InterpFrame& out, std::vector<ReprojectedCell>& table);
     /// After a frame: the cells its pixels used (`used`, per pixel) become lastCells_, the
     /// next frame's to reproject; a cancelled frame keeps the last ones too.
     void rememberCoveredCells(const FrameVector<const Cell*>& used, const InterpFrame& out);

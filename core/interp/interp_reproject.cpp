@@ -26,7 +26,7 @@ void InterpRenderer::setIdRasterizer(std::unique_ptr<IdRasterizer> rasterizer) {
 }
 
 void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
-                               std::vector<CoveredCell>& table) {
+                               std::vector<ReprojectedCell>& table) {
     ReprojectionStats& st = out.reprojection;
     st.lastCells = lastCells_.size();
     const Vec3 eye = camera.eye();
@@ -71,6 +71,7 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
     std::vector<IdPolygon> polygons;
     for (size_t k = 0; k < items.size(); ++k) {
         const std::uint32_t id = std::uint32_t(table.size() + 1);
+        ReprojectedCell entry{candidates[k], {}};
         bool drawn = false;
         auto draw = [&](const std::array<Vec3, 4>& quad) {
             const IdPolygon p = pixelPolygon(quad, camera, id);
@@ -78,6 +79,7 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
                 polygons.push_back(p);
                 drawn = true;
             }
+            return p.count > 0;
         };
         if (keep[k]) {
             draw(faces[k]);
@@ -96,11 +98,13 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
                     quad[i][fp.u] = eye[fp.u] + (uv[i][0] - eye[fp.u]) / s;
                     quad[i][fp.v] = eye[fp.v] + (uv[i][1] - eye[fp.v]) / s;
                 }
-                draw(quad);
+                if (draw(quad))
+                    entry.pieces.push_back(
+                        {quad[0][fp.u], quad[0][fp.v], quad[2][fp.u], quad[2][fp.v]});
             }
         }
         if (drawn)
-            table.push_back(candidates[k]);
+            table.push_back(std::move(entry));
     }
     st.reprojectedCells = table.size();
     try {

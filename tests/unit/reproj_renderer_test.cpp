@@ -8,6 +8,7 @@
 
 #include "gl/id_buffer.h"
 #include "interp/interp_renderer.h"
+#include "interp/reprojection.h"
 #include "interp/verify.h"
 #include "interp_test_util.h"
 #include "render/camera_path.h"
@@ -20,10 +21,46 @@ struct Walk {
     std::vector<InterpFrame> frames;
 };
 
+/// A rasterizer on the CPU that draws every polygon grown by 1.5 pixels: far worse than any
+/// GL rounding of a pixel centre on an edge. Ids and pixel centres as IdBuffer's.
+class GrownRasterizer final : public IdRasterizer {
+public:
+    IdImage rasterize(int width, int height, std::span<const IdPolygon> polygons) override {
+        IdImage ids(std::size_t(width) * height, 0u);
+        for (const IdPolygon& p : polygons) {
+            Vec2 c(0.0);
+            for (int k = 0; k < p.count; ++k) c += p.v[k];
+            c /= double(p.count);
+            // Scale about the centroid until each edge's line moves out by 1.5 px.
+            double inner = kInfinity;
+            for (int k = 0; k < p.count; ++k) {
+                const Vec2 a = p.v[k], b = p.v[(k + 1) % p.count];
+                const Vec2 e = b - a;
+                const double len = glm::length(e);
+                if (len > 0.0)
+                    inner = std::min(inner, std::abs(e.x * (c.y - a.y) - e.y * (c.x - a.x)) / len);
+            }
+            IdPolygon grown = p;
+            const double s = inner > 0.0 && std::isfinite(inner) ? 1.0 + 1.5 / inner : 1.0;
+            for (int k = 0; k < p.count; ++k) grown.v[k] = c + (p.v[k] - c) * s;
+            for (int j = 0; j < height; ++j)
+                for (int i = 0; i < width; ++i)
+                    if (polygonContains(grown, {i + 0.5, j + 0.5}))
+                        ids[std::size_t(j) * width + i] = p.id;
+        }
+        return ids;
+    }
+    std::string description() const override { return "grown polygons (CPU)"; }
+};
+
 Walk walk(const SceneDescription& d, const Scene& scene, int threads, int tileSize,
-          bool betweenPlanes = true, bool toHitPlane = true) {
+          bool betweenPlanes = true, bool toHitPlane = true, bool grown = false) {
     std::string why;
-    auto r = createHeadlessIdRasterizer(&why);
+    std::unique_ptr<IdRasterizer> r;
+    if (grown)
+        r = std::make_unique<GrownRasterizer>();
+    else
+        r = createHeadlessIdRasterizer(&why);
     if (!r)
         return {};
     InterpOptions o = smallImageOptions();
@@ -136,6 +173,28 @@ TEST(ReprojRenderer, AnObjectBeyondTheHitsCullsNothing) {
     const auto [specFast, specWall] = wallPixels(false);
     EXPECT_EQ(specWall, wall);
     EXPECT_LT(specFast, wall / 4) << specFast << " of " << wall;
+}
+
+// The renderer trusts the id buffer no further than a pixel's own eye ray: with every
+// polygon drawn 1.5 pixels too large, a pixel named by a clear piece of a blocked face, but
+// whose ray crosses the back plane beside it (behind the hurdle), must take the usual paths.
+TEST(ReprojRenderer, PixelsRoundedIntoAnIdPolygonStayWithinEpsilon) {
+    const SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/occluder_walk.json");
+    const Scene scene(d);
+    const Walk w = walk(d, scene, 2, 16, true, true, true);
+    const PathDesc& path = d.paths.front();
+    std::uint64_t pieces = 0, fast = 0;
+    for (int k = 0; k < 5; ++k) {
+        const InterpFrame& f = w.frames[size_t(k)];
+        const Camera camera(cameraOnPath(path, d.camera, pathTime(path, k, 5)), 160, 120);
+        const FrameResult base = renderBase(scene, camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, 0.1);
+        EXPECT_EQ(v.violations, 0u) << "frame " << k << ", max ratio " << v.maxRatio;
+        pieces += f.reprojection.pieces;
+        fast += f.paths[size_t(PixelPath::Fast)];
+    }
+    EXPECT_GT(pieces, 0u);  // clear pieces were drawn, next to blocked ones
+    EXPECT_GT(fast, 0u);
 }
 
 TEST(ReprojRenderer, SameFramesForAnyThreadCount) {
