@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 //
 // A cheap clock for timing many short intervals, such as one pixel each. The interpolant
-// renderer splits each tile's time by pixel path (SPEC 9), one clock read per pixel; through
-// the vDSO, std::chrono::steady_clock::now() costs about 25 ns here, 3% of a walkthrough
-// frame. The CPU's time-stamp counter (x86: rdtsc) costs a few nanoseconds. Its rate is not
-// assumed: TickTimer converts the ticks read over an interval to seconds by timing that same
-// interval with steady_clock, so only a constant rate over the interval is needed (every
-// x86-64 CPU of the last fifteen years has an invariant TSC). Elsewhere the ticks are
-// steady_clock's own.
+// renderer splits each tile's time by pixel path (SPEC 9), one clock read per pixel. On the
+// project's machines std::chrono::steady_clock::now() costs 30 ns (through the vDSO) and the
+// CPU's time-stamp counter (x86: rdtsc) 12 ns, each timed over 2·10⁷ reads; perf put 4.5% of
+// a walkthrough frame in the clock. The counter's rate is not assumed: TickTimer converts
+// the ticks read over an interval to seconds by timing that same interval with
+// steady_clock, so only a constant rate over the interval is needed (an invariant TSC: these
+// CPUs report constant_tsc and nonstop_tsc). Elsewhere the ticks are steady_clock's own.
 #pragma once
 
 #include <chrono>
