@@ -62,13 +62,7 @@ struct InterpRenderer::WalkHints {
 
         /// The child of split s that holds x: Cell::childContaining's index, from `mid`.
         int childIndex(Split s, const RayCoords& x) const {
-            int index = 0;
-            for (int bit = 0; bit < (s == Split::All16 ? 4 : 2); ++bit) {
-                const int axis = splitChildAxis(s, bit);
-                if (x[axis] >= mid[axis])
-                    index |= 1 << bit;
-            }
-            return index;
+            return splitChildIndex(s, x, [&](int axis) { return mid[axis]; });
         }
     };
     std::array<Hint, 4> hints{};

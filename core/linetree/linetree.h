@@ -94,6 +94,19 @@ constexpr int splitChildAxis(Split s, int bit) {
     }
 }
 
+/// The index of the child of split `s` that holds x, where axis i splits at splitAt(i)
+/// (x on the split goes to the upper child).
+template <typename SplitAt>
+int splitChildIndex(Split s, const RayCoords& x, SplitAt&& splitAt) {
+    int index = 0;
+    for (int bit = 0; bit < (s == Split::All16 ? 4 : 2); ++bit) {
+        const int axis = splitChildAxis(s, bit);
+        if (x[axis] >= splitAt(axis))
+            index |= 1 << bit;
+    }
+    return index;
+}
+
 /// Where a linetree's child blocks come from: pools of 16-cell and 4-cell blocks (slots of
 /// at least 16·sizeof(Cell) and 4·sizeof(Cell)), shared by any number of trees; null
 /// pointers: the heap.
@@ -247,13 +260,7 @@ public:
         /// The lattice midpoint of axis i (the cell is at least 2 wide there).
         std::uint32_t mid(int i) const { return lo_[i] + (hi_[i] - lo_[i]) / 2; }
         int childIndex(Split s, const RayCoords& x) const {
-            int index = 0;
-            for (int bit = 0; bit < (s == Split::All16 ? 4 : 2); ++bit) {
-                int axis = splitChildAxis(s, bit);
-                if (x[axis] >= tree_->toWorld(axis, mid(axis)))
-                    index |= 1 << bit;
-            }
-            return index;
+            return splitChildIndex(s, x, [&](int axis) { return tree_->toWorld(axis, mid(axis)); });
         }
 
         Linetree* tree_ = nullptr;
