@@ -309,10 +309,9 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
     out.axisError = b.axisError;
     out.valid = b.valid;
     if (b.valid && !b.rootHits.isEmpty()) {
-        // The far side of the hits along the pair's direction, never beyond the back plane.
+        // The far side of the hits along the pair's direction.
         const FacePair& pair = rays.fp;
-        out.hitPlane = pair.sign > 0 ? std::min(b.rootHits.hi[pair.axis], pair.back)
-                                     : std::max(b.rootHits.lo[pair.axis], pair.back);
+        out.hitPlane = pair.sign > 0 ? b.rootHits.hi[pair.axis] : b.rootHits.lo[pair.axis];
     }
     out.reason = b.reason;
     out.detail = b.detail;

@@ -142,8 +142,8 @@ struct Interpolant {
     double bound = 0.0;                 ///< largest per-channel error bound e (valid cells)
     std::array<double, 4> axisError{};  ///< per-axis error, for the four-way split
     /// Valid cells: the coordinate along the face pair's axis that no ray of the cell goes
-    /// beyond before its hit on the object (the back plane when unknown); the reprojection's
-    /// shaft ends there (interp/reprojection.h).
+    /// beyond before its hit on the object (infinite when unknown); the reprojection's shaft
+    /// ends there, or at the back plane if that comes first (interp/reprojection.h).
     double hitPlane = kInfinity;
     std::unique_ptr<TexturedSamples> textured;  ///< set when the texture is looked up after
     std::unique_ptr<LightSplit> lightSplit;     ///< set when a light colour edit can re-weight it
