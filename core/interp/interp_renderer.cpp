@@ -2,6 +2,7 @@
 #include "interp/interp_renderer.h"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <new>
 
@@ -183,9 +184,10 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
             hint = memo.walks.claim();  // only for a walk that reaches a payload
         WalkHints::Hint& here = memo.walks.set(hint, cell);
         if (in->valid) {
-            const auto c = in->at(here.lo, here.hi, x);
-            if (!c)
-                return slow(SlowReason::Silhouette, "texture edge near the pixel");
+            // The eye ray's hit is the line's first hit on the cell's face (coverage), so
+            // its own (u,v) is the one the base tracer shades with: no checker test.
+            const auto c = in->at(here.lo, here.hi, x, &hit.surface.uv);
+            assert(c);
             info.path = PixelPath::Interpolate;
             info.bound = float(in->bound);
             *used = cell;

@@ -7,8 +7,8 @@
 
 namespace irt {
 
-std::optional<Color> Interpolant::at(const RayCoords& lo, const RayCoords& hi,
-                                     const RayCoords& x) const {
+std::optional<Color> Interpolant::at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x,
+                                     const Vec2* exactUv) const {
     double t[4];
     for (int i = 0; i < 4; ++i) t[i] = std::clamp((x[i] - lo[i]) / (hi[i] - lo[i]), 0.0, 1.0);
     std::array<double, 16> w;
@@ -22,20 +22,24 @@ std::optional<Color> Interpolant::at(const RayCoords& lo, const RayCoords& hi,
         return c;
     }
     Color weight(0.0), rest(0.0);
-    Vec2 uv(0.0);
     for (int k = 0; k < 16; ++k) {
         weight += w[k] * textured->weight[k];
         rest += w[k] * textured->rest[k];
-        uv += w[k] * textured->uv[k];
     }
     const Texture& tex = *textured->texture;
+    if (exactUv)
+        return tex.lookup(*exactUv) * textured->tint * weight + rest;
+    Vec2 uv(0.0);
+    for (int k = 0; k < 16; ++k) uv += w[k] * textured->uv[k];
     if (tex.isChecker()) {
         // The exact (u,v) is within uvError of uv: the same check unless an edge is nearer.
+        // (A band wider than a check always holds an edge; it is not indexed.)
         const Vec2& e = textured->uvError;
-        if (tex.checkIndex(uv - e) != tex.checkIndex(uv + e))  // both components
+        if (!(std::max(e.x, e.y) * tex.checkerScale() < 1.0) ||
+            tex.checkIndex(uv - e) != tex.checkIndex(uv + e))  // both components
             return std::nullopt;
     }
-    return textured->texture->lookup(uv) * textured->tint * weight + rest;
+    return tex.lookup(uv) * textured->tint * weight + rest;
 }
 
 const char* pixelPathName(PixelPath p) {

@@ -153,10 +153,14 @@ struct Interpolant {
     /// (the pixel cache takes a pixel's value only from the revision it was made with).
     std::uint64_t revision = 0;
 
-    /// The interpolated radiance at x, in the cell lo..hi (quadrilinear in x's position);
-    /// nullopt where a checker's edge may lie between the interpolated and the exact (u,v)
-    /// (that ray must be traced).
-    std::optional<Color> at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x) const;
+    /// The interpolated radiance at x, in the cell lo..hi (quadrilinear in x's position).
+    /// A textured root looks its texture up at the interpolated (u,v), or at `exactUv` when
+    /// the caller traced the ray and has its hit's own (u,v). Without exactUv: nullopt where
+    /// a checker's edge may lie between the interpolated and the exact (u,v) (that ray must
+    /// be traced). The bound holds either way: it takes the texture anywhere in the cell's
+    /// (u,v) range, and its slope terms only widen it for the interpolated (u,v).
+    std::optional<Color> at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x,
+                            const Vec2* exactUv = nullptr) const;
 };
 
 }  // namespace irt

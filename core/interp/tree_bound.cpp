@@ -572,10 +572,12 @@ TextureBound boundTexture(const TextureBoundParts& parts, const Texture& tex, co
     const double eu = parts.eu, ev = parts.ev;
     std::optional<TexelStats> st;
     if (tex.isChecker()) {
-        // A band of width 2e around each edge is ray-traced per pixel: keep it narrow.
-        if (!(eu * tex.checkerScale() <= 0.25) || !(ev * tex.checkerScale() <= 0.25)) {
-            out.reason = SlowReason::Silhouette;
-            out.detail = "texture edge";
+        // However wide the band of width 2e around each edge, only the fast path looks its
+        // pixels up at the interpolated (u,v) (Interpolant::at): it sends a pixel in the band
+        // on to the interpolate path, which takes its eye ray's own (u,v).
+        if (!std::isfinite(eu) || !std::isfinite(ev)) {
+            out.reason = SlowReason::Nonlinearity;
+            out.detail = "texture coordinates unbounded";
             return out;
         }
         // Within a check the texture is constant: no slope, either colour.

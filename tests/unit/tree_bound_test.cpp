@@ -187,24 +187,55 @@ TEST(TreeBound, ImageTexturesAreInterpolatedWithinEpsilon) {
     }
 }
 
-TEST(TreeBound, CheckerEdgesAreRayTracedPixelByPixel) {
-    // Cells across a check edge stay valid; only pixels whose interpolated (u,v) may lie on
-    // the other side of an edge from the exact one are traced.
+TEST(TreeBound, CheckerEdgesAreInterpolatedAtTheEyeRaysOwnUv) {
+    // Cells across a check edge stay valid, however wide the band where the interpolated
+    // (u,v) may lie on the other side of an edge from the exact one: a pixel whose eye ray
+    // was traced is looked up at its hit's own (u,v). So the pixels on the edges themselves
+    // are interpolated, each in its own check's colour.
     SceneDescription d = texturedFloor();
     TextureDesc checker;
     checker.kind = TextureDesc::Kind::Checker;
     checker.checkerColors = {Color(0.9, 0.85, 0.8), Color(0.2, 0.25, 0.3)};
     checker.checkerScale = 6.0;
     d.textures["sunset"] = checker;
+    const Scene scene(d);
+    const int w = 240, h = 180;
+    const Camera camera(d.camera, w, h);
+    const FrameResult base = renderBase(scene, camera, {});
     for (double eps : {0.05, 0.2}) {
-        const Outcome o = renderAndVerify(d, d.camera, eps, 0, 240, 180);
-        EXPECT_EQ(o.violations, 0u) << eps << " max ratio " << o.maxRatio;
-        EXPECT_GT(o.interpolatedOn, o.pixelsOn / 2) << eps;
+        InterpOptions o = smallImageOptions();
+        o.epsilon = eps;
+        InterpRenderer r(scene, o);
+        const InterpFrame f = r.render(camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, eps);
+        EXPECT_EQ(v.violations, 0u) << eps << " max ratio " << v.maxRatio;
+        // An edge pixel: on the floor, and its right or lower neighbour is too, in the
+        // other colour (the colours differ by far more than any shading across a pixel).
+        std::uint64_t on = 0, interpolated = 0, edges = 0, edgesInterpolated = 0;
+        auto floorAt = [&](int i, int j) { return f.pixels[size_t(j) * w + i].object == 0; };
+        for (int j = 0; j + 1 < h; ++j)
+            for (int i = 0; i + 1 < w; ++i) {
+                if (!floorAt(i, j))
+                    continue;
+                const bool in = f.pixels[size_t(j) * w + i].path == PixelPath::Interpolate;
+                ++on;
+                interpolated += in;
+                const glm::vec3 c = base.image.at(i, j);
+                bool edge = false;
+                for (const auto& [di, dj] : {std::pair{1, 0}, std::pair{0, 1}})
+                    edge = edge || (floorAt(i + di, j + dj) &&
+                                    glm::length(base.image.at(i + di, j + dj) - c) > 0.3f);
+                edges += edge;
+                edgesInterpolated += edge && in;
+            }
+        EXPECT_GT(interpolated, on / 2) << eps;
+        ASSERT_GT(edges, 100u);
+        // When the band's pixels were traced instead, 362 of 1800 were interpolated.
+        EXPECT_GT(edgesInterpolated, edges * 3 / 4) << eps;
     }
 
     // Interpolant::at itself: u runs 0.1 → 0.3 along axis 0 across the edge at u = 1/6.
-    TextureDesc td = checker;
-    const Texture tex = Texture::make("checker", td);
+    const Texture tex = Texture::make("checker", checker);
     Interpolant in;
     in.valid = true;
     in.textured = std::make_unique<TexturedSamples>();
@@ -217,7 +248,9 @@ TEST(TreeBound, CheckerEdgesAreRayTracedPixelByPixel) {
         in.textured->rest[k] = Color(0.0);
     }
     const RayCoords lo{0, 0, 0, 0}, hi{1, 1, 1, 1};
-    auto at = [&](double t) { return in.at(lo, hi, {t, 0.5, 0.5, 0.5}); };
+    auto at = [&](double t, const Vec2* uv = nullptr) {
+        return in.at(lo, hi, {t, 0.5, 0.5, 0.5}, uv);
+    };
     // u = 0.1 + 0.2·t: the edge 1/6 lies at t = 1/3.
     ASSERT_TRUE(at(0.1).has_value());
     EXPECT_EQ(*at(0.1), tex.lookup({0.12, 0.55}));
@@ -226,6 +259,17 @@ TEST(TreeBound, CheckerEdgesAreRayTracedPixelByPixel) {
     EXPECT_FALSE(at(1.0 / 3.0).has_value());
     EXPECT_FALSE(at(1.0 / 3.0 + 0.04).has_value());  // u within 0.01 of the edge
     EXPECT_TRUE(at(1.0 / 3.0 + 0.06).has_value());   // u 0.012 past it
+    // With the hit's own (u,v), on either side of the edge wherever the interpolated one is.
+    for (const Vec2 uv : {Vec2(1.0 / 6.0 - 1e-9, 0.55), Vec2(1.0 / 6.0 + 1e-9, 0.55)}) {
+        ASSERT_TRUE(at(1.0 / 3.0, &uv).has_value());
+        EXPECT_EQ(*at(1.0 / 3.0, &uv), tex.lookup(uv));
+    }
+    EXPECT_NE(tex.lookup({1.0 / 6.0 - 1e-9, 0.55}), tex.lookup({1.0 / 6.0 + 1e-9, 0.55}));
+    // A band wider than a check always holds an edge (and is not indexed).
+    in.textured->uvError = {1e30, 0.0};
+    EXPECT_FALSE(at(0.1).has_value());
+    const Vec2 uv(0.12, 0.55);
+    EXPECT_EQ(*at(0.1, &uv), tex.lookup(uv));
 }
 
 TEST(TreeBound, CsgFacesAreInterpolatedWithinEpsilon) {
