@@ -272,7 +272,7 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
     t->tint = b.textureTint;
     t->material = b.textureMaterial;
     t->parts = b.textureParts;
-    t->uvError = b.uvError;
+    t->map = b.uvMap;
     for (int k = 0; k < 16; ++k) {
         t->uv[k] = s[k]->uv;
         t->weight[k] = s[k]->weight;

@@ -229,7 +229,6 @@ bool InterpRenderer::boundTextured(Interpolant& in) const {
         if (!options_.unsafeSkipNonlinearity &&
             !channelWithinTolerance(b.error[ch], b.lower[ch], epsilon))
             return false;
-    t.uvError = b.uvError;
     in.bound = std::max({b.error[0], b.error[1], b.error[2]});
     in.axisError = b.axisError;
     return true;

@@ -208,10 +208,12 @@ bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radia
     if (r.reinterpolate) {
         const Interpolant* in = cell->payload();
         const FacePair& fp = trees_[size_t(r.object)]->trees[r.fp]->facePair();
-        const auto c = in->at(cell->corner(0), cell->corner(15), toCoords(fp, camera.eyeRay(i, j)));
-        if (!c)
+        const Ray ray = camera.eyeRay(i, j);
+        const std::optional<Vec2> uv =
+            in->textured ? in->textured->uvAlong(ray.origin, ray.dir) : Vec2(0.0);
+        if (!uv)
             return false;
-        *radiance = *c;
+        *radiance = in->at(cell->corner(0), cell->corner(15), toCoords(fp, ray), *uv);
         r.revision = in->revision;
         r.reinterpolate = false;
         r.bound = float(in->bound);

@@ -2,7 +2,6 @@
 #include "interp/interp_renderer.h"
 
 #include <algorithm>
-#include <cassert>
 #include <chrono>
 #include <new>
 
@@ -185,15 +184,14 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
         WalkHints::Hint& here = memo.walks.set(hint, cell);
         if (in->valid) {
             // The eye ray's hit is the line's first hit on the cell's face (coverage), so
-            // its own (u,v) is the one the base tracer shades with: no checker test.
-            const auto c = in->at(here.lo, here.hi, x, &hit.surface.uv);
-            assert(c);
+            // its own (u,v) is the one the base tracer shades with.
+            const Color c = in->at(here.lo, here.hi, x, hit.surface.uv);
             info.path = PixelPath::Interpolate;
             info.bound = float(in->bound);
             *used = cell;
             if (record)
                 recordInterpolated(hit.object, fp, *in, hit.surface.p, record);
-            return *c;
+            return c;
         }
         // Subdivide: the four-way split along the axes that carry the error when the bound
         // failed (SPEC 6), all four axes otherwise; but only into a child that the cost
@@ -396,14 +394,17 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                         shade(i, j);
                         continue;
                     }
-                    // A checker's edge may pass between the interpolated and the exact
-                    // (u,v): such a pixel takes the usual paths too.
-                    const std::optional<Color> radiance = in.at(lo, hi, x);
-                    if (!radiance) {
+                    // A textured face is looked up at the ray's own (u,v), where it meets the
+                    // face's plane; a pixel that rounding could put in either check takes
+                    // the usual paths too.
+                    const std::optional<Vec2> uv =
+                        in.textured ? in.textured->uvAlong(eye, d) : Vec2(0.0);
+                    if (!uv) {
                         times[size_t(PixelPath::Fast)] += lap();
                         shade(i, j);
                         continue;
                     }
+                    const Color radiance = in.at(lo, hi, x, *uv);
                     const size_t p = size_t(j) * w + i;
                     PixelInfo& info = out.pixels[p];
                     info.path = PixelPath::Fast;
@@ -411,7 +412,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                     info.bound = float(in.bound);
                     used[p] = c.cell;
                     c.cell->touch(frame_);  // SPEC 7: keep what this frame used
-                    out.frame.image.at(i, j) = glm::vec3(*radiance);
+                    out.frame.image.at(i, j) = glm::vec3(radiance);
                     if (recording) {
                         // The hit lies before the back plane: the eye segment to x's back
                         // point holds the eye segment to the hit.

@@ -2,13 +2,14 @@
 #include "interp/interpolant.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "render/texture.h"
 
 namespace irt {
 
-std::optional<Color> Interpolant::at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x,
-                                     const Vec2* exactUv) const {
+Color Interpolant::at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x,
+                      const Vec2& uv) const {
     double t[4];
     for (int i = 0; i < 4; ++i) t[i] = std::clamp((x[i] - lo[i]) / (hi[i] - lo[i]), 0.0, 1.0);
     std::array<double, 16> w;
@@ -26,20 +27,24 @@ std::optional<Color> Interpolant::at(const RayCoords& lo, const RayCoords& hi, c
         weight += w[k] * textured->weight[k];
         rest += w[k] * textured->rest[k];
     }
-    const Texture& tex = *textured->texture;
-    if (exactUv)
-        return tex.lookup(*exactUv) * textured->tint * weight + rest;
-    Vec2 uv(0.0);
-    for (int k = 0; k < 16; ++k) uv += w[k] * textured->uv[k];
-    if (tex.isChecker()) {
-        // The exact (u,v) is within uvError of uv: the same check unless an edge is nearer.
-        // (A band wider than a check always holds an edge; it is not indexed.)
-        const Vec2& e = textured->uvError;
-        if (!(std::max(e.x, e.y) * tex.checkerScale() < 1.0) ||
-            tex.checkIndex(uv - e) != tex.checkIndex(uv + e))  // both components
+    return textured->texture->lookup(uv) * textured->tint * weight + rest;
+}
+
+std::optional<Vec2> TexturedSamples::uvAlong(const Vec3& origin, const Vec3& dir) const {
+    const double nd = glm::dot(map.normal, dir);
+    if (!(std::abs(nd) > 0.0))
+        return std::nullopt;
+    const Vec2 own = map(origin + (glm::dot(map.normal, map.c - origin) / nd) * dir);
+    if (!std::isfinite(own.x) || !std::isfinite(own.y))
+        return std::nullopt;
+    if (texture->isChecker()) {
+        // The base tracer's hit differs from this one, and the fitted map from the shape's
+        // own, by rounding: far less than this margin (the bound's kUvPad, relative here).
+        const Vec2 pad = 1e-9 * (glm::abs(own) + Vec2(1.0));
+        if (texture->checkIndex(own - pad) != texture->checkIndex(own + pad))
             return std::nullopt;
     }
-    return tex.lookup(uv) * textured->tint * weight + rest;
+    return own;
 }
 
 const char* pixelPathName(PixelPath p) {

@@ -13,6 +13,7 @@
 
 #include "geometry/ray.h"
 #include "interp/ray_tree.h"
+#include "interp/uv_map.h"
 #include "linetree/face_pair.h"
 #include "scene/description.h"
 
@@ -79,9 +80,7 @@ struct Sample {
 /// from the texture and the tint it multiplies (tree_bound.h, boundTexture): kept so that
 /// an edit of either bounds the interpolant again without its samples.
 struct TextureBoundParts {
-    double eu = 0.0, ev = 0.0;               ///< bounds on the fitted (u,v)'s error
-    std::array<double, 2> u{}, v{};          ///< the ranges of (u,v) over the cell, padded
-    std::array<double, 4> uAxis{}, vAxis{};  ///< per axis, (u,v)'s axis errors
+    std::array<double, 2> u{}, v{};  ///< the ranges of (u,v) over the cell, padded
     /// Per channel: W's error bound, the ends of its range, and S's error bound and lower end.
     std::array<double, 3> wError{}, wLower{}, wUpper{}, sError{}, sLower{};
     std::array<std::array<double, 4>, 3> wAxis{}, sAxis{};  ///< per channel and axis
@@ -94,11 +93,15 @@ struct TexturedSamples {
     Color tint{0.0};    ///< ρ_d of the material, which the texture multiplies
     int material = -1;  ///< the root's material (of the renderer's scene)
     TextureBoundParts parts;
-    std::array<Vec2, 16> uv{};
+    std::array<Vec2, 16> uv{};  ///< the corners' radiance is made of these again on an edit
     std::array<Color, 16> weight{};
     std::array<Color, 16> rest{};
-    /// A checker: the bound on |ũv − uv|; zero for images (no per-pixel test).
-    Vec2 uvError{0.0};
+    UvMap map;  ///< the root face's plane and (u,v) map (the shape's own, up to rounding)
+
+    /// The (u,v) where the ray meets the root face's plane: for a ray of the cell whose
+    /// first hit is on the face, its hit's own (u,v) up to rounding. nullopt when the ray
+    /// runs along the plane, or when rounding could put it on either side of a check edge.
+    std::optional<Vec2> uvAlong(const Vec3& origin, const Vec3& dir) const;
 };
 
 /// A valid interpolant's radiance and bound split by light (SPEC 8, going beyond the paper):
@@ -154,13 +157,10 @@ struct Interpolant {
     std::uint64_t revision = 0;
 
     /// The interpolated radiance at x, in the cell lo..hi (quadrilinear in x's position).
-    /// A textured root looks its texture up at the interpolated (u,v), or at `exactUv` when
-    /// the caller traced the ray and has its hit's own (u,v). Without exactUv: nullopt where
-    /// a checker's edge may lie between the interpolated and the exact (u,v) (that ray must
-    /// be traced). The bound holds either way: it takes the texture anywhere in the cell's
-    /// (u,v) range, and its slope terms only widen it for the interpolated (u,v).
-    std::optional<Color> at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x,
-                            const Vec2* exactUv = nullptr) const;
+    /// A textured root looks its texture up at `uv`, the ray's own (u,v): its hit's, when
+    /// the eye ray was traced, or TexturedSamples::uvAlong (ignored when not textured). The
+    /// bound takes the texture anywhere in the cell's (u,v) range, so it holds there.
+    Color at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x, const Vec2& uv) const;
 };
 
 }  // namespace irt

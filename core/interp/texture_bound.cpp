@@ -47,6 +47,7 @@ std::optional<UvMap> planarUvMap(const Shape& shape, int faceIndex, const FaceGe
     m.uv0 = uc;
     m.gu = (u1.x - uc.x) * d1 + (u2.x - uc.x) * d2;
     m.gv = (u1.y - uc.y) * d1 + (u2.y - uc.y) * d2;
+    m.normal = face.normal;
     return m;
 }
 
@@ -65,10 +66,6 @@ std::optional<TexelStats> texelStats(const Texture& tex, const Interval& u, cons
             const Color c = tex.texel(x, y);
             s.lo = glm::min(s.lo, c);
             s.hi = glm::max(s.hi, c);
-            if (x < int(x1))
-                s.slopeU = glm::max(s.slopeU, glm::abs(tex.texel(x + 1, y) - c) * double(w));
-            if (y < int(y1))
-                s.slopeV = glm::max(s.slopeV, glm::abs(tex.texel(x, y + 1) - c) * double(h));
         }
     return s;
 }

@@ -403,9 +403,8 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
             // the hit point and the hits lie in the hull of the 16 corner hits.
             lm.diffuse *= tex.lookup(samples.uv[0]);
         } else {
-            // Looked up after interpolation. For a checker across an edge, each pixel whose
-            // interpolated (u,v) lies farther than the (u,v) error from every edge sees the
-            // check the exact (u,v) is in (Interpolant::at); the others are ray-traced.
+            // Looked up after interpolation, at the pixel's own (u,v) (Interpolant::at): for
+            // a checker, either colour may be looked up.
             uvMap = planarUvMap(shape, t.face, *face);
             if (!uvMap)
                 return fail(SlowReason::Unbounded, "texture mapping"), std::nullopt;
@@ -569,27 +568,13 @@ bool TreeBounder::umbraHolds(const Bounds3& hits, const Light& light, int occlud
 
 TextureBound boundTexture(const TextureBoundParts& parts, const Texture& tex, const Color& tint) {
     TextureBound out;
-    const double eu = parts.eu, ev = parts.ev;
+    // The texture anywhere in the cell's (u,v) range: a checker's two colours, or the
+    // texels that range reaches.
     std::optional<TexelStats> st;
     if (tex.isChecker()) {
-        // However wide the band of width 2e around each edge, only the fast path looks its
-        // pixels up at the interpolated (u,v) (Interpolant::at): it sends a pixel in the band
-        // on to the interpolate path, which takes its eye ray's own (u,v).
-        if (!std::isfinite(eu) || !std::isfinite(ev)) {
-            out.reason = SlowReason::Nonlinearity;
-            out.detail = "texture coordinates unbounded";
-            return out;
-        }
-        // Within a check the texture is constant: no slope, either colour.
         const auto& c = tex.checkerColors();
-        st = TexelStats{glm::min(c[0], c[1]), glm::max(c[0], c[1]), Color(0.0), Color(0.0)};
-        out.uvError = {eu, ev};
+        st = TexelStats{glm::min(c[0], c[1]), glm::max(c[0], c[1])};
     } else {
-        if (!(eu * tex.width() <= 0.5) || !(ev * tex.height() <= 0.5)) {
-            out.reason = SlowReason::Nonlinearity;
-            out.detail = "texture coordinates stray over half a texel";
-            return out;
-        }
         st = texelStats(tex, Interval(parts.u[0], parts.u[1]), Interval(parts.v[0], parts.v[1]));
     }
     if (!st) {
@@ -599,21 +584,13 @@ TextureBound boundTexture(const TextureBoundParts& parts, const Texture& tex, co
     }
     for (int ch = 0; ch < 3; ++ch) {
         const Interval t(tint[ch]);
-        const double wUpper = std::max(parts.wUpper[ch], 0.0);
-        const Interval e = t * (Interval(st->hi[ch]) * parts.wError[ch] +
-                                Interval(wUpper) * (Interval(st->slopeU[ch]) * eu +
-                                                    Interval(st->slopeV[ch]) * ev)) +
-                           parts.sError[ch];
+        const Interval e = t * Interval(st->hi[ch]) * parts.wError[ch] + parts.sError[ch];
         out.error[ch] = e.upper();
         out.lower[ch] =
             (t * Interval(st->lo[ch]) * Interval(parts.wLower[ch]) + parts.sLower[ch]).lower();
         for (int i = 0; i < 4; ++i)
             out.axisError[i] = std::max({out.axisError[i], parts.sAxis[ch][i],
-                                         (t * st->hi[ch] * parts.wAxis[ch][i]).upper(),
-                                         (t * wUpper *
-                                          (Interval(st->slopeU[ch]) * parts.uAxis[i] +
-                                           Interval(st->slopeV[ch]) * parts.vAxis[i]))
-                                             .upper()});
+                                         (t * st->hi[ch] * parts.wAxis[ch][i]).upper()});
     }
     out.ok = true;
     return out;
@@ -657,7 +634,7 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
                 out.axisError[i] = std::max(out.axisError[i], total->total[ch].axisError(i));
         }
     } else {
-        // L = T(uv)·ρ_d·W + S, interpolated as T(ũv)·ρ_d·W̃ + S̃ (tree_bound.h).
+        // L = T(uv)·ρ_d·W + S, interpolated as T(uv)·ρ_d·W̃ + S̃ (tree_bound.h).
         const UvMap& m = *ctx.uvMap;
         const V3<T> rel = sub(ctx.rootHit->p, constantVec(ctx.ar, m.c));
         const T u = dot(constantVec(ctx.ar, m.gu), rel) + m.uv0.x;
@@ -665,16 +642,10 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
         // The fitted map differs from the shape's own (u,v) by rounding only.
         constexpr double kUvPad = 1e-9;
         TextureBoundParts& parts = out.textureParts;
-        parts.eu = u.errorBound() + kUvPad;
-        parts.ev = v.errorBound() + kUvPad;
         const Interval ur = u.range() + Interval::symmetric(kUvPad),
                        vr = v.range() + Interval::symmetric(kUvPad);
         parts.u = {ur.lower(), ur.upper()};
         parts.v = {vr.lower(), vr.upper()};
-        for (int i = 0; i < 4; ++i) {
-            parts.uAxis[i] = u.axisError(i);
-            parts.vAxis[i] = v.axisError(i);
-        }
         for (int ch = 0; ch < 3; ++ch) {
             const LinearInterval& w = (*ctx.rootWeight)[ch];
             const LinearInterval& s = total->total[ch];
@@ -698,7 +669,7 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
         error = tb.error;
         lower = tb.lower;
         out.axisError = tb.axisError;
-        out.uvError = tb.uvError;
+        out.uvMap = *ctx.uvMap;
         out.textureMaterial = ctx.material;
         out.texture = ctx.texture;
         out.textureTint = ctx.tint;

@@ -20,12 +20,14 @@
 // totally reflecting (k < 0). Only convex primitives are followed (a line meets one in a
 // single interval, which is what makes the first hit provable); anything else is refused.
 //
-// Image textures on the root's planar face (SPEC 4.2, textures): the texture coordinates
-// (affine in the hit point on a planar face) and the radiance arriving at the surface are
-// interpolated separately and the lookup happens after interpolation, so the bound covers
-//   |T(ũv)·ρ_d·W̃ − T(uv)·ρ_d·W| ≤ ρ_d·(max T·e_W + max W·(L_u·e_u + L_v·e_v)),
-// with L_u, L_v the bilinear texture's largest slopes over the texels the cell's (u,v)
-// reach, and the (u,v) error held under half a texel (SPEC decision).
+// Textures on the root's planar face (SPEC 4.2, textures): the radiance arriving at the
+// surface is interpolated apart from the texture, W (the diffuse weight) and S (the rest),
+// and the lookup happens after interpolation, at the pixel's own (u,v): its traced hit's,
+// or where its ray meets the face's plane (TexturedSamples::uvAlong; the (u,v) is affine
+// in the point on a planar face). Going beyond SPEC 4.2, which interpolates (u,v) too and
+// so must hold its error under half a texel, nothing of T is interpolated, and
+//   |T(uv)·ρ_d·W̃ + S̃ − T(uv)·ρ_d·W − S| ≤ ρ_d·max T·e_W + e_S,
+// with max T over the texels the cell's (u,v) reach (a checker: its brighter colour).
 #pragma once
 
 #include <array>
@@ -36,6 +38,7 @@
 #include "interp/object_bvh.h"
 #include "interp/ray_tree.h"
 #include "interp/segment_tree.h"
+#include "interp/uv_map.h"
 #include "render/scene.h"
 
 namespace irt {
@@ -52,10 +55,8 @@ struct TreeBound {
     /// The root's image texture, when its lookup happens after interpolation: then the
     /// interpolant must store the samples' diffuse weight, rest and (u,v) separately.
     const Texture* texture = nullptr;
-    Color textureTint{0.0};  ///< ρ_d of the root's material (the texture multiplies it)
-    /// A checker across an edge: the bound on |ũv − uv| per component; pixels whose ũv lies
-    /// closer than this to an edge must be ray-traced (Interpolant::at refuses them).
-    Vec2 uvError{0.0};
+    Color textureTint{0.0};          ///< ρ_d of the root's material (the texture multiplies it)
+    UvMap uvMap;                     ///< with `texture`: the root face's plane and its (u,v) map
     int textureMaterial = -1;        ///< with `texture`: the root's material
     TextureBoundParts textureParts;  ///< with `texture`: what boundTexture takes
     /// With splitLights, the radiance's parts by light (LightSplit without its samples;
@@ -68,15 +69,13 @@ struct TreeBound {
 /// The texture part of a bound: for a root face whose texture `tex`, times `tint`, is
 /// looked up after interpolation, per channel the error bound and the lower end of the
 /// radiance over the cell, and per axis the largest error. Not ok (with the reason) when
-/// the (u,v) error is too large for the texture: a checker's edge band wider than a
-/// quarter check, or over half a texel of an image, or too many texels to bound.
+/// the cell's (u,v) reach too many texels of an image to bound.
 struct TextureBound {
     bool ok = false;
     SlowReason reason = SlowReason::None;
     const char* detail = nullptr;
     std::array<double, 3> error{}, lower{};
     std::array<double, 4> axisError{};
-    Vec2 uvError{0.0};  ///< a checker's: the band Interpolant::at traces
 };
 TextureBound boundTexture(const TextureBoundParts& parts, const Texture& tex, const Color& tint);
 

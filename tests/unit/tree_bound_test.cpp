@@ -234,42 +234,42 @@ TEST(TreeBound, CheckerEdgesAreInterpolatedAtTheEyeRaysOwnUv) {
         EXPECT_GT(edgesInterpolated, edges * 3 / 4) << eps;
     }
 
-    // Interpolant::at itself: u runs 0.1 → 0.3 along axis 0 across the edge at u = 1/6.
+    // Interpolant::at itself looks the texture up at the (u,v) it is given, on either side
+    // of an edge whatever the corners' (u,v) (0.1 → 0.3 along axis 0, the edge at 1/6).
     const Texture tex = Texture::make("checker", checker);
     Interpolant in;
     in.valid = true;
     in.textured = std::make_unique<TexturedSamples>();
-    in.textured->texture = &tex;
-    in.textured->tint = Color(1.0);
-    in.textured->uvError = {0.01, 0.01};
+    TexturedSamples& ts = *in.textured;
+    ts.texture = &tex;
+    ts.tint = Color(0.5);
     for (int k = 0; k < 16; ++k) {
-        in.textured->uv[k] = {k & 1 ? 0.3 : 0.1, 0.55};
-        in.textured->weight[k] = Color(1.0);
-        in.textured->rest[k] = Color(0.0);
+        ts.uv[k] = {k & 1 ? 0.3 : 0.1, 0.55};
+        ts.weight[k] = Color(k & 1 ? 2.0 : 1.0);
+        ts.rest[k] = Color(0.01);
     }
     const RayCoords lo{0, 0, 0, 0}, hi{1, 1, 1, 1};
-    auto at = [&](double t, const Vec2* uv = nullptr) {
-        return in.at(lo, hi, {t, 0.5, 0.5, 0.5}, uv);
-    };
-    // u = 0.1 + 0.2·t: the edge 1/6 lies at t = 1/3.
-    ASSERT_TRUE(at(0.1).has_value());
-    EXPECT_EQ(*at(0.1), tex.lookup({0.12, 0.55}));
-    ASSERT_TRUE(at(0.9).has_value());
-    EXPECT_EQ(*at(0.9), tex.lookup({0.28, 0.55}));
-    EXPECT_FALSE(at(1.0 / 3.0).has_value());
-    EXPECT_FALSE(at(1.0 / 3.0 + 0.04).has_value());  // u within 0.01 of the edge
-    EXPECT_TRUE(at(1.0 / 3.0 + 0.06).has_value());   // u 0.012 past it
-    // With the hit's own (u,v), on either side of the edge wherever the interpolated one is.
-    for (const Vec2 uv : {Vec2(1.0 / 6.0 - 1e-9, 0.55), Vec2(1.0 / 6.0 + 1e-9, 0.55)}) {
-        ASSERT_TRUE(at(1.0 / 3.0, &uv).has_value());
-        EXPECT_EQ(*at(1.0 / 3.0, &uv), tex.lookup(uv));
-    }
+    for (const Vec2 uv : {Vec2(1.0 / 6.0 - 1e-9, 0.55), Vec2(1.0 / 6.0 + 1e-9, 0.55)})
+        EXPECT_EQ(in.at(lo, hi, {0.25, 0.5, 0.5, 0.5}, uv),
+                  tex.lookup(uv) * Color(0.5) * Color(1.25) + Color(0.01));
     EXPECT_NE(tex.lookup({1.0 / 6.0 - 1e-9, 0.55}), tex.lookup({1.0 / 6.0 + 1e-9, 0.55}));
-    // A band wider than a check always holds an edge (and is not indexed).
-    in.textured->uvError = {1e30, 0.0};
-    EXPECT_FALSE(at(0.1).has_value());
-    const Vec2 uv(0.12, 0.55);
-    EXPECT_EQ(*at(0.1, &uv), tex.lookup(uv));
+
+    // uvAlong: the (u,v) where a ray meets the face's plane, here y = 0 with u = x/4,
+    // v = z/4; refused along the plane, and where rounding could cross a check edge.
+    ts.map.c = Vec3(0.0);
+    ts.map.normal = Vec3(0, 1, 0);
+    ts.map.gu = Vec3(0.25, 0, 0);
+    ts.map.gv = Vec3(0, 0, 0.25);
+    const Vec3 eye(0.1, 2.0, -0.3);
+    auto towards = [&](const Vec3& p) { return ts.uvAlong(eye, p - eye); };
+    const auto uv = towards({0.5, 0.0, 1.3});
+    ASSERT_TRUE(uv.has_value());
+    EXPECT_NEAR(uv->x, 0.125, 1e-15);
+    EXPECT_NEAR(uv->y, 0.325, 1e-15);
+    EXPECT_FALSE(ts.uvAlong(eye, {1.0, 0.0, 0.0}).has_value());
+    // u = 1/6 (x = 2/3) is a check edge; a hit 1e-7 from it in u is kept, 1e-12 is not.
+    EXPECT_TRUE(towards({4.0 * (1.0 / 6.0 + 1e-7), 0.0, 1.3}).has_value());
+    EXPECT_FALSE(towards({4.0 * (1.0 / 6.0 + 1e-12), 0.0, 1.3}).has_value());
 }
 
 TEST(TreeBound, CsgFacesAreInterpolatedWithinEpsilon) {
