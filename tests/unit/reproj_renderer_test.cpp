@@ -121,6 +121,64 @@ TEST(ReprojRenderer, OccluderComingIntoViewStaysWithinEpsilon) {
     EXPECT_GT(culled, 0u);  // the hurdle hides floor cells of the last frame
 }
 
+// A checkered floor: a fast pixel has no traced hit, so it finds its (u,v) where its eye
+// ray meets the floor's plane (TexturedSamples::uvAlong). The pixels on the check edges
+// themselves take the fast path, each in its own check's colour.
+TEST(ReprojRenderer, FastPixelsOnCheckEdgesStayWithinEpsilon) {
+    SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/occluder_walk.json");
+    TextureDesc checker;
+    checker.kind = TextureDesc::Kind::Checker;
+    checker.checkerColors = {Color(0.9, 0.85, 0.8), Color(0.2, 0.25, 0.3)};
+    checker.checkerScale = 6.0;
+    d.textures["checks"] = checker;
+    d.materials["floor"].texture = "checks";
+    const Scene scene(d);
+    std::string why;
+    std::unique_ptr<IdRasterizer> rasterizer = createHeadlessIdRasterizer(&why);
+    if (!rasterizer)
+        GTEST_SKIP() << "no GL context: " << why;
+    InterpOptions o = smallImageOptions();
+    o.epsilon = 0.1;
+    InterpRenderer renderer(scene, o);
+    renderer.setIdRasterizer(std::move(rasterizer));
+    const PathDesc& path = d.paths.front();
+    const int w = 240, h = 180;
+    std::uint64_t edges = 0, fastEdges = 0, floorPixels = 0, floorFast = 0;
+    for (int k = 0; k < 4; ++k) {
+        // Small steps, as in an interactive walk: most of the floor comes back fast.
+        const Camera camera(cameraOnPath(path, d.camera, 0.02 * k), w, h);
+        const InterpFrame f = renderer.render(camera, {});
+        const FrameResult base = renderBase(scene, camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, 0.1);
+        EXPECT_EQ(v.violations, 0u) << "frame " << k << ", max ratio " << v.maxRatio;
+        if (k == 0)
+            continue;
+        // An edge pixel: on the floor, with a floor neighbour to the right or below in the
+        // other colour (far apart, beyond any shading across a pixel).
+        auto floorAt = [&](int i, int j) { return f.pixels[size_t(j) * w + i].object == 0; };
+        for (int j = 0; j + 1 < h; ++j)
+            for (int i = 0; i + 1 < w; ++i) {
+                if (!floorAt(i, j))
+                    continue;
+                const bool fast = f.pixels[size_t(j) * w + i].path == PixelPath::Fast;
+                ++floorPixels;
+                floorFast += fast;
+                const glm::vec3 c = base.image.at(i, j);
+                bool edge = false;
+                for (const auto& [di, dj] : {std::pair{1, 0}, std::pair{0, 1}})
+                    edge = edge || (floorAt(i + di, j + dj) &&
+                                    glm::length(base.image.at(i + di, j + dj) - c) > 0.3f);
+                edges += edge;
+                fastEdges += edge && fast;
+            }
+    }
+    ASSERT_GT(edges, 500u);
+    EXPECT_GT(floorFast, floorPixels / 2);
+    // Nearly as often fast as the rest of the floor (67% against 74%); looked up at the
+    // interpolated (u,v), 9% of them were, against 40% of the floor.
+    EXPECT_GT(double(fastEdges) / double(edges), 0.8 * double(floorFast) / double(floorPixels));
+}
+
 // A box hidden inside a wall's thickness lies in the shaft from the eye to the wall cells'
 // back faces, but beyond every hit on the wall: it must not cull them (the shaft ends at
 // the cells' hit plane, CullSection), and the frames stay within ε.

@@ -188,10 +188,9 @@ TEST(TreeBound, ImageTexturesAreInterpolatedWithinEpsilon) {
 }
 
 TEST(TreeBound, CheckerEdgesAreInterpolatedAtTheEyeRaysOwnUv) {
-    // Cells across a check edge stay valid, however wide the band where the interpolated
-    // (u,v) may lie on the other side of an edge from the exact one: a pixel whose eye ray
-    // was traced is looked up at its hit's own (u,v). So the pixels on the edges themselves
-    // are interpolated, each in its own check's colour.
+    // Cells across a check edge stay valid: a pixel is looked up at its own (u,v), its
+    // traced hit's on the interpolate path, not at an interpolated one. So the pixels on the
+    // edges themselves are interpolated, each in its own check's colour.
     SceneDescription d = texturedFloor();
     TextureDesc checker;
     checker.kind = TextureDesc::Kind::Checker;
