@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "interp/texture_bound.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace irt {
@@ -68,6 +69,36 @@ std::optional<TexelStats> texelStats(const Texture& tex, const Interval& u, cons
             s.hi = glm::max(s.hi, c);
         }
     return s;
+}
+
+TextureBound boundTexture(const TextureBoundParts& parts, const Texture& tex, const Color& tint) {
+    TextureBound out;
+    // The texture anywhere in the cell's (u,v) range: a checker's two colours, or the
+    // texels that range reaches.
+    std::optional<TexelStats> st;
+    if (tex.isChecker()) {
+        const auto& c = tex.checkerColors();
+        st = TexelStats{glm::min(c[0], c[1]), glm::max(c[0], c[1])};
+    } else {
+        st = texelStats(tex, Interval(parts.u[0], parts.u[1]), Interval(parts.v[0], parts.v[1]));
+    }
+    if (!st) {
+        out.reason = SlowReason::Nonlinearity;
+        out.detail = "texture region too large";
+        return out;
+    }
+    for (int ch = 0; ch < 3; ++ch) {
+        const Interval t(tint[ch]);
+        const Interval e = t * Interval(st->hi[ch]) * parts.wError[ch] + parts.sError[ch];
+        out.error[ch] = e.upper();
+        out.lower[ch] =
+            (t * Interval(st->lo[ch]) * Interval(parts.wLower[ch]) + parts.sLower[ch]).lower();
+        for (int i = 0; i < 4; ++i)
+            out.axisError[i] = std::max({out.axisError[i], parts.sAxis[ch][i],
+                                         (t * st->hi[ch] * parts.wAxis[ch][i]).upper()});
+    }
+    out.ok = true;
+    return out;
 }
 
 }  // namespace irt

@@ -38,6 +38,7 @@
 #include "interp/object_bvh.h"
 #include "interp/ray_tree.h"
 #include "interp/segment_tree.h"
+#include "interp/texture_bound.h"
 #include "interp/uv_map.h"
 #include "render/scene.h"
 
@@ -65,19 +66,6 @@ struct TreeBound {
     /// A box holding the first hit on the object of every ray of the cell (valid bounds).
     Bounds3 rootHits;
 };
-
-/// The texture part of a bound: for a root face whose texture `tex`, times `tint`, is
-/// looked up after interpolation, per channel the error bound and the lower end of the
-/// radiance over the cell, and per axis the largest error. Not ok (with the reason) when
-/// the cell's (u,v) reach too many texels of an image to bound.
-struct TextureBound {
-    bool ok = false;
-    SlowReason reason = SlowReason::None;
-    const char* detail = nullptr;
-    std::array<double, 3> error{}, lower{};
-    std::array<double, 4> axisError{};
-};
-TextureBound boundTexture(const TextureBoundParts& parts, const Texture& tex, const Color& tint);
 
 /// What the bound needs of the 16 samples beyond their shared ray tree.
 struct CellSamples {
