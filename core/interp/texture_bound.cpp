@@ -91,8 +91,11 @@ TextureBound boundTexture(const TextureBoundParts& parts, const Texture& tex, co
         const Interval t(tint[ch]);
         const Interval e = t * Interval(st->hi[ch]) * parts.wError[ch] + parts.sError[ch];
         out.error[ch] = e.upper();
+        // T·W over T ∈ [lo, hi] and W ≥ wLower: lo·wLower when wLower ≥ 0, but hi·wLower
+        // when the linear interval's lower end of W dips below 0.
         out.lower[ch] =
-            (t * Interval(st->lo[ch]) * Interval(parts.wLower[ch]) + parts.sLower[ch]).lower();
+            (t * Interval(st->lo[ch], st->hi[ch]) * Interval(parts.wLower[ch]) + parts.sLower[ch])
+                .lower();
         for (int i = 0; i < 4; ++i)
             out.axisError[i] = std::max({out.axisError[i], parts.sAxis[ch][i],
                                          (t * st->hi[ch] * parts.wAxis[ch][i]).upper()});

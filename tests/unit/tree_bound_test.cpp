@@ -271,6 +271,30 @@ TEST(TreeBound, CheckerEdgesAreInterpolatedAtTheEyeRaysOwnUv) {
     EXPECT_FALSE(towards({4.0 * (1.0 / 6.0 + 1e-12), 0.0, 1.3}).has_value());
 }
 
+TEST(TreeBound, TextureBoundsTheRadianceFromBelowWhateverTheSignOfW) {
+    // L = T·ρ_d·W + S with T ∈ [0.2, 0.9] (a checker's colours), ρ_d = 1, W ≥ −0.5 (a linear
+    // interval's lower end may dip below 0) and S ≥ 0.3: L ≥ 0.9·(−0.5) + 0.3 = −0.15, not
+    // 0.2·(−0.5) + 0.3 = 0.2. Too high a lower end would loosen the relative tolerance.
+    TextureDesc checker;
+    checker.kind = TextureDesc::Kind::Checker;
+    checker.checkerColors = {Color(0.2), Color(0.9)};
+    const Texture tex = Texture::make("checker", checker);
+    TextureBoundParts parts;
+    parts.u = {0.0, 1.0};
+    parts.v = {0.0, 1.0};
+    parts.wError = {0.1, 0.1, 0.1};
+    parts.wLower = {-0.5, 0.5, 0.5};
+    parts.wUpper = {1.0, 1.0, 1.0};
+    parts.sError = {0.01, 0.01, 0.01};
+    parts.sLower = {0.3, 0.3, 0.3};
+    const TextureBound b = boundTexture(parts, tex, Color(1.0));
+    ASSERT_TRUE(b.ok);
+    EXPECT_LE(b.lower[0], -0.15 + 1e-12);
+    EXPECT_GE(b.lower[0], -0.15 - 1e-12);
+    EXPECT_NEAR(b.lower[1], 0.2 * 0.5 + 0.3, 1e-12);   // W ≥ 0.5: the darker colour
+    EXPECT_NEAR(b.error[0], 0.9 * 0.1 + 0.01, 1e-12);  // the brighter colour times e_W
+}
+
 TEST(TreeBound, CsgFacesAreInterpolatedWithinEpsilon) {
     const SceneDescription d = loadScene(std::filesystem::path(IRT_SOURCE_DIR) / "scenes/csg.json");
     const Scene scene(d);
