@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 //
-// The interpolant renderer's options for the tests' small images.
+// The interpolant renderer's options for the tests' small images, and what the texture
+// tests ask of a checkered face.
 #pragma once
 
+#include <cstdint>
+#include <utility>
+
 #include "interp/interp_renderer.h"
+#include "scene/description.h"
 
 namespace irt {
 
@@ -14,6 +19,45 @@ inline InterpOptions smallImageOptions() {
     InterpOptions o;
     o.minPixels = InterpOptions::kPaperMinPixels;
     return o;
+}
+
+/// A checker whose two colours lie far apart (beyond any shading across a pixel), 6 checks
+/// per unit of (u,v).
+inline TextureDesc contrastChecker() {
+    TextureDesc checker;
+    checker.kind = TextureDesc::Kind::Checker;
+    checker.checkerColors = {Color(0.9, 0.85, 0.8), Color(0.2, 0.25, 0.3)};
+    checker.checkerScale = 6.0;
+    return checker;
+}
+
+/// The pixels of `object` in frame f, and of them those on check edges (a neighbour of
+/// the same object to the right or below in the other colour of contrastChecker() in the
+/// base image), each also counted when it took `path`.
+struct CheckEdgeCounts {
+    std::uint64_t pixels = 0, onPath = 0, edges = 0, edgesOnPath = 0;
+};
+inline CheckEdgeCounts countCheckEdges(const InterpFrame& f, const Image& base, int object,
+                                       PixelPath path) {
+    const int w = base.width(), h = base.height();
+    auto on = [&](int i, int j) { return f.pixels[size_t(j) * w + i].object == object; };
+    CheckEdgeCounts n;
+    for (int j = 0; j + 1 < h; ++j)
+        for (int i = 0; i + 1 < w; ++i) {
+            if (!on(i, j))
+                continue;
+            const bool taken = f.pixels[size_t(j) * w + i].path == path;
+            const glm::vec3 c = base.at(i, j);
+            bool edge = false;
+            for (const auto& [di, dj] : {std::pair{1, 0}, std::pair{0, 1}})
+                edge =
+                    edge || (on(i + di, j + dj) && glm::length(base.at(i + di, j + dj) - c) > 0.3f);
+            ++n.pixels;
+            n.onPath += taken;
+            n.edges += edge;
+            n.edgesOnPath += edge && taken;
+        }
+    return n;
 }
 
 }  // namespace irt

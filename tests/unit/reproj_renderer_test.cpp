@@ -126,11 +126,7 @@ TEST(ReprojRenderer, OccluderComingIntoViewStaysWithinEpsilon) {
 // themselves take the fast path, each in its own check's colour.
 TEST(ReprojRenderer, FastPixelsOnCheckEdgesStayWithinEpsilon) {
     SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/occluder_walk.json");
-    TextureDesc checker;
-    checker.kind = TextureDesc::Kind::Checker;
-    checker.checkerColors = {Color(0.9, 0.85, 0.8), Color(0.2, 0.25, 0.3)};
-    checker.checkerScale = 6.0;
-    d.textures["checks"] = checker;
+    d.textures["checks"] = contrastChecker();
     d.materials["floor"].texture = "checks";
     const Scene scene(d);
     std::string why;
@@ -153,24 +149,11 @@ TEST(ReprojRenderer, FastPixelsOnCheckEdgesStayWithinEpsilon) {
         EXPECT_EQ(v.violations, 0u) << "frame " << k << ", max ratio " << v.maxRatio;
         if (k == 0)
             continue;
-        // An edge pixel: on the floor, with a floor neighbour to the right or below in the
-        // other colour (far apart, beyond any shading across a pixel).
-        auto floorAt = [&](int i, int j) { return f.pixels[size_t(j) * w + i].object == 0; };
-        for (int j = 0; j + 1 < h; ++j)
-            for (int i = 0; i + 1 < w; ++i) {
-                if (!floorAt(i, j))
-                    continue;
-                const bool fast = f.pixels[size_t(j) * w + i].path == PixelPath::Fast;
-                ++floorPixels;
-                floorFast += fast;
-                const glm::vec3 c = base.image.at(i, j);
-                bool edge = false;
-                for (const auto& [di, dj] : {std::pair{1, 0}, std::pair{0, 1}})
-                    edge = edge || (floorAt(i + di, j + dj) &&
-                                    glm::length(base.image.at(i + di, j + dj) - c) > 0.3f);
-                edges += edge;
-                fastEdges += edge && fast;
-            }
+        const CheckEdgeCounts n = countCheckEdges(f, base.image, 0, PixelPath::Fast);
+        floorPixels += n.pixels;
+        floorFast += n.onPath;
+        edges += n.edges;
+        fastEdges += n.edgesOnPath;
     }
     ASSERT_GT(edges, 500u);
     EXPECT_GT(floorFast, floorPixels / 2);

@@ -192,10 +192,7 @@ TEST(TreeBound, CheckerEdgesAreInterpolatedAtTheEyeRaysOwnUv) {
     // traced hit's on the interpolate path, not at an interpolated one. So the pixels on the
     // edges themselves are interpolated, each in its own check's colour.
     SceneDescription d = texturedFloor();
-    TextureDesc checker;
-    checker.kind = TextureDesc::Kind::Checker;
-    checker.checkerColors = {Color(0.9, 0.85, 0.8), Color(0.2, 0.25, 0.3)};
-    checker.checkerScale = 6.0;
+    const TextureDesc checker = contrastChecker();
     d.textures["sunset"] = checker;
     const Scene scene(d);
     const int w = 240, h = 180;
@@ -208,29 +205,11 @@ TEST(TreeBound, CheckerEdgesAreInterpolatedAtTheEyeRaysOwnUv) {
         const InterpFrame f = r.render(camera, {});
         const VerifyResult v = verifyFrame(f.frame.image, base.image, eps);
         EXPECT_EQ(v.violations, 0u) << eps << " max ratio " << v.maxRatio;
-        // An edge pixel: on the floor, and its right or lower neighbour is too, in the
-        // other colour (the colours differ by far more than any shading across a pixel).
-        std::uint64_t on = 0, interpolated = 0, edges = 0, edgesInterpolated = 0;
-        auto floorAt = [&](int i, int j) { return f.pixels[size_t(j) * w + i].object == 0; };
-        for (int j = 0; j + 1 < h; ++j)
-            for (int i = 0; i + 1 < w; ++i) {
-                if (!floorAt(i, j))
-                    continue;
-                const bool in = f.pixels[size_t(j) * w + i].path == PixelPath::Interpolate;
-                ++on;
-                interpolated += in;
-                const glm::vec3 c = base.image.at(i, j);
-                bool edge = false;
-                for (const auto& [di, dj] : {std::pair{1, 0}, std::pair{0, 1}})
-                    edge = edge || (floorAt(i + di, j + dj) &&
-                                    glm::length(base.image.at(i + di, j + dj) - c) > 0.3f);
-                edges += edge;
-                edgesInterpolated += edge && in;
-            }
-        EXPECT_GT(interpolated, on / 2) << eps;
-        ASSERT_GT(edges, 100u);
+        const CheckEdgeCounts n = countCheckEdges(f, base.image, 0, PixelPath::Interpolate);
+        EXPECT_GT(n.onPath, n.pixels / 2) << eps;
+        ASSERT_GT(n.edges, 100u);
         // When the band's pixels were traced instead, 362 of 1800 were interpolated.
-        EXPECT_GT(edgesInterpolated, edges * 3 / 4) << eps;
+        EXPECT_GT(n.edgesOnPath, n.edges * 3 / 4) << eps;
     }
 
     // Interpolant::at itself looks the texture up at the (u,v) it is given, on either side
