@@ -209,8 +209,7 @@ bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radia
         const Interpolant* in = cell->payload();
         const FacePair& fp = trees_[size_t(r.object)]->trees[r.fp]->facePair();
         const Ray ray = camera.eyeRay(i, j);
-        const std::optional<Vec2> uv =
-            in->textured ? in->textured->uvAlong(ray.origin, ray.dir) : Vec2(0.0);
+        const std::optional<Vec2> uv = in->uvAlong(ray.origin, ray.dir);
         if (!uv)
             return false;
         *radiance = in->at(cell->corner(0), cell->corner(15), toCoords(fp, ray), *uv);

@@ -397,8 +397,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
                     // A textured face is looked up at the ray's own (u,v), where it meets the
                     // face's plane; a pixel that rounding could put in either check takes
                     // the usual paths too.
-                    const std::optional<Vec2> uv =
-                        in.textured ? in.textured->uvAlong(eye, d) : Vec2(0.0);
+                    const std::optional<Vec2> uv = in.uvAlong(eye, d);
                     if (!uv) {
                         times[size_t(PixelPath::Fast)] += lap();
                         shade(i, j);

@@ -161,6 +161,11 @@ struct Interpolant {
     /// the eye ray was traced, or TexturedSamples::uvAlong (ignored when not textured). The
     /// bound takes the texture anywhere in the cell's (u,v) range, so it holds there.
     Color at(const RayCoords& lo, const RayCoords& hi, const RayCoords& x, const Vec2& uv) const;
+    /// The (u,v) for at() of a ray without a traced hit: TexturedSamples::uvAlong when
+    /// textured (nullopt: trace the ray), else any.
+    std::optional<Vec2> uvAlong(const Vec3& origin, const Vec3& dir) const {
+        return textured ? textured->uvAlong(origin, dir) : Vec2(0.0);
+    }
 };
 
 }  // namespace irt
