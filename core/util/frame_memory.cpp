@@ -4,6 +4,9 @@
 #include <cstdint>
 #include <deque>
 #include <mutex>
+#include <new>
+
+#include "util/allocator.h"
 
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)  // clang before 21 does not define __SANITIZE_ADDRESS__
@@ -21,6 +24,27 @@
 
 namespace irt {
 namespace {
+
+/// A block of at least a huge page is aligned to one and advised to use them
+/// (adviseHugePages): a frame's arrays then fault in 512 times fewer pages the first time.
+bool hugeBlock(std::size_t bytes) {
+    return bytes >= kHugePageBytes;
+}
+
+void* newBlock(std::size_t bytes) {
+    if (!hugeBlock(bytes))
+        return ::operator new(bytes);
+    void* p = ::operator new(bytes, std::align_val_t(kHugePageBytes));
+    adviseHugePages(p, bytes);
+    return p;
+}
+
+void deleteBlock(void* p, std::size_t bytes) noexcept {
+    if (hugeBlock(bytes))
+        ::operator delete(p, std::align_val_t(kHugePageBytes));
+    else
+        ::operator delete(p);
+}
 
 struct KeptBlock {
     void* p;
@@ -41,7 +65,7 @@ void releaseOldest(FrameBlockCache& c) {
     c.kept.pop_front();
     c.bytes -= oldest.bytes;
     IRT_UNPOISON(oldest.p, oldest.bytes);
-    ::operator delete(oldest.p);
+    deleteBlock(oldest.p, oldest.bytes);
 }
 
 FrameBlockCache& cache() {
@@ -72,14 +96,14 @@ void* allocateFrameBlock(std::size_t bytes) {
             return p;
         }
     }
-    return ::operator new(bytes);
+    return newBlock(bytes);
 }
 
 void freeFrameBlock(void* p, std::size_t bytes) noexcept {
     if (!p)
         return;
     if (bytes < kFrameBlockMin || bytes > kFrameCacheMax) {
-        ::operator delete(p);
+        deleteBlock(p, bytes);
         return;
     }
     FrameBlockCache& c = cache();
@@ -88,7 +112,7 @@ void freeFrameBlock(void* p, std::size_t bytes) noexcept {
     try {
         c.kept.push_back({p, bytes, c.requests});
     } catch (...) {  // no memory for the list: not kept
-        ::operator delete(p);
+        deleteBlock(p, bytes);
         return;
     }
     c.bytes += bytes;
@@ -111,7 +135,7 @@ void releaseFrameBlocks() noexcept {
     }
     for (const KeptBlock& b : kept) {
         IRT_UNPOISON(b.p, b.bytes);
-        ::operator delete(b.p);
+        deleteBlock(b.p, b.bytes);
     }
 }
 

@@ -12,8 +12,10 @@
 // kFrameCacheMax bytes in all, and handed out again to a request of exactly the same size:
 // frames of one size ask for the same sizes. The oldest kept blocks go back to the heap
 // first, and any block not taken again within kFrameBlockAge requests. Smaller blocks go straight
-// to operator new / delete. Thread-safe (a mutex, taken twice a frame per array). Under
-// AddressSanitizer a kept block is poisoned, so a use after free is still caught.
+// to operator new / delete. A block of a huge page or more is aligned to one and advised to
+// use them (util/allocator.h, adviseHugePages), so even a fresh block (the first frame, a
+// resized window) faults in one page per 2 MiB. Thread-safe (a mutex, taken twice a frame per
+// array). Under AddressSanitizer a kept block is poisoned, so a use after free is still caught.
 #pragma once
 
 #include <cstddef>
