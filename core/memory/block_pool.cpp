@@ -5,6 +5,7 @@
 #include <bit>
 #include <new>
 
+#include "util/allocator.h"
 #include "util/error.h"
 
 namespace irt {
@@ -39,6 +40,11 @@ void BlockPool::setLive(void* p, bool live) {
     s.live[i] = live;
 }
 
+bool BlockPool::growsByRegions() const {
+    return slabBytes_ < kHugePageBytes && kHugePageBytes % slabBytes_ == 0 &&
+           reservedSlabs_.load(std::memory_order_relaxed) * slabBytes_ >= kHugePageBytes;
+}
+
 void* BlockPool::allocate() {
     std::lock_guard lock(mutex_);
     void* p = free_;
@@ -48,15 +54,35 @@ void* BlockPool::allocate() {
         // The newest slab's untouched slots go in order, so a new slab costs one allocation
         // (not zeroed, not threaded onto the free list) and its pages are touched as used.
         if (bump_ == bumpEnd_) {
+            if (regionNext_ == regionEnd_ && growsByRegions()) {
+                std::unique_ptr<std::byte, SlabDelete> region(
+                    static_cast<std::byte*>(
+                        ::operator new(kHugePageBytes, std::align_val_t(kHugePageBytes))),
+                    SlabDelete{kHugePageBytes});
+                adviseHugePages(region.get(), kHugePageBytes);
+                regions_.push_back(std::move(region));
+                regionNext_ = regions_.back().get();
+                regionEnd_ = regionNext_ + kHugePageBytes;
+                reservedSlabs_.fetch_add(kHugePageBytes / slabBytes_, std::memory_order_relaxed);
+            }
             Slab s;
-            s.base =
-                static_cast<std::byte*>(::operator new(slabBytes_, std::align_val_t(slabBytes_)));
-            s.memory = std::unique_ptr<std::byte, SlabDelete>(s.base, SlabDelete{slabBytes_});
+            const bool fromRegion = regionNext_ != regionEnd_;
+            if (fromRegion) {
+                s.base = regionNext_;  // owned by regions_
+            } else {
+                s.base = static_cast<std::byte*>(
+                    ::operator new(slabBytes_, std::align_val_t(slabBytes_)));
+                s.memory = std::unique_ptr<std::byte, SlabDelete>(s.base, SlabDelete{slabBytes_});
+            }
             s.live.assign(slotsPerSlab_, 0);
             std::byte* base = s.base;
             // Listed, then mapped, then used: a throw on the way leaves no slot handed out
             // from a slab the pool cannot find.
             slabList_.push_back(std::move(s));
+            if (fromRegion)
+                regionNext_ += slabBytes_;
+            else
+                reservedSlabs_.fetch_add(1, std::memory_order_relaxed);
             slabs_.fetch_add(1, std::memory_order_relaxed);
             slabOf_.emplace(reinterpret_cast<std::uintptr_t>(base), slabList_.size() - 1);
             bump_ = base;

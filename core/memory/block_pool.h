@@ -8,6 +8,14 @@
 // Slabs are kept until the pool dies, so reservedBytes() is the high-water mark of
 // liveBytes() rounded up to slabs, and it stays flat once eviction holds the live bytes.
 //
+// Huge pages. Once a pool holds a huge page's worth of slabs (2 MiB: the linetree cache's
+// pools on any real walk), it takes its new slabs from regions of one huge page, aligned to
+// it and advised to use one (util/allocator.h), carved into slabs as they are needed; a
+// region counts as reserved in full from the start, since the kernel backs it whole. Its
+// first writes then fault once per 2 MiB, not once per 4 KiB (on the museum walk's first
+// frame, tens of thousands of faults at 10–15 µs each on these virtual machines). Smaller
+// pools keep single slabs, so a small cache does not hold 2 MiB per pool.
+//
 // Concurrency. allocate and deallocate take the pool's lock (they run once per cell block,
 // interpolant or traced sample, never per pixel). It is a spin lock (oneTBB's, which yields
 // when it has to wait long): what it guards takes tens of nanoseconds, and with a futex
@@ -48,9 +56,9 @@ public:
 
     std::size_t slotBytes() const { return slotBytes_; }
     std::size_t slotsPerSlab() const { return slotsPerSlab_; }
-    /// Bytes of every slab allocated: what the pool holds from the system.
+    /// Bytes of every slab and region allocated: what the pool holds from the system.
     std::size_t reservedBytes() const {
-        return slabs_.load(std::memory_order_relaxed) * slabBytes_;
+        return reservedSlabs_.load(std::memory_order_relaxed) * slabBytes_;
     }
     /// Bytes of the slots in use.
     std::size_t liveBytes() const { return live_.load(std::memory_order_relaxed) * slotBytes_; }
@@ -69,6 +77,8 @@ public:
 private:
     /// Sets p's live flag (the mutex held).
     void setLive(void* p, bool live);
+    /// Whether new slabs come from huge-page regions (the mutex held).
+    bool growsByRegions() const;
 
     struct SlabDelete {
         std::size_t bytes;  ///< the slab's size, which is also its alignment
@@ -86,7 +96,11 @@ private:
     std::unordered_map<std::uintptr_t, std::size_t> slabOf_;  ///< base → index in slabList_
     void* free_ = nullptr;                                    ///< free list through the slots
     std::byte *bump_ = nullptr, *bumpEnd_ = nullptr;          ///< the newest slab's unused slots
-    std::atomic<std::size_t> slabs_{0}, live_{0};
+    std::vector<std::unique_ptr<std::byte, SlabDelete>> regions_;  ///< huge-page regions
+    std::byte *regionNext_ = nullptr, *regionEnd_ = nullptr;  ///< the newest region's free slabs
+    /// Slabs listed (slotCapacity), and slabs held from the system: listed standalone
+    /// ones plus every slab of every region (reservedBytes).
+    std::atomic<std::size_t> slabs_{0}, reservedSlabs_{0}, live_{0};
 };
 
 }  // namespace irt

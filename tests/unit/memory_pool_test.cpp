@@ -49,6 +49,45 @@ TEST(BlockPool, AccountsSlabsAndSlotsExactly) {
     EXPECT_THROW(pool.deallocate(slots[0]), Error);  // freed twice
 }
 
+TEST(BlockPool, OnceItHoldsAHugePageItGrowsByWholeHugePageRegions) {
+    // Slots of 4 KiB in slabs of 256 KiB: 64 to a slab, 8 slabs to a huge page.
+    const std::size_t slab = std::size_t(256) << 10;
+    BlockPool pool(4096, 64, slab);
+    ASSERT_EQ(pool.slotsPerSlab(), 64u);
+    const std::size_t perRegion = kHugePageBytes / slab;
+    std::vector<void*> slots;
+    auto fillSlabs = [&](std::size_t n) {
+        for (std::size_t i = 0; i < n * pool.slotsPerSlab(); ++i) slots.push_back(pool.allocate());
+    };
+    fillSlabs(perRegion);  // single slabs up to a huge page's worth
+    EXPECT_EQ(pool.reservedBytes(), kHugePageBytes);
+    fillSlabs(1);  // the next slab opens a region, reserved whole
+    EXPECT_EQ(pool.reservedBytes(), 2 * kHugePageBytes);
+    EXPECT_EQ(pool.slotCapacity(), (perRegion + 1) * pool.slotsPerSlab());
+    const auto regionStart = reinterpret_cast<std::uintptr_t>(slots[perRegion * 64]);
+    EXPECT_EQ(regionStart % kHugePageBytes, 0u);
+    fillSlabs(perRegion - 1);  // the rest of the region: nothing more reserved
+    EXPECT_EQ(pool.reservedBytes(), 2 * kHugePageBytes);
+    for (std::size_t i = perRegion * 64; i < slots.size(); ++i) {
+        const auto a = reinterpret_cast<std::uintptr_t>(slots[i]);
+        EXPECT_TRUE(a >= regionStart && a + 4096 <= regionStart + kHugePageBytes) << i;
+    }
+    fillSlabs(1);  // a second region
+    EXPECT_EQ(pool.reservedBytes(), 3 * kHugePageBytes);
+    EXPECT_EQ(std::set<void*>(slots.begin(), slots.end()).size(), slots.size());
+    EXPECT_EQ(pool.liveBytes(), slots.size() * 4096);
+    // Slots of regions are freed, found and reused like any other.
+    std::size_t live = 0;
+    for (std::size_t i = 0; i < pool.slotCapacity(); ++i) live += pool.liveSlot(i) ? 1 : 0;
+    EXPECT_EQ(live, slots.size());
+    pool.deallocate(slots.back());
+    EXPECT_THROW(pool.deallocate(slots.back()), Error);  // freed twice
+    EXPECT_EQ(pool.allocate(), slots.back());
+    for (void* p : slots) pool.deallocate(p);
+    EXPECT_EQ(pool.liveBytes(), 0u);
+    EXPECT_EQ(pool.reservedBytes(), 3 * kHugePageBytes);  // kept until the pool dies
+}
+
 TEST(BlockPool, ConcurrentAllocationHandsOutDistinctSlots) {
     BlockPool pool(64, 64, 4096);
     constexpr int kThreads = 4, kEach = 2000;
