@@ -57,7 +57,10 @@ struct LatticeKeyHashCompare {
         h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
         return std::size_t(h ^ (h >> 31));
     }
-    static bool equal(const LatticeKey& a, const LatticeKey& b) { return a == b; }
+    /// Word by word: std::array's == calls memcmp, 6% of a build's time in the walk's profile.
+    static bool equal(const LatticeKey& a, const LatticeKey& b) {
+        return ((a[0] ^ b[0]) | (a[1] ^ b[1]) | (a[2] ^ b[2]) | (a[3] ^ b[3])) == 0;
+    }
 };
 
 template <typename Sample>
