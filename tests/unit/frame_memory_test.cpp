@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
+#include <cstdint>
+
 #include <gtest/gtest.h>
 
 #include "image/image.h"
+#include "util/allocator.h"
 #include "util/frame_memory.h"
 
 namespace irt {
@@ -22,6 +25,23 @@ TEST_F(FrameMemory, AFreedFrameBlockIsHandedOutAgainForTheSameSize) {
     EXPECT_EQ(q, p);
     EXPECT_EQ(frameBlocksKept(), 0u);
     freeFrameBlock(q, bytes);
+}
+
+TEST_F(FrameMemory, BlocksOfAHugePageOrMoreAreAlignedToOne) {
+    // So the kernel can back them with huge pages (util/allocator.h, adviseHugePages).
+    for (const std::size_t bytes : {kHugePageBytes, 5 * kHugePageBytes + 12345}) {
+        void* p = allocateFrameBlock(bytes);
+        EXPECT_EQ(reinterpret_cast<std::uintptr_t>(p) % kHugePageBytes, 0u) << bytes;
+        static_cast<unsigned char*>(p)[bytes - 1] = 1;  // the whole block is there
+        freeFrameBlock(p, bytes);
+        EXPECT_EQ(allocateFrameBlock(bytes), p);  // kept and handed out again
+        freeFrameBlock(p, bytes);
+    }
+    // Smaller frame blocks are kept too, without the alignment.
+    const std::size_t small = kFrameBlockMin + 8;
+    void* q = allocateFrameBlock(small);
+    freeFrameBlock(q, small);
+    EXPECT_EQ(frameBlocksKept(), kHugePageBytes + 5 * kHugePageBytes + 12345 + small);
 }
 
 TEST_F(FrameMemory, ABlockOfAnotherSizeIsNotHandedOut) {
