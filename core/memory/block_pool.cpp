@@ -41,7 +41,8 @@ void BlockPool::setLive(void* p, bool live) {
 }
 
 bool BlockPool::growsByRegions() const {
-    return slabBytes_ < kHugePageBytes && kHugePageBytes % slabBytes_ == 0 &&
+    // Slabs are powers of two, so one smaller than a huge page divides it.
+    return slabBytes_ < kHugePageBytes &&
            reservedSlabs_.load(std::memory_order_relaxed) * slabBytes_ >= kHugePageBytes;
 }
 
