@@ -1,0 +1,256 @@
+// SPDX-License-Identifier: MIT
+// The pixel cache (SPEC 8, beyond the paper): after an edit, from the same camera, only the
+// pixels the edit can reach are rendered again, and every frame stays within ε of a fresh
+// base render; the cache can be turned off and on between frames.
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "edit/scene_change.h"
+#include "edit/scene_document.h"
+#include "edit_test_util.h"
+#include "interp/interp_renderer.h"
+#include "interp/verify.h"
+#include "interp_test_util.h"
+
+namespace irt {
+namespace {
+
+using testing::addNewcomer;
+using testing::kHeight;
+using testing::kWidth;
+using testing::removeMirror;
+using testing::replace;
+using testing::Session;
+
+// The pixel cache: every edit kind, each frame from the same camera within ε of a fresh base
+// render, with the pixels the edit cannot reach taken from the last frame.
+TEST(PixelCache, ReusesOnlyWhatTheEditCannotReach) {
+    InterpOptions o = smallImageOptions();
+    o.reusePixels = true;
+    Session s("shadows.json", o);
+    const InterpFrame first = s.renderAndVerify("first frame");
+    EXPECT_EQ(first.reusedPixels, 0u);
+    const InterpFrame again = s.renderAndVerify("same camera, no edit");
+    EXPECT_EQ(again.reusedPixels, std::uint64_t(kWidth) * kHeight);
+
+    const EditStats mat = s.edit(replace("/materials/red/diffuse", {0.1, 0.6, 0.1}));
+    EXPECT_GT(mat.pixelsKept, 0u);
+    EXPECT_LT(mat.pixelsKept, std::uint64_t(kWidth) * kHeight);  // the red objects are seen
+    const InterpFrame afterMat = s.renderAndVerify("material edit");
+    EXPECT_EQ(afterMat.reusedPixels, mat.pixelsKept);
+
+    s.edit(replace("/lights/0/color", {0.9, 0.3, 0.1}));
+    const InterpFrame afterColour = s.renderAndVerify("light colour edit");
+    EXPECT_GT(afterColour.reusedPixels, 0u);
+    s.edit(replace("/lights/0/color", {0.02, 0.02, 0.02}));
+    s.renderAndVerify("light dimmed");
+
+    s.edit(replace("/objects/8/max", {0.5, 2.0, 0.5}));
+    const InterpFrame grown = s.renderAndVerify("pillar grown");
+    EXPECT_GT(grown.reusedPixels, 0u);
+    s.edit(removeMirror());
+    s.renderAndVerify("mirror deleted");
+    s.edit(addNewcomer());
+    s.renderAndVerify("box added");
+    // Two edits between frames: both are applied to the cache.
+    s.edit(replace("/materials/floor/diffuse", {0.3, 0.3, 0.5}));
+    s.edit(replace("/objects/6/radius", 0.6));  // the cone (the mirror went)
+    s.renderAndVerify("two edits, one frame");
+
+    const EditStats moved = s.edit(replace("/lights/0/position", {0.0, 1.5, -1.5}));
+    EXPECT_EQ(moved.pixelsKept, 0u);
+    const InterpFrame afterMove = s.renderAndVerify("light moved");
+    EXPECT_EQ(afterMove.reusedPixels, 0u);
+    s.edit(replace("/camera/eye", {1.0, 2.5, 6.0}));
+    const InterpFrame newCamera = s.renderAndVerify("camera moved");
+    EXPECT_EQ(newCamera.reusedPixels, 0u);
+}
+
+// A pixel seen in the mirror keeps the hits of its ray tree: an edit its reflection cannot
+// see keeps it, one it can see redoes it, and a light colour edit recolours it. (Before,
+// every pixel with a reflected ray was traced again after any edit.)
+TEST(PixelCache, MirrorPixelsRedoOnlyWhatTheirReflectionSees) {
+    InterpOptions o = smallImageOptions();
+    o.reusePixels = true;
+    Session s("shadows.json", o);
+    s.renderAndVerify("first frame");
+    InterpFrame f = s.renderAndVerify("same camera, no edit");
+    const std::uint64_t total = std::uint64_t(kWidth) * kHeight;
+    // The mirror's traced pixels in frame `f`: before, every one was traced again after any
+    // edit, so at most total − (pixels on changed objects) − (these) were kept.
+    auto mirrorTraced = [&](const InterpFrame& frame) {
+        std::uint64_t n = 0;
+        for (const PixelInfo& p : frame.pixels)
+            n += p.object >= 0 && p.path == PixelPath::Slow &&
+                 s.scene().objects()[size_t(p.object)].name == "mirror";
+        return n;
+    };
+    auto onChanged = [&](const InterpFrame& frame) {
+        std::uint64_t n = 0;
+        for (const PixelInfo& p : frame.pixels)
+            n += p.object >= 0 && s.lastChange().shadingChanged[size_t(p.object)];
+        return n;
+    };
+    const std::uint64_t traced = mirrorTraced(f);
+    ASSERT_GT(traced, 0u);
+    const EditStats st = s.edit(replace("/materials/red/diffuse", {0.1, 0.6, 0.1}));
+    const std::uint64_t changed = onChanged(f);
+    ASSERT_GT(changed, 0u);
+    EXPECT_GT(st.pixelsKept, total - changed - traced) << "no traced mirror pixel kept";
+    s.renderAndVerify("red material");
+    for (const char* m : {"floor", "white", "dark"}) {
+        s.edit(replace(std::string("/materials/") + m + "/diffuse", {0.2, 0.3, 0.4}));
+        f = s.renderAndVerify(m);
+    }
+    const std::uint64_t tracedNow = mirrorTraced(f);
+    ASSERT_GT(tracedNow, 0u);
+    const EditStats colour = s.edit(replace("/lights/0/color", {0.9, 0.3, 0.1}));
+    EXPECT_GT(colour.pixelsKept, total - tracedNow) << "traced mirror pixels not recoloured";
+    s.renderAndVerify("light colour, mirror pixels recoloured");
+    s.edit(replace("/objects/8/max", {0.5, 2.0, 0.5}));
+    s.renderAndVerify("pillar grown");
+    s.edit(addNewcomer());
+    s.renderAndVerify("box added");
+}
+
+// A change of ρ_d alone (a diffuse colour, a texture, a texture's colours) moves a traced
+// pixel to the new ρ_d at its hit instead of tracing it again. That is exact, so every
+// traced pixel after the edit matches a fresh base render up to float rounding; a specular
+// change is not linear that way, and its traced pixels are redone.
+TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
+    InterpOptions o = smallImageOptions();
+    o.reusePixels = true;
+    Session s("textures.json", o);  // ambient, checkers, images, a shiny textured box
+    s.renderAndVerify("first frame");
+    InterpFrame f = s.renderAndVerify("same camera, no edit");
+    const std::uint64_t total = std::uint64_t(kWidth) * kHeight;
+    enum class Expect { Retinted, Redone, Unchecked };
+    struct Step {
+        const char* what;
+        Json patch;
+        Expect expect;
+    };
+    const std::vector<Step> steps = {
+        {"floor checker colours",
+         replace("/textures/floor_checker/checker/colors", {{0.6, 0.2, 0.2}, {0.1, 0.1, 0.4}}),
+         Expect::Retinted},
+        {"shiny uv grid's diffuse colour",
+         replace("/materials/uvgrid_shiny/diffuse", {0.5, 0.9, 0.4}), Expect::Retinted},
+        {"wood drum's texture", replace("/materials/tinted_wood/texture", "uvgrid"),
+         Expect::Retinted},
+        {"ball's specular", replace("/materials/ball/specular", {0.1, 0.1, 0.1}), Expect::Redone},
+        // Regression: a material added (or removed) shifts the others' indices, which a
+        // kept pixel's record must follow, or the next ρ_d edit misses it.
+        {"a material added, first by name",
+         Json::array({{{"op", "add"},
+                       {"path", "/materials/aaa"},
+                       {"value", {{"diffuse", {0.5, 0.5, 0.5}}}}}}),
+         Expect::Unchecked},
+        {"floor diffuse, its index shifted", replace("/materials/floor/diffuse", {0.3, 0.9, 0.6}),
+         Expect::Retinted},
+        {"floor diffuse and a light's colour at once",
+         Json::array(
+             {{{"op", "replace"}, {"path", "/materials/floor/diffuse"}, {"value", {0.9, 0.8, 0.5}}},
+              {{"op", "replace"}, {"path", "/lights/0/color"}, {"value", {0.5, 0.7, 0.9}}}}),
+         Expect::Unchecked},
+    };
+    for (const Step& step : steps) {
+        SCOPED_TRACE(step.what);
+        const EditStats st = s.edit(step.patch);
+        const SceneChange& change = s.lastChange();
+        std::uint64_t interpolated = 0, traced = 0;  // of frame f, on objects the edit shades anew
+        for (const PixelInfo& p : f.pixels) {
+            if (p.object < 0 || !change.shadingChanged[size_t(p.object)])
+                continue;
+            ++(p.path == PixelPath::Slow ? traced : interpolated);
+        }
+        if (step.expect != Expect::Unchecked) {
+            ASSERT_GT(traced, 0u);
+        }
+        // No reflections here: every traced pixel is Local, and only the interpolated
+        // pixels of the changed objects (and, for ρ_d edits, nothing traced) are redone.
+        // (At this size no interpolant of theirs is valid: the next test has some.)
+        if (step.expect == Expect::Retinted) {
+            EXPECT_EQ(st.pixelsKept, total - interpolated);
+        }
+        if (step.expect == Expect::Redone) {
+            EXPECT_EQ(st.pixelsKept, total - interpolated - traced);
+        }
+        f = s.renderAndVerify(step.what);
+        const Camera camera(s.doc().description().camera, kWidth, kHeight);
+        const FrameResult base = renderBase(s.scene(), camera, {});
+        std::uint64_t slow = 0, off = 0;
+        for (size_t p = 0; p < f.pixels.size(); ++p) {
+            if (f.pixels[p].path != PixelPath::Slow)
+                continue;
+            ++slow;
+            const glm::vec3 d = glm::abs(f.frame.image.pixels()[p] - base.image.pixels()[p]);
+            off += std::max({d.x, d.y, d.z}) > 1e-4f ? 1 : 0;
+        }
+        EXPECT_GT(slow, 0u);
+        EXPECT_EQ(off, 0u) << "traced pixels away from the base tracer's radiance";
+    }
+}
+
+// The studio turns the pixel cache off for the renderers of its coarser ε steps: off frees
+// it (nothing is reused), on again starts it afresh from the next frame.
+TEST(PixelCache, CanBeTurnedOffAndOnBetweenFrames) {
+    SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/shadows.json");
+    const Scene scene(doc.description());
+    InterpOptions o = smallImageOptions();
+    o.reusePixels = true;
+    InterpRenderer renderer(scene, o);
+    const Camera camera(doc.description().camera, kWidth, kHeight);
+    const std::uint64_t all = std::uint64_t(kWidth) * kHeight;
+    renderer.render(camera, {});
+    EXPECT_EQ(renderer.render(camera, {}).reusedPixels, all);
+    renderer.setReusePixels(false);
+    EXPECT_FALSE(renderer.options().reusePixels);
+    EXPECT_EQ(renderer.render(camera, {}).reusedPixels, 0u);
+    EXPECT_EQ(renderer.render(camera, {}).reusedPixels, 0u);
+    renderer.setReusePixels(true);
+    EXPECT_EQ(renderer.render(camera, {}).reusedPixels, 0u);
+    const InterpFrame again = renderer.render(camera, {});
+    EXPECT_EQ(again.reusedPixels, all);
+    const VerifyResult v =
+        verifyFrame(again.frame.image, renderBase(scene, camera, {}).image, o.epsilon);
+    EXPECT_EQ(v.violations, 0u);
+}
+
+// Regression: a pixel whose interpolant an edit dropped must not take its old value when
+// another pixel of the frame rebuilds that cell first (the museum's lamp, without
+// re-weighting, dropped half of the interpolants; their rebuilt successors were valid and
+// the pixel cache took the old radiance of the old ones: 79 974 violations at 600x450).
+TEST(PixelCache, RebuiltInterpolantsAreNotMistakenForKeptOnes) {
+    for (bool reweight : {false, true}) {
+        InterpOptions o = smallImageOptions();
+        o.reusePixels = true;
+        o.reweightLights = reweight;
+        SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");
+        auto scene = std::make_unique<Scene>(doc.description());
+        InterpRenderer r(*scene, o);
+        const Camera camera(doc.description().camera, 200, 150);
+        r.render(camera, {});
+        const SceneDescription before = doc.description();
+        const Json beforeJson = doc.json();
+        doc.apply(replace("/lights/1/color", {0.4, 0.2, 0.1}));
+        auto next = std::make_unique<Scene>(doc.description());
+        const EditStats st = r.applyEdit(
+            *next, diffScenes(beforeJson, before, *scene, doc.json(), doc.description(), *next));
+        scene = std::move(next);
+        EXPECT_GT(reweight ? st.reweighted : st.invalidated, 0u);
+        const InterpFrame f = r.render(camera, {});
+        EXPECT_GT(f.reusedPixels, 0u);
+        const FrameResult base = renderBase(*scene, camera, {});
+        const VerifyResult v = verifyFrame(f.frame.image, base.image, o.epsilon);
+        EXPECT_EQ(v.violations, 0u) << "re-weighting " << reweight << ", max ratio " << v.maxRatio;
+    }
+}
+
+}  // namespace
+}  // namespace irt

@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: MIT
+// What diffScenes reports for each kind of edit (SPEC 8): camera, material, light colour
+// and position, objects removed and changed; a CSG leaf's edit gives only that leaf's boxes.
+#include <algorithm>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "edit/scene_change.h"
+#include "edit/scene_document.h"
+#include "edit_test_util.h"
+
+namespace irt {
+namespace {
+
+using testing::removeMirror;
+using testing::replace;
+
+TEST(SceneChange, TellsEachKindOfEditApart) {
+    SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/shadows.json");
+    const SceneDescription a = doc.description();
+    const Scene sa(a);
+    auto diff = [&](const Json& patch) {
+        SceneDocument d = doc;
+        d.apply(patch);
+        const Scene sb(d.description());
+        return diffScenes(a, sa, d.description(), sb);
+    };
+    const SceneChange camera = diff(replace("/camera/eye", {0.0, 3.5, 6.0}));
+    EXPECT_FALSE(camera.any());
+    const SceneChange material = diff(replace("/materials/red/diffuse", {0.1, 0.6, 0.1}));
+    EXPECT_TRUE(material.any());
+    EXPECT_EQ(material.materialsChanged, 1);
+    EXPECT_TRUE(material.regions.empty());
+    // The red cone, the red pebble and the table's red top; not the floor.
+    EXPECT_EQ(std::count(material.shadingChanged.begin(), material.shadingChanged.end(), true), 3);
+    EXPECT_FALSE(material.shadingChanged[0]);
+    const SceneChange colour = diff(replace("/lights/0/color", {0.9, 0.2, 0.2}));
+    EXPECT_FALSE(colour.resetsEverything());
+    EXPECT_EQ(colour.lights[0], SceneChange::LightChange::Power);
+    EXPECT_EQ(colour.lights[1], SceneChange::LightChange::None);
+    const SceneChange moved = diff(replace("/lights/0/position", {-1.0, 3.0, 2.0}));
+    EXPECT_TRUE(moved.resetsEverything());
+    const SceneChange removed = diff(removeMirror());
+    EXPECT_EQ(removed.objectsDeleted, 1);
+    EXPECT_EQ(removed.objectMap[1], -1);
+    EXPECT_EQ(removed.objectMap[0], 0);
+    EXPECT_EQ(removed.objectMap[2], 1);  // shifted down, unchanged
+    EXPECT_EQ(removed.regions.size(), 1u);
+    const SceneChange box = diff(replace("/objects/8/max", {0.5, 1.5, 0.5}));
+    EXPECT_EQ(box.objectsChanged, 1);
+    EXPECT_EQ(box.regions.size(), 2u);  // old and new bounds
+    EXPECT_EQ(box.kind(), "object changed");
+}
+
+TEST(SceneChange, ACsgLeafEditChangesOnlyThatLeafsBoxes) {
+    SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/csg.json");
+    const SceneDescription a = doc.description();
+    const Scene sa(a);
+    auto diff = [&](const Json& patch, std::unique_ptr<Scene>* edited) {
+        SceneDocument d = doc;
+        d.apply(patch);
+        *edited = std::make_unique<Scene>(d.description());
+        return diffScenes(a, sa, d.description(), **edited);
+    };
+    auto contains = [](const Bounds3& outer, const Bounds3& inner) {  // up to the padding
+        return glm::all(glm::lessThanEqual(outer.lo - 1e-6, inner.lo)) &&
+               glm::all(glm::greaterThanEqual(outer.hi + 1e-6, inner.hi));
+    };
+    auto volume = [](const Bounds3& b) {
+        const Vec3 d = b.hi - b.lo;
+        return d.x * d.y * d.z;
+    };
+    // The capsule (object 4) is a union of a cylinder and two spheres: grow one sphere.
+    std::unique_ptr<Scene> sb;
+    const SceneChange leaf = diff(replace("/objects/4/children/1/radius", 0.45), &sb);
+    EXPECT_EQ(leaf.objectsChanged, 1);
+    EXPECT_EQ(leaf.objectMap[4], -1);  // still changed: what it cached goes
+    ASSERT_EQ(leaf.regions.size(), 2u);
+    // The sphere's old and new boxes, within the capsule's: a fraction of its volume.
+    Bounds3 hull = sa.objects()[4].bounds();
+    hull.extend(sb->objects()[4].bounds());
+    const Bounds3 was = std::get<CsgTree>(sa.objects()[4].geometry).leaf(1).worldBounds();
+    const Bounds3 is = std::get<CsgTree>(sb->objects()[4].geometry).leaf(1).worldBounds();
+    EXPECT_TRUE(contains(leaf.regions[0], was));
+    EXPECT_TRUE(contains(leaf.regions[1], is));
+    for (const Bounds3& r : leaf.regions) {
+        EXPECT_TRUE(contains(hull, r));
+        EXPECT_LT(volume(r), 0.5 * volume(hull));
+    }
+    EXPECT_EQ(leaf.kind(), "object changed");
+
+    // Anything but a leaf: an operation, an inner transform, an operand removed. The
+    // regions are the whole object's boxes.
+    for (const Json& patch :
+         {replace("/objects/5/type", "union"),
+          replace("/objects/2/transform/rotate_deg", {0.0, 60.0, 0.0}),
+          Json::array({{{"op", "remove"}, {"path", "/objects/4/children/1"}}})}) {
+        SCOPED_TRACE(patch.dump());
+        const SceneChange whole = diff(patch, &sb);
+        EXPECT_EQ(whole.objectsChanged, 1);
+        ASSERT_EQ(whole.regions.size(), 2u);
+        int object = -1;
+        for (int i = 0; i < int(sa.objects().size()); ++i)
+            if (whole.objectMap[size_t(i)] < 0)
+                object = i;
+        ASSERT_GE(object, 0);
+        EXPECT_TRUE(contains(whole.regions[0], sa.objects()[size_t(object)].bounds()));
+        EXPECT_TRUE(contains(whole.regions[1], sb->objects()[size_t(object)].bounds()));
+    }
+}
+
+}  // namespace
+}  // namespace irt
