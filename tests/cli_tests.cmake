@@ -87,6 +87,9 @@ irt_cli_test(interp_needs_mode 2 "need --mode interp" render ${IRT_SCENES}/spher
 irt_cli_test(bad_epsilon 2 "--epsilon" render ${IRT_SCENES}/sphere.json --mode interp --epsilon -1)
 irt_cli_test(bad_debug_view 2 "--debug-view" render ${IRT_SCENES}/sphere.json --mode interp
              --debug-view sideways)
+# reprojection and spans show the fast path, which a frame rendered alone never takes.
+irt_cli_test(render_walk_only_debug_view 2 "--debug-view" render ${IRT_SCENES}/sphere.json
+             --mode interp --debug-view spans)
 irt_cli_test(debug_views 0 "debug view 'bound'" render ${IRT_SCENES}/sphere.json --mode interp
              --size 64x48 --out ${IRT_CLI_OUT}/views.png --debug-view paths --debug-view error
              --debug-view bound)

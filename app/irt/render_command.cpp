@@ -56,7 +56,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
     cmd->add_option("--debug-view", args.debugViews,
                     "Interp: also write a debug view (paths, error, bound) next to --out as "
                     "NAME.VIEW.png; repeatable")
-        ->check(CLI::IsMember(debugViewNames()));
+        ->check(CLI::IsMember(singleFrameDebugViewNames()));
     cmd->add_flag("--unsafe-no-nonlinearity", args.unsafeNoNonlinearity,
                   "UNSAFE demonstration only: skip the nonlinearity test, so interpolated "
                   "pixels may exceed epsilon");

@@ -23,8 +23,18 @@ glm::vec3 falseColour(std::uint32_t k) {
 
 }  // namespace
 
+const std::vector<std::string>& singleFrameDebugViewNames() {
+    static const std::vector<std::string> names{"paths", "error", "bound"};
+    return names;
+}
+
 const std::vector<std::string>& debugViewNames() {
-    static const std::vector<std::string> names{"paths", "error", "bound", "reprojection", "spans"};
+    // Then the fast path's, which need a last frame to reproject.
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> all = singleFrameDebugViewNames();
+        all.insert(all.end(), {"reprojection", "spans"});
+        return all;
+    }();
     return names;
 }
 

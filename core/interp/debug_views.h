@@ -25,6 +25,9 @@ namespace irt {
 
 /// The debug views a frame can show, by name.
 const std::vector<std::string>& debugViewNames();
+/// Those that show something in a frame rendered alone (paths, error, bound): reprojection
+/// and spans show the fast path, which needs a last frame.
+const std::vector<std::string>& singleFrameDebugViewNames();
 
 /// The RGB colour of a pixel path/reason in the `paths` view.
 glm::vec3 pathColour(PixelPath path, SlowReason reason);
