@@ -18,6 +18,34 @@ jobs=$(nproc)
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$jobs"
 
+# One gtest shard of the unit suite under sanitizer preset $1, shard $2 of $jobs; output in
+# build/$1/unit-shard-$2.log and .json.
+run_shard() {
+    rm -f "build/$1/unit-shard-$2.json" # lsan_tracer_crashed must not read an older run's
+    IRT_PROPERTY_TRIALS=100000 GTEST_TOTAL_SHARDS=$jobs GTEST_SHARD_INDEX=$2 \
+        ASAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" \
+        UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+        TSAN_OPTIONS="suppressions=$root/tests/tsan.supp history_size=7 halt_on_error=1 suppress_equal_addresses=0" \
+        "build/$1/tests/irt_unit_tests" --gtest_brief=1 \
+        --gtest_output="json:build/$1/unit-shard-$2.json" \
+        >"build/$1/unit-shard-$2.log" 2>&1
+}
+
+# Whether shard $2 of preset $1 failed only because LeakSanitizer's stop-the-world tracer
+# crashed at exit ("Tracer caught signal 11", a known intermittent fault of the sanitizer
+# runtime, google/sanitizers#1353), after gtest had written that every test passed. A leak
+# report, a test failure or any other error does not match, and fails the run as before.
+lsan_tracer_crashed() {
+    local log="build/$1/unit-shard-$2.log" json="build/$1/unit-shard-$2.json"
+    grep -q '^Tracer caught signal' "$log" &&
+        grep -q 'LeakSanitizer has encountered a fatal error' "$log" &&
+        ! grep -q 'ERROR: LeakSanitizer: detected memory leaks' "$log" &&
+        ! grep -q 'ERROR: AddressSanitizer\|runtime error:' "$log" &&
+        python3 -c 'import json, sys
+d = json.load(open(sys.argv[1]))
+sys.exit(0 if d["tests"] > 0 and d["failures"] == 0 and d.get("errors", 0) == 0 else 1)' "$json"
+}
+
 case "$job" in
 render)
     if [[ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]]; then
@@ -52,13 +80,7 @@ test)
             # An interrupted run takes its shards with it.
             trap 'kill "${pids[@]}" 2>/dev/null || true' EXIT INT TERM
             for ((shard = 0; shard < jobs; ++shard)); do
-                IRT_PROPERTY_TRIALS=100000 GTEST_TOTAL_SHARDS=$jobs GTEST_SHARD_INDEX=$shard \
-                    ASAN_OPTIONS=halt_on_error=1 LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" \
-                    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-                    TSAN_OPTIONS="suppressions=$root/tests/tsan.supp history_size=7 halt_on_error=1 suppress_equal_addresses=0" \
-                    "build/$preset/tests/irt_unit_tests" --gtest_brief=1 \
-                    --gtest_output="json:build/$preset/unit-shard-$shard.json" \
-                    >"build/$preset/unit-shard-$shard.log" 2>&1 &
+                run_shard "$preset" "$shard" &
                 pids+=($!)
             done
             failed=0
@@ -67,6 +89,14 @@ test)
                 wait "${pids[shard]}" || rc=$?
                 echo "irt: $preset shard $shard of $jobs (exit status $rc):"
                 cat "build/$preset/unit-shard-$shard.log"
+                if [[ $rc != 0 ]] && lsan_tracer_crashed "$preset" "$shard"; then
+                    echo "irt: every test of $preset shard $shard passed, then LeakSanitizer's" \
+                        "own tracer crashed at exit (no leak report): running the shard again"
+                    rc=0
+                    run_shard "$preset" "$shard" || rc=$?
+                    echo "irt: $preset shard $shard of $jobs, second run (exit status $rc):"
+                    cat "build/$preset/unit-shard-$shard.log"
+                fi
                 [[ $rc == 0 ]] || failed=1
             done
             trap - EXIT INT TERM
