@@ -46,11 +46,12 @@ public:
         scene_ = std::move(next);  // the old scene may go once applyEdit returns
         return st;
     }
+    /// Renders the document's camera.
+    InterpFrame render() { return renderer_.render(camera(), {}); }
     /// Renders the document's camera and checks it against a fresh base render.
     InterpFrame renderAndVerify(const char* what) {
-        const Camera camera(doc_.description().camera, width_, height_);
-        InterpFrame f = renderer_.render(camera, {});
-        const FrameResult base = renderBase(*scene_, camera, {});
+        InterpFrame f = render();
+        const FrameResult base = renderBase(*scene_, camera(), {});
         const VerifyResult v = verifyFrame(f.frame.image, base.image, renderer_.options().epsilon);
         EXPECT_EQ(v.violations, 0u) << what << ": max ratio " << v.maxRatio;
         return f;
@@ -60,6 +61,8 @@ public:
     const SceneDocument& doc() const { return doc_; }
 
 private:
+    Camera camera() const { return Camera(doc_.description().camera, width_, height_); }
+
     SceneDocument doc_;
     std::unique_ptr<Scene> scene_;
     InterpRenderer renderer_;

@@ -5,6 +5,7 @@
 // interpolants bounded again after a ρ_d or light colour edit.
 #include <algorithm>
 #include <memory>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -89,14 +90,11 @@ TEST(ApplyEdit, StaleRadianceIsNeverShown) {
 TEST(InterpEdit, ARhoDEditBoundsTexturedInterpolantsAgain) {
     for (bool reusePixels : {true, false}) {
         SCOPED_TRACE(reusePixels ? "pixel cache" : "no pixel cache");
-        SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/textures.json");
-        auto scene = std::make_unique<Scene>(doc.description());
         InterpOptions o = smallImageOptions();
         o.reusePixels = reusePixels;
-        InterpRenderer renderer(*scene, o);
-        const Camera camera(doc.description().camera, 320, 240);
-        renderer.render(camera, {});
-        const InterpFrame before = renderer.render(camera, {});
+        Session s("textures.json", o, 320, 240);
+        s.render();
+        s.render();
         int step = 0;
         // Checker colours of about the same contrast, a tint, then black and white checks:
         // the dark check's radiance is near 0 and the relative bounds mostly fail.
@@ -106,24 +104,15 @@ TEST(InterpEdit, ARhoDEditBoundsTexturedInterpolantsAgain) {
                                   replace("/textures/floor_checker/checker/colors",
                                           {{1.0, 1.0, 1.0}, {0.0, 0.0, 0.0}})}) {
             SCOPED_TRACE(patch.dump());
-            const SceneDescription was = doc.description();
-            const Json wasJson = doc.json();
-            doc.apply(patch);
-            auto next = std::make_unique<Scene>(doc.description());
-            const SceneChange change =
-                diffScenes(wasJson, was, *scene, doc.json(), doc.description(), *next);
-            EXPECT_TRUE(std::count(change.diffuseOnly.begin(), change.diffuseOnly.end(), true) > 0);
-            const EditStats st = renderer.applyEdit(*next, change);
+            const EditStats st = s.edit(patch);
+            const std::vector<bool>& diffuseOnly = s.lastChange().diffuseOnly;
+            EXPECT_TRUE(std::count(diffuseOnly.begin(), diffuseOnly.end(), true) > 0);
             if (++step < 3) {
                 EXPECT_GT(st.retinted, 0u);
             } else {
                 EXPECT_GT(st.invalidated, 2 * st.retinted) << st.retinted << " retinted";
             }
-            scene = std::move(next);
-            const InterpFrame after = renderer.render(camera, {});
-            const FrameResult base = renderBase(*scene, camera, {});
-            const VerifyResult v = verifyFrame(after.frame.image, base.image, o.epsilon);
-            EXPECT_EQ(v.violations, 0u) << "max ratio " << v.maxRatio;
+            s.renderAndVerify("after the edit");
         }
     }
 }

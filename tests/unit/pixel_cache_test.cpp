@@ -231,24 +231,12 @@ TEST(PixelCache, RebuiltInterpolantsAreNotMistakenForKeptOnes) {
         InterpOptions o = smallImageOptions();
         o.reusePixels = true;
         o.reweightLights = reweight;
-        SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");
-        auto scene = std::make_unique<Scene>(doc.description());
-        InterpRenderer r(*scene, o);
-        const Camera camera(doc.description().camera, 200, 150);
-        r.render(camera, {});
-        const SceneDescription before = doc.description();
-        const Json beforeJson = doc.json();
-        doc.apply(replace("/lights/1/color", {0.4, 0.2, 0.1}));
-        auto next = std::make_unique<Scene>(doc.description());
-        const EditStats st = r.applyEdit(
-            *next, diffScenes(beforeJson, before, *scene, doc.json(), doc.description(), *next));
-        scene = std::move(next);
+        Session s("museum.json", o, 200, 150);
+        s.render();
+        const EditStats st = s.edit(replace("/lights/1/color", {0.4, 0.2, 0.1}));
         EXPECT_GT(reweight ? st.reweighted : st.invalidated, 0u);
-        const InterpFrame f = r.render(camera, {});
+        const InterpFrame f = s.renderAndVerify(reweight ? "re-weighting" : "no re-weighting");
         EXPECT_GT(f.reusedPixels, 0u);
-        const FrameResult base = renderBase(*scene, camera, {});
-        const VerifyResult v = verifyFrame(f.frame.image, base.image, o.epsilon);
-        EXPECT_EQ(v.violations, 0u) << "re-weighting " << reweight << ", max ratio " << v.maxRatio;
     }
 }
 
