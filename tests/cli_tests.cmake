@@ -7,12 +7,12 @@ set(IRT_CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT})
 
 function(irt_cli_test name code regex)
-    cmake_parse_arguments(T "" "KEEP;STATS;BUILT;MIN_PIXELS" "" ${ARGN})
+    cmake_parse_arguments(T "" "KEEP;ABSENT;STATS;BUILT;MIN_PIXELS" "" ${ARGN})
     set(cmd $<TARGET_FILE:irt> ${T_UNPARSED_ARGUMENTS})
     list(JOIN cmd "|" cmd_joined)
     add_test(NAME cli.${name}
              COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd_joined}" -DCODE=${code} "-DREGEX=${regex}"
-                     -DKEEP=${T_KEEP} -DSTATS=${T_STATS} -DBUILT=${T_BUILT}
+                     -DKEEP=${T_KEEP} -DABSENT=${T_ABSENT} -DSTATS=${T_STATS} -DBUILT=${T_BUILT}
                      -DMIN_PIXELS=${T_MIN_PIXELS} -P ${IRT_EXPECT})
     set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
 endfunction()
@@ -32,8 +32,16 @@ irt_cli_test(bad_out_type 2 "unsupported image type" render ${IRT_SCENES}/sphere
              --out ${IRT_CLI_OUT}/x.tiff)
 irt_cli_test(bad_view 2 "no view 'nope'" render ${IRT_SCENES}/museum.json --view nope)
 irt_cli_test(missing_scene 2 "does-not-exist.json" render ${IRT_CLI_OUT}/does-not-exist.json)
-irt_cli_test(out_folder_missing 1 "does not exist" render ${IRT_SCENES}/sphere.json --size 8x8
-             --out ${IRT_CLI_OUT}/no/such/folder.png)
+# Where a command will write is checked before it renders: exit 2, nothing written.
+irt_cli_test(out_folder_missing 2 "--out: folder '[^']*no/such' does not exist" render
+             ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/no/such/folder.png)
+irt_cli_test(stats_folder_missing 2 "--stats: folder '[^']*no/such' does not exist" render
+             ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/stats_folder_missing.png
+             --stats ${IRT_CLI_OUT}/no/such/stats.json ABSENT
+             ${IRT_CLI_OUT}/stats_folder_missing.png)
+irt_cli_test(stats_is_folder 2 "--stats: '[^']*cli-out' is a folder, not a file" render
+             ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/stats_is_folder.png
+             --stats ${IRT_CLI_OUT} ABSENT ${IRT_CLI_OUT}/stats_is_folder.png)
 
 # Every bad scene of the corpus: exit 2, the file named, the old output left alone.
 file(GLOB IRT_BAD_SCENES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scenes/*.json)
@@ -161,6 +169,17 @@ irt_cli_test(walk.verify_needs_interp 2 "need --mode interp" walk
              ${IRT_SCENES}/occluder_walk.json --mode base --verify)
 irt_cli_test(walk.views_need_out_dir 2 "needs --out-dir" walk ${IRT_SCENES}/occluder_walk.json
              --debug-view spans)
+irt_cli_test(walk.out_dir_missing 2 "--out-dir: folder '[^']*no-such-folder' does not exist"
+             walk ${IRT_SCENES}/occluder_walk.json --frames 2 --size 16x12
+             --out-dir ${IRT_CLI_OUT}/no-such-folder)
+irt_cli_test(walk.out_dir_is_file 2 "--out-dir: '[^']*occluder_walk.json' is not a folder" walk
+             ${IRT_SCENES}/occluder_walk.json --frames 2 --size 16x12
+             --out-dir ${IRT_SCENES}/occluder_walk.json)
+file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-stats-missing)
+irt_cli_test(walk.stats_folder_missing 2 "--stats: folder '[^']*no/such' does not exist" walk
+             ${IRT_SCENES}/occluder_walk.json --frames 2 --size 16x12
+             --out-dir ${IRT_CLI_OUT}/walk-stats-missing --stats ${IRT_CLI_OUT}/no/such/s.json
+             ABSENT ${IRT_CLI_OUT}/walk-stats-missing/frame-0001.png)
 
 # Edit scripts (SPEC 8): `irt replay` keeps one interpolant cache across the edits of a
 # script (applyEdit after each) and verifies every frame against a fresh base render of the
@@ -202,6 +221,11 @@ irt_cli_test(replay.out_dir 0 "frame 6/6, step 6 .*verify: 0 violations" replay
              --no-fast-path --threads 1 --min-pixels 12 --out-dir ${IRT_CLI_OUT}/replay)
 irt_cli_test(replay.base 0 "replay: 5 steps, 6 frames" replay ${IRT_SCENES}/edit_stale.json
              ${IRT_EDITS}/delete_mirror.json --mode base --size 64x48)
+file(MAKE_DIRECTORY ${IRT_CLI_OUT}/replay-stats-missing)
+irt_cli_test(replay.stats_folder_missing 2 "--stats: folder '[^']*no/such' does not exist"
+             replay ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/moved_caster.json --size 16x12
+             --out-dir ${IRT_CLI_OUT}/replay-stats-missing --stats ${IRT_CLI_OUT}/no/such/s.json
+             ABSENT ${IRT_CLI_OUT}/replay-stats-missing/frame_000.png)
 irt_cli_test(replay.missing_script 2 "does-not-exist.json: cannot open edit script" replay
              ${IRT_SCENES}/edit_stale.json ${IRT_CLI_OUT}/does-not-exist.json)
 irt_cli_test(replay.missing_scene 2 "does-not-exist.json" replay

@@ -45,6 +45,25 @@ std::pair<int, int> parseSize(const std::string& text) {
             number(std::string_view(text).substr(x + 1))};
 }
 
+void requireWritableFolder(const std::string& flag, const std::filesystem::path& dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::exists(dir, ec))
+        throw UsageError{flag + ": folder '" + dir.string() + "' does not exist"};
+    if (!fs::is_directory(dir, ec))
+        throw UsageError{flag + ": '" + dir.string() + "' is not a folder"};
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+        throw UsageError{flag + ": folder '" + dir.string() + "' is not writable"};
+}
+
+void requireWritableFile(const std::string& flag, const std::filesystem::path& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::is_directory(path, ec))
+        throw UsageError{flag + ": '" + path.string() + "' is a folder, not a file"};
+    requireWritableFolder(flag, path.has_parent_path() ? path.parent_path() : fs::path("."));
+}
+
 CameraDesc selectView(const SceneDescription& scene, const std::string& view) {
     if (view.empty())
         return scene.camera;

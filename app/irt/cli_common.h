@@ -42,6 +42,15 @@ std::string formatReal(double v);
 /// Parses "WxH" (e.g. "1200x900"); throws UsageError.
 std::pair<int, int> parseSize(const std::string& text);
 
+/// Where a command will write, checked before it does any work, so that a long render or
+/// walk does not end in an error: throw UsageError (exit status 2) naming `flag` unless
+/// `dir` is an existing folder this user may write into. A write that still fails later
+/// (a full disk) reports itself, with exit status 1.
+void requireWritableFolder(const std::string& flag, const std::filesystem::path& dir);
+/// The same for a file: `path` is not a folder, and its folder (the current one if it
+/// names none) passes requireWritableFolder.
+void requireWritableFile(const std::string& flag, const std::filesystem::path& path);
+
 /// The camera of `view` ("" = the scene's default camera); throws UsageError naming the
 /// views that exist.
 CameraDesc selectView(const SceneDescription& scene, const std::string& view);

@@ -95,6 +95,9 @@ int runRender(const RenderArgs& args) {
                                           : fs::path(args.out);
     if (!isWritableImagePath(out))
         throw UsageError{"--out: unsupported image type '" + out.string() + "' (use .png or .exr)"};
+    requireWritableFile("--out", out);
+    if (!args.stats.empty())
+        requireWritableFile("--stats", args.stats);
     const bool interp = args.mode == "interp";
     if (!interp && (args.verify || !args.debugViews.empty() || args.unsafeNoNonlinearity))
         throw UsageError{"--verify, --debug-view and --unsafe-no-nonlinearity need --mode interp"};

@@ -101,8 +101,10 @@ int runReplay(const ReplayArgs& args) {
     if (!interp && (args.verify || args.noFastPath || args.noPixelCache || args.noReweight))
         throw UsageError{
             "--verify, --no-fast-path, --no-pixel-cache and --no-reweight need --mode interp"};
-    if (!args.outDir.empty() && !fs::is_directory(args.outDir))
-        throw UsageError{"--out-dir: '" + args.outDir + "' is not a folder"};
+    if (!args.outDir.empty())
+        requireWritableFolder("--out-dir", args.outDir);
+    if (!args.stats.empty())
+        requireWritableFile("--stats", args.stats);
     std::optional<std::pair<int, int>> size;
     if (!args.size.empty())
         size = parseSize(args.size);

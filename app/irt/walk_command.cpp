@@ -68,8 +68,10 @@ int runWalk(const WalkArgs& args) {
             "--verify, --debug-view, --no-fast-path and --spec-reprojection need --mode interp"};
     if (!args.debugViews.empty() && args.outDir.empty())
         throw UsageError{"--debug-view needs --out-dir"};
-    if (!args.outDir.empty() && !fs::is_directory(args.outDir))
-        throw UsageError{"--out-dir: '" + args.outDir + "' is not a folder"};
+    if (!args.outDir.empty())
+        requireWritableFolder("--out-dir", args.outDir);
+    if (!args.stats.empty())
+        requireWritableFile("--stats", args.stats);
     std::optional<std::pair<int, int>> size;
     if (!args.size.empty())
         size = parseSize(args.size);

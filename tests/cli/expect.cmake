@@ -3,10 +3,15 @@
 # contents (bad input must leave existing files untouched).
 # With BUILT, that an interp run built valid interpolants (at the cost-model threshold
 # MIN_PIXELS, when given).
-#   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DKEEP=path] [-DSTATS=file.json]
-#         [-DBUILT=stats.json [-DMIN_PIXELS=N]] -P expect.cmake
+# With ABSENT, that the run left no file at that path (a command that fails on a flag must
+# fail before it writes anything).
+#   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DKEEP=path] [-DABSENT=path]
+#         [-DSTATS=file.json] [-DBUILT=stats.json [-DMIN_PIXELS=N]] -P expect.cmake
 if(KEEP)
     file(WRITE ${KEEP} "sentinel contents")
+endif()
+if(ABSENT)
+    file(REMOVE ${ABSENT})
 endif()
 string(REPLACE "|" ";" CMD "${CMD}")
 execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -22,6 +27,9 @@ if(KEEP)
     if(NOT kept STREQUAL "sentinel contents")
         message(FATAL_ERROR "${KEEP} was changed")
     endif()
+endif()
+if(ABSENT AND EXISTS ${ABSENT})
+    message(FATAL_ERROR "${ABSENT} was written\n--- output ---\n${all}")
 endif()
 if(STATS)
     # The stats JSON has a frame with eye rays counted and a summary.
