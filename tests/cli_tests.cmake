@@ -7,13 +7,15 @@ set(IRT_CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT})
 
 function(irt_cli_test name code regex)
-    cmake_parse_arguments(T "" "KEEP;ABSENT;STATS;BUILT;MIN_PIXELS" "" ${ARGN})
+    cmake_parse_arguments(
+        T "" "KEEP;ABSENT;STATS;BUILT;MIN_PIXELS;INTERRUPT;INTERRUPTED_STATS" "" ${ARGN})
     set(cmd $<TARGET_FILE:irt> ${T_UNPARSED_ARGUMENTS})
     list(JOIN cmd "|" cmd_joined)
     add_test(NAME cli.${name}
              COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd_joined}" -DCODE=${code} "-DREGEX=${regex}"
                      -DKEEP=${T_KEEP} -DABSENT=${T_ABSENT} -DSTATS=${T_STATS} -DBUILT=${T_BUILT}
-                     -DMIN_PIXELS=${T_MIN_PIXELS} -P ${IRT_EXPECT})
+                     -DMIN_PIXELS=${T_MIN_PIXELS} -DINTERRUPT=${T_INTERRUPT}
+                     -DINTERRUPTED_STATS=${T_INTERRUPTED_STATS} -P ${IRT_EXPECT})
     set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
 endfunction()
 
@@ -175,6 +177,16 @@ irt_cli_test(walk.out_dir_missing 2 "--out-dir: folder '[^']*no-such-folder' doe
 irt_cli_test(walk.out_dir_is_file 2 "--out-dir: '[^']*occluder_walk.json' is not a folder" walk
              ${IRT_SCENES}/occluder_walk.json --frames 2 --size 16x12
              --out-dir ${IRT_SCENES}/occluder_walk.json)
+# Ctrl+C (SIGINT after INTERRUPT seconds): a walk keeps its finished frames and their
+# stats, a render writes nothing; both exit 130.
+irt_cli_test(walk.interrupted 130 "walk: interrupted after [0-9]+ of 100000 frames" walk
+             ${IRT_SCENES}/occluder_walk.json --frames 100000 --size 64x48 --verify --quiet
+             --stats ${IRT_CLI_OUT}/walk-interrupted.json INTERRUPT 3
+             INTERRUPTED_STATS ${IRT_CLI_OUT}/walk-interrupted.json)
+irt_cli_test(render.interrupted 130 "interrupted; nothing written" render
+             ${IRT_SCENES}/museum.json --size 4000x3000 --quiet
+             --out ${IRT_CLI_OUT}/render-interrupted.png INTERRUPT 1
+             KEEP ${IRT_CLI_OUT}/render-interrupted.png)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-stats-missing)
 irt_cli_test(walk.stats_folder_missing 2 "--stats: folder '[^']*no/such' does not exist" walk
              ${IRT_SCENES}/occluder_walk.json --frames 2 --size 16x12

@@ -1,15 +1,45 @@
 // SPDX-License-Identifier: MIT
 #include "cli_common.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <charconv>
 #include <cmath>
+#include <csignal>
 
 #include "gl/id_buffer.h"
 #include "interp/interp_renderer.h"
 
 namespace irt::cli {
+namespace {
+
+CancelToken gInterrupt;
+static_assert(std::atomic<bool>::is_always_lock_free,
+              "CancelToken::cancel() must be safe to call in a signal handler");
+
+extern "C" void onInterrupt(int signal) {
+    // Only async-signal-safe calls: a lock-free store, write(2), signal(2).
+    gInterrupt.cancel();
+    static const char message[] =
+        "\nirt: interrupted; stopping after what is finished (again to quit at once)\n";
+    [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, message, sizeof message - 1);
+    std::signal(signal, SIG_DFL);
+}
+
+}  // namespace
+
+void stopOnInterrupt() {
+    struct sigaction action = {};
+    action.sa_handler = onInterrupt;
+    sigemptyset(&action.sa_mask);
+    for (int signal : {SIGINT, SIGTERM}) ::sigaction(signal, &action, nullptr);
+}
+
+const CancelToken& interruptToken() {
+    return gInterrupt;
+}
 
 std::string formatReal(double v) {
     char text[32];

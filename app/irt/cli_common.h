@@ -24,8 +24,17 @@ struct InterpFrame;
 namespace irt::cli {
 
 /// Exit statuses: 0 success, 1 a failure while working (e.g. a file that cannot be
-/// written), 2 bad input (flags, scene file).
-enum Exit { kOk = 0, kFailure = 1, kBadInput = 2, kViolations = 3 };
+/// written), 2 bad input (flags, scene file), 3 pixels over the bound (--verify), 130
+/// stopped by Ctrl+C or SIGTERM (128 + SIGINT, as a shell reports it).
+enum Exit { kOk = 0, kFailure = 1, kBadInput = 2, kViolations = 3, kInterrupted = 130 };
+
+/// Makes the first SIGINT or SIGTERM cancel interruptToken() instead of killing the
+/// process: the frame being rendered stops, and the command keeps what it finished (a walk
+/// writes its finished frames and their stats) and exits with kInterrupted. A second
+/// signal kills the process at once.
+void stopOnInterrupt();
+/// Cancelled by the first SIGINT or SIGTERM once stopOnInterrupt() has run.
+const CancelToken& interruptToken();
 
 /// Thrown for a bad flag value; printed as "irt: MESSAGE" with exit status 2.
 struct UsageError {

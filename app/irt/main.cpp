@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
         return kBadInput;
     }
 
+    stopOnInterrupt();
     try {
         if (app.got_subcommand("render"))
             return runRender(render);

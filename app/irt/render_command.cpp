@@ -119,12 +119,19 @@ int runRender(const RenderArgs& args) {
     options.threads = args.threads;
     const std::string label = "rendering " + std::to_string(width) + "x" + std::to_string(height);
 
+    // Ctrl+C stops the render, and an unfinished image is not written.
+    const CancelToken* stop = &interruptToken();
+    auto interrupted = [](const FrameResult& f) {
+        if (f.cancelled)
+            std::fprintf(stderr, "irt: interrupted; nothing written\n");
+        return f.cancelled;
+    };
     nlohmann::json frameJson;
     FrameResult frame;
     std::optional<VerifyResult> verified;
     if (!interp) {
         TerminalProgress progress(label, args.quiet);
-        frame = renderBase(scene, camera, options, &progress);
+        frame = renderBase(scene, camera, options, &progress, stop);
         frameJson = frameStatsJson(0, frame);
     } else {
         InterpOptions io;
@@ -140,8 +147,10 @@ int runRender(const RenderArgs& args) {
         {
             TerminalProgress progress(label + " (interp, epsilon " + std::to_string(epsilon) + ")",
                                       args.quiet);
-            f = renderer.render(camera, options, &progress);
+            f = renderer.render(camera, options, &progress, stop);
         }
+        if (interrupted(f.frame))
+            return kInterrupted;
         frame = f.frame;
         frameJson = frameStatsJson(0, frame);
         addInterpStats(frameJson, f, renderer.totals());
@@ -152,8 +161,10 @@ int runRender(const RenderArgs& args) {
             args.verify || std::count(args.debugViews.begin(), args.debugViews.end(), "error") > 0;
         if (needBase) {
             TerminalProgress progress(label + " (base, to verify)", args.quiet);
-            base = renderBase(scene, camera, options, &progress);
+            base = renderBase(scene, camera, options, &progress, stop);
         }
+        if (base && interrupted(*base))
+            return kInterrupted;
         if (args.verify) {
             verified = verifyFrame(frame.image, base->image, epsilon);
             frameJson["verify"] = verifyJson(*verified, base->wallMs);
@@ -173,6 +184,8 @@ int runRender(const RenderArgs& args) {
                          100.0 * f.paths[size_t(PixelPath::Background)] / n);
         }
     }
+    if (interrupted(frame))
+        return kInterrupted;
     writeImage(frame.image, out);
 
     if (!args.stats.empty()) {

@@ -153,7 +153,10 @@ int runReplay(const ReplayArgs& args) {
     std::uint64_t violations = 0, violatingPixels = 0;
     double worstRatio = 0.0, wallMs = 0.0, baseMs = 0.0, applyMs = 0.0;
     bool warnedFailure = false;
-    for (int k = 0; k < frames; ++k) {
+    // Ctrl+C stops the frame being rendered; the finished ones are kept (frames, stats).
+    const CancelToken* stop = &interruptToken();
+    int done = 0;
+    for (int k = 0; k < frames && !stop->cancelled(); ++k) {
         std::string kind = "load", name = "load";
         EditStats edit;
         if (k > 0) {
@@ -185,10 +188,14 @@ int runReplay(const ReplayArgs& args) {
         FrameResult frame;
         std::string line;
         if (!interp) {
-            frame = renderBase(*scene, camera, options);
+            frame = renderBase(*scene, camera, options, nullptr, stop);
+            if (frame.cancelled)
+                break;
             fj = frameStatsJson(k, frame);
         } else {
-            const InterpFrame f = renderer->render(camera, options);
+            const InterpFrame f = renderer->render(camera, options, nullptr, stop);
+            if (f.frame.cancelled)
+                break;
             frame = f.frame;
             fj = frameStatsJson(k, frame);
             addInterpStats(fj, f, renderer->totals());
@@ -213,7 +220,9 @@ int runReplay(const ReplayArgs& args) {
             }
             line += pathShares(f, width, height);
             if (args.verify) {
-                const FrameResult base = renderBase(*scene, camera, options);
+                const FrameResult base = renderBase(*scene, camera, options, nullptr, stop);
+                if (base.cancelled)
+                    break;
                 const VerifyResult v = verifyFrame(frame.image, base.image, epsilon);
                 fj["verify"] = verifyJson(v, base.wallMs);
                 fj["verify"]["speedup"] = frame.wallMs > 0.0 ? base.wallMs / frame.wallMs : 0.0;
@@ -237,6 +246,7 @@ int runReplay(const ReplayArgs& args) {
         }
         wallMs += frame.wallMs;
         framesJson.push_back(fj);
+        ++done;
         if (!args.quiet) {
             const std::string label =
                 k == 0 ? std::string("load") : stepLabel(script, std::size_t(k - 1));
@@ -246,6 +256,7 @@ int runReplay(const ReplayArgs& args) {
         }
     }
 
+    const bool interrupted = done < frames;
     if (!args.stats.empty()) {
         nlohmann::json summary = summaryJson(framesJson);
         if (interp)
@@ -266,13 +277,21 @@ int runReplay(const ReplayArgs& args) {
             stats["epsilon"] = epsilon;
             stats["min_pixels"] = renderer->options().minPixels;
         }
+        if (interrupted)
+            stats["interrupted"] = {{"frames_done", done}, {"frames_asked", frames}};
         writeFileAtomic(args.stats, stats.dump(2) + "\n");
     }
-    std::fprintf(stderr, "replay: %d steps, %d frames in %.1f ms (%.1f ms per frame)\n", frames - 1,
-                 frames, wallMs, wallMs / frames);
-    if (args.verify)
-        return reportVerify(violations, violatingPixels, frames, worstRatio, baseMs, wallMs);
-    return kOk;
+    if (interrupted)
+        std::fprintf(stderr, "replay: interrupted after %d of %d frames (%.1f ms)\n", done, frames,
+                     wallMs);
+    else
+        std::fprintf(stderr, "replay: %d steps, %d frames in %.1f ms (%.1f ms per frame)\n",
+                     frames - 1, frames, wallMs, wallMs / frames);
+    int status = kOk;
+    if (args.verify && done > 0)
+        status = reportVerify(violations, violatingPixels, done, worstRatio, baseMs, wallMs);
+    // Pixels over the bound are a bug, and say so even in an interrupted replay.
+    return interrupted && status != kViolations ? kInterrupted : status;
 }
 
 }  // namespace irt::cli

@@ -120,7 +120,10 @@ int runWalk(const WalkArgs& args) {
     std::uint64_t violations = 0, violatingPixels = 0;
     double worstRatio = 0.0, wallMs = 0.0, baseMs = 0.0;
     bool warnedFailure = false;
-    for (int k = 0; k < frames; ++k) {
+    // Ctrl+C stops the frame being rendered; the finished ones are kept (frames, stats).
+    const CancelToken* stop = &interruptToken();
+    int done = 0;
+    for (int k = 0; k < frames && !stop->cancelled(); ++k) {
         char name[32];
         std::snprintf(name, sizeof name, "frame-%04d", k + 1);
         const Camera camera(cameraOnPath(*path, desc.camera, pathTime(*path, k, frames)), width,
@@ -129,10 +132,14 @@ int runWalk(const WalkArgs& args) {
         FrameResult frame;
         std::string line;
         if (!interp) {
-            frame = renderBase(scene, camera, options);
+            frame = renderBase(scene, camera, options, nullptr, stop);
+            if (frame.cancelled)
+                break;
             fj = frameStatsJson(k, frame);
         } else {
-            const InterpFrame f = renderer->render(camera, options);
+            const InterpFrame f = renderer->render(camera, options, nullptr, stop);
+            if (f.frame.cancelled)
+                break;
             frame = f.frame;
             fj = frameStatsJson(k, frame);
             addInterpStats(fj, f, renderer->totals());
@@ -146,7 +153,9 @@ int runWalk(const WalkArgs& args) {
             std::optional<FrameResult> base;
             if (args.verify ||
                 std::count(args.debugViews.begin(), args.debugViews.end(), "error") > 0)
-                base = renderBase(scene, camera, options);
+                base = renderBase(scene, camera, options, nullptr, stop);
+            if (base && base->cancelled)
+                break;
             line = pathShares(f, width, height);
             if (args.verify) {
                 const VerifyResult v = verifyFrame(frame.image, base->image, epsilon);
@@ -169,10 +178,12 @@ int runWalk(const WalkArgs& args) {
             writeImage(frame.image, fs::path(args.outDir) / (std::string(name) + ".png"));
         wallMs += frame.wallMs;
         framesJson.push_back(fj);
+        ++done;
         if (!args.quiet)
             std::fprintf(stderr, "frame %d/%d: %.1f ms%s\n", k + 1, frames, frame.wallMs,
                          line.c_str());
     }
+    const bool interrupted = done < frames;
 
     if (!args.stats.empty()) {
         nlohmann::json stats = {{"scene", args.scene},
@@ -188,13 +199,21 @@ int runWalk(const WalkArgs& args) {
             stats["epsilon"] = epsilon;
             stats["min_pixels"] = renderer->options().minPixels;
         }
+        if (interrupted)
+            stats["interrupted"] = {{"frames_done", done}, {"frames_asked", frames}};
         writeFileAtomic(args.stats, stats.dump(2) + "\n");
     }
-    std::fprintf(stderr, "walk: %d frames in %.1f ms (%.1f ms per frame)\n", frames, wallMs,
-                 wallMs / frames);
-    if (args.verify)
-        return reportVerify(violations, violatingPixels, frames, worstRatio, baseMs, wallMs);
-    return kOk;
+    if (interrupted)
+        std::fprintf(stderr, "walk: interrupted after %d of %d frames (%.1f ms)\n", done, frames,
+                     wallMs);
+    else
+        std::fprintf(stderr, "walk: %d frames in %.1f ms (%.1f ms per frame)\n", frames, wallMs,
+                     wallMs / frames);
+    int status = kOk;
+    if (args.verify && done > 0)
+        status = reportVerify(violations, violatingPixels, done, worstRatio, baseMs, wallMs);
+    // Pixels over the bound are a bug, and say so even in an interrupted walk.
+    return interrupted && status != kViolations ? kInterrupted : status;
 }
 
 }  // namespace irt::cli

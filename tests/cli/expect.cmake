@@ -5,15 +5,23 @@
 # MIN_PIXELS, when given).
 # With ABSENT, that the run left no file at that path (a command that fails on a flag must
 # fail before it writes anything).
+# With INTERRUPT, the command gets SIGINT (Ctrl+C) after that many seconds; with
+# INTERRUPTED_STATS, that its stats file holds the frames it finished and says it was
+# interrupted.
 #   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DKEEP=path] [-DABSENT=path]
-#         [-DSTATS=file.json] [-DBUILT=stats.json [-DMIN_PIXELS=N]] -P expect.cmake
+#         [-DSTATS=file.json] [-DBUILT=stats.json [-DMIN_PIXELS=N]]
+#         [-DINTERRUPT=seconds [-DINTERRUPTED_STATS=file.json]] -P expect.cmake
 if(KEEP)
     file(WRITE ${KEEP} "sentinel contents")
 endif()
-if(ABSENT)
-    file(REMOVE ${ABSENT})
-endif()
+foreach(stale ${ABSENT} ${INTERRUPTED_STATS})
+    file(REMOVE ${stale})
+endforeach()
 string(REPLACE "|" ";" CMD "${CMD}")
+if(INTERRUPT)
+    find_program(TIMEOUT timeout REQUIRED)
+    set(CMD ${TIMEOUT} -s INT --preserve-status ${INTERRUPT} ${CMD})
+endif()
 execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")
 if(NOT rc STREQUAL CODE)
@@ -30,6 +38,15 @@ if(KEEP)
 endif()
 if(ABSENT AND EXISTS ${ABSENT})
     message(FATAL_ERROR "${ABSENT} was written\n--- output ---\n${all}")
+endif()
+if(INTERRUPTED_STATS)
+    file(READ ${INTERRUPTED_STATS} json)
+    string(JSON done GET "${json}" interrupted frames_done)
+    string(JSON asked GET "${json}" interrupted frames_asked)
+    string(JSON n LENGTH "${json}" frames)
+    if(NOT done EQUAL n OR NOT done LESS asked)
+        message(FATAL_ERROR "${INTERRUPTED_STATS}: ${n} frames, ${done} done of ${asked} asked")
+    endif()
 endif()
 if(STATS)
     # The stats JSON has a frame with eye rays counted and a summary.
