@@ -46,6 +46,10 @@ public:
         scene_ = std::move(next);  // the old scene may go once applyEdit returns
         return st;
     }
+    /// Gives the renderer the fast path (SPEC 5).
+    void setIdRasterizer(std::unique_ptr<IdRasterizer> r) {
+        renderer_.setIdRasterizer(std::move(r));
+    }
     /// Renders the document's camera.
     InterpFrame render() { return renderer_.render(camera(), {}); }
     /// Renders the document's camera and checks it against a fresh base render.

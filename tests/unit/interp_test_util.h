@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 //
-// The interpolant renderer's options for the tests' small images, and what the texture
-// tests ask of a checkered face.
+// The interpolant renderer's options for the tests' small images, what the texture tests
+// ask of a checkered face, and one GL id buffer lent to many renderers.
 #pragma once
 
 #include <cstdint>
+#include <span>
+#include <string>
 #include <utility>
 
+#include "gl/id_buffer.h"
 #include "interp/interp_renderer.h"
 #include "scene/description.h"
 
@@ -59,5 +62,20 @@ inline CheckEdgeCounts countCheckEdges(const InterpFrame& f, const Image& base, 
         }
     return n;
 }
+
+/// Hands a renderer a rasterizer it does not own, so that one GL context serves every
+/// renderer of a test: made anew for each, the contexts' LLVM locks (llvmpipe) overflow
+/// ThreadSanitizer's lock tracking.
+class BorrowedRasterizer final : public IdRasterizer {
+public:
+    explicit BorrowedRasterizer(IdRasterizer& r) : r_(r) {}
+    IdImage rasterize(int width, int height, std::span<const IdPolygon> polygons) override {
+        return r_.rasterize(width, height, polygons);
+    }
+    std::string description() const override { return r_.description(); }
+
+private:
+    IdRasterizer& r_;
+};
 
 }  // namespace irt

@@ -56,20 +56,6 @@ private:
     std::mt19937_64 rng_;
 };
 
-/// Hands the renderer a rasterizer it does not own: one GL context serves every walk (made
-/// anew for each, LLVM's locks in llvmpipe overflow ThreadSanitizer's lock tracking).
-class Borrowed final : public IdRasterizer {
-public:
-    explicit Borrowed(IdRasterizer& r) : r_(r) {}
-    IdImage rasterize(int width, int height, std::span<const IdPolygon> polygons) override {
-        return r_.rasterize(width, height, polygons);
-    }
-    std::string description() const override { return r_.description(); }
-
-private:
-    IdRasterizer& r_;
-};
-
 struct WalkOutcome {
     std::uint64_t violations = 0;
     std::uint64_t fast = 0;  ///< fast pixels over the walk
@@ -87,7 +73,7 @@ WalkOutcome randomWalk(const SceneDescription& d, const Scene& scene, std::uint6
     const double size = glm::length(scene.bounds().diagonal());
     std::unique_ptr<IdRasterizer> ids;
     if (gl)
-        ids = std::make_unique<Borrowed>(*gl);
+        ids = std::make_unique<BorrowedRasterizer>(*gl);
     else
         ids = std::make_unique<HostileRasterizer>(seed);
     InterpOptions o = smallImageOptions();

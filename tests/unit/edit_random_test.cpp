@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: MIT
+//
+// Editing (SPEC 8) on edits nobody chose: random sequences of edits on every bundled scene,
+// as the studio makes them (pixel cache on, the fast path through the GL id buffer where a
+// context can be had), each frame checked against a fresh base render of the edited scene.
+// The edits move objects and lights, change materials and light colours, delete objects
+// and move the camera, so that kept interpolants, kept pixels and the last frame's cells
+// all meet edits they must or must not see. IRT_RANDOM_EDITS=N runs N sequences per scene
+// instead of the one CTest runs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "edit_test_util.h"
+#include "gl/id_buffer.h"
+
+namespace irt {
+namespace {
+
+using testing::replace;
+
+/// One random edit of the document's current state, as a JSON patch (null: none possible).
+Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0), unit(0.0, 1.0);
+    const Json& j = doc.json();
+    auto vec3 = [](const Json& v) {
+        return Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    };
+    auto json3 = [](const Vec3& v) { return Json::array({v.x, v.y, v.z}); };
+    auto pick = [&](std::size_t n) { return std::size_t(unit(rng) * double(n)) % n; };
+    const std::size_t objects = j.contains("objects") ? j["objects"].size() : 0;
+    const std::size_t lights = j.contains("lights") ? j["lights"].size() : 0;
+    for (int attempt = 0; attempt < 8; ++attempt) {
+        switch (int(unit(rng) * 6)) {
+            case 0:  // move an object
+                if (objects > 0) {
+                    const std::size_t o = pick(objects);
+                    const Json& object = j["objects"][o];
+                    Vec3 t(0.0);
+                    if (object.contains("transform") && object["transform"].contains("translate"))
+                        t = vec3(object["transform"]["translate"]);
+                    t += Vec3(u(rng), u(rng), u(rng)) * (0.05 * size);
+                    if (!object.contains("transform"))
+                        return Json::array(
+                            {{{"op", "add"},
+                              {"path", "/objects/" + std::to_string(o) + "/transform"},
+                              {"value", {{"translate", json3(t)}}}}});
+                    return Json::array(
+                        {{{"op", "add"},
+                          {"path", "/objects/" + std::to_string(o) + "/transform/translate"},
+                          {"value", json3(t)}}});
+                }
+                break;
+            case 1:  // a material's diffuse colour
+                if (j.contains("materials") && !j["materials"].empty()) {
+                    auto it = j["materials"].begin();
+                    std::advance(it, pick(j["materials"].size()));
+                    return Json::array(
+                        {{{"op", "add"},
+                          {"path", "/materials/" + it.key() + "/diffuse"},
+                          {"value", json3(Vec3(unit(rng), unit(rng), unit(rng)) * 0.9)}}});
+                }
+                break;
+            case 2:  // a light's colour
+                if (lights > 0)
+                    return replace("/lights/" + std::to_string(pick(lights)) + "/color",
+                                   json3(Vec3(unit(rng), unit(rng), unit(rng)) * 1.5));
+                break;
+            case 3:  // move a point light
+                if (lights > 0) {
+                    const std::size_t l = pick(lights);
+                    if (j["lights"][l]["type"] == "point")
+                        return replace("/lights/" + std::to_string(l) + "/position",
+                                       json3(vec3(j["lights"][l]["position"]) +
+                                             Vec3(u(rng), u(rng), u(rng)) * (0.05 * size)));
+                }
+                break;
+            case 4:  // delete an object (keeping at least one)
+                if (objects > 1)
+                    return Json::array({{{"op", "remove"},
+                                         {"path", "/objects/" + std::to_string(pick(objects))}}});
+                break;
+            default:  // move the camera
+                return replace("/camera/eye", json3(vec3(j["camera"]["eye"]) +
+                                                    Vec3(u(rng), u(rng), u(rng)) * (0.01 * size)));
+        }
+    }
+    return nullptr;
+}
+
+TEST(EditRandom, EveryBundledSceneStaysWithinEpsilonAfterEveryEdit) {
+    const char* env = std::getenv("IRT_RANDOM_EDITS");
+    const int sequences = env ? std::max(1, std::atoi(env)) : 1;
+    std::string why;
+    const std::unique_ptr<IdRasterizer> gl = createHeadlessIdRasterizer(&why);
+    int scenes = 0, edits = 0, refused = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(IRT_SOURCE_DIR "/scenes")) {
+        if (entry.path().extension() != ".json")
+            continue;
+        ++scenes;
+        const std::string file = entry.path().filename().string();
+        for (int s = 0; s < sequences; ++s) {
+            const std::uint64_t seed = 20261215u + 104729u * std::uint64_t(s);
+            std::mt19937_64 rng(seed);
+            InterpOptions o = smallImageOptions();
+            o.epsilon = s % 2 ? 0.5 : 0.1;
+            o.reusePixels = true;
+            testing::Session session(file, o, 64, 48);
+            if (gl)
+                session.setIdRasterizer(std::make_unique<BorrowedRasterizer>(*gl));
+            const double size = glm::length(session.scene().bounds().diagonal());
+            session.renderAndVerify((file + ", as loaded").c_str());
+            for (int k = 0; k < 6; ++k) {
+                const Json patch = randomEdit(session.doc(), rng, size);
+                if (patch.is_null())
+                    break;
+                try {
+                    session.edit(patch);
+                } catch (const SceneError&) {
+                    ++refused;  // e.g. the camera moved onto its target: the document refuses
+                    continue;
+                }
+                ++edits;
+                const std::string what = file + ", sequence " + std::to_string(s) + " (seed " +
+                                         std::to_string(seed) + "), edit " + std::to_string(k) +
+                                         ": " + patch.dump();
+                session.renderAndVerify(what.c_str());
+            }
+        }
+    }
+    EXPECT_GT(scenes, 20);
+    EXPECT_GT(edits, 5 * scenes * sequences);
+    RecordProperty("edits", edits);
+    RecordProperty("refused", refused);
+}
+
+}  // namespace
+}  // namespace irt
