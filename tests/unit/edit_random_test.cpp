@@ -5,8 +5,8 @@
 // context can be had), each frame checked against a fresh base render of the edited scene.
 // The edits move objects and lights, change materials and light colours, delete objects
 // and move the camera, so that kept interpolants, kept pixels and the last frame's cells
-// all meet edits they must or must not see. IRT_RANDOM_EDITS=N runs N sequences per scene
-// instead of the one CTest runs.
+// all meet edits they must or must not see; every second sequence also under a tight
+// memory cap. IRT_RANDOM_EDITS=N runs N sequences per scene instead of the two CTest runs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -94,10 +94,11 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
 
 TEST(EditRandom, EveryBundledSceneStaysWithinEpsilonAfterEveryEdit) {
     const char* env = std::getenv("IRT_RANDOM_EDITS");
-    const int sequences = env ? std::max(1, std::atoi(env)) : 1;
+    const int sequences = env ? std::max(1, std::atoi(env)) : 2;
     std::string why;
     const std::unique_ptr<IdRasterizer> gl = createHeadlessIdRasterizer(&why);
     int scenes = 0, edits = 0, refused = 0;
+    std::uint64_t evicted = 0;
     for (const auto& entry : std::filesystem::directory_iterator(IRT_SOURCE_DIR "/scenes")) {
         if (entry.path().extension() != ".json")
             continue;
@@ -109,6 +110,11 @@ TEST(EditRandom, EveryBundledSceneStaysWithinEpsilonAfterEveryEdit) {
             InterpOptions o = smallImageOptions();
             o.epsilon = s % 2 ? 0.5 : 0.1;
             o.reusePixels = true;
+            if (s % 2) {
+                // SPEC 7 too: a cap far below a frame's needs evicts between the frames.
+                o.memoryLimitBytes = 64 * 1024;
+                o.evictAge = 1;
+            }
             testing::Session session(file, o, 64, 48);
             if (gl)
                 session.setIdRasterizer(std::make_unique<BorrowedRasterizer>(*gl));
@@ -128,12 +134,13 @@ TEST(EditRandom, EveryBundledSceneStaysWithinEpsilonAfterEveryEdit) {
                 const std::string what = file + ", sequence " + std::to_string(s) + " (seed " +
                                          std::to_string(seed) + "), edit " + std::to_string(k) +
                                          ": " + patch.dump();
-                session.renderAndVerify(what.c_str());
+                evicted += session.renderAndVerify(what.c_str()).memory.evictedCells;
             }
         }
     }
     EXPECT_GT(scenes, 20);
     EXPECT_GT(edits, 5 * scenes * sequences);
+    EXPECT_GT(evicted, 0u);  // the capped sequences did evict
     RecordProperty("edits", edits);
     RecordProperty("refused", refused);
 }

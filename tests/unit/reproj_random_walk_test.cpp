@@ -7,7 +7,8 @@
 // The frames must stay within ε whatever the id buffer says, since each fast pixel checks
 // that its own eye ray lies in the cell it was given: a second run draws every polygon
 // grown by up to three times its size, in a random order, so that most pixels are given
-// a wrong cell. IRT_RANDOM_WALKS=N runs N walks per scene instead of the few CTest runs.
+// a wrong cell. A third run caps the cache far below a frame's needs.
+// IRT_RANDOM_WALKS=N runs N walks per scene instead of the few CTest runs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -58,15 +59,18 @@ private:
 
 struct WalkOutcome {
     std::uint64_t violations = 0;
-    std::uint64_t fast = 0;  ///< fast pixels over the walk
+    std::uint64_t fast = 0;     ///< fast pixels over the walk
+    std::uint64_t evicted = 0;  ///< cells evicted over the walk (under a cap)
     double maxRatio = 0.0;
     std::string where;  ///< the first frame with a violation
 };
 
 /// `frames` frames from a random start near the scene's camera, the eye and the target each
-/// taking a random step of up to `step` scene sizes per frame.
+/// taking a random step of up to `step` scene sizes per frame; the cache capped at
+/// `memoryLimit` bytes (0: no cap).
 WalkOutcome randomWalk(const SceneDescription& d, const Scene& scene, std::uint64_t seed,
-                       int frames, double step, double epsilon, IdRasterizer* gl) {
+                       int frames, double step, double epsilon, IdRasterizer* gl,
+                       std::size_t memoryLimit) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     auto jitter = [&](double r) { return Vec3(u(rng), u(rng), u(rng)) * r; };
@@ -78,6 +82,8 @@ WalkOutcome randomWalk(const SceneDescription& d, const Scene& scene, std::uint6
         ids = std::make_unique<HostileRasterizer>(seed);
     InterpOptions o = smallImageOptions();
     o.epsilon = epsilon;
+    o.memoryLimitBytes = memoryLimit;
+    o.evictAge = 1;
     InterpRenderer renderer(scene, o);
     renderer.setIdRasterizer(std::move(ids));
     CameraDesc c = d.camera;
@@ -97,18 +103,20 @@ WalkOutcome randomWalk(const SceneDescription& d, const Scene& scene, std::uint6
         out.violations += v.violations;
         out.maxRatio = std::max(out.maxRatio, v.maxRatio);
         out.fast += f.paths[size_t(PixelPath::Fast)];
+        out.evicted += f.memory.evictedCells;
         c.eye += jitter(step * size);
         c.target += jitter(step * size);
     }
     return out;
 }
 
-/// Walks through every bundled scene, with the id buffer of `gl` (null: a hostile one);
-/// fast pixels over them all.
-std::uint64_t walkEveryScene(IdRasterizer* gl) {
+/// Walks through every bundled scene, with the id buffer of `gl` (null: a hostile one) and
+/// the cache capped at `memoryLimit` bytes (0: no cap); their fast pixels and evicted
+/// cells.
+WalkOutcome walkEveryScene(IdRasterizer* gl, std::size_t memoryLimit = 0) {
     const char* env = std::getenv("IRT_RANDOM_WALKS");
     const int walks = env ? std::max(1, std::atoi(env)) : 3;  // one for each epsilon
-    std::uint64_t fast = 0;
+    WalkOutcome all;
     int scenes = 0;
     for (const auto& entry : std::filesystem::directory_iterator(IRT_SOURCE_DIR "/scenes")) {
         if (entry.path().extension() != ".json")
@@ -119,15 +127,16 @@ std::uint64_t walkEveryScene(IdRasterizer* gl) {
         for (int w = 0; w < walks; ++w) {
             const std::uint64_t seed = 20261215u + 7919u * std::uint64_t(w);
             const double epsilon = w % 3 == 0 ? 0.05 : (w % 3 == 1 ? 0.1 : 0.5);
-            const WalkOutcome o = randomWalk(d, scene, seed, 4, 0.01, epsilon, gl);
+            const WalkOutcome o = randomWalk(d, scene, seed, 4, 0.01, epsilon, gl, memoryLimit);
             EXPECT_EQ(o.violations, 0u)
                 << entry.path().filename() << ", walk " << w << " (seed " << seed << ", epsilon "
                 << epsilon << "): " << o.where << ", max ratio " << o.maxRatio;
-            fast += o.fast;
+            all.fast += o.fast;
+            all.evicted += o.evicted;
         }
     }
     EXPECT_GT(scenes, 20);
-    return fast;
+    return all;
 }
 
 TEST(ReprojRandomWalk, EveryBundledSceneStaysWithinEpsilon) {
@@ -135,11 +144,24 @@ TEST(ReprojRandomWalk, EveryBundledSceneStaysWithinEpsilon) {
     const std::unique_ptr<IdRasterizer> gl = createHeadlessIdRasterizer(&why);
     if (!gl)
         GTEST_SKIP() << "no GL context: " << why;
-    EXPECT_GT(walkEveryScene(gl.get()), 0u);  // the walks did take the fast path
+    EXPECT_GT(walkEveryScene(gl.get()).fast, 0u);  // the walks did take the fast path
 }
 
 TEST(ReprojRandomWalk, AnIdBufferThatLiesCostsSpeedNotAccuracy) {
-    EXPECT_GT(walkEveryScene(nullptr), 0u);
+    EXPECT_GT(walkEveryScene(nullptr).fast, 0u);
+}
+
+// SPEC 7 under the fast path: a cap far below what a frame uses evicts, between frames,
+// all that the last frame did not touch, so the next frame reprojects cells whose
+// neighbours, parents' siblings and samples may be gone.
+TEST(ReprojRandomWalk, UnderATightMemoryCapStaysWithinEpsilon) {
+    std::string why;
+    const std::unique_ptr<IdRasterizer> gl = createHeadlessIdRasterizer(&why);
+    if (!gl)
+        GTEST_SKIP() << "no GL context: " << why;
+    const WalkOutcome all = walkEveryScene(gl.get(), 64 * 1024);
+    EXPECT_GT(all.fast, 0u);
+    EXPECT_GT(all.evicted, 0u);
 }
 
 }  // namespace
