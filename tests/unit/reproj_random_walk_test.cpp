@@ -22,6 +22,7 @@
 #include "interp/reprojection.h"
 #include "interp/verify.h"
 #include "interp_test_util.h"
+#include "reproj_test_util.h"
 #include "scene/load.h"
 
 namespace irt {
@@ -33,23 +34,12 @@ class HostileRasterizer final : public IdRasterizer {
 public:
     explicit HostileRasterizer(std::uint64_t seed) : rng_(seed) {}
     IdImage rasterize(int width, int height, std::span<const IdPolygon> polygons) override {
-        std::vector<IdPolygon> grown(polygons.begin(), polygons.end());
+        std::vector<IdPolygon> grown;
         std::uniform_real_distribution<double> scale(1.0, 3.0);
-        for (IdPolygon& p : grown) {
-            Vec2 c(0.0);
-            for (int k = 0; k < p.count; ++k) c += p.v[k];
-            c /= double(std::max(p.count, 1));
-            const double s = scale(rng_);
-            for (int k = 0; k < p.count; ++k) p.v[k] = c + (p.v[k] - c) * s;
-        }
+        for (const IdPolygon& p : polygons)
+            grown.push_back(testing::scaledAboutCentroid(p, scale(rng_)));
         std::shuffle(grown.begin(), grown.end(), rng_);
-        IdImage ids(std::size_t(width) * height, 0u);
-        for (const IdPolygon& p : grown)
-            for (int j = 0; j < height; ++j)
-                for (int i = 0; i < width; ++i)
-                    if (polygonContains(p, {i + 0.5, j + 0.5}))
-                        ids[std::size_t(j) * width + i] = p.id;
-        return ids;
+        return testing::rasterizeOnCpu(width, height, grown);
     }
     std::string description() const override { return "hostile: grown, shuffled polygons"; }
 

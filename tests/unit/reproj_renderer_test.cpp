@@ -12,6 +12,7 @@
 #include "interp/verify.h"
 #include "interp_test_util.h"
 #include "render/camera_path.h"
+#include "reproj_test_util.h"
 #include "scene/load.h"
 
 namespace irt {
@@ -26,11 +27,9 @@ struct Walk {
 class GrownRasterizer final : public IdRasterizer {
 public:
     IdImage rasterize(int width, int height, std::span<const IdPolygon> polygons) override {
-        IdImage ids(std::size_t(width) * height, 0u);
+        std::vector<IdPolygon> grown;
         for (const IdPolygon& p : polygons) {
-            Vec2 c(0.0);
-            for (int k = 0; k < p.count; ++k) c += p.v[k];
-            c /= double(p.count);
+            const Vec2 c = testing::vertexCentroid(p);
             // Scale about the centroid until each edge's line moves out by 1.5 px.
             double inner = kInfinity;
             for (int k = 0; k < p.count; ++k) {
@@ -40,15 +39,10 @@ public:
                 if (len > 0.0)
                     inner = std::min(inner, std::abs(e.x * (c.y - a.y) - e.y * (c.x - a.x)) / len);
             }
-            IdPolygon grown = p;
             const double s = inner > 0.0 && std::isfinite(inner) ? 1.0 + 1.5 / inner : 1.0;
-            for (int k = 0; k < p.count; ++k) grown.v[k] = c + (p.v[k] - c) * s;
-            for (int j = 0; j < height; ++j)
-                for (int i = 0; i < width; ++i)
-                    if (polygonContains(grown, {i + 0.5, j + 0.5}))
-                        ids[std::size_t(j) * width + i] = p.id;
+            grown.push_back(testing::scaledAboutCentroid(p, s));
         }
-        return ids;
+        return testing::rasterizeOnCpu(width, height, grown);
     }
     std::string description() const override { return "grown polygons (CPU)"; }
 };

@@ -5,7 +5,9 @@
 // pixel (i, j)'s eye ray lie in the cell" that the reprojected polygon must reproduce.
 #pragma once
 
+#include <algorithm>
 #include <optional>
+#include <span>
 
 #include "interp/reprojection.h"
 #include "linetree/face_pair.h"
@@ -88,6 +90,32 @@ inline double edgeDistance(const IdPolygon& poly, const Vec2& p) {
         best = std::min(best, glm::length(p - (a + t * ab)));
     }
     return best;
+}
+
+/// The centroid of the polygon's vertices.
+inline Vec2 vertexCentroid(const IdPolygon& p) {
+    Vec2 c(0.0);
+    for (int k = 0; k < p.count; ++k) c += p.v[k];
+    return p.count > 0 ? c / double(p.count) : c;
+}
+
+/// The polygon scaled about its vertex centroid by s.
+inline IdPolygon scaledAboutCentroid(IdPolygon p, double s) {
+    const Vec2 c = vertexCentroid(p);
+    for (int k = 0; k < p.count; ++k) p.v[k] = c + (p.v[k] - c) * s;
+    return p;
+}
+
+/// What IdBuffer draws, on the CPU: each polygon's id at the pixel centres it holds, a
+/// later polygon over an earlier one.
+inline IdImage rasterizeOnCpu(int width, int height, std::span<const IdPolygon> polygons) {
+    IdImage ids(std::size_t(width) * height, 0u);
+    for (const IdPolygon& p : polygons)
+        for (int j = 0; j < height; ++j)
+            for (int i = 0; i < width; ++i)
+                if (polygonContains(p, {i + 0.5, j + 0.5}))
+                    ids[std::size_t(j) * width + i] = p.id;
+    return ids;
 }
 
 }  // namespace irt::testing
