@@ -14,6 +14,7 @@
 
 #include "studio/attach_viewport.h"
 #include "studio/main_window.h"
+#include "studio/termination.h"
 #include "util/allocator.h"
 
 int main(int argc, char** argv) {
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
     }
 
     irt::studio::MainWindow window;
+    const irt::studio::TerminationWatcher termination(window);  // SIGTERM: keep unsaved work
     auto* viewport = new irt::ui::Viewport;
     irt::studio::attachViewport(window, viewport);
     viewport->setSideBySide(parser.isSet(sideBySide));

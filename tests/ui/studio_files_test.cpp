@@ -2,7 +2,9 @@
 //
 // The studio's files: save, load and save again is byte-stable with annotations and views;
 // a bad file shows its error and leaves the open scene untouched; the main window shows a
-// rendered preview and exports it.
+// rendered preview and exports it; a session's end (SIGTERM) keeps unsaved work.
+#include <csignal>
+
 #include <QFile>
 #include <QMessageBox>
 #include <QSignalSpy>
@@ -15,6 +17,7 @@
 #include "studio/log_dock.h"
 #include "studio/main_window.h"
 #include "studio/stats_dock.h"
+#include "studio/termination.h"
 
 using namespace irt;
 using namespace irt::studio;
@@ -140,6 +143,24 @@ private Q_SLOTS:
         QByteArray text = readAll(MainWindow::recoveryPath());
         QVERIFY(text.startsWith((window.document()->filePath() + "\n").toUtf8()));
         QVERIFY(text.contains("\"fov_y_deg\": 20"));
+        QFile::remove(MainWindow::recoveryPath());
+    }
+
+    void terminationKeepsUnsavedWork() {
+        // A logout's SIGTERM: the window writes its recovery file and closes without asking.
+        MainWindow window;
+        QFile::remove(MainWindow::recoveryPath());
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        CameraDesc c = window.document()->description().camera;
+        c.fovYDeg = 21.0;
+        QVERIFY(window.setCamera(c));
+        window.show();
+        {
+            const TerminationWatcher watcher(window);
+            QVERIFY(::raise(SIGTERM) == 0);
+            QTRY_VERIFY(!window.isVisible());
+        }
+        QVERIFY(readAll(MainWindow::recoveryPath()).contains("\"fov_y_deg\": 21"));
         QFile::remove(MainWindow::recoveryPath());
     }
 };

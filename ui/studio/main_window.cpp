@@ -448,16 +448,27 @@ bool MainWindow::offerRecovery() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-    if (!maybeSave()) {
+    if (!terminating_ && !maybeSave()) {
         event->ignore();
         return;
     }
     QSettings settings;
     settings.setValue("window/geometry", saveGeometry());
     settings.setValue("window/state", saveState());
-    QFile::remove(recoveryPath());
+    if (!terminating_)
+        QFile::remove(recoveryPath());  // saved or discarded: nothing left to recover
     renderer_->stop();
     event->accept();
+}
+
+void MainWindow::terminate() {
+    terminating_ = true;
+    if (doc_->isModified()) {
+        autosave();
+        logInfo(tr("The session is ending: the unsaved changes are in %1 for the next start")
+                    .arg(recoveryPath()));
+    }
+    close();
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {

@@ -63,6 +63,9 @@ public:
     void autosave();
     /// Offers to restore a recovery file left by a crash; true if one was restored.
     bool offerRecovery();
+    /// The session is ending (TerminationWatcher): writes the recovery file now and closes
+    /// without asking about unsaved changes, keeping that file for the next start.
+    void terminate();
 
 Q_SIGNALS:
     /// The scene changed (edit, undo, redo, open); cameraOnly when only the camera did.
@@ -120,6 +123,7 @@ private:
     std::shared_ptr<const Image> shownImage_;
     QTimer autosaveTimer_;
     bool viewportInstalled_ = false;
+    bool terminating_ = false;  ///< terminate() is closing the window
 };
 
 }  // namespace irt::studio
