@@ -183,8 +183,9 @@ irt_cli_test(walk.interrupted 130 "walk: interrupted after [0-9]+ of 100000 fram
              ${IRT_SCENES}/occluder_walk.json --frames 100000 --size 64x48 --verify --quiet
              --stats ${IRT_CLI_OUT}/walk-interrupted.json INTERRUPT 3
              INTERRUPTED_STATS ${IRT_CLI_OUT}/walk-interrupted.json)
+# One thread: 12 Mpx of the museum take seconds whatever the core count.
 irt_cli_test(render.interrupted 130 "interrupted; nothing written" render
-             ${IRT_SCENES}/museum.json --size 4000x3000 --quiet
+             ${IRT_SCENES}/museum.json --size 4000x3000 --threads 1 --quiet
              --out ${IRT_CLI_OUT}/render-interrupted.png INTERRUPT 1
              KEEP ${IRT_CLI_OUT}/render-interrupted.png)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-stats-missing)

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <csignal>
@@ -16,16 +17,23 @@ namespace irt::cli {
 namespace {
 
 CancelToken gInterrupt;
+volatile std::sig_atomic_t gInterruptSignal = 0;  ///< the first signal caught (0: none)
 static_assert(std::atomic<bool>::is_always_lock_free,
               "CancelToken::cancel() must be safe to call in a signal handler");
+constexpr int kInterruptSignals[] = {SIGINT, SIGTERM};
 
 extern "C" void onInterrupt(int signal) {
-    // Only async-signal-safe calls: a lock-free store, write(2), signal(2).
+    // Only async-signal-safe calls: a lock-free store, write(2), signal(2); errno kept for
+    // the code the signal interrupted.
+    const int savedErrno = errno;
     gInterrupt.cancel();
+    if (gInterruptSignal == 0)
+        gInterruptSignal = signal;
     static const char message[] =
         "\nirt: interrupted; stopping after what is finished (again to quit at once)\n";
     [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, message, sizeof message - 1);
-    std::signal(signal, SIG_DFL);
+    for (int s : kInterruptSignals) std::signal(s, SIG_DFL);  // the next one of either kills
+    errno = savedErrno;
 }
 
 }  // namespace
@@ -34,11 +42,22 @@ void stopOnInterrupt() {
     struct sigaction action = {};
     action.sa_handler = onInterrupt;
     sigemptyset(&action.sa_mask);
-    for (int signal : {SIGINT, SIGTERM}) ::sigaction(signal, &action, nullptr);
+    action.sa_flags = SA_RESTART;
+    for (int signal : kInterruptSignals) {
+        // A signal the caller chose to ignore (nohup, a background job) stays ignored.
+        struct sigaction old = {};
+        if (::sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN)
+            continue;
+        ::sigaction(signal, &action, nullptr);
+    }
 }
 
 const CancelToken& interruptToken() {
     return gInterrupt;
+}
+
+int interruptedStatus() {
+    return 128 + (gInterruptSignal != 0 ? int(gInterruptSignal) : SIGINT);
 }
 
 std::string formatReal(double v) {

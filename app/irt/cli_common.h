@@ -24,17 +24,21 @@ struct InterpFrame;
 namespace irt::cli {
 
 /// Exit statuses: 0 success, 1 a failure while working (e.g. a file that cannot be
-/// written), 2 bad input (flags, scene file), 3 pixels over the bound (--verify), 130
-/// stopped by Ctrl+C or SIGTERM (128 + SIGINT, as a shell reports it).
-enum Exit { kOk = 0, kFailure = 1, kBadInput = 2, kViolations = 3, kInterrupted = 130 };
+/// written), 2 bad input (flags, scene file), 3 pixels over the bound (--verify); a command
+/// stopped by a signal returns interruptedStatus().
+enum Exit { kOk = 0, kFailure = 1, kBadInput = 2, kViolations = 3 };
 
 /// Makes the first SIGINT or SIGTERM cancel interruptToken() instead of killing the
 /// process: the frame being rendered stops, and the command keeps what it finished (a walk
-/// writes its finished frames and their stats) and exits with kInterrupted. A second
-/// signal kills the process at once.
+/// writes its finished frames and their stats) and exits with interruptedStatus(). A
+/// second signal of either kind kills the process at once. A signal the process started
+/// with ignored (nohup) stays ignored.
 void stopOnInterrupt();
 /// Cancelled by the first SIGINT or SIGTERM once stopOnInterrupt() has run.
 const CancelToken& interruptToken();
+/// 128 + the signal that cancelled interruptToken(), as a shell reports a process the
+/// signal ended: 130 for Ctrl+C, 143 for SIGTERM.
+int interruptedStatus();
 
 /// Thrown for a bad flag value; printed as "irt: MESSAGE" with exit status 2.
 struct UsageError {

@@ -150,7 +150,7 @@ int runRender(const RenderArgs& args) {
             f = renderer.render(camera, options, &progress, stop);
         }
         if (interrupted(f.frame))
-            return kInterrupted;
+            return interruptedStatus();
         frame = f.frame;
         frameJson = frameStatsJson(0, frame);
         addInterpStats(frameJson, f, renderer.totals());
@@ -164,7 +164,7 @@ int runRender(const RenderArgs& args) {
             base = renderBase(scene, camera, options, &progress, stop);
         }
         if (base && interrupted(*base))
-            return kInterrupted;
+            return interruptedStatus();
         if (args.verify) {
             verified = verifyFrame(frame.image, base->image, epsilon);
             frameJson["verify"] = verifyJson(*verified, base->wallMs);
@@ -185,7 +185,7 @@ int runRender(const RenderArgs& args) {
         }
     }
     if (interrupted(frame))
-        return kInterrupted;
+        return interruptedStatus();
     writeImage(frame.image, out);
 
     if (!args.stats.empty()) {

@@ -291,7 +291,7 @@ int runReplay(const ReplayArgs& args) {
     if (args.verify && done > 0)
         status = reportVerify(violations, violatingPixels, done, worstRatio, baseMs, wallMs);
     // Pixels over the bound are a bug, and say so even in an interrupted replay.
-    return interrupted && status != kViolations ? kInterrupted : status;
+    return interrupted && status != kViolations ? interruptedStatus() : status;
 }
 
 }  // namespace irt::cli

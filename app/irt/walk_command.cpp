@@ -213,7 +213,7 @@ int runWalk(const WalkArgs& args) {
     if (args.verify && done > 0)
         status = reportVerify(violations, violatingPixels, done, worstRatio, baseMs, wallMs);
     // Pixels over the bound are a bug, and say so even in an interrupted walk.
-    return interrupted && status != kViolations ? kInterrupted : status;
+    return interrupted && status != kViolations ? interruptedStatus() : status;
 }
 
 }  // namespace irt::cli

@@ -86,6 +86,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "irt-studio: cannot open %s\n", qPrintable(args.first()));
         return 1;
     }
+    // A signal while a dialog ran, or before the event loop: app.exec() would not see it.
+    if (termination.status() != 0)
+        return termination.status();
     if (parser.isSet(select))
         window.selectObject(parser.value(select));
     if (shooting) {

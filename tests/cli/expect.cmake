@@ -20,7 +20,9 @@ endforeach()
 string(REPLACE "|" ";" CMD "${CMD}")
 if(INTERRUPT)
     find_program(TIMEOUT timeout REQUIRED)
-    set(CMD ${TIMEOUT} -s INT --preserve-status ${INTERRUPT} ${CMD})
+    # --foreground: the signal goes to irt alone, once (else timeout sends it to irt and
+    # then to its process group, and the second one kills irt as meant).
+    set(CMD ${TIMEOUT} --foreground -s INT --preserve-status ${INTERRUPT} ${CMD})
 endif()
 execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")

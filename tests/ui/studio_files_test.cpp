@@ -11,6 +11,7 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 
 #include "image/image.h"
 #include "studio/annotations_dock.h"
@@ -146,6 +147,8 @@ private Q_SLOTS:
         QFile::remove(MainWindow::recoveryPath());
     }
 
+    // The termination tests end the event loops with QCoreApplication::exit, as the studio
+    // does; endQuit() then clears the quit state that would end every later loop at once.
     void terminationKeepsUnsavedWork() {
         // A logout's SIGTERM: the window writes its recovery file and closes without asking.
         MainWindow window;
@@ -159,9 +162,38 @@ private Q_SLOTS:
             const TerminationWatcher watcher(window);
             QVERIFY(::raise(SIGTERM) == 0);
             QTRY_VERIFY(!window.isVisible());
+            QCOMPARE(watcher.status(), 128 + SIGTERM);
         }
+        endQuit();
         QVERIFY(readAll(MainWindow::recoveryPath()).contains("\"fov_y_deg\": 21"));
         QFile::remove(MainWindow::recoveryPath());
+    }
+
+    void terminationWhileAskingAboutRecoveryKeepsTheFile() {
+        // The signal comes while the start-up question about a recovery file is open: the
+        // question ends unanswered, and the file must stay for the next start.
+        MainWindow window;
+        {
+            QFile f(MainWindow::recoveryPath());
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("\n{}\n");
+        }
+        qunsetenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT");
+        window.show();
+        const TerminationWatcher watcher(window);
+        QTimer::singleShot(200, [] { ::raise(SIGTERM); });
+        QVERIFY(!window.offerRecovery());
+        QCOMPARE(watcher.status(), 128 + SIGTERM);
+        QVERIFY(window.isTerminating());
+        QVERIFY(QFile::exists(MainWindow::recoveryPath()));
+        endQuit();
+        QFile::remove(MainWindow::recoveryPath());
+    }
+
+private:
+    static void endQuit() {
+        QTimer::singleShot(0, [] { QCoreApplication::exit(0); });
+        QCoreApplication::exec();
     }
 };
 

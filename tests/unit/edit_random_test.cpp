@@ -43,7 +43,7 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
                     Vec3 t(0.0);
                     if (object.contains("transform") && object["transform"].contains("translate"))
                         t = vec3(object["transform"]["translate"]);
-                    t += Vec3(u(rng), u(rng), u(rng)) * (0.05 * size);
+                    t += Vec3{u(rng), u(rng), u(rng)} * (0.05 * size);
                     if (!object.contains("transform"))
                         return Json::array(
                             {{{"op", "add"},
@@ -62,13 +62,13 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
                     return Json::array(
                         {{{"op", "add"},
                           {"path", "/materials/" + it.key() + "/diffuse"},
-                          {"value", json3(Vec3(unit(rng), unit(rng), unit(rng)) * 0.9)}}});
+                          {"value", json3(Vec3{unit(rng), unit(rng), unit(rng)} * 0.9)}}});
                 }
                 break;
             case 2:  // a light's colour
                 if (lights > 0)
                     return replace("/lights/" + std::to_string(pick(lights)) + "/color",
-                                   json3(Vec3(unit(rng), unit(rng), unit(rng)) * 1.5));
+                                   json3(Vec3{unit(rng), unit(rng), unit(rng)} * 1.5));
                 break;
             case 3:  // move a point light
                 if (lights > 0) {
@@ -76,7 +76,7 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
                     if (j["lights"][l]["type"] == "point")
                         return replace("/lights/" + std::to_string(l) + "/position",
                                        json3(vec3(j["lights"][l]["position"]) +
-                                             Vec3(u(rng), u(rng), u(rng)) * (0.05 * size)));
+                                             Vec3{u(rng), u(rng), u(rng)} * (0.05 * size)));
                 }
                 break;
             case 4:  // delete an object (keeping at least one)
@@ -86,7 +86,7 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
                 break;
             default:  // move the camera
                 return replace("/camera/eye", json3(vec3(j["camera"]["eye"]) +
-                                                    Vec3(u(rng), u(rng), u(rng)) * (0.01 * size)));
+                                                    Vec3{u(rng), u(rng), u(rng)} * (0.01 * size)));
         }
     }
     return nullptr;
@@ -140,7 +140,9 @@ TEST(EditRandom, EveryBundledSceneStaysWithinEpsilonAfterEveryEdit) {
     }
     EXPECT_GT(scenes, 20);
     EXPECT_GT(edits, 5 * scenes * sequences);
-    EXPECT_GT(evicted, 0u);  // the capped sequences did evict
+    if (sequences > 1) {
+        EXPECT_GT(evicted, 0u);  // the capped sequences did evict
+    }
     RecordProperty("edits", edits);
     RecordProperty("refused", refused);
 }

@@ -63,7 +63,7 @@ WalkOutcome randomWalk(const SceneDescription& d, const Scene& scene, std::uint6
                        std::size_t memoryLimit) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    auto jitter = [&](double r) { return Vec3(u(rng), u(rng), u(rng)) * r; };
+    auto jitter = [&](double r) { return Vec3{u(rng), u(rng), u(rng)} * r; };
     const double size = glm::length(scene.bounds().diagonal());
     std::unique_ptr<IdRasterizer> ids;
     if (gl)

@@ -358,7 +358,9 @@ bool MainWindow::maybeSave() {
     auto answer = QMessageBox::question(
         this, tr("Unsaved changes"), tr("The scene has unsaved changes. Save them first?"),
         QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
-    if (answer == QMessageBox::Cancel)
+    // The session ended while asking (terminate: the recovery file holds the changes, and
+    // the question returned no answer): neither save nor go on.
+    if (terminating_ || answer == QMessageBox::Cancel)
         return false;
     if (answer == QMessageBox::Discard)
         return true;
@@ -425,11 +427,15 @@ bool MainWindow::offerRecovery() {
     file.close();
     if (qEnvironmentVariableIsSet("IRT_STUDIO_NO_AUTOSAVE_PROMPT"))
         return false;
+    offeringRecovery_ = true;
     auto answer = QMessageBox::question(
         this, tr("Recover unsaved changes"),
         tr("irt-studio did not close normally. Restore the unsaved changes to %1?")
             .arg(original.isEmpty() ? tr("an untitled scene") : original),
         QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
+    offeringRecovery_ = false;
+    if (terminating_)
+        return false;  // the session ended while asking: the file stays for the next start
     if (answer != QMessageBox::Yes) {
         QFile::remove(recoveryPath());
         return false;
@@ -467,6 +473,8 @@ void MainWindow::terminate() {
         autosave();
         logInfo(tr("The session is ending: the unsaved changes are in %1 for the next start")
                     .arg(recoveryPath()));
+    } else if (!offeringRecovery_) {
+        QFile::remove(recoveryPath());  // edits undone since the last autosave
     }
     close();
 }

@@ -64,8 +64,11 @@ public:
     /// Offers to restore a recovery file left by a crash; true if one was restored.
     bool offerRecovery();
     /// The session is ending (TerminationWatcher): writes the recovery file now and closes
-    /// without asking about unsaved changes, keeping that file for the next start.
+    /// without asking about unsaved changes, keeping that file for the next start (with
+    /// nothing unsaved, a recovery file left from earlier goes, as on a normal close, unless
+    /// offerRecovery is asking about it). A dialog open meanwhile changes nothing.
     void terminate();
+    bool isTerminating() const { return terminating_; }
 
 Q_SIGNALS:
     /// The scene changed (edit, undo, redo, open); cameraOnly when only the camera did.
@@ -123,7 +126,8 @@ private:
     std::shared_ptr<const Image> shownImage_;
     QTimer autosaveTimer_;
     bool viewportInstalled_ = false;
-    bool terminating_ = false;  ///< terminate() is closing the window
+    bool terminating_ = false;       ///< terminate() is closing the window
+    bool offeringRecovery_ = false;  ///< offerRecovery's question is open
 };
 
 }  // namespace irt::studio
