@@ -12,6 +12,7 @@
 
 #include "gl/id_buffer.h"
 #include "interp/interp_renderer.h"
+#include "util/signals.h"
 
 namespace irt::cli {
 namespace {
@@ -39,17 +40,7 @@ extern "C" void onInterrupt(int signal) {
 }  // namespace
 
 void stopOnInterrupt() {
-    struct sigaction action = {};
-    action.sa_handler = onInterrupt;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESTART;
-    for (int signal : kInterruptSignals) {
-        // A signal the caller chose to ignore (nohup, a background job) stays ignored.
-        struct sigaction old = {};
-        if (::sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN)
-            continue;
-        ::sigaction(signal, &action, nullptr);
-    }
+    for (int signal : kInterruptSignals) catchUnlessIgnored(signal, onInterrupt);
 }
 
 const CancelToken& interruptToken() {

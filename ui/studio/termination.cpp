@@ -11,6 +11,7 @@
 #include <QSocketNotifier>
 
 #include "studio/main_window.h"
+#include "util/signals.h"
 
 namespace irt::studio {
 namespace {
@@ -35,18 +36,9 @@ TerminationWatcher::TerminationWatcher(MainWindow& window) : window_(window) {
         return;  // another watcher, or no sockets: the signals keep their default action
     notifier_ = new QSocketNotifier(gSockets[0], QSocketNotifier::Read, this);
     connect(notifier_, &QSocketNotifier::activated, this, &TerminationWatcher::onSignal);
-    struct sigaction action = {};
-    action.sa_handler = onTerminationSignal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESTART;
-    for (int s : kSignals) {
-        // A signal the studio started with ignored (nohup) stays ignored.
-        struct sigaction old = {};
-        if (::sigaction(s, nullptr, &old) == 0 && old.sa_handler == SIG_IGN)
-            continue;
-        ::sigaction(s, &action, nullptr);
-        caught_.push_back(s);
-    }
+    for (int s : kSignals)
+        if (catchUnlessIgnored(s, onTerminationSignal))
+            caught_.push_back(s);
 }
 
 TerminationWatcher::~TerminationWatcher() {
