@@ -64,8 +64,14 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
         return;
     auto* ctx = reinterpret_cast<TraceContext*>(args->context);
     const SceneObject& o = (*ctx->objects)[args->primID];
+    // Two surfaces at exactly the same distance (coplanar faces: a table top and the cap of
+    // its leg) go to the lower object index. Otherwise the one the BVH happened to visit
+    // first would win, and an edit that rebuilds the BVH, even far away, could flip the
+    // pixel: the pixel cache would then keep the other one (EditRandom found this).
+    const bool winsTies = ctx->bestObject >= 0 && int(args->primID) < ctx->bestObject;
+    const double limit = winsTies ? std::nextafter(ctx->best.t, kInfinity) : ctx->best.t;
     SurfaceHit hit;
-    if (!intersectObject(o, ctx->ray, ctx->tmin, ctx->best.t, &hit))
+    if (!intersectObject(o, ctx->ray, ctx->tmin, limit, &hit))
         return;
     ctx->best = hit;
     ctx->bestObject = static_cast<int>(args->primID);

@@ -92,59 +92,84 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
     return nullptr;
 }
 
+struct SequenceOutcome {
+    int edits = 0, refused = 0;
+    std::uint64_t evicted = 0;
+};
+
+/// Random sequence s of six edits on scenes/`file`, each frame checked against base: ε 0.1,
+/// or for odd s ε 0.5 under a tight memory cap.
+SequenceOutcome editSequence(const std::string& file, int s, IdRasterizer* gl) {
+    SequenceOutcome out;
+    const std::uint64_t seed = 20261215u + 104729u * std::uint64_t(s);
+    std::mt19937_64 rng(seed);
+    InterpOptions o = smallImageOptions();
+    o.epsilon = s % 2 ? 0.5 : 0.1;
+    o.reusePixels = true;
+    if (s % 2) {
+        // SPEC 7 too: a cap far below a frame's needs evicts between the frames.
+        o.memoryLimitBytes = 64 * 1024;
+        o.evictAge = 1;
+    }
+    testing::Session session(file, o, 64, 48);
+    if (gl)
+        session.setIdRasterizer(std::make_unique<BorrowedRasterizer>(*gl));
+    const double size = glm::length(session.scene().bounds().diagonal());
+    session.renderAndVerify((file + ", as loaded").c_str());
+    for (int k = 0; k < 6; ++k) {
+        const Json patch = randomEdit(session.doc(), rng, size);
+        if (patch.is_null())
+            break;
+        try {
+            session.edit(patch);
+        } catch (const SceneError&) {
+            ++out.refused;  // e.g. the camera moved onto its target: the document refuses
+            continue;
+        }
+        ++out.edits;
+        const std::string what = file + ", sequence " + std::to_string(s) + " (seed " +
+                                 std::to_string(seed) + "), edit " + std::to_string(k) + ": " +
+                                 patch.dump();
+        out.evicted += session.renderAndVerify(what.c_str()).memory.evictedCells;
+    }
+    return out;
+}
+
 TEST(EditRandom, EveryBundledSceneStaysWithinEpsilonAfterEveryEdit) {
     const char* env = std::getenv("IRT_RANDOM_EDITS");
     const int sequences = env ? std::max(1, std::atoi(env)) : 2;
     std::string why;
     const std::unique_ptr<IdRasterizer> gl = createHeadlessIdRasterizer(&why);
-    int scenes = 0, edits = 0, refused = 0;
-    std::uint64_t evicted = 0;
+    int scenes = 0;
+    SequenceOutcome all;
     for (const auto& entry : std::filesystem::directory_iterator(IRT_SOURCE_DIR "/scenes")) {
         if (entry.path().extension() != ".json")
             continue;
         ++scenes;
-        const std::string file = entry.path().filename().string();
         for (int s = 0; s < sequences; ++s) {
-            const std::uint64_t seed = 20261215u + 104729u * std::uint64_t(s);
-            std::mt19937_64 rng(seed);
-            InterpOptions o = smallImageOptions();
-            o.epsilon = s % 2 ? 0.5 : 0.1;
-            o.reusePixels = true;
-            if (s % 2) {
-                // SPEC 7 too: a cap far below a frame's needs evicts between the frames.
-                o.memoryLimitBytes = 64 * 1024;
-                o.evictAge = 1;
-            }
-            testing::Session session(file, o, 64, 48);
-            if (gl)
-                session.setIdRasterizer(std::make_unique<BorrowedRasterizer>(*gl));
-            const double size = glm::length(session.scene().bounds().diagonal());
-            session.renderAndVerify((file + ", as loaded").c_str());
-            for (int k = 0; k < 6; ++k) {
-                const Json patch = randomEdit(session.doc(), rng, size);
-                if (patch.is_null())
-                    break;
-                try {
-                    session.edit(patch);
-                } catch (const SceneError&) {
-                    ++refused;  // e.g. the camera moved onto its target: the document refuses
-                    continue;
-                }
-                ++edits;
-                const std::string what = file + ", sequence " + std::to_string(s) + " (seed " +
-                                         std::to_string(seed) + "), edit " + std::to_string(k) +
-                                         ": " + patch.dump();
-                evicted += session.renderAndVerify(what.c_str()).memory.evictedCells;
-            }
+            const SequenceOutcome o = editSequence(entry.path().filename().string(), s, gl.get());
+            all.edits += o.edits;
+            all.refused += o.refused;
+            all.evicted += o.evicted;
         }
     }
     EXPECT_GT(scenes, 20);
-    EXPECT_GT(edits, 5 * scenes * sequences);
+    EXPECT_GT(all.edits, 5 * scenes * sequences);
     if (sequences > 1) {
-        EXPECT_GT(evicted, 0u);  // the capped sequences did evict
+        EXPECT_GT(all.evicted, 0u);  // the capped sequences did evict
     }
-    RecordProperty("edits", edits);
-    RecordProperty("refused", refused);
+    RecordProperty("edits", all.edits);
+    RecordProperty("refused", all.refused);
+}
+
+// Found by IRT_RANDOM_EDITS=200: in shadows.json the table top and the cap of its leg are
+// coplanar. A pixel on both, traced before the floor moved, was kept by the pixel cache;
+// after the move the rebuilt BVH visited the other surface first, and base's pixel changed
+// (ratio 15). Ties now go to the lower object index (render/scene.cpp).
+TEST(EditRandom, ACoplanarPixelKeptAcrossAnEditIsBasesPixel) {
+    std::string why;
+    const std::unique_ptr<IdRasterizer> gl = createHeadlessIdRasterizer(&why);
+    EXPECT_GT(editSequence("shadows.json", 139, gl.get()).edits, 0);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "render/renderer.h"
 #include "render/shading.h"
 #include "render/whitted.h"
+#include "scene/load.h"
 
 namespace irt {
 namespace {
@@ -85,6 +86,31 @@ SceneDescription floorWithBlocker() {
     d.objects.push_back(object(BoxDesc{{-1, 2, -1}, {1, 2.2, 1}}, "floor"));
     d.lights.push_back(directional({0, -1, 0}));
     return d;
+}
+
+// In shadows.json the table top and the cap of its leg are coplanar (y = 0.8): an eye ray
+// to the cap hits both at exactly the same t. The lower object index takes it, in the
+// scene as loaded and after the floor moved, which rebuilds the BVH and changes the order
+// it visits the two in. (The first one found used to win, so the two scenes disagreed on
+// some of these rays, and the pixel cache then kept the other one's colour: EditRandom.)
+TEST(BaseTracer, CoplanarSurfacesHitTheSameObjectWhateverTheBvh) {
+    SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/shadows.json");
+    const Scene loaded(d);
+    TransformDesc shift;  // the floor's, as the random edit made it
+    shift.translate = {-0.37821571782118363, -0.347472424349622, 0.5171381192576295};
+    d.objects[0].transform = shift;
+    const Scene moved(d);
+    const Vec3 eye(-0.1436405869495601, 3.1289070698941037, 6.419609535309926);
+    for (int k = 0; k < 64; ++k) {
+        const double a = 0.1 * k, r = 0.035 * (k % 8) / 7.0;  // on the cap (radius 0.04)
+        const Vec3 target(-2.0 + r * std::cos(a), 0.8, -1.0 + r * std::sin(a));
+        const Ray ray{eye, glm::normalize(target - eye)};
+        Hit h0, h1;
+        ASSERT_TRUE(loaded.intersect(ray, 1e-6, kInfinity, &h0));
+        ASSERT_TRUE(moved.intersect(ray, 1e-6, kInfinity, &h1));
+        EXPECT_EQ(h0.object, h1.object) << "ray " << k;
+        EXPECT_LE(h0.object, 31) << "ray " << k;  // the top (30) or the leg (31)
+    }
 }
 
 TEST(BaseTracer, HardShadowLeavesOnlyAmbient) {
