@@ -145,6 +145,10 @@ std::string pathShares(const InterpFrame& frame, int width, int height) {
     return out;
 }
 
+namespace {
+
+/// The closing "verify: ..." line of a verified sequence of frames on stderr, and its exit
+/// status: kViolations if any frame had one, else kOk.
 int reportVerify(std::uint64_t violations, std::uint64_t violatingPixels, int frames,
                  double worstRatio, double baseMs, double wallMs) {
     std::fprintf(stderr,
@@ -153,6 +157,22 @@ int reportVerify(std::uint64_t violations, std::uint64_t violatingPixels, int fr
                  (unsigned long long)violations, (unsigned long long)violatingPixels, frames,
                  worstRatio, baseMs, baseMs / wallMs);
     return violations > 0 ? kViolations : kOk;
+}
+
+}  // namespace
+
+int finishSequence(const char* command, int done, int frames, double wallMs, bool verify,
+                   std::uint64_t violations, std::uint64_t violatingPixels, double worstRatio,
+                   double baseMs) {
+    const bool interrupted = done < frames;
+    if (interrupted)
+        std::fprintf(stderr, "%s: interrupted after %d of %d frames (%.1f ms)\n", command, done,
+                     frames, wallMs);
+    int status = kOk;
+    if (verify && done > 0)
+        status = reportVerify(violations, violatingPixels, done, worstRatio, baseMs, wallMs);
+    // Pixels over the bound are a bug, and say so even in an interrupted run.
+    return interrupted && status != kViolations ? interruptedStatus() : status;
 }
 
 TerminalProgress::TerminalProgress(std::string label, bool quiet)

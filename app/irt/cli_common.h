@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 //
-// What the `irt` subcommands share: exit codes, scene loading with the sandbox flag,
-// argument parsing helpers, the terminal progress display, and the interp fast path's
-// set-up and per-frame summary (walk and replay).
+// What the `irt` subcommands share: exit codes, signal handling, where they may write,
+// argument parsing helpers, the terminal progress display, the interp fast path's set-up
+// and the end of a sequence of frames (walk and replay).
 #pragma once
 
 #include <cstdint>
@@ -76,10 +76,14 @@ std::string enableFastPath(InterpRenderer& renderer);
 /// ", F% fast, I% interpolated, S% slow" of an interp frame of width × height pixels.
 std::string pathShares(const InterpFrame& frame, int width, int height);
 
-/// The closing "verify: ..." line of a verified sequence of frames (walk, replay) on stderr,
-/// and its exit status: kViolations if any frame had one, else kOk.
-int reportVerify(std::uint64_t violations, std::uint64_t violatingPixels, int frames,
-                 double worstRatio, double baseMs, double wallMs);
+/// The end of a sequence of frames (walk, replay) of which `done` of `frames` finished: a
+/// "COMMAND: interrupted after D of N frames" line if a signal stopped it (the caller
+/// prints its own summary otherwise), the verify line of the finished frames when
+/// verified, and the exit status: kViolations if they had any, else interruptedStatus()
+/// if interrupted, else kOk.
+int finishSequence(const char* command, int done, int frames, double wallMs, bool verify,
+                   std::uint64_t violations, std::uint64_t violatingPixels, double worstRatio,
+                   double baseMs);
 
 /// Prints a progress bar to stderr: redrawn in place on a terminal, a line per quarter
 /// otherwise, nothing when quiet.

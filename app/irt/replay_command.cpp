@@ -155,7 +155,6 @@ int runReplay(const ReplayArgs& args) {
     bool warnedFailure = false;
     // Ctrl+C stops the frame being rendered; the finished ones are kept (frames, stats).
     const CancelToken* stop = &interruptToken();
-    int done = 0;
     for (int k = 0; k < frames && !stop->cancelled(); ++k) {
         std::string kind = "load", name = "load";
         EditStats edit;
@@ -246,7 +245,6 @@ int runReplay(const ReplayArgs& args) {
         }
         wallMs += frame.wallMs;
         framesJson.push_back(fj);
-        ++done;
         if (!args.quiet) {
             const std::string label =
                 k == 0 ? std::string("load") : stepLabel(script, std::size_t(k - 1));
@@ -256,6 +254,7 @@ int runReplay(const ReplayArgs& args) {
         }
     }
 
+    const int done = int(framesJson.size());
     const bool interrupted = done < frames;
     if (!args.stats.empty()) {
         nlohmann::json summary = summaryJson(framesJson);
@@ -281,17 +280,11 @@ int runReplay(const ReplayArgs& args) {
             stats["interrupted"] = {{"frames_done", done}, {"frames_asked", frames}};
         writeFileAtomic(args.stats, stats.dump(2) + "\n");
     }
-    if (interrupted)
-        std::fprintf(stderr, "replay: interrupted after %d of %d frames (%.1f ms)\n", done, frames,
-                     wallMs);
-    else
+    if (!interrupted)
         std::fprintf(stderr, "replay: %d steps, %d frames in %.1f ms (%.1f ms per frame)\n",
                      frames - 1, frames, wallMs, wallMs / frames);
-    int status = kOk;
-    if (args.verify && done > 0)
-        status = reportVerify(violations, violatingPixels, done, worstRatio, baseMs, wallMs);
-    // Pixels over the bound are a bug, and say so even in an interrupted replay.
-    return interrupted && status != kViolations ? interruptedStatus() : status;
+    return finishSequence("replay", done, frames, wallMs, args.verify, violations, violatingPixels,
+                          worstRatio, baseMs);
 }
 
 }  // namespace irt::cli

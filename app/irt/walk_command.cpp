@@ -122,7 +122,6 @@ int runWalk(const WalkArgs& args) {
     bool warnedFailure = false;
     // Ctrl+C stops the frame being rendered; the finished ones are kept (frames, stats).
     const CancelToken* stop = &interruptToken();
-    int done = 0;
     for (int k = 0; k < frames && !stop->cancelled(); ++k) {
         char name[32];
         std::snprintf(name, sizeof name, "frame-%04d", k + 1);
@@ -178,11 +177,11 @@ int runWalk(const WalkArgs& args) {
             writeImage(frame.image, fs::path(args.outDir) / (std::string(name) + ".png"));
         wallMs += frame.wallMs;
         framesJson.push_back(fj);
-        ++done;
         if (!args.quiet)
             std::fprintf(stderr, "frame %d/%d: %.1f ms%s\n", k + 1, frames, frame.wallMs,
                          line.c_str());
     }
+    const int done = int(framesJson.size());
     const bool interrupted = done < frames;
 
     if (!args.stats.empty()) {
@@ -203,17 +202,11 @@ int runWalk(const WalkArgs& args) {
             stats["interrupted"] = {{"frames_done", done}, {"frames_asked", frames}};
         writeFileAtomic(args.stats, stats.dump(2) + "\n");
     }
-    if (interrupted)
-        std::fprintf(stderr, "walk: interrupted after %d of %d frames (%.1f ms)\n", done, frames,
-                     wallMs);
-    else
+    if (!interrupted)
         std::fprintf(stderr, "walk: %d frames in %.1f ms (%.1f ms per frame)\n", frames, wallMs,
                      wallMs / frames);
-    int status = kOk;
-    if (args.verify && done > 0)
-        status = reportVerify(violations, violatingPixels, done, worstRatio, baseMs, wallMs);
-    // Pixels over the bound are a bug, and say so even in an interrupted walk.
-    return interrupted && status != kViolations ? interruptedStatus() : status;
+    return finishSequence("walk", done, frames, wallMs, args.verify, violations, violatingPixels,
+                          worstRatio, baseMs);
 }
 
 }  // namespace irt::cli
