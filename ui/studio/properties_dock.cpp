@@ -65,7 +65,12 @@ PropertiesDock::PropertiesDock(StudioDocument* doc, QWidget* parent) : QWidget(p
 
 void PropertiesDock::showObject(const QString& name) {
     name_ = name;
-    rebuild();
+    // During our own edit (a rename announces the new name) the field that made it is
+    // still handling its event.
+    if (editing_)
+        scheduleRebuild();
+    else
+        rebuild();
 }
 
 void PropertiesDock::addRow(const QString& label, QWidget* field) {
@@ -74,11 +79,27 @@ void PropertiesDock::addRow(const QString& label, QWidget* field) {
 
 void PropertiesDock::edit(const std::string& pointer, const Json& value, const QString& label) {
     editing_ = true;
-    doc_->applyEdit(setValuePatch(doc_->json(), pointer, value), label);
+    const bool applied = doc_->applyEdit(setValuePatch(doc_->json(), pointer, value), label);
     editing_ = false;
     // A rename changes how the selection is addressed.
     if (path_)
         name_ = QString::fromStdString(objectDisplayName(doc_->description(), *path_));
+    // A refused value (the document has told the user why) must not stay in its field.
+    if (!applied)
+        scheduleRebuild();
+}
+
+void PropertiesDock::scheduleRebuild() {
+    if (rebuildPending_)
+        return;
+    rebuildPending_ = true;
+    QMetaObject::invokeMethod(
+        this,
+        [this] {
+            rebuildPending_ = false;
+            rebuild();
+        },
+        Qt::QueuedConnection);
 }
 
 void PropertiesDock::rebuild() {
@@ -105,8 +126,10 @@ void PropertiesDock::rebuild() {
             Q_EMIT doc_->errorOccurred(QString::fromStdString(e.what()));
         }
         editing_ = false;
+        // A rename changes how the selection is addressed. The field is rebuilt later:
+        // this runs inside its own focus-out or key event, and rebuilding deletes it.
         name_ = QString::fromStdString(objectDisplayName(doc_->description(), *path_));
-        rebuild();
+        scheduleRebuild();
     });
     addRow(tr("Name"), name);
     addRow(tr("Type"), new QLabel(QString::fromStdString(object.value("type", "")), form_));
@@ -120,13 +143,15 @@ void PropertiesDock::rebuild() {
     connect(material, &QComboBox::activated, this, [this, material, base, title](int) {
         QString m = material->currentData().toString();
         editing_ = true;
-        if (m.isEmpty())
-            doc_->applyEdit(removeValuePatch(doc_->json(), base + "/material"),
-                            tr("Material of %1").arg(title));
-        else
-            doc_->applyEdit(setValuePatch(doc_->json(), base + "/material", m.toStdString()),
-                            tr("Material of %1").arg(title));
+        const bool applied =
+            m.isEmpty()
+                ? doc_->applyEdit(removeValuePatch(doc_->json(), base + "/material"),
+                                  tr("Material of %1").arg(title))
+                : doc_->applyEdit(setValuePatch(doc_->json(), base + "/material", m.toStdString()),
+                                  tr("Material of %1").arg(title));
         editing_ = false;
+        if (!applied)
+            scheduleRebuild();
     });
     addRow(tr("Material"), material);
 

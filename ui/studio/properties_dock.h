@@ -26,6 +26,9 @@ public Q_SLOTS:
 
 private:
     void rebuild();
+    /// Rebuilds once control is back in the event loop: from inside a field's own signal
+    /// (its focus-out, its Return), rebuilding at once would delete the field under it.
+    void scheduleRebuild();
     void edit(const std::string& pointer, const Json& value, const QString& label);
     void addRow(const QString& label, QWidget* field);
 
@@ -35,6 +38,7 @@ private:
     QWidget* form_ = nullptr;
     QFormLayout* layout_ = nullptr;
     bool editing_ = false;  ///< the change being announced is our own edit
+    bool rebuildPending_ = false;
 };
 
 }  // namespace irt::studio
