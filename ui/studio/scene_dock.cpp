@@ -67,6 +67,10 @@ SceneDock::SceneDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
 
     connect(view_->selectionModel(), &QItemSelectionModel::currentChanged, this,
             &SceneDock::emitSelection);
+    // A rename (or its undo) keeps the tree's shape and updates the labels in place; the
+    // selection is the same object under its new name, and everyone who follows it by
+    // name (properties, notes, the viewport's box) must hear the new one.
+    connect(model_, &QAbstractItemModel::dataChanged, this, &SceneDock::emitSelection);
     // After a rebuild the selection is gone; put it back on the same name where it still is.
     connect(model_, &QAbstractItemModel::modelReset, this, [this] {
         QString keep = selected_;
