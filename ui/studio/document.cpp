@@ -28,13 +28,23 @@ bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QS
     return true;
 }
 
-void StudioDocument::applyRecorded(const Json& patch) {
+void StudioDocument::applyRecorded(const Json& patch, bool undoing) {
     try {
         AppliedEdit edit = doc_.apply(patch);
         Q_EMIT changed(edit.cameraOnly);
     } catch (const Error& e) {
-        // A recorded patch is the exact inverse of an applied one; failing here is a bug.
-        Q_EMIT errorOccurred(tr("Undo failed: %1").arg(QString::fromStdString(e.what())));
+        // The stack has already moved; its commands no longer fit the scene. They are
+        // dropped once the stack is done with this one (not from inside its undo()).
+        diverged_ = true;
+        QMetaObject::invokeMethod(
+            this, [this] { undo_.clear(); }, Qt::QueuedConnection);
+        Q_EMIT errorOccurred(
+            (undoing ? tr("Undo failed: %1. The scene is as it was before the undo; the undo "
+                          "history is cleared, and the scene keeps its unsaved changes.")
+                     : tr("Redo failed: %1. The scene is as it was before the redo; the undo "
+                          "history is cleared, and the scene keeps its unsaved changes."))
+                .arg(QString::fromStdString(e.what())));
+        Q_EMIT modifiedChanged(true);
     }
 }
 
@@ -43,6 +53,7 @@ void StudioDocument::replace(SceneDocument doc, const QString& path, bool recove
     undo_.clear();
     undo_.setClean();
     recovered_ = recovered;
+    diverged_ = false;
     bool pathChanged = path != filePath_;
     filePath_ = path;
     Q_EMIT reset();
@@ -91,6 +102,7 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
         return false;
     }
     recovered_ = false;
+    diverged_ = false;
     undo_.setClean();
     if (path != filePath_) {
         filePath_ = path;

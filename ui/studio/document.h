@@ -29,8 +29,9 @@ public:
 
     /// The scene file, or empty for an untitled scene.
     QString filePath() const { return filePath_; }
-    /// Unsaved changes (edits since the last save, or a scene restored from recovery).
-    bool isModified() const { return recovered_ || !undo_.isClean(); }
+    /// Unsaved changes (edits since the last save, a scene restored from recovery, or a
+    /// scene whose undo history was dropped because an undo or redo failed).
+    bool isModified() const { return recovered_ || diverged_ || !undo_.isClean(); }
 
     /// Applies `patch` as one undoable step named `label`. Consecutive edits with the same
     /// non-empty `mergeKey` merge into one step (one slider drag). Returns false, and emits
@@ -49,8 +50,11 @@ public:
     /// Takes `doc` as the scene of `path` with unsaved changes (crash recovery).
     void restore(SceneDocument doc, const QString& path);
 
-    /// Used by the undo commands: applies a recorded patch and announces it.
-    void applyRecorded(const Json& patch);
+    /// Used by the undo commands: applies a recorded patch and announces it. A recorded
+    /// patch can still be refused, when the files the scene names changed on disk since
+    /// (a texture removed); then the scene stays as it is, which no longer matches the
+    /// stack's position, so the history is dropped and the scene counts as modified.
+    void applyRecorded(const Json& patch, bool undoing);
 
 Q_SIGNALS:
     /// The scene changed by an edit, undo or redo; cameraOnly when only `/camera` did.
@@ -69,6 +73,7 @@ private:
     QUndoStack undo_;
     QString filePath_;
     bool recovered_ = false;
+    bool diverged_ = false;  ///< an undo or redo failed: the scene is not the stack's
 };
 
 }  // namespace irt::studio

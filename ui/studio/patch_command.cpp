@@ -12,14 +12,14 @@ PatchCommand::PatchCommand(StudioDocument* doc, AppliedEdit edit, const QString&
 }
 
 void PatchCommand::undo() {
-    doc_->applyRecorded(edit_.inverse);
+    doc_->applyRecorded(edit_.inverse, true);
     applied_ = false;
 }
 
 void PatchCommand::redo() {
     if (applied_)
         return;
-    doc_->applyRecorded(edit_.forward);
+    doc_->applyRecorded(edit_.forward, false);
     applied_ = true;
 }
 
