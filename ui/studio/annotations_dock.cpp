@@ -49,12 +49,9 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
         if (list_->currentRow() >= 0)
             edit(removeValuePatch(doc_->json(), pointer()), tr("Delete note"));
     });
-    connect(applyText, &QPushButton::clicked, this, [this] {
-        if (list_->currentRow() >= 0)
-            edit(setValuePatch(doc_->json(), pointer() + "/text",
-                               text_->toPlainText().toStdString()),
-                 tr("Note text"));
-    });
+    connect(applyText, &QPushButton::clicked, this, &AnnotationsDock::commitText);
+    // Typed text also goes in when the field loses focus, and before another note shows.
+    text_->installEventFilter(this);
     connect(author_, &QLineEdit::editingFinished, this, [this] {
         if (list_->currentRow() < 0)
             return;
@@ -93,6 +90,12 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
     });
     connect(saveView, &QPushButton::clicked, this, &AnnotationsDock::saveCurrentView);
     connect(list_, &QListWidget::currentRowChanged, this, [this] {
+        const int row = list_->currentRow();
+        commitText();  // the note it was typed into, wherever that is now
+        if (list_->currentRow() != row) {
+            QSignalBlocker block(list_);
+            list_->setCurrentRow(row);
+        }
         showNote();
         emitFocus();
     });
@@ -106,6 +109,37 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
 
 std::string AnnotationsDock::pointer() const {
     return "/annotations/" + std::to_string(list_->currentRow());
+}
+
+bool AnnotationsDock::hasUncommittedText() const {
+    return text_->document()->isModified() && noteIndex(textNote_) >= 0;
+}
+
+int AnnotationsDock::noteIndex(const std::string& id) const {
+    const auto& notes = doc_->description().annotations;
+    for (size_t i = 0; i < notes.size(); ++i)
+        if (notes[i].id == id)
+            return int(i);
+    return -1;
+}
+
+bool AnnotationsDock::commitText() {
+    const int index = noteIndex(textNote_);
+    if (!text_->document()->isModified() || index < 0)
+        return true;
+    const std::string text = text_->toPlainText().toStdString();
+    text_->document()->setModified(false);
+    if (doc_->description().annotations[size_t(index)].text == text)
+        return true;
+    return edit(
+        setValuePatch(doc_->json(), "/annotations/" + std::to_string(index) + "/text", text),
+        tr("Note text"));
+}
+
+bool AnnotationsDock::eventFilter(QObject* watched, QEvent* event) {
+    if (watched == text_ && event->type() == QEvent::FocusOut)
+        commitText();
+    return QWidget::eventFilter(watched, event);
 }
 
 bool AnnotationsDock::edit(const Json& patch, const QString& label) {
@@ -175,7 +209,13 @@ void AnnotationsDock::showNote() {
     if (!editor_->isEnabled())
         return;
     const AnnotationDesc& a = scene.annotations[size_t(row)];
-    text_->setPlainText(QString::fromStdString(a.text));
+    // Text typed into this very note and not yet in the document stays (another dock's
+    // edit refreshes this one).
+    if (!(a.id == textNote_ && text_->document()->isModified())) {
+        text_->setPlainText(QString::fromStdString(a.text));
+        text_->document()->setModified(false);
+        textNote_ = a.id;
+    }
     author_->setText(QString::fromStdString(a.author));
     object_->setCurrentIndex(std::max(0, object_->findData(QString::fromStdString(a.object))));
     position_->setValue(a.position.value_or(Vec3(0.0)));

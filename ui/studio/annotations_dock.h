@@ -31,6 +31,12 @@ public:
     bool addNote(const QString& text, const QString& object, const Vec3& position);
     /// Saves the document's camera as a new view and makes it the current note's view.
     bool saveCurrentView();
+    /// Puts text typed into the note's field into the document (one undoable edit), as
+    /// "Apply text" does; the field also commits when it loses focus and before another
+    /// note is shown. False when the document refused it.
+    bool commitText();
+    /// Text typed into a note that the document does not have yet.
+    bool hasUncommittedText() const;
 
 public Q_SLOTS:
     /// The object new notes are pinned to (the Scene panel's selection).
@@ -39,8 +45,12 @@ public Q_SLOTS:
 Q_SIGNALS:
     void annotationSelected(const irt::studio::AnnotationFocus& focus);
 
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
 private:
     void refreshList();
+    int noteIndex(const std::string& id) const;
     void showNote();
     void emitFocus();
     bool edit(const Json& patch, const QString& label);
@@ -55,6 +65,7 @@ private:
     Vec3Edit* position_;
     QString selectedObject_;
     bool editing_ = false;
+    std::string textNote_;  ///< the id of the note whose text the field shows
 };
 
 }  // namespace irt::studio

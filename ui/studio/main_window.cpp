@@ -327,6 +327,7 @@ bool MainWindow::openFile(const QString& path, bool askToSave) {
 }
 
 bool MainWindow::saveFile(const QString& path) {
+    annotationsDock_->commitText();  // a note's typed text is part of what is saved
     QString error;
     if (!doc_->saveAs(QFileInfo(path).absoluteFilePath(), &error)) {
         showError(tr("Cannot save scene"), error);
@@ -353,6 +354,9 @@ bool MainWindow::exportImage(const QString& path) {
 }
 
 bool MainWindow::maybeSave() {
+    // Text typed into a note and not applied is unsaved work too.
+    if (!terminating_)
+        annotationsDock_->commitText();
     if (!doc_->isModified())
         return true;
     auto answer = QMessageBox::question(
@@ -468,6 +472,8 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 }
 
 void MainWindow::terminate() {
+    if (!offeringRecovery_)
+        annotationsDock_->commitText();  // then the recovery file holds it too
     terminating_ = true;
     if (doc_->isModified()) {
         autosave();

@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: MIT
+//
+// The docks as a user drives them: a rename typed into Properties and left with Tab keeps
+// its field alive until the event is over; a value the scene refuses does not stay in its
+// field; a rename (and its undo) keeps the selection on the renamed object; an undo that
+// fails (a texture gone from disk) leaves the scene counted as modified; text typed into a
+// note survives other edits and goes into the scene when the field is left.
+#include <QAbstractSpinBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QFormLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QPointer>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "edit/scene_edits.h"
+#include "studio/annotations_dock.h"
+#include "studio/document.h"
+#include "studio/properties_dock.h"
+#include "studio/scene_dock.h"
+
+using namespace irt;
+using namespace irt::studio;
+
+namespace {
+const QString kScenes = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
+
+/// The field of the Properties row labelled `label`.
+template <typename Field>
+Field* propertiesField(PropertiesDock& dock, const QString& label) {
+    auto* layout = dock.findChild<QFormLayout*>();
+    for (int r = 0; layout && r < layout->rowCount(); ++r) {
+        auto* l = layout->itemAt(r, QFormLayout::LabelRole);
+        auto* f = layout->itemAt(r, QFormLayout::FieldRole);
+        if (l && f && qobject_cast<QLabel*>(l->widget()) &&
+            qobject_cast<QLabel*>(l->widget())->text() == label)
+            return qobject_cast<Field*>(f->widget());
+    }
+    return nullptr;
+}
+}  // namespace
+
+class StudioDocksTest : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void renameLeftWithTabKeepsItsFieldUntilTheEventIsOver() {
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(kScenes + "sphere.json", &error), qPrintable(error));
+        PropertiesDock dock(&doc);
+        dock.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&dock));
+        dock.showObject("ball");
+        for (int round = 0; round < 3; ++round) {
+            QPointer<QLineEdit> name = propertiesField<QLineEdit>(dock, "Name");
+            QVERIFY(name);
+            QApplication::setActiveWindow(&dock);
+            name->setFocus(Qt::MouseFocusReason);
+            QTRY_VERIFY(name->hasFocus());
+            name->selectAll();
+            const QString typed = QString("orb%1").arg(round);
+            QTest::keyClicks(name, typed);
+            // Tab: focus-out ends the edit. Rebuilding the form inside that event deleted
+            // the field under Qt's own focus-out code (a use after free).
+            QTest::keyClick(name, Qt::Key_Tab);
+            QVERIFY2(name, "the name field was deleted inside its own focus-out event");
+            QCOMPARE(QString::fromStdString(doc.description().objects[0].name), typed);
+            QTRY_VERIFY(!name);  // rebuilt once back in the event loop
+            QCOMPARE(propertiesField<QLineEdit>(dock, "Name")->text(), typed);
+            dock.showObject(typed);
+        }
+    }
+
+    void aRefusedValueDoesNotStayInItsField() {
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(kScenes + "sphere.json", &error), qPrintable(error));
+        PropertiesDock dock(&doc);
+        dock.showObject("ball");
+        auto* radius = propertiesField<QDoubleSpinBox>(dock, "radius");
+        QVERIFY(radius);
+        const double before = radius->value();
+        QSignalSpy errors(&doc, &StudioDocument::errorOccurred);
+        radius->setValue(-2.0);  // the scene format wants a positive radius
+        QCOMPARE(errors.count(), 1);
+        QVERIFY(!doc.isModified());
+        QTRY_COMPARE(propertiesField<QDoubleSpinBox>(dock, "radius")->value(), before);
+    }
+
+    void aRenameAndItsUndoKeepTheSelectionOnTheObject() {
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(kScenes + "sphere.json", &error), qPrintable(error));
+        SceneDock scene(&doc);
+        PropertiesDock properties(&doc);
+        connect(&scene, &SceneDock::objectSelected, &properties, &PropertiesDock::showObject);
+        QSignalSpy selected(&scene, &SceneDock::objectSelected);
+        scene.selectObject("ball");
+        QCOMPARE(selected.count(), 1);
+        QVERIFY(scene.model()->renameObject(scene.model()->indexOf({0}), "orb"));
+        QCOMPARE(selected.count(), 2);
+        QCOMPARE(selected.last().at(0).toString(), QString("orb"));
+        QTRY_COMPARE(propertiesField<QLineEdit>(properties, "Name")->text(), QString("orb"));
+        doc.undoStack()->undo();
+        QCOMPARE(selected.last().at(0).toString(), QString("ball"));
+        QTRY_COMPARE(propertiesField<QLineEdit>(properties, "Name")->text(), QString("ball"));
+        QCOMPARE(scene.selectedPath(), ObjectPath{0});
+    }
+
+    void aFailedUndoLeavesTheSceneModified() {
+        // A textured scene in a folder of its own; its texture goes after an edit, so that
+        // the undo's parse of the scene is refused.
+        QTemporaryDir dir;
+        QVERIFY(QDir(dir.path()).mkpath("textures"));
+        QVERIFY(QFile::copy(kScenes + "textures.json", dir.filePath("textures.json")));
+        for (const QString& t : QDir(kScenes + "textures").entryList(QDir::Files))
+            QVERIFY(QFile::copy(kScenes + "textures/" + t, dir.filePath("textures/" + t)));
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(dir.filePath("textures.json"), &error), qPrintable(error));
+        CameraDesc c = doc.description().camera;
+        c.fovYDeg = 25.0;
+        QVERIFY(doc.applyEdit(setValuePatch(doc.json(), "/camera", cameraJson(c)), "Camera"));
+        const std::string edited = doc.scene().text();
+        QVERIFY(QDir(dir.filePath("textures")).removeRecursively());
+        QSignalSpy errors(&doc, &StudioDocument::errorOccurred);
+        doc.undoStack()->undo();
+        QCOMPARE(errors.count(), 1);
+        QVERIFY(errors.at(0).at(0).toString().startsWith("Undo failed"));
+        QCOMPARE(doc.scene().text(), edited);       // the edit is still there ...
+        QVERIFY(doc.isModified());                  // ... and still unsaved
+        QTRY_COMPARE(doc.undoStack()->count(), 0);  // a history that no longer fits
+        QVERIFY(doc.isModified());
+        QVERIFY(!doc.undoStack()->canRedo());
+    }
+
+    void typedNoteTextSurvivesOtherEditsAndIsCommittedOnLeaving() {
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(kScenes + "sphere.json", &error), qPrintable(error));
+        AnnotationsDock notes(&doc);
+        notes.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&notes));
+        QVERIFY(notes.addNote("first", "ball", Vec3(0.0)));
+        QVERIFY(notes.addNote("second", QString(), Vec3(1.0)));
+        auto* text = notes.findChild<QPlainTextEdit*>();
+        QVERIFY(text);
+        QApplication::setActiveWindow(&notes);
+        text->setFocus(Qt::MouseFocusReason);
+        QTRY_VERIFY(text->hasFocus());
+        text->selectAll();
+        QTest::keyClicks(text, "typed, not applied");
+        QVERIFY(notes.hasUncommittedText());
+        // Another dock's edit refreshes this one: the typed text stays.
+        QVERIFY(doc.applyEdit(
+            setValuePatch(doc.json(), "/settings/ambient", Json::array({0.1, 0.1, 0.1})),
+            "Ambient"));
+        QCOMPARE(text->toPlainText(), QString("typed, not applied"));
+        // Another note shown: the text goes into the note it was typed into.
+        const int n = int(doc.description().annotations.size());
+        notes.list()->setCurrentRow(n - 2);
+        QCOMPARE(QString::fromStdString(doc.description().annotations[size_t(n - 1)].text),
+                 QString("typed, not applied"));
+        QCOMPARE(text->toPlainText(), QString("first"));
+        QVERIFY(!notes.hasUncommittedText());
+        // Leaving the field commits too, as one undoable step.
+        text->setFocus(Qt::MouseFocusReason);
+        QTRY_VERIFY(text->hasFocus());
+        text->selectAll();
+        QTest::keyClicks(text, "edited");
+        const int steps = doc.undoStack()->count();
+        notes.list()->setFocus(Qt::MouseFocusReason);
+        QTRY_VERIFY(!text->hasFocus());
+        QCOMPARE(QString::fromStdString(doc.description().annotations[size_t(n - 2)].text),
+                 QString("edited"));
+        QCOMPARE(doc.undoStack()->count(), steps + 1);
+        doc.undoStack()->undo();
+        QCOMPARE(QString::fromStdString(doc.description().annotations[size_t(n - 2)].text),
+                 QString("first"));
+        QCOMPARE(text->toPlainText(), QString("first"));
+    }
+};
+
+QTEST_MAIN(StudioDocksTest)
+#include "studio_docks_test.moc"
