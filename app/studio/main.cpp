@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr,
                      "irt-studio: no display (DISPLAY, WAYLAND_DISPLAY and QT_QPA_PLATFORM are "
                      "unset).\nRun it on a desktop, under xvfb-run, or render headless with "
-                     "`irt render scenes/museum.json -o museum.png`.\n");
+                     "`irt render scenes/museum.json --out museum.png`.\n");
         return 2;
     }
     QApplication app(argc, argv);
@@ -79,10 +79,9 @@ int main(int argc, char** argv) {
     viewport->setDebugView(initialView);
     window.show();
     bool shooting = parser.isSet(screenshot);
-    if (!shooting)
-        window.offerRecovery();
+    const bool recovered = !shooting && window.offerRecovery();
     const QStringList args = parser.positionalArguments();
-    if (!args.isEmpty() && !window.openFile(args.first(), false) && shooting) {
+    if (!args.isEmpty() && !window.openOnStart(args.first(), recovered) && shooting) {
         std::fprintf(stderr, "irt-studio: cannot open %s\n", qPrintable(args.first()));
         return 1;
     }

@@ -5,8 +5,10 @@
 // rendered preview and exports it; a session's end (SIGTERM) keeps unsaved work.
 #include <csignal>
 
+#include <QApplication>
 #include <QFile>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -145,6 +147,36 @@ private Q_SLOTS:
         QVERIFY(text.startsWith((window.document()->filePath() + "\n").toUtf8()));
         QVERIFY(text.contains("\"fov_y_deg\": 20"));
         QFile::remove(MainWindow::recoveryPath());
+    }
+
+    void aSceneNamedAtStartDoesNotDropRestoredWork() {
+        // irt-studio FILE after a crash, restore answered Yes: the restored work of FILE
+        // itself stays; another file replaces it only once the user said so.
+        MainWindow window;
+        const QString sphere = kScenes + "sphere.json";
+        SceneDocument restored = SceneDocument::load(sphere.toStdString());
+        restored.apply(
+            Json::array({{{"op", "replace"}, {"path", "/camera/fov_y_deg"}, {"value", 33.0}}}));
+        window.document()->restore(std::move(restored), sphere);
+        QVERIFY(window.openOnStart(sphere, true));
+        QVERIFY(window.document()->isModified());
+        QCOMPARE(window.document()->description().camera.fovYDeg, 33.0);
+        bool asked = false;
+        QTimer::singleShot(100, [&] {
+            auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+            asked = box != nullptr;
+            if (box)
+                box->button(QMessageBox::Cancel)->click();
+        });
+        QVERIFY(!window.openOnStart(kScenes + "csg.json", true));
+        QVERIFY(asked);
+        QCOMPARE(window.document()->filePath(), sphere);
+        QCOMPARE(window.document()->description().camera.fovYDeg, 33.0);
+        QVERIFY(window.document()->isModified());
+        // With nothing restored the file simply opens.
+        MainWindow fresh;
+        QVERIFY(fresh.openOnStart(kScenes + "csg.json", false));
+        QCOMPARE(fresh.document()->filePath(), kScenes + "csg.json");
     }
 
     // The termination tests end the event loops with QCoreApplication::exit, as the studio

@@ -326,6 +326,14 @@ bool MainWindow::openFile(const QString& path, bool askToSave) {
     return true;
 }
 
+bool MainWindow::openOnStart(const QString& path, bool recovered) {
+    const QString restored = doc_->filePath();
+    if (recovered && !restored.isEmpty() &&
+        QFileInfo(restored).canonicalFilePath() == QFileInfo(path).canonicalFilePath())
+        return true;
+    return openFile(path, recovered);
+}
+
 bool MainWindow::saveFile(const QString& path) {
     annotationsDock_->commitText();  // a note's typed text is part of what is saved
     QString error;

@@ -63,6 +63,11 @@ public:
     void autosave();
     /// Offers to restore a recovery file left by a crash; true if one was restored.
     bool offerRecovery();
+    /// Opens the scene named on the command line, after offerRecovery (`recovered`: it
+    /// restored work). Restored work of that very file stays as it is; restored work of
+    /// another scene is replaced only once the user has said whether to save it. True when
+    /// `path`'s scene is open.
+    bool openOnStart(const QString& path, bool recovered);
     /// The session is ending (TerminationWatcher): writes the recovery file now and closes
     /// without asking about unsaved changes, keeping that file for the next start (with
     /// nothing unsaved, a recovery file left from earlier goes, as on a normal close, unless
