@@ -11,6 +11,8 @@
 #include "viewport/viewport.h"
 
 #include <QAction>
+#include <QApplication>
+#include <QLineEdit>
 #include <QSignalSpy>
 #include <QTest>
 
@@ -198,6 +200,29 @@ private Q_SLOTS:
         QVERIFY(c.y > c.x);
         // The document's camera did not change, so the navigated camera stays.
         QCOMPARE(v.camera(), navigated);
+    }
+
+    void walkingStopsWhenFocusLeavesWithAKeyHeld() {
+        Viewport v;
+        v.resize(160, 120);
+        v.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&v));
+        v.setScene(sphere(), false);
+        QApplication::setActiveWindow(&v);
+        v.setFocus();
+        QTRY_VERIFY(v.hasFocus());
+        v.setWalkMode(true);
+        QTest::keyPress(&v, Qt::Key_W);
+        QTRY_VERIFY(!(v.camera() == sphere()->camera));  // walking
+        // Focus goes elsewhere while W is down; its release never reaches the viewport.
+        QLineEdit elsewhere;
+        elsewhere.show();
+        QApplication::setActiveWindow(&elsewhere);
+        elsewhere.setFocus();
+        QTRY_VERIFY(!v.hasFocus());
+        const CameraDesc left = v.camera();
+        QTest::qWait(200);  // a dozen walk steps
+        QCOMPARE(v.camera(), left);
     }
 
 private:

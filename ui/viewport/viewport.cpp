@@ -530,6 +530,13 @@ void Viewport::keyReleaseEvent(QKeyEvent* event) {
     QWidget::keyReleaseEvent(event);
 }
 
+void Viewport::focusOutEvent(QFocusEvent* event) {
+    // A key held while focus leaves (a click on a dock, another window) is never released
+    // here: walking would go on by itself.
+    keys_.clear();
+    QWidget::focusOutEvent(event);
+}
+
 bool Viewport::eventFilter(QObject* watched, QEvent* event) {
     if (watched != main_ && watched != side_)
         return QWidget::eventFilter(watched, event);
