@@ -4,7 +4,8 @@
 // its field alive until the event is over; a value the scene refuses does not stay in its
 // field; a rename (and its undo) keeps the selection on the renamed object; an undo that
 // fails (a texture gone from disk) leaves the scene counted as modified; text typed into a
-// note survives other edits and goes into the scene when the field is left.
+// note survives other edits and goes into the scene when the field is left; the scene
+// tree takes Del and Ctrl+D.
 #include <QAbstractSpinBox>
 #include <QDir>
 #include <QDoubleSpinBox>
@@ -113,6 +114,24 @@ private Q_SLOTS:
         QCOMPARE(selected.last().at(0).toString(), QString("ball"));
         QTRY_COMPARE(propertiesField<QLineEdit>(properties, "Name")->text(), QString("ball"));
         QCOMPARE(scene.selectedPath(), ObjectPath{0});
+    }
+
+    void theSceneTreeTakesDelAndCtrlD() {
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(kScenes + "sphere.json", &error), qPrintable(error));
+        SceneDock scene(&doc);
+        scene.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&scene));
+        scene.selectObject("ball");
+        QApplication::setActiveWindow(&scene);
+        scene.view()->setFocus();
+        QTRY_VERIFY(scene.view()->hasFocus());
+        QTest::keyClick(scene.view(), Qt::Key_D, Qt::ControlModifier);
+        QCOMPARE(doc.description().objects.size(), size_t(2));
+        QTest::keyClick(scene.view(), Qt::Key_Delete);
+        QCOMPARE(doc.description().objects.size(), size_t(1));
+        QCOMPARE(doc.undoStack()->count(), 2);
     }
 
     void aFailedUndoLeavesTheSceneModified() {

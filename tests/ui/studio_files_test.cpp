@@ -5,6 +5,7 @@
 // rendered preview and exports it; a session's end (SIGTERM) keeps unsaved work.
 #include <csignal>
 
+#include <QAction>
 #include <QApplication>
 #include <QFile>
 #include <QMessageBox>
@@ -147,6 +148,22 @@ private Q_SLOTS:
         QVERIFY(text.startsWith((window.document()->filePath() + "\n").toUtf8()));
         QVERIFY(text.contains("\"fov_y_deg\": 20"));
         QFile::remove(MainWindow::recoveryPath());
+    }
+
+    void everyFileAndEditActionHasAKey() {
+        // Qt's standard Save As and Preferences keys are empty on some platforms.
+        MainWindow window;
+        int checked = 0;
+        for (QAction* a : window.findChildren<QAction*>()) {
+            const QString t = a->text();
+            if (t.startsWith("&New") || t.startsWith("&Open…") || t == "&Save" ||
+                t.startsWith("Save &As") || t.startsWith("&Export") || t == "&Quit" ||
+                t.startsWith("&Preferences")) {
+                QVERIFY2(!a->shortcut().isEmpty(), qPrintable(t));
+                ++checked;
+            }
+        }
+        QCOMPARE(checked, 7);
     }
 
     void aSceneNamedAtStartDoesNotDropRestoredWork() {

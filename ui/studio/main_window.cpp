@@ -37,6 +37,13 @@ namespace {
 constexpr int kPreviewWidth = 480;
 constexpr int kMaxRecent = 8;
 
+/// The platform's key for `key`, or `fallback` where it has none (Save As and
+/// Preferences have none on Windows, KDE or plain X11, nor Quit on Windows).
+QKeySequence standardOr(QKeySequence::StandardKey key, const QString& fallback) {
+    const QList<QKeySequence> keys = QKeySequence::keyBindings(key);
+    return keys.isEmpty() ? QKeySequence(fallback) : keys.first();
+}
+
 /// The preview label: keeps the last frame scaled to fit, aspect kept.
 class PreviewLabel : public QLabel {
 public:
@@ -202,12 +209,13 @@ void MainWindow::buildMenus() {
             saveFile(doc_->filePath());
         }
     });
-    file->addAction(tr("Save &As…"), QKeySequence::SaveAs, this, [this] {
-        QString path = QFileDialog::getSaveFileName(this, tr("Save scene as"), doc_->filePath(),
-                                                    tr("Scenes (*.json)"));
-        if (!path.isEmpty())
-            saveFile(path);
-    });
+    file->addAction(tr("Save &As…"), standardOr(QKeySequence::SaveAs, tr("Ctrl+Shift+S")), this,
+                    [this] {
+                        QString path = QFileDialog::getSaveFileName(
+                            this, tr("Save scene as"), doc_->filePath(), tr("Scenes (*.json)"));
+                        if (!path.isEmpty())
+                            saveFile(path);
+                    });
     file->addAction(tr("&Export Image…"), QKeySequence(tr("Ctrl+E")), this, [this] {
         QString path = QFileDialog::getSaveFileName(this, tr("Export image"), QString(),
                                                     tr("PNG (*.png);;OpenEXR (*.exr)"));
@@ -215,7 +223,8 @@ void MainWindow::buildMenus() {
             exportImage(path);
     });
     file->addSeparator();
-    file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+    file->addAction(tr("&Quit"), standardOr(QKeySequence::Quit, tr("Ctrl+Q")), this,
+                    &QWidget::close);
 
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
     QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
@@ -225,18 +234,19 @@ void MainWindow::buildMenus() {
     edit->addAction(undo);
     edit->addAction(redo);
     edit->addSeparator();
-    edit->addAction(tr("&Preferences…"), QKeySequence::Preferences, this, [this] {
-        PreferencesDialog dialog(prefs_, this);
-        if (dialog.exec() != QDialog::Accepted)
-            return;
-        prefs_ = dialog.preferences();
-        prefs_.save();
-        autosaveTimer_.stop();
-        if (prefs_.autosaveSeconds > 0)
-            autosaveTimer_.start(prefs_.autosaveSeconds * 1000);
-        Q_EMIT preferencesChanged(prefs_);
-        requestPreview();
-    });
+    edit->addAction(tr("&Preferences…"), standardOr(QKeySequence::Preferences, tr("Ctrl+,")), this,
+                    [this] {
+                        PreferencesDialog dialog(prefs_, this);
+                        if (dialog.exec() != QDialog::Accepted)
+                            return;
+                        prefs_ = dialog.preferences();
+                        prefs_.save();
+                        autosaveTimer_.stop();
+                        if (prefs_.autosaveSeconds > 0)
+                            autosaveTimer_.start(prefs_.autosaveSeconds * 1000);
+                        Q_EMIT preferencesChanged(prefs_);
+                        requestPreview();
+                    });
     menuBar()->addMenu(viewMenu_);
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("&About irt-studio"), this, [this] {

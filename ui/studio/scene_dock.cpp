@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "studio/scene_dock.h"
 
+#include <QAction>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QMenu>
@@ -53,6 +54,19 @@ SceneDock::SceneDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
     remove->setText(tr("Delete"));
     connect(remove, &QToolButton::clicked, this,
             [this] { model_->removeObject(selectedSource()); });
+
+    // Keys for the buttons while the tree has focus (an open name editor takes Del itself).
+    auto addKey = [this](const QKeySequence& key, auto&& slot) {
+        auto* action = new QAction(this);
+        action->setShortcut(key);
+        action->setShortcutContext(Qt::WidgetShortcut);
+        connect(action, &QAction::triggered, this, slot);
+        view_->addAction(action);
+    };
+    addKey(QKeySequence::Delete, [this] { model_->removeObject(selectedSource()); });
+    addKey(QKeySequence(tr("Ctrl+D")), [this] { model_->duplicateObject(selectedSource()); });
+    duplicate->setToolTip(tr("Duplicate the selected object (Ctrl+D)"));
+    remove->setToolTip(tr("Delete the selected object (Del)"));
 
     auto* buttons = new QHBoxLayout;
     buttons->addWidget(add);
