@@ -184,10 +184,20 @@ private Q_SLOTS:
         v.show();
         QVERIFY(QTest::qWaitForWindowExposed(&v));
         QSignalSpy stats(&v, &Viewport::frameStats);
+        QSignalSpy progress(&v, &Viewport::renderProgress);
         auto scene = sphere();
         v.setScene(scene, false);
         ViewportStats s;
         QVERIFY(waitRefined(stats, &s));
+        // The passes report how far they are (the studio's status bar shows it).
+        QVERIFY(progress.count() > 0);
+        bool done = false;
+        for (const QList<QVariant>& p : progress) {
+            const double f = p.at(0).toDouble();
+            QVERIFY(f >= 0.0 && f <= 1.0);
+            done = done || f == 1.0;
+        }
+        QVERIFY(done);
         const CameraDesc navigated = orbitCamera(v);
         auto edited = std::make_shared<SceneDescription>(*scene);
         edited->materials.begin()->second.diffuse = Color(0.05, 0.6, 0.05);

@@ -3,6 +3,7 @@
 #include "viewport/viewport.h"
 
 #include <QElapsedTimer>
+#include <QProgressBar>
 #include <QStatusBar>
 #include <memory>
 
@@ -56,6 +57,23 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                          viewport->setSettings(s);
                      });
 
+    // Refining a large scene takes a second or more: the status bar shows how far the
+    // frame being rendered is, until the frame at the user's ε is on screen.
+    auto* progress = new QProgressBar(&window);
+    progress->setRange(0, 100);
+    progress->setMaximumWidth(180);
+    progress->setFormat(QObject::tr("rendering %p%"));
+    progress->hide();
+    window.statusBar()->addPermanentWidget(progress);
+    QObject::connect(viewport, &ui::Viewport::renderProgress, progress, [progress](double f) {
+        progress->setValue(int(f * 100.0));
+        progress->setVisible(f < 1.0);
+    });
+    QObject::connect(viewport, &ui::Viewport::frameStats, progress,
+                     [progress](const ui::ViewportStats& s) {
+                         if (s.refined)
+                             progress->hide();
+                     });
     QObject::connect(viewport, &ui::Viewport::objectPicked, &window, &MainWindow::selectObject);
     QObject::connect(viewport, &ui::Viewport::message, &window, &MainWindow::logInfo);
     QObject::connect(

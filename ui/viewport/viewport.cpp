@@ -73,6 +73,8 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
             Qt::QueuedConnection);
     connect(controller_, &RenderController::baseReady, this, &Viewport::onBase,
             Qt::QueuedConnection);
+    connect(controller_, &RenderController::progress, this, &Viewport::renderProgress,
+            Qt::QueuedConnection);
     connect(controller_, &RenderController::message, this, &Viewport::message,
             Qt::QueuedConnection);
     // The fast path's id buffer (SPEC 5) is drawn in a Qt OpenGL context of the viewport,

@@ -99,6 +99,9 @@ Q_SIGNALS:
     void cameraChanged(const irt::CameraDesc& camera);
     /// After every frame shown.
     void frameStats(const irt::ui::ViewportStats& stats);
+    /// How far the frame being rendered is (0 to 1, in steps of at least 2%): each pass of
+    /// the refinement (preview, base, ε·4, ε·2, ε) runs from 0 to 1 in turn.
+    void renderProgress(double fraction);
     /// The pixel a click inspected.
     void pixelInspected(const irt::ui::PixelReport& report);
     /// A line for the log.
