@@ -112,6 +112,12 @@ private Q_SLOTS:
         rough->slider()->setSliderDown(false);
         QCOMPARE(doc.undoStack()->count(), 1);
         QCOMPARE(doc.description().materials.at(name).roughness, rough->value());
+        // The field takes what the format allows beyond the slider's range.
+        rough->field()->setValue(2.5);
+        QCOMPARE(doc.description().materials.at(name).roughness, 2.5);
+        QCOMPARE(rough->slider()->value(), rough->slider()->maximum());
+        QCOMPARE(doc.undoStack()->count(), 2);
+        doc.undoStack()->undo();
 
         // Diffuse to black through the colour fields: the image gets darker.
         dock.diffuse()->setValue(Color(0.0));

@@ -26,8 +26,12 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
     specular_ = new ColorEdit(editor_);
     reflect_ = new ColorEdit(editor_);
     transmit_ = new ColorEdit(editor_);
+    // The sliders cover the usual values; the fields take any the format allows (σ > 0,
+    // η > 0: an η below 1 is a medium optically thinner than its outside).
     roughness_ = new SliderSpin(0.001, 1.0, editor_);
+    roughness_->setFieldRange(1e-6, 1e6);
     ior_ = new SliderSpin(1.0, 3.0, editor_);
+    ior_->setFieldRange(1e-6, 1e6);
     texture_ = new QComboBox(editor_);
     auto* textureFile = new QPushButton(tr("File…"), editor_);
     auto* textureRow = new QHBoxLayout;

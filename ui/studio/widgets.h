@@ -66,6 +66,9 @@ class SliderSpin : public QWidget {
     Q_OBJECT
 public:
     SliderSpin(double min, double max, QWidget* parent = nullptr);
+    /// Lets the field take values beyond the slider's range (the slider then stays at
+    /// its end): the scene format allows more than the slider shows.
+    void setFieldRange(double min, double max) { field_->setRange(min, max); }
     double value() const { return field_->value(); }
     void setValue(double v);
     QSlider* slider() const { return slider_; }
