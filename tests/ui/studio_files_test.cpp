@@ -8,6 +8,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QFile>
+#include <QLockFile>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -194,6 +195,46 @@ private Q_SLOTS:
         MainWindow fresh;
         QVERIFY(fresh.openOnStart(kScenes + "csg.json", false));
         QCOMPARE(fresh.document()->filePath(), kScenes + "csg.json");
+    }
+
+    void twoStudiosKeepTheirOwnRecoveryFiles() {
+        // Another studio, still running, holds the lock named after its pid: its file is
+        // not left over, and closing this window leaves it alone. A file without a live
+        // lock is left by a crash.
+        QFile::remove(MainWindow::recoveryPath());
+        const qint64 running = QCoreApplication::applicationPid() + 100000;
+        const qint64 crashed = QCoreApplication::applicationPid() + 200000;
+        const QString theirs =
+            MainWindow::recoveryDir() + QString("/recovery-%1.json").arg(running);
+        const QString left = MainWindow::recoveryDir() + QString("/recovery-%1.json").arg(crashed);
+        QLockFile theirLock(MainWindow::recoveryLockPath(running));
+        QVERIFY(theirLock.tryLock(0));
+        for (const QString& path : {theirs, left}) {
+            QFile f(path);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("\n{}\n");
+        }
+        QCOMPARE(MainWindow::leftRecoveryFile(), left);
+        QVERIFY(QFile::remove(left));
+        QCOMPARE(MainWindow::leftRecoveryFile(), QString());
+        {
+            MainWindow window;
+            QVERIFY(window.openFile(kScenes + "sphere.json", false));
+            CameraDesc c = window.document()->description().camera;
+            c.fovYDeg = 22.0;
+            QVERIFY(window.setCamera(c));
+            window.autosave();
+            QVERIFY(QFile::exists(MainWindow::recoveryPath()));
+            window.document()->undoStack()->undo();
+            window.show();
+            QVERIFY(window.close());  // nothing unsaved: its own file goes, not theirs
+        }
+        QVERIFY(!QFile::exists(MainWindow::recoveryPath()));
+        QVERIFY(QFile::exists(theirs));
+        // Once that studio is gone its file is left over.
+        theirLock.unlock();
+        QCOMPARE(MainWindow::leftRecoveryFile(), theirs);
+        QFile::remove(theirs);
     }
 
     // The termination tests end the event loops with QCoreApplication::exit, as the studio

@@ -70,10 +70,14 @@ private:
 
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), doc_(new StudioDocument(this)) {
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent),
+      doc_(new StudioDocument(this)),
+      recoveryLock_(recoveryLockPath(QCoreApplication::applicationPid())) {
     qRegisterMetaType<RenderStats>();
     qRegisterMetaType<AnnotationFocus>();
     setObjectName("MainWindow");
+    recoveryLock_.tryLock(0);  // a second window of this process finds it held: fine
     setAcceptDrops(true);
     setDockNestingEnabled(true);
     prefs_ = Preferences::load();
@@ -419,10 +423,43 @@ void MainWindow::rebuildRecentMenu() {
     recentMenu_->setEnabled(!recent.isEmpty());
 }
 
-QString MainWindow::recoveryPath() {
+QString MainWindow::recoveryDir() {
     QString dir = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation);
     QDir().mkpath(dir);
-    return dir + "/recovery.json";
+    return dir;
+}
+
+QString MainWindow::recoveryPath() {
+    return recoveryDir() + QString("/recovery-%1.json").arg(QCoreApplication::applicationPid());
+}
+
+QString MainWindow::recoveryLockPath(qint64 pid) {
+    return recoveryDir() + QString("/recovery-%1.lock").arg(pid);
+}
+
+QString MainWindow::leftRecoveryFile() {
+    // Newest first. A file of a studio still running is its own: that process holds the
+    // lock named after it. The one named after this process was left by a dead process
+    // that had the same pid (this one has written nothing yet); recovery.json, by an
+    // older studio.
+    const QDir dir(recoveryDir());
+    const QStringList names =
+        dir.entryList({"recovery-*.json", "recovery.json"}, QDir::Files, QDir::Time);
+    for (const QString& name : names) {
+        const QString path = dir.filePath(name);
+        if (name == "recovery.json" || path == recoveryPath())
+            return path;
+        bool ok = false;
+        const qint64 pid = name.mid(9, name.size() - 14).toLongLong(&ok);
+        if (!ok)
+            continue;
+        QLockFile lock(recoveryLockPath(pid));
+        if (lock.tryLock(0)) {  // no live owner (QLockFile takes over a dead one's lock)
+            lock.unlock();
+            return path;
+        }
+    }
+    return QString();
 }
 
 void MainWindow::autosave() {
@@ -441,8 +478,11 @@ void MainWindow::autosave() {
 }
 
 bool MainWindow::offerRecovery() {
-    QFile file(recoveryPath());
-    if (!file.exists() || !file.open(QIODevice::ReadOnly))
+    const QString left = leftRecoveryFile();
+    if (left.isEmpty())
+        return false;
+    QFile file(left);
+    if (!file.open(QIODevice::ReadOnly))
         return false;
     QString original = QString::fromUtf8(file.readLine()).trimmed();
     QByteArray text = file.readAll();
@@ -459,15 +499,20 @@ bool MainWindow::offerRecovery() {
     if (terminating_)
         return false;  // the session ended while asking: the file stays for the next start
     if (answer != QMessageBox::Yes) {
-        QFile::remove(recoveryPath());
+        QFile::remove(left);
         return false;
+    }
+    // The work is this session's now: its file stays until it is saved or discarded.
+    if (left != recoveryPath()) {
+        QFile::remove(recoveryPath());
+        QFile::rename(left, recoveryPath());
     }
     try {
         std::filesystem::path where = original.isEmpty()
                                           ? std::filesystem::path("recovered.json")
                                           : std::filesystem::path(original.toStdString());
         doc_->restore(SceneDocument::parse(text.toStdString(), where), original);
-        logInfo(tr("Restored unsaved changes from %1").arg(recoveryPath()));
+        logInfo(tr("Restored unsaved changes from %1").arg(left));
         return true;
     } catch (const Error& e) {
         showError(tr("Cannot recover"), QString::fromStdString(e.what()));

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <QLabel>
+#include <QLockFile>
 #include <QMainWindow>
 #include <QTimer>
 #include <memory>
@@ -57,11 +58,19 @@ public:
     bool saveFile(const QString& path);
     /// Writes the image last shown (viewport or preview) as PNG or EXR.
     bool exportImage(const QString& path);
-    /// The recovery file autosave writes to.
+    /// The recovery file autosave writes to: one per process (recovery-PID.json), so
+    /// that two studios never write or remove each other's.
     static QString recoveryPath();
+    /// The folder of the recovery files.
+    static QString recoveryDir();
+    /// The lock a running studio holds (recovery-PID.lock): its file is not left over.
+    static QString recoveryLockPath(qint64 pid);
+    /// The newest recovery file that no running studio owns (empty: none).
+    static QString leftRecoveryFile();
     /// Writes the recovery file now (when there are unsaved changes).
     void autosave();
-    /// Offers to restore a recovery file left by a crash; true if one was restored.
+    /// Offers to restore the newest recovery file left by a crash (another one waits for
+    /// the next start); true if one was restored.
     bool offerRecovery();
     /// Opens the scene named on the command line, after offerRecovery (`recovered`: it
     /// restored work). Restored work of that very file stays as it is; restored work of
@@ -133,6 +142,8 @@ private:
     bool viewportInstalled_ = false;
     bool terminating_ = false;       ///< terminate() is closing the window
     bool offeringRecovery_ = false;  ///< offerRecovery's question is open
+    /// Held while this studio runs: its recovery file is not left over (leftRecoveryFile).
+    QLockFile recoveryLock_;
 };
 
 }  // namespace irt::studio
