@@ -87,7 +87,13 @@ AppliedEdit SceneDocument::apply(const Json& patch) {
         throw SceneError(file, where, 0, 0, std::string("the edit does not apply: ") + e.what());
     }
     // The loader has the last word on what a scene may hold; its errors name the JSON path.
-    SceneDescription scene = parseScene(patched.dump(2), file, options_);
+    // Their line and column would be those of this dump, not of anything the user has.
+    SceneDescription scene;
+    try {
+        scene = parseScene(patched.dump(2), file, options_);
+    } catch (const SceneError& e) {
+        throw SceneError(e.file(), e.jsonPath(), 0, 0, e.message());
+    }
     Json canonical;
     try {
         canonical = Json::parse(sceneToJson(scene));

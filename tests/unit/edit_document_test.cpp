@@ -50,6 +50,16 @@ TEST(EditDocument, InvalidResultThrowsAndLeavesDocument) {
     EXPECT_THROW(doc.apply(setValuePatch(doc.json(), "/objects/0/radius", -1.0)), SceneError);
     EXPECT_EQ(doc.text(), before);
     EXPECT_EQ(doc.snapshot(), snapshot);
+    // The error names the value, not a line: lines of the edited document are in no file.
+    try {
+        doc.apply(setValuePatch(doc.json(), "/objects/0/radius", -1.0));
+    } catch (const SceneError& e) {
+        EXPECT_EQ(e.line(), 0);
+        EXPECT_EQ(e.column(), 0);
+        EXPECT_NE(e.jsonPath().find("radius"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).rfind(doc.description().sourceFile.string() + ": ", 0), 0u)
+            << e.what();
+    }
     // A dangling material reference is refused by the loader too.
     EXPECT_THROW(doc.apply(setValuePatch(doc.json(), "/objects/0/material", "nope")), SceneError);
     EXPECT_EQ(doc.text(), before);
