@@ -2,10 +2,10 @@
 //
 // The docks as a user drives them: a rename typed into Properties and left with Tab keeps
 // its field alive until the event is over; a value the scene refuses does not stay in its
-// field; a rename (and its undo) keeps the selection on the renamed object; an undo that
-// fails (a texture gone from disk) leaves the scene counted as modified; text typed into a
-// note survives other edits and goes into the scene when the field is left; the scene
-// tree takes Del and Ctrl+D.
+// field; a pointed cone shows its top radius; a rename (and its undo) keeps the selection
+// on the renamed object; an undo that fails (a texture gone from disk) leaves the scene
+// counted as modified; text typed into a note survives other edits and goes into the scene
+// when the field is left; the scene tree takes Del and Ctrl+D.
 #include <QAbstractSpinBox>
 #include <QDir>
 #include <QDoubleSpinBox>
@@ -94,6 +94,29 @@ private Q_SLOTS:
         QCOMPARE(errors.count(), 1);
         QVERIFY(!doc.isModified());
         QTRY_COMPARE(propertiesField<QDoubleSpinBox>(dock, "radius")->value(), before);
+    }
+
+    void aPointedConeShowsItsTopRadius() {
+        // Canonical JSON leaves top_radius out when it is 0; the field is still there.
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(kScenes + "sphere.json", &error), qPrintable(error));
+        QVERIFY(doc.applyEdit(addObjectPatch(doc.json(), {},
+                                             {{"name", "spike"},
+                                              {"material", "shiny_red"},
+                                              {"type", "cone"},
+                                              {"base", {0, 0, 0}},
+                                              {"top", {0, 1, 0}},
+                                              {"radius", 0.5}}),
+                              "Add cone"));
+        QVERIFY(!doc.json()["objects"][1].contains("top_radius"));
+        PropertiesDock dock(&doc);
+        dock.showObject("spike");
+        auto* top = propertiesField<QDoubleSpinBox>(dock, "top_radius");
+        QVERIFY(top);
+        QCOMPARE(top->value(), 0.0);
+        top->setValue(0.25);  // a truncated cone
+        QCOMPARE(doc.json()["objects"][1]["top_radius"].get<double>(), 0.25);
     }
 
     void aRenameAndItsUndoKeepTheSelectionOnTheObject() {

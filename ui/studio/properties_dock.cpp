@@ -20,6 +20,15 @@ bool isVec3(const Json& v) {
            v[2].is_number();
 }
 
+/// The object's parameters with the optional ones the canonical JSON leaves out at their
+/// default (docs/scene-format.md): a cone's top_radius, 0 for a pointed cone.
+Json withOptionalKeys(const Json& object) {
+    Json all = object;
+    if (all.value("type", "") == "cone" && !all.contains("top_radius"))
+        all["top_radius"] = 0.0;
+    return all;
+}
+
 Vec3 toVec3(const Json& v) {
     return Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
 }
@@ -183,7 +192,8 @@ void PropertiesDock::rebuild() {
         addRow(p.label, field);
     }
 
-    for (const auto& [key, value] : object.items()) {
+    const Json parameters = withOptionalKeys(object);
+    for (const auto& [key, value] : parameters.items()) {
         if (key == "name" || key == "type" || key == "material" || key == "transform" ||
             key == "children")
             continue;
