@@ -23,7 +23,10 @@ VerifyResult verifyFrame(const Image& interp, const Image& base, double epsilon)
                 ++r.violations;
                 bad = true;
             }
-            const double d = std::clamp(v, 0.0, 1.0) - std::clamp(b, 0.0, 1.0);
+            // In linear radiance, like the bound, against a peak of 1: clamped to the
+            // display's [0, 1] first, two images that differ only above 1 would read as
+            // identical ("inf").
+            const double d = v - b;
             squared += d * d;
         }
         r.violatingPixels += bad;

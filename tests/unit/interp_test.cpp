@@ -209,6 +209,14 @@ TEST(Verify, CountsChannelsOverTheRelativeBound) {
     const VerifyResult same = verifyFrame(base, base, 0.1);
     EXPECT_EQ(same.violations, 0u);
     EXPECT_TRUE(std::isinf(same.psnr));
+    // A difference above the display's white still counts: PSNR is not inf then.
+    Image bright(1, 1), brighter(1, 1);
+    bright.at(0, 0) = {2.0f, 2.0f, 2.0f};
+    brighter.at(0, 0) = {2.002f, 2.0f, 2.0f};
+    const VerifyResult hdr = verifyFrame(brighter, bright, 0.1);
+    EXPECT_EQ(hdr.violations, 0u);
+    EXPECT_TRUE(std::isfinite(hdr.psnr));
+    EXPECT_NEAR(hdr.psnr, 10.0 * std::log10(3.0 / (0.002 * 0.002)), 0.01);
 }
 
 }  // namespace
