@@ -82,7 +82,11 @@ InterpRenderer::InterpRenderer(const Scene& scene, const InterpOptions& options)
 std::unique_ptr<InterpRenderer::ObjectTrees> InterpRenderer::makeTrees(const SceneObject& o) {
     const double sceneSize = std::max(1e-9, glm::length(scene_->bounds().diagonal()));
     auto t = std::make_unique<ObjectTrees>();
-    const Bounds3 b = o.bounds();
+    Bounds3 b = o.bounds();
+    // Empty bounds (an intersection of parts whose boxes are apart) hold no surface, so no
+    // ray hits the object and its trees are never walked: a point will do for them.
+    if (b.isEmpty())
+        b = Bounds3{Vec3(0.0), Vec3(0.0)};
     const double thickness = 1e-3 * std::max(glm::length(b.diagonal()), 1e-6 * sceneSize);
     const auto pairs = makeFacePairs(b, thickness);
     for (int fp = 0; fp < 6; ++fp) {

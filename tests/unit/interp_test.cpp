@@ -76,6 +76,29 @@ TEST(Interp, ZeroViolationsAndInterpolatesSmoothRegions) {
     }
 }
 
+TEST(Interp, AnObjectWithEmptyBoundsRendersAndVerifies) {
+    // An intersection whose parts' boxes are apart is empty: base renders it (as nothing);
+    // the interpolant renderer threw building its face pairs. Found by an adversarial hunt.
+    const SceneDescription d = parseScene(R"({"format": "irt-scene", "version": 1,
+      "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "fov_y_deg": 45},
+      "materials": {"m": {"diffuse": [0.8, 0.8, 0.8]}},
+      "lights": [{"name": "l", "type": "point", "position": [2, 3, 4], "color": [1, 1, 1]}],
+      "objects": [
+        {"type": "sphere", "center": [0, -1, 0], "radius": 0.5, "material": "m"},
+        {"type": "intersection", "material": "m", "children": [
+          {"type": "sphere", "center": [-2, 0, 0], "radius": 0.5},
+          {"type": "sphere", "center": [2, 0, 0], "radius": 0.5}]}]})",
+                                          "empty_intersection.json");
+    const Scene scene(d);
+    ASSERT_TRUE(scene.objects()[1].bounds().isEmpty());
+    const Camera camera(d.camera, 64, 48);
+    const FrameResult base = renderBase(scene, camera, {});
+    InterpRenderer r(scene, smallImageOptions());
+    const InterpFrame f = r.render(camera, {});
+    const VerifyResult v = verifyFrame(f.frame.image, base.image, r.options().epsilon);
+    EXPECT_EQ(v.violations, 0u) << v.maxRatio;
+}
+
 TEST(Interp, SameImageForAnyThreadCount) {
     const SceneDescription d = litFloorWithSphere();
     const Scene scene(d);
