@@ -167,6 +167,16 @@ irt_cli_test(walk.no_gl 0 "warning: no OpenGL context.*verify: 0 violations" wal
 set_tests_properties(cli.walk.no_gl PROPERTIES ENVIRONMENT IRT_GL=none)
 irt_cli_test(walk.bad_path 2 "no path 'nope'" walk ${IRT_SCENES}/occluder_walk.json --path nope)
 irt_cli_test(walk.no_paths 2 "no camera paths" walk ${IRT_SCENES}/sphere.json)
+# A path whose eye passes over the target (the middle frame looks along up) renders; one
+# whose eye meets its target between keyframes is refused before any frame, naming it.
+set(IRT_PATHS ${CMAKE_CURRENT_SOURCE_DIR}/data/paths)
+irt_cli_test(walk.path_over_the_target 0 "frame 3/3.*verify: 0 violations" walk
+             ${IRT_PATHS}/over_the_target.json --path over --size 32x24 --verify)
+irt_cli_test(walk.path_eye_meets_target 2
+             "over_the_target.json: paths\\[1\\]: path 'swap', frame 2 of 3 \\(path time 1\\): camera: eye equals target"
+             walk ${IRT_PATHS}/over_the_target.json --path swap --size 32x24
+             --stats ${IRT_CLI_OUT}/walk-eye-meets-target.json
+             ABSENT ${IRT_CLI_OUT}/walk-eye-meets-target.json)
 irt_cli_test(walk.verify_needs_interp 2 "need --mode interp" walk
              ${IRT_SCENES}/occluder_walk.json --mode base --verify)
 irt_cli_test(walk.views_need_out_dir 2 "needs --out-dir" walk ${IRT_SCENES}/occluder_walk.json

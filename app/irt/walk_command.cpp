@@ -93,6 +93,24 @@ int runWalk(const WalkArgs& args) {
     const int height = size ? size->second : desc.settings.height;
     const double epsilon = args.epsilon.value_or(desc.settings.epsilon);
 
+    // Every frame's camera first: one the path cannot give (its eye on its target) is the
+    // scene's error, reported before anything is rendered.
+    std::vector<Camera> cameras;
+    cameras.reserve(size_t(std::max(frames, 0)));
+    for (int k = 0; k < frames; ++k) {
+        const double time = pathTime(*path, k, frames);
+        try {
+            cameras.emplace_back(cameraOnPath(*path, desc.camera, time), width, height);
+        } catch (const SceneError&) {
+            throw;
+        } catch (const Error& e) {
+            char at[96];
+            std::snprintf(at, sizeof at, "frame %d of %d (path time %g): ", k + 1, frames, time);
+            throw SceneError(args.scene, "paths[" + std::to_string(path - desc.paths.data()) + "]",
+                             0, 0, "path '" + path->name + "', " + at + e.what());
+        }
+    }
+
     const Scene scene(desc);
     RenderOptions options;
     options.threads = args.threads;
@@ -125,8 +143,7 @@ int runWalk(const WalkArgs& args) {
     for (int k = 0; k < frames && !stop->cancelled(); ++k) {
         char name[32];
         std::snprintf(name, sizeof name, "frame-%04d", k + 1);
-        const Camera camera(cameraOnPath(*path, desc.camera, pathTime(*path, k, frames)), width,
-                            height);
+        const Camera& camera = cameras[size_t(k)];
         nlohmann::json fj;
         FrameResult frame;
         std::string line;

@@ -2,10 +2,30 @@
 #include "render/camera_path.h"
 
 #include <cmath>
+#include <optional>
+
+#include <glm/geometric.hpp>
 
 #include "util/error.h"
 
 namespace irt {
+namespace {
+
+/// Whether `up` gives no side vector for a camera looking along `back` (eye − target).
+bool parallel(const Vec3& up, const Vec3& back) {
+    return glm::length(glm::cross(up, back)) <= 1e-12 * glm::length(up) * glm::length(back);
+}
+
+/// The screen's up direction of a keyframe's camera (null when it has none).
+std::optional<Vec3> screenUp(const CameraDesc& c) {
+    const Vec3 back = c.eye - c.target;
+    if (glm::length(back) == 0.0 || parallel(c.up, back))
+        return std::nullopt;
+    const Vec3 w = glm::normalize(back);
+    return glm::cross(w, glm::normalize(glm::cross(c.up, w)));
+}
+
+}  // namespace
 
 CameraDesc cameraOnPath(const PathDesc& path, const CameraDesc& base, double frame) {
     if (path.keyframes.empty())
@@ -33,6 +53,16 @@ CameraDesc cameraOnPath(const PathDesc& path, const CameraDesc& base, double fra
     c.target = a.target + (b.target - a.target) * t;
     if (a.up && b.up)
         c.up = *a.up + (*b.up - *a.up) * t;
+    // Between two valid keyframes the view can still pass along up (an eye that moves over
+    // the target): then the screen's up of the keyframe before (or after) stands in, which
+    // is also the up that the frames around it turn towards.
+    const Vec3 back = c.eye - c.target;
+    if (glm::length(back) > 0.0 && parallel(c.up, back))
+        for (const KeyframeDesc* k : {&a, &b})
+            if (const std::optional<Vec3> up = screenUp(camera(*k)); up && !parallel(*up, back)) {
+                c.up = *up;
+                break;
+            }
     return c;
 }
 

@@ -3,7 +3,9 @@
 // Camera paths of walkthroughs (docs/scene-format.md, `paths`): the camera at a time along a
 // path, interpolated linearly between the two keyframes around it (eye, target and, where
 // both give one, up); before the first keyframe the first, after the last the last. Field
-// of view and, where a keyframe gives none, up come from the scene's camera.
+// of view and, where a keyframe gives none, up come from the scene's camera. Where the
+// view between two keyframes runs along that up (the eye passes over the target), the
+// screen's up of the keyframe before it (or after it) is used instead.
 #pragma once
 
 #include "scene/description.h"

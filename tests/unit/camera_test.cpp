@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
-// The eye-ray convention of the scene format.
+// The eye-ray convention of the scene format, and cameras along a path.
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "render/camera.h"
+#include "render/camera_path.h"
 
 namespace irt {
 namespace {
@@ -80,6 +81,26 @@ TEST(Camera, RejectsDegenerateFrames) {
     EXPECT_ANY_THROW(Camera(d, 10, 10));
     d.target = d.eye;
     EXPECT_ANY_THROW(Camera(d, 10, 10));
+}
+
+TEST(CameraPath, AViewAlongUpBetweenKeyframesTakesTheKeyframesScreenUp) {
+    // The eye passes straight over the target: the middle frame looks along the default
+    // up. Both keyframes are valid, and so must every frame between them be. (Found by an
+    // adversarial hunt: irt walk stopped in the middle of the path.)
+    PathDesc path;
+    path.name = "over";
+    path.keyframes.push_back({0.0, {0, 3, 2}, {0, 0, 0}, std::nullopt});
+    path.keyframes.push_back({2.0, {0, 3, -2}, {0, 0, 0}, std::nullopt});
+    const CameraDesc base;
+    const CameraDesc middle = cameraOnPath(path, base, 1.0);
+    EXPECT_NO_THROW(Camera(middle, 8, 8));
+    // The screen's up there is the first keyframe's, made perpendicular to the view: -z.
+    const Camera c(middle, 8, 8);
+    const Ray top = c.eyeRay(4.0, 0.0), bottom = c.eyeRay(4.0, 8.0);
+    EXPECT_LT(top.dir.z, bottom.dir.z);
+    EXPECT_NEAR(top.dir.x, 0.0, 1e-12);
+    // Frames off the singular one keep the interpolated up, as before.
+    EXPECT_EQ(cameraOnPath(path, base, 0.5).up, base.up);
 }
 
 }  // namespace
