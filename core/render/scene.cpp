@@ -45,8 +45,16 @@ bool occludedObject(const SceneObject& o, const Ray& r, double tmin, double tmax
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
     const auto& objects = *static_cast<const std::vector<SceneObject>*>(args->geometryUserPtr);
     const Bounds3 b = objects[args->primID].bounds();
-    // Pad outward so that flat objects and float rounding never lose a hit.
-    const double pad = 1e-6 * std::max(1.0, glm::length(b.diagonal()));
+    // Pad outward so that flat objects and float rounding never lose a hit. Traversal runs
+    // on the ray rounded to floats, which can lie half a float step (at the eye's
+    // magnitude) off the double ray: far from the origin (coordinates of 10^4) that is
+    // 10^-3, so the pad is also some float steps at the object's magnitude. Otherwise a hit
+    // near a box's edge came and went with the BVH's shape, and an edit far away could
+    // change base's pixel there (EditRandom found this on attack_far_away.json).
+    const double magnitude = std::max({std::abs(b.lo.x), std::abs(b.lo.y), std::abs(b.lo.z),
+                                       std::abs(b.hi.x), std::abs(b.hi.y), std::abs(b.hi.z)});
+    const double floatStep = double(std::numeric_limits<float>::epsilon()) * magnitude;
+    const double pad = std::max(1e-6 * std::max(1.0, glm::length(b.diagonal())), 8.0 * floatStep);
     auto down = [](double v) {
         const float f = static_cast<float>(v);
         return double(f) <= v ? f : std::nextafter(f, -std::numeric_limits<float>::infinity());

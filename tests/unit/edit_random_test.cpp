@@ -172,5 +172,15 @@ TEST(EditRandom, ACoplanarPixelKeptAcrossAnEditIsBasesPixel) {
     EXPECT_GT(editSequence("shadows.json", 139, gl.get()).edits, 0);
 }
 
+// Found by IRT_RANDOM_EDITS=600: in attack_far_away.json (coordinates of 3·10^4) the
+// boxes the BVH culls by were padded less than the float ray's rounding there (10^-3).
+// Deleting the ball rebuilt the BVH, and base then hit the box near its edge where it had
+// missed before; the pixel cache kept the background (ratio 9.2). The pad now covers it.
+TEST(EditRandom, AFarAwayBoxEdgeIsHitWhateverTheBvh) {
+    std::string why;
+    const std::unique_ptr<IdRasterizer> gl = createHeadlessIdRasterizer(&why);
+    EXPECT_GT(editSequence("attack_far_away.json", 558, gl.get()).edits, 0);
+}
+
 }  // namespace
 }  // namespace irt
