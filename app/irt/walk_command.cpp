@@ -101,8 +101,6 @@ int runWalk(const WalkArgs& args) {
         const double time = pathTime(*path, k, frames);
         try {
             cameras.emplace_back(cameraOnPath(*path, desc.camera, time), width, height);
-        } catch (const SceneError&) {
-            throw;
         } catch (const Error& e) {
             char at[96];
             std::snprintf(at, sizeof at, "frame %d of %d (path time %g): ", k + 1, frames, time);
