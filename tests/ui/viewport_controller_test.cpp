@@ -136,6 +136,42 @@ private Q_SLOTS:
         }
     }
 
+    void stopCancelsTheFrameInFlightAndRendersNothingMore() {
+        RenderController c;
+        auto scene = sphere();
+        ViewportSettings s;
+        s.threads = 1;  // a long frame, so the first one is surely in flight
+        c.setSettings(s);
+        c.setView(scene->camera, 2048, 1536);
+        bool stopped = false, wasBusy = false;
+        std::vector<FramePtr> frames;
+        connect(&c, &RenderController::progress, &c, [&](double) {
+            if (!stopped) {
+                stopped = true;
+                wasBusy = c.stop();
+            }
+        });
+        connect(&c, &RenderController::frameReady, &c, [&](FramePtr f) { frames.push_back(f); });
+        QTRY_VERIFY(!c.busy());  // the requests before the scene render nothing
+        const std::uint64_t id = c.setScene(scene, false);
+        QVERIFY(c.busy());
+        QTRY_VERIFY_WITH_TIMEOUT(stopped, 20000);
+        QVERIFY(wasBusy);
+        QTRY_VERIFY_WITH_TIMEOUT(!c.busy(), 20000);
+        QTest::qWait(300);  // anything still queued arrives
+        QVERIFY(c.cancelledFrames() >= 1);
+        // Only the preview came out: the full-size frame was cut short and nothing followed.
+        for (const FramePtr& f : frames) QVERIFY(f->preview);
+        QVERIFY(!c.stop());  // nothing left to stop
+        // The next request renders again, down to the user's ε.
+        s.threads = 0;
+        c.setSettings(s);
+        const auto after =
+            framesUntilRefined(c, [&] { return c.setView(scene->camera, 160, 120); });
+        QVERIFY(!after.empty() && after.back()->refined);
+        QVERIFY(after.back()->request > id);
+    }
+
     void editNeverShowsTheOldScene() {
         RenderController c;
         auto scene = sphere();

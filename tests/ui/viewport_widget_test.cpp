@@ -4,7 +4,7 @@
 // image that its GL pane shows, a click picks the ball and inspects the pixel, a drag
 // orbits (cameraChanged) and rendering restarts and refines to the user's ε, the debug
 // views change what the panes show (the linetree overlay in blue and pink), and the
-// reprojection views are refused.
+// reprojection views are refused; Esc stops rendering and F5 renders again.
 #include "gl/id_buffer.h"
 #include "scene/load.h"
 #include "viewport/view_pane.h"
@@ -233,6 +233,66 @@ private Q_SLOTS:
         const CameraDesc left = v.camera();
         QTest::qWait(200);  // a dozen walk steps
         QCOMPARE(v.camera(), left);
+    }
+
+    void escapeStopsRenderingAndF5RendersAgain() {
+        Viewport v;
+        ViewportSettings settings = v.settings();
+        settings.threads = 1;  // long frames, so one is surely in flight when Esc comes
+        v.setSettings(settings);
+        v.resize(1600, 1200);
+        v.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&v));
+        QApplication::setActiveWindow(&v);
+        v.setFocus();
+        QTRY_VERIFY(v.hasFocus());
+        QSignalSpy stats(&v, &Viewport::frameStats);
+        QSignalSpy progress(&v, &Viewport::renderProgress);
+        QSignalSpy stopped(&v, &Viewport::renderStopped);
+        v.setScene(sphere(), false);
+        QTRY_VERIFY_WITH_TIMEOUT(progress.count() > 0, 20000);  // a full-size pass is running
+        QVERIFY(v.rendering());
+        QTest::keyClick(&v, Qt::Key_Escape);
+        QCOMPARE(stopped.count(), 1);
+        QTRY_VERIFY_WITH_TIMEOUT(!v.rendering(), 20000);
+        QTest::qWait(300);  // frames already queued arrive
+        for (const QList<QVariant>& f : stats) QVERIFY(!f.at(0).value<ViewportStats>().refined);
+        const int progressAfterStop = int(progress.count());
+        QTest::qWait(200);
+        QCOMPARE(int(progress.count()), progressAfterStop);  // and no pass runs
+        // Esc again with nothing rendering says nothing.
+        QTest::keyClick(&v, Qt::Key_Escape);
+        QCOMPARE(stopped.count(), 1);
+        // Back to every core: a setting restarts rendering, and Esc stops that too.
+        settings.threads = 0;
+        v.setSettings(settings);
+        QVERIFY(v.rendering());
+        QTest::keyClick(&v, Qt::Key_Escape);
+        QCOMPARE(stopped.count(), 2);
+        QTRY_VERIFY_WITH_TIMEOUT(!v.rendering(), 20000);
+        // F5 renders the view again, down to ε.
+        stats.clear();
+        QTest::keyClick(&v, Qt::Key_F5);
+        QVERIFY(v.rendering());
+        ViewportStats s;
+        QVERIFY(waitRefined(stats, &s, 120000));
+        QCOMPARE(s.epsilon, settings.epsilon);
+    }
+
+    void escapeInWalkModeOnlyLeavesWalkMode() {
+        Viewport v;
+        v.resize(160, 120);
+        v.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&v));
+        QSignalSpy stopped(&v, &Viewport::renderStopped);
+        v.setScene(sphere(), false);
+        QApplication::setActiveWindow(&v);
+        v.setFocus();
+        QTRY_VERIFY(v.hasFocus());
+        v.setWalkMode(true);
+        QTest::keyClick(&v, Qt::Key_Escape);
+        QVERIFY(!v.walkMode());
+        QCOMPARE(stopped.count(), 0);
     }
 
 private:

@@ -69,6 +69,7 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
         progress->setValue(int(f * 100.0));
         progress->setVisible(f < 1.0);
     });
+    QObject::connect(viewport, &ui::Viewport::renderStopped, progress, &QProgressBar::hide);
     QObject::connect(viewport, &ui::Viewport::frameStats, progress,
                      [progress](const ui::ViewportStats& s) {
                          if (s.refined)

@@ -213,6 +213,20 @@ void RenderController::setWantBase(bool want) {
         submitLocked();  // the frame on screen has no base yet
 }
 
+bool RenderController::stop() {
+    std::lock_guard lock(mutex_);
+    const bool was = rendering_ || dirty_;
+    dirty_ = false;  // pending_ keeps its rebuild flag for the next request
+    if (cancel_)
+        cancel_->cancel();
+    return was;
+}
+
+bool RenderController::busy() const {
+    std::lock_guard lock(mutex_);
+    return rendering_ || dirty_;
+}
+
 std::uint64_t RenderController::cancelledFrames() const {
     std::lock_guard lock(mutex_);
     return cancelled_;
@@ -291,13 +305,13 @@ void RenderController::loop() {
             r = pending_;
             pending_.rebuild = false;
             dirty_ = false;
+            rendering_ = true;
             cancel_ = std::make_shared<CancelToken>();
         }
-        if (!r.scene)
-            continue;
-        if ((r.rebuild || !state_) && !rebuild(r))
-            continue;
-        renderRequest(r);
+        if (r.scene && ((!r.rebuild && state_) || rebuild(r)))
+            renderRequest(r);
+        std::lock_guard lock(mutex_);
+        rendering_ = false;
     }
 }
 

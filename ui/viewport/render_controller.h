@@ -202,7 +202,14 @@ public:
     /// the worker thread). Set before the first scene; without it there is no fast path.
     void setRasterizerFactory(RenderState::RasterizerFactory f);
 
-    /// Frames cancelled by a newer request so far.
+    /// Stops rendering (the studio's Esc): cancels the frame in flight and drops a request
+    /// not yet started, so nothing more is handed out until the next request. A scene
+    /// rebuild that was asked for still happens with that request. Returns whether anything
+    /// was rendering or waiting to.
+    bool stop();
+    /// Whether a request is rendering or waiting to (false once the worker is idle).
+    bool busy() const;
+    /// Frames cancelled by a newer request, or by stop(), so far.
     std::uint64_t cancelledFrames() const;
     /// The ε steps of a request for the user's ε (loosest first, the user's ε last).
     static std::vector<double> epsilonSteps(double epsilon);
@@ -245,6 +252,7 @@ private:
     std::condition_variable wake_;
     Request pending_;
     bool dirty_ = false;
+    bool rendering_ = false;  ///< the worker is on a request (guarded by mutex_)
     bool quit_ = false;
     /// Makes the worker's id rasterizer (set by the viewport before the first scene).
     RenderState::RasterizerFactory makeRasterizer_;

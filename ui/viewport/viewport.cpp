@@ -8,19 +8,15 @@
 #include <QAction>
 #include <QActionGroup>
 #include <QHBoxLayout>
-#include <QKeyEvent>
-#include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QTimer>
 #include <QToolBar>
 #include <QVBoxLayout>
-#include <QWheelEvent>
 
 #include "gl/id_buffer.h"
 #include "interp/debug_views.h"
 #include "viewport/linetree_geometry.h"
 #include "viewport/navigation.h"
-#include "viewport/pixel_inspector.h"
 #include "viewport/qt_gl_context.h"
 #include "viewport/render_controller.h"
 #include "viewport/view_pane.h"
@@ -51,8 +47,6 @@ const DebugViewInfo kDebugViews[] = {
      "The selected object's linetree cells: front faces blue, back faces pink (Figs. 13–14)"},
 };
 
-constexpr int kClickSlop = 4;  ///< pixels a press may move and still be a click
-
 }  // namespace
 
 bool Viewport::debugViewAvailable(DebugView, QString* why) {
@@ -73,8 +67,13 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
             Qt::QueuedConnection);
     connect(controller_, &RenderController::baseReady, this, &Viewport::onBase,
             Qt::QueuedConnection);
-    connect(controller_, &RenderController::progress, this, &Viewport::renderProgress,
-            Qt::QueuedConnection);
+    connect(
+        controller_, &RenderController::progress, this,
+        [this](double f) {
+            if (!stopped_)
+                Q_EMIT renderProgress(f);
+        },
+        Qt::QueuedConnection);
     connect(controller_, &RenderController::message, this, &Viewport::message,
             Qt::QueuedConnection);
     // The fast path's id buffer (SPEC 5) is drawn in a Qt OpenGL context of the viewport,
@@ -123,6 +122,18 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
     sideAction_->setToolTip("Show the debug view beside the image (B)");
     addAction(sideAction_);
     connect(sideAction_, &QAction::toggled, this, &Viewport::setSideBySide);
+    toolbar_->addSeparator();
+    // Esc stops in keyPressEvent, where walk mode has it first.
+    stopAction_ = toolbar_->addAction("Stop");
+    stopAction_->setToolTip("Stop rendering; the image stays as it is (Esc)");
+    stopAction_->setEnabled(false);
+    connect(stopAction_, &QAction::triggered, this, &Viewport::stopRendering);
+    QAction* again = toolbar_->addAction("Render");
+    again->setShortcut(QKeySequence(Qt::Key_F5));
+    again->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    again->setToolTip("Render the view again, down to ε (F5)");
+    addAction(again);
+    connect(again, &QAction::triggered, this, &Viewport::renderAgain);
 
     main_ = new ViewPane(this);
     side_ = new ViewPane(this);
@@ -179,6 +190,7 @@ void Viewport::setScene(std::shared_ptr<const irt::SceneDescription> scene, bool
     const std::uint64_t id = controller_->setScene(scene, cameraOnly);
     if (!cameraOnly)
         sceneRequest_ = id;
+    requested(id);
     restart();
 }
 
@@ -222,7 +234,7 @@ void Viewport::setSettings(const ViewportSettings& settings) {
     if (settings == settings_)
         return;
     settings_ = settings;
-    controller_->setSettings(settings_);
+    requested(controller_->setSettings(settings_));
     updatePanes();
 }
 
@@ -265,7 +277,36 @@ QSize Viewport::renderSize() const {
 
 void Viewport::restart() {
     const QSize s = renderSize();
-    controller_->setView(camera_, s.width(), s.height());
+    requested(controller_->setView(camera_, s.width(), s.height()));
+}
+
+void Viewport::requested(std::uint64_t id) {
+    lastRequest_ = id;
+    stopped_ = false;
+    stopAction_->setEnabled(true);
+}
+
+void Viewport::stopRendering() {
+    if (stopped_)
+        return;
+    const bool was = controller_->stop();
+    stopAction_->setEnabled(false);
+    if (!was)
+        return;
+    stopped_ = true;
+    updatePanes();  // the caption says so
+    Q_EMIT renderStopped();
+    Q_EMIT message(
+        "Viewport: rendering stopped; F5 renders again, as does a camera move or an "
+        "edit.");
+}
+
+void Viewport::renderAgain() {
+    restart();
+}
+
+bool Viewport::rendering() const {
+    return controller_->busy();
 }
 
 void Viewport::resizeEvent(QResizeEvent* event) {
@@ -281,6 +322,8 @@ void Viewport::onFrame(std::shared_ptr<const ViewportFrame> frame) {
     latest_ = frame;
     if (!frame->preview)
         latestFull_ = frame;
+    if (frame->refined && frame->request >= lastRequest_)
+        stopAction_->setEnabled(false);
     updateSelectionBox();
     updateLinetree();
     updatePanes();
@@ -383,12 +426,14 @@ void Viewport::updateLinetree() {
 
 QString Viewport::frameCaption() const {
     if (!latest_)
-        return "rendering…";
-    if (latest_->preview)
-        return "preview";
-    if (latest_->mode == RenderMode::Base)
-        return "base";
-    return QString("ε %1%2").arg(latest_->epsilon).arg(latest_->refined ? "" : " (refining)");
+        return stopped_ ? "stopped" : "rendering…";
+    const QString what = latest_->preview ? QString("preview")
+                         : latest_->mode == RenderMode::Base
+                             ? QString("base")
+                             : QString("ε %1").arg(latest_->epsilon);
+    if (latest_->refined)
+        return what;
+    return what + (stopped_ ? " (stopped)" : latest_->preview ? "" : " (refining)");
 }
 
 void Viewport::updatePanes() {
@@ -461,154 +506,6 @@ void Viewport::updatePanes() {
         side_->setImage(f.frame.frame.image);
         side_->setLinetree(nullptr);
         side_->setCaption("no debug view");
-    }
-}
-
-double Viewport::sceneSize() const {
-    if (latest_) {
-        const Bounds3 b = latest_->state->scene().bounds();
-        if (!b.isEmpty())
-            return std::max(1e-3, glm::length(b.diagonal()));
-    }
-    return std::max(1e-3, glm::length(camera_.eye - camera_.target));
-}
-
-void Viewport::setWalkMode(bool on) {
-    if (on == walk_)
-        return;
-    walk_ = on;
-    keys_.clear();
-    if (on) {
-        walkClock_.start();
-        walkTimer_.start();
-        Q_EMIT message("Walk mode: W A S D move, Q E down and up, drag to look; F or Esc leaves.");
-    } else {
-        walkTimer_.stop();
-    }
-}
-
-void Viewport::walkStep() {
-    const double dt = std::min(0.1, walkClock_.restart() / 1000.0);
-    double f = 0, r = 0, u = 0;
-    if (keys_.count(Qt::Key_W))
-        f += 1;
-    if (keys_.count(Qt::Key_S))
-        f -= 1;
-    if (keys_.count(Qt::Key_D))
-        r += 1;
-    if (keys_.count(Qt::Key_A))
-        r -= 1;
-    if (keys_.count(Qt::Key_E))
-        u += 1;
-    if (keys_.count(Qt::Key_Q))
-        u -= 1;
-    if (f == 0 && r == 0 && u == 0)
-        return;
-    // A quarter of the scene's diagonal per second at speed 1.
-    moveCamera(walk(camera_, f, r, u, 0.25 * sceneSize() * settings_.navigationSpeed * dt), true);
-}
-
-void Viewport::keyPressEvent(QKeyEvent* event) {
-    const int k = event->key();
-    if (k == Qt::Key_F && !event->isAutoRepeat()) {
-        setWalkMode(!walk_);
-        return;
-    }
-    if (walk_ && k == Qt::Key_Escape) {
-        setWalkMode(false);
-        return;
-    }
-    if (walk_ && (k == Qt::Key_W || k == Qt::Key_A || k == Qt::Key_S || k == Qt::Key_D ||
-                  k == Qt::Key_Q || k == Qt::Key_E)) {
-        keys_.insert(k);
-        return;
-    }
-    QWidget::keyPressEvent(event);
-}
-
-void Viewport::keyReleaseEvent(QKeyEvent* event) {
-    if (walk_ && !event->isAutoRepeat())
-        keys_.erase(event->key());
-    QWidget::keyReleaseEvent(event);
-}
-
-void Viewport::focusOutEvent(QFocusEvent* event) {
-    // A key held while focus leaves (a click on a dock, another window) is never released
-    // here: walking would go on by itself.
-    keys_.clear();
-    QWidget::focusOutEvent(event);
-}
-
-bool Viewport::eventFilter(QObject* watched, QEvent* event) {
-    if (watched != main_ && watched != side_)
-        return QWidget::eventFilter(watched, event);
-    auto* pane = static_cast<ViewPane*>(watched);
-    switch (event->type()) {
-        case QEvent::MouseButtonPress: {
-            auto* e = static_cast<QMouseEvent*>(event);
-            setFocus();
-            fly_.stop();
-            press_ = last_ = e->position().toPoint();
-            button_ = e->button();
-            dragged_ = false;
-            return true;
-        }
-        case QEvent::MouseMove: {
-            auto* e = static_cast<QMouseEvent*>(event);
-            if (button_ == Qt::NoButton)
-                return false;
-            const QPoint p = e->position().toPoint();
-            if ((p - press_).manhattanLength() > kClickSlop)
-                dragged_ = true;
-            if (!dragged_)
-                return true;
-            const QPoint d = p - last_;
-            last_ = p;
-            const double speed = settings_.navigationSpeed;
-            const bool shift = e->modifiers() & Qt::ShiftModifier;
-            if (walk_)
-                moveCamera(look(camera_, d.x(), d.y(), speed), true);
-            else if (button_ == Qt::MiddleButton || (button_ == Qt::LeftButton && shift))
-                moveCamera(pan(camera_, d.x(), d.y(), pane->height(), speed), true);
-            else if (button_ == Qt::LeftButton)
-                moveCamera(orbit(camera_, d.x(), d.y(), speed), true);
-            return true;
-        }
-        case QEvent::MouseButtonRelease: {
-            auto* e = static_cast<QMouseEvent*>(event);
-            if (e->button() != button_)
-                return true;
-            button_ = Qt::NoButton;
-            if (!dragged_ && e->button() == Qt::LeftButton && pane == main_)
-                clicked(e->position().toPoint());
-            return true;
-        }
-        case QEvent::Wheel: {
-            auto* e = static_cast<QWheelEvent*>(event);
-            fly_.stop();
-            const double steps = e->angleDelta().y() / 120.0;
-            if (steps != 0.0)
-                moveCamera(dolly(camera_, steps, settings_.navigationSpeed), true);
-            return true;
-        }
-        default:
-            return QWidget::eventFilter(watched, event);
-    }
-}
-
-void Viewport::clicked(const QPoint& panePos) {
-    if (!latest_)
-        return;
-    const QSize render = renderSize();
-    const double x = (panePos.x() + 0.5) * render.width() / std::max(1, main_->width());
-    const double y = (panePos.y() + 0.5) * render.height() / std::max(1, main_->height());
-    Q_EMIT objectPicked(
-        pickObject(latest_->state->scene(), camera_, render.width(), render.height(), x, y));
-    if (latestFull_ && latestFull_->camera == camera_) {
-        const Image& image = latestFull_->frame.frame.image;
-        const int px = std::clamp(int(x * image.width() / render.width()), 0, image.width() - 1);
-        const int py = std::clamp(int(y * image.height() / render.height()), 0, image.height() - 1);
-        Q_EMIT pixelInspected(inspectPixel(*latestFull_, px, py));
     }
 }
 

@@ -11,9 +11,11 @@
 //
 // Navigation (main pane): orbit = left drag, pan = middle drag or Shift + left drag,
 // dolly = wheel; F toggles walk mode (W A S D move, Q E down and up, drag to look, Esc
-// leaves). A click without a drag picks the object under the cursor and inspects the
-// pixel. Debug views: the toolbar or the keys 0–6 (None, Paths, Error, Bound,
-// Reprojection, Spans, Linetree); B toggles the side-by-side pane.
+// leaves). Esc (outside walk mode) or the toolbar's Stop stops rendering where it is; F5
+// or Render renders again, as does any camera move, edit or setting. A click without a
+// drag picks the object under the cursor and inspects the pixel. Debug views: the toolbar or the
+// keys 0–6 (None, Paths, Error, Bound, Reprojection, Spans, Linetree); B toggles the side-by-side
+// pane.
 #pragma once
 
 #include <memory>
@@ -89,6 +91,13 @@ public:
     QSize renderSize() const;
     bool walkMode() const { return walk_; }
     void setWalkMode(bool on);
+    /// Stops rendering: the frame in flight is cancelled and the image on screen stays
+    /// (renderStopped). The next camera move, edit, setting or renderAgain starts again.
+    void stopRendering();
+    /// Renders the current view again, from its preview down to the user's ε.
+    void renderAgain();
+    /// Whether a frame is being rendered or is about to be.
+    bool rendering() const;
 
     QSize sizeHint() const override { return {640, 480}; }
 
@@ -102,6 +111,8 @@ Q_SIGNALS:
     /// How far the frame being rendered is (0 to 1, in steps of at least 2%): each pass of
     /// the refinement (preview, base, ε·4, ε·2, ε) runs from 0 to 1 in turn.
     void renderProgress(double fraction);
+    /// Rendering was stopped (stopRendering) before the frame at the user's ε.
+    void renderStopped();
     /// The pixel a click inspected.
     void pixelInspected(const irt::ui::PixelReport& report);
     /// A line for the log.
@@ -120,6 +131,8 @@ private:
     /// Sets the camera, restarts rendering and optionally tells the world.
     void moveCamera(const irt::CameraDesc& camera, bool notify);
     void restart();
+    /// Notes a request just made of the controller (rendering goes on, Stop applies).
+    void requested(std::uint64_t id);
     /// Puts the latest frame and the chosen debug view into the panes.
     void updatePanes();
     void updateLinetree();
@@ -133,6 +146,7 @@ private:
     QToolBar* toolbar_ = nullptr;
     QActionGroup* debugActions_ = nullptr;
     QAction* sideAction_ = nullptr;
+    QAction* stopAction_ = nullptr;
     ViewPane* main_ = nullptr;
     ViewPane* side_ = nullptr;
 
@@ -146,7 +160,10 @@ private:
     std::optional<irt::Vec3> pin_;
 
     std::uint64_t sceneRequest_ = 0;  ///< frames answering older requests show an old scene
-    std::shared_ptr<const ViewportFrame> latest_;      ///< the newest frame shown
+    /// stopRendering ran, and no request since: progress still queued is not shown.
+    bool stopped_ = false;
+    std::uint64_t lastRequest_ = 0;                ///< the newest request made of the controller
+    std::shared_ptr<const ViewportFrame> latest_;  ///< the newest frame shown
     std::shared_ptr<const ViewportFrame> latestFull_;  ///< the newest non-preview frame
     std::shared_ptr<const irt::Image> base_;           ///< base render of baseFrame_
     quint64 baseFrame_ = 0;
