@@ -14,8 +14,8 @@ namespace {
 /// RTCIntersectContext extended with the double-precision query (Embree's documented way
 /// to pass per-ray data to user-geometry callbacks: the context pointer is handed back).
 struct TraceContext {
-    TraceContext(const std::vector<SceneObject>& o, const Ray& r, double lo, double hi)
-        : objects(&o), ray(r), tmin(lo), tmax(hi) {
+    TraceContext(const std::vector<SceneObject>& o, const Ray& r, double lo, double hi, double s)
+        : objects(&o), ray(r), tmin(lo), tmax(hi), shift(s) {
         rtcInitIntersectContext(&embree);
         best.t = hi;
     }
@@ -24,9 +24,49 @@ struct TraceContext {
     Ray ray;
     double tmin;
     double tmax;
+    /// Embree's float ray starts at ray.at(shift): its t is the double ray's t − shift.
+    double shift;
     SurfaceHit best;
     int bestObject = -1;
 };
+
+/// What the bounds callback pads by: some float steps at this magnitude.
+struct BoundsContext {
+    const std::vector<SceneObject>* objects = nullptr;
+    double magnitude = 0.0;  ///< the largest |coordinate| of any object's bounds
+};
+
+/// The largest |coordinate| of b (b not empty).
+double magnitudeOf(const Bounds3& b) {
+    return std::max({std::abs(b.lo.x), std::abs(b.lo.y), std::abs(b.lo.z), std::abs(b.hi.x),
+                     std::abs(b.hi.y), std::abs(b.hi.z)});
+}
+
+/// The pad of a box of diagonal `diagonal` when rays start within `magnitude` of the
+/// origin (see boundsCallback).
+double boxPad(double diagonal, double magnitude) {
+    const double floatStep = double(std::numeric_limits<float>::epsilon()) * magnitude;
+    return std::max(1e-6 * std::max(1.0, diagonal), 8.0 * floatStep);
+}
+
+/// Where r enters the closed box b: 0 when its origin is inside, +inf when it misses.
+double entryInto(const Ray& r, const Bounds3& b) {
+    double t0 = 0.0, t1 = kInfinity;
+    for (int a = 0; a < 3; ++a) {
+        if (r.dir[a] == 0.0) {
+            if (r.origin[a] < b.lo[a] || r.origin[a] > b.hi[a])
+                return kInfinity;
+            continue;
+        }
+        const double inv = 1.0 / r.dir[a];
+        double ta = (b.lo[a] - r.origin[a]) * inv, tb = (b.hi[a] - r.origin[a]) * inv;
+        if (ta > tb)
+            std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+    }
+    return t0 <= t1 ? t0 : kInfinity;
+}
 
 float roundUp(double t) {
     const float f = static_cast<float>(t);
@@ -43,18 +83,17 @@ bool occludedObject(const SceneObject& o, const Ray& r, double tmin, double tmax
 }
 
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
-    const auto& objects = *static_cast<const std::vector<SceneObject>*>(args->geometryUserPtr);
-    const Bounds3 b = objects[args->primID].bounds();
+    const auto& ctx = *static_cast<const BoundsContext*>(args->geometryUserPtr);
+    const Bounds3 b = (*ctx.objects)[args->primID].bounds();
     // Pad outward so that flat objects and float rounding never lose a hit. Traversal runs
-    // on the ray rounded to floats, which can lie half a float step (at the eye's
-    // magnitude) off the double ray: far from the origin (coordinates of 10^4) that is
-    // 10^-3, so the pad is also some float steps at the object's magnitude. Otherwise a hit
-    // near a box's edge came and went with the BVH's shape, and an edit far away could
-    // change base's pixel there (EditRandom found this on attack_far_away.json).
-    const double magnitude = std::max({std::abs(b.lo.x), std::abs(b.lo.y), std::abs(b.lo.z),
-                                       std::abs(b.hi.x), std::abs(b.hi.y), std::abs(b.hi.z)});
-    const double floatStep = double(std::numeric_limits<float>::epsilon()) * magnitude;
-    const double pad = std::max(1e-6 * std::max(1.0, glm::length(b.diagonal())), 8.0 * floatStep);
+    // on the ray rounded to floats, which can lie a float step (at the magnitude of its
+    // origin and of the points it passes) off the double ray: for coordinates of 10^4 that
+    // is 10^-3. Rays start no farther out than the objects do (Scene::traceShift moves a
+    // farther origin in to where the ray meets them), so the pad is also some float steps
+    // at the largest coordinate of any object. Otherwise a hit near a box's edge came and
+    // went with the BVH's shape, and an edit far away could change base's pixel there
+    // (EditRandom found this on attack_far_away.json).
+    const double pad = boxPad(glm::length(b.diagonal()), std::max(magnitudeOf(b), ctx.magnitude));
     auto down = [](double v) {
         const float f = static_cast<float>(v);
         return double(f) <= v ? f : std::nextafter(f, -std::numeric_limits<float>::infinity());
@@ -84,7 +123,7 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
     ctx->best = hit;
     ctx->bestObject = static_cast<int>(args->primID);
     auto* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
-    rayhit->ray.tfar = roundUp(hit.t);
+    rayhit->ray.tfar = roundUp(hit.t - ctx->shift);
     rayhit->hit.geomID = args->geomID;
     rayhit->hit.primID = args->primID;
 }
@@ -100,17 +139,20 @@ void occludedCallback(const RTCOccludedFunctionNArguments* args) {
     }
 }
 
-RTCRay toEmbree(const Ray& r, double tmin, double tmax) {
+/// The float ray Embree traverses with, starting at r.at(shift) (see TraceContext).
+RTCRay toEmbree(const Ray& r, double tmin, double tmax, double shift) {
+    const Vec3 o = r.origin + shift * r.dir;
     RTCRay ray{};
-    ray.org_x = float(r.origin.x);
-    ray.org_y = float(r.origin.y);
-    ray.org_z = float(r.origin.z);
+    ray.org_x = float(o.x);
+    ray.org_y = float(o.y);
+    ray.org_z = float(o.z);
     ray.dir_x = float(r.dir.x);
     ray.dir_y = float(r.dir.y);
     ray.dir_z = float(r.dir.z);
     // The float ray only steers traversal; widen its window so rounding loses no node.
-    ray.tnear = float(std::max(0.0, tmin * 0.5));
-    ray.tfar = std::isinf(tmax) ? std::numeric_limits<float>::infinity() : roundUp(tmax * 1.0001);
+    ray.tnear = float(std::max(0.0, tmin * 0.5 - shift));
+    ray.tfar =
+        std::isinf(tmax) ? std::numeric_limits<float>::infinity() : roundUp(tmax * 1.0001 - shift);
     ray.mask = 0xFFFFFFFFu;
     ray.flags = 0;
     return ray;
@@ -125,6 +167,9 @@ Color checkColor(const Color& c) {
 struct Scene::EmbreeState {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
+    BoundsContext bounds;
+    /// Every object's padded box, padded once more: a ray that misses it hits nothing.
+    Bounds3 traceBox;
     ~EmbreeState() {
         if (scene)
             rtcReleaseScene(scene);
@@ -185,6 +230,19 @@ Scene::Scene(const SceneDescription& desc) : settings_(desc.settings) {
     for (const SceneObject& o : objects_) bounds_.extend(o.bounds());
 
     embree_ = std::make_unique<EmbreeState>();
+    embree_->bounds.objects = &objects_;
+    for (const SceneObject& o : objects_)
+        if (const Bounds3 b = o.bounds(); !b.isEmpty())
+            embree_->traceBox.extend(b);
+    if (!embree_->traceBox.isEmpty()) {
+        const double m = magnitudeOf(embree_->traceBox);
+        embree_->bounds.magnitude = m;
+        // Twice any object's pad: the float origin at the box's face still lies outside
+        // every object's padded box.
+        const double pad = 2.0 * boxPad(glm::length(embree_->traceBox.diagonal()), m);
+        embree_->traceBox.lo -= Vec3(pad);
+        embree_->traceBox.hi += Vec3(pad);
+    }
     embree_->device = rtcNewDevice("verbose=0");
     if (!embree_->device)
         throw Error("Embree: cannot create a device");
@@ -195,8 +253,9 @@ Scene::Scene(const SceneDescription& desc) : settings_(desc.settings) {
     if (!objects_.empty()) {
         RTCGeometry geom = rtcNewGeometry(embree_->device, RTC_GEOMETRY_TYPE_USER);
         rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(objects_.size()));
-        rtcSetGeometryUserData(geom, &objects_);
-        rtcSetGeometryBoundsFunction(geom, boundsCallback, &objects_);
+        // The bounds callback's geometryUserPtr is the geometry's user data.
+        rtcSetGeometryUserData(geom, &embree_->bounds);
+        rtcSetGeometryBoundsFunction(geom, boundsCallback, &embree_->bounds);
         rtcSetGeometryIntersectFunction(geom, intersectCallback);
         rtcSetGeometryOccludedFunction(geom, occludedCallback);
         rtcCommitGeometry(geom);
@@ -246,12 +305,27 @@ void Scene::addObject(const ObjectDesc& obj, const Transform& parent, const std:
     objects_.push_back(std::move(so));
 }
 
+double Scene::traceShift(const Ray& ray, double tmax) const {
+    // An origin outside every object moves in to where the ray meets their box, so that
+    // the float ray is no farther off the double one than the boxes are padded for
+    // (boundsCallback). An eye 10^5 away from unit objects otherwise missed hits near
+    // their edges (BaseTracer.AnEyeFarBeyondTheObjectsMissesNoHitNearTheirEdges).
+    const Bounds3& box = embree_->traceBox;
+    if (box.contains(ray.origin))
+        return 0.0;  // the eye inside the scene, and every secondary and shadow ray
+    const double s = entryInto(ray, box);
+    return s <= tmax ? s : kInfinity;
+}
+
 bool Scene::intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const {
     if (objects_.empty())
         return false;
-    TraceContext ctx(objects_, ray, tmin, tmax);
+    const double shift = traceShift(ray, tmax);
+    if (std::isinf(shift))
+        return false;
+    TraceContext ctx(objects_, ray, tmin, tmax, shift);
     RTCRayHit rh;
-    rh.ray = toEmbree(ray, tmin, tmax);
+    rh.ray = toEmbree(ray, tmin, tmax, shift);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(embree_->scene, &ctx.embree, &rh);
@@ -269,8 +343,11 @@ bool Scene::intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const 
 int Scene::occluder(const Ray& ray, double tmin, double tmax) const {
     if (objects_.empty())
         return -1;
-    TraceContext ctx(objects_, ray, tmin, tmax);
-    RTCRay r = toEmbree(ray, tmin, tmax);
+    const double shift = traceShift(ray, tmax);
+    if (std::isinf(shift))
+        return -1;
+    TraceContext ctx(objects_, ray, tmin, tmax, shift);
+    RTCRay r = toEmbree(ray, tmin, tmax, shift);
     rtcOccluded1(embree_->scene, &ctx.embree, &r);
     return r.tfar < 0.0f ? ctx.bestObject : -1;
 }

@@ -89,6 +89,10 @@ public:
 private:
     struct EmbreeState;
 
+    /// Where along `ray` Embree's float ray starts (0 from inside the objects' box), or
+    /// +inf when no object can be hit before tmax.
+    double traceShift(const Ray& ray, double tmax) const;
+
     void addObject(const ObjectDesc& obj, const Transform& parent, const std::string& material,
                    const std::string& path, const std::map<std::string, int>& materialIndex);
 

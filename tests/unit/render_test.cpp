@@ -3,6 +3,10 @@
 // tests): mean radiance of a diffuse sphere, shadows, mirrors, refraction and total
 // internal reflection, maximum depth, and thread-count independence.
 #include <cmath>
+#include <optional>
+#include <random>
+#include <utility>
+#include <variant>
 
 #include <gtest/gtest.h>
 
@@ -111,6 +115,99 @@ TEST(BaseTracer, CoplanarSurfacesHitTheSameObjectWhateverTheBvh) {
         EXPECT_EQ(h0.object, h1.object) << "ray " << k;
         EXPECT_LE(h0.object, 31) << "ray " << k;  // the top (30) or the leg (31)
     }
+}
+
+// The first hit of every object tried in double precision, ties to the lower index: what
+// Scene::intersect must return whatever its BVH.
+std::optional<std::pair<int, double>> bruteForceHit(const Scene& scene, const Ray& ray,
+                                                    double tmin) {
+    std::optional<std::pair<int, double>> best;
+    for (size_t k = 0; k < scene.objects().size(); ++k) {
+        const SceneObject& o = scene.objects()[k];
+        SurfaceHit h;
+        const double limit = best ? best->second : kInfinity;
+        if (std::visit([&](const auto& g) { return g.intersect(ray, tmin, limit, &h); },
+                       o.geometry))
+            best = {int(k), h.t};
+    }
+    return best;
+}
+
+/// Fires 20000 rays from eyes `distance` away at points within 10^-2 of an edge of the
+/// first two objects (boxes) and counts those where Scene::intersect or Scene::occluder
+/// disagrees with bruteForceHit; reports the first few. *hits: rays that hit something.
+int edgeRaysBaseGetsWrong(const Scene& scene, double distance, int* hits) {
+    std::mt19937_64 rng(20261215);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int wrong = 0;
+    *hits = 0;
+    for (int k = 0; k < 20000; ++k) {
+        // A point on a box's face within 10^-2 of one of the face's edges.
+        const Bounds3 b = scene.objects()[k % 2].bounds();
+        Vec3 target;
+        for (int a = 0; a < 3; ++a)
+            target[a] = b.lo[a] + (0.5 + 0.5 * u(rng)) * (b.hi[a] - b.lo[a]);
+        const int faceAxis = k % 3;
+        const int edgeAxis = (faceAxis + 1 + (k / 3) % 2) % 3;
+        target[faceAxis] = u(rng) < 0 ? b.lo[faceAxis] : b.hi[faceAxis];
+        target[edgeAxis] = u(rng) < 0 ? b.hi[edgeAxis] - 5e-3 * (1 + u(rng))
+                                      : b.lo[edgeAxis] + 5e-3 * (1 + u(rng));
+        Vec3 dir(u(rng), u(rng), u(rng));
+        if (glm::length(dir) < 0.1)
+            continue;
+        dir = glm::normalize(dir);
+        const Vec3 eye = target - distance * (1.0 + 0.37 * u(rng)) * dir;
+        const Ray ray{eye, glm::normalize(target - eye)};
+        const double tmin = 1e-6;
+        const auto want = bruteForceHit(scene, ray, tmin);
+        Hit hit;
+        const bool got = scene.intersect(ray, tmin, kInfinity, &hit);
+        // Shadow rays too: the segment to just beyond the target.
+        const double tmax = glm::length(target - eye) + 1.0;
+        const bool blocked = scene.occluder(ray, tmin, tmax) >= 0;
+        *hits += want.has_value();
+        if (got != want.has_value() || (got && hit.object != want->first) ||
+            blocked != (want && want->second < tmax)) {
+            if (++wrong <= 5)
+                ADD_FAILURE() << "ray " << k << ": base hits " << (got ? hit.object : -1)
+                              << (blocked ? ", blocked" : ", clear") << "; in double "
+                              << (want ? want->first : -1);
+        }
+    }
+    return wrong;
+}
+
+SceneDescription twoBoxesAndABall() {
+    SceneDescription d;
+    d.materials["m"] = diffuse(Color(0.5));
+    d.objects.push_back(object(BoxDesc{{-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}}, "m"));
+    d.objects.push_back(object(BoxDesc{{1.0, -0.3, -0.2}, {1.7, 0.4, 0.3}}, "m"));
+    d.objects.push_back(object(SphereDesc{{-1.5, 0.2, 0.4}, 0.6}, "m"));
+    return d;
+}
+
+// Embree traverses with the ray rounded to floats. From an eye 10^5 away from unit boxes
+// that ray lies up to 4·10^-3 off the double one, far more than the boxes were padded by
+// (float steps at their own magnitude): rays that graze a box's edge were culled, so base
+// missed surfaces that the double ray hits, and which ones depended on the BVH. The float
+// ray now starts where the double one meets the objects' box. 663 of these rays were wrong.
+TEST(BaseTracer, AnEyeFarBeyondTheObjectsMissesNoHitNearTheirEdges) {
+    const Scene scene(twoBoxesAndABall());
+    int hits = 0;
+    EXPECT_EQ(edgeRaysBaseGetsWrong(scene, 1e5, &hits), 0);
+    EXPECT_GT(hits, 10000);
+}
+
+// The same boxes in a scene that reaches 3·10^4 from the origin: rays start anywhere in
+// it, so every box is padded for float steps at the scene's largest coordinate, not only
+// at its own (23 of these rays were wrong with the shift alone, 176 before either).
+TEST(BaseTracer, AnEyeFarOutInsideTheSceneMissesNoHitNearSmallObjects) {
+    SceneDescription d = twoBoxesAndABall();
+    d.objects.push_back(object(SphereDesc{{3e4, 2e4, -3e4}, 1.0}, "m"));
+    const Scene scene(d);
+    int hits = 0;
+    EXPECT_EQ(edgeRaysBaseGetsWrong(scene, 3e4, &hits), 0);
+    EXPECT_GT(hits, 10000);
 }
 
 TEST(BaseTracer, HardShadowLeavesOnlyAmbient) {
