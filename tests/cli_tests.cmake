@@ -167,6 +167,15 @@ irt_cli_test(walk.no_gl 0 "warning: no OpenGL context.*verify: 0 violations" wal
 set_tests_properties(cli.walk.no_gl PROPERTIES ENVIRONMENT IRT_GL=none)
 irt_cli_test(walk.bad_path 2 "no path 'nope'" walk ${IRT_SCENES}/occluder_walk.json --path nope)
 irt_cli_test(walk.no_paths 2 "no camera paths" walk ${IRT_SCENES}/sphere.json)
+# Eyes 10^5 and 10^7 away (narrow fields of view): the cones were hit up to 4·10^-5 off
+# their surface and base shadowed them by themselves (62× and 309× over ε at these sizes).
+set(IRT_FAR_EYE ${CMAKE_CURRENT_SOURCE_DIR}/data/far_eye)
+irt_cli_test(render.far_eye_shadows 0 "verify: 0 violations" render
+             ${IRT_FAR_EYE}/shadows_from_1e5.json --mode interp --verify --size 320x240
+             --epsilon 0.1 --min-pixels 4 --out ${IRT_CLI_OUT}/far_eye_shadows.png)
+irt_cli_test(render.far_eye_transformed 0 "verify: 0 violations" render
+             ${IRT_FAR_EYE}/transformed_from_1e7.json --mode interp --verify --size 320x240
+             --epsilon 0.1 --min-pixels 4 --out ${IRT_CLI_OUT}/far_eye_transformed.png)
 # A path whose eye passes over the target (the middle frame looks along up) renders; one
 # whose eye meets its target between keyframes is refused before any frame, naming it.
 set(IRT_PATHS ${CMAKE_CURRENT_SOURCE_DIR}/data/paths)

@@ -83,9 +83,10 @@ bool sphereSpan(const Vec3& o, const Vec3& d, LineSpan* s) {
     return true;
 }
 
-bool coneSpan(double k, const Vec3& o, const Vec3& d, LineSpan* s) {
-    if (d == Vec3(0.0))
-        return false;
+namespace {
+
+/// coneSpan for an origin near the cone (see there).
+bool coneSpanNear(double k, const Vec3& o, const Vec3& d, LineSpan* s) {
     // Radius at the point: R = r0 + t·rd.
     const double slope = k - 1.0;
     const double r0 = 1.0 + slope * o.z, rd = slope * d.z;
@@ -129,6 +130,24 @@ bool coneSpan(double k, const Vec3& o, const Vec3& d, LineSpan* s) {
         if (s->f1 == 2)
             s->f1 = 0;
     }
+    return true;
+}
+
+}  // namespace
+
+bool coneSpan(double k, const Vec3& origin, const Vec3& d, LineSpan* s) {
+    if (d == Vec3(0.0))
+        return false;
+    // Solve from the point of the line nearest the cone's centre, then shift back. From an
+    // eye far away (|o| = 10^5 against a unit cone) b² − ac cancels to 10^-6 of the
+    // result: the hit then lay as far off the surface as the shadow rays' epsilon, and
+    // base shadowed the cone by its own surface (BaseTracer.AFarConeIsHitOnItsSurface).
+    const double shift = glm::dot(Vec3(0.0, 0.0, 0.5) - origin, d) / glm::dot(d, d);
+    const Vec3 o = origin + shift * d;
+    if (!coneSpanNear(k, o, d, s))
+        return false;
+    s->t0 += shift;
+    s->t1 += shift;
     return true;
 }
 

@@ -4,7 +4,7 @@
 // transform, a violation is |L_interp − L_base| > ε·max(L_base, τ) with τ = 1/255. A
 // verified frame reports the violation count (the product's promise: 0), the largest ratio
 // |L_interp − L_base| / (ε·max(L_base, τ)), and the PSNR of the interpolated image against
-// the base image (decision: on radiance clamped to [0, 1], peak 1, over all channels).
+// the base image (decision: on linear radiance, not clamped, peak 1, over all channels).
 #pragma once
 
 #include <cstdint>

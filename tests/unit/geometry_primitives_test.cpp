@@ -5,6 +5,7 @@
 // degenerate inputs Shape::make refuses.
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "geometry_test_util.h"
 #include "util/error.h"
@@ -287,6 +288,50 @@ TEST(GeometryPrimitives, FullCone) {
     EXPECT_EQ(h->face, 0);
     EXPECT_NEAR(h->t, 0.75, kTol);
     EXPECT_VEC_NEAR(h->n, glm::normalize(Vec3(0, 1, 0.5)), kTol);
+}
+
+// A line's hit on a quadric must not depend on where along the line its ray starts. From
+// 10^5 away, b² − ac of a cone cancelled to 10^-6 of its size: the hit moved about 10^-6
+// off the surface, as far as the shadow rays' epsilon, and base then shadowed the cone by
+// itself (a far-eye render of shadows.json put pixels 62× over ε; attack_transformed.json
+// 200×). The same line from 10 units away is the reference.
+TEST(GeometryPrimitives, AHitFromFarAwayIsTheHitFromNearby) {
+    const std::vector<Shape> shapes = {
+        makeShape(ConeDesc{{0, 0, 0}, {0, 0, 2}, 1.0, 0.0}),
+        makeShape(ConeDesc{{0.3, 1, -0.2}, {-0.4, 2.5, 0.5}, 0.8, 0.35}),
+        makeShape(CylinderDesc{{0, -1, 0}, {0.2, 1, 0.1}, 0.5}),
+        makeShape(SphereDesc{{0.5, -0.2, 0.1}, 0.7}),
+    };
+    std::uint64_t seed = 12345;
+    auto uniform = [&] {
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        return double(seed >> 11) / double(1ull << 53) * 2.0 - 1.0;
+    };
+    for (size_t k = 0; k < shapes.size(); ++k) {
+        const Shape& s = shapes[k];
+        const Bounds3 b = s.worldBounds();
+        int hits = 0;
+        double worst = 0.0;
+        for (int i = 0; i < 2000; ++i) {
+            Vec3 dir(uniform(), uniform(), uniform());
+            if (glm::length(dir) < 0.1)
+                continue;
+            dir = glm::normalize(dir);
+            const Vec3 aim =
+                b.center() + 0.5 * b.diagonal() * Vec3(uniform(), uniform(), uniform());
+            const auto near = trace(s, aim - 10.0 * dir, dir);
+            const auto far = trace(s, aim - 1e5 * dir, dir);
+            ASSERT_EQ(bool(near), bool(far)) << "shape " << k << ", ray " << i;
+            if (!near)
+                continue;
+            ++hits;
+            worst = std::max(worst, glm::length(far->p - near->p));
+            EXPECT_EQ(far->face, near->face) << "shape " << k << ", ray " << i;
+        }
+        EXPECT_GT(hits, 300) << "shape " << k;
+        // The far ray's own rounding: a few float steps of 10^5 in double, 10^-11 each.
+        EXPECT_LT(worst, 1e-9) << "shape " << k;
+    }
 }
 
 TEST(GeometryPrimitives, TruncatedCone) {
