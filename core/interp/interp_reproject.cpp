@@ -16,10 +16,19 @@
 
 #include "interp/interp_renderer.h"
 #include "interp/reprojection.h"
+#include "render/whitted.h"
 #include "util/error.h"
 #include "util/parallel.h"
 
 namespace irt {
+namespace {
+
+/// The distance from p to the closed box b (0 inside it).
+double distanceToBox(const Vec3& p, const Bounds3& b) {
+    return glm::length(glm::max(b.lo - p, glm::max(Vec3(0.0), p - b.hi)));
+}
+
+}  // namespace
 
 void InterpRenderer::setIdRasterizer(std::unique_ptr<IdRasterizer> rasterizer) {
     rasterizer_ = std::move(rasterizer);
@@ -34,7 +43,14 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
     std::vector<std::array<Vec3, 4>> faces;
     std::vector<double> scales;  ///< each item's CullSection::scale
     std::vector<CoveredCell> candidates;
+    // Base's eye rays start at their epsilon (WhittedTracer::rayEpsilon: relative, so 3 units
+    // at coordinates of 3·10^6) and see past whatever lies nearer. A fast pixel traces no
+    // ray to skip it with, so a cell whose object comes that close to the eye is left to the
+    // usual paths (ReprojRandomWalk.EveryBundledSceneMovedFarOutStaysWithinEpsilon).
+    const double nearEye = 2.0 * WhittedTracer::rayEpsilon(eye);
     for (const CoveredCell& c : lastCells_) {
+        if (distanceToBox(eye, bvh_.objectBounds(c.object)) <= nearEye)
+            continue;
         const FacePair& fp = trees_[c.object]->trees[c.fp]->facePair();
         const auto face = reprojectedFace(fp, c.cell->corner(0), c.cell->corner(15), eye,
                                           options_.reprojectBetweenPlanes);

@@ -78,4 +78,35 @@ private:
     IdRasterizer& r_;
 };
 
+/// `d` moved by `offset`: its objects (under one group), camera, views, point lights,
+/// paths and pinned positions. Texture files still resolve from d's folder.
+inline SceneDescription movedBy(const SceneDescription& d, const Vec3& offset) {
+    SceneDescription m = d;
+    ObjectDesc all;
+    all.name = "moved by offset";
+    all.shape = GroupDesc{};
+    all.transform = TransformDesc{};
+    all.transform->translate = offset;
+    all.children = std::move(m.objects);
+    m.objects = {std::move(all)};
+    auto move = [&](CameraDesc& c) {
+        c.eye += offset;
+        c.target += offset;
+    };
+    move(m.camera);
+    for (ViewDesc& v : m.views) move(v.camera);
+    for (LightDesc& l : m.lights)
+        if (l.type == LightDesc::Type::Point)
+            l.position += offset;
+    for (PathDesc& p : m.paths)
+        for (KeyframeDesc& k : p.keyframes) {
+            k.eye += offset;
+            k.target += offset;
+        }
+    for (AnnotationDesc& a : m.annotations)
+        if (a.position)
+            *a.position += offset;
+    return m;
+}
+
 }  // namespace irt

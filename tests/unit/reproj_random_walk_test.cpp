@@ -7,7 +7,8 @@
 // The frames must stay within ε whatever the id buffer says, since each fast pixel checks
 // that its own eye ray lies in the cell it was given: a second run draws every polygon
 // grown by up to three times its size, in a random order, so that most pixels are given
-// a wrong cell. A third run caps the cache far below a frame's needs.
+// a wrong cell. A third run caps the cache far below a frame's needs, and a fourth moves
+// every scene millions of units from the origin.
 // IRT_RANDOM_WALKS=N runs N walks per scene instead of the few CTest runs.
 #include <gtest/gtest.h>
 
@@ -100,10 +101,11 @@ WalkOutcome randomWalk(const SceneDescription& d, const Scene& scene, std::uint6
     return out;
 }
 
-/// Walks through every bundled scene, with the id buffer of `gl` (null: a hostile one) and
-/// the cache capped at `memoryLimit` bytes (0: no cap); their fast pixels and evicted
-/// cells.
-WalkOutcome walkEveryScene(IdRasterizer* gl, std::size_t memoryLimit = 0) {
+/// Walks through every bundled scene, moved by `offset`, with the id buffer of `gl` (null: a
+/// hostile one) and the cache capped at `memoryLimit` bytes (0: no cap); their fast pixels
+/// and evicted cells.
+WalkOutcome walkEveryScene(IdRasterizer* gl, std::size_t memoryLimit = 0,
+                           const Vec3& offset = Vec3(0.0)) {
     const char* env = std::getenv("IRT_RANDOM_WALKS");
     const int walks = env ? std::max(1, std::atoi(env)) : 3;  // one for each epsilon
     WalkOutcome all;
@@ -111,7 +113,7 @@ WalkOutcome walkEveryScene(IdRasterizer* gl, std::size_t memoryLimit = 0) {
     for (const auto& entry : std::filesystem::directory_iterator(IRT_SOURCE_DIR "/scenes")) {
         if (entry.path().extension() != ".json")
             continue;
-        const SceneDescription d = loadScene(entry.path());
+        const SceneDescription d = movedBy(loadScene(entry.path()), offset);
         const Scene scene(d);
         ++scenes;
         for (int w = 0; w < walks; ++w) {
@@ -135,6 +137,17 @@ TEST(ReprojRandomWalk, EveryBundledSceneStaysWithinEpsilon) {
     if (!gl)
         GTEST_SKIP() << "no GL context: " << why;
     EXPECT_GT(walkEveryScene(gl.get()).fast, 0u);  // the walks did take the fast path
+}
+
+// Far from the origin the id buffer's float vertices are a quarter unit apart and the float
+// rays Embree traverses with lie far off the double ones: the fast pixels and the base
+// tracer must still agree.
+TEST(ReprojRandomWalk, EveryBundledSceneMovedFarOutStaysWithinEpsilon) {
+    std::string why;
+    const std::unique_ptr<IdRasterizer> gl = createHeadlessIdRasterizer(&why);
+    if (!gl)
+        GTEST_SKIP() << "no GL context: " << why;
+    EXPECT_GT(walkEveryScene(gl.get(), 0, Vec3(3e6, -2e6, 1e6)).fast, 0u);
 }
 
 TEST(ReprojRandomWalk, AnIdBufferThatLiesCostsSpeedNotAccuracy) {
