@@ -141,9 +141,10 @@ bool coneSpan(double k, const Vec3& origin, const Vec3& d, LineSpan* s) {
     // Solve from the point of the line nearest the cone's centre, then shift back. From an
     // eye far away (|o| = 10^5 against a unit cone) b² − ac cancels to 10^-6 of the
     // result: the hit then lay as far off the surface as the shadow rays' epsilon, and
-    // base shadowed the cone by its own surface (BaseTracer.AFarConeIsHitOnItsSurface).
-    // A cylinder's discriminant is already the accurate one, and within a few units of a
-    // cone (canonical size 1) b² − ac loses nothing that matters: these skip the division.
+    // base shadowed the cone by its own surface
+    // (GeometryPrimitives.AHitFromFarAwayIsTheHitFromNearby). A cylinder's discriminant is already
+    // the accurate one, and within a few units of a cone (canonical size 1) b² − ac loses nothing
+    // that matters: these skip the division.
     const Vec3 centre(0.0, 0.0, 0.5);
     if (k == 1.0 || glm::dot(origin - centre, origin - centre) <= 64.0)
         return coneSpanNear(k, origin, d, s);
