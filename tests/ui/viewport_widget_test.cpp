@@ -246,6 +246,9 @@ private Q_SLOTS:
         QApplication::setActiveWindow(&v);
         v.setFocus();
         QTRY_VERIFY(v.hasFocus());
+        // Showing resizes the panes, and a resize restarts rendering 60 ms later: let that
+        // pass first, or it would restart after Esc (a second stop to count).
+        QTest::qWait(300);
         QSignalSpy stats(&v, &Viewport::frameStats);
         QSignalSpy progress(&v, &Viewport::renderProgress);
         QSignalSpy stopped(&v, &Viewport::renderStopped);
