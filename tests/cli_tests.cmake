@@ -202,10 +202,11 @@ irt_cli_test(walk.interrupted 130 "walk: interrupted after [0-9]+ of 100000 fram
              ${IRT_SCENES}/occluder_walk.json --frames 100000 --size 64x48 --verify --quiet
              --stats ${IRT_CLI_OUT}/walk-interrupted.json INTERRUPT 3
              INTERRUPTED_STATS ${IRT_CLI_OUT}/walk-interrupted.json)
-# One thread: 12 Mpx of the museum take seconds whatever the core count.
+# One thread: 12 Mpx of the museum take seconds whatever the core count (about 7 here), so
+# the signal comes well after the handler is in place even on a loaded machine.
 irt_cli_test(render.interrupted 130 "interrupted; nothing written" render
              ${IRT_SCENES}/museum.json --size 4000x3000 --threads 1 --quiet
-             --out ${IRT_CLI_OUT}/render-interrupted.png INTERRUPT 1
+             --out ${IRT_CLI_OUT}/render-interrupted.png INTERRUPT 2
              KEEP ${IRT_CLI_OUT}/render-interrupted.png)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-stats-missing)
 irt_cli_test(walk.stats_folder_missing 2 "--stats: folder '[^']*no/such' does not exist" walk

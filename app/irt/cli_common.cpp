@@ -12,6 +12,10 @@
 
 #include "gl/id_buffer.h"
 #include "interp/interp_renderer.h"
+#include "interp/interp_stats.h"
+#include "interp/verify.h"
+#include "render/stats.h"
+#include "util/atomic_file.h"
 #include "util/signals.h"
 
 namespace irt::cli {
@@ -145,34 +149,79 @@ std::string pathShares(const InterpFrame& frame, int width, int height) {
     return out;
 }
 
-namespace {
+FrameSequence::FrameSequence(const char* command, int frames, bool verify)
+    : command_(command), asked_(frames), verify_(verify) {}
 
-/// The closing "verify: ..." line of a verified sequence of frames on stderr, and its exit
-/// status: kViolations if any frame had one, else kOk.
-int reportVerify(std::uint64_t violations, std::uint64_t violatingPixels, int frames,
-                 double worstRatio, double baseMs, double wallMs) {
-    std::fprintf(stderr,
-                 "verify: %llu violations (%llu pixels) over %d frames, max ratio %.4f; base "
-                 "%.1f ms in all (%.2fx)\n",
-                 (unsigned long long)violations, (unsigned long long)violatingPixels, frames,
-                 worstRatio, baseMs, baseMs / wallMs);
-    return violations > 0 ? kViolations : kOk;
+nlohmann::json FrameSequence::interpFrameJson(int index, const InterpFrame& frame,
+                                              const InterpRenderer& renderer, double epsilon) {
+    nlohmann::json fj = frameStatsJson(index, frame.frame);
+    addInterpStats(fj, frame, renderer.totals());
+    fj["epsilon"] = epsilon;
+    if (!frame.reprojection.failure.empty() && !warnedIdBuffer_) {
+        std::fprintf(stderr, "irt: warning: the id buffer failed (%s); the fast path is off\n",
+                     frame.reprojection.failure.c_str());
+        warnedIdBuffer_ = true;
+    }
+    return fj;
 }
 
-}  // namespace
+std::string FrameSequence::verify(const FrameResult& frame, const FrameResult& base, double epsilon,
+                                  nlohmann::json& fj) {
+    const VerifyResult v = verifyFrame(frame.image, base.image, epsilon);
+    fj["verify"] = verifyJson(v, base.wallMs);
+    fj["verify"]["speedup"] = frame.wallMs > 0.0 ? base.wallMs / frame.wallMs : 0.0;
+    violations_ += v.violations;
+    violatingPixels_ += v.violatingPixels;
+    worstRatio_ = std::max(worstRatio_, v.maxRatio);
+    baseMs_ += base.wallMs;
+    char line[96];
+    std::snprintf(line, sizeof line, "; base %.1f ms (%.2fx); %llu violations", base.wallMs,
+                  base.wallMs / frame.wallMs, (unsigned long long)v.violations);
+    return line;
+}
 
-int finishSequence(const char* command, int done, int frames, double wallMs, bool verify,
-                   std::uint64_t violations, std::uint64_t violatingPixels, double worstRatio,
-                   double baseMs) {
-    const bool interrupted = done < frames;
-    if (interrupted)
-        std::fprintf(stderr, "%s: interrupted after %d of %d frames (%.1f ms)\n", command, done,
-                     frames, wallMs);
+void FrameSequence::add(nlohmann::json fj, double wallMs) {
+    frames_.push_back(std::move(fj));
+    wallMs_ += wallMs;
+}
+
+void FrameSequence::writeStats(const std::string& path, nlohmann::json stats,
+                               const InterpRenderer* renderer, double epsilon,
+                               const nlohmann::json& extra) const {
+    nlohmann::json summary = summaryJson(frames_);
+    summary.update(extra);
+    if (verify_) {
+        summary["violations"] = violations_;
+        summary["violating_pixels"] = violatingPixels_;
+        summary["max_ratio"] = worstRatio_;
+        summary["base_wall_ms_total"] = baseMs_;
+    }
+    stats["frames"] = frames_;
+    stats["summary"] = std::move(summary);
+    if (renderer) {
+        stats["epsilon"] = epsilon;
+        stats["min_pixels"] = renderer->options().minPixels;
+    }
+    if (interrupted())
+        stats["interrupted"] = {{"frames_done", done()}, {"frames_asked", asked_}};
+    writeFileAtomic(path, stats.dump(2) + "\n");
+}
+
+int FrameSequence::finish() const {
+    if (interrupted())
+        std::fprintf(stderr, "%s: interrupted after %d of %d frames (%.1f ms)\n", command_, done(),
+                     asked_, wallMs_);
     int status = kOk;
-    if (verify && done > 0)
-        status = reportVerify(violations, violatingPixels, done, worstRatio, baseMs, wallMs);
+    if (verify_ && done() > 0) {
+        std::fprintf(stderr,
+                     "verify: %llu violations (%llu pixels) over %d frames, max ratio %.4f; base "
+                     "%.1f ms in all (%.2fx)\n",
+                     (unsigned long long)violations_, (unsigned long long)violatingPixels_, done(),
+                     worstRatio_, baseMs_, baseMs_ / wallMs_);
+        status = violations_ > 0 ? kViolations : kOk;
+    }
     // Pixels over the bound are a bug, and say so even in an interrupted run.
-    return interrupted && status != kViolations ? interruptedStatus() : status;
+    return interrupted() && status != kViolations ? interruptedStatus() : status;
 }
 
 TerminalProgress::TerminalProgress(std::string label, bool quiet)

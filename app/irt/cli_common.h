@@ -2,7 +2,7 @@
 //
 // What the `irt` subcommands share: exit codes, signal handling, where they may write,
 // argument parsing helpers, the terminal progress display, the interp fast path's set-up
-// and the end of a sequence of frames (walk and replay).
+// and what a sequence of frames (walk and replay) adds up.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "render/renderer.h"
 #include "scene/description.h"
@@ -76,14 +77,50 @@ std::string enableFastPath(InterpRenderer& renderer);
 /// ", F% fast, I% interpolated, S% slow" of an interp frame of width × height pixels.
 std::string pathShares(const InterpFrame& frame, int width, int height);
 
-/// The end of a sequence of frames (walk, replay) of which `done` of `frames` finished: a
-/// "COMMAND: interrupted after D of N frames" line if a signal stopped it (the caller
-/// prints its own summary otherwise), the verify line of the finished frames when
-/// verified, and the exit status: kViolations if they had any, else interruptedStatus()
-/// if interrupted, else kOk.
-int finishSequence(const char* command, int done, int frames, double wallMs, bool verify,
-                   std::uint64_t violations, std::uint64_t violatingPixels, double worstRatio,
-                   double baseMs);
+/// What walk and replay keep over a sequence of frames: each finished frame's statistics,
+/// the verify tallies and the id buffer's one warning. It writes the stats file and gives
+/// the run's exit status.
+class FrameSequence {
+public:
+    /// `command` names the run in its closing lines; `frames` is how many were asked for.
+    FrameSequence(const char* command, int frames, bool verify);
+
+    /// The statistics of interp frame `index`: its own, the cache's and epsilon. Prints one
+    /// warning, the first time a frame's id buffer failed (its fast path is off).
+    nlohmann::json interpFrameJson(int index, const InterpFrame& frame,
+                                   const InterpRenderer& renderer, double epsilon);
+    /// Checks `frame` against `base`: sets fj["verify"], adds to the tallies and returns
+    /// "; base B ms (Sx); N violations" for the frame's line.
+    std::string verify(const FrameResult& frame, const FrameResult& base, double epsilon,
+                       nlohmann::json& fj);
+    /// A finished frame.
+    void add(nlohmann::json fj, double wallMs);
+
+    int done() const { return int(frames_.size()); }
+    bool interrupted() const { return done() < asked_; }
+    double wallMs() const { return wallMs_; }
+
+    /// Writes `stats`, the command's own keys, atomically to `path`, with "frames",
+    /// "summary" (summaryJson's, `extra`'s and, when verified, the tallies), interp's
+    /// "epsilon" and "min_pixels" when `renderer` is given, and "interrupted" if so.
+    void writeStats(const std::string& path, nlohmann::json stats, const InterpRenderer* renderer,
+                    double epsilon, const nlohmann::json& extra = nlohmann::json::object()) const;
+    /// The end of the run: a "COMMAND: interrupted after D of N frames" line if a signal
+    /// stopped it (the caller prints its own summary otherwise), the verify line of the
+    /// finished frames when verified, and the exit status: kViolations if they had any, else
+    /// interruptedStatus() if interrupted, else kOk.
+    int finish() const;
+
+private:
+    const char* command_;
+    int asked_;
+    bool verify_;
+    nlohmann::json frames_ = nlohmann::json::array();
+    double wallMs_ = 0.0;
+    std::uint64_t violations_ = 0, violatingPixels_ = 0;
+    double worstRatio_ = 0.0, baseMs_ = 0.0;
+    bool warnedIdBuffer_ = false;
+};
 
 /// Prints a progress bar to stderr: redrawn in place on a terminal, a line per quarter
 /// otherwise, nothing when quiet.

@@ -20,7 +20,6 @@
 #include "edit/scene_document.h"
 #include "interp/interp_stats.h"
 #include "render/stats.h"
-#include "util/atomic_file.h"
 #include "util/error.h"
 
 namespace irt::cli {
@@ -149,10 +148,8 @@ int runReplay(const ReplayArgs& args) {
                     height);
     }
 
-    nlohmann::json framesJson = nlohmann::json::array();
-    std::uint64_t violations = 0, violatingPixels = 0;
-    double worstRatio = 0.0, wallMs = 0.0, baseMs = 0.0, applyMs = 0.0;
-    bool warnedFailure = false;
+    FrameSequence sequence("replay", frames, args.verify);
+    double applyMs = 0.0;
     // Ctrl+C stops the frame being rendered; the finished ones are kept (frames, stats).
     const CancelToken* stop = &interruptToken();
     for (int k = 0; k < frames && !stop->cancelled(); ++k) {
@@ -196,17 +193,9 @@ int runReplay(const ReplayArgs& args) {
             if (f.frame.cancelled)
                 break;
             frame = f.frame;
-            fj = frameStatsJson(k, frame);
-            addInterpStats(fj, f, renderer->totals());
-            fj["epsilon"] = epsilon;
+            fj = sequence.interpFrameJson(k, f, *renderer, epsilon);
             addEditStats(fj, edit);
             applyMs += edit.applyMs;
-            if (!f.reprojection.failure.empty() && !warnedFailure) {
-                std::fprintf(stderr,
-                             "irt: warning: the id buffer failed (%s); the fast path is off\n",
-                             f.reprojection.failure.c_str());
-                warnedFailure = true;
-            }
             char buf[160];
             if (k > 0 && kind != "camera") {
                 std::snprintf(buf, sizeof buf,
@@ -222,17 +211,7 @@ int runReplay(const ReplayArgs& args) {
                 const FrameResult base = renderBase(*scene, camera, options, nullptr, stop);
                 if (base.cancelled)
                     break;
-                const VerifyResult v = verifyFrame(frame.image, base.image, epsilon);
-                fj["verify"] = verifyJson(v, base.wallMs);
-                fj["verify"]["speedup"] = frame.wallMs > 0.0 ? base.wallMs / frame.wallMs : 0.0;
-                violations += v.violations;
-                violatingPixels += v.violatingPixels;
-                worstRatio = std::max(worstRatio, v.maxRatio);
-                baseMs += base.wallMs;
-                std::snprintf(buf, sizeof buf, "; base %.1f ms (%.2fx); %llu violations",
-                              base.wallMs, base.wallMs / frame.wallMs,
-                              (unsigned long long)v.violations);
-                line += buf;
+                line += sequence.verify(frame, base, epsilon, fj);
             }
         }
         fj["name"] = name;
@@ -243,8 +222,7 @@ int runReplay(const ReplayArgs& args) {
             std::snprintf(file, sizeof file, "frame_%03d.png", k);
             writeImage(frame.image, fs::path(args.outDir) / file);
         }
-        wallMs += frame.wallMs;
-        framesJson.push_back(fj);
+        sequence.add(std::move(fj), frame.wallMs);
         if (!args.quiet) {
             const std::string label =
                 k == 0 ? std::string("load") : stepLabel(script, std::size_t(k - 1));
@@ -254,37 +232,22 @@ int runReplay(const ReplayArgs& args) {
         }
     }
 
-    const int done = int(framesJson.size());
-    const bool interrupted = done < frames;
-    if (!args.stats.empty()) {
-        nlohmann::json summary = summaryJson(framesJson);
-        if (interp)
-            summary["apply_ms_total"] = applyMs;
-        if (args.verify) {
-            summary["violations"] = violations;
-            summary["violating_pixels"] = violatingPixels;
-            summary["max_ratio"] = worstRatio;
-            summary["base_wall_ms_total"] = baseMs;
-        }
-        nlohmann::json stats = {
-            {"scene", args.scene},   {"script", args.script},
-            {"mode", args.mode},     {"width", width},
-            {"height", height},      {"threads", effectiveThreads(args.threads)},
-            {"fast_path", fastPath}, {"frames", framesJson},
-            {"summary", summary}};
-        if (interp) {
-            stats["epsilon"] = epsilon;
-            stats["min_pixels"] = renderer->options().minPixels;
-        }
-        if (interrupted)
-            stats["interrupted"] = {{"frames_done", done}, {"frames_asked", frames}};
-        writeFileAtomic(args.stats, stats.dump(2) + "\n");
-    }
-    if (!interrupted)
+    if (!args.stats.empty())
+        sequence.writeStats(
+            args.stats,
+            {{"scene", args.scene},
+             {"script", args.script},
+             {"mode", args.mode},
+             {"width", width},
+             {"height", height},
+             {"threads", effectiveThreads(args.threads)},
+             {"fast_path", fastPath}},
+            interp ? &*renderer : nullptr, epsilon,
+            interp ? nlohmann::json{{"apply_ms_total", applyMs}} : nlohmann::json::object());
+    if (!sequence.interrupted())
         std::fprintf(stderr, "replay: %d steps, %d frames in %.1f ms (%.1f ms per frame)\n",
-                     frames - 1, frames, wallMs, wallMs / frames);
-    return finishSequence("replay", done, frames, wallMs, args.verify, violations, violatingPixels,
-                          worstRatio, baseMs);
+                     frames - 1, frames, sequence.wallMs(), sequence.wallMs() / frames);
+    return sequence.finish();
 }
 
 }  // namespace irt::cli

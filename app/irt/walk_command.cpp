@@ -16,7 +16,6 @@
 #include "render/camera_path.h"
 #include "render/stats.h"
 #include "scene/load.h"
-#include "util/atomic_file.h"
 #include "util/error.h"
 
 namespace irt::cli {
@@ -132,10 +131,7 @@ int runWalk(const WalkArgs& args) {
                      width, height);
     }
 
-    nlohmann::json framesJson = nlohmann::json::array();
-    std::uint64_t violations = 0, violatingPixels = 0;
-    double worstRatio = 0.0, wallMs = 0.0, baseMs = 0.0;
-    bool warnedFailure = false;
+    FrameSequence sequence("walk", frames, args.verify);
     // Ctrl+C stops the frame being rendered; the finished ones are kept (frames, stats).
     const CancelToken* stop = &interruptToken();
     for (int k = 0; k < frames && !stop->cancelled(); ++k) {
@@ -155,15 +151,7 @@ int runWalk(const WalkArgs& args) {
             if (f.frame.cancelled)
                 break;
             frame = f.frame;
-            fj = frameStatsJson(k, frame);
-            addInterpStats(fj, f, renderer->totals());
-            fj["epsilon"] = epsilon;
-            if (!f.reprojection.failure.empty() && !warnedFailure) {
-                std::fprintf(stderr,
-                             "irt: warning: the id buffer failed (%s); the fast path is off\n",
-                             f.reprojection.failure.c_str());
-                warnedFailure = true;
-            }
+            fj = sequence.interpFrameJson(k, f, *renderer, epsilon);
             std::optional<FrameResult> base;
             if (args.verify ||
                 std::count(args.debugViews.begin(), args.debugViews.end(), "error") > 0)
@@ -171,57 +159,34 @@ int runWalk(const WalkArgs& args) {
             if (base && base->cancelled)
                 break;
             line = pathShares(f, width, height);
-            if (args.verify) {
-                const VerifyResult v = verifyFrame(frame.image, base->image, epsilon);
-                fj["verify"] = verifyJson(v, base->wallMs);
-                violations += v.violations;
-                violatingPixels += v.violatingPixels;
-                worstRatio = std::max(worstRatio, v.maxRatio);
-                baseMs += base->wallMs;
-                char buf[96];
-                std::snprintf(buf, sizeof buf, "; base %.1f ms (%.2fx); %llu violations",
-                              base->wallMs, base->wallMs / frame.wallMs,
-                              (unsigned long long)v.violations);
-                line += buf;
-            }
+            if (args.verify)
+                line += sequence.verify(frame, *base, epsilon, fj);
             for (const std::string& view : args.debugViews)
                 writeImage(debugView(view, f, base ? &base->image : nullptr, epsilon),
                            fs::path(args.outDir) / (std::string(name) + "." + view + ".png"));
         }
         if (!args.outDir.empty())
             writeImage(frame.image, fs::path(args.outDir) / (std::string(name) + ".png"));
-        wallMs += frame.wallMs;
-        framesJson.push_back(fj);
+        sequence.add(std::move(fj), frame.wallMs);
         if (!args.quiet)
             std::fprintf(stderr, "frame %d/%d: %.1f ms%s\n", k + 1, frames, frame.wallMs,
                          line.c_str());
     }
-    const int done = int(framesJson.size());
-    const bool interrupted = done < frames;
 
-    if (!args.stats.empty()) {
-        nlohmann::json stats = {{"scene", args.scene},
-                                {"path", path->name},
-                                {"mode", args.mode},
-                                {"width", width},
-                                {"height", height},
-                                {"threads", effectiveThreads(args.threads)},
-                                {"fast_path", fastPath},
-                                {"frames", framesJson},
-                                {"summary", summaryJson(framesJson)}};
-        if (interp) {
-            stats["epsilon"] = epsilon;
-            stats["min_pixels"] = renderer->options().minPixels;
-        }
-        if (interrupted)
-            stats["interrupted"] = {{"frames_done", done}, {"frames_asked", frames}};
-        writeFileAtomic(args.stats, stats.dump(2) + "\n");
-    }
-    if (!interrupted)
-        std::fprintf(stderr, "walk: %d frames in %.1f ms (%.1f ms per frame)\n", frames, wallMs,
-                     wallMs / frames);
-    return finishSequence("walk", done, frames, wallMs, args.verify, violations, violatingPixels,
-                          worstRatio, baseMs);
+    if (!args.stats.empty())
+        sequence.writeStats(args.stats,
+                            {{"scene", args.scene},
+                             {"path", path->name},
+                             {"mode", args.mode},
+                             {"width", width},
+                             {"height", height},
+                             {"threads", effectiveThreads(args.threads)},
+                             {"fast_path", fastPath}},
+                            interp ? &*renderer : nullptr, epsilon);
+    if (!sequence.interrupted())
+        std::fprintf(stderr, "walk: %d frames in %.1f ms (%.1f ms per frame)\n", frames,
+                     sequence.wallMs(), sequence.wallMs() / frames);
+    return sequence.finish();
 }
 
 }  // namespace irt::cli

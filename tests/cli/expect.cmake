@@ -6,8 +6,8 @@
 # With ABSENT, that the run left no file at that path (a command that fails on a flag must
 # fail before it writes anything).
 # With INTERRUPT, the command gets SIGINT (Ctrl+C) after that many seconds; with
-# INTERRUPTED_STATS, that its stats file holds the frames it finished and says it was
-# interrupted.
+# INTERRUPTED_STATS, that its stats file holds the frames it finished, says it was
+# interrupted and (the run was verified) counts no violations in its summary.
 #   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DKEEP=path] [-DABSENT=path]
 #         [-DSTATS=file.json] [-DBUILT=stats.json [-DMIN_PIXELS=N]]
 #         [-DINTERRUPT=seconds [-DINTERRUPTED_STATS=file.json]] -P expect.cmake
@@ -48,6 +48,11 @@ if(INTERRUPTED_STATS)
     string(JSON n LENGTH "${json}" frames)
     if(NOT done EQUAL n OR NOT done LESS asked)
         message(FATAL_ERROR "${INTERRUPTED_STATS}: ${n} frames, ${done} done of ${asked} asked")
+    endif()
+    # The run was verified: its summary counts the finished frames' violations (none).
+    string(JSON violations GET "${json}" summary violations)
+    if(NOT violations EQUAL 0)
+        message(FATAL_ERROR "${INTERRUPTED_STATS}: summary.violations is ${violations}")
     endif()
 endif()
 if(STATS)
