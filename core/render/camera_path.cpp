@@ -48,18 +48,20 @@ CameraDesc cameraOnPath(const PathDesc& path, const CameraDesc& base, double fra
     const KeyframeDesc& a = keys[i - 1];
     const KeyframeDesc& b = keys[i];
     const double t = (frame - a.frame) / (b.frame - a.frame);
-    CameraDesc c = camera(a);
+    const CameraDesc ca = camera(a), cb = camera(b);
+    CameraDesc c = ca;
     c.eye = a.eye + (b.eye - a.eye) * t;
     c.target = a.target + (b.target - a.target) * t;
-    if (a.up && b.up)
-        c.up = *a.up + (*b.up - *a.up) * t;
+    // Each keyframe's up (the scene camera's where it gives none), so that the roll turns
+    // smoothly into the next keyframe's instead of jumping on reaching it.
+    c.up = ca.up + (cb.up - ca.up) * t;
     // Between two valid keyframes the view can still pass along up (an eye that moves over
     // the target): then the screen's up of the keyframe before (or after) stands in, which
     // is also the up that the frames around it turn towards.
     const Vec3 back = c.eye - c.target;
     if (glm::length(back) > 0.0 && parallel(c.up, back))
-        for (const KeyframeDesc* k : {&a, &b})
-            if (const std::optional<Vec3> up = screenUp(camera(*k)); up && !parallel(*up, back)) {
+        for (const CameraDesc* k : {&ca, &cb})
+            if (const std::optional<Vec3> up = screenUp(*k); up && !parallel(*up, back)) {
                 c.up = *up;
                 break;
             }

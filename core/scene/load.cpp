@@ -332,6 +332,20 @@ AnnotationDesc SceneReader::annotation(const Value& v) const {
         a.created = string(*e);
     return a;
 }
+/// Between keyframes eye − target moves linearly, from d0 to d1: it passes through zero,
+/// the eye through the target, where d1 points straight against d0. No frame there has a
+/// view direction, and the frames around it turn half a circle, so the path is refused.
+void SceneReader::checkSegment(const Value& v, const KeyframeDesc& a, const KeyframeDesc& b) const {
+    const Vec3 d0 = a.eye - a.target, d1 = b.eye - b.target;
+    const double l0 = glm::length(d0), l1 = glm::length(d1);
+    if (glm::dot(d0, d1) < 0.0 && glm::length(glm::cross(d0 / l0, d1 / l1)) <= 1e-9) {
+        const double frame = a.frame + (b.frame - a.frame) * l0 / (l0 + l1);
+        fail(v.path.key("eye"),
+             "expected the eye to stay off the target since the previous "
+             "keyframe, but it passes through it at frame " +
+                 formatNumber(frame));
+    }
+}
 
 PathDesc SceneReader::path(const Value& v) const {
     requireObject(v, "a camera path");
@@ -358,6 +372,8 @@ PathDesc SceneReader::path(const Value& v) const {
         if (auto u = optional(e, "up"))
             k.up = nonZeroVec3(*u);
         checkView(e, k.eye, k.target, k.up);
+        if (i > 0)
+            checkSegment(e, p.keyframes.back(), k);
         p.keyframes.push_back(k);
     }
     return p;

@@ -21,7 +21,10 @@ struct LoadOptions {
     bool allowOutsidePaths = false;  ///< allow texture files outside the scene's folder tree
     std::uintmax_t maxFileBytes = 64u << 20;  ///< bigger files are refused
     int maxJsonDepth = 64;                    ///< deeper JSON nesting is refused
-    int maxObjectDepth = 32;                  ///< deeper group/CSG nesting is refused
+    /// Deeper group/CSG nesting is refused. Each level is an object and its `children`, two
+    /// JSON levels, so an object this deep sits at JSON depth 2 · 24 + 1 with its vertices
+    /// two below: the object limit, not the JSON one, is what such a file meets.
+    int maxObjectDepth = 24;
 };
 
 /// Reads and validates `file`. Throws SceneError (also for a missing, unreadable or

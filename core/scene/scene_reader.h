@@ -87,6 +87,8 @@ private:
     CameraDesc camera(const Value& v) const;
     void checkView(const Value& v, const Vec3& eye, const Vec3& target,
                    const std::optional<Vec3>& up) const;
+    /// Refuses a path segment from keyframe `a` to `b` whose eye passes through its target.
+    void checkSegment(const Value& v, const KeyframeDesc& a, const KeyframeDesc& b) const;
     SettingsDesc settings(const Value& v) const;
     TextureDesc texture(const Value& v) const;
     fs::path resolveTextureFile(const Value& v, const std::string& file) const;

@@ -83,6 +83,23 @@ TEST(Camera, RejectsDegenerateFrames) {
     EXPECT_ANY_THROW(Camera(d, 10, 10));
 }
 
+TEST(CameraPath, AKeyframeWithoutUpTurnsTowardsTheSceneCamerasUp) {
+    // Only the first keyframe gives an up. The frames between turn from it to the scene
+    // camera's, which the second keyframe has: no jump in roll on reaching it.
+    PathDesc path;
+    path.name = "roll";
+    path.keyframes.push_back({0.0, {0, 0, 5}, {0, 0, 0}, Vec3{1, 0, 0}});
+    path.keyframes.push_back({1.0, {0, 0, 4}, {0, 0, 0}, std::nullopt});
+    CameraDesc base;
+    base.up = {0, 1, 0};
+    EXPECT_EQ(cameraOnPath(path, base, 0.0).up, Vec3(1, 0, 0));
+    EXPECT_EQ(cameraOnPath(path, base, 0.5).up, Vec3(0.5, 0.5, 0));
+    EXPECT_EQ(cameraOnPath(path, base, 1.0).up, base.up);
+    // And the other way round.
+    std::swap(path.keyframes[0].up, path.keyframes[1].up);
+    EXPECT_EQ(cameraOnPath(path, base, 0.25).up, Vec3(0.25, 0.75, 0));
+}
+
 TEST(CameraPath, AViewAlongUpBetweenKeyframesTakesTheKeyframesScreenUp) {
     // The eye passes straight over the target: the middle frame looks along the default
     // up. Both keyframes are valid, and so must every frame between them be. (Found by an

@@ -167,6 +167,10 @@ const BadScene kBadScenes[] = {
      "annotations[0].object", 5, 19, ""},
     {"path_frames_not_increasing", "expected a frame after the previous keyframe's 10.0, got 10",
      "paths[0].keyframes[2].frame", 8, 15, ""},
+    {"path_eye_through_target",
+     "expected the eye to stay off the target since the previous keyframe, but it passes "
+     "through it at frame 0.25",
+     "paths[0].keyframes[1].eye", 7, 25, ""},
     {"path_no_keyframes", "expected at least 1 keyframe, got an empty array", "paths[0].keyframes",
      5, 40, ""},
     {"texture_escape_dotdot", "resolves outside the scene folder", "textures.wood.file", 4, 33, ""},
@@ -460,6 +464,27 @@ TEST(SceneLoad, ObjectDepthLimitCountsGroupAndCsgLevels) {
     EXPECT_NE(e.message().find("nested deeper than 5 levels"), std::string::npos);
     EXPECT_EQ(e.jsonPath(),
               "objects[0].children[0].children[0].children[0].children[0].children[0]");
+}
+
+TEST(SceneLoad, TheDefaultObjectDepthLimitIsTheOneADeepTreeMeets) {
+    // A polygon (its vertices the deepest JSON an object holds) under groups with
+    // transforms: at the default limit it loads; one level more names the object limit,
+    // not the JSON nesting limit that would otherwise be met first.
+    auto nested = [](int levels) {
+        std::string s = header() + R"(, "materials": {"m": {}}, "objects": [)";
+        for (int i = 1; i < levels; ++i)
+            s += R"({"type": "group", "transform": {"scale": [1, 1, 1]}, "children": [)";
+        s += R"({"type": "polygon", "material": "m", )"
+             R"("vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]})";
+        for (int i = 1; i < levels; ++i) s += "]}";
+        return s + "]}";
+    };
+    const int limit = LoadOptions{}.maxObjectDepth;
+    EXPECT_NO_THROW(parseScene(nested(limit), "x.json"));
+    SceneError e = sceneErrorOf([&] { parseScene(nested(limit + 1), "x.json"); });
+    EXPECT_NE(e.message().find("objects nested deeper than " + std::to_string(limit)),
+              std::string::npos)
+        << e.message();
 }
 
 TEST(SceneLoad, OutsidePathsLoadWhenAllowed) {
