@@ -44,6 +44,19 @@ irt_cli_test(stats_folder_missing 2 "--stats: folder '[^']*no/such' does not exi
 irt_cli_test(stats_is_folder 2 "--stats: '[^']*cli-out' is a folder, not a file" render
              ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/stats_is_folder.png
              --stats ${IRT_CLI_OUT} ABSENT ${IRT_CLI_OUT}/stats_is_folder.png)
+# A pipe or device is never renamed over (it would become a regular file), and every output
+# is checked before any is written: a debug view that cannot be written keeps the others.
+if(NOT EXISTS ${IRT_CLI_OUT}/stats.fifo)
+    execute_process(COMMAND mkfifo ${IRT_CLI_OUT}/stats.fifo)
+endif()
+irt_cli_test(stats_is_a_pipe 2 "--stats: '[^']*stats.fifo' is not a regular file" render
+             ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/stats_is_a_pipe.png
+             --stats ${IRT_CLI_OUT}/stats.fifo KEEP ${IRT_CLI_OUT}/stats_is_a_pipe.png)
+file(MAKE_DIRECTORY ${IRT_CLI_OUT}/debug_view_folder.error.png)
+irt_cli_test(debug_view_is_folder 2 "--debug-view error: '[^']*debug_view_folder.error.png' is a folder"
+             render ${IRT_SCENES}/sphere.json --size 8x8 --mode interp
+             --out ${IRT_CLI_OUT}/debug_view_folder.png --debug-view paths --debug-view error
+             KEEP ${IRT_CLI_OUT}/debug_view_folder.paths.png)
 
 # Every bad scene of the corpus: exit 2, the file named, the old output left alone.
 file(GLOB IRT_BAD_SCENES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scenes/*.json)

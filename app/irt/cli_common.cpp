@@ -106,6 +106,9 @@ void requireWritableFile(const std::string& flag, const std::filesystem::path& p
     if (fs::is_directory(path, ec))
         throw UsageError{flag + ": '" + path.string() + "' is a folder, not a file"};
     requireWritableFolder(flag, path.has_parent_path() ? path.parent_path() : fs::path("."));
+    if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+        throw UsageError{flag + ": '" + path.string() +
+                         "' is not a regular file (a device, pipe or socket is never replaced)"};
 }
 
 CameraDesc selectView(const SceneDescription& scene, const std::string& view) {

@@ -61,8 +61,8 @@ std::pair<int, int> parseSize(const std::string& text);
 /// `dir` is an existing folder this user may write into. A write that still fails later
 /// (a full disk) reports itself, with exit status 1.
 void requireWritableFolder(const std::string& flag, const std::filesystem::path& dir);
-/// The same for a file: `path` is not a folder, and its folder (the current one if it
-/// names none) passes requireWritableFolder.
+/// The same for a file: `path` is absent or a regular file (links followed), and its
+/// folder (the current one if it names none) passes requireWritableFolder.
 void requireWritableFile(const std::string& flag, const std::filesystem::path& path);
 
 /// The camera of `view` ("" = the scene's default camera); throws UsageError naming the

@@ -101,6 +101,9 @@ int runRender(const RenderArgs& args) {
     const bool interp = args.mode == "interp";
     if (!interp && (args.verify || !args.debugViews.empty() || args.unsafeNoNonlinearity))
         throw UsageError{"--verify, --debug-view and --unsafe-no-nonlinearity need --mode interp"};
+    // Every output is checked before any is written: a failure leaves them all as they were.
+    for (const std::string& view : args.debugViews)
+        requireWritableFile("--debug-view " + view, debugViewPath(out, view));
     std::optional<std::pair<int, int>> size;
     if (!args.size.empty())
         size = parseSize(args.size);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "util/atomic_file.h"
@@ -102,15 +103,19 @@ bool isWritableImagePath(const std::filesystem::path& path) {
 void writeImage(const Image& image, const std::filesystem::path& path) {
     if (!isWritableImagePath(path))
         throw ImageError(path.string() + ": unsupported image type (use .png or .exr)");
-    AtomicFile file(path);
-    const std::string tmp = file.tempPath().string();
+    // Encoded in memory, then written by writeFileAtomic, which checks every write: OIIO's
+    // PNG writer does not report a full disk, and would leave a truncated file.
     const bool png = lowerExtension(path) == ".png";
-    auto out = OIIO::ImageOutput::create(tmp);
-    if (!out)
-        throw ImageError(path.string() + ": cannot write: " + OIIO::geterror());
+    const std::string name = path.filename().string();
+    auto out = OIIO::ImageOutput::create(name);
+    if (!out || !out->supports("ioproxy"))
+        throw ImageError(path.string() + ": cannot write: " +
+                         (out ? "the image writer cannot write to memory" : OIIO::geterror()));
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput memory(encoded);
     OIIO::ImageSpec spec(image.width(), image.height(), 3,
                          png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
-    bool ok = out->open(tmp, spec);
+    bool ok = out->set_ioproxy(&memory) && out->open(name, spec);
     if (ok && png) {
         std::vector<unsigned char> bytes(image.pixels().size() * 3);
         for (size_t p = 0; p < image.pixels().size(); ++p)
@@ -124,7 +129,8 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
     if (!ok)
         throw ImageError(path.string() + ": cannot write: " + why);
     try {
-        file.commit();
+        writeFileAtomic(
+            path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
     } catch (const Error& e) {
         throw ImageError(e.what());
     }

@@ -6,17 +6,12 @@
 // text describe exactly the same value.
 #include "scene/save.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 
 #include <nlohmann/json.hpp>
 
+#include "util/atomic_file.h"
 #include "util/error.h"
 
 namespace irt {
@@ -280,71 +275,13 @@ std::string sceneToJson(const SceneDescription& scene) {
 }
 
 void saveScene(const SceneDescription& scene, const fs::path& file) {
-    auto fail = [&](const std::string& why) {
-        throw Error("cannot save scene to " + file.string() + ": " + why);
-    };
     std::string text;
     try {
         text = sceneToJson(scene);
     } catch (const Error& e) {
-        fail(e.what());
+        throw Error("cannot save scene to " + file.string() + ": " + e.what());
     }
-    if (file.filename().empty())
-        fail("not a file name");
-    fs::path dir = file.parent_path();
-    if (dir.empty())
-        dir = ".";
-
-    static std::atomic<unsigned> counter{0};
-    fs::path tmp;
-    int fd = -1;
-    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-        std::string name = ".";
-        name += file.filename().string();
-        name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-        tmp = dir / name;
-        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        if (fd < 0 && errno != EEXIST)
-            fail(std::string("cannot create a temporary file: ") + std::strerror(errno));
-    }
-    if (fd < 0)
-        fail("cannot create a temporary file");
-
-    auto abandon = [&](const char* step) {
-        std::string why = std::string(step) + ": " + std::strerror(errno);
-        if (fd >= 0)
-            ::close(fd);
-        ::unlink(tmp.c_str());
-        fail(why);
-    };
-    struct stat old {};
-    if (::stat(file.c_str(), &old) == 0 && S_ISREG(old.st_mode))
-        (void)::fchmod(fd, old.st_mode & 07777);  // keep the old file's permissions
-    std::size_t written = 0;
-    while (written < text.size()) {
-        ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-        if (n < 0 && errno == EINTR)
-            continue;
-        if (n <= 0) {
-            if (n == 0)
-                errno = EIO;
-            abandon("cannot write");
-        }
-        written += static_cast<std::size_t>(n);
-    }
-    if (::fsync(fd) != 0)
-        abandon("cannot flush to disk");
-    int closed = ::close(fd);
-    fd = -1;
-    if (closed != 0)
-        abandon("cannot close");
-    if (::rename(tmp.c_str(), file.c_str()) != 0)
-        abandon("cannot replace the file");
-    int dirFd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dirFd >= 0) {  // make the rename itself durable; best effort
-        (void)::fsync(dirFd);
-        ::close(dirFd);
-    }
+    writeFileAtomic(file, text);  // its errors name the file
 }
 
 }  // namespace irt

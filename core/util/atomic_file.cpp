@@ -2,75 +2,102 @@
 #include "util/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <random>
+#include <string>
 
 #include "util/error.h"
 
 namespace irt {
 namespace fs = std::filesystem;
+namespace {
 
-AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
-    const fs::path dir = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+fs::path folderOf(const fs::path& target) {
+    return target.has_parent_path() ? target.parent_path() : fs::path(".");
+}
+
+}  // namespace
+
+void requireReplaceableFile(const fs::path& target) {
+    auto fail = [&](const std::string& why) {
+        throw Error(target.string() + ": cannot write: " + why);
+    };
+    if (target.filename().empty())
+        fail("not a file name");
+    const fs::path dir = folderOf(target);
     std::error_code ec;
     if (!fs::is_directory(dir, ec))
-        throw Error(target_.string() + ": cannot write: folder '" + dir.string() +
-                    "' does not exist");
-    std::random_device rd;
-    std::string name = ".";  // appended piecewise: GCC 12 warns falsely on a chain of +
-    name += target_.stem().string();
-    name += ".tmp-";
-    name += std::to_string(rd());
-    name += target_.extension().string();
-    temp_ = dir / name;
-}
-
-AtomicFile::~AtomicFile() {
-    if (committed_)
-        return;
-    std::error_code ec;
-    fs::remove(temp_, ec);
-}
-
-void AtomicFile::commit() {
-    const int fd = ::open(temp_.c_str(), O_RDONLY);
-    if (fd < 0 || ::fsync(fd) != 0) {
-        const std::string why = std::strerror(errno);
-        if (fd >= 0)
-            ::close(fd);
-        throw Error(target_.string() + ": cannot write: " + why);
-    }
-    ::close(fd);
-    std::error_code ec;
-    fs::rename(temp_, target_, ec);
-    if (ec)
-        throw Error(target_.string() + ": cannot write: " + ec.message());
-    committed_ = true;
+        fail("folder '" + dir.string() + "' does not exist");
+    struct stat st {};
+    if (::stat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+        fail(S_ISDIR(st.st_mode) ? "it is a folder"
+                                 : "it is not a regular file (a device, pipe or socket is "
+                                   "never replaced)");
 }
 
 void writeFileAtomic(const fs::path& target, std::string_view contents) {
-    AtomicFile file(target);
-    const int fd = ::open(file.tempPath().c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    auto fail = [&](const std::string& why) {
+        throw Error(target.string() + ": cannot write: " + why);
+    };
+    requireReplaceableFile(target);
+    const fs::path dir = folderOf(target);
+
+    // A short name of irt's own, so that a target whose name is near the 255-byte limit
+    // still gets one; the extension stays for tools that look at it.
+    static std::atomic<unsigned> counter{0};
+    fs::path tmp;
+    int fd = -1;
+    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+        std::string name =
+            ".irt-tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+        name += target.extension().string();
+        tmp = dir / name;
+        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd < 0 && errno != EEXIST)
+            fail(std::string("cannot create a temporary file: ") + std::strerror(errno));
+    }
     if (fd < 0)
-        throw Error(target.string() + ": cannot write: " + std::strerror(errno));
-    size_t done = 0;
-    while (done < contents.size()) {
-        const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+        fail("cannot create a temporary file");
+
+    auto abandon = [&](std::string step) {  // "" for the write itself
+        const std::string why = (step.empty() ? step : step + ": ") + std::strerror(errno);
+        if (fd >= 0)
+            ::close(fd);
+        ::unlink(tmp.c_str());
+        fail(why);
+    };
+    struct stat old {};
+    if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode))
+        (void)::fchmod(fd, old.st_mode & 07777);  // keep the old file's permissions
+    std::size_t written = 0;
+    while (written < contents.size()) {
+        const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
         if (n < 0 && errno == EINTR)
             continue;
         if (n <= 0) {
-            const std::string why = std::strerror(errno);
-            ::close(fd);
-            throw Error(target.string() + ": cannot write: " + why);
+            if (n == 0)
+                errno = EIO;
+            abandon("");
         }
-        done += size_t(n);
+        written += static_cast<std::size_t>(n);
     }
-    if (::close(fd) != 0)
-        throw Error(target.string() + ": cannot write: " + std::strerror(errno));
-    file.commit();
+    if (::fsync(fd) != 0)
+        abandon("flushing it to disk");
+    const int closed = ::close(fd);
+    fd = -1;
+    if (closed != 0)
+        abandon("closing it");
+    if (::rename(tmp.c_str(), target.c_str()) != 0)
+        abandon("renaming it over the old file");
+    const int dirFd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dirFd >= 0) {  // make the rename itself durable; best effort
+        (void)::fsync(dirFd);
+        ::close(dirFd);
+    }
 }
 
 }  // namespace irt

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 //
 // Atomic file replacement, as QSaveFile does it: write to a temporary file in the target's
-// folder, flush it to disk, then rename it over the target. A failure at any step leaves
-// the old file untouched and removes the temporary.
+// folder, flush it to disk, then rename it over the target. Every file irt writes (images,
+// stats, scenes) goes through here. A failure at any step leaves the old file untouched and
+// removes the temporary.
 #pragma once
 
 #include <filesystem>
@@ -10,27 +11,15 @@
 
 namespace irt {
 
-class AtomicFile {
-public:
-    /// Picks a temporary path next to `target`, keeping its extension (so that writers that
-    /// choose a format by extension still work). Throws Error if the folder is missing.
-    explicit AtomicFile(std::filesystem::path target);
-    ~AtomicFile();  ///< removes the temporary unless committed
-    AtomicFile(const AtomicFile&) = delete;
-    AtomicFile& operator=(const AtomicFile&) = delete;
-
-    const std::filesystem::path& tempPath() const { return temp_; }
-    const std::filesystem::path& target() const { return target_; }
-    /// fsyncs the temporary and renames it over the target. Throws Error naming the target.
-    void commit();
-
-private:
-    std::filesystem::path target_;
-    std::filesystem::path temp_;
-    bool committed_ = false;
-};
-
-/// Replaces `target` with `contents` atomically. Throws Error naming the file.
+/// Replaces `target` with `contents` atomically, keeping an old file's permissions; the
+/// rename is flushed to disk too. An existing target that is not a regular file (a
+/// folder, a device, a pipe, or a link to one) is never replaced. Throws Error naming the
+/// file, and saying why.
 void writeFileAtomic(const std::filesystem::path& target, std::string_view contents);
+
+/// Throws Error, as writeFileAtomic would, unless `target` may be replaced: its folder
+/// exists, and it is either absent or a regular file (links followed). For checks made
+/// before long work.
+void requireReplaceableFile(const std::filesystem::path& target);
 
 }  // namespace irt

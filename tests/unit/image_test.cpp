@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Image output (PNG display transform, EXR linear), texture lookups, atomic writes.
+#include <sys/resource.h>
+#include <sys/stat.h>
+
 #include <bit>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -156,6 +160,67 @@ TEST(AtomicFile, ReplacesContents) {
     writeFileAtomic(dir / "f.txt", "one");
     writeFileAtomic(dir / "f.txt", "two");
     EXPECT_EQ(readAll(dir / "f.txt"), "two");
+    // A name near the 255-byte limit still gets a temporary file.
+    const fs::path longName = dir / (std::string(250, 'n') + ".txt");
+    writeFileAtomic(longName, "long");
+    EXPECT_EQ(readAll(longName), "long");
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
+    fs::remove_all(dir);
+}
+
+TEST(AtomicFile, NeverReplacesAPipeADeviceLinkOrAFolder) {
+    // Renaming over them would turn a FIFO, or /dev/null reached through a link, into a
+    // regular file (found by a bad-input hunt: --stats on a device node).
+    const fs::path dir = tempDir("atomic-special");
+    ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
+    fs::create_symlink("/dev/null", dir / "null-link");
+    fs::create_directory(dir / "folder");
+    for (const char* name : {"fifo", "null-link", "folder"}) {
+        try {
+            writeFileAtomic(dir / name, "x");
+            ADD_FAILURE() << name << " was replaced";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_EQ(fs::status(dir / "fifo").type(), fs::file_type::fifo);
+    EXPECT_TRUE(fs::is_symlink(dir / "null-link"));
+    EXPECT_TRUE(fs::is_directory(dir / "folder"));
+    EXPECT_EQ(fs::status("/dev/null").type(), fs::file_type::character);
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 3);
+    fs::remove_all(dir);
+}
+
+TEST(Image, AWriteThatRunsOutOfSpaceFailsAndKeepsTheOldFile) {
+    // RLIMIT_FSIZE makes write() fail part-way (EFBIG), as a full disk would. OIIO's PNG
+    // writer does not report that, so a PNG written straight to disk was truncated and
+    // reported as saved.
+    const fs::path dir = tempDir("image-full");
+    Image image(64, 48);
+    for (size_t p = 0; p < image.pixels().size(); ++p)
+        image.pixels()[p] = Color(double(p % 97) / 97.0, double(p % 13) / 13.0, 0.5);
+    for (const char* name : {"old.png", "old.exr"}) {
+        const fs::path file = dir / name;
+        writeFileAtomic(file, "old contents");
+        struct rlimit saved {};
+        ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+        auto oldHandler = std::signal(SIGXFSZ, SIG_IGN);
+        struct rlimit tight = saved;
+        tight.rlim_cur = 1024;
+        ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &tight), 0);
+        bool threw = false;
+        try {
+            writeImage(image, file);
+        } catch (const ImageError& e) {
+            threw = true;
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+        }
+        ::setrlimit(RLIMIT_FSIZE, &saved);
+        std::signal(SIGXFSZ, oldHandler);
+        EXPECT_TRUE(threw) << name;
+        EXPECT_EQ(readAll(file), "old contents") << name;
+    }
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
     fs::remove_all(dir);
 }
 
