@@ -189,14 +189,20 @@ irt_cli_test(render.far_eye_shadows 0 "verify: 0 violations" render
 irt_cli_test(render.far_eye_transformed 0 "verify: 0 violations" render
              ${IRT_FAR_EYE}/transformed_from_1e7.json --mode interp --verify --size 320x240
              --epsilon 0.1 --min-pixels 4 --out ${IRT_CLI_OUT}/far_eye_transformed.png)
+# A lone object too small for its coordinates (its box rounds to a point at 1e14) still gets
+# linetrees: their face pairs are at least 2^-40 of its magnitude thick (interp exited 1).
+irt_cli_test(render.tiny_sphere_at_1e14 0 "verify: 0 violations" render
+             ${IRT_FAR_EYE}/tiny_sphere_at_1e14.json --mode interp --verify --size 32x24
+             --out ${IRT_CLI_OUT}/tiny_sphere_at_1e14.png)
 # A path whose eye passes over the target (the middle frame looks along up) renders; one
-# whose eye meets its target between keyframes is refused before any frame, naming it.
+# whose eye passes through its target between keyframes is refused when the scene loads,
+# whichever frames a walk would render.
 set(IRT_PATHS ${CMAKE_CURRENT_SOURCE_DIR}/data/paths)
 irt_cli_test(walk.path_over_the_target 0 "frame 3/3.*verify: 0 violations" walk
              ${IRT_PATHS}/over_the_target.json --path over --size 32x24 --verify)
 irt_cli_test(walk.path_eye_meets_target 2
-             "over_the_target.json: paths\\[1\\]: path 'swap', frame 2 of 3 \\(path time 1\\): camera: eye equals target"
-             walk ${IRT_PATHS}/over_the_target.json --path swap --size 32x24
+             "eye_meets_target.json:[0-9]+:[0-9]+: paths\\[0\\].keyframes\\[1\\].eye: expected the eye to stay off the target since the previous keyframe, but it passes through it at frame 1"
+             walk ${IRT_PATHS}/eye_meets_target.json --path swap --frames 2 --size 32x24
              --stats ${IRT_CLI_OUT}/walk-eye-meets-target.json
              ABSENT ${IRT_CLI_OUT}/walk-eye-meets-target.json)
 irt_cli_test(walk.verify_needs_interp 2 "need --mode interp" walk
@@ -283,6 +289,15 @@ irt_cli_test(replay.bad_camera 2 "bad_camera.json:[0-9]+:[0-9]+: steps\\[0\\].ca
              replay ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_camera.json)
 irt_cli_test(replay.bad_step 2 "bad_step.json:[0-9]+:[0-9]+: steps\\[0\\].camera.eye: expected a vec3"
              replay ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_step.json)
+# A step that applies and validates but cannot be built (a texture that does not decode)
+# is found before frame 0 is written.
+file(MAKE_DIRECTORY ${IRT_CLI_OUT}/replay-bad-texture)
+irt_cli_test(replay.bad_texture 2
+             "bad_texture.json:[0-9]+:[0-9]+: steps\\[0\\]: step 1 .*cannot be built: .*textures.cut.file: .*truncated.png"
+             replay ${CMAKE_CURRENT_SOURCE_DIR}/data/good_scenes/full.json
+             ${IRT_EDITS}/bad/bad_texture.json --mode base --size 16x12
+             --out-dir ${IRT_CLI_OUT}/replay-bad-texture
+             KEEP ${IRT_CLI_OUT}/replay-bad-texture/frame_000.png)
 irt_cli_test(replay.bad_json 2 "bad_json.json:[0-9]+:[0-9]+: invalid JSON" replay
              ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_json.json)
 irt_cli_test(replay.verify_needs_interp 2 "need --mode interp" replay

@@ -30,9 +30,7 @@ std::unique_ptr<Scene> buildEditedScene(const SceneDescription& desc, const Edit
                                         std::size_t step) {
     try {
         return std::make_unique<Scene>(desc);
-    } catch (const SceneError&) {
-        throw;
-    } catch (const Error& e) {
+    } catch (const Error& e) {  // a SceneError too: it names the scene, the edit made it
         const EditStep& s = script.steps[step];
         throw SceneError(
             script.file, s.where, s.line, s.column,
@@ -113,9 +111,15 @@ int runReplay(const ReplayArgs& args) {
     SceneDocument doc = SceneDocument::load(args.scene, load);
     const EditScript script = loadEditScript(args.script);
     {
-        // Every step must apply (and validate) before anything renders or is written.
+        // Every step must apply, validate and build before anything renders or is written.
+        // Building finds what validating cannot: a texture that does not decode, a shape
+        // that rounds to nothing.
         SceneDocument trial = doc;
-        for (std::size_t i = 0; i < script.steps.size(); ++i) applyEditStep(trial, script, i);
+        for (std::size_t i = 0; i < script.steps.size(); ++i) {
+            const AppliedEdit applied = applyEditStep(trial, script, i);
+            if (script.steps[i].kind != EditStep::Kind::Camera && !applied.cameraOnly)
+                buildEditedScene(*trial.snapshot(), script, i);
+        }
     }
     const SettingsDesc& settings = doc.description().settings;
     const int width = size ? size->first : settings.width;

@@ -19,6 +19,9 @@
 #include "util/error.h"
 
 namespace irt::cli {
+namespace {
+constexpr int kMaxFrames = 100000;
+}  // namespace
 
 void addWalkCommand(CLI::App& app, WalkArgs& args) {
     CLI::App* cmd = app.add_subcommand("walk", "Render a camera path of a scene (a walkthrough)");
@@ -26,7 +29,7 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
     cmd->add_option("--path", args.path, "Camera path of the scene (default: its first)");
     cmd->add_option("--frames", args.frames,
                     "Frames, spread evenly over the path (default: one per keyframe unit)")
-        ->check(CLI::Range(1, 100000));
+        ->check(CLI::Range(1, kMaxFrames));
     cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)");
     cmd->add_option("--mode", args.mode,
                     "base: the reference Whitted tracer; interp: interpolants within epsilon of "
@@ -88,6 +91,10 @@ int runWalk(const WalkArgs& args) {
                          ")"};
     }
     const int frames = args.frames > 0 ? args.frames : defaultFrameCount(*path);
+    if (frames > kMaxFrames)
+        throw UsageError{"path '" + path->name + "' spans " + std::to_string(frames) +
+                         " frames at one a keyframe unit, more than " + std::to_string(kMaxFrames) +
+                         ": give --frames"};
     const int width = size ? size->first : desc.settings.width;
     const int height = size ? size->second : desc.settings.height;
     const double epsilon = args.epsilon.value_or(desc.settings.epsilon);

@@ -87,7 +87,12 @@ std::unique_ptr<InterpRenderer::ObjectTrees> InterpRenderer::makeTrees(const Sce
     // ray hits the object and its trees are never walked: a point will do for them.
     if (b.isEmpty())
         b = Bounds3{Vec3(0.0), Vec3(0.0)};
-    const double thickness = 1e-3 * std::max(glm::length(b.diagonal()), 1e-6 * sceneSize);
+    // At least 2^-40 of the box's magnitude, so that a box far from the origin gets a
+    // thickness its coordinates can hold (a unit sphere at 10^17 once got none).
+    const double magnitude = std::max({std::fabs(b.lo.x), std::fabs(b.lo.y), std::fabs(b.lo.z),
+                                       std::fabs(b.hi.x), std::fabs(b.hi.y), std::fabs(b.hi.z)});
+    const double thickness = std::max(1e-3 * std::max(glm::length(b.diagonal()), 1e-6 * sceneSize),
+                                      std::ldexp(magnitude, -40));
     const auto pairs = makeFacePairs(b, thickness);
     for (int fp = 0; fp < 6; ++fp) {
         t->trees[fp] = std::make_unique<Tree>(pairs[fp], LinetreeBlocks{&cells16_, &cells4_},

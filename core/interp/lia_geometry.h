@@ -259,11 +259,12 @@ V3<typename A::T> reflected(const V3<typename A::T>& I, const V3<typename A::T>&
     return sub(I, scale(N, dot(N, I) * Interval(2.0)));
 }
 
-/// The refracted directions of unit I through unit N facing −I, for η (shading.h
-/// refractDir): η·I + (η·cosI − √k)·N with cosI = −N·I and k = 1 − η²(1 − cosI²), then
-/// normalised. Requires k > 0 over the cell (no total internal reflection anywhere);
-/// returns nullopt otherwise. kRange receives the range of k (the TIR test: k < 0 over
-/// the cell means total internal reflection everywhere).
+/// The refracted directions of unit I through unit N facing −I, for η: η·I + (η·cosI −
+/// √k)·N with cosI = −N·I and k = 1 − η²(1 − cosI²), then normalised. That is the value
+/// shading.h's refractDir computes as η·(I + cosI·N) − √k·N, which rounds better. Requires k > 0
+/// over the cell (no total internal reflection anywhere); returns nullopt otherwise. kRange
+/// receives the range of k (the TIR test: k < 0 over the cell means total internal reflection
+/// everywhere).
 template <typename A>
 std::optional<V3<typename A::T>> refracted(const A& ar, const V3<typename A::T>& I,
                                            const V3<typename A::T>& N, double eta,

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "render/camera_path.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <glm/geometric.hpp>
@@ -78,7 +80,10 @@ double pathTime(const PathDesc& path, int k, int n) {
 int defaultFrameCount(const PathDesc& path) {
     if (path.keyframes.empty())
         return 0;
-    return int(std::lround(path.keyframes.back().frame - path.keyframes.front().frame)) + 1;
+    // The loader bounds keyframes by ±1e9, so the span fits a long; the count is clamped to
+    // an int for the caller to refuse.
+    const long span = std::lround(path.keyframes.back().frame - path.keyframes.front().frame);
+    return int(std::min(span + 1, long(std::numeric_limits<int>::max())));
 }
 
 }  // namespace irt

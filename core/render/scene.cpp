@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "render/scene.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include <embree3/rtcore.h>
 
+#include "scene/json_locate.h"
 #include "util/error.h"
 
 namespace irt {
@@ -158,6 +161,24 @@ RTCRay toEmbree(const Ray& r, double tmin, double tmax, double shift) {
     return ray;
 }
 
+/// Whether Embree may trace `r`: it asserts (and aborts the process) on a ray with a
+/// non-finite or out-of-range origin or direction, or a NaN window. Such a ray comes only
+/// from input at the edge of double range (an ior of 10^17 once gave a NaN direction);
+/// it hits nothing, rather than ending the program.
+bool traceable(const RTCRay& r) {
+    constexpr float kLarge = 1.8e18f;  // Embree's FLT_LARGE (1.844e18)
+    for (float v : {r.org_x, r.org_y, r.org_z, r.dir_x, r.dir_y, r.dir_z})
+        if (!(std::fabs(v) <= kLarge))
+            return false;
+    return !std::isnan(r.tnear) && !std::isnan(r.tfar);
+}
+
+std::string magnitudeText(double m) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", m);
+    return buf;
+}
+
 Color checkColor(const Color& c) {
     return glm::max(c, Color(0.0));
 }
@@ -186,11 +207,24 @@ Bounds3 SceneObject::bounds() const {
     return std::visit([](const auto& g) { return g.worldBounds(); }, geometry);
 }
 
-Scene::Scene(const SceneDescription& desc) : settings_(desc.settings) {
+template <typename F>
+auto Scene::located(const std::string& jsonPath, F&& build) const {
+    try {
+        return build();
+    } catch (const SceneError&) {
+        throw;
+    } catch (const Error& e) {
+        throw SceneError(sourceFile_, jsonPath, 0, 0, e.what());
+    }
+}
+
+Scene::Scene(const SceneDescription& desc)
+    : settings_(desc.settings), sourceFile_(desc.sourceFile) {
     std::map<std::string, int> textureIndex;
     for (const auto& [name, t] : desc.textures) {
         textureIndex[name] = static_cast<int>(textures_.size());
-        textures_.push_back(Texture::make(name, t));
+        textures_.push_back(located(JsonPath().key("textures").key(name).key("file").str(),
+                                    [&] { return Texture::make(name, t); }));
     }
     std::map<std::string, int> materialIndex;
     for (const auto& [name, m] : desc.materials) {
@@ -210,7 +244,8 @@ Scene::Scene(const SceneDescription& desc) : settings_(desc.settings) {
         materialIndex[name] = static_cast<int>(materials_.size());
         materials_.push_back(mat);
     }
-    for (const LightDesc& l : desc.lights) {
+    for (size_t i = 0; i < desc.lights.size(); ++i) {
+        const LightDesc& l = desc.lights[i];
         Light light;
         light.type = l.type;
         light.position = l.position;
@@ -218,7 +253,8 @@ Scene::Scene(const SceneDescription& desc) : settings_(desc.settings) {
         light.inverseSquare = l.falloff == LightDesc::Falloff::InverseSquare;
         if (l.type == LightDesc::Type::Directional) {
             if (glm::length(l.direction) == 0.0)
-                throw Error("light '" + l.name + "' has a zero direction");
+                throw SceneError(sourceFile_, "lights[" + std::to_string(i) + "].direction", 0, 0,
+                                 "light '" + l.name + "' has a zero direction");
             light.toLight = -glm::normalize(l.direction);
         }
         lights_.push_back(light);
@@ -292,15 +328,23 @@ void Scene::addObject(const ObjectDesc& obj, const Transform& parent, const std:
         ObjectDesc root = obj;
         root.material = mat;
         root.transform.reset();
-        CsgTree tree = CsgTree::make(root, toWorld);
+        CsgTree tree = located(path, [&] { return CsgTree::make(root, toWorld); });
         for (int i = 0; i < tree.leafCount(); ++i)
             so.materials.push_back(resolve(tree.leafMaterial(i), path));
         primitiveCount_ += tree.leafCount();
         so.geometry = std::move(tree);
     } else {
-        so.geometry = Shape::make(obj.shape, toWorld);
+        so.geometry = located(path, [&] { return Shape::make(obj.shape, toWorld); });
         so.materials.push_back(resolve(mat, path));
         primitiveCount_ += 1;
+    }
+    if (const Bounds3 b = so.bounds(); !b.isEmpty()) {
+        double m = 0.0;
+        for (int k = 0; k < 3; ++k) m = std::max({m, std::fabs(b.lo[k]), std::fabs(b.hi[k])});
+        if (!(m <= kMaxCoordinate))
+            throw SceneError(sourceFile_, path, 0, 0,
+                             "the object reaches coordinates of " + magnitudeText(m) +
+                                 ", beyond the 1e15 that irt can trace");
     }
     objects_.push_back(std::move(so));
 }
@@ -326,6 +370,8 @@ bool Scene::intersect(const Ray& ray, double tmin, double tmax, Hit* hit) const 
     TraceContext ctx(objects_, ray, tmin, tmax, shift);
     RTCRayHit rh;
     rh.ray = toEmbree(ray, tmin, tmax, shift);
+    if (!traceable(rh.ray))
+        return false;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(embree_->scene, &ctx.embree, &rh);
@@ -348,6 +394,8 @@ int Scene::occluder(const Ray& ray, double tmin, double tmax) const {
         return -1;
     TraceContext ctx(objects_, ray, tmin, tmax, shift);
     RTCRay r = toEmbree(ray, tmin, tmax, shift);
+    if (!traceable(r))
+        return -1;
     rtcOccluded1(embree_->scene, &ctx.embree, &r);
     return r.tfar < 0.0f ? ctx.bestObject : -1;
 }

@@ -60,8 +60,14 @@ struct Hit {
 
 class Scene {
 public:
-    /// Builds the render structures. Throws Error/ImageError (e.g. a texture that cannot
-    /// be read).
+    /// Coordinates of objects beyond this are refused: Embree traverses in floats (up to
+    /// 1.8·10¹⁸), and at 10¹⁵ a double resolves only 1/8.
+    static constexpr double kMaxCoordinate = 1e15;
+
+    /// Builds the render structures. What the loader cannot check without building (a
+    /// texture file that does not decode, a shape that rounds to nothing, an object
+    /// beyond kMaxCoordinate) throws a SceneError naming desc.sourceFile and the JSON path
+    /// of the texture, light or object (no line: the description may be ahead of the file).
     explicit Scene(const SceneDescription& desc);
     ~Scene();
     Scene(const Scene&) = delete;
@@ -95,6 +101,11 @@ private:
 
     void addObject(const ObjectDesc& obj, const Transform& parent, const std::string& material,
                    const std::string& path, const std::map<std::string, int>& materialIndex);
+    /// Runs `build`, turning an Error it throws into a SceneError at `jsonPath`.
+    template <typename F>
+    auto located(const std::string& jsonPath, F&& build) const;
+
+    std::filesystem::path sourceFile_;  ///< for SceneErrors while building
 
     std::vector<SceneObject> objects_;
     std::vector<Material> materials_;

@@ -46,13 +46,21 @@ inline Vec3 reflectDir(const Vec3& I, const Vec3& N) {
 
 /// Refracted direction of unit I through a surface with unit normal N facing against I
 /// (N·I < 0), for eta = η_incident / η_transmitted; nullopt on total internal reflection.
+/// Formed from I's part along the surface, T = I + cosI · N (|T| = sin θi): the result is
+/// eta · T − cosT · N. The textbook eta · I + (eta · cosI − cosT) · N cancels for a large
+/// eta near normal incidence (an ior of 10¹⁷ gave a zero vector, then NaN), and sin θi
+/// taken as √(1 − cos²θi) loses a tilt below 10⁻⁸ that |T| keeps.
+/// With eta = 1 (a flat object's plane) it is I itself, as the tree bound assumes.
 inline std::optional<Vec3> refractDir(const Vec3& I, const Vec3& N, double eta) {
+    if (eta == 1.0)
+        return I;
     const double cosI = -glm::dot(N, I);
-    const double sin2T = eta * eta * (1.0 - cosI * cosI);
-    if (sin2T > 1.0)
-        return std::nullopt;
-    const double cosT = std::sqrt(1.0 - sin2T);
-    return glm::normalize(eta * I + (eta * cosI - cosT) * N);
+    const Vec3 tangent = I + cosI * N;
+    const double sinT = eta * glm::length(tangent);
+    if (!(sinT <= 1.0))
+        return std::nullopt;  // total internal reflection
+    const double cosT = std::sqrt(1.0 - sinT * sinT);
+    return glm::normalize(eta * tangent - cosT * N);
 }
 
 }  // namespace irt

@@ -155,14 +155,18 @@ CameraDesc SceneReader::camera(const Value& v) const {
 /// A camera or keyframe needs a view direction and an up vector not parallel to it.
 void SceneReader::checkView(const Value& v, const Vec3& eye, const Vec3& target,
                             const std::optional<Vec3>& up) const {
-    Vec3 w = eye - target;
-    if (w == Vec3(0.0))
-        fail(v.path.key("target"), "expected a target different from the eye, got the same point");
+    const Vec3 w = eye - target;
+    const double lw = glm::length(w);
+    if (!(lw > 0.0))  // by length, as the camera normalises it
+        fail(v.path.key("target"),
+             w == Vec3(0.0) ? "expected a target different from the eye, got the same point"
+                            : "expected a target farther from the eye (their distance "
+                              "rounds to 0)");
+    if (!std::isfinite(lw))
+        fail(v.path.key("eye"), "expected coordinates small enough to compute the view direction");
     if (!up)
         return;
-    double lw = glm::length(w), lu = glm::length(*up);
-    if (!std::isfinite(lw) || !std::isfinite(lu))
-        fail(v.path.key("eye"), "expected coordinates small enough to compute the view direction");
+    const double lu = glm::length(*up);  // nonZeroVec3: positive and finite
     if (glm::length(glm::cross(*up / lu, w / lw)) <= 1e-9)
         fail(v.path.key("up"),
              "expected an up vector not parallel to the view direction (eye - target)");
@@ -363,6 +367,8 @@ PathDesc SceneReader::path(const Value& v) const {
         KeyframeDesc k;
         Value frame = required(e, "frame");
         k.frame = number(frame);
+        if (!(std::fabs(k.frame) <= kMaxKeyframe))
+            fail(frame.path, "expected a frame between -1e9 and 1e9, got " + describe(frame.j));
         if (i > 0 && !(k.frame > p.keyframes.back().frame))
             fail(frame.path, "expected a frame after the previous keyframe's " +
                                  formatNumber(p.keyframes.back().frame) + ", got " +

@@ -120,8 +120,10 @@ ObjectDesc SceneReader::object(const Value& v, int depth, bool materialAbove, bo
         Vec3 base = vec3(required(v, "base"));
         Value topV = required(v, "top");
         Vec3 top = vec3(topV);
-        if (base == top)
-            fail(topV.path, "expected top different from base, got the same point");
+        if (!(glm::length(top - base) > 0.0))  // by length, as the build normalises it
+            fail(topV.path, base == top ? "expected top different from base, got the same point"
+                                        : "expected top farther from base (their distance "
+                                          "rounds to 0)");
         double radius = positive(required(v, "radius"));
         if (type == "cylinder") {
             o.shape = CylinderDesc{base, top, radius};

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/geometric.hpp>
+
 #include "util/error.h"
 
 namespace irt::detail {
@@ -191,8 +193,15 @@ Vec3 SceneReader::vec3(const Value& v) const {
 
 Vec3 SceneReader::nonZeroVec3(const Value& v) const {
     Vec3 r = vec3(v);
-    if (r == Vec3(0.0))
-        fail(v.path, "expected a non-zero vector, got " + describe(v.j));
+    // By its length, as the build normalises it: [0, 0, 1e-320] is zero there.
+    const double length = glm::length(r);
+    if (!(length > 0.0))
+        fail(v.path, std::string(r == Vec3(0.0) ? "expected a non-zero vector, got "
+                                                : "expected a non-zero vector (its length "
+                                                  "rounds to 0), got ") +
+                         describe(v.j));
+    if (!std::isfinite(length))
+        fail(v.path, "expected a vector short enough to normalise, got " + describe(v.j));
     return r;
 }
 

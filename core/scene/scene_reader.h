@@ -24,6 +24,9 @@ using Json = nlohmann::json;
 
 constexpr int kMaxImageSize = 16384;
 constexpr int kMaxTraceDepth = 64;
+/// Keyframe numbers lie within ±kMaxKeyframe, so that a path's span and its default frame
+/// count stay exact.
+constexpr double kMaxKeyframe = 1e9;
 
 /// A JSON value and where it sits in the document.
 struct Value {

@@ -2,7 +2,12 @@
 // The base ray tracer on scenes with known answers (after pbrt-v4's analytic integrator
 // tests): mean radiance of a diffuse sphere, shadows, mirrors, refraction and total
 // internal reflection, maximum depth, and thread-count independence.
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
 #include <optional>
 #include <random>
 #include <utility>
@@ -14,9 +19,11 @@
 #include "render/shading.h"
 #include "render/whitted.h"
 #include "scene/load.h"
+#include "util/error.h"
 
 namespace irt {
 namespace {
+namespace fs = std::filesystem;
 
 ObjectDesc object(ShapeDesc shape, const std::string& material) {
     ObjectDesc o;
@@ -326,6 +333,84 @@ TEST(BaseTracer, RefractionThroughASlabKeepsTheDirection) {
     const Vec3 t2 = *refractDir(t1, -h2.surface.n, 1.5);
     EXPECT_NEAR(t2.x, std::sin(a), 1e-9);
     EXPECT_NEAR(t2.y, std::cos(a), 1e-9);
+}
+
+TEST(BaseTracer, AHugeIorRefractsToAUnitDirection) {
+    // η·I + (η·cosI − cosT)·N cancelled to a zero vector for an ior of 1e17 at normal
+    // incidence, and its NaN direction made Embree abort the process (a bad-input hunt).
+    const Vec3 N(0, 0, 1);
+    for (double eta : {1e17, 1e300, 1e-17, 1.5, 1.0}) {
+        for (double tilt : {0.0, 1e-9, 1e-3}) {
+            const Vec3 I = glm::normalize(Vec3(tilt, 0, -1));
+            const std::optional<Vec3> t = refractDir(I, N, eta);
+            if (!t)
+                continue;  // total internal reflection
+            EXPECT_NEAR(glm::length(*t), 1.0, 1e-12) << eta << " " << tilt;
+            EXPECT_LT(t->z, 0.0) << eta << " " << tilt;
+        }
+    }
+    EXPECT_EQ(*refractDir(glm::normalize(Vec3(0.3, 0, -1)), N, 1.0),
+              glm::normalize(Vec3(0.3, 0, -1)));  // the tree bound relies on it
+    // And the same through a render: a glass box of ior 1e17, seen head on.
+    SceneDescription d = glassBoxBetweenWalls();
+    for (auto& [name, m] : d.materials)
+        if (m.transmit != Color(0.0))
+            m.ior = 1e17;
+    const Scene scene(d);
+    const WhittedTracer tracer(scene);
+    RayCounts counts;
+    for (double x : {-0.3, 0.0, 0.2}) {
+        const Color c = tracer.radiance({{x, -3, 0}, {0, 1, 0}}, 0, counts);
+        EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z));
+    }
+}
+
+TEST(BaseTracer, ARayEmbreeCannotTraceHitsNothing) {
+    // Embree asserts on a non-finite or out-of-range ray and aborts: the scene refuses it.
+    const SceneDescription d = glassBoxBetweenWalls();
+    const Scene scene(d);
+    Hit hit;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (const Ray& r : {Ray{{0, -3, 0}, {nan, 1, 0}}, Ray{{0, -3, 0}, {0, 1e30, 0}},
+                         Ray{{0, nan, 0}, {0, 1, 0}}}) {
+        EXPECT_FALSE(scene.intersect(r, 1e-9, kInfinity, &hit));
+        EXPECT_FALSE(scene.occluded(r, 1e-9, kInfinity));
+    }
+}
+
+TEST(SceneBuild, WhatOnlyTheBuildFindsIsASceneErrorAtItsJsonPath) {
+    // A texture file that exists but does not decode, and an object beyond the coordinates
+    // irt can trace, pass the loader: building names the file and the place (they exited
+    // 1 with an unlocated message).
+    const fs::path dir = fs::temp_directory_path() / ("irt-build-" + std::to_string(::getpid()));
+    fs::create_directories(dir / "textures");
+    { std::ofstream(dir / "textures" / "cut.png") << "\x89PNG\r\n\x1a\n truncated"; }
+    const std::string head = R"({"format": "irt-scene", "version": 1,
+        "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "fov_y_deg": 45},)";
+    auto buildError = [&](const std::string& rest) {
+        const fs::path file = dir / "s.json";
+        { std::ofstream(file) << head << rest << "}"; }
+        const SceneDescription desc = loadScene(file);
+        try {
+            Scene scene(desc);
+        } catch (const SceneError& e) {
+            EXPECT_EQ(e.file(), file);
+            return e;
+        }
+        ADD_FAILURE() << "built: " << rest;
+        return SceneError("", "", 0, 0, "");
+    };
+    SceneError e = buildError(R"("textures": {"t": {"file": "textures/cut.png"}},
+        "materials": {"m": {"texture": "t"}},
+        "objects": [{"type": "sphere", "material": "m", "center": [0, 0, 0], "radius": 1}])");
+    EXPECT_EQ(e.jsonPath(), "textures.t.file");
+    EXPECT_NE(e.message().find("cut.png"), std::string::npos) << e.what();
+    e = buildError(R"("materials": {"m": {}}, "objects": [{"type": "group", "children": [
+        {"type": "sphere", "material": "m", "center": [0, 0, 0], "radius": 1},
+        {"type": "sphere", "material": "m", "center": [0, 0, -1e17], "radius": 1}]}])");
+    EXPECT_EQ(e.jsonPath(), "objects[0].children[1]");
+    EXPECT_NE(e.message().find("beyond the 1e15"), std::string::npos) << e.what();
+    fs::remove_all(dir);
 }
 
 TEST(BaseTracer, MirrorsRecurseToMaxDepth) {

@@ -171,6 +171,21 @@ const BadScene kBadScenes[] = {
      "expected the eye to stay off the target since the previous keyframe, but it passes "
      "through it at frame 0.25",
      "paths[0].keyframes[1].eye", 7, 25, ""},
+    // Vectors and distances judged by their length, as the build normalises them (found by
+    // a bad-input hunt: these loaded, then failed to build with no location).
+    {"cylinder_top_rounds_to_base", "expected top farther from base (their distance rounds to 0)",
+     "objects[0].top", 7, 69, ""},
+    {"disk_normal_underflows",
+     "expected a non-zero vector (its length rounds to 0), got [0,0,1e-320]", "objects[0].normal",
+     7, 70, ""},
+    {"camera_eye_rounds_to_target",
+     "expected a target farther from the eye (their distance rounds to 0)", "camera.target", 4, 47,
+     ""},
+    // Keyframes get the camera's range checks (an eye of 1e155 made Embree abort a walk).
+    {"keyframe_eye_too_far", "expected coordinates small enough to compute the view direction",
+     "paths[0].keyframes[1].eye", 7, 25, ""},
+    {"keyframe_frame_too_large", "expected a frame between -1e9 and 1e9, got -1e+308",
+     "paths[0].keyframes[0].frame", 6, 15, ""},
     {"path_no_keyframes", "expected at least 1 keyframe, got an empty array", "paths[0].keyframes",
      5, 40, ""},
     {"texture_escape_dotdot", "resolves outside the scene folder", "textures.wood.file", 4, 33, ""},
