@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Screenshots of irt-studio on the museum scene under Xvfb, into docs/images/.
-# Usage: tools/studio-screenshots.sh [build-dir]   (default: build)
+# Usage: tools/studio-screenshots.sh [build-dir]   (default: build/release, the preset's)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-build="${1:-$root/build}"
+build="${1:-$root/build/release}"
 studio="$build/app/irt-studio"
 [ -x "$studio" ] || { echo "no $studio; build the irt-studio target first" >&2; exit 1; }
 command -v xvfb-run >/dev/null || { echo "xvfb-run missing (tools/install-deps.sh installs it)" >&2; exit 1; }

@@ -43,7 +43,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
     cmd->add_option("--out", args.out, "Output image, .png or .exr (default: SCENE-NAME.png)");
     cmd->add_option("--stats", args.stats, "Write render statistics as JSON to this file");
     cmd->add_option("--mode", args.mode,
-                    "base: the reference Whitted tracer; interp: radiance interpolants within "
+                    "base: the reference Whitted tracer (default); interp: radiance interpolants within "
                     "epsilon of base")
         ->check(CLI::IsMember({"base", "interp"}));
     cmd->add_option("--epsilon", args.epsilon,
@@ -141,7 +141,7 @@ int runRender(const RenderArgs& args) {
         io.epsilon = epsilon;
         io.unsafeSkipNonlinearity = args.unsafeNoNonlinearity;
         args.cache.applyTo(io);
-        if (io.unsafeSkipNonlinearity && !args.quiet)
+        if (io.unsafeSkipNonlinearity)  // even with -q: the images are not bounded
             std::fprintf(stderr,
                          "irt: WARNING: --unsafe-no-nonlinearity: interpolated pixels "
                          "are not bounded by epsilon\n");
