@@ -44,6 +44,15 @@ irt_cli_test(stats_folder_missing 2 "--stats: folder '[^']*no/such' does not exi
 irt_cli_test(stats_is_folder 2 "--stats: '[^']*cli-out' is a folder, not a file" render
              ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/stats_is_folder.png
              --stats ${IRT_CLI_OUT} ABSENT ${IRT_CLI_OUT}/stats_is_folder.png)
+# An output that names an input or another output is refused before anything is read or
+# written (a --stats naming the scene overwrote the scene).
+irt_cli_test(stats_is_the_scene 2 "--stats: '[^']*stats-scene.json' is the input file" render
+             ${IRT_CLI_OUT}/stats-scene.json --size 8x8 --out ${IRT_CLI_OUT}/stats-scene.png
+             --stats ${IRT_CLI_OUT}/stats-scene.json KEEP ${IRT_CLI_OUT}/stats-scene.json)
+irt_cli_test(out_is_stats 2 "--out and --stats name the same file" render
+             ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/out-is-stats.png
+             --stats ${IRT_CLI_OUT}/../cli-out/out-is-stats.png
+             KEEP ${IRT_CLI_OUT}/out-is-stats.png)
 # A pipe or device is never renamed over (it would become a regular file), and every output
 # is checked before any is written: a debug view that cannot be written keeps the others.
 if(NOT EXISTS ${IRT_CLI_OUT}/stats.fifo)

@@ -66,11 +66,40 @@ CLI::Validator realRange(double lo, double hi) {
     return CLI::Validator(
         [range](std::string& text) {
             double v = 0.0;
-            if (CLI::detail::lexical_cast(text, v) && std::isnan(v))
+            if (!CLI::detail::lexical_cast(text, v) || std::isnan(v))
                 return "Value " + text + " is not a number";
             return range(text);
         },
         range.get_description());
+}
+
+CLI::Validator nonEmpty() {
+    return CLI::Validator(
+        [](std::string& text) {
+            return text.empty() ? std::string("expected a value, got an empty string")
+                                : std::string();
+        },
+        "");
+}
+
+void requireNotAnInput(const std::string& flag, const std::filesystem::path& out,
+                       const std::vector<std::filesystem::path>& inputs) {
+    std::error_code ec;
+    for (const std::filesystem::path& in : inputs)
+        if (std::filesystem::equivalent(out, in, ec))
+            throw UsageError{flag + ": '" + out.string() + "' is the input file '" + in.string() +
+                             "'; writing there would overwrite it"};
+}
+
+void requireDistinct(const std::string& flagA, const std::filesystem::path& a,
+                     const std::string& flagB, const std::filesystem::path& b) {
+    auto canonical = [](const std::filesystem::path& p) {
+        std::error_code ec;
+        std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
+        return ec ? std::filesystem::absolute(p, ec).lexically_normal() : c;
+    };
+    if (canonical(a) == canonical(b))
+        throw UsageError{flagA + " and " + flagB + " name the same file '" + a.string() + "'"};
 }
 
 std::pair<int, int> parseSize(const std::string& text) {

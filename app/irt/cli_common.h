@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -49,6 +50,17 @@ struct UsageError {
 /// A real flag's check: in [lo, hi], and a number (CLI::Range lets NaN through, as it
 /// compares false with both bounds).
 CLI::Validator realRange(double lo, double hi);
+
+/// A text flag's check: not empty (`--out ''` would otherwise mean "not given").
+CLI::Validator nonEmpty();
+
+/// Throw UsageError unless output `out` is none of `inputs` (a --stats naming the scene
+/// file would overwrite the scene).
+void requireNotAnInput(const std::string& flag, const std::filesystem::path& out,
+                       const std::vector<std::filesystem::path>& inputs);
+/// Throw UsageError if two outputs name the same file.
+void requireDistinct(const std::string& flagA, const std::filesystem::path& a,
+                     const std::string& flagB, const std::filesystem::path& b);
 
 /// A real as printf's %g writes it (48, 12.5, 1e+09).
 std::string formatReal(double v);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <new>
 
 #include <CLI/CLI.hpp>
 
@@ -62,6 +63,10 @@ int main(int argc, char** argv) {
         return kBadInput;
     } catch (const irt::Error& e) {
         std::cerr << "irt: " << e.what() << "\n";
+        return kFailure;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "irt: out of memory: try a smaller --size, or --memory-limit for the "
+                     "interpolant cache\n";
         return kFailure;
     } catch (const std::exception& e) {
         std::cerr << "irt: internal error: " << e.what() << "\n";

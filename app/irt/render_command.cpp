@@ -36,15 +36,20 @@ void printSummary(const FrameResult& f, const std::filesystem::path& out, int w,
 void addRenderCommand(CLI::App& app, RenderArgs& args) {
     CLI::App* cmd = app.add_subcommand("render", "Render one frame of a scene");
     cmd->add_option("SCENE", args.scene, "Scene file (.json)")->required();
-    cmd->add_option("--view", args.view, "Named view of the scene (default: its camera)");
-    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)");
+    cmd->add_option("--view", args.view, "Named view of the scene (default: its camera)")
+        ->check(nonEmpty());
+    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)")
+        ->check(nonEmpty());
     cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
         ->check(CLI::Range(1, 1024));
-    cmd->add_option("--out", args.out, "Output image, .png or .exr (default: SCENE-NAME.png)");
-    cmd->add_option("--stats", args.stats, "Write render statistics as JSON to this file");
-    cmd->add_option("--mode", args.mode,
-                    "base: the reference Whitted tracer (default); interp: radiance interpolants within "
-                    "epsilon of base")
+    cmd->add_option("--out", args.out, "Output image, .png or .exr (default: SCENE-NAME.png)")
+        ->check(nonEmpty());
+    cmd->add_option("--stats", args.stats, "Write render statistics as JSON to this file")
+        ->check(nonEmpty());
+    cmd->add_option(
+           "--mode", args.mode,
+           "base: the reference Whitted tracer (default); interp: radiance interpolants within "
+           "epsilon of base")
         ->check(CLI::IsMember({"base", "interp"}));
     cmd->add_option("--epsilon", args.epsilon,
                     "Interp error bound: |interp - base| <= epsilon * max(base, 1/255) "
@@ -96,8 +101,12 @@ int runRender(const RenderArgs& args) {
     if (!isWritableImagePath(out))
         throw UsageError{"--out: unsupported image type '" + out.string() + "' (use .png or .exr)"};
     requireWritableFile("--out", out);
-    if (!args.stats.empty())
+    requireNotAnInput("--out", out, {args.scene});
+    if (!args.stats.empty()) {
         requireWritableFile("--stats", args.stats);
+        requireNotAnInput("--stats", args.stats, {args.scene});
+        requireDistinct("--out", out, "--stats", args.stats);
+    }
     const bool interp = args.mode == "interp";
     if (!interp && (args.verify || !args.debugViews.empty() || args.unsafeNoNonlinearity))
         throw UsageError{"--verify, --debug-view and --unsafe-no-nonlinearity need --mode interp"};

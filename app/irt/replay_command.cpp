@@ -64,7 +64,8 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
                     "Edit script (.json): {\"steps\": [{\"patch\": [...]} or {\"camera\": "
                     "{...}}, ...]}")
         ->required();
-    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)");
+    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)")
+        ->check(nonEmpty());
     cmd->add_option("--mode", args.mode,
                     "base: the reference Whitted tracer for every frame; interp: one "
                     "interpolant cache kept across the edits (default)")
@@ -74,8 +75,10 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
     cmd->add_flag("--verify", args.verify,
                   "Interp: also render base for every frame of the edited scene and count "
                   "pixels over the bound (exit status 3 if any)");
-    cmd->add_option("--out-dir", args.outDir, "Write frame_000.png, frame_001.png, ... here");
-    cmd->add_option("--stats", args.stats, "Write per-step statistics as JSON to this file");
+    cmd->add_option("--out-dir", args.outDir, "Write frame_000.png, frame_001.png, ... here")
+        ->check(nonEmpty());
+    cmd->add_option("--stats", args.stats, "Write per-step statistics as JSON to this file")
+        ->check(nonEmpty());
     cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
         ->check(CLI::Range(1, 1024));
     cmd->add_flag("--no-fast-path", args.noFastPath,
@@ -100,8 +103,10 @@ int runReplay(const ReplayArgs& args) {
             "--verify, --no-fast-path, --no-pixel-cache and --no-reweight need --mode interp"};
     if (!args.outDir.empty())
         requireWritableFolder("--out-dir", args.outDir);
-    if (!args.stats.empty())
+    if (!args.stats.empty()) {
         requireWritableFile("--stats", args.stats);
+        requireNotAnInput("--stats", args.stats, {args.scene, args.script});
+    }
     std::optional<std::pair<int, int>> size;
     if (!args.size.empty())
         size = parseSize(args.size);

@@ -26,11 +26,13 @@ constexpr int kMaxFrames = 100000;
 void addWalkCommand(CLI::App& app, WalkArgs& args) {
     CLI::App* cmd = app.add_subcommand("walk", "Render a camera path of a scene (a walkthrough)");
     cmd->add_option("SCENE", args.scene, "Scene file (.json)")->required();
-    cmd->add_option("--path", args.path, "Camera path of the scene (default: its first)");
+    cmd->add_option("--path", args.path, "Camera path of the scene (default: its first)")
+        ->check(nonEmpty());
     cmd->add_option("--frames", args.frames,
                     "Frames, spread evenly over the path (default: one per keyframe unit)")
         ->check(CLI::Range(1, kMaxFrames));
-    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)");
+    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)")
+        ->check(nonEmpty());
     cmd->add_option("--mode", args.mode,
                     "base: the reference Whitted tracer; interp: interpolants within epsilon of "
                     "base, with the reprojection fast path (default)")
@@ -41,8 +43,10 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
                   "Interp: also render base for every frame and count pixels over the bound "
                   "(exit status 3 if any)");
     cmd->add_option("--out-dir", args.outDir,
-                    "Write frame-NNNN.png (and debug views frame-NNNN.VIEW.png) into this folder");
-    cmd->add_option("--stats", args.stats, "Write per-frame statistics as JSON to this file");
+                    "Write frame-NNNN.png (and debug views frame-NNNN.VIEW.png) into this folder")
+        ->check(nonEmpty());
+    cmd->add_option("--stats", args.stats, "Write per-frame statistics as JSON to this file")
+        ->check(nonEmpty());
     cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
         ->check(CLI::Range(1, 1024));
     cmd->add_option("--debug-view", args.debugViews,
@@ -72,8 +76,10 @@ int runWalk(const WalkArgs& args) {
         throw UsageError{"--debug-view needs --out-dir"};
     if (!args.outDir.empty())
         requireWritableFolder("--out-dir", args.outDir);
-    if (!args.stats.empty())
+    if (!args.stats.empty()) {
         requireWritableFile("--stats", args.stats);
+        requireNotAnInput("--stats", args.stats, {args.scene});
+    }
     std::optional<std::pair<int, int>> size;
     if (!args.size.empty())
         size = parseSize(args.size);

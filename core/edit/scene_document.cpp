@@ -5,8 +5,17 @@
 #include "util/error.h"
 
 namespace irt {
-
 namespace {
+
+/// nlohmann's message without its "[json.exception.out_of_range.403] " prefix, which means
+/// nothing to the person whose edit it is.
+std::string withoutExceptionId(const nlohmann::json::exception& e) {
+    std::string what = e.what();
+    if (what.rfind("[json.exception.", 0) == 0)
+        if (const std::size_t end = what.find("] "); end != std::string::npos)
+            what.erase(0, end + 2);
+    return what;
+}
 
 std::string pointerOf(const Json& op) {
     if (op.is_object() && op.contains("path") && op["path"].is_string())
@@ -84,7 +93,7 @@ AppliedEdit SceneDocument::apply(const Json& patch) {
                 where = jsonPathOf(pointerOf(op));
                 break;
             }
-        throw SceneError(file, where, 0, 0, std::string("the edit does not apply: ") + e.what());
+        throw SceneError(file, where, 0, 0, "the edit does not apply: " + withoutExceptionId(e));
     }
     // The loader has the last word on what a scene may hold; its errors name the JSON path.
     // Their line and column would be those of this dump, not of anything the user has.
