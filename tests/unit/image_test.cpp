@@ -1,11 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Image output (PNG display transform, EXR linear), texture lookups, atomic writes.
-#include <sys/resource.h>
 #include <sys/stat.h>
 
 #include <bit>
 #include <cmath>
-#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +12,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include "file_size_limit.h"
 #include "image/image.h"
 #include "render/texture.h"
 #include "util/atomic_file.h"
@@ -202,21 +201,15 @@ TEST(Image, AWriteThatRunsOutOfSpaceFailsAndKeepsTheOldFile) {
     for (const char* name : {"old.png", "old.exr"}) {
         const fs::path file = dir / name;
         writeFileAtomic(file, "old contents");
-        struct rlimit saved {};
-        ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
-        auto oldHandler = std::signal(SIGXFSZ, SIG_IGN);
-        struct rlimit tight = saved;
-        tight.rlim_cur = 1024;
-        ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &tight), 0);
         bool threw = false;
-        try {
-            writeImage(image, file);
-        } catch (const ImageError& e) {
-            threw = true;
-            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
-        }
-        ::setrlimit(RLIMIT_FSIZE, &saved);
-        std::signal(SIGXFSZ, oldHandler);
+        irt::testing::withFileSizeLimit(1024, [&] {
+            try {
+                writeImage(image, file);
+            } catch (const ImageError& e) {
+                threw = true;
+                EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+            }
+        });
         EXPECT_TRUE(threw) << name;
         EXPECT_EQ(readAll(file), "old contents") << name;
     }

@@ -6,16 +6,15 @@
 // old file as it was and no temporary file behind.
 #include <gtest/gtest.h>
 
-#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "file_size_limit.h"
 #include "scene/load.h"
 #include "scene/save.h"
 #include "util/error.h"
@@ -287,22 +286,16 @@ TEST(SceneSave, FailedWriteLeavesTheOldFileIntact) {
     const std::string old = "old contents\n";
     writeFile(file, old);
 
-    struct rlimit saved {};
-    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
-    auto oldHandler = std::signal(SIGXFSZ, SIG_IGN);
-    struct rlimit tight = saved;
-    tight.rlim_cur = 64;
-    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &tight), 0);
     bool threw = false;
     std::string what;
-    try {
-        saveScene(everything(), file);
-    } catch (const Error& e) {
-        threw = true;
-        what = e.what();
-    }
-    ::setrlimit(RLIMIT_FSIZE, &saved);
-    std::signal(SIGXFSZ, oldHandler);
+    irt::testing::withFileSizeLimit(64, [&] {
+        try {
+            saveScene(everything(), file);
+        } catch (const Error& e) {
+            threw = true;
+            what = e.what();
+        }
+    });
 
     EXPECT_TRUE(threw);
     EXPECT_NE(what.find(file.string()), std::string::npos) << what;
