@@ -339,12 +339,17 @@ void Scene::addObject(const ObjectDesc& obj, const Transform& parent, const std:
         primitiveCount_ += 1;
     }
     if (const Bounds3 b = so.bounds(); !b.isEmpty()) {
-        double m = 0.0;
-        for (int k = 0; k < 3; ++k) m = std::max({m, std::fabs(b.lo[k]), std::fabs(b.hi[k])});
+        double m = 0.0;  // NaN (inf − inf in a transform) stays NaN: std::max would drop it
+        for (int k = 0; k < 3; ++k)
+            for (double v : {std::fabs(b.lo[k]), std::fabs(b.hi[k])})
+                m = v > m || std::isnan(v) ? v : m;
         if (!(m <= kMaxCoordinate))
             throw SceneError(sourceFile_, path, 0, 0,
-                             "the object reaches coordinates of " + magnitudeText(m) +
-                                 ", beyond the 1e15 that irt can trace");
+                             std::isnan(m)
+                                 ? std::string("the object's coordinates overflow (its "
+                                               "bounds are not numbers)")
+                                 : "the object reaches coordinates of " + magnitudeText(m) +
+                                       ", beyond the 1e15 that irt can trace");
     }
     objects_.push_back(std::move(so));
 }

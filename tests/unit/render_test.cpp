@@ -410,6 +410,12 @@ TEST(SceneBuild, WhatOnlyTheBuildFindsIsASceneErrorAtItsJsonPath) {
         {"type": "sphere", "material": "m", "center": [0, 0, -1e17], "radius": 1}]}])");
     EXPECT_EQ(e.jsonPath(), "objects[0].children[1]");
     EXPECT_NE(e.message().find("beyond the 1e15"), std::string::npos) << e.what();
+    // A thin cylinder a 1e300 long: its transformed box is NaN, which std::max dropped, so
+    // it reached the linetrees (found by fuzzing).
+    e = buildError(R"("materials": {"m": {}}, "objects": [{"type": "cylinder", "material": "m",
+        "base": [-3, 0.3, 1.5], "top": [3, -1e300, 1.5], "radius": 0.0005}])");
+    EXPECT_EQ(e.jsonPath(), "objects[0]");
+    EXPECT_NE(e.message().find("overflow"), std::string::npos) << e.what();
     fs::remove_all(dir);
 }
 
