@@ -384,7 +384,9 @@ TEST(SceneBuild, WhatOnlyTheBuildFindsIsASceneErrorAtItsJsonPath) {
     // 1 with an unlocated message).
     const fs::path dir = fs::temp_directory_path() / ("irt-build-" + std::to_string(::getpid()));
     fs::create_directories(dir / "textures");
-    { std::ofstream(dir / "textures" / "cut.png") << "\x89PNG\r\n\x1a\n truncated"; }
+    // Not a PNG at all: a PNG cut short makes libpng longjmp out of OIIO's C++ frames,
+    // which leaks OIIO's error string (31 bytes, under LeakSanitizer), not ours.
+    { std::ofstream(dir / "textures" / "cut.png") << "not an image"; }
     const std::string head = R"({"format": "irt-scene", "version": 1,
         "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "fov_y_deg": 45},)";
     auto buildError = [&](const std::string& rest) {
