@@ -20,8 +20,8 @@ fs::path folderOf(const fs::path& target) {
     return target.has_parent_path() ? target.parent_path() : fs::path(".");
 }
 
-}  // namespace
-
+/// Throws Error unless `target` may be replaced: its folder exists, and it is either
+/// absent or a regular file (links followed).
 void requireReplaceableFile(const fs::path& target) {
     auto fail = [&](const std::string& why) {
         throw Error(target.string() + ": cannot write: " + why);
@@ -38,6 +38,8 @@ void requireReplaceableFile(const fs::path& target) {
                                  : "it is not a regular file (a device, pipe or socket is "
                                    "never replaced)");
 }
+
+}  // namespace
 
 void writeFileAtomic(const fs::path& target, std::string_view contents) {
     auto fail = [&](const std::string& why) {

@@ -17,9 +17,4 @@ namespace irt {
 /// file, and saying why.
 void writeFileAtomic(const std::filesystem::path& target, std::string_view contents);
 
-/// Throws Error, as writeFileAtomic would, unless `target` may be replaced: its folder
-/// exists, and it is either absent or a regular file (links followed). For checks made
-/// before long work.
-void requireReplaceableFile(const std::filesystem::path& target);
-
 }  // namespace irt
