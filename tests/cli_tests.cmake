@@ -8,14 +8,15 @@ file(MAKE_DIRECTORY ${IRT_CLI_OUT})
 
 function(irt_cli_test name code regex)
     cmake_parse_arguments(
-        T "" "KEEP;ABSENT;STATS;BUILT;MIN_PIXELS;INTERRUPT;INTERRUPTED_STATS" "" ${ARGN})
+        T "" "KEEP;ABSENT;STATS;BUILT;MIN_PIXELS;INTERRUPT;INTERRUPTED_STATS;FORBID" "" ${ARGN})
     set(cmd $<TARGET_FILE:irt> ${T_UNPARSED_ARGUMENTS})
     list(JOIN cmd "|" cmd_joined)
     add_test(NAME cli.${name}
              COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd_joined}" -DCODE=${code} "-DREGEX=${regex}"
                      -DKEEP=${T_KEEP} -DABSENT=${T_ABSENT} -DSTATS=${T_STATS} -DBUILT=${T_BUILT}
                      -DMIN_PIXELS=${T_MIN_PIXELS} -DINTERRUPT=${T_INTERRUPT}
-                     -DINTERRUPTED_STATS=${T_INTERRUPTED_STATS} -P ${IRT_EXPECT})
+                     -DINTERRUPTED_STATS=${T_INTERRUPTED_STATS} "-DFORBID=${T_FORBID}"
+                     -P ${IRT_EXPECT})
     set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
 endfunction()
 
@@ -29,6 +30,9 @@ irt_cli_test(bad_size 2 "--size: expected WxH" render ${IRT_SCENES}/sphere.json 
              --out ${IRT_CLI_OUT}/bad_size.png KEEP ${IRT_CLI_OUT}/bad_size.png)
 irt_cli_test(zero_size 2 "--size" render ${IRT_SCENES}/sphere.json --size 0x10)
 irt_cli_test(bad_threads 2 "--threads" render ${IRT_SCENES}/sphere.json --threads 0)
+# More threads than cores run as asked: oneTBB capped them at the cores, with a warning.
+irt_cli_test(threads_beyond_cores 0 "" render ${IRT_SCENES}/sphere.json --size 32x24 --threads 64
+             --mode interp --out ${IRT_CLI_OUT}/threads_beyond_cores.png FORBID "TBB")
 irt_cli_test(bad_mode 2 "--mode" render ${IRT_SCENES}/sphere.json --mode fancy)
 irt_cli_test(bad_out_type 2 "unsupported image type" render ${IRT_SCENES}/sphere.json
              --out ${IRT_CLI_OUT}/x.tiff)

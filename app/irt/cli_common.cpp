@@ -10,6 +10,8 @@
 #include <cmath>
 #include <csignal>
 
+#include <oneapi/tbb/info.h>
+
 #include "gl/id_buffer.h"
 #include "interp/interp_renderer.h"
 #include "interp/interp_stats.h"
@@ -53,6 +55,13 @@ const CancelToken& interruptToken() {
 
 int interruptedStatus() {
     return 128 + (gInterruptSignal != 0 ? int(gInterruptSignal) : SIGINT);
+}
+
+std::optional<tbb::global_control> allowThreads(int threads) {
+    if (threads <= tbb::info::default_concurrency())
+        return std::nullopt;
+    return std::make_optional<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                   std::size_t(threads));
 }
 
 std::string formatReal(double v) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <oneapi/tbb/global_control.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -61,6 +62,11 @@ void requireNotAnInput(const std::string& flag, const std::filesystem::path& out
 /// Throw UsageError if two outputs name the same file.
 void requireDistinct(const std::string& flagA, const std::filesystem::path& a,
                      const std::string& flagB, const std::filesystem::path& b);
+
+/// Lets a --threads value above the machine's cores run that many workers: oneTBB caps
+/// every arena at the cores unless told otherwise, and warns on stderr. Keep the result
+/// alive while rendering; empty when `threads` is 0 (every core) or within the cores.
+std::optional<tbb::global_control> allowThreads(int threads);
 
 /// A real as printf's %g writes it (48, 12.5, 1e+09).
 std::string formatReal(double v);

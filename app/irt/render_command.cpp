@@ -129,6 +129,7 @@ int runRender(const RenderArgs& args) {
     const Camera camera(cameraDesc, width, height);
     RenderOptions options;
     options.threads = args.threads;
+    const auto threadAllowance = allowThreads(args.threads);
     const std::string label = "rendering " + std::to_string(width) + "x" + std::to_string(height);
 
     // Ctrl+C stops the render, and an unfinished image is not written.

@@ -138,6 +138,7 @@ int runReplay(const ReplayArgs& args) {
     std::unique_ptr<Scene> scene = std::make_unique<Scene>(*desc);
     RenderOptions options;
     options.threads = args.threads;
+    const auto threadAllowance = allowThreads(args.threads);
     std::optional<InterpRenderer> renderer;
     std::string fastPath = "off";
     if (interp) {

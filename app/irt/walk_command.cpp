@@ -124,6 +124,7 @@ int runWalk(const WalkArgs& args) {
     const Scene scene(desc);
     RenderOptions options;
     options.threads = args.threads;
+    const auto threadAllowance = allowThreads(args.threads);
     std::optional<InterpRenderer> renderer;
     std::string fastPath = "off";
     if (interp) {

@@ -3,12 +3,13 @@
 # contents (bad input must leave existing files untouched).
 # With BUILT, that an interp run built valid interpolants (at the cost-model threshold
 # MIN_PIXELS, when given).
+# With FORBID, that the output does not match that regular expression.
 # With ABSENT, that the run left no file at that path (a command that fails on a flag must
 # fail before it writes anything).
 # With INTERRUPT, the command gets SIGINT (Ctrl+C) after that many seconds; with
 # INTERRUPTED_STATS, that its stats file holds the frames it finished, says it was
 # interrupted and (the run was verified) counts no violations in its summary.
-#   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DKEEP=path] [-DABSENT=path]
+#   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DFORBID=...] [-DKEEP=path] [-DABSENT=path]
 #         [-DSTATS=file.json] [-DBUILT=stats.json [-DMIN_PIXELS=N]]
 #         [-DINTERRUPT=seconds [-DINTERRUPTED_STATS=file.json]] -P expect.cmake
 if(KEEP)
@@ -31,6 +32,9 @@ if(NOT rc STREQUAL CODE)
 endif()
 if(REGEX AND NOT all MATCHES "${REGEX}")
     message(FATAL_ERROR "output does not match '${REGEX}'\n--- output ---\n${all}")
+endif()
+if(FORBID AND all MATCHES "${FORBID}")
+    message(FATAL_ERROR "output matches '${FORBID}'\n--- output ---\n${all}")
 endif()
 if(KEEP)
     file(READ ${KEEP} kept)
