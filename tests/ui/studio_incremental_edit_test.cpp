@@ -15,6 +15,7 @@
 #include "viewport/viewport.h"
 
 #include <QCheckBox>
+#include <QMessageBox>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
@@ -228,6 +229,47 @@ private Q_SLOTS:
         QVERIFY(undone);
         QCOMPARE(doc->description().materials.at("plaster").diffuse, original);
         QCOMPARE(undone->renderer.get(), edited->renderer.get());
+    }
+
+    void aSceneThatCannotBuildIsReportedOnceAndUndoRendersAgain() {
+        // An object beyond the coordinates irt traces passes the loader (and so applyEdit);
+        // only building the scene on the render thread finds it. The viewport once logged an
+        // info line for it, kept showing the old image, and rebuilt on every camera move.
+        Studio studio(kScenes + "sphere.json");
+        QVERIFY(studio.settle());
+        StudioDocument* doc = studio.window.document();
+        QSignalSpy failed(studio.viewport, &Viewport::buildFailed);
+        QVERIFY(doc->applyEdit(
+            setValuePatch(doc->json(), "/objects/0/center", vec3Json(Vec3(0.0, 0.0, -1e17))),
+            "Center"));
+        QVERIFY(failed.wait(30000));
+        const QString text = failed.at(0).at(0).toString();
+        QVERIFY2(text.contains("objects[0]") && text.contains("beyond the 1e15"), qPrintable(text));
+        QMessageBox* box = nullptr;
+        QTRY_VERIFY((box = studio.window.findChild<QMessageBox*>("errorBox")));
+        QVERIFY2(box->text().contains("beyond the 1e15"), qPrintable(box->text()));
+        box->close();
+        QVERIFY(!studio.viewport->latestFullFrame());  // the old scene's image is gone
+        QCOMPARE(studio.viewport->currentImage().width(), 0);
+
+        // Moving the camera neither retries the build nor reports it again.
+        const int framesBefore = int(studio.stats->count());
+        QVERIFY(studio.window.setCamera([&] {
+            CameraDesc c = doc->description().camera;
+            c.fovYDeg = 30.0;
+            return c;
+        }()));
+        QTest::qWait(1500);
+        QCOMPARE(failed.count(), 1);
+        QCOMPARE(int(studio.stats->count()), framesBefore);
+        QVERIFY(!studio.window.findChild<QMessageBox*>("errorBox"));
+
+        // Undoing the camera and the edit renders the scene again.
+        doc->undoStack()->undo();
+        doc->undoStack()->undo();
+        QVERIFY(doc->json()["objects"][0]["center"] == Json::array({0.0, 0.0, 0.0}));
+        QVERIFY(studio.settle(framesBefore));
+        QCOMPARE(failed.count(), 1);
     }
 
     void lightColourEditReweightsOnlyWhenAsked() {

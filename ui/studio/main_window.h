@@ -106,6 +106,9 @@ public Q_SLOTS:
     bool setCamera(const irt::CameraDesc& camera, int gesture = 0);
     void logInfo(const QString& text);
     void logError(const QString& text);
+    /// Logs `text` as an error and shows it in a window-modal box that does not block (the
+    /// scene stays usable behind it); the box is named "errorBox".
+    void showError(const QString& title, const QString& text);
 
 protected:
     void closeEvent(QCloseEvent* event) override;
@@ -116,7 +119,6 @@ private:
     void buildDocks();
     void buildMenus();
     bool maybeSave();
-    void showError(const QString& title, const QString& text);
     void updateTitle();
     void addRecent(const QString& path);
     void rebuildRecentMenu();

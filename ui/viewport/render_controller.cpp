@@ -308,7 +308,10 @@ void RenderController::loop() {
             rendering_ = true;
             cancel_ = std::make_shared<CancelToken>();
         }
-        if (r.scene && ((!r.rebuild && state_) || rebuild(r)))
+        // A scene that failed to build fails again, as does the same scene from another
+        // camera (the camera is no part of the build): only an edit is worth a try.
+        const bool known = !state_ && failedScene_ && (r.scene == failedScene_ || !r.rebuild);
+        if (r.scene && !known && ((!r.rebuild && state_) || rebuild(r)))
             renderRequest(r);
         std::lock_guard lock(mutex_);
         rendering_ = false;
@@ -336,9 +339,11 @@ bool RenderController::rebuild(const Request& r) {
         // Never render the old scene after an edit.
         state_.reset();
         edit_.reset();
-        Q_EMIT message(QString("Viewport: cannot build the scene: %1").arg(e.what()));
+        failedScene_ = r.scene;
+        Q_EMIT buildFailed(r.id, QString::fromStdString(e.what()));
         return false;
     }
+    failedScene_.reset();
     if (!state_) {
         // The first scene (or the first after one that could not be built): nothing to keep.
         state_ = std::move(next);

@@ -221,6 +221,10 @@ Q_SIGNALS:
     /// Progress of the frame in flight, in [0, 1].
     void progress(double fraction);
     void message(const QString& text);
+    /// The scene of `request` cannot be built (a texture that does not decode, an object
+    /// beyond the coordinates irt traces): `text` names the file and the place. Nothing is
+    /// shown until a later scene builds; camera moves meanwhile do not retry this one.
+    void buildFailed(quint64 request, const QString& text);
 
 private:
     struct Request {
@@ -265,6 +269,8 @@ private:
     std::uint64_t nextFrame_ = 1;
 
     std::shared_ptr<RenderState> state_;  ///< worker thread only
+    /// Worker thread only: the scene whose build failed last, not retried until it changes.
+    std::shared_ptr<const SceneDescription> failedScene_;
     /// Worker thread only: the last edit, until a refined frame after it is handed out.
     std::shared_ptr<const EditReport> edit_;
     /// Worker thread only: no full-size frame of state_ has been handed out yet (so the next

@@ -76,6 +76,20 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
         Qt::QueuedConnection);
     connect(controller_, &RenderController::message, this, &Viewport::message,
             Qt::QueuedConnection);
+    connect(
+        controller_, &RenderController::buildFailed, this,
+        [this](quint64 request, const QString& text) {
+            if (request < sceneRequest_ || text == buildError_)
+                return;  // a later scene is on its way, or this one was reported
+            buildError_ = text;
+            latest_.reset();  // never show the old scene for the new one
+            latestFull_.reset();
+            stopAction_->setEnabled(false);
+            updatePanes();
+            Q_EMIT renderStopped();
+            Q_EMIT buildFailed(text);
+        },
+        Qt::QueuedConnection);
     // The fast path's id buffer (SPEC 5) is drawn in a Qt OpenGL context of the viewport,
     // made on the render thread on this offscreen surface (created here: Qt wants surfaces
     // made on the GUI thread). Where Qt has no OpenGL (the offscreen platform of the
@@ -188,8 +202,10 @@ void Viewport::setScene(std::shared_ptr<const irt::SceneDescription> scene, bool
         camera_ = scene->camera;
     }
     const std::uint64_t id = controller_->setScene(scene, cameraOnly);
-    if (!cameraOnly)
+    if (!cameraOnly) {
         sceneRequest_ = id;
+        buildError_.clear();
+    }
     requested(id);
     restart();
 }
@@ -283,7 +299,7 @@ void Viewport::restart() {
 void Viewport::requested(std::uint64_t id) {
     lastRequest_ = id;
     stopped_ = false;
-    stopAction_->setEnabled(true);
+    stopAction_->setEnabled(buildError_.isEmpty());  // a scene that cannot build renders nothing
 }
 
 void Viewport::stopRendering() {
@@ -437,6 +453,14 @@ QString Viewport::frameCaption() const {
 }
 
 void Viewport::updatePanes() {
+    if (!buildError_.isEmpty()) {
+        for (ViewPane* pane : {main_, side_}) {
+            pane->setImage(Image());
+            pane->setLinetree(nullptr);
+            pane->setCaption("cannot render this scene: " + buildError_);
+        }
+        return;
+    }
     if (!latest_)
         return;
     const ViewportFrame& f = *latest_;

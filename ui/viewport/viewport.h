@@ -117,6 +117,9 @@ Q_SIGNALS:
     void pixelInspected(const irt::ui::PixelReport& report);
     /// A line for the log.
     void message(const QString& text);
+    /// The scene last set cannot be built (RenderController::buildFailed): the panes are
+    /// empty and say so until a scene that builds is set.
+    void buildFailed(const QString& text);
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
@@ -164,6 +167,7 @@ private:
     bool stopped_ = false;
     std::uint64_t lastRequest_ = 0;                ///< the newest request made of the controller
     std::shared_ptr<const ViewportFrame> latest_;  ///< the newest frame shown
+    QString buildError_;  ///< why the scene last set cannot be built; empty when it can
     std::shared_ptr<const ViewportFrame> latestFull_;  ///< the newest non-preview frame
     std::shared_ptr<const irt::Image> base_;           ///< base render of baseFrame_
     quint64 baseFrame_ = 0;
