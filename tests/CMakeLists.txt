@@ -46,6 +46,19 @@ if(IRT_BUILD_STUDIO AND TARGET irt_ui)
     endforeach()
 endif()
 
+# `irt-studio --screenshot` on a scene that loads but cannot be built says why at once (it
+# waited 120 s for a frame) and writes nothing.
+if(IRT_BUILD_STUDIO AND TARGET irt-studio)
+    set(shot ${CMAKE_CURRENT_BINARY_DIR}/unbuildable-screenshot.png)
+    add_test(NAME ui.screenshot_of_an_unbuildable_scene
+        COMMAND ${CMAKE_COMMAND}
+            "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/data/unbuildable/sphere_beyond_1e15.json|--screenshot|${shot}"
+            -DCODE=1 "-DREGEX=cannot render the scene: .*objects\\[0\\]: .*beyond the 1e15"
+            -DABSENT=${shot} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+    set_tests_properties(ui.screenshot_of_an_unbuildable_scene PROPERTIES LABELS ui TIMEOUT 60
+        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
+endif()
+
 # The Debian package (CPack) holds what it should.
 if(IRT_BUILD_STUDIO)
     add_test(NAME packaging.deb

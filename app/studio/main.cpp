@@ -102,6 +102,11 @@ int main(int argc, char** argv) {
         // Grab once the scene (not the empty start-up scene) has a frame on screen.
         QObject::connect(&window, &irt::studio::MainWindow::previewFrameShown, &app,
                          [&] { QTimer::singleShot(300, &app, shoot); });
+        // A scene that cannot be built never shows a frame: say why at once.
+        QObject::connect(viewport, &irt::ui::Viewport::buildFailed, &app, [&](const QString& why) {
+            std::fprintf(stderr, "irt-studio: cannot render the scene: %s\n", qPrintable(why));
+            app.exit(1);
+        });
         QTimer::singleShot(120000, &app, [&] {
             std::fprintf(stderr, "irt-studio: no frame within 120 s\n");
             app.exit(1);
