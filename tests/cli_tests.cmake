@@ -91,6 +91,15 @@ foreach(scene ${IRT_GOOD_SCENES})
                  STATS ${IRT_CLI_OUT}/${stem}.json)
 endforeach()
 
+# A scene that loads but cannot be built: validate and render both name the file and the
+# object, exit 2, and render writes nothing.
+set(IRT_UNBUILDABLE ${CMAKE_CURRENT_SOURCE_DIR}/data/unbuildable/sphere_beyond_1e15.json)
+irt_cli_test(validate.unbuildable 2 "sphere_beyond_1e15.json: objects\\[0\\]: .*beyond the 1e15"
+             validate ${IRT_UNBUILDABLE})
+irt_cli_test(render.unbuildable 2 "sphere_beyond_1e15.json: objects\\[0\\]: .*beyond the 1e15"
+             render ${IRT_UNBUILDABLE} --mode interp --out ${IRT_CLI_OUT}/unbuildable.png
+             ABSENT ${IRT_CLI_OUT}/unbuildable.png)
+
 # Image regression, scene × view, against tests/data/reference (see update.sh there).
 find_program(IRT_IDIFF idiff REQUIRED)
 file(GLOB IRT_REFERENCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/reference/*.png)
