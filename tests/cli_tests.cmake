@@ -315,7 +315,7 @@ irt_cli_test(replay.bad_step 2 "bad_step.json:[0-9]+:[0-9]+: steps\\[0\\].camera
 # is found before frame 0 is written.
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/replay-bad-texture)
 irt_cli_test(replay.bad_texture 2
-             "bad_texture.json:[0-9]+:[0-9]+: steps\\[0\\]: step 1 .*cannot be built: .*textures.cut.file: .*truncated.png"
+             "bad_texture.json:[0-9]+:[0-9]+: steps\\[0\\]: step 1 .*cannot be built: .*textures.cut.file: .*truncated.png: cannot read image: [^\n]*; [^\n]*\\(texture 'cut'\\)"
              replay ${CMAKE_CURRENT_SOURCE_DIR}/data/good_scenes/full.json
              ${IRT_EDITS}/bad/bad_texture.json --mode base --size 16x12
              --out-dir ${IRT_CLI_OUT}/replay-bad-texture

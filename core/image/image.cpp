@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -24,6 +26,25 @@ std::string lowerExtension(const std::filesystem::path& p) {
 
 float decodeSrgb(float c) {
     return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+/// OpenImageIO's error text on one line: it keeps one line per message its plugin gave
+/// (a bad PNG gives three), and irt's messages are one line each (file: place: what).
+std::string oneLine(const std::string& oiioError) {
+    std::string out;
+    size_t from = 0;
+    while (from <= oiioError.size()) {
+        size_t to = oiioError.find('\n', from);
+        if (to == std::string::npos)
+            to = oiioError.size();
+        std::string line = oiioError.substr(from, to - from);
+        while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back())))
+            line.pop_back();
+        if (!line.empty())
+            out += (out.empty() ? "" : "; ") + line;
+        from = to + 1;
+    }
+    return out.empty() ? "unknown error" : out;
 }
 
 }  // namespace
@@ -109,8 +130,9 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
     const std::string name = path.filename().string();
     auto out = OIIO::ImageOutput::create(name);
     if (!out || !out->supports("ioproxy"))
-        throw ImageError(path.string() + ": cannot write: " +
-                         (out ? "the image writer cannot write to memory" : OIIO::geterror()));
+        throw ImageError(
+            path.string() + ": cannot write: " +
+            (out ? "the image writer cannot write to memory" : oneLine(OIIO::geterror())));
     std::vector<unsigned char> encoded;
     OIIO::Filesystem::IOVecOutput memory(encoded);
     OIIO::ImageSpec spec(image.width(), image.height(), 3,
@@ -124,7 +146,7 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
     } else if (ok) {
         ok = out->write_image(OIIO::TypeDesc::FLOAT, image.pixels().data());
     }
-    const std::string why = ok ? std::string() : out->geterror();
+    const std::string why = ok ? std::string() : oneLine(out->geterror());
     ok = out->close() && ok;
     if (!ok)
         throw ImageError(path.string() + ": cannot write: " + why);
@@ -143,7 +165,7 @@ Image readImage(const std::filesystem::path& path) {
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto in = OIIO::ImageInput::open(path.string(), &config);
     if (!in)
-        throw ImageError(path.string() + ": cannot read image: " + OIIO::geterror());
+        throw ImageError(path.string() + ": cannot read image: " + oneLine(OIIO::geterror()));
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
         throw ImageError(path.string() + ": image has no pixels");
@@ -163,7 +185,7 @@ Image readImage(const std::filesystem::path& path) {
         oneFormat ? in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeUnknown, native.data())
                   : in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, raw.data());
     if (!read)
-        throw ImageError(path.string() + ": cannot read image: " + in->geterror());
+        throw ImageError(path.string() + ": cannot read image: " + oneLine(in->geterror()));
     if (oneFormat && !OIIO::convert_pixel_values(spec.format, native.data(), OIIO::TypeDesc::FLOAT,
                                                  raw.data(), int(values)))
         throw ImageError(path.string() + ": cannot convert its pixels from " + spec.format.c_str() +
