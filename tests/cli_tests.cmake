@@ -30,6 +30,7 @@ irt_cli_test(bad_size 2 "--size: expected WxH" render ${IRT_SCENES}/sphere.json 
              --out ${IRT_CLI_OUT}/bad_size.png KEEP ${IRT_CLI_OUT}/bad_size.png)
 irt_cli_test(zero_size 2 "--size" render ${IRT_SCENES}/sphere.json --size 0x10)
 irt_cli_test(bad_threads 2 "--threads" render ${IRT_SCENES}/sphere.json --threads 0)
+irt_cli_test(too_many_threads 2 "--threads" render ${IRT_SCENES}/sphere.json --threads 257)
 # More threads than cores run as asked: oneTBB capped them at the cores, with a warning.
 irt_cli_test(threads_beyond_cores 0 "" render ${IRT_SCENES}/sphere.json --size 32x24 --threads 64
              --mode interp --out ${IRT_CLI_OUT}/threads_beyond_cores.png FORBID "TBB")

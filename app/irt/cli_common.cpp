@@ -57,11 +57,11 @@ int interruptedStatus() {
     return 128 + (gInterruptSignal != 0 ? int(gInterruptSignal) : SIGINT);
 }
 
-std::optional<tbb::global_control> allowThreads(int threads) {
+std::unique_ptr<tbb::global_control> allowThreads(int threads) {
     if (threads <= tbb::info::default_concurrency())
-        return std::nullopt;
-    return std::make_optional<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                   std::size_t(threads));
+        return nullptr;
+    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                 std::size_t(threads));
 }
 
 std::string formatReal(double v) {

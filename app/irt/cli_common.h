@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,10 +64,14 @@ void requireNotAnInput(const std::string& flag, const std::filesystem::path& out
 void requireDistinct(const std::string& flagA, const std::filesystem::path& a,
                      const std::string& flagB, const std::filesystem::path& b);
 
+/// The most --threads a command takes: oneTBB runs at most max(4 × cores, 256) threads
+/// whatever it is told, so up to 256 are honoured on every machine.
+constexpr int kMaxThreads = 256;
+
 /// Lets a --threads value above the machine's cores run that many workers: oneTBB caps
 /// every arena at the cores unless told otherwise, and warns on stderr. Keep the result
-/// alive while rendering; empty when `threads` is 0 (every core) or within the cores.
-std::optional<tbb::global_control> allowThreads(int threads);
+/// alive while rendering; null when `threads` is 0 (every core) or within the cores.
+std::unique_ptr<tbb::global_control> allowThreads(int threads);
 
 /// A real as printf's %g writes it (48, 12.5, 1e+09).
 std::string formatReal(double v);

@@ -41,7 +41,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
     cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)")
         ->check(nonEmpty());
     cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
-        ->check(CLI::Range(1, 1024));
+        ->check(CLI::Range(1, kMaxThreads));
     cmd->add_option("--out", args.out, "Output image, .png or .exr (default: SCENE-NAME.png)")
         ->check(nonEmpty());
     cmd->add_option("--stats", args.stats, "Write render statistics as JSON to this file")

@@ -80,7 +80,7 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
     cmd->add_option("--stats", args.stats, "Write per-step statistics as JSON to this file")
         ->check(nonEmpty());
     cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
-        ->check(CLI::Range(1, 1024));
+        ->check(CLI::Range(1, kMaxThreads));
     cmd->add_flag("--no-fast-path", args.noFastPath,
                   "Interp: no reprojection (every pixel takes the interpolate or slow path)");
     cmd->add_flag("--no-pixel-cache", args.noPixelCache,

@@ -48,7 +48,7 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
     cmd->add_option("--stats", args.stats, "Write per-frame statistics as JSON to this file")
         ->check(nonEmpty());
     cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
-        ->check(CLI::Range(1, 1024));
+        ->check(CLI::Range(1, kMaxThreads));
     cmd->add_option("--debug-view", args.debugViews,
                     "Interp, with --out-dir: also write a debug view per frame (paths, error, "
                     "bound, reprojection, spans); repeatable")
