@@ -7,6 +7,8 @@
 // exits non-zero.
 #include "viewport/viewport.h"  // before Qt's keywords: its core headers include oneTBB
 
+#include <oneapi/tbb/global_control.h>
+
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QTimer>
@@ -14,6 +16,7 @@
 
 #include "studio/attach_viewport.h"
 #include "studio/main_window.h"
+#include "studio/preferences.h"
 #include "studio/termination.h"
 #include "util/allocator.h"
 
@@ -28,6 +31,10 @@ int main(int argc, char** argv) {
         return 2;
     }
     QApplication app(argc, argv);
+    // The Preferences offer more render threads than cores; oneTBB caps every arena at the
+    // cores (with a warning) unless the process raises its limit.
+    const tbb::global_control threadLimit(tbb::global_control::max_allowed_parallelism,
+                                          std::size_t(irt::studio::Preferences::maxThreads()));
     QApplication::setOrganizationName("irt");
     QApplication::setApplicationName("irt-studio");
 

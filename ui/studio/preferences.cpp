@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "studio/preferences.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <QDialogButtonBox>
@@ -18,10 +19,14 @@ constexpr double kMinPixelsHigh = 1e6;
 
 }  // namespace
 
+int Preferences::maxThreads() {
+    return 4 * std::max(1, QThread::idealThreadCount());
+}
+
 Preferences Preferences::load() {
     QSettings s;
     Preferences p;
-    p.threads = s.value("preferences/threads", p.threads).toInt();
+    p.threads = std::clamp(s.value("preferences/threads", p.threads).toInt(), 0, maxThreads());
     p.epsilon = s.value("preferences/epsilon", p.epsilon).toDouble();
     p.memoryCapMiB = s.value("preferences/memoryCapMiB", p.memoryCapMiB).toInt();
     p.minPixels = s.value("preferences/minPixels", p.minPixels).toDouble();
@@ -47,7 +52,7 @@ void Preferences::save() const {
 PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QDialog(parent) {
     setWindowTitle(tr("Preferences"));
     threads_ = new QSpinBox(this);
-    threads_->setRange(0, 4 * std::max(1, QThread::idealThreadCount()));
+    threads_->setRange(0, Preferences::maxThreads());
     threads_->setSpecialValueText(tr("every core"));
     threads_->setValue(p.threads);
     epsilon_ = new QDoubleSpinBox(this);

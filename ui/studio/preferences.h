@@ -26,6 +26,10 @@ struct Preferences {
     double navigationSpeed = 1.0;  ///< multiplier on orbit, pan, dolly and walk speed
     int autosaveSeconds = 60;      ///< 0 disables autosave
 
+    /// The most render threads the dialog offers: 4 × the cores. Running more workers than
+    /// the cores needs the process to raise oneTBB's limit (irt-studio's main does).
+    static int maxThreads();
+
     static Preferences load();
     void save() const;
     bool operator==(const Preferences&) const = default;
