@@ -7,6 +7,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QDir>
 #include <QFile>
 #include <QLockFile>
 #include <QMessageBox>
@@ -69,6 +70,28 @@ private Q_SLOTS:
         QCOMPARE(again.description().annotations[n0 + 1].position,
                  std::optional<Vec3>(Vec3(0.5, 0.25, -1)));
         QCOMPARE(again.description().views.size(), doc.description().views.size());
+    }
+
+    void saveAsElsewhereAnnouncesTheTexturesItNowNames() {
+        // Saved into another folder, the scene's textures resolve there: the viewport must
+        // render that description, not keep the old folder's files until the next edit.
+        QTemporaryDir dir;
+        QVERIFY(QDir().mkpath(dir.filePath("textures")));
+        for (const char* name : {"landscape.png", "uvgrid.png", "wood.png"})
+            QVERIFY(QFile::copy(kScenes + "textures/" + name, dir.filePath("textures/") + name));
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "textures.json", &error));
+        QSignalSpy changed(&doc, &StudioDocument::changed);
+        QVERIFY2(doc.saveAs(dir.filePath("moved.json"), &error), qPrintable(error));
+        QCOMPARE(changed.count(), 1);
+        QCOMPARE(changed.at(0).at(0).toBool(), false);
+        const std::filesystem::path wood = doc.description().textures.at("wood").resolvedPath;
+        QCOMPARE(QString::fromStdString(wood.parent_path().parent_path().string()),
+                 QDir(dir.path()).canonicalPath());
+        // Another name in the same folder: the files resolve as they did, nothing to redo.
+        QVERIFY2(doc.saveAs(dir.filePath("renamed.json"), &error), qPrintable(error));
+        QCOMPARE(changed.count(), 1);
     }
 
     void badFileLeavesSceneUntouched() {

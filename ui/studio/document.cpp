@@ -90,6 +90,7 @@ bool StudioDocument::save(QString* error) {
 
 bool StudioDocument::saveAs(const QString& path, QString* error) {
     std::filesystem::path old = doc_.sourceFile();
+    const auto before = doc_.snapshot();
     try {
         if (std::filesystem::path(path.toStdString()) != old)
             doc_.setSourceFile(path.toStdString());
@@ -109,6 +110,10 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
         Q_EMIT filePathChanged(filePath_);
     }
     Q_EMIT modifiedChanged(false);
+    // Saved elsewhere, the scene's texture files resolve against the new folder: a new
+    // description, which the viewport must render (it held the old folder's files).
+    if (doc_.description().textures != before->textures)
+        Q_EMIT changed(false);
     Q_EMIT message(tr("Saved %1").arg(path));
     return true;
 }

@@ -57,7 +57,8 @@ public:
     void applyRecorded(const Json& patch, bool undoing);
 
 Q_SIGNALS:
-    /// The scene changed by an edit, undo or redo; cameraOnly when only `/camera` did.
+    /// The scene changed by an edit, undo or redo, or its texture files resolve elsewhere
+    /// (Save As to another folder); cameraOnly when only `/camera` did.
     void changed(bool cameraOnly);
     /// A different scene (new, open, restore) replaced the document.
     void reset();
