@@ -12,14 +12,18 @@
 #include "render/renderer.h"
 #include "render/scene.h"
 #include "viewport/pixel_inspector.h"
+#include "viewport/view_pane.h"
 #include "viewport/viewport.h"
 
 #include <QCheckBox>
+#include <QDir>
+#include <QFile>
 #include <QMessageBox>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QStatusBar>
+#include <QTemporaryDir>
 #include <QTest>
 
 #include "edit/scene_edits.h"
@@ -63,6 +67,18 @@ VerifyResult againstFreshBase(const ViewportFrame& f, const SceneDescription& de
     const FrameResult base =
         renderBase(fresh, Camera(f.camera, image.width(), image.height()), RenderOptions{});
     return verifyFrame(image, base.image, f.epsilon);
+}
+
+/// Closes and deletes every error box of `window` (MainWindow::showError); returns how many
+/// there were.
+int closeErrorBoxes(QWidget& window) {
+    const QList<QMessageBox*> boxes = window.findChildren<QMessageBox*>("errorBox");
+    for (QMessageBox* box : boxes) {
+        box->setAttribute(Qt::WA_DeleteOnClose, false);
+        box->close();
+        delete box;
+    }
+    return int(boxes.size());
 }
 
 /// One studio window with the viewport, showing `scene`.
@@ -248,9 +264,13 @@ private Q_SLOTS:
         QMessageBox* box = nullptr;
         QTRY_VERIFY((box = studio.window.findChild<QMessageBox*>("errorBox")));
         QVERIFY2(box->text().contains("beyond the 1e15"), qPrintable(box->text()));
-        box->close();
+        QCOMPARE(closeErrorBoxes(studio.window), 1);
         QVERIFY(!studio.viewport->latestFullFrame());  // the old scene's image is gone
         QCOMPARE(studio.viewport->currentImage().width(), 0);
+        auto* pane = studio.viewport->findChild<ViewPane*>("viewportMainPane");
+        QVERIFY(pane && pane->content().caption.startsWith("cannot render this scene"));
+        QVERIFY(!studio.window.exportImage(QDir::temp().filePath("irt-unbuildable-export.png")));
+        QCOMPARE(closeErrorBoxes(studio.window), 1);  // "No image has been rendered yet."
 
         // Moving the camera neither retries the build nor reports it again.
         const int framesBefore = int(studio.stats->count());
@@ -262,13 +282,50 @@ private Q_SLOTS:
         QTest::qWait(1500);
         QCOMPARE(failed.count(), 1);
         QCOMPARE(int(studio.stats->count()), framesBefore);
-        QVERIFY(!studio.window.findChild<QMessageBox*>("errorBox"));
+        QCOMPARE(closeErrorBoxes(studio.window), 0);
 
         // Undoing the camera and the edit renders the scene again.
         doc->undoStack()->undo();
         doc->undoStack()->undo();
         QVERIFY(doc->json()["objects"][0]["center"] == Json::array({0.0, 0.0, 0.0}));
         QVERIFY(studio.settle(framesBefore));
+        QCOMPARE(failed.count(), 1);
+        QVERIFY(!pane->content().caption.startsWith("cannot render"));
+    }
+
+    void aTextureFixedOnDiskRendersOnF5() {
+        // A texture file that does not decode: the scene loads, and only the build fails.
+        // Replacing the file on disk and pressing F5 must try again.
+        QTemporaryDir dir;
+        QVERIFY(QDir().mkpath(dir.filePath("textures")));
+        const QString texture = dir.filePath("textures/t.png");
+        {
+            QFile f(texture);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("not an image");
+        }
+        const QString scene = dir.filePath("s.json");
+        {
+            QFile f(scene);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(R"({"format": "irt-scene", "version": 1,
+                "camera": {"eye": [0, 0, 4], "target": [0, 0, 0], "fov_y_deg": 40},
+                "textures": {"t": {"file": "textures/t.png"}},
+                "materials": {"m": {"texture": "t"}},
+                "lights": [{"name": "key", "type": "point", "position": [2, 3, 4], "color": [1, 1, 1]}],
+                "objects": [{"type": "sphere", "material": "m", "center": [0, 0, 0], "radius": 1}]})");
+        }
+        Studio studio(scene);
+        QSignalSpy failed(studio.viewport, &Viewport::buildFailed);
+        QVERIFY(failed.wait(30000));
+        QVERIFY2(failed.at(0).at(0).toString().contains("textures.t.file"),
+                 qPrintable(failed.at(0).at(0).toString()));
+        QTRY_VERIFY(studio.window.findChild<QMessageBox*>("errorBox"));
+        QCOMPARE(closeErrorBoxes(studio.window), 1);
+        QVERIFY(QFile::remove(texture));
+        QVERIFY(QFile::copy(kScenes + "textures/wood.png", texture));
+        studio.viewport->renderAgain();
+        QVERIFY(studio.settle());
         QCOMPARE(failed.count(), 1);
     }
 

@@ -78,23 +78,26 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
     QObject::connect(viewport, &ui::Viewport::objectPicked, &window, &MainWindow::selectObject);
     QObject::connect(viewport, &ui::Viewport::message, &window, &MainWindow::logInfo);
     // A scene that cannot be built (a texture that does not decode, say) is an error the
-    // user must see: a dialog the first time, the log after each edit that keeps it broken.
-    auto reported = std::make_shared<QString>();
+    // user must see: a dialog the first time, the log after each edit that keeps it broken
+    // (until a frame is shown again). Export has no image of it to write.
+    auto reported = std::make_shared<bool>(false);
     QObject::connect(
         viewport, &ui::Viewport::buildFailed, &window, [&window, reported](const QString& text) {
+            window.setDisplayedImage(nullptr);
             const QString what = QObject::tr("The viewport cannot render this scene: %1").arg(text);
-            if (*reported == text) {
+            if (*reported) {
                 window.logError(what);
                 return;
             }
-            *reported = text;
+            *reported = true;
             window.showError(QObject::tr("Cannot render the scene"),
                              what + QObject::tr("\n\nFix the scene, or undo the edit that broke it "
                                                 "(Ctrl+Z): the viewport renders again once the "
-                                                "scene builds."));
+                                                "scene builds (F5 tries again after a file is "
+                                                "fixed on disk)."));
         });
     QObject::connect(viewport, &ui::Viewport::frameStats, &window,
-                     [reported](const ui::ViewportStats&) { reported->clear(); });
+                     [reported](const ui::ViewportStats&) { *reported = false; });
     QObject::connect(
         viewport, &ui::Viewport::pixelInspected, &window, [&window](const ui::PixelReport& r) {
             window.logInfo(QStringLiteral("pixel (%1, %2): %3 %4 %5 bound %6\n%7%8")

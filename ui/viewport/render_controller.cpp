@@ -308,9 +308,10 @@ void RenderController::loop() {
             rendering_ = true;
             cancel_ = std::make_shared<CancelToken>();
         }
-        // A scene that failed to build fails again, as does the same scene from another
-        // camera (the camera is no part of the build): only an edit is worth a try.
-        const bool known = !state_ && failedScene_ && (r.scene == failedScene_ || !r.rebuild);
+        // A scene that failed to build fails again from another camera (the camera is no
+        // part of the build): only a request that asks for a rebuild (an edit, or F5 after
+        // fixing a file on disk) is worth a try.
+        const bool known = !state_ && failedScene_ && !r.rebuild;
         if (r.scene && !known && ((!r.rebuild && state_) || rebuild(r)))
             renderRequest(r);
         std::lock_guard lock(mutex_);

@@ -223,7 +223,8 @@ Q_SIGNALS:
     void message(const QString& text);
     /// The scene of `request` cannot be built (a texture that does not decode, an object
     /// beyond the coordinates irt traces): `text` names the file and the place. Nothing is
-    /// shown until a later scene builds; camera moves meanwhile do not retry this one.
+    /// shown until a later scene builds; camera moves meanwhile do not retry it, and a
+    /// setScene(…, false) does (the same scene again, after a texture was fixed on disk).
     void buildFailed(quint64 request, const QString& text);
 
 private:
@@ -269,7 +270,8 @@ private:
     std::uint64_t nextFrame_ = 1;
 
     std::shared_ptr<RenderState> state_;  ///< worker thread only
-    /// Worker thread only: the scene whose build failed last, not retried until it changes.
+    /// Worker thread only: the scene whose build failed last; requests that ask for no
+    /// rebuild render nothing while it is set.
     std::shared_ptr<const SceneDescription> failedScene_;
     /// Worker thread only: the last edit, until a refined frame after it is handed out.
     std::shared_ptr<const EditReport> edit_;

@@ -204,7 +204,10 @@ void Viewport::setScene(std::shared_ptr<const irt::SceneDescription> scene, bool
     const std::uint64_t id = controller_->setScene(scene, cameraOnly);
     if (!cameraOnly) {
         sceneRequest_ = id;
-        buildError_.clear();
+        if (!buildError_.isEmpty()) {
+            buildError_.clear();
+            updatePanes();  // the caption stops saying the scene cannot render
+        }
     }
     requested(id);
     restart();
@@ -318,6 +321,11 @@ void Viewport::stopRendering() {
 }
 
 void Viewport::renderAgain() {
+    // After a failed build, F5 tries the build again (a texture may have been fixed on disk).
+    if (!buildError_.isEmpty() && scene_) {
+        setScene(scene_, false);
+        return;
+    }
     restart();
 }
 
@@ -453,16 +461,17 @@ QString Viewport::frameCaption() const {
 }
 
 void Viewport::updatePanes() {
-    if (!buildError_.isEmpty()) {
+    if (!buildError_.isEmpty() || !latest_) {
+        // Nothing of this scene to show (yet): no image, no overlays of an older one.
         for (ViewPane* pane : {main_, side_}) {
             pane->setImage(Image());
             pane->setLinetree(nullptr);
-            pane->setCaption("cannot render this scene: " + buildError_);
+            pane->setSelectionBox(std::nullopt);
+            pane->setCaption(buildError_.isEmpty() ? frameCaption()
+                                                   : "cannot render this scene: " + buildError_);
         }
         return;
     }
-    if (!latest_)
-        return;
     const ViewportFrame& f = *latest_;
     // The debug image, and what to say when there is none for this frame.
     std::optional<Image> debug;
