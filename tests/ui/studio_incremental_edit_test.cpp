@@ -269,6 +269,7 @@ private Q_SLOTS:
         QCOMPARE(studio.viewport->currentImage().width(), 0);
         auto* pane = studio.viewport->findChild<ViewPane*>("viewportMainPane");
         QVERIFY(pane && pane->content().caption.startsWith("cannot render this scene"));
+        QVERIFY(studio.window.statusBar()->currentMessage().startsWith("Cannot render"));
         QVERIFY(!studio.window.exportImage(QDir::temp().filePath("irt-unbuildable-export.png")));
         QCOMPARE(closeErrorBoxes(studio.window), 1);  // "No image has been rendered yet."
 
@@ -291,6 +292,7 @@ private Q_SLOTS:
         QVERIFY(studio.settle(framesBefore));
         QCOMPARE(failed.count(), 1);
         QVERIFY(!pane->content().caption.startsWith("cannot render"));
+        QVERIFY(!studio.window.statusBar()->currentMessage().startsWith("Cannot render"));
     }
 
     void aTextureFixedOnDiskRendersOnF5() {

@@ -6,6 +6,7 @@
 #include <QProgressBar>
 #include <QStatusBar>
 #include <memory>
+#include <utility>
 
 #include "studio/attach_viewport.h"
 #include "studio/main_window.h"
@@ -81,9 +82,14 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
     // user must see: a dialog the first time, the log after each edit that keeps it broken
     // (until a frame is shown again). Export has no image of it to write.
     auto reported = std::make_shared<bool>(false);
+    auto failing = std::make_shared<bool>(false);  // the status bar says it cannot render
     QObject::connect(
-        viewport, &ui::Viewport::buildFailed, &window, [&window, reported](const QString& text) {
+        viewport, &ui::Viewport::buildFailed, &window,
+        [&window, reported, failing](const QString& text) {
             window.setDisplayedImage(nullptr);
+            window.statusBar()->showMessage(
+                QObject::tr("Cannot render the scene (the Log says why)"));
+            *failing = true;
             const QString what = QObject::tr("The viewport cannot render this scene: %1").arg(text);
             if (*reported) {
                 window.logError(what);
@@ -97,7 +103,11 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                                                 "fixed on disk)."));
         });
     QObject::connect(viewport, &ui::Viewport::frameStats, &window,
-                     [reported](const ui::ViewportStats&) { *reported = false; });
+                     [&window, reported, failing](const ui::ViewportStats&) {
+                         *reported = false;
+                         if (std::exchange(*failing, false))
+                             window.statusBar()->clearMessage();
+                     });
     QObject::connect(
         viewport, &ui::Viewport::pixelInspected, &window, [&window](const ui::PixelReport& r) {
             window.logInfo(QStringLiteral("pixel (%1, %2): %3 %4 %5 bound %6\n%7%8")

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "viewport/pane_content.h"
 
+#include <algorithm>
+
 #include <glm/ext/matrix_clip_space.hpp>
 #include <glm/ext/matrix_transform.hpp>
 
@@ -86,8 +88,10 @@ void paintMarks(QPainter& p, const PaneContent& c, const QSize& size) {
         }
     }
     if (!c.caption.isEmpty()) {
+        // Wrapped: a caption that says why a scene cannot render is longer than a pane.
         p.setPen(Qt::white);
-        p.drawText(QPointF(8, 18), c.caption);
+        p.drawText(QRectF(8, 5, std::max(0, size.width() - 16), std::max(0, size.height() - 10)),
+                   Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, c.caption);
     }
 }
 
