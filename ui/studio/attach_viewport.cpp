@@ -81,21 +81,17 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
     // A scene that cannot be built (a texture that does not decode, say) is an error the
     // user must see: a dialog the first time, the log after each edit that keeps it broken
     // (until a frame is shown again). Export has no image of it to write.
-    auto reported = std::make_shared<bool>(false);
-    auto failing = std::make_shared<bool>(false);  // the status bar says it cannot render
+    auto failing = std::make_shared<bool>(false);  // reported since the last frame shown
     QObject::connect(
-        viewport, &ui::Viewport::buildFailed, &window,
-        [&window, reported, failing](const QString& text) {
+        viewport, &ui::Viewport::buildFailed, &window, [&window, failing](const QString& text) {
             window.setDisplayedImage(nullptr);
             window.statusBar()->showMessage(
                 QObject::tr("Cannot render the scene (the Log says why)"));
-            *failing = true;
             const QString what = QObject::tr("The viewport cannot render this scene: %1").arg(text);
-            if (*reported) {
+            if (std::exchange(*failing, true)) {
                 window.logError(what);
                 return;
             }
-            *reported = true;
             window.showError(QObject::tr("Cannot render the scene"),
                              what + QObject::tr("\n\nFix the scene, or undo the edit that broke it "
                                                 "(Ctrl+Z): the viewport renders again once the "
@@ -103,8 +99,7 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                                                 "fixed on disk)."));
         });
     QObject::connect(viewport, &ui::Viewport::frameStats, &window,
-                     [&window, reported, failing](const ui::ViewportStats&) {
-                         *reported = false;
+                     [&window, failing](const ui::ViewportStats&) {
                          if (std::exchange(*failing, false))
                              window.statusBar()->clearMessage();
                      });

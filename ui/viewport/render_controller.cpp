@@ -308,11 +308,11 @@ void RenderController::loop() {
             rendering_ = true;
             cancel_ = std::make_shared<CancelToken>();
         }
-        // A scene that failed to build fails again from another camera (the camera is no
-        // part of the build): only a request that asks for a rebuild (an edit, or F5 after
-        // fixing a file on disk) is worth a try.
-        const bool known = !state_ && failedScene_ && !r.rebuild;
-        if (r.scene && !known && ((!r.rebuild && state_) || rebuild(r)))
+        // Build for an edit, or for a first scene. A scene that failed to build fails again
+        // from another camera (the camera is no part of the build): only a request that asks
+        // for a rebuild (an edit, or F5 after fixing a file on disk) tries it again.
+        const bool build = r.rebuild || (!state_ && !buildFailed_);
+        if (r.scene && (build ? rebuild(r) : state_ != nullptr))
             renderRequest(r);
         std::lock_guard lock(mutex_);
         rendering_ = false;
@@ -340,11 +340,11 @@ bool RenderController::rebuild(const Request& r) {
         // Never render the old scene after an edit.
         state_.reset();
         edit_.reset();
-        failedScene_ = r.scene;
+        buildFailed_ = true;
         Q_EMIT buildFailed(r.id, QString::fromStdString(e.what()));
         return false;
     }
-    failedScene_.reset();
+    buildFailed_ = false;
     if (!state_) {
         // The first scene (or the first after one that could not be built): nothing to keep.
         state_ = std::move(next);

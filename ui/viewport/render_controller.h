@@ -270,9 +270,9 @@ private:
     std::uint64_t nextFrame_ = 1;
 
     std::shared_ptr<RenderState> state_;  ///< worker thread only
-    /// Worker thread only: the scene whose build failed last; requests that ask for no
-    /// rebuild render nothing while it is set.
-    std::shared_ptr<const SceneDescription> failedScene_;
+    /// Worker thread only: the last build failed (so there is no state_); requests that ask
+    /// for no rebuild render nothing while it holds.
+    bool buildFailed_ = false;
     /// Worker thread only: the last edit, until a refined frame after it is handed out.
     std::shared_ptr<const EditReport> edit_;
     /// Worker thread only: no full-size frame of state_ has been handed out yet (so the next

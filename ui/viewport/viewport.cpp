@@ -79,8 +79,8 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
     connect(
         controller_, &RenderController::buildFailed, this,
         [this](quint64 request, const QString& text) {
-            if (request < sceneRequest_ || text == buildError_)
-                return;  // a later scene is on its way, or this one was reported
+            if (request < sceneRequest_)
+                return;  // a later scene is on its way
             buildError_ = text;
             latest_.reset();  // never show the old scene for the new one
             latestFull_.reset();
