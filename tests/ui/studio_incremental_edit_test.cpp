@@ -247,6 +247,25 @@ private Q_SLOTS:
         QCOMPARE(undone->renderer.get(), edited->renderer.get());
     }
 
+    void openingAFileIsNoEdit() {
+        // The window's first document (an empty one) is replaced by the file, then by
+        // another file: neither is an edit of the one before, so no frame reports one and
+        // the status bar says nothing of an edit.
+        Studio studio(kScenes + "sphere.json");
+        QVERIFY(studio.settle());
+        QString error;
+        const int from = int(studio.stats->count());
+        QVERIFY2(studio.window.document()->open(kScenes + "shadows.json", &error),
+                 qPrintable(error));
+        QVERIFY(studio.settle(from));
+        QVERIFY(studio.stats->count() > from);
+        for (int k = 0; k < studio.stats->count(); ++k)
+            QVERIFY2(!studio.stats->at(k).at(0).value<ViewportStats>().edit,
+                     "opening a file was reported as an edit");
+        const QString status = studio.window.statusBar()->currentMessage();
+        QVERIFY2(!status.startsWith("Edit ("), qPrintable(status));
+    }
+
     void aSceneThatCannotBuildIsReportedOnceAndUndoRendersAgain() {
         // An object beyond the coordinates irt traces passes the loader (and so applyEdit);
         // only building the scene on the render thread finds it. The viewport once logged an

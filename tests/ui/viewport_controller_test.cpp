@@ -196,6 +196,40 @@ private Q_SLOTS:
         }
     }
 
+    void openingAnotherDocumentIsNoEdit() {
+        RenderController c;
+        auto scene = sphere();
+        const auto before = framesUntilRefined(c, [&] {
+            c.setScene(scene, false);
+            return c.setView(scene->camera, 80, 60);
+        });
+        QVERIFY(!before.empty() && before.back()->refined);
+        auto other = std::make_shared<SceneDescription>(*scene);
+        other->materials.begin()->second.diffuse = Color(0.05, 0.6, 0.05);
+        // The same change as an edit is reported as one (the renderers move onto it)...
+        std::uint64_t editId = 0;
+        const auto edited =
+            framesUntilRefined(c, [&] { return editId = c.setScene(other, false); });
+        QVERIFY(!edited.empty() && edited.back()->request >= editId);
+        QVERIFY(edited.back()->edit != nullptr);
+        // ...and as another document it is not: its renderers start afresh.
+        std::uint64_t openId = 0;
+        const auto opened = framesUntilRefined(c, [&] { return openId = c.openScene(scene); });
+        QVERIFY(!opened.empty());
+        int answering = 0;
+        for (const FramePtr& f : opened) {
+            if (f->request < openId)
+                continue;
+            ++answering;
+            QVERIFY2(f->edit == nullptr, "a frame of another document reports an edit");
+            QVERIFY(f->generation > edited.back()->generation);
+            const Image& img = f->frame.frame.image;
+            const glm::vec3 centre = img.at(img.width() / 2, img.height() / 2);
+            QVERIFY2(centre.x > centre.y, "a frame of the opened document shows the last one");
+        }
+        QVERIFY(answering > 0);
+    }
+
     void renderersAreRemadeWhenTheCostModelsThresholdChanges() {
         RenderState state(sphere(), 1);
         const auto paper = state.renderer(0.1, 0, true, kSmallViewMinPixels);

@@ -35,6 +35,10 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                      [viewport](std::shared_ptr<const SceneDescription> scene, bool cameraOnly) {
                          viewport->setScene(std::move(scene), cameraOnly);
                      });
+    QObject::connect(&window, &MainWindow::documentReplaced, viewport,
+                     [viewport](std::shared_ptr<const SceneDescription> scene) {
+                         viewport->openScene(std::move(scene));
+                     });
     QObject::connect(&window, &MainWindow::selectionChanged, viewport,
                      &ui::Viewport::setSelectedObject);
     QObject::connect(&window, &MainWindow::annotationSelected, viewport,

@@ -100,7 +100,7 @@ MainWindow::MainWindow(QWidget* parent)
         requestPreview();
     });
     connect(doc_, &StudioDocument::reset, this, [this] {
-        Q_EMIT documentChanged(doc_->snapshot(), false);
+        Q_EMIT documentReplaced(doc_->snapshot());
         requestPreview();
         updateTitle();
     });
@@ -265,7 +265,7 @@ void MainWindow::setViewport(QWidget* viewport) {
     viewportInstalled_ = true;
     setCentralWidget(viewport);  // deletes the preview label
     preview_ = nullptr;
-    Q_EMIT documentChanged(doc_->snapshot(), false);
+    Q_EMIT documentReplaced(doc_->snapshot());
     Q_EMIT preferencesChanged(prefs_);
 }
 

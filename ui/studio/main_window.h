@@ -85,8 +85,11 @@ public:
     bool isTerminating() const { return terminating_; }
 
 Q_SIGNALS:
-    /// The scene changed (edit, undo, redo, open); cameraOnly when only the camera did.
+    /// The scene changed (edit, undo, redo); cameraOnly when only the camera did.
     void documentChanged(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly);
+    /// Another document is open (open, new, revert, recovery; and the first one the viewport
+    /// sees): nothing of the last one's rendering carries over.
+    void documentReplaced(std::shared_ptr<const irt::SceneDescription> scene);
     /// The selected object's display name (empty: none).
     void selectionChanged(const QString& objectName);
     /// An annotation was selected: fly to its view, highlight its pin.

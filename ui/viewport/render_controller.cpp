@@ -188,6 +188,16 @@ std::uint64_t RenderController::setScene(std::shared_ptr<const SceneDescription>
     return pending_.id;
 }
 
+std::uint64_t RenderController::openScene(std::shared_ptr<const SceneDescription> scene) {
+    std::lock_guard lock(mutex_);
+    pending_.scene = std::move(scene);
+    pending_.rebuild = true;
+    pending_.fresh = true;
+    pending_.edited = std::chrono::steady_clock::now();
+    submitLocked();
+    return pending_.id;
+}
+
 std::uint64_t RenderController::setView(const CameraDesc& camera, int width, int height) {
     std::lock_guard lock(mutex_);
     pending_.camera = camera;
@@ -304,6 +314,7 @@ void RenderController::loop() {
                 return;
             r = pending_;
             pending_.rebuild = false;
+            pending_.fresh = false;
             dirty_ = false;
             rendering_ = true;
             cancel_ = std::make_shared<CancelToken>();
@@ -345,8 +356,9 @@ bool RenderController::rebuild(const Request& r) {
         return false;
     }
     buildFailed_ = false;
-    if (!state_) {
-        // The first scene (or the first after one that could not be built): nothing to keep.
+    if (!state_ || r.fresh) {
+        // The first scene (or the first after one that could not be built), or another
+        // document: nothing to keep.
         state_ = std::move(next);
         edit_.reset();
         firstFullFrame_ = true;

@@ -193,6 +193,9 @@ public:
 
     /// A new document state: the Scene is rebuilt (on the worker) unless cameraOnly.
     std::uint64_t setScene(std::shared_ptr<const SceneDescription> scene, bool cameraOnly);
+    /// Another document (opened, new, reverted): the Scene is built afresh and the current
+    /// renderers are dropped, not moved onto it, so nothing is reported as an edit.
+    std::uint64_t openScene(std::shared_ptr<const SceneDescription> scene);
     /// The camera and image size of the next frames.
     std::uint64_t setView(const CameraDesc& camera, int width, int height);
     std::uint64_t setSettings(const ViewportSettings& settings);
@@ -232,6 +235,7 @@ private:
         std::uint64_t id = 0;
         std::shared_ptr<const SceneDescription> scene;
         bool rebuild = false;
+        bool fresh = false;  ///< openScene since the worker last took a request
         CameraDesc camera;
         int width = 640, height = 480;
         ViewportSettings settings;
@@ -247,7 +251,8 @@ private:
     /// A forwarder to the worker's one id rasterizer, made on first use (worker thread).
     std::unique_ptr<IdRasterizer> fastPathRasterizer(std::string* why);
     /// Makes state_ the state of r.scene: moves the renderers of the current state onto
-    /// it (an edit) or makes it afresh; sets edit_. False when the scene cannot be built.
+    /// it (an edit) or, for the first scene and for openScene, makes it afresh; sets edit_.
+    /// False when the scene cannot be built.
     bool rebuild(const Request& r);
     /// Renders one request; false when a newer one cancelled it.
     bool renderRequest(const Request& r);

@@ -192,17 +192,28 @@ Viewport::~Viewport() {
 }
 
 void Viewport::setScene(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly) {
-    if (!scene)
-        return;
+    if (scene)
+        takeScene(std::move(scene), cameraOnly ? SceneUpdate::Camera : SceneUpdate::Edit);
+}
+
+void Viewport::openScene(std::shared_ptr<const irt::SceneDescription> scene) {
+    if (scene)
+        takeScene(std::move(scene), SceneUpdate::Document);
+}
+
+void Viewport::takeScene(std::shared_ptr<const irt::SceneDescription> scene, SceneUpdate update) {
     scene_ = scene;
-    const bool adopt = !documentCamera_ || !(*documentCamera_ == scene->camera);
+    const bool adopt =
+        update == SceneUpdate::Document || !documentCamera_ || !(*documentCamera_ == scene->camera);
     documentCamera_ = scene->camera;
     if (adopt) {
         fly_.stop();
         camera_ = scene->camera;
     }
-    const std::uint64_t id = controller_->setScene(scene, cameraOnly);
-    if (!cameraOnly) {
+    const std::uint64_t id = update == SceneUpdate::Document
+                                 ? controller_->openScene(scene)
+                                 : controller_->setScene(scene, update == SceneUpdate::Camera);
+    if (update != SceneUpdate::Camera) {
         sceneRequest_ = id;
         if (!buildError_.isEmpty()) {
             buildError_.clear();

@@ -59,6 +59,9 @@ public:
     /// it differs from the previous state's camera (or for the first scene); otherwise it
     /// keeps the camera the user navigated to.
     void setScene(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly);
+    /// Another document (opened, new, reverted): its camera, and a Scene built afresh
+    /// without the last document's renderers (RenderController::openScene).
+    void openScene(std::shared_ptr<const irt::SceneDescription> scene);
     /// Moves the camera at once (no cameraChanged signal) and restarts rendering.
     void setCamera(const irt::CameraDesc& camera);
     irt::CameraDesc camera() const { return camera_; }
@@ -129,6 +132,10 @@ protected:
     void resizeEvent(QResizeEvent* event) override;
 
 private:
+    /// What a new scene is to the viewport: the same document's camera, its edit, or
+    /// another document.
+    enum class SceneUpdate { Camera, Edit, Document };
+    void takeScene(std::shared_ptr<const irt::SceneDescription> scene, SceneUpdate update);
     void onFrame(std::shared_ptr<const ViewportFrame> frame);
     void onBase(quint64 frameId, std::shared_ptr<const irt::Image> base);
     /// Sets the camera, restarts rendering and optionally tells the world.
