@@ -44,6 +44,16 @@ if(IRT_BUILD_STUDIO AND TARGET irt_ui)
         set_tests_properties(ui.${name} PROPERTIES LABELS ui TIMEOUT 600
             ENVIRONMENT "QT_QPA_PLATFORM=offscreen;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
     endforeach()
+    # The viewport's panes as a desktop draws them, with OpenGL (Mesa under Xvfb): the
+    # offscreen platform above has no OpenGL, so the panes there draw with QPainter.
+    find_program(IRT_XVFB_RUN xvfb-run)
+    if(IRT_XVFB_RUN AND TARGET viewport_widget_test)
+        add_test(NAME ui.viewport_widget_test.opengl
+            COMMAND ${IRT_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+                $<TARGET_FILE:viewport_widget_test>)
+        set_tests_properties(ui.viewport_widget_test.opengl PROPERTIES LABELS ui TIMEOUT 600
+            ENVIRONMENT "QT_QPA_PLATFORM=xcb;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1;IRT_EXPECT_OPENGL_PANES=1")
+    endif()
 endif()
 
 # `irt-studio --screenshot` on a scene that loads but cannot be built says why at once (it

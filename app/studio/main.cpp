@@ -1,18 +1,22 @@
 // SPDX-License-Identifier: MIT
 //
 // irt-studio: opens the main window with its ray-traced viewport, optionally on a scene
-// file. `--screenshot FILE` waits for the first frame refined to ε, saves a grab of the
-// window and quits (for tools/studio-screenshots.sh); `--debug-view NAME` and
+// file. `--screenshot FILE` waits until the viewport shows the frame refined to ε with nothing
+// more rendering, saves a grab of the window and quits (for tools/studio-screenshots.sh);
+// `--debug-view NAME` and
 // `--side-by-side` pick what the viewport shows first. Without a display it says so and
 // exits non-zero.
+#include "viewport/view_pane.h"
 #include "viewport/viewport.h"  // before Qt's keywords: its core headers include oneTBB
 
 #include <oneapi/tbb/global_control.h>
 
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QPainter>
 #include <QTimer>
 #include <cstdio>
+#include <memory>
 
 #include "studio/attach_viewport.h"
 #include "studio/main_window.h"
@@ -101,14 +105,32 @@ int main(int argc, char** argv) {
         QString file = parser.value(screenshot);
         int status = 1;
         auto shoot = [&] {
-            status = window.grab().save(file) ? 0 : 1;
+            // The window, with each pane as the pane grabs itself: QWidget::grab() leaves
+            // out the caption and legend an OpenGL pane draws with QPainter.
+            QPixmap shot = window.grab();
+            {
+                QPainter p(&shot);
+                for (irt::ui::ViewPane* pane : window.findChildren<irt::ui::ViewPane*>())
+                    if (pane->isVisible())
+                        p.drawImage(pane->mapTo(&window, QPoint(0, 0)), pane->grabPane());
+            }
+            status = shot.save(file) ? 0 : 1;
             if (status != 0)
                 std::fprintf(stderr, "irt-studio: cannot write %s\n", qPrintable(file));
             app.exit(status);
         };
-        // Grab once the scene (not the empty start-up scene) has a frame on screen.
+        // Grab once the scene (not the empty start-up scene) has a refined frame on screen
+        // and nothing renders after it: a pane that changed size once the window was shown
+        // (a side-by-side view, a window manager's resize) renders again from its preview.
+        auto settle = std::make_shared<QTimer>();
+        settle->setSingleShot(true);
+        settle->setInterval(300);
+        QObject::connect(settle.get(), &QTimer::timeout, &app, [&, viewport] {
+            if (viewport->upToDate())
+                shoot();  // otherwise the next refined frame starts the timer again
+        });
         QObject::connect(&window, &irt::studio::MainWindow::previewFrameShown, &app,
-                         [&] { QTimer::singleShot(300, &app, shoot); });
+                         [settle] { settle->start(); });
         // A scene that cannot be built never shows a frame: say why at once.
         QObject::connect(viewport, &irt::ui::Viewport::buildFailed, &app, [&](const QString& why) {
             std::fprintf(stderr, "irt-studio: cannot render the scene: %s\n", qPrintable(why));

@@ -90,6 +90,9 @@ private Q_SLOTS:
         // The pane shows it (drawn with QPainter here: Qt 6.4's offscreen platform has no
         // OpenGL; under Xvfb the same test runs the GL drawing).
         QCOMPARE(pane->usesOpenGl(), ViewPane::openGlAvailable());
+        // The run under Xvfb (ui.viewport_widget_test.opengl) is there for the GL panes.
+        if (qEnvironmentVariableIsSet("IRT_EXPECT_OPENGL_PANES"))
+            QVERIFY2(pane->usesOpenGl(), "the panes draw without OpenGL");
         const QImage shown = pane->grabPane();
         const QColor mid = shown.pixelColor(shown.width() / 2, shown.height() / 2);
         QVERIFY(mid.red() > 60 && mid.red() > mid.green() + 30);

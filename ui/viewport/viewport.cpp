@@ -344,6 +344,11 @@ bool Viewport::rendering() const {
     return controller_->busy();
 }
 
+bool Viewport::upToDate() const {
+    return !resizeTimer_.isActive() && !controller_->busy() && latest_ && latest_->refined &&
+           latest_->request >= lastRequest_;
+}
+
 void Viewport::resizeEvent(QResizeEvent* event) {
     QWidget::resizeEvent(event);
     resizeTimer_.start();

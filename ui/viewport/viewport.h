@@ -101,6 +101,9 @@ public:
     void renderAgain();
     /// Whether a frame is being rendered or is about to be.
     bool rendering() const;
+    /// Whether the pane shows the refined frame of the last request and nothing more is
+    /// on its way (no frame rendering, no resize waiting to ask for one).
+    bool upToDate() const;
 
     QSize sizeHint() const override { return {640, 480}; }
 
