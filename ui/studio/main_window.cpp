@@ -124,6 +124,10 @@ MainWindow::MainWindow(QWidget* parent)
                             findChildren<QDockWidget*>(QStringLiteral("PropertiesDock")),
                         {300, 320}, Qt::Horizontal);
             resizeDocks(findChildren<QDockWidget*>(QStringLiteral("LogDock")), {140}, Qt::Vertical);
+            // The scene's tree over the annotations: it is what the user looks through most.
+            resizeDocks(findChildren<QDockWidget*>(QStringLiteral("SceneDock")) +
+                            findChildren<QDockWidget*>(QStringLiteral("AnnotationsDock")),
+                        {420, 300}, Qt::Vertical);
         });
     }
 
