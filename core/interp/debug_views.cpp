@@ -21,6 +21,11 @@ glm::vec3 falseColour(std::uint32_t k) {
             0.25f + 0.75f * float((x >> 16) & 255) / 255.0f};
 }
 
+// The spans view's marks.
+constexpr glm::vec3 kSpanFirst{0.1f, 0.9f, 0.2f}, kSpanLast{0.95f, 0.15f, 0.1f},
+    kSpanSingle{1.0f, 0.9f, 0.1f};
+constexpr float kSpanDim = 0.25f;  ///< the image's brightness under pixels not on the fast path
+
 }  // namespace
 
 const std::vector<std::string>& singleFrameDebugViewNames() {
@@ -65,6 +70,64 @@ glm::vec3 pathColour(PixelPath path, SlowReason reason) {
     }
 }
 
+std::vector<LegendEntry> debugViewLegend(const std::string& name, const InterpFrame& frame) {
+    const glm::vec3 black(0.0f), white(1.0f);
+    if (name == "paths") {
+        std::uint64_t total = 0;
+        for (std::uint64_t n : frame.paths) total += n;
+        std::vector<LegendEntry> rows;
+        auto add = [&](PixelPath path, SlowReason reason, std::uint64_t n, const char* label) {
+            if (n > 0)
+                rows.push_back({pathColour(path, reason), label, double(n) / double(total)});
+        };
+        add(PixelPath::Fast, SlowReason::None, frame.paths[size_t(PixelPath::Fast)],
+            "fast path (reprojected)");
+        add(PixelPath::Interpolate, SlowReason::None, frame.paths[size_t(PixelPath::Interpolate)],
+            "interpolated");
+        static constexpr std::pair<SlowReason, const char*> kSlow[] = {
+            {SlowReason::Shadow, "slow: shadow or occluder"},
+            {SlowReason::Silhouette, "slow: silhouette or coverage"},
+            {SlowReason::Nonlinearity, "slow: too nonlinear for ε"},
+            {SlowReason::Tir, "slow: total internal reflection"},
+            {SlowReason::CostModel, "slow: cell too small to build"},
+            {SlowReason::Unbounded, "slow: not bounded yet"},
+            {SlowReason::EyeInside, "slow: eye inside the object"},
+        };
+        std::uint64_t named = 0;
+        for (const auto& [reason, label] : kSlow) {
+            add(PixelPath::Slow, reason, frame.reasons[size_t(reason)], label);
+            named += frame.reasons[size_t(reason)];
+        }
+        // Slow pixels without a reason (none today) still count, in pathColour's white.
+        const std::uint64_t slow = frame.paths[size_t(PixelPath::Slow)];
+        add(PixelPath::Slow, SlowReason::None, slow > named ? slow - named : 0, "slow: other");
+        add(PixelPath::Background, SlowReason::None, frame.paths[size_t(PixelPath::Background)],
+            "background");
+        std::stable_sort(rows.begin(), rows.end(), [](const LegendEntry& a, const LegendEntry& b) {
+            return a.fraction > b.fraction;
+        });
+        return rows;
+    }
+    if (name == "error")
+        return {{black, "no error"},
+                {glm::vec3(0.5f), "half the bound ε·max(L, τ)"},
+                {white, "at the bound, or over it"}};
+    if (name == "bound")
+        return {{black, "bound 0, or traced"},
+                {glm::vec3(0.5f), "half of ε·max(L, τ)"},
+                {white, "bound at ε·max(L, τ)"}};
+    if (name == "reprojection")
+        return {{falseColour(1), "one colour per reprojected cell"},
+                {black, "no cell reprojected"}};
+    if (name == "spans")
+        return {{pathColour(PixelPath::Fast, SlowReason::None), "fast path"},
+                {kSpanFirst, "first pixel of a span"},
+                {kSpanLast, "last pixel of a span"},
+                {kSpanSingle, "a one-pixel span"},
+                {glm::vec3(kSpanDim), "not fast (the image, dimmed)"}};
+    throw Error("unknown debug view '" + name + "'");
+}
+
 Image debugView(const std::string& name, const InterpFrame& frame, const Image* base,
                 double epsilon) {
     const Image& img = frame.frame.image;
@@ -81,15 +144,15 @@ Image debugView(const std::string& name, const InterpFrame& frame, const Image* 
         };
         for (size_t p = 0; p < out.pixels().size(); ++p) {
             if (!fast(p)) {
-                out.pixels()[p] = 0.25f * img.pixels()[p];
+                out.pixels()[p] = kSpanDim * img.pixels()[p];
                 continue;
             }
             const int i = int(p % size_t(w));
             const bool first = i == 0 || !sameSpan(p, p - 1);
             const bool last = i == w - 1 || !sameSpan(p, p + 1);
-            out.pixels()[p] = first && last ? glm::vec3(1.0f, 0.9f, 0.1f)
-                              : first       ? glm::vec3(0.1f, 0.9f, 0.2f)
-                              : last        ? glm::vec3(0.95f, 0.15f, 0.1f)
+            out.pixels()[p] = first && last ? kSpanSingle
+                              : first       ? kSpanFirst
+                              : last        ? kSpanLast
                                             : pathColour(PixelPath::Fast, SlowReason::None);
         }
         return out;

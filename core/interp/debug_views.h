@@ -32,6 +32,18 @@ const std::vector<std::string>& singleFrameDebugViewNames();
 /// The RGB colour of a pixel path/reason in the `paths` view.
 glm::vec3 pathColour(PixelPath path, SlowReason reason);
 
+/// One row of a debug view's legend: a colour, what it means, and for the `paths` view the
+/// share of the frame's pixels that have it (negative where a share means nothing).
+struct LegendEntry {
+    glm::vec3 colour;
+    std::string label;
+    double fraction = -1.0;
+};
+
+/// The legend of debug view `name` for `frame`: for `paths`, the paths and slow reasons
+/// present in the frame, most pixels first; for the others, what their colours mean.
+std::vector<LegendEntry> debugViewLegend(const std::string& name, const InterpFrame& frame);
+
 /// Renders debug view `name` of `frame`. `base` (the base frame) is needed by "error" only.
 Image debugView(const std::string& name, const InterpFrame& frame, const Image* base,
                 double epsilon);

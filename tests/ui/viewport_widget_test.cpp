@@ -6,6 +6,7 @@
 // views change what the panes show (the linetree overlay in blue and pink), and the
 // reprojection views are refused; Esc stops rendering and F5 renders again.
 #include "gl/id_buffer.h"
+#include "interp/debug_views.h"
 #include "scene/load.h"
 #include "viewport/view_pane.h"
 #include "viewport/viewport.h"
@@ -156,10 +157,36 @@ private Q_SLOTS:
             QTRY_VERIFY(pane->grabPane() == image);
         }
 
-        // Paths view in the main pane replaces the image.
+        // Paths view in the main pane replaces the image, with a legend of the frame's paths
+        // in the view's colours; the image itself has none.
+        QVERIFY(pane->content().legend.empty());
         const QImage plain = pane->grabPane();
         v.setDebugView(DebugView::Paths);
         QTRY_VERIFY(pane->grabPane() != plain);
+        const std::vector<LegendRow>& legend = pane->content().legend;
+        QVERIFY(!legend.empty());
+        bool interpolatedRow = false;
+        const glm::vec3 interpolated = pathColour(PixelPath::Interpolate, SlowReason::None);
+        for (const LegendRow& row : legend)
+            if (row.text.startsWith("interpolated") &&
+                row.colour == QColor(encodeSrgb8(interpolated.x), encodeSrgb8(interpolated.y),
+                                     encodeSrgb8(interpolated.z)))
+                interpolatedRow = true;
+        QVERIFY2(interpolatedRow, "no row for the interpolated pixels in the view's colour");
+        QVERIFY(side->content().legend.empty());
+        // And the pane's grab shows it: white text in the lower-left corner, where the view
+        // has no white (QWidget::grab leaves out what an OpenGL pane draws with QPainter).
+        auto whiteLowerLeft = [](const QImage& image) {
+            int n = 0;
+            for (int y = image.height() / 2; y < image.height(); ++y)
+                for (int x = 0; x < image.width() / 2; ++x) {
+                    const QColor c = image.pixelColor(x, y);
+                    n += c.red() > 235 && c.green() > 235 && c.blue() > 235 ? 1 : 0;
+                }
+            return n;
+        };
+        QCOMPARE(whiteLowerLeft(pane->content().image), 0);
+        QVERIFY(whiteLowerLeft(pane->grabPane()) > 20);
 
         // Linetree beside the image: the side pane shows blue and pink cell outlines.
         v.setSelectedObject("ball");
@@ -169,6 +196,7 @@ private Q_SLOTS:
         QVERIFY(waitRefined(stats, &s));  // the narrower pane renders again
         QTRY_VERIFY(side->isVisible());
         QTRY_VERIFY_WITH_TIMEOUT(tinted(side->grabPane(), false) > 50, 10000);
+        QVERIFY(side->content().legend.empty() && pane->content().legend.empty());
         QVERIFY(tinted(side->grabPane(), true) > 50);
         QVERIFY(tinted(pane->grabPane(), false) < tinted(side->grabPane(), false));
 

@@ -88,10 +88,41 @@ void paintMarks(QPainter& p, const PaneContent& c, const QSize& size) {
         }
     }
     if (!c.caption.isEmpty()) {
-        // Wrapped: a caption that says why a scene cannot render is longer than a pane.
+        // Wrapped: a caption that says why a scene cannot render is longer than a pane. On a
+        // dark panel, so that it reads over a bright image (the paths view's yellow).
+        const QRectF area(8, 5, std::max(0, size.width() - 16), std::max(0, size.height() - 10));
+        const int flags = Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap;
+        const QRectF text = p.boundingRect(area, flags, c.caption);
+        p.setPen(Qt::NoPen);
+        p.setBrush(QColor(0, 0, 0, 140));
+        p.drawRoundedRect(text.adjusted(-4, -1, 4, 1), 3, 3);
         p.setPen(Qt::white);
-        p.drawText(QRectF(8, 5, std::max(0, size.width() - 16), std::max(0, size.height() - 10)),
-                   Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, c.caption);
+        p.drawText(area, flags, c.caption);
+    }
+    if (!c.legend.empty()) {
+        // Lower left, on a dark panel, a swatch and a line of text a row.
+        const QFontMetrics fm = p.fontMetrics();
+        const int row = fm.height() + 2, swatch = fm.height() - 4, pad = 6;
+        int textWidth = 0;
+        for (const LegendRow& r : c.legend)
+            textWidth = std::max(textWidth, fm.horizontalAdvance(r.text));
+        const int w = pad + swatch + pad + textWidth + pad,
+                  h = pad + int(c.legend.size()) * row + pad - 2;
+        const QRect panel(8, size.height() - 8 - h, w, h);
+        p.setPen(Qt::NoPen);
+        p.setBrush(QColor(0, 0, 0, 170));
+        p.drawRoundedRect(panel, 4, 4);
+        int y = panel.top() + pad;
+        for (const LegendRow& r : c.legend) {
+            const QRect box(panel.left() + pad, y + (row - 2 - swatch) / 2, swatch, swatch);
+            p.setPen(QColor(200, 200, 200));
+            p.setBrush(r.colour);
+            p.drawRect(box);
+            p.setPen(Qt::white);
+            p.drawText(QRect(box.right() + pad, y, textWidth + pad, row - 2),
+                       Qt::AlignLeft | Qt::AlignVCenter, r.text);
+            y += row;
+        }
     }
 }
 

@@ -21,11 +21,19 @@
 #include "scene/description.h"
 #include "viewport/linetree_geometry.h"
 
+#include <QColor>
 #include <QImage>
 #include <QPainter>
 #include <QString>
 
 namespace irt::ui {
+
+/// A row of the legend drawn in a pane's lower-left corner (a debug view's colours).
+struct LegendRow {
+    QColor colour;
+    QString text;
+    bool operator==(const LegendRow&) const = default;
+};
 
 struct PaneContent {
     QImage image;  ///< RGBA8888, sRGB
@@ -34,6 +42,7 @@ struct PaneContent {
     std::optional<Bounds3> box;
     std::optional<Vec3> pin;
     QString caption;
+    std::vector<LegendRow> legend;
 };
 
 /// Colours of the overlays (RGBA, straight alpha).
@@ -50,7 +59,7 @@ std::vector<glm::vec3> boxEdges(const Bounds3& box);
 
 /// Draws everything with QPainter (the software pane).
 void paintSoftware(QPainter& p, const PaneContent& c, const QSize& size);
-/// Draws the pin and the caption (both panes).
+/// Draws the pin, the caption and the legend (both panes).
 void paintMarks(QPainter& p, const PaneContent& c, const QSize& size);
 
 }  // namespace irt::ui

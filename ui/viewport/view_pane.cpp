@@ -83,6 +83,13 @@ void ViewPane::setCaption(const QString& caption) {
     changed();
 }
 
+void ViewPane::setLegend(std::vector<LegendRow> legend) {
+    if (legend == content_.legend)
+        return;
+    content_.legend = std::move(legend);
+    changed();
+}
+
 QImage ViewPane::grabPane() {
     if (gl_)
         return gl_->grabFramebuffer();

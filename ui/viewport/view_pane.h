@@ -38,9 +38,12 @@ public:
     void setPin(std::optional<Vec3> pin);
     /// A line of text drawn in the top-left corner (what the pane shows).
     void setCaption(const QString& caption);
+    /// The legend drawn in the lower-left corner; empty for none.
+    void setLegend(std::vector<LegendRow> legend);
 
     const PaneContent& content() const { return content_; }
-    /// What the pane shows now, overlays included, at its size.
+    /// What the pane shows now, overlays, caption and legend included, at its size.
+    /// (QWidget::grab() of the window leaves out what an OpenGL pane draws with QPainter.)
     QImage grabPane();
 
 protected:

@@ -24,6 +24,23 @@
 namespace irt::ui {
 namespace {
 
+/// Debug view `name`'s legend for the pane: its colours as the pane shows them (sRGB), and
+/// for the paths view each row's share of the frame.
+std::vector<LegendRow> legendRows(const char* name, const InterpFrame& frame) {
+    std::vector<LegendRow> rows;
+    for (const LegendEntry& e : debugViewLegend(name, frame)) {
+        QString text = QString::fromStdString(e.label);
+        if (e.fraction >= 0.0)
+            text += e.fraction > 0.0 && e.fraction < 0.0005
+                        ? QStringLiteral("  <0.1%")
+                        : QStringLiteral("  %1%").arg(100.0 * e.fraction, 0, 'f', 1);
+        rows.push_back(
+            {QColor(encodeSrgb8(e.colour.x), encodeSrgb8(e.colour.y), encodeSrgb8(e.colour.z)),
+             text});
+    }
+    return rows;
+}
+
 struct DebugViewInfo {
     DebugView view;
     const char* label;
@@ -483,6 +500,7 @@ void Viewport::updatePanes() {
             pane->setImage(Image());
             pane->setLinetree(nullptr);
             pane->setSelectionBox(std::nullopt);
+            pane->setLegend({});
             pane->setCaption(buildError_.isEmpty() ? frameCaption()
                                                    : "cannot render this scene: " + buildError_);
         }
@@ -492,6 +510,7 @@ void Viewport::updatePanes() {
     // The debug image, and what to say when there is none for this frame.
     std::optional<Image> debug;
     QString caption;
+    std::vector<LegendRow> legend;  ///< the debug image's colours
     const ViewportFrame* full = latestFull_.get();
     const bool interp = full && full->mode == RenderMode::Interp && full == &f;
     switch (debugView_) {
@@ -500,9 +519,10 @@ void Viewport::updatePanes() {
         case DebugView::Paths:
         case DebugView::Bound:
             if (interp) {
-                debug = irt::debugView(debugView_ == DebugView::Paths ? "paths" : "bound",
-                                       full->frame, nullptr, full->epsilon);
-                caption = debugView_ == DebugView::Paths ? "paths" : "bound";
+                const char* name = debugView_ == DebugView::Paths ? "paths" : "bound";
+                debug = irt::debugView(name, full->frame, nullptr, full->epsilon);
+                legend = legendRows(name, full->frame);
+                caption = name;
             } else {
                 caption = "waits for an interp frame";
             }
@@ -510,6 +530,7 @@ void Viewport::updatePanes() {
         case DebugView::Error:
             if (interp && base_ && baseFrame_ == full->id) {
                 debug = irt::debugView("error", full->frame, base_.get(), full->epsilon);
+                legend = legendRows("error", full->frame);
                 caption = "error against base";
             } else {
                 caption = interp ? "error: rendering base…" : "waits for an interp frame";
@@ -530,8 +551,9 @@ void Viewport::updatePanes() {
             } else if (full->frame.ids.empty() && !spans) {
                 caption = "reprojection: nothing reprojected yet (move the camera)";
             } else {
-                debug = irt::debugView(spans ? "spans" : "reprojection", full->frame, nullptr,
-                                       full->epsilon);
+                const char* name = spans ? "spans" : "reprojection";
+                debug = irt::debugView(name, full->frame, nullptr, full->epsilon);
+                legend = legendRows(name, full->frame);
                 caption = spans ? "spans" : "reprojection buffer";
             }
             break;
@@ -544,11 +566,14 @@ void Viewport::updatePanes() {
     main_->setImage(f.frame.frame.image);
     main_->setLinetree(nullptr);
     main_->setCaption(frameCaption());
+    main_->setLegend({});
+    side_->setLegend({});
     if (debugView_ != DebugView::None) {
         if (sideBySide_)
             side_->setImage(f.frame.frame.image);
         if (debug)
             debugPane->setImage(*debug);
+        debugPane->setLegend(debug ? std::move(legend) : std::vector<LegendRow>());
         debugPane->setLinetree(overlay ? linetree_ : nullptr);
         debugPane->setCaption(sideBySide_ ? caption : frameCaption() + " · " + caption);
     } else if (sideBySide_) {
