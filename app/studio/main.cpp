@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
             {
                 QPainter p(&shot);
                 for (irt::ui::ViewPane* pane : window.findChildren<irt::ui::ViewPane*>())
-                    if (pane->isVisible())
+                    if (pane->isVisible() && pane->usesOpenGl())
                         p.drawImage(pane->mapTo(&window, QPoint(0, 0)), pane->grabPane());
             }
             status = shot.save(file) ? 0 : 1;
@@ -127,7 +127,9 @@ int main(int argc, char** argv) {
         settle->setInterval(300);
         QObject::connect(settle.get(), &QTimer::timeout, &app, [&, viewport] {
             if (viewport->upToDate())
-                shoot();  // otherwise the next refined frame starts the timer again
+                shoot();
+            else
+                settle->start();  // a refinement, or the error view's base frame, still runs
         });
         QObject::connect(&window, &irt::studio::MainWindow::previewFrameShown, &app,
                          [settle] { settle->start(); });
