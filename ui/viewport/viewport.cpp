@@ -566,14 +566,16 @@ void Viewport::updatePanes() {
     main_->setImage(f.frame.frame.image);
     main_->setLinetree(nullptr);
     main_->setCaption(frameCaption());
-    main_->setLegend({});
-    side_->setLegend({});
+    if (!debug)
+        legend.clear();  // no debug image shown, no colours to explain
+    (debugPane == main_ ? side_ : main_)->setLegend({});
+    debugPane->setLegend(debugView_ != DebugView::None ? std::move(legend)
+                                                       : std::vector<LegendRow>());
     if (debugView_ != DebugView::None) {
         if (sideBySide_)
             side_->setImage(f.frame.frame.image);
         if (debug)
             debugPane->setImage(*debug);
-        debugPane->setLegend(debug ? std::move(legend) : std::vector<LegendRow>());
         debugPane->setLinetree(overlay ? linetree_ : nullptr);
         debugPane->setCaption(sideBySide_ ? caption : frameCaption() + " · " + caption);
     } else if (sideBySide_) {
