@@ -46,6 +46,23 @@ std::vector<FramePtr> framesUntilRefined(RenderController& c,
     return frames;
 }
 
+/// The frames of `scene` at width × height, set up afresh, until one is refined.
+std::vector<FramePtr> showScene(RenderController& c,
+                                const std::shared_ptr<const SceneDescription>& scene, int width,
+                                int height) {
+    return framesUntilRefined(c, [&] {
+        c.setScene(scene, false);
+        return c.setView(scene->camera, width, height);
+    });
+}
+
+/// `scene` with its first material green (the sphere's is red).
+std::shared_ptr<const SceneDescription> withGreenMaterial(const SceneDescription& scene) {
+    auto green = std::make_shared<SceneDescription>(scene);
+    green->materials.begin()->second.diffuse = Color(0.05, 0.6, 0.05);
+    return green;
+}
+
 }  // namespace
 
 /// The paper's cost-model threshold: the views here are 160×120, where the default (set for
@@ -63,10 +80,7 @@ private Q_SLOTS:
         s.epsilon = 0.2;
         s.minPixels = kSmallViewMinPixels;
         c.setSettings(s);
-        const auto frames = framesUntilRefined(c, [&] {
-            c.setScene(scene, false);
-            return c.setView(scene->camera, 160, 120);
-        });
+        const auto frames = showScene(c, scene, 160, 120);
         QVERIFY(!frames.empty());
         const FramePtr last = frames.back();
         QVERIFY(last->refined);
@@ -175,13 +189,9 @@ private Q_SLOTS:
     void editNeverShowsTheOldScene() {
         RenderController c;
         auto scene = sphere();
-        const auto before = framesUntilRefined(c, [&] {
-            c.setScene(scene, false);
-            return c.setView(scene->camera, 80, 60);
-        });
+        const auto before = showScene(c, scene, 80, 60);
         QVERIFY(!before.empty() && before.back()->refined);
-        auto edited = std::make_shared<SceneDescription>(*scene);
-        edited->materials.begin()->second.diffuse = Color(0.05, 0.6, 0.05);  // red → green
+        const auto edited = withGreenMaterial(*scene);  // red → green
         std::uint64_t editId = 0;
         const auto after =
             framesUntilRefined(c, [&] { return editId = c.setScene(edited, false); });
@@ -199,13 +209,9 @@ private Q_SLOTS:
     void openingAnotherDocumentIsNoEdit() {
         RenderController c;
         auto scene = sphere();
-        const auto before = framesUntilRefined(c, [&] {
-            c.setScene(scene, false);
-            return c.setView(scene->camera, 80, 60);
-        });
+        const auto before = showScene(c, scene, 80, 60);
         QVERIFY(!before.empty() && before.back()->refined);
-        auto other = std::make_shared<SceneDescription>(*scene);
-        other->materials.begin()->second.diffuse = Color(0.05, 0.6, 0.05);
+        const auto other = withGreenMaterial(*scene);
         // The same change as an edit is reported as one (the renderers move onto it)...
         std::uint64_t editId = 0;
         const auto edited =
@@ -255,10 +261,7 @@ private Q_SLOTS:
         settings.minPixels = kSmallViewMinPixels;
         c.setSettings(settings);
         auto scene = sphere();
-        const auto frames = framesUntilRefined(c, [&] {
-            c.setScene(scene, false);
-            return c.setView(scene->camera, 160, 120);
-        });
+        const auto frames = showScene(c, scene, 160, 120);
         QVERIFY(!frames.empty() && frames.back()->renderer);
         const ViewportFrame& f = *frames.back();
 

@@ -180,8 +180,8 @@ private Q_SLOTS:
             int n = 0;
             for (int y = image.height() / 2; y < image.height(); ++y)
                 for (int x = 0; x < image.width() / 2; ++x) {
-                    const QColor c = image.pixelColor(x, y);
-                    n += c.red() > 235 && c.green() > 235 && c.blue() > 235 ? 1 : 0;
+                    const QColor px = image.pixelColor(x, y);
+                    n += px.red() > 235 && px.green() > 235 && px.blue() > 235 ? 1 : 0;
                 }
             return n;
         };

@@ -31,10 +31,11 @@ TEST(DebugViewLegend, PathsListWhatTheFrameHasInTheViewsColoursMostFirst) {
                                   pathColour(PixelPath::Slow, SlowReason::Shadow),
                                   pathColour(PixelPath::Fast, SlowReason::None),
                                   pathColour(PixelPath::Background, SlowReason::None)};
+    const char* named[] = {"slow: silhouette", "slow: shadow", "fast path", "background"};
     double sum = 0.0;
     for (size_t k = 0; k < rows.size(); ++k) {
         EXPECT_EQ(rows[k].colour, expected[k]) << rows[k].label;
-        EXPECT_FALSE(rows[k].label.empty());
+        EXPECT_EQ(rows[k].label.rfind(named[k], 0), 0u) << rows[k].label;
         if (k > 0) {
             EXPECT_GE(rows[k - 1].fraction, rows[k].fraction);
         }
