@@ -87,7 +87,7 @@ public:
 Q_SIGNALS:
     /// The scene changed (edit, undo, redo); cameraOnly when only the camera did.
     void documentChanged(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly);
-    /// Another document is open (open, new, revert, recovery; and the first one the viewport
+    /// Another document is open (open, new, recovery; and the first one the viewport
     /// sees): nothing of the last one's rendering carries over.
     void documentReplaced(std::shared_ptr<const irt::SceneDescription> scene);
     /// The selected object's display name (empty: none).

@@ -193,7 +193,7 @@ public:
 
     /// A new document state: the Scene is rebuilt (on the worker) unless cameraOnly.
     std::uint64_t setScene(std::shared_ptr<const SceneDescription> scene, bool cameraOnly);
-    /// Another document (opened, new, reverted): the Scene is built afresh and the current
+    /// Another document (opened, new, recovered): the Scene is built afresh and the current
     /// renderers are dropped, not moved onto it, so nothing is reported as an edit.
     std::uint64_t openScene(std::shared_ptr<const SceneDescription> scene);
     /// The camera and image size of the next frames.

@@ -59,7 +59,7 @@ public:
     /// it differs from the previous state's camera (or for the first scene); otherwise it
     /// keeps the camera the user navigated to.
     void setScene(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly);
-    /// Another document (opened, new, reverted): its camera, and a Scene built afresh
+    /// Another document (opened, new, recovered): its camera, and a Scene built afresh
     /// without the last document's renderers (RenderController::openScene).
     void openScene(std::shared_ptr<const irt::SceneDescription> scene);
     /// Moves the camera at once (no cameraChanged signal) and restarts rendering.
