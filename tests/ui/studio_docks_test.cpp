@@ -25,6 +25,7 @@
 #include "studio/document.h"
 #include "studio/properties_dock.h"
 #include "studio/scene_dock.h"
+#include "studio/widgets.h"
 
 using namespace irt;
 using namespace irt::studio;
@@ -51,6 +52,27 @@ class StudioDocksTest : public QObject {
     Q_OBJECT
 private Q_SLOTS:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void numberFieldsShowNoTrailingZeros() {
+        QWidget parent;
+        QDoubleSpinBox* field = makeNumberField(-1e6, 1e6, &parent);
+        field->setLocale(QLocale::c());
+        const std::pair<double, const char*> shown[] = {
+            {0.7, "0.7"}, {1.0, "1"},     {-11.97, "-11.97"},    {0.1234567, "0.123457"},
+            {-1e-9, "0"}, {250.0, "250"}, {0.000001, "0.000001"}};
+        for (const auto& [value, text] : shown) {
+            field->setValue(value);
+            QCOMPARE(field->text(), QString(text));
+        }
+        // Typed values are read as before, to 6 decimals.
+        parent.show();
+        field->setFocus();
+        field->selectAll();
+        QTest::keyClicks(field, "2.5");
+        QTest::keyClick(field, Qt::Key_Return);
+        QCOMPARE(field->value(), 2.5);
+        QCOMPARE(field->text(), QString("2.5"));
+    }
 
     void renameLeftWithTabKeepsItsFieldUntilTheEventIsOver() {
         StudioDocument doc;

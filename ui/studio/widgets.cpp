@@ -28,8 +28,19 @@ void layOutListDock(QWidget* dock, QWidget* list, std::initializer_list<QWidget*
     layout->addWidget(editor);
 }
 
+QString NumberField::textFromValue(double value) const {
+    QString text = QDoubleSpinBox::textFromValue(value);
+    const QString point = locale().decimalPoint();
+    if (!text.contains(point))
+        return text;
+    while (text.endsWith(QLatin1Char('0'))) text.chop(1);
+    if (text.endsWith(point))
+        text.chop(point.size());
+    return text == QLatin1String("-0") ? QStringLiteral("0") : text;
+}
+
 QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent) {
-    auto* field = new QDoubleSpinBox(parent);
+    auto* field = new NumberField(parent);
     field->setRange(min, max);
     field->setDecimals(6);
     field->setSingleStep(0.05);

@@ -22,7 +22,17 @@ namespace irt::studio {
 /// A fresh gesture number (one per discrete edit or per slider drag).
 int nextGesture();
 
-/// A numeric field with the studio's defaults: no keyboard tracking, 6 decimals.
+/// A spin box that holds 6 decimals but shows no trailing zeros: 0.7 reads "0.7" and 1 reads
+/// "1", where QDoubleSpinBox writes "0.700000" and "1.000000".
+class NumberField : public QDoubleSpinBox {
+    Q_OBJECT
+public:
+    using QDoubleSpinBox::QDoubleSpinBox;
+    QString textFromValue(double value) const override;
+};
+
+/// A numeric field with the studio's defaults: no keyboard tracking, 6 decimals, shown
+/// without trailing zeros.
 QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent);
 
 /// The layout the list docks share: the list on top (taking the spare height), a row of
