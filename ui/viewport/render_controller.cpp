@@ -178,22 +178,22 @@ void RenderController::submitLocked() {
 
 std::uint64_t RenderController::setScene(std::shared_ptr<const SceneDescription> scene,
                                          bool cameraOnly) {
-    std::lock_guard lock(mutex_);
-    pending_.scene = std::move(scene);
-    if (!cameraOnly) {
-        pending_.rebuild = true;
-        pending_.edited = std::chrono::steady_clock::now();
-    }
-    submitLocked();
-    return pending_.id;
+    return submitScene(std::move(scene), !cameraOnly, false);
 }
 
 std::uint64_t RenderController::openScene(std::shared_ptr<const SceneDescription> scene) {
+    return submitScene(std::move(scene), true, true);
+}
+
+std::uint64_t RenderController::submitScene(std::shared_ptr<const SceneDescription> scene,
+                                            bool rebuild, bool fresh) {
     std::lock_guard lock(mutex_);
     pending_.scene = std::move(scene);
-    pending_.rebuild = true;
-    pending_.fresh = true;
-    pending_.edited = std::chrono::steady_clock::now();
+    if (rebuild) {
+        pending_.rebuild = true;
+        pending_.edited = std::chrono::steady_clock::now();
+    }
+    pending_.fresh = pending_.fresh || fresh;  // until the worker takes the request
     submitLocked();
     return pending_.id;
 }

@@ -246,6 +246,10 @@ private:
 
     /// Stores the request and cancels the frame in flight; call with mutex_ held.
     void submitLocked();
+    /// setScene and openScene: a new scene for the next request, to rebuild or not, and to
+    /// build afresh (another document) or not.
+    std::uint64_t submitScene(std::shared_ptr<const SceneDescription> scene, bool rebuild,
+                              bool fresh);
     void run();
     void loop();
     /// A forwarder to the worker's one id rasterizer, made on first use (worker thread).
