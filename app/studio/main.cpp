@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: MIT
 //
 // irt-studio: opens the main window with its ray-traced viewport, optionally on a scene
-// file. `--screenshot FILE` waits until the viewport shows the frame refined to ε with nothing
-// more rendering, saves a grab of the window and quits (for tools/studio-screenshots.sh);
-// `--debug-view NAME` and
-// `--side-by-side` pick what the viewport shows first. Without a display it says so and
-// exits non-zero.
+// file. `--screenshot FILE` waits until the viewport shows the frame refined to ε with
+// nothing more rendering, saves a grab of the window and quits (for
+// tools/studio-screenshots.sh); `--debug-view NAME` and `--side-by-side` pick what the
+// viewport shows first. Without a display it says so and exits non-zero.
 #include "viewport/view_pane.h"
 #include "viewport/viewport.h"  // before Qt's keywords: its core headers include oneTBB
 

@@ -34,6 +34,41 @@ void paintLines(QPainter& p, const std::vector<glm::vec3>& lines, const glm::mat
     }
 }
 
+/// The legend in the lower-left corner, on a dark panel: a swatch and a line of text a row.
+/// In a small pane the text is elided to its width, and the rows that do not fit under the
+/// caption's line are left out (the last ones: the paths view's smallest shares).
+void paintLegend(QPainter& p, const std::vector<LegendRow>& legend, const QSize& size) {
+    const QFontMetrics fm = p.fontMetrics();
+    const int row = fm.height() + 2, swatch = fm.height() - 4, pad = 6;
+    const int maxText = size.width() - 16 - 3 * pad - swatch;
+    const int rows =
+        std::min(int(legend.size()), (size.height() - 16 - 2 * row - 2 * pad + 2) / row);
+    if (maxText < 4 * fm.averageCharWidth() || rows < 1)
+        return;
+    int textWidth = 0;
+    for (int k = 0; k < rows; ++k)
+        textWidth = std::max(textWidth, fm.horizontalAdvance(legend[size_t(k)].text));
+    textWidth = std::min(textWidth, maxText);
+    const int w = pad + swatch + pad + textWidth + pad, h = pad + rows * row + pad - 2;
+    const QRect panel(8, size.height() - 8 - h, w, h);
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(0, 0, 0, 170));
+    p.drawRoundedRect(panel, 4, 4);
+    int y = panel.top() + pad;
+    for (int k = 0; k < rows; ++k) {
+        const LegendRow& r = legend[size_t(k)];
+        const QRect box(panel.left() + pad, y + (row - 2 - swatch) / 2, swatch, swatch);
+        p.setPen(QColor(200, 200, 200));
+        p.setBrush(r.colour);
+        p.drawRect(box);
+        p.setPen(Qt::white);
+        p.drawText(QRect(box.right() + pad, y, textWidth + pad, row - 2),
+                   Qt::AlignLeft | Qt::AlignVCenter,
+                   fm.elidedText(r.text, Qt::ElideRight, textWidth));
+        y += row;
+    }
+}
+
 }  // namespace
 
 glm::mat4 viewProjection(const CameraDesc& c, double aspect) {
@@ -99,40 +134,8 @@ void paintMarks(QPainter& p, const PaneContent& c, const QSize& size) {
         p.setPen(Qt::white);
         p.drawText(area, flags, c.caption);
     }
-    if (!c.legend.empty()) {
-        // Lower left, on a dark panel, a swatch and a line of text a row. In a small pane
-        // the text is elided to its width, and the rows that do not fit under the caption's
-        // line are left out (the last ones: the paths view's smallest shares).
-        const QFontMetrics fm = p.fontMetrics();
-        const int row = fm.height() + 2, swatch = fm.height() - 4, pad = 6;
-        const int maxText = size.width() - 16 - 3 * pad - swatch;
-        const int rows =
-            std::min(int(c.legend.size()), (size.height() - 16 - 2 * row - 2 * pad + 2) / row);
-        if (maxText < 4 * fm.averageCharWidth() || rows < 1)
-            return;
-        int textWidth = 0;
-        for (int k = 0; k < rows; ++k)
-            textWidth = std::max(textWidth, fm.horizontalAdvance(c.legend[size_t(k)].text));
-        textWidth = std::min(textWidth, maxText);
-        const int w = pad + swatch + pad + textWidth + pad, h = pad + rows * row + pad - 2;
-        const QRect panel(8, size.height() - 8 - h, w, h);
-        p.setPen(Qt::NoPen);
-        p.setBrush(QColor(0, 0, 0, 170));
-        p.drawRoundedRect(panel, 4, 4);
-        int y = panel.top() + pad;
-        for (int k = 0; k < rows; ++k) {
-            const LegendRow& r = c.legend[size_t(k)];
-            const QRect box(panel.left() + pad, y + (row - 2 - swatch) / 2, swatch, swatch);
-            p.setPen(QColor(200, 200, 200));
-            p.setBrush(r.colour);
-            p.drawRect(box);
-            p.setPen(Qt::white);
-            p.drawText(QRect(box.right() + pad, y, textWidth + pad, row - 2),
-                       Qt::AlignLeft | Qt::AlignVCenter,
-                       fm.elidedText(r.text, Qt::ElideRight, textWidth));
-            y += row;
-        }
-    }
+    if (!c.legend.empty())
+        paintLegend(p, c.legend, size);
 }
 
 }  // namespace irt::ui

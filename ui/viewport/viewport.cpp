@@ -566,11 +566,9 @@ void Viewport::updatePanes() {
     main_->setImage(f.frame.frame.image);
     main_->setLinetree(nullptr);
     main_->setCaption(frameCaption());
-    if (!debug)
-        legend.clear();  // no debug image shown, no colours to explain
+    // Only a debug image has a legend (legendRows is called with it).
     (debugPane == main_ ? side_ : main_)->setLegend({});
-    debugPane->setLegend(debugView_ != DebugView::None ? std::move(legend)
-                                                       : std::vector<LegendRow>());
+    debugPane->setLegend(std::move(legend));
     if (debugView_ != DebugView::None) {
         if (sideBySide_)
             side_->setImage(f.frame.frame.image);
