@@ -13,7 +13,8 @@
 // (InterpOptions::reusePixels, as the studio and `irt replay` run it), so the frame after the
 // edit renders only the pixels the edit can reach.
 //
-//   irt_bench_edits [--size WxH] [--epsilon E] [--no-fast-path] [--reuse-pixels] [--json FILE]
+//   irt_bench_edits [--size WxH] [--epsilon E] [--min-pixels N] [--no-fast-path]
+//                   [--reuse-pixels] [--json FILE]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
     irt::keepFreedFrameMemory();
     int width = 1200, height = 900;
     double epsilon = 0.1;
+    double minPixels = InterpOptions{}.minPixels;
     bool fastPath = true, reusePixels = false;
     std::string jsonOut;
     for (int i = 1; i < argc; ++i) {
@@ -61,6 +63,8 @@ int main(int argc, char** argv) {
             std::sscanf(argv[++i], "%dx%d", &width, &height);
         else if (!std::strcmp(argv[i], "--epsilon") && i + 1 < argc)
             epsilon = std::atof(argv[++i]);
+        else if (!std::strcmp(argv[i], "--min-pixels") && i + 1 < argc)
+            minPixels = std::atof(argv[++i]);
         else if (!std::strcmp(argv[i], "--no-fast-path"))
             fastPath = false;
         else if (!std::strcmp(argv[i], "--reuse-pixels"))
@@ -69,7 +73,7 @@ int main(int argc, char** argv) {
             jsonOut = argv[++i];
         else {
             std::fprintf(stderr,
-                         "usage: irt_bench_edits [--size WxH] [--epsilon E] "
+                         "usage: irt_bench_edits [--size WxH] [--epsilon E] [--min-pixels N] "
                          "[--no-fast-path] [--reuse-pixels] [--json FILE]\n");
             return 2;
         }
@@ -101,9 +105,9 @@ int main(int argc, char** argv) {
     const SceneDocument original = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");
     const Camera camera(original.description().camera, width, height);
     std::printf(
-        "Scene scenes/museum.json at %dx%d, epsilon %.3g, scene camera, fast path %s, "
-        "pixel cache %s.\n\n",
-        width, height, epsilon, fastPath ? "on" : "off", reusePixels ? "on" : "off");
+        "Scene scenes/museum.json at %dx%d, epsilon %.3g, min pixels %g, scene camera, fast "
+        "path %s, pixel cache %s.\n\n",
+        width, height, epsilon, minPixels, fastPath ? "on" : "off", reusePixels ? "on" : "off");
     std::printf(
         "| edit | find ms | invalidated / alive | re-weighted, retinted | frame after edit s | "
         "base s | base / after | violations |\n| --- | --- | --- | --- | --- | --- | --- "
@@ -114,6 +118,7 @@ int main(int argc, char** argv) {
         auto scene = std::make_unique<Scene>(doc.description());
         InterpOptions o;
         o.epsilon = epsilon;
+        o.minPixels = minPixels;
         o.reweightLights = c.reweight;
         o.reusePixels = reusePixels;
         InterpRenderer renderer(*scene, o);
