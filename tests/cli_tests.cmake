@@ -176,11 +176,11 @@ foreach(eps 0.1 0.5)
                  --stats ${IRT_CLI_OUT}/walk-museum-${eps}.json
                  BUILT ${IRT_CLI_OUT}/walk-museum-${eps}.json MIN_PIXELS 12)
 endforeach()
-# The shipped default threshold (48), at a size where it builds interpolants.
+# The shipped default threshold (200), at a size where it still builds valid interpolants.
 irt_cli_test(walk.museum.default_min_pixels 0 "verify: 0 violations" walk
              ${IRT_SCENES}/museum.json --frames 3 --size 320x240 --verify
              --stats ${IRT_CLI_OUT}/walk-museum-default.json
-             BUILT ${IRT_CLI_OUT}/walk-museum-default.json MIN_PIXELS 48)
+             BUILT ${IRT_CLI_OUT}/walk-museum-default.json MIN_PIXELS 200)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-occluder)
 irt_cli_test(walk.occluder 0 "frame 5/5: [0-9.]+ ms, ${IRT_WALK_FAST}.*verify: 0 violations"
              walk ${IRT_SCENES}/occluder_walk.json --path back --size 160x120 --verify --min-pixels 12
@@ -282,7 +282,7 @@ endforeach()
 irt_cli_test(replay.every_kind_museum.320x240 0 "verify: 0 violations" replay
              ${IRT_SCENES}/museum.json ${IRT_EDITS}/every_kind_museum.json --verify --size 320x240
              --epsilon 0.1 --stats ${IRT_CLI_OUT}/replay/every_kind_museum-320x240.json
-             BUILT ${IRT_CLI_OUT}/replay/every_kind_museum-320x240.json MIN_PIXELS 48)
+             BUILT ${IRT_CLI_OUT}/replay/every_kind_museum-320x240.json MIN_PIXELS 200)
 # The museum without the pixel cache and without re-weighting: every edit through the
 # interpolants alone.
 irt_cli_test(replay.every_kind_museum.no_pixel_cache 0 "verify: 0 violations" replay

@@ -72,11 +72,12 @@ namespace irt {
 struct InterpOptions {
     double epsilon = 0.1;
     /// The cost model (SPEC 6): build an interpolant only for a cell expected to cover this
-    /// many pixels. The paper's 12 was its build's cost in rays; a build here costs about
-    /// 40 pixels' tracing (25 µs against 0.6 µs, museum walk), and 48 made the walk 1.3×
-    /// faster than 12 with a quarter of the memory (bench/RESULTS.md, "The cost model's
-    /// threshold").
-    double minPixels = 48.0;
+    /// many pixels. The paper's 12 was its build's cost in rays. A build here costs about 40
+    /// pixels' tracing (25 µs against 0.6 µs, museum walk), and fewer than one build in five
+    /// comes out valid, so a valid interpolant costs about 200 pixels' tracing. On the museum
+    /// walk 200 ran 4–8% faster than 48 after frame 1, and the edit benchmark was as fast or
+    /// faster on every edit (bench/RESULTS.md, "The cost model's threshold, again").
+    double minPixels = 200.0;
     /// The paper's threshold: the tests of the bound use it, as their images are small.
     static constexpr double kPaperMinPixels = 12.0;
     /// UNSAFE, for the demonstration of SPEC 4.2 only: skip the nonlinearity test, so

@@ -420,14 +420,14 @@ private Q_SLOTS:
         QCOMPARE(before->renderer->options().minPixels, InterpOptions{}.minPixels);
 
         Preferences p = studio.window.preferences();
-        p.minPixels = 200;
+        p.minPixels = 96;  // not the default: the renderers must be remade
         const int from = int(studio.stats->count());
         Q_EMIT studio.window.preferencesChanged(p);
-        QCOMPARE(studio.viewport->settings().minPixels, std::optional<double>(200.0));
+        QCOMPARE(studio.viewport->settings().minPixels, std::optional<double>(96.0));
         QVERIFY(studio.settle(from));
         const FramePtr after = studio.viewport->latestFullFrame();
         QVERIFY(after->renderer != before->renderer);  // the setting remakes the renderers
-        QCOMPARE(after->renderer->options().minPixels, 200.0);
+        QCOMPARE(after->renderer->options().minPixels, 96.0);
         QCOMPARE(againstFreshBase(*after, studio.window.document()->description()).violations,
                  quint64(0));
     }

@@ -7,6 +7,7 @@
 // reprojection views are refused; Esc stops rendering and F5 renders again.
 #include "gl/id_buffer.h"
 #include "interp/debug_views.h"
+#include "interp/interp_renderer.h"
 #include "scene/load.h"
 #include "viewport/view_pane.h"
 #include "viewport/viewport.h"
@@ -76,6 +77,11 @@ private Q_SLOTS:
         auto* side = v.findChild<ViewPane*>("viewportSidePane");
         QVERIFY(pane && side);
 
+        // The paper's cost-model threshold: at this pane's size the default (set for
+        // full-size frames) builds too few cells to show the fast path.
+        ViewportSettings settings = v.settings();
+        settings.minPixels = InterpOptions::kPaperMinPixels;
+        v.setSettings(settings);
         QSignalSpy stats(&v, &Viewport::frameStats);
         v.setScene(sphere(), false);
         ViewportStats s;

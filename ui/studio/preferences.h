@@ -19,7 +19,7 @@ struct Preferences {
     /// The cost model's threshold (SPEC 6): build an interpolant only for a cell expected to
     /// cover this many pixels. InterpOptions::minPixels' default; a change remakes the
     /// viewport's renderers.
-    double minPixels = 48.0;
+    double minPixels = 200.0;
     /// Light colour edits re-weight the stored per-light radiance instead of dropping the
     /// interpolants that see the light (InterpOptions::reweightLights).
     bool reweightLights = true;
