@@ -4,10 +4,13 @@
 // of a scene's camera path through one InterpRenderer (the path looped to reach --frames)
 // and prints one JSON object per frame: wall time, the cache's live and reserved bytes,
 // evictions, sweep time and the process's RSS and peak RSS. The fast path is on, as in
-// `irt walk`, when a headless GL context can be had. bench/memory_bench.py drives it.
+// `irt walk`, when a headless GL context can be had. The cost model's threshold is the
+// paper's 12 unless --min-pixels says otherwise: these frames are small, and at the default
+// (set for full-size frames) they would build too little to fill a cache.
+// bench/memory_bench.py drives it.
 //
 //   irt_bench_memory SCENE [--path walk] [--frames N] [--size WxH] [--limit-mb MB]
-//                    [--evict-age N] [--threads N] [--fast-path on|off]
+//                    [--evict-age N] [--threads N] [--fast-path on|off] [--min-pixels N]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -70,6 +73,7 @@ int main(int argc, char** argv) {
         int frames = 60, width = 320, height = 240, threads = 0, age = 2;
         bool fastPath = true;
         double limitMb = 0.0;
+        double minPixels = InterpOptions::kPaperMinPixels;
         for (int i = 2; i + 1 < argc; i += 2) {
             const std::string a = argv[i], v = argv[i + 1];
             if (a == "--path")
@@ -84,6 +88,8 @@ int main(int argc, char** argv) {
                 age = std::stoi(v);
             else if (a == "--threads")
                 threads = std::stoi(v);
+            else if (a == "--min-pixels")
+                minPixels = std::stod(v);
             else if (a == "--fast-path" && (v == "on" || v == "off"))
                 fastPath = v == "on";
             else
@@ -101,6 +107,7 @@ int main(int argc, char** argv) {
         o.epsilon = d.settings.epsilon;
         o.memoryLimitBytes = std::size_t(limitMb * 1024 * 1024);
         o.evictAge = age;
+        o.minPixels = minPixels;
         irt::keepFreedFrameMemory();  // as irt walk does
         InterpRenderer r(scene, o);
         std::string fast = "off";
