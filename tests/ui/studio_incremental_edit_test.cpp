@@ -16,9 +16,11 @@
 #include "viewport/viewport.h"
 
 #include <QCheckBox>
+#include <QDialogButtonBox>
 #include <QDir>
 #include <QFile>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
@@ -461,6 +463,27 @@ private Q_SLOTS:
         QVERIFY(dialog.preferences().reweightLights);
         dialog.preferences().save();
         QVERIFY(Preferences::load().reweightLights);
+    }
+
+    /// A user whose saved preferences hold an old default (the cost model's 48) gets the
+    /// defaults back in one click; nothing is kept until OK.
+    void restoreDefaultsFillsInEveryDefault() {
+        Preferences p;
+        p.threads = 1;
+        p.epsilon = 0.25;
+        p.memoryCapMiB = 512;
+        p.minPixels = 48;
+        p.reweightLights = false;
+        p.navigationSpeed = 2.5;
+        p.autosaveSeconds = 0;
+        PreferencesDialog dialog(p);
+        QCOMPARE(dialog.preferences(), p);  // every field shows what it was given
+        auto* buttons = dialog.findChild<QDialogButtonBox*>();
+        QVERIFY(buttons);
+        QPushButton* restore = buttons->button(QDialogButtonBox::RestoreDefaults);
+        QVERIFY(restore);
+        restore->click();
+        QCOMPARE(dialog.preferences(), Preferences{});
     }
 };
 

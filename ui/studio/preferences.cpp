@@ -6,6 +6,7 @@
 
 #include <QDialogButtonBox>
 #include <QFormLayout>
+#include <QPushButton>
 #include <QSettings>
 #include <QThread>
 
@@ -54,16 +55,13 @@ PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QD
     threads_ = new QSpinBox(this);
     threads_->setRange(0, Preferences::maxThreads());
     threads_->setSpecialValueText(tr("every core"));
-    threads_->setValue(p.threads);
     epsilon_ = new QDoubleSpinBox(this);
     epsilon_->setRange(0.001, 1.0);
     epsilon_->setDecimals(3);
     epsilon_->setSingleStep(0.01);
-    epsilon_->setValue(p.epsilon);
     memory_ = new QSpinBox(this);
     memory_->setRange(64, 1 << 20);
     memory_->setSuffix(" MiB");
-    memory_->setValue(p.memoryCapMiB);
     minPixels_ = new QDoubleSpinBox(this);
     minPixels_->setObjectName("minPixels");
     minPixels_->setRange(kMinPixelsLow, kMinPixelsHigh);
@@ -74,21 +72,18 @@ PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QD
            "at least this many pixels; smaller cells are traced. Lower interpolates more pixels "
            "and uses more memory. The paper used 12; %1 is the default.")
             .arg(Preferences{}.minPixels));
-    minPixels_->setValue(p.minPixels);
     reweight_ = new QCheckBox(tr("Re-weight light colour edits"), this);
     reweight_->setObjectName("reweightLights");
     reweight_->setToolTip(
         tr("A light colour or intensity edit re-weights the stored per-light radiance of the "
            "interpolants instead of rebuilding the ones that see the light"));
-    reweight_->setChecked(p.reweightLights);
     speed_ = new QDoubleSpinBox(this);
     speed_->setRange(0.05, 20.0);
-    speed_->setValue(p.navigationSpeed);
     autosave_ = new QSpinBox(this);
     autosave_->setRange(0, 3600);
     autosave_->setSuffix(" s");
     autosave_->setSpecialValueText(tr("off"));
-    autosave_->setValue(p.autosaveSeconds);
+    showPreferences(p);
     auto* form = new QFormLayout(this);
     form->addRow(tr("Render threads"), threads_);
     form->addRow(tr("Error bound ε"), epsilon_);
@@ -97,10 +92,24 @@ PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QD
     form->addRow(QString(), reweight_);
     form->addRow(tr("Navigation speed"), speed_);
     form->addRow(tr("Autosave every"), autosave_);
-    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
+    // Restore Defaults fills in the defaults; nothing is kept until OK, so Cancel undoes it.
+    auto* buttons = new QDialogButtonBox(
+        QDialogButtonBox::Ok | QDialogButtonBox::Cancel | QDialogButtonBox::RestoreDefaults, this);
     connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
     connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+    connect(buttons->button(QDialogButtonBox::RestoreDefaults), &QPushButton::clicked, this,
+            [this] { showPreferences(Preferences{}); });
     form->addRow(buttons);
+}
+
+void PreferencesDialog::showPreferences(const Preferences& p) {
+    threads_->setValue(p.threads);
+    epsilon_->setValue(p.epsilon);
+    memory_->setValue(p.memoryCapMiB);
+    minPixels_->setValue(p.minPixels);
+    reweight_->setChecked(p.reweightLights);
+    speed_->setValue(p.navigationSpeed);
+    autosave_->setValue(p.autosaveSeconds);
 }
 
 Preferences PreferencesDialog::preferences() const {

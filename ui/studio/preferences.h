@@ -42,6 +42,9 @@ public:
     Preferences preferences() const;
 
 private:
+    /// Shows p in the fields (the constructor's values, and Restore Defaults').
+    void showPreferences(const Preferences& p);
+
     QSpinBox *threads_, *memory_, *autosave_;
     QDoubleSpinBox *epsilon_, *minPixels_, *speed_;
     QCheckBox* reweight_;
