@@ -75,7 +75,7 @@ struct InterpOptions {
     /// many pixels. The paper's 12 was its build's cost in rays. A build here costs about 40
     /// pixels' tracing (25 µs against 0.6 µs, museum walk), and fewer than one build in five
     /// comes out valid, so a valid interpolant costs about 200 pixels' tracing. On the museum
-    /// walk 200 ran 4–8% faster than 48 after frame 1, and the edit benchmark was as fast or
+    /// walk 200 ran 4–9% faster than 48 after frame 1, and the edit benchmark was as fast or
     /// faster on every edit (bench/RESULTS.md, "The cost model's threshold, again").
     double minPixels = 200.0;
     /// The paper's threshold: the tests of the bound use it, as their images are small.
