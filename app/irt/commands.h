@@ -4,11 +4,15 @@
 // parsed values.
 #pragma once
 
+#include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/App.hpp>
+
+#include "scene/load.h"
 
 namespace irt {
 struct InterpOptions;
@@ -28,63 +32,70 @@ struct CacheArgs {
     void applyTo(InterpOptions& options) const;
 };
 
-struct RenderArgs {
+/// The flags that render, walk and replay share, each declared and checked once.
+struct FrameArgs {
     std::string scene;
-    std::string view;
-    std::string size;
-    int threads = 0;
-    std::string out;
-    std::string stats;
-    std::string mode = "base";
+    std::string size;  ///< "WxH", or empty for the scene's settings
+    int threads = 0;   ///< 0: every core
     std::optional<double> epsilon;
-    bool verify = false;
-    std::vector<std::string> debugViews;
-    bool unsafeNoNonlinearity = false;
+    std::string stats;
     CacheArgs cache;
     bool allowOutsidePaths = false;
     bool quiet = false;
+
+    /// Registers SCENE.
+    void addSceneTo(CLI::App* cmd);
+    /// Registers --size and --threads.
+    void addSizeTo(CLI::App* cmd);
+    /// Registers --epsilon.
+    void addEpsilonTo(CLI::App* cmd);
+    /// Registers --stats; `what` says what the file holds ("per-frame statistics").
+    void addStatsTo(CLI::App* cmd, const std::string& what);
+    /// Registers the cache's flags, --allow-outside-paths and -q/--quiet (`quietHelp`).
+    void addInputTo(CLI::App* cmd, const std::string& quietHelp);
+
+    /// --size, parsed (throws UsageError); none when not given.
+    std::optional<std::pair<int, int>> requestedSize() const;
+    /// Throws UsageError unless --stats (if given) can be written and names none of
+    /// `inputs`, the scene among them.
+    void requireStatsWritable(const std::vector<std::filesystem::path>& inputs) const;
+    /// How the scene is to be read.
+    LoadOptions loadOptions() const;
+};
+
+struct RenderArgs : FrameArgs {
+    std::string view;
+    std::string out;
+    std::string mode = "base";
+    bool verify = false;
+    std::vector<std::string> debugViews;
+    bool unsafeNoNonlinearity = false;
 };
 void addRenderCommand(CLI::App& app, RenderArgs& args);
 int runRender(const RenderArgs& args);
 
-struct WalkArgs {
-    std::string scene;
+struct WalkArgs : FrameArgs {
     std::string path;
     int frames = 0;  ///< 0: one frame per unit of the path's keyframe times
-    std::string size;
     std::string mode = "interp";
-    std::optional<double> epsilon;
     bool verify = false;
     std::string outDir;
-    std::string stats;
-    int threads = 0;
     std::vector<std::string> debugViews;
     bool noFastPath = false;
     bool specReprojection = false;
-    CacheArgs cache;
-    bool allowOutsidePaths = false;
-    bool quiet = false;
 };
 void addWalkCommand(CLI::App& app, WalkArgs& args);
 
 int runWalk(const WalkArgs& args);
 
-struct ReplayArgs {
-    std::string scene;
+struct ReplayArgs : FrameArgs {
     std::string script;  ///< the edit script (core/edit/edit_script.h)
-    std::string size;
     std::string mode = "interp";
-    std::optional<double> epsilon;
     bool verify = false;
     std::string outDir;
-    std::string stats;
-    int threads = 0;
     bool noFastPath = false;
     bool noPixelCache = false;  ///< InterpOptions::reusePixels off
     bool noReweight = false;    ///< InterpOptions::reweightLights off
-    CacheArgs cache;
-    bool allowOutsidePaths = false;
-    bool quiet = false;
 };
 void addReplayCommand(CLI::App& app, ReplayArgs& args);
 int runReplay(const ReplayArgs& args);

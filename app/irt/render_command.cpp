@@ -35,26 +35,19 @@ void printSummary(const FrameResult& f, const std::filesystem::path& out, int w,
 
 void addRenderCommand(CLI::App& app, RenderArgs& args) {
     CLI::App* cmd = app.add_subcommand("render", "Render one frame of a scene");
-    cmd->add_option("SCENE", args.scene, "Scene file (.json)")->required();
+    args.addSceneTo(cmd);
     cmd->add_option("--view", args.view, "Named view of the scene (default: its camera)")
         ->check(nonEmpty());
-    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)")
-        ->check(nonEmpty());
-    cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
-        ->check(CLI::Range(1, kMaxThreads));
+    args.addSizeTo(cmd);
     cmd->add_option("--out", args.out, "Output image, .png or .exr (default: SCENE-NAME.png)")
         ->check(nonEmpty());
-    cmd->add_option("--stats", args.stats, "Write render statistics as JSON to this file")
-        ->check(nonEmpty());
+    args.addStatsTo(cmd, "render statistics");
     cmd->add_option(
            "--mode", args.mode,
            "base: the reference Whitted tracer (default); interp: radiance interpolants within "
            "epsilon of base")
         ->check(CLI::IsMember({"base", "interp"}));
-    cmd->add_option("--epsilon", args.epsilon,
-                    "Interp error bound: |interp - base| <= epsilon * max(base, 1/255) "
-                    "(default: the scene's settings)")
-        ->check(realRange(1e-3, 10.0));
+    args.addEpsilonTo(cmd);
     cmd->add_flag("--verify", args.verify,
                   "Interp: also render base and count pixels over the bound (exit status 3 if "
                   "any)");
@@ -65,33 +58,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
     cmd->add_flag("--unsafe-no-nonlinearity", args.unsafeNoNonlinearity,
                   "UNSAFE demonstration only: skip the nonlinearity test, so interpolated "
                   "pixels may exceed epsilon");
-    args.cache.addTo(cmd);
-    cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
-                  "Let the scene read texture files outside its own folder tree");
-    cmd->add_flag("-q,--quiet", args.quiet, "No progress display");
-}
-
-void CacheArgs::addTo(CLI::App* cmd) {
-    cmd->add_option("--memory-limit", memoryLimitMb,
-                    "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
-                    "recent frames did not use (default: no cap)")
-        ->check(realRange(0.0, 1e9));
-    cmd->add_option("--evict-age", evictAge,
-                    "Interp: evict first the cells and samples unused for this many frames; "
-                    "if the cap needs more, whatever the last frame did not use (default 2)")
-        ->check(CLI::Range(1, 1000000));
-    cmd->add_option("--min-pixels", minPixels,
-                    "Interp cost model: build an interpolant only for a cell expected to cover "
-                    "at least this many pixels; fewer are traced (default " +
-                        formatReal(InterpOptions{}.minPixels) + ")")
-        ->check(realRange(0.0, 1e9));
-}
-
-void CacheArgs::applyTo(InterpOptions& options) const {
-    options.memoryLimitBytes = std::size_t(memoryLimitMb * 1024.0 * 1024.0);
-    options.evictAge = evictAge;
-    if (minPixels)
-        options.minPixels = *minPixels;
+    args.addInputTo(cmd, "No progress display");
 }
 
 int runRender(const RenderArgs& args) {
@@ -102,24 +69,18 @@ int runRender(const RenderArgs& args) {
         throw UsageError{"--out: unsupported image type '" + out.string() + "' (use .png or .exr)"};
     requireWritableFile("--out", out);
     requireNotAnInput("--out", out, {args.scene});
-    if (!args.stats.empty()) {
-        requireWritableFile("--stats", args.stats);
-        requireNotAnInput("--stats", args.stats, {args.scene});
+    args.requireStatsWritable({args.scene});
+    if (!args.stats.empty())
         requireDistinct("--out", out, "--stats", args.stats);
-    }
     const bool interp = args.mode == "interp";
     if (!interp && (args.verify || !args.debugViews.empty() || args.unsafeNoNonlinearity))
         throw UsageError{"--verify, --debug-view and --unsafe-no-nonlinearity need --mode interp"};
     // Every output is checked before any is written: a failure leaves them all as they were.
     for (const std::string& view : args.debugViews)
         requireWritableFile("--debug-view " + view, debugViewPath(out, view));
-    std::optional<std::pair<int, int>> size;
-    if (!args.size.empty())
-        size = parseSize(args.size);
+    const std::optional<std::pair<int, int>> size = args.requestedSize();
 
-    LoadOptions load;
-    load.allowOutsidePaths = args.allowOutsidePaths;
-    const SceneDescription desc = loadScene(args.scene, load);
+    const SceneDescription desc = loadScene(args.scene, args.loadOptions());
     const CameraDesc cameraDesc = selectView(desc, args.view);
     const int width = size ? size->first : desc.settings.width;
     const int height = size ? size->second : desc.settings.height;

@@ -59,28 +59,23 @@ void addEditStats(nlohmann::json& fj, const EditStats& e) {
 void addReplayCommand(CLI::App& app, ReplayArgs& args) {
     CLI::App* cmd =
         app.add_subcommand("replay", "Replay an edit script on a scene, a frame after each edit");
-    cmd->add_option("SCENE", args.scene, "Scene file (.json)")->required();
+    args.addSceneTo(cmd);
     cmd->add_option("EDITS", args.script,
                     "Edit script (.json): {\"steps\": [{\"patch\": [...]} or {\"camera\": "
                     "{...}}, ...]}")
         ->required();
-    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)")
-        ->check(nonEmpty());
+    args.addSizeTo(cmd);
     cmd->add_option("--mode", args.mode,
                     "base: the reference Whitted tracer for every frame; interp: one "
                     "interpolant cache kept across the edits (default)")
         ->check(CLI::IsMember({"base", "interp"}));
-    cmd->add_option("--epsilon", args.epsilon, "Interp error bound (default: the scene's settings)")
-        ->check(realRange(1e-3, 10.0));
+    args.addEpsilonTo(cmd);
     cmd->add_flag("--verify", args.verify,
                   "Interp: also render base for every frame of the edited scene and count "
                   "pixels over the bound (exit status 3 if any)");
     cmd->add_option("--out-dir", args.outDir, "Write frame_000.png, frame_001.png, ... here")
         ->check(nonEmpty());
-    cmd->add_option("--stats", args.stats, "Write per-step statistics as JSON to this file")
-        ->check(nonEmpty());
-    cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
-        ->check(CLI::Range(1, kMaxThreads));
+    args.addStatsTo(cmd, "per-step statistics");
     cmd->add_flag("--no-fast-path", args.noFastPath,
                   "Interp: no reprojection (every pixel takes the interpolate or slow path)");
     cmd->add_flag("--no-pixel-cache", args.noPixelCache,
@@ -89,10 +84,7 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
     cmd->add_flag("--no-reweight", args.noReweight,
                   "Interp: a light colour edit drops the interpolants that see the light "
                   "instead of re-weighting them");
-    args.cache.addTo(cmd);
-    cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
-                  "Let the scene read texture files outside its own folder tree");
-    cmd->add_flag("-q,--quiet", args.quiet, "Only warnings and the final summary");
+    args.addInputTo(cmd, "Only warnings and the final summary");
 }
 
 int runReplay(const ReplayArgs& args) {
@@ -103,17 +95,10 @@ int runReplay(const ReplayArgs& args) {
             "--verify, --no-fast-path, --no-pixel-cache and --no-reweight need --mode interp"};
     if (!args.outDir.empty())
         requireWritableFolder("--out-dir", args.outDir);
-    if (!args.stats.empty()) {
-        requireWritableFile("--stats", args.stats);
-        requireNotAnInput("--stats", args.stats, {args.scene, args.script});
-    }
-    std::optional<std::pair<int, int>> size;
-    if (!args.size.empty())
-        size = parseSize(args.size);
+    args.requireStatsWritable({args.scene, args.script});
+    const std::optional<std::pair<int, int>> size = args.requestedSize();
 
-    LoadOptions load;
-    load.allowOutsidePaths = args.allowOutsidePaths;
-    SceneDocument doc = SceneDocument::load(args.scene, load);
+    SceneDocument doc = SceneDocument::load(args.scene, args.loadOptions());
     const EditScript script = loadEditScript(args.script);
     {
         // Every step must apply, validate and build before anything renders or is written.

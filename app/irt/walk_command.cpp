@@ -25,30 +25,25 @@ constexpr int kMaxFrames = 100000;
 
 void addWalkCommand(CLI::App& app, WalkArgs& args) {
     CLI::App* cmd = app.add_subcommand("walk", "Render a camera path of a scene (a walkthrough)");
-    cmd->add_option("SCENE", args.scene, "Scene file (.json)")->required();
+    args.addSceneTo(cmd);
     cmd->add_option("--path", args.path, "Camera path of the scene (default: its first)")
         ->check(nonEmpty());
     cmd->add_option("--frames", args.frames,
                     "Frames, spread evenly over the path (default: one per keyframe unit)")
         ->check(CLI::Range(1, kMaxFrames));
-    cmd->add_option("--size", args.size, "Image size WxH (default: the scene's settings)")
-        ->check(nonEmpty());
+    args.addSizeTo(cmd);
     cmd->add_option("--mode", args.mode,
                     "base: the reference Whitted tracer; interp: interpolants within epsilon of "
                     "base, with the reprojection fast path (default)")
         ->check(CLI::IsMember({"base", "interp"}));
-    cmd->add_option("--epsilon", args.epsilon, "Interp error bound (default: the scene's settings)")
-        ->check(realRange(1e-3, 10.0));
+    args.addEpsilonTo(cmd);
     cmd->add_flag("--verify", args.verify,
                   "Interp: also render base for every frame and count pixels over the bound "
                   "(exit status 3 if any)");
     cmd->add_option("--out-dir", args.outDir,
                     "Write frame-NNNN.png (and debug views frame-NNNN.VIEW.png) into this folder")
         ->check(nonEmpty());
-    cmd->add_option("--stats", args.stats, "Write per-frame statistics as JSON to this file")
-        ->check(nonEmpty());
-    cmd->add_option("--threads", args.threads, "Worker threads (default: every core)")
-        ->check(CLI::Range(1, kMaxThreads));
+    args.addStatsTo(cmd, "per-frame statistics");
     cmd->add_option("--debug-view", args.debugViews,
                     "Interp, with --out-dir: also write a debug view per frame (paths, error, "
                     "bound, reprojection, spans); repeatable")
@@ -59,10 +54,7 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
                   "Interp: reprojection as SPEC 5 is written: only cells whose front face the "
                   "eye is outside of (not also those whose face pair's planes it is between), "
                   "each shaft-culled up to its clipped back face (not its hit plane)");
-    args.cache.addTo(cmd);
-    cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
-                  "Let the scene read texture files outside its own folder tree");
-    cmd->add_flag("-q,--quiet", args.quiet, "Only warnings and the final summary");
+    args.addInputTo(cmd, "Only warnings and the final summary");
 }
 
 int runWalk(const WalkArgs& args) {
@@ -76,17 +68,10 @@ int runWalk(const WalkArgs& args) {
         throw UsageError{"--debug-view needs --out-dir"};
     if (!args.outDir.empty())
         requireWritableFolder("--out-dir", args.outDir);
-    if (!args.stats.empty()) {
-        requireWritableFile("--stats", args.stats);
-        requireNotAnInput("--stats", args.stats, {args.scene});
-    }
-    std::optional<std::pair<int, int>> size;
-    if (!args.size.empty())
-        size = parseSize(args.size);
+    args.requireStatsWritable({args.scene});
+    const std::optional<std::pair<int, int>> size = args.requestedSize();
 
-    LoadOptions load;
-    load.allowOutsidePaths = args.allowOutsidePaths;
-    const SceneDescription desc = loadScene(args.scene, load);
+    const SceneDescription desc = loadScene(args.scene, args.loadOptions());
     if (desc.paths.empty())
         throw UsageError{"the scene has no camera paths (see 'paths' in docs/scene-format.md)"};
     const PathDesc* path = args.path.empty() ? &desc.paths.front() : desc.findPath(args.path);

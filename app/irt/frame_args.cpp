@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+//
+// The flags that render, walk and replay share (FrameArgs, CacheArgs): one declaration, one
+// check and one help text each, so the three commands take them alike.
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "interp/interp_renderer.h"
+
+namespace irt::cli {
+
+void FrameArgs::addSceneTo(CLI::App* cmd) {
+    cmd->add_option("SCENE", scene, "Scene file (.json)")->required();
+}
+
+void FrameArgs::addSizeTo(CLI::App* cmd) {
+    cmd->add_option("--size", size, "Image size WxH (default: the scene's settings)")
+        ->check(nonEmpty());
+    cmd->add_option("--threads", threads, "Worker threads (default: every core)")
+        ->check(CLI::Range(1, kMaxThreads));
+}
+
+void FrameArgs::addEpsilonTo(CLI::App* cmd) {
+    cmd->add_option("--epsilon", epsilon,
+                    "Interp error bound: |interp - base| <= epsilon * max(base, 1/255) "
+                    "(default: the scene's settings)")
+        ->check(realRange(1e-3, 10.0));
+}
+
+void FrameArgs::addStatsTo(CLI::App* cmd, const std::string& what) {
+    cmd->add_option("--stats", stats, "Write " + what + " as JSON to this file")->check(nonEmpty());
+}
+
+void FrameArgs::addInputTo(CLI::App* cmd, const std::string& quietHelp) {
+    cache.addTo(cmd);
+    cmd->add_flag("--allow-outside-paths", allowOutsidePaths,
+                  "Let the scene read texture files outside its own folder tree");
+    cmd->add_flag("-q,--quiet", quiet, quietHelp);
+}
+
+std::optional<std::pair<int, int>> FrameArgs::requestedSize() const {
+    if (size.empty())
+        return std::nullopt;
+    return parseSize(size);
+}
+
+void FrameArgs::requireStatsWritable(const std::vector<std::filesystem::path>& inputs) const {
+    if (stats.empty())
+        return;
+    requireWritableFile("--stats", stats);
+    requireNotAnInput("--stats", stats, inputs);
+}
+
+LoadOptions FrameArgs::loadOptions() const {
+    LoadOptions load;
+    load.allowOutsidePaths = allowOutsidePaths;
+    return load;
+}
+
+void CacheArgs::addTo(CLI::App* cmd) {
+    cmd->add_option("--memory-limit", memoryLimitMb,
+                    "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
+                    "recent frames did not use (default: no cap)")
+        ->check(realRange(0.0, 1e9));
+    cmd->add_option("--evict-age", evictAge,
+                    "Interp: evict first the cells and samples unused for this many frames; "
+                    "if the cap needs more, whatever the last frame did not use (default 2)")
+        ->check(CLI::Range(1, 1000000));
+    cmd->add_option("--min-pixels", minPixels,
+                    "Interp cost model: build an interpolant only for a cell expected to cover "
+                    "at least this many pixels; fewer are traced (default " +
+                        formatReal(InterpOptions{}.minPixels) + ")")
+        ->check(realRange(0.0, 1e9));
+}
+
+void CacheArgs::applyTo(InterpOptions& options) const {
+    options.memoryLimitBytes = std::size_t(memoryLimitMb * 1024.0 * 1024.0);
+    options.evictAge = evictAge;
+    if (minPixels)
+        options.minPixels = *minPixels;
+}
+
+}  // namespace irt::cli
