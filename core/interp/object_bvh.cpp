@@ -221,16 +221,9 @@ int ObjectBvh::firstBlocker(const Shaft& shaft, std::span<const int> excluded,
         }
         for (int k = node.offset; k < node.offset + node.count; ++k) {
             const int object = order_[k];
-            if (object >= best || isExcluded(object))
-                continue;
-            if (node.count > 1) {
-                ++tests;
-                if (!shaft.mayIntersect(bounds_[object]))
-                    continue;
-            }
-            if (!coverMayMeet(shaft, object, &tests))
-                continue;
-            best = object;
+            if (object < best && !isExcluded(object) &&
+                leafObjectMayMeet(shaft, node, object, &tests))
+                best = object;
         }
     }
     if (boxTests)

@@ -79,6 +79,18 @@ private:
     /// Whether the shaft may meet one of the object's cover boxes, its box having passed;
     /// counts the box tests in *tests.
     bool coverMayMeet(const Shaft& shaft, int object, std::uint64_t* tests) const;
+    /// Whether the shaft may meet `object` of `leaf`, the leaf's box having passed; counts
+    /// the box tests in *tests.
+    bool leafObjectMayMeet(const Shaft& shaft, const Node& leaf, int object,
+                           std::uint64_t* tests) const {
+        // A one-object leaf's box is the object's box: already tested.
+        if (leaf.count > 1) {
+            ++*tests;
+            if (!shaft.mayIntersect(bounds_[object]))
+                return false;
+        }
+        return coverMayMeet(shaft, object, tests);
+    }
 
     std::vector<Bounds3> bounds_;
     std::vector<Node> nodes_;
@@ -110,13 +122,7 @@ void ObjectBvh::forEachCandidate(const Shaft& shaft, F&& f, std::uint64_t* boxTe
         }
         for (int k = node.offset; k < node.offset + node.count; ++k) {
             const int object = order_[k];
-            // A one-object leaf's box is the object's box: already tested.
-            if (node.count > 1) {
-                ++tests;
-                if (!shaft.mayIntersect(bounds_[object]))
-                    continue;
-            }
-            if (!coverMayMeet(shaft, object, &tests))
+            if (!leafObjectMayMeet(shaft, node, object, &tests))
                 continue;
             if constexpr (std::is_same_v<std::invoke_result_t<F&, int>, bool>) {
                 if (!f(object)) {
