@@ -7,6 +7,7 @@
 // 11 bits more than the double bounds), and it must lie inside the result interval.
 #include <gtest/gtest.h>
 
+#include "interval_test_util.h"
 #include "property_util.h"
 
 #include <cmath>
@@ -26,8 +27,11 @@ namespace {
 using LD = long double;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+using testing::containsLD;
+using testing::FailureLog;
 using testing::propertyTrials;
 using testing::Rng;
+using testing::wardExact;
 
 /// A double over many decades, or a special kind: exact halves, 0, values near 1.
 double randomValue(Rng& rng) {
@@ -90,20 +94,6 @@ LD randomPoint(const Interval& i, Rng& rng) {
         }
     }
 }
-
-bool containsLD(const Interval& i, LD v) {
-    return static_cast<LD>(i.lower()) <= v && v <= static_cast<LD>(i.upper());
-}
-
-/// Counts failures and keeps the first message, so that 10⁶ trials stay quiet and fast.
-struct FailureLog {
-    long failures = 0;
-    std::string first;
-    void fail(const std::string& what) {
-        if (failures++ == 0)
-            first = what;
-    }
-};
 
 std::string describe(const Interval& a, const Interval* b, LD x, LD y, LD exact,
                      const Interval& r) {
@@ -429,9 +419,6 @@ TEST(IntervalTest, AbsMinMaxHullIntersect) {
     EXPECT_EQ(log.failures, 0) << log.first;
 }
 
-LD wardExact(LD u, LD sigma) {
-    return std::exp((1 - 1 / (u * u)) / (sigma * sigma));
-}
 LD wardSecondExact(LD u, LD sigma) {
     const LD s2 = sigma * sigma;
     return wardExact(u, sigma) * (4 / (s2 * s2 * std::pow(u, 6)) - 6 / (s2 * std::pow(u, 4)));
