@@ -84,9 +84,10 @@ public:
     bool span(const Ray& worldRay, SolidSpan* span) const;
     /// Fills p, n (unit, world space) and uv for a hit that intersect() or span() found.
     void finishHit(const Ray& worldRay, SurfaceHit* hit) const;
-    /// The world shape of `face` where it is a convex polygon, a round disk or a round
-    /// sphere (geometry/face_geometry.h); nullopt for curved sides and for ellipses and
-    /// ellipsoids made by non-uniform transforms.
+    /// The world shape of `face` (geometry/face_geometry.h): a convex polygon, a round disk
+    /// or a round sphere, and for curved sides and for ellipses and ellipsoids made by
+    /// non-uniform transforms the local quadric and its transform; nullopt for a face
+    /// index out of range.
     std::optional<FaceGeometry> faceGeometry(int face) const;
 
 private:

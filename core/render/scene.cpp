@@ -219,7 +219,7 @@ auto Scene::located(const std::string& jsonPath, F&& build) const {
 }
 
 Scene::Scene(const SceneDescription& desc)
-    : settings_(desc.settings), sourceFile_(desc.sourceFile) {
+    : sourceFile_(desc.sourceFile), settings_(desc.settings) {
     std::map<std::string, int> textureIndex;
     for (const auto& [name, t] : desc.textures) {
         textureIndex[name] = static_cast<int>(textures_.size());
