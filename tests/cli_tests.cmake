@@ -58,6 +58,9 @@ irt_cli_test(out_is_stats 2 "--out and --stats name the same file" render
              ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/out-is-stats.png
              --stats ${IRT_CLI_OUT}/../cli-out/out-is-stats.png
              KEEP ${IRT_CLI_OUT}/out-is-stats.png)
+irt_cli_test(debug_view_is_stats 2 "--stats and --debug-view paths name the same file" render
+             ${IRT_SCENES}/sphere.json --size 8x8 --mode interp --out ${IRT_CLI_OUT}/dv.png
+             --debug-view paths --stats ${IRT_CLI_OUT}/dv.paths.png ABSENT ${IRT_CLI_OUT}/dv.png)
 # A pipe or device is never renamed over (it would become a regular file), and every output
 # is checked before any is written: a debug view that cannot be written keeps the others.
 if(NOT EXISTS ${IRT_CLI_OUT}/stats.fifo)

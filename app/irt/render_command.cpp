@@ -76,8 +76,12 @@ int runRender(const RenderArgs& args) {
     if (!interp && (args.verify || !args.debugViews.empty() || args.unsafeNoNonlinearity))
         throw UsageError{"--verify, --debug-view and --unsafe-no-nonlinearity need --mode interp"};
     // Every output is checked before any is written: a failure leaves them all as they were.
-    for (const std::string& view : args.debugViews)
+    for (const std::string& view : args.debugViews) {
         requireWritableFile("--debug-view " + view, debugViewPath(out, view));
+        if (!args.stats.empty())
+            requireDistinct("--stats", args.stats, "--debug-view " + view,
+                            debugViewPath(out, view));
+    }
     const std::optional<std::pair<int, int>> size = args.requestedSize();
 
     const SceneDescription desc = loadScene(args.scene, args.loadOptions());
