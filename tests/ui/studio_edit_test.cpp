@@ -1,12 +1,21 @@
 // SPDX-License-Identifier: MIT
 //
 // The studio's edits: tree-model operations and their undo, and material and light edits
-// that reach the SceneDescription and the rendered image; one slider drag is one step.
+// that reach the SceneDescription and the rendered image; one slider drag is one step; an
+// object added to a new scene brings a default material; a texture outside the scene's
+// folder is refused with a dialog.
+#include <QApplication>
+#include <QFileDialog>
+#include <QMessageBox>
 #include <QMimeData>
+#include <QPushButton>
 #include <QSignalSpy>
 #include <QStandardPaths>
+#include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 
+#include "image/image.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/scene.h"
@@ -80,6 +89,29 @@ private Q_SLOTS:
         QVERIFY(doc.isModified());
     }
 
+    void anObjectAddedToANewSceneGetsADefaultMaterial() {
+        // File > New has no materials, and a top-level primitive must name one.
+        StudioDocument doc;
+        doc.newScene();
+        QVERIFY(doc.description().materials.empty());
+        SceneTreeModel model(&doc);
+        const QModelIndex added = model.addObject("sphere", {});
+        QVERIFY(added.isValid());
+        QCOMPARE(doc.description().objects.size(), size_t(1));
+        QCOMPARE(doc.description().objects[0].material, std::string("default"));
+        QVERIFY(doc.description().materials.count("default") == 1);
+        // One step: undo takes the material with the object.
+        QCOMPARE(doc.undoStack()->count(), 1);
+        doc.undoStack()->undo();
+        QVERIFY(doc.description().objects.empty());
+        QVERIFY(doc.description().materials.empty());
+        // With a material there, the object takes it and nothing is added.
+        doc.undoStack()->redo();
+        QVERIFY(model.addObject("box", {}).isValid());
+        QCOMPARE(doc.description().objects[1].material, std::string("default"));
+        QCOMPARE(doc.description().materials.size(), size_t(1));
+    }
+
     void dropMimeDataMoves() {
         StudioDocument doc;
         QString error;
@@ -92,6 +124,35 @@ private Q_SLOTS:
         QCOMPARE(model.data(model.index(0, 0)).toString(), second);
         doc.undoStack()->undo();
         QCOMPARE(model.data(model.index(1, 0)).toString(), second);
+    }
+
+    void aTextureOutsideTheScenesFolderIsRefusedWithADialog() {
+        QTemporaryDir dir;  // not below scenes/
+        const QString image = dir.filePath("outside.png");
+        writeImage(Image(2, 2), image.toStdString());
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "sphere.json", &error));
+        MaterialsDock dock(&doc);
+        dock.list()->setCurrentRow(0);
+        const std::string before = doc.scene().text();
+        QSignalSpy refused(&doc, &StudioDocument::errorOccurred);
+        QTimer::singleShot(0, &dock, [image] {
+            auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+            QVERIFY(dialog);
+            dialog->selectFile(image);
+            static_cast<QDialog*>(dialog)->accept();  // QFileDialog's is protected
+        });
+        auto* file = dock.findChild<QPushButton*>("textureFile");
+        QVERIFY(file);
+        file->click();
+        QCOMPARE(refused.count(), 1);
+        QVERIFY(refused.first().first().toString().contains("outside the scene's folder"));
+        auto* box = dock.findChild<QMessageBox*>("errorBox");
+        QVERIFY(box);
+        QVERIFY(box->text().contains("outside.png"));
+        QCOMPARE(doc.scene().text(), before);
+        QCOMPARE(doc.undoStack()->count(), 0);
     }
 
     void materialEditReachesSceneAndRenderer() {

@@ -7,6 +7,7 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QInputDialog>
+#include <QMessageBox>
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QVBoxLayout>
@@ -34,6 +35,7 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
     ior_->setFieldRange(1e-6, 1e6);
     texture_ = new QComboBox(editor_);
     auto* textureFile = new QPushButton(tr("File…"), editor_);
+    textureFile->setObjectName("textureFile");
     auto* textureRow = new QHBoxLayout;
     textureRow->addWidget(texture_, 1);
     textureRow->addWidget(textureFile);
@@ -160,8 +162,22 @@ void MaterialsDock::addTextureFile() {
         this, tr("Texture image"), folder, tr("Images (*.png *.jpg *.jpeg *.exr *.tif *.tiff)"));
     if (file.isEmpty())
         return;
-    // Texture paths are relative to the scene's folder, which they may not leave.
+    // Texture paths are relative to the scene's folder, which they may not leave: say so
+    // where the user is looking, not only in the status bar.
     QString relative = QDir(folder).relativeFilePath(file);
+    if (relative.startsWith(QLatin1String("..")) || QDir::isAbsolutePath(relative)) {
+        const QString text =
+            tr("%1 lies outside the scene's folder %2. A scene reads textures only from its "
+               "own folder and the folders below it: copy the image there first.")
+                .arg(file, folder);
+        Q_EMIT doc_->errorOccurred(text);
+        auto* box = new QMessageBox(QMessageBox::Warning, tr("Texture outside the scene's folder"),
+                                    text, QMessageBox::Ok, this);
+        box->setAttribute(Qt::WA_DeleteOnClose);
+        box->setObjectName("errorBox");
+        box->open();
+        return;
+    }
     std::set<std::string> taken;
     for (const auto& [t, _] : doc_->description().textures) taken.insert(t);
     std::string name = uniqueName(QFileInfo(file).baseName().toStdString(), taken);

@@ -298,11 +298,20 @@ QModelIndex SceneTreeModel::addObject(const QString& type, const QModelIndex& pa
         return {};
     }
     object["name"] = uniqueName(type.toStdString(), objectNames(doc_->description()));
-    // A top-level primitive needs a material of its own; take the first one there is.
+    // A top-level primitive needs a material of its own: the first one there is, or in a
+    // scene with none (File > New) a default one, added in the same undo step.
     const auto& materials = doc_->description().materials;
-    if (parentPath.empty() && !materials.empty())
-        object["material"] = materials.begin()->first;
-    if (!doc_->applyEdit(addObjectPatch(doc_->json(), parentPath, object), tr("Add %1").arg(type)))
+    Json patch = Json::array();
+    if (parentPath.empty()) {
+        if (materials.empty()) {
+            patch = setValuePatch(doc_->json(), "/materials/default", Json::object());
+            object["material"] = "default";
+        } else {
+            object["material"] = materials.begin()->first;
+        }
+    }
+    for (const Json& op : addObjectPatch(doc_->json(), parentPath, object)) patch.push_back(op);
+    if (!doc_->applyEdit(patch, tr("Add %1").arg(type)))
         return {};
     const auto& kids = childrenOf(nodeOf(indexOf(parentPath)));
     return index(int(kids.size()) - 1, 0, indexOf(parentPath));
