@@ -5,8 +5,10 @@
 // field; a pointed cone shows its top radius; a rename (and its undo) keeps the selection
 // on the renamed object; an undo that fails (a texture gone from disk) leaves the scene
 // counted as modified; text typed into a note survives other edits and goes into the scene
-// when the field is left; the scene tree takes Del and Ctrl+D.
+// when the field is left; the scene tree takes Del and Ctrl+D; Ctrl+Z and Ctrl+Shift+Z in a
+// number field undo and redo the scene once the field has committed (its own typing before).
 #include <QAbstractSpinBox>
+#include <QApplication>
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QFile>
@@ -19,10 +21,12 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QUndoStack>
 
 #include "edit/scene_edits.h"
 #include "studio/annotations_dock.h"
 #include "studio/document.h"
+#include "studio/main_window.h"
 #include "studio/properties_dock.h"
 #include "studio/scene_dock.h"
 #include "studio/widgets.h"
@@ -159,6 +163,51 @@ private Q_SLOTS:
         QCOMPARE(selected.last().at(0).toString(), QString("ball"));
         QTRY_COMPARE(propertiesField<QLineEdit>(properties, "Name")->text(), QString("ball"));
         QCOMPARE(scene.selectedPath(), ObjectPath{0});
+    }
+
+    void ctrlZInAFieldUndoesTheSceneUnlessTheFieldHoldsTyping() {
+        // Enter commits a typed radius and leaves the focus in the field; Ctrl+Z there is the
+        // scene's undo, Ctrl+Shift+Z its redo. While the field holds typing not yet
+        // committed, the keys are the field's own, as in any text field.
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        QUndoStack* undo = window.document()->undoStack();
+        auto radiusNow = [&] {
+            return std::get<SphereDesc>(window.document()->description().objects[0].shape).radius;
+        };
+        const double before = radiusNow();
+        window.selectObject("ball");
+        auto field = [&] {
+            auto* props = window.findChild<PropertiesDock*>();
+            return props ? propertiesField<QDoubleSpinBox>(*props, "radius") : nullptr;
+        };
+        QApplication::setActiveWindow(&window);
+        QDoubleSpinBox* radius = field();
+        QVERIFY(radius);
+        radius->setFocus(Qt::TabFocusReason);
+        QTRY_VERIFY(radius->hasFocus());
+        radius->selectAll();
+        QTest::keyClicks(radius, "0.7");
+        QTest::keyClick(radius, Qt::Key_Z, Qt::ControlModifier);  // the typing's own undo
+        QCOMPARE(undo->index(), 0);
+        QCOMPARE(radiusNow(), before);
+        radius->selectAll();
+        QTest::keyClicks(radius, "0.7");
+        QTest::keyClick(radius, Qt::Key_Return);
+        QCOMPARE(radiusNow(), 0.7);
+        QCOMPARE(undo->index(), 1);
+        QTest::keyClick(QApplication::focusWidget(), Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(undo->index(), 0);
+        QCOMPARE(radiusNow(), before);
+        QTRY_COMPARE(field()->value(), before);  // the dock shows the scene's value again
+        // The dock built its fields anew, and the focus is in the new radius field.
+        QTRY_COMPARE(QApplication::focusWidget(), static_cast<QWidget*>(field()));
+        QTest::keyClick(QApplication::focusWidget(), Qt::Key_Z,
+                        Qt::ControlModifier | Qt::ShiftModifier);
+        QCOMPARE(undo->index(), 1);
+        QCOMPARE(radiusNow(), 0.7);
     }
 
     void theSceneTreeTakesDelAndCtrlD() {

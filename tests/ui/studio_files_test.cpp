@@ -2,21 +2,26 @@
 //
 // The studio's files: save, load and save again is byte-stable with annotations and views;
 // a bad file shows its error and leaves the open scene untouched; the main window shows a
-// rendered preview and exports it; a session's end (SIGTERM) keeps unsaved work.
+// rendered preview and exports it; a session's end (SIGTERM) keeps unsaved work; autosave
+// keeps a note's typed text and removes its file once nothing is unsaved; the save dialogs
+// add the extension.
 #include <csignal>
 
 #include <QAction>
 #include <QApplication>
 #include <QDir>
 #include <QFile>
+#include <QFileDialog>
 #include <QLockFile>
 #include <QMessageBox>
+#include <QPlainTextEdit>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
+#include <QUndoStack>
 
 #include "image/image.h"
 #include "studio/annotations_dock.h"
@@ -172,6 +177,84 @@ private Q_SLOTS:
         QVERIFY(text.startsWith((window.document()->filePath() + "\n").toUtf8()));
         QVERIFY(text.contains("\"fov_y_deg\": 20"));
         QFile::remove(MainWindow::recoveryPath());
+    }
+
+    void autosaveRemovesTheRecoveryFileOnceNothingIsUnsaved() {
+        // Undone to the saved state (or discarded by New or Open): a file left from before
+        // would offer work the user threw away after a crash.
+        MainWindow window;
+        QFile::remove(MainWindow::recoveryPath());
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        CameraDesc c = window.document()->description().camera;
+        c.fovYDeg = 20.0;
+        QVERIFY(window.setCamera(c));
+        window.autosave();
+        QVERIFY(QFile::exists(MainWindow::recoveryPath()));
+        window.document()->undoStack()->undo();
+        QVERIFY(!window.document()->isModified());
+        window.autosave();
+        QVERIFY(!QFile::exists(MainWindow::recoveryPath()));
+        // The same after File > New.
+        QVERIFY(window.setCamera(c));
+        window.autosave();
+        QVERIFY(QFile::exists(MainWindow::recoveryPath()));
+        window.document()->newScene();
+        window.autosave();
+        QVERIFY(!QFile::exists(MainWindow::recoveryPath()));
+    }
+
+    void autosaveKeepsANotesTypedTextWithoutMakingItAnEdit() {
+        MainWindow window;
+        QFile::remove(MainWindow::recoveryPath());
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        AnnotationsDock* notes = window.annotationsDock();
+        QVERIFY(notes->addNote("first", QString(), Vec3(0.0)));
+        window.autosave();
+        QVERIFY(!readAll(MainWindow::recoveryPath()).contains("typed, not applied"));
+        const int steps = window.document()->undoStack()->count();
+        auto* text = notes->findChild<QPlainTextEdit*>();
+        QVERIFY(text);
+        text->selectAll();
+        QTest::keyClicks(text, "typed, not applied");
+        QVERIFY(notes->hasUncommittedText());
+        window.autosave();
+        QVERIFY(readAll(MainWindow::recoveryPath()).contains("\"typed, not applied\""));
+        QCOMPARE(window.document()->undoStack()->count(), steps);
+        QVERIFY(notes->hasUncommittedText());
+        // Typed into a scene that has nothing else unsaved: the file is written all the same.
+        QTemporaryDir dir;
+        QVERIFY(window.saveFile(dir.filePath("saved.json")));  // commits the text first
+        QVERIFY(!window.document()->isModified());
+        QVERIFY(!QFile::exists(MainWindow::recoveryPath()));
+        text->moveCursor(QTextCursor::End);
+        QTest::keyClicks(text, " and more");
+        QVERIFY(notes->hasUncommittedText());
+        window.autosave();
+        QVERIFY(readAll(MainWindow::recoveryPath()).contains("\"typed, not applied and more\""));
+        QVERIFY(!window.document()->isModified());
+        QFile::remove(MainWindow::recoveryPath());
+    }
+
+    void saveDialogAddsTheExtension() {
+        QTemporaryDir dir;
+        MainWindow window;
+        auto answer = [&](const QString& name) {
+            QTimer::singleShot(0, &window, [name] {
+                auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+                QVERIFY(dialog);
+                dialog->selectFile(name);
+                static_cast<QDialog*>(dialog)->accept();  // QFileDialog's is protected
+            });
+        };
+        answer(dir.filePath("shot"));
+        QCOMPARE(window.askSavePath("Save", dir.path(), {"Scenes (*.json)"}),
+                 dir.filePath("shot.json"));
+        answer(dir.filePath("shot"));
+        QCOMPARE(window.askSavePath("Export", dir.path(), {"PNG (*.png)", "OpenEXR (*.exr)"}),
+                 dir.filePath("shot.png"));
+        answer(dir.filePath("shot.exr"));  // an extension typed stays
+        QCOMPARE(window.askSavePath("Export", dir.path(), {"PNG (*.png)", "OpenEXR (*.exr)"}),
+                 dir.filePath("shot.exr"));
     }
 
     void everyFileAndEditActionHasAKey() {

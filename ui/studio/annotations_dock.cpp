@@ -123,17 +123,20 @@ int AnnotationsDock::noteIndex(const std::string& id) const {
     return -1;
 }
 
-bool AnnotationsDock::commitText() {
+std::optional<Json> AnnotationsDock::uncommittedTextPatch() const {
     const int index = noteIndex(textNote_);
     if (!text_->document()->isModified() || index < 0)
-        return true;
+        return std::nullopt;
     const std::string text = text_->toPlainText().toStdString();
-    text_->document()->setModified(false);
     if (doc_->description().annotations[size_t(index)].text == text)
-        return true;
-    return edit(
-        setValuePatch(doc_->json(), "/annotations/" + std::to_string(index) + "/text", text),
-        tr("Note text"));
+        return std::nullopt;
+    return setValuePatch(doc_->json(), "/annotations/" + std::to_string(index) + "/text", text);
+}
+
+bool AnnotationsDock::commitText() {
+    const std::optional<Json> patch = uncommittedTextPatch();
+    text_->document()->setModified(false);
+    return !patch || edit(*patch, tr("Note text"));
 }
 
 bool AnnotationsDock::eventFilter(QObject* watched, QEvent* event) {

@@ -12,6 +12,7 @@
 #include <QListWidget>
 #include <QPlainTextEdit>
 #include <QWidget>
+#include <optional>
 
 #include "edit/scene_edits.h"
 #include "studio/viewport_link.h"
@@ -37,6 +38,8 @@ public:
     bool commitText();
     /// Text typed into a note that the document does not have yet.
     bool hasUncommittedText() const;
+    /// The patch that commitText() would apply; none when there is nothing to commit.
+    std::optional<Json> uncommittedTextPatch() const;
 
 public Q_SLOTS:
     /// The object new notes are pinned to (the Scene panel's selection).

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "studio/main_window.h"
 
+#include <QAbstractSpinBox>
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -9,9 +10,12 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QKeyEvent>
+#include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QRegularExpression>
 #include <QResizeEvent>
 #include <QSaveFile>
 #include <QSettings>
@@ -131,6 +135,7 @@ MainWindow::MainWindow(QWidget* parent)
         });
     }
 
+    qApp->installEventFilter(this);  // the fields' undo keys (eventFilter)
     connect(&autosaveTimer_, &QTimer::timeout, this, &MainWindow::autosave);
     if (prefs_.autosaveSeconds > 0)
         autosaveTimer_.start(prefs_.autosaveSeconds * 1000);
@@ -209,24 +214,28 @@ void MainWindow::buildMenus() {
     file->addSeparator();
     file->addAction(tr("&Save"), QKeySequence::Save, this, [this] {
         if (doc_->filePath().isEmpty()) {
-            QString path = QFileDialog::getSaveFileName(this, tr("Save scene"), QString(),
-                                                        tr("Scenes (*.json)"));
+            QString path = askSavePath(tr("Save scene"), QString(), {tr("Scenes (*.json)")});
             if (!path.isEmpty())
                 saveFile(path);
         } else {
             saveFile(doc_->filePath());
         }
     });
-    file->addAction(tr("Save &As…"), standardOr(QKeySequence::SaveAs, tr("Ctrl+Shift+S")), this,
-                    [this] {
-                        QString path = QFileDialog::getSaveFileName(
-                            this, tr("Save scene as"), doc_->filePath(), tr("Scenes (*.json)"));
-                        if (!path.isEmpty())
-                            saveFile(path);
-                    });
+    file->addAction(
+        tr("Save &As…"), standardOr(QKeySequence::SaveAs, tr("Ctrl+Shift+S")), this, [this] {
+            QString path =
+                askSavePath(tr("Save scene as"), doc_->filePath(), {tr("Scenes (*.json)")});
+            if (!path.isEmpty())
+                saveFile(path);
+        });
     file->addAction(tr("&Export Image…"), QKeySequence(tr("Ctrl+E")), this, [this] {
-        QString path = QFileDialog::getSaveFileName(this, tr("Export image"), QString(),
-                                                    tr("PNG (*.png);;OpenEXR (*.exr)"));
+        // Next to the scene, named after it, unless it has no file yet.
+        const QFileInfo scene(doc_->filePath());
+        const QString start = doc_->filePath().isEmpty()
+                                  ? QString()
+                                  : scene.dir().filePath(scene.completeBaseName() + ".png");
+        QString path =
+            askSavePath(tr("Export image"), start, {tr("PNG (*.png)"), tr("OpenEXR (*.exr)")});
         if (!path.isEmpty())
             exportImage(path);
     });
@@ -236,9 +245,11 @@ void MainWindow::buildMenus() {
 
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
     QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
-    undo->setShortcut(QKeySequence::Undo);
+    // Every binding the platform has (Redo: Ctrl+Shift+Z and Ctrl+Y on X11), not only the
+    // first, which setShortcut would take.
+    undo->setShortcuts(QKeySequence::Undo);
     QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
-    redo->setShortcut(QKeySequence::Redo);
+    redo->setShortcuts(QKeySequence::Redo);
     edit->addAction(undo);
     edit->addAction(redo);
     edit->addSeparator();
@@ -379,6 +390,29 @@ bool MainWindow::exportImage(const QString& path) {
     return true;
 }
 
+QString MainWindow::askSavePath(const QString& title, const QString& start,
+                                const QStringList& filters) {
+    // "PNG (*.png)" -> "png".
+    auto suffixOf = [](const QString& filter) {
+        const qsizetype star = filter.indexOf(QLatin1String("*."));
+        if (star < 0)
+            return QString();
+        QString suffix = filter.mid(star + 2);
+        const qsizetype end = suffix.indexOf(QRegularExpression(QStringLiteral("[ );]")));
+        return end < 0 ? suffix : suffix.left(end);
+    };
+    QFileDialog dialog(this, title, start);
+    dialog.setObjectName(QStringLiteral("saveDialog"));
+    dialog.setAcceptMode(QFileDialog::AcceptSave);
+    dialog.setNameFilters(filters);
+    dialog.setDefaultSuffix(suffixOf(filters.value(0)));
+    connect(&dialog, &QFileDialog::filterSelected, &dialog,
+            [&](const QString& filter) { dialog.setDefaultSuffix(suffixOf(filter)); });
+    if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty())
+        return QString();
+    return dialog.selectedFiles().first();
+}
+
 bool MainWindow::maybeSave() {
     // Text typed into a note and not applied is unsaved work too.
     if (!terminating_)
@@ -395,8 +429,7 @@ bool MainWindow::maybeSave() {
     if (answer == QMessageBox::Discard)
         return true;
     if (doc_->filePath().isEmpty()) {
-        QString path =
-            QFileDialog::getSaveFileName(this, tr("Save scene"), QString(), tr("Scenes (*.json)"));
+        QString path = askSavePath(tr("Save scene"), QString(), {tr("Scenes (*.json)")});
         return !path.isEmpty() && saveFile(path);
     }
     return saveFile(doc_->filePath());
@@ -467,8 +500,29 @@ QString MainWindow::leftRecoveryFile() {
 }
 
 void MainWindow::autosave() {
-    if (!doc_->isModified())
+    // The start-up question may be about this very file (left by a dead process that had
+    // this one's pid): it stays until answered.
+    if (offeringRecovery_)
         return;
+    // Text typed into a note and not applied yet is unsaved work too. It goes into the file
+    // without becoming an edit, which would cut the user's typing into undo steps.
+    const std::optional<Json> typed = annotationsDock_->uncommittedTextPatch();
+    if (!doc_->isModified() && !typed) {
+        // Saved, discarded (New, Open) or undone to the saved state: nothing to recover, and
+        // a file left from before would offer the discarded work after a crash.
+        QFile::remove(recoveryPath());
+        return;
+    }
+    std::string text = doc_->scene().text();
+    if (typed) {
+        try {
+            SceneDocument withTyped = doc_->scene();
+            withTyped.apply(*typed);
+            text = withTyped.text();
+        } catch (const Error& e) {  // not expected: a note's text is any string
+            logError(tr("autosave: the note's typed text is left out: %1").arg(e.what()));
+        }
+    }
     // The first line names the scene's file, so that textures resolve on recovery.
     QSaveFile file(recoveryPath());
     if (!file.open(QIODevice::WriteOnly)) {
@@ -476,7 +530,7 @@ void MainWindow::autosave() {
         return;
     }
     file.write((doc_->filePath() + "\n").toUtf8());
-    file.write(QByteArray::fromStdString(doc_->scene().text()));
+    file.write(QByteArray::fromStdString(text));
     if (!file.commit())
         logError(tr("autosave: cannot write %1").arg(recoveryPath()));
 }
@@ -550,6 +604,38 @@ void MainWindow::terminate() {
         QFile::remove(recoveryPath());  // edits undone since the last autosave
     }
     close();
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+    const QEvent::Type type = event->type();
+    if (type != QEvent::FocusIn && type != QEvent::ShortcutOverride)
+        return QMainWindow::eventFilter(watched, event);
+    auto* widget = qobject_cast<QWidget*>(watched);
+    QLineEdit* line = qobject_cast<QLineEdit*>(watched);
+    auto* spin = qobject_cast<QAbstractSpinBox*>(watched);
+    if (spin)
+        line = spin->findChild<QLineEdit*>();
+    if (!line || !widget || !isAncestorOf(widget))
+        return QMainWindow::eventFilter(watched, event);
+    if (type == QEvent::FocusIn) {
+        // What a field shows when it takes the focus is the scene's (or it is no edit at all),
+        // and so is what it shows once it has committed: from there on its typing is new.
+        line->setModified(false);
+        if (!widget->property("irtUndoKeys").toBool()) {
+            widget->setProperty("irtUndoKeys", true);
+            auto committed = [line] { line->setModified(false); };
+            if (spin)
+                connect(spin, &QAbstractSpinBox::editingFinished, line, committed);
+            else
+                connect(line, &QLineEdit::editingFinished, line, committed);
+        }
+        return QMainWindow::eventFilter(watched, event);
+    }
+    auto* key = static_cast<QKeyEvent*>(event);
+    if ((key->matches(QKeySequence::Undo) || key->matches(QKeySequence::Redo)) &&
+        !line->isModified())
+        return true;  // left unaccepted: the Edit menu's action takes the key
+    return QMainWindow::eventFilter(watched, event);
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {

@@ -58,6 +58,10 @@ public:
     bool saveFile(const QString& path);
     /// Writes the image last shown (viewport or preview) as PNG or EXR.
     bool exportImage(const QString& path);
+    /// Asks where to save, starting at `start`: a name typed without an extension gets the
+    /// selected filter's (the first of "PNG (*.png)" is "png"), and the dialog asks before
+    /// replacing a file of the name so completed. Empty when cancelled.
+    QString askSavePath(const QString& title, const QString& start, const QStringList& filters);
     /// The recovery file autosave writes to: one per process (recovery-PID.json), so
     /// that two studios never write or remove each other's.
     static QString recoveryPath();
@@ -115,6 +119,10 @@ public Q_SLOTS:
 
 protected:
     void closeEvent(QCloseEvent* event) override;
+    /// Ctrl+Z and Ctrl+Shift+Z in a text or number field of this window: the field's own
+    /// undo while it holds typing not yet committed, the scene's once it has none (after
+    /// Enter, or as soon as it has the focus). Qt's fields take both keys for themselves.
+    bool eventFilter(QObject* watched, QEvent* event) override;
     void dragEnterEvent(QDragEnterEvent* event) override;
     void dropEvent(QDropEvent* event) override;
 

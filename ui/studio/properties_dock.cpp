@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "studio/properties_dock.h"
 
+#include <QApplication>
 #include <QComboBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QPointer>
 #include <QScrollArea>
 #include <QVBoxLayout>
 
@@ -112,6 +114,44 @@ void PropertiesDock::scheduleRebuild() {
 }
 
 void PropertiesDock::rebuild() {
+    // Where the focus is: a row's label, and which of the field's widgets (a Vec3Edit has
+    // three number fields); widgets built alike are found in the same order.
+    QString focusLabel;
+    qsizetype focusPart = -1;
+    QWidget* focus = QApplication::focusWidget();
+    for (int r = 0; focus && form_->isAncestorOf(focus) && r < layout_->rowCount(); ++r) {
+        QLayoutItem* label = layout_->itemAt(r, QFormLayout::LabelRole);
+        QLayoutItem* field = layout_->itemAt(r, QFormLayout::FieldRole);
+        QWidget* w = field ? field->widget() : nullptr;
+        if (!w || !label || !qobject_cast<QLabel*>(label->widget()) ||
+            (w != focus && !w->isAncestorOf(focus)))
+            continue;
+        focusLabel = qobject_cast<QLabel*>(label->widget())->text();
+        focusPart = w == focus ? -1 : w->findChildren<QWidget*>().indexOf(focus);
+        break;
+    }
+    buildRows();
+    for (int r = 0; !focusLabel.isEmpty() && r < layout_->rowCount(); ++r) {
+        QLayoutItem* label = layout_->itemAt(r, QFormLayout::LabelRole);
+        QLayoutItem* field = layout_->itemAt(r, QFormLayout::FieldRole);
+        if (!label || !field || !field->widget() || !qobject_cast<QLabel*>(label->widget()) ||
+            qobject_cast<QLabel*>(label->widget())->text() != focusLabel)
+            continue;
+        const QList<QWidget*> parts = field->widget()->findChildren<QWidget*>();
+        // Once the new rows are shown (the layout shows them from the event loop).
+        QPointer<QWidget> twin = focusPart < 0 ? field->widget() : parts.value(focusPart);
+        QMetaObject::invokeMethod(
+            this,
+            [twin] {
+                if (twin && !QApplication::focusWidget())
+                    twin->setFocus(Qt::OtherFocusReason);
+            },
+            Qt::QueuedConnection);
+        break;
+    }
+}
+
+void PropertiesDock::buildRows() {
     while (layout_->rowCount() > 0) layout_->removeRow(0);
     path_ = resolve(doc_->description(), name_.toStdString());
     if (!path_) {

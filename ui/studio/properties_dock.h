@@ -25,7 +25,10 @@ public Q_SLOTS:
     void showObject(const QString& name);
 
 private:
+    /// Builds the rows anew (buildRows); the field that had the focus hands it to its twin
+    /// in the new rows, so an undo from the keyboard leaves the user where they were.
     void rebuild();
+    void buildRows();
     /// Rebuilds once control is back in the event loop: from inside a field's own signal
     /// (its focus-out, its Return), rebuilding at once would delete the field under it.
     void scheduleRebuild();
