@@ -16,6 +16,7 @@
 #include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QPushButton>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -97,6 +98,45 @@ private Q_SLOTS:
         // Another name in the same folder: the files resolve as they did, nothing to redo.
         QVERIFY2(doc.saveAs(dir.filePath("renamed.json"), &error), qPrintable(error));
         QCOMPARE(changed.count(), 1);
+    }
+
+    void saveAsIntoAnotherFolderTakesTheTexturesAlong() {
+        // A scene reads textures only from its own folder: Save As elsewhere copies them.
+        QTemporaryDir dir;
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "textures.json", &error));
+        QSignalSpy messages(&doc, &StudioDocument::message);
+        QVERIFY2(doc.saveAs(dir.filePath("moved.json"), &error), qPrintable(error));
+        for (const char* name : {"landscape.png", "uvgrid.png", "wood.png"})
+            QCOMPARE(readAll(dir.filePath("textures/") + name),
+                     readAll(kScenes + "textures/" + name));
+        QCOMPARE(messages.count(), 4);  // three copies and "Saved"
+        const std::filesystem::path wood = doc.description().textures.at("wood").resolvedPath;
+        QCOMPARE(QString::fromStdString(wood.parent_path().parent_path().string()),
+                 QDir(dir.path()).canonicalPath());
+
+        // A different image where one would go: refused, with nothing copied or written.
+        QTemporaryDir other;
+        QVERIFY(QDir().mkpath(other.filePath("textures")));
+        QVERIFY(QFile::copy(kScenes + "textures/uvgrid.png", other.filePath("textures/wood.png")));
+        QVERIFY(!doc.saveAs(other.filePath("again.json"), &error));
+        QVERIFY2(error.contains("already exists") && error.contains("wood.png"), qPrintable(error));
+        QVERIFY(!QFile::exists(other.filePath("again.json")));
+        QVERIFY(!QFile::exists(other.filePath("textures/landscape.png")));
+        QCOMPARE(doc.filePath(), dir.filePath("moved.json"));
+        QCOMPARE(doc.description().textures.at("wood").resolvedPath, wood);
+    }
+
+    void aRecentFileThatIsGoneLeavesTheList() {
+        QTemporaryDir dir;
+        const QString gone = dir.filePath("gone.json");
+        const QString kept = QFileInfo(kScenes + "sphere.json").absoluteFilePath();
+        QSettings().setValue("recentFiles", QStringList{gone, kept});
+        MainWindow window;
+        QVERIFY(!window.openFile(gone, false));
+        QCOMPARE(QSettings().value("recentFiles").toStringList(), QStringList{kept});
+        QSettings().remove("recentFiles");
     }
 
     void badFileLeavesSceneUntouched() {

@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "studio/document.h"
 
+#include <QFile>
+#include <algorithm>
+#include <filesystem>
+
 #include "scene/save.h"
 #include "studio/patch_command.h"
 #include "util/error.h"
@@ -88,20 +92,84 @@ bool StudioDocument::save(QString* error) {
     return saveAs(filePath_, error);
 }
 
+namespace {
+
+bool sameBytes(const std::filesystem::path& a, const std::filesystem::path& b) {
+    QFile fa(QString::fromStdString(a.string())), fb(QString::fromStdString(b.string()));
+    return fa.open(QIODevice::ReadOnly) && fb.open(QIODevice::ReadOnly) && fa.size() == fb.size() &&
+           fa.readAll() == fb.readAll();
+}
+
+/// Saved into another folder, a scene's texture paths (relative to its folder, which they
+/// may not leave) name files there: copies each image that is not there yet to the same
+/// relative path. Throws Error, having copied nothing, where a different file already
+/// has that name (the scene would show it instead). Returns the files it made.
+std::vector<std::filesystem::path> copyTexturesTo(const SceneDescription& scene,
+                                                  const std::filesystem::path& folder) {
+    namespace fs = std::filesystem;
+    std::vector<std::pair<fs::path, fs::path>> copies;
+    for (const auto& [name, t] : scene.textures) {
+        if (t.kind != TextureDesc::Kind::File || fs::path(t.file).is_absolute())
+            continue;
+        const fs::path to = folder / fs::path(t.file);
+        std::error_code ec;
+        if (fs::exists(to, ec)) {
+            if (!fs::equivalent(to, t.resolvedPath, ec) && !sameBytes(to, t.resolvedPath))
+                throw Error("texture '" + name + "': " + to.string() +
+                            " already exists and is not the scene's " + t.resolvedPath.string() +
+                            "; the saved scene would show it instead (save elsewhere, or "
+                            "rename one of them)");
+            continue;
+        }
+        if (std::none_of(copies.begin(), copies.end(),
+                         [&](const auto& c) { return c.second == to; }))
+            copies.emplace_back(t.resolvedPath, to);
+    }
+    std::vector<fs::path> made;
+    for (const auto& [from, to] : copies) {
+        std::error_code ec;
+        fs::create_directories(to.parent_path(), ec);
+        if (ec || !fs::copy_file(from, to, ec) || ec) {
+            for (const fs::path& p : made) fs::remove(p, ec);
+            throw Error("cannot copy texture " + from.string() + " to " + to.string() +
+                        (ec ? ": " + ec.message() : std::string()));
+        }
+        made.push_back(to);
+    }
+    return made;
+}
+
+}  // namespace
+
 bool StudioDocument::saveAs(const QString& path, QString* error) {
-    std::filesystem::path old = doc_.sourceFile();
+    namespace fs = std::filesystem;
+    fs::path old = doc_.sourceFile();
     const auto before = doc_.snapshot();
+    const fs::path target = fs::absolute(fs::path(path.toStdString())).lexically_normal();
+    // Into another folder, the textures go along (those not there already).
+    std::vector<fs::path> copied;
     try {
-        if (std::filesystem::path(path.toStdString()) != old)
-            doc_.setSourceFile(path.toStdString());
-        saveScene(doc_.description(), path.toStdString());
+        if (target != old) {
+            // An untitled scene's textures resolve against the current folder.
+            const fs::path from =
+                old.empty() ? fs::current_path() : fs::absolute(old).parent_path();
+            if (target.parent_path() != from.lexically_normal())
+                copied = copyTexturesTo(doc_.description(), target.parent_path());
+            doc_.setSourceFile(target);
+        }
+        saveScene(doc_.description(), target);
     } catch (const Error& e) {
+        std::error_code ec;
+        for (const fs::path& p : copied) fs::remove(p, ec);
         if (doc_.sourceFile() != old)
             doc_.setSourceFile(old);
         if (error)
             *error = QString::fromStdString(e.what());
         return false;
     }
+    for (const fs::path& p : copied)
+        Q_EMIT message(
+            tr("Copied texture %1 next to the scene").arg(QString::fromStdString(p.string())));
     recovered_ = false;
     diverged_ = false;
     undo_.setClean();

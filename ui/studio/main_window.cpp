@@ -10,6 +10,7 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGuiApplication>
 #include <QKeyEvent>
 #include <QLineEdit>
 #include <QMenuBar>
@@ -343,11 +344,35 @@ void MainWindow::showError(const QString& title, const QString& text) {
     box->open();
 }
 
+namespace {
+/// The wait cursor while a file is read or written on the GUI thread.
+struct BusyCursor {
+    BusyCursor() { QGuiApplication::setOverrideCursor(Qt::WaitCursor); }
+    ~BusyCursor() { QGuiApplication::restoreOverrideCursor(); }
+    BusyCursor(const BusyCursor&) = delete;
+    BusyCursor& operator=(const BusyCursor&) = delete;
+};
+}  // namespace
+
 bool MainWindow::openFile(const QString& path, bool askToSave) {
     if (askToSave && !maybeSave())
         return false;
     QString error;
-    if (!doc_->open(QFileInfo(path).absoluteFilePath(), &error)) {
+    bool opened;
+    {
+        BusyCursor busy;
+        opened = doc_->open(QFileInfo(path).absoluteFilePath(), &error);
+    }
+    if (!opened) {
+        // A recent file that has gone (moved, deleted) leaves the list.
+        if (!QFileInfo::exists(path)) {
+            QSettings s;
+            QStringList recent = s.value("recentFiles").toStringList();
+            if (recent.removeAll(QFileInfo(path).absoluteFilePath()) > 0) {
+                s.setValue("recentFiles", recent);
+                rebuildRecentMenu();
+            }
+        }
         showError(tr("Cannot open scene"), error);
         return false;
     }
@@ -366,7 +391,12 @@ bool MainWindow::openOnStart(const QString& path, bool recovered) {
 bool MainWindow::saveFile(const QString& path) {
     annotationsDock_->commitText();  // a note's typed text is part of what is saved
     QString error;
-    if (!doc_->saveAs(QFileInfo(path).absoluteFilePath(), &error)) {
+    bool saved;
+    {
+        BusyCursor busy;
+        saved = doc_->saveAs(QFileInfo(path).absoluteFilePath(), &error);
+    }
+    if (!saved) {
         showError(tr("Cannot save scene"), error);
         return false;
     }
@@ -381,6 +411,7 @@ bool MainWindow::exportImage(const QString& path) {
         return false;
     }
     try {
+        BusyCursor busy;
         writeImage(*shownImage_, path.toStdString());
     } catch (const Error& e) {
         showError(tr("Cannot export image"), QString::fromStdString(e.what()));
