@@ -145,21 +145,21 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
     namespace fs = std::filesystem;
     fs::path old = doc_.sourceFile();
     const auto before = doc_.snapshot();
-    const fs::path target = fs::absolute(fs::path(path.toStdString())).lexically_normal();
+    std::error_code ec;  // fs::absolute and current_path fail only without a current folder
+    const fs::path target = fs::absolute(fs::path(path.toStdString()), ec).lexically_normal();
     // Into another folder, the textures go along (those not there already).
     std::vector<fs::path> copied;
     try {
         if (target != old) {
             // An untitled scene's textures resolve against the current folder.
             const fs::path from =
-                old.empty() ? fs::current_path() : fs::absolute(old).parent_path();
+                old.empty() ? fs::current_path(ec) : fs::absolute(old, ec).parent_path();
             if (target.parent_path() != from.lexically_normal())
                 copied = copyTexturesTo(doc_.description(), target.parent_path());
             doc_.setSourceFile(target);
         }
         saveScene(doc_.description(), target);
     } catch (const Error& e) {
-        std::error_code ec;
         for (const fs::path& p : copied) fs::remove(p, ec);
         if (doc_.sourceFile() != old)
             doc_.setSourceFile(old);
