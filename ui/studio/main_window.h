@@ -132,6 +132,7 @@ private:
     bool maybeSave();
     void updateTitle();
     void addRecent(const QString& path);
+    void removeRecent(const QString& path);
     void rebuildRecentMenu();
     void requestPreview();
     void onPreviewFrame(const QImage& image, std::shared_ptr<const Image> linear, double ms);

@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: MIT
+//
+// The main window's crash recovery: one recovery file per running studio (autosave writes
+// it while there are unsaved changes, and removes it once there are none), the offer at
+// start of a file that a studio no longer running left, and the end of a session under a
+// signal (terminate), which writes the file at once and closes without asking.
+#include <QCoreApplication>
+#include <QDir>
+#include <QFile>
+#include <QLockFile>
+#include <QMessageBox>
+#include <QSaveFile>
+#include <QStandardPaths>
+
+#include "studio/annotations_dock.h"
+#include "studio/main_window.h"
+#include "util/error.h"
+
+namespace irt::studio {
+
+QString MainWindow::recoveryDir() {
+    QString dir = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation);
+    QDir().mkpath(dir);
+    return dir;
+}
+
+QString MainWindow::recoveryPath() {
+    return recoveryDir() + QString("/recovery-%1.json").arg(QCoreApplication::applicationPid());
+}
+
+QString MainWindow::recoveryLockPath(qint64 pid) {
+    return recoveryDir() + QString("/recovery-%1.lock").arg(pid);
+}
+
+QString MainWindow::leftRecoveryFile() {
+    // Newest first. A file of a studio still running is its own: that process holds the
+    // lock named after it. The one named after this process was left by a dead process
+    // that had the same pid (this one has written nothing yet); recovery.json, by an
+    // older studio.
+    const QDir dir(recoveryDir());
+    const QStringList names =
+        dir.entryList({"recovery-*.json", "recovery.json"}, QDir::Files, QDir::Time);
+    for (const QString& name : names) {
+        const QString path = dir.filePath(name);
+        if (name == "recovery.json" || path == recoveryPath())
+            return path;
+        bool ok = false;
+        const qint64 pid = name.mid(9, name.size() - 14).toLongLong(&ok);
+        if (!ok)
+            continue;
+        QLockFile lock(recoveryLockPath(pid));
+        if (lock.tryLock(0)) {  // no live owner (QLockFile takes over a dead one's lock)
+            lock.unlock();
+            return path;
+        }
+    }
+    return QString();
+}
+
+void MainWindow::autosave() {
+    // The start-up question may be about this very file (left by a dead process that had
+    // this one's pid): it stays until answered.
+    if (offeringRecovery_)
+        return;
+    // Text typed into a note and not applied yet is unsaved work too. It goes into the file
+    // without becoming an edit, which would cut the user's typing into undo steps.
+    const std::optional<Json> typed = annotationsDock_->uncommittedTextPatch();
+    if (!doc_->isModified() && !typed) {
+        // Saved, discarded (New, Open) or undone to the saved state: nothing to recover, and
+        // a file left from before would offer the discarded work after a crash.
+        QFile::remove(recoveryPath());
+        return;
+    }
+    std::string text = doc_->scene().text();
+    if (typed) {
+        try {
+            SceneDocument withTyped = doc_->scene();
+            withTyped.apply(*typed);
+            text = withTyped.text();
+        } catch (const Error& e) {  // not expected: a note's text is any string
+            logError(tr("autosave: the note's typed text is left out: %1").arg(e.what()));
+        }
+    }
+    // The first line names the scene's file, so that textures resolve on recovery.
+    QSaveFile file(recoveryPath());
+    if (!file.open(QIODevice::WriteOnly)) {
+        logError(tr("autosave: cannot write %1").arg(recoveryPath()));
+        return;
+    }
+    file.write((doc_->filePath() + "\n").toUtf8());
+    file.write(QByteArray::fromStdString(text));
+    if (!file.commit())
+        logError(tr("autosave: cannot write %1").arg(recoveryPath()));
+}
+
+bool MainWindow::offerRecovery() {
+    const QString left = leftRecoveryFile();
+    if (left.isEmpty())
+        return false;
+    QFile file(left);
+    if (!file.open(QIODevice::ReadOnly))
+        return false;
+    QString original = QString::fromUtf8(file.readLine()).trimmed();
+    QByteArray text = file.readAll();
+    file.close();
+    if (qEnvironmentVariableIsSet("IRT_STUDIO_NO_AUTOSAVE_PROMPT"))
+        return false;
+    offeringRecovery_ = true;
+    auto answer = QMessageBox::question(
+        this, tr("Recover unsaved changes"),
+        tr("irt-studio did not close normally. Restore the unsaved changes to %1?")
+            .arg(original.isEmpty() ? tr("an untitled scene") : original),
+        QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
+    offeringRecovery_ = false;
+    if (terminating_)
+        return false;  // the session ended while asking: the file stays for the next start
+    if (answer != QMessageBox::Yes) {
+        QFile::remove(left);
+        return false;
+    }
+    // The work is this session's now: its file stays until it is saved or discarded.
+    if (left != recoveryPath()) {
+        QFile::remove(recoveryPath());
+        QFile::rename(left, recoveryPath());
+    }
+    try {
+        std::filesystem::path where = original.isEmpty()
+                                          ? std::filesystem::path("recovered.json")
+                                          : std::filesystem::path(original.toStdString());
+        doc_->restore(SceneDocument::parse(text.toStdString(), where), original);
+        logInfo(tr("Restored unsaved changes from %1").arg(left));
+        return true;
+    } catch (const Error& e) {
+        showError(tr("Cannot recover"), QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+void MainWindow::terminate() {
+    if (!offeringRecovery_)
+        annotationsDock_->commitText();  // then the recovery file holds it too
+    terminating_ = true;
+    if (doc_->isModified()) {
+        autosave();
+        logInfo(tr("The session is ending: the unsaved changes are in %1 for the next start")
+                    .arg(recoveryPath()));
+    } else if (!offeringRecovery_) {
+        QFile::remove(recoveryPath());  // edits undone since the last autosave
+    }
+    close();
+}
+
+}  // namespace irt::studio
