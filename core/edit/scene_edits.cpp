@@ -47,6 +47,44 @@ void removeAnnotationsOf(const SceneDescription& scene, const std::set<std::stri
             patch->push_back({{"op", "remove"}, {"path", "/annotations/" + std::to_string(i)}});
 }
 
+/// Replace operations that set `key` to `to` in every object of the tree below `pointer`
+/// (a list of objects) whose `key` is `from`.
+void repointObjects(const Json& objects, const std::string& pointer, const char* key,
+                    const std::string& from, const std::string& to, Json* patch) {
+    for (size_t i = 0; i < objects.size(); ++i) {
+        const Json& o = objects[i];
+        const std::string at = pointer + "/" + std::to_string(i);
+        if (o.contains(key) && o[key] == from)
+            patch->push_back({{"op", "replace"}, {"path", at + "/" + key}, {"value", to}});
+        if (o.contains("children"))
+            repointObjects(o["children"], at + "/children", key, from, to, patch);
+    }
+}
+
+/// Checks a rename of `what` from `from` to `to` among `taken`; throws Error if it cannot be.
+void checkRename(const char* what, const std::string& from, const std::string& to,
+                 const std::set<std::string>& taken) {
+    if (!taken.count(from))
+        throw Error(std::string("rename: no ") + what + " '" + from + "'");
+    if (to.empty())
+        throw Error(std::string("rename: a ") + what + " needs a name");
+    if (to != from && taken.count(to))
+        throw Error(std::string("rename: there is already a ") + what + " '" + to + "'");
+}
+
+template <typename Map>
+std::set<std::string> keysOf(const Map& map) {
+    std::set<std::string> keys;
+    for (const auto& [k, _] : map) keys.insert(k);
+    return keys;
+}
+
+/// A move of `section`'s key `from` to `to` (a map in the canonical JSON).
+Json moveKeyOp(const char* section, const std::string& from, const std::string& to) {
+    const std::string base = std::string("/") + section + "/";
+    return {{"op", "move"}, {"from", base + pointerToken(from)}, {"path", base + pointerToken(to)}};
+}
+
 }  // namespace
 
 std::string childrenPointer(const ObjectPath& parent) {
@@ -221,6 +259,88 @@ Json moveObjectPatch(const Json& doc, const ObjectPath& from, const ObjectPath& 
             {{"op", "add"}, {"path", childrenPointer(newParent)}, {"value", Json::array()}});
     std::string target = childrenPointer(parent) + "/" + (row < 0 ? "-" : std::to_string(row));
     patch.push_back({{"op", "move"}, {"from", objectPointer(from)}, {"path", target}});
+    return patch;
+}
+
+Json renameMaterialPatch(const SceneDocument& doc, const std::string& from, const std::string& to) {
+    checkRename("material", from, to, keysOf(doc.description().materials));
+    Json patch = Json::array();
+    if (to == from)
+        return patch;
+    patch.push_back(moveKeyOp("materials", from, to));
+    if (doc.json().contains("objects"))
+        repointObjects(doc.json()["objects"], "/objects", "material", from, to, &patch);
+    return patch;
+}
+
+Json renameTexturePatch(const SceneDocument& doc, const std::string& from, const std::string& to) {
+    checkRename("texture", from, to, keysOf(doc.description().textures));
+    Json patch = Json::array();
+    if (to == from)
+        return patch;
+    patch.push_back(moveKeyOp("textures", from, to));
+    for (const auto& [name, m] : doc.description().materials)
+        if (m.texture == from)
+            patch.push_back({{"op", "replace"},
+                             {"path", "/materials/" + pointerToken(name) + "/texture"},
+                             {"value", to}});
+    return patch;
+}
+
+Json deleteTexturePatch(const SceneDocument& doc, const std::string& name) {
+    if (!doc.description().textures.count(name))
+        throw Error("delete: no texture '" + name + "'");
+    std::string users;
+    for (const auto& [m, desc] : doc.description().materials)
+        if (desc.texture == name)
+            users += (users.empty() ? "'" : ", '") + m + "'";
+    if (!users.empty())
+        throw Error("delete: texture '" + name + "' is used by material " + users);
+    return Json::array({{{"op", "remove"}, {"path", "/textures/" + pointerToken(name)}}});
+}
+
+namespace {
+
+std::optional<size_t> viewIndex(const SceneDescription& scene, const std::string& name) {
+    for (size_t i = 0; i < scene.views.size(); ++i)
+        if (scene.views[i].name == name)
+            return i;
+    return std::nullopt;
+}
+
+}  // namespace
+
+Json renameViewPatch(const SceneDocument& doc, const std::string& from, const std::string& to) {
+    std::set<std::string> taken;
+    for (const ViewDesc& v : doc.description().views) taken.insert(v.name);
+    checkRename("view", from, to, taken);
+    Json patch = Json::array();
+    if (to == from)
+        return patch;
+    patch.push_back(
+        {{"op", "replace"},
+         {"path", "/views/" + std::to_string(*viewIndex(doc.description(), from)) + "/name"},
+         {"value", to}});
+    const auto& notes = doc.description().annotations;
+    for (size_t i = 0; i < notes.size(); ++i)
+        if (notes[i].view == from)
+            patch.push_back({{"op", "replace"},
+                             {"path", "/annotations/" + std::to_string(i) + "/view"},
+                             {"value", to}});
+    return patch;
+}
+
+Json deleteViewPatch(const SceneDocument& doc, const std::string& name) {
+    const std::optional<size_t> index = viewIndex(doc.description(), name);
+    if (!index)
+        throw Error("delete: no view '" + name + "'");
+    Json patch = Json::array();
+    const auto& notes = doc.description().annotations;
+    for (size_t i = 0; i < notes.size(); ++i)
+        if (notes[i].view == name)
+            patch.push_back(
+                {{"op", "remove"}, {"path", "/annotations/" + std::to_string(i) + "/view"}});
+    patch.push_back({{"op", "remove"}, {"path", "/views/" + std::to_string(*index)}});
     return patch;
 }
 

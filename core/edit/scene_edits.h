@@ -5,7 +5,8 @@
 // result is a valid scene is for SceneDocument::apply to decide. Objects are addressed by
 // an ObjectPath, the child indices from the top-level `objects` list down the tree.
 // Edits that change names keep references consistent: renaming an object re-points the
-// annotations pinned to it, deleting one removes them.
+// annotations pinned to it, deleting one removes them; renaming a material, texture or view
+// re-points the objects, materials or notes that name it.
 #pragma once
 
 #include <optional>
@@ -58,6 +59,21 @@ Json renameObjectPatch(const SceneDocument& doc, const ObjectPath& path, const s
 /// the move, as a drop target sees it; −1 appends). Throws Error when `newParent` is
 /// `from` or below it.
 Json moveObjectPatch(const Json& doc, const ObjectPath& from, const ObjectPath& newParent, int row);
+
+/// Renames material `from` to `to` and re-points every object that names it, at any depth.
+/// Throws Error when `from` does not exist, or `to` is empty or already a material.
+Json renameMaterialPatch(const SceneDocument& doc, const std::string& from, const std::string& to);
+/// Renames texture `from` to `to` and re-points the materials that name it. Throws Error as
+/// renameMaterialPatch does.
+Json renameTexturePatch(const SceneDocument& doc, const std::string& from, const std::string& to);
+/// Removes texture `name`. Throws Error naming the materials that use it, if any: they
+/// would be left pointing at nothing.
+Json deleteTexturePatch(const SceneDocument& doc, const std::string& name);
+/// Renames saved view `from` to `to` and re-points the notes that show it. Throws Error as
+/// renameMaterialPatch does.
+Json renameViewPatch(const SceneDocument& doc, const std::string& from, const std::string& to);
+/// Removes saved view `name`; the notes that showed it keep their text and lose the view.
+Json deleteViewPatch(const SceneDocument& doc, const std::string& name);
 
 /// The scene format's JSON for a camera.
 Json cameraJson(const CameraDesc& camera);
