@@ -50,6 +50,7 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                          if (!focus.object.isEmpty())
                              viewport->setSelectedObject(focus.object);
                      });
+    QObject::connect(&window, &MainWindow::viewChosen, viewport, &ui::Viewport::flyTo);
     QObject::connect(&window, &MainWindow::preferencesChanged, viewport,
                      [viewport](const Preferences& p) {
                          ui::ViewportSettings s = viewport->settings();

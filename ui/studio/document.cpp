@@ -32,6 +32,17 @@ bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QS
     return true;
 }
 
+bool StudioDocument::applyEdit(const std::function<Json()>& build, const QString& label) {
+    Json patch;
+    try {
+        patch = build();
+    } catch (const Error& e) {
+        Q_EMIT errorOccurred(label + ": " + QString::fromStdString(e.what()));
+        return false;
+    }
+    return applyEdit(patch, label);
+}
+
 void StudioDocument::applyRecorded(const Json& patch, bool undoing) {
     try {
         AppliedEdit edit = doc_.apply(patch);

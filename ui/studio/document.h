@@ -10,6 +10,7 @@
 #include <QObject>
 #include <QString>
 #include <QUndoStack>
+#include <functional>
 #include <memory>
 
 #include "edit/scene_document.h"
@@ -37,6 +38,10 @@ public:
     /// non-empty `mergeKey` merge into one step (one slider drag). Returns false, and emits
     /// errorOccurred, when the edit is refused; the scene is then unchanged.
     bool applyEdit(const Json& patch, const QString& label, const QString& mergeKey = {});
+    /// Builds the patch with `build` (an edit builder of edit/scene_edits.h) and applies it
+    /// as above. A builder that refuses (throws Error: a name taken, a texture in use) is
+    /// reported like a refused edit.
+    bool applyEdit(const std::function<Json()>& build, const QString& label);
 
     /// An empty untitled scene.
     void newScene();

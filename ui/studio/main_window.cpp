@@ -31,6 +31,8 @@
 #include "studio/properties_dock.h"
 #include "studio/scene_dock.h"
 #include "studio/stats_dock.h"
+#include "studio/textures_dock.h"
+#include "studio/views_dock.h"
 #include "util/error.h"
 
 namespace irt::studio {
@@ -152,6 +154,8 @@ void MainWindow::buildDocks() {
     sceneDock_ = new SceneDock(doc_, this);
     propertiesDock_ = new PropertiesDock(doc_, this);
     materialsDock_ = new MaterialsDock(doc_, this);
+    texturesDock_ = new TexturesDock(doc_, this);
+    viewsDock_ = new ViewsDock(doc_, this);
     lightsDock_ = new LightsDock(doc_, this);
     annotationsDock_ = new AnnotationsDock(doc_, this);
     statsDock_ = new StatsDock(this);
@@ -173,12 +177,17 @@ void MainWindow::buildDocks() {
         dock(propertiesDock_, tr("Properties"), "PropertiesDock", Qt::RightDockWidgetArea);
     auto* materials =
         dock(materialsDock_, tr("Materials"), "MaterialsDock", Qt::RightDockWidgetArea);
+    auto* textures = dock(texturesDock_, tr("Textures"), "TexturesDock", Qt::RightDockWidgetArea);
     auto* lights = dock(lightsDock_, tr("Lights"), "LightsDock", Qt::RightDockWidgetArea);
+    auto* views = dock(viewsDock_, tr("Views"), "ViewsDock", Qt::LeftDockWidgetArea);
     auto* stats = dock(statsDock_, tr("Render statistics"), "StatsDock", Qt::BottomDockWidgetArea);
     auto* log = dock(logDock_, tr("Log"), "LogDock", Qt::BottomDockWidgetArea);
     splitDockWidget(scene, annotations, Qt::Vertical);
+    tabifyDockWidget(annotations, views);
+    annotations->raise();
     tabifyDockWidget(properties, materials);
-    tabifyDockWidget(materials, lights);
+    tabifyDockWidget(materials, textures);
+    tabifyDockWidget(textures, lights);
     properties->raise();
     tabifyDockWidget(stats, log);
     log->raise();
@@ -190,6 +199,12 @@ void MainWindow::buildDocks() {
     });
     connect(annotationsDock_, &AnnotationsDock::annotationSelected, this,
             &MainWindow::annotationSelected);
+    connect(viewsDock_, &ViewsDock::viewChosen, this, [this](const CameraDesc& camera) {
+        if (viewportInstalled_)
+            Q_EMIT viewChosen(camera);  // the viewport flies there, then sets the camera
+        else
+            setCamera(camera);
+    });
 }
 
 void MainWindow::buildMenus() {

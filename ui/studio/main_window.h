@@ -27,6 +27,8 @@ namespace irt::studio {
 class SceneDock;
 class PropertiesDock;
 class MaterialsDock;
+class TexturesDock;
+class ViewsDock;
 class LightsDock;
 class AnnotationsDock;
 class StatsDock;
@@ -42,6 +44,8 @@ public:
     StudioDocument* document() { return doc_; }
     SceneDock* sceneDock() const { return sceneDock_; }
     MaterialsDock* materialsDock() const { return materialsDock_; }
+    TexturesDock* texturesDock() const { return texturesDock_; }
+    ViewsDock* viewsDock() const { return viewsDock_; }
     LightsDock* lightsDock() const { return lightsDock_; }
     AnnotationsDock* annotationsDock() const { return annotationsDock_; }
     StatsDock* statsDock() const { return statsDock_; }
@@ -98,6 +102,9 @@ Q_SIGNALS:
     void selectionChanged(const QString& objectName);
     /// An annotation was selected: fly to its view, highlight its pin.
     void annotationSelected(const irt::studio::AnnotationFocus& focus);
+    /// A saved view was chosen in the Views panel: fly there (the viewport makes the camera
+    /// move an undoable edit when it arrives).
+    void viewChosen(const irt::CameraDesc& camera);
     void preferencesChanged(const irt::studio::Preferences& prefs);
     /// The preview rendered a frame (used by --screenshot before the viewport exists).
     void previewFrameShown();
@@ -142,6 +149,8 @@ private:
     SceneDock* sceneDock_;
     PropertiesDock* propertiesDock_;
     MaterialsDock* materialsDock_;
+    TexturesDock* texturesDock_;
+    ViewsDock* viewsDock_;
     LightsDock* lightsDock_;
     AnnotationsDock* annotationsDock_;
     StatsDock* statsDock_;

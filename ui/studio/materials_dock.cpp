@@ -13,6 +13,7 @@
 #include <QVBoxLayout>
 
 #include "studio/document.h"
+#include "studio/textures_dock.h"
 #include "studio/widgets.h"
 
 namespace irt::studio {
@@ -82,6 +83,17 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
                 removeValuePatch(doc_->json(), "/materials/" + pointerToken(m.toStdString())),
                 tr("Delete material %1").arg(m));
     });
+    // The objects that use the material follow its new name.
+    makeRenameable(list_, [this](const QString& from, const QString& to) {
+        if (doc_->applyEdit(
+                [&] {
+                    return renameMaterialPatch(doc_->scene(), from.toStdString(), to.toStdString());
+                },
+                tr("Rename material %1 to %2").arg(from, to)))
+            selectMaterial(to);
+        else
+            refreshList();  // the item shows the scene's name again
+    });
     connect(list_, &QListWidget::currentRowChanged, this, &MaterialsDock::showMaterial);
     connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
         if (!cameraOnly && !editing_)
@@ -92,7 +104,7 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
 }
 
 QString MaterialsDock::currentMaterial() const {
-    return list_->currentItem() ? list_->currentItem()->text() : QString();
+    return currentName(list_);
 }
 
 void MaterialsDock::selectMaterial(const QString& name) {
@@ -107,7 +119,7 @@ void MaterialsDock::refreshList() {
         QSignalBlocker block(list_);
         list_->clear();
         for (const auto& [name, _] : doc_->description().materials)
-            list_->addItem(QString::fromStdString(name));
+            addNamedItem(list_, QString::fromStdString(name));
         auto found = list_->findItems(keep, Qt::MatchExactly);
         list_->setCurrentRow(found.isEmpty() ? (list_->count() ? 0 : -1)
                                              : list_->row(found.first()));
@@ -155,32 +167,12 @@ void MaterialsDock::setKey(const char* key, const Json& value, int gesture) {
 }
 
 void MaterialsDock::addTextureFile() {
-    QString sceneFile = doc_->filePath();
-    QString folder =
-        sceneFile.isEmpty() ? QDir::currentPath() : QFileInfo(sceneFile).absolutePath();
-    QString file = QFileDialog::getOpenFileName(
-        this, tr("Texture image"), folder, tr("Images (*.png *.jpg *.jpeg *.exr *.tif *.tiff)"));
-    if (file.isEmpty())
+    const QString relative = pickTextureFile(doc_, this);
+    if (relative.isEmpty())
         return;
-    // Texture paths are relative to the scene's folder, which they may not leave: say so
-    // where the user is looking, not only in the status bar.
-    QString relative = QDir(folder).relativeFilePath(file);
-    if (relative.startsWith(QLatin1String("..")) || QDir::isAbsolutePath(relative)) {
-        const QString text =
-            tr("%1 lies outside the scene's folder %2. A scene reads textures only from its "
-               "own folder and the folders below it: copy the image there first.")
-                .arg(file, folder);
-        Q_EMIT doc_->errorOccurred(text);
-        auto* box = new QMessageBox(QMessageBox::Warning, tr("Texture outside the scene's folder"),
-                                    text, QMessageBox::Ok, this);
-        box->setAttribute(Qt::WA_DeleteOnClose);
-        box->setObjectName("errorBox");
-        box->open();
-        return;
-    }
     std::set<std::string> taken;
     for (const auto& [t, _] : doc_->description().textures) taken.insert(t);
-    std::string name = uniqueName(QFileInfo(file).baseName().toStdString(), taken);
+    std::string name = uniqueName(QFileInfo(relative).baseName().toStdString(), taken);
     Json patch = setValuePatch(doc_->json(), "/textures/" + pointerToken(name),
                                Json{{"file", relative.toStdString()}});
     if (!currentMaterial().isEmpty())

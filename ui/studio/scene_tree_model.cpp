@@ -334,29 +334,19 @@ bool SceneTreeModel::removeObject(const QModelIndex& index) {
 bool SceneTreeModel::renameObject(const QModelIndex& index, const QString& name) {
     if (!index.isValid())
         return false;
-    Json patch;
-    try {
-        patch = renameObjectPatch(doc_->scene(), pathOf(index), name.trimmed().toStdString());
-    } catch (const Error& e) {
-        Q_EMIT doc_->errorOccurred(QString::fromStdString(e.what()));
-        return false;
-    }
-    return doc_->applyEdit(patch, tr("Rename %1 to %2").arg(objectName(index), name));
+    return doc_->applyEdit(
+        [&] {
+            return renameObjectPatch(doc_->scene(), pathOf(index), name.trimmed().toStdString());
+        },
+        tr("Rename %1 to %2").arg(objectName(index), name));
 }
 
 bool SceneTreeModel::moveObject(const QModelIndex& index, const QModelIndex& newParent, int row) {
     if (!index.isValid())
         return false;
-    Json patch;
-    try {
-        patch = moveObjectPatch(doc_->json(), pathOf(index), pathOf(newParent), row);
-    } catch (const Error& e) {
-        Q_EMIT doc_->errorOccurred(QString::fromStdString(e.what()));
-        return false;
-    }
-    if (patch.empty())
-        return true;
-    return doc_->applyEdit(patch, tr("Move %1").arg(objectName(index)));
+    return doc_->applyEdit(
+        [&] { return moveObjectPatch(doc_->json(), pathOf(index), pathOf(newParent), row); },
+        tr("Move %1").arg(objectName(index)));
 }
 
 }  // namespace irt::studio

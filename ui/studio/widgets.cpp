@@ -28,6 +28,30 @@ void layOutListDock(QWidget* dock, QWidget* list, std::initializer_list<QWidget*
     layout->addWidget(editor);
 }
 
+QListWidgetItem* addNamedItem(QListWidget* list, const QString& name) {
+    auto* item = new QListWidgetItem(name, list);
+    item->setData(Qt::UserRole, name);
+    item->setFlags(item->flags() | Qt::ItemIsEditable);
+    return item;
+}
+
+QString currentName(const QListWidget* list) {
+    return list->currentItem() ? list->currentItem()->data(Qt::UserRole).toString() : QString();
+}
+
+void makeRenameable(QListWidget* list,
+                    std::function<void(const QString& from, const QString& to)> rename) {
+    QObject::connect(list, &QListWidget::itemChanged, list,
+                     [list, rename = std::move(rename)](QListWidgetItem* item) {
+                         const QString from = item->data(Qt::UserRole).toString();
+                         const QString to = item->text().trimmed();
+                         if (to == from)
+                             return;
+                         QMetaObject::invokeMethod(
+                             list, [rename, from, to] { rename(from, to); }, Qt::QueuedConnection);
+                     });
+}
+
 QString NumberField::textFromValue(double value) const {
     QString text = QDoubleSpinBox::textFromValue(value);
     const QString point = locale().decimalPoint();

@@ -9,10 +9,12 @@
 
 #include <QColor>
 #include <QDoubleSpinBox>
+#include <QListWidget>
 #include <QSlider>
 #include <QToolButton>
 #include <QWidget>
 #include <array>
+#include <functional>
 #include <initializer_list>
 
 #include "scene/description.h"
@@ -39,6 +41,17 @@ QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent);
 /// buttons, then the editor of the selected entry.
 void layOutListDock(QWidget* dock, QWidget* list, std::initializer_list<QWidget*> buttons,
                     QWidget* editor);
+
+/// Adds an entry called `name` to a list dock's list: the item holds the name in
+/// Qt::UserRole, which stays the scene's name while the user types over the text.
+QListWidgetItem* addNamedItem(QListWidget* list, const QString& name);
+/// The scene name of `list`'s current entry (empty: none).
+QString currentName(const QListWidget* list);
+/// Lets the user rename `list`'s entries in place (F2, and double-click unless the list uses
+/// it otherwise). A changed name calls `rename(from, to)` once the editor has closed, since
+/// the edit rebuilds the list and deletes the item.
+void makeRenameable(QListWidget* list,
+                    std::function<void(const QString& from, const QString& to)> rename);
 
 class Vec3Edit : public QWidget {
     Q_OBJECT

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: MIT
+#include "studio/views_dock.h"
+
+#include <QPushButton>
+#include <QSignalBlocker>
+
+#include "edit/scene_edits.h"
+#include "studio/document.h"
+#include "studio/widgets.h"
+
+namespace irt::studio {
+
+ViewsDock::ViewsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+    list_ = new QListWidget(this);
+    // A double-click looks through the view; F2 renames it.
+    list_->setEditTriggers(QAbstractItemView::EditKeyPressed);
+    auto* go = new QPushButton(tr("Go to"), this);
+    go->setObjectName("goToView");
+    auto* save = new QPushButton(tr("Save current camera"), this);
+    save->setObjectName("saveView");
+    auto* update = new QPushButton(tr("Update"), this);
+    update->setObjectName("updateView");
+    update->setToolTip(tr("Set the selected view to the current camera"));
+    auto* remove = new QPushButton(tr("Delete"), this);
+    remove->setObjectName("deleteView");
+    camera_ = new QLabel(this);
+    camera_->setWordWrap(true);
+    camera_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    layOutListDock(this, list_, {go, save, update, remove}, camera_);
+
+    auto goTo = [this] {
+        if (const std::optional<size_t> i = currentIndex())
+            Q_EMIT viewChosen(doc_->description().views[*i].camera);
+    };
+    connect(go, &QPushButton::clicked, this, goTo);
+    connect(list_, &QListWidget::itemActivated, this, goTo);
+    connect(save, &QPushButton::clicked, this, &ViewsDock::saveCurrentCamera);
+    connect(update, &QPushButton::clicked, this, [this] {
+        const std::optional<size_t> i = currentIndex();
+        if (!i)
+            return;
+        doc_->applyEdit(setValuePatch(doc_->json(), "/views/" + std::to_string(*i) + "/camera",
+                                      cameraJson(doc_->description().camera)),
+                        tr("Update view %1").arg(currentView()));
+    });
+    connect(remove, &QPushButton::clicked, this, [this] {
+        const QString v = currentView();
+        if (!v.isEmpty())
+            doc_->applyEdit([&] { return deleteViewPatch(doc_->scene(), v.toStdString()); },
+                            tr("Delete view %1").arg(v));
+    });
+    // The notes that show the view follow its new name.
+    makeRenameable(list_, [this](const QString& from, const QString& to) {
+        if (doc_->applyEdit(
+                [&] {
+                    return renameViewPatch(doc_->scene(), from.toStdString(), to.toStdString());
+                },
+                tr("Rename view %1 to %2").arg(from, to)))
+            selectView(to);
+        else
+            refreshList();  // the item shows the scene's name again
+    });
+    connect(list_, &QListWidget::currentRowChanged, this, &ViewsDock::showView);
+    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
+        if (!cameraOnly)
+            refreshList();
+    });
+    connect(doc_, &StudioDocument::reset, this, &ViewsDock::refreshList);
+    refreshList();
+}
+
+QString ViewsDock::currentView() const {
+    return currentName(list_);
+}
+
+std::optional<size_t> ViewsDock::currentIndex() const {
+    const std::string name = currentView().toStdString();
+    const auto& views = doc_->description().views;
+    for (size_t i = 0; i < views.size(); ++i)
+        if (views[i].name == name)
+            return i;
+    return std::nullopt;
+}
+
+void ViewsDock::selectView(const QString& name) {
+    auto found = list_->findItems(name, Qt::MatchExactly);
+    if (!found.isEmpty())
+        list_->setCurrentItem(found.first());
+}
+
+bool ViewsDock::saveCurrentCamera() {
+    std::set<std::string> taken;
+    for (const ViewDesc& v : doc_->description().views) taken.insert(v.name);
+    const std::string name = uniqueName("view", taken);
+    const bool ok = doc_->applyEdit(
+        appendPatch(doc_->json(), "/views",
+                    Json{{"name", name}, {"camera", cameraJson(doc_->description().camera)}}),
+        tr("Save view %1").arg(QString::fromStdString(name)));
+    if (ok)
+        selectView(QString::fromStdString(name));
+    return ok;
+}
+
+void ViewsDock::refreshList() {
+    const QString keep = currentView();
+    {
+        QSignalBlocker block(list_);
+        list_->clear();
+        for (const ViewDesc& v : doc_->description().views)
+            addNamedItem(list_, QString::fromStdString(v.name));
+        auto found = list_->findItems(keep, Qt::MatchExactly);
+        list_->setCurrentRow(found.isEmpty() ? (list_->count() ? 0 : -1)
+                                             : list_->row(found.first()));
+    }
+    showView();
+}
+
+void ViewsDock::showView() {
+    const std::optional<size_t> i = currentIndex();
+    if (!i) {
+        camera_->setText(tr("No saved views: Save current camera adds one."));
+        return;
+    }
+    const CameraDesc& c = doc_->description().views[*i].camera;
+    auto vec = [](const Vec3& v) {
+        return QStringLiteral("(%1, %2, %3)")
+            .arg(v.x, 0, 'g', 4)
+            .arg(v.y, 0, 'g', 4)
+            .arg(v.z, 0, 'g', 4);
+    };
+    camera_->setText(tr("eye %1, looking at %2, field of view %3°")
+                         .arg(vec(c.eye), vec(c.target))
+                         .arg(c.fovYDeg, 0, 'g', 4));
+}
+
+}  // namespace irt::studio
