@@ -304,13 +304,13 @@ private Q_SLOTS:
         for (QAction* a : window.findChildren<QAction*>()) {
             const QString t = a->text();
             if (t.startsWith("&New") || t.startsWith("&Open…") || t == "&Save" ||
-                t.startsWith("Save &As") || t.startsWith("&Export") || t == "&Quit" ||
-                t.startsWith("&Preferences")) {
+                t.startsWith("Save &As") || t.startsWith("&Export") || t.startsWith("&Render") ||
+                t == "&Quit" || t.startsWith("&Preferences")) {
                 QVERIFY2(!a->shortcut().isEmpty(), qPrintable(t));
                 ++checked;
             }
         }
-        QCOMPARE(checked, 7);
+        QCOMPARE(checked, 8);
     }
 
     void aSceneNamedAtStartDoesNotDropRestoredWork() {

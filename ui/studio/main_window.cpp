@@ -16,6 +16,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QProgressDialog>
 #include <QRegularExpression>
 #include <QResizeEvent>
 #include <QSettings>
@@ -24,6 +25,7 @@
 
 #include "image/image.h"
 #include "studio/annotations_dock.h"
+#include "studio/image_render.h"
 #include "studio/lights_dock.h"
 #include "studio/log_dock.h"
 #include "studio/materials_dock.h"
@@ -93,6 +95,7 @@ MainWindow::MainWindow(QWidget* parent)
     preview_->setStyleSheet("background-color: #202020; color: #c0c0c0;");
     setCentralWidget(preview_);
     renderer_ = std::make_unique<PreviewRenderer>();
+    imageRender_ = new ImageRender(this);
     connect(renderer_.get(), &PreviewRenderer::frameReady, this, &MainWindow::onPreviewFrame);
     connect(renderer_.get(), &PreviewRenderer::failed, this,
             [this](const QString& m) { logError(tr("preview: %1").arg(m)); });
@@ -242,7 +245,9 @@ void MainWindow::buildMenus() {
             if (!path.isEmpty())
                 saveFile(path);
         });
-    file->addAction(tr("&Export Image…"), QKeySequence(tr("Ctrl+E")), this, [this] {
+    file->addAction(tr("&Render Image…"), QKeySequence(tr("Ctrl+R")), this,
+                    &MainWindow::askRenderImage);
+    file->addAction(tr("&Export Viewport Image…"), QKeySequence(tr("Ctrl+E")), this, [this] {
         // Next to the scene, named after it, unless it has no file yet.
         const QFileInfo scene(doc_->filePath());
         const QString start = doc_->filePath().isEmpty()
@@ -428,6 +433,78 @@ bool MainWindow::exportImage(const QString& path) {
     return true;
 }
 
+void MainWindow::askRenderImage() {
+    if (imageRender_->running()) {
+        statusBar()->showMessage(tr("An image is rendering already."), 5000);
+        return;
+    }
+    // Next to the scene, named after it, unless it has no file yet.
+    const QFileInfo scene(doc_->filePath());
+    QString start = lastRenderPath_;
+    if (start.isEmpty())
+        start = doc_->filePath().isEmpty()
+                    ? QDir::current().filePath(QStringLiteral("untitled.png"))
+                    : scene.dir().filePath(scene.completeBaseName() + ".png");
+    ImageRenderSettings initial = ImageRenderSettings::of(doc_->description(), start);
+    initial.threads = prefs_.threads;
+    RenderImageDialog dialog(
+        initial,
+        [this](const QString& from) {
+            return askSavePath(tr("Render image to"), from,
+                               {tr("PNG (*.png)"), tr("OpenEXR (*.exr)")});
+        },
+        this);
+    if (dialog.exec() == QDialog::Accepted)
+        renderImage(dialog.settings());
+}
+
+bool MainWindow::renderImage(const ImageRenderSettings& settings) {
+    if (const QString problem = settings.problem(); !problem.isEmpty()) {
+        showError(tr("Cannot render image"), problem);
+        return false;
+    }
+    if (!imageRender_->start(doc_->snapshot(), settings)) {
+        statusBar()->showMessage(tr("An image is rendering already."), 5000);
+        return false;
+    }
+    lastRenderPath_ = settings.path;
+    const QString name = QFileInfo(settings.path).fileName();
+    logInfo(tr("Rendering %1 (%2×%3)").arg(settings.path).arg(settings.width).arg(settings.height));
+    // Not modal: the scene stays usable while the image renders (of the scene as it was).
+    auto* progress = new QProgressDialog(tr("Rendering %1…").arg(name), tr("Cancel"), 0, 100, this);
+    progress->setObjectName("renderProgress");
+    progress->setWindowTitle(tr("Render image"));
+    progress->setWindowModality(Qt::NonModal);
+    progress->setAutoClose(false);
+    progress->setAutoReset(false);
+    progress->setMinimumDuration(300);
+    progress->setValue(0);
+    connect(imageRender_, &ImageRender::progress, progress,
+            [progress](double f) { progress->setValue(int(f * 100.0)); });
+    connect(progress, &QProgressDialog::canceled, imageRender_, &ImageRender::cancel);
+    auto done = [this, progress] {
+        disconnect(imageRender_, nullptr, progress, nullptr);
+        disconnect(imageRender_, nullptr, this, nullptr);
+        progress->deleteLater();
+    };
+    connect(imageRender_, &ImageRender::finished, this,
+            [this, done](const QString& path, const QString& summary) {
+                done();
+                logInfo(tr("Rendered %1: %2").arg(path, summary));
+                statusBar()->showMessage(tr("Rendered %1").arg(path), 8000);
+            });
+    connect(imageRender_, &ImageRender::failed, this, [this, done](const QString& message) {
+        done();
+        showError(tr("Cannot render image"), message);
+    });
+    connect(imageRender_, &ImageRender::cancelled, this, [this, done, path = settings.path] {
+        done();
+        logInfo(tr("Render of %1 cancelled; nothing written").arg(path));
+        statusBar()->showMessage(tr("Render cancelled"), 5000);
+    });
+    return true;
+}
+
 QString MainWindow::askSavePath(const QString& title, const QString& start,
                                 const QStringList& filters) {
     // "PNG (*.png)" -> "png".
@@ -512,6 +589,16 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         event->ignore();
         return;
     }
+    if (!terminating_ && imageRender_->running() &&
+        QMessageBox::question(this, tr("Render in progress"),
+                              tr("An image is still rendering. Stop it and quit? Nothing of it "
+                                 "is written."),
+                              QMessageBox::Yes | QMessageBox::No,
+                              QMessageBox::No) != QMessageBox::Yes) {
+        event->ignore();
+        return;
+    }
+    imageRender_->cancel();
     QSettings settings;
     settings.setValue("window/geometry", saveGeometry());
     settings.setValue("window/state", saveState());

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 //
 // MainWindow: the studio's shell. It owns the StudioDocument and arranges the panels
-// around a central area: Scene, Properties, Materials, Lights, Annotations, Render
-// statistics and Log as dock widgets whose layout QSettings remembers, and the File and
-// Edit menus (open, save, recent files, autosave with crash recovery, image export,
-// undo and redo, preferences). The central area shows a base-renderer preview until the
+// around a central area: Scene, Properties, Materials, Textures, Lights, Annotations, Views,
+// Render statistics and Log as dock widgets whose layout QSettings remembers, and the File
+// and Edit menus (open, save, recent files, autosave with crash recovery, rendering an
+// image to a file, exporting the viewport's, undo and redo, preferences). The central area shows a base-renderer preview until the
 // interactive viewport is installed with setViewport(); the viewport then talks to the
 // window only through the signals and slots below.
 #pragma once
@@ -34,6 +34,8 @@ class AnnotationsDock;
 class StatsDock;
 class LogDock;
 class PreviewRenderer;
+class ImageRender;
+struct ImageRenderSettings;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -62,6 +64,15 @@ public:
     bool saveFile(const QString& path);
     /// Writes the image last shown (viewport or preview) as PNG or EXR.
     bool exportImage(const QString& path);
+    /// File ▸ Render Image: asks for the size, renderer, ε and file (the scene's settings by
+    /// default), then renderImage().
+    void askRenderImage();
+    /// Renders the scene as it is now to a file, on a thread of its own, with a progress
+    /// dialog that can cancel it (named "renderProgress"); the log and status bar say how it
+    /// ended, an error box why it failed. False, doing nothing, for settings with a problem
+    /// or while another such render runs.
+    bool renderImage(const ImageRenderSettings& settings);
+    ImageRender* imageRender() const { return imageRender_; }
     /// Asks where to save, starting at `start`: a name typed without an extension gets the
     /// selected filter's (the first of "PNG (*.png)" is "png"), and the dialog asks before
     /// replacing a file of the name so completed. Empty when cancelled.
@@ -114,7 +125,7 @@ public Q_SLOTS:
     void selectObject(const QString& objectName);
     /// Shows a frame's statistics in the Render statistics panel.
     void setRenderStats(const irt::studio::RenderStats& stats);
-    /// The image the viewport shows now, for File ▸ Export Image.
+    /// The image the viewport shows now, for File ▸ Export Viewport Image.
     void setDisplayedImage(std::shared_ptr<const irt::Image> image);
     /// Sets the scene camera as an undoable edit; edits with the same gesture merge.
     bool setCamera(const irt::CameraDesc& camera, int gesture = 0);
@@ -159,6 +170,8 @@ private:
     QMenu* viewMenu_ = nullptr;
     QLabel* preview_ = nullptr;
     std::unique_ptr<PreviewRenderer> renderer_;
+    ImageRender* imageRender_;
+    QString lastRenderPath_;  ///< the file Render Image wrote last (the next one's default)
     QImage previewImage_;
     std::shared_ptr<const Image> shownImage_;
     QTimer autosaveTimer_;
