@@ -128,6 +128,39 @@ private Q_SLOTS:
         QCOMPARE(doc.description().textures.at("wood").resolvedPath, wood);
     }
 
+    void aFailedSaveAsLeavesNoFolderItMadeBehind() {
+        // Two images in two folders; where the second would go, a file blocks its folder.
+        QTemporaryDir source, target;
+        for (const char* folder : {"textures", "maps"}) {
+            QVERIFY(QDir(source.path()).mkpath(folder));
+            QVERIFY(QFile::copy(kScenes + "textures/wood.png",
+                                source.filePath(QString(folder) + "/wood.png")));
+        }
+        const QString scene = source.filePath("two.json");
+        {
+            QFile f(scene);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(R"({"format": "irt-scene", "version": 1,
+                "textures": {"a": {"file": "textures/wood.png"}, "b": {"file": "maps/wood.png"}},
+                "materials": {"m": {"texture": "a"}, "n": {"texture": "b"}},
+                "objects": []})");
+        }
+        {
+            QFile blocker(target.filePath("maps"));
+            QVERIFY(blocker.open(QIODevice::WriteOnly));
+        }
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(scene, &error), qPrintable(error));
+        QVERIFY(!doc.saveAs(target.filePath("two.json"), &error));
+        QVERIFY2(error.contains("cannot copy texture"), qPrintable(error));
+        // textures/wood.png was copied first; it and the folder made for it are gone.
+        QVERIFY(!QFileInfo::exists(target.filePath("textures")));
+        QVERIFY(!QFileInfo::exists(target.filePath("two.json")));
+        QVERIFY(QFileInfo(target.filePath("maps")).isFile());
+        QCOMPARE(doc.filePath(), scene);
+    }
+
     void aRecentFileThatIsGoneLeavesTheList() {
         QTemporaryDir dir;
         const QString gone = dir.filePath("gone.json");

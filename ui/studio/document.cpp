@@ -111,12 +111,27 @@ bool sameBytes(const std::filesystem::path& a, const std::filesystem::path& b) {
            fa.readAll() == fb.readAll();
 }
 
+/// What copyTexturesTo made: the files, and the folders it had to create for them.
+struct CopiedTextures {
+    std::vector<std::filesystem::path> files;
+    std::vector<std::filesystem::path> folders;  ///< outermost first
+
+    /// Removes what was made: a failed save leaves the target folder as it found it.
+    void undo() {
+        std::error_code ec;
+        for (const auto& f : files) std::filesystem::remove(f, ec);
+        for (auto it = folders.rbegin(); it != folders.rend(); ++it)
+            std::filesystem::remove(*it, ec);  // only if empty: nothing of the user's goes
+        files.clear();
+        folders.clear();
+    }
+};
+
 /// Saved into another folder, a scene's texture paths (relative to its folder, which they
 /// may not leave) name files there: copies each image that is not there yet to the same
-/// relative path. Throws Error, having copied nothing, where a different file already
-/// has that name (the scene would show it instead). Returns the files it made.
-std::vector<std::filesystem::path> copyTexturesTo(const SceneDescription& scene,
-                                                  const std::filesystem::path& folder) {
+/// relative path. Throws Error, having left nothing behind, where a different file already
+/// has that name (the scene would show it instead) or a copy fails.
+CopiedTextures copyTexturesTo(const SceneDescription& scene, const std::filesystem::path& folder) {
     namespace fs = std::filesystem;
     std::vector<std::pair<fs::path, fs::path>> copies;
     for (const auto& [name, t] : scene.textures) {
@@ -136,16 +151,25 @@ std::vector<std::filesystem::path> copyTexturesTo(const SceneDescription& scene,
                          [&](const auto& c) { return c.second == to; }))
             copies.emplace_back(t.resolvedPath, to);
     }
-    std::vector<fs::path> made;
+    CopiedTextures made;
     for (const auto& [from, to] : copies) {
         std::error_code ec;
-        fs::create_directories(to.parent_path(), ec);
-        if (ec || !fs::copy_file(from, to, ec) || ec) {
-            for (const fs::path& p : made) fs::remove(p, ec);
-            throw Error("cannot copy texture " + from.string() + " to " + to.string() +
-                        (ec ? ": " + ec.message() : std::string()));
+        // The folders that are missing, outermost first, to be removed again on failure.
+        std::vector<fs::path> missing;
+        for (fs::path d = to.parent_path(); !d.empty() && !fs::exists(d, ec); d = d.parent_path()) {
+            missing.insert(missing.begin(), d);
+            if (d == d.parent_path())
+                break;
         }
-        made.push_back(to);
+        fs::create_directories(to.parent_path(), ec);
+        // Recorded even when that failed part way: undo removes only what is there, empty.
+        made.folders.insert(made.folders.end(), missing.begin(), missing.end());
+        if (ec || !fs::copy_file(from, to, ec) || ec) {
+            const std::string why = ec ? ": " + ec.message() : std::string();
+            made.undo();
+            throw Error("cannot copy texture " + from.string() + " to " + to.string() + why);
+        }
+        made.files.push_back(to);
     }
     return made;
 }
@@ -159,7 +183,7 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
     std::error_code ec;  // fs::absolute and current_path fail only without a current folder
     const fs::path target = fs::absolute(fs::path(path.toStdString()), ec).lexically_normal();
     // Into another folder, the textures go along (those not there already).
-    std::vector<fs::path> copied;
+    CopiedTextures copied;
     try {
         if (target != old) {
             // An untitled scene's textures resolve against the current folder.
@@ -171,14 +195,14 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
         }
         saveScene(doc_.description(), target);
     } catch (const Error& e) {
-        for (const fs::path& p : copied) fs::remove(p, ec);
+        copied.undo();
         if (doc_.sourceFile() != old)
             doc_.setSourceFile(old);
         if (error)
             *error = QString::fromStdString(e.what());
         return false;
     }
-    for (const fs::path& p : copied)
+    for (const fs::path& p : copied.files)
         Q_EMIT message(
             tr("Copied texture %1 next to the scene").arg(QString::fromStdString(p.string())));
     recovered_ = false;
