@@ -53,7 +53,7 @@ QString ImageRenderSettings::problem() const {
 
 RenderImageDialog::RenderImageDialog(const ImageRenderSettings& initial,
                                      std::function<QString(const QString&)> browse, QWidget* parent)
-    : QDialog(parent), threads_(initial.threads) {
+    : QDialog(parent), initial_(initial) {
     setWindowTitle(tr("Render image"));
     auto* form = new QFormLayout;
     width_ = new QSpinBox(this);
@@ -115,12 +115,11 @@ RenderImageDialog::RenderImageDialog(const ImageRenderSettings& initial,
 }
 
 ImageRenderSettings RenderImageDialog::settings() const {
-    ImageRenderSettings s;
+    ImageRenderSettings s = initial_;  // threads and the cache's settings: Preferences'
     s.width = width_->value();
     s.height = height_->value();
     s.interp = renderer_->currentData().toBool();
     s.epsilon = epsilon_->value();
-    s.threads = threads_;
     s.path = path_->text().trimmed();
     return s;
 }
@@ -210,6 +209,8 @@ bool ImageRender::start(std::shared_ptr<const SceneDescription> scene,
             if (s.interp) {
                 InterpOptions io;
                 io.epsilon = s.epsilon;
+                io.memoryLimitBytes = s.memoryLimitBytes;
+                io.minPixels = s.minPixels;
                 InterpRenderer renderer(built, io);
                 InterpFrame f = renderer.render(camera, options, &relay, cancel.get());
                 const double n = double(s.width) * s.height;

@@ -11,6 +11,7 @@
 #include <QDialog>
 #include <QObject>
 #include <QString>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <thread>
@@ -31,7 +32,9 @@ struct ImageRenderSettings {
     bool interp = true;    ///< the interpolant renderer (bounded by ε); else the base tracer
     double epsilon = 0.1;  ///< the error bound of the interpolant renderer
     int threads = 0;       ///< 0: all cores
-    QString path;          ///< .png or .exr
+    std::size_t memoryLimitBytes = 0;  ///< the interpolant cache's cap (0: none), SPEC 7
+    double minPixels = 200.0;          ///< the cost model's threshold, SPEC 6
+    QString path;                      ///< .png or .exr
 
     /// The scene's own settings (size and ε), to `path`.
     static ImageRenderSettings of(const SceneDescription& scene, const QString& path);
@@ -57,7 +60,7 @@ private:
     QDoubleSpinBox* epsilon_;
     QLineEdit* path_;
     QLabel* problem_;
-    int threads_;
+    ImageRenderSettings initial_;
     QString confirmed_;  ///< the file browse() returned: its replacement was asked about
 };
 

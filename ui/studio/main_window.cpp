@@ -447,6 +447,8 @@ void MainWindow::askRenderImage() {
                     : scene.dir().filePath(scene.completeBaseName() + ".png");
     ImageRenderSettings initial = ImageRenderSettings::of(doc_->description(), start);
     initial.threads = prefs_.threads;
+    initial.memoryLimitBytes = std::size_t(prefs_.memoryCapMiB) << 20;
+    initial.minPixels = prefs_.minPixels;
     RenderImageDialog dialog(
         initial,
         [this](const QString& from) {
