@@ -65,11 +65,11 @@ void repointObjects(const Json& objects, const std::string& pointer, const char*
 void checkRename(const char* what, const std::string& from, const std::string& to,
                  const std::set<std::string>& taken) {
     if (!taken.count(from))
-        throw Error(std::string("rename: no ") + what + " '" + from + "'");
+        throw Error(std::string("there is no ") + what + " '" + from + "'");
     if (to.empty())
-        throw Error(std::string("rename: a ") + what + " needs a name");
+        throw Error(std::string("a ") + what + " needs a name");
     if (to != from && taken.count(to))
-        throw Error(std::string("rename: there is already a ") + what + " '" + to + "'");
+        throw Error(std::string("there is already a ") + what + " '" + to + "'");
 }
 
 template <typename Map>
@@ -289,13 +289,13 @@ Json renameTexturePatch(const SceneDocument& doc, const std::string& from, const
 
 Json deleteTexturePatch(const SceneDocument& doc, const std::string& name) {
     if (!doc.description().textures.count(name))
-        throw Error("delete: no texture '" + name + "'");
+        throw Error("there is no texture '" + name + "'");
     std::string users;
     for (const auto& [m, desc] : doc.description().materials)
         if (desc.texture == name)
             users += (users.empty() ? "'" : ", '") + m + "'";
     if (!users.empty())
-        throw Error("delete: texture '" + name + "' is used by material " + users);
+        throw Error("texture '" + name + "' is used by material " + users);
     return Json::array({{{"op", "remove"}, {"path", "/textures/" + pointerToken(name)}}});
 }
 
@@ -333,7 +333,7 @@ Json renameViewPatch(const SceneDocument& doc, const std::string& from, const st
 Json deleteViewPatch(const SceneDocument& doc, const std::string& name) {
     const std::optional<size_t> index = viewIndex(doc.description(), name);
     if (!index)
-        throw Error("delete: no view '" + name + "'");
+        throw Error("there is no view '" + name + "'");
     Json patch = Json::array();
     const auto& notes = doc.description().annotations;
     for (size_t i = 0; i < notes.size(); ++i)

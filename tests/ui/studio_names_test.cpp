@@ -125,7 +125,8 @@ private Q_SLOTS:
         dock.findChild<QPushButton*>("addChecker")->click();
         QCOMPARE(dock.currentTexture(), QString("checker"));
         QVERIFY(doc.description().textures.count("checker"));
-        dock.findChild<QPushButton*>("deleteTexture")->click();
+        dock.list()->setFocus();
+        QTest::keyClick(dock.list(), Qt::Key_Delete);  // the Delete button's key
         QVERIFY(!doc.description().textures.count("checker"));
 
         // Each was one step: undo them all and the scene is as opened.

@@ -110,10 +110,18 @@ private Q_SLOTS:
         QSignalSpy finished(window.imageRender(), &ImageRender::finished);
         QVERIFY(window.renderImage(s));
         QVERIFY(!window.renderImage(s));  // one at a time
-        // The dialog's Cancel button (QProgressDialog::cancel() alone does not say canceled).
+        // Cancel mid-render: once the render reports and the dialog is up.
+        QSignalSpy progressed(window.imageRender(), &ImageRender::progress);
+        QVERIFY(progressed.wait(120000));
         auto* progress = window.findChild<QProgressDialog*>("renderProgress");
         QVERIFY(progress);
+        QTRY_VERIFY(progress->isVisible());  // after its minimum duration
+        // The dialog's Cancel button (QProgressDialog::cancel() alone does not say canceled).
         progress->findChild<QPushButton*>()->click();
+        QVERIFY(!progress->isVisible());
+        // Tiles in flight still report progress: the dialog must not come back for them.
+        Q_EMIT window.imageRender()->progress(0.99);
+        QVERIFY(!progress->isVisible());
         QVERIFY(cancelled.wait(120000));
         QCOMPARE(finished.count(), 0);
         QVERIFY(!QFile::exists(s.path));
@@ -176,7 +184,9 @@ private Q_SLOTS:
         auto* problem = dialog.findChild<QLabel*>("renderProblem");
         QVERIFY(problem->isVisible());
         QVERIFY(problem->text().contains(".png or .exr"));
-        dialog.findChild<QLineEdit*>("renderPath")->setText(dir.filePath("a.png"));
+        // A bare name goes beside the proposed file, not into the current folder.
+        dialog.findChild<QLineEdit*>("renderPath")->setText("b.png");
+        QCOMPARE(dialog.settings().path, dir.filePath("b.png"));
         dialog.accept();
         QCOMPARE(dialog.result(), int(QDialog::Accepted));
     }

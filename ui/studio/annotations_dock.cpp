@@ -38,6 +38,7 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
     form->addRow(QString(), saveView);
 
     layOutListDock(this, list_, {addOnObject, addAtPoint, remove}, editor_);
+    addKeyFor(list_, QKeySequence::Delete, remove);
 
     connect(addOnObject, &QPushButton::clicked, this, [this] {
         if (!selectedObject_.isEmpty())

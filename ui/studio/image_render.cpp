@@ -120,7 +120,12 @@ ImageRenderSettings RenderImageDialog::settings() const {
     s.height = height_->value();
     s.interp = renderer_->currentData().toBool();
     s.epsilon = epsilon_->value();
-    s.path = path_->text().trimmed();
+    // A name typed without a folder goes beside the file first proposed (the scene's
+    // folder), not into whatever folder the studio was started from.
+    const QString typed = path_->text().trimmed();
+    s.path = typed.isEmpty() || QDir::isAbsolutePath(typed)
+                 ? typed
+                 : QFileInfo(initial_.path).absoluteDir().absoluteFilePath(typed);
     return s;
 }
 

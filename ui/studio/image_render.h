@@ -45,7 +45,8 @@ struct ImageRenderSettings {
 /// Asks for the settings of a render to file. `browse(start)` asks for a file name (empty:
 /// cancelled). Render is refused, with the reason shown, until ImageRenderSettings::problem()
 /// has nothing to say; a file typed in that exists already is replaced only once the user
-/// says so (one chosen with `browse` was asked about there).
+/// says so (one chosen with `browse` was asked about there). A name typed without a folder
+/// is taken in the folder of the file first proposed.
 class RenderImageDialog : public QDialog {
     Q_OBJECT
 public:

@@ -35,6 +35,7 @@ LightsDock::LightsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), 
     form->addRow(tr("Falloff"), falloff_);
 
     layOutListDock(this, list_, {addPoint, addSun, remove}, editor_);
+    addKeyFor(list_, QKeySequence::Delete, remove);
 
     auto add = [this](bool point) {
         std::set<std::string> taken;

@@ -22,6 +22,8 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QUndoStack>
+#include <memory>
+#include <vector>
 
 #include "image/image.h"
 #include "studio/annotations_dock.h"
@@ -108,6 +110,7 @@ MainWindow::MainWindow(QWidget* parent)
         requestPreview();
     });
     connect(doc_, &StudioDocument::reset, this, [this] {
+        lastRenderPath_.clear();  // Render Image proposes the new scene's own name
         Q_EMIT documentReplaced(doc_->snapshot());
         requestPreview();
         updateTitle();
@@ -481,29 +484,35 @@ bool MainWindow::renderImage(const ImageRenderSettings& settings) {
     progress->setAutoReset(false);
     progress->setMinimumDuration(300);
     progress->setValue(0);
-    connect(imageRender_, &ImageRender::progress, progress,
-            [progress](double f) { progress->setValue(int(f * 100.0)); });
+    // Tiles in flight still report after Cancel: a hidden dialog is not shown again.
+    connect(imageRender_, &ImageRender::progress, progress, [progress](double f) {
+        if (!progress->wasCanceled())
+            progress->setValue(int(f * 100.0));
+    });
     connect(progress, &QProgressDialog::canceled, imageRender_, &ImageRender::cancel);
-    auto done = [this, progress] {
-        disconnect(imageRender_, nullptr, progress, nullptr);
-        disconnect(imageRender_, nullptr, this, nullptr);
-        progress->deleteLater();
+    // This render's three endings; whichever comes undoes all three.
+    auto endings = std::make_shared<std::vector<QMetaObject::Connection>>();
+    auto done = [progress, endings] {
+        for (const auto& c : *endings) disconnect(c);
+        progress->deleteLater();  // and with it its connections
     };
-    connect(imageRender_, &ImageRender::finished, this,
-            [this, done](const QString& path, const QString& summary) {
-                done();
-                logInfo(tr("Rendered %1: %2").arg(path, summary));
-                statusBar()->showMessage(tr("Rendered %1").arg(path), 8000);
-            });
-    connect(imageRender_, &ImageRender::failed, this, [this, done](const QString& message) {
-        done();
-        showError(tr("Cannot render image"), message);
-    });
-    connect(imageRender_, &ImageRender::cancelled, this, [this, done, path = settings.path] {
-        done();
-        logInfo(tr("Render of %1 cancelled; nothing written").arg(path));
-        statusBar()->showMessage(tr("Render cancelled"), 5000);
-    });
+    endings->push_back(connect(imageRender_, &ImageRender::finished, this,
+                               [this, done](const QString& path, const QString& summary) {
+                                   done();
+                                   logInfo(tr("Rendered %1: %2").arg(path, summary));
+                                   statusBar()->showMessage(tr("Rendered %1").arg(path), 8000);
+                               }));
+    endings->push_back(
+        connect(imageRender_, &ImageRender::failed, this, [this, done](const QString& message) {
+            done();
+            showError(tr("Cannot render image"), message);
+        }));
+    endings->push_back(
+        connect(imageRender_, &ImageRender::cancelled, this, [this, done, path = settings.path] {
+            done();
+            logInfo(tr("Render of %1 cancelled; nothing written").arg(path));
+            statusBar()->showMessage(tr("Render cancelled"), 5000);
+        }));
     return true;
 }
 
@@ -587,16 +596,15 @@ void MainWindow::rebuildRecentMenu() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-    if (!terminating_ && !maybeSave()) {
+    // The render first: a No there should not come after the scene was saved or discarded.
+    if (!terminating_ && imageRender_->running() &&
+        QMessageBox::question(
+            this, tr("Render in progress"), tr("An image is still rendering. Stop it and quit?"),
+            QMessageBox::Yes | QMessageBox::No, QMessageBox::No) != QMessageBox::Yes) {
         event->ignore();
         return;
     }
-    if (!terminating_ && imageRender_->running() &&
-        QMessageBox::question(this, tr("Render in progress"),
-                              tr("An image is still rendering. Stop it and quit? Nothing of it "
-                                 "is written."),
-                              QMessageBox::Yes | QMessageBox::No,
-                              QMessageBox::No) != QMessageBox::Yes) {
+    if (!terminating_ && !maybeSave()) {
         event->ignore();
         return;
     }

@@ -4,9 +4,9 @@
 // around a central area: Scene, Properties, Materials, Textures, Lights, Annotations, Views,
 // Render statistics and Log as dock widgets whose layout QSettings remembers, and the File
 // and Edit menus (open, save, recent files, autosave with crash recovery, rendering an
-// image to a file, exporting the viewport's, undo and redo, preferences). The central area shows a base-renderer preview until the
-// interactive viewport is installed with setViewport(); the viewport then talks to the
-// window only through the signals and slots below.
+// image to a file, exporting the viewport's, undo and redo, preferences). The central area shows a
+// base-renderer preview until the interactive viewport is installed with setViewport(); the
+// viewport then talks to the window only through the signals and slots below.
 #pragma once
 
 #include <QLabel>

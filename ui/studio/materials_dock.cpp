@@ -49,6 +49,7 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
     form->addRow(tr("Texture"), textureRow);
 
     layOutListDock(this, list_, {add, remove}, editor_);
+    addKeyFor(list_, QKeySequence::Delete, remove);
 
     auto colour = [this](ColorEdit* edit, const char* key) {
         connect(edit, &ColorEdit::edited, this,

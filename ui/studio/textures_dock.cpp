@@ -54,7 +54,7 @@ TexturesDock::TexturesDock(StudioDocument* doc, QWidget* parent) : QWidget(paren
     addImage->setObjectName("addImage");
     auto* remove = new QPushButton(tr("Delete"), this);
     remove->setObjectName("deleteTexture");
-    remove->setToolTip(tr("Delete the selected texture (refused while a material uses it)"));
+    remove->setToolTip(tr("Delete the selected texture (Del; refused while a material uses it)"));
 
     editor_ = new QStackedWidget(this);
     checkerPage_ = new QWidget(editor_);
@@ -80,6 +80,7 @@ TexturesDock::TexturesDock(StudioDocument* doc, QWidget* parent) : QWidget(paren
     editor_->addWidget(filePage_);
 
     layOutListDock(this, list_, {addChecker, addImage, remove}, editor_);
+    addKeyFor(list_, QKeySequence::Delete, remove);
 
     auto colorsJson = [this] {
         return Json::array({vec3Json(colors_[0]->value()), vec3Json(colors_[1]->value())});
@@ -162,8 +163,15 @@ void TexturesDock::refreshList() {
 void TexturesDock::showTexture() {
     auto it = doc_->description().textures.find(currentTexture().toStdString());
     editor_->setEnabled(it != doc_->description().textures.end());
-    if (!editor_->isEnabled())
+    if (!editor_->isEnabled()) {  // no texture: an empty editor, not the last one's values
+        const TextureDesc none;
+        colors_[0]->setValue(none.checkerColors[0]);
+        colors_[1]->setValue(none.checkerColors[1]);
+        scale_->setValue(none.checkerScale);
+        file_->clear();
+        editor_->setCurrentWidget(checkerPage_);
         return;
+    }
     const TextureDesc& t = it->second;
     if (t.kind == TextureDesc::Kind::Checker) {
         editor_->setCurrentWidget(checkerPage_);

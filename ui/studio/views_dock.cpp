@@ -27,6 +27,7 @@ ViewsDock::ViewsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
     camera_->setWordWrap(true);
     camera_->setTextInteractionFlags(Qt::TextSelectableByMouse);
     layOutListDock(this, list_, {go, save, update, remove}, camera_);
+    addKeyFor(list_, QKeySequence::Delete, remove);
 
     auto goTo = [this] {
         if (const std::optional<size_t> i = currentIndex())

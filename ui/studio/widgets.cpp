@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "studio/widgets.h"
 
+#include <QAction>
 #include <QColorDialog>
 #include <QHBoxLayout>
 #include <QSignalBlocker>
@@ -45,11 +46,25 @@ void makeRenameable(QListWidget* list,
                      [list, rename = std::move(rename)](QListWidgetItem* item) {
                          const QString from = item->data(Qt::UserRole).toString();
                          const QString to = item->text().trimmed();
-                         if (to == from)
+                         if (to == from) {  // only spaces added: the name stays as it was
+                             QSignalBlocker block(list);
+                             item->setText(from);
                              return;
+                         }
                          QMetaObject::invokeMethod(
                              list, [rename, from, to] { rename(from, to); }, Qt::QueuedConnection);
                      });
+}
+
+void addKeyFor(QWidget* widget, const QKeySequence& key, QAbstractButton* button) {
+    auto* action = new QAction(widget);
+    action->setShortcut(key);
+    action->setShortcutContext(Qt::WidgetShortcut);
+    QObject::connect(action, &QAction::triggered, button, &QAbstractButton::click);
+    widget->addAction(action);
+    if (button->toolTip().isEmpty())
+        button->setToolTip(
+            QObject::tr("%1 (%2)").arg(button->text(), key.toString(QKeySequence::NativeText)));
 }
 
 QString NumberField::textFromValue(double value) const {

@@ -7,6 +7,7 @@
 // number, so the document can merge the drag into one undo step.
 #pragma once
 
+#include <QAbstractButton>
 #include <QColor>
 #include <QDoubleSpinBox>
 #include <QListWidget>
@@ -52,6 +53,8 @@ QString currentName(const QListWidget* list);
 /// the edit rebuilds the list and deletes the item.
 void makeRenameable(QListWidget* list,
                     std::function<void(const QString& from, const QString& to)> rename);
+/// While `widget` has the focus, `key` clicks `button` (an open item editor keeps the key).
+void addKeyFor(QWidget* widget, const QKeySequence& key, QAbstractButton* button);
 
 class Vec3Edit : public QWidget {
     Q_OBJECT
