@@ -20,3 +20,9 @@ target_link_libraries(irt_bench_memory PRIVATE irt_core irt_warnings)
 add_executable(irt_bench_edits edit_bench.cpp)
 target_link_libraries(irt_bench_edits PRIVATE irt_core irt_warnings)
 target_compile_definitions(irt_bench_edits PRIVATE IRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The GUI thread's share of a studio edit: SceneDocument::apply for a camera move and a
+# material edit.
+add_executable(irt_bench_document document_apply.cpp)
+target_link_libraries(irt_bench_document PRIVATE irt_core irt_warnings)
+target_compile_definitions(irt_bench_document PRIVATE IRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -79,13 +79,12 @@ std::string SceneDocument::text() const {
     return sceneToJson(*scene_);
 }
 
-AppliedEdit SceneDocument::apply(const Json& patch) {
-    const std::filesystem::path& file = scene_->sourceFile;
-    if (!patch.is_array())
-        throw SceneError(file, "", 0, 0, "an edit must be a JSON Patch (an array of operations)");
-    Json patched;
+namespace {
+
+/// `doc` with `patch` applied, or SceneError naming the first operation's place.
+Json patchedOrThrow(const Json& doc, const Json& patch, const std::filesystem::path& file) {
     try {
-        patched = json_.patch(patch);
+        return doc.patch(patch);
     } catch (const nlohmann::json::exception& e) {
         std::string where;
         for (const Json& op : patch)
@@ -95,26 +94,69 @@ AppliedEdit SceneDocument::apply(const Json& patch) {
             }
         throw SceneError(file, where, 0, 0, "the edit does not apply: " + withoutExceptionId(e));
     }
-    // The loader has the last word on what a scene may hold; its errors name the JSON path.
-    // Their line and column would be those of this dump, not of anything the user has.
-    SceneDescription scene;
+}
+
+/// The loader has the last word on what a scene may hold; its errors name the JSON path.
+/// Their line and column would be those of this dump, not of anything the user has.
+SceneDescription validated(const Json& doc, const std::filesystem::path& file,
+                           const LoadOptions& options) {
     try {
-        scene = parseScene(patched.dump(2), file, options_);
+        return parseScene(doc.dump(2), file, options);
     } catch (const SceneError& e) {
         throw SceneError(e.file(), e.jsonPath(), 0, 0, e.message());
     }
-    Json canonical;
+}
+
+Json canonicalJson(const SceneDescription& scene, const std::filesystem::path& file) {
     try {
-        canonical = Json::parse(sceneToJson(scene));
+        return Json::parse(sceneToJson(scene));
     } catch (const Error& e) {
         throw SceneError(file, "", 0, 0, e.what());
     }
+}
+
+}  // namespace
+
+AppliedEdit SceneDocument::apply(const Json& patch) {
+    const std::filesystem::path& file = scene_->sourceFile;
+    if (!patch.is_array())
+        throw SceneError(file, "", 0, 0, "an edit must be a JSON Patch (an array of operations)");
+    if (patchTouchesOnlyCamera(patch))
+        return applyToCamera(patch);
+    const SceneDescription scene = validated(patchedOrThrow(json_, patch, file), file, options_);
+    Json canonical = canonicalJson(scene, file);
     AppliedEdit edit;
     edit.forward = Json::diff(json_, canonical);
     edit.inverse = Json::diff(canonical, json_);
     edit.cameraOnly = !edit.forward.empty() && patchTouchesOnlyCamera(edit.forward);
     json_ = std::move(canonical);
     scene_ = std::make_shared<const SceneDescription>(std::move(scene));
+    return edit;
+}
+
+AppliedEdit SceneDocument::applyToCamera(const Json& patch) {
+    // A camera move (a navigation step, many a second) re-validates only the camera: the
+    // loader reads it apart from every other section, and nothing else refers to it, so a
+    // document of the camera alone fails exactly where the whole scene would, and its
+    // canonical camera is the whole scene's. The rest of the scene is not parsed again.
+    const std::filesystem::path& file = scene_->sourceFile;
+    Json alone = {{"format", json_.at("format")}, {"version", json_.at("version")}};
+    if (json_.contains("camera"))
+        alone["camera"] = json_["camera"];
+    const SceneDescription camera = validated(patchedOrThrow(alone, patch, file), file, options_);
+    const Json canonical = canonicalJson(camera, file);
+    const Json before = {{"camera", json_.at("camera")}};
+    const Json after = {{"camera", canonical.at("camera")}};
+    AppliedEdit edit;
+    edit.forward = Json::diff(before, after);
+    edit.inverse = Json::diff(after, before);
+    edit.cameraOnly = !edit.forward.empty();
+    if (edit.empty())
+        return edit;
+    json_["camera"] = after["camera"];
+    auto scene = std::make_shared<SceneDescription>(*scene_);
+    scene->camera = camera.camera;
+    scene_ = std::move(scene);
     return edit;
 }
 
@@ -130,7 +172,9 @@ bool patchTouchesOnlyCamera(const Json& patch) {
         std::string p = pointerOf(op);
         if (p != "/camera" && p.rfind("/camera/", 0) != 0)
             return false;
-        if (op.contains("from")) {
+        if (op.is_object() && op.contains("from")) {
+            if (!op["from"].is_string())
+                return false;  // malformed: the general path reports it
             std::string f = op["from"].get<std::string>();
             if (f != "/camera" && f.rfind("/camera/", 0) != 0)
                 return false;

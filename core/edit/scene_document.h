@@ -66,6 +66,8 @@ public:
 
 private:
     void assign(SceneDescription scene);
+    /// apply() for a patch that touches only `/camera`.
+    AppliedEdit applyToCamera(const Json& patch);
 
     Json json_;
     std::shared_ptr<const SceneDescription> scene_;

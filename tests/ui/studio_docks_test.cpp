@@ -230,7 +230,8 @@ private Q_SLOTS:
 
     void aFailedUndoLeavesTheSceneModified() {
         // A textured scene in a folder of its own; its texture goes after an edit, so that
-        // the undo's parse of the scene is refused.
+        // the undo's parse of the scene is refused. (A camera move's undo would succeed: it
+        // validates the camera alone, and the camera names no file.)
         QTemporaryDir dir;
         QVERIFY(QDir(dir.path()).mkpath("textures"));
         QVERIFY(QFile::copy(kScenes + "textures.json", dir.filePath("textures.json")));
@@ -239,9 +240,10 @@ private Q_SLOTS:
         StudioDocument doc;
         QString error;
         QVERIFY2(doc.open(dir.filePath("textures.json"), &error), qPrintable(error));
-        CameraDesc c = doc.description().camera;
-        c.fovYDeg = 25.0;
-        QVERIFY(doc.applyEdit(setValuePatch(doc.json(), "/camera", cameraJson(c)), "Camera"));
+        const std::string material = doc.description().materials.begin()->first;
+        QVERIFY(doc.applyEdit(
+            setValuePatch(doc.json(), "/materials/" + pointerToken(material) + "/roughness", 0.37),
+            "Roughness"));
         const std::string edited = doc.scene().text();
         QVERIFY(QDir(dir.filePath("textures")).removeRecursively());
         QSignalSpy errors(&doc, &StudioDocument::errorOccurred);

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: MIT
+//
+// What one studio edit costs on the GUI thread before anything renders: SceneDocument::apply
+// (patch, validate, canonicalise, diff). A camera move is applied for every mouse move of a
+// navigation gesture, so its cost bounds how smoothly the viewport follows the mouse.
+//   irt_bench_document [SCENE] [N]   (default scenes/museum.json, 50 of each edit)
+// Prints the median time of N camera moves and of N material edits.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "edit/scene_document.h"
+#include "edit/scene_edits.h"
+#include "util/error.h"
+
+using namespace irt;
+
+namespace {
+
+template <typename Edit>
+double medianMs(int n, Edit&& edit) {
+    std::vector<double> ms;
+    for (int i = 0; i < n; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        edit(i);
+        ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
+    }
+    std::sort(ms.begin(), ms.end());
+    return ms[ms.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::string scene = argc > 1 ? argv[1] : IRT_SOURCE_DIR "/scenes/museum.json";
+    const int n = argc > 2 ? std::max(1, std::atoi(argv[2])) : 50;
+    try {
+        SceneDocument doc = SceneDocument::load(scene);
+        if (doc.description().materials.empty()) {
+            std::fprintf(stderr, "irt_bench_document: %s has no material to edit\n", scene.c_str());
+            return 1;
+        }
+        const std::string material = pointerToken(doc.description().materials.begin()->first);
+        CameraDesc camera = doc.description().camera;
+        const double cameraMs = medianMs(n, [&](int) {
+            camera.eye.x += 0.001;
+            doc.apply(setValuePatch(doc.json(), "/camera", cameraJson(camera)));
+        });
+        const double materialMs = medianMs(n, [&](int i) {
+            doc.apply(setValuePatch(doc.json(), "/materials/" + material + "/roughness",
+                                    0.1 + 0.001 * (i % 100)));
+        });
+        std::printf("scene %s (%zu bytes of canonical JSON)\n", scene.c_str(), doc.text().size());
+        std::printf("camera move: %.3f ms median of %d\n", cameraMs, n);
+        std::printf("material edit: %.3f ms median of %d\n", materialMs, n);
+    } catch (const Error& e) {
+        std::fprintf(stderr, "irt_bench_document: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
