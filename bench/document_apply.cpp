@@ -4,7 +4,8 @@
 // (patch, validate, canonicalise, diff). A camera move is applied for every mouse move of a
 // navigation gesture, so its cost bounds how smoothly the viewport follows the mouse.
 //   irt_bench_document [SCENE] [N]   (default scenes/museum.json, 50 of each edit)
-// Prints the median time of N camera moves and of N material edits.
+// Prints the median time of N camera moves, material edits, light colour edits and object
+// renames (the last still validates the whole scene).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -55,9 +56,21 @@ int main(int argc, char** argv) {
             doc.apply(setValuePatch(doc.json(), "/materials/" + material + "/roughness",
                                     0.1 + 0.001 * (i % 100)));
         });
+        double lightMs = 0.0;
+        if (!doc.description().lights.empty())
+            lightMs = medianMs(n, [&](int i) {
+                doc.apply(setValuePatch(doc.json(), "/lights/0/color",
+                                        vec3Json(Vec3(0.5 + 0.001 * (i % 100)))));
+            });
+        const double objectMs = doc.description().objects.empty() ? 0.0 : medianMs(n, [&](int i) {
+            doc.apply(setValuePatch(doc.json(), "/objects/0/name", "renamed_" + std::to_string(i)));
+        });
         std::printf("scene %s (%zu bytes of canonical JSON)\n", scene.c_str(), doc.text().size());
         std::printf("camera move: %.3f ms median of %d\n", cameraMs, n);
         std::printf("material edit: %.3f ms median of %d\n", materialMs, n);
+        std::printf("light colour: %.3f ms median of %d\n", lightMs, n);
+        std::printf("object rename (the whole scene validated): %.3f ms median of %d\n", objectMs,
+                    n);
     } catch (const Error& e) {
         std::fprintf(stderr, "irt_bench_document: %s\n", e.what());
         return 1;

@@ -117,12 +117,87 @@ Json canonicalJson(const SceneDescription& scene, const std::filesystem::path& f
 
 }  // namespace
 
+namespace {
+
+/// The reference tokens of a JSON pointer, unescaped ("/materials/a~1b" → materials, a/b);
+/// nullopt for a string that is not a pointer.
+std::optional<std::vector<std::string>> tokensOf(const std::string& pointer) {
+    if (pointer.empty() || pointer[0] != '/')
+        return std::nullopt;
+    std::vector<std::string> tokens;
+    std::string token;
+    for (size_t i = 1; i <= pointer.size(); ++i) {
+        if (i == pointer.size() || pointer[i] == '/') {
+            tokens.push_back(std::move(token));
+            token.clear();
+        } else if (pointer[i] == '~') {
+            if (i + 1 >= pointer.size() || (pointer[i + 1] != '0' && pointer[i + 1] != '1'))
+                return std::nullopt;
+            token += pointer[++i] == '0' ? '~' : '/';
+        } else {
+            token += pointer[i];
+        }
+    }
+    return tokens;
+}
+
+/// Every pointer an operation addresses: its path, and for move and copy its from.
+std::optional<std::vector<std::string>> pointersOf(const Json& op) {
+    if (!op.is_object() || !op.contains("path") || !op["path"].is_string())
+        return std::nullopt;
+    std::vector<std::string> out{op["path"].get<std::string>()};
+    if (op.contains("from")) {
+        if (!op["from"].is_string())
+            return std::nullopt;
+        out.push_back(op["from"].get<std::string>());
+    }
+    return out;
+}
+
+}  // namespace
+
+std::optional<SceneDocument::Part> SceneDocument::partOf(const Json& patch) const {
+    if (!patch.is_array() || patch.empty())
+        return std::nullopt;
+    std::optional<Part> part;
+    for (const Json& op : patch) {
+        const auto pointers = pointersOf(op);
+        if (!pointers)
+            return std::nullopt;
+        for (const std::string& pointer : *pointers) {
+            const auto t = tokensOf(pointer);
+            if (!t || t->empty())
+                return std::nullopt;
+            Part here;
+            if ((*t)[0] == "camera") {
+                here.kind = Part::Camera;
+            } else if ((*t)[0] == "materials" && t->size() >= 3 &&
+                       scene_->materials.count((*t)[1])) {
+                // Strictly below an existing material: its name stays, and so do the
+                // objects' references to it.
+                here.kind = Part::Material;
+                here.material = (*t)[1];
+            } else if ((*t)[0] == "lights" && t->size() >= 3 && !(*t)[1].empty() &&
+                       (*t)[1].find_first_not_of("0123456789") == std::string::npos &&
+                       (*t)[1].size() < 6 && std::stoul((*t)[1]) < scene_->lights.size()) {
+                here.kind = Part::Lights;  // strictly below an existing light
+            } else {
+                return std::nullopt;
+            }
+            if (part && (part->kind != here.kind || part->material != here.material))
+                return std::nullopt;
+            part = here;
+        }
+    }
+    return part;
+}
+
 AppliedEdit SceneDocument::apply(const Json& patch) {
     const std::filesystem::path& file = scene_->sourceFile;
     if (!patch.is_array())
         throw SceneError(file, "", 0, 0, "an edit must be a JSON Patch (an array of operations)");
-    if (patchTouchesOnlyCamera(patch))
-        return applyToCamera(patch);
+    if (const std::optional<Part> part = partOf(patch))
+        return applyToPart(patch, *part);
     const SceneDescription scene = validated(patchedOrThrow(json_, patch, file), file, options_);
     Json canonical = canonicalJson(scene, file);
     AppliedEdit edit;
@@ -134,28 +209,67 @@ AppliedEdit SceneDocument::apply(const Json& patch) {
     return edit;
 }
 
-AppliedEdit SceneDocument::applyToCamera(const Json& patch) {
-    // A camera move (a navigation step, many a second) re-validates only the camera: the
-    // loader reads it apart from every other section, and nothing else refers to it, so a
-    // document of the camera alone fails exactly where the whole scene would, and its
-    // canonical camera is the whole scene's. The rest of the scene is not parsed again.
+AppliedEdit SceneDocument::applyToPart(const Json& patch, const Part& part) {
+    // The edits made many times a second (a navigation step, a slider drag) re-validate
+    // only their part of the scene. The loader reads the camera, a material (given the
+    // textures it may name) and the lights apart from every other section, and a patch
+    // confined to one of them changes nothing that the rest refers to, so a document of
+    // that part alone fails exactly where the whole scene would, and its canonical form of
+    // the part is the whole scene's.
     const std::filesystem::path& file = scene_->sourceFile;
     Json alone = {{"format", json_.at("format")}, {"version", json_.at("version")}};
-    if (json_.contains("camera"))
-        alone["camera"] = json_["camera"];
-    const SceneDescription camera = validated(patchedOrThrow(alone, patch, file), file, options_);
-    const Json canonical = canonicalJson(camera, file);
-    const Json before = {{"camera", json_.at("camera")}};
-    const Json after = {{"camera", canonical.at("camera")}};
+    Json before;
+    switch (part.kind) {
+        case Part::Camera:
+            alone["camera"] = json_.at("camera");
+            before = {{"camera", json_.at("camera")}};
+            break;
+        case Part::Material:
+            if (json_.contains("textures"))
+                alone["textures"] = json_["textures"];
+            before = {{"materials", {{part.material, json_.at("materials").at(part.material)}}}};
+            alone["materials"] = before["materials"];
+            break;
+        case Part::Lights:
+            alone["lights"] = json_.at("lights");
+            before = {{"lights", json_.at("lights")}};
+            break;
+    }
+    const SceneDescription partial = validated(patchedOrThrow(alone, patch, file), file, options_);
+    const Json canonical = canonicalJson(partial, file);
+    Json after;
+    switch (part.kind) {
+        case Part::Camera:
+            after = {{"camera", canonical.at("camera")}};
+            break;
+        case Part::Material:
+            after = {{"materials", {{part.material, canonical.at("materials").at(part.material)}}}};
+            break;
+        case Part::Lights:
+            after = {{"lights", canonical.at("lights")}};
+            break;
+    }
     AppliedEdit edit;
     edit.forward = Json::diff(before, after);
     edit.inverse = Json::diff(after, before);
-    edit.cameraOnly = !edit.forward.empty();
+    edit.cameraOnly = part.kind == Part::Camera && !edit.forward.empty();
     if (edit.empty())
         return edit;
-    json_["camera"] = after["camera"];
     auto scene = std::make_shared<SceneDescription>(*scene_);
-    scene->camera = camera.camera;
+    switch (part.kind) {
+        case Part::Camera:
+            json_["camera"] = after["camera"];
+            scene->camera = partial.camera;
+            break;
+        case Part::Material:
+            json_["materials"][part.material] = after["materials"][part.material];
+            scene->materials[part.material] = partial.materials.at(part.material);
+            break;
+        case Part::Lights:
+            json_["lights"] = after["lights"];
+            scene->lights = partial.lights;
+            break;
+    }
     scene_ = std::move(scene);
     return edit;
 }

@@ -11,7 +11,9 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -66,8 +68,16 @@ public:
 
 private:
     void assign(SceneDescription scene);
-    /// apply() for a patch that touches only `/camera`.
-    AppliedEdit applyToCamera(const Json& patch);
+    /// A part of the scene that the loader validates apart from the rest.
+    struct Part {
+        enum Kind { Camera, Material, Lights } kind = Camera;
+        std::string material;  ///< Kind::Material: its name
+    };
+    /// The part every operation of `patch` lies in: the camera, strictly below one existing
+    /// material (its name stays), or strictly below existing lights (their number stays).
+    std::optional<Part> partOf(const Json& patch) const;
+    /// apply() for a patch confined to `part`: validates that part alone.
+    AppliedEdit applyToPart(const Json& patch, const Part& part);
 
     Json json_;
     std::shared_ptr<const SceneDescription> scene_;

@@ -1,0 +1,191 @@
+// SPDX-License-Identifier: MIT
+//
+// An edit confined to the camera, to one material or to the lights re-validates that part
+// alone (SceneDocument::applyToPart). It must give exactly what re-validating the whole
+// scene gives: the same description, the same canonical text, the same forward and inverse
+// patches, and for a value the loader refuses, the same error at the same place, with the
+// document left as it was.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "edit/scene_document.h"
+#include "edit/scene_edits.h"
+#include "scene/load.h"
+#include "scene/save.h"
+#include "util/error.h"
+
+namespace irt {
+namespace {
+
+/// What apply() did before the camera's own path: the whole scene patched and parsed.
+SceneDescription reparsed(const SceneDocument& doc, const Json& patch) {
+    return parseScene(doc.json().patch(patch).dump(2), doc.sourceFile());
+}
+
+std::vector<std::filesystem::path> shippedScenes() {
+    std::vector<std::filesystem::path> out;
+    for (const auto& e : std::filesystem::directory_iterator(IRT_SOURCE_DIR "/scenes"))
+        if (e.path().extension() == ".json")
+            out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+/// Applies `patch` and checks it against a whole-scene reparse.
+void expectSameAsWholeScene(SceneDocument& doc, const Json& patch) {
+    SCOPED_TRACE(patch.dump());
+    const Json before = doc.json();
+    const SceneDescription expected = reparsed(doc, patch);
+    const Json expectedJson = Json::parse(sceneToJson(expected));
+    AppliedEdit edit = doc.apply(patch);
+    EXPECT_TRUE(doc.description() == expected);
+    EXPECT_EQ(doc.json(), expectedJson);
+    EXPECT_EQ(doc.text(), sceneToJson(expected));
+    EXPECT_EQ(edit.forward, Json::diff(before, expectedJson));
+    EXPECT_EQ(edit.inverse, Json::diff(expectedJson, before));
+    EXPECT_EQ(edit.cameraOnly, !edit.forward.empty() && patchTouchesOnlyCamera(edit.forward));
+    EXPECT_EQ(before.patch(edit.forward), doc.json());
+    EXPECT_EQ(doc.json().patch(edit.inverse), before);
+}
+
+/// Expects `patch` refused with the whole scene's error, and the document unchanged.
+void expectRefusedAsWholeScene(SceneDocument& doc, const Json& patch) {
+    SCOPED_TRACE(patch.dump());
+    const std::string text = doc.text();
+    const SceneDescription description = doc.description();
+    std::string expectedPath, expectedMessage;
+    try {
+        reparsed(doc, patch);
+        ADD_FAILURE() << "the whole scene takes this edit";
+    } catch (const SceneError& e) {
+        expectedPath = e.jsonPath();
+        expectedMessage = e.message();
+    } catch (const nlohmann::json::exception&) {
+        expectedPath = "(does not apply)";  // the patch itself fails; apply says so too
+    }
+    try {
+        doc.apply(patch);
+        ADD_FAILURE() << "the part's own path took it";
+    } catch (const SceneError& e) {
+        if (expectedPath != "(does not apply)") {
+            EXPECT_EQ(e.jsonPath(), expectedPath);
+            EXPECT_EQ(e.message(), expectedMessage);
+        }
+        EXPECT_EQ(e.file(), doc.sourceFile());
+    }
+    EXPECT_EQ(doc.text(), text);
+    EXPECT_TRUE(doc.description() == description);
+}
+
+TEST(EditParts, EditsMatchAWholeSceneReparseOnEveryShippedScene) {
+    std::mt19937 rng(20261216);
+    std::uniform_real_distribution<double> u(-3.0, 3.0), unit(0.0, 1.0);
+    const auto scenes = shippedScenes();
+    ASSERT_GE(scenes.size(), 10u);
+    int materials = 0, lights = 0;
+    for (const auto& path : scenes) {
+        SCOPED_TRACE(path.filename().string());
+        SceneDocument doc = SceneDocument::load(path);
+        for (int trial = 0; trial < 8; ++trial) {
+            CameraDesc c = doc.description().camera;
+            c.eye += Vec3(u(rng), u(rng), u(rng));
+            c.fovYDeg = std::clamp(c.fovYDeg + u(rng), 10.0, 120.0);
+            // The patches the studio makes: the whole camera, or one key of it.
+            expectSameAsWholeScene(
+                doc, trial % 3 == 0   ? setValuePatch(doc.json(), "/camera", cameraJson(c))
+                     : trial % 3 == 1 ? setValuePatch(doc.json(), "/camera/eye", vec3Json(c.eye))
+                                      : removeValuePatch(doc.json(), "/camera/up"));
+        }
+        // The first materials' keys, as the Materials panel sets and clears them (six a
+        // scene: each check reparses the whole scene, which the sanitizer builds feel).
+        std::vector<std::string> names;
+        for (const auto& [name, m] : doc.description().materials)
+            if (names.size() < 6)
+                names.push_back(name);
+        for (const std::string& name : names) {
+            const std::string at = "/materials/" + pointerToken(name) + "/";
+            const Vec3 colour(unit(rng), unit(rng), unit(rng));
+            expectSameAsWholeScene(doc,
+                                   setValuePatch(doc.json(), at + "diffuse", vec3Json(colour)));
+            expectSameAsWholeScene(doc,
+                                   setValuePatch(doc.json(), at + "roughness", 0.05 + unit(rng)));
+            expectSameAsWholeScene(doc, removeValuePatch(doc.json(), at + "specular"));
+            if (!doc.description().textures.empty())
+                expectSameAsWholeScene(doc,
+                                       setValuePatch(doc.json(), at + "texture",
+                                                     doc.description().textures.begin()->first));
+            expectSameAsWholeScene(doc, removeValuePatch(doc.json(), at + "texture"));
+            ++materials;
+        }
+        // Each light's colour and place, and a rename, as the Lights panel makes them.
+        for (size_t i = 0; i < doc.description().lights.size(); ++i) {
+            const std::string at = "/lights/" + std::to_string(i) + "/";
+            const LightDesc light = doc.description().lights[i];
+            expectSameAsWholeScene(
+                doc, setValuePatch(doc.json(), at + "color", vec3Json(Vec3(unit(rng), 1.0, 2.0))));
+            expectSameAsWholeScene(
+                doc, setValuePatch(
+                         doc.json(),
+                         at + (light.type == LightDesc::Type::Point ? "position" : "direction"),
+                         vec3Json(Vec3(u(rng), 1.0 + unit(rng), u(rng)))));
+            expectSameAsWholeScene(doc,
+                                   setValuePatch(doc.json(), at + "name", light.name + "_renamed"));
+            ++lights;
+        }
+    }
+    EXPECT_GT(materials, 20);
+    EXPECT_GT(lights, 10);
+}
+
+TEST(EditParts, RefusedValuesFailWhereTheWholeSceneWouldAndChangeNothing) {
+    SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");
+    const CameraDesc camera = doc.description().camera;
+    ASSERT_GE(doc.description().lights.size(), 2u);
+    const std::string second = doc.description().lights[1].name;
+    const Json refused[] = {
+        setValuePatch(doc.json(), "/camera/fov_y_deg", 0.0),
+        setValuePatch(doc.json(), "/camera/target", vec3Json(camera.eye)),
+        setValuePatch(doc.json(), "/camera/up", vec3Json(camera.target - camera.eye)),
+        setValuePatch(doc.json(), "/camera/eye", "here"),
+        setValuePatch(doc.json(), "/camera/zoom", 2.0),
+        removeValuePatch(doc.json(), "/camera/eye"),
+        setValuePatch(doc.json(), "/camera", Json::array()),
+        setValuePatch(doc.json(), "/materials/floor/roughness", -1.0),
+        setValuePatch(doc.json(), "/materials/floor/texture", "no_such_texture"),
+        setValuePatch(doc.json(), "/materials/floor/shininess", 3.0),
+        setValuePatch(doc.json(), "/materials/floor/diffuse", Json::array({1, 2})),
+        setValuePatch(doc.json(), "/lights/0/name", second),  // names are unique
+        setValuePatch(doc.json(), "/lights/0/color", "white"),
+        setValuePatch(doc.json(), "/lights/0/falloff", "cubic"),
+        setValuePatch(doc.json(), "/lights/0/type", "area"),
+        Json::array({{{"op", "remove"}, {"path", "/camera/eye/7"}}}),
+        Json::array({{{"op", "remove"}, {"path", "/materials/floor/ior"}}}),
+    };
+    for (const Json& patch : refused) expectRefusedAsWholeScene(doc, patch);
+}
+
+TEST(EditParts, WhatReachesBeyondAPartTakesTheWholeScenesPath) {
+    // A new material, a removed light, a move between parts: each changes what the rest
+    // refers to or counts, so the whole scene is validated (and refuses what it must).
+    SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");
+    expectRefusedAsWholeScene(doc, removeValuePatch(doc.json(), "/materials/floor"));
+    expectSameAsWholeScene(doc, setValuePatch(doc.json(), "/materials/new_one", Json::object()));
+    expectSameAsWholeScene(doc, removeValuePatch(doc.json(), "/lights/0"));
+    expectSameAsWholeScene(
+        doc,
+        Json::array(
+            {{{"op", "copy"}, {"from", "/materials/floor/diffuse"}, {"path", "/lights/0/color"}}}));
+}
+
+TEST(EditParts, AnUnchangedCameraIsAnEmptyEdit) {
+    SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/sphere.json");
+    const AppliedEdit edit =
+        doc.apply(setValuePatch(doc.json(), "/camera", cameraJson(doc.description().camera)));
+    EXPECT_TRUE(edit.empty());
+    EXPECT_FALSE(edit.cameraOnly);
+}
+
+}  // namespace
+}  // namespace irt
