@@ -85,16 +85,12 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
                 tr("Delete material %1").arg(m));
     });
     // The objects that use the material follow its new name.
-    makeRenameable(list_, [this](const QString& from, const QString& to) {
-        if (doc_->applyEdit(
-                [&] {
-                    return renameMaterialPatch(doc_->scene(), from.toStdString(), to.toStdString());
-                },
-                tr("Rename material %1 to %2").arg(from, to)))
-            selectMaterial(to);
-        else
-            refreshList();  // the item shows the scene's name again
-    });
+    makeRenameable(
+        list_, doc_, tr("material"),
+        [this](const std::string& from, const std::string& to) {
+            return renameMaterialPatch(doc_->scene(), from, to);
+        },
+        [this] { refreshList(); });
     connect(list_, &QListWidget::currentRowChanged, this, &MaterialsDock::showMaterial);
     connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
         if (!cameraOnly && !editing_)
@@ -109,22 +105,13 @@ QString MaterialsDock::currentMaterial() const {
 }
 
 void MaterialsDock::selectMaterial(const QString& name) {
-    auto found = list_->findItems(name, Qt::MatchExactly);
-    if (!found.isEmpty())
-        list_->setCurrentItem(found.first());
+    selectName(list_, name);
 }
 
 void MaterialsDock::refreshList() {
-    QString keep = currentMaterial();
-    {
-        QSignalBlocker block(list_);
-        list_->clear();
-        for (const auto& [name, _] : doc_->description().materials)
-            addNamedItem(list_, QString::fromStdString(name));
-        auto found = list_->findItems(keep, Qt::MatchExactly);
-        list_->setCurrentRow(found.isEmpty() ? (list_->count() ? 0 : -1)
-                                             : list_->row(found.first()));
-    }
+    std::vector<std::string> names;
+    for (const auto& [name, _] : doc_->description().materials) names.push_back(name);
+    fillNamedList(list_, names);
     showMaterial();
 }
 

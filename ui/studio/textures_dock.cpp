@@ -117,16 +117,12 @@ TexturesDock::TexturesDock(StudioDocument* doc, QWidget* parent) : QWidget(paren
                             tr("Delete texture %1").arg(t));
     });
     // The materials that use the texture follow its new name.
-    makeRenameable(list_, [this](const QString& from, const QString& to) {
-        if (doc_->applyEdit(
-                [&] {
-                    return renameTexturePatch(doc_->scene(), from.toStdString(), to.toStdString());
-                },
-                tr("Rename texture %1 to %2").arg(from, to)))
-            selectTexture(to);
-        else
-            refreshList();  // the item shows the scene's name again
-    });
+    makeRenameable(
+        list_, doc_, tr("texture"),
+        [this](const std::string& from, const std::string& to) {
+            return renameTexturePatch(doc_->scene(), from, to);
+        },
+        [this] { refreshList(); });
     connect(list_, &QListWidget::currentRowChanged, this, &TexturesDock::showTexture);
     connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
         if (!cameraOnly && !editing_)
@@ -141,22 +137,13 @@ QString TexturesDock::currentTexture() const {
 }
 
 void TexturesDock::selectTexture(const QString& name) {
-    auto found = list_->findItems(name, Qt::MatchExactly);
-    if (!found.isEmpty())
-        list_->setCurrentItem(found.first());
+    selectName(list_, name);
 }
 
 void TexturesDock::refreshList() {
-    QString keep = currentTexture();
-    {
-        QSignalBlocker block(list_);
-        list_->clear();
-        for (const auto& [name, _] : doc_->description().textures)
-            addNamedItem(list_, QString::fromStdString(name));
-        auto found = list_->findItems(keep, Qt::MatchExactly);
-        list_->setCurrentRow(found.isEmpty() ? (list_->count() ? 0 : -1)
-                                             : list_->row(found.first()));
-    }
+    std::vector<std::string> names;
+    for (const auto& [name, _] : doc_->description().textures) names.push_back(name);
+    fillNamedList(list_, names);
     showTexture();
 }
 

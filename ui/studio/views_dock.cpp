@@ -51,16 +51,12 @@ ViewsDock::ViewsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
                             tr("Delete view %1").arg(v));
     });
     // The notes that show the view follow its new name.
-    makeRenameable(list_, [this](const QString& from, const QString& to) {
-        if (doc_->applyEdit(
-                [&] {
-                    return renameViewPatch(doc_->scene(), from.toStdString(), to.toStdString());
-                },
-                tr("Rename view %1 to %2").arg(from, to)))
-            selectView(to);
-        else
-            refreshList();  // the item shows the scene's name again
-    });
+    makeRenameable(
+        list_, doc_, tr("view"),
+        [this](const std::string& from, const std::string& to) {
+            return renameViewPatch(doc_->scene(), from, to);
+        },
+        [this] { refreshList(); });
     connect(list_, &QListWidget::currentRowChanged, this, &ViewsDock::showView);
     connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
         if (!cameraOnly)
@@ -84,9 +80,7 @@ std::optional<size_t> ViewsDock::currentIndex() const {
 }
 
 void ViewsDock::selectView(const QString& name) {
-    auto found = list_->findItems(name, Qt::MatchExactly);
-    if (!found.isEmpty())
-        list_->setCurrentItem(found.first());
+    selectName(list_, name);
 }
 
 bool ViewsDock::saveCurrentCamera() {
@@ -103,16 +97,9 @@ bool ViewsDock::saveCurrentCamera() {
 }
 
 void ViewsDock::refreshList() {
-    const QString keep = currentView();
-    {
-        QSignalBlocker block(list_);
-        list_->clear();
-        for (const ViewDesc& v : doc_->description().views)
-            addNamedItem(list_, QString::fromStdString(v.name));
-        auto found = list_->findItems(keep, Qt::MatchExactly);
-        list_->setCurrentRow(found.isEmpty() ? (list_->count() ? 0 : -1)
-                                             : list_->row(found.first()));
-    }
+    std::vector<std::string> names;
+    for (const ViewDesc& v : doc_->description().views) names.push_back(v.name);
+    fillNamedList(list_, names);
     showView();
 }
 

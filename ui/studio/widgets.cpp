@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "image/image.h"
+#include "studio/document.h"
 
 namespace irt::studio {
 
@@ -29,19 +30,44 @@ void layOutListDock(QWidget* dock, QWidget* list, std::initializer_list<QWidget*
     layout->addWidget(editor);
 }
 
-QListWidgetItem* addNamedItem(QListWidget* list, const QString& name) {
-    auto* item = new QListWidgetItem(name, list);
-    item->setData(Qt::UserRole, name);
-    item->setFlags(item->flags() | Qt::ItemIsEditable);
-    return item;
+void fillNamedList(QListWidget* list, const std::vector<std::string>& names) {
+    const QString keep = currentName(list);
+    QSignalBlocker block(list);
+    list->clear();
+    int row = names.empty() ? -1 : 0;
+    for (const std::string& n : names) {
+        auto* item = new QListWidgetItem(QString::fromStdString(n), list);
+        item->setData(Qt::UserRole, item->text());
+        item->setFlags(item->flags() | Qt::ItemIsEditable);
+        if (item->text() == keep)
+            row = list->row(item);
+    }
+    list->setCurrentRow(row);
 }
 
 QString currentName(const QListWidget* list) {
     return list->currentItem() ? list->currentItem()->data(Qt::UserRole).toString() : QString();
 }
 
-void makeRenameable(QListWidget* list,
-                    std::function<void(const QString& from, const QString& to)> rename) {
+void selectName(QListWidget* list, const QString& name) {
+    for (int row = 0; row < list->count(); ++row)
+        if (list->item(row)->data(Qt::UserRole).toString() == name) {
+            list->setCurrentRow(row);
+            return;
+        }
+}
+
+void makeRenameable(QListWidget* list, StudioDocument* doc, const QString& what,
+                    std::function<Json(const std::string& from, const std::string& to)> build,
+                    std::function<void()> refresh) {
+    auto rename = [list, doc, what, build = std::move(build), refresh = std::move(refresh)](
+                      const QString& from, const QString& to) {
+        if (doc->applyEdit([&] { return build(from.toStdString(), to.toStdString()); },
+                           QObject::tr("Rename %1 %2 to %3").arg(what, from, to)))
+            selectName(list, to);
+        else
+            refresh();  // the item shows the scene's name again
+    };
     QObject::connect(list, &QListWidget::itemChanged, list,
                      [list, rename = std::move(rename)](QListWidgetItem* item) {
                          const QString from = item->data(Qt::UserRole).toString();

@@ -17,10 +17,15 @@
 #include <array>
 #include <functional>
 #include <initializer_list>
+#include <string>
+#include <vector>
 
+#include "edit/scene_document.h"
 #include "scene/description.h"
 
 namespace irt::studio {
+
+class StudioDocument;
 
 /// A fresh gesture number (one per discrete edit or per slider drag).
 int nextGesture();
@@ -43,16 +48,25 @@ QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent);
 void layOutListDock(QWidget* dock, QWidget* list, std::initializer_list<QWidget*> buttons,
                     QWidget* editor);
 
-/// Adds an entry called `name` to a list dock's list: the item holds the name in
-/// Qt::UserRole, which stays the scene's name while the user types over the text.
-QListWidgetItem* addNamedItem(QListWidget* list, const QString& name);
+/// The entries of a list dock's list are names of the scene (materials, textures, views):
+/// each item holds its name in Qt::UserRole, which stays the scene's name while the user
+/// types over the text.
+///
+/// Refills `list` with `names` without signals, keeping the current entry (the first
+/// when it has gone); the caller then shows the entry now current.
+void fillNamedList(QListWidget* list, const std::vector<std::string>& names);
 /// The scene name of `list`'s current entry (empty: none).
 QString currentName(const QListWidget* list);
+/// Makes the entry called `name` current, if `list` has one.
+void selectName(QListWidget* list, const QString& name);
 /// Lets the user rename `list`'s entries in place (F2, and double-click unless the list uses
-/// it otherwise). A changed name calls `rename(from, to)` once the editor has closed, since
-/// the edit rebuilds the list and deletes the item.
-void makeRenameable(QListWidget* list,
-                    std::function<void(const QString& from, const QString& to)> rename);
+/// it otherwise). Once the editor has closed (the edit rebuilds the list and deletes the
+/// item), the patch `build(from, to)` is applied as the undoable step "Rename `what` from
+/// to to"; the renamed entry stays current, and a refused rename calls `refresh` so that
+/// the list shows the scene's name again.
+void makeRenameable(QListWidget* list, StudioDocument* doc, const QString& what,
+                    std::function<Json(const std::string& from, const std::string& to)> build,
+                    std::function<void()> refresh);
 /// While `widget` has the focus, `key` clicks `button` (an open item editor keeps the key).
 void addKeyFor(QWidget* widget, const QKeySequence& key, QAbstractButton* button);
 
