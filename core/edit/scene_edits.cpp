@@ -273,6 +273,41 @@ Json renameMaterialPatch(const SceneDocument& doc, const std::string& from, cons
     return patch;
 }
 
+namespace {
+
+void collectUsers(const std::vector<ObjectDesc>& objects, const std::string& material,
+                  const SceneDescription& scene, ObjectPath* path,
+                  std::vector<std::string>* users) {
+    for (size_t i = 0; i < objects.size(); ++i) {
+        path->push_back(int(i));
+        if (objects[i].material == material)
+            users->push_back(objectDisplayName(scene, *path));
+        collectUsers(objects[i].children, material, scene, path, users);
+        path->pop_back();
+    }
+}
+
+}  // namespace
+
+Json deleteMaterialPatch(const SceneDocument& doc, const std::string& name) {
+    if (!doc.description().materials.count(name))
+        throw Error("there is no material '" + name + "'");
+    std::vector<std::string> users;
+    ObjectPath path;
+    collectUsers(doc.description().objects, name, doc.description(), &path, &users);
+    if (!users.empty()) {
+        std::string list;
+        const size_t shown = std::min<size_t>(users.size(), 3);
+        for (size_t i = 0; i < shown; ++i) list += (i ? ", '" : "'") + users[i] + "'";
+        if (users.size() > shown)
+            list += " and " + std::to_string(users.size() - shown) + " more";
+        throw Error("material '" + name + "' is used by " +
+                    (users.size() == 1 ? "object " : "objects ") + list +
+                    "; give them another material first");
+    }
+    return Json::array({{{"op", "remove"}, {"path", "/materials/" + pointerToken(name)}}});
+}
+
 Json renameTexturePatch(const SceneDocument& doc, const std::string& from, const std::string& to) {
     checkRename("texture", from, to, keysOf(doc.description().textures));
     Json patch = Json::array();

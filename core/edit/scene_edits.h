@@ -63,6 +63,9 @@ Json moveObjectPatch(const Json& doc, const ObjectPath& from, const ObjectPath& 
 /// Renames material `from` to `to` and re-points every object that names it, at any depth.
 /// Throws Error when `from` does not exist, or `to` is empty or already a material.
 Json renameMaterialPatch(const SceneDocument& doc, const std::string& from, const std::string& to);
+/// Removes material `name`. Throws Error naming the objects that use it, if any (the first
+/// few, and how many more): they would be left pointing at nothing.
+Json deleteMaterialPatch(const SceneDocument& doc, const std::string& name);
 /// Renames texture `from` to `to` and re-points the materials that name it. Throws Error as
 /// renameMaterialPatch does.
 Json renameTexturePatch(const SceneDocument& doc, const std::string& from, const std::string& to);

@@ -76,6 +76,33 @@ TEST(EditNames, NamesWithPointerCharactersAreEscaped) {
     EXPECT_EQ(doc.text(), makeDoc().text());
 }
 
+TEST(EditNames, DeleteMaterialOnlyWhenNoObjectUsesIt) {
+    SceneDocument doc = makeDoc();
+    try {
+        deleteMaterialPatch(doc, "m");
+        FAIL() << "a used material was deleted";
+    } catch (const Error& e) {
+        // g, b, c and the first sphere of k use it: three named, the rest counted.
+        EXPECT_NE(std::string(e.what()).find("used by objects 'g', 'b', "), std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find(" and 1 more"), std::string::npos) << e.what();
+    }
+    try {
+        deleteMaterialPatch(doc, "plain");
+        FAIL() << "a used material was deleted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("used by object 'objects[0].children[2].children[1]'"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_THROW(deleteMaterialPatch(doc, "zz"), Error);
+    doc.apply(setValuePatch(doc.json(), "/materials/spare", Json::object()));
+    AppliedEdit e = doc.apply(deleteMaterialPatch(doc, "spare"));
+    EXPECT_FALSE(doc.description().materials.count("spare"));
+    doc.apply(e.inverse);
+    EXPECT_TRUE(doc.description().materials.count("spare"));
+}
+
 TEST(EditNames, RenameTextureRepointsMaterials) {
     SceneDocument doc = makeDoc();
     AppliedEdit e = doc.apply(renameTexturePatch(doc, "checks", "tiles"));

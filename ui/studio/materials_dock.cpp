@@ -80,9 +80,8 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
     connect(remove, &QPushButton::clicked, this, [this] {
         QString m = currentMaterial();
         if (!m.isEmpty())
-            doc_->applyEdit(
-                removeValuePatch(doc_->json(), "/materials/" + pointerToken(m.toStdString())),
-                tr("Delete material %1").arg(m));
+            doc_->applyEdit([&] { return deleteMaterialPatch(doc_->scene(), m.toStdString()); },
+                            tr("Delete material %1").arg(m));
     });
     // The objects that use the material follow its new name.
     makeRenameable(
