@@ -72,6 +72,7 @@ SceneDocument SceneDocument::parse(const std::string& text, const std::filesyste
 
 void SceneDocument::assign(SceneDescription scene) {
     json_ = Json::parse(sceneToJson(scene));
+    dumpBytes_.reset();
     scene_ = std::make_shared<const SceneDescription>(std::move(scene));
 }
 
@@ -98,10 +99,10 @@ Json patchedOrThrow(const Json& doc, const Json& patch, const std::filesystem::p
 
 /// The loader has the last word on what a scene may hold; its errors name the JSON path.
 /// Their line and column would be those of this dump, not of anything the user has.
-SceneDescription validated(const Json& doc, const std::filesystem::path& file,
+SceneDescription validated(const std::string& text, const std::filesystem::path& file,
                            const LoadOptions& options) {
     try {
-        return parseScene(doc.dump(2), file, options);
+        return parseScene(text, file, options);
     } catch (const SceneError& e) {
         throw SceneError(e.file(), e.jsonPath(), 0, 0, e.message());
     }
@@ -197,19 +198,22 @@ AppliedEdit SceneDocument::apply(const Json& patch) {
     if (!patch.is_array())
         throw SceneError(file, "", 0, 0, "an edit must be a JSON Patch (an array of operations)");
     if (const std::optional<Part> part = partOf(patch))
-        return applyToPart(patch, *part);
-    const SceneDescription scene = validated(patchedOrThrow(json_, patch, file), file, options_);
+        if (std::optional<AppliedEdit> edit = applyToPart(patch, *part))
+            return *edit;
+    const SceneDescription scene =
+        validated(patchedOrThrow(json_, patch, file).dump(2), file, options_);
     Json canonical = canonicalJson(scene, file);
     AppliedEdit edit;
     edit.forward = Json::diff(json_, canonical);
     edit.inverse = Json::diff(canonical, json_);
     edit.cameraOnly = !edit.forward.empty() && patchTouchesOnlyCamera(edit.forward);
     json_ = std::move(canonical);
+    dumpBytes_.reset();
     scene_ = std::make_shared<const SceneDescription>(std::move(scene));
     return edit;
 }
 
-AppliedEdit SceneDocument::applyToPart(const Json& patch, const Part& part) {
+std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const Part& part) {
     // The edits made many times a second (a navigation step, a slider drag) re-validate
     // only their part of the scene. The loader reads the camera, a material (given the
     // textures it may name) and the lights apart from every other section, and a patch
@@ -235,7 +239,16 @@ AppliedEdit SceneDocument::applyToPart(const Json& patch, const Part& part) {
             before = {{"lights", json_.at("lights")}};
             break;
     }
-    const SceneDescription partial = validated(patchedOrThrow(alone, patch, file), file, options_);
+    // The loader refuses a text over maxFileBytes. The part sits at the same depth in both
+    // documents, so its dump changes by as much in each: a patch that would take the whole
+    // scene's text over the limit goes the whole scene's way, to be refused as it was.
+    const std::string text = patchedOrThrow(alone, patch, file).dump(2);
+    if (!dumpBytes_)  // after a whole-scene edit; then kept up to date by the parts' edits
+        dumpBytes_ = json_.dump(2).size();
+    const std::uintmax_t wholeBytes = *dumpBytes_ + text.size() - alone.dump(2).size();
+    if (wholeBytes > options_.maxFileBytes)
+        return std::nullopt;
+    const SceneDescription partial = validated(text, file, options_);
     const Json canonical = canonicalJson(partial, file);
     Json after;
     switch (part.kind) {
@@ -264,12 +277,14 @@ AppliedEdit SceneDocument::applyToPart(const Json& patch, const Part& part) {
         case Part::Material:
             json_["materials"][part.material] = after["materials"][part.material];
             scene->materials[part.material] = partial.materials.at(part.material);
+            scene->textures = partial.textures;  // resolved again, as the whole scene's are
             break;
         case Part::Lights:
             json_["lights"] = after["lights"];
             scene->lights = partial.lights;
             break;
     }
+    *dumpBytes_ = *dumpBytes_ + after.dump(2).size() - before.dump(2).size();
     scene_ = std::move(scene);
     return edit;
 }

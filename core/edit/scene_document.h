@@ -9,6 +9,8 @@
 // No Qt here: the studio wraps these patches in QUndoCommands.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -76,10 +78,14 @@ private:
     /// The part every operation of `patch` lies in: the camera, strictly below one existing
     /// material (its name stays), or strictly below existing lights (their number stays).
     std::optional<Part> partOf(const Json& patch) const;
-    /// apply() for a patch confined to `part`: validates that part alone.
-    AppliedEdit applyToPart(const Json& patch, const Part& part);
+    /// apply() for a patch confined to `part`: validates that part alone. Nullopt when
+    /// only the whole scene can say (the result might pass the loader's size limit).
+    std::optional<AppliedEdit> applyToPart(const Json& patch, const Part& part);
 
     Json json_;
+    /// json_.dump(2).size(), what the loader's size limit sees (unknown after a whole-scene
+    /// edit until a part's edit needs it).
+    std::optional<std::size_t> dumpBytes_;
     std::shared_ptr<const SceneDescription> scene_;
     LoadOptions options_;
 };

@@ -4,7 +4,8 @@
 // alone (SceneDocument::applyToPart). It must give exactly what re-validating the whole
 // scene gives: the same description, the same canonical text, the same forward and inverse
 // patches, and for a value the loader refuses, the same error at the same place, with the
-// document left as it was.
+// document left as it was. (By design the camera's and the lights' edits do not look at the
+// texture files on disk again; these tests keep the files as they are.)
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -177,6 +178,43 @@ TEST(EditParts, WhatReachesBeyondAPartTakesTheWholeScenesPath) {
         doc,
         Json::array(
             {{{"op", "copy"}, {"from", "/materials/floor/diffuse"}, {"path", "/lights/0/color"}}}));
+}
+
+TEST(EditParts, AnEditThatTakesTheSceneOverTheSizeLimitIsRefusedAsBefore) {
+    // The loader's limit is on the whole text: a long light name within the part's own
+    // document can still take the scene past it.
+    const std::filesystem::path path = IRT_SOURCE_DIR "/scenes/sphere.json";
+    const std::uintmax_t bytes = std::max<std::uintmax_t>(
+        std::filesystem::file_size(path), SceneDocument::load(path).json().dump(2).size());
+    LoadOptions options;
+    options.maxFileBytes = bytes + 100;
+    SceneDocument doc = SceneDocument::load(path, options);
+    ASSERT_FALSE(doc.description().lights.empty());
+    const std::string text = doc.text();
+    for (size_t length : {50u, 150u}) {
+        SCOPED_TRACE(length);
+        const Json patch = setValuePatch(doc.json(), "/lights/0/name", std::string(length, 'x'));
+        std::string expected;
+        try {
+            parseScene(doc.json().patch(patch).dump(2), doc.sourceFile(), options);
+        } catch (const SceneError& e) {
+            expected = e.message();
+        }
+        if (length == 50u) {
+            EXPECT_EQ(expected, "");  // within the limit: taken
+            doc.apply(patch);
+            EXPECT_EQ(doc.description().lights[0].name, std::string(length, 'x'));
+            continue;
+        }
+        ASSERT_NE(expected.find("more than the limit"), std::string::npos) << expected;
+        try {
+            doc.apply(patch);
+            ADD_FAILURE() << "an edit past the size limit was taken";
+        } catch (const SceneError& e) {
+            EXPECT_EQ(e.message(), expected);
+        }
+    }
+    EXPECT_NE(doc.text(), text);  // the first, shorter name stays
 }
 
 TEST(EditParts, AnUnchangedCameraIsAnEmptyEdit) {
