@@ -298,14 +298,12 @@ bool patchTouchesOnlyCamera(const Json& patch) {
     if (!patch.is_array() || patch.empty())
         return false;
     for (const Json& op : patch) {
-        std::string p = pointerOf(op);
-        if (p != "/camera" && p.rfind("/camera/", 0) != 0)
-            return false;
-        if (op.is_object() && op.contains("from")) {
-            if (!op["from"].is_string())
-                return false;  // malformed: the general path reports it
-            std::string f = op["from"].get<std::string>();
-            if (f != "/camera" && f.rfind("/camera/", 0) != 0)
+        const auto pointers = pointersOf(op);
+        if (!pointers)
+            return false;  // malformed: the general path reports it
+        for (const std::string& pointer : *pointers) {
+            const auto tokens = tokensOf(pointer);
+            if (!tokens || tokens->empty() || (*tokens)[0] != "camera")
                 return false;
         }
     }
