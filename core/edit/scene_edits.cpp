@@ -337,18 +337,31 @@ Json deleteTexturePatch(const SceneDocument& doc, const std::string& name) {
 namespace {
 
 std::optional<size_t> viewIndex(const SceneDescription& scene, const std::string& name) {
-    for (size_t i = 0; i < scene.views.size(); ++i)
-        if (scene.views[i].name == name)
-            return i;
-    return std::nullopt;
+    const ViewDesc* v = scene.findView(name);
+    return v ? std::optional<size_t>(size_t(v - scene.views.data())) : std::nullopt;
+}
+
+std::set<std::string> viewNames(const SceneDescription& scene) {
+    std::set<std::string> names;
+    for (const ViewDesc& v : scene.views) names.insert(v.name);
+    return names;
 }
 
 }  // namespace
 
+Json addTexturePatch(const SceneDocument& doc, const std::string& base, const Json& texture,
+                     std::string* name) {
+    *name = uniqueName(base, keysOf(doc.description().textures));
+    return setValuePatch(doc.json(), "/textures/" + pointerToken(*name), texture);
+}
+
+Json addViewPatch(const SceneDocument& doc, const CameraDesc& camera, std::string* name) {
+    *name = uniqueName("view", viewNames(doc.description()));
+    return appendPatch(doc.json(), "/views", Json{{"name", *name}, {"camera", cameraJson(camera)}});
+}
+
 Json renameViewPatch(const SceneDocument& doc, const std::string& from, const std::string& to) {
-    std::set<std::string> taken;
-    for (const ViewDesc& v : doc.description().views) taken.insert(v.name);
-    checkRename("view", from, to, taken);
+    checkRename("view", from, to, viewNames(doc.description()));
     Json patch = Json::array();
     if (to == from)
         return patch;

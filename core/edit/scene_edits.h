@@ -72,6 +72,12 @@ Json renameTexturePatch(const SceneDocument& doc, const std::string& from, const
 /// Removes texture `name`. Throws Error naming the materials that use it, if any: they
 /// would be left pointing at nothing.
 Json deleteTexturePatch(const SceneDocument& doc, const std::string& name);
+/// Adds a texture named `base` (base_2, ... when taken), `texture` in the scene format;
+/// `name` receives the name it got.
+Json addTexturePatch(const SceneDocument& doc, const std::string& base, const Json& texture,
+                     std::string* name);
+/// Adds a saved view of `camera` named view, view_2, ...; `name` receives the name it got.
+Json addViewPatch(const SceneDocument& doc, const CameraDesc& camera, std::string* name);
 /// Renames saved view `from` to `to` and re-points the notes that show it. Throws Error as
 /// renameMaterialPatch does.
 Json renameViewPatch(const SceneDocument& doc, const std::string& from, const std::string& to);

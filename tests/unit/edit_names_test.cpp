@@ -131,6 +131,22 @@ TEST(EditNames, DeleteTextureOnlyWhenNoMaterialUsesIt) {
     EXPECT_EQ(doc.text(), makeDoc().text());
 }
 
+TEST(EditNames, AddedTexturesAndViewsGetNamesNotTaken) {
+    SceneDocument doc = makeDoc();
+    std::string name;
+    doc.apply(addTexturePatch(doc, "checks", Json{{"checker", Json::object()}}, &name));
+    EXPECT_EQ(name, "checks_2");
+    EXPECT_TRUE(doc.description().textures.count("checks_2"));
+    CameraDesc camera = doc.description().camera;
+    camera.fovYDeg = 30.0;
+    doc.apply(addViewPatch(doc, camera, &name));
+    EXPECT_EQ(name, "view");
+    doc.apply(addViewPatch(doc, camera, &name));
+    EXPECT_EQ(name, "view_2");
+    ASSERT_EQ(doc.description().views.size(), 4u);
+    EXPECT_EQ(doc.description().views[3].camera.fovYDeg, 30.0);
+}
+
 TEST(EditNames, RenameViewRepointsNotes) {
     SceneDocument doc = makeDoc();
     AppliedEdit e = doc.apply(renameViewPatch(doc, "side", "profile"));

@@ -171,12 +171,8 @@ bool AnnotationsDock::addNote(const QString& text, const QString& object, const 
 }
 
 bool AnnotationsDock::saveCurrentView() {
-    std::set<std::string> taken;
-    for (const ViewDesc& v : doc_->description().views) taken.insert(v.name);
-    std::string name = uniqueName("view", taken);
-    Json patch =
-        appendPatch(doc_->json(), "/views",
-                    Json{{"name", name}, {"camera", cameraJson(doc_->description().camera)}});
+    std::string name;
+    Json patch = addViewPatch(doc_->scene(), doc_->description().camera, &name);
     if (list_->currentRow() >= 0)
         patch.push_back({{"op", "add"}, {"path", pointer() + "/view"}, {"value", name}});
     int row = list_->currentRow();

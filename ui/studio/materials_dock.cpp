@@ -157,11 +157,9 @@ void MaterialsDock::addTextureFile() {
     const QString relative = pickTextureFile(doc_, this);
     if (relative.isEmpty())
         return;
-    std::set<std::string> taken;
-    for (const auto& [t, _] : doc_->description().textures) taken.insert(t);
-    std::string name = uniqueName(QFileInfo(relative).baseName().toStdString(), taken);
-    Json patch = setValuePatch(doc_->json(), "/textures/" + pointerToken(name),
-                               Json{{"file", relative.toStdString()}});
+    std::string name;
+    Json patch = addTexturePatch(doc_->scene(), QFileInfo(relative).baseName().toStdString(),
+                                 Json{{"file", relative.toStdString()}}, &name);
     if (!currentMaterial().isEmpty())
         patch.push_back(
             {{"op", "add"},

@@ -94,11 +94,9 @@ TexturesDock::TexturesDock(StudioDocument* doc, QWidget* parent) : QWidget(paren
     connect(replace, &QPushButton::clicked, this, &TexturesDock::replaceFile);
 
     auto add = [this](const std::string& base, const Json& texture, const QString& label) {
-        std::set<std::string> taken;
-        for (const auto& [t, _] : doc_->description().textures) taken.insert(t);
-        const std::string name = uniqueName(base, taken);
-        if (doc_->applyEdit(setValuePatch(doc_->json(), "/textures/" + pointerToken(name), texture),
-                            label.arg(QString::fromStdString(name))))
+        std::string name;
+        const Json patch = addTexturePatch(doc_->scene(), base, texture, &name);
+        if (doc_->applyEdit(patch, label.arg(QString::fromStdString(name))))
             selectTexture(QString::fromStdString(name));
     };
     connect(addChecker, &QPushButton::clicked, this, [add] {

@@ -71,12 +71,9 @@ QString ViewsDock::currentView() const {
 }
 
 std::optional<size_t> ViewsDock::currentIndex() const {
-    const std::string name = currentView().toStdString();
-    const auto& views = doc_->description().views;
-    for (size_t i = 0; i < views.size(); ++i)
-        if (views[i].name == name)
-            return i;
-    return std::nullopt;
+    const SceneDescription& scene = doc_->description();
+    const ViewDesc* v = scene.findView(currentView().toStdString());
+    return v ? std::optional<size_t>(size_t(v - scene.views.data())) : std::nullopt;
 }
 
 void ViewsDock::selectView(const QString& name) {
@@ -84,13 +81,9 @@ void ViewsDock::selectView(const QString& name) {
 }
 
 bool ViewsDock::saveCurrentCamera() {
-    std::set<std::string> taken;
-    for (const ViewDesc& v : doc_->description().views) taken.insert(v.name);
-    const std::string name = uniqueName("view", taken);
-    const bool ok = doc_->applyEdit(
-        appendPatch(doc_->json(), "/views",
-                    Json{{"name", name}, {"camera", cameraJson(doc_->description().camera)}}),
-        tr("Save view %1").arg(QString::fromStdString(name)));
+    std::string name;
+    const Json patch = addViewPatch(doc_->scene(), doc_->description().camera, &name);
+    const bool ok = doc_->applyEdit(patch, tr("Save view %1").arg(QString::fromStdString(name)));
     if (ok)
         selectView(QString::fromStdString(name));
     return ok;
