@@ -4,8 +4,9 @@
 // (patch, validate, canonicalise, diff). A camera move is applied for every mouse move of a
 // navigation gesture, so its cost bounds how smoothly the viewport follows the mouse.
 //   irt_bench_document [SCENE] [N]   (default scenes/museum.json, 50 of each edit)
-// Prints the median time of N camera moves, material edits, light colour edits and object
-// renames (the last still validates the whole scene).
+// Prints the median time of N camera moves, material edits, light colour edits, moves of
+// the first and the largest top-level object and object renames (the last still validates the
+// whole scene).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -62,6 +63,28 @@ int main(int argc, char** argv) {
                 doc.apply(setValuePatch(doc.json(), "/lights/0/color",
                                         vec3Json(Vec3(0.5 + 0.001 * (i % 100)))));
             });
+        // A move of a top-level object validates that object and everything below it.
+        const auto moveMs = [&](size_t index) {
+            const std::string at = "/objects/" + std::to_string(index) + "/transform/translate";
+            return medianMs(n, [&](int i) {
+                doc.apply(setValuePatch(doc.json(), at, vec3Json(Vec3(0.001 * (i % 100), 0, 0))));
+            });
+        };
+        const size_t objects = doc.description().objects.size();
+        const double firstMoveMs = objects ? moveMs(0) : 0.0;
+        size_t largest = 0;
+        for (size_t i = 1; i < objects; ++i)
+            if (doc.json()["objects"][i].dump().size() >
+                doc.json()["objects"][largest].dump().size())
+                largest = i;
+        const double largestMoveMs = objects ? moveMs(largest) : 0.0;
+        const auto describe = [&](size_t index) {
+            const Json& o = doc.json().at("objects").at(index);
+            return o.value("name", "objects[" + std::to_string(index) + "]") + ", " +
+                   std::to_string(o.dump().size()) + " bytes compact";
+        };
+        const std::string firstName = objects ? describe(0) : "";
+        const std::string largestName = objects ? describe(largest) : "";
         const double objectMs = doc.description().objects.empty() ? 0.0 : medianMs(n, [&](int i) {
             doc.apply(setValuePatch(doc.json(), "/objects/0/name", "renamed_" + std::to_string(i)));
         });
@@ -69,6 +92,12 @@ int main(int argc, char** argv) {
         std::printf("camera move: %.3f ms median of %d\n", cameraMs, n);
         std::printf("material edit: %.3f ms median of %d\n", materialMs, n);
         std::printf("light colour: %.3f ms median of %d\n", lightMs, n);
+        if (objects) {
+            std::printf("first object moved (%s): %.3f ms median of %d\n", firstName.c_str(),
+                        firstMoveMs, n);
+            std::printf("largest object moved (%s): %.3f ms median of %d\n", largestName.c_str(),
+                        largestMoveMs, n);
+        }
         std::printf("object rename (the whole scene validated): %.3f ms median of %d\n", objectMs,
                     n);
     } catch (const Error& e) {

@@ -157,6 +157,20 @@ std::optional<std::vector<std::string>> pointersOf(const Json& op) {
 
 }  // namespace
 
+namespace {
+
+/// An array index as a JSON pointer spells it (no sign, no leading zero) and short enough
+/// to convert; nullopt otherwise.
+std::optional<std::size_t> indexToken(const std::string& token) {
+    if (token.empty() || token.size() > 6 ||
+        token.find_first_not_of("0123456789") != std::string::npos ||
+        (token.size() > 1 && token[0] == '0'))
+        return std::nullopt;
+    return std::stoul(token);
+}
+
+}  // namespace
+
 std::optional<SceneDocument::Part> SceneDocument::partOf(const Json& patch) const {
     if (!patch.is_array() || patch.empty())
         return std::nullopt;
@@ -169,6 +183,8 @@ std::optional<SceneDocument::Part> SceneDocument::partOf(const Json& patch) cons
             const auto t = tokensOf(pointer);
             if (!t || t->empty())
                 return std::nullopt;
+            const std::optional<std::size_t> index =
+                t->size() >= 3 ? indexToken((*t)[1]) : std::nullopt;
             Part here;
             if ((*t)[0] == "camera") {
                 here.kind = Part::Camera;
@@ -178,14 +194,15 @@ std::optional<SceneDocument::Part> SceneDocument::partOf(const Json& patch) cons
                 // objects' references to it.
                 here.kind = Part::Material;
                 here.material = (*t)[1];
-            } else if ((*t)[0] == "lights" && t->size() >= 3 && !(*t)[1].empty() &&
-                       (*t)[1].find_first_not_of("0123456789") == std::string::npos &&
-                       (*t)[1].size() < 6 && std::stoul((*t)[1]) < scene_->lights.size()) {
+            } else if ((*t)[0] == "lights" && index && *index < scene_->lights.size()) {
                 here.kind = Part::Lights;  // strictly below an existing light
+            } else if ((*t)[0] == "objects" && index && *index < scene_->objects.size()) {
+                here.kind = Part::Object;  // strictly below an existing top-level object
+                here.object = *index;
             } else {
                 return std::nullopt;
             }
-            if (part && (part->kind != here.kind || part->material != here.material))
+            if (part && !(*part == here))
                 return std::nullopt;
             part = here;
         }
@@ -213,58 +230,139 @@ AppliedEdit SceneDocument::apply(const Json& patch) {
     return edit;
 }
 
+namespace {
+
+/// `patch` with `prefix`, the pointer to one element, cut from the front of each of its
+/// pointers (every one lies strictly below it), so that it applies to that element alone.
+Json rebased(const Json& patch, const std::string& prefix) {
+    Json out = patch;
+    for (Json& op : out)
+        for (const char* key : {"path", "from"})
+            if (op.contains(key))
+                op[key] = op[key].get<std::string>().substr(prefix.size());
+    return out;
+}
+
+/// The names an object and the objects below it give, in order: every "name" the loader
+/// might read in that subtree, and some it would refuse to reach.
+void collectNames(const Json& object, std::vector<Json>* names) {
+    if (!object.is_object())
+        return;
+    if (const auto n = object.find("name"); n != object.end())
+        names->push_back(*n);
+    if (const auto c = object.find("children"); c != object.end() && c->is_array())
+        for (const Json& child : *c) collectNames(child, names);
+}
+
+std::vector<Json> namesOf(const Json& object) {
+    std::vector<Json> names;
+    collectNames(object, &names);
+    return names;
+}
+
+/// An error of the part's own document, where the whole scene has it: the object that is
+/// objects[0] there is objects[index] in the scene.
+SceneError placedAt(const SceneError& e, std::size_t index) {
+    const std::string& path = e.jsonPath();
+    const std::string alone = "objects[0]";
+    if (path.rfind(alone, 0) != 0 ||
+        (path.size() > alone.size() && path[alone.size()] != '.' && path[alone.size()] != '['))
+        return e;
+    return SceneError(e.file(),
+                      "objects[" + std::to_string(index) + "]" + path.substr(alone.size()),
+                      e.line(), e.column(), e.message());
+}
+
+}  // namespace
+
 std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const Part& part) {
-    // The edits made many times a second (a navigation step, a slider drag) re-validate
-    // only their part of the scene. The loader reads the camera, a material (given the
-    // textures it may name) and the lights apart from every other section, and a patch
-    // confined to one of them changes nothing that the rest refers to, so a document of
-    // that part alone fails exactly where the whole scene would, and its canonical form of
-    // the part is the whole scene's.
+    // The edits made many times a second (a navigation step, a slider drag, a number
+    // field's arrows) re-validate only their part of the scene. The loader reads the
+    // camera, a material (given the textures it may name), the lights and a top-level
+    // object (given the materials it may name, and the names the other objects hold) apart
+    // from every other section, and a patch confined to one of them changes nothing that
+    // the rest refers to, so a document of that part alone fails exactly where the whole
+    // scene would, and its canonical form of the part is the whole scene's.
     const std::filesystem::path& file = scene_->sourceFile;
+    const bool object = part.kind == Part::Object;
+    const std::string objectPointer = "/objects/" + std::to_string(part.object);
     Json alone = {{"format", json_.at("format")}, {"version", json_.at("version")}};
-    Json before;
+    if ((part.kind == Part::Material || object) && json_.contains("textures"))
+        alone["textures"] = json_["textures"];
     switch (part.kind) {
         case Part::Camera:
             alone["camera"] = json_.at("camera");
-            before = {{"camera", json_.at("camera")}};
             break;
         case Part::Material:
-            if (json_.contains("textures"))
-                alone["textures"] = json_["textures"];
-            before = {{"materials", {{part.material, json_.at("materials").at(part.material)}}}};
-            alone["materials"] = before["materials"];
+            alone["materials"] = {{part.material, json_.at("materials").at(part.material)}};
             break;
         case Part::Lights:
             alone["lights"] = json_.at("lights");
-            before = {{"lights", json_.at("lights")}};
             break;
+        case Part::Object:
+            if (json_.contains("materials"))
+                alone["materials"] = json_["materials"];
+            alone["objects"] = Json::array({json_.at("objects").at(part.object)});
+            break;
+    }
+    // The part as the whole scene holds it: the section (or the one material) for the
+    // others, the object itself for an object, whose patches lie at its index.
+    const auto partIn = [&](const Json& doc) -> Json {
+        switch (part.kind) {
+            case Part::Camera:
+                return {{"camera", doc.at("camera")}};
+            case Part::Material:
+                return {{"materials", {{part.material, doc.at("materials").at(part.material)}}}};
+            case Part::Lights:
+                return {{"lights", doc.at("lights")}};
+            case Part::Object:
+                break;
+        }
+        return doc.at("objects").at(0);
+    };
+    // What the part adds to the whole scene's dump(2): the object sits two levels deep.
+    const auto dumpedSize = [&](const Json& p) {
+        return (object ? Json{{"objects", Json::array({p})}} : p).dump(2).size();
+    };
+    Json patched;
+    if (object) {
+        // A patch that does not apply to the object, or that changes its names (unique
+        // across the whole tree, and what annotations pin to), goes the whole scene's way:
+        // its message then names the scene's own pointers.
+        patched = alone;
+        try {
+            patched["objects"][0] = alone["objects"][0].patch(rebased(patch, objectPointer));
+        } catch (const nlohmann::json::exception&) {
+            return std::nullopt;
+        }
+        if (namesOf(patched["objects"][0]) != namesOf(alone["objects"][0]))
+            return std::nullopt;
+    } else {
+        patched = patchedOrThrow(alone, patch, file);
     }
     // The loader refuses a text over maxFileBytes. The part sits at the same depth in both
     // documents, so its dump changes by as much in each: a patch that would take the whole
     // scene's text over the limit goes the whole scene's way, to be refused as it was.
-    const std::string text = patchedOrThrow(alone, patch, file).dump(2);
+    const std::string text = patched.dump(2);
     if (!dumpBytes_)  // after a whole-scene edit; then kept up to date by the parts' edits
         dumpBytes_ = json_.dump(2).size();
     const std::uintmax_t wholeBytes = *dumpBytes_ + text.size() - alone.dump(2).size();
     if (wholeBytes > options_.maxFileBytes)
         return std::nullopt;
-    const SceneDescription partial = validated(text, file, options_);
-    const Json canonical = canonicalJson(partial, file);
-    Json after;
-    switch (part.kind) {
-        case Part::Camera:
-            after = {{"camera", canonical.at("camera")}};
-            break;
-        case Part::Material:
-            after = {{"materials", {{part.material, canonical.at("materials").at(part.material)}}}};
-            break;
-        case Part::Lights:
-            after = {{"lights", canonical.at("lights")}};
-            break;
-    }
+    const SceneDescription partial = [&] {
+        try {
+            return validated(text, file, options_);
+        } catch (const SceneError& e) {
+            if (object)
+                throw placedAt(e, part.object);
+            throw;
+        }
+    }();
+    const Json before = partIn(alone);
+    const Json after = partIn(canonicalJson(partial, file));
     AppliedEdit edit;
-    edit.forward = Json::diff(before, after);
-    edit.inverse = Json::diff(after, before);
+    edit.forward = Json::diff(before, after, object ? objectPointer : "");
+    edit.inverse = Json::diff(after, before, object ? objectPointer : "");
     edit.cameraOnly = part.kind == Part::Camera && !edit.forward.empty();
     if (edit.empty())
         return edit;
@@ -283,8 +381,13 @@ std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const P
             json_["lights"] = after["lights"];
             scene->lights = partial.lights;
             break;
+        case Part::Object:
+            json_["objects"][part.object] = after;
+            scene->objects[part.object] = partial.objects.at(0);
+            scene->textures = partial.textures;
+            break;
     }
-    *dumpBytes_ = *dumpBytes_ + after.dump(2).size() - before.dump(2).size();
+    *dumpBytes_ = *dumpBytes_ + dumpedSize(after) - dumpedSize(before);
     scene_ = std::move(scene);
     return edit;
 }

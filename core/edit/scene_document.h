@@ -72,14 +72,18 @@ private:
     void assign(SceneDescription scene);
     /// A part of the scene that the loader validates apart from the rest.
     struct Part {
-        enum Kind { Camera, Material, Lights } kind = Camera;
-        std::string material;  ///< Kind::Material: its name
+        enum Kind { Camera, Material, Lights, Object } kind = Camera;
+        std::string material;    ///< Kind::Material: its name
+        std::size_t object = 0;  ///< Kind::Object: its index in the top-level list
+        bool operator==(const Part&) const = default;
     };
     /// The part every operation of `patch` lies in: the camera, strictly below one existing
-    /// material (its name stays), or strictly below existing lights (their number stays).
+    /// material (its name stays), strictly below existing lights (their number stays), or
+    /// strictly below one existing top-level object.
     std::optional<Part> partOf(const Json& patch) const;
     /// apply() for a patch confined to `part`: validates that part alone. Nullopt when
-    /// only the whole scene can say (the result might pass the loader's size limit).
+    /// only the whole scene can say (the result might pass the loader's size limit, an
+    /// object's names change, or the patch does not apply).
     std::optional<AppliedEdit> applyToPart(const Json& patch, const Part& part);
 
     Json json_;

@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
 //
-// An edit confined to the camera, to one material or to the lights re-validates that part
-// alone (SceneDocument::applyToPart). It must give exactly what re-validating the whole
-// scene gives: the same description, the same canonical text, the same forward and inverse
-// patches, and for a value the loader refuses, the same error at the same place, with the
-// document left as it was. (By design the camera's and the lights' edits do not look at the
-// texture files on disk again; these tests keep the files as they are.)
+// An edit confined to the camera, to one material, to the lights or to one top-level object
+// re-validates that part alone (SceneDocument::applyToPart). It must give exactly what
+// re-validating the whole scene gives: the same description, the same canonical text, the same
+// forward and inverse patches, and for a value the loader refuses, the same error at the same
+// place, with the document left as it was. (By design the camera's and the lights' edits do not
+// look at the texture files on disk again; these tests keep the files as they are.)
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <random>
 
 #include "edit/scene_document.h"
@@ -140,11 +141,108 @@ TEST(EditParts, EditsMatchAWholeSceneReparseOnEveryShippedScene) {
     EXPECT_GT(lights, 10);
 }
 
+/// The first value of `object` or of the objects below it that has `key`, as a pointer below
+/// `at`; empty if none does.
+std::string firstWith(const Json& object, const std::string& at, const std::string& key) {
+    if (object.contains(key))
+        return at + "/" + key;
+    if (object.contains("children"))
+        for (size_t i = 0; i < object["children"].size(); ++i)
+            if (std::string p =
+                    firstWith(object["children"][i], at + "/children/" + std::to_string(i), key);
+                !p.empty())
+                return p;
+    return {};
+}
+
+TEST(EditParts, ObjectEditsMatchAWholeSceneReparseOnEveryShippedScene) {
+    // The Properties panel's edits, on the first top-level objects of every scene: a move,
+    // a material, a shape's size at any depth (CSG leaves and group children included), a
+    // transform removed, and a rename, which changes a name and so takes the whole path.
+    std::mt19937 rng(20261217);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), unit(0.1, 2.0);
+    int objects = 0, nested = 0;
+    for (const auto& path : shippedScenes()) {
+        SCOPED_TRACE(path.filename().string());
+        SceneDocument doc = SceneDocument::load(path);
+        const std::vector<std::string> materials = [&] {
+            std::vector<std::string> m;
+            for (const auto& [name, material] : doc.description().materials) m.push_back(name);
+            return m;
+        }();
+        for (size_t i = 0; i < std::min<size_t>(4, doc.description().objects.size()); ++i) {
+            const std::string at = "/objects/" + std::to_string(i);
+            expectSameAsWholeScene(doc, setValuePatch(doc.json(), at + "/transform/translate",
+                                                      vec3Json(Vec3(u(rng), u(rng), u(rng)))));
+            if (!materials.empty())
+                expectSameAsWholeScene(
+                    doc, setValuePatch(doc.json(), at + "/material",
+                                       materials[std::uniform_int_distribution<size_t>(
+                                           0, materials.size() - 1)(rng)]));
+            for (const char* key : {"radius", "center", "max", "top"}) {
+                const std::string p = firstWith(doc.json().at(Json::json_pointer(at)), at, key);
+                if (p.empty())
+                    continue;
+                nested += p.find("/children/") != std::string::npos;
+                const Json old = doc.json().at(Json::json_pointer(p));
+                expectSameAsWholeScene(
+                    doc, setValuePatch(doc.json(), p,
+                                       old.is_number()
+                                           ? Json(old.get<double>() * unit(rng))
+                                           : vec3Json(Vec3(old[0].get<double>() + unit(rng),
+                                                           old[1].get<double>() + unit(rng),
+                                                           old[2].get<double>() + unit(rng)))));
+            }
+            expectSameAsWholeScene(doc, removeValuePatch(doc.json(), at + "/transform"));
+            expectSameAsWholeScene(
+                doc, renameObjectPatch(doc, {static_cast<int>(i)}, "renamed_" + std::to_string(i)));
+            ++objects;
+        }
+    }
+    EXPECT_GT(objects, 30);
+    EXPECT_GT(nested, 3);
+}
+
 TEST(EditParts, RefusedValuesFailWhereTheWholeSceneWouldAndChangeNothing) {
     SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");
     const CameraDesc camera = doc.description().camera;
     ASSERT_GE(doc.description().lights.size(), 2u);
     const std::string second = doc.description().lights[1].name;
+    // A named sphere, a CSG node of two with a sphere first (each below a top-level
+    // object past the first, so that its index shows in the error's place), and an object
+    // that a note is pinned to.
+    const auto find = [&](auto&& pred) {
+        std::string found;
+        std::function<void(const ObjectDesc&, const std::string&)> walk =
+            [&](const ObjectDesc& o, const std::string& at) {
+                if (found.empty() && pred(o))
+                    found = at;
+                for (size_t c = 0; c < o.children.size(); ++c)
+                    walk(o.children[c], at + "/children/" + std::to_string(c));
+            };
+        const auto& objects = doc.description().objects;
+        for (size_t i = 1; i < objects.size(); ++i)
+            walk(objects[i], "/objects/" + std::to_string(i));
+        EXPECT_FALSE(found.empty()) << "the museum has no such object";
+        return found.empty() ? std::string("/objects/0") : found;
+    };
+    const std::string sphere = find([](const ObjectDesc& o) {
+        return std::holds_alternative<SphereDesc>(o.shape) && !o.name.empty();
+    });
+    const std::string csg = find([](const ObjectDesc& o) {
+        return std::holds_alternative<CsgDesc>(o.shape) && o.children.size() == 2 &&
+               std::holds_alternative<SphereDesc>(o.children[0].shape);
+    });
+    const std::string csgLeaf = csg + "/children/0";
+    const std::string pinned = [&] {
+        for (const AnnotationDesc& a : doc.description().annotations)
+            if (const auto p = findObjectByName(doc.description(), a.object); p && p->size() == 1)
+                return objectPointer(*p);
+        ADD_FAILURE() << "no note is pinned to a top-level object";
+        return std::string("/objects/0");
+    }();
+    const std::string otherName = doc.description().objects[0].name;
+    ASSERT_FALSE(otherName.empty());
     const Json refused[] = {
         setValuePatch(doc.json(), "/camera/fov_y_deg", 0.0),
         setValuePatch(doc.json(), "/camera/target", vec3Json(camera.eye)),
@@ -163,6 +261,23 @@ TEST(EditParts, RefusedValuesFailWhereTheWholeSceneWouldAndChangeNothing) {
         setValuePatch(doc.json(), "/lights/0/type", "area"),
         Json::array({{{"op", "remove"}, {"path", "/camera/eye/7"}}}),
         Json::array({{{"op", "remove"}, {"path", "/materials/floor/ior"}}}),
+        // Objects: the place is the object's index in the whole list, at any depth.
+        setValuePatch(doc.json(), sphere + "/radius", -1.0),
+        setValuePatch(doc.json(), sphere + "/material", "no_such_material"),
+        setValuePatch(doc.json(), sphere + "/type", "torus"),
+        setValuePatch(doc.json(), sphere + "/transform/scale", 0.0),
+        setValuePatch(doc.json(), sphere + "/transform/skew", 1.0),
+        removeValuePatch(doc.json(), sphere + "/center"),
+        setValuePatch(doc.json(), csgLeaf + "/type", "disk"),  // a CSG operand must be solid
+        setValuePatch(doc.json(), csgLeaf + "/radius", "wide"),
+        removeValuePatch(doc.json(), csg + "/children/1"),       // a union needs two
+        setValuePatch(doc.json(), sphere + "/name", otherName),  // names are unique
+        setValuePatch(doc.json(), csgLeaf + "/name", otherName),
+        removeValuePatch(doc.json(), pinned + "/name"),  // an annotation is pinned to it
+        Json::array({{{"op", "remove"}, {"path", sphere + "/no_such_key"}}}),
+        Json::array({{{"op", "remove"}, {"path", "/objects/0" + sphere.substr(9) + "/radius"}}}),
+        Json::array({{{"op", "move"}, {"from", sphere + "/radius"}, {"path", csgLeaf + "/radius"}},
+                     {{"op", "remove"}, {"path", sphere + "/center"}}}),
     };
     for (const Json& patch : refused) expectRefusedAsWholeScene(doc, patch);
 }
