@@ -83,9 +83,13 @@ private Q_SLOTS:
         QTRY_VERIFY(!dock.list()->findItems("patina", Qt::MatchExactly).isEmpty());
         QCOMPARE(doc.undoStack()->count(), 1);
 
+        // The selection follows the rename's undo and redo.
         doc.undoStack()->undo();
         QCOMPARE(countMaterial(doc.description().objects, "bronze"), users);
         QVERIFY(!dock.list()->findItems("bronze", Qt::MatchExactly).isEmpty());
+        QCOMPARE(dock.currentMaterial(), QString("bronze"));
+        doc.undoStack()->redo();
+        QCOMPARE(dock.currentMaterial(), QString("patina"));
     }
 
     void texturesAreRenamedEditedAndDeletedOnlyWhenUnused() {
@@ -128,6 +132,15 @@ private Q_SLOTS:
         dock.list()->setFocus();
         QTest::keyClick(dock.list(), Qt::Key_Delete);  // the Delete button's key
         QVERIFY(!doc.description().textures.count("checker"));
+
+        // After a delete the selection stays on its row: the texture that followed.
+        dock.findChild<QPushButton*>("addChecker")->click();
+        dock.findChild<QPushButton*>("addChecker")->click();
+        QCOMPARE(dock.currentTexture(), QString("checker_2"));
+        QCOMPARE(dock.list()->currentRow(), 1);  // checker, checker_2, circles, ...
+        dock.findChild<QPushButton*>("deleteTexture")->click();
+        QVERIFY(!doc.description().textures.count("checker_2"));
+        QCOMPARE(dock.currentTexture(), QString("circles"));
 
         // Each was one step: undo them all and the scene is as opened.
         while (doc.undoStack()->canUndo()) doc.undoStack()->undo();

@@ -4,6 +4,7 @@
 #include <QAction>
 #include <QColorDialog>
 #include <QHBoxLayout>
+#include <QSet>
 #include <QSignalBlocker>
 #include <algorithm>
 #include <cmath>
@@ -32,16 +33,34 @@ void layOutListDock(QWidget* dock, QWidget* list, std::initializer_list<QWidget*
 
 void fillNamedList(QListWidget* list, const std::vector<std::string>& names) {
     const QString keep = currentName(list);
+    QSet<QString> before;
+    for (int r = 0; r < list->count(); ++r)
+        before.insert(list->item(r)->data(Qt::UserRole).toString());
+    // Where the current entry is gone, a rename (its undo included: one name gone, one
+    // new) takes the selection along, and a delete leaves it on the same row, the entry
+    // that followed.
+    int row = -1;
+    int renamed = -1, added = 0;
     QSignalBlocker block(list);
+    const int oldRow = list->currentRow();
     list->clear();
-    int row = names.empty() ? -1 : 0;
     for (const std::string& n : names) {
         auto* item = new QListWidgetItem(QString::fromStdString(n), list);
         item->setData(Qt::UserRole, item->text());
         item->setFlags(item->flags() | Qt::ItemIsEditable);
         if (item->text() == keep)
             row = list->row(item);
+        if (!before.contains(item->text())) {
+            renamed = list->row(item);
+            ++added;
+        }
     }
+    if (row < 0 && !keep.isEmpty() && added == 1 && list->count() == before.size())
+        row = renamed;
+    else if (row < 0 && !keep.isEmpty() && added == 0 && list->count() == before.size() - 1)
+        row = std::clamp(oldRow, 0, list->count() - 1);
+    else if (row < 0 && !names.empty())
+        row = 0;  // a list of other names (another scene): its first
     list->setCurrentRow(row);
 }
 
