@@ -96,7 +96,8 @@ std::string objectPointer(const ObjectPath& path) {
     for (size_t i = 0; i < path.size(); ++i) {
         if (i > 0)
             p += "/children";
-        p += "/" + std::to_string(path[i]);
+        p += '/';  // appended apart: GCC 12 warns falsely (-Wrestrict) on "/" + to_string()
+        p += std::to_string(path[i]);
     }
     return p;
 }
