@@ -5,8 +5,8 @@
 // navigation gesture, so its cost bounds how smoothly the viewport follows the mouse.
 //   irt_bench_document [SCENE] [N]   (default scenes/museum.json, 50 of each edit)
 // Prints the median time of N camera moves, material edits, light colour edits, moves of
-// the first and the largest top-level object and object renames (the last still validates the
-// whole scene).
+// the first and the largest top-level object and of a leaf of the latter, and object renames
+// (the last still validates the whole scene).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -78,6 +78,18 @@ int main(int argc, char** argv) {
                 doc.json()["objects"][largest].dump().size())
                 largest = i;
         const double largestMoveMs = objects ? moveMs(largest) : 0.0;
+        // And a leaf of it (first children down), which validates only that leaf.
+        std::string leaf = objects ? "/objects/" + std::to_string(largest) : "";
+        while (objects && doc.json().at(Json::json_pointer(leaf)).contains("children"))
+            leaf += "/children/0";
+        const double leafMoveMs =
+            objects
+                ? medianMs(n,
+                           [&](int i) {
+                               doc.apply(setValuePatch(doc.json(), leaf + "/transform/translate",
+                                                       vec3Json(Vec3(0.001 * (i % 100), 0, 0))));
+                           })
+                : 0.0;
         const auto describe = [&](size_t index) {
             const Json& o = doc.json().at("objects").at(index);
             return o.value("name", "objects[" + std::to_string(index) + "]") + ", " +
@@ -97,6 +109,8 @@ int main(int argc, char** argv) {
                         firstMoveMs, n);
             std::printf("largest object moved (%s): %.3f ms median of %d\n", largestName.c_str(),
                         largestMoveMs, n);
+            std::printf("a leaf of it moved (%s): %.3f ms median of %d\n", leaf.c_str(), leafMoveMs,
+                        n);
         }
         std::printf("object rename (the whole scene validated): %.3f ms median of %d\n", objectMs,
                     n);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "edit/scene_document.h"
 
+#include <limits>
+
 #include "scene/save.h"
 #include "util/error.h"
 
@@ -183,8 +185,8 @@ std::optional<SceneDocument::Part> SceneDocument::partOf(const Json& patch) cons
             const auto t = tokensOf(pointer);
             if (!t || t->empty())
                 return std::nullopt;
-            const std::optional<std::size_t> index =
-                t->size() >= 3 ? indexToken((*t)[1]) : std::nullopt;
+            constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+            const std::size_t index = t->size() >= 3 ? indexToken((*t)[1]).value_or(kNone) : kNone;
             Part here;
             if ((*t)[0] == "camera") {
                 here.kind = Part::Camera;
@@ -194,16 +196,36 @@ std::optional<SceneDocument::Part> SceneDocument::partOf(const Json& patch) cons
                 // objects' references to it.
                 here.kind = Part::Material;
                 here.material = (*t)[1];
-            } else if ((*t)[0] == "lights" && index && *index < scene_->lights.size()) {
+            } else if ((*t)[0] == "lights" && index < scene_->lights.size()) {
                 here.kind = Part::Lights;  // strictly below an existing light
-            } else if ((*t)[0] == "objects" && index && *index < scene_->objects.size()) {
-                here.kind = Part::Object;  // strictly below an existing top-level object
-                here.object = *index;
+            } else if ((*t)[0] == "objects" && index < scene_->objects.size()) {
+                // Strictly below an existing object: the deepest one whose children the
+                // pointer goes on through.
+                here.kind = Part::Object;
+                here.object = {index};
+                const ObjectDesc* o = &scene_->objects[index];
+                for (size_t k = 2; k + 2 < t->size() && (*t)[k] == "children"; k += 2) {
+                    const std::optional<std::size_t> child = indexToken((*t)[k + 1]);
+                    if (!child || *child >= o->children.size())
+                        break;
+                    here.object.push_back(*child);
+                    o = &o->children[*child];
+                }
             } else {
                 return std::nullopt;
             }
-            if (part && !(*part == here))
+            if (part && part->kind == Part::Object && here.kind == Part::Object) {
+                // Operations below two objects lie below the deepest object that holds both.
+                size_t common = 0;
+                while (common < part->object.size() && common < here.object.size() &&
+                       part->object[common] == here.object[common])
+                    ++common;
+                if (common == 0)
+                    return std::nullopt;
+                here.object.resize(common);
+            } else if (part && !(*part == here)) {
                 return std::nullopt;
+            }
             part = here;
         }
     }
@@ -260,17 +282,90 @@ std::vector<Json> namesOf(const Json& object) {
     return names;
 }
 
-/// An error of the part's own document, where the whole scene has it: the object that is
-/// objects[0] there is objects[index] in the scene.
-SceneError placedAt(const SceneError& e, std::size_t index) {
+/// Where an object lies in the scene and what the loader reads it under: how deep it is,
+/// the material it inherits, and whether it is a CSG operand (SceneReader::object reads
+/// nothing else of its ancestors).
+struct ObjectPlace {
+    std::string pointer;   ///< /objects/3/children/2
+    std::string jsonPath;  ///< objects[3].children[2], as the loader's errors name it
+    std::size_t depth = 1;
+    std::string inherited;  ///< the nearest enclosing material; empty if none
+    bool csgOperand = false;
+};
+
+ObjectPlace placeOf(const SceneDescription& scene, const std::vector<std::size_t>& path) {
+    ObjectPlace place;
+    place.pointer = "/objects";
+    place.jsonPath = "objects";
+    place.depth = path.size();
+    const ObjectDesc* parent = nullptr;
+    for (std::size_t k = 0; k < path.size(); ++k) {
+        const ObjectDesc* o = parent ? &parent->children[path[k]] : &scene.objects[path[k]];
+        if (parent) {
+            place.pointer += "/children";
+            place.jsonPath += ".children";
+            if (!parent->material.empty())
+                place.inherited = parent->material;
+        }
+        place.pointer += '/';  // appended apart: GCC 12 warns falsely on "/" + to_string()
+        place.pointer += std::to_string(path[k]);
+        place.jsonPath += '[';
+        place.jsonPath += std::to_string(path[k]);
+        place.jsonPath += ']';
+        place.csgOperand = parent && std::holds_alternative<CsgDesc>(parent->shape);
+        parent = o;
+    }
+    return place;
+}
+
+/// The `objects` list of the object's own document: the object under stand-ins for the
+/// ancestors, such that the loader reads it as it does in the scene. They are as many (so
+/// it is as deep), the outermost carries the material it inherits, and the innermost is a
+/// union of it and a unit sphere when it is a CSG operand (`material`, any of the scene's,
+/// is the sphere's when nothing is inherited). The object is the first child at each
+/// level, so the loader meets it, and its errors, before anything else.
+Json standInsAround(const Json& object, const ObjectPlace& place, const std::string& material) {
+    Json node = object;
+    for (std::size_t level = place.depth - 1; level >= 1; --level) {
+        Json parent = {{"type", "group"}, {"children", Json::array({std::move(node)})}};
+        if (level == place.depth - 1 && place.csgOperand) {
+            parent["type"] = "union";
+            Json operand = {
+                {"type", "sphere"}, {"center", Json::array({0.0, 0.0, 0.0})}, {"radius", 1.0}};
+            if (place.inherited.empty())
+                operand["material"] = material;
+            parent["children"].push_back(std::move(operand));
+        }
+        if (level == 1 && !place.inherited.empty())
+            parent["material"] = place.inherited;
+        node = std::move(parent);
+    }
+    return Json::array({std::move(node)});
+}
+
+/// The object within its own document's `objects` list (standInsAround).
+const Json& objectIn(const Json& objects, std::size_t depth) {
+    const Json* o = &objects.at(0);
+    for (std::size_t level = 1; level < depth; ++level) o = &o->at("children").at(0);
+    return *o;
+}
+
+const ObjectDesc& objectIn(const std::vector<ObjectDesc>& objects, std::size_t depth) {
+    const ObjectDesc* o = &objects.at(0);
+    for (std::size_t level = 1; level < depth; ++level) o = &o->children.at(0);
+    return *o;
+}
+
+/// An error of the object's own document, where the whole scene has it.
+SceneError placedAt(const SceneError& e, const ObjectPlace& place) {
+    std::string alone = "objects[0]";
+    for (std::size_t level = 1; level < place.depth; ++level) alone += ".children[0]";
     const std::string& path = e.jsonPath();
-    const std::string alone = "objects[0]";
     if (path.rfind(alone, 0) != 0 ||
         (path.size() > alone.size() && path[alone.size()] != '.' && path[alone.size()] != '['))
         return e;
-    return SceneError(e.file(),
-                      "objects[" + std::to_string(index) + "]" + path.substr(alone.size()),
-                      e.line(), e.column(), e.message());
+    return SceneError(e.file(), place.jsonPath + path.substr(alone.size()), e.line(), e.column(),
+                      e.message());
 }
 
 }  // namespace
@@ -278,14 +373,15 @@ SceneError placedAt(const SceneError& e, std::size_t index) {
 std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const Part& part) {
     // The edits made many times a second (a navigation step, a slider drag, a number
     // field's arrows) re-validate only their part of the scene. The loader reads the
-    // camera, a material (given the textures it may name), the lights and a top-level
-    // object (given the materials it may name, and the names the other objects hold) apart
-    // from every other section, and a patch confined to one of them changes nothing that
-    // the rest refers to, so a document of that part alone fails exactly where the whole
-    // scene would, and its canonical form of the part is the whole scene's.
+    // camera, a material (given the textures it may name), the lights and an object (given
+    // the materials it may name, the names the other objects hold, and what it reads of the
+    // ancestors: ObjectPlace) apart from every other section, and a patch confined to one
+    // of them changes nothing that the rest refers to, so a document of that part alone
+    // fails exactly where the whole scene would, and its canonical form of the part is the
+    // whole scene's.
     const std::filesystem::path& file = scene_->sourceFile;
     const bool object = part.kind == Part::Object;
-    const std::string objectPointer = "/objects/" + std::to_string(part.object);
+    const ObjectPlace place = object ? placeOf(*scene_, part.object) : ObjectPlace{};
     Json alone = {{"format", json_.at("format")}, {"version", json_.at("version")}};
     if ((part.kind == Part::Material || object) && json_.contains("textures"))
         alone["textures"] = json_["textures"];
@@ -300,13 +396,21 @@ std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const P
             alone["lights"] = json_.at("lights");
             break;
         case Part::Object:
-            if (json_.contains("materials"))
-                alone["materials"] = json_["materials"];
-            alone["objects"] = Json::array({json_.at("objects").at(part.object)});
+            if (!json_.contains("materials") || json_["materials"].empty())
+                return std::nullopt;  // a stand-in may need one
+            alone["materials"] = json_["materials"];
             break;
     }
+    // The object's own document in full, around `o` (the object as it was, or patched).
+    const auto objectAlone = [&](const Json& o) {
+        Json doc = alone;
+        doc["objects"] = standInsAround(o, place, alone["materials"].begin().key());
+        return doc;
+    };
+    if (object)
+        alone = objectAlone(json_.at(Json::json_pointer(place.pointer)));
     // The part as the whole scene holds it: the section (or the one material) for the
-    // others, the object itself for an object, whose patches lie at its index.
+    // others, the object itself for an object, whose patches lie at its pointer.
     const auto partIn = [&](const Json& doc) -> Json {
         switch (part.kind) {
             case Part::Camera:
@@ -318,24 +422,20 @@ std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const P
             case Part::Object:
                 break;
         }
-        return doc.at("objects").at(0);
-    };
-    // What the part adds to the whole scene's dump(2): the object sits two levels deep.
-    const auto dumpedSize = [&](const Json& p) {
-        return (object ? Json{{"objects", Json::array({p})}} : p).dump(2).size();
+        return objectIn(doc.at("objects"), place.depth);
     };
     Json patched;
     if (object) {
         // A patch that does not apply to the object, or that changes its names (unique
         // across the whole tree, and what annotations pin to), goes the whole scene's way:
         // its message then names the scene's own pointers.
-        patched = alone;
+        const Json& was = partIn(alone);
         try {
-            patched["objects"][0] = alone["objects"][0].patch(rebased(patch, objectPointer));
+            patched = objectAlone(was.patch(rebased(patch, place.pointer)));
         } catch (const nlohmann::json::exception&) {
             return std::nullopt;
         }
-        if (namesOf(patched["objects"][0]) != namesOf(alone["objects"][0]))
+        if (namesOf(partIn(patched)) != namesOf(was))
             return std::nullopt;
     } else {
         patched = patchedOrThrow(alone, patch, file);
@@ -346,7 +446,8 @@ std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const P
     const std::string text = patched.dump(2);
     if (!dumpBytes_)  // after a whole-scene edit; then kept up to date by the parts' edits
         dumpBytes_ = json_.dump(2).size();
-    const std::uintmax_t wholeBytes = *dumpBytes_ + text.size() - alone.dump(2).size();
+    const std::size_t aloneBytes = alone.dump(2).size();
+    const std::uintmax_t wholeBytes = *dumpBytes_ + text.size() - aloneBytes;
     if (wholeBytes > options_.maxFileBytes)
         return std::nullopt;
     const SceneDescription partial = [&] {
@@ -354,19 +455,21 @@ std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const P
             return validated(text, file, options_);
         } catch (const SceneError& e) {
             if (object)
-                throw placedAt(e, part.object);
+                throw placedAt(e, place);
             throw;
         }
     }();
+    const Json canonical = canonicalJson(partial, file);
     const Json before = partIn(alone);
-    const Json after = partIn(canonicalJson(partial, file));
+    const Json after = partIn(canonical);
     AppliedEdit edit;
-    edit.forward = Json::diff(before, after, object ? objectPointer : "");
-    edit.inverse = Json::diff(after, before, object ? objectPointer : "");
+    edit.forward = Json::diff(before, after, place.pointer);
+    edit.inverse = Json::diff(after, before, place.pointer);
     edit.cameraOnly = part.kind == Part::Camera && !edit.forward.empty();
     if (edit.empty())
         return edit;
     auto scene = std::make_shared<SceneDescription>(*scene_);
+    std::size_t afterBytes = 0;  // the after-state's part document, dumped as `alone` was
     switch (part.kind) {
         case Part::Camera:
             json_["camera"] = after["camera"];
@@ -381,13 +484,22 @@ std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const P
             json_["lights"] = after["lights"];
             scene->lights = partial.lights;
             break;
-        case Part::Object:
-            json_["objects"][part.object] = after;
-            scene->objects[part.object] = partial.objects.at(0);
+        case Part::Object: {
+            json_[Json::json_pointer(place.pointer)] = after;
+            ObjectDesc* o = &scene->objects[part.object[0]];
+            for (std::size_t k = 1; k < part.object.size(); ++k) o = &o->children[part.object[k]];
+            *o = objectIn(partial.objects, place.depth);
             scene->textures = partial.textures;
+            afterBytes = objectAlone(after).dump(2).size();
             break;
+        }
     }
-    *dumpBytes_ = *dumpBytes_ + dumpedSize(after) - dumpedSize(before);
+    if (!object) {
+        Json afterAlone = alone;
+        for (auto& [key, value] : after.items()) afterAlone[key] = value;
+        afterBytes = afterAlone.dump(2).size();
+    }
+    *dumpBytes_ = *dumpBytes_ + afterBytes - aloneBytes;
     scene_ = std::move(scene);
     return edit;
 }

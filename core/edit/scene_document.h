@@ -73,13 +73,14 @@ private:
     /// A part of the scene that the loader validates apart from the rest.
     struct Part {
         enum Kind { Camera, Material, Lights, Object } kind = Camera;
-        std::string material;    ///< Kind::Material: its name
-        std::size_t object = 0;  ///< Kind::Object: its index in the top-level list
+        std::string material;  ///< Kind::Material: its name
+        /// Kind::Object: its child indices from the top-level list down
+        std::vector<std::size_t> object;
         bool operator==(const Part&) const = default;
     };
     /// The part every operation of `patch` lies in: the camera, strictly below one existing
     /// material (its name stays), strictly below existing lights (their number stays), or
-    /// strictly below one existing top-level object.
+    /// strictly below one existing object (the deepest that holds every operation).
     std::optional<Part> partOf(const Json& patch) const;
     /// apply() for a patch confined to `part`: validates that part alone. Nullopt when
     /// only the whole scene can say (the result might pass the loader's size limit, an

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
-// An edit confined to the camera, to one material, to the lights or to one top-level object
-// re-validates that part alone (SceneDocument::applyToPart). It must give exactly what
+// An edit confined to the camera, to one material, to the lights or to one object (at any
+// depth) re-validates that part alone (SceneDocument::applyToPart). It must give exactly what
 // re-validating the whole scene gives: the same description, the same canonical text, the same
 // forward and inverse patches, and for a value the loader refuses, the same error at the same
 // place, with the document left as it was. (By design the camera's and the lights' edits do not
@@ -79,6 +79,30 @@ void expectRefusedAsWholeScene(SceneDocument& doc, const Json& patch) {
     }
     EXPECT_EQ(doc.text(), text);
     EXPECT_TRUE(doc.description() == description);
+}
+
+/// Whether the whole scene takes the removal of `pointer`.
+bool reparsesWithout(const SceneDocument& doc, const std::string& pointer) {
+    try {
+        reparsed(doc, removeValuePatch(doc.json(), pointer));
+        return true;
+    } catch (const SceneError&) {
+        return false;
+    }
+}
+
+/// Either of the two above, as the whole scene takes or refuses `patch`.
+void expectAsWholeScene(SceneDocument& doc, const Json& patch) {
+    bool refused = false;
+    try {
+        reparsed(doc, patch);
+    } catch (const SceneError&) {
+        refused = true;
+    }
+    if (refused)
+        expectRefusedAsWholeScene(doc, patch);
+    else
+        expectSameAsWholeScene(doc, patch);
 }
 
 TEST(EditParts, EditsMatchAWholeSceneReparseOnEveryShippedScene) {
@@ -201,6 +225,78 @@ TEST(EditParts, ObjectEditsMatchAWholeSceneReparseOnEveryShippedScene) {
     }
     EXPECT_GT(objects, 30);
     EXPECT_GT(nested, 3);
+}
+
+TEST(EditParts, NestedObjectEditsMatchAWholeSceneReparse) {
+    // An object below others is read under what it inherits: its depth, a material from
+    // above, and whether it is a CSG operand. Edits that lean on each, on the first nested
+    // objects of every scene; those the whole scene refuses must be refused alike.
+    std::mt19937 rng(20261218);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int edited = 0, operands = 0, inheriting = 0, uninherited = 0;
+    for (const auto& path : shippedScenes()) {
+        SCOPED_TRACE(path.filename().string());
+        SceneDocument doc = SceneDocument::load(path);
+        struct Nested {
+            std::string pointer;
+            bool operand;   // its parent is a CSG node
+            bool inherits;  // an ancestor names a material
+            bool ownMaterial;
+        };
+        std::vector<Nested> nested;
+        std::function<void(const ObjectDesc&, const std::string&, bool)> walk =
+            [&](const ObjectDesc& o, const std::string& at, bool above) {
+                above = above || !o.material.empty();
+                for (size_t c = 0; c < o.children.size(); ++c) {
+                    const std::string child = at + "/children/" + std::to_string(c);
+                    nested.push_back({child, std::holds_alternative<CsgDesc>(o.shape), above,
+                                      !o.children[c].material.empty()});
+                    walk(o.children[c], child, above);
+                }
+            };
+        for (size_t i = 0; i < doc.description().objects.size(); ++i)
+            walk(doc.description().objects[i], "/objects/" + std::to_string(i), false);
+        // Spread over the tree (every k-th, 8 a scene), and the first 4 that have a
+        // material of their own with one above them and without.
+        std::vector<std::pair<std::string, bool>> picked;  // pointer, is a CSG operand
+        const size_t step = std::max<size_t>(1, nested.size() / 8);
+        int withAbove = 0, withoutAbove = 0;
+        for (size_t k = 0; k < nested.size(); ++k) {
+            const Nested& n = nested[k];
+            int* own = n.ownMaterial ? (n.inherits ? &withAbove : &withoutAbove) : nullptr;
+            if (k % step == 0 || (own && *own < 4)) {
+                picked.emplace_back(n.pointer, n.operand);
+                if (own)
+                    ++*own;
+            }
+        }
+        for (const auto& [at, operand] : picked) {
+            SCOPED_TRACE(at);
+            if (!doc.json().contains(Json::json_pointer(at)))
+                continue;  // below a child replaced by a sphere earlier on
+            const Json object = doc.json().at(Json::json_pointer(at));
+            expectSameAsWholeScene(doc, setValuePatch(doc.json(), at + "/transform/translate",
+                                                      vec3Json(Vec3(u(rng), u(rng), u(rng)))));
+            if (object.contains("material")) {
+                (reparsesWithout(doc, at + "/material") ? inheriting : uninherited) += 1;
+                expectAsWholeScene(doc, removeValuePatch(doc.json(), at + "/material"));
+            }
+            if (operand) {
+                ++operands;
+                expectAsWholeScene(doc, setValuePatch(doc.json(), at + "/type", "disk"));
+            }
+            if (object.contains("children"))  // a whole child replaced by an unnamed sphere
+                expectAsWholeScene(doc, setValuePatch(doc.json(), at + "/children/0",
+                                                      Json{{"type", "sphere"},
+                                                           {"center", Json::array({0.0, 0.0, 0.0})},
+                                                           {"radius", 0.5}}));
+            ++edited;
+        }
+    }
+    EXPECT_GE(edited, 35);
+    EXPECT_GT(operands, 3);
+    EXPECT_GT(inheriting, 3);   // taken: the material above applies
+    EXPECT_GE(uninherited, 3);  // refused: a leaf then has none
 }
 
 TEST(EditParts, RefusedValuesFailWhereTheWholeSceneWouldAndChangeNothing) {
