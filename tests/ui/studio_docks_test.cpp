@@ -5,7 +5,8 @@
 // field; a pointed cone shows its top radius; a rename (and its undo) keeps the selection
 // on the renamed object; an undo that fails (a texture gone from disk) leaves the scene
 // counted as modified; text typed into a note survives other edits and goes into the scene
-// when the field is left; the scene tree takes Del and Ctrl+D; Ctrl+Z and Ctrl+Shift+Z in a
+// when the field is left; the scene tree takes Del and Ctrl+D, and the Edit menu has them and
+// Rename for the selected object; Ctrl+Z and Ctrl+Shift+Z in a
 // number field undo and redo the scene once the field has committed (its own typing before).
 #include <QAbstractSpinBox>
 #include <QApplication>
@@ -15,6 +16,8 @@
 #include <QFormLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
+#include <QMenuBar>
 #include <QPlainTextEdit>
 #include <QPointer>
 #include <QSignalSpy>
@@ -226,6 +229,46 @@ private Q_SLOTS:
         QTest::keyClick(scene.view(), Qt::Key_Delete);
         QCOMPARE(doc.description().objects.size(), size_t(1));
         QCOMPARE(doc.undoStack()->count(), 2);
+    }
+
+    void theEditMenuDuplicatesDeletesAndRenamesTheSelectedObject() {
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        QMenu* edit = nullptr;
+        for (QAction* a : window.menuBar()->actions())
+            if (a->text() == "&Edit")
+                edit = a->menu();
+        QVERIFY(edit);
+        QMap<QString, QAction*> actions;
+        for (QAction* a : edit->actions()) actions[a->text()] = a;
+        QAction* duplicate = actions.value("D&uplicate Object");
+        QAction* remove = actions.value("&Delete Object");
+        QAction* rename = actions.value("Re&name Object");
+        QVERIFY(duplicate && remove && rename);
+        QCOMPARE(duplicate->shortcut(), QKeySequence(tr("Ctrl+D")));
+        QCOMPARE(remove->shortcut(), QKeySequence(QKeySequence::Delete));
+        QCOMPARE(rename->shortcut(), QKeySequence(Qt::Key_F2));
+        SceneDock* scene = window.sceneDock();
+        scene->selectObject(QString());
+        QVERIFY(!duplicate->isEnabled() && !remove->isEnabled() && !rename->isEnabled());
+
+        scene->selectObject("ball");
+        QVERIFY(duplicate->isEnabled() && remove->isEnabled() && rename->isEnabled());
+        duplicate->trigger();  // as the menu does: on the tree's selection, wherever the focus
+        QCOMPARE(window.document()->description().objects.size(), size_t(2));
+        rename->trigger();
+        auto* editor = qobject_cast<QLineEdit*>(QApplication::focusWidget());
+        QVERIFY2(editor && scene->view()->isAncestorOf(editor), "Rename opened no editor");
+        editor->selectAll();
+        QTest::keyClicks(editor, "marble");
+        QTest::keyClick(editor, Qt::Key_Return);
+        QTRY_VERIFY(findObjectByName(window.document()->description(), "marble"));
+        remove->trigger();
+        QCOMPARE(window.document()->description().objects.size(), size_t(1));
+        QVERIFY(!findObjectByName(window.document()->description(), "marble"));
+        QCOMPARE(window.document()->undoStack()->count(), 3);
     }
 
     void aFailedUndoLeavesTheSceneModified() {

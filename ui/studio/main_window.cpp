@@ -273,6 +273,11 @@ void MainWindow::buildMenus() {
     edit->addAction(undo);
     edit->addAction(redo);
     edit->addSeparator();
+    // The Scene panel's object actions; their keys work in the panel's tree.
+    edit->addAction(sceneDock_->duplicateAction());
+    edit->addAction(sceneDock_->deleteAction());
+    edit->addAction(sceneDock_->renameAction());
+    edit->addSeparator();
     edit->addAction(tr("&Preferences…"), standardOr(QKeySequence::Preferences, tr("Ctrl+,")), this,
                     [this] {
                         PreferencesDialog dialog(prefs_, this);

@@ -55,16 +55,26 @@ SceneDock::SceneDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
     connect(remove, &QToolButton::clicked, this,
             [this] { model_->removeObject(selectedSource()); });
 
-    // Keys for the buttons while the tree has focus (an open name editor takes Del itself).
-    auto addKey = [this](const QKeySequence& key, auto&& slot) {
-        auto* action = new QAction(this);
+    // The buttons' actions, for the Edit menu too. Their keys work while the tree has the
+    // focus (an open name editor takes Del itself), since the other panels' lists take Del
+    // and F2 for their own entries; from the menu they act on the tree's selection.
+    auto addAction = [this](const QString& text, const QKeySequence& key, auto&& slot) {
+        auto* action = new QAction(text, this);
         action->setShortcut(key);
         action->setShortcutContext(Qt::WidgetShortcut);
+        action->setEnabled(false);  // until an object is selected
         connect(action, &QAction::triggered, this, slot);
         view_->addAction(action);
+        return action;
     };
-    addKey(QKeySequence::Delete, [this] { model_->removeObject(selectedSource()); });
-    addKey(QKeySequence(tr("Ctrl+D")), [this] { model_->duplicateObject(selectedSource()); });
+    duplicateAction_ = addAction(tr("D&uplicate Object"), QKeySequence(tr("Ctrl+D")),
+                                 [this] { model_->duplicateObject(selectedSource()); });
+    deleteAction_ = addAction(tr("&Delete Object"), QKeySequence::Delete,
+                              [this] { model_->removeObject(selectedSource()); });
+    renameAction_ = addAction(tr("Re&name Object"), QKeySequence(Qt::Key_F2), [this] {
+        view_->setFocus();
+        view_->edit(view_->currentIndex().siblingAtColumn(0));
+    });
     duplicate->setToolTip(tr("Duplicate the selected object (Ctrl+D)"));
     remove->setToolTip(tr("Delete the selected object (Del)"));
 
@@ -104,6 +114,8 @@ ObjectPath SceneDock::selectedPath() const {
 }
 
 void SceneDock::emitSelection() {
+    const bool any = selectedSource().isValid();
+    for (QAction* a : {duplicateAction_, deleteAction_, renameAction_}) a->setEnabled(any);
     QString name = model_->objectName(selectedSource());
     if (name == selected_)
         return;

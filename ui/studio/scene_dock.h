@@ -6,6 +6,7 @@
 // requests from elsewhere (a pick in the viewport).
 #pragma once
 
+#include <QAction>
 #include <QLineEdit>
 #include <QSortFilterProxyModel>
 #include <QTreeView>
@@ -26,6 +27,12 @@ public:
     QLineEdit* filter() const { return filter_; }
     /// The selected object's path, or {} when nothing is selected.
     ObjectPath selectedPath() const;
+    /// Duplicate (Ctrl+D), delete (Del) and rename (F2) the selected object: the buttons'
+    /// and the Edit menu's actions, enabled while an object is selected. Their keys work
+    /// while the tree has the focus.
+    QAction* duplicateAction() const { return duplicateAction_; }
+    QAction* deleteAction() const { return deleteAction_; }
+    QAction* renameAction() const { return renameAction_; }
 
 public Q_SLOTS:
     /// Selects the object with this display name (empty clears the selection).
@@ -44,6 +51,9 @@ private:
     QTreeView* view_;
     QLineEdit* filter_;
     QString selected_;
+    QAction* duplicateAction_;
+    QAction* deleteAction_;
+    QAction* renameAction_;
 };
 
 }  // namespace irt::studio
