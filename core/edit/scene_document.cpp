@@ -246,6 +246,10 @@ AppliedEdit SceneDocument::apply(const Json& patch) {
     edit.forward = Json::diff(json_, canonical);
     edit.inverse = Json::diff(canonical, json_);
     edit.cameraOnly = !edit.forward.empty() && patchTouchesOnlyCamera(edit.forward);
+    // Nothing the diff sees changed (JSON compares -0.0 equal to 0.0): the document stays
+    // as it was, as a part's edit leaves it, so no change goes without its undo.
+    if (edit.empty())
+        return edit;
     json_ = std::move(canonical);
     dumpBytes_.reset();
     scene_ = std::make_shared<const SceneDescription>(std::move(scene));

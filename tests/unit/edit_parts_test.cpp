@@ -436,5 +436,24 @@ TEST(EditParts, AnUnchangedCameraIsAnEmptyEdit) {
     EXPECT_FALSE(edit.cameraOnly);
 }
 
+TEST(EditParts, MinusZeroOverZeroChangesNothingOnEitherPath) {
+    // JSON's diff sees -0.0 equal to 0.0, so the edit is empty; the document must then stay
+    // as it was, text included, whether the part's path or the whole scene's takes it (a
+    // test of /format sends the same patch the whole way).
+    SceneDocument doc = SceneDocument::load(IRT_SOURCE_DIR "/scenes/csg.json");
+    ASSERT_EQ(doc.json().at(Json::json_pointer("/objects/0/max/1")), 0.0);
+    const std::string text = doc.text();
+    const Json patch =
+        Json::array({{{"op", "replace"}, {"path", "/objects/0/max/1"}, {"value", -0.0}}});
+    Json whole = patch;
+    whole.push_back({{"op", "test"}, {"path", "/format"}, {"value", "irt-scene"}});
+    for (const Json& p : {patch, whole}) {
+        SCOPED_TRACE(p.dump());
+        EXPECT_TRUE(doc.apply(p).empty());
+        EXPECT_EQ(doc.text(), text);
+        EXPECT_EQ(doc.json().dump(), Json::parse(text).dump());
+    }
+}
+
 }  // namespace
 }  // namespace irt
