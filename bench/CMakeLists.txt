@@ -10,6 +10,10 @@ target_link_libraries(irt_fig16 PRIVATE irt_core irt_warnings PkgConfig::OIIO)
 if(TARGET irt_ui)
     add_executable(irt_bench_studio_latency studio_latency.cpp)
     target_link_libraries(irt_bench_studio_latency PRIVATE irt_ui irt_warnings)
+    # The GUI thread's whole share of an edit, every panel's refresh included.
+    add_executable(irt_bench_studio_edit studio_edit_gui.cpp)
+    target_link_libraries(irt_bench_studio_edit PRIVATE irt_ui irt_warnings)
+    target_compile_definitions(irt_bench_studio_edit PRIVATE IRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # The walkthrough under a memory cap (SPEC 7, Fig. 25): driven by bench/memory_bench.py.
