@@ -30,6 +30,7 @@
 #include "studio/annotations_dock.h"
 #include "studio/document.h"
 #include "studio/main_window.h"
+#include "studio/materials_dock.h"
 #include "studio/properties_dock.h"
 #include "studio/scene_dock.h"
 #include "studio/widgets.h"
@@ -269,6 +270,61 @@ private Q_SLOTS:
         QCOMPARE(window.document()->description().objects.size(), size_t(1));
         QVERIFY(!findObjectByName(window.document()->description(), "marble"));
         QCOMPARE(window.document()->undoStack()->count(), 3);
+    }
+
+    void panelsRebuildOnlyForWhatTheyShow() {
+        // A slider step on one part of the scene must not rebuild the panels that show
+        // other parts (on the museum each rebuild cost the GUI thread milliseconds), and a
+        // panel must still follow every change of what it shows, its own edits' undo
+        // included.
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.openFile(kScenes + "museum.json", false));
+        StudioDocument* doc = window.document();
+        window.sceneDock()->selectObject("bench_1");
+        QPointer<QLineEdit> nameField;
+        QTRY_VERIFY((nameField = window.findChild<PropertiesDock*>()->findChild<QLineEdit*>()));
+        QCOMPARE(nameField->text(), QString("bench_1"));
+        MaterialsDock* materials = window.materialsDock();
+        materials->selectMaterial("bronze");
+        const auto mark = [&] { materials->list()->item(0)->setData(Qt::UserRole + 7, 1); };
+        const auto marked = [&] {
+            return materials->list()->item(0)->data(Qt::UserRole + 7).isValid();
+        };
+        mark();
+
+        // A light's colour: neither Properties nor the materials list is built anew.
+        QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/lights/0/color", vec3Json(Vec3(0.3))),
+                               "light"));
+        QApplication::processEvents();
+        QVERIFY(nameField);
+        QVERIFY(marked());
+
+        // A material's value from elsewhere (a script, an undo): the Materials panel shows it.
+        QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/materials/bronze/roughness", 0.61),
+                               "roughness"));
+        QCOMPARE(materials->roughness()->field()->value(), 0.61);
+        QVERIFY(!marked());
+        QVERIFY(nameField);  // bench_1 shows no material's values
+
+        // The panel's own edit, then its undo: the field goes back with the scene.
+        mark();
+        materials->roughness()->field()->setValue(0.33);
+        QCOMPARE(doc->description().materials.at("bronze").roughness, 0.33);
+        QVERIFY(marked());  // its own edit: the field shows it already
+        doc->undoStack()->undo();
+        QCOMPARE(doc->description().materials.at("bronze").roughness, 0.61);
+        QCOMPARE(materials->roughness()->field()->value(), 0.61);
+
+        // The shown object moved from elsewhere: Properties is built anew, with its values.
+        const ObjectPath bench = *findObjectByName(doc->description(), "bench_1");
+        QVERIFY(
+            doc->applyEdit(setValuePatch(doc->json(), objectPointer(bench) + "/transform/translate",
+                                         vec3Json(Vec3(1.0, 0.0, 2.0))),
+                           "move"));
+        QApplication::processEvents();
+        QTRY_VERIFY(!nameField);
     }
 
     void aFailedUndoLeavesTheSceneModified() {

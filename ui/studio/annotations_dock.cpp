@@ -100,11 +100,7 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
         showNote();
         emitFocus();
     });
-    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
-        if (!cameraOnly && !editing_)
-            refreshList();
-    });
-    connect(doc_, &StudioDocument::reset, this, &AnnotationsDock::refreshList);
+    refreshOnChange(this, doc_, {"annotations", "views"}, &editing_, [this] { refreshList(); });
     refreshList();
 }
 

@@ -102,11 +102,7 @@ LightsDock::LightsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), 
              tr("Light falloff"));
     });
     connect(list_, &QListWidget::currentRowChanged, this, &LightsDock::showLight);
-    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
-        if (!cameraOnly && !editing_)
-            refreshList();
-    });
-    connect(doc_, &StudioDocument::reset, this, &LightsDock::refreshList);
+    refreshOnChange(this, doc_, {"lights"}, &editing_, [this] { refreshList(); });
     refreshList();
 }
 

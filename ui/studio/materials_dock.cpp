@@ -91,11 +91,7 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
         },
         [this] { refreshList(); });
     connect(list_, &QListWidget::currentRowChanged, this, &MaterialsDock::showMaterial);
-    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
-        if (!cameraOnly && !editing_)
-            refreshList();
-    });
-    connect(doc_, &StudioDocument::reset, this, &MaterialsDock::refreshList);
+    refreshOnChange(this, doc_, {"materials", "textures"}, &editing_, [this] { refreshList(); });
     refreshList();
 }
 

@@ -67,7 +67,12 @@ PropertiesDock::PropertiesDock(StudioDocument* doc, QWidget* parent) : QWidget(p
     layout_ = new QFormLayout(form_);
     scroll->setWidget(form_);
     connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
-        if (!cameraOnly && !editing_)
+        if (cameraOnly)
+            return;
+        Json now = shownNow();
+        if (editing_)  // our own edit: the fields show it already
+            shown_ = std::move(now);
+        else if (now != shown_)
             rebuild();
     });
     connect(doc_, &StudioDocument::reset, this, [this] { showObject(QString()); });
@@ -151,8 +156,21 @@ void PropertiesDock::rebuild() {
     }
 }
 
+Json PropertiesDock::shownNow() const {
+    const std::optional<ObjectPath> path = resolve(doc_->description(), name_.toStdString());
+    if (!path)
+        return nullptr;
+    Json materials = Json::array();
+    for (const auto& [m, _] : doc_->description().materials) materials.push_back(m);
+    return {{"path", *path},
+            {"title", objectDisplayName(doc_->description(), *path)},
+            {"object", doc_->json().at(Json::json_pointer(objectPointer(*path)))},
+            {"materials", std::move(materials)}};
+}
+
 void PropertiesDock::buildRows() {
     while (layout_->rowCount() > 0) layout_->removeRow(0);
+    shown_ = shownNow();
     path_ = resolve(doc_->description(), name_.toStdString());
     if (!path_) {
         addRow(QString(), new QLabel(tr("Select an object in the Scene panel."), form_));

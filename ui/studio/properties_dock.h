@@ -34,10 +34,15 @@ private:
     void scheduleRebuild();
     void edit(const std::string& pointer, const Json& value, const QString& label);
     void addRow(const QString& label, QWidget* field);
+    /// What the rows show of the scene: the object's place, title and JSON, and the
+    /// materials it may choose. An edit that leaves it alone (another object's, a
+    /// material's values, a light's) needs no new rows.
+    Json shownNow() const;
 
     StudioDocument* doc_;
     QString name_;
     std::optional<ObjectPath> path_;
+    Json shown_;  ///< shownNow() when the rows were built
     QWidget* form_ = nullptr;
     QFormLayout* layout_ = nullptr;
     bool editing_ = false;  ///< the change being announced is our own edit

@@ -107,14 +107,17 @@ void SceneTreeModel::refresh() {
     bool sameShape = old.size() == nodes_.size() && oldRoots == roots_;
     for (size_t i = 0; sameShape && i < old.size(); ++i) sameShape = old[i].path == nodes_[i].path;
     if (sameShape) {
-        if (!nodes_.empty())
-            Q_EMIT dataChanged(index(0, 0), index(rowCount() - 1, ColumnCount - 1));
-        for (size_t i = 0; i < nodes_.size(); ++i)
-            if (!nodes_[i].children.empty()) {
-                QModelIndex p = indexOf(nodes_[i].path);
-                Q_EMIT dataChanged(index(0, 0, p),
-                                   index(int(nodes_[i].children.size()) - 1, ColumnCount - 1, p));
+        // Only the rows whose labels changed: an edit of a material's or a light's values
+        // changes none, and every signal costs the filter proxy and the view a pass.
+        for (size_t i = 0; i < nodes_.size(); ++i) {
+            const Node& a = old[i];
+            const Node& b = nodes_[i];
+            if (a.name != b.name || a.type != b.type || a.material != b.material ||
+                a.composite != b.composite) {
+                const QModelIndex row = indexOf(b.path);
+                Q_EMIT dataChanged(row, row.siblingAtColumn(ColumnCount - 1));
             }
+        }
         return;
     }
     std::swap(old, nodes_);

@@ -122,11 +122,7 @@ TexturesDock::TexturesDock(StudioDocument* doc, QWidget* parent) : QWidget(paren
         },
         [this] { refreshList(); });
     connect(list_, &QListWidget::currentRowChanged, this, &TexturesDock::showTexture);
-    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
-        if (!cameraOnly && !editing_)
-            refreshList();
-    });
-    connect(doc_, &StudioDocument::reset, this, &TexturesDock::refreshList);
+    refreshOnChange(this, doc_, {"textures"}, &editing_, [this] { refreshList(); });
     refreshList();
 }
 

@@ -58,11 +58,7 @@ ViewsDock::ViewsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
         },
         [this] { refreshList(); });
     connect(list_, &QListWidget::currentRowChanged, this, &ViewsDock::showView);
-    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
-        if (!cameraOnly)
-            refreshList();
-    });
-    connect(doc_, &StudioDocument::reset, this, &ViewsDock::refreshList);
+    refreshOnChange(this, doc_, {"views"}, nullptr, [this] { refreshList(); });
     refreshList();
 }
 

@@ -8,6 +8,7 @@
 #include <QSignalBlocker>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "image/image.h"
 #include "studio/document.h"
@@ -74,6 +75,32 @@ void selectName(QListWidget* list, const QString& name) {
             list->setCurrentRow(row);
             return;
         }
+}
+
+void refreshOnChange(QWidget* panel, StudioDocument* doc, std::vector<std::string> sections,
+                     const bool* editing, std::function<void()> refresh) {
+    const auto shown = [doc, sections = std::move(sections)] {
+        Json out = Json::object();
+        for (const std::string& s : sections)
+            if (doc->json().contains(s))
+                out[s] = doc->json()[s];
+        return out;
+    };
+    auto seen = std::make_shared<Json>(shown());
+    QObject::connect(doc, &StudioDocument::reset, panel, [seen, shown, refresh] {
+        *seen = shown();
+        refresh();
+    });
+    QObject::connect(doc, &StudioDocument::changed, panel,
+                     [seen, shown, editing, refresh](bool cameraOnly) {
+                         if (cameraOnly)
+                             return;
+                         Json now = shown();
+                         const bool changed = now != *seen;
+                         *seen = std::move(now);
+                         if (changed && !(editing && *editing))
+                             refresh();
+                     });
 }
 
 void makeRenameable(QListWidget* list, StudioDocument* doc, const QString& what,

@@ -64,6 +64,14 @@ void selectName(QListWidget* list, const QString& name);
 /// item), the patch `build(from, to)` is applied as the undoable step "Rename `what` from
 /// to to"; the renamed entry stays current, and a refused rename calls `refresh` so that
 /// the list shows the scene's name again.
+/// Connects a panel's `refresh` to the document: on a new or opened scene, and after an
+/// edit that changed one of the top-level sections `sections` of the scene's JSON, which
+/// are what the panel shows (a camera move changes none). While `*editing` is set the edit
+/// is the panel's own, which its fields show already. The connections keep what the panel
+/// last saw of those sections, so that a slider step on a material does not rebuild the
+/// lights' list.
+void refreshOnChange(QWidget* panel, StudioDocument* doc, std::vector<std::string> sections,
+                     const bool* editing, std::function<void()> refresh);
 void makeRenameable(QListWidget* list, StudioDocument* doc, const QString& what,
                     std::function<Json(const std::string& from, const std::string& to)> build,
                     std::function<void()> refresh);
