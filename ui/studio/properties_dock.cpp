@@ -157,7 +157,10 @@ void PropertiesDock::rebuild() {
 }
 
 Json PropertiesDock::shownNow() const {
-    const std::optional<ObjectPath> path = resolve(doc_->description(), name_.toStdString());
+    return shownAt(resolve(doc_->description(), name_.toStdString()));
+}
+
+Json PropertiesDock::shownAt(const std::optional<ObjectPath>& path) const {
     if (!path)
         return nullptr;
     Json materials = Json::array();
@@ -170,8 +173,8 @@ Json PropertiesDock::shownNow() const {
 
 void PropertiesDock::buildRows() {
     while (layout_->rowCount() > 0) layout_->removeRow(0);
-    shown_ = shownNow();
     path_ = resolve(doc_->description(), name_.toStdString());
+    shown_ = shownAt(path_);
     if (!path_) {
         addRow(QString(), new QLabel(tr("Select an object in the Scene panel."), form_));
         return;

@@ -38,6 +38,7 @@ private:
     /// materials it may choose. An edit that leaves it alone (another object's, a
     /// material's values, a light's) needs no new rows.
     Json shownNow() const;
+    Json shownAt(const std::optional<ObjectPath>& path) const;  ///< shownNow() of a resolved name
 
     StudioDocument* doc_;
     QString name_;
