@@ -42,7 +42,7 @@ ObjectDesc SceneReader::object(const Value& v, int depth, bool materialAbove, bo
     requireObject(v, "an object");
     if (depth > options_.maxObjectDepth)
         fail(v.path, "objects nested deeper than " + std::to_string(options_.maxObjectDepth) +
-                         " levels of groups and CSG nodes");
+                         " levels (a top-level object is level 1)");
     Value typeV = required(v, "type");
     static const std::vector<std::string> kTypes = {
         "sphere", "box", "cylinder", "cone", "disk", "polygon", "union", "intersection", "group"};

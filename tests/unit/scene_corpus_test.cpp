@@ -192,7 +192,7 @@ const BadScene kBadScenes[] = {
      4, 33, ""},
     {"texture_is_directory", "is not a regular file", "textures.here.file", 4, 33, ""},
     {"too_deep_json", "JSON nested deeper than 64 levels", "", 4, 77, ""},
-    {"too_deep_objects", "objects nested deeper than 4 levels of groups and CSG nodes",
+    {"too_deep_objects", "objects nested deeper than 4 levels (a top-level object is level 1)",
      "objects[0].children[0].children[0].children[0].children[0]", 7, 129, "maxObjectDepth4"},
     {"syntax_missing_comma", "invalid JSON: syntax error while parsing object", "", 7, 47, ""},
     {"syntax_trailing_comma", "invalid JSON", "", 6, 3, ""},
