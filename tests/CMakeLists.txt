@@ -67,6 +67,14 @@ if(IRT_BUILD_STUDIO AND TARGET irt-studio)
             -DABSENT=${shot} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
     set_tests_properties(ui.screenshot_of_an_unbuildable_scene PROPERTIES LABELS ui TIMEOUT 60
         ENVIRONMENT "QT_QPA_PLATFORM=offscreen;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
+    # A platform that does not start (an unreachable DISPLAY, an unknown QT_QPA_PLATFORM) is
+    # named, with status 2: not Qt's abort.
+    add_test(NAME ui.studio_without_a_working_platform
+        COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:irt-studio>" -DCODE=2
+            "-DREGEX=cannot open a window \\(DISPLAY=[^,]*, QT_QPA_PLATFORM=no_such_platform\\)"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+    set_tests_properties(ui.studio_without_a_working_platform PROPERTIES LABELS ui TIMEOUT 60
+        ENVIRONMENT "QT_QPA_PLATFORM=no_such_platform;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
 endif()
 
 # The Debian package (CPack) holds what it should.

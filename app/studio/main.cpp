@@ -15,6 +15,7 @@
 #include <QPainter>
 #include <QTimer>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "studio/attach_viewport.h"
@@ -22,6 +23,34 @@
 #include "studio/preferences.h"
 #include "studio/termination.h"
 #include "util/allocator.h"
+
+namespace {
+
+QtMessageHandler qtHandler = nullptr;
+
+/// While QApplication starts: Qt ends the process with qFatal (an abort, a core dump) when
+/// no platform plugin starts, as with a DISPLAY that cannot be reached or an unknown
+/// QT_QPA_PLATFORM. That is bad input, not a crash: say so and exit with status 2.
+void platformStartHandler(QtMsgType type, const QMessageLogContext& context, const QString& text) {
+    if (type != QtFatalMsg) {
+        if (qtHandler)
+            qtHandler(type, context, text);
+        else
+            std::fprintf(stderr, "%s\n", qPrintable(qFormatLogMessage(type, context, text)));
+        return;
+    }
+    const QByteArray display = qgetenv("DISPLAY"), platform = qgetenv("QT_QPA_PLATFORM");
+    std::fprintf(stderr,
+                 "irt-studio: cannot open a window (DISPLAY=%s, QT_QPA_PLATFORM=%s): %s\nRun it "
+                 "on a desktop, under xvfb-run, or render headless with `irt render "
+                 "scenes/museum.json --out museum.png`.\n",
+                 display.isEmpty() ? "(unset)" : display.constData(),
+                 platform.isEmpty() ? "(unset)" : platform.constData(), qPrintable(text));
+    std::fflush(stderr);
+    std::_Exit(2);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     irt::keepFreedFrameMemory();
@@ -33,7 +62,9 @@ int main(int argc, char** argv) {
                      "`irt render scenes/museum.json --out museum.png`.\n");
         return 2;
     }
+    qtHandler = qInstallMessageHandler(platformStartHandler);
     QApplication app(argc, argv);
+    qInstallMessageHandler(qtHandler);  // a later qFatal is a bug, and aborts as usual
     // The Preferences offer more render threads than cores; oneTBB caps every arena at the
     // cores (with a warning) unless the process raises its limit.
     const tbb::global_control threadLimit(tbb::global_control::max_allowed_parallelism,
