@@ -187,6 +187,12 @@ private Q_SLOTS:
         // A bare name goes beside the proposed file, not into the current folder.
         dialog.findChild<QLineEdit*>("renderPath")->setText("b.png");
         QCOMPARE(dialog.settings().path, dir.filePath("b.png"));
+        // A name typed without a type is a PNG; one with another type is refused above.
+        dialog.findChild<QLineEdit*>("renderPath")->setText("c");
+        QCOMPARE(dialog.settings().path, dir.filePath("c.png"));
+        dialog.findChild<QLineEdit*>("renderPath")->setText("d.");
+        QCOMPARE(dialog.settings().path, dir.filePath("d.png"));
+        dialog.findChild<QLineEdit*>("renderPath")->setText("b.png");
         dialog.accept();
         QCOMPARE(dialog.result(), int(QDialog::Accepted));
     }

@@ -122,7 +122,11 @@ ImageRenderSettings RenderImageDialog::settings() const {
     s.epsilon = epsilon_->value();
     // A name typed without a folder goes beside the file first proposed (the scene's
     // folder), not into whatever folder the studio was started from.
-    const QString typed = path_->text().trimmed();
+    QString typed = path_->text().trimmed();
+    // A name typed without a type is a PNG, as the file dialogs would make it.
+    const QString name = QFileInfo(typed).fileName();
+    if (!name.isEmpty() && QFileInfo(typed).suffix().isEmpty())
+        typed += name.endsWith('.') ? QStringLiteral("png") : QStringLiteral(".png");
     s.path = typed.isEmpty() || QDir::isAbsolutePath(typed)
                  ? typed
                  : QFileInfo(initial_.path).absoluteDir().absoluteFilePath(typed);
