@@ -61,6 +61,30 @@ irt_cli_test(out_is_stats 2 "--out and --stats name the same file" render
 irt_cli_test(debug_view_is_stats 2 "--stats and --debug-view paths name the same file" render
              ${IRT_SCENES}/sphere.json --size 8x8 --mode interp --out ${IRT_CLI_OUT}/dv.png
              --debug-view paths --stats ${IRT_CLI_OUT}/dv.paths.png ABSENT ${IRT_CLI_OUT}/dv.png)
+# A --stats that is one of the frames --out-dir receives, and an output name longer than
+# the folder takes, are refused before anything renders (else the render's work was lost,
+# or a frame replaced, with status 0).
+file(MAKE_DIRECTORY ${IRT_CLI_OUT}/stats_frames)
+irt_cli_test(walk_stats_is_a_frame 2 "--stats: '[^']*frame-0002.paths.png' is one of the frames"
+             walk ${IRT_SCENES}/occluder_walk.json --size 8x8 --frames 2 --mode interp
+             --out-dir ${IRT_CLI_OUT}/stats_frames --debug-view paths
+             --stats ${IRT_CLI_OUT}/stats_frames/frame-0002.paths.png
+             KEEP ${IRT_CLI_OUT}/stats_frames/frame-0002.paths.png)
+irt_cli_test(replay_stats_is_a_frame 2 "--stats: '[^']*frame_001.png' is one of the frames"
+             replay ${IRT_SCENES}/edit_stale.json
+             ${CMAKE_CURRENT_SOURCE_DIR}/data/edits/moved_caster.json --size 8x8
+             --out-dir ${IRT_CLI_OUT}/stats_frames
+             --stats ${IRT_CLI_OUT}/stats_frames/frame_001.png
+             KEEP ${IRT_CLI_OUT}/stats_frames/frame_001.png)
+# A name that is no frame (frame-9.png, a frame beyond the walk's) may be the stats.
+irt_cli_test(walk_stats_beside_frames 0 "" walk ${IRT_SCENES}/occluder_walk.json --size 8x8
+             --frames 2 --out-dir ${IRT_CLI_OUT}/stats_frames
+             --stats ${IRT_CLI_OUT}/stats_frames/frame-0003.png)
+string(REPEAT "a" 300 long_name)
+irt_cli_test(stats_name_too_long 2 "--stats: the file name '[a]+…' is 305 bytes long" render
+             ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/long_stats_name.png
+             --stats ${IRT_CLI_OUT}/${long_name}.json KEEP ${IRT_CLI_OUT}/long_stats_name.png)
+
 # A pipe or device is never renamed over (it would become a regular file), and every output
 # is checked before any is written: a debug view that cannot be written keeps the others.
 if(NOT EXISTS ${IRT_CLI_OUT}/stats.fifo)

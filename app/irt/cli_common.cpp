@@ -4,11 +4,13 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 
 #include <oneapi/tbb/info.h>
 
@@ -111,6 +113,34 @@ void requireDistinct(const std::string& flagA, const std::filesystem::path& a,
         throw UsageError{flagA + " and " + flagB + " name the same file '" + a.string() + "'"};
 }
 
+void requireNotAFrame(const std::filesystem::path& stats, const std::string& outDir,
+                      const std::string& prefix, int digits, int first, int last,
+                      const std::vector<std::string>& suffixes) {
+    namespace fs = std::filesystem;
+    if (stats.empty() || outDir.empty())
+        return;
+    std::error_code ec;
+    if (!fs::equivalent(stats.has_parent_path() ? stats.parent_path() : fs::path("."), outDir, ec))
+        return;
+    const std::string name = stats.filename().string();
+    if (name.rfind(prefix, 0) != 0)
+        return;
+    std::size_t end = prefix.size();
+    while (end < name.size() && name[end] >= '0' && name[end] <= '9') ++end;
+    const std::string digitsText = name.substr(prefix.size(), end - prefix.size());
+    int k = 0;
+    auto [at, error] = std::from_chars(digitsText.data(), digitsText.data() + digitsText.size(), k);
+    if (digitsText.empty() || error != std::errc() || k < first || k > last)
+        return;
+    char printed[32];
+    std::snprintf(printed, sizeof printed, "%0*d", digits, k);
+    if (digitsText != printed ||
+        std::find(suffixes.begin(), suffixes.end(), name.substr(end)) == suffixes.end())
+        return;
+    throw UsageError{"--stats: '" + stats.string() + "' is one of the frames that --out-dir '" +
+                     outDir + "' receives; writing both there would replace the frame"};
+}
+
 std::pair<int, int> parseSize(const std::string& text) {
     const auto x = text.find('x');
     auto number = [&](std::string_view s) {
@@ -143,7 +173,21 @@ void requireWritableFile(const std::string& flag, const std::filesystem::path& p
     std::error_code ec;
     if (fs::is_directory(path, ec))
         throw UsageError{flag + ": '" + path.string() + "' is a folder, not a file"};
-    requireWritableFolder(flag, path.has_parent_path() ? path.parent_path() : fs::path("."));
+    const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    requireWritableFolder(flag, folder);
+    // Found here rather than when the file is written, after the work.
+    const std::string name = path.filename().string();
+    const long nameMax = ::pathconf(folder.c_str(), _PC_NAME_MAX);
+    if (nameMax > 0 && name.size() > std::size_t(nameMax))
+        throw UsageError{flag + ": the file name '" + name.substr(0, 32) + "…' is " +
+                         std::to_string(name.size()) + " bytes long; folder '" + folder.string() +
+                         "' takes names of at most " + std::to_string(nameMax)};
+    const long pathMax = ::pathconf(folder.c_str(), _PC_PATH_MAX);
+    const std::string full = fs::absolute(path, ec).string();
+    if (pathMax > 0 && full.size() >= std::size_t(pathMax))
+        throw UsageError{flag + ": the path '" + path.string().substr(0, 32) + "…' is " +
+                         std::to_string(full.size()) +
+                         " bytes long, at least the system's limit of " + std::to_string(pathMax)};
     if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
         throw UsageError{flag + ": '" + path.string() +
                          "' is not a regular file (a device, pipe or socket is never replaced)"};
