@@ -85,6 +85,23 @@ irt_cli_test(stats_name_too_long 2 "--stats: the file name '[a]+…' is 305 byte
              ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/long_stats_name.png
              --stats ${IRT_CLI_OUT}/${long_name}.json KEEP ${IRT_CLI_OUT}/long_stats_name.png)
 
+# A frame's place in --out-dir that holds a folder is refused before any frame renders.
+file(MAKE_DIRECTORY ${IRT_CLI_OUT}/frame_in_the_way/frame-0002.png)
+irt_cli_test(walk_frame_is_a_folder 2 "--out-dir: '[^']*frame-0002.png' is a folder" walk
+             ${IRT_SCENES}/occluder_walk.json --size 8x8 --frames 2
+             --out-dir ${IRT_CLI_OUT}/frame_in_the_way
+             ABSENT ${IRT_CLI_OUT}/frame_in_the_way/frame-0001.png)
+# The statistics cannot be written (a 1 KiB file size limit, as a full disk would stop
+# them): the image was rendered and could be, but the old one stays, since every output is
+# committed only once all are written.
+add_test(NAME cli.failed_stats_write_keeps_the_old_image
+         COMMAND ${CMAKE_COMMAND}
+             "-DCMD=bash|-c|trap '' XFSZ && ulimit -f 1 && exec \"$0\" \"$@\"|$<TARGET_FILE:irt>|render|${IRT_SCENES}/sphere.json|--size|8x8|--mode|interp|--out|${IRT_CLI_OUT}/failed_stats.png|--stats|${IRT_CLI_OUT}/failed_stats.json"
+             -DCODE=1 "-DREGEX=failed_stats.json: cannot write: File too large"
+             -DKEEP=${IRT_CLI_OUT}/failed_stats.png -DABSENT=${IRT_CLI_OUT}/failed_stats.json
+             -P ${IRT_EXPECT})
+set_tests_properties(cli.failed_stats_write_keeps_the_old_image PROPERTIES LABELS cli TIMEOUT 300)
+
 # A pipe or device is never renamed over (it would become a regular file), and every output
 # is checked before any is written: a debug view that cannot be written keeps the others.
 if(NOT EXISTS ${IRT_CLI_OUT}/stats.fifo)

@@ -113,32 +113,47 @@ void requireDistinct(const std::string& flagA, const std::filesystem::path& a,
         throw UsageError{flagA + " and " + flagB + " name the same file '" + a.string() + "'"};
 }
 
-void requireNotAFrame(const std::filesystem::path& stats, const std::string& outDir,
-                      const std::string& prefix, int digits, int first, int last,
-                      const std::vector<std::string>& suffixes) {
-    namespace fs = std::filesystem;
-    if (stats.empty() || outDir.empty())
-        return;
-    std::error_code ec;
-    if (!fs::equivalent(stats.has_parent_path() ? stats.parent_path() : fs::path("."), outDir, ec))
-        return;
-    const std::string name = stats.filename().string();
+bool FrameFiles::contains(const std::string& name) const {
     if (name.rfind(prefix, 0) != 0)
-        return;
+        return false;
     std::size_t end = prefix.size();
     while (end < name.size() && name[end] >= '0' && name[end] <= '9') ++end;
     const std::string digitsText = name.substr(prefix.size(), end - prefix.size());
     int k = 0;
     auto [at, error] = std::from_chars(digitsText.data(), digitsText.data() + digitsText.size(), k);
     if (digitsText.empty() || error != std::errc() || k < first || k > last)
-        return;
+        return false;
     char printed[32];
     std::snprintf(printed, sizeof printed, "%0*d", digits, k);
-    if (digitsText != printed ||
-        std::find(suffixes.begin(), suffixes.end(), name.substr(end)) == suffixes.end())
+    return digitsText == printed &&
+           std::find(suffixes.begin(), suffixes.end(), name.substr(end)) != suffixes.end();
+}
+
+void requireFramesWritable(const std::string& outDir, const FrameFiles& frames,
+                           const std::filesystem::path& stats) {
+    namespace fs = std::filesystem;
+    if (outDir.empty())
         return;
-    throw UsageError{"--stats: '" + stats.string() + "' is one of the frames that --out-dir '" +
-                     outDir + "' receives; writing both there would replace the frame"};
+    std::error_code ec;
+    if (!stats.empty() &&
+        fs::equivalent(stats.has_parent_path() ? stats.parent_path() : fs::path("."), outDir, ec) &&
+        frames.contains(stats.filename().string()))
+        throw UsageError{"--stats: '" + stats.string() + "' is one of the frames that --out-dir '" +
+                         outDir + "' receives; writing both there would replace the frame"};
+    // Only what is there already can be in the way: one pass over the folder.
+    for (fs::directory_iterator it(outDir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (!frames.contains(name))
+            continue;
+        const fs::file_status status = fs::status(it->path(), ec);  // links followed
+        if (ec || fs::is_regular_file(status))
+            continue;
+        throw UsageError{"--out-dir: '" + it->path().string() + "' is " +
+                         (fs::is_directory(status)
+                              ? "a folder"
+                              : "not a regular file (a device, pipe or socket is never replaced)") +
+                         ", and a frame of this run goes there"};
+    }
 }
 
 std::pair<int, int> parseSize(const std::string& text) {

@@ -64,12 +64,21 @@ void requireNotAnInput(const std::string& flag, const std::filesystem::path& out
 void requireDistinct(const std::string& flagA, const std::filesystem::path& a,
                      const std::string& flagB, const std::filesystem::path& b);
 
-/// Throw UsageError if `stats` is one of the frames a run writes into `outDir`:
-/// `prefix` + the frame number, zero-padded to `digits` (as "%0*d" prints it), in
-/// [first, last], + one of `suffixes` (".png", ".paths.png", …).
-void requireNotAFrame(const std::filesystem::path& stats, const std::string& outDir,
-                      const std::string& prefix, int digits, int first, int last,
-                      const std::vector<std::string>& suffixes);
+/// The files a walk or replay writes into --out-dir: `prefix` + the frame number,
+/// zero-padded to `digits` (as "%0*d" prints it), in [first, last], + one of `suffixes`
+/// (".png", ".paths.png", …).
+struct FrameFiles {
+    std::string prefix;
+    int digits = 0, first = 0, last = 0;
+    std::vector<std::string> suffixes;
+
+    bool contains(const std::string& fileName) const;
+};
+
+/// Throw UsageError, before anything renders, if a frame cannot be written into `outDir`
+/// (one of them is a folder, device, pipe or socket there), or if `stats` is one of them.
+void requireFramesWritable(const std::string& outDir, const FrameFiles& frames,
+                           const std::filesystem::path& stats);
 
 /// The most --threads a command takes: oneTBB runs at most max(4 × cores, 256) threads
 /// whatever it is told, so up to 256 are honoured on every machine.

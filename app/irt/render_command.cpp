@@ -104,6 +104,10 @@ int runRender(const RenderArgs& args) {
             std::fprintf(stderr, "irt: interrupted; nothing written\n");
         return f.cancelled;
     };
+    // Every output is staged (written beside its file) and committed only once all are, so
+    // that one that cannot be written (a full disk) leaves every old file as it was.
+    std::vector<StagedFile> staged;
+    std::vector<std::string> wroteViews;
     nlohmann::json frameJson;
     FrameResult frame;
     std::optional<VerifyResult> verified;
@@ -149,10 +153,9 @@ int runRender(const RenderArgs& args) {
         }
         for (const std::string& view : args.debugViews) {
             const fs::path p = debugViewPath(out, view);
-            writeImage(debugView(view, f, base ? &base->image : nullptr, epsilon), p);
-            if (!args.quiet)
-                std::fprintf(stderr, "wrote %s (debug view '%s')\n", p.string().c_str(),
-                             view.c_str());
+            staged.push_back(
+                stageImage(debugView(view, f, base ? &base->image : nullptr, epsilon), p));
+            wroteViews.push_back("wrote " + p.string() + " (debug view '" + view + "')");
         }
         if (!args.quiet) {
             const double n = double(width) * height;
@@ -164,7 +167,7 @@ int runRender(const RenderArgs& args) {
     }
     if (interrupted(frame))
         return interruptedStatus();
-    writeImage(frame.image, out);
+    staged.push_back(stageImage(frame.image, out));
 
     if (!args.stats.empty()) {
         nlohmann::json frames = nlohmann::json::array({frameJson});
@@ -175,10 +178,13 @@ int runRender(const RenderArgs& args) {
                                 {"threads", effectiveThreads(args.threads)},
                                 {"frames", frames},
                                 {"summary", summaryJson(frames)}};
-        writeFileAtomic(args.stats, stats.dump(2) + "\n");
+        staged.emplace_back(args.stats, stats.dump(2) + "\n");
     }
-    if (!args.quiet)
+    for (StagedFile& file : staged) file.commit();
+    if (!args.quiet) {
+        for (const std::string& line : wroteViews) std::fprintf(stderr, "%s\n", line.c_str());
         printSummary(frame, out, width, height);
+    }
     if (verified) {
         std::fprintf(
             stderr, "verify: %llu violations (%llu pixels), max ratio %.4f, PSNR %.2f dB\n",

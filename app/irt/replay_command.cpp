@@ -100,7 +100,8 @@ int runReplay(const ReplayArgs& args) {
 
     SceneDocument doc = SceneDocument::load(args.scene, args.loadOptions());
     const EditScript script = loadEditScript(args.script);
-    requireNotAFrame(args.stats, args.outDir, "frame_", 3, 0, int(script.steps.size()), {".png"});
+    requireFramesWritable(args.outDir, {"frame_", 3, 0, int(script.steps.size()), {".png"}},
+                          args.stats);
     {
         // Every step must apply, validate and build before anything renders or is written.
         // Building finds what validating cannot: a texture that does not decode, a shape

@@ -86,9 +86,10 @@ int runWalk(const WalkArgs& args) {
         throw UsageError{"path '" + path->name + "' spans " + std::to_string(frames) +
                          " frames at one a keyframe unit, more than " + std::to_string(kMaxFrames) +
                          ": give --frames"};
-    std::vector<std::string> frameSuffixes = {".png"};
-    for (const std::string& view : args.debugViews) frameSuffixes.push_back("." + view + ".png");
-    requireNotAFrame(args.stats, args.outDir, "frame-", 4, 1, frames, frameSuffixes);
+    FrameFiles frameFiles{"frame-", 4, 1, frames, {".png"}};
+    for (const std::string& view : args.debugViews)
+        frameFiles.suffixes.push_back("." + view + ".png");
+    requireFramesWritable(args.outDir, frameFiles, args.stats);
     const int width = size ? size->first : desc.settings.width;
     const int height = size ? size->second : desc.settings.height;
     const double epsilon = args.epsilon.value_or(desc.settings.epsilon);

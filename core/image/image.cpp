@@ -122,6 +122,17 @@ bool isWritableImagePath(const std::filesystem::path& path) {
 }
 
 void writeImage(const Image& image, const std::filesystem::path& path) {
+    StagedFile staged = stageImage(image, path);
+    try {
+        staged.commit();
+    } catch (const ImageError&) {
+        throw;
+    } catch (const Error& e) {
+        throw ImageError(e.what());
+    }
+}
+
+StagedFile stageImage(const Image& image, const std::filesystem::path& path) {
     if (!isWritableImagePath(path))
         throw ImageError(path.string() + ": unsupported image type (use .png or .exr)");
     // Encoded in memory, then written by writeFileAtomic, which checks every write: OIIO's
@@ -151,7 +162,7 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
     if (!ok)
         throw ImageError(path.string() + ": cannot write: " + why);
     try {
-        writeFileAtomic(
+        return StagedFile(
             path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
     } catch (const Error& e) {
         throw ImageError(e.what());

@@ -11,6 +11,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "util/atomic_file.h"
 #include "util/frame_memory.h"
 
 namespace irt {
@@ -44,6 +45,9 @@ bool isWritableImagePath(const std::filesystem::path& path);
 
 /// Writes `image` to `path` (.png or .exr) atomically. Throws ImageError naming the file.
 void writeImage(const Image& image, const std::filesystem::path& path);
+/// writeImage's first half: the image encoded and written beside `path`, to be committed
+/// with the other outputs of a command (util/atomic_file.h). Throws ImageError.
+StagedFile stageImage(const Image& image, const std::filesystem::path& path);
 
 /// Reads an image as linear RGB (8-bit formats are linearised from sRGB). Throws
 /// ImageError naming the file.

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "util/error.h"
 
@@ -42,6 +43,10 @@ void requireReplaceableFile(const fs::path& target) {
 }  // namespace
 
 void writeFileAtomic(const fs::path& target, std::string_view contents) {
+    StagedFile(target, contents).commit();
+}
+
+StagedFile::StagedFile(const fs::path& target, std::string_view contents) : target_(target) {
     auto fail = [&](const std::string& why) {
         throw Error(target.string() + ": cannot write: " + why);
     };
@@ -93,9 +98,27 @@ void writeFileAtomic(const fs::path& target, std::string_view contents) {
     fd = -1;
     if (closed != 0)
         abandon("closing it");
-    if (::rename(tmp.c_str(), target.c_str()) != 0)
-        abandon("renaming it over the old file");
-    const int dirFd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    tmp_ = std::move(tmp);
+}
+
+StagedFile::StagedFile(StagedFile&& other) noexcept
+    : target_(std::move(other.target_)), tmp_(std::exchange(other.tmp_, fs::path())) {}
+
+StagedFile::~StagedFile() {
+    if (!tmp_.empty())
+        ::unlink(tmp_.c_str());
+}
+
+void StagedFile::commit() {
+    if (tmp_.empty())
+        return;
+    const fs::path tmp = std::exchange(tmp_, fs::path());
+    if (::rename(tmp.c_str(), target_.c_str()) != 0) {
+        const std::string why = std::strerror(errno);
+        ::unlink(tmp.c_str());
+        throw Error(target_.string() + ": cannot write: renaming it over the old file: " + why);
+    }
+    const int dirFd = ::open(folderOf(target_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dirFd >= 0) {  // make the rename itself durable; best effort
         (void)::fsync(dirFd);
         ::close(dirFd);

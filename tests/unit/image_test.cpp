@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <vector>
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -187,6 +188,34 @@ TEST(AtomicFile, NeverReplacesAPipeADeviceLinkOrAFolder) {
     EXPECT_TRUE(fs::is_directory(dir / "folder"));
     EXPECT_EQ(fs::status("/dev/null").type(), fs::file_type::character);
     EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 3);
+    fs::remove_all(dir);
+}
+
+TEST(AtomicFile, StagedFilesReplaceTheirTargetsOnlyWhenCommitted) {
+    const fs::path dir = tempDir("staged");
+    writeFileAtomic(dir / "a.txt", "old a");
+    writeFileAtomic(dir / "b.txt", "old b");
+    {
+        StagedFile a(dir / "a.txt", "new a");
+        EXPECT_EQ(readAll(dir / "a.txt"), "old a");  // written beside it, not over it
+        EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 3);
+        // The second output cannot be written: the first is then dropped, uncommitted.
+        irt::testing::withFileSizeLimit(4, [&] {
+            EXPECT_THROW(StagedFile(dir / "b.txt", "new b, too long"), Error);
+        });
+    }
+    EXPECT_EQ(readAll(dir / "a.txt"), "old a");
+    EXPECT_EQ(readAll(dir / "b.txt"), "old b");
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
+    std::vector<StagedFile> both;
+    both.emplace_back(dir / "a.txt", "new a");
+    both.emplace_back(dir / "b.txt", "new b");
+    for (StagedFile& f : both) f.commit();
+    EXPECT_EQ(readAll(dir / "a.txt"), "new a");
+    EXPECT_EQ(readAll(dir / "b.txt"), "new b");
+    both.clear();  // committed: nothing left to remove
+    EXPECT_EQ(readAll(dir / "a.txt"), "new a");
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
     fs::remove_all(dir);
 }
 
