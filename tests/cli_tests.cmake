@@ -246,7 +246,7 @@ irt_cli_test(walk.no_gl 0 "warning: no OpenGL context.*verify: 0 violations" wal
              ${IRT_SCENES}/occluder_walk.json --frames 2 --size 64x48 --verify)
 set_tests_properties(cli.walk.no_gl PROPERTIES ENVIRONMENT IRT_GL=none)
 irt_cli_test(walk.bad_path 2 "no path 'nope'" walk ${IRT_SCENES}/occluder_walk.json --path nope)
-irt_cli_test(walk.no_paths 2 "no camera paths" walk ${IRT_SCENES}/sphere.json)
+irt_cli_test(walk.no_paths 2 "sphere.json: the scene has no camera paths" walk ${IRT_SCENES}/sphere.json)
 # Eyes 10^5 and 10^7 away (narrow fields of view): the cones were hit up to 4·10^-5 off
 # their surface and base shadowed them by themselves (62× and 309× over ε at these sizes).
 set(IRT_FAR_EYE ${CMAKE_CURRENT_SOURCE_DIR}/data/far_eye)

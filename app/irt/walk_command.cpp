@@ -73,7 +73,8 @@ int runWalk(const WalkArgs& args) {
 
     const SceneDescription desc = loadScene(args.scene, args.loadOptions());
     if (desc.paths.empty())
-        throw UsageError{"the scene has no camera paths (see 'paths' in docs/scene-format.md)"};
+        throw UsageError{args.scene +
+                         ": the scene has no camera paths (see 'paths' in docs/scene-format.md)"};
     const PathDesc* path = args.path.empty() ? &desc.paths.front() : desc.findPath(args.path);
     if (!path) {
         std::string names;
@@ -83,9 +84,10 @@ int runWalk(const WalkArgs& args) {
     }
     const int frames = args.frames > 0 ? args.frames : defaultFrameCount(*path);
     if (frames > kMaxFrames)
-        throw UsageError{"path '" + path->name + "' spans " + std::to_string(frames) +
-                         " frames at one a keyframe unit, more than " + std::to_string(kMaxFrames) +
-                         ": give --frames"};
+        throw UsageError{args.scene + ": path '" + path->name + "' spans " +
+                         std::to_string(frames) +
+                         " frames at one frame per keyframe unit, more than " +
+                         std::to_string(kMaxFrames) + ": give --frames"};
     FrameFiles frameFiles{"frame-", 4, 1, frames, {".png"}};
     for (const std::string& view : args.debugViews)
         frameFiles.suffixes.push_back("." + view + ".png");
