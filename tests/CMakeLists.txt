@@ -33,9 +33,15 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake OPTIONAL)
 # QTEST_MAIN), run headless on Qt's offscreen platform.
 file(GLOB IRT_UI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui/*_test.cpp)
 if(IRT_BUILD_STUDIO AND TARGET irt_ui)
+    # Everything the tests labelled `ui` run, for a sanitizer build that makes only these.
+    add_custom_target(irt_ui_tests)
+    if(TARGET irt-studio)
+        add_dependencies(irt_ui_tests irt-studio)
+    endif()
     foreach(src ${IRT_UI_TEST_SOURCES})
         get_filename_component(name ${src} NAME_WE)
         add_executable(${name} ${src})
+        add_dependencies(irt_ui_tests ${name})
         set_target_properties(${name} PROPERTIES AUTOMOC ON)
         target_link_libraries(${name} PRIVATE irt_ui irt_warnings Qt6::Test)
         target_compile_definitions(${name} PRIVATE IRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

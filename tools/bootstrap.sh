@@ -101,6 +101,15 @@ test)
             done
             trap - EXIT INT TERM
             [[ $failed == 0 ]] || exit 1
+            # The studio's tests too, under AddressSanitizer + UBSan: the viewport's render
+            # thread, the docks and the files (about a minute). Not under ThreadSanitizer:
+            # Qt's libraries are not instrumented, so TSan cannot see their locks and queued
+            # signals order what crosses threads, and would report those hand-overs.
+            if [[ $preset == asan ]]; then
+                cmake --build --preset asan -j "$jobs" --target irt_ui_tests
+                echo "irt: studio tests under asan"
+                ctest --preset asan -L ui -j "$jobs"
+            fi
         done
     fi
     ;;
