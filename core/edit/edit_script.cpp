@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "scene/json_locate.h"
+#include "scene/json_parse.h"
 #include "util/error.h"
 
 namespace irt {
@@ -22,14 +23,13 @@ using Json = nlohmann::json;
 constexpr int kMaxJsonDepth = 64;
 constexpr std::uintmax_t kMaxFileBytes = 64u << 20;
 
-/// Thrown by the parse callback when nesting exceeds kMaxJsonDepth.
-struct DepthExceeded {};
-
 /// How a value reads in a message after "got ".
 std::string describe(const Json& v) {
     std::string text = v.dump();
     if (text.size() > 40)
         text = text.substr(0, 37) + "...";
+    if (v.is_null() || v.is_boolean())  // not "null null"
+        return text;
     return std::string(v.type_name()) + " " + text;
 }
 
@@ -167,38 +167,6 @@ private:
     fs::path file_;
 };
 
-Json parseJson(std::string_view text, const fs::path& file) {
-    Json::parser_callback_t limitDepth = [](int depth, Json::parse_event_t event, Json&) {
-        if ((event == Json::parse_event_t::object_start ||
-             event == Json::parse_event_t::array_start) &&
-            depth >= kMaxJsonDepth)
-            throw DepthExceeded{};
-        return true;
-    };
-    try {
-        return Json::parse(text.begin(), text.end(), limitDepth);
-    } catch (const DepthExceeded&) {
-        LineColumn lc;
-        if (auto at = findNestingBeyond(text, kMaxJsonDepth))
-            lc = lineColumnAt(text, *at);
-        throw SceneError(file, "", lc.line, lc.column,
-                         "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-    } catch (const Json::parse_error& e) {
-        const LineColumn lc = lineColumnAt(text, e.byte > 0 ? e.byte - 1 : 0);
-        const std::string what = e.what();
-        const auto at = what.find("parse error");
-        const auto colon = at == std::string::npos ? at : what.find(": ", at);
-        throw SceneError(
-            file, "", lc.line, lc.column,
-            "invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
-    } catch (const Json::exception& e) {
-        LineColumn lc;
-        if (auto at = findOverflowingNumber(text))
-            lc = lineColumnAt(text, *at);
-        throw SceneError(file, "", lc.line, lc.column, std::string("invalid JSON: ") + e.what());
-    }
-}
-
 Json vec3Json(const Vec3& v) {
     return Json::array({v.x, v.y, v.z});
 }
@@ -210,7 +178,7 @@ EditScript parseEditScript(std::string_view text, const fs::path& fileForErrors)
         throw SceneError(fileForErrors, "", 0, 0,
                          "edit script is " + std::to_string(text.size()) +
                              " bytes, more than the limit of " + std::to_string(kMaxFileBytes));
-    const Json root = parseJson(text, fileForErrors);
+    const Json root = parseJsonText(text, fileForErrors, kMaxJsonDepth);
     if (auto dup = findDuplicateKey(text)) {
         const LineColumn lc = lineColumnAt(text, dup->keyOffset);
         throw SceneError(fileForErrors, dup->path.str(), lc.line, lc.column,

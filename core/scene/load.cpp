@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/json_locate.h"
+#include "scene/json_parse.h"
 #include "scene/scene_reader.h"
 #include "util/error.h"
 
@@ -392,55 +393,13 @@ namespace {
 using detail::Json;
 namespace fs = std::filesystem;
 
-/// Thrown by the parse callback when nesting exceeds LoadOptions::maxJsonDepth.
-struct DepthExceeded {};
-
 Json parseJson(std::string_view text, const fs::path& file, const LoadOptions& options) {
     if (text.size() > options.maxFileBytes)
         throw SceneError(file, "", 0, 0,
                          "scene file is " + std::to_string(text.size()) +
                              " bytes, more than the limit of " +
                              std::to_string(options.maxFileBytes) + " bytes");
-    const int maxDepth = options.maxJsonDepth;
-    Json::parser_callback_t limitDepth = [maxDepth](int depth, Json::parse_event_t event, Json&) {
-        if ((event == Json::parse_event_t::object_start ||
-             event == Json::parse_event_t::array_start) &&
-            depth >= maxDepth)
-            throw DepthExceeded{};
-        return true;
-    };
-    try {
-        return Json::parse(text.begin(), text.end(), limitDepth);
-    } catch (const DepthExceeded&) {
-        int line = 0, column = 0;
-        if (auto at = findNestingBeyond(text, maxDepth)) {
-            LineColumn lc = lineColumnAt(text, *at);
-            line = lc.line;
-            column = lc.column;
-        }
-        throw SceneError(file, "", line, column,
-                         "JSON nested deeper than " + std::to_string(maxDepth) + " levels");
-    } catch (const Json::parse_error& e) {
-        std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-        LineColumn lc = lineColumnAt(text, offset);
-        std::string what = e.what();
-        auto at = what.find("parse error");
-        auto colon = at == std::string::npos ? at : what.find(": ", at);
-        std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
-        throw SceneError(file, "", lc.line, lc.column, "invalid JSON: " + reason);
-    } catch (const Json::out_of_range& e) {
-        if (auto at = findOverflowingNumber(text)) {
-            LineColumn lc = lineColumnAt(text, *at);
-            std::size_t end = text.find_first_of(",]} \t\r\n", *at);
-            std::string token(text.substr(*at, std::min<std::size_t>(end - *at, 40)));
-            throw SceneError(
-                file, "", lc.line, lc.column,
-                "expected a finite number, got " + token + " (out of the range of a double)");
-        }
-        throw SceneError(file, "", 0, 0, std::string("invalid JSON: ") + e.what());
-    } catch (const Json::exception& e) {
-        throw SceneError(file, "", 0, 0, std::string("invalid JSON: ") + e.what());
-    }
+    return parseJsonText(text, file, options.maxJsonDepth);
 }
 
 }  // namespace

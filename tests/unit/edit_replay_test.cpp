@@ -215,6 +215,20 @@ TEST(EditScript, ErrorsNameTheFileAndTheStep) {
         EXPECT_EQ(e.jsonPath(), "steps");
     }
     {
+        const SceneError e = parseError(R"({"steps": null})");
+        EXPECT_NE(e.message().find("got null"), std::string::npos) << e.what();
+        EXPECT_EQ(e.message().find("null null"), std::string::npos) << e.what();
+    }
+    {
+        // Placed as the scene loader places it, not nlohmann's bare exception text.
+        const SceneError e =
+            parseError("{\"steps\": [\n  {\"camera\": {\"fov\": 1e999}}]}");
+        EXPECT_EQ(e.line(), 2);
+        EXPECT_EQ(e.column(), 22);
+        EXPECT_NE(e.message().find("expected a finite number, got 1e999"), std::string::npos)
+            << e.what();
+    }
+    {
         const SceneError e = parseError(R"({"edits": []})");
         EXPECT_EQ(e.jsonPath(), "edits");
     }
