@@ -163,8 +163,13 @@ void SceneReader::checkView(const Value& v, const Vec3& eye, const Vec3& target,
              w == Vec3(0.0) ? "expected a target different from the eye, got the same point"
                             : "expected a target farther from the eye (their distance "
                               "rounds to 0)");
-    if (!std::isfinite(lw))
-        fail(v.path.key("eye"), "expected coordinates small enough to compute the view direction");
+    if (!std::isfinite(lw)) {  // the larger of the two is the one to blame
+        auto largest = [](const Vec3& p) {
+            return std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+        };
+        fail(v.path.key(largest(target) > largest(eye) ? "target" : "eye"),
+             "expected coordinates small enough to compute the view direction");
+    }
     if (!up)
         return;
     const double lu = glm::length(*up);  // nonZeroVec3: positive and finite

@@ -180,6 +180,9 @@ const BadScene kBadScenes[] = {
      "expected a target farther from the eye (their distance rounds to 0)", "camera.target", 4, 47,
      ""},
     // Keyframes get the camera's range checks (an eye of 1e155 made Embree abort a walk).
+    // The far one of the two is named (the eye was, whichever it was).
+    {"camera_target_too_far", "expected coordinates small enough to compute the view direction",
+     "camera.target", 4, 42, ""},
     {"keyframe_eye_too_far", "expected coordinates small enough to compute the view direction",
      "paths[0].keyframes[1].eye", 7, 25, ""},
     {"keyframe_frame_too_large", "expected a frame between -1e9 and 1e9, got -1e+308",
