@@ -25,6 +25,8 @@ irt_cli_test(render_help 0 "--view" render --help)
 irt_cli_test(validate_help 0 "SCENE" validate --help)
 irt_cli_test(version 0 "irt 0.1.0" --version)
 irt_cli_test(no_command 2 "subcommand")
+irt_cli_test(unknown_command 2 "unknown command 'frobnicate' \\(commands: render, walk, replay, validate\\)"
+             frobnicate ${IRT_SCENES}/sphere.json)
 irt_cli_test(unknown_flag 2 "--frobnicate" render ${IRT_SCENES}/sphere.json --frobnicate)
 irt_cli_test(bad_size 2 "--size: expected WxH" render ${IRT_SCENES}/sphere.json --size 12by9
              --out ${IRT_CLI_OUT}/bad_size.png KEEP ${IRT_CLI_OUT}/bad_size.png)

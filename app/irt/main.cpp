@@ -3,6 +3,7 @@
 // `irt`: the command line. A thin layer over irt_core: it parses flags (CLI11), loads the
 // scene, runs the renderer and prints. Every core error is caught here and printed as one
 // message with a non-zero exit status; nothing escapes as a crash.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -32,6 +33,17 @@ int main(int argc, char** argv) {
     ValidateArgs validate;
     addValidateCommand(app, validate);
 
+    // CLI11 would call a mistyped command "A subcommand is required".
+    const std::vector<CLI::App*> commands = app.get_subcommands([](CLI::App*) { return true; });
+    if (argc > 1 && argv[1][0] != '-' &&
+        std::none_of(commands.begin(), commands.end(),
+                     [&](CLI::App* c) { return c->check_name(argv[1]); })) {
+        std::string names;
+        for (const CLI::App* c : commands) names += (names.empty() ? "" : ", ") + c->get_name();
+        std::cerr << "irt: unknown command '" << argv[1] << "' (commands: " << names
+                  << ")\n(run 'irt --help' for usage)\n";
+        return kBadInput;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
