@@ -221,8 +221,7 @@ TEST(EditScript, ErrorsNameTheFileAndTheStep) {
     }
     {
         // Placed as the scene loader places it, not nlohmann's bare exception text.
-        const SceneError e =
-            parseError("{\"steps\": [\n  {\"camera\": {\"fov\": 1e999}}]}");
+        const SceneError e = parseError("{\"steps\": [\n  {\"camera\": {\"fov\": 1e999}}]}");
         EXPECT_EQ(e.line(), 2);
         EXPECT_EQ(e.column(), 22);
         EXPECT_NE(e.message().find("expected a finite number, got 1e999"), std::string::npos)

@@ -200,9 +200,8 @@ TEST(AtomicFile, StagedFilesReplaceTheirTargetsOnlyWhenCommitted) {
         EXPECT_EQ(readAll(dir / "a.txt"), "old a");  // written beside it, not over it
         EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 3);
         // The second output cannot be written: the first is then dropped, uncommitted.
-        irt::testing::withFileSizeLimit(4, [&] {
-            EXPECT_THROW(StagedFile(dir / "b.txt", "new b, too long"), Error);
-        });
+        irt::testing::withFileSizeLimit(
+            4, [&] { EXPECT_THROW(StagedFile(dir / "b.txt", "new b, too long"), Error); });
     }
     EXPECT_EQ(readAll(dir / "a.txt"), "old a");
     EXPECT_EQ(readAll(dir / "b.txt"), "old b");
