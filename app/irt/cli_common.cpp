@@ -113,6 +113,12 @@ void requireDistinct(const std::string& flagA, const std::filesystem::path& a,
         throw UsageError{flagA + " and " + flagB + " name the same file '" + a.string() + "'"};
 }
 
+std::string FrameFiles::name(int k) const {
+    char number[32];
+    std::snprintf(number, sizeof number, "%0*d", digits, k);
+    return prefix + number;
+}
+
 bool FrameFiles::contains(const std::string& name) const {
     if (name.rfind(prefix, 0) != 0)
         return false;
@@ -123,9 +129,7 @@ bool FrameFiles::contains(const std::string& name) const {
     auto [at, error] = std::from_chars(digitsText.data(), digitsText.data() + digitsText.size(), k);
     if (digitsText.empty() || error != std::errc() || k < first || k > last)
         return false;
-    char printed[32];
-    std::snprintf(printed, sizeof printed, "%0*d", digits, k);
-    return digitsText == printed &&
+    return name.compare(0, end, this->name(k)) == 0 &&
            std::find(suffixes.begin(), suffixes.end(), name.substr(end)) != suffixes.end();
 }
 

@@ -72,6 +72,8 @@ struct FrameFiles {
     int digits = 0, first = 0, last = 0;
     std::vector<std::string> suffixes;
 
+    /// Frame `k`'s name without a suffix: `prefix` + `k` zero-padded to `digits`.
+    std::string name(int k) const;
     bool contains(const std::string& fileName) const;
 };
 

@@ -100,8 +100,8 @@ int runReplay(const ReplayArgs& args) {
 
     SceneDocument doc = SceneDocument::load(args.scene, args.loadOptions());
     const EditScript script = loadEditScript(args.script);
-    requireFramesWritable(args.outDir, {"frame_", 3, 0, int(script.steps.size()), {".png"}},
-                          args.stats);
+    const FrameFiles frameFiles{"frame_", 3, 0, int(script.steps.size()), {".png"}};
+    requireFramesWritable(args.outDir, frameFiles, args.stats);
     {
         // Every step must apply, validate and build before anything renders or is written.
         // Building finds what validating cannot: a texture that does not decode, a shape
@@ -215,9 +215,7 @@ int runReplay(const ReplayArgs& args) {
         fj["kind"] = kind;
         fj["render_ms"] = frame.wallMs;
         if (!args.outDir.empty()) {
-            char file[32];
-            std::snprintf(file, sizeof file, "frame_%03d.png", k);
-            writeImage(frame.image, fs::path(args.outDir) / file);
+            writeImage(frame.image, fs::path(args.outDir) / (frameFiles.name(k) + ".png"));
         }
         sequence.add(std::move(fj), frame.wallMs);
         if (!args.quiet) {

@@ -140,8 +140,7 @@ int runWalk(const WalkArgs& args) {
     // Ctrl+C stops the frame being rendered; the finished ones are kept (frames, stats).
     const CancelToken* stop = &interruptToken();
     for (int k = 0; k < frames && !stop->cancelled(); ++k) {
-        char name[32];
-        std::snprintf(name, sizeof name, "frame-%04d", k + 1);
+        const std::string name = frameFiles.name(k + 1);
         const Camera& camera = cameras[size_t(k)];
         nlohmann::json fj;
         FrameResult frame;
@@ -168,10 +167,10 @@ int runWalk(const WalkArgs& args) {
                 line += sequence.verify(frame, *base, epsilon, fj);
             for (const std::string& view : args.debugViews)
                 writeImage(debugView(view, f, base ? &base->image : nullptr, epsilon),
-                           fs::path(args.outDir) / (std::string(name) + "." + view + ".png"));
+                           fs::path(args.outDir) / (name + "." + view + ".png"));
         }
         if (!args.outDir.empty())
-            writeImage(frame.image, fs::path(args.outDir) / (std::string(name) + ".png"));
+            writeImage(frame.image, fs::path(args.outDir) / (name + ".png"));
         sequence.add(std::move(fj), frame.wallMs);
         if (!args.quiet)
             std::fprintf(stderr, "frame %d/%d: %.1f ms%s\n", k + 1, frames, frame.wallMs,

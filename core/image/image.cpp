@@ -135,8 +135,8 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
 StagedFile stageImage(const Image& image, const std::filesystem::path& path) {
     if (!isWritableImagePath(path))
         throw ImageError(path.string() + ": unsupported image type (use .png or .exr)");
-    // Encoded in memory, then written by writeFileAtomic, which checks every write: OIIO's
-    // PNG writer does not report a full disk, and would leave a truncated file.
+    // Encoded in memory, then staged by StagedFile, which checks every write: OIIO's PNG
+    // writer does not report a full disk, and would leave a truncated file.
     const bool png = lowerExtension(path) == ".png";
     const std::string name = path.filename().string();
     auto out = OIIO::ImageOutput::create(name);
