@@ -8,12 +8,13 @@ file(MAKE_DIRECTORY ${IRT_CLI_OUT})
 
 function(irt_cli_test name code regex)
     cmake_parse_arguments(
-        T "" "KEEP;ABSENT;STATS;BUILT;MIN_PIXELS;INTERRUPT;INTERRUPTED_STATS;FORBID" "" ${ARGN})
+        T "" "KEEP;ABSENT;WROTE;STATS;BUILT;MIN_PIXELS;INTERRUPT;INTERRUPTED_STATS;FORBID" "" ${ARGN})
     set(cmd $<TARGET_FILE:irt> ${T_UNPARSED_ARGUMENTS})
     list(JOIN cmd "|" cmd_joined)
     add_test(NAME cli.${name}
              COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd_joined}" -DCODE=${code} "-DREGEX=${regex}"
-                     -DKEEP=${T_KEEP} -DABSENT=${T_ABSENT} -DSTATS=${T_STATS} -DBUILT=${T_BUILT}
+                     -DKEEP=${T_KEEP} -DABSENT=${T_ABSENT} -DWROTE=${T_WROTE}
+                     -DSTATS=${T_STATS} -DBUILT=${T_BUILT}
                      -DMIN_PIXELS=${T_MIN_PIXELS} -DINTERRUPT=${T_INTERRUPT}
                      -DINTERRUPTED_STATS=${T_INTERRUPTED_STATS} "-DFORBID=${T_FORBID}"
                      -P ${IRT_EXPECT})
@@ -231,7 +232,8 @@ file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-occluder)
 irt_cli_test(walk.occluder 0 "frame 5/5: [0-9.]+ ms, ${IRT_WALK_FAST}.*verify: 0 violations"
              walk ${IRT_SCENES}/occluder_walk.json --path back --size 160x120 --verify --min-pixels 12
              --out-dir ${IRT_CLI_OUT}/walk-occluder --debug-view paths --debug-view reprojection
-             --debug-view spans --stats ${IRT_CLI_OUT}/walk-occluder.json)
+             --debug-view spans --stats ${IRT_CLI_OUT}/walk-occluder.json
+             WROTE ${IRT_CLI_OUT}/walk-occluder/frame-0005.spans.png)
 # A walk under a cap below its first frame's memory: every frame sweeps (to age 1), the
 # fast path reprojects what the sweep kept, and every frame still verifies.
 irt_cli_test(walk.memory_limit 0 "verify: 0 violations" walk ${IRT_SCENES}/museum.json
@@ -339,7 +341,8 @@ irt_cli_test(replay.memory_limit 0 "verify: 0 violations" replay ${IRT_SCENES}/e
              --evict-age 1 --min-pixels 12)
 irt_cli_test(replay.out_dir 0 "frame 6/6, step 6 .*verify: 0 violations" replay
              ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/moved_caster.json --verify --size 64x48
-             --no-fast-path --threads 1 --min-pixels 12 --out-dir ${IRT_CLI_OUT}/replay)
+             --no-fast-path --threads 1 --min-pixels 12 --out-dir ${IRT_CLI_OUT}/replay
+             WROTE ${IRT_CLI_OUT}/replay/frame_006.png)
 irt_cli_test(replay.base 0 "replay: 5 steps, 6 frames" replay ${IRT_SCENES}/edit_stale.json
              ${IRT_EDITS}/delete_mirror.json --mode base --size 64x48)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/replay-stats-missing)

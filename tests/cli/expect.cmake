@@ -5,17 +5,18 @@
 # MIN_PIXELS, when given).
 # With FORBID, that the output does not match that regular expression.
 # With ABSENT, that the run left no file at that path (a command that fails on a flag must
-# fail before it writes anything).
+# fail before it writes anything). With WROTE, that the run wrote a file at that path (removed
+# before it runs), as the user guide names it.
 # With INTERRUPT, the command gets SIGINT (Ctrl+C) after that many seconds; with
 # INTERRUPTED_STATS, that its stats file holds the frames it finished, says it was
 # interrupted and (the run was verified) counts no violations in its summary.
-#   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DFORBID=...] [-DKEEP=path] [-DABSENT=path]
+#   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DFORBID=...] [-DKEEP=path] [-DABSENT=path] [-DWROTE=path]
 #         [-DSTATS=file.json] [-DBUILT=stats.json [-DMIN_PIXELS=N]]
 #         [-DINTERRUPT=seconds [-DINTERRUPTED_STATS=file.json]] -P expect.cmake
 if(KEEP)
     file(WRITE ${KEEP} "sentinel contents")
 endif()
-foreach(stale ${ABSENT} ${INTERRUPTED_STATS})
+foreach(stale ${ABSENT} ${WROTE} ${INTERRUPTED_STATS})
     file(REMOVE ${stale})
 endforeach()
 string(REPLACE "|" ";" CMD "${CMD}")
@@ -41,6 +42,9 @@ if(KEEP)
     if(NOT kept STREQUAL "sentinel contents")
         message(FATAL_ERROR "${KEEP} was changed")
     endif()
+endif()
+if(WROTE AND NOT EXISTS ${WROTE})
+    message(FATAL_ERROR "${WROTE} was not written\n--- output ---\n${all}")
 endif()
 if(ABSENT AND EXISTS ${ABSENT})
     message(FATAL_ERROR "${ABSENT} was written\n--- output ---\n${all}")
