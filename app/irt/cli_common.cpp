@@ -256,6 +256,32 @@ std::string pathShares(const InterpFrame& frame, int width, int height) {
 FrameSequence::FrameSequence(const char* command, int frames, bool verify)
     : command_(command), asked_(frames), verify_(verify) {}
 
+SequenceFrame FrameSequence::render(int index, const Scene& scene, const Camera& camera,
+                                    const RenderOptions& options, InterpRenderer* renderer,
+                                    double epsilon, bool withBase, const CancelToken* stop) {
+    SequenceFrame out;
+    if (!renderer) {
+        out.base = renderBase(scene, camera, options, nullptr, stop);
+        out.cancelled = out.base->cancelled;
+        if (!out.cancelled)
+            out.stats = frameStatsJson(index, *out.base);
+        return out;
+    }
+    out.interp = renderer->render(camera, options, nullptr, stop);
+    if ((out.cancelled = out.interp->frame.cancelled))
+        return out;
+    out.stats = interpFrameJson(index, *out.interp, *renderer, epsilon);
+    out.line = pathShares(*out.interp, camera.width(), camera.height());
+    if (verify_ || withBase) {
+        out.base = renderBase(scene, camera, options, nullptr, stop);
+        if ((out.cancelled = out.base->cancelled))
+            return out;
+    }
+    if (verify_)
+        out.line += verify(out.interp->frame, *out.base, epsilon, out.stats);
+    return out;
+}
+
 nlohmann::json FrameSequence::interpFrameJson(int index, const InterpFrame& frame,
                                               const InterpRenderer& renderer, double epsilon) {
     nlohmann::json fj = frameStatsJson(index, frame.frame);

@@ -17,13 +17,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "interp/interp_renderer.h"
 #include "render/renderer.h"
 #include "scene/description.h"
-
-namespace irt {
-class InterpRenderer;
-struct InterpFrame;
-}  // namespace irt
 
 namespace irt::cli {
 
@@ -121,19 +117,31 @@ std::string pathShares(const InterpFrame& frame, int width, int height);
 /// What walk and replay keep over a sequence of frames: each finished frame's statistics,
 /// the verify tallies and the id buffer's one warning. It writes the stats file and gives
 /// the run's exit status.
+/// A frame of a walk or replay, as FrameSequence::render leaves it.
+struct SequenceFrame {
+    std::optional<InterpFrame> interp;  ///< interp mode: the frame, its paths and id buffer
+    /// Base mode: the frame. Interp mode: the base tracer's frame of the same camera, when
+    /// the run is verified or the caller asked for it; none otherwise.
+    std::optional<FrameResult> base;
+    nlohmann::json stats;  ///< the frame's entry in the stats file
+    std::string line;      ///< what the frame's progress line adds: paths, verification
+    bool cancelled = false;
+
+    /// The frame of the run's mode: the one written, timed and shown.
+    const FrameResult& result() const { return interp ? interp->frame : *base; }
+};
+
 class FrameSequence {
 public:
     /// `command` names the run in its closing lines; `frames` is how many were asked for.
     FrameSequence(const char* command, int frames, bool verify);
 
-    /// The statistics of interp frame `index`: its own, the cache's and epsilon. Prints one
-    /// warning, the first time a frame's id buffer failed (its fast path is off).
-    nlohmann::json interpFrameJson(int index, const InterpFrame& frame,
-                                   const InterpRenderer& renderer, double epsilon);
-    /// Checks `frame` against `base`: sets fj["verify"], adds to the tallies and returns
-    /// "; base B ms (Sx); N violations" for the frame's line.
-    std::string verify(const FrameResult& frame, const FrameResult& base, double epsilon,
-                       nlohmann::json& fj);
+    /// Renders frame `index` of `camera`: through `renderer` (its scene is `scene`) when
+    /// given, else by the base tracer. In interp mode the base tracer renders the frame
+    /// too when the run is verified or `withBase`, and the frame is checked against it.
+    SequenceFrame render(int index, const Scene& scene, const Camera& camera,
+                         const RenderOptions& options, InterpRenderer* renderer, double epsilon,
+                         bool withBase, const CancelToken* stop);
     /// A finished frame.
     void add(nlohmann::json fj, double wallMs);
 
@@ -153,6 +161,15 @@ public:
     int finish() const;
 
 private:
+    /// The statistics of interp frame `index`: its own, the cache's and epsilon. Prints one
+    /// warning, the first time a frame's id buffer failed (its fast path is off).
+    nlohmann::json interpFrameJson(int index, const InterpFrame& frame,
+                                   const InterpRenderer& renderer, double epsilon);
+    /// Checks `frame` against `base`: sets fj["verify"], adds to the tallies and returns
+    /// "; base B ms (Sx); N violations" for the frame's line.
+    std::string verify(const FrameResult& frame, const FrameResult& base, double epsilon,
+                       nlohmann::json& fj);
+
     const char* command_;
     int asked_;
     bool verify_;

@@ -177,38 +177,24 @@ int runReplay(const ReplayArgs& args) {
             }
         }
         const Camera camera(doc.description().camera, width, height);
-        nlohmann::json fj;
-        FrameResult frame;
-        std::string line;
-        if (!interp) {
-            frame = renderBase(*scene, camera, options, nullptr, stop);
-            if (frame.cancelled)
-                break;
-            fj = frameStatsJson(k, frame);
-        } else {
-            const InterpFrame f = renderer->render(camera, options, nullptr, stop);
-            if (f.frame.cancelled)
-                break;
-            frame = f.frame;
-            fj = sequence.interpFrameJson(k, f, *renderer, epsilon);
+        SequenceFrame f = sequence.render(k, *scene, camera, options,
+                                          renderer ? &*renderer : nullptr, epsilon, false, stop);
+        if (f.cancelled)
+            break;
+        const FrameResult& frame = f.result();
+        nlohmann::json& fj = f.stats;
+        if (renderer) {
             addEditStats(fj, edit);
             applyMs += edit.applyMs;
-            char buf[160];
             if (k > 0 && kind != "camera") {
+                char buf[160];
                 std::snprintf(buf, sizeof buf,
                               "; apply %.2f ms (find %.2f ms): %llu of %llu invalidated, %llu "
                               "re-weighted, %llu retinted",
                               edit.applyMs, edit.findMs, (unsigned long long)edit.invalidated,
                               (unsigned long long)edit.alive, (unsigned long long)edit.reweighted,
                               (unsigned long long)edit.retinted);
-                line += buf;
-            }
-            line += pathShares(f, width, height);
-            if (args.verify) {
-                const FrameResult base = renderBase(*scene, camera, options, nullptr, stop);
-                if (base.cancelled)
-                    break;
-                line += sequence.verify(frame, base, epsilon, fj);
+                f.line.insert(0, buf);
             }
         }
         fj["name"] = name;
@@ -222,7 +208,7 @@ int runReplay(const ReplayArgs& args) {
             const std::string label =
                 k == 0 ? std::string("load") : stepLabel(script, std::size_t(k - 1));
             std::printf("frame %d/%d, %s [%s]: %.1f ms%s\n", k, frames - 1, label.c_str(),
-                        kind.c_str(), frame.wallMs, line.c_str());
+                        kind.c_str(), frame.wallMs, f.line.c_str());
             std::fflush(stdout);
         }
     }

@@ -142,39 +142,22 @@ int runWalk(const WalkArgs& args) {
     for (int k = 0; k < frames && !stop->cancelled(); ++k) {
         const std::string name = frameFiles.name(k + 1);
         const Camera& camera = cameras[size_t(k)];
-        nlohmann::json fj;
-        FrameResult frame;
-        std::string line;
-        if (!interp) {
-            frame = renderBase(scene, camera, options, nullptr, stop);
-            if (frame.cancelled)
-                break;
-            fj = frameStatsJson(k, frame);
-        } else {
-            const InterpFrame f = renderer->render(camera, options, nullptr, stop);
-            if (f.frame.cancelled)
-                break;
-            frame = f.frame;
-            fj = sequence.interpFrameJson(k, f, *renderer, epsilon);
-            std::optional<FrameResult> base;
-            if (args.verify ||
-                std::count(args.debugViews.begin(), args.debugViews.end(), "error") > 0)
-                base = renderBase(scene, camera, options, nullptr, stop);
-            if (base && base->cancelled)
-                break;
-            line = pathShares(f, width, height);
-            if (args.verify)
-                line += sequence.verify(frame, *base, epsilon, fj);
-            for (const std::string& view : args.debugViews)
-                writeImage(debugView(view, f, base ? &base->image : nullptr, epsilon),
-                           fs::path(args.outDir) / (name + "." + view + ".png"));
-        }
+        SequenceFrame f = sequence.render(
+            k, scene, camera, options, renderer ? &*renderer : nullptr, epsilon,
+            std::count(args.debugViews.begin(), args.debugViews.end(), "error") > 0, stop);
+        if (f.cancelled)
+            break;
+        const FrameResult& frame = f.result();
+        // Debug views are interp mode's (checked with the flags).
+        for (const std::string& view : args.debugViews)
+            writeImage(debugView(view, *f.interp, f.base ? &f.base->image : nullptr, epsilon),
+                       fs::path(args.outDir) / (name + "." + view + ".png"));
         if (!args.outDir.empty())
             writeImage(frame.image, fs::path(args.outDir) / (name + ".png"));
-        sequence.add(std::move(fj), frame.wallMs);
+        sequence.add(std::move(f.stats), frame.wallMs);
         if (!args.quiet)
             std::fprintf(stderr, "frame %d/%d: %.1f ms%s\n", k + 1, frames, frame.wallMs,
-                         line.c_str());
+                         f.line.c_str());
     }
 
     if (!args.stats.empty())
