@@ -88,6 +88,17 @@ irt_cli_test(stats_name_too_long 2 "--stats: the file name '[a]+…' is 305 byte
              ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/long_stats_name.png
              --stats ${IRT_CLI_OUT}/${long_name}.json KEEP ${IRT_CLI_OUT}/long_stats_name.png)
 
+# An --out that is a symbolic link is written through: the file it names is made, and the
+# link stays. A link loop is refused before anything renders.
+file(MAKE_DIRECTORY ${IRT_CLI_OUT}/link_target)
+file(CREATE_LINK link_target/through.png ${IRT_CLI_OUT}/through_link.png SYMBOLIC)
+irt_cli_test(out_through_a_link 0 "wrote [^ ]*through_link.png" render ${IRT_SCENES}/sphere.json
+             --size 8x8 --out ${IRT_CLI_OUT}/through_link.png
+             WROTE ${IRT_CLI_OUT}/link_target/through.png)
+file(CREATE_LINK out_loop.png ${IRT_CLI_OUT}/out_loop.png SYMBOLIC)
+irt_cli_test(out_link_loop 2 "--out: [^ ]*out_loop.png: cannot write: too many levels of symbolic"
+             render ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/out_loop.png)
+
 # A frame's place in --out-dir that holds a folder is refused before any frame renders.
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/frame_in_the_way/frame-0002.png)
 irt_cli_test(walk_frame_is_a_folder 2 "--out-dir: '[^']*frame-0002.png' is a folder" walk

@@ -192,19 +192,25 @@ void requireWritableFile(const std::string& flag, const std::filesystem::path& p
     std::error_code ec;
     if (fs::is_directory(path, ec))
         throw UsageError{flag + ": '" + path.string() + "' is a folder, not a file"};
-    const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    fs::path file;  // what the write replaces: a link is written through (writeFileAtomic)
+    try {
+        file = resolveLinks(path);
+    } catch (const Error& e) {
+        throw UsageError{flag + ": " + e.what()};
+    }
+    const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
     requireWritableFolder(flag, folder);
     // Found here rather than when the file is written, after the work.
-    const std::string name = path.filename().string();
+    const std::string name = file.filename().string();
     const long nameMax = ::pathconf(folder.c_str(), _PC_NAME_MAX);
     if (nameMax > 0 && name.size() > std::size_t(nameMax))
         throw UsageError{flag + ": the file name '" + name.substr(0, 32) + "…' is " +
                          std::to_string(name.size()) + " bytes long; folder '" + folder.string() +
                          "' takes names of at most " + std::to_string(nameMax)};
     const long pathMax = ::pathconf(folder.c_str(), _PC_PATH_MAX);
-    const std::string full = fs::absolute(path, ec).string();
+    const std::string full = fs::absolute(file, ec).string();
     if (pathMax > 0 && full.size() >= std::size_t(pathMax))
-        throw UsageError{flag + ": the path '" + path.string().substr(0, 32) + "…' is " +
+        throw UsageError{flag + ": the path '" + file.string().substr(0, 32) + "…' is " +
                          std::to_string(full.size()) +
                          " bytes long, at least the system's limit of " + std::to_string(pathMax)};
     if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))

@@ -191,6 +191,41 @@ TEST(AtomicFile, NeverReplacesAPipeADeviceLinkOrAFolder) {
     fs::remove_all(dir);
 }
 
+TEST(AtomicFile, WritesThroughASymbolicLinkAndKeepsIt) {
+    // A scene or image reached through a link (a shared library of scenes) is saved where
+    // the link points, as an editor saves; renaming over the link replaced it with a copy.
+    const fs::path dir = tempDir("atomic-link");
+    fs::create_directories(dir / "library" / "sub");
+    writeFileAtomic(dir / "library" / "scene.json", "old");
+    fs::create_symlink("library/scene.json", dir / "link.json");   // relative
+    fs::create_symlink(dir / "link.json", dir / "sub-link.json");  // a link to a link
+    fs::create_symlink("../absent.json", dir / "library" / "sub" / "dangling.json");
+    writeFileAtomic(dir / "sub-link.json", "new");
+    EXPECT_EQ(readAll(dir / "library" / "scene.json"), "new");
+    EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
+    EXPECT_TRUE(fs::is_symlink(dir / "sub-link.json"));
+    // A dangling link creates the file it names, relative to the link's own folder.
+    writeFileAtomic(dir / "library" / "sub" / "dangling.json", "made");
+    EXPECT_EQ(readAll(dir / "library" / "absent.json"), "made");
+    EXPECT_TRUE(fs::is_symlink(dir / "library" / "sub" / "dangling.json"));
+    // No temporary is left anywhere.
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 3);
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir / "library"), fs::directory_iterator()), 3);
+    // A loop is an error naming the file, and writes nothing.
+    fs::create_symlink("loop-b", dir / "loop-a");
+    fs::create_symlink("loop-a", dir / "loop-b");
+    try {
+        writeFileAtomic(dir / "loop-a", "x");
+        ADD_FAILURE() << "a link loop was written";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("loop-a: cannot write: too many levels"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 5);
+    fs::remove_all(dir);
+}
+
 TEST(AtomicFile, StagedFilesReplaceTheirTargetsOnlyWhenCommitted) {
     const fs::path dir = tempDir("staged");
     writeFileAtomic(dir / "a.txt", "old a");
