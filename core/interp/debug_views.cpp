@@ -168,14 +168,14 @@ Image debugView(const std::string& name, const InterpFrame& frame, const Image* 
             for (int k = 0; k < 3; ++k) {
                 const float b = base->pixels()[p][k];
                 worst = std::max(worst, std::abs(img.pixels()[p][k] - b) /
-                                            float(epsilon * std::max<double>(b, kErrorFloor)));
+                                            float(epsilon * std::max<double>(b, kTau)));
             }
             out.pixels()[p] = glm::vec3(std::min(worst, 1.0f));
         } else if (name == "bound") {
             if (info.path != PixelPath::Interpolate && info.path != PixelPath::Fast)
                 continue;
             const glm::vec3 c = img.pixels()[p];
-            const float l = std::max({c.x, c.y, c.z, float(kErrorFloor)});
+            const float l = std::max({c.x, c.y, c.z, float(kTau)});
             out.pixels()[p] = glm::vec3(std::min(1.0f, info.bound / float(epsilon * l)));
         } else {
             throw Error("unknown debug view '" + name + "'");

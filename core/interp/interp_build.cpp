@@ -10,6 +10,7 @@
 #include <new>
 
 #include "interp/coverage.h"
+#include "interp/error_metric.h"
 #include "render/whitted.h"
 
 namespace irt {
@@ -225,7 +226,7 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
         cs.occluders[k] = &s[k]->occluders;
     }
     const TreeBound b =
-        bounder_->bound(rays, object, *s[0]->tree, cs, options_.epsilon * (1.0 - kRoundingReserve),
+        bounder_->bound(rays, object, *s[0]->tree, cs, boundEpsilon(options_.epsilon),
                         options_.unsafeSkipNonlinearity, &dep->segments, options_.reweightLights);
     out.bound = b.error;
     out.axisError = b.axisError;

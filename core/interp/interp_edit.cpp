@@ -8,6 +8,7 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include "interp/error_metric.h"
 #include "interp/interp_renderer.h"
 #include "interp/radiance_bound.h"
 #include "interval/interval.h"
@@ -143,7 +144,7 @@ bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
         for (int k = 0; k < 16; ++k) in.radiance[k] += delta * ls.unit[j][k];
     });
     // The bound, per channel, in outward-rounded interval arithmetic.
-    const double epsilon = options_.epsilon * (1.0 - kRoundingReserve);
+    const double epsilon = boundEpsilon(options_.epsilon);
     double largest = 0.0;
     std::array<double, 4> axis{};
     bool holds = true;
@@ -224,7 +225,7 @@ bool InterpRenderer::boundTextured(Interpolant& in) const {
     const TextureBound b = boundTexture(t.parts, *t.texture, t.tint);
     if (!b.ok)
         return false;
-    const double epsilon = options_.epsilon * (1.0 - kRoundingReserve);
+    const double epsilon = boundEpsilon(options_.epsilon);
     for (int ch = 0; ch < 3; ++ch)
         if (!options_.unsafeSkipNonlinearity &&
             !channelWithinTolerance(b.error[ch], b.lower[ch], epsilon))

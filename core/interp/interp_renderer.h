@@ -500,10 +500,6 @@ private:
     void validate(int object, int fp, const Cell& cell, const std::array<const Sample*, 16>& s,
                   Interpolant& out, Dependency* dep) const;
 
-    /// The float images hold radiance rounded to 24 bits; interpolants keep this much of ε
-    /// in reserve for that rounding (2^-24 relative on both images, over ε ≥ 1e-3).
-    static constexpr double kRoundingReserve = 1e-4;
-
     const Scene* scene_;  ///< changed only by applyEdit
     InterpOptions options_;
     std::optional<WhittedTracer> tracer_;

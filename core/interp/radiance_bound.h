@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "interp/coverage.h"
+#include "interp/error_metric.h"
 #include "interval/interval.h"
 #include "render/scene.h"
 
@@ -72,9 +73,6 @@ std::optional<std::array<Interval, 3>> intervalLocalRadiance(const CellRays& cel
 /// τ = 1/255. Since every base radiance L of the cell is ≥ lower(range), this implies
 /// |L_interp − L| ≤ ε·max(L, τ) at every ray of the cell.
 bool withinTolerance(const CellBound& bound, double epsilon);
-
-/// The radiance floor τ of SPEC 9's metric.
-constexpr double kTau = 1.0 / 255.0;
 
 /// SPEC 9 for one channel: an error bound `error` is allowed where every base radiance of
 /// the cell is at least `lower`. Rounded down, so that a rounding of the product cannot

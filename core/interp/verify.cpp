@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "util/error.h"
 
@@ -17,7 +18,9 @@ VerifyResult verifyFrame(const Image& interp, const Image& base, double epsilon)
         bool bad = false;
         for (int k = 0; k < 3; ++k) {
             const double b = base.pixels()[p][k], v = interp.pixels()[p][k];
-            const double ratio = std::abs(v - b) / (epsilon * std::max(b, kErrorFloor));
+            double ratio = std::abs(v - b) / (epsilon * std::max(b, kTau));
+            if (std::isnan(ratio))  // a NaN in either image is never within the bound
+                ratio = std::numeric_limits<double>::infinity();
             r.maxRatio = std::max(r.maxRatio, ratio);
             if (ratio > 1.0) {
                 ++r.violations;
@@ -32,7 +35,10 @@ VerifyResult verifyFrame(const Image& interp, const Image& base, double epsilon)
         r.violatingPixels += bad;
     }
     const double mse = squared / (3.0 * double(std::max<size_t>(1, base.pixels().size())));
-    r.psnr = mse > 0 ? 10.0 * std::log10(1.0 / mse) : std::numeric_limits<double>::infinity();
+    // A NaN pixel makes the PSNR NaN ("null" in the stats), never "inf" (identical images).
+    r.psnr = std::isnan(mse) ? mse
+             : mse > 0       ? 10.0 * std::log10(1.0 / mse)
+                             : std::numeric_limits<double>::infinity();
     return r;
 }
 

@@ -4,6 +4,7 @@
 // smooth, the cost model's footprint matches the pixels whose eye rays lie in a cell, and
 // the verify metric counts what SPEC 9 says.
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -240,6 +241,43 @@ TEST(Verify, CountsChannelsOverTheRelativeBound) {
     EXPECT_EQ(hdr.violations, 0u);
     EXPECT_TRUE(std::isfinite(hdr.psnr));
     EXPECT_NEAR(hdr.psnr, 10.0 * std::log10(3.0 / (0.002 * 0.002)), 0.01);
+    // A NaN is never within the bound (found by review: every comparison with it was false,
+    // so it passed with 0 violations and a PSNR of inf, as if identical).
+    Image nan(1, 1);
+    nan.at(0, 0) = {0.5f, std::numeric_limits<float>::quiet_NaN(), 0.5f};
+    Image half(1, 1);
+    half.at(0, 0) = {0.5f, 0.5f, 0.5f};
+    for (const VerifyResult& n : {verifyFrame(nan, half, 0.1), verifyFrame(half, nan, 0.1)}) {
+        EXPECT_EQ(n.violations, 1u);
+        EXPECT_EQ(n.violatingPixels, 1u);
+        EXPECT_TRUE(std::isinf(n.maxRatio));
+        EXPECT_TRUE(std::isnan(n.psnr));
+    }
+}
+
+TEST(Verify, TheBoundLeavesRoomForTheImagesRounding) {
+    // An interpolant whose error is as large as its bound allows (boundEpsilon), rounded to
+    // the float images, still meets ε. A reserve of ε·10^-4 alone was short below
+    // ε ≈ 1.2e-3 (found by review): at ε = 1e-6 most of these pixels failed.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> radiance(0.0, 4.0), sign(-1.0, 1.0);
+    for (double epsilon : {1e-7, 1e-6, 1e-5, 1e-3, 1.1e-3, 0.1, 1.0, 10.0}) {
+        const double allowed = boundEpsilon(epsilon);
+        Image base(512, 512), interp(512, 512);
+        for (size_t p = 0; p < base.pixels().size(); ++p)
+            for (int k = 0; k < 3; ++k) {
+                // Near τ and powers of two, where a float's rounding is largest relatively.
+                const double l = p % 4 == 0   ? kTau * (1.0 + sign(rng) * 1e-6)
+                                 : p % 4 == 1 ? std::ldexp(1.0, int(p % 9) - 4) * 1.0000001
+                                              : radiance(rng);
+                const double off =
+                    std::copysign(std::max(allowed, 0.0) * std::max(l, kTau), sign(rng));
+                base.pixels()[p][k] = float(l);
+                interp.pixels()[p][k] = float(std::max(0.0, l + off));
+            }
+        EXPECT_EQ(verifyFrame(interp, base, epsilon).violations, 0u) << "epsilon " << epsilon;
+    }
+    EXPECT_LE(boundEpsilon(2e-7), 0.0);  // below the floats' resolution nothing is valid
 }
 
 }  // namespace
