@@ -55,10 +55,25 @@ bool segmentMayMeet(const Vec3& a, const Vec3& d, double tmax, const Bounds3& bo
     return true;
 }
 
-/// The box grown by the rounding of float hit points near it.
-Bounds3 forFloatPoints(const Bounds3& b) {
+/// A changed region grown by 10^-6 of its own coordinates, a margin for the tests'
+/// arithmetic near it. The rounding of the float points a test starts or ends at scales
+/// with those points, not with the region: floatSlack adds it.
+Bounds3 withMargin(const Bounds3& b) {
     const Vec3 pad = 1e-6 * (glm::abs(b.lo) + glm::abs(b.hi) + Vec3(1.0));
     return {b.lo - pad, b.hi + pad};
+}
+
+/// How far, per axis, the point a float point was rounded from may lie from it: 2^-24 of its
+/// magnitude, taken twice. A segment between two such points lies within the larger slack
+/// of its ends from the segment between the floats, so a box grown by it is met whenever
+/// the true segment may meet the box. (A hit 100 m from the origin moves by 6·10^-6 m: far
+/// more than withMargin gives a region of unit size near the origin.)
+Vec3 floatSlack(const Vec3& p) {
+    return 0x1p-23 * glm::abs(p);
+}
+
+Bounds3 grown(const Bounds3& b, const Vec3& slack) {
+    return {b.lo - slack, b.hi + slack};
 }
 
 Vec3 toVec(const std::array<float, 3>& f) {
@@ -248,7 +263,7 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
         if (change.lights[l] == SceneChange::LightChange::Power)
             recolored |= std::uint8_t(1u << l);
     std::vector<Bounds3> allRegions;
-    for (const Bounds3& b : change.regions) allRegions.push_back(forFloatPoints(b));
+    for (const Bounds3& b : change.regions) allRegions.push_back(withMargin(b));
     const bool any = change.any();
     const int w = pixels_.width, h = pixels_.height, lights = pixels_.lights;
     const Vec3 eye = pixels_.eye;
@@ -285,6 +300,7 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
         }
         if (hits.isEmpty())
             return none;
+        hits = grown(hits, glm::max(floatSlack(hits.lo), floatSlack(hits.hi)));
         for (const Bounds3& box : allRegions) {
             if (segmentsMayMeet(hits, eye, box))
                 return allRegions;
@@ -324,22 +340,25 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                            change.shadingChanged[size_t(object)];
                 };
                 // Whether a region meets the segment a→b, or the segments from a to the
-                // lights in `bits`.
+                // lights in `bits`. The points are floats: each box grows by their slack.
                 auto meets = [&](const Vec3& a, const Vec3& b) {
+                    const Vec3 slack = glm::max(floatSlack(a), floatSlack(b));
                     for (const Bounds3& box : regions)
-                        if (segmentMayMeet(a, b - a, 1.0, box))
+                        if (segmentMayMeet(a, b - a, 1.0, grown(box, slack)))
                             return true;
                     return false;
                 };
                 auto meetsLights = [&](const Vec3& a, unsigned bits) {
+                    const Vec3 slack = floatSlack(a);
                     for (int l = 0; l < lights; ++l) {
                         if (!(bits >> l & 1u))
                             continue;
                         const Light& light = oldLights[size_t(l)];
                         for (const Bounds3& box : regions)
                             if (light.type == LightDesc::Type::Point
-                                    ? segmentMayMeet(a, light.position - a, 1.0, box)
-                                    : segmentMayMeet(a, light.toLight, kInfinity, box))
+                                    ? segmentMayMeet(a, light.position - a, 1.0, grown(box, slack))
+                                    : segmentMayMeet(a, light.toLight, kInfinity,
+                                                     grown(box, slack)))
                                 return true;
                     }
                     return false;
