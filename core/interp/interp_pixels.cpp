@@ -29,31 +29,12 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include "interp/eye_directions.h"
+#include "interp/float_segments.h"
 #include "interp/interp_renderer.h"
 #include "util/parallel.h"
 
 namespace irt {
 namespace {
-
-/// Whether the segment a + t·(b − a), t ∈ [0, tmax] (tmax = ∞ for a ray), may meet box.
-bool segmentMayMeet(const Vec3& a, const Vec3& d, double tmax, const Bounds3& box) {
-    double t0 = 0.0, t1 = tmax;
-    for (int k = 0; k < 3; ++k) {
-        if (d[k] == 0.0) {
-            if (a[k] < box.lo[k] || a[k] > box.hi[k])
-                return false;
-            continue;
-        }
-        double ta = (box.lo[k] - a[k]) / d[k], tb = (box.hi[k] - a[k]) / d[k];
-        if (ta > tb)
-            std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-        if (t0 > t1 * (1.0 + 1e-12) + 1e-300)
-            return false;
-    }
-    return true;
-}
 
 /// A changed region grown by 10^-6 of its own coordinates, a margin for the tests'
 /// arithmetic near it. The rounding of the float points a test starts or ends at scales
@@ -61,19 +42,6 @@ bool segmentMayMeet(const Vec3& a, const Vec3& d, double tmax, const Bounds3& bo
 Bounds3 withMargin(const Bounds3& b) {
     const Vec3 pad = 1e-6 * (glm::abs(b.lo) + glm::abs(b.hi) + Vec3(1.0));
     return {b.lo - pad, b.hi + pad};
-}
-
-/// How far, per axis, the point a float point was rounded from may lie from it: 2^-24 of its
-/// magnitude, taken twice. A segment between two such points lies within the larger slack
-/// of its ends from the segment between the floats, so a box grown by it is met whenever
-/// the true segment may meet the box. (A hit 100 m from the origin moves by 6·10^-6 m: far
-/// more than withMargin gives a region of unit size near the origin.)
-Vec3 floatSlack(const Vec3& p) {
-    return 0x1p-23 * glm::abs(p);
-}
-
-Bounds3 grown(const Bounds3& b, const Vec3& slack) {
-    return {b.lo - slack, b.hi + slack};
 }
 
 Vec3 toVec(const std::array<float, 3>& f) {
