@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <string>
 #include <tuple>
 
 #include <oneapi/tbb/blocked_range.h>
@@ -128,6 +129,20 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
         out.ids = rasterizer_->rasterize(camera.width(), camera.height(), polygons);
         st.idBufferSeconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // The span fill indexes rows and the table by what came back: a rasterizer that
+        // returns another size or an id it was not given is broken, not rounded.
+        const std::size_t pixels = std::size_t(camera.width()) * std::size_t(camera.height());
+        if (out.ids.size() != pixels)
+            throw Error("it came back with " + std::to_string(out.ids.size()) + " pixels for " +
+                        std::to_string(pixels));
+        std::uint64_t idPixels = 0;
+        for (const std::uint32_t id : out.ids) {
+            if (id > table.size())
+                throw Error("it named cell " + std::to_string(id) + " of " +
+                            std::to_string(table.size()) + " drawn");
+            idPixels += id != 0;
+        }
+        st.idPixels = idPixels;
         st.available = true;
     } catch (const Error& e) {
         // The frame goes on without the fast path, and so do the next ones.
@@ -136,9 +151,7 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
         out.ids.clear();
         table.clear();
         st.reprojectedCells = 0;
-        return;
     }
-    st.idPixels = std::uint64_t(out.ids.size() - std::count(out.ids.begin(), out.ids.end(), 0u));
 }
 
 void InterpRenderer::rememberCoveredCells(const FrameVector<const Cell*>& used,

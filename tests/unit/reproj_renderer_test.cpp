@@ -232,6 +232,51 @@ TEST(ReprojRenderer, PixelsRoundedIntoAnIdPolygonStayWithinEpsilon) {
     EXPECT_GT(fast, 0u);
 }
 
+/// A rasterizer that is broken, not rounded: its image has another size, or names a cell
+/// it was not given.
+class BrokenRasterizer final : public IdRasterizer {
+public:
+    explicit BrokenRasterizer(bool wrongSize) : wrongSize_(wrongSize) {}
+    IdImage rasterize(int width, int height, std::span<const IdPolygon> polygons) override {
+        IdImage ids(std::size_t(width) * std::size_t(height / (wrongSize_ ? 2 : 1)), 0u);
+        ids[ids.size() / 2] = std::uint32_t(polygons.size()) + (wrongSize_ ? 0u : 7u);
+        return ids;
+    }
+    std::string description() const override { return "broken"; }
+
+private:
+    bool wrongSize_;
+};
+
+TEST(ReprojRenderer, ABrokenIdBufferTurnsTheFastPathOffWithAReason) {
+    // The span fill indexed the id image by row and the cell table by id without a check
+    // (found by review): a short image or a stray id was read out of bounds.
+    const SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/occluder_walk.json");
+    const Scene scene(d);
+    const PathDesc& path = d.paths.front();
+    for (const bool wrongSize : {true, false}) {
+        InterpOptions o = smallImageOptions();
+        o.epsilon = 0.1;
+        InterpRenderer renderer(scene, o);
+        renderer.setIdRasterizer(std::make_unique<BrokenRasterizer>(wrongSize));
+        for (int k = 0; k < 3; ++k) {
+            const Camera camera(cameraOnPath(path, d.camera, pathTime(path, k, 5)), 160, 120);
+            const InterpFrame f = renderer.render(camera, {});
+            EXPECT_EQ(f.paths[size_t(PixelPath::Fast)], 0u);
+            EXPECT_TRUE(f.ids.empty());
+            if (k == 1) {  // the first frame with cells to reproject
+                EXPECT_NE(f.reprojection.failure.find(wrongSize ? "came back with 9600 pixels "
+                                                                  "for 19200"
+                                                                : "it named cell"),
+                          std::string::npos)
+                    << f.reprojection.failure;
+            }
+            const FrameResult base = renderBase(scene, camera, {});
+            EXPECT_EQ(verifyFrame(f.frame.image, base.image, 0.1).violations, 0u);
+        }
+    }
+}
+
 TEST(ReprojRenderer, SameFramesForAnyThreadCount) {
     const SceneDescription d = loadScene(IRT_SOURCE_DIR "/scenes/occluder_walk.json");
     const Scene scene(d);
