@@ -4,9 +4,10 @@
 // project the cell's front rectangle from the eye onto its back plane (a central projection
 // of an axis-aligned rectangle onto a parallel plane is an axis-aligned rectangle) and clip
 // it against the back rectangle; the eye rays through that clipped back face are exactly
-// the eye rays that lie in the cell. Reprojection (SPEC 5) uses this only for eyes on the
-// outer side of the front face; the cost model also for eyes between the two faces, where
-// the projection flips but still gives the cell's eye rays.
+// the eye rays that lie in the cell. SPEC 5's reprojection uses this only for eyes on the
+// outer side of the front face; the cost model, and reprojection by default
+// (InterpOptions::reprojectBetweenPlanes), also for eyes between the two faces, where the
+// projection flips but still gives the cell's eye rays.
 #pragma once
 
 #include <optional>

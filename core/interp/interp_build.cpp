@@ -30,7 +30,7 @@ const RayTree* internRecord(const ShadeRecord& r, RayTreeTable& table) {
                 b.setLight(int(l), LightStatus::lit());
                 break;
             case ShadeRecord::LightStatus::Blocked:
-                b.setLight(int(l), LightStatus::blocked(0));
+                b.setLight(int(l), LightStatus::blocked());
                 break;
             case ShadeRecord::LightStatus::FacingAway:
                 b.setLight(int(l), LightStatus::facingAway());

@@ -36,21 +36,21 @@ public:
     /// FacingAway: N·L ≤ 0, no shadow ray.
     constexpr LightStatus() = default;
     static constexpr LightStatus lit() { return LightStatus(kLit); }
-    /// occluder: the object the shadow ray found (≥ 0). The tracer must pick it
-    /// deterministically (e.g. the nearest), not as Embree's any-hit order gives it.
-    static constexpr LightStatus blocked(int occluder) { return LightStatus(occluder); }
+    /// Which object blocked the shadow ray is not part of the tree: samples in one shadow
+    /// often name different occluders (a ceiling of beams), and each Sample keeps its own
+    /// for the umbra proof (interp_build.cpp).
+    static constexpr LightStatus blocked() { return LightStatus(kBlocked); }
     static constexpr LightStatus facingAway() { return LightStatus(kFacingAway); }
 
     constexpr Kind kind() const {
-        return code_ >= 0 ? Kind::Blocked : code_ == kLit ? Kind::Lit : Kind::FacingAway;
+        return code_ == kBlocked ? Kind::Blocked : code_ == kLit ? Kind::Lit : Kind::FacingAway;
     }
-    /// The occluding object when Blocked, else −1.
-    constexpr int occluder() const { return code_ >= 0 ? code_ : -1; }
-    /// One int per status: ≥ 0 an occluder, −1 lit, −2 facing away.
+    /// One int per status: 0 blocked, −1 lit, −2 facing away.
     constexpr std::int32_t code() const { return code_; }
     constexpr bool operator==(const LightStatus&) const = default;
 
 private:
+    static constexpr std::int32_t kBlocked = 0;
     static constexpr std::int32_t kLit = -1;
     static constexpr std::int32_t kFacingAway = -2;
     explicit constexpr LightStatus(std::int32_t code) : code_(code) {}

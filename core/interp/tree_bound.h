@@ -18,7 +18,9 @@
 // each light facing away must face away everywhere; a refracted bundle must keep clear of
 // the critical angle (k = 1 − η²(1 − cos²θ) > 0 over the cell), and a TIR node must stay
 // totally reflecting (k < 0). Only convex primitives are followed (a line meets one in a
-// single interval, which is what makes the first hit provable); anything else is refused.
+// single interval, which is what makes the first hit provable), and, at the root only, a
+// face of a CSG object, which is a face of one of its convex leaves and whose coverage is
+// proven part by part (coverage.h); anything else is refused.
 //
 // Textures on the root's planar face (SPEC 4.2, textures): the radiance arriving at the
 // surface is interpolated apart from the texture, W (the diffuse weight) and S (the rest),

@@ -83,7 +83,7 @@ std::unique_ptr<TreeDesc> randomTree(std::mt19937_64& rng, int depth, int lightC
         const int k = pick(5);
         t->lights.push_back(k < 3    ? LightStatus::lit()
                             : k == 3 ? LightStatus::facingAway()
-                                     : LightStatus::blocked(pick(3)));
+                                     : LightStatus::blocked());
     }
     if (depth > 0 && pick(3) != 0)
         t->reflected = randomTree(rng, depth - 1, lightCount);
@@ -103,10 +103,9 @@ void collectSubtrees(const TreeDesc* t, std::set<std::string>* out) {
 TEST(LightStatus, Kinds) {
     EXPECT_EQ(LightStatus().kind(), LightStatus::Kind::FacingAway);
     EXPECT_EQ(LightStatus::lit().kind(), LightStatus::Kind::Lit);
-    EXPECT_EQ(LightStatus::lit().occluder(), -1);
-    EXPECT_EQ(LightStatus::blocked(0).kind(), LightStatus::Kind::Blocked);
-    EXPECT_EQ(LightStatus::blocked(7).occluder(), 7);
-    EXPECT_NE(LightStatus::blocked(7), LightStatus::blocked(8));
+    EXPECT_EQ(LightStatus::blocked().kind(), LightStatus::Kind::Blocked);
+    EXPECT_NE(LightStatus::blocked(), LightStatus::lit());
+    EXPECT_NE(LightStatus::blocked(), LightStatus::facingAway());
     EXPECT_NE(LightStatus::lit(), LightStatus::facingAway());
 }
 
@@ -116,7 +115,7 @@ TEST(RayTreeTable, EqualTreesShareOnePointer) {
     EXPECT_TRUE(table.background()->isMiss());
     EXPECT_EQ(table.intern(RayTree()), table.background());
 
-    const LightStatus lightsA[] = {LightStatus::lit(), LightStatus::blocked(3)};
+    const LightStatus lightsA[] = {LightStatus::lit(), LightStatus::blocked()};
     std::vector<LightStatus> lightsB(std::begin(lightsA), std::end(lightsA));  // other storage
     RayTree child;
     child.object = 2;
@@ -164,11 +163,11 @@ TEST(RayTreeTable, EveryFieldDistinguishes) {
     variants[4].lights = lit1;  // fewer lights
     const LightStatus away[] = {LightStatus::lit(), LightStatus::facingAway()};
     variants[5].lights = away;
-    const LightStatus blocked1[] = {LightStatus::lit(), LightStatus::blocked(1)};
+    const LightStatus blocked1[] = {LightStatus::lit(), LightStatus::blocked()};
     variants[6].lights = blocked1;
-    const LightStatus blocked2[] = {LightStatus::lit(), LightStatus::blocked(2)};
-    variants[7].lights = blocked2;  // another occluder
-    const LightStatus swapped[] = {LightStatus::blocked(1), LightStatus::lit()};
+    const LightStatus blocked2[] = {LightStatus::blocked(), LightStatus::blocked()};
+    variants[7].lights = blocked2;  // both blocked
+    const LightStatus swapped[] = {LightStatus::blocked(), LightStatus::lit()};
     variants[8].lights = swapped;  // the same statuses on other lights
     variants[9].reflected = table.background();
     variants[10].refracted = table.background();
@@ -257,7 +256,7 @@ TEST(RayTreeTable, PointersStayValidAsTheTableGrows) {
         RayTree n;
         n.object = i;
         n.face = i % 3;
-        lights[1] = LightStatus::blocked(i);
+        lights[1] = i % 2 ? LightStatus::blocked() : LightStatus::facingAway();
         n.lights = lights;
         nodes.push_back(table.intern(n));
     }
@@ -266,7 +265,7 @@ TEST(RayTreeTable, PointersStayValidAsTheTableGrows) {
         ASSERT_EQ(nodes[i]->object, i);
         ASSERT_EQ(nodes[i]->face, i % 3);
         ASSERT_EQ(nodes[i]->lights.size(), 3u);
-        ASSERT_EQ(nodes[i]->lights[1].occluder(), i);
+        ASSERT_EQ(nodes[i]->lights[1], i % 2 ? LightStatus::blocked() : LightStatus::facingAway());
     }
     // 100000 nodes of 56 + 12 bytes, plus the sets.
     EXPECT_GT(table.bytes(), 100000u * (sizeof(RayTree) + 12));
@@ -344,14 +343,14 @@ TEST(RayTreeBuilder, InlineAndHeapLights) {
         ASSERT_EQ(b.node().lights.size(), static_cast<std::size_t>(count));
         for (int i = 0; i < count; ++i) {
             EXPECT_EQ(b.node().lights[i], LightStatus::facingAway());  // the default
-            b.setLight(i, i % 2 ? LightStatus::blocked(i) : LightStatus::lit());
+            b.setLight(i, i % 2 ? LightStatus::blocked() : LightStatus::lit());
         }
         b.setTir(true);
         b.setReflected(table.background());
         const RayTree* p = b.intern(table);
         ASSERT_EQ(p->lights.size(), static_cast<std::size_t>(count));
         for (int i = 0; i < count; ++i)
-            EXPECT_EQ(p->lights[i], i % 2 ? LightStatus::blocked(i) : LightStatus::lit());
+            EXPECT_EQ(p->lights[i], i % 2 ? LightStatus::blocked() : LightStatus::lit());
         EXPECT_TRUE(p->tir);
         EXPECT_EQ(p->reflected, table.background());
         EXPECT_EQ(p->refracted, nullptr);
