@@ -162,12 +162,18 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
                    std::nullopt;
         if (!planar)
             return fail(SlowReason::Unbounded, "texture on a curved face"), std::nullopt;
+        // Each (u,v) padded as uvAlong pads a pixel's: a corner on a check's edge leaves
+        // the hull's side on it, and a ray of the cell may round across.
         bool oneCheck = tex.isChecker();
-        for (int k = 1; k < 16 && oneCheck; ++k)
-            oneCheck = tex.checkIndex(samples.uv[k]) == tex.checkIndex(samples.uv[0]);
+        const auto check = tex.checkIndex(samples.uv[0]);
+        for (int k = 0; k < 16 && oneCheck; ++k) {
+            const Vec2 pad = 1e-9 * (glm::abs(samples.uv[k]) + Vec2(1.0));
+            oneCheck = tex.checkIndex(samples.uv[k] - pad) == check &&
+                       tex.checkIndex(samples.uv[k] + pad) == check;
+        }
         if (oneCheck) {
-            // Constant over the cell when all 16 (u,v) fall in one check: (u,v) is affine in
-            // the hit point and the hits lie in the hull of the 16 corner hits.
+            // Constant over the cell when all 16 (u,v), padded, fall in one check: (u,v) is
+            // affine in the hit point and the hits lie in the hull of the 16 corner hits.
             lm.diffuse *= tex.lookup(samples.uv[0]);
         } else {
             // Looked up after interpolation, at the pixel's own (u,v) (Interpolant::at): for
