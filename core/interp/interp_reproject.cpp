@@ -58,13 +58,12 @@ void InterpRenderer::reproject(const Camera& camera, InterpFrame& out,
         if (!face)
             continue;
         if (const auto behind = behindEye(fp, *face, eye)) {
-            ++st.faces;
             ++st.shaftCulls;
             if (hullMayMeetBox(eye, *behind, bvh_.objectBounds(c.object))) {
+                ++st.faces;  // the faces that go on are counted with the others below
                 ++st.behindCulled;
                 continue;
             }
-            --st.faces;  // counted with the others below
         }
         const double plane = options_.reprojectToHitPlane ? c.cell->payload()->hitPlane : kInfinity;
         const CullSection section = cullSection(fp, *face, eye, plane);
