@@ -114,9 +114,6 @@ std::string enableFastPath(InterpRenderer& renderer);
 /// ", F% fast, I% interpolated, S% slow" of an interp frame of width × height pixels.
 std::string pathShares(const InterpFrame& frame, int width, int height);
 
-/// What walk and replay keep over a sequence of frames: each finished frame's statistics,
-/// the verify tallies and the id buffer's one warning. It writes the stats file and gives
-/// the run's exit status.
 /// A frame of a walk or replay, as FrameSequence::render leaves it.
 struct SequenceFrame {
     std::optional<InterpFrame> interp;  ///< interp mode: the frame, its paths and id buffer
@@ -131,6 +128,9 @@ struct SequenceFrame {
     const FrameResult& result() const { return interp ? interp->frame : *base; }
 };
 
+/// What walk and replay keep over a sequence of frames: each finished frame's statistics,
+/// the verify tallies and the id buffer's one warning. It writes the stats file and gives
+/// the run's exit status.
 class FrameSequence {
 public:
     /// `command` names the run in its closing lines; `frames` is how many were asked for.
