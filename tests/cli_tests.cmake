@@ -52,6 +52,13 @@ irt_cli_test(stats_folder_missing 2 "--stats: folder '[^']*no/such' does not exi
 irt_cli_test(stats_is_folder 2 "--stats: '[^']*cli-out' is a folder, not a file" render
              ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/stats_is_folder.png
              --stats ${IRT_CLI_OUT} ABSENT ${IRT_CLI_OUT}/stats_is_folder.png)
+# A flag given where a file belongs is refused, not written as a file named "-q".
+irt_cli_test(stats_looks_like_a_flag 2
+             "--stats: '-q' looks like a flag, not a file; for a file of that name, write \\./-q"
+             render ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/stats_flag.png
+             --stats -q ABSENT ${CMAKE_CURRENT_BINARY_DIR}/-q)
+irt_cli_test(out_dir_looks_like_a_flag 2 "--out-dir: '--verify' looks like a flag" walk
+             ${IRT_SCENES}/occluder_walk.json --size 8x8 --frames 2 --out-dir --verify)
 # An output that names an input or another output is refused before anything is read or
 # written (a --stats naming the scene overwrote the scene).
 irt_cli_test(stats_is_the_scene 2 "--stats: '[^']*stats-scene.json' is the input file" render

@@ -45,6 +45,10 @@ extern "C" void onInterrupt(int signal) {
     errno = savedErrno;
 }
 
+std::string emptyError(const std::string& text) {
+    return text.empty() ? std::string("expected a value, got an empty string") : std::string();
+}
+
 }  // namespace
 
 void stopOnInterrupt() {
@@ -85,10 +89,16 @@ CLI::Validator realRange(double lo, double hi) {
 }
 
 CLI::Validator nonEmpty() {
+    return CLI::Validator([](std::string& text) { return emptyError(text); }, "");
+}
+
+CLI::Validator outputPath() {
     return CLI::Validator(
         [](std::string& text) {
-            return text.empty() ? std::string("expected a value, got an empty string")
-                                : std::string();
+            if (!text.empty() && text.front() == '-')
+                return "'" + text +
+                       "' looks like a flag, not a file; for a file of that name, write ./" + text;
+            return emptyError(text);
         },
         "");
 }

@@ -52,6 +52,11 @@ CLI::Validator realRange(double lo, double hi);
 /// A text flag's check: not empty (`--out ''` would otherwise mean "not given").
 CLI::Validator nonEmpty();
 
+/// An output path's check: not empty, and not a flag (`--stats -q` would otherwise write a
+/// file named "-q" and leave the run unquiet). A file whose name starts with '-' is written
+/// as ./-q.
+CLI::Validator outputPath();
+
 /// Throw UsageError unless output `out` is none of `inputs` (a --stats naming the scene
 /// file would overwrite the scene).
 void requireNotAnInput(const std::string& flag, const std::filesystem::path& out,

@@ -29,7 +29,8 @@ void FrameArgs::addEpsilonTo(CLI::App* cmd) {
 }
 
 void FrameArgs::addStatsTo(CLI::App* cmd, const std::string& what) {
-    cmd->add_option("--stats", stats, "Write " + what + " as JSON to this file")->check(nonEmpty());
+    cmd->add_option("--stats", stats, "Write " + what + " as JSON to this file")
+        ->check(outputPath());
 }
 
 void FrameArgs::addInputTo(CLI::App* cmd, const std::string& quietHelp) {

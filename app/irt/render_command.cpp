@@ -40,7 +40,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
         ->check(nonEmpty());
     args.addSizeTo(cmd);
     cmd->add_option("--out", args.out, "Output image, .png or .exr (default: SCENE-NAME.png)")
-        ->check(nonEmpty());
+        ->check(outputPath());
     args.addStatsTo(cmd, "render statistics");
     cmd->add_option(
            "--mode", args.mode,

@@ -74,7 +74,7 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
                   "Interp: also render base for every frame of the edited scene and count "
                   "pixels over the bound (exit status 3 if any)");
     cmd->add_option("--out-dir", args.outDir, "Write frame_000.png, frame_001.png, ... here")
-        ->check(nonEmpty());
+        ->check(outputPath());
     args.addStatsTo(cmd, "per-step statistics");
     cmd->add_flag("--no-fast-path", args.noFastPath,
                   "Interp: no reprojection (every pixel takes the interpolate or slow path)");

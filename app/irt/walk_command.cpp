@@ -42,7 +42,7 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
                   "(exit status 3 if any)");
     cmd->add_option("--out-dir", args.outDir,
                     "Write frame-NNNN.png (and debug views frame-NNNN.VIEW.png) into this folder")
-        ->check(nonEmpty());
+        ->check(outputPath());
     args.addStatsTo(cmd, "per-frame statistics");
     cmd->add_option("--debug-view", args.debugViews,
                     "Interp, with --out-dir: also write a debug view per frame (paths, error, "
