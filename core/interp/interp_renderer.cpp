@@ -23,6 +23,8 @@
 namespace irt {
 namespace {
 
+using PathTimes = std::array<double, size_t(PixelPath::Count)>;  ///< seconds (or ticks) by path
+
 /// Counts a frame's pixels by path, and its slow pixels by reason and finer reason, rows in
 /// parallel. Details are static strings: counted by address (a string map per slow pixel
 /// cost a tenth of a frame), then by text.
@@ -241,6 +243,195 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
     }
 }
 
+struct InterpRenderer::FrameWork {
+    const Camera& camera;
+    const EyeDirections directions;
+    const std::vector<ReprojectedCell>& table;  ///< id − 1 → the cell drawn with that id
+    const bool haveIds;                         ///< out.ids holds this frame's id buffer
+    const bool reuse;      ///< the pixel cache matches the camera: reuse its pixels
+    const bool recording;  ///< InterpOptions::reusePixels: record every pixel for the next
+    const int pixelLights;
+    // Written by the tiles, each at its own pixels only.
+    InterpFrame& out;
+    FrameVector<const Cell*>& used;
+};
+
+struct InterpRenderer::TileTotals {
+    RayCounts rays;
+    PathTimes seconds{};       ///< thread time by path, builds included
+    PathTimes buildSeconds{};  ///< of that, building interpolants, by the path of the pixel
+    std::uint64_t spans = 0;   ///< runs of one id in a row
+    std::uint64_t hinted = 0;  ///< walks that started at a hint (WalkHints)
+    std::uint64_t reused = 0;  ///< pixels taken from the pixel cache
+    double reuseSeconds = 0.0;
+};
+
+/// One tile on one worker: the fast path's spans where the id buffer names a cell, the usual
+/// paths for every other pixel. One tick read per pixel: each pixel's time runs from the
+/// last read to the next and is charged to the pixel's path. The times stay in ticks until
+/// the tile ends.
+class InterpRenderer::TileWork {
+public:
+    TileWork(InterpRenderer& renderer, const FrameWork& frame, const Tile& tile, TileTotals& totals)
+        : r_(renderer), f_(frame), tile_(tile), totals_(totals), tick_(readTicks()) {}
+
+    void run() {
+        const int w = f_.camera.width();
+        for (int j = tile_.y0; j < tile_.y1; ++j) {
+            endReuseRun();
+            const std::uint32_t* rowIds = f_.haveIds ? &f_.out.ids[size_t(j) * w] : nullptr;
+            for (int i = tile_.x0; i < tile_.x1;) {
+                const std::uint32_t id = rowIds ? rowIds[i] : 0;
+                if (id == 0) {
+                    shade(i++, j);
+                    continue;
+                }
+                int end = i + 1;
+                while (end < tile_.x1 && rowIds[end] == id) ++end;
+                fillSpan(i, end, j, f_.table[id - 1]);
+                i = end;
+            }
+        }
+        endReuseRun();
+        const double perTick = timer_.secondsPerTick();
+        for (double& ticks : totals_.seconds) ticks *= perTick;
+        totals_.reuseSeconds *= perTick;
+        totals_.hinted = memo_.walks.hinted;
+    }
+
+private:
+    /// Ticks since the last read.
+    double lap() {
+        const std::uint64_t now = readTicks();
+        const double dt = double(now - tick_);
+        tick_ = now;
+        return dt;
+    }
+    /// Reused pixels are timed in runs (a clock read per pixel would cost more than the
+    /// copy): charges the run that just ended.
+    void endReuseRun() {
+        if (reusing_)
+            totals_.reuseSeconds += lap();
+        reusing_ = false;
+    }
+
+    /// The usual paths for pixel (i, j): reused, interpolated, slow or background, timed.
+    void shade(int i, int j) {
+        const size_t p = size_t(j) * f_.camera.width() + i;
+        InterpFrame& out = f_.out;
+        Color c;
+        if (f_.reuse &&
+            r_.reusePixel(f_.camera, i, j, &c, out.pixels[p], &f_.used[p], &reuseTouched_)) {
+            ++totals_.reused;
+            reusing_ = true;
+            out.frame.image.at(i, j) = glm::vec3(c);
+            return;
+        }
+        endReuseRun();
+        double build = 0.0;
+        PixelRecord* rec = f_.recording ? &r_.pixels_.records[p] : nullptr;
+        PixelLightPart* units = rec && f_.pixelLights <= kMaxPixelLights && f_.pixelLights > 0
+                                    ? &r_.pixels_.units[p * size_t(f_.pixelLights)]
+                                    : nullptr;
+        c = r_.shadePixel(f_.camera, i, j, totals_.rays, out.pixels[p], &f_.used[p], &build, memo_,
+                          rec, units);
+        const PixelInfo& info = out.pixels[p];
+        if (rec) {
+            r_.pixels_.cells[p] = f_.used[p];
+            rec->path = std::uint8_t(info.path);
+            rec->reason = std::uint8_t(info.reason);
+            rec->detail = info.detail;
+            rec->dirty = false;
+        }
+        out.frame.image.at(i, j) = glm::vec3(c);
+        totals_.seconds[size_t(info.path)] += lap();
+        totals_.buildSeconds[size_t(info.path)] += build;
+    }
+
+    /// Pixels [i0, end) of row j, whose id names `drawn`. They share its cell, interpolant
+    /// and face pair; each is interpolated at its own eye ray's coordinates, computed
+    /// incrementally along the row. A pixel whose ray is not in the cell (an edge pixel GL
+    /// rounded in), leads away from it, or could lie in either of two checks takes the
+    /// usual paths.
+    void fillSpan(int i0, int end, int j, const ReprojectedCell& drawn) {
+        ++totals_.spans;
+        const CoveredCell& c = drawn.covered;
+        const FacePair& fp = r_.trees_[c.object]->trees[c.fp]->facePair();
+        const Interpolant& in = *c.cell->payload();
+        const RayCoords lo = c.cell->corner(0), hi = c.cell->corner(15);
+        const Vec3& eye = f_.camera.eye();
+        const double ek = eye[fp.axis], tf = fp.front - ek, tb = fp.back - ek;
+        const Vec3 rowStart = f_.directions(0, j);
+        double& fastTicks = totals_.seconds[size_t(PixelPath::Fast)];
+        for (int i = i0; i < end; ++i) {
+            const Vec3 d = rowStart + double(i) * f_.directions.dx;
+            const double dk = d[fp.axis];
+            if (dk * fp.sign <= 0.0) {
+                fastTicks += lap();
+                shade(i, j);
+                continue;
+            }
+            const double ru = d[fp.u] / dk, rv = d[fp.v] / dk;
+            const RayCoords x{std::fma(tf, ru, eye[fp.u]), std::fma(tf, rv, eye[fp.v]),
+                              std::fma(tb, ru, eye[fp.u]), std::fma(tb, rv, eye[fp.v])};
+            // A textured face is looked up at the ray's own (u,v), where it meets the face's
+            // plane.
+            const std::optional<Vec2> uv =
+                inDrawnCell(drawn, lo, hi, x) ? in.uvAlong(eye, d) : std::nullopt;
+            if (!uv) {
+                fastTicks += lap();
+                shade(i, j);
+                continue;
+            }
+            const size_t p = size_t(j) * f_.camera.width() + i;
+            PixelInfo& info = f_.out.pixels[p];
+            info.path = PixelPath::Fast;
+            info.object = c.object;
+            info.bound = float(in.bound);
+            f_.used[p] = c.cell;
+            c.cell->touch(r_.frame_);  // SPEC 7: keep what this frame used
+            f_.out.frame.image.at(i, j) = glm::vec3(in.at(lo, hi, x, *uv));
+            if (f_.recording) {
+                // The hit lies before the back plane: the eye segment to x's back point
+                // holds the eye segment to the hit.
+                Vec3 back;
+                back[fp.axis] = fp.back;
+                back[fp.u] = x[2];
+                back[fp.v] = x[3];
+                PixelRecord& rec = r_.pixels_.records[p];
+                recordInterpolated(c.object, c.fp, in, back, &rec);
+                rec.path = std::uint8_t(PixelPath::Fast);
+                rec.dirty = false;
+                r_.pixels_.cells[p] = c.cell;
+            }
+        }
+        fastTicks += lap();
+    }
+
+    /// Whether line x lies in the drawn cell [lo, hi] and, for a face drawn as clear pieces,
+    /// crosses the back plane (x[2], x[3]) inside one of them.
+    static bool inDrawnCell(const ReprojectedCell& drawn, const RayCoords& lo, const RayCoords& hi,
+                            const RayCoords& x) {
+        for (int k = 0; k < 4; ++k)
+            if (!(x[k] >= lo[k] && x[k] <= hi[k]))
+                return false;
+        return drawn.pieces.empty() ||
+               std::any_of(drawn.pieces.begin(), drawn.pieces.end(), [&](const auto& r) {
+                   return x[2] >= r[0] && x[3] >= r[1] && x[2] <= r[2] && x[3] <= r[3];
+               });
+    }
+
+    InterpRenderer& r_;
+    const FrameWork& f_;
+    const Tile tile_;
+    TileTotals& totals_;
+    TileMemo memo_;
+    const TickTimer timer_;
+    std::uint64_t tick_;
+    bool reusing_ = false;                ///< the last pixels were reused, their time not yet read
+    const Cell* reuseTouched_ = nullptr;  ///< the cell the last reused pixel touched
+};
+
 InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& options,
                                    RenderObserver* observer, const CancelToken* cancel) {
     beginFrame();
@@ -278,8 +469,6 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     buildsAllowed_ = !(recording && (reuse || (editedSinceFrame_ && sameCameraAsCache(camera))));
     if (buildsAllowed_ && samplesStale_)
         dropStaleSamples();
-    std::vector<std::uint64_t> tileReused(tiles, 0);
-    std::vector<double> tileReuseTime(tiles, 0.0);
 
     // SPEC 5: reproject the last frame's cells into the id buffer.
     std::vector<ReprojectedCell> table;
@@ -291,170 +480,23 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     } else
         out.reprojection.available = rasterizer_ != nullptr;
     out.reprojectSeconds = seconds(Clock::now() - reprojectStart);
-    const bool haveIds = !out.ids.empty();
-    const EyeDirections directions(camera);
 
+    // The tiles: fast spans where the id buffer names a cell, the usual paths elsewhere.
     FrameVector<const Cell*> used(size_t(w) * h, nullptr);
-    std::vector<RayCounts> tileRays(tiles);
-    using PathTimes = std::array<double, size_t(PixelPath::Count)>;
-    std::vector<PathTimes> tileTimes(tiles, PathTimes{});
-    std::vector<PathTimes> tileBuildByPath(tiles, PathTimes{});
-    std::vector<std::uint64_t> tileSpans(tiles, 0);
-    std::vector<std::uint64_t> tileHinted(tiles, 0);
-    forEachTile(w, h, options, observer, cancel, [&](const Tile& t) {
-        RayCounts& counts = tileRays[t.index];
-        PathTimes& times = tileTimes[t.index];
-        TileMemo memo;
-        // One tick read per pixel: each pixel's time runs from the last read to the next.
-        // The tile's times are kept in ticks and turned into seconds at its end.
-        const TickTimer timer;
-        std::uint64_t tick = readTicks();
-        auto lap = [&] {
-            const std::uint64_t now = readTicks();
-            const double dt = double(now - tick);
-            tick = now;
-            return dt;
-        };
-        bool reusing = false;  ///< the last pixels were reused, their time not yet read
-        const Cell* reuseTouched = nullptr;  ///< the cell the last reused pixel touched
-        // The usual paths (interpolate, slow, background) for one pixel, timed.
-        auto shade = [&](int i, int j) {
-            const size_t p = size_t(j) * w + i;
-            double build = 0.0;
-            Color c;
-            if (reuse && reusePixel(camera, i, j, &c, out.pixels[p], &used[p], &reuseTouched)) {
-                // Timed in runs (a clock read per pixel would cost more than the copy).
-                ++tileReused[t.index];
-                reusing = true;
-                out.frame.image.at(i, j) = glm::vec3(c);
-                return;
-            }
-            if (reusing) {
-                tileReuseTime[t.index] += lap();
-                reusing = false;
-            }
-            {
-                PixelRecord* rec = recording ? &pixels_.records[p] : nullptr;
-                PixelLightPart* units = rec && pixelLights <= kMaxPixelLights && pixelLights > 0
-                                            ? &pixels_.units[p * size_t(pixelLights)]
-                                            : nullptr;
-                c = shadePixel(camera, i, j, counts, out.pixels[p], &used[p], &build, memo, rec,
-                               units);
-                if (rec) {
-                    pixels_.cells[p] = used[p];
-                    rec->path = std::uint8_t(out.pixels[p].path);
-                    rec->reason = std::uint8_t(out.pixels[p].reason);
-                    rec->detail = out.pixels[p].detail;
-                    rec->dirty = false;
-                }
-            }
-            out.frame.image.at(i, j) = glm::vec3(c);
-            times[size_t(out.pixels[p].path)] += lap();
-            tileBuildByPath[t.index][size_t(out.pixels[p].path)] += build;
-        };
-        for (int j = t.y0; j < t.y1; ++j) {
-            if (reusing) {
-                tileReuseTime[t.index] += lap();
-                reusing = false;
-            }
-            const std::uint32_t* rowIds = haveIds ? &out.ids[size_t(j) * w] : nullptr;
-            for (int i = t.x0; i < t.x1;) {
-                const std::uint32_t id = rowIds ? rowIds[i] : 0;
-                if (id == 0) {
-                    shade(i++, j);
-                    continue;
-                }
-                // A span: the pixels of this row (and tile) with the same id share the
-                // cell, its interpolant and its face pair; each pixel is interpolated at
-                // its own eye ray's coordinates, and one whose ray is not in the cell (an
-                // edge pixel GL rounded in) or leads away from it takes the usual paths.
-                int end = i + 1;
-                while (end < t.x1 && rowIds[end] == id) ++end;
-                ++tileSpans[t.index];
-                const ReprojectedCell& drawn = table[id - 1];
-                const CoveredCell& c = drawn.covered;
-                const FacePair& fp = trees_[c.object]->trees[c.fp]->facePair();
-                const Interpolant& in = *c.cell->payload();
-                const RayCoords lo = c.cell->corner(0), hi = c.cell->corner(15);
-                const Vec3& eye = camera.eye();
-                const double ek = eye[fp.axis], tf = fp.front - ek, tb = fp.back - ek;
-                const Vec3 rowStart = directions(0, j);
-                for (; i < end; ++i) {
-                    const Vec3 d = rowStart + double(i) * directions.dx;
-                    const double dk = d[fp.axis];
-                    bool inside = dk * fp.sign > 0.0;
-                    RayCoords x{};
-                    if (inside) {
-                        const double ru = d[fp.u] / dk, rv = d[fp.v] / dk;
-                        x = {std::fma(tf, ru, eye[fp.u]), std::fma(tf, rv, eye[fp.v]),
-                             std::fma(tb, ru, eye[fp.u]), std::fma(tb, rv, eye[fp.v])};
-                        for (int k = 0; k < 4 && inside; ++k)
-                            inside = x[k] >= lo[k] && x[k] <= hi[k];
-                        // (x[2], x[3]): where the ray crosses the back plane.
-                        if (inside && !drawn.pieces.empty())
-                            inside = std::any_of(drawn.pieces.begin(), drawn.pieces.end(),
-                                                 [&](const auto& r) {
-                                                     return x[2] >= r[0] && x[3] >= r[1] &&
-                                                            x[2] <= r[2] && x[3] <= r[3];
-                                                 });
-                    }
-                    if (!inside) {
-                        times[size_t(PixelPath::Fast)] += lap();
-                        shade(i, j);
-                        continue;
-                    }
-                    // A textured face is looked up at the ray's own (u,v), where it meets the
-                    // face's plane; a pixel that rounding could put in either check takes
-                    // the usual paths too.
-                    const std::optional<Vec2> uv = in.uvAlong(eye, d);
-                    if (!uv) {
-                        times[size_t(PixelPath::Fast)] += lap();
-                        shade(i, j);
-                        continue;
-                    }
-                    const Color radiance = in.at(lo, hi, x, *uv);
-                    const size_t p = size_t(j) * w + i;
-                    PixelInfo& info = out.pixels[p];
-                    info.path = PixelPath::Fast;
-                    info.object = c.object;
-                    info.bound = float(in.bound);
-                    used[p] = c.cell;
-                    c.cell->touch(frame_);  // SPEC 7: keep what this frame used
-                    out.frame.image.at(i, j) = glm::vec3(radiance);
-                    if (recording) {
-                        // The hit lies before the back plane: the eye segment to x's back
-                        // point holds the eye segment to the hit.
-                        Vec3 back;
-                        back[fp.axis] = fp.back;
-                        back[fp.u] = x[2];
-                        back[fp.v] = x[3];
-                        PixelRecord& rec = pixels_.records[p];
-                        recordInterpolated(c.object, c.fp, in, back, &rec);
-                        rec.path = std::uint8_t(PixelPath::Fast);
-                        rec.dirty = false;
-                        pixels_.cells[p] = c.cell;
-                    }
-                }
-                times[size_t(PixelPath::Fast)] += lap();
-            }
-        }
-        if (reusing)
-            tileReuseTime[t.index] += lap();
-        const double perTick = timer.secondsPerTick();
-        for (double& ticks : times) ticks *= perTick;
-        tileReuseTime[t.index] *= perTick;
-        tileHinted[t.index] = memo.walks.hinted;
-    });
-
-    for (const RayCounts& r : tileRays) out.frame.rays += r;
-    for (int t = 0; t < tiles; ++t) {
-        for (size_t p = 0; p < tileTimes[t].size(); ++p) out.pathSeconds[p] += tileTimes[t][p];
-        for (size_t p = 0; p < tileTimes[t].size(); ++p)
-            out.buildSeconds[p] += tileBuildByPath[t][p];
-        out.reprojection.spans += tileSpans[t];
-        out.hintedWalks += tileHinted[t];
-        out.reusedPixels += tileReused[t];
-        out.reuseSeconds += tileReuseTime[t];
+    const FrameWork work{
+        camera, EyeDirections(camera), table, !out.ids.empty(), reuse, recording, pixelLights, out,
+        used};
+    std::vector<TileTotals> totals(tiles);
+    forEachTile(w, h, options, observer, cancel,
+                [&](const Tile& t) { TileWork(*this, work, t, totals[t.index]).run(); });
+    for (const TileTotals& t : totals) {
+        out.frame.rays += t.rays;
+        for (size_t p = 0; p < t.seconds.size(); ++p) out.pathSeconds[p] += t.seconds[p];
+        for (size_t p = 0; p < t.buildSeconds.size(); ++p) out.buildSeconds[p] += t.buildSeconds[p];
+        out.reprojection.spans += t.spans;
+        out.hintedWalks += t.hinted;
+        out.reusedPixels += t.reused;
+        out.reuseSeconds += t.reuseSeconds;
     }
     tbb::task_arena after(effectiveThreads(options.threads));
     arenaExecute(after, [&] { countPaths(out, w); });
@@ -468,11 +510,10 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
     if (recording) {
         pixels_.valid = !out.frame.cancelled;
         if (pixels_.valid) {
-            const EyeDirections d(camera);
             pixels_.eye = camera.eye();
-            pixels_.d00 = d.d00;
-            pixels_.dx = d.dx;
-            pixels_.dy = d.dy;
+            pixels_.d00 = work.directions.d00;
+            pixels_.dx = work.directions.dx;
+            pixels_.dy = work.directions.dy;
             pixels_.image = out.frame.image;
         }
     }

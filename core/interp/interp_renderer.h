@@ -467,6 +467,12 @@ private:
     struct TileMemo;
     struct WalkHints;
 
+    /// One frame's tiles (interp_renderer.cpp): what they read, what each adds up, and the
+    /// work of one tile on one worker.
+    struct FrameWork;
+    struct TileTotals;
+    class TileWork;
+
     /// One pixel: its radiance and what happened; *used = the cell interpolated (or null),
     /// *buildSeconds += the time spent building interpolants.
     Color shadePixel(const Camera& camera, int i, int j, RayCounts& counts, PixelInfo& info,
