@@ -40,8 +40,7 @@ namespace {
 /// arithmetic near it. The rounding of the float points a test starts or ends at scales
 /// with those points, not with the region: floatSlack adds it.
 Bounds3 withMargin(const Bounds3& b) {
-    const Vec3 pad = 1e-6 * (glm::abs(b.lo) + glm::abs(b.hi) + Vec3(1.0));
-    return {b.lo - pad, b.hi + pad};
+    return grown(b, 1e-6 * (glm::abs(b.lo) + glm::abs(b.hi) + Vec3(1.0)));
 }
 
 Vec3 toVec(const std::array<float, 3>& f) {

@@ -37,13 +37,10 @@ std::optional<Vec2> TexturedSamples::uvAlong(const Vec3& origin, const Vec3& dir
     const Vec2 own = map(origin + (glm::dot(map.normal, map.c - origin) / nd) * dir);
     if (!std::isfinite(own.x) || !std::isfinite(own.y))
         return std::nullopt;
-    if (texture->isChecker()) {
-        // The base tracer's hit differs from this one, and the fitted map from the shape's
-        // own, by rounding: far less than this margin (the bound's kUvPad, relative here).
-        const Vec2 pad = 1e-9 * (glm::abs(own) + Vec2(1.0));
-        if (texture->checkIndex(own - pad) != texture->checkIndex(own + pad))
-            return std::nullopt;
-    }
+    // The base tracer's hit differs from this one, and the fitted map from the shape's own,
+    // by rounding.
+    if (texture->isChecker() && !checkAround(*texture, own))
+        return std::nullopt;
     return own;
 }
 

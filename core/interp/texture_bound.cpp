@@ -6,6 +6,16 @@
 
 namespace irt {
 
+std::optional<std::array<long, 2>> checkAround(const Texture& checker, const Vec2& uv) {
+    // A check's column depends on u alone and its row on v alone: two opposite corners of
+    // the padded box cover all four.
+    const Vec2 pad = kUvRoundingPad * (glm::abs(uv) + Vec2(1.0));
+    const std::array<long, 2> check = checker.checkIndex(uv - pad);
+    if (checker.checkIndex(uv + pad) != check)
+        return std::nullopt;
+    return check;
+}
+
 std::optional<UvMap> planarUvMap(const Shape& shape, int faceIndex, const FaceGeometry& face) {
     Vec3 c(0.0);
     Vec3 e1, e2;

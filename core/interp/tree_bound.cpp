@@ -165,12 +165,9 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
         // Each (u,v) padded as uvAlong pads a pixel's: a corner on a check's edge leaves
         // the hull's side on it, and a ray of the cell may round across.
         bool oneCheck = tex.isChecker();
-        const auto check = tex.checkIndex(samples.uv[0]);
-        for (int k = 0; k < 16 && oneCheck; ++k) {
-            const Vec2 pad = 1e-9 * (glm::abs(samples.uv[k]) + Vec2(1.0));
-            oneCheck = tex.checkIndex(samples.uv[k] - pad) == check &&
-                       tex.checkIndex(samples.uv[k] + pad) == check;
-        }
+        const auto check = oneCheck ? checkAround(tex, samples.uv[0]) : std::nullopt;
+        for (int k = 0; k < 16 && oneCheck; ++k)
+            oneCheck = check && checkAround(tex, samples.uv[k]) == check;
         if (oneCheck) {
             // Constant over the cell when all 16 (u,v), padded, fall in one check: (u,v) is
             // affine in the hit point and the hits lie in the hull of the 16 corner hits.
@@ -331,10 +328,11 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
         const T u = dot(constantVec(ctx.ar, m.gu), rel) + m.uv0.x;
         const T v = dot(constantVec(ctx.ar, m.gv), rel) + m.uv0.y;
         // The fitted map differs from the shape's own (u,v) by rounding only.
-        constexpr double kUvPad = 1e-9;
         TextureBoundParts& parts = out.textureParts;
-        const Interval ur = u.range() + Interval::symmetric(kUvPad),
-                       vr = v.range() + Interval::symmetric(kUvPad);
+        auto padded = [](const Interval& r) {
+            return r + Interval::symmetric(kUvRoundingPad * (r.magnitude() + 1.0));
+        };
+        const Interval ur = padded(u.range()), vr = padded(v.range());
         parts.u = {ur.lower(), ur.upper()};
         parts.v = {vr.lower(), vr.upper()};
         for (int ch = 0; ch < 3; ++ch) {

@@ -5,9 +5,23 @@
 // its own (u,v).
 #pragma once
 
+#include <array>
+#include <optional>
+
 #include "geometry/ray.h"
 
 namespace irt {
+
+class Texture;
+
+/// How far a (u,v) found another way may lie from the base tracer's, relative to |uv| + 1:
+/// the fitted map and the shape's own (u,v), and a pixel's ray and the traced hit, differ by
+/// rounding only, far less than this.
+inline constexpr double kUvRoundingPad = 1e-9;
+
+/// Checker: the (column, row) of the check holding every (u,v) within kUvRoundingPad of uv;
+/// nullopt where uv lies that close to an edge, so that rounding could put it in either.
+std::optional<std::array<long, 2>> checkAround(const Texture& checker, const Vec2& uv);
 
 /// u(p) = u0 + gu·(p − c), v(p) = v0 + gv·(p − c) on a planar face: the (u,v) of
 /// Shape::finishHit, which is affine in the local point and so in the world point.

@@ -250,6 +250,25 @@ TEST(TreeBound, CheckerEdgesAreInterpolatedAtTheEyeRaysOwnUv) {
     EXPECT_FALSE(towards({4.0 * (1.0 / 6.0 + 1e-12), 0.0, 1.3}).has_value());
 }
 
+TEST(TreeBound, CheckAroundRefusesAUvWithinRoundingOfACheckEdge) {
+    // 6 checks per unit: edges at multiples of 1/6. A (u,v) nearer an edge than the
+    // rounding pad, in u or in v, could be looked up in either check by base and by a pixel.
+    const Texture tex = Texture::make("checker", contrastChecker());
+    const double edge = 1.0 / 6.0, pad = kUvRoundingPad * (edge + 1.0);
+    ASSERT_EQ(checkAround(tex, Vec2(0.5 * edge, 0.5 * edge)),
+              std::optional(tex.checkIndex(Vec2(0.5 * edge))));
+    for (const double off : {0.0, 0.5 * pad, -0.5 * pad}) {
+        EXPECT_FALSE(checkAround(tex, Vec2(edge + off, 0.5 * edge))) << off;
+        EXPECT_FALSE(checkAround(tex, Vec2(0.5 * edge, edge + off))) << off;
+    }
+    EXPECT_EQ(checkAround(tex, Vec2(edge + 2.0 * pad, 0.5 * edge)),
+              std::optional(tex.checkIndex(Vec2(1.5 * edge, 0.5 * edge))));
+    // The pad grows with |uv|, as rounding does: 10⁻⁸ past an edge near u = 10⁶ is within it.
+    const double far = 1e6 + edge;  // 6·10⁶ + 1 checks from the origin
+    EXPECT_FALSE(checkAround(tex, Vec2(far + 1e-8, 0.5 * edge)));
+    EXPECT_TRUE(checkAround(tex, Vec2(far + 0.5 * edge, 0.5 * edge)));
+}
+
 TEST(TreeBound, TextureBoundsTheRadianceFromBelowWhateverTheSignOfW) {
     // L = T·ρ_d·W + S with T ∈ [0.2, 0.9] (a checker's colours), ρ_d = 1, W ≥ −0.5 (a linear
     // interval's lower end may dip below 0) and S ≥ 0.3: L ≥ 0.9·(−0.5) + 0.3 = −0.15, not
