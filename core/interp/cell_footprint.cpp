@@ -3,6 +3,8 @@
 
 #include <array>
 
+#include "geometry/polygon_clip.h"
+
 namespace irt {
 
 bool eyeBeforeBack(const FacePair& fp, const Vec3& eye) {
@@ -47,50 +49,20 @@ std::optional<std::array<Vec3, 4>> clippedBackFace(const FacePair& fp, const Ray
     return q;
 }
 
-namespace {
-
-/// A convex polygon of at most 8 vertices: a quad clipped by the 4 image edges.
-struct SmallPolygon {
-    std::array<Vec2, 8> v;
-    int n = 0;
-};
-
-/// Sutherland–Hodgman against one half-plane a·x + b·y <= c.
-SmallPolygon clip(const SmallPolygon& poly, double a, double b, double c) {
-    SmallPolygon out;
-    for (int i = 0; i < poly.n; ++i) {
-        const Vec2& p = poly.v[i];
-        const Vec2& q = poly.v[(i + 1) % poly.n];
-        const double dp = a * p.x + b * p.y - c, dq = a * q.x + b * q.y - c;
-        const bool inP = dp <= 0, inQ = dq <= 0;
-        if (inP && out.n < 8)
-            out.v[out.n++] = p;
-        if (inP != inQ && out.n < 8)
-            out.v[out.n++] = p + (q - p) * (dp / (dp - dq));
-    }
-    return out;
-}
-
-}  // namespace
-
 double footprintPixels(const FacePair& fp, const RayCoords& lo, const RayCoords& hi,
                        const Camera& camera) {
     const auto face = clippedBackFace(fp, lo, hi, camera.eye());
     if (!face)
         return 0.0;
-    SmallPolygon poly;
-    poly.n = 4;
+    std::array<Vec2, 8> v;  // a quad clipped by the 4 image edges
     for (int i = 0; i < 4; ++i)
-        if (!camera.project((*face)[i], &poly.v[i]))
+        if (!camera.project((*face)[i], &v[i]))
             return kInfinity;
-    poly = clip(poly, -1, 0, 0);
-    poly = clip(poly, 1, 0, camera.width());
-    poly = clip(poly, 0, -1, 0);
-    poly = clip(poly, 0, 1, camera.height());
+    const int n = clipToRect(v, 4, 0, 0, camera.width(), camera.height());
     double area = 0.0;
-    for (int i = 0; i < poly.n; ++i) {
-        const Vec2& p = poly.v[i];
-        const Vec2& q = poly.v[(i + 1) % poly.n];
+    for (int i = 0; i < n; ++i) {
+        const Vec2& p = v[i];
+        const Vec2& q = v[(i + 1) % n];
         area += p.x * q.y - q.x * p.y;
     }
     return 0.5 * std::abs(area);

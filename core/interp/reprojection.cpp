@@ -8,6 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "geometry/polygon_clip.h"
 #include "interp/cell_footprint.h"
 #include "util/parallel.h"
 
@@ -71,26 +72,6 @@ CullSection cullSection(const FacePair& fp, const std::array<Vec3, 4>& face, con
     return out;
 }
 
-namespace {
-
-/// Sutherland–Hodgman against the half-plane a·x + b·y ≤ c, for pixel polygons.
-IdPolygon clip2(const IdPolygon& poly, double a, double b, double c) {
-    IdPolygon out;
-    out.id = poly.id;
-    for (int i = 0; i < poly.count; ++i) {
-        const Vec2& p = poly.v[i];
-        const Vec2& q = poly.v[(i + 1) % poly.count];
-        const double dp = a * p.x + b * p.y - c, dq = a * q.x + b * q.y - c;
-        if (dp <= 0 && out.count < IdPolygon::kMaxVertices)
-            out.v[out.count++] = p;
-        if ((dp <= 0) != (dq <= 0) && out.count < IdPolygon::kMaxVertices)
-            out.v[out.count++] = p + (q - p) * (dp / (dp - dq));
-    }
-    return out;
-}
-
-}  // namespace
-
 IdPolygon pixelPolygon(const std::array<Vec3, 4>& face, const Camera& camera, std::uint32_t id) {
     IdPolygon out;
     out.id = id;
@@ -122,12 +103,8 @@ IdPolygon pixelPolygon(const std::array<Vec3, 4>& face, const Camera& camera, st
     for (int k = 0; k < n; ++k)
         if (!camera.project(kept[k], &out.v[k]))
             return IdPolygon{id, 0, {}};
-    out.count = n;
     const double w = camera.width(), h = camera.height();
-    out = clip2(out, -1, 0, 1);
-    out = clip2(out, 1, 0, w + 1);
-    out = clip2(out, 0, -1, 1);
-    out = clip2(out, 0, 1, h + 1);
+    out.count = clipToRect(out.v, n, -1, -1, w + 1, h + 1);
     if (out.count < 3)
         out.count = 0;
     return out;
