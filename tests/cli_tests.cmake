@@ -32,7 +32,7 @@ irt_cli_test(unknown_flag 2 "--frobnicate" render ${IRT_SCENES}/sphere.json --fr
 irt_cli_test(bad_size 2 "--size: expected WxH" render ${IRT_SCENES}/sphere.json --size 12by9
              --out ${IRT_CLI_OUT}/bad_size.png KEEP ${IRT_CLI_OUT}/bad_size.png)
 irt_cli_test(zero_size 2 "--size" render ${IRT_SCENES}/sphere.json --size 0x10)
-irt_cli_test(bad_threads 2 "--threads" render ${IRT_SCENES}/sphere.json --threads 0)
+irt_cli_test(bad_threads 2 "--threads: expected a whole number from 1 to 256, got '0'" render ${IRT_SCENES}/sphere.json --threads 0)
 irt_cli_test(too_many_threads 2 "--threads" render ${IRT_SCENES}/sphere.json --threads 257)
 # More threads than cores run as asked: oneTBB capped them at the cores, with a warning.
 irt_cli_test(threads_beyond_cores 0 "" render ${IRT_SCENES}/sphere.json --size 32x24 --threads 64
@@ -195,7 +195,7 @@ foreach(scene ${IRT_GOOD_SCENES})
     endforeach()
 endforeach()
 irt_cli_test(interp_needs_mode 2 "need --mode interp" render ${IRT_SCENES}/sphere.json --verify)
-irt_cli_test(bad_epsilon 2 "--epsilon" render ${IRT_SCENES}/sphere.json --mode interp --epsilon -1)
+irt_cli_test(bad_epsilon 2 "--epsilon: expected a number from 0.001 to 10, got '-1'" render ${IRT_SCENES}/sphere.json --mode interp --epsilon -1)
 irt_cli_test(bad_debug_view 2 "--debug-view" render ${IRT_SCENES}/sphere.json --mode interp
              --debug-view sideways)
 # reprojection and spans show the fast path, which a frame rendered alone never takes.
@@ -222,9 +222,9 @@ irt_cli_test(interp_memory_limit 0 "verify: 0 violations" render ${IRT_SCENES}/m
 irt_cli_test(bad_evict_age 2 "--evict-age" render ${IRT_SCENES}/sphere.json --mode interp
              --evict-age 0)
 irt_cli_test(bad_min_pixels 2 "--min-pixels" walk ${IRT_SCENES}/sphere.json --min-pixels -1)
-irt_cli_test(nan_min_pixels 2 "--min-pixels.*not a number" walk ${IRT_SCENES}/sphere.json
+irt_cli_test(nan_min_pixels 2 "--min-pixels: expected a number, got 'nan'" walk ${IRT_SCENES}/sphere.json
              --min-pixels nan)
-irt_cli_test(nan_epsilon 2 "--epsilon.*not a number" render ${IRT_SCENES}/sphere.json
+irt_cli_test(nan_epsilon 2 "--epsilon: expected a number, got 'nan'" render ${IRT_SCENES}/sphere.json
              --mode interp --epsilon nan)
 
 # Walkthroughs (SPEC 5): camera paths with the fast path, every frame verified against base

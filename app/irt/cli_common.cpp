@@ -77,15 +77,29 @@ std::string formatReal(double v) {
 }
 
 CLI::Validator realRange(double lo, double hi) {
-    const CLI::Range range(lo, hi);
     return CLI::Validator(
-        [range](std::string& text) {
+        [lo, hi](std::string& text) {
             double v = 0.0;
             if (!CLI::detail::lexical_cast(text, v) || std::isnan(v))
-                return "Value " + text + " is not a number";
-            return range(text);
+                return "expected a number, got '" + text + "'";
+            if (!(v >= lo && v <= hi))
+                return "expected a number from " + formatReal(lo) + " to " + formatReal(hi) +
+                       ", got '" + text + "'";
+            return std::string();
         },
-        range.get_description());
+        CLI::Range(lo, hi).get_description());
+}
+
+CLI::Validator wholeRange(long lo, long hi) {
+    return CLI::Validator(
+        [lo, hi](std::string& text) {
+            long v = 0;
+            if (!CLI::detail::lexical_cast(text, v) || v < lo || v > hi)
+                return "expected a whole number from " + std::to_string(lo) + " to " +
+                       std::to_string(hi) + ", got '" + text + "'";
+            return std::string();
+        },
+        CLI::Range(lo, hi).get_description());
 }
 
 CLI::Validator nonEmpty() {

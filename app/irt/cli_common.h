@@ -48,6 +48,8 @@ struct UsageError {
 /// A real flag's check: in [lo, hi], and a number (CLI::Range lets NaN through, as it
 /// compares false with both bounds).
 CLI::Validator realRange(double lo, double hi);
+/// A whole-number flag's check: in [lo, hi].
+CLI::Validator wholeRange(long lo, long hi);
 
 /// A text flag's check: not empty (`--out ''` would otherwise mean "not given").
 CLI::Validator nonEmpty();

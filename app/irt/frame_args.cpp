@@ -18,7 +18,7 @@ void FrameArgs::addSizeTo(CLI::App* cmd) {
     cmd->add_option("--size", size, "Image size WxH (default: the scene's settings)")
         ->check(nonEmpty());
     cmd->add_option("--threads", threads, "Worker threads (default: every core)")
-        ->check(CLI::Range(1, kMaxThreads));
+        ->check(wholeRange(1, kMaxThreads));
 }
 
 void FrameArgs::addEpsilonTo(CLI::App* cmd) {
@@ -67,7 +67,7 @@ void CacheArgs::addTo(CLI::App* cmd) {
     cmd->add_option("--evict-age", evictAge,
                     "Interp: evict first the cells and samples unused for this many frames; "
                     "if the cap needs more, whatever the last frame did not use (default 2)")
-        ->check(CLI::Range(1, 1000000));
+        ->check(wholeRange(1, 1000000));
     cmd->add_option("--min-pixels", minPixels,
                     "Interp cost model: build an interpolant only for a cell expected to cover "
                     "at least this many pixels; fewer are traced (default " +
