@@ -173,6 +173,61 @@ TEST(Interp, UnsafeModeSkipsOnlyTheNonlinearityTest) {
               fa.reasons[size_t(SlowReason::Nonlinearity)]);
 }
 
+TEST(Interpolant, AtIsQuadrilinearInTheCell) {
+    // A multilinear function is its own quadrilinear interpolant: at() of its 16 corner
+    // values gives it back anywhere in the cell, the corners exactly, and outside the cell
+    // the value at the nearest point of it.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    for (int trial = 0; trial < 200; ++trial) {
+        RayCoords lo, hi;
+        for (int i = 0; i < 4; ++i) {
+            lo[i] = u(rng);
+            hi[i] = lo[i] + 0.01 + std::abs(u(rng));
+        }
+        std::array<double, 16> coef;
+        for (double& c : coef) c = u(rng);
+        // f = Σ_S coef[S]·Π_{i in S} t_i over the 16 subsets S of the axes.
+        auto f = [&](const std::array<double, 4>& t) {
+            double sum = 0.0;
+            for (int s = 0; s < 16; ++s) {
+                double term = coef[s];
+                for (int i = 0; i < 4; ++i)
+                    if (s >> i & 1)
+                        term *= t[i];
+                sum += term;
+            }
+            return sum;
+        };
+        Interpolant in;
+        for (int k = 0; k < 16; ++k) {
+            const std::array<double, 4> t{double(k & 1), double(k >> 1 & 1), double(k >> 2 & 1),
+                                          double(k >> 3 & 1)};
+            in.radiance[k] = Color(f(t), 2.0 * f(t), -f(t));
+        }
+        for (int k = 0; k < 16; ++k) {
+            RayCoords x;
+            for (int i = 0; i < 4; ++i) x[i] = k >> i & 1 ? hi[i] : lo[i];
+            ASSERT_EQ(in.at(lo, hi, x, Vec2(0.0)), in.radiance[k]) << trial << " corner " << k;
+        }
+        std::array<double, 4> t;
+        RayCoords x;
+        for (int i = 0; i < 4; ++i) {
+            t[i] = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+            x[i] = lo[i] + t[i] * (hi[i] - lo[i]);
+        }
+        const Color c = in.at(lo, hi, x, Vec2(0.0));
+        EXPECT_NEAR(c.x, f(t), 1e-12) << trial;
+        EXPECT_NEAR(c.y, 2.0 * f(t), 1e-12) << trial;
+        // Past the upper end of axis 2: the value on that face.
+        RayCoords beyond = x;
+        beyond[2] = hi[2] + 1.0;
+        std::array<double, 4> onFace = t;
+        onFace[2] = 1.0;
+        EXPECT_NEAR(in.at(lo, hi, beyond, Vec2(0.0)).z, -f(onFace), 1e-12) << trial;
+    }
+}
+
 TEST(CellFootprint, MatchesThePixelsWhoseEyeRaysLieInTheCell) {
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(0, 1);
