@@ -277,8 +277,13 @@ std::string pathShares(const InterpFrame& frame, int width, int height) {
                   100.0 * frame.paths[size_t(PixelPath::Slow)] / n);
     std::string out = buf;
     if (frame.reusedPixels) {
-        std::snprintf(buf, sizeof buf, " (%.1f%% reused)", 100.0 * frame.reusedPixels / n);
+        std::snprintf(buf, sizeof buf, " (%.1f%% reused", 100.0 * frame.reusedPixels / n);
         out += buf;
+        if (frame.relitPixels) {
+            std::snprintf(buf, sizeof buf, ", %.1f%% relit", 100.0 * frame.relitPixels / n);
+            out += buf;
+        }
+        out += ")";
     }
     return out;
 }

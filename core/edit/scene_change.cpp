@@ -145,8 +145,8 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
     // Radiance settings and the set of lights: every ray tree records every light, so a
     // light added, removed or moved leaves no interpolant provably unchanged.
     const SettingsDesc &sa = before.settings, &sb = after.settings;
-    if (sa.maxDepth != sb.maxDepth || sa.background != sb.background || sa.ambient != sb.ambient)
-        c.everything = "radiance settings";
+    const bool settingsChanged =
+        sa.maxDepth != sb.maxDepth || sa.background != sb.background || sa.ambient != sb.ambient;
     c.lights.assign(before.lights.size(), SceneChange::LightChange::None);
     if (before.lights.size() != after.lights.size()) {
         c.everything = before.lights.size() < after.lights.size() ? "light added" : "light removed";
@@ -164,8 +164,13 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
             } else {
                 c.lights[l] = SceneChange::LightChange::Geometry;
                 c.everything = "light moved";
+                c.onlyLightsMoved = true;
             }
         }
+    }
+    if (settingsChanged) {
+        c.everything = "radiance settings";
+        c.onlyLightsMoved = false;
     }
 
     // Textures and materials, matched by name (the scenes index them in name order).

@@ -36,6 +36,10 @@ struct SceneChange {
 
     /// Nothing of the old radiance can be kept: why (empty when something can).
     std::string everything;
+    /// Whether `everything` is only that lights moved (LightChange::Geometry): every ray tree
+    /// records every light, so no interpolant is kept, but a traced pixel keeps the other
+    /// lights' parts, and the pixel cache shades the moved lights afresh at its hit.
+    bool onlyLightsMoved = false;
     /// Old object → its new index, or −1 when it changed or was deleted.
     std::vector<int> objectMap;
     /// Old objects whose shading changed: one of their materials (or its texture) differs.

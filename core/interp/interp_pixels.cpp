@@ -171,7 +171,8 @@ void InterpRenderer::recordInterpolated(int object, int fp, const Interpolant& i
 }
 
 bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radiance,
-                                PixelInfo& info, const Cell** used, const Cell** touched) {
+                                PixelInfo& info, const Cell** used, const Cell** touched,
+                                RayCounts& counts) {
     const size_t p = size_t(j) * size_t(pixels_.width) + size_t(i);
     PixelRecord& r = pixels_.records[p];
     if (r.dirty)
@@ -180,6 +181,8 @@ bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radia
     info.reason = SlowReason(r.reason);
     info.detail = r.detail;
     info.object = r.object;
+    if (r.relight)
+        return relightPixel(camera, i, j, radiance, counts);
     if (r.kind != PixelRecord::Interpolated) {
         *radiance = Color(pixels_.image.at(i, j));
         return true;
@@ -211,6 +214,45 @@ bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radia
     return true;
 }
 
+bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* radiance,
+                                  RayCounts& counts) {
+    const size_t p = size_t(j) * size_t(pixels_.width) + size_t(i);
+    PixelRecord& r = pixels_.records[p];
+    // The hit itself, not the record's float point: base shades at this one. No geometry
+    // the eye segment meets changed (the pixel would be dirty), so the ray hits the same
+    // object; checked all the same.
+    const Ray ray = camera.eyeRay(i, j);
+    ++counts.eye;
+    Hit hit;
+    if (!scene_->intersect(ray, WhittedTracer::rayEpsilon(ray.origin), kInfinity, &hit) ||
+        hit.object != r.object)
+        return false;
+    // As WhittedTracer::shade: the normal facing the ray.
+    const Vec3 I = glm::normalize(ray.dir);
+    const Vec3 N = glm::dot(hit.surface.n, I) < 0.0 ? hit.surface.n : -hit.surface.n;
+    const Color diffuse = diffuseReflectance(*scene_, hit.material, hit.surface.uv);
+    PixelLightPart* parts = &pixels_.units[p * size_t(pixels_.lights)];
+    Color c = toVec(r.rest);
+    for (int l = 0; l < pixels_.lights; ++l) {
+        const std::uint8_t bit = std::uint8_t(1u << l);
+        if (r.relight & bit) {
+            WhittedTracer::LightTerm term;
+            ShadeRecord::LightRecord light;
+            tracer_->shadeLight(hit, I, N, size_t(l), diffuse, counts, &term, &light);
+            const bool lit = light.status == ShadeRecord::LightStatus::Lit;
+            parts[l] = {toFloats(lit ? light.unit : Color(0.0)), lit ? float(light.diffuse) : 0.0f};
+            r.lit = std::uint8_t(lit ? r.lit | bit : r.lit & ~bit);
+            const bool blocked = light.status == ShadeRecord::LightStatus::Blocked;
+            r.blocked = std::uint8_t(blocked ? r.blocked | bit : r.blocked & ~bit);
+        }
+        c += scene_->lights()[size_t(l)].color * toVec(parts[l].unit);
+    }
+    r.relight = 0;
+    pixels_.image.at(i, j) = glm::vec3(c);
+    *radiance = c;
+    return true;
+}
+
 void InterpRenderer::setReusePixels(bool on) {
     options_.reusePixels = on;
     if (!on)
@@ -220,15 +262,19 @@ void InterpRenderer::setReusePixels(bool on) {
 std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const Scene& scene) {
     if (!pixels_.valid)
         return 0;
-    if (change.resetsEverything() || int(scene.lights().size()) != pixels_.lights) {
+    if ((change.resetsEverything() && !change.onlyLightsMoved) ||
+        int(scene.lights().size()) != pixels_.lights) {
         pixels_.valid = false;
         return 0;
     }
     const auto& oldLights = scene_->lights();
-    std::uint8_t recolored = 0;
-    for (size_t l = 0; l < change.lights.size(); ++l)
+    std::uint8_t recolored = 0, moved = 0;
+    for (size_t l = 0; l < change.lights.size(); ++l) {
         if (change.lights[l] == SceneChange::LightChange::Power)
             recolored |= std::uint8_t(1u << l);
+        if (change.lights[l] == SceneChange::LightChange::Geometry)
+            moved |= std::uint8_t(1u << l);
+    }
     std::vector<Bounds3> allRegions;
     for (const Bounds3& b : change.regions) allRegions.push_back(withMargin(b));
     const bool any = change.any();
@@ -361,6 +407,15 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                                                meetsLights(toVec(n.p), n.lights);
                     lit |= n.lights;  // a superset of the lit ones: recolouring is exact anyway
                 }
+                // A moved light may now reach any hit, whatever its old segments met: a
+                // Local pixel shades it afresh at its hit in the next frame (relightPixel),
+                // keeping the other lights' parts; a pixel with a ray tree is redone.
+                if (!dirty && moved && r.kind != PixelRecord::Interpolated) {
+                    if (r.kind == PixelRecord::Local && parts)
+                        r.relight = std::uint8_t(r.relight | moved);
+                    else
+                        dirty = true;
+                }
                 if (!dirty && retint) {
                     // Linear in ρ_d: rest = ambient·ρ_d, unit_l = ρ_d·diffuse_l + specular.
                     const Vec2 uv(pixels_.uv[p][0], pixels_.uv[p][1]);
@@ -373,8 +428,8 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                         parts[l].unit =
                             toFloats(toVec(parts[l].unit) + delta * double(parts[l].diffuse));
                 }
-                if (!dirty && ((lit & recolored) || retint) && (parts || lights == 0) &&
-                    (r.kind == PixelRecord::Local || tree)) {
+                if (!dirty && !r.relight && ((lit & recolored) || retint) &&
+                    (parts || lights == 0) && (r.kind == PixelRecord::Local || tree)) {
                     // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh.
                     Color c = toVec(r.rest);
                     for (int l = 0; l < lights; ++l)

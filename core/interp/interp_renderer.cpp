@@ -263,6 +263,7 @@ struct InterpRenderer::TileTotals {
     std::uint64_t spans = 0;   ///< runs of one id in a row
     std::uint64_t hinted = 0;  ///< walks that started at a hint (WalkHints)
     std::uint64_t reused = 0;  ///< pixels taken from the pixel cache
+    std::uint64_t relit = 0;   ///< of those, shaded afresh for lights that moved
     double reuseSeconds = 0.0;
 };
 
@@ -320,9 +321,11 @@ private:
         const size_t p = size_t(j) * f_.camera.width() + i;
         InterpFrame& out = f_.out;
         Color c;
-        if (f_.reuse &&
-            r_.reusePixel(f_.camera, i, j, &c, out.pixels[p], &f_.used[p], &reuseTouched_)) {
+        const bool relight = f_.reuse && r_.pixels_.records[p].relight;
+        if (f_.reuse && r_.reusePixel(f_.camera, i, j, &c, out.pixels[p], &f_.used[p],
+                                      &reuseTouched_, totals_.rays)) {
             ++totals_.reused;
+            totals_.relit += relight ? 1 : 0;
             reusing_ = true;
             out.frame.image.at(i, j) = glm::vec3(c);
             return;
@@ -496,6 +499,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         out.reprojection.spans += t.spans;
         out.hintedWalks += t.hinted;
         out.reusedPixels += t.reused;
+        out.relitPixels += t.relit;
         out.reuseSeconds += t.reuseSeconds;
     }
     tbb::task_arena after(effectiveThreads(options.threads));

@@ -225,6 +225,9 @@ struct InterpFrame {
     /// InterpOptions::reusePixels: pixels taken from the last frame (same camera, not
     /// reached by the edits since); each keeps its path in `pixels` and `paths`.
     std::uint64_t reusedPixels = 0;
+    /// Of those, Local pixels whose moved lights were shaded afresh at their hit
+    /// (InterpRenderer::relightPixel): an eye ray and a shadow ray per moved light each.
+    std::uint64_t relitPixels = 0;
     double reuseSeconds = 0.0;  ///< thread time spent taking them (not in pathSeconds)
 };
 
@@ -334,9 +337,12 @@ private:
         std::array<float, 3> p{};     ///< the eye ray's hit (Interpolated: or a point past it)
         std::array<float, 3> rest{};  ///< Local, Tree: the radiance less its lights' parts
         std::int32_t object = -1;
-        std::uint32_t tree = 0;        ///< 1 + its PixelCache::trees slot (kept across kinds)
-        float bound = 0.0f;            ///< Interpolated: its error bound (PixelInfo::bound)
-        std::int16_t material = -1;    ///< Local: the material at the hit
+        std::uint32_t tree = 0;      ///< 1 + its PixelCache::trees slot (kept across kinds)
+        float bound = 0.0f;          ///< Interpolated: its error bound (PixelInfo::bound)
+        std::int16_t material = -1;  ///< Local: the material at the hit
+        /// Local: lights moved since (light bits): shade them afresh at the eye ray's hit
+        /// (here, it fills what would be padding).
+        std::uint8_t relight = 0;
         std::uint64_t revision = 0;    ///< Interpolated: the interpolant's revision
         const char* detail = nullptr;  ///< the slow path's finer reason (static)
         Kind kind = Background;
@@ -485,11 +491,16 @@ private:
     static void recordInterpolated(int object, int fp, const Interpolant& in, const Vec3& p,
                                    PixelRecord* record);
     /// Takes pixel p = (i, j) from the last frame if it is still exact (or re-interpolates
-    /// it after a re-weighting); false: it must be rendered. `touched` is the cell the tile
-    /// last touched (SPEC 7) for a reused pixel, the tile's own: a neighbour in another
-    /// tile is another thread's to write.
+    /// it after a re-weighting, or shades the lights that moved since: relightPixel); false:
+    /// it must be rendered. `touched` is the cell the tile last touched (SPEC 7) for a
+    /// reused pixel, the tile's own: a neighbour in another tile is another thread's to
+    /// write. Rays traced go to `counts`.
     bool reusePixel(const Camera& camera, int i, int j, Color* radiance, PixelInfo& info,
-                    const Cell** used, const Cell** touched);
+                    const Cell** used, const Cell** touched, RayCounts& counts);
+    /// A Local pixel whose record names lights that moved (PixelRecord::relight): traces
+    /// its eye ray again and shades those lights at the hit, keeping the others' parts;
+    /// false when the ray no longer hits the record's object.
+    bool relightPixel(const Camera& camera, int i, int j, Color* radiance, RayCounts& counts);
     /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
     /// (id − 1 → cell).
     void reproject(const Camera& camera, InterpFrame& out, std::vector<ReprojectedCell>& table);

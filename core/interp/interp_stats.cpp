@@ -11,6 +11,7 @@ void addInterpStats(nlohmann::json& f, const InterpFrame& frame, const InterpTot
         pixels[pixelPathName(PixelPath(p))] = frame.paths[p];
     // The pixels taken from the last frame (InterpOptions::reusePixels), of those above.
     pixels["reused"] = frame.reusedPixels;
+    pixels["relit"] = frame.relitPixels;  // of the reused: their moved lights shaded afresh
     nlohmann::json reasons = nlohmann::json::object();
     for (int r = 1; r < int(SlowReason::Count); ++r)
         reasons[slowReasonName(SlowReason(r))] = frame.reasons[r];

@@ -36,55 +36,63 @@ Color diffuseReflectance(const Scene& scene, int material, const Vec2& uv) {
     return m.diffuse * scene.textures()[size_t(m.texture)].lookup(uv);
 }
 
+bool WhittedTracer::shadeLight(const Hit& hit, const Vec3& I, const Vec3& N, size_t li,
+                               const Color& diffuse, RayCounts& counts, LightTerm* out,
+                               ShadeRecord::LightRecord* record) const {
+    const Light& light = scene_.lights()[li];
+    const Vec3& p = hit.surface.p;
+    Vec3 L;
+    double distance = kInfinity;
+    if (light.type == LightDesc::Type::Point) {
+        const Vec3 d = light.position - p;
+        distance = glm::length(d);
+        if (distance == 0.0)
+            return false;
+        L = d / distance;
+    } else {
+        L = light.toLight;
+    }
+    const double nl = wardDiffuse(N, I, L);
+    if (nl <= 0.0)
+        return false;
+    ++counts.shadow;
+    const double eps = rayEpsilon(p);
+    const int blocker = scene_.occluder({p, L}, eps, distance - eps);
+    if (record)
+        *record = {blocker >= 0 ? ShadeRecord::LightStatus::Blocked : ShadeRecord::LightStatus::Lit,
+                   blocker};
+    if (blocker >= 0)
+        return false;
+    const Material& m = scene_.materials()[hit.material];
+    Color term = diffuse * nl;
+    if (!isBlack(m.specular))
+        term += m.specular * wardSpecular(N, I, L, m.roughness);
+    *out = {term, nl, distance};
+    if (record) {
+        const double falloff = light.inverseSquare ? 1.0 / (distance * distance) : 1.0;
+        record->unit = light.inverseSquare ? term / (distance * distance) : term;
+        record->diffuse = nl * falloff;
+    }
+    return true;
+}
+
 Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, RayCounts& counts,
                                 ShadeRecord* record) const {
-    const Material& m = scene_.materials()[hit.material];
     const Color diffuse = diffuseReflectance(scene_, hit.material, hit.surface.uv);
     Color c = scene_.settings().ambient * diffuse;
     Color weight = scene_.settings().ambient;
-    const Vec3& p = hit.surface.p;
-    const double eps = rayEpsilon(p);
-    const bool specular = !isBlack(m.specular);
     if (record)
         record->lights.assign(scene_.lights().size(), {});
     for (size_t li = 0; li < scene_.lights().size(); ++li) {
+        LightTerm t;
+        if (!shadeLight(hit, I, N, li, diffuse, counts, &t, record ? &record->lights[li] : nullptr))
+            continue;
         const Light& light = scene_.lights()[li];
-        Vec3 L;
-        double distance = kInfinity;
-        if (light.type == LightDesc::Type::Point) {
-            const Vec3 d = light.position - p;
-            distance = glm::length(d);
-            if (distance == 0.0)
-                continue;
-            L = d / distance;
-        } else {
-            L = light.toLight;
-        }
-        const double nl = wardDiffuse(N, I, L);
-        if (nl <= 0.0)
-            continue;
-        ++counts.shadow;
-        const int blocker = scene_.occluder({p, L}, eps, distance - eps);
-        if (record) {
-            record->lights[li] = {
-                blocker >= 0 ? ShadeRecord::LightStatus::Blocked : ShadeRecord::LightStatus::Lit,
-                blocker};
-        }
-        if (blocker >= 0)
-            continue;
-        Color term = diffuse * nl;
-        if (specular)
-            term += m.specular * wardSpecular(N, I, L, m.roughness);
         Color lc = light.color;
         if (light.inverseSquare)
-            lc /= distance * distance;
-        if (record) {
-            const double falloff = light.inverseSquare ? 1.0 / (distance * distance) : 1.0;
-            record->lights[li].unit = light.inverseSquare ? term / (distance * distance) : term;
-            record->lights[li].diffuse = nl * falloff;
-        }
-        c += lc * term;
-        weight += lc * nl;
+            lc /= t.distance * t.distance;
+        c += lc * t.term;
+        weight += lc * t.nl;
     }
     if (record)
         record->diffuseWeight = weight;

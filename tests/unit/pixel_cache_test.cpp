@@ -62,10 +62,17 @@ TEST(PixelCache, ReusesOnlyWhatTheEditCannotReach) {
     s.edit(replace("/objects/6/radius", 0.6));  // the cone (the mirror went)
     s.renderAndVerify("two edits, one frame");
 
+    // A light moved: its traced pixels without reflections are kept, and shade it afresh
+    // (the next test).
     const EditStats moved = s.edit(replace("/lights/0/position", {0.0, 1.5, -1.5}));
-    EXPECT_EQ(moved.pixelsKept, 0u);
+    EXPECT_TRUE(moved.reset);
+    EXPECT_GT(moved.pixelsKept, 0u);
     const InterpFrame afterMove = s.renderAndVerify("light moved");
-    EXPECT_EQ(afterMove.reusedPixels, 0u);
+    EXPECT_EQ(afterMove.reusedPixels, moved.pixelsKept);
+    EXPECT_GT(afterMove.relitPixels, 0u);
+    s.edit(replace("/settings/ambient", {0.07, 0.07, 0.07}));
+    const InterpFrame afterAmbient = s.renderAndVerify("ambient changed");
+    EXPECT_EQ(afterAmbient.reusedPixels, 0u);
     s.edit(replace("/camera/eye", {1.0, 2.5, 6.0}));
     const InterpFrame newCamera = s.renderAndVerify("camera moved");
     EXPECT_EQ(newCamera.reusedPixels, 0u);
@@ -182,6 +189,71 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
             EXPECT_EQ(st.pixelsKept, total - interpolated - traced);
         }
         f = s.renderAndVerify(step.what);
+        const Camera camera(s.doc().description().camera, kWidth, kHeight);
+        const FrameResult base = renderBase(s.scene(), camera, {});
+        std::uint64_t slow = 0, off = 0;
+        for (size_t p = 0; p < f.pixels.size(); ++p) {
+            if (f.pixels[p].path != PixelPath::Slow)
+                continue;
+            ++slow;
+            const glm::vec3 d = glm::abs(f.frame.image.pixels()[p] - base.image.pixels()[p]);
+            off += std::max({d.x, d.y, d.z}) > 1e-4f ? 1 : 0;
+        }
+        EXPECT_GT(slow, 0u);
+        EXPECT_EQ(off, 0u) << "traced pixels away from the base tracer's radiance";
+    }
+}
+
+// A moved light drops every interpolant (every ray tree records every light), but a traced
+// pixel without reflected or refracted rays keeps the other lights' parts: the next frame
+// traces its eye ray again and shades the moved light alone at the hit. That is exact up to
+// float rounding, so those pixels match a fresh base render; pixels with a ray tree, and
+// interpolated ones, are rendered again.
+TEST(PixelCache, AMovedLightIsShadedAfreshAtTheKeptPixels) {
+    InterpOptions o = smallImageOptions();
+    o.reusePixels = true;
+    Session s("shadows.json", o);  // a bulb and the sun, a mirror, pillars that cast shadows
+    s.renderAndVerify("first frame");
+    InterpFrame f = s.renderAndVerify("same camera, no edit");
+    const std::uint64_t total = std::uint64_t(kWidth) * kHeight;
+    struct Step {
+        const char* what;
+        Json patch;
+    };
+    const std::vector<Step> steps = {
+        {"bulb moved", replace("/lights/0/position", {-1.0, 2.5, 1.0})},
+        {"bulb moved back", replace("/lights/0/position", {1.5, 3.5, 2.0})},
+        {"sun turned", replace("/lights/1/direction", {-0.4, -1.0, -0.2})},
+        {"bulb moved and recoloured",
+         Json::array(
+             {{{"op", "replace"}, {"path", "/lights/0/position"}, {"value", {0, 3, 0}}},
+              {{"op", "replace"}, {"path", "/lights/0/color"}, {"value", {0.9, 0.2, 0.1}}}})},
+        // After a relit frame the records name the moved light's new segments: a pillar
+        // grown into them must still redo the pixels it shadows.
+        {"pillar grown", replace("/objects/8/max", {0.5, 2.0, 0.5})},
+    };
+    for (const Step& step : steps) {
+        SCOPED_TRACE(step.what);
+        const EditStats st = s.edit(step.patch);
+        const bool lightMoved = s.lastChange().onlyLightsMoved;
+        std::uint64_t traced = 0;  // of frame f: Local or Tree records
+        for (const PixelInfo& p : f.pixels) traced += p.path == PixelPath::Slow ? 1 : 0;
+        if (lightMoved) {
+            EXPECT_TRUE(st.reset);
+            EXPECT_EQ(st.alive, st.invalidated);
+            EXPECT_GT(st.pixelsKept, 0u);
+            EXPECT_LE(st.pixelsKept, total - f.paths[size_t(PixelPath::Interpolate)] -
+                                         f.paths[size_t(PixelPath::Fast)]);
+        }
+        f = s.renderAndVerify(step.what);
+        if (lightMoved) {
+            EXPECT_GT(f.relitPixels, 0u);
+            EXPECT_LE(f.relitPixels, f.reusedPixels);
+            // Each relit pixel traced its eye ray again; the rest were rendered afresh.
+            EXPECT_EQ(f.frame.rays.eye, total - f.reusedPixels + f.relitPixels);
+            // The mirror's pixels have ray trees: they are rendered again.
+            EXPECT_LT(f.relitPixels, traced);
+        }
         const Camera camera(s.doc().description().camera, kWidth, kHeight);
         const FrameResult base = renderBase(s.scene(), camera, {});
         std::uint64_t slow = 0, off = 0;

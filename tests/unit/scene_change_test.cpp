@@ -39,8 +39,19 @@ TEST(SceneChange, TellsEachKindOfEditApart) {
     EXPECT_FALSE(colour.resetsEverything());
     EXPECT_EQ(colour.lights[0], SceneChange::LightChange::Power);
     EXPECT_EQ(colour.lights[1], SceneChange::LightChange::None);
+    EXPECT_FALSE(colour.onlyLightsMoved);
     const SceneChange moved = diff(replace("/lights/0/position", {-1.0, 3.0, 2.0}));
     EXPECT_TRUE(moved.resetsEverything());
+    EXPECT_TRUE(moved.onlyLightsMoved);
+    EXPECT_EQ(moved.lights[0], SceneChange::LightChange::Geometry);
+    EXPECT_EQ(moved.kind(), "light moved");
+    // A radiance setting changed with it: nothing is kept, whatever the order of the checks.
+    const SceneChange movedAndAmbient = diff(Json::array(
+        {{{"op", "replace"}, {"path", "/lights/0/position"}, {"value", {-1.0, 3.0, 2.0}}},
+         {{"op", "replace"}, {"path", "/settings/ambient"}, {"value", {0.2, 0.2, 0.2}}}}));
+    EXPECT_TRUE(movedAndAmbient.resetsEverything());
+    EXPECT_FALSE(movedAndAmbient.onlyLightsMoved);
+    EXPECT_EQ(movedAndAmbient.kind(), "radiance settings");
     const SceneChange removed = diff(removeMirror());
     EXPECT_EQ(removed.objectsDeleted, 1);
     EXPECT_EQ(removed.objectMap[1], -1);

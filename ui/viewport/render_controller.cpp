@@ -391,8 +391,9 @@ bool RenderController::rebuild(const Request& r) {
             // straight away (see the header).
             const std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
             report->direct =
-                r.settings.mode == RenderMode::Interp && !e.reset &&
-                ((e.alive > 0 && 2 * e.invalidated < e.alive) || 2 * e.pixelsKept > pixels) &&
+                r.settings.mode == RenderMode::Interp &&
+                ((!e.reset && e.alive > 0 && 2 * e.invalidated < e.alive) ||
+                 2 * e.pixelsKept > pixels) &&
                 next->hasRenderer(eps, cap, r.settings.reweightLights, r.settings.minPixels);
         }
     } catch (const std::exception& e) {
