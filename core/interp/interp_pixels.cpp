@@ -20,9 +20,13 @@
 // reflectance ρ_d alone (a diffuse colour, a texture, a texture's content) moves a traced
 // pixel without reflected or refracted rays to the new ρ_d at its hit, also exactly: rest
 // is ambient·ρ_d and each unit part ρ_d·diffuse_l + a specular part, so both move by
-// Δρ_d (its hit's texture coordinates and material are kept for this). A frame from the same
-// camera takes such pixels as they are and renders only the others; a camera move starts
-// afresh. Hit points are kept as floats, so the segment tests pad by float rounding.
+// Δρ_d (its hit's texture coordinates and material are kept for this). A light moved (or
+// turned) drops every interpolant, but a traced pixel without reflected or refracted rays
+// is still exact in every other light's part: the next frame shades the moved light alone
+// at its hit, kept exactly for this (relightPixel), with a shadow ray and no eye ray; a
+// pixel with a ray tree is rendered again. A frame from the same camera takes such pixels
+// as they are and renders only the others; a camera move starts afresh. The records keep
+// hit points as floats, so the segment tests pad by float rounding.
 #include <algorithm>
 #include <chrono>
 
@@ -72,7 +76,7 @@ std::array<float, 3> toFloats(const Vec3& v) {
 
 std::size_t InterpRenderer::PixelCache::bytes() const {
     return records.capacity() * sizeof(PixelRecord) + cells.capacity() * sizeof(const Cell*) +
-           units.capacity() * sizeof(PixelLightPart) + uv.capacity() * sizeof(uv[0]) +
+           units.capacity() * sizeof(PixelLightPart) + local.capacity() * sizeof(LocalHit) +
            trees.capacity() * sizeof(PixelTree) +
            std::size_t(image.width()) * image.height() * sizeof(glm::vec3);
 }
@@ -148,7 +152,8 @@ void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const C
     if (tree.count == 0) {
         r->kind = PixelRecord::Local;
         r->material = hit.material <= INT16_MAX ? std::int16_t(hit.material) : std::int16_t(-1);
-        pixels_.uv[size_t(r - pixels_.records.data())] = {hit.surface.uv.x, hit.surface.uv.y};
+        pixels_.local[size_t(r - pixels_.records.data())] = {hit.surface.p, hit.surface.n,
+                                                             hit.surface.uv};
         return;
     }
     // The slot first: if taking one throws, the pixel stays Traced (redone on any edit).
@@ -218,19 +223,14 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
                                   RayCounts& counts) {
     const size_t p = size_t(j) * size_t(pixels_.width) + size_t(i);
     PixelRecord& r = pixels_.records[p];
-    // The hit itself, not the record's float point: base shades at this one. No geometry
-    // the eye segment meets changed (the pixel would be dirty), so the ray hits the same
-    // object; checked all the same.
-    const Ray ray = camera.eyeRay(i, j);
-    ++counts.eye;
-    Hit hit;
-    if (!scene_->intersect(ray, WhittedTracer::rayEpsilon(ray.origin), kInfinity, &hit) ||
-        hit.object != r.object)
+    if (r.material < 0)
         return false;
-    // As WhittedTracer::shade: the normal facing the ray.
-    const Vec3 I = glm::normalize(ray.dir);
-    const Vec3 N = glm::dot(hit.surface.n, I) < 0.0 ? hit.surface.n : -hit.surface.n;
-    const Color diffuse = diffuseReflectance(*scene_, hit.material, hit.surface.uv);
+    // No geometry the eye segment meets changed (the pixel would be dirty), so its eye ray
+    // hits where it did: shade there as WhittedTracer::shade does, the normal facing the ray.
+    const LocalHit& at = pixels_.local[p];
+    const Vec3 I = glm::normalize(camera.eyeRay(i, j).dir);
+    const Vec3 N = glm::dot(at.n, I) < 0.0 ? at.n : -at.n;
+    const Color diffuse = diffuseReflectance(*scene_, r.material, at.uv);
     PixelLightPart* parts = &pixels_.units[p * size_t(pixels_.lights)];
     Color c = toVec(r.rest);
     for (int l = 0; l < pixels_.lights; ++l) {
@@ -238,7 +238,7 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
         if (r.relight & bit) {
             WhittedTracer::LightTerm term;
             ShadeRecord::LightRecord light;
-            tracer_->shadeLight(hit, I, N, size_t(l), diffuse, counts, &term, &light);
+            tracer_->shadeLight(at.p, r.material, I, N, size_t(l), diffuse, counts, &term, &light);
             const bool lit = light.status == ShadeRecord::LightStatus::Lit;
             parts[l] = {toFloats(lit ? light.unit : Color(0.0)), lit ? float(light.diffuse) : 0.0f};
             r.lit = std::uint8_t(lit ? r.lit | bit : r.lit & ~bit);
@@ -418,7 +418,7 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                 }
                 if (!dirty && retint) {
                     // Linear in ρ_d: rest = ambient·ρ_d, unit_l = ρ_d·diffuse_l + specular.
-                    const Vec2 uv(pixels_.uv[p][0], pixels_.uv[p][1]);
+                    const Vec2& uv = pixels_.local[p].uv;
                     const Color delta =
                         diffuseReflectance(scene, change.materialMap[size_t(r.material)], uv) -
                         diffuseReflectance(*scene_, r.material, uv);

@@ -464,7 +464,7 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         pixels_.trees.clear();
         pixels_.units.assign(
             pixelLights <= kMaxPixelLights ? size_t(w) * h * size_t(pixelLights) : 0, {});
-        pixels_.uv.assign(size_t(w) * h, {});
+        pixels_.local.assign(size_t(w) * h, {});
     }
     // After an edit, with the camera where it was (the studio's slider), the pixels the edit
     // reached are traced rather than interpolants built for them: also when the edit left

@@ -383,15 +383,22 @@ private:
         std::array<float, 3> unit{};
         float diffuse = 0.0f;
     };
+    /// A Local pixel's hit as the base tracer shaded it, exactly: a moved light is shaded
+    /// there (relightPixel) and a new ρ_d looked up at its texture coordinates.
+    struct LocalHit {
+        Vec3 p{0.0};
+        Vec3 n{0.0};  ///< the surface normal (shading faces it to the eye ray)
+        Vec2 uv{0.0};
+    };
     /// The last frame's pixels and the camera they were rendered from.
     struct PixelCache {
         bool valid = false;
         int width = 0, height = 0;
         Vec3 eye{0.0}, d00{0.0}, dx{0.0}, dy{0.0};
         std::vector<PixelRecord> records;
-        std::vector<const Cell*> cells;         ///< Interpolated pixels' cells
-        std::vector<PixelLightPart> units;      ///< Local, Tree: per pixel × light
-        std::vector<std::array<double, 2>> uv;  ///< Local: the hit's texture coordinates
+        std::vector<const Cell*> cells;     ///< Interpolated pixels' cells
+        std::vector<PixelLightPart> units;  ///< Local, Tree: per pixel × light
+        std::vector<LocalHit> local;        ///< Local: the hit
         /// Tree pixels' trees. A pixel keeps its slot while the camera stays: slots are
         /// added while tiles run (stable addresses), and cleared with the records.
         tbb::concurrent_vector<PixelTree> trees;
@@ -497,9 +504,9 @@ private:
     /// write. Rays traced go to `counts`.
     bool reusePixel(const Camera& camera, int i, int j, Color* radiance, PixelInfo& info,
                     const Cell** used, const Cell** touched, RayCounts& counts);
-    /// A Local pixel whose record names lights that moved (PixelRecord::relight): traces
-    /// its eye ray again and shades those lights at the hit, keeping the others' parts;
-    /// false when the ray no longer hits the record's object.
+    /// A Local pixel whose record names lights that moved (PixelRecord::relight): shades
+    /// those lights at its kept hit (a shadow ray each, no eye ray), keeping the others'
+    /// parts; false when its material is not recorded.
     bool relightPixel(const Camera& camera, int i, int j, Color* radiance, RayCounts& counts);
     /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
     /// (id − 1 → cell).

@@ -36,11 +36,10 @@ Color diffuseReflectance(const Scene& scene, int material, const Vec2& uv) {
     return m.diffuse * scene.textures()[size_t(m.texture)].lookup(uv);
 }
 
-bool WhittedTracer::shadeLight(const Hit& hit, const Vec3& I, const Vec3& N, size_t li,
+bool WhittedTracer::shadeLight(const Vec3& p, int material, const Vec3& I, const Vec3& N, size_t li,
                                const Color& diffuse, RayCounts& counts, LightTerm* out,
                                ShadeRecord::LightRecord* record) const {
     const Light& light = scene_.lights()[li];
-    const Vec3& p = hit.surface.p;
     Vec3 L;
     double distance = kInfinity;
     if (light.type == LightDesc::Type::Point) {
@@ -63,7 +62,7 @@ bool WhittedTracer::shadeLight(const Hit& hit, const Vec3& I, const Vec3& N, siz
                    blocker};
     if (blocker >= 0)
         return false;
-    const Material& m = scene_.materials()[hit.material];
+    const Material& m = scene_.materials()[size_t(material)];
     Color term = diffuse * nl;
     if (!isBlack(m.specular))
         term += m.specular * wardSpecular(N, I, L, m.roughness);
@@ -85,7 +84,8 @@ Color WhittedTracer::shadeLocal(const Hit& hit, const Vec3& I, const Vec3& N, Ra
         record->lights.assign(scene_.lights().size(), {});
     for (size_t li = 0; li < scene_.lights().size(); ++li) {
         LightTerm t;
-        if (!shadeLight(hit, I, N, li, diffuse, counts, &t, record ? &record->lights[li] : nullptr))
+        if (!shadeLight(hit.surface.p, hit.material, I, N, li, diffuse, counts, &t,
+                        record ? &record->lights[li] : nullptr))
             continue;
         const Light& light = scene_.lights()[li];
         Color lc = light.color;

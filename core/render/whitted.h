@@ -91,12 +91,12 @@ public:
         double nl = 0.0;  ///< N·L
         double distance = kInfinity;
     };
-    /// Light `li`'s part at `hit` (seen along unit I, normal N facing it, diffuse
-    /// reflectance ρ_d there): false when it faces away or its shadow ray is blocked (the
-    /// shadow ray is counted), else its term in `out`. Fills `record` (its status, and when
-    /// lit its unit part and diffuse weight, falloff included) if given.
-    bool shadeLight(const Hit& hit, const Vec3& I, const Vec3& N, size_t li, const Color& diffuse,
-                    RayCounts& counts, LightTerm* out,
+    /// Light `li`'s part at hit point p of `material` (seen along unit I, normal N facing
+    /// it, diffuse reflectance ρ_d there): false when it faces away or its shadow ray is
+    /// blocked (the shadow ray is counted), else its term in `out`. Fills `record` (its
+    /// status, and when lit its unit part and diffuse weight, falloff included) if given.
+    bool shadeLight(const Vec3& p, int material, const Vec3& I, const Vec3& N, size_t li,
+                    const Color& diffuse, RayCounts& counts, LightTerm* out,
                     ShadeRecord::LightRecord* record = nullptr) const;
 
     /// The self-intersection offset for rays leaving point p.

@@ -220,7 +220,11 @@ TEST(PixelCache, AMovedLightIsShadedAfreshAtTheKeptPixels) {
         const char* what;
         Json patch;
     };
+    // A disk seen from behind, lit from the eye's side: shading faces its normal to the eye.
+    const Json disk = {{"name", "back_facing_disk"}, {"material", "white"},        {"type", "disk"},
+                       {"center", {-0.6, 1.2, 1.6}}, {"normal", {0.0, 0.0, -1.0}}, {"radius", 0.5}};
     const std::vector<Step> steps = {
+        {"a disk added", Json::array({{{"op", "add"}, {"path", "/objects/-"}, {"value", disk}}})},
         {"bulb moved", replace("/lights/0/position", {-1.0, 2.5, 1.0})},
         {"bulb moved back", replace("/lights/0/position", {1.5, 3.5, 2.0})},
         {"sun turned", replace("/lights/1/direction", {-0.4, -1.0, -0.2})},
@@ -249,8 +253,8 @@ TEST(PixelCache, AMovedLightIsShadedAfreshAtTheKeptPixels) {
         if (lightMoved) {
             EXPECT_GT(f.relitPixels, 0u);
             EXPECT_LE(f.relitPixels, f.reusedPixels);
-            // Each relit pixel traced its eye ray again; the rest were rendered afresh.
-            EXPECT_EQ(f.frame.rays.eye, total - f.reusedPixels + f.relitPixels);
+            // A relit pixel traces no eye ray, a shadow ray at most; the rest were rendered.
+            EXPECT_EQ(f.frame.rays.eye, total - f.reusedPixels);
             // The mirror's pixels have ray trees: they are rendered again.
             EXPECT_LT(f.relitPixels, traced);
         }
