@@ -8,16 +8,19 @@
 // the time to find them). Edits are incremental (SPEC 8): the viewport moves its renderers
 // onto the edited scene and keeps every interpolant the edit provably leaves alone.
 //
-//   irt_bench_studio_latency [scene.json] [edits] [base|interp|light] [WxH] [light index]
+//   irt_bench_studio_latency [scene.json] [edits] [base|interp|light|move] [WxH] [light index]
 //
 // base, interp: each edit scales the first material's diffuse colour, in that render mode,
 // at 640 × 480 by default. light: each edit scales /lights/N/color (N = the light index, 0 by
 // default) through the studio's
 // document (as the light colour slider does), in interp mode, once with light re-weighting
 // on and once with it off (a fresh viewport each), at 1200 × 900 by default; the two are
-// printed side by side. Runs on Qt's offscreen platform unless QT_QPA_PLATFORM says
-// otherwise.
+// printed side by side. move: each edit moves light N by 0.1 along x (a directional one:
+// turns it by 0.05 rad about y), four steps out and four back, in interp mode at 1200 × 900
+// by default, as dragging its position field does. Runs on Qt's offscreen platform unless
+// QT_QPA_PLATFORM says otherwise.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -185,67 +188,120 @@ int materialRun(QApplication& app, const std::string& path, int edits, bool base
     return 0;
 }
 
+/// Edits of light `light` through the studio's document, as its panel makes them: edit k
+/// sets `pointer` (under /lights/N) to value(light, k), merged into one undo step as a
+/// slider drag is. Prints each edit; false (with a message) if the scene cannot be opened
+/// or has no such light.
+bool lightEdits(QApplication& app, const std::string& path, int edits, int width, int height,
+                int light, bool reweight, const char* field,
+                const std::function<Vec3(const LightDesc&, int)>& value, Medians* out,
+                std::string* name) {
+    studio::StudioDocument doc;
+    QString error;
+    if (!doc.open(QString::fromStdString(path), &error)) {
+        std::fprintf(stderr, "irt_bench_studio_latency: %s\n", qPrintable(error));
+        return false;
+    }
+    if (size_t(light) >= doc.description().lights.size()) {
+        std::fprintf(stderr, "irt_bench_studio_latency: %s has no light %d to edit\n", path.c_str(),
+                     light);
+        return false;
+    }
+    *name = doc.description().lights[size_t(light)].name;
+    ViewportSettings settings;
+    settings.epsilon = doc.description().settings.epsilon;
+    settings.reweightLights = reweight;
+    Timed timed(app, settings, width, height);
+    // As the main window does: every document state goes to the viewport.
+    QObject::connect(
+        &doc, &studio::StudioDocument::changed, &timed.viewport(),
+        [&](bool cameraOnly) { timed.viewport().setScene(doc.snapshot(), cameraOnly); });
+    const EditTiming load =
+        timed.time([&] { timed.viewport().setScene(doc.snapshot(), false); }, false);
+    std::printf(
+        "scene %s, interp, render %dx%d, eps %g, re-weighting %s: first refined frame "
+        "after load %.1f ms\n",
+        path.c_str(), timed.renderSize().width(), timed.renderSize().height(), settings.epsilon,
+        reweight ? "on" : "off", load.refinedMs);
+    const std::string pointer = "/lights/" + std::to_string(light) + "/" + field;
+    std::vector<EditTiming> times;
+    for (int k = 0; k < edits; ++k) {
+        const Vec3 v = value(doc.description().lights[size_t(light)], k);
+        times.push_back(timed.time(
+            [&] {
+                doc.applyEdit(setValuePatch(doc.json(), pointer, vec3Json(v)),
+                              std::string(field) == "color" ? "Light colour" : "Light",
+                              "bench-light-slider");
+            },
+            true));
+        printEdit(k + 1, times.back());
+    }
+    *out = medians(times);
+    return true;
+}
+
+void printHeader() {
+    std::printf(
+        "| re-weighting | preview | first full-size frame | refined to eps | invalidated | "
+        "re-weighted | find | first full frame at eps |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+}
+
+void printRow(const char* reweight, const Medians& m, int edits) {
+    std::printf("| %s | %.1f ms | %.1f ms | %.1f ms | %.1f %% | %.0f | %.2f ms | %d of %d |\n",
+                reweight, m.preview, m.full, m.refined, m.invalidatedPercent, m.reweighted, m.find,
+                m.direct, edits);
+}
+
 /// Light colour edits through the document, re-weighting on and off.
 int lightRun(QApplication& app, const std::string& path, int edits, int width, int height,
              int light) {
-    std::vector<Medians> results;
+    std::vector<Medians> results(2);
     std::string name;
-    for (const bool reweight : {true, false}) {
-        studio::StudioDocument doc;
-        QString error;
-        if (!doc.open(QString::fromStdString(path), &error)) {
-            std::fprintf(stderr, "irt_bench_studio_latency: %s\n", qPrintable(error));
+    auto colour = [](const LightDesc& l, int k) { return l.color * ((k % 2 == 0) ? 0.8 : 1.25); };
+    for (const bool reweight : {true, false})
+        if (!lightEdits(app, path, edits, width, height, light, reweight, "color", colour,
+                        &results[reweight ? 0 : 1], &name))
             return 1;
-        }
-        if (size_t(light) >= doc.description().lights.size()) {
-            std::fprintf(stderr, "irt_bench_studio_latency: %s has no light %d to edit\n",
-                         path.c_str(), light);
-            return 1;
-        }
-        name = doc.description().lights[size_t(light)].name;
-        ViewportSettings settings;
-        settings.epsilon = doc.description().settings.epsilon;
-        settings.reweightLights = reweight;
-        Timed timed(app, settings, width, height);
-        // As the main window does: every document state goes to the viewport.
-        QObject::connect(
-            &doc, &studio::StudioDocument::changed, &timed.viewport(),
-            [&](bool cameraOnly) { timed.viewport().setScene(doc.snapshot(), cameraOnly); });
-        const EditTiming load =
-            timed.time([&] { timed.viewport().setScene(doc.snapshot(), false); }, false);
-        std::printf(
-            "scene %s, interp, render %dx%d, eps %g, re-weighting %s: first refined frame "
-            "after load %.1f ms\n",
-            path.c_str(), timed.renderSize().width(), timed.renderSize().height(), settings.epsilon,
-            reweight ? "on" : "off", load.refinedMs);
-        const std::string pointer = "/lights/" + std::to_string(light) + "/color";
-        std::vector<EditTiming> times;
-        for (int k = 0; k < edits; ++k) {
-            const Color c =
-                doc.description().lights[size_t(light)].color * ((k % 2 == 0) ? 0.8 : 1.25);
-            times.push_back(timed.time(
-                [&] {
-                    // One slider drag: every step is a document edit, merged into one undo step.
-                    doc.applyEdit(setValuePatch(doc.json(), pointer, vec3Json(c)), "Light colour",
-                                  "bench-light-slider");
-                },
-                true));
-            printEdit(k + 1, times.back());
-        }
-        results.push_back(medians(times));
+    std::printf("\nlight colour edits (/lights/%d/color, %s), median of %d, render %dx%d:\n", light,
+                name.c_str(), edits, width, height);
+    printHeader();
+    printRow("on", results[0], edits);
+    printRow("off", results[1], edits);
+    return 0;
+}
+
+/// A light dragged: each edit moves a point light by 0.1 along x (back and forth), or turns
+/// a directional light's direction by a few degrees about y.
+int moveRun(QApplication& app, const std::string& path, int edits, int width, int height,
+            int light) {
+    Medians m;
+    std::string name;
+    bool directional = false;
+    auto step = [](const LightDesc& l, int k) {
+        const double sign = (k / 4) % 2 == 0 ? 1.0 : -1.0;  // four steps out, four back
+        if (l.type == LightDesc::Type::Point)
+            return l.position + Vec3(0.1 * sign, 0.0, 0.0);
+        const double a = 0.05 * sign, c = std::cos(a), s = std::sin(a);
+        return Vec3(c * l.direction.x + s * l.direction.z, l.direction.y,
+                    -s * l.direction.x + c * l.direction.z);
+    };
+    studio::StudioDocument probe;
+    QString error;
+    if (!probe.open(QString::fromStdString(path), &error)) {
+        std::fprintf(stderr, "irt_bench_studio_latency: %s\n", qPrintable(error));
+        return 1;
     }
-    std::printf(
-        "\nlight colour edits (/lights/%d/color, %s), median of %d, render %dx%d:\n"
-        "| re-weighting | preview | first full-size frame | refined to eps | invalidated | "
-        "re-weighted | find | first full frame at eps |\n"
-        "| --- | --- | --- | --- | --- | --- | --- | --- |\n",
-        light, name.c_str(), edits, width, height);
-    for (size_t i = 0; i < results.size(); ++i) {
-        const Medians& m = results[i];
-        std::printf("| %s | %.1f ms | %.1f ms | %.1f ms | %.1f %% | %.0f | %.2f ms | %d of %d |\n",
-                    i == 0 ? "on" : "off", m.preview, m.full, m.refined, m.invalidatedPercent,
-                    m.reweighted, m.find, m.direct, edits);
-    }
+    if (size_t(light) < probe.description().lights.size())
+        directional =
+            probe.description().lights[size_t(light)].type == LightDesc::Type::Directional;
+    if (!lightEdits(app, path, edits, width, height, light, true,
+                    directional ? "direction" : "position", step, &m, &name))
+        return 1;
+    std::printf("\nlight %s (/lights/%d, %s), median of %d, render %dx%d:\n",
+                directional ? "turned" : "moved", light, name.c_str(), edits, width, height);
+    printHeader();
+    printRow("on", m, edits);
     return 0;
 }
 
@@ -263,11 +319,12 @@ int main(int argc, char** argv) {
     const std::string path = argc > 1 ? argv[1] : "scenes/museum.json";
     const int edits = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
     const std::string mode = argc > 3 ? argv[3] : "interp";
-    if (mode != "base" && mode != "interp" && mode != "light") {
-        std::fprintf(stderr, "irt_bench_studio_latency: mode is base, interp or light\n");
+    if (mode != "base" && mode != "interp" && mode != "light" && mode != "move") {
+        std::fprintf(stderr, "irt_bench_studio_latency: mode is base, interp, light or move\n");
         return 2;
     }
-    int width = mode == "light" ? 1200 : 640, height = mode == "light" ? 900 : 480;
+    const bool lights = mode == "light" || mode == "move";
+    int width = lights ? 1200 : 640, height = lights ? 900 : 480;
     if (argc > 4 && !parseSize(argv[4], &width, &height)) {
         std::fprintf(stderr, "irt_bench_studio_latency: size is WxH\n");
         return 2;
@@ -275,5 +332,7 @@ int main(int argc, char** argv) {
     const int light = argc > 5 ? std::max(0, std::atoi(argv[5])) : 0;
     if (mode == "light")
         return lightRun(app, path, edits, width, height, light);
+    if (mode == "move")
+        return moveRun(app, path, edits, width, height, light);
     return materialRun(app, path, edits, mode == "base", width, height);
 }
