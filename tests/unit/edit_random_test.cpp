@@ -3,10 +3,11 @@
 // Editing (SPEC 8) on edits nobody chose: random sequences of edits on every bundled scene,
 // as the studio makes them (pixel cache on, the fast path through the GL id buffer where a
 // context can be had), each frame checked against a fresh base render of the edited scene.
-// The edits move objects and lights, change materials and light colours, delete objects
-// and move the camera, so that kept interpolants, kept pixels and the last frame's cells
-// all meet edits they must or must not see; every second sequence also under a tight
-// memory cap. IRT_RANDOM_EDITS=N runs N sequences per scene instead of the two CTest runs.
+// The edits move objects and point lights, turn directional lights, change materials and
+// light colours, delete objects and move the camera, so that kept interpolants, kept (and
+// relit) pixels and the last frame's cells all meet edits they must or must not see;
+// every second sequence also under a tight memory cap. IRT_RANDOM_EDITS=N runs N sequences
+// per scene instead of the two CTest runs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -70,13 +71,17 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
                     return replace("/lights/" + std::to_string(pick(lights)) + "/color",
                                    json3(Vec3{unit(rng), unit(rng), unit(rng)} * 1.5));
                 break;
-            case 3:  // move a point light
+            case 3:  // move a point light, or turn a directional one
                 if (lights > 0) {
                     const std::size_t l = pick(lights);
-                    if (j["lights"][l]["type"] == "point")
+                    const Json& light = j["lights"][l];
+                    if (light["type"] == "point")
                         return replace("/lights/" + std::to_string(l) + "/position",
-                                       json3(vec3(j["lights"][l]["position"]) +
+                                       json3(vec3(light["position"]) +
                                              Vec3{u(rng), u(rng), u(rng)} * (0.05 * size)));
+                    const Vec3 d = glm::normalize(vec3(light["direction"]));
+                    return replace("/lights/" + std::to_string(l) + "/direction",
+                                   json3(d + Vec3{u(rng), u(rng), u(rng)} * 0.2));
                 }
                 break;
             case 4:  // delete an object (keeping at least one)
