@@ -166,8 +166,9 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
         // the hull's side on it, and a ray of the cell may round across.
         bool oneCheck = tex.isChecker();
         const auto check = oneCheck ? checkAround(tex, samples.uv[0]) : std::nullopt;
-        for (int k = 0; k < 16 && oneCheck; ++k)
-            oneCheck = check && checkAround(tex, samples.uv[k]) == check;
+        oneCheck = oneCheck && check;
+        for (int k = 1; k < 16 && oneCheck; ++k)
+            oneCheck = checkAround(tex, samples.uv[k]) == check;
         if (oneCheck) {
             // Constant over the cell when all 16 (u,v), padded, fall in one check: (u,v) is
             // affine in the hit point and the hits lie in the hull of the 16 corner hits.
