@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
         {"material (bronze sculpture)",
          op("replace", "/materials/bronze/diffuse", {0.2, 0.5, 0.3})},
         {"material (floor)", op("replace", "/materials/floor/diffuse", {0.5, 0.45, 0.4})},
+        {"material roughness (floor)", op("replace", "/materials/floor/roughness", 0.3)},
         {"light colour (lamp_west)", op("replace", "/lights/1/color", {0.4, 0.2, 0.1})},
         {"light colour (lamp_west), no re-weighting",
          op("replace", "/lights/1/color", {0.4, 0.2, 0.1}), false},

@@ -206,7 +206,7 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
             newMaterial[name] = i++;
         }
     }
-    std::vector<bool> materialChanged, diffuseOnly;
+    std::vector<bool> materialChanged, diffuseOnly, localOnly;
     for (const auto& [name, m] : before.materials) {
         const Json &ma = section(a, "materials", name), &mb = section(b, "materials", name);
         bool changed = ma != mb;
@@ -216,8 +216,9 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
         c.materialsChanged += changed ? 1 : 0;
         const auto it = newMaterial.find(name);
         c.materialMap.push_back(it != newMaterial.end() ? it->second : -1);
-        // Only ρ_d: the diffuse colour, which texture, or the texture's content.
-        bool diffuse = !changed;
+        // Only ρ_d: the diffuse colour, which texture, or the texture's content; only the
+        // local shading: those, the specular colour and the roughness.
+        bool diffuse = !changed, local = !changed;
         if (changed && it != newMaterial.end() && ma.is_object() && mb.is_object()) {
             Json ra = ma, rb = mb;
             for (Json* r : {&ra, &rb}) {
@@ -225,8 +226,14 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
                 r->erase("texture");
             }
             diffuse = ra == rb;
+            for (Json* r : {&ra, &rb}) {
+                r->erase("specular");
+                r->erase("roughness");
+            }
+            local = ra == rb;
         }
         diffuseOnly.push_back(diffuse);
+        localOnly.push_back(local);
     }
 
     // Objects, matched by render name and compared by their geometry's description.
@@ -328,14 +335,17 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
 
     c.shadingChanged.assign(oldObjects.size(), false);
     c.diffuseOnly.assign(oldObjects.size(), false);
+    c.localOnly.assign(oldObjects.size(), false);
     for (size_t i = 0; i < oldObjects.size(); ++i) {
-        bool diffuse = true;
+        bool diffuse = true, local = true;
         for (int m : beforeScene.objects()[i].materials)
             if (m >= 0 && size_t(m) < materialChanged.size() && materialChanged[m]) {
                 c.shadingChanged[i] = true;
                 diffuse = diffuse && diffuseOnly[m];
+                local = local && localOnly[m];
             }
         c.diffuseOnly[i] = c.shadingChanged[i] && diffuse;
+        c.localOnly[i] = c.shadingChanged[i] && local;
     }
     return c;
 }

@@ -48,6 +48,11 @@ struct SceneChange {
     /// diffuse colour, which texture, or the texture's content. A traced pixel's radiance is
     /// linear in ρ_d at its hit, so it can be moved to the new ρ_d without a ray.
     std::vector<bool> diffuseOnly;
+    /// Of those, the ones whose materials changed only in their local shading: ρ_d (as
+    /// above), the specular colour and the roughness. A traced pixel without reflected or
+    /// refracted rays sees the same lights lit at the same hit, so it can be shaded there
+    /// again without a ray. (diffuseOnly implies it.)
+    std::vector<bool> localOnly;
     /// Old material → its new index (matched by name), −1 when it is gone.
     std::vector<int> materialMap;
     /// Per old light (same count as the new scene's unless `everything`).

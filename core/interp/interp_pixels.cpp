@@ -186,7 +186,7 @@ bool InterpRenderer::reusePixel(const Camera& camera, int i, int j, Color* radia
     info.reason = SlowReason(r.reason);
     info.detail = r.detail;
     info.object = r.object;
-    if (r.relight)
+    if (r.relight || r.reshade)
         return relightPixel(camera, i, j, radiance, counts);
     if (r.kind != PixelRecord::Interpolated) {
         *radiance = Color(pixels_.image.at(i, j));
@@ -231,14 +231,22 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
     const Vec3 I = glm::normalize(camera.eyeRay(i, j).dir);
     const Vec3 N = glm::dot(at.n, I) < 0.0 ? at.n : -at.n;
     const Color diffuse = diffuseReflectance(*scene_, r.material, at.uv);
-    PixelLightPart* parts = &pixels_.units[p * size_t(pixels_.lights)];
-    Color c = toVec(r.rest);
+    PixelLightPart* parts =
+        pixels_.lights > 0 ? &pixels_.units[p * size_t(pixels_.lights)] : nullptr;
+    // A new material: the ambient part afresh (rest is ambient·ρ_d for a Local pixel).
+    Color c = r.reshade ? scene_->settings().ambient * diffuse : toVec(r.rest);
+    if (r.reshade)
+        r.rest = toFloats(c);
     for (int l = 0; l < pixels_.lights; ++l) {
         const std::uint8_t bit = std::uint8_t(1u << l);
-        if (r.relight & bit) {
+        // A moved light: its shadow ray again. A new material: each lit light's terms, its
+        // shadow ray as it was.
+        const bool moved = r.relight & bit;
+        if (moved || (r.reshade && (r.lit & bit))) {
             WhittedTracer::LightTerm term;
             ShadeRecord::LightRecord light;
-            tracer_->shadeLight(at.p, r.material, I, N, size_t(l), diffuse, counts, &term, &light);
+            tracer_->shadeLight(at.p, r.material, I, N, size_t(l), diffuse, counts, &term, &light,
+                                !moved);
             const bool lit = light.status == ShadeRecord::LightStatus::Lit;
             parts[l] = {toFloats(lit ? light.unit : Color(0.0)), lit ? float(light.diffuse) : 0.0f};
             r.lit = std::uint8_t(lit ? r.lit | bit : r.lit & ~bit);
@@ -248,6 +256,7 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
         c += scene_->lights()[size_t(l)].color * toVec(parts[l].unit);
     }
     r.relight = 0;
+    r.reshade = false;
     pixels_.image.at(i, j) = glm::vec3(c);
     *radiance = c;
     return true;
@@ -384,16 +393,19 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                 PixelLightPart* parts = lights > 0 && !pixels_.units.empty()
                                             ? &pixels_.units[p * size_t(lights)]
                                             : nullptr;
-                const bool retint = r.kind == PixelRecord::Local && (parts || lights == 0) &&
-                                    change.objectMap[size_t(o)] >= 0 &&
-                                    change.diffuseOnly[size_t(o)] && r.material >= 0 &&
-                                    change.materialMap[size_t(r.material)] >= 0;
+                const bool local = r.kind == PixelRecord::Local && (parts || lights == 0) &&
+                                   change.objectMap[size_t(o)] >= 0 && r.material >= 0 &&
+                                   change.materialMap[size_t(r.material)] >= 0;
+                const bool retint = local && change.diffuseOnly[size_t(o)];
+                // One whose materials changed in their specular colour or roughness too is
+                // shaded again at its hit in the next frame (relightPixel), without a ray.
+                const bool reshade = local && !retint && change.localOnly[size_t(o)];
                 // An interpolated pixel of such an object keeps its interpolant if that was
                 // retinted (its revision is new: interpolated again below).
                 const bool mayBeRetinted = r.kind == PixelRecord::Interpolated &&
                                            change.objectMap[size_t(o)] >= 0 &&
                                            change.diffuseOnly[size_t(o)];
-                dirty = (changed(o) && !retint && !mayBeRetinted) ||
+                dirty = (changed(o) && !retint && !reshade && !mayBeRetinted) ||
                         (r.kind == PixelRecord::Traced && any) || meets(eye, hit);
                 if (!dirty && (r.kind == PixelRecord::Local || tree))
                     dirty = meetsLights(hit, r.lit | r.blocked);
@@ -416,6 +428,8 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                     else
                         dirty = true;
                 }
+                if (!dirty && reshade)
+                    r.reshade = true;
                 if (!dirty && retint) {
                     // Linear in ρ_d: rest = ambient·ρ_d, unit_l = ρ_d·diffuse_l + specular.
                     const Vec2& uv = pixels_.local[p].uv;
@@ -428,7 +442,7 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                         parts[l].unit =
                             toFloats(toVec(parts[l].unit) + delta * double(parts[l].diffuse));
                 }
-                if (!dirty && !r.relight && ((lit & recolored) || retint) &&
+                if (!dirty && !r.relight && !r.reshade && ((lit & recolored) || retint) &&
                     (parts || lights == 0) && (r.kind == PixelRecord::Local || tree)) {
                     // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh.
                     Color c = toVec(r.rest);

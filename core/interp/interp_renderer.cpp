@@ -263,7 +263,7 @@ struct InterpRenderer::TileTotals {
     std::uint64_t spans = 0;   ///< runs of one id in a row
     std::uint64_t hinted = 0;  ///< walks that started at a hint (WalkHints)
     std::uint64_t reused = 0;  ///< pixels taken from the pixel cache
-    std::uint64_t relit = 0;   ///< of those, shaded afresh for lights that moved
+    std::uint64_t relit = 0;   ///< of those, shaded again at their kept hit
     double reuseSeconds = 0.0;
 };
 
@@ -321,7 +321,8 @@ private:
         const size_t p = size_t(j) * f_.camera.width() + i;
         InterpFrame& out = f_.out;
         Color c;
-        const bool relight = f_.reuse && r_.pixels_.records[p].relight;
+        const bool relight =
+            f_.reuse && (r_.pixels_.records[p].relight || r_.pixels_.records[p].reshade);
         if (f_.reuse && r_.reusePixel(f_.camera, i, j, &c, out.pixels[p], &f_.used[p],
                                       &reuseTouched_, totals_.rays)) {
             ++totals_.reused;

@@ -225,8 +225,9 @@ struct InterpFrame {
     /// InterpOptions::reusePixels: pixels taken from the last frame (same camera, not
     /// reached by the edits since); each keeps its path in `pixels` and `paths`.
     std::uint64_t reusedPixels = 0;
-    /// Of those, Local pixels whose moved lights were shaded afresh at their hit
-    /// (InterpRenderer::relightPixel): an eye ray and a shadow ray per moved light each.
+    /// Of those, Local pixels shaded again at their kept hit (InterpRenderer::relightPixel):
+    /// for a moved light, a shadow ray each; for a material's new specular colour or
+    /// roughness, none.
     std::uint64_t relitPixels = 0;
     double reuseSeconds = 0.0;  ///< thread time spent taking them (not in pathSeconds)
 };
@@ -341,8 +342,11 @@ private:
         float bound = 0.0f;          ///< Interpolated: its error bound (PixelInfo::bound)
         std::int16_t material = -1;  ///< Local: the material at the hit
         /// Local: lights moved since (light bits): shade them afresh at the eye ray's hit
-        /// (here, it fills what would be padding).
+        /// (here and `reshade`, they fill what would be padding).
         std::uint8_t relight = 0;
+        /// Local: its material's specular colour or roughness changed since: shade its lit
+        /// lights afresh at the hit, their shadow rays as they were.
+        bool reshade = false;
         std::uint64_t revision = 0;    ///< Interpolated: the interpolant's revision
         const char* detail = nullptr;  ///< the slow path's finer reason (static)
         Kind kind = Background;
@@ -506,7 +510,9 @@ private:
                     const Cell** used, const Cell** touched, RayCounts& counts);
     /// A Local pixel whose record names lights that moved (PixelRecord::relight): shades
     /// those lights at its kept hit (a shadow ray each, no eye ray), keeping the others'
-    /// parts; false when its material is not recorded.
+    /// parts. One whose material changed in its local shading (PixelRecord::reshade):
+    /// shades its ambient part and its lit lights again there, with no ray. False when its
+    /// material is not recorded.
     bool relightPixel(const Camera& camera, int i, int j, Color* radiance, RayCounts& counts);
     /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
     /// (id − 1 → cell).

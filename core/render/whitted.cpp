@@ -38,7 +38,7 @@ Color diffuseReflectance(const Scene& scene, int material, const Vec2& uv) {
 
 bool WhittedTracer::shadeLight(const Vec3& p, int material, const Vec3& I, const Vec3& N, size_t li,
                                const Color& diffuse, RayCounts& counts, LightTerm* out,
-                               ShadeRecord::LightRecord* record) const {
+                               ShadeRecord::LightRecord* record, bool knownLit) const {
     const Light& light = scene_.lights()[li];
     Vec3 L;
     double distance = kInfinity;
@@ -54,9 +54,12 @@ bool WhittedTracer::shadeLight(const Vec3& p, int material, const Vec3& I, const
     const double nl = wardDiffuse(N, I, L);
     if (nl <= 0.0)
         return false;
-    ++counts.shadow;
-    const double eps = rayEpsilon(p);
-    const int blocker = scene_.occluder({p, L}, eps, distance - eps);
+    int blocker = -1;
+    if (!knownLit) {
+        ++counts.shadow;
+        const double eps = rayEpsilon(p);
+        blocker = scene_.occluder({p, L}, eps, distance - eps);
+    }
     if (record)
         *record = {blocker >= 0 ? ShadeRecord::LightStatus::Blocked : ShadeRecord::LightStatus::Lit,
                    blocker};

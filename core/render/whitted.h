@@ -95,9 +95,11 @@ public:
     /// it, diffuse reflectance ρ_d there): false when it faces away or its shadow ray is
     /// blocked (the shadow ray is counted), else its term in `out`. Fills `record` (its
     /// status, and when lit its unit part and diffuse weight, falloff included) if given.
+    /// `knownLit`: a shadow ray from this very point to this light, unchanged since, found
+    /// it clear (and no geometry changed): none is traced.
     bool shadeLight(const Vec3& p, int material, const Vec3& I, const Vec3& N, size_t li,
                     const Color& diffuse, RayCounts& counts, LightTerm* out,
-                    ShadeRecord::LightRecord* record = nullptr) const;
+                    ShadeRecord::LightRecord* record = nullptr, bool knownLit = false) const;
 
     /// The self-intersection offset for rays leaving point p.
     static double rayEpsilon(const Vec3& p);

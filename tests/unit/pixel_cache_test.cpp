@@ -126,9 +126,11 @@ TEST(PixelCache, MirrorPixelsRedoOnlyWhatTheirReflectionSees) {
 }
 
 // A change of ρ_d alone (a diffuse colour, a texture, a texture's colours) moves a traced
-// pixel to the new ρ_d at its hit instead of tracing it again. That is exact, so every
-// traced pixel after the edit matches a fresh base render up to float rounding; a specular
-// change is not linear that way, and its traced pixels are redone.
+// pixel to the new ρ_d at its hit instead of tracing it again. A specular colour or
+// roughness is not linear that way, but it changes no ray: a traced pixel without
+// reflections is shaded again at its kept hit, with the lights it saw lit. Both are exact,
+// so every traced pixel after the edit matches a fresh base render up to float rounding. A
+// material made reflective spawns rays: its traced pixels are redone.
 TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
     InterpOptions o = smallImageOptions();
     o.reusePixels = true;
@@ -136,7 +138,7 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
     s.renderAndVerify("first frame");
     InterpFrame f = s.renderAndVerify("same camera, no edit");
     const std::uint64_t total = std::uint64_t(kWidth) * kHeight;
-    enum class Expect { Retinted, Redone, Unchecked };
+    enum class Expect { Retinted, Reshaded, Redone, Unchecked };
     struct Step {
         const char* what;
         Json patch;
@@ -150,7 +152,21 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
          replace("/materials/uvgrid_shiny/diffuse", {0.5, 0.9, 0.4}), Expect::Retinted},
         {"wood drum's texture", replace("/materials/tinted_wood/texture", "uvgrid"),
          Expect::Retinted},
-        {"ball's specular", replace("/materials/ball/specular", {0.1, 0.1, 0.1}), Expect::Redone},
+        {"ball's specular", replace("/materials/ball/specular", {0.1, 0.1, 0.1}), Expect::Reshaded},
+        {"ball's roughness", replace("/materials/ball/roughness", 0.3), Expect::Reshaded},
+        {"shiny grid's specular and diffuse colours",
+         Json::array({{{"op", "replace"},
+                       {"path", "/materials/uvgrid_shiny/specular"},
+                       {"value", {0.6, 0.5, 0.2}}},
+                      {{"op", "replace"},
+                       {"path", "/materials/uvgrid_shiny/diffuse"},
+                       {"value", {0.4, 0.8, 0.9}}}}),
+         Expect::Reshaded},
+        {"a specular highlight on the matte floor",
+         Json::array(
+             {{{"op", "add"}, {"path", "/materials/floor/specular"}, {"value", {0.5, 0.5, 0.5}}},
+              {{"op", "add"}, {"path", "/materials/floor/roughness"}, {"value", 0.1}}}),
+         Expect::Reshaded},
         // Regression: a material added (or removed) shifts the others' indices, which a
         // kept pixel's record must follow, or the next ρ_d edit misses it.
         {"a material added, first by name",
@@ -165,6 +181,11 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
              {{{"op", "replace"}, {"path", "/materials/floor/diffuse"}, {"value", {0.9, 0.8, 0.5}}},
               {{"op", "replace"}, {"path", "/lights/0/color"}, {"value", {0.5, 0.7, 0.9}}}}),
          Expect::Unchecked},
+        // Last: its reflections see the floor, so later floor edits would redo them.
+        {"the ball made reflective",
+         Json::array(
+             {{{"op", "add"}, {"path", "/materials/ball/reflect"}, {"value", {0.3, 0.3, 0.3}}}}),
+         Expect::Redone},
     };
     for (const Step& step : steps) {
         SCOPED_TRACE(step.what);
@@ -182,13 +203,18 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
         // No reflections here: every traced pixel is Local, and only the interpolated
         // pixels of the changed objects (and, for ρ_d edits, nothing traced) are redone.
         // (At this size no interpolant of theirs is valid: the next test has some.)
-        if (step.expect == Expect::Retinted) {
+        if (step.expect == Expect::Retinted || step.expect == Expect::Reshaded) {
             EXPECT_EQ(st.pixelsKept, total - interpolated);
         }
         if (step.expect == Expect::Redone) {
             EXPECT_EQ(st.pixelsKept, total - interpolated - traced);
         }
         f = s.renderAndVerify(step.what);
+        if (step.expect == Expect::Reshaded) {
+            // Shaded again with no ray at all: only the rendered pixels trace.
+            EXPECT_EQ(f.relitPixels, traced);
+            EXPECT_EQ(f.frame.rays.eye, total - f.reusedPixels);
+        }
         const Camera camera(s.doc().description().camera, kWidth, kHeight);
         const FrameResult base = renderBase(s.scene(), camera, {});
         std::uint64_t slow = 0, off = 0;
