@@ -249,6 +249,48 @@ private Q_SLOTS:
         QCOMPARE(undone->renderer.get(), edited->renderer.get());
     }
 
+    void movingALampShadesOnlyThatLampAgain() {
+        // A light moved drops every interpolant (every ray tree records every light), but a
+        // traced pixel keeps every other light's part: the first full frame after the move,
+        // and after its undo, is interp at ε with no base frame before it, and within ε of
+        // a fresh base render.
+        Studio studio(kScenes + "shadows.json");
+        QVERIFY(studio.settle());
+        StudioDocument* doc = studio.window.document();
+        const Vec3 original = doc->description().lights[0].position;
+        for (const bool undo : {false, true}) {
+            const int from = int(studio.stats->count());
+            if (undo)
+                doc->undoStack()->undo();
+            else
+                QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/lights/0/position",
+                                                     vec3Json(original + Vec3(-1.5, 0.0, 0.5))),
+                                       "Position"));
+            std::vector<ViewportStats> seen;
+            QVERIFY(waitRefined(
+                *studio.stats, from, [](const ViewportStats& s) { return s.edit; }, &seen));
+            const ViewportStats s = seen.back();
+            const FramePtr after = studio.viewport->latestFullFrame();
+            QVERIFY(after && after->refined && after->edit);
+            const quint64 pixels = quint64(after->frame.frame.image.width()) *
+                                   quint64(after->frame.frame.image.height());
+            QCOMPARE(s.editKind, QString("light moved"));
+            QCOMPARE(s.editInvalidated, s.editAlive);
+            QVERIFY2(2 * s.editPixelsKept > pixels,
+                     qPrintable(QString("%1 of %2 pixels kept").arg(s.editPixelsKept).arg(pixels)));
+            QVERIFY(s.editDirect);
+            for (const ViewportStats& x : seen)
+                QVERIFY2(!(x.edit && !x.preview && x.epsilon == 0.0), "a base frame came first");
+            QVERIFY(after->frame.relitPixels > 0);
+            const VerifyResult v = againstFreshBase(*after, doc->description());
+            QVERIFY2(v.violations == 0,
+                     qPrintable(
+                         QString("%1 violations, max ratio %2").arg(v.violations).arg(v.maxRatio)));
+            QVERIFY(studio.settle());
+        }
+        QCOMPARE(doc->description().lights[0].position, original);
+    }
+
     void openingAFileIsNoEdit() {
         // The window's first document (an empty one) is replaced by the file, then by
         // another file: neither is an edit of the one before, so no frame reports one and
