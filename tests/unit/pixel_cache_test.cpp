@@ -27,6 +27,23 @@ using testing::removeMirror;
 using testing::replace;
 using testing::Session;
 
+// The traced pixels of frame `f` (some of them kept, moved to a new ρ_d or shaded again at
+// their hit) against a fresh base render of the session's scene: equal up to float rounding.
+void expectTracedPixelsMatchBase(const Session& s, const InterpFrame& f) {
+    const Camera camera(s.doc().description().camera, kWidth, kHeight);
+    const FrameResult base = renderBase(s.scene(), camera, {});
+    std::uint64_t slow = 0, off = 0;
+    for (size_t p = 0; p < f.pixels.size(); ++p) {
+        if (f.pixels[p].path != PixelPath::Slow)
+            continue;
+        ++slow;
+        const glm::vec3 d = glm::abs(f.frame.image.pixels()[p] - base.image.pixels()[p]);
+        off += std::max({d.x, d.y, d.z}) > 1e-4f ? 1 : 0;
+    }
+    EXPECT_GT(slow, 0u);
+    EXPECT_EQ(off, 0u) << "traced pixels away from the base tracer's radiance";
+}
+
 // The pixel cache: every edit kind, each frame from the same camera within ε of a fresh base
 // render, with the pixels the edit cannot reach taken from the last frame.
 TEST(PixelCache, ReusesOnlyWhatTheEditCannotReach) {
@@ -215,26 +232,15 @@ TEST(PixelCache, ADiffuseEditMovesTracedPixelsToTheNewReflectance) {
             EXPECT_EQ(f.relitPixels, traced);
             EXPECT_EQ(f.frame.rays.eye, total - f.reusedPixels);
         }
-        const Camera camera(s.doc().description().camera, kWidth, kHeight);
-        const FrameResult base = renderBase(s.scene(), camera, {});
-        std::uint64_t slow = 0, off = 0;
-        for (size_t p = 0; p < f.pixels.size(); ++p) {
-            if (f.pixels[p].path != PixelPath::Slow)
-                continue;
-            ++slow;
-            const glm::vec3 d = glm::abs(f.frame.image.pixels()[p] - base.image.pixels()[p]);
-            off += std::max({d.x, d.y, d.z}) > 1e-4f ? 1 : 0;
-        }
-        EXPECT_GT(slow, 0u);
-        EXPECT_EQ(off, 0u) << "traced pixels away from the base tracer's radiance";
+        expectTracedPixelsMatchBase(s, f);
     }
 }
 
 // A moved light drops every interpolant (every ray tree records every light), but a traced
 // pixel without reflected or refracted rays keeps the other lights' parts: the next frame
-// traces its eye ray again and shades the moved light alone at the hit. That is exact up to
-// float rounding, so those pixels match a fresh base render; pixels with a ray tree, and
-// interpolated ones, are rendered again.
+// shades the moved light alone at its kept hit, with a shadow ray and no eye ray. That is
+// exact up to float rounding, so those pixels match a fresh base render; pixels with a ray
+// tree, and interpolated ones, are rendered again.
 TEST(PixelCache, AMovedLightIsShadedAfreshAtTheKeptPixels) {
     InterpOptions o = smallImageOptions();
     o.reusePixels = true;
@@ -284,18 +290,7 @@ TEST(PixelCache, AMovedLightIsShadedAfreshAtTheKeptPixels) {
             // The mirror's pixels have ray trees: they are rendered again.
             EXPECT_LT(f.relitPixels, traced);
         }
-        const Camera camera(s.doc().description().camera, kWidth, kHeight);
-        const FrameResult base = renderBase(s.scene(), camera, {});
-        std::uint64_t slow = 0, off = 0;
-        for (size_t p = 0; p < f.pixels.size(); ++p) {
-            if (f.pixels[p].path != PixelPath::Slow)
-                continue;
-            ++slow;
-            const glm::vec3 d = glm::abs(f.frame.image.pixels()[p] - base.image.pixels()[p]);
-            off += std::max({d.x, d.y, d.z}) > 1e-4f ? 1 : 0;
-        }
-        EXPECT_GT(slow, 0u);
-        EXPECT_EQ(off, 0u) << "traced pixels away from the base tracer's radiance";
+        expectTracedPixelsMatchBase(s, f);
     }
 }
 
