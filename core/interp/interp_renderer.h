@@ -124,7 +124,7 @@ struct EditStats {
     std::uint64_t lastCellsKept = 0;  ///< of the last frame's cells, kept for reprojection
     std::uint64_t pixelsKept = 0;     ///< reusePixels: of the last frame's pixels, still exact
     double pixelsMs = 0.0;            ///< reusePixels: testing the last frame's pixels
-    bool reset = false;               ///< nothing could be kept (SceneChange::everything)
+    bool reset = false;               ///< no interpolant could be kept (SceneChange::everything)
 };
 
 /// Bytes of one kind of cache memory: reserved from the system (whole slabs, exact), and
