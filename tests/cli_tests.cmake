@@ -32,6 +32,9 @@ irt_cli_test(unknown_flag 2 "--frobnicate" render ${IRT_SCENES}/sphere.json --fr
 irt_cli_test(bad_size 2 "--size: expected WxH" render ${IRT_SCENES}/sphere.json --size 12by9
              --out ${IRT_CLI_OUT}/bad_size.png KEEP ${IRT_CLI_OUT}/bad_size.png)
 irt_cli_test(zero_size 2 "--size" render ${IRT_SCENES}/sphere.json --size 0x10)
+# Checked while parsing, like every other flag: the message ends with the usage hint.
+irt_cli_test(bad_size_says_usage 2 "--size: expected WxH .*got '12'.*for usage" render
+             ${IRT_SCENES}/sphere.json --size 12)
 irt_cli_test(bad_threads 2 "--threads: expected a whole number from 1 to 256, got '0'" render ${IRT_SCENES}/sphere.json --threads 0)
 irt_cli_test(too_many_threads 2 "--threads" render ${IRT_SCENES}/sphere.json --threads 257)
 # More threads than cores run as asked: oneTBB capped them at the cores, with a warning.

@@ -184,20 +184,40 @@ void requireFramesWritable(const std::string& outDir, const FrameFiles& frames,
     }
 }
 
-std::pair<int, int> parseSize(const std::string& text) {
+namespace {
+
+/// Why `text` is not an image size "WxH" (empty when it is one, stored in `size`).
+std::string sizeProblem(const std::string& text, std::pair<int, int>* size) {
     const auto x = text.find('x');
-    auto number = [&](std::string_view s) {
-        int v = 0;
-        auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-        if (ec != std::errc() || end != s.data() + s.size() || v <= 0 || v > 16384)
-            throw UsageError{"--size: expected WxH with 1 <= W, H <= 16384 (e.g. 1200x900), got '" +
-                             text + "'"};
-        return v;
-    };
     if (x == std::string::npos)
-        throw UsageError{"--size: expected WxH (e.g. 1200x900), got '" + text + "'"};
-    return {number(std::string_view(text).substr(0, x)),
-            number(std::string_view(text).substr(x + 1))};
+        return "expected WxH (e.g. 1200x900), got '" + text + "'";
+    auto number = [](std::string_view s, int* v) {
+        auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *v);
+        return ec == std::errc() && end == s.data() + s.size() && *v > 0 && *v <= 16384;
+    };
+    if (!number(std::string_view(text).substr(0, x), &size->first) ||
+        !number(std::string_view(text).substr(x + 1), &size->second))
+        return "expected WxH with 1 <= W, H <= 16384 (e.g. 1200x900), got '" + text + "'";
+    return {};
+}
+
+}  // namespace
+
+std::pair<int, int> parseSize(const std::string& text) {
+    std::pair<int, int> size;
+    const std::string problem = sizeProblem(text, &size);
+    if (!problem.empty())
+        throw UsageError{"--size: " + problem};
+    return size;
+}
+
+CLI::Validator imageSize() {
+    return CLI::Validator(
+        [](std::string& text) {
+            std::pair<int, int> size;
+            return sizeProblem(text, &size);
+        },
+        "WxH");
 }
 
 void requireWritableFolder(const std::string& flag, const std::filesystem::path& dir) {

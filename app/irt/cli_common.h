@@ -99,6 +99,9 @@ std::string formatReal(double v);
 
 /// Parses "WxH" (e.g. "1200x900"); throws UsageError.
 std::pair<int, int> parseSize(const std::string& text);
+/// The --size flag's check: parseSize's, at parse time (so its error comes with the usage
+/// hint, as the other flags' do).
+CLI::Validator imageSize();
 
 /// Where a command will write, checked before it does any work, so that a long render or
 /// walk does not end in an error: throw UsageError (exit status 2) naming `flag` unless

@@ -16,7 +16,7 @@ void FrameArgs::addSceneTo(CLI::App* cmd) {
 
 void FrameArgs::addSizeTo(CLI::App* cmd) {
     cmd->add_option("--size", size, "Image size WxH (default: the scene's settings)")
-        ->check(nonEmpty());
+        ->check(imageSize());
     cmd->add_option("--threads", threads, "Worker threads (default: every core)")
         ->check(wholeRange(1, kMaxThreads));
 }
