@@ -189,13 +189,13 @@ int materialRun(QApplication& app, const std::string& path, int edits, bool base
 }
 
 /// Edits of light `light` through the studio's document, as its panel makes them: edit k
-/// sets `pointer` (under /lights/N) to value(light, k), merged into one undo step as a
-/// slider drag is. Prints each edit; false (with a message) if the scene cannot be opened
-/// or has no such light.
+/// sets /lights/N/field(light) to value(light, k), merged into one undo step as a slider
+/// drag is. Prints each edit; false (with a message) if the scene cannot be opened or has
+/// no such light.
 bool lightEdits(QApplication& app, const std::string& path, int edits, int width, int height,
-                int light, bool reweight, const char* field,
+                int light, bool reweight, const std::function<const char*(const LightDesc&)>& field,
                 const std::function<Vec3(const LightDesc&, int)>& value, Medians* out,
-                std::string* name) {
+                LightDesc* edited) {
     studio::StudioDocument doc;
     QString error;
     if (!doc.open(QString::fromStdString(path), &error)) {
@@ -207,7 +207,7 @@ bool lightEdits(QApplication& app, const std::string& path, int edits, int width
                      light);
         return false;
     }
-    *name = doc.description().lights[size_t(light)].name;
+    *edited = doc.description().lights[size_t(light)];
     ViewportSettings settings;
     settings.epsilon = doc.description().settings.epsilon;
     settings.reweightLights = reweight;
@@ -223,15 +223,15 @@ bool lightEdits(QApplication& app, const std::string& path, int edits, int width
         "after load %.1f ms\n",
         path.c_str(), timed.renderSize().width(), timed.renderSize().height(), settings.epsilon,
         reweight ? "on" : "off", load.refinedMs);
-    const std::string pointer = "/lights/" + std::to_string(light) + "/" + field;
+    const std::string key = field(*edited);
+    const std::string pointer = "/lights/" + std::to_string(light) + "/" + key;
     std::vector<EditTiming> times;
     for (int k = 0; k < edits; ++k) {
         const Vec3 v = value(doc.description().lights[size_t(light)], k);
         times.push_back(timed.time(
             [&] {
                 doc.applyEdit(setValuePatch(doc.json(), pointer, vec3Json(v)),
-                              std::string(field) == "color" ? "Light colour" : "Light",
-                              "bench-light-slider");
+                              key == "color" ? "Light colour" : "Light", "bench-light-slider");
             },
             true));
         printEdit(k + 1, times.back());
@@ -257,14 +257,16 @@ void printRow(const char* reweight, const Medians& m, int edits) {
 int lightRun(QApplication& app, const std::string& path, int edits, int width, int height,
              int light) {
     std::vector<Medians> results(2);
-    std::string name;
+    LightDesc edited;
     auto colour = [](const LightDesc& l, int k) { return l.color * ((k % 2 == 0) ? 0.8 : 1.25); };
     for (const bool reweight : {true, false})
-        if (!lightEdits(app, path, edits, width, height, light, reweight, "color", colour,
-                        &results[reweight ? 0 : 1], &name))
+        if (!lightEdits(
+                app, path, edits, width, height, light, reweight,
+                [](const LightDesc&) { return "color"; }, colour, &results[reweight ? 0 : 1],
+                &edited))
             return 1;
     std::printf("\nlight colour edits (/lights/%d/color, %s), median of %d, render %dx%d:\n", light,
-                name.c_str(), edits, width, height);
+                edited.name.c_str(), edits, width, height);
     printHeader();
     printRow("on", results[0], edits);
     printRow("off", results[1], edits);
@@ -276,8 +278,7 @@ int lightRun(QApplication& app, const std::string& path, int edits, int width, i
 int moveRun(QApplication& app, const std::string& path, int edits, int width, int height,
             int light) {
     Medians m;
-    std::string name;
-    bool directional = false;
+    LightDesc edited;
     auto step = [](const LightDesc& l, int k) {
         const double sign = (k / 4) % 2 == 0 ? 1.0 : -1.0;  // four steps out, four back
         if (l.type == LightDesc::Type::Point)
@@ -286,20 +287,14 @@ int moveRun(QApplication& app, const std::string& path, int edits, int width, in
         return Vec3(c * l.direction.x + s * l.direction.z, l.direction.y,
                     -s * l.direction.x + c * l.direction.z);
     };
-    studio::StudioDocument probe;
-    QString error;
-    if (!probe.open(QString::fromStdString(path), &error)) {
-        std::fprintf(stderr, "irt_bench_studio_latency: %s\n", qPrintable(error));
+    auto field = [](const LightDesc& l) {
+        return l.type == LightDesc::Type::Point ? "position" : "direction";
+    };
+    if (!lightEdits(app, path, edits, width, height, light, true, field, step, &m, &edited))
         return 1;
-    }
-    if (size_t(light) < probe.description().lights.size())
-        directional =
-            probe.description().lights[size_t(light)].type == LightDesc::Type::Directional;
-    if (!lightEdits(app, path, edits, width, height, light, true,
-                    directional ? "direction" : "position", step, &m, &name))
-        return 1;
+    const bool point = edited.type == LightDesc::Type::Point;
     std::printf("\nlight %s (/lights/%d, %s), median of %d, render %dx%d:\n",
-                directional ? "turned" : "moved", light, name.c_str(), edits, width, height);
+                point ? "moved" : "turned", light, edited.name.c_str(), edits, width, height);
     printHeader();
     printRow("on", m, edits);
     return 0;
