@@ -148,29 +148,42 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
     const bool settingsChanged =
         sa.maxDepth != sb.maxDepth || sa.background != sb.background || sa.ambient != sb.ambient;
     c.lights.assign(before.lights.size(), SceneChange::LightChange::None);
-    if (before.lights.size() != after.lights.size()) {
-        c.everything = before.lights.size() < after.lights.size() ? "light added" : "light removed";
-        c.lightsChanged = 1;
+    c.lightMap.assign(before.lights.size(), -1);
+    if (before.lights.size() == after.lights.size()) {
+        for (size_t l = 0; l < before.lights.size(); ++l) c.lightMap[l] = int(l);
     } else {
+        std::map<std::string, int> newLight;
+        for (size_t l = 0; l < after.lights.size(); ++l) newLight[after.lights[l].name] = int(l);
         for (size_t l = 0; l < before.lights.size(); ++l) {
-            LightDesc la = before.lights[l], lb = after.lights[l];
-            if (la == lb)
-                continue;
-            ++c.lightsChanged;
-            la.color = lb.color;
-            la.name = lb.name;
-            if (la == lb) {
-                c.lights[l] = SceneChange::LightChange::Power;
-            } else {
-                c.lights[l] = SceneChange::LightChange::Geometry;
+            const auto it = newLight.find(before.lights[l].name);
+            c.lightMap[l] = it != newLight.end() ? it->second : -1;
+        }
+        c.everything = before.lights.size() < after.lights.size() ? "light added" : "light removed";
+        c.onlyLights = true;
+        c.lightsChanged = int(std::max(before.lights.size(), after.lights.size()) -
+                              std::min(before.lights.size(), after.lights.size()));
+    }
+    for (size_t l = 0; l < before.lights.size(); ++l) {
+        if (c.lightMap[l] < 0)
+            continue;
+        LightDesc la = before.lights[l], lb = after.lights[size_t(c.lightMap[l])];
+        if (la == lb)
+            continue;
+        ++c.lightsChanged;
+        la.color = lb.color;
+        la.name = lb.name;
+        if (la == lb) {
+            c.lights[l] = SceneChange::LightChange::Power;
+        } else {
+            c.lights[l] = SceneChange::LightChange::Geometry;
+            if (c.everything.empty())
                 c.everything = "light moved";
-                c.onlyLightsMoved = true;
-            }
+            c.onlyLights = true;
         }
     }
     if (settingsChanged) {
         c.everything = "radiance settings";
-        c.onlyLightsMoved = false;
+        c.onlyLights = false;
     }
 
     // Textures and materials, matched by name (the scenes index them in name order).

@@ -16,7 +16,8 @@
 // material is changed when its JSON or its texture's JSON differs; a light when its JSON
 // does (Power when only its colour differs, Geometry otherwise). The camera, views,
 // annotations, paths and the image settings (size, ε) change nothing; the radiance
-// settings (background, ambient, depth) and the number of lights change everything.
+// settings (background, ambient, depth) and a light moved, added or removed change
+// everything (but see onlyLights).
 #pragma once
 
 #include <cstdint>
@@ -36,10 +37,11 @@ struct SceneChange {
 
     /// Nothing of the old radiance can be kept: why (empty when something can).
     std::string everything;
-    /// Whether `everything` is only that lights moved (LightChange::Geometry): every ray tree
-    /// records every light, so no interpolant is kept, but a traced pixel keeps the other
-    /// lights' parts, and the pixel cache shades the moved lights afresh at its hit.
-    bool onlyLightsMoved = false;
+    /// Whether `everything` is only that lights moved (LightChange::Geometry), were added or
+    /// were removed: every ray tree records every light, so no interpolant is kept, but a
+    /// traced pixel keeps the other lights' parts, and the pixel cache shades the moved and
+    /// added lights afresh at its hit.
+    bool onlyLights = false;
     /// Old object → its new index, or −1 when it changed or was deleted.
     std::vector<int> objectMap;
     /// Old objects whose shading changed: one of their materials (or its texture) differs.
@@ -55,8 +57,12 @@ struct SceneChange {
     std::vector<bool> localOnly;
     /// Old material → its new index (matched by name), −1 when it is gone.
     std::vector<int> materialMap;
-    /// Per old light (same count as the new scene's unless `everything`).
+    /// Per old light: how its match in the new scene differs (None for a removed one).
     std::vector<LightChange> lights;
+    /// Old light → its new index, −1 when it was removed. With as many lights before as
+    /// after, light l is light l (a rename is a colour edit); otherwise lights are matched by
+    /// their names, which are unique. A new light no old one maps to was added.
+    std::vector<int> lightMap;
     /// Old texture → its new index (−1: gone or changed).
     std::vector<int> textureMap;
     /// World boxes where geometry changed: the old bounds of changed and deleted objects, the

@@ -24,7 +24,9 @@
 // turned) drops every interpolant, but a traced pixel without reflected or refracted rays
 // is still exact in every other light's part: the next frame shades the moved light alone
 // at its hit, kept exactly for this (relightPixel), with a shadow ray and no eye ray; a
-// pixel with a ray tree is rendered again. A frame from the same camera takes such pixels
+// pixel with a ray tree is rendered again. A light added is shaded the same way; a light
+// removed takes its part out of every traced pixel, ray trees included (linear in its
+// colour, as above). A frame from the same camera takes such pixels
 // as they are and renders only the others; a camera move starts afresh. The records keep
 // hit points as floats, so the segment tests pad by float rounding.
 #include <algorithm>
@@ -271,8 +273,10 @@ void InterpRenderer::setReusePixels(bool on) {
 std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const Scene& scene) {
     if (!pixels_.valid)
         return 0;
-    if ((change.resetsEverything() && !change.onlyLightsMoved) ||
-        int(scene.lights().size()) != pixels_.lights) {
+    // Light bits are 8 wide: more lights than that leave every traced pixel Traced.
+    const int newLights = int(scene.lights().size());
+    if ((change.resetsEverything() && !change.onlyLights) || pixels_.lights > kMaxPixelLights ||
+        newLights > kMaxPixelLights || change.lightMap.size() != size_t(pixels_.lights)) {
         pixels_.valid = false;
         return 0;
     }
@@ -284,6 +288,13 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
         if (change.lights[l] == SceneChange::LightChange::Geometry)
             moved |= std::uint8_t(1u << l);
     }
+    // A light added or removed (or the lights in a new order): the records' light bits and
+    // parts move to the new indices after the tests below, which use the old ones.
+    bool remap = newLights != pixels_.lights;
+    for (size_t l = 0; l < change.lightMap.size(); ++l)
+        remap = remap || change.lightMap[l] != int(l);
+    const bool added = newLights > int(std::count_if(change.lightMap.begin(), change.lightMap.end(),
+                                                     [](int to) { return to >= 0; }));
     std::vector<Bounds3> allRegions;
     for (const Bounds3& b : change.regions) allRegions.push_back(withMargin(b));
     const bool any = change.any();
@@ -419,11 +430,12 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                                                meetsLights(toVec(n.p), n.lights);
                     lit |= n.lights;  // a superset of the lit ones: recolouring is exact anyway
                 }
-                // A moved light may now reach any hit, whatever its old segments met: a
-                // Local pixel shades it afresh at its hit in the next frame (relightPixel),
-                // keeping the other lights' parts; a pixel with a ray tree is redone.
-                if (!dirty && moved && r.kind != PixelRecord::Interpolated) {
-                    if (r.kind == PixelRecord::Local && parts)
+                // A moved or added light may now reach any hit, whatever its old segments
+                // met: a Local pixel shades it afresh at its hit in the next frame
+                // (relightPixel), keeping the other lights' parts; a pixel with a ray tree
+                // is redone. (An added light's bit is set by remapPixelLights.)
+                if (!dirty && (moved || added) && r.kind != PixelRecord::Interpolated) {
+                    if (r.kind == PixelRecord::Local && (parts || lights == 0))
                         r.relight = std::uint8_t(r.relight | moved);
                     else
                         dirty = true;
@@ -442,7 +454,7 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                         parts[l].unit =
                             toFloats(toVec(parts[l].unit) + delta * double(parts[l].diffuse));
                 }
-                if (!dirty && !r.relight && !r.reshade && ((lit & recolored) || retint) &&
+                if (!dirty && !remap && !r.relight && !r.reshade && ((lit & recolored) || retint) &&
                     (parts || lights == 0) && (r.kind == PixelRecord::Local || tree)) {
                     // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh.
                     Color c = toVec(r.rest);
@@ -480,9 +492,64 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
             keptRows[size_t(j)] += dirty ? 0 : 1;
         }
     });
+    if (remap)
+        remapPixelLights(change, scene);
     std::uint64_t kept = 0;
     for (std::uint64_t k : keptRows) kept += k;
     return kept;
+}
+
+void InterpRenderer::remapPixelLights(const SceneChange& change, const Scene& scene) {
+    const int from = pixels_.lights, to = int(scene.lights().size());
+    const std::vector<int>& map = change.lightMap;
+    auto remapped = [&](std::uint8_t bits) {
+        std::uint8_t out = 0;
+        for (int l = 0; l < from; ++l)
+            if ((bits >> l & 1u) && map[size_t(l)] >= 0)
+                out = std::uint8_t(out | 1u << map[size_t(l)]);
+        return out;
+    };
+    std::uint8_t added = std::uint8_t((1u << to) - 1u);
+    for (int target : map)
+        if (target >= 0)
+            added = std::uint8_t(added & ~(1u << target));
+    FrameVector<PixelLightPart> units(size_t(to) * pixels_.records.size());
+    const int w = pixels_.width;
+    parallelFor(0, pixels_.height, [&](int j) {
+        for (int i = 0; i < w; ++i) {
+            const size_t p = size_t(j) * size_t(w) + size_t(i);
+            PixelRecord& r = pixels_.records[p];
+            if (r.dirty || (r.kind != PixelRecord::Local && r.kind != PixelRecord::Tree))
+                continue;
+            const PixelLightPart* was = pixels_.units.data() + p * size_t(from);
+            PixelLightPart* now = units.data() + p * size_t(to);
+            for (int l = 0; l < from; ++l)
+                if (map[size_t(l)] >= 0)
+                    now[map[size_t(l)]] = was[l];
+            r.lit = remapped(r.lit);
+            r.blocked = remapped(r.blocked);
+            r.relight = remapped(r.relight);
+            if (r.kind == PixelRecord::Tree) {
+                // Kept only when no light was added (invalidatePixels): its hits' segments
+                // to the removed lights go with them.
+                PixelTree& t = pixels_.trees[r.tree - 1];
+                for (int k = 0; k < t.count; ++k)
+                    t.nodes[size_t(k)].lights = remapped(t.nodes[size_t(k)].lights);
+            } else {
+                r.relight = std::uint8_t(r.relight | added);
+            }
+            // A removed light's part goes (its radiance is linear in each light's colour);
+            // the others are summed with their new colours, or in relightPixel.
+            if (!r.relight && !r.reshade) {
+                Color c = toVec(r.rest);
+                for (int l = 0; l < to; ++l)
+                    c += scene.lights()[size_t(l)].color * toVec(now[l].unit);
+                pixels_.image.at(i, j) = glm::vec3(c);
+            }
+        }
+    });
+    pixels_.units = std::move(units);
+    pixels_.lights = to;
 }
 
 }  // namespace irt

@@ -226,7 +226,7 @@ struct InterpFrame {
     /// reached by the edits since); each keeps its path in `pixels` and `paths`.
     std::uint64_t reusedPixels = 0;
     /// Of those, Local pixels shaded again at their kept hit (InterpRenderer::relightPixel):
-    /// for a moved light, a shadow ray each; for a material's new specular colour or
+    /// for a moved or added light, a shadow ray each; for a material's new specular colour or
     /// roughness, none.
     std::uint64_t relitPixels = 0;
     double reuseSeconds = 0.0;  ///< thread time spent taking them (not in pathSeconds)
@@ -341,7 +341,7 @@ private:
         std::uint32_t tree = 0;      ///< 1 + its PixelCache::trees slot (kept across kinds)
         float bound = 0.0f;          ///< Interpolated: its error bound (PixelInfo::bound)
         std::int16_t material = -1;  ///< Local: the material at the hit
-        /// Local: lights moved since (light bits): shade them afresh at the eye ray's hit
+        /// Local: lights moved or added since (light bits): shade them afresh at the eye ray's hit
         /// (here and `reshade`, they fill what would be padding).
         std::uint8_t relight = 0;
         /// Local: its material's specular colour or roughness changed since: shade its lit
@@ -401,7 +401,7 @@ private:
         Vec3 eye{0.0}, d00{0.0}, dx{0.0}, dy{0.0};
         std::vector<PixelRecord> records;
         std::vector<const Cell*> cells;     ///< Interpolated pixels' cells
-        std::vector<PixelLightPart> units;  ///< Local, Tree: per pixel × light
+        FrameVector<PixelLightPart> units;  ///< Local, Tree: per pixel × light
         std::vector<LocalHit> local;        ///< Local: the hit
         /// Tree pixels' trees. A pixel keeps its slot while the camera stays: slots are
         /// added while tiles run (stable addresses), and cleared with the records.
@@ -514,6 +514,10 @@ private:
     /// shades its ambient part and its lit lights again there, with no ray. False when its
     /// material is not recorded.
     bool relightPixel(const Camera& camera, int i, int j, Color* radiance, RayCounts& counts);
+    /// After an edit that added or removed lights (or reordered them): moves each kept
+    /// record's light bits and parts to the new lights' indices, marks the added lights for
+    /// relightPixel and sums the others with their new colours (invalidatePixels).
+    void remapPixelLights(const SceneChange& change, const Scene& scene);
     /// Reprojects lastCells_ for `camera`: fills out.ids, out.reprojection and `table`
     /// (id − 1 → cell).
     void reproject(const Camera& camera, InterpFrame& out, std::vector<ReprojectedCell>& table);

@@ -3,10 +3,10 @@
 // Editing (SPEC 8) on edits nobody chose: random sequences of edits on every bundled scene,
 // as the studio makes them (pixel cache on, the fast path through the GL id buffer where a
 // context can be had), each frame checked against a fresh base render of the edited scene.
-// The edits move objects and point lights, turn directional lights, change materials and
-// light colours, delete objects and move the camera, so that kept interpolants, kept (and
-// relit) pixels and the last frame's cells all meet edits they must or must not see;
-// every second sequence also under a tight memory cap. IRT_RANDOM_EDITS=N runs N sequences
+// The edits move objects and point lights, turn directional lights, add and remove lights,
+// change materials and light colours, delete objects and move the camera, so that kept
+// interpolants, kept (and relit) pixels and the last frame's cells all meet edits they must or must
+// not see; every second sequence also under a tight memory cap. IRT_RANDOM_EDITS=N runs N sequences
 // per scene instead of the two CTest runs.
 #include <gtest/gtest.h>
 
@@ -36,7 +36,7 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
     const std::size_t objects = j.contains("objects") ? j["objects"].size() : 0;
     const std::size_t lights = j.contains("lights") ? j["lights"].size() : 0;
     for (int attempt = 0; attempt < 8; ++attempt) {
-        switch (int(unit(rng) * 6)) {
+        switch (int(unit(rng) * 8)) {
             case 0:  // move an object
                 if (objects > 0) {
                     const std::size_t o = pick(objects);
@@ -88,6 +88,34 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
                 if (objects > 1)
                     return Json::array({{{"op", "remove"},
                                          {"path", "/objects/" + std::to_string(pick(objects))}}});
+                break;
+            case 5:  // add a light: a copy of one, moved or turned, at any index
+                if (lights > 0 && lights < 8) {
+                    Json light = j["lights"][pick(lights)];
+                    std::string name;
+                    for (int k = 0;; ++k) {
+                        name = "random_light_" + std::to_string(k);
+                        if (std::none_of(j["lights"].begin(), j["lights"].end(),
+                                         [&](const Json& l) { return l["name"] == name; }))
+                            break;
+                    }
+                    light["name"] = name;
+                    if (light["type"] == "point")
+                        light["position"] = json3(vec3(light["position"]) +
+                                                  Vec3{u(rng), u(rng), u(rng)} * (0.1 * size));
+                    else
+                        light["direction"] = json3(glm::normalize(vec3(light["direction"])) +
+                                                   Vec3{u(rng), u(rng), u(rng)} * 0.3);
+                    light["color"] = json3(Vec3{unit(rng), unit(rng), unit(rng)} * 0.8);
+                    return Json::array({{{"op", "add"},
+                                         {"path", "/lights/" + std::to_string(pick(lights + 1))},
+                                         {"value", light}}});
+                }
+                break;
+            case 6:  // remove a light (the last one too)
+                if (lights > 0)
+                    return Json::array(
+                        {{{"op", "remove"}, {"path", "/lights/" + std::to_string(pick(lights))}}});
                 break;
             default:  // move the camera
                 return replace("/camera/eye", json3(vec3(j["camera"]["eye"]) +

@@ -12,6 +12,7 @@
 
 #include "edit/scene_change.h"
 #include "edit/scene_document.h"
+#include "edit/scene_edits.h"
 #include "edit_test_util.h"
 #include "interp/interp_renderer.h"
 #include "interp/verify.h"
@@ -271,7 +272,7 @@ TEST(PixelCache, AMovedLightIsShadedAfreshAtTheKeptPixels) {
     for (const Step& step : steps) {
         SCOPED_TRACE(step.what);
         const EditStats st = s.edit(step.patch);
-        const bool lightMoved = s.lastChange().onlyLightsMoved;
+        const bool lightMoved = s.lastChange().onlyLights;
         std::uint64_t traced = 0;  // of frame f: Local or Tree records
         for (const PixelInfo& p : f.pixels) traced += p.path == PixelPath::Slow ? 1 : 0;
         if (lightMoved) {
@@ -289,6 +290,109 @@ TEST(PixelCache, AMovedLightIsShadedAfreshAtTheKeptPixels) {
             EXPECT_EQ(f.frame.rays.eye, total - f.reusedPixels);
             // The mirror's pixels have ray trees: they are rendered again.
             EXPECT_LT(f.relitPixels, traced);
+        }
+        expectTracedPixelsMatchBase(s, f);
+    }
+}
+
+// A light added drops every interpolant too, and is shaded at the kept Local pixels as a
+// moved one is; a light removed takes its part out of every traced pixel, those with ray
+// trees included (their radiance is linear in each light's colour), with no ray at all.
+// The records' light bits follow the lights to their new indices: an edit after them must
+// still find the segments to each remaining light.
+TEST(PixelCache, ALightAddedOrRemovedKeepsTheOtherLightsParts) {
+    InterpOptions o = smallImageOptions();
+    o.reusePixels = true;
+    Session s("shadows.json", o);  // lights: bulb, sun
+    s.renderAndVerify("first frame");
+    InterpFrame f = s.renderAndVerify("same camera, no edit");
+    const std::uint64_t total = std::uint64_t(kWidth) * kHeight;
+    const Json rim = {{"name", "rim"},
+                      {"type", "point"},
+                      {"position", {-2.0, 3.0, 3.0}},
+                      {"color", {0.3, 0.25, 0.2}}};
+    const Json fill = {{"name", "fill"},
+                       {"type", "directional"},
+                       {"direction", {-0.3, -1.0, 0.6}},
+                       {"color", {0.2, 0.2, 0.2}}};
+    auto add = [](const std::string& at, const Json& light) {
+        return Json::array({{{"op", "add"}, {"path", at}, {"value", light}}});
+    };
+    auto remove = [](const std::string& at) {
+        return Json::array({{{"op", "remove"}, {"path", at}}});
+    };
+    const Json under = {{"name", "under"},
+                        {"type", "point"},
+                        {"position", {0.0, -1.0, 0.0}},
+                        {"color", {0.3, 0.3, 0.3}}};
+    const Json canopy = {{"name", "canopy"},
+                         {"material", "white"},
+                         {"type", "box"},
+                         {"min", {-2.6, 2.6, 2.4}},
+                         {"max", {-1.4, 2.7, 3.6}}};
+    const Json shade = {{"name", "shade"},
+                        {"material", "white"},
+                        {"type", "box"},
+                        {"min", {0.3, 1.5, -0.4}},
+                        {"max", {1.6, 1.55, 0.6}}};
+    const Json bulb = s.doc().json()["lights"][0];
+    enum class Expect { Relit, NoRays, Edit };
+    struct Step {
+        const char* what;
+        Json patch;
+        Expect expect;
+    };
+    const std::vector<Step> steps = {
+        {"rim added at the end", add("/lights/-", rim), Expect::Relit},
+        {"under added first: the others move up", add("/lights/0", under), Expect::Relit},
+        {"under removed: the others move down", remove("/lights/0"), Expect::NoRays},
+        // It shadows the floor by the mirror from the bulb (light 0 now, 1 before), seen
+        // directly and in the mirror, and neither the mirror nor that floor from the other
+        // lights. No light under the floor lights it, so the floor's records name the bulb,
+        // the sun and the rim: only their bits at the lights' new indices find those pixels.
+        {"shade over the floor by the mirror", add("/objects/-", shade), Expect::Edit},
+        {"bulb removed: sun and rim move down", remove("/lights/0"), Expect::NoRays},
+        // The same for the rim light (1 now, 2 before).
+        {"canopy under the rim light", add("/objects/-", canopy), Expect::Edit},
+        {"fill added first: sun and rim move up", add("/lights/0", fill), Expect::Relit},
+        {"pillar grown", replace("/objects/8/max", {0.5, 2.0, 0.5}), Expect::Edit},
+        {"sun removed from between", remove("/lights/1"), Expect::NoRays},
+        {"fill and rim removed: no lights",
+         Json::array({{{"op", "remove"}, {"path", "/lights/1"}},
+                      {{"op", "remove"}, {"path", "/lights/0"}}}),
+         Expect::NoRays},
+        {"bulb back into a scene without lights", Json(), Expect::Relit},
+    };
+    for (const Step& step : steps) {
+        SCOPED_TRACE(step.what);
+        // (The canonical scene has no "lights" once the last one is gone.)
+        const Json patch =
+            step.patch.is_null() ? appendPatch(s.doc().json(), "/lights", bulb) : step.patch;
+        const std::uint64_t interpolated =
+            f.paths[size_t(PixelPath::Interpolate)] + f.paths[size_t(PixelPath::Fast)];
+        std::uint64_t traced = 0;  // of frame f: Local or Tree records
+        for (const PixelInfo& p : f.pixels) traced += p.path == PixelPath::Slow ? 1 : 0;
+        const EditStats st = s.edit(patch);
+        if (step.expect != Expect::Edit) {
+            EXPECT_TRUE(s.lastChange().onlyLights);
+            EXPECT_TRUE(st.reset);
+            EXPECT_EQ(st.alive, st.invalidated);
+            EXPECT_GT(st.pixelsKept, 0u);
+        }
+        f = s.renderAndVerify(step.what);
+        // Every pixel not reused traced its eye ray; the reused ones traced none.
+        EXPECT_EQ(f.frame.rays.eye, total - f.reusedPixels);
+        if (step.expect == Expect::Relit) {
+            EXPECT_GT(f.relitPixels, 0u);
+            // The mirror's pixels have ray trees: a new light may reach any of their hits.
+            EXPECT_LT(f.relitPixels, traced);
+        }
+        if (step.expect == Expect::NoRays) {
+            // A removed light's part goes without a ray: every traced pixel is kept, the
+            // mirror's too; only the interpolated ones are rendered again.
+            EXPECT_EQ(f.relitPixels, 0u);
+            EXPECT_EQ(st.pixelsKept, total - interpolated);
+            EXPECT_EQ(f.reusedPixels, st.pixelsKept);
         }
         expectTracedPixelsMatchBase(s, f);
     }

@@ -39,10 +39,10 @@ TEST(SceneChange, TellsEachKindOfEditApart) {
     EXPECT_FALSE(colour.resetsEverything());
     EXPECT_EQ(colour.lights[0], SceneChange::LightChange::Power);
     EXPECT_EQ(colour.lights[1], SceneChange::LightChange::None);
-    EXPECT_FALSE(colour.onlyLightsMoved);
+    EXPECT_FALSE(colour.onlyLights);
     const SceneChange moved = diff(replace("/lights/0/position", {-1.0, 3.0, 2.0}));
     EXPECT_TRUE(moved.resetsEverything());
-    EXPECT_TRUE(moved.onlyLightsMoved);
+    EXPECT_TRUE(moved.onlyLights);
     EXPECT_EQ(moved.lights[0], SceneChange::LightChange::Geometry);
     EXPECT_EQ(moved.kind(), "light moved");
     // A radiance setting changed with it: nothing is kept, whatever the order of the checks.
@@ -50,8 +50,32 @@ TEST(SceneChange, TellsEachKindOfEditApart) {
         {{{"op", "replace"}, {"path", "/lights/0/position"}, {"value", {-1.0, 3.0, 2.0}}},
          {{"op", "replace"}, {"path", "/settings/ambient"}, {"value", {0.2, 0.2, 0.2}}}}));
     EXPECT_TRUE(movedAndAmbient.resetsEverything());
-    EXPECT_FALSE(movedAndAmbient.onlyLightsMoved);
+    EXPECT_FALSE(movedAndAmbient.onlyLights);
     EXPECT_EQ(movedAndAmbient.kind(), "radiance settings");
+    // Lights added or removed are matched by name: the others keep their parts.
+    const SceneChange lampFirst = diff(Json::array({{{"op", "add"},
+                                                     {"path", "/lights/0"},
+                                                     {"value",
+                                                      {{"name", "lamp"},
+                                                       {"type", "point"},
+                                                       {"position", {0, 3, 0}},
+                                                       {"color", {1, 1, 1}}}}}}));
+    EXPECT_TRUE(lampFirst.resetsEverything());
+    EXPECT_TRUE(lampFirst.onlyLights);
+    EXPECT_EQ(lampFirst.kind(), "light added");
+    EXPECT_EQ(lampFirst.lightMap, (std::vector<int>{1, 2}));
+    EXPECT_EQ(lampFirst.lights[0], SceneChange::LightChange::None);
+    const SceneChange bulbGone = diff(Json::array(
+        {{{"op", "remove"}, {"path", "/lights/0"}},
+         {{"op", "replace"}, {"path", "/lights/0/direction"}, {"value", {0.0, -1.0, 0.0}}}}));
+    EXPECT_TRUE(bulbGone.onlyLights);
+    EXPECT_EQ(bulbGone.kind(), "light removed");
+    EXPECT_EQ(bulbGone.lightMap, (std::vector<int>{-1, 0}));
+    EXPECT_EQ(bulbGone.lights[1], SceneChange::LightChange::Geometry);  // the sun turned too
+    // As many lights as before: matched by index, so a rename is only a colour edit.
+    const SceneChange renamed = diff(replace("/lights/0/name", "lamp"));
+    EXPECT_FALSE(renamed.resetsEverything());
+    EXPECT_EQ(renamed.lightMap, (std::vector<int>{0, 1}));
     const SceneChange removed = diff(removeMirror());
     EXPECT_EQ(removed.objectsDeleted, 1);
     EXPECT_EQ(removed.objectMap[1], -1);
