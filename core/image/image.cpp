@@ -183,9 +183,11 @@ Image readImage(const std::filesystem::path& path) {
     if (spec.depth != 1)
         throw ImageError(path.string() + ": a volume image (depth " + std::to_string(spec.depth) +
                          ") is not a texture");
-    if (size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels) > (size_t(1) << 28))
+    // 8192 x 8192 texels at most: a small file (a PNG of one grey) can decode to gigabytes.
+    if (size_t(spec.width) * size_t(spec.height) > (size_t(1) << 26) || spec.nchannels > 64)
         throw ImageError(path.string() + ": image is too large (" + std::to_string(spec.width) +
-                         "x" + std::to_string(spec.height) + ")");
+                         "x" + std::to_string(spec.height) + "x" + std::to_string(spec.nchannels) +
+                         "; at most 8192x8192 pixels and 64 channels)");
     // Read in the file's own format, then convert: a read that converts makes OIIO allocate
     // a 64 MB buffer of scanlines, whatever the image's height (ImageInput::read_scanlines).
     const size_t values = size_t(spec.width) * spec.height * spec.nchannels;

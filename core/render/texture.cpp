@@ -2,6 +2,7 @@
 #include "render/texture.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "image/image.h"
 #include "util/error.h"
@@ -41,6 +42,18 @@ Texture Texture::make(const std::string& name, const TextureDesc& desc) {
     } catch (const ImageError& e) {
         throw ImageError(std::string(e.what()) + " (texture '" + name + "')");
     }
+    // A texel is a diffuse reflectance: a colour like any other (scene_reader's kMaxColor).
+    for (size_t p = 0; p < img.pixels().size(); ++p)
+        for (int k = 0; k < 3; ++k) {
+            const float v = img.pixels()[p][k];
+            if (!(v >= 0.0f && v <= 1e15f))
+                throw ImageError(desc.resolvedPath.string() + ": pixel (" +
+                                 std::to_string(p % size_t(img.width())) + ", " +
+                                 std::to_string(p / size_t(img.width())) + ") channel " +
+                                 std::to_string(k) + " is " + (std::ostringstream() << v).str() +
+                                 ": a texture's values must be finite, from 0 to 1e15 (texture '" +
+                                 name + "')");
+        }
     std::vector<Color> pixels(img.pixels().begin(), img.pixels().end());
     return fromPixels(img.width(), img.height(), std::move(pixels));
 }

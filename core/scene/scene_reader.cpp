@@ -211,6 +211,9 @@ Color SceneReader::color(const Value& v) const {
         if (c[static_cast<int>(i)] < 0.0)
             fail(v.path.index(i),
                  "expected a non-negative colour component, got " + describe(v.j[i]));
+        if (c[static_cast<int>(i)] > kMaxColor)
+            fail(v.path.index(i),
+                 "expected a colour component of at most 1e15, got " + describe(v.j[i]));
     }
     return c;
 }

@@ -27,6 +27,9 @@ constexpr int kMaxTraceDepth = 64;
 /// Keyframe numbers lie within ±kMaxKeyframe, so that a path's span and its default frame
 /// count stay exact.
 constexpr double kMaxKeyframe = 1e9;
+/// Colour components lie within [0, kMaxColor], so that a radiance summed from them stays
+/// far inside a float image's range (3.4e38).
+constexpr double kMaxColor = 1e15;
 
 /// A JSON value and where it sits in the document.
 struct Value {

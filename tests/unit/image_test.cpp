@@ -292,6 +292,57 @@ TEST(Texture, CheckerAlternates) {
     EXPECT_EQ(t.lookup({-0.1, 0.1}), Color(0.9));
 }
 
+// A texel is a reflectance like any colour of the scene: a float file's NaN, infinity,
+// negative or huge value is refused, naming the file, the texel and the texture; so is an
+// image that would decode to more than 8192 x 8192 texels, whatever its file's size.
+TEST(Texture, RefusesValuesNoColourMayHaveAndImagesTooLarge) {
+    const fs::path dir = tempDir("texvalues");
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    for (const float bad : {nan, inf, -inf, -0.5f, 1e16f}) {
+        Image img(3, 2);
+        img.at(2, 1) = {0.5f, bad, 0.5f};
+        writeImage(img, dir / "t.exr");
+        TextureDesc d;
+        d.kind = TextureDesc::Kind::File;
+        d.resolvedPath = dir / "t.exr";
+        try {
+            Texture::make("wood", d);
+            ADD_FAILURE() << "accepted " << bad;
+        } catch (const ImageError& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("t.exr: pixel (2, 1) channel 1 is "), std::string::npos) << what;
+            EXPECT_NE(what.find("(texture 'wood')"), std::string::npos) << what;
+        }
+    }
+    Image ok(1, 1);
+    ok.at(0, 0) = {0.0f, 1e15f, 3.0f};
+    writeImage(ok, dir / "ok.exr");
+    TextureDesc d;
+    d.kind = TextureDesc::Kind::File;
+    d.resolvedPath = dir / "ok.exr";
+    EXPECT_EQ(Texture::make("ok", d).lookup({0.5, 0.5}).z, 3.0);
+    // 8193 x 8192 grey, 8-bit: 64 MiB of texels in a file of a few hundred KB.
+    {
+        const std::string file = (dir / "big.png").string();
+        auto out = OIIO::ImageOutput::create(file);
+        ASSERT_TRUE(out);
+        ASSERT_TRUE(out->open(file, OIIO::ImageSpec(8193, 8192, 1, OIIO::TypeDesc::UINT8)));
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8,
+                                     std::vector<std::uint8_t>(size_t(8193) * 8192, 128).data()));
+        out->close();
+    }
+    try {
+        readImage(dir / "big.png");
+        ADD_FAILURE() << "read an image of 8193 x 8192";
+    } catch (const ImageError& e) {
+        EXPECT_NE(std::string(e.what()).find("big.png: image is too large (8193x8192x1"),
+                  std::string::npos)
+            << e.what();
+    }
+    fs::remove_all(dir);
+}
+
 TEST(Texture, BilinearBetweenTexelCentresWithBottomRowAtVZero) {
     // 2x2: top row red/green, bottom row blue/white.
     const Texture t =

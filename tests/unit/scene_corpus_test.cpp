@@ -116,6 +116,8 @@ const BadScene kBadScenes[] = {
      7, 102, ""},
     {"negative_colour", "expected a non-negative colour component, got -0.1",
      "materials.m.diffuse[1]", 4, 40, ""},
+    {"colour_too_large", "expected a colour component of at most 1e15, got 1e+16",
+     "lights[0].color[1]", 4, 81, ""},
     {"infinite_number", "expected a finite number, got 1e999 (out of the range of a double)", "", 7,
      72, ""},
     {"box_inverted", "expected max.y > min.y, got min.y = 0.0 and max.y = 0.0", "objects[0].max[1]",
