@@ -15,11 +15,15 @@
 #include "viewport/view_pane.h"
 #include "viewport/viewport.h"
 
+#include <algorithm>
+
 #include <QCheckBox>
 #include <QDialogButtonBox>
 #include <QDir>
 #include <QFile>
+#include <QListWidget>
 #include <QMessageBox>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
@@ -33,6 +37,7 @@
 #include "studio/main_window.h"
 #include "studio/preferences.h"
 #include "studio/stats_dock.h"
+#include "studio/views_dock.h"
 
 using namespace irt;
 using namespace irt::ui;
@@ -291,6 +296,69 @@ private Q_SLOTS:
         QCOMPARE(doc->description().lights[0].position, original);
     }
 
+    void goToViewFliesTheCameraAllTheWay() {
+        // Each step of the flight becomes the document's camera and comes back to the
+        // viewport as its own move: it must not stop the flight.
+        Studio s(kScenes + "sphere.json");
+        StudioDocument* doc = s.window.document();
+        CameraDesc target = doc->description().camera;
+        target.eye = target.eye + Vec3(3.0, 2.0, 1.0);
+        std::string name;
+        QVERIFY(doc->applyEdit(addViewPatch(doc->scene(), target, &name), "add view"));
+        auto* list = s.window.viewsDock()->findChild<QListWidget*>();
+        QVERIFY(list);
+        list->setCurrentRow(list->count() - 1);
+        auto* go = s.window.viewsDock()->findChild<QPushButton*>("goToView");
+        QVERIFY(go);
+        go->click();
+        const auto arrived = [&](const CameraDesc& c) {
+            return glm::length(c.eye - target.eye) < 1e-9 &&
+                   glm::length(c.target - target.target) < 1e-9;
+        };
+        QTRY_VERIFY_WITH_TIMEOUT(arrived(s.viewport->camera()), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(arrived(doc->description().camera), 5000);
+    }
+
+    void anEditStoppedAtItsPreviewExportsThePreview() {
+        // Esc once the edit's preview shows: the image on screen, and exported, is of the
+        // edited scene, not the last full frame from before the edit. (The museum: its
+        // frames at ε after an edit that keeps nothing take long enough for the preview to
+        // come first.)
+        Studio s(kScenes + "museum.json");
+        QVERIFY(s.settle());
+        const Image before = s.viewport->currentImage();
+        QObject::connect(s.viewport, &Viewport::frameStats, s.viewport,
+                         [&](const ViewportStats& st) {
+                             if (st.preview)
+                                 s.viewport->stopRendering();
+                         });
+        StudioDocument* doc = s.window.document();
+        QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/settings/ambient", vec3Json(Vec3(0.6))),
+                               "bright ambient"));
+        QTRY_VERIFY_WITH_TIMEOUT(s.viewport->currentImage().pixels() != before.pixels(), 5000);
+        QTest::qWait(500);  // nothing after the stop brings the old frame back
+        QVERIFY(s.viewport->currentImage().pixels() != before.pixels());
+    }
+
+    void everyPassReportsItsProgressAndTheBarGoesAtTheEnd() {
+        // F5 on the museum refines in passes (ε·4, ε·2, ε): each reports its own way from 0
+        // to 1, and the status bar's progress goes only once the frame at ε is shown.
+        Studio s(kScenes + "museum.json");
+        QVERIFY(s.settle());
+        std::vector<double> seen;
+        QObject::connect(s.viewport, &Viewport::renderProgress, s.viewport,
+                         [&](double f) { seen.push_back(f); });
+        const int from = int(s.stats->count());
+        s.viewport->renderAgain();
+        QVERIFY(s.settle(from));
+        const auto first = std::find(seen.begin(), seen.end(), 1.0);
+        QVERIFY(first != seen.end());
+        QVERIFY(std::any_of(first, seen.end(), [](double f) { return f < 1.0; }));
+        auto* bar = s.window.statusBar()->findChild<QProgressBar*>();
+        QVERIFY(bar);
+        QVERIFY(!bar->isVisible());
+    }
+
     void openingAFileIsNoEdit() {
         // The window's first document (an empty one) is replaced by the file, then by
         // another file: neither is an edit of the one before, so no frame reports one and
@@ -489,6 +557,28 @@ private Q_SLOTS:
             QSettings().setValue("preferences/minPixels", bad);
             QCOMPARE(Preferences::load().minPixels, Preferences{}.minPixels);
         }
+        Preferences{}.save();
+    }
+
+    void handEditedPreferencesOutOfRangeFallBackToTheDefaults() {
+        // What the dialog cannot enter, the settings file cannot bring in: a NaN ε, a
+        // negative memory cap, a speed of 0, an autosave interval of a day.
+        const std::pair<const char*, QVariant> bad[] = {
+            {"preferences/epsilon", std::nan("")},  {"preferences/epsilon", 0.0},
+            {"preferences/memoryCapMiB", -5},       {"preferences/navigationSpeed", 0.0},
+            {"preferences/autosaveSeconds", 86400}, {"preferences/autosaveSeconds", "soon"}};
+        const Preferences d;
+        for (const auto& [key, value] : bad) {
+            Preferences{}.save();
+            QSettings().setValue(key, value);
+            const Preferences p = Preferences::load();
+            QCOMPARE(p.epsilon, d.epsilon);
+            QCOMPARE(p.memoryCapMiB, d.memoryCapMiB);
+            QCOMPARE(p.navigationSpeed, d.navigationSpeed);
+            QCOMPARE(p.autosaveSeconds, d.autosaveSeconds);
+        }
+        QSettings().setValue("preferences/autosaveSeconds", 0);  // off is a setting
+        QCOMPARE(Preferences::load().autosaveSeconds, 0);
         Preferences{}.save();
     }
 

@@ -71,11 +71,15 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
     progress->setFormat(QObject::tr("rendering %p%"));
     progress->hide();
     window.statusBar()->addPermanentWidget(progress);
+    // Each pass reports its own progress; the bar goes once the refined frame is shown (or
+    // the rendering stopped, or the scene cannot be built), not at the end of each pass.
     QObject::connect(viewport, &ui::Viewport::renderProgress, progress, [progress](double f) {
         progress->setValue(int(f * 100.0));
-        progress->setVisible(f < 1.0);
+        if (f < 1.0)
+            progress->show();
     });
     QObject::connect(viewport, &ui::Viewport::renderStopped, progress, &QProgressBar::hide);
+    QObject::connect(viewport, &ui::Viewport::buildFailed, progress, &QProgressBar::hide);
     QObject::connect(viewport, &ui::Viewport::frameStats, progress,
                      [progress](const ui::ViewportStats& s) {
                          if (s.refined)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <QDialogButtonBox>
 #include <QFormLayout>
@@ -17,6 +18,24 @@ namespace {
 // and a cell of a million pixels is most of a frame.
 constexpr double kMinPixelsLow = 1.0;
 constexpr double kMinPixelsHigh = 1e6;
+// The dialog's other ranges, which a hand-edited settings file is held to as well.
+constexpr double kEpsilonLow = 0.001, kEpsilonHigh = 1.0;
+constexpr int kMemoryLowMiB = 64, kMemoryHighMiB = 1 << 20;
+constexpr double kSpeedLow = 0.05, kSpeedHigh = 20.0;
+constexpr int kAutosaveHigh = 3600;
+
+/// The setting `key` when it is a number in [lo, hi] (NaN is not), else `fallback`.
+template <class T>
+T setting(const QSettings& s, const char* key, T lo, T hi, T fallback) {
+    const QVariant v = s.value(key);
+    bool ok = false;
+    T x{};
+    if constexpr (std::is_integral_v<T>)
+        x = v.toInt(&ok);
+    else
+        x = v.toDouble(&ok);
+    return v.isValid() && ok && x >= lo && x <= hi ? x : fallback;
+}
 
 }  // namespace
 
@@ -28,14 +47,17 @@ Preferences Preferences::load() {
     QSettings s;
     Preferences p;
     p.threads = std::clamp(s.value("preferences/threads", p.threads).toInt(), 0, maxThreads());
-    p.epsilon = s.value("preferences/epsilon", p.epsilon).toDouble();
-    p.memoryCapMiB = s.value("preferences/memoryCapMiB", p.memoryCapMiB).toInt();
-    p.minPixels = s.value("preferences/minPixels", p.minPixels).toDouble();
-    if (!std::isfinite(p.minPixels) || p.minPixels < kMinPixelsLow || p.minPixels > kMinPixelsHigh)
-        p.minPixels = Preferences{}.minPixels;  // a hand-edited settings file
-    p.reweightLights = s.value("preferences/reweightLights", p.reweightLights).toBool();
-    p.navigationSpeed = s.value("preferences/navigationSpeed", p.navigationSpeed).toDouble();
-    p.autosaveSeconds = s.value("preferences/autosaveSeconds", p.autosaveSeconds).toInt();
+    // A value out of the dialog's range (a hand-edited settings file) is the default.
+    const Preferences d;
+    p.epsilon = setting(s, "preferences/epsilon", kEpsilonLow, kEpsilonHigh, d.epsilon);
+    p.memoryCapMiB =
+        setting(s, "preferences/memoryCapMiB", kMemoryLowMiB, kMemoryHighMiB, d.memoryCapMiB);
+    p.minPixels = setting(s, "preferences/minPixels", kMinPixelsLow, kMinPixelsHigh, d.minPixels);
+    p.reweightLights = s.value("preferences/reweightLights", d.reweightLights).toBool();
+    p.navigationSpeed =
+        setting(s, "preferences/navigationSpeed", kSpeedLow, kSpeedHigh, d.navigationSpeed);
+    p.autosaveSeconds =
+        setting(s, "preferences/autosaveSeconds", 0, kAutosaveHigh, d.autosaveSeconds);
     return p;
 }
 
@@ -56,11 +78,11 @@ PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QD
     threads_->setRange(0, Preferences::maxThreads());
     threads_->setSpecialValueText(tr("every core"));
     epsilon_ = new QDoubleSpinBox(this);
-    epsilon_->setRange(0.001, 1.0);
+    epsilon_->setRange(kEpsilonLow, kEpsilonHigh);
     epsilon_->setDecimals(3);
     epsilon_->setSingleStep(0.01);
     memory_ = new QSpinBox(this);
-    memory_->setRange(64, 1 << 20);
+    memory_->setRange(kMemoryLowMiB, kMemoryHighMiB);
     memory_->setSuffix(" MiB");
     minPixels_ = new QDoubleSpinBox(this);
     minPixels_->setObjectName("minPixels");
@@ -78,9 +100,9 @@ PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QD
         tr("A light colour or intensity edit re-weights the stored per-light radiance of the "
            "interpolants instead of rebuilding the ones that see the light"));
     speed_ = new QDoubleSpinBox(this);
-    speed_->setRange(0.05, 20.0);
+    speed_->setRange(kSpeedLow, kSpeedHigh);
     autosave_ = new QSpinBox(this);
-    autosave_->setRange(0, 3600);
+    autosave_->setRange(0, kAutosaveHigh);
     autosave_->setSuffix(" s");
     autosave_->setSpecialValueText(tr("off"));
     showPreferences(p);

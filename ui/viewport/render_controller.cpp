@@ -131,11 +131,15 @@ const InterpRenderer* ViewportFrame::lockRenderer(std::unique_lock<std::mutex>& 
     return renderer.get();
 }
 
-/// Forwards tile progress as a queued signal, at most every 2%.
+/// Forwards tile progress as a queued signal, at most every 2%. One observer serves every
+/// pass of a request (preview, then each ε step): a fraction below the last one starts
+/// the next pass.
 class RenderController::Observer : public RenderObserver {
 public:
     explicit Observer(RenderController* c) : c_(c) {}
     void onProgress(double fraction) override {
+        if (fraction < last_)
+            last_ = 0.0;
         if (fraction - last_ < 0.02 && fraction < 1.0)
             return;
         last_ = fraction;

@@ -220,8 +220,11 @@ void Viewport::openScene(std::shared_ptr<const irt::SceneDescription> scene) {
 
 void Viewport::takeScene(std::shared_ptr<const irt::SceneDescription> scene, SceneUpdate update) {
     scene_ = scene;
-    const bool adopt =
-        update == SceneUpdate::Document || !documentCamera_ || !(*documentCamera_ == scene->camera);
+    // The document's camera is adopted when something else moved it (undo, a panel): not
+    // when it comes back from this viewport's own move (cameraChanged), which would stop a
+    // flight at its first step.
+    const bool adopt = update == SceneUpdate::Document || !documentCamera_ ||
+                       (!(*documentCamera_ == scene->camera) && !(scene->camera == camera_));
     documentCamera_ = scene->camera;
     if (adopt) {
         fly_.stop();
@@ -312,7 +315,10 @@ void Viewport::setSideBySide(bool on) {
 }
 
 irt::Image Viewport::currentImage() const {
-    if (latestFull_)
+    // What the main pane shows, the latest frame; a full frame that answers the same request
+    // (the same scene and camera) or a later one is the better copy. An older full frame
+    // (an edit since, stopped at its preview) is not what is on screen.
+    if (latestFull_ && (!latest_ || latestFull_->request >= latest_->request))
         return latestFull_->frame.frame.image;
     return latest_ ? latest_->frame.frame.image : Image();
 }

@@ -165,7 +165,7 @@ void Viewport::clicked(const QPoint& panePos) {
     const double y = (panePos.y() + 0.5) * render.height() / std::max(1, main_->height());
     Q_EMIT objectPicked(
         pickObject(latest_->state->scene(), camera_, render.width(), render.height(), x, y));
-    if (latestFull_ && latestFull_->camera == camera_) {
+    if (latestFull_ && latestFull_->camera == camera_ && latestFull_->request >= sceneRequest_) {
         const Image& image = latestFull_->frame.frame.image;
         const int px = std::clamp(int(x * image.width() / render.width()), 0, image.width() - 1);
         const int py = std::clamp(int(y * image.height() / render.height()), 0, image.height() - 1);
