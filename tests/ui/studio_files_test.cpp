@@ -10,6 +10,8 @@
 #include <QAction>
 #include <QApplication>
 #include <QDir>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileDialog>
 #include <QLockFile>
@@ -28,8 +30,10 @@
 #include "studio/annotations_dock.h"
 #include "studio/log_dock.h"
 #include "studio/main_window.h"
+#include "studio/properties_dock.h"
 #include "studio/stats_dock.h"
 #include "studio/termination.h"
+#include "studio/widgets.h"
 
 using namespace irt;
 using namespace irt::studio;
@@ -414,6 +418,87 @@ private Q_SLOTS:
         theirLock.unlock();
         QCOMPARE(MainWindow::leftRecoveryFile(), theirs);
         QFile::remove(theirs);
+    }
+
+    void aNumberTypedAndNotEnteredIsSavedAndAskedAbout() {
+        // The radius typed into its field, the focus still there: Save writes it, and
+        // closing asks about it rather than dropping it.
+        QTemporaryDir dir;
+        const QString copy = dir.filePath("sphere.json");
+        QVERIFY(QFile::copy(kScenes + "sphere.json", copy));
+        MainWindow window;
+        QVERIFY(window.openFile(copy, false));
+        window.show();
+        window.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&window));
+        window.selectObject("ball");
+        auto* properties = window.findChild<PropertiesDock*>();
+        for (QWidget* w = properties; w; w = w->parentWidget())
+            if (auto* dock = qobject_cast<QDockWidget*>(w))
+                dock->raise();  // its tab in front
+        QTest::qWait(50);
+        QDoubleSpinBox* radius = nullptr;
+        for (auto* field : properties->findChildren<QDoubleSpinBox*>())
+            if (field->isVisible() && !qobject_cast<Vec3Edit*>(field->parentWidget()) &&
+                field->value() == 1.0)
+                radius = field;
+        QVERIFY(radius);
+        radius->setFocus();
+        radius->selectAll();
+        QTest::keyClicks(radius, "0.75");
+        QVERIFY(!window.document()->isModified());  // not entered yet
+        QVERIFY(window.saveFile(copy));
+        QVERIFY(readAll(copy).contains("\"radius\": 0.75"));
+        QVERIFY(!window.document()->isModified());
+        QCOMPARE(window.focusWidget(), radius);
+        radius->selectAll();
+        QTest::keyClicks(radius, "0.5");
+        bool asked = false;
+        QTimer::singleShot(100, [&] {
+            auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+            asked = box != nullptr;
+            if (box)
+                box->button(QMessageBox::Cancel)->click();
+        });
+        QVERIFY(!window.close());
+        QVERIFY(asked);
+        QVERIFY(window.document()->json()["objects"][0]["radius"] == 0.5);
+    }
+
+    void aRecoveryThatCannotLoadKeepsTheWork() {
+        // Answered Yes, but the left work does not load (here it is not JSON at all; a
+        // texture moved since would do the same): it must outlive this session's autosaves
+        // and its close, for the next start. One named after this process moves aside.
+        const qint64 crashed = QCoreApplication::applicationPid() + 300000;
+        const QString left = MainWindow::recoveryDir() + QString("/recovery-%1.json").arg(crashed);
+        const QString older = MainWindow::recoveryDir() + "/recovery.json";
+        QFile::remove(older);
+        for (const QString& path : {left, MainWindow::recoveryPath()}) {
+            {
+                QFile f(path);
+                QVERIFY(f.open(QIODevice::WriteOnly));
+                f.write("\n{\"objects\": [ not json\n");
+            }
+            MainWindow window;
+            qunsetenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT");
+            window.show();
+            QTimer::singleShot(100, [] {
+                if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget()))
+                    box->button(QMessageBox::Yes)->click();
+            });
+            QVERIFY(!window.offerRecovery());
+            qputenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT", "1");
+            auto* error = window.findChild<QMessageBox*>("errorBox");
+            QVERIFY(error);
+            const QString kept = path == left ? left : older;
+            QVERIFY2(error->text().contains(kept), qPrintable(error->text()));
+            window.autosave();  // nothing unsaved: this session's own file goes
+            QVERIFY(window.close());
+            QVERIFY(!QFile::exists(MainWindow::recoveryPath()));
+            QVERIFY(readAll(kept).contains("not json"));
+            QCOMPARE(MainWindow::leftRecoveryFile(), kept);  // offered again
+            QVERIFY(QFile::remove(kept));
+        }
     }
 
     // The termination tests end the event loops with QCoreApplication::exit, as the studio

@@ -357,6 +357,7 @@ void MainWindow::logInfo(const QString& text) {
 }
 void MainWindow::logError(const QString& text) {
     logDock_->error(text);
+    Q_EMIT errorLogged(text);
 }
 
 void MainWindow::showError(const QString& title, const QString& text) {
@@ -406,8 +407,21 @@ bool MainWindow::openOnStart(const QString& path, bool recovered) {
     return openFile(path, recovered);
 }
 
+void MainWindow::commitTyping() {
+    annotationsDock_->commitText();
+    // A number or a name typed into a panel's field and not entered yet: the field takes it
+    // as it would on Enter, and keeps the focus.
+    QWidget* field = focusWidget();  // this window's, whether or not it is active
+    if (auto* spin = qobject_cast<QAbstractSpinBox*>(field)) {
+        spin->interpretText();
+    } else if (auto* line = qobject_cast<QLineEdit*>(field); line && line->isModified()) {
+        line->setModified(false);
+        Q_EMIT line->editingFinished();
+    }
+}
+
 bool MainWindow::saveFile(const QString& path) {
-    annotationsDock_->commitText();  // a note's typed text is part of what is saved
+    commitTyping();  // what was typed is part of what is saved
     QString error;
     bool saved;
     {
@@ -465,7 +479,7 @@ QString MainWindow::askSavePath(const QString& title, const QString& start,
 bool MainWindow::maybeSave() {
     // Text typed into a note and not applied is unsaved work too.
     if (!terminating_)
-        annotationsDock_->commitText();
+        commitTyping();
     if (!doc_->isModified())
         return true;
     auto answer = QMessageBox::question(

@@ -104,6 +104,8 @@ public:
     bool isTerminating() const { return terminating_; }
 
 Q_SIGNALS:
+    /// An error went to the log (and, for showError, to a message box too).
+    void errorLogged(const QString& text);
     /// The scene changed (edit, undo, redo); cameraOnly when only the camera did.
     void documentChanged(std::shared_ptr<const irt::SceneDescription> scene, bool cameraOnly);
     /// Another document is open (open, new, recovery; and the first one the viewport
@@ -148,6 +150,9 @@ private:
     void buildDocks();
     void buildMenus();
     bool maybeSave();
+    /// Makes what was typed and not entered yet part of the scene: a note's text, and the
+    /// field that has the focus (before saving, asking about unsaved changes, or ending).
+    void commitTyping();
     void updateTitle();
     void addRecent(const QString& path);
     void removeRecent(const QString& path);

@@ -12,6 +12,8 @@
 #include <QSaveFile>
 #include <QStandardPaths>
 
+#include <optional>
+
 #include "studio/annotations_dock.h"
 #include "studio/main_window.h"
 #include "util/error.h"
@@ -118,27 +120,41 @@ bool MainWindow::offerRecovery() {
         QFile::remove(left);
         return false;
     }
+    std::optional<SceneDocument> recovered;
+    try {
+        const std::filesystem::path where = original.isEmpty()
+                                                ? std::filesystem::path("recovered.json")
+                                                : std::filesystem::path(original.toStdString());
+        recovered.emplace(SceneDocument::parse(text.toStdString(), where));
+    } catch (const Error& e) {
+        // The work stays where it is, offered again at the next start: what stopped it (a
+        // texture moved since, say) may be mended by then. A file named after this process
+        // would go with this session's own autosaves: it takes the name older studios used.
+        QString kept = left;
+        if (left == recoveryPath()) {
+            kept = recoveryDir() + "/recovery.json";
+            if (QFile::exists(kept))
+                kept = left + ".unrecovered";  // not offered again, but kept
+            if (!QFile::rename(left, kept))
+                kept = left;
+        }
+        showError(tr("Cannot recover"), tr("%1\n\nThe unsaved changes are kept in %2.")
+                                            .arg(QString::fromStdString(e.what()), kept));
+        return false;
+    }
     // The work is this session's now: its file stays until it is saved or discarded.
     if (left != recoveryPath()) {
         QFile::remove(recoveryPath());
         QFile::rename(left, recoveryPath());
     }
-    try {
-        std::filesystem::path where = original.isEmpty()
-                                          ? std::filesystem::path("recovered.json")
-                                          : std::filesystem::path(original.toStdString());
-        doc_->restore(SceneDocument::parse(text.toStdString(), where), original);
-        logInfo(tr("Restored unsaved changes from %1").arg(left));
-        return true;
-    } catch (const Error& e) {
-        showError(tr("Cannot recover"), QString::fromStdString(e.what()));
-        return false;
-    }
+    doc_->restore(std::move(*recovered), original);
+    logInfo(tr("Restored unsaved changes from %1").arg(left));
+    return true;
 }
 
 void MainWindow::terminate() {
     if (!offeringRecovery_)
-        annotationsDock_->commitText();  // then the recovery file holds it too
+        commitTyping();  // then the recovery file holds it too
     terminating_ = true;
     if (doc_->isModified()) {
         autosave();
