@@ -82,6 +82,21 @@ private Q_SLOTS:
         QCOMPARE(field->text(), QString("2.5"));
     }
 
+    void aVec3EditChangesOnlyTheComponentTypedInto() {
+        // The fields round to 6 decimals and clamp to ±1e6; the components left alone go
+        // back to the scene as they were.
+        QWidget parent;
+        auto* edit = new Vec3Edit(&parent);
+        edit->setValue(Vec3(2.5e6, 1e-7, 0.1234567));
+        QSignalSpy edited(edit, &Vec3Edit::edited);
+        auto fields = edit->findChildren<QDoubleSpinBox*>();
+        QCOMPARE(fields.size(), 3);
+        fields[2]->setValue(0.5);
+        QCOMPARE(edited.count(), 1);
+        QCOMPARE(edited.at(0).at(0).value<Vec3>(), Vec3(2.5e6, 1e-7, 0.5));
+        QCOMPARE(edit->value(), Vec3(2.5e6, 1e-7, 0.5));
+    }
+
     void renameLeftWithTabKeepsItsFieldUntilTheEventIsOver() {
         StudioDocument doc;
         QString error;

@@ -5,6 +5,7 @@
 // object added to a new scene brings a default material; a texture outside the scene's
 // folder is refused with a dialog.
 #include <QApplication>
+#include <QComboBox>
 #include <QFileDialog>
 #include <QMessageBox>
 #include <QMimeData>
@@ -190,6 +191,42 @@ private Q_SLOTS:
         doc.undoStack()->undo();
         doc.undoStack()->undo();
         QCOMPARE(meanRadiance(doc.description()), before);
+    }
+
+    void switchingALightsTypeKeepsItsPlaceInThePicture() {
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "sphere.json", &error));  // "key": a point light
+        QVERIFY(doc.applyEdit(setValuePatch(doc.json(), "/lights/0/falloff", "inverse_square"),
+                              "falloff"));
+        LightsDock dock(&doc);
+        dock.list()->setCurrentRow(0);
+        auto* type = dock.findChild<QComboBox*>();
+        QVERIFY(type);
+        auto choose = [&](const char* kind) {
+            type->setCurrentIndex(type->findData(QString(kind)));
+            Q_EMIT type->activated(type->currentIndex());
+        };
+        const int steps = doc.undoStack()->count();
+        choose("point");  // the same type: nothing changes, the falloff stays
+        QCOMPARE(doc.undoStack()->count(), steps);
+        QCOMPARE(doc.description().lights[0].falloff, LightDesc::Falloff::InverseSquare);
+        const CameraDesc camera = doc.description().camera;
+        const Vec3 lamp = doc.description().lights[0].position;
+        choose("directional");  // shining from where the lamp was to what the camera sees
+        QCOMPARE(doc.description().lights[0].type, LightDesc::Type::Directional);
+        QCOMPARE(doc.description().lights[0].direction, camera.target - lamp);
+        choose("point");  // up that direction from the target, as far as the camera is
+        const Vec3 back = doc.description().lights[0].position;
+        QVERIFY(glm::length(back - camera.target) > 0.0);
+        QVERIFY(std::abs(glm::length(back - camera.target) -
+                         glm::length(camera.eye - camera.target)) < 1e-9);
+        QVERIFY(glm::length(glm::normalize(back - camera.target) -
+                            glm::normalize(lamp - camera.target)) < 1e-9);
+        doc.undoStack()->undo();
+        doc.undoStack()->undo();
+        QCOMPARE(doc.description().lights[0].position, lamp);
+        QCOMPARE(doc.description().lights[0].falloff, LightDesc::Falloff::InverseSquare);
     }
 
     void lightEditReachesSceneAndRenderer() {

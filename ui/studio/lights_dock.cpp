@@ -6,6 +6,7 @@
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QVBoxLayout>
+#include <glm/geometric.hpp>
 
 #include "studio/document.h"
 #include "studio/widgets.h"
@@ -68,13 +69,25 @@ LightsDock::LightsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), 
         int row = list_->currentRow();
         if (row < 0)
             return;
-        const LightDesc& l = doc_->description().lights[size_t(row)];
-        bool point = type_->currentData().toString() == "point";
+        const SceneDescription& scene = doc_->description();
+        const LightDesc& l = scene.lights[size_t(row)];
+        const bool point = type_->currentData().toString() == "point";
+        if (point == (l.type == LightDesc::Type::Point))
+            return;  // the same type: nothing to rebuild (a falloff would be lost)
+        // The new kind of light keeps the old one's place in the picture: a point light up
+        // the sun's direction from what the camera looks at, as far as the camera is; a sun
+        // shining from the lamp towards it.
+        const CameraDesc& camera = scene.camera;
         Json light = {{"name", l.name}, {"type", point ? "point" : "directional"}};
-        if (point)
-            light["position"] = vec3Json(l.position);
-        else
-            light["direction"] = vec3Json(l.direction);
+        if (point) {
+            light["position"] =
+                vec3Json(camera.target -
+                         glm::normalize(l.direction) * glm::length(camera.eye - camera.target));
+        } else {
+            const Vec3 towards = camera.target - l.position;
+            light["direction"] =
+                vec3Json(glm::length(towards) > 0.0 ? towards : Vec3(0.0, -1.0, 0.0));
+        }
         light["color"] = vec3Json(l.color);
         edit(setValuePatch(doc_->json(), pointer(), light), tr("Light type"));
         showLight();

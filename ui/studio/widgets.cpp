@@ -163,19 +163,25 @@ QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent) {
 Vec3Edit::Vec3Edit(QWidget* parent, double min, double max) : QWidget(parent) {
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
-    for (auto& field : fields_) {
+    for (int i = 0; i < 3; ++i) {
+        QDoubleSpinBox*& field = fields_[size_t(i)];
         field = makeNumberField(min, max, this);
         layout->addWidget(field);
-        connect(field, &QDoubleSpinBox::valueChanged, this,
-                [this] { Q_EMIT edited(value(), nextGesture()); });
+        // Only the component typed into changes: the others keep their exact values, which
+        // a field may show rounded to its decimals or clamped to its range.
+        connect(field, &QDoubleSpinBox::valueChanged, this, [this, i](double v) {
+            value_[i] = v;
+            Q_EMIT edited(value_, nextGesture());
+        });
     }
 }
 
 Vec3 Vec3Edit::value() const {
-    return Vec3(fields_[0]->value(), fields_[1]->value(), fields_[2]->value());
+    return value_;
 }
 
 void Vec3Edit::setValue(const Vec3& v) {
+    value_ = v;
     for (int i = 0; i < 3; ++i) {
         QSignalBlocker block(fields_[i]);
         fields_[i]->setValue(v[i]);

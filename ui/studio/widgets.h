@@ -90,6 +90,7 @@ Q_SIGNALS:
 
 private:
     std::array<QDoubleSpinBox*, 3> fields_{};
+    Vec3 value_{0.0};  ///< exact: the fields show it rounded, and clamped to their range
 };
 
 class ColorEdit : public QWidget {
