@@ -73,6 +73,25 @@ if(IRT_BUILD_STUDIO AND TARGET irt-studio)
             -DABSENT=${shot} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
     set_tests_properties(ui.screenshot_of_an_unbuildable_scene PROPERTIES LABELS ui TIMEOUT 60
         ENVIRONMENT "QT_QPA_PLATFORM=offscreen;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
+    # A scene that does not load is named with its error (file:line:col: path: what), and
+    # a bad flag with its own, both with status 2 like any bad input.
+    add_test(NAME ui.screenshot_of_a_bad_scene
+        COMMAND ${CMAKE_COMMAND}
+            "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scenes/negative_radius.json|--screenshot|${shot}"
+            -DCODE=2 "-DREGEX=cannot open .*negative_radius.json: .*negative_radius.json:7:72: objects\\[0\\].radius: expected a positive number"
+            -DABSENT=${shot} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+    add_test(NAME ui.studio_bad_flag
+        COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:irt-studio>|--no-such-flag" -DCODE=2
+            "-DREGEX=irt-studio: Unknown option 'no-such-flag'.*irt-studio --help"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+    add_test(NAME ui.screenshot_into_a_missing_folder
+        COMMAND ${CMAKE_COMMAND}
+            "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/../scenes/sphere.json|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/no_such_folder/shot.png"
+            -DCODE=2 "-DREGEX=--screenshot: cannot write .*shot.png: its folder does not exist"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+    set_tests_properties(ui.screenshot_of_a_bad_scene ui.studio_bad_flag
+        ui.screenshot_into_a_missing_folder PROPERTIES LABELS ui
+        TIMEOUT 60 ENVIRONMENT "QT_QPA_PLATFORM=offscreen;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
     # A platform that does not start (an unreachable DISPLAY, an unknown QT_QPA_PLATFORM) is
     # named, with status 2: not Qt's abort.
     add_test(NAME ui.studio_without_a_working_platform

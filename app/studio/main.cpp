@@ -12,6 +12,9 @@
 
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QImageWriter>
 #include <QPainter>
 #include <QTimer>
 #include <cstdio>
@@ -86,7 +89,14 @@ int main(int argc, char** argv) {
     QCommandLineOption select("select", "Select the object NAME once the scene is open.", "NAME");
     parser.addOption(select);
     parser.addPositionalArgument("scene", "A scene file to open.", "[scene]");
-    parser.process(app);
+    // Bad flags are bad input, status 2 as everywhere (QCommandLineParser::process exits 1).
+    if (!parser.parse(app.arguments())) {
+        std::fprintf(stderr, "irt-studio: %s (run 'irt-studio --help' for usage)\n",
+                     qPrintable(parser.errorText()));
+        return 2;
+    }
+    if (parser.isSet("help"))
+        parser.showHelp(0);
 
     using irt::ui::DebugView;
     const std::pair<const char*, DebugView> views[] = {{"none", DebugView::None},
@@ -112,6 +122,17 @@ int main(int argc, char** argv) {
         }
     }
 
+    if (parser.isSet(screenshot)) {
+        // A folder that is not there is bad input: said before anything renders.
+        const QFileInfo target(parser.value(screenshot));
+        if (!target.absoluteDir().exists() || target.isDir()) {
+            std::fprintf(stderr, "irt-studio: --screenshot: cannot write %s: %s\n",
+                         qPrintable(parser.value(screenshot)),
+                         target.isDir() ? "it is a folder" : "its folder does not exist");
+            return 2;
+        }
+    }
+
     irt::studio::MainWindow window;
     const irt::studio::TerminationWatcher termination(window);  // SIGTERM: keep unsaved work
     auto* viewport = new irt::ui::Viewport;
@@ -122,9 +143,13 @@ int main(int argc, char** argv) {
     bool shooting = parser.isSet(screenshot);
     const bool recovered = !shooting && window.offerRecovery();
     const QStringList args = parser.positionalArguments();
+    QString lastError;  // what the window reported, for a screenshot that cannot go on
+    QObject::connect(&window, &irt::studio::MainWindow::errorLogged, &app,
+                     [&lastError](const QString& text) { lastError = text; });
     if (!args.isEmpty() && !window.openOnStart(args.first(), recovered) && shooting) {
-        std::fprintf(stderr, "irt-studio: cannot open %s\n", qPrintable(args.first()));
-        return 1;
+        std::fprintf(stderr, "irt-studio: cannot open %s: %s\n", qPrintable(args.first()),
+                     qPrintable(lastError));
+        return 2;
     }
     // A signal while a dialog ran, or before the event loop: app.exec() would not see it.
     if (termination.status() != 0)
@@ -144,9 +169,11 @@ int main(int argc, char** argv) {
                     if (pane->isVisible() && pane->usesOpenGl())
                         p.drawImage(pane->mapTo(&window, QPoint(0, 0)), pane->grabPane());
             }
-            status = shot.save(file) ? 0 : 1;
+            QImageWriter writer(file);
+            status = writer.write(shot.toImage()) ? 0 : 1;
             if (status != 0)
-                std::fprintf(stderr, "irt-studio: cannot write %s\n", qPrintable(file));
+                std::fprintf(stderr, "irt-studio: cannot write %s: %s\n", qPrintable(file),
+                             qPrintable(writer.errorString()));
             app.exit(status);
         };
         // Grab once the scene (not the empty start-up scene) has a refined frame on screen
