@@ -76,9 +76,11 @@ std::array<float, 3> toFloats(const Vec3& v) {
 
 }  // namespace
 
+// The light parts count by their size: the room kept for one more light is not touched
+// until a light is added, so not backed by memory.
 std::size_t InterpRenderer::PixelCache::bytes() const {
     return records.capacity() * sizeof(PixelRecord) + cells.capacity() * sizeof(const Cell*) +
-           units.capacity() * sizeof(PixelLightPart) + local.capacity() * sizeof(LocalHit) +
+           units.size() * sizeof(PixelLightPart) + local.capacity() * sizeof(LocalHit) +
            trees.capacity() * sizeof(PixelTree) +
            std::size_t(image.width()) * image.height() * sizeof(glm::vec3);
 }
@@ -513,7 +515,32 @@ void InterpRenderer::remapPixelLights(const SceneChange& change, const Scene& sc
     for (int target : map)
         if (target >= 0)
             added = std::uint8_t(added & ~(1u << target));
-    FrameVector<PixelLightPart> units(size_t(to) * pixels_.records.size());
+    // The parts move within their array, one pixel's row at a time: a fresh array for the
+    // new layout (69 MB at 1200x900 with four lights) took 120 ms to fault in, more than
+    // the frame that follows. Fewer lights: rows move down, first to last; more: the array
+    // grows and they move up, last to first. Either way a row is read whole before it is
+    // written, and it lands only where rows already moved (or this one) were. Rows of
+    // pixels not kept are left as they fall: recording a pixel writes its whole row.
+    const size_t pixels = pixels_.records.size();
+    auto moveRow = [&](size_t p) {
+        const PixelRecord& r = pixels_.records[p];
+        if (r.dirty || (r.kind != PixelRecord::Local && r.kind != PixelRecord::Tree))
+            return;
+        std::array<PixelLightPart, kMaxPixelLights> was;
+        std::copy_n(pixels_.units.data() + p * size_t(from), from, was.begin());
+        PixelLightPart* now = pixels_.units.data() + p * size_t(to);
+        std::fill_n(now, to, PixelLightPart{});
+        for (int l = 0; l < from; ++l)
+            if (map[size_t(l)] >= 0)
+                now[map[size_t(l)]] = was[size_t(l)];
+    };
+    if (to <= from) {
+        for (size_t p = 0; p < pixels; ++p) moveRow(p);
+        pixels_.units.resize(pixels * size_t(to));
+    } else {
+        pixels_.units.resize(pixels * size_t(to));
+        for (size_t p = pixels; p-- > 0;) moveRow(p);
+    }
     const int w = pixels_.width;
     parallelFor(0, pixels_.height, [&](int j) {
         for (int i = 0; i < w; ++i) {
@@ -521,11 +548,7 @@ void InterpRenderer::remapPixelLights(const SceneChange& change, const Scene& sc
             PixelRecord& r = pixels_.records[p];
             if (r.dirty || (r.kind != PixelRecord::Local && r.kind != PixelRecord::Tree))
                 continue;
-            const PixelLightPart* was = pixels_.units.data() + p * size_t(from);
-            PixelLightPart* now = units.data() + p * size_t(to);
-            for (int l = 0; l < from; ++l)
-                if (map[size_t(l)] >= 0)
-                    now[map[size_t(l)]] = was[l];
+            const PixelLightPart* now = pixels_.units.data() + p * size_t(to);
             r.lit = remapped(r.lit);
             r.blocked = remapped(r.blocked);
             r.relight = remapped(r.relight);
@@ -548,7 +571,6 @@ void InterpRenderer::remapPixelLights(const SceneChange& change, const Scene& sc
             }
         }
     });
-    pixels_.units = std::move(units);
     pixels_.lights = to;
 }
 

@@ -463,6 +463,12 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         pixels_.records.assign(size_t(w) * h, PixelRecord{});
         pixels_.cells.assign(size_t(w) * h, nullptr);
         pixels_.trees.clear();
+        // Room for one light more: an added light's parts then grow in place
+        // (remapPixelLights), and the room is not touched, so not backed, until then.
+        pixels_.units.clear();
+        if (pixelLights <= kMaxPixelLights)
+            pixels_.units.reserve(size_t(w) * h *
+                                  size_t(std::min(pixelLights + 1, kMaxPixelLights)));
         pixels_.units.assign(
             pixelLights <= kMaxPixelLights ? size_t(w) * h * size_t(pixelLights) : 0, {});
         pixels_.local.assign(size_t(w) * h, {});
