@@ -67,6 +67,12 @@ irt_cli_test(out_dir_looks_like_a_flag 2 "--out-dir: '--verify' looks like a fla
 irt_cli_test(stats_is_the_scene 2 "--stats: '[^']*stats-scene.json' is the input file" render
              ${IRT_CLI_OUT}/stats-scene.json --size 8x8 --out ${IRT_CLI_OUT}/stats-scene.png
              --stats ${IRT_CLI_OUT}/stats-scene.json KEEP ${IRT_CLI_OUT}/stats-scene.json)
+# A texture the scene reads is an input too (the test works on a copy of the scene).
+file(COPY ${IRT_SCENES}/textures.json ${IRT_SCENES}/textures DESTINATION ${IRT_CLI_OUT}/texture_guard)
+irt_cli_test(out_is_a_texture 2 "--out: '[^']*wood.png' is the input file '[^']*wood.png'" render
+             ${IRT_CLI_OUT}/texture_guard/textures.json --size 8x8
+             --out ${IRT_CLI_OUT}/texture_guard/textures/wood.png
+             KEEP ${IRT_CLI_OUT}/texture_guard/textures/wood.png)
 irt_cli_test(out_is_stats 2 "--out and --stats name the same file" render
              ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/out-is-stats.png
              --stats ${IRT_CLI_OUT}/../cli-out/out-is-stats.png

@@ -85,6 +85,16 @@ int runRender(const RenderArgs& args) {
     const std::optional<std::pair<int, int>> size = args.requestedSize();
 
     const SceneDescription desc = loadScene(args.scene, args.loadOptions());
+    // The textures the scene reads are inputs too.
+    std::vector<fs::path> textures;
+    for (const auto& [name, texture] : desc.textures)
+        if (texture.kind == TextureDesc::Kind::File)
+            textures.push_back(texture.resolvedPath);
+    requireNotAnInput("--out", out, textures);
+    if (!args.stats.empty())
+        requireNotAnInput("--stats", args.stats, textures);
+    for (const std::string& view : args.debugViews)
+        requireNotAnInput("--debug-view " + view, debugViewPath(out, view), textures);
     const CameraDesc cameraDesc = selectView(desc, args.view);
     const int width = size ? size->first : desc.settings.width;
     const int height = size ? size->second : desc.settings.height;
