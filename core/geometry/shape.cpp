@@ -9,6 +9,7 @@
 #include "geometry/shape.h"
 
 #include <cmath>
+#include <numbers>
 
 #include "geometry/shape_detail.h"
 #include "util/error.h"
@@ -163,16 +164,20 @@ void Shape::makePolygon(const std::vector<Vec3>& vertices, const Transform& obje
         polygon_.push_back(local);
         box_.extend(local);
     }
-    // Convex and simple: every vertex on the inner side of every edge (this also refuses
-    // a star, whose turns all have one sign).
+    // Convex and simple, in time linear in the vertices (a polygon of 200 000 took 27 s
+    // with every vertex tested against every edge): every corner turns left, a straight one
+    // within rounding, and the boundary goes around once (a star, whose corners all turn
+    // left, goes around twice or more).
     const double tol = 1e-9 * extent * extent;
+    double turning = 0.0;
     for (size_t i = 0; i < n; ++i) {
-        const Vec3& a = polygon_[i];
-        const Vec3& b = polygon_[(i + 1) % n];
-        for (const Vec3& p : polygon_)
-            require((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) >= -tol,
-                    "polygon is not convex");
+        const Vec3 in = polygon_[i] - polygon_[(i + n - 1) % n];
+        const Vec3 out = polygon_[(i + 1) % n] - polygon_[i];
+        const double cross = in.x * out.y - in.y * out.x;
+        require(cross >= -tol, "polygon is not convex");
+        turning += std::atan2(cross, in.x * out.x + in.y * out.y);
     }
+    require(turning < 3.0 * std::numbers::pi, "polygon is not convex");
     toWorld_ = objectToWorld * frame(e1, e2, e3, Vec3(1.0), vertices[0]);
 }
 
