@@ -40,6 +40,17 @@ using namespace irt::studio;
 
 namespace {
 const QString kScenes = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
+/// Answers the next modal question with `button` once it is up; *asked says whether one came.
+void answerNextQuestion(QMessageBox::StandardButton button, bool* asked = nullptr) {
+    QTimer::singleShot(100, [button, asked] {
+        auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+        if (asked)
+            *asked = box != nullptr;
+        if (box)
+            box->button(button)->click();
+    });
+}
+
 QByteArray readAll(const QString& path) {
     QFile f(path);
     return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
@@ -363,12 +374,7 @@ private Q_SLOTS:
         QVERIFY(window.document()->isModified());
         QCOMPARE(window.document()->description().camera.fovYDeg, 33.0);
         bool asked = false;
-        QTimer::singleShot(100, [&] {
-            auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
-            asked = box != nullptr;
-            if (box)
-                box->button(QMessageBox::Cancel)->click();
-        });
+        answerNextQuestion(QMessageBox::Cancel, &asked);
         QVERIFY(!window.openOnStart(kScenes + "csg.json", true));
         QVERIFY(asked);
         QCOMPARE(window.document()->filePath(), sphere);
@@ -454,12 +460,7 @@ private Q_SLOTS:
         radius->selectAll();
         QTest::keyClicks(radius, "0.5");
         bool asked = false;
-        QTimer::singleShot(100, [&] {
-            auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
-            asked = box != nullptr;
-            if (box)
-                box->button(QMessageBox::Cancel)->click();
-        });
+        answerNextQuestion(QMessageBox::Cancel, &asked);
         QVERIFY(!window.close());
         QVERIFY(asked);
         QVERIFY(window.document()->json()["objects"][0]["radius"] == 0.5);
@@ -482,10 +483,7 @@ private Q_SLOTS:
             MainWindow window;
             qunsetenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT");
             window.show();
-            QTimer::singleShot(100, [] {
-                if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget()))
-                    box->button(QMessageBox::Yes)->click();
-            });
+            answerNextQuestion(QMessageBox::Yes);
             QVERIFY(!window.offerRecovery());
             qputenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT", "1");
             auto* error = window.findChild<QMessageBox*>("errorBox");
