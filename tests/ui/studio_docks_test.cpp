@@ -16,6 +16,7 @@
 #include <QFormLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QListWidget>
 #include <QMenu>
 #include <QMenuBar>
 #include <QPlainTextEdit>
@@ -33,6 +34,7 @@
 #include "studio/materials_dock.h"
 #include "studio/properties_dock.h"
 #include "studio/scene_dock.h"
+#include "studio/stats_dock.h"
 #include "studio/widgets.h"
 
 using namespace irt;
@@ -369,6 +371,33 @@ private Q_SLOTS:
         QTRY_COMPARE(doc.undoStack()->count(), 0);  // a history that no longer fits
         QVERIFY(doc.isModified());
         QVERIFY(!doc.undoStack()->canRedo());
+    }
+
+    void aNotesLabelCutsItsTextByCharacters() {
+        // 40 characters of the note's text, not 40 bytes: a cut through "é" gave an
+        // invalid label.
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(kScenes + "sphere.json", &error), qPrintable(error));
+        AnnotationsDock notes(&doc);
+        const QString text = QString(39, QLatin1Char('a')) + QString::fromUtf8("éé and more");
+        QVERIFY(notes.addNote(text, "ball", Vec3(0.0)));
+        const QString label = notes.list()->item(notes.list()->count() - 1)->text();
+        QVERIFY2(label.endsWith(QString(39, QLatin1Char('a')) + QString::fromUtf8("é")),
+                 qPrintable(label));
+        QVERIFY(!label.contains(QChar::ReplacementCharacter));
+    }
+
+    void theStatisticsForgetTheLastEditWhenAnotherSceneOpens() {
+        MainWindow window;
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        RenderStats s;
+        s.edit = EditSummary{};
+        s.edit->kind = "material";
+        window.setRenderStats(s);
+        QVERIFY(window.statsDock()->text().contains("Last edit"));
+        QVERIFY(window.openFile(kScenes + "csg.json", false));
+        QVERIFY(!window.statsDock()->text().contains("Last edit"));
     }
 
     void typedNoteTextSurvivesOtherEditsAndIsCommittedOnLeaving() {

@@ -183,7 +183,9 @@ void AnnotationsDock::refreshList() {
         QSignalBlocker block(list_);
         list_->clear();
         for (const AnnotationDesc& a : doc_->description().annotations)
-            list_->addItem(QString::fromStdString(a.id + ": " + a.text.substr(0, 40)));
+            // Cut at 40 characters, not bytes: a cut byte would split a UTF-8 character.
+            list_->addItem(QString::fromStdString(a.id) + ": " +
+                           QString::fromStdString(a.text).left(40));
         list_->setCurrentRow(std::min(keep, list_->count() - 1));
     }
     showNote();

@@ -16,13 +16,16 @@ namespace {
 
 /// The status bar's line for an edit's refined frame.
 QString editMessage(const EditSummary& e) {
-    const QString what =
-        e.kept ? QObject::tr("%1 of %2 interpolants invalidated, %3 re-weighted (found in %4 ms)")
-                     .arg(e.invalidated)
-                     .arg(e.alive)
-                     .arg(e.reweighted)
-                     .arg(e.findMs, 0, 'f', 2)
-               : QObject::tr("interpolants rebuilt");
+    const QString what = e.kept
+                             ? QObject::tr(
+                                   "%1 of %2 interpolants invalidated, %3 re-weighted, %4 retinted "
+                                   "(found in %5 ms)")
+                                   .arg(e.invalidated)
+                                   .arg(e.alive)
+                                   .arg(e.reweighted)
+                                   .arg(e.retinted)
+                                   .arg(e.findMs, 0, 'f', 2)
+                             : QObject::tr("interpolants rebuilt");
     return QObject::tr("Edit (%1): %2; refined frame %3 ms after the edit")
         .arg(e.kind, what)
         .arg(e.latencyMs, 0, 'f', 0);

@@ -109,6 +109,8 @@ MainWindow::MainWindow(QWidget* parent)
     });
     connect(doc_, &StudioDocument::reset, this, [this] {
         lastRenderPath_.clear();  // Render Image proposes the new scene's own name
+        if (statsDock_)
+            statsDock_->forgetLastEdit();  // the last document's edit is not this one's
         Q_EMIT documentReplaced(doc_->snapshot());
         requestPreview();
         updateTitle();

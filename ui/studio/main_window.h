@@ -169,7 +169,7 @@ private:
     ViewsDock* viewsDock_;
     LightsDock* lightsDock_;
     AnnotationsDock* annotationsDock_;
-    StatsDock* statsDock_;
+    StatsDock* statsDock_ = nullptr;
     LogDock* logDock_;
     QMenu* recentMenu_ = nullptr;
     QMenu* viewMenu_ = nullptr;

@@ -15,6 +15,12 @@ StatsDock::StatsDock(QWidget* parent) : QWidget(parent) {
     layout->addStretch(1);
 }
 
+void StatsDock::forgetLastEdit() {
+    lastEdit_.reset();
+    stats_.edit.reset();
+    setStats(stats_);
+}
+
 void StatsDock::setStats(const RenderStats& s) {
     stats_ = s;
     QString rows;

@@ -23,6 +23,8 @@ public:
 
 public Q_SLOTS:
     void setStats(const irt::studio::RenderStats& stats);
+    /// Another document is open (New, Open, recovery): its edits start afresh.
+    void forgetLastEdit();
 
 private:
     RenderStats stats_;
