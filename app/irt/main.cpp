@@ -58,31 +58,40 @@ int main(int argc, char** argv) {
     }
 
     stopOnInterrupt();
-    try {
-        if (app.got_subcommand("render"))
-            return runRender(render);
-        if (app.got_subcommand("walk"))
-            return runWalk(walk);
-        if (app.got_subcommand("replay"))
-            return runReplay(replay);
-        if (app.got_subcommand("validate"))
-            return runValidate(validate);
-    } catch (const UsageError& e) {
-        std::cerr << "irt: " << e.message << "\n";
+    const int status = [&]() -> int {
+        try {
+            if (app.got_subcommand("render"))
+                return runRender(render);
+            if (app.got_subcommand("walk"))
+                return runWalk(walk);
+            if (app.got_subcommand("replay"))
+                return runReplay(replay);
+            if (app.got_subcommand("validate"))
+                return runValidate(validate);
+        } catch (const UsageError& e) {
+            std::cerr << "irt: " << e.message << "\n";
+            return kBadInput;
+        } catch (const irt::SceneError& e) {
+            std::cerr << "irt: " << e.what() << "\n";
+            return kBadInput;
+        } catch (const irt::Error& e) {
+            std::cerr << "irt: " << e.what() << "\n";
+            return kFailure;
+        } catch (const std::bad_alloc&) {
+            std::cerr << "irt: out of memory: try a smaller --size, or --memory-limit for the "
+                         "interpolant cache\n";
+            return kFailure;
+        } catch (const std::exception& e) {
+            std::cerr << "irt: internal error: " << e.what() << "\n";
+            return kFailure;
+        }
         return kBadInput;
-    } catch (const irt::SceneError& e) {
-        std::cerr << "irt: " << e.what() << "\n";
-        return kBadInput;
-    } catch (const irt::Error& e) {
-        std::cerr << "irt: " << e.what() << "\n";
-        return kFailure;
-    } catch (const std::bad_alloc&) {
-        std::cerr << "irt: out of memory: try a smaller --size, or --memory-limit for the "
-                     "interpolant cache\n";
-        return kFailure;
-    } catch (const std::exception& e) {
-        std::cerr << "irt: internal error: " << e.what() << "\n";
-        return kFailure;
+    }();
+    // Output that could not be written (a full disk) is a failure too, not a silent success.
+    std::cout.flush();
+    if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+        std::cerr << "irt: cannot write to standard output\n";
+        return status == 0 ? kFailure : status;
     }
-    return kBadInput;
+    return status;
 }
