@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: MIT
+//
+// The main window's files: open, save (typing committed first), export, the save dialog,
+// the question about unsaved changes, the recent files and a file dropped on the window.
+#include <QAbstractSpinBox>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QGuiApplication>
+#include <QLineEdit>
+#include <QMenu>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QRegularExpression>
+#include <QSettings>
+
+#include "image/image.h"
+#include "studio/annotations_dock.h"
+#include "studio/main_window.h"
+#include "util/error.h"
+
+namespace irt::studio {
+
+namespace {
+constexpr int kMaxRecent = 8;
+
+/// The wait cursor while a file is read or written on the GUI thread.
+struct BusyCursor {
+    BusyCursor() { QGuiApplication::setOverrideCursor(Qt::WaitCursor); }
+    ~BusyCursor() { QGuiApplication::restoreOverrideCursor(); }
+    BusyCursor(const BusyCursor&) = delete;
+    BusyCursor& operator=(const BusyCursor&) = delete;
+};
+}  // namespace
+
+bool MainWindow::openFile(const QString& path, bool askToSave) {
+    if (askToSave && !maybeSave())
+        return false;
+    QString error;
+    bool opened;
+    {
+        BusyCursor busy;
+        opened = doc_->open(QFileInfo(path).absoluteFilePath(), &error);
+    }
+    if (!opened) {
+        // A recent file that has gone (moved, deleted) leaves the list.
+        if (!QFileInfo::exists(path))
+            removeRecent(QFileInfo(path).absoluteFilePath());
+        showError(tr("Cannot open scene"), error);
+        return false;
+    }
+    addRecent(QFileInfo(path).absoluteFilePath());
+    return true;
+}
+
+bool MainWindow::openOnStart(const QString& path, bool recovered) {
+    const QString restored = doc_->filePath();
+    if (recovered && !restored.isEmpty() &&
+        QFileInfo(restored).canonicalFilePath() == QFileInfo(path).canonicalFilePath())
+        return true;
+    return openFile(path, recovered);
+}
+
+void MainWindow::commitTyping() {
+    annotationsDock_->commitText();
+    // A number or a name typed into a panel's field and not entered yet: the field takes it
+    // as it would on Enter, and keeps the focus.
+    QWidget* field = focusWidget();  // this window's, whether or not it is active
+    if (auto* spin = qobject_cast<QAbstractSpinBox*>(field)) {
+        spin->interpretText();
+    } else if (auto* line = qobject_cast<QLineEdit*>(field); line && line->isModified()) {
+        line->setModified(false);
+        Q_EMIT line->editingFinished();
+    }
+}
+
+bool MainWindow::saveFile(const QString& path) {
+    commitTyping();  // what was typed is part of what is saved
+    QString error;
+    bool saved;
+    {
+        BusyCursor busy;
+        saved = doc_->saveAs(QFileInfo(path).absoluteFilePath(), &error);
+    }
+    if (!saved) {
+        showError(tr("Cannot save scene"), error);
+        return false;
+    }
+    QFile::remove(recoveryPath());
+    addRecent(QFileInfo(path).absoluteFilePath());
+    return true;
+}
+
+bool MainWindow::exportImage(const QString& path) {
+    if (!shownImage_) {
+        showError(tr("Cannot export image"), tr("No image has been rendered yet."));
+        return false;
+    }
+    try {
+        BusyCursor busy;
+        writeImage(*shownImage_, path.toStdString());
+    } catch (const Error& e) {
+        showError(tr("Cannot export image"), QString::fromStdString(e.what()));
+        return false;
+    }
+    logInfo(tr("Exported %1").arg(path));
+    return true;
+}
+
+QString MainWindow::askSavePath(const QString& title, const QString& start,
+                                const QStringList& filters) {
+    // "PNG (*.png)" -> "png".
+    auto suffixOf = [](const QString& filter) {
+        const qsizetype star = filter.indexOf(QLatin1String("*."));
+        if (star < 0)
+            return QString();
+        QString suffix = filter.mid(star + 2);
+        const qsizetype end = suffix.indexOf(QRegularExpression(QStringLiteral("[ );]")));
+        return end < 0 ? suffix : suffix.left(end);
+    };
+    QFileDialog dialog(this, title, start);
+    dialog.setObjectName(QStringLiteral("saveDialog"));
+    dialog.setAcceptMode(QFileDialog::AcceptSave);
+    dialog.setNameFilters(filters);
+    dialog.setDefaultSuffix(suffixOf(filters.value(0)));
+    connect(&dialog, &QFileDialog::filterSelected, &dialog,
+            [&](const QString& filter) { dialog.setDefaultSuffix(suffixOf(filter)); });
+    if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty())
+        return QString();
+    return dialog.selectedFiles().first();
+}
+
+bool MainWindow::maybeSave() {
+    // Text typed into a note and not applied is unsaved work too.
+    if (!terminating_)
+        commitTyping();
+    if (!doc_->isModified())
+        return true;
+    auto answer = QMessageBox::question(
+        this, tr("Unsaved changes"), tr("The scene has unsaved changes. Save them first?"),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    // The session ended while asking (terminate: the recovery file holds the changes, and
+    // the question returned no answer): neither save nor go on.
+    if (terminating_ || answer == QMessageBox::Cancel)
+        return false;
+    if (answer == QMessageBox::Discard)
+        return true;
+    if (doc_->filePath().isEmpty()) {
+        QString path = askSavePath(tr("Save scene"), QString(), {tr("Scenes (*.json)")});
+        return !path.isEmpty() && saveFile(path);
+    }
+    return saveFile(doc_->filePath());
+}
+
+void MainWindow::updateTitle() {
+    QString name =
+        doc_->filePath().isEmpty() ? tr("untitled") : QFileInfo(doc_->filePath()).fileName();
+    setWindowTitle(QString("%1%2 — irt-studio").arg(name, doc_->isModified() ? "*" : ""));
+}
+
+void MainWindow::addRecent(const QString& path) {
+    QSettings s;
+    QStringList recent = s.value("recentFiles").toStringList();
+    recent.removeAll(path);
+    recent.prepend(path);
+    while (recent.size() > kMaxRecent) recent.removeLast();
+    s.setValue("recentFiles", recent);
+    rebuildRecentMenu();
+}
+
+void MainWindow::removeRecent(const QString& path) {
+    QSettings s;
+    QStringList recent = s.value("recentFiles").toStringList();
+    if (recent.removeAll(path) == 0)
+        return;
+    s.setValue("recentFiles", recent);
+    rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+    recentMenu_->clear();
+    const QStringList recent = QSettings().value("recentFiles").toStringList();
+    for (const QString& path : recent)
+        recentMenu_->addAction(QFileInfo(path).fileName(), this, [this, path] { openFile(path); })
+            ->setToolTip(path);
+    recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+    const auto urls = event->mimeData()->urls();
+    if (urls.size() == 1 && urls.first().isLocalFile())
+        event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+    const auto urls = event->mimeData()->urls();
+    if (urls.size() == 1 && urls.first().isLocalFile()) {
+        event->acceptProposedAction();
+        openFile(urls.first().toLocalFile());
+    }
+}
+
+}  // namespace irt::studio
