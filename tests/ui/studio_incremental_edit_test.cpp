@@ -7,125 +7,30 @@
 // of the edited scene within ε. Frames of the old scene no longer read the renderer. A
 // light colour edit re-weights with the preference on and does not with it off; the
 // preference persists and remakes renderers.
-#include "interp/verify.h"
-#include "render/camera.h"
-#include "render/renderer.h"
-#include "render/scene.h"
 #include "viewport/pixel_inspector.h"
-#include "viewport/view_pane.h"
 #include "viewport/viewport.h"
 
 #include <algorithm>
 
 #include <QCheckBox>
 #include <QDialogButtonBox>
-#include <QDir>
-#include <QFile>
-#include <QListWidget>
-#include <QMessageBox>
-#include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QStatusBar>
-#include <QTemporaryDir>
 #include <QTest>
 
 #include "edit/scene_edits.h"
-#include "studio/attach_viewport.h"
 #include "studio/main_window.h"
 #include "studio/preferences.h"
 #include "studio/stats_dock.h"
-#include "studio/views_dock.h"
+#include "studio_fixture.h"
 
 using namespace irt;
 using namespace irt::ui;
 using namespace irt::studio;
-
-namespace {
-
-const QString kScenes = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
-using FramePtr = std::shared_ptr<const ViewportFrame>;
-
-/// The statistics of the frames since `from`, up to the first refined one that `accept`
-/// takes (false when none came in time).
-bool waitRefined(QSignalSpy& spy, int from, const std::function<bool(const ViewportStats&)>& accept,
-                 std::vector<ViewportStats>* seen, int timeoutMs = 120000) {
-    QElapsedTimer t;
-    t.start();
-    int next = from;
-    while (t.elapsed() < timeoutMs) {
-        for (; next < spy.count(); ++next) {
-            const auto s = spy.at(next).at(0).value<ViewportStats>();
-            seen->push_back(s);
-            if (s.refined && accept(s))
-                return true;
-        }
-        spy.wait(50);
-    }
-    return false;
-}
-
-/// Zero ε violations of `f` against a fresh base render of `desc` at its camera and size.
-VerifyResult againstFreshBase(const ViewportFrame& f, const SceneDescription& desc) {
-    const Image& image = f.frame.frame.image;
-    const Scene fresh(desc);
-    const FrameResult base =
-        renderBase(fresh, Camera(f.camera, image.width(), image.height()), RenderOptions{});
-    return verifyFrame(image, base.image, f.epsilon);
-}
-
-/// Closes and deletes every error box of `window` (MainWindow::showError); returns how many
-/// there were.
-int closeErrorBoxes(QWidget& window) {
-    const QList<QMessageBox*> boxes = window.findChildren<QMessageBox*>("errorBox");
-    for (QMessageBox* box : boxes) {
-        box->setAttribute(Qt::WA_DeleteOnClose, false);
-        box->close();
-        delete box;
-    }
-    return int(boxes.size());
-}
-
-/// One studio window with the viewport, showing `scene`.
-struct Studio {
-    MainWindow window;
-    Viewport* viewport = new Viewport;
-    std::unique_ptr<QSignalSpy> stats;
-
-    explicit Studio(const QString& scene) {
-        attachViewport(window, viewport);
-        stats = std::make_unique<QSignalSpy>(viewport, &Viewport::frameStats);
-        window.resize(900, 650);
-        window.show();
-        QString error;
-        if (!window.document()->open(scene, &error))
-            qFatal("cannot open %s: %s", qPrintable(scene), qPrintable(error));
-    }
-    /// Waits for a refined interp frame of the current document state that arrived after
-    /// frame statistics number `from`, then until the worker is quiet (no frame for a
-    /// moment).
-    bool settle(int from = 0) {
-        std::vector<ViewportStats> seen;
-        const auto current = [this] {
-            const FramePtr f = viewport->latestFullFrame();
-            return f && f->refined && f->mode == RenderMode::Interp &&
-                   &f->state->description() == window.document()->snapshot().get();
-        };
-        if (!waitRefined(
-                *stats, from, [&](const ViewportStats&) { return current(); }, &seen))
-            return false;
-        for (;;) {
-            const int n = int(stats->count());
-            QTest::qWait(300);
-            if (stats->count() == n)
-                return current();
-        }
-    }
-};
-
-}  // namespace
+using namespace irt::studio::testing;
 
 class StudioIncrementalEditTest : public QObject {
     Q_OBJECT
@@ -294,172 +199,6 @@ private Q_SLOTS:
             QVERIFY(studio.settle());
         }
         QCOMPARE(doc->description().lights[0].position, original);
-    }
-
-    void goToViewFliesTheCameraAllTheWay() {
-        // Each step of the flight becomes the document's camera and comes back to the
-        // viewport as its own move: it must not stop the flight.
-        Studio s(kScenes + "sphere.json");
-        StudioDocument* doc = s.window.document();
-        CameraDesc target = doc->description().camera;
-        target.eye = target.eye + Vec3(3.0, 2.0, 1.0);
-        std::string name;
-        QVERIFY(doc->applyEdit(addViewPatch(doc->scene(), target, &name), "add view"));
-        auto* list = s.window.viewsDock()->findChild<QListWidget*>();
-        QVERIFY(list);
-        list->setCurrentRow(list->count() - 1);
-        auto* go = s.window.viewsDock()->findChild<QPushButton*>("goToView");
-        QVERIFY(go);
-        go->click();
-        const auto arrived = [&](const CameraDesc& c) {
-            return glm::length(c.eye - target.eye) < 1e-9 &&
-                   glm::length(c.target - target.target) < 1e-9;
-        };
-        QTRY_VERIFY_WITH_TIMEOUT(arrived(s.viewport->camera()), 5000);
-        QTRY_VERIFY_WITH_TIMEOUT(arrived(doc->description().camera), 5000);
-    }
-
-    void anEditStoppedAtItsPreviewExportsThePreview() {
-        // Esc once the edit's preview shows: the image on screen, and exported, is of the
-        // edited scene, not the last full frame from before the edit. (The museum: its
-        // frames at ε after an edit that keeps nothing take long enough for the preview to
-        // come first.)
-        Studio s(kScenes + "museum.json");
-        QVERIFY(s.settle());
-        const Image before = s.viewport->currentImage();
-        QObject::connect(s.viewport, &Viewport::frameStats, s.viewport,
-                         [&](const ViewportStats& st) {
-                             if (st.preview)
-                                 s.viewport->stopRendering();
-                         });
-        StudioDocument* doc = s.window.document();
-        QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/settings/ambient", vec3Json(Vec3(0.6))),
-                               "bright ambient"));
-        QTRY_VERIFY_WITH_TIMEOUT(s.viewport->currentImage().pixels() != before.pixels(), 5000);
-        QTest::qWait(500);  // nothing after the stop brings the old frame back
-        QVERIFY(s.viewport->currentImage().pixels() != before.pixels());
-    }
-
-    void everyPassReportsItsProgressAndTheBarGoesAtTheEnd() {
-        // F5 on the museum refines in passes (ε·4, ε·2, ε): each reports its own way from 0
-        // to 1, and the status bar's progress goes only once the frame at ε is shown.
-        Studio s(kScenes + "museum.json");
-        QVERIFY(s.settle());
-        std::vector<double> seen;
-        QObject::connect(s.viewport, &Viewport::renderProgress, s.viewport,
-                         [&](double f) { seen.push_back(f); });
-        const int from = int(s.stats->count());
-        s.viewport->renderAgain();
-        QVERIFY(s.settle(from));
-        const auto first = std::find(seen.begin(), seen.end(), 1.0);
-        QVERIFY(first != seen.end());
-        QVERIFY(std::any_of(first, seen.end(), [](double f) { return f < 1.0; }));
-        auto* bar = s.window.statusBar()->findChild<QProgressBar*>();
-        QVERIFY(bar);
-        QVERIFY(!bar->isVisible());
-    }
-
-    void openingAFileIsNoEdit() {
-        // The window's first document (an empty one) is replaced by the file, then by
-        // another file: neither is an edit of the one before, so no frame reports one and
-        // the status bar says nothing of an edit.
-        Studio studio(kScenes + "sphere.json");
-        QVERIFY(studio.settle());
-        QString error;
-        const int from = int(studio.stats->count());
-        QVERIFY2(studio.window.document()->open(kScenes + "shadows.json", &error),
-                 qPrintable(error));
-        QVERIFY(studio.settle(from));
-        QVERIFY(studio.stats->count() > from);
-        for (int k = 0; k < studio.stats->count(); ++k)
-            QVERIFY2(!studio.stats->at(k).at(0).value<ViewportStats>().edit,
-                     "opening a file was reported as an edit");
-        const QString status = studio.window.statusBar()->currentMessage();
-        QVERIFY2(!status.startsWith("Edit ("), qPrintable(status));
-    }
-
-    void aSceneThatCannotBuildIsReportedOnceAndUndoRendersAgain() {
-        // An object beyond the coordinates irt traces passes the loader (and so applyEdit);
-        // only building the scene on the render thread finds it. The viewport once logged an
-        // info line for it, kept showing the old image, and rebuilt on every camera move.
-        Studio studio(kScenes + "sphere.json");
-        QVERIFY(studio.settle());
-        StudioDocument* doc = studio.window.document();
-        QSignalSpy failed(studio.viewport, &Viewport::buildFailed);
-        QVERIFY(doc->applyEdit(
-            setValuePatch(doc->json(), "/objects/0/center", vec3Json(Vec3(0.0, 0.0, -1e17))),
-            "Center"));
-        QVERIFY(failed.wait(30000));
-        const QString text = failed.at(0).at(0).toString();
-        QVERIFY2(text.contains("objects[0]") && text.contains("beyond the 1e15"), qPrintable(text));
-        QMessageBox* box = nullptr;
-        QTRY_VERIFY((box = studio.window.findChild<QMessageBox*>("errorBox")));
-        QVERIFY2(box->text().contains("beyond the 1e15"), qPrintable(box->text()));
-        QCOMPARE(closeErrorBoxes(studio.window), 1);
-        QVERIFY(!studio.viewport->latestFullFrame());  // the old scene's image is gone
-        QCOMPARE(studio.viewport->currentImage().width(), 0);
-        auto* pane = studio.viewport->findChild<ViewPane*>("viewportMainPane");
-        QVERIFY(pane && pane->content().caption.startsWith("cannot render this scene"));
-        QVERIFY(studio.window.statusBar()->currentMessage().startsWith("Cannot render"));
-        QVERIFY(!studio.window.exportImage(QDir::temp().filePath("irt-unbuildable-export.png")));
-        QCOMPARE(closeErrorBoxes(studio.window), 1);  // "No image has been rendered yet."
-
-        // Moving the camera neither retries the build nor reports it again.
-        const int framesBefore = int(studio.stats->count());
-        QVERIFY(studio.window.setCamera([&] {
-            CameraDesc c = doc->description().camera;
-            c.fovYDeg = 30.0;
-            return c;
-        }()));
-        QTest::qWait(1500);
-        QCOMPARE(failed.count(), 1);
-        QCOMPARE(int(studio.stats->count()), framesBefore);
-        QCOMPARE(closeErrorBoxes(studio.window), 0);
-
-        // Undoing the camera and the edit renders the scene again.
-        doc->undoStack()->undo();
-        doc->undoStack()->undo();
-        QVERIFY(doc->json()["objects"][0]["center"] == Json::array({0.0, 0.0, 0.0}));
-        QVERIFY(studio.settle(framesBefore));
-        QCOMPARE(failed.count(), 1);
-        QVERIFY(!pane->content().caption.startsWith("cannot render"));
-        QVERIFY(!studio.window.statusBar()->currentMessage().startsWith("Cannot render"));
-    }
-
-    void aTextureFixedOnDiskRendersOnF5() {
-        // A texture file that does not decode: the scene loads, and only the build fails.
-        // Replacing the file on disk and pressing F5 must try again.
-        QTemporaryDir dir;
-        QVERIFY(QDir().mkpath(dir.filePath("textures")));
-        const QString texture = dir.filePath("textures/t.png");
-        {
-            QFile f(texture);
-            QVERIFY(f.open(QIODevice::WriteOnly));
-            f.write("not an image");
-        }
-        const QString scene = dir.filePath("s.json");
-        {
-            QFile f(scene);
-            QVERIFY(f.open(QIODevice::WriteOnly));
-            f.write(R"({"format": "irt-scene", "version": 1,
-                "camera": {"eye": [0, 0, 4], "target": [0, 0, 0], "fov_y_deg": 40},
-                "textures": {"t": {"file": "textures/t.png"}},
-                "materials": {"m": {"texture": "t"}},
-                "lights": [{"name": "key", "type": "point", "position": [2, 3, 4], "color": [1, 1, 1]}],
-                "objects": [{"type": "sphere", "material": "m", "center": [0, 0, 0], "radius": 1}]})");
-        }
-        Studio studio(scene);
-        QSignalSpy failed(studio.viewport, &Viewport::buildFailed);
-        QVERIFY(failed.wait(30000));
-        QVERIFY2(failed.at(0).at(0).toString().contains("textures.t.file"),
-                 qPrintable(failed.at(0).at(0).toString()));
-        QTRY_VERIFY(studio.window.findChild<QMessageBox*>("errorBox"));
-        QCOMPARE(closeErrorBoxes(studio.window), 1);
-        QVERIFY(QFile::remove(texture));
-        QVERIFY(QFile::copy(kScenes + "textures/wood.png", texture));
-        studio.viewport->renderAgain();
-        QVERIFY(studio.settle());
-        QCOMPARE(failed.count(), 1);
     }
 
     void lightColourEditReweightsOnlyWhenAsked() {
