@@ -69,12 +69,20 @@ void StudioDocument::replace(SceneDocument doc, const QString& path, bool recove
     undo_.setClean();
     recovered_ = recovered;
     diverged_ = false;
+    stale_ = false;
     bool pathChanged = path != filePath_;
     filePath_ = path;
     Q_EMIT reset();
     if (pathChanged)
         Q_EMIT filePathChanged(filePath_);
     Q_EMIT modifiedChanged(isModified());
+}
+
+void StudioDocument::setFileChanged() {
+    if (stale_)
+        return;
+    stale_ = true;
+    Q_EMIT modifiedChanged(true);
 }
 
 void StudioDocument::newScene() {
@@ -207,6 +215,7 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
             tr("Copied texture %1 next to the scene").arg(QString::fromStdString(p.string())));
     recovered_ = false;
     diverged_ = false;
+    stale_ = false;
     undo_.setClean();
     if (path != filePath_) {
         filePath_ = path;

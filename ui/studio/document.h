@@ -31,8 +31,12 @@ public:
     /// The scene file, or empty for an untitled scene.
     QString filePath() const { return filePath_; }
     /// Unsaved changes (edits since the last save, a scene restored from recovery, or a
-    /// scene whose undo history was dropped because an undo or redo failed).
-    bool isModified() const { return recovered_ || diverged_ || !undo_.isClean(); }
+    /// scene whose undo history was dropped because an undo or redo failed, or one whose file
+    /// another program changed).
+    bool isModified() const { return recovered_ || diverged_ || stale_ || !undo_.isClean(); }
+    /// The file no longer holds this scene (another program changed it, and the user kept
+    /// this version): the scene is unsaved until it is saved again.
+    void setFileChanged();
 
     /// Applies `patch` as one undoable step named `label`. Consecutive edits with the same
     /// non-empty `mergeKey` merge into one step (one slider drag). Returns false, and emits
@@ -80,6 +84,7 @@ private:
     QString filePath_;
     bool recovered_ = false;
     bool diverged_ = false;  ///< an undo or redo failed: the scene is not the stack's
+    bool stale_ = false;     ///< setFileChanged: the file holds something else now
 };
 
 }  // namespace irt::studio

@@ -10,6 +10,7 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFileSystemWatcher>
 #include <QKeyEvent>
 #include <QLineEdit>
 #include <QMenuBar>
@@ -103,7 +104,15 @@ MainWindow::MainWindow(QWidget* parent)
         Q_EMIT documentChanged(doc_->snapshot(), cameraOnly);
         requestPreview();
     });
+    sceneWatcher_ = new QFileSystemWatcher(this);
+    sceneCheckTimer_.setSingleShot(true);
+    sceneCheckTimer_.setInterval(250);
+    connect(&sceneCheckTimer_, &QTimer::timeout, this, &MainWindow::checkSceneFile);
+    auto checkSoon = [this] { sceneCheckTimer_.start(); };
+    connect(sceneWatcher_, &QFileSystemWatcher::fileChanged, this, checkSoon);
+    connect(sceneWatcher_, &QFileSystemWatcher::directoryChanged, this, checkSoon);
     connect(doc_, &StudioDocument::reset, this, [this] {
+        watchSceneFile();
         lastRenderPath_.clear();  // Render Image proposes the new scene's own name
         if (statsDock_)
             statsDock_->forgetLastEdit();  // the last document's edit is not this one's

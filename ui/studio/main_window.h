@@ -4,11 +4,13 @@
 // around a central area: Scene, Properties, Materials, Textures, Lights, Annotations, Views,
 // Render statistics and Log as dock widgets whose layout QSettings remembers, and the File
 // and Edit menus (open, save, recent files, autosave with crash recovery, rendering an
-// image to a file, exporting the viewport's, undo and redo, preferences). The central area shows a
-// base-renderer preview until the interactive viewport is installed with setViewport(); the
-// viewport then talks to the window only through the signals and slots below.
+// image to a file, exporting the viewport's, undo and redo, preferences), and a watch on the
+// open scene's file that asks whether to reload it when another program changes it. The central
+// area shows a base-renderer preview until the interactive viewport is installed with
+// setViewport(); the viewport then talks to the window only through the signals and slots below.
 #pragma once
 
+#include <QDateTime>
 #include <QLabel>
 #include <QLockFile>
 #include <QMainWindow>
@@ -20,6 +22,7 @@
 #include "studio/preferences.h"
 #include "studio/viewport_link.h"
 
+class QFileSystemWatcher;
 class QMenu;
 
 namespace irt::studio {
@@ -157,6 +160,17 @@ private:
     void addRecent(const QString& path);
     void removeRecent(const QString& path);
     void rebuildRecentMenu();
+    /// Watches the open scene's file, and its folder (a program that saves by replacing the
+    /// file ends a watch on the file alone), and remembers what the file holds now.
+    void watchSceneFile();
+    /// The scene's file or its folder changed on disk: if the file no longer holds what it
+    /// held when opened, saved or last asked about, asks whether to reload it (askToReload).
+    /// A file that has gone is said in the log and the status bar.
+    void checkSceneFile();
+    /// A window-modal box that does not block, named "sceneChangedBox", with buttons named
+    /// "reload" and "keep". Keep is the default when there are unsaved changes, and keeping
+    /// this version makes the scene unsaved, since the file no longer holds it.
+    void askToReload();
     void requestPreview();
     void onPreviewFrame(const QImage& image, std::shared_ptr<const Image> linear, double ms);
 
@@ -180,6 +194,17 @@ private:
     QImage previewImage_;
     std::shared_ptr<const Image> shownImage_;
     QTimer autosaveTimer_;
+    /// What the scene's file held when last looked at (its hash decides "changed").
+    struct DiskStamp {
+        bool exists = false;
+        qint64 size = -1;
+        QDateTime modified;
+        QByteArray hash;
+    };
+    DiskStamp disk_;
+    QFileSystemWatcher* sceneWatcher_ = nullptr;
+    QTimer sceneCheckTimer_;       ///< one check for a burst of changes (a save in steps)
+    bool askingToReload_ = false;  ///< askToReload's box is open
     bool viewportInstalled_ = false;
     bool terminating_ = false;       ///< terminate() is closing the window
     bool offeringRecovery_ = false;  ///< offerRecovery's question is open

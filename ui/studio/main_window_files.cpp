@@ -1,20 +1,26 @@
 // SPDX-License-Identifier: MIT
 //
 // The main window's files: open, save (typing committed first), export, the save dialog,
-// the question about unsaved changes, the recent files and a file dropped on the window.
+// the question about unsaved changes, the recent files, a file dropped on the window, and
+// the watch on the open scene's file, which asks whether to reload it when another program
+// changes it.
 #include <QAbstractSpinBox>
+#include <QCryptographicHash>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFileSystemWatcher>
 #include <QGuiApplication>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QPushButton>
 #include <QRegularExpression>
 #include <QSettings>
+#include <QStatusBar>
 
 #include "image/image.h"
 #include "studio/annotations_dock.h"
@@ -90,6 +96,7 @@ bool MainWindow::saveFile(const QString& path) {
     }
     QFile::remove(recoveryPath());
     addRecent(QFileInfo(path).absoluteFilePath());
+    watchSceneFile();  // the file holds this scene now: no question about it
     return true;
 }
 
@@ -186,6 +193,93 @@ void MainWindow::rebuildRecentMenu() {
         recentMenu_->addAction(QFileInfo(path).fileName(), this, [this, path] { openFile(path); })
             ->setToolTip(path);
     recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::watchSceneFile() {
+    const QStringList watched = sceneWatcher_->files() + sceneWatcher_->directories();
+    if (!watched.isEmpty())
+        sceneWatcher_->removePaths(watched);
+    sceneCheckTimer_.stop();
+    disk_ = DiskStamp();
+    const QString path = doc_->filePath();
+    if (path.isEmpty())
+        return;
+    const QFileInfo info(path);
+    sceneWatcher_->addPath(info.absolutePath());
+    if (!info.exists())
+        return;
+    sceneWatcher_->addPath(path);
+    QFile file(path);
+    disk_ = {true, info.size(), info.lastModified(),
+             file.open(QIODevice::ReadOnly)
+                 ? QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha1)
+                 : QByteArray()};
+}
+
+void MainWindow::checkSceneFile() {
+    const QString path = doc_->filePath();
+    if (path.isEmpty() || terminating_)
+        return;
+    const QFileInfo info(path);
+    if (!info.exists()) {
+        if (disk_.exists) {
+            disk_.exists = false;  // the hash stays: the same bytes back are no change
+            const QString text =
+                tr("%1 was removed or renamed on disk; Save writes it again.").arg(path);
+            logInfo(text);
+            statusBar()->showMessage(text, 8000);
+        }
+        return;
+    }
+    // A file replaced by a rename is a new file, which the watch on the old one missed.
+    if (!sceneWatcher_->files().contains(path))
+        sceneWatcher_->addPath(path);
+    if (disk_.exists && info.size() == disk_.size && info.lastModified() == disk_.modified)
+        return;  // the folder changed, not the file
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly))
+        return;  // being written, or unreadable: the next change looks again
+    const QByteArray hash = QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha1);
+    const bool same = hash == disk_.hash;
+    disk_ = {true, info.size(), info.lastModified(), hash};
+    if (!same && !askingToReload_)
+        askToReload();
+}
+
+void MainWindow::askToReload() {
+    const QString path = doc_->filePath();
+    const QString name = QFileInfo(path).fileName();
+    const bool modified = doc_->isModified();
+    const QString text =
+        modified ? tr("Another program changed %1. Reload it, and lose the changes made here "
+                      "since it was last saved? If you keep this version, Save replaces the "
+                      "file with it.")
+                       .arg(name)
+                 : tr("Another program changed %1. Reload it? If you keep this version, it "
+                      "counts as unsaved, and Save replaces the file with it.")
+                       .arg(name);
+    auto* box = new QMessageBox(QMessageBox::Question, tr("Scene changed on disk"), text,
+                                QMessageBox::NoButton, this);
+    box->setObjectName(QStringLiteral("sceneChangedBox"));
+    QPushButton* reload = box->addButton(tr("&Reload"), QMessageBox::AcceptRole);
+    QPushButton* keep = box->addButton(tr("&Keep This Version"), QMessageBox::RejectRole);
+    reload->setObjectName(QStringLiteral("reload"));
+    keep->setObjectName(QStringLiteral("keep"));
+    box->setDefaultButton(modified ? keep : reload);
+    box->setEscapeButton(keep);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    askingToReload_ = true;
+    connect(box, &QMessageBox::finished, this, [this, box, reload, path, name] {
+        askingToReload_ = false;
+        if (doc_->filePath() != path)
+            return;  // another scene is open by now: the answer was about the last one
+        // A file that does not load shows why, and the scene stays as it is here.
+        if (box->clickedButton() == reload && openFile(path, false))
+            return;
+        doc_->setFileChanged();
+        logInfo(tr("Kept this version of %1; the file on disk holds another.").arg(name));
+    });
+    box->open();
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
