@@ -203,7 +203,13 @@ foreach(scene ${IRT_GOOD_SCENES})
                      --stats ${IRT_CLI_OUT}/interp-${stem}-${eps}.json)
     endforeach()
 endforeach()
-irt_cli_test(interp_needs_mode 2 "need --mode interp" render ${IRT_SCENES}/sphere.json --verify)
+irt_cli_test(interp_needs_mode 2 "--verify needs --mode interp" render ${IRT_SCENES}/sphere.json --verify)
+# Base would ignore them, and the user would not know: each is named.
+irt_cli_test(base_refuses_interp_flags 2
+             "--epsilon and --min-pixels need --mode interp .--mode base would ignore them"
+             render ${IRT_SCENES}/sphere.json --epsilon 0.2 --min-pixels 10
+             --out ${IRT_CLI_OUT}/base-refuses-interp-flags.png
+             ABSENT ${IRT_CLI_OUT}/base-refuses-interp-flags.png)
 irt_cli_test(bad_epsilon 2 "--epsilon: expected a number from 0.001 to 10, got '-1'" render ${IRT_SCENES}/sphere.json --mode interp --epsilon -1)
 irt_cli_test(bad_debug_view 2 "--debug-view" render ${IRT_SCENES}/sphere.json --mode interp
              --debug-view sideways)
@@ -303,8 +309,10 @@ irt_cli_test(walk.path_eye_meets_target 2
              walk ${IRT_PATHS}/eye_meets_target.json --path swap --frames 2 --size 32x24
              --stats ${IRT_CLI_OUT}/walk-eye-meets-target.json
              ABSENT ${IRT_CLI_OUT}/walk-eye-meets-target.json)
-irt_cli_test(walk.verify_needs_interp 2 "need --mode interp" walk
+irt_cli_test(walk.verify_needs_interp 2 "--verify needs --mode interp" walk
              ${IRT_SCENES}/occluder_walk.json --mode base --verify)
+irt_cli_test(walk.base_refuses_cache_flags 2 "--memory-limit and --evict-age need --mode interp"
+             walk ${IRT_SCENES}/occluder_walk.json --mode base --memory-limit 4 --evict-age 3)
 irt_cli_test(walk.views_need_out_dir 2 "needs --out-dir" walk ${IRT_SCENES}/occluder_walk.json
              --debug-view spans)
 irt_cli_test(walk.out_dir_missing 2 "--out-dir: folder '[^']*no-such-folder' does not exist"
@@ -399,5 +407,5 @@ irt_cli_test(replay.bad_texture 2
              KEEP ${IRT_CLI_OUT}/replay-bad-texture/frame_000.png)
 irt_cli_test(replay.bad_json 2 "bad_json.json:[0-9]+:[0-9]+: invalid JSON" replay
              ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_json.json)
-irt_cli_test(replay.verify_needs_interp 2 "need --mode interp" replay
+irt_cli_test(replay.verify_needs_interp 2 "--verify needs --mode interp" replay
              ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/moved_caster.json --mode base --verify)

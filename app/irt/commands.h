@@ -26,8 +26,9 @@ struct CacheArgs {
     int evictAge = 2;                 ///< frames a cell or sample must go unused to be evicted
     std::optional<double> minPixels;  ///< the cost model's threshold (default: InterpOptions')
 
-    /// Registers --memory-limit, --evict-age and --min-pixels on `cmd`.
-    void addTo(CLI::App* cmd);
+    /// Registers --memory-limit, --evict-age and --min-pixels on `cmd`; returns them (only
+    /// --mode interp has a cache).
+    std::vector<CLI::Option*> addTo(CLI::App* cmd);
     /// Copies the flags into `options`, leaving the defaults of those not given.
     void applyTo(InterpOptions& options) const;
 };
@@ -61,6 +62,15 @@ struct FrameArgs {
     void requireStatsWritable(const std::vector<std::filesystem::path>& inputs) const;
     /// How the scene is to be read.
     LoadOptions loadOptions() const;
+
+    /// Marks `option` as one that only --mode interp reads (checkInterpOnlyFlags); returns it.
+    CLI::Option* interpOnly(CLI::Option* option);
+    /// Throws UsageError naming every flag given that only --mode interp reads, unless
+    /// `interp`: --mode base would ignore it, and the user would not know.
+    void checkInterpOnlyFlags(bool interp) const;
+
+private:
+    std::vector<const CLI::Option*> interpOnly_;
 };
 
 struct RenderArgs : FrameArgs {

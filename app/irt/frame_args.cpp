@@ -22,10 +22,10 @@ void FrameArgs::addSizeTo(CLI::App* cmd) {
 }
 
 void FrameArgs::addEpsilonTo(CLI::App* cmd) {
-    cmd->add_option("--epsilon", epsilon,
-                    "Interp error bound: |interp - base| <= epsilon * max(base, 1/255) "
-                    "(default: the scene's settings)")
-        ->check(realRange(1e-3, 10.0));
+    interpOnly(cmd->add_option("--epsilon", epsilon,
+                               "Interp error bound: |interp - base| <= epsilon * max(base, "
+                               "1/255) (default: the scene's settings)")
+                   ->check(realRange(1e-3, 10.0)));
 }
 
 void FrameArgs::addStatsTo(CLI::App* cmd, const std::string& what) {
@@ -34,7 +34,7 @@ void FrameArgs::addStatsTo(CLI::App* cmd, const std::string& what) {
 }
 
 void FrameArgs::addInputTo(CLI::App* cmd, const std::string& quietHelp) {
-    cache.addTo(cmd);
+    for (CLI::Option* option : cache.addTo(cmd)) interpOnly(option);
     cmd->add_flag("--allow-outside-paths", allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
     cmd->add_flag("-q,--quiet", quiet, quietHelp);
@@ -53,26 +53,50 @@ void FrameArgs::requireStatsWritable(const std::vector<std::filesystem::path>& i
     requireNotAnInput("--stats", stats, inputs);
 }
 
+CLI::Option* FrameArgs::interpOnly(CLI::Option* option) {
+    interpOnly_.push_back(option);
+    return option;
+}
+
+void FrameArgs::checkInterpOnlyFlags(bool interp) const {
+    if (interp)
+        return;
+    std::vector<std::string> given;
+    for (const CLI::Option* option : interpOnly_)
+        if (option->count() > 0)
+            given.push_back(option->get_name());
+    if (given.empty())
+        return;
+    std::string names = given.front();
+    for (std::size_t k = 1; k < given.size(); ++k)
+        names += (k + 1 == given.size() ? " and " : ", ") + given[k];
+    throw UsageError{names + (given.size() == 1 ? " needs" : " need") +
+                     " --mode interp (--mode base would ignore " +
+                     (given.size() == 1 ? "it" : "them") + ")"};
+}
+
 LoadOptions FrameArgs::loadOptions() const {
     LoadOptions load;
     load.allowOutsidePaths = allowOutsidePaths;
     return load;
 }
 
-void CacheArgs::addTo(CLI::App* cmd) {
-    cmd->add_option("--memory-limit", memoryLimitMb,
-                    "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
-                    "recent frames did not use (default: no cap)")
-        ->check(realRange(0.0, 1e9));
-    cmd->add_option("--evict-age", evictAge,
-                    "Interp: evict first the cells and samples unused for this many frames; "
-                    "if the cap needs more, whatever the last frame did not use (default 2)")
-        ->check(wholeRange(1, 1000000));
-    cmd->add_option("--min-pixels", minPixels,
-                    "Interp cost model: build an interpolant only for a cell expected to cover "
-                    "at least this many pixels; fewer are traced (default " +
-                        formatReal(InterpOptions{}.minPixels) + ")")
-        ->check(realRange(0.0, 1e9));
+std::vector<CLI::Option*> CacheArgs::addTo(CLI::App* cmd) {
+    return {
+        cmd->add_option("--memory-limit", memoryLimitMb,
+                        "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
+                        "recent frames did not use (default: no cap)")
+            ->check(realRange(0.0, 1e9)),
+        cmd->add_option("--evict-age", evictAge,
+                        "Interp: evict first the cells and samples unused for this many frames; "
+                        "if the cap needs more, whatever the last frame did not use (default 2)")
+            ->check(wholeRange(1, 1000000)),
+        cmd->add_option("--min-pixels", minPixels,
+                        "Interp cost model: build an interpolant only for a cell expected to "
+                        "cover at least this many pixels; fewer are traced (default " +
+                            formatReal(InterpOptions{}.minPixels) + ")")
+            ->check(realRange(0.0, 1e9)),
+    };
 }
 
 void CacheArgs::applyTo(InterpOptions& options) const {

@@ -48,16 +48,16 @@ void addRenderCommand(CLI::App& app, RenderArgs& args) {
            "epsilon of base")
         ->check(CLI::IsMember({"base", "interp"}));
     args.addEpsilonTo(cmd);
-    cmd->add_flag("--verify", args.verify,
-                  "Interp: also render base and count pixels over the bound (exit status 3 if "
-                  "any)");
-    cmd->add_option("--debug-view", args.debugViews,
-                    "Interp: also write a debug view (paths, error, bound) next to --out as "
-                    "NAME.VIEW.png; repeatable")
-        ->check(CLI::IsMember(singleFrameDebugViewNames()));
-    cmd->add_flag("--unsafe-no-nonlinearity", args.unsafeNoNonlinearity,
-                  "UNSAFE demonstration only: skip the nonlinearity test, so interpolated "
-                  "pixels may exceed epsilon");
+    args.interpOnly(cmd->add_flag(
+        "--verify", args.verify,
+        "Interp: also render base and count pixels over the bound (exit status 3 if any)"));
+    args.interpOnly(cmd->add_option("--debug-view", args.debugViews,
+                                    "Interp: also write a debug view (paths, error, bound) next "
+                                    "to --out as NAME.VIEW.png; repeatable")
+                        ->check(CLI::IsMember(singleFrameDebugViewNames())));
+    args.interpOnly(cmd->add_flag("--unsafe-no-nonlinearity", args.unsafeNoNonlinearity,
+                                  "UNSAFE demonstration only: skip the nonlinearity test, so "
+                                  "interpolated pixels may exceed epsilon"));
     args.addInputTo(cmd, "No progress display");
 }
 
@@ -73,8 +73,7 @@ int runRender(const RenderArgs& args) {
     if (!args.stats.empty())
         requireDistinct("--out", out, "--stats", args.stats);
     const bool interp = args.mode == "interp";
-    if (!interp && (args.verify || !args.debugViews.empty() || args.unsafeNoNonlinearity))
-        throw UsageError{"--verify, --debug-view and --unsafe-no-nonlinearity need --mode interp"};
+    args.checkInterpOnlyFlags(interp);
     // Every output is checked before any is written: a failure leaves them all as they were.
     for (const std::string& view : args.debugViews) {
         requireWritableFile("--debug-view " + view, debugViewPath(out, view));

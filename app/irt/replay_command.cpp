@@ -70,29 +70,31 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
                     "interpolant cache kept across the edits (default)")
         ->check(CLI::IsMember({"base", "interp"}));
     args.addEpsilonTo(cmd);
-    cmd->add_flag("--verify", args.verify,
-                  "Interp: also render base for every frame of the edited scene and count "
-                  "pixels over the bound (exit status 3 if any)");
+    args.interpOnly(
+        cmd->add_flag("--verify", args.verify,
+                      "Interp: also render base for every frame of the edited scene and count "
+                      "pixels over the bound (exit status 3 if any)"));
     cmd->add_option("--out-dir", args.outDir, "Write frame_000.png, frame_001.png, ... here")
         ->check(outputPath());
     args.addStatsTo(cmd, "per-step statistics");
-    cmd->add_flag("--no-fast-path", args.noFastPath,
-                  "Interp: no reprojection (every pixel takes the interpolate or slow path)");
-    cmd->add_flag("--no-pixel-cache", args.noPixelCache,
-                  "Interp: render every pixel of each frame (no reuse of the pixels an edit "
-                  "cannot reach when the camera stays)");
-    cmd->add_flag("--no-reweight", args.noReweight,
-                  "Interp: a light colour edit drops the interpolants that see the light "
-                  "instead of re-weighting them");
+    args.interpOnly(
+        cmd->add_flag("--no-fast-path", args.noFastPath,
+                      "Interp: no reprojection (every pixel takes the interpolate or slow path)"));
+    args.interpOnly(
+        cmd->add_flag("--no-pixel-cache", args.noPixelCache,
+                      "Interp: render every pixel of each frame (no reuse of the pixels an edit "
+                      "cannot reach when the camera stays)"));
+    args.interpOnly(
+        cmd->add_flag("--no-reweight", args.noReweight,
+                      "Interp: a light colour edit drops the interpolants that see the light "
+                      "instead of re-weighting them"));
     args.addInputTo(cmd, "Only warnings and the final summary");
 }
 
 int runReplay(const ReplayArgs& args) {
     namespace fs = std::filesystem;
     const bool interp = args.mode == "interp";
-    if (!interp && (args.verify || args.noFastPath || args.noPixelCache || args.noReweight))
-        throw UsageError{
-            "--verify, --no-fast-path, --no-pixel-cache and --no-reweight need --mode interp"};
+    args.checkInterpOnlyFlags(interp);
     if (!args.outDir.empty())
         requireWritableFolder("--out-dir", args.outDir);
     args.requireStatsWritable({args.scene, args.script});

@@ -37,33 +37,34 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
                     "base, with the reprojection fast path (default)")
         ->check(CLI::IsMember({"base", "interp"}));
     args.addEpsilonTo(cmd);
-    cmd->add_flag("--verify", args.verify,
-                  "Interp: also render base for every frame and count pixels over the bound "
-                  "(exit status 3 if any)");
+    args.interpOnly(
+        cmd->add_flag("--verify", args.verify,
+                      "Interp: also render base for every frame and count pixels over the bound "
+                      "(exit status 3 if any)"));
     cmd->add_option("--out-dir", args.outDir,
                     "Write frame-NNNN.png (and debug views frame-NNNN.VIEW.png) into this folder")
         ->check(outputPath());
     args.addStatsTo(cmd, "per-frame statistics");
-    cmd->add_option("--debug-view", args.debugViews,
-                    "Interp, with --out-dir: also write a debug view per frame (paths, error, "
-                    "bound, reprojection, spans); repeatable")
-        ->check(CLI::IsMember(debugViewNames()));
-    cmd->add_flag("--no-fast-path", args.noFastPath,
-                  "Interp: no reprojection (every pixel takes the interpolate or slow path)");
-    cmd->add_flag("--spec-reprojection", args.specReprojection,
-                  "Interp: reprojection as SPEC 5 is written: only cells whose front face the "
-                  "eye is outside of (not also those whose face pair's planes it is between), "
-                  "each shaft-culled up to its clipped back face (not its hit plane)");
+    args.interpOnly(
+        cmd->add_option("--debug-view", args.debugViews,
+                        "Interp, with --out-dir: also write a debug view per frame (paths, error, "
+                        "bound, reprojection, spans); repeatable")
+            ->check(CLI::IsMember(debugViewNames())));
+    args.interpOnly(
+        cmd->add_flag("--no-fast-path", args.noFastPath,
+                      "Interp: no reprojection (every pixel takes the interpolate or slow path)"));
+    args.interpOnly(
+        cmd->add_flag("--spec-reprojection", args.specReprojection,
+                      "Interp: reprojection as SPEC 5 is written: only cells whose front face the "
+                      "eye is outside of (not also those whose face pair's planes it is between), "
+                      "each shaft-culled up to its clipped back face (not its hit plane)"));
     args.addInputTo(cmd, "Only warnings and the final summary");
 }
 
 int runWalk(const WalkArgs& args) {
     namespace fs = std::filesystem;
     const bool interp = args.mode == "interp";
-    if (!interp &&
-        (args.verify || !args.debugViews.empty() || args.noFastPath || args.specReprojection))
-        throw UsageError{
-            "--verify, --debug-view, --no-fast-path and --spec-reprojection need --mode interp"};
+    args.checkInterpOnlyFlags(interp);
     if (!args.debugViews.empty() && args.outDir.empty())
         throw UsageError{"--debug-view needs --out-dir"};
     if (!args.outDir.empty())
