@@ -19,6 +19,7 @@
 #include "interp/interp_stats.h"
 #include "interp/verify.h"
 #include "render/stats.h"
+#include "scene/load.h"
 #include "util/atomic_file.h"
 #include "util/signals.h"
 
@@ -193,11 +194,12 @@ std::string sizeProblem(const std::string& text, std::pair<int, int>* size) {
         return "expected WxH (e.g. 1200x900), got '" + text + "'";
     auto number = [](std::string_view s, int* v) {
         auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *v);
-        return ec == std::errc() && end == s.data() + s.size() && *v > 0 && *v <= 16384;
+        return ec == std::errc() && end == s.data() + s.size() && *v > 0 && *v <= kMaxImageSize;
     };
     if (!number(std::string_view(text).substr(0, x), &size->first) ||
         !number(std::string_view(text).substr(x + 1), &size->second))
-        return "expected WxH with 1 <= W, H <= 16384 (e.g. 1200x900), got '" + text + "'";
+        return "expected WxH with 1 <= W, H <= " + std::to_string(kMaxImageSize) +
+               " (e.g. 1200x900), got '" + text + "'";
     return {};
 }
 

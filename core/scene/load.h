@@ -17,6 +17,11 @@
 
 namespace irt {
 
+/// The largest image side the scene format (and every command and dialog) takes.
+constexpr int kMaxImageSize = 16384;
+/// The most reflection and refraction bounces below the eye ray a scene may ask for.
+constexpr int kMaxTraceDepth = 64;
+
 struct LoadOptions {
     bool allowOutsidePaths = false;  ///< allow texture files outside the scene's folder tree
     std::uintmax_t maxFileBytes = 64u << 20;  ///< bigger files are refused

@@ -22,8 +22,6 @@ namespace irt::detail {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-constexpr int kMaxImageSize = 16384;
-constexpr int kMaxTraceDepth = 64;
 /// Keyframe numbers lie within ±kMaxKeyframe, so that a path's span and its default frame
 /// count stay exact.
 constexpr double kMaxKeyframe = 1e9;

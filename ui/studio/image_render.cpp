@@ -19,6 +19,7 @@
 #include "interp/interp_renderer.h"
 #include "render/camera.h"
 #include "render/scene.h"
+#include "scene/load.h"
 #include "studio/widgets.h"
 #include "util/error.h"
 
@@ -35,8 +36,8 @@ ImageRenderSettings ImageRenderSettings::of(const SceneDescription& scene, const
 
 QString ImageRenderSettings::problem() const {
     // The scene format's limits on a frame's size (settings.width and height).
-    if (width < 1 || width > 16384 || height < 1 || height > 16384)
-        return QObject::tr("The size must be 1 to 16384 pixels each way.");
+    if (width < 1 || width > kMaxImageSize || height < 1 || height > kMaxImageSize)
+        return QObject::tr("The size must be 1 to %1 pixels each way.").arg(kMaxImageSize);
     if (interp && !(epsilon > 0.0))
         return QObject::tr("ε must be above 0.");
     if (path.isEmpty())
@@ -59,7 +60,7 @@ RenderImageDialog::RenderImageDialog(const ImageRenderSettings& initial,
     width_ = new QSpinBox(this);
     height_ = new QSpinBox(this);
     for (QSpinBox* s : {width_, height_}) {
-        s->setRange(1, 16384);
+        s->setRange(1, kMaxImageSize);
         s->setKeyboardTracking(false);
     }
     width_->setObjectName("renderWidth");
