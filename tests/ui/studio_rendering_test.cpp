@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: MIT
 //
 // The studio renders what the user asked for, through the viewport: Go to View flies the
-// camera all the way, an edit stopped at its preview shows and exports the preview, every
-// refinement pass reports its progress, opening a file is no edit, and a scene that cannot
-// be built is reported once and renders again once undone or fixed on disk (F5).
+// camera all the way, a camera typed into Camera & settings is the viewport's, an edit stopped at
+// its preview shows and exports the preview, every refinement pass reports its progress, opening a
+// file is no edit, and a scene that cannot be built is reported once and renders again once undone
+// or fixed on disk (F5).
 #include <algorithm>
 
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QFile>
 #include <QListWidget>
 #include <QMessageBox>
@@ -21,7 +23,9 @@
 
 #include "edit/scene_edits.h"
 #include "studio/main_window.h"
+#include "studio/settings_dock.h"
 #include "studio/views_dock.h"
+#include "studio/widgets.h"
 #include "studio_fixture.h"
 #include "viewport/view_pane.h"
 #include "viewport/viewport.h"
@@ -60,6 +64,28 @@ private Q_SLOTS:
         };
         QTRY_VERIFY_WITH_TIMEOUT(arrived(s.viewport->camera()), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(arrived(doc->description().camera), 5000);
+    }
+
+    void aCameraTypedIntoTheSettingsMovesTheViewport() {
+        Studio s(kScenes + "sphere.json");
+        QVERIFY(s.settle());
+        SettingsDock* dock = s.window.settingsDock();
+        const int from = int(s.stats->count());
+        dock->fov()->setValue(25.0);
+        dock->eye()->findChildren<QDoubleSpinBox*>().at(0)->setValue(1.5);
+        const CameraDesc wanted = s.window.document()->description().camera;
+        QCOMPARE(wanted.fovYDeg, 25.0);
+        QCOMPARE(wanted.eye.x, 1.5);
+        QTRY_VERIFY_WITH_TIMEOUT(s.viewport->camera() == wanted, 5000);
+        // And it renders from there (a camera edit keeps the scene the frames refer to).
+        std::vector<ViewportStats> seen;
+        QVERIFY(waitRefined(
+            *s.stats, from,
+            [&](const ViewportStats&) {
+                const FramePtr f = s.viewport->latestFullFrame();
+                return f && f->camera == wanted;
+            },
+            &seen));
     }
 
     void anEditStoppedAtItsPreviewExportsThePreview() {

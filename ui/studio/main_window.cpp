@@ -30,6 +30,7 @@
 #include "studio/preview_renderer.h"
 #include "studio/properties_dock.h"
 #include "studio/scene_dock.h"
+#include "studio/settings_dock.h"
 #include "studio/stats_dock.h"
 #include "studio/textures_dock.h"
 #include "studio/views_dock.h"
@@ -168,6 +169,7 @@ void MainWindow::buildDocks() {
     texturesDock_ = new TexturesDock(doc_, this);
     viewsDock_ = new ViewsDock(doc_, this);
     lightsDock_ = new LightsDock(doc_, this);
+    settingsDock_ = new SettingsDock(doc_, this);
     annotationsDock_ = new AnnotationsDock(doc_, this);
     statsDock_ = new StatsDock(this);
     logDock_ = new LogDock(this);
@@ -190,6 +192,8 @@ void MainWindow::buildDocks() {
         dock(materialsDock_, tr("Materials"), "MaterialsDock", Qt::RightDockWidgetArea);
     auto* textures = dock(texturesDock_, tr("Textures"), "TexturesDock", Qt::RightDockWidgetArea);
     auto* lights = dock(lightsDock_, tr("Lights"), "LightsDock", Qt::RightDockWidgetArea);
+    auto* settings =
+        dock(settingsDock_, tr("Camera & settings"), "SettingsDock", Qt::RightDockWidgetArea);
     auto* views = dock(viewsDock_, tr("Views"), "ViewsDock", Qt::LeftDockWidgetArea);
     auto* stats = dock(statsDock_, tr("Render statistics"), "StatsDock", Qt::BottomDockWidgetArea);
     auto* log = dock(logDock_, tr("Log"), "LogDock", Qt::BottomDockWidgetArea);
@@ -199,6 +203,7 @@ void MainWindow::buildDocks() {
     tabifyDockWidget(properties, materials);
     tabifyDockWidget(materials, textures);
     tabifyDockWidget(textures, lights);
+    tabifyDockWidget(lights, settings);
     properties->raise();
     tabifyDockWidget(stats, log);
     log->raise();

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 //
 // MainWindow: the studio's shell. It owns the StudioDocument and arranges the panels
-// around a central area: Scene, Properties, Materials, Textures, Lights, Annotations, Views,
-// Render statistics and Log as dock widgets whose layout QSettings remembers, and the File
-// and Edit menus (open, save, recent files, autosave with crash recovery, rendering an
+// around a central area: Scene, Properties, Materials, Textures, Lights, Camera & settings,
+// Annotations, Views, Render statistics and Log as dock widgets whose layout QSettings remembers,
+// and the File and Edit menus (open, save, recent files, autosave with crash recovery, rendering an
 // image to a file, exporting the viewport's, undo and redo, preferences), and a watch on the
 // open scene's file that asks whether to reload it when another program changes it. The central
 // area shows a base-renderer preview until the interactive viewport is installed with
@@ -33,6 +33,7 @@ class MaterialsDock;
 class TexturesDock;
 class ViewsDock;
 class LightsDock;
+class SettingsDock;
 class AnnotationsDock;
 class StatsDock;
 class LogDock;
@@ -52,6 +53,7 @@ public:
     TexturesDock* texturesDock() const { return texturesDock_; }
     ViewsDock* viewsDock() const { return viewsDock_; }
     LightsDock* lightsDock() const { return lightsDock_; }
+    SettingsDock* settingsDock() const { return settingsDock_; }
     AnnotationsDock* annotationsDock() const { return annotationsDock_; }
     StatsDock* statsDock() const { return statsDock_; }
     LogDock* logDock() const { return logDock_; }
@@ -182,6 +184,7 @@ private:
     TexturesDock* texturesDock_;
     ViewsDock* viewsDock_;
     LightsDock* lightsDock_;
+    SettingsDock* settingsDock_;
     AnnotationsDock* annotationsDock_;
     StatsDock* statsDock_ = nullptr;
     LogDock* logDock_;
