@@ -37,6 +37,13 @@ irt_cli_test(bad_size_says_usage 2 "--size: expected WxH .*got '12'.*for usage" 
              ${IRT_SCENES}/sphere.json --size 12)
 irt_cli_test(bad_threads 2 "--threads: expected a whole number from 1 to 256, got '0'" render ${IRT_SCENES}/sphere.json --threads 0)
 irt_cli_test(too_many_threads 2 "--threads" render ${IRT_SCENES}/sphere.json --threads 257)
+# Numbers are decimal, as in a scene file: no 0x prefix, no hex float, nothing after.
+irt_cli_test(hex_threads 2 "--threads: expected a whole number from 1 to 256, got '0x2'" render
+             ${IRT_SCENES}/sphere.json --threads 0x2)
+irt_cli_test(hex_epsilon 2 "--epsilon: expected a number, got '0x1p-3'" render
+             ${IRT_SCENES}/sphere.json --mode interp --epsilon 0x1p-3)
+irt_cli_test(number_with_a_tail 2 "--min-pixels: expected a number, got '12px'" render
+             ${IRT_SCENES}/sphere.json --mode interp --min-pixels 12px)
 # More threads than cores run as asked: oneTBB capped them at the cores, with a warning.
 irt_cli_test(threads_beyond_cores 0 "" render ${IRT_SCENES}/sphere.json --size 32x24 --threads 64
              --mode interp --out ${IRT_CLI_OUT}/threads_beyond_cores.png FORBID "TBB")

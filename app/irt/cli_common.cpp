@@ -77,11 +77,24 @@ std::string formatReal(double v) {
     return text;
 }
 
+namespace {
+
+/// `text` as a whole decimal number: no hexadecimal, octal or binary prefix, no hex float,
+/// no trailing characters (CLI11's own conversion takes 0x10 and 0x1p-3).
+template <typename T>
+bool parseDecimal(const std::string& text, T* v) {
+    const char* end = text.data() + text.size();
+    auto [at, error] = std::from_chars(text.data(), end, *v);
+    return error == std::errc() && at == end;
+}
+
+}  // namespace
+
 CLI::Validator realRange(double lo, double hi) {
     return CLI::Validator(
         [lo, hi](std::string& text) {
             double v = 0.0;
-            if (!CLI::detail::lexical_cast(text, v) || std::isnan(v))
+            if (!parseDecimal(text, &v) || std::isnan(v))
                 return "expected a number, got '" + text + "'";
             if (!(v >= lo && v <= hi))
                 return "expected a number from " + formatReal(lo) + " to " + formatReal(hi) +
@@ -95,7 +108,7 @@ CLI::Validator wholeRange(long lo, long hi) {
     return CLI::Validator(
         [lo, hi](std::string& text) {
             long v = 0;
-            if (!CLI::detail::lexical_cast(text, v) || v < lo || v > hi)
+            if (!parseDecimal(text, &v) || v < lo || v > hi)
                 return "expected a whole number from " + std::to_string(lo) + " to " +
                        std::to_string(hi) + ", got '" + text + "'";
             return std::string();
