@@ -27,6 +27,7 @@
 #include "studio/lights_dock.h"
 #include "studio/log_dock.h"
 #include "studio/materials_dock.h"
+#include "studio/paths_dock.h"
 #include "studio/preview_renderer.h"
 #include "studio/properties_dock.h"
 #include "studio/scene_dock.h"
@@ -168,6 +169,7 @@ void MainWindow::buildDocks() {
     materialsDock_ = new MaterialsDock(doc_, this);
     texturesDock_ = new TexturesDock(doc_, this);
     viewsDock_ = new ViewsDock(doc_, this);
+    pathsDock_ = new PathsDock(doc_, this);
     lightsDock_ = new LightsDock(doc_, this);
     settingsDock_ = new SettingsDock(doc_, this);
     annotationsDock_ = new AnnotationsDock(doc_, this);
@@ -195,10 +197,12 @@ void MainWindow::buildDocks() {
     auto* settings =
         dock(settingsDock_, tr("Camera & settings"), "SettingsDock", Qt::RightDockWidgetArea);
     auto* views = dock(viewsDock_, tr("Views"), "ViewsDock", Qt::LeftDockWidgetArea);
+    auto* paths = dock(pathsDock_, tr("Camera paths"), "PathsDock", Qt::LeftDockWidgetArea);
     auto* stats = dock(statsDock_, tr("Render statistics"), "StatsDock", Qt::BottomDockWidgetArea);
     auto* log = dock(logDock_, tr("Log"), "LogDock", Qt::BottomDockWidgetArea);
     splitDockWidget(scene, annotations, Qt::Vertical);
     tabifyDockWidget(annotations, views);
+    tabifyDockWidget(views, paths);
     annotations->raise();
     tabifyDockWidget(properties, materials);
     tabifyDockWidget(materials, textures);
@@ -215,12 +219,14 @@ void MainWindow::buildDocks() {
     });
     connect(annotationsDock_, &AnnotationsDock::annotationSelected, this,
             &MainWindow::annotationSelected);
-    connect(viewsDock_, &ViewsDock::viewChosen, this, [this](const CameraDesc& camera) {
+    auto lookThrough = [this](const CameraDesc& camera) {
         if (viewportInstalled_)
             Q_EMIT viewChosen(camera);  // the viewport flies there, then sets the camera
         else
             setCamera(camera);
-    });
+    };
+    connect(viewsDock_, &ViewsDock::viewChosen, this, lookThrough);
+    connect(pathsDock_, &PathsDock::keyframeChosen, this, lookThrough);
 }
 
 void MainWindow::buildMenus() {

@@ -2,12 +2,13 @@
 //
 // MainWindow: the studio's shell. It owns the StudioDocument and arranges the panels
 // around a central area: Scene, Properties, Materials, Textures, Lights, Camera & settings,
-// Annotations, Views, Render statistics and Log as dock widgets whose layout QSettings remembers,
-// and the File and Edit menus (open, save, recent files, autosave with crash recovery, rendering an
-// image to a file, exporting the viewport's, undo and redo, preferences), and a watch on the
-// open scene's file that asks whether to reload it when another program changes it. The central
-// area shows a base-renderer preview until the interactive viewport is installed with
-// setViewport(); the viewport then talks to the window only through the signals and slots below.
+// Annotations, Views, Camera paths, Render statistics and Log as dock widgets whose layout
+// QSettings remembers, and the File and Edit menus (open, save, recent files, autosave with crash
+// recovery, rendering an image to a file, exporting the viewport's, undo and redo, preferences),
+// and a watch on the open scene's file that asks whether to reload it when another program changes
+// it. The central area shows a base-renderer preview until the interactive viewport is installed
+// with setViewport(); the viewport then talks to the window only through the signals and slots
+// below.
 #pragma once
 
 #include <QDateTime>
@@ -32,6 +33,7 @@ class PropertiesDock;
 class MaterialsDock;
 class TexturesDock;
 class ViewsDock;
+class PathsDock;
 class LightsDock;
 class SettingsDock;
 class AnnotationsDock;
@@ -52,6 +54,7 @@ public:
     MaterialsDock* materialsDock() const { return materialsDock_; }
     TexturesDock* texturesDock() const { return texturesDock_; }
     ViewsDock* viewsDock() const { return viewsDock_; }
+    PathsDock* pathsDock() const { return pathsDock_; }
     LightsDock* lightsDock() const { return lightsDock_; }
     SettingsDock* settingsDock() const { return settingsDock_; }
     AnnotationsDock* annotationsDock() const { return annotationsDock_; }
@@ -183,6 +186,7 @@ private:
     MaterialsDock* materialsDock_;
     TexturesDock* texturesDock_;
     ViewsDock* viewsDock_;
+    PathsDock* pathsDock_;
     LightsDock* lightsDock_;
     SettingsDock* settingsDock_;
     AnnotationsDock* annotationsDock_;

@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: MIT
+#include "studio/paths_dock.h"
+
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QSignalBlocker>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <set>
+
+#include "edit/scene_edits.h"
+#include "studio/document.h"
+#include "studio/widgets.h"
+#include "util/error.h"
+
+namespace irt::studio {
+
+namespace {
+
+constexpr double kFirstStep = 10.0;  ///< frames between a path's first two keyframes
+
+QString vecText(const Vec3& v) {
+    return QStringLiteral("(%1, %2, %3)")
+        .arg(v.x, 0, 'g', 4)
+        .arg(v.y, 0, 'g', 4)
+        .arg(v.z, 0, 'g', 4);
+}
+
+/// A keyframe of `camera`, up included, so that it does not follow later edits of the
+/// scene's camera.
+Json keyframeJson(double frame, const CameraDesc& camera) {
+    return Json{{"frame", frame},
+                {"eye", vec3Json(camera.eye)},
+                {"target", vec3Json(camera.target)},
+                {"up", vec3Json(camera.up)}};
+}
+
+}  // namespace
+
+PathsDock::PathsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+    auto* pathsBox = new QGroupBox(tr("Paths"), this);
+    paths_ = new QListWidget(pathsBox);
+    paths_->setObjectName("pathList");
+    auto* newPath = new QPushButton(tr("New path"), pathsBox);
+    newPath->setObjectName("newPath");
+    newPath->setToolTip(tr("A path with one keyframe at the current camera"));
+    deletePath_ = new QPushButton(tr("Delete"), pathsBox);
+    deletePath_->setObjectName("deletePath");
+    layOutListDock(pathsBox, paths_, {newPath, deletePath_}, new QWidget(pathsBox));
+    addKeyFor(paths_, QKeySequence::Delete, deletePath_);
+
+    auto* keysBox = new QGroupBox(tr("Keyframes"), this);
+    keys_ = new QListWidget(keysBox);
+    keys_->setObjectName("keyframeList");
+    addKey_ = new QPushButton(tr("Add"), keysBox);
+    addKey_->setObjectName("addKeyframe");
+    addKey_->setToolTip(tr("Append the current camera, a step after the last keyframe"));
+    updateKey_ = new QPushButton(tr("Update"), keysBox);
+    updateKey_->setObjectName("updateKeyframe");
+    updateKey_->setToolTip(tr("Set the selected keyframe to the current camera"));
+    goToKey_ = new QPushButton(tr("Go to"), keysBox);
+    goToKey_->setObjectName("goToKeyframe");
+    deleteKey_ = new QPushButton(tr("Delete"), keysBox);
+    deleteKey_->setObjectName("deleteKeyframe");
+    auto* editor = new QWidget(keysBox);
+    auto* form = new QFormLayout(editor);
+    form->setContentsMargins(0, 0, 0, 0);
+    frame_ = makeNumberField(-1e9, 1e9, editor);  // the scene format's keyframe range
+    frame_->setObjectName("keyframeFrame");
+    frame_->setSingleStep(1.0);
+    camera_ = new QLabel(editor);
+    camera_->setWordWrap(true);
+    camera_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    form->addRow(tr("Frame"), frame_);
+    form->addRow(camera_);
+    layOutListDock(keysBox, keys_, {addKey_, updateKey_, goToKey_, deleteKey_}, editor);
+    addKeyFor(keys_, QKeySequence::Delete, deleteKey_);
+
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->addWidget(pathsBox, 1);
+    layout->addWidget(keysBox, 2);
+
+    connect(newPath, &QPushButton::clicked, this, &PathsDock::newPath);
+    connect(deletePath_, &QPushButton::clicked, this, [this] {
+        if (const auto p = pathIndex())
+            edit(removeValuePatch(doc_->json(), pathPointer()),
+                 tr("Delete path %1").arg(currentName(paths_)));
+    });
+    makeRenameable(
+        paths_, doc_, tr("path"),
+        [this](const std::string& from, const std::string& to) {
+            const auto& all = doc_->description().paths;
+            for (size_t i = 0; i < all.size(); ++i)
+                if (all[i].name == from)
+                    return setValuePatch(doc_->json(), "/paths/" + std::to_string(i) + "/name", to);
+            throw Error("no path named '" + from + "'");
+        },
+        [this] { refresh(); });
+    connect(paths_, &QListWidget::currentRowChanged, this, &PathsDock::showPath);
+
+    connect(addKey_, &QPushButton::clicked, this, &PathsDock::addKeyframe);
+    connect(updateKey_, &QPushButton::clicked, this, [this] {
+        const auto p = pathIndex();
+        const auto k = keyIndex();
+        if (!p || !k)
+            return;
+        const double frame = doc_->description().paths[*p].keyframes[*k].frame;
+        edit(setValuePatch(doc_->json(), pathPointer() + "/keyframes/" + std::to_string(*k),
+                           keyframeJson(frame, doc_->description().camera)),
+             tr("Update keyframe"));
+    });
+    auto goTo = [this] {
+        const auto p = pathIndex();
+        const auto k = keyIndex();
+        if (!p || !k)
+            return;
+        const KeyframeDesc& key = doc_->description().paths[*p].keyframes[*k];
+        CameraDesc camera = doc_->description().camera;
+        camera.eye = key.eye;
+        camera.target = key.target;
+        if (key.up)
+            camera.up = *key.up;
+        Q_EMIT keyframeChosen(camera);
+    };
+    connect(goToKey_, &QPushButton::clicked, this, goTo);
+    connect(keys_, &QListWidget::itemActivated, this, goTo);
+    connect(deleteKey_, &QPushButton::clicked, this, [this] {
+        const auto p = pathIndex();
+        const auto k = keyIndex();
+        if (!p || !k)
+            return;
+        const std::string key = pathPointer() + "/keyframes/" + std::to_string(*k);
+        editing_ = true;
+        doc_->applyEdit(
+            [&] {
+                if (doc_->description().paths[*p].keyframes.size() == 1)
+                    throw Error("a path keeps at least one keyframe; delete the path instead");
+                return removeValuePatch(doc_->json(), key);
+            },
+            tr("Delete keyframe"));
+        editing_ = false;
+        refresh();
+    });
+    connect(frame_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        if (const auto k = keyIndex())
+            edit(setValuePatch(doc_->json(),
+                               pathPointer() + "/keyframes/" + std::to_string(*k) + "/frame", v),
+                 tr("Keyframe frame"));
+    });
+    connect(keys_, &QListWidget::currentRowChanged, this, &PathsDock::showKeyframe);
+    refreshOnChange(this, doc_, {"paths"}, &editing_, [this] { refresh(); });
+    refresh();
+}
+
+bool PathsDock::newPath() {
+    std::set<std::string> taken;
+    for (const PathDesc& p : doc_->description().paths) taken.insert(p.name);
+    const std::string name = uniqueName("path", taken);
+    const Json path = {{"name", name},
+                       {"keyframes", Json::array({keyframeJson(0.0, doc_->description().camera)})}};
+    if (!edit(appendPatch(doc_->json(), "/paths", path),
+              tr("New path %1").arg(QString::fromStdString(name))))
+        return false;
+    selectName(paths_, QString::fromStdString(name));
+    return true;
+}
+
+bool PathsDock::addKeyframe() {
+    const auto p = pathIndex();
+    if (!p)
+        return false;
+    const std::vector<KeyframeDesc>& keys = doc_->description().paths[*p].keyframes;
+    const size_t n = keys.size();
+    const double step = n >= 2 ? keys[n - 1].frame - keys[n - 2].frame : kFirstStep;
+    const Json key = keyframeJson(keys.back().frame + step, doc_->description().camera);
+    if (!edit(appendPatch(doc_->json(), pathPointer() + "/keyframes", key), tr("Add keyframe")))
+        return false;
+    keys_->setCurrentRow(keys_->count() - 1);
+    return true;
+}
+
+std::optional<size_t> PathsDock::pathIndex() const {
+    const int row = paths_->currentRow();
+    if (row < 0 || size_t(row) >= doc_->description().paths.size())
+        return std::nullopt;
+    return size_t(row);
+}
+
+std::optional<size_t> PathsDock::keyIndex() const {
+    const auto p = pathIndex();
+    const int row = keys_->currentRow();
+    if (!p || row < 0 || size_t(row) >= doc_->description().paths[*p].keyframes.size())
+        return std::nullopt;
+    return size_t(row);
+}
+
+std::string PathsDock::pathPointer() const {
+    return "/paths/" + std::to_string(paths_->currentRow());
+}
+
+bool PathsDock::edit(const Json& patch, const QString& label) {
+    editing_ = true;
+    const bool ok = doc_->applyEdit(patch, label);
+    editing_ = false;
+    refresh();  // refused: the scene as it is; done: the lists and the frame field follow
+    return ok;
+}
+
+void PathsDock::refresh() {
+    std::vector<std::string> names;
+    for (const PathDesc& p : doc_->description().paths) names.push_back(p.name);
+    fillNamedList(paths_, names);
+    showPath();
+}
+
+void PathsDock::showPath() {
+    const auto p = pathIndex();
+    deletePath_->setEnabled(p.has_value());
+    addKey_->setEnabled(p.has_value());
+    const int keep = keys_->currentRow();
+    {
+        QSignalBlocker block(keys_);
+        keys_->clear();
+        if (p)
+            for (const KeyframeDesc& k : doc_->description().paths[*p].keyframes)
+                keys_->addItem(tr("frame %1: eye %2").arg(k.frame, 0, 'g', 10).arg(vecText(k.eye)));
+        keys_->setCurrentRow(std::min(std::max(keep, keys_->count() ? 0 : -1), keys_->count() - 1));
+    }
+    showKeyframe();
+}
+
+void PathsDock::showKeyframe() {
+    const auto p = pathIndex();
+    const auto k = keyIndex();
+    for (QWidget* w : std::initializer_list<QWidget*>{updateKey_, goToKey_, deleteKey_, frame_})
+        w->setEnabled(k.has_value());
+    QSignalBlocker block(frame_);
+    if (!k) {
+        frame_->setValue(0.0);
+        camera_->clear();
+        return;
+    }
+    const KeyframeDesc& key = doc_->description().paths[*p].keyframes[*k];
+    frame_->setValue(key.frame);
+    camera_->setText(tr("eye %1, looking at %2%3")
+                         .arg(vecText(key.eye), vecText(key.target))
+                         .arg(key.up ? tr(", up %1").arg(vecText(*key.up)) : QString()));
+}
+
+}  // namespace irt::studio
