@@ -42,6 +42,11 @@ irt_cli_test(hex_threads 2 "--threads: expected a whole number from 1 to 256, go
              ${IRT_SCENES}/sphere.json --threads 0x2)
 irt_cli_test(hex_epsilon 2 "--epsilon: expected a number, got '0x1p-3'" render
              ${IRT_SCENES}/sphere.json --mode interp --epsilon 0x1p-3)
+# Checked as decimal, used as decimal: CLI11 itself reads a leading 0 as octal (0010 as 8).
+irt_cli_test(leading_zero_is_decimal 0 "walk: 10 frames" walk ${IRT_SCENES}/occluder_walk.json
+             --mode base --frames 0010 --size 8x6)
+irt_cli_test(number_beyond_a_double 2 "--epsilon: expected a number from 0.001 to 10, got '1e400'"
+             render ${IRT_SCENES}/sphere.json --mode interp --epsilon 1e400)
 irt_cli_test(number_with_a_tail 2 "--min-pixels: expected a number, got '12px'" render
              ${IRT_SCENES}/sphere.json --mode interp --min-pixels 12px)
 # More threads than cores run as asked: oneTBB capped them at the cores, with a warning.

@@ -79,13 +79,22 @@ std::string formatReal(double v) {
 
 namespace {
 
-/// `text` as a whole decimal number: no hexadecimal, octal or binary prefix, no hex float,
-/// no trailing characters (CLI11's own conversion takes 0x10 and 0x1p-3).
+/// Reads all of `text` as a decimal number: no hexadecimal, octal or binary prefix, no hex
+/// float, nothing after it (CLI11's own conversion takes 0x10 and 0x1p-3). std::errc() when
+/// it is one, result_out_of_range when it lies beyond T, invalid_argument otherwise. Read,
+/// `text` is rewritten as the number's shortest form, which CLI11 then converts: it reads a
+/// leading 0 as octal, so that 010 would be taken as 8.
 template <typename T>
-bool parseDecimal(const std::string& text, T* v) {
+std::errc parseDecimal(std::string& text, T* v) {
     const char* end = text.data() + text.size();
     auto [at, error] = std::from_chars(text.data(), end, *v);
-    return error == std::errc() && at == end;
+    if (error != std::errc())
+        return error;
+    if (at != end)
+        return std::errc::invalid_argument;
+    char shortest[64];
+    text.assign(shortest, std::to_chars(shortest, shortest + sizeof shortest, *v).ptr);
+    return std::errc();
 }
 
 }  // namespace
@@ -93,12 +102,14 @@ bool parseDecimal(const std::string& text, T* v) {
 CLI::Validator realRange(double lo, double hi) {
     return CLI::Validator(
         [lo, hi](std::string& text) {
+            const std::string given = text;
             double v = 0.0;
-            if (!parseDecimal(text, &v) || std::isnan(v))
-                return "expected a number, got '" + text + "'";
-            if (!(v >= lo && v <= hi))
+            const std::errc read = parseDecimal(text, &v);
+            if (read == std::errc::invalid_argument || std::isnan(v))
+                return "expected a number, got '" + given + "'";
+            if (read != std::errc() || !(v >= lo && v <= hi))
                 return "expected a number from " + formatReal(lo) + " to " + formatReal(hi) +
-                       ", got '" + text + "'";
+                       ", got '" + given + "'";
             return std::string();
         },
         CLI::Range(lo, hi).get_description());
@@ -107,10 +118,11 @@ CLI::Validator realRange(double lo, double hi) {
 CLI::Validator wholeRange(long lo, long hi) {
     return CLI::Validator(
         [lo, hi](std::string& text) {
+            const std::string given = text;
             long v = 0;
-            if (!parseDecimal(text, &v) || v < lo || v > hi)
+            if (parseDecimal(text, &v) != std::errc() || v < lo || v > hi)
                 return "expected a whole number from " + std::to_string(lo) + " to " +
-                       std::to_string(hi) + ", got '" + text + "'";
+                       std::to_string(hi) + ", got '" + given + "'";
             return std::string();
         },
         CLI::Range(lo, hi).get_description());

@@ -45,10 +45,11 @@ struct UsageError {
     std::string message;
 };
 
-/// A real flag's check: in [lo, hi], and a number (CLI::Range lets NaN through, as it
-/// compares false with both bounds).
+/// A real flag's check: a decimal number (CLI::Range lets NaN through, as it compares false
+/// with both bounds) in [lo, hi]. It rewrites the text as the number it read, so register it
+/// with Option::transform, not check (which hands CLI11 the text as typed: 010 would be 8).
 CLI::Validator realRange(double lo, double hi);
-/// A whole-number flag's check: in [lo, hi].
+/// A whole-number flag's check: a decimal number in [lo, hi]; register it with transform too.
 CLI::Validator wholeRange(long lo, long hi);
 
 /// A text flag's check: not empty (`--out ''` would otherwise mean "not given").

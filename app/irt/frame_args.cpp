@@ -18,14 +18,14 @@ void FrameArgs::addSizeTo(CLI::App* cmd) {
     cmd->add_option("--size", size, "Image size WxH (default: the scene's settings)")
         ->check(imageSize());
     cmd->add_option("--threads", threads, "Worker threads (default: every core)")
-        ->check(wholeRange(1, kMaxThreads));
+        ->transform(wholeRange(1, kMaxThreads));
 }
 
 void FrameArgs::addEpsilonTo(CLI::App* cmd) {
     interpOnly(cmd->add_option("--epsilon", epsilon,
                                "Interp error bound: |interp - base| <= epsilon * max(base, "
                                "1/255) (default: the scene's settings)")
-                   ->check(realRange(1e-3, 10.0)));
+                   ->transform(realRange(1e-3, 10.0)));
 }
 
 void FrameArgs::addStatsTo(CLI::App* cmd, const std::string& what) {
@@ -86,16 +86,16 @@ std::vector<CLI::Option*> CacheArgs::addTo(CLI::App* cmd) {
         cmd->add_option("--memory-limit", memoryLimitMb,
                         "Interp: cap the interpolant cache at this many MB (MiB), evicting what "
                         "recent frames did not use (default: no cap)")
-            ->check(realRange(0.0, 1e9)),
+            ->transform(realRange(0.0, 1e9)),
         cmd->add_option("--evict-age", evictAge,
                         "Interp: evict first the cells and samples unused for this many frames; "
                         "if the cap needs more, whatever the last frame did not use (default 2)")
-            ->check(wholeRange(1, 1000000)),
+            ->transform(wholeRange(1, 1000000)),
         cmd->add_option("--min-pixels", minPixels,
                         "Interp cost model: build an interpolant only for a cell expected to "
                         "cover at least this many pixels; fewer are traced (default " +
                             formatReal(InterpOptions{}.minPixels) + ")")
-            ->check(realRange(0.0, 1e9)),
+            ->transform(realRange(0.0, 1e9)),
     };
 }
 

@@ -30,7 +30,7 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
         ->check(nonEmpty());
     cmd->add_option("--frames", args.frames,
                     "Frames, spread evenly over the path (default: one per keyframe unit)")
-        ->check(wholeRange(1, kMaxFrames));
+        ->transform(wholeRange(1, kMaxFrames));
     args.addSizeTo(cmd);
     cmd->add_option("--mode", args.mode,
                     "base: the reference Whitted tracer; interp: interpolants within epsilon of "
