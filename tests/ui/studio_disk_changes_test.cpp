@@ -1,14 +1,20 @@
 // SPDX-License-Identifier: MIT
 //
 // The open scene's file changed by another program: the studio asks whether to reload it
-// (Keep is the default with unsaved changes, and keeping makes the scene unsaved), says
-// when it has gone, and never asks about its own saves, even when another program replaced
+// (Keep is the default with unsaved changes, typing not entered yet included, and keeping
+// makes the scene unsaved), says when it has gone (the scene is unsaved then), watches a
+// folder made again, sees a rewrite that put the time back, closes the question when a
+// save answers it, and never asks about its own saves, even when another program replaced
 // the file by a rename before.
 #include <QApplication>
+#include <QDir>
+#include <QDockWidget>
 #include <QFile>
+#include <QFileInfo>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QSaveFile>
+#include <QSpinBox>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
@@ -16,6 +22,7 @@
 
 #include "studio/log_dock.h"
 #include "studio/main_window.h"
+#include "studio/settings_dock.h"
 
 using namespace irt;
 using namespace irt::studio;
@@ -191,6 +198,8 @@ private Q_SLOTS:
         QTRY_VERIFY_WITH_TIMEOUT(
             window.logDock()->toPlainText().contains("was removed or renamed on disk"), 10000);
         QVERIFY(!questionOf(window));
+        // The studio holds the only copy now: closing would ask.
+        QVERIFY(window.document()->isModified());
         // Back with the same bytes: nothing to ask. Back with others: the question.
         QVERIFY(QFile::copy(kSphere, path));
         QTest::qWait(1500);
@@ -199,6 +208,97 @@ private Q_SLOTS:
         QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
         click(questionOf(window), "reload");
         QCOMPARE(radius(window), 0.5);
+    }
+
+    void aFolderRemovedAndMadeAgainIsWatchedAgain() {
+        // A branch switch, or a folder restored from a backup: both watches go with the old
+        // folder, and a later change must still ask.
+        QTemporaryDir root;
+        const QString folder = root.filePath("scenes");
+        const QString path = folder + "/scene.json";
+        QVERIFY(QDir().mkpath(folder));
+        QVERIFY(QFile::copy(kSphere, path));
+        MainWindow window;
+        QVERIFY(window.openFile(path, false));
+        QVERIFY(QDir(folder).removeRecursively());
+        QTRY_VERIFY_WITH_TIMEOUT(
+            window.logDock()->toPlainText().contains("was removed or renamed on disk"), 10000);
+        QTest::qWait(300);
+        QVERIFY(QDir().mkpath(folder));
+        QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
+        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        click(questionOf(window), "reload");
+        QCOMPARE(radius(window), 0.5);
+        QVERIFY(writeInPlace(path, sphereWithRadius("0.25")));
+        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+    }
+
+    void aRewriteThatPutsTheTimeBackIsSeen() {
+        // cp -p, rsync -t, an unpacked archive: the same size and modification time.
+        QTemporaryDir dir;
+        const QString path = dir.filePath("scene.json");
+        QVERIFY(QFile::copy(kSphere, path));
+        MainWindow window;
+        QVERIFY(window.openFile(path, false));
+        const QDateTime modified = QFileInfo(path).lastModified();
+        QVERIFY(writeInPlace(path, sphereWithRadius("2.0")));  // as many bytes as 1.0
+        QCOMPARE(QFileInfo(path).size(), QFileInfo(kSphere).size());
+        {
+            QFile f(path);
+            QVERIFY(f.open(QIODevice::ReadWrite));
+            QVERIFY(f.setFileTime(modified, QFileDevice::FileModificationTime));
+        }
+        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        click(questionOf(window), "reload");
+        QCOMPARE(radius(window), 2.0);
+    }
+
+    void aNumberTypedAndNotEnteredCountsAsUnsavedWhenAsked() {
+        QTemporaryDir dir;
+        const QString path = dir.filePath("scene.json");
+        QVERIFY(QFile::copy(kSphere, path));
+        MainWindow window;
+        QVERIFY(window.openFile(path, false));
+        window.show();
+        window.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&window));
+        SettingsDock* settings = window.settingsDock();
+        for (QWidget* w = settings; w; w = w->parentWidget())
+            if (auto* dock = qobject_cast<QDockWidget*>(w))
+                dock->raise();  // its tab in front
+        QTest::qWait(50);
+        QSpinBox* depth = settings->maxDepth();
+        depth->setFocus();
+        depth->selectAll();
+        QTest::keyClicks(depth, "9");
+        QVERIFY(!window.document()->isModified());  // not entered yet
+        QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
+        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        // The typed depth is an edit now, which Reload would lose: the question says so,
+        // and keeps it by default.
+        QCOMPARE(window.document()->description().settings.maxDepth, 9);
+        QMessageBox* box = questionOf(window);
+        QCOMPARE(box->defaultButton()->objectName(), QStringLiteral("keep"));
+        QVERIFY(box->text().contains("lose the changes"));
+        click(box, "keep");
+    }
+
+    void aSaveWhileTheQuestionIsOpenAnswersIt() {
+        // Save from a dialog that was open already (the unsaved-changes question): the file
+        // holds this scene now, and the question no longer applies.
+        QTemporaryDir dir;
+        const QString path = dir.filePath("scene.json");
+        QVERIFY(QFile::copy(kSphere, path));
+        MainWindow window;
+        QVERIFY(window.openFile(path, false));
+        QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
+        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(window.saveFile(path));
+        QTRY_VERIFY(!questionOf(window));
+        QTest::qWait(1000);
+        QVERIFY(!questionOf(window));
+        QVERIFY(!window.document()->isModified());
+        QVERIFY(readAll(path).contains("\"radius\": 1"));
     }
 };
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
 // The studio renders what the user asked for, through the viewport: Go to View flies the
-// camera all the way, a camera typed into Camera & settings is the viewport's, an edit stopped at
+// camera all the way, a camera typed into Camera and settings is the viewport's, an edit stopped at
 // its preview shows and exports the preview, every refinement pass reports its progress, opening a
 // file is no edit, and a scene that cannot be built is reported once and renders again once undone
 // or fixed on disk (F5).

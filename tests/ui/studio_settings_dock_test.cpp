@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 //
-// The Camera & settings panel: each field is one undoable edit of the scene, written where
+// The Camera and settings panel: each field is one undoable edit of the scene, written where
 // the scene format keeps it; a value the scene refuses (a target on the eye) does not stay
 // in its field; a camera moved elsewhere (the viewport, an undo) shows at once; what is
 // edited is saved with the scene.
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QSpinBox>
@@ -99,6 +100,13 @@ private Q_SLOTS:
         QCOMPARE(dock->up()->value(), before.up);
         // Said in the log, as any refused edit is.
         QVERIFY(window.logDock()->toPlainText().contains("Camera up: "));
+    }
+
+    void noPanelTitleHasAnAmpersand() {
+        // A dock's title is its tab's and its View menu entry's text, where & marks a key.
+        MainWindow window;
+        for (const QDockWidget* dock : window.findChildren<QDockWidget*>())
+            QVERIFY2(!dock->windowTitle().contains('&'), qPrintable(dock->windowTitle()));
     }
 
     void aCameraMovedElsewhereShowsAtOnce() {

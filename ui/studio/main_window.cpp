@@ -110,6 +110,9 @@ MainWindow::MainWindow(QWidget* parent)
     sceneCheckTimer_.setSingleShot(true);
     sceneCheckTimer_.setInterval(250);
     connect(&sceneCheckTimer_, &QTimer::timeout, this, &MainWindow::checkSceneFile);
+    sceneFolderPoll_.setSingleShot(true);
+    sceneFolderPoll_.setInterval(2000);
+    connect(&sceneFolderPoll_, &QTimer::timeout, this, &MainWindow::checkSceneFile);
     auto checkSoon = [this] { sceneCheckTimer_.start(); };
     connect(sceneWatcher_, &QFileSystemWatcher::fileChanged, this, checkSoon);
     connect(sceneWatcher_, &QFileSystemWatcher::directoryChanged, this, checkSoon);
@@ -195,7 +198,7 @@ void MainWindow::buildDocks() {
     auto* textures = dock(texturesDock_, tr("Textures"), "TexturesDock", Qt::RightDockWidgetArea);
     auto* lights = dock(lightsDock_, tr("Lights"), "LightsDock", Qt::RightDockWidgetArea);
     auto* settings =
-        dock(settingsDock_, tr("Camera & settings"), "SettingsDock", Qt::RightDockWidgetArea);
+        dock(settingsDock_, tr("Camera and settings"), "SettingsDock", Qt::RightDockWidgetArea);
     auto* views = dock(viewsDock_, tr("Views"), "ViewsDock", Qt::LeftDockWidgetArea);
     auto* paths = dock(pathsDock_, tr("Camera paths"), "PathsDock", Qt::LeftDockWidgetArea);
     auto* stats = dock(statsDock_, tr("Render statistics"), "StatsDock", Qt::BottomDockWidgetArea);

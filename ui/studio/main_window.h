@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
 // MainWindow: the studio's shell. It owns the StudioDocument and arranges the panels
-// around a central area: Scene, Properties, Materials, Textures, Lights, Camera & settings,
+// around a central area: Scene, Properties, Materials, Textures, Lights, Camera and settings,
 // Annotations, Views, Camera paths, Render statistics and Log as dock widgets whose layout
 // QSettings remembers, and the File and Edit menus (open, save, recent files, autosave with crash
 // recovery, rendering an image to a file, exporting the viewport's, undo and redo, preferences),
@@ -15,6 +15,8 @@
 #include <QLabel>
 #include <QLockFile>
 #include <QMainWindow>
+#include <QMessageBox>
+#include <QPointer>
 #include <QTimer>
 #include <memory>
 
@@ -23,6 +25,7 @@
 #include "studio/preferences.h"
 #include "studio/viewport_link.h"
 
+class QFileInfo;
 class QFileSystemWatcher;
 class QMenu;
 
@@ -201,17 +204,21 @@ private:
     QImage previewImage_;
     std::shared_ptr<const Image> shownImage_;
     QTimer autosaveTimer_;
-    /// What the scene's file held when last looked at (its hash decides "changed").
+    /// What the scene's file held when last looked at (its hash decides "changed"; the
+    /// size and the times, which a write always moves, spare reading an unchanged file).
     struct DiskStamp {
         bool exists = false;
         qint64 size = -1;
-        QDateTime modified;
+        QDateTime modified;  ///< what a program may set back (touch -r, cp -p)
+        QDateTime changed;   ///< the inode's change time, which no program sets
         QByteArray hash;
     };
     DiskStamp disk_;
     QFileSystemWatcher* sceneWatcher_ = nullptr;
-    QTimer sceneCheckTimer_;       ///< one check for a burst of changes (a save in steps)
-    bool askingToReload_ = false;  ///< askToReload's box is open
+    QTimer sceneCheckTimer_;           ///< one check for a burst of changes (a save in steps)
+    QTimer sceneFolderPoll_;           ///< looks again while the scene's folder is gone
+    QPointer<QMessageBox> reloadBox_;  ///< askToReload's question, while it is open
+    static DiskStamp stampOf(const QFileInfo& info, QByteArray hash);
     bool viewportInstalled_ = false;
     bool terminating_ = false;       ///< terminate() is closing the window
     bool offeringRecovery_ = false;  ///< offerRecovery's question is open

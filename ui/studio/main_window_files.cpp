@@ -195,11 +195,22 @@ void MainWindow::rebuildRecentMenu() {
     recentMenu_->setEnabled(!recent.isEmpty());
 }
 
+MainWindow::DiskStamp MainWindow::stampOf(const QFileInfo& info, QByteArray hash) {
+    return {true, info.size(), info.lastModified(), info.metadataChangeTime(), std::move(hash)};
+}
+
 void MainWindow::watchSceneFile() {
     const QStringList watched = sceneWatcher_->files() + sceneWatcher_->directories();
     if (!watched.isEmpty())
         sceneWatcher_->removePaths(watched);
     sceneCheckTimer_.stop();
+    sceneFolderPoll_.stop();
+    if (reloadBox_) {
+        // Opened or saved since it asked (from a dialog that was open already): the file
+        // holds what the studio has now, and the question no longer applies.
+        reloadBox_->disconnect(this);
+        reloadBox_->close();
+    }
     disk_ = DiskStamp();
     const QString path = doc_->filePath();
     if (path.isEmpty())
@@ -210,10 +221,9 @@ void MainWindow::watchSceneFile() {
         return;
     sceneWatcher_->addPath(path);
     QFile file(path);
-    disk_ = {true, info.size(), info.lastModified(),
-             file.open(QIODevice::ReadOnly)
-                 ? QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha1)
-                 : QByteArray()};
+    disk_ = stampOf(info, file.open(QIODevice::ReadOnly)
+                              ? QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha1)
+                              : QByteArray());
 }
 
 void MainWindow::checkSceneFile() {
@@ -221,9 +231,18 @@ void MainWindow::checkSceneFile() {
     if (path.isEmpty() || terminating_)
         return;
     const QFileInfo info(path);
+    // A folder removed and made again is a new folder, which the watch on the old one
+    // missed; while there is none, only a look now and then finds it back.
+    const QString folder = info.absolutePath();
+    if (!QFileInfo(folder).isDir())
+        sceneFolderPoll_.start();
+    else if (!sceneWatcher_->directories().contains(folder))
+        sceneWatcher_->addPath(folder);
     if (!info.exists()) {
         if (disk_.exists) {
             disk_.exists = false;  // the hash stays: the same bytes back are no change
+            // The studio holds the only copy now: closing must ask.
+            doc_->setFileChanged();
             const QString text =
                 tr("%1 was removed or renamed on disk; Save writes it again.").arg(path);
             logInfo(text);
@@ -234,19 +253,23 @@ void MainWindow::checkSceneFile() {
     // A file replaced by a rename is a new file, which the watch on the old one missed.
     if (!sceneWatcher_->files().contains(path))
         sceneWatcher_->addPath(path);
-    if (disk_.exists && info.size() == disk_.size && info.lastModified() == disk_.modified)
+    if (disk_.exists && info.size() == disk_.size && info.lastModified() == disk_.modified &&
+        info.metadataChangeTime() == disk_.changed)
         return;  // the folder changed, not the file
     QFile file(path);
     if (!file.open(QIODevice::ReadOnly))
         return;  // being written, or unreadable: the next change looks again
     const QByteArray hash = QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha1);
     const bool same = hash == disk_.hash;
-    disk_ = {true, info.size(), info.lastModified(), hash};
-    if (!same && !askingToReload_)
+    disk_ = stampOf(info, hash);
+    if (!same && !reloadBox_)
         askToReload();
 }
 
 void MainWindow::askToReload() {
+    // What was typed and not entered yet is unsaved work too, and the question is about to
+    // take the focus from it.
+    commitTyping();
     const QString path = doc_->filePath();
     const QString name = QFileInfo(path).fileName();
     const bool modified = doc_->isModified();
@@ -268,9 +291,9 @@ void MainWindow::askToReload() {
     box->setDefaultButton(modified ? keep : reload);
     box->setEscapeButton(keep);
     box->setAttribute(Qt::WA_DeleteOnClose);
-    askingToReload_ = true;
+    reloadBox_ = box;
     connect(box, &QMessageBox::finished, this, [this, box, reload, path, name] {
-        askingToReload_ = false;
+        reloadBox_ = nullptr;  // answered: a change from now on asks again
         if (doc_->filePath() != path)
             return;  // another scene is open by now: the answer was about the last one
         // A file that does not load shows why, and the scene stays as it is here.
