@@ -36,7 +36,9 @@ public:
 
 private:
     /// Shows the scene's values (after any edit of the camera or the settings, and after a
-    /// refused edit, so that a field never shows a value the scene does not hold).
+    /// refused edit, so that a refused value does not stay). A field shows its value rounded
+    /// to its decimals, and one beyond its range (an ε under 1e-6, which the scene format
+    /// allows) at its end; the scene keeps the exact value until the field is edited.
     void refresh();
     void showCamera();
     void edit(const std::string& pointer, const Json& value, const QString& label,
