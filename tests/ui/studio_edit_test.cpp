@@ -3,9 +3,11 @@
 // The studio's edits: tree-model operations and their undo, and material and light edits
 // that reach the SceneDescription and the rendered image; one slider drag is one step; an
 // object added to a new scene brings a default material; a texture outside the scene's
-// folder is refused with a dialog.
+// folder is refused with a dialog; a long camera drag stays one undo step of a few
+// operations.
 #include <QApplication>
 #include <QComboBox>
+#include <QElapsedTimer>
 #include <QFileDialog>
 #include <QMessageBox>
 #include <QMimeData>
@@ -15,6 +17,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
+#include <QUndoStack>
 
 #include "image/image.h"
 #include "render/camera.h"
@@ -23,6 +26,7 @@
 #include "studio/document.h"
 #include "studio/lights_dock.h"
 #include "studio/materials_dock.h"
+#include "studio/patch_command.h"
 #include "studio/scene_tree_model.h"
 #include "studio/widgets.h"
 
@@ -154,6 +158,43 @@ private Q_SLOTS:
         QVERIFY(box->text().contains("outside.png"));
         QCOMPARE(doc.scene().text(), before);
         QCOMPARE(doc.undoStack()->count(), 0);
+    }
+
+    void aLongCameraDragStaysOneSmallStep() {
+        // 2000 steps of one gesture, moving the eye, then the target as well (a pan), then
+        // only the field of view: one undo step, one operation per number it changed, and
+        // its undo and redo land on the first and last cameras.
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "sphere.json", &error));
+        const CameraDesc first = doc.description().camera;
+        CameraDesc camera = first;
+        const QString key = QStringLiteral("camera#7");
+        QElapsedTimer clock;
+        clock.start();
+        for (int k = 1; k <= 2000; ++k) {
+            camera.eye.x = first.eye.x + 1e-3 * k;
+            if (k > 1000)
+                camera.target.y = first.target.y + 1e-3 * (k - 1000);
+            if (k > 1900)
+                camera.fovYDeg = first.fovYDeg + 0.01 * (k - 1900);
+            QVERIFY(doc.applyEdit(setValuePatch(doc.json(), "/camera", cameraJson(camera)),
+                                  "Camera", key));
+        }
+        qInfo("2000 merged camera steps: %lld ms", (long long)clock.elapsed());
+        QCOMPARE(doc.undoStack()->count(), 1);
+        auto* step = dynamic_cast<const PatchCommand*>(doc.undoStack()->command(0));
+        QVERIFY(step);
+        QVERIFY2(step->edit().forward.size() <= 3 && step->edit().inverse.size() <= 3,
+                 qPrintable(QString::number(step->edit().forward.size())));
+        QVERIFY(step->edit().cameraOnly);
+        const CameraDesc last = doc.description().camera;
+        clock.restart();
+        doc.undoStack()->undo();
+        qInfo("their undo: %lld ms", (long long)clock.elapsed());
+        QCOMPARE(doc.description().camera, first);
+        doc.undoStack()->redo();
+        QCOMPARE(doc.description().camera, last);
     }
 
     void materialEditReachesSceneAndRenderer() {
