@@ -21,6 +21,9 @@ namespace irt {
 constexpr int kMaxImageSize = 16384;
 /// The most reflection and refraction bounces below the eye ray a scene may ask for.
 constexpr int kMaxTraceDepth = 64;
+/// Keyframe numbers lie within ±kMaxKeyframe, so that a path's span and its default frame
+/// count stay exact.
+constexpr double kMaxKeyframe = 1e9;
 
 struct LoadOptions {
     bool allowOutsidePaths = false;  ///< allow texture files outside the scene's folder tree

@@ -22,9 +22,6 @@ namespace irt::detail {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-/// Keyframe numbers lie within ±kMaxKeyframe, so that a path's span and its default frame
-/// count stay exact.
-constexpr double kMaxKeyframe = 1e9;
 /// Colour components lie within [0, kMaxColor], so that a radiance summed from them stays
 /// far inside a float image's range (3.4e38).
 constexpr double kMaxColor = 1e15;

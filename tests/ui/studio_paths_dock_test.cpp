@@ -104,7 +104,7 @@ private Q_SLOTS:
         QCOMPARE(doc->description().paths[0].keyframes[0].frame, 0.0);
         QCOMPARE(doc->undoStack()->count(), steps);
         QCOMPARE(dock->frame()->value(), 0.0);
-        QVERIFY(window.logDock()->toPlainText().contains("Keyframe frame: "));
+        QVERIFY(window.logDock()->toPlainText().contains("Keyframe frame of path: "));
         dock->frame()->setValue(-5.0);  // still before it: taken
         QCOMPARE(doc->description().paths[0].keyframes[0].frame, -5.0);
 
@@ -112,6 +112,65 @@ private Q_SLOTS:
         click(dock, "deleteKeyframe");
         QCOMPARE(doc->description().paths[0].keyframes.size(), size_t(1));
         QCOMPARE(doc->description().paths[0].keyframes[0].frame, 10.0);
+    }
+
+    void theSelectedKeyframeDoesNotCarryOverToAnotherPath() {
+        MainWindow window;
+        QVERIFY(window.openFile(kSphere, false));
+        StudioDocument* doc = window.document();
+        PathsDock* dock = window.pathsDock();
+        click(dock, "newPath");  // the buttons, as the user presses them
+        click(dock, "addKeyframe");
+        click(dock, "addKeyframe");
+        click(dock, "newPath");
+        click(dock, "addKeyframe");
+        click(dock, "addKeyframe");
+        QCOMPARE(doc->description().paths.size(), size_t(2));
+        QCOMPARE(doc->description().paths[1].keyframes.size(), size_t(3));
+        dock->paths()->setCurrentRow(0);
+        dock->keyframes()->setCurrentRow(2);
+        dock->paths()->setCurrentRow(1);  // another path: its first keyframe, not its third
+        QCOMPARE(dock->keyframes()->currentRow(), 0);
+        QCOMPARE(dock->frame()->value(), 0.0);
+        // An edit of the same path keeps the selection.
+        dock->keyframes()->setCurrentRow(1);
+        click(dock, "updateKeyframe");
+        QCOMPARE(dock->keyframes()->currentRow(), 1);
+        QVERIFY(doc->undoStack()->undoText().contains("path_2"));
+        // Del on the list is Delete; deleting the only path empties both lists.
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        dock->keyframes()->setFocus();
+        QTest::keyClick(dock->keyframes(), Qt::Key_Delete);
+        QCOMPARE(doc->description().paths[1].keyframes.size(), size_t(2));
+        click(dock, "deletePath");
+        click(dock, "deletePath");
+        QVERIFY(doc->description().paths.empty());
+        QCOMPARE(dock->paths()->count(), 0);
+        QCOMPARE(dock->keyframes()->count(), 0);
+    }
+
+    void newKeyframesKeepTheirStepAndTheFormatsRange() {
+        MainWindow window;
+        QVERIFY(window.openFile(kSphere, false));
+        StudioDocument* doc = window.document();
+        PathsDock* dock = window.pathsDock();
+        QVERIFY(dock->newPath());
+        QVERIFY(dock->addKeyframe());
+        // Steps of 0.1 stay 0.1 apart in the file (no 0.30000000000000004).
+        dock->frame()->setValue(0.1);
+        for (int k = 0; k < 5; ++k) QVERIFY(dock->addKeyframe());
+        // Each edit makes a new description: look the last keyframe up afresh.
+        const auto last = [&] { return doc->description().paths[0].keyframes.back().frame; };
+        QCOMPARE(last(), 0.6);
+        QVERIFY(doc->json().dump().find("0.30000000000000004") == std::string::npos);
+        // Near the format's last frame, a keyframe goes there; at it, no further.
+        dock->frame()->setValue(999999995.0);
+        QCOMPARE(last(), 999999995.0);
+        QVERIFY(dock->addKeyframe());
+        QCOMPARE(last(), 1e9);
+        QVERIFY(!dock->addKeyframe());
+        QVERIFY(window.logDock()->toPlainText().contains("the path ends at the last frame"));
     }
 
     void renameUpdateAndGoTo() {

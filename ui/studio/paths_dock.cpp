@@ -6,9 +6,11 @@
 #include <QSignalBlocker>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "edit/scene_edits.h"
+#include "scene/load.h"
 #include "studio/document.h"
 #include "studio/widgets.h"
 #include "util/error.h"
@@ -65,7 +67,9 @@ PathsDock::PathsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
     auto* editor = new QWidget(keysBox);
     auto* form = new QFormLayout(editor);
     form->setContentsMargins(0, 0, 0, 0);
-    frame_ = makeNumberField(-1e9, 1e9, editor);  // the scene format's keyframe range
+    // The scene format's range. A frame finer than the field's 6 decimals shows rounded; the
+    // scene keeps it exact until the field is edited.
+    frame_ = makeNumberField(-kMaxKeyframe, kMaxKeyframe, editor);
     frame_->setObjectName("keyframeFrame");
     frame_->setSingleStep(1.0);
     camera_ = new QLabel(editor);
@@ -108,7 +112,7 @@ PathsDock::PathsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
         const double frame = doc_->description().paths[*p].keyframes[*k].frame;
         edit(setValuePatch(doc_->json(), pathPointer() + "/keyframes/" + std::to_string(*k),
                            keyframeJson(frame, doc_->description().camera)),
-             tr("Update keyframe"));
+             tr("Update keyframe of %1").arg(currentName(paths_)));
     });
     auto goTo = [this] {
         const auto p = pathIndex();
@@ -138,7 +142,7 @@ PathsDock::PathsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
                     throw Error("a path keeps at least one keyframe; delete the path instead");
                 return removeValuePatch(doc_->json(), key);
             },
-            tr("Delete keyframe"));
+            tr("Delete keyframe of %1").arg(currentName(paths_)));
         editing_ = false;
         refresh();
     });
@@ -146,7 +150,7 @@ PathsDock::PathsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
         if (const auto k = keyIndex())
             edit(setValuePatch(doc_->json(),
                                pathPointer() + "/keyframes/" + std::to_string(*k) + "/frame", v),
-                 tr("Keyframe frame"));
+                 tr("Keyframe frame of %1").arg(currentName(paths_)));
     });
     connect(keys_, &QListWidget::currentRowChanged, this, &PathsDock::showKeyframe);
     refreshOnChange(this, doc_, {"paths"}, &editing_, [this] { refresh(); });
@@ -172,9 +176,24 @@ bool PathsDock::addKeyframe() {
         return false;
     const std::vector<KeyframeDesc>& keys = doc_->description().paths[*p].keyframes;
     const size_t n = keys.size();
-    const double step = n >= 2 ? keys[n - 1].frame - keys[n - 2].frame : kFirstStep;
-    const Json key = keyframeJson(keys.back().frame + step, doc_->description().camera);
-    if (!edit(appendPatch(doc_->json(), pathPointer() + "/keyframes", key), tr("Add keyframe")))
+    const double last = keys.back().frame;
+    const double step = n >= 2 ? last - keys[n - 2].frame : kFirstStep;
+    // Rounded as the frame field shows it, so that steps of 0.1 stay 0.1 apart in the file;
+    // no further than the scene format allows.
+    const double frame = std::min(std::round((last + step) * 1e6) / 1e6, kMaxKeyframe);
+    editing_ = true;
+    const bool added = doc_->applyEdit(
+        [&] {
+            if (!(frame > last))
+                throw Error("the path ends at the last frame a keyframe may have (" +
+                            std::to_string(long(kMaxKeyframe)) + ")");
+            return appendPatch(doc_->json(), pathPointer() + "/keyframes",
+                               keyframeJson(frame, doc_->description().camera));
+        },
+        tr("Add keyframe to %1").arg(currentName(paths_)));
+    editing_ = false;
+    refresh();
+    if (!added)
         return false;
     keys_->setCurrentRow(keys_->count() - 1);
     return true;
@@ -218,7 +237,10 @@ void PathsDock::showPath() {
     const auto p = pathIndex();
     deletePath_->setEnabled(p.has_value());
     addKey_->setEnabled(p.has_value());
-    const int keep = keys_->currentRow();
+    // The selected keyframe stays only while the list shows the same path's keyframes.
+    const QString path = currentName(paths_);
+    const int keep = path == keysOf_ ? keys_->currentRow() : 0;
+    keysOf_ = path;
     {
         QSignalBlocker block(keys_);
         keys_->clear();

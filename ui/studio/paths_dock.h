@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 //
 // PathsDock: the scene's camera paths, which `irt walk` renders, and the keyframes of the
-// selected one. *New path* starts one at the current camera; F2 renames it. *Add keyframe*
-// appends the current camera, a step after the last keyframe (the step between the last
-// two, else 10 frames); *Update* sets the selected keyframe to the current camera; *Go to*
-// (double-click, Enter) flies the viewport there; *Delete* removes it. The frame field
-// moves the selected keyframe in time. Every change is one undoable edit; one the scene
-// format refuses (frames out of order, a path with no keyframe) is said in the log and
-// the panel shows the scene again.
+// selected one. *New path* starts one at the current camera; F2 or a double-click renames
+// it. *Add keyframe* appends the current camera, a step after the last keyframe (the step
+// between the last two, else 10 frames; no later than the format's last frame); *Update*
+// sets the selected keyframe to the current camera; *Go to* (double-click, Enter) flies the
+// viewport there; *Delete* removes it. The frame field moves the selected keyframe in time.
+// Every change is one undoable edit; one the scene format refuses (frames out of order, a
+// path with no keyframe) is said in the log and the panel shows the scene again.
 #pragma once
 
 #include <QDoubleSpinBox>
@@ -56,6 +56,7 @@ private:
     QPushButton *deletePath_, *addKey_, *updateKey_, *goToKey_, *deleteKey_;
     QDoubleSpinBox* frame_;
     QLabel* camera_;
+    QString keysOf_;  ///< the path whose keyframes the list shows
     bool editing_ = false;
 };
 

@@ -59,7 +59,7 @@ void fillNamedList(QListWidget* list, const std::vector<std::string>& names) {
     if (row < 0 && !keep.isEmpty() && added == 1 && list->count() == before.size())
         row = renamed;
     else if (row < 0 && !keep.isEmpty() && added == 0 && list->count() == before.size() - 1)
-        row = std::clamp(oldRow, 0, list->count() - 1);
+        row = list->count() > 0 ? std::clamp(oldRow, 0, list->count() - 1) : -1;  // the last gone
     else if (row < 0 && !names.empty())
         row = 0;  // a list of other names (another scene): its first
     list->setCurrentRow(row);
