@@ -2,6 +2,8 @@
 #include "edit/scene_edits.h"
 
 #include <algorithm>
+#include <charconv>
+#include <string_view>
 
 #include "util/error.h"
 
@@ -128,6 +130,36 @@ std::string objectDisplayName(const SceneDescription& scene, const ObjectPath& p
     for (size_t i = 0; i < path.size(); ++i)
         s += (i > 0 ? ".children[" : "[") + std::to_string(path[i]) + "]";
     return s;
+}
+
+std::optional<ObjectPath> findObjectByDisplayName(const SceneDescription& scene,
+                                                  const std::string& name) {
+    if (std::optional<ObjectPath> path = findObjectByName(scene, name))
+        return path;
+    // objects[2].children[0]: each index, then ".children[" before the next.
+    constexpr std::string_view kFirst = "objects[", kChild = ".children[";
+    std::string_view rest = name;
+    if (!rest.starts_with(kFirst))
+        return std::nullopt;
+    rest.remove_prefix(kFirst.size());
+    ObjectPath path;
+    for (;;) {
+        int index = 0;
+        const auto [at, error] = std::from_chars(rest.data(), rest.data() + rest.size(), index);
+        if (error != std::errc() || at == rest.data() + rest.size() || *at != ']')
+            return std::nullopt;
+        path.push_back(index);
+        rest.remove_prefix(std::size_t(at - rest.data()) + 1);
+        if (rest.empty())
+            break;
+        if (!rest.starts_with(kChild))
+            return std::nullopt;
+        rest.remove_prefix(kChild.size());
+    }
+    const ObjectDesc* object = findObject(scene, path);
+    if (!object || !object->name.empty())
+        return std::nullopt;
+    return path;
 }
 
 std::set<std::string> objectNames(const SceneDescription& scene) {

@@ -31,6 +31,10 @@ const ObjectDesc* findObject(const SceneDescription& scene, const ObjectPath& pa
 std::optional<ObjectPath> findObjectByName(const SceneDescription& scene, const std::string& name);
 /// The object's name, or the render scene's name for an unnamed one ("objects[2].children[0]").
 std::string objectDisplayName(const SceneDescription& scene, const ObjectPath& path);
+/// The path of the object whose objectDisplayName is `name`: a named one by its name, an
+/// unnamed one by its render name. None for a render name of a named or missing object.
+std::optional<ObjectPath> findObjectByDisplayName(const SceneDescription& scene,
+                                                  const std::string& name);
 /// Every object name in the tree.
 std::set<std::string> objectNames(const SceneDescription& scene);
 /// `base` if unused in `taken`, else base_2, base_3, ...

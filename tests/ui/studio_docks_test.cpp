@@ -231,6 +231,31 @@ private Q_SLOTS:
         QCOMPARE(radiusNow(), 0.7);
     }
 
+    void aNoteOnAnUnnamedObjectNamesItInTheSameStep() {
+        // A note names the object it is pinned to; an unnamed one goes by its render name,
+        // which no note can hold. It is named after its type, in the note's own step.
+        MainWindow window;
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        StudioDocument* doc = window.document();
+        QVERIFY(doc->applyEdit(renameObjectPatch(doc->scene(), {0}, ""), "unname"));
+        const int steps = doc->undoStack()->count();
+        window.selectObject("objects[0]");
+        QCOMPARE(window.sceneDock()->selectedPath(), ObjectPath{0});
+        QSignalSpy selected(window.sceneDock(), &SceneDock::objectSelected);
+        QVERIFY(window.annotationsDock()->addNote("on the ball", "objects[0]", Vec3(0.0)));
+        QCOMPARE(doc->undoStack()->count(), steps + 1);
+        QCOMPARE(doc->description().objects[0].name, std::string("sphere"));
+        QCOMPARE(doc->description().annotations.back().object, std::string("sphere"));
+        QVERIFY(doc->undoStack()->undoText().contains("sphere"));
+        // The selection follows the object to its new name.
+        QCOMPARE(window.sceneDock()->selectedPath(), ObjectPath{0});
+        QVERIFY(!selected.isEmpty());
+        QCOMPARE(selected.last().at(0).toString(), QString("sphere"));
+        doc->undoStack()->undo();
+        QVERIFY(doc->description().objects[0].name.empty());
+        QCOMPARE(doc->description().annotations.size(), size_t(1));  // the scene's own
+    }
+
     void theSceneTreeTakesDelAndCtrlD() {
         StudioDocument doc;
         QString error;

@@ -47,6 +47,22 @@ TEST(EditObjects, PathsAndNames) {
     EXPECT_EQ(objectDisplayName(doc.description(), {0, 0}), "a");
 }
 
+TEST(EditObjects, AnUnnamedObjectIsFoundByItsRenderName) {
+    SceneDocument doc = makeDoc();
+    doc.apply(renameObjectPatch(doc, {0, 1}, ""));
+    const SceneDescription& scene = doc.description();
+    ASSERT_EQ(objectDisplayName(scene, {0, 1}), "objects[0].children[1]");
+    EXPECT_EQ(findObjectByDisplayName(scene, "objects[0].children[1]"), (ObjectPath{0, 1}));
+    EXPECT_EQ(findObjectByDisplayName(scene, "c"), (ObjectPath{1}));
+    // A named object goes by its name only; a path that is not there, or not one, finds none.
+    EXPECT_FALSE(findObjectByDisplayName(scene, "objects[1]"));
+    EXPECT_FALSE(findObjectByDisplayName(scene, "objects[0].children[7]"));
+    EXPECT_FALSE(findObjectByDisplayName(scene, "objects[9]"));
+    for (const char* bad : {"objects[", "objects[0", "objects[0]x", "objects[-1]",
+                            "objects[0].children", "objects[0].children[1]]", "objects[]"})
+        EXPECT_FALSE(findObjectByDisplayName(scene, bad)) << bad;
+}
+
 TEST(EditObjects, DuplicateRenamesCopy) {
     SceneDocument doc = makeDoc();
     AppliedEdit e = doc.apply(duplicateObjectPatch(doc, {0}));

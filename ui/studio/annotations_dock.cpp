@@ -155,14 +155,32 @@ bool AnnotationsDock::addNote(const QString& text, const QString& object, const 
     for (const AnnotationDesc& a : doc_->description().annotations) taken.insert(a.id);
     std::string id = uniqueName("note", taken);
     Json note = {{"id", id}, {"text", text.toStdString()}};
-    if (object.isEmpty())
+    Json patch = Json::array();
+    QString named;  // the name an unnamed object gets
+    const SceneDescription& scene = doc_->description();
+    if (object.isEmpty()) {
         note["position"] = vec3Json(position);
-    else
+    } else if (findObjectByName(scene, object.toStdString())) {
         note["object"] = object.toStdString();
+    } else if (const std::optional<ObjectPath> path =
+                   findObjectByDisplayName(scene, object.toStdString())) {
+        const Json& json = doc_->json().at(Json::json_pointer(objectPointer(*path)));
+        const std::string name = uniqueName(json.value("type", "object"), objectNames(scene));
+        patch = renameObjectPatch(doc_->scene(), *path, name);
+        note["object"] = name;
+        named = QString::fromStdString(name);
+    } else {
+        note["object"] = object.toStdString();  // the document says what is wrong with it
+    }
     note["created"] = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
-    if (!edit(appendPatch(doc_->json(), "/annotations", note), tr("Add note")))
+    for (const Json& op : appendPatch(doc_->json(), "/annotations", note)) patch.push_back(op);
+    if (!edit(patch, named.isEmpty() ? tr("Add note") : tr("Add note (naming %1)").arg(named)))
         return false;
     list_->setCurrentRow(list_->count() - 1);
+    if (!named.isEmpty()) {
+        selectedObject_ = named;
+        Q_EMIT objectNamed(named);
+    }
     return true;
 }
 

@@ -28,7 +28,10 @@ public:
     AnnotationsDock(StudioDocument* doc, QWidget* parent = nullptr);
 
     QListWidget* list() const { return list_; }
-    /// Adds a note pinned to `object` (a name), or at `position` when `object` is empty.
+    /// Adds a note pinned to `object` (a name), or at `position` when `object` is empty. An
+    /// object without a name (`object` is then its render name, objects[2].children[0])
+    /// gets one after its type, sphere_2, in the same undoable step, since a note names the
+    /// object it is pinned to; objectNamed then says which.
     bool addNote(const QString& text, const QString& object, const Vec3& position);
     /// Saves the document's camera as a new view and makes it the current note's view.
     bool saveCurrentView();
@@ -47,6 +50,8 @@ public Q_SLOTS:
 
 Q_SIGNALS:
     void annotationSelected(const irt::studio::AnnotationFocus& focus);
+    /// addNote named the object it pinned a note to (it had no name): the selection follows.
+    void objectNamed(const QString& name);
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;

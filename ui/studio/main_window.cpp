@@ -220,6 +220,7 @@ void MainWindow::buildDocks() {
         annotationsDock_->setSelectedObject(name);
         Q_EMIT selectionChanged(name);
     });
+    connect(annotationsDock_, &AnnotationsDock::objectNamed, this, &MainWindow::selectObject);
     connect(annotationsDock_, &AnnotationsDock::annotationSelected, this,
             &MainWindow::annotationSelected);
     auto lookThrough = [this](const CameraDesc& camera) {

@@ -129,22 +129,9 @@ void SceneDock::selectObject(const QString& name) {
         view_->setCurrentIndex({});
         return;
     }
-    const auto& scene = doc_->description();
-    std::optional<ObjectPath> path = findObjectByName(scene, name.toStdString());
     // Unnamed objects go by their render-scene name, objects[2].children[0].
-    if (!path) {
-        for (int i = 0; i < model_->rowCount(); ++i) {
-            std::vector<QModelIndex> stack{model_->index(i, 0)};
-            while (!stack.empty() && !path) {
-                QModelIndex at = stack.back();
-                stack.pop_back();
-                if (model_->objectName(at) == name)
-                    path = model_->pathOf(at);
-                for (int r = 0; r < model_->rowCount(at); ++r)
-                    stack.push_back(model_->index(r, 0, at));
-            }
-        }
-    }
+    const std::optional<ObjectPath> path =
+        findObjectByDisplayName(doc_->description(), name.toStdString());
     if (!path)
         return;
     QModelIndex at = proxy_->mapFromSource(model_->indexOf(*path));
