@@ -9,6 +9,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
 #include <QMessageBox>
@@ -64,6 +65,22 @@ QMessageBox* questionOf(MainWindow& window) {
     return box && box->isVisible() ? box : nullptr;
 }
 
+/// Whether the question comes up within 10 s (the watch reports a change soon after it).
+bool asked(MainWindow& window) {
+    QElapsedTimer clock;
+    clock.start();
+    while (!questionOf(window) && clock.elapsed() < 10000) QTest::qWait(20);
+    return questionOf(window) != nullptr;
+}
+
+/// A copy of sphere.json in a folder of its own, open in a studio window.
+struct OpenCopy {
+    QTemporaryDir dir;
+    QString path = dir.filePath("scene.json");
+    MainWindow window;
+    bool opened = QFile::copy(kSphere, path) && window.openFile(path, false);
+};
+
 void click(QMessageBox* box, const char* name) {
     auto* button = box->findChild<QPushButton*>(QString::fromLatin1(name));
     QVERIFY(button);
@@ -78,15 +95,14 @@ private Q_SLOTS:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
 
     void aChangeOnDiskAsksAndReloads() {
-        QTemporaryDir dir;
-        const QString path = dir.filePath("scene.json");
-        QVERIFY(QFile::copy(kSphere, path));
-        MainWindow window;
-        QVERIFY(window.openFile(path, false));
+        OpenCopy copy;
+        QVERIFY(copy.opened);
+        const QString& path = copy.path;
+        MainWindow& window = copy.window;
         QCOMPARE(radius(window), 1.0);
 
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         QMessageBox* box = questionOf(window);
         // Nothing unsaved here: reloading loses nothing, so it is the default.
         QCOMPARE(box->defaultButton()->objectName(), QStringLiteral("reload"));
@@ -97,27 +113,26 @@ private Q_SLOTS:
 
         // The watch goes on after a reload, and through a file replaced by a rename.
         QVERIFY(writeByRename(path, sphereWithRadius("0.25")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         click(questionOf(window), "reload");
         QCOMPARE(radius(window), 0.25);
         QVERIFY(writeInPlace(path, sphereWithRadius("0.75")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         click(questionOf(window), "reload");
         QCOMPARE(radius(window), 0.75);
     }
 
     void keepingThisVersionLeavesItUnsavedAndSaveWritesIt() {
-        QTemporaryDir dir;
-        const QString path = dir.filePath("scene.json");
-        QVERIFY(QFile::copy(kSphere, path));
-        MainWindow window;
-        QVERIFY(window.openFile(path, false));
+        OpenCopy copy;
+        QVERIFY(copy.opened);
+        const QString& path = copy.path;
+        MainWindow& window = copy.window;
         CameraDesc camera = window.document()->description().camera;
         camera.fovYDeg = 25.0;
         QVERIFY(window.setCamera(camera));
 
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         QMessageBox* box = questionOf(window);
         // Unsaved work here: the default keeps it.
         QCOMPARE(box->defaultButton()->objectName(), QStringLiteral("keep"));
@@ -138,13 +153,12 @@ private Q_SLOTS:
     }
 
     void anUnchangedSceneKeptBecomesUnsaved() {
-        QTemporaryDir dir;
-        const QString path = dir.filePath("scene.json");
-        QVERIFY(QFile::copy(kSphere, path));
-        MainWindow window;
-        QVERIFY(window.openFile(path, false));
+        OpenCopy copy;
+        QVERIFY(copy.opened);
+        const QString& path = copy.path;
+        MainWindow& window = copy.window;
         QVERIFY(writeByRename(path, sphereWithRadius("0.5")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         click(questionOf(window), "keep");
         QCOMPARE(radius(window), 1.0);
         // Else closing would not ask, and this version would be gone.
@@ -153,13 +167,12 @@ private Q_SLOTS:
     }
 
     void aFileThatNoLongerLoadsKeepsTheScene() {
-        QTemporaryDir dir;
-        const QString path = dir.filePath("scene.json");
-        QVERIFY(QFile::copy(kSphere, path));
-        MainWindow window;
-        QVERIFY(window.openFile(path, false));
+        OpenCopy copy;
+        QVERIFY(copy.opened);
+        const QString& path = copy.path;
+        MainWindow& window = copy.window;
         QVERIFY(writeInPlace(path, sphereWithRadius("-1")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         click(questionOf(window), "reload");
         auto* error = window.findChild<QMessageBox*>(QStringLiteral("errorBox"));
         QVERIFY(error);
@@ -170,11 +183,10 @@ private Q_SLOTS:
     }
 
     void ownSavesAndTheSameBytesAskNothing() {
-        QTemporaryDir dir;
-        const QString path = dir.filePath("scene.json");
-        QVERIFY(QFile::copy(kSphere, path));
-        MainWindow window;
-        QVERIFY(window.openFile(path, false));
+        OpenCopy copy;
+        QVERIFY(copy.opened);
+        const QString& path = copy.path;
+        MainWindow& window = copy.window;
         CameraDesc camera = window.document()->description().camera;
         camera.fovYDeg = 25.0;
         QVERIFY(window.setCamera(camera));
@@ -182,18 +194,17 @@ private Q_SLOTS:
         // Written again with what it holds (a tool that touches or rewrites the file).
         QVERIFY(writeByRename(path, readAll(path)));
         // Another file of the folder.
-        QVERIFY(writeInPlace(dir.filePath("other.json"), "{}"));
+        QVERIFY(writeInPlace(copy.dir.filePath("other.json"), "{}"));
         QTest::qWait(1500);
         QVERIFY(!questionOf(window));
         QVERIFY(!window.document()->isModified());
     }
 
     void aFileThatGoesIsSaidAndOneThatComesBackIsAskedAbout() {
-        QTemporaryDir dir;
-        const QString path = dir.filePath("scene.json");
-        QVERIFY(QFile::copy(kSphere, path));
-        MainWindow window;
-        QVERIFY(window.openFile(path, false));
+        OpenCopy copy;
+        QVERIFY(copy.opened);
+        const QString& path = copy.path;
+        MainWindow& window = copy.window;
         QVERIFY(QFile::remove(path));
         QTRY_VERIFY_WITH_TIMEOUT(
             window.logDock()->toPlainText().contains("was removed or renamed on disk"), 10000);
@@ -205,7 +216,7 @@ private Q_SLOTS:
         QTest::qWait(1500);
         QVERIFY(!questionOf(window));
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         click(questionOf(window), "reload");
         QCOMPARE(radius(window), 0.5);
     }
@@ -226,20 +237,19 @@ private Q_SLOTS:
         QTest::qWait(300);
         QVERIFY(QDir().mkpath(folder));
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         click(questionOf(window), "reload");
         QCOMPARE(radius(window), 0.5);
         QVERIFY(writeInPlace(path, sphereWithRadius("0.25")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
     }
 
     void aRewriteThatPutsTheTimeBackIsSeen() {
         // cp -p, rsync -t, an unpacked archive: the same size and modification time.
-        QTemporaryDir dir;
-        const QString path = dir.filePath("scene.json");
-        QVERIFY(QFile::copy(kSphere, path));
-        MainWindow window;
-        QVERIFY(window.openFile(path, false));
+        OpenCopy copy;
+        QVERIFY(copy.opened);
+        const QString& path = copy.path;
+        MainWindow& window = copy.window;
         const QDateTime modified = QFileInfo(path).lastModified();
         QVERIFY(writeInPlace(path, sphereWithRadius("2.0")));  // as many bytes as 1.0
         QCOMPARE(QFileInfo(path).size(), QFileInfo(kSphere).size());
@@ -248,17 +258,16 @@ private Q_SLOTS:
             QVERIFY(f.open(QIODevice::ReadWrite));
             QVERIFY(f.setFileTime(modified, QFileDevice::FileModificationTime));
         }
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         click(questionOf(window), "reload");
         QCOMPARE(radius(window), 2.0);
     }
 
     void aNumberTypedAndNotEnteredCountsAsUnsavedWhenAsked() {
-        QTemporaryDir dir;
-        const QString path = dir.filePath("scene.json");
-        QVERIFY(QFile::copy(kSphere, path));
-        MainWindow window;
-        QVERIFY(window.openFile(path, false));
+        OpenCopy copy;
+        QVERIFY(copy.opened);
+        const QString& path = copy.path;
+        MainWindow& window = copy.window;
         window.show();
         window.activateWindow();
         QVERIFY(QTest::qWaitForWindowActive(&window));
@@ -273,7 +282,7 @@ private Q_SLOTS:
         QTest::keyClicks(depth, "9");
         QVERIFY(!window.document()->isModified());  // not entered yet
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         // The typed depth is an edit now, which Reload would lose: the question says so,
         // and keeps it by default.
         QCOMPARE(window.document()->description().settings.maxDepth, 9);
@@ -286,13 +295,12 @@ private Q_SLOTS:
     void aSaveWhileTheQuestionIsOpenAnswersIt() {
         // Save from a dialog that was open already (the unsaved-changes question): the file
         // holds this scene now, and the question no longer applies.
-        QTemporaryDir dir;
-        const QString path = dir.filePath("scene.json");
-        QVERIFY(QFile::copy(kSphere, path));
-        MainWindow window;
-        QVERIFY(window.openFile(path, false));
+        OpenCopy copy;
+        QVERIFY(copy.opened);
+        const QString& path = copy.path;
+        MainWindow& window = copy.window;
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QTRY_VERIFY_WITH_TIMEOUT(questionOf(window), 10000);
+        QVERIFY(asked(window));
         QVERIFY(window.saveFile(path));
         QTRY_VERIFY(!questionOf(window));
         QTest::qWait(1000);
