@@ -11,6 +11,7 @@
 #include <QAbstractSpinBox>
 #include <QApplication>
 #include <QDir>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFormLayout>
@@ -229,6 +230,44 @@ private Q_SLOTS:
                         Qt::ControlModifier | Qt::ShiftModifier);
         QCOMPARE(undo->index(), 1);
         QCOMPARE(radiusNow(), 0.7);
+    }
+
+    void ctrlZInANotesTextUndoesTheSceneOnceApplied() {
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        QUndoStack* undo = window.document()->undoStack();
+        QVERIFY(window.annotationsDock()->addNote("first", QString(), Vec3(0.0)));
+        const auto textNow = [&] {
+            return QString::fromStdString(window.document()->description().annotations.back().text);
+        };
+        const int added = undo->index();
+        for (QWidget* w = window.annotationsDock(); w; w = w->parentWidget())
+            if (auto* dock = qobject_cast<QDockWidget*>(w))
+                dock->raise();
+        QApplication::setActiveWindow(&window);
+        auto* text = window.annotationsDock()->findChild<QPlainTextEdit*>();
+        QVERIFY(text);
+        text->setFocus(Qt::TabFocusReason);
+        QTRY_VERIFY(text->hasFocus());
+        text->moveCursor(QTextCursor::End);
+        QTest::keyClicks(text, " note");
+        QTest::keyClick(text, Qt::Key_Z, Qt::ControlModifier);  // the typing's own undo
+        QCOMPARE(text->toPlainText(), QString("first"));
+        QCOMPARE(undo->index(), added);
+        QTest::keyClicks(text, " note");
+        QVERIFY(window.annotationsDock()->commitText());  // Apply text
+        QCOMPARE(textNow(), QString("first note"));
+        QCOMPARE(undo->index(), added + 1);
+        QTest::keyClick(QApplication::focusWidget(), Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(undo->index(), added);  // the scene's undo
+        QCOMPARE(textNow(), QString("first"));
+        QTRY_COMPARE(text->toPlainText(), QString("first"));
+        QTest::keyClick(QApplication::focusWidget(), Qt::Key_Z,
+                        Qt::ControlModifier | Qt::ShiftModifier);
+        QCOMPARE(undo->index(), added + 1);
+        QCOMPARE(textNow(), QString("first note"));
     }
 
     void aNoteOnAnUnnamedObjectNamesItInTheSameStep() {

@@ -15,6 +15,7 @@
 #include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPlainTextEdit>
 #include <QResizeEvent>
 #include <QSettings>
 #include <QStatusBar>
@@ -418,6 +419,16 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
     const QEvent::Type type = event->type();
     if (type != QEvent::FocusIn && type != QEvent::ShortcutOverride)
         return QMainWindow::eventFilter(watched, event);
+    // A note's text field: its own undo while it has typing to undo, the scene's after
+    // (once applied, the field starts a fresh history).
+    if (auto* text = qobject_cast<QPlainTextEdit*>(watched);
+        text && type == QEvent::ShortcutOverride && isAncestorOf(text)) {
+        auto* key = static_cast<QKeyEvent*>(event);
+        if ((key->matches(QKeySequence::Undo) && !text->document()->isUndoAvailable()) ||
+            (key->matches(QKeySequence::Redo) && !text->document()->isRedoAvailable()))
+            return true;  // left unaccepted: the Edit menu's action takes the key
+        return QMainWindow::eventFilter(watched, event);
+    }
     auto* widget = qobject_cast<QWidget*>(watched);
     QLineEdit* line = qobject_cast<QLineEdit*>(watched);
     auto* spin = qobject_cast<QAbstractSpinBox*>(watched);

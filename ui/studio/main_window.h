@@ -152,7 +152,8 @@ protected:
     void closeEvent(QCloseEvent* event) override;
     /// Ctrl+Z and Ctrl+Shift+Z in a text or number field of this window: the field's own
     /// undo while it holds typing not yet committed, the scene's once it has none (after
-    /// Enter, or as soon as it has the focus). Qt's fields take both keys for themselves.
+    /// Enter, or as soon as it has the focus; in a note's text, once its typing is undone or
+    /// applied). Qt's fields take both keys for themselves.
     bool eventFilter(QObject* watched, QEvent* event) override;
     void dragEnterEvent(QDragEnterEvent* event) override;
     void dropEvent(QDropEvent* event) override;
