@@ -19,6 +19,7 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <memory>
 #include <variant>
 
 #include "studio/log_dock.h"
@@ -87,18 +88,31 @@ void click(QMessageBox* box, const char* name) {
     button->click();
 }
 
+/// Waits for the question and answers Reload; false when none came.
+bool reloadWhenAsked(MainWindow& window) {
+    if (!asked(window))
+        return false;
+    click(questionOf(window), "reload");
+    return true;
+}
+
 }  // namespace
 
 class StudioDiskChangesTest : public QObject {
     Q_OBJECT
+    std::unique_ptr<OpenCopy> copy_;  ///< each test's scene, open in a window (init)
+
 private Q_SLOTS:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+    void init() {
+        copy_ = std::make_unique<OpenCopy>();
+        QVERIFY(copy_->opened);
+    }
+    void cleanup() { copy_.reset(); }
 
     void aChangeOnDiskAsksAndReloads() {
-        OpenCopy copy;
-        QVERIFY(copy.opened);
-        const QString& path = copy.path;
-        MainWindow& window = copy.window;
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
         QCOMPARE(radius(window), 1.0);
 
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
@@ -113,20 +127,16 @@ private Q_SLOTS:
 
         // The watch goes on after a reload, and through a file replaced by a rename.
         QVERIFY(writeByRename(path, sphereWithRadius("0.25")));
-        QVERIFY(asked(window));
-        click(questionOf(window), "reload");
+        QVERIFY(reloadWhenAsked(window));
         QCOMPARE(radius(window), 0.25);
         QVERIFY(writeInPlace(path, sphereWithRadius("0.75")));
-        QVERIFY(asked(window));
-        click(questionOf(window), "reload");
+        QVERIFY(reloadWhenAsked(window));
         QCOMPARE(radius(window), 0.75);
     }
 
     void keepingThisVersionLeavesItUnsavedAndSaveWritesIt() {
-        OpenCopy copy;
-        QVERIFY(copy.opened);
-        const QString& path = copy.path;
-        MainWindow& window = copy.window;
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
         CameraDesc camera = window.document()->description().camera;
         camera.fovYDeg = 25.0;
         QVERIFY(window.setCamera(camera));
@@ -153,10 +163,8 @@ private Q_SLOTS:
     }
 
     void anUnchangedSceneKeptBecomesUnsaved() {
-        OpenCopy copy;
-        QVERIFY(copy.opened);
-        const QString& path = copy.path;
-        MainWindow& window = copy.window;
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
         QVERIFY(writeByRename(path, sphereWithRadius("0.5")));
         QVERIFY(asked(window));
         click(questionOf(window), "keep");
@@ -167,13 +175,10 @@ private Q_SLOTS:
     }
 
     void aFileThatNoLongerLoadsKeepsTheScene() {
-        OpenCopy copy;
-        QVERIFY(copy.opened);
-        const QString& path = copy.path;
-        MainWindow& window = copy.window;
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
         QVERIFY(writeInPlace(path, sphereWithRadius("-1")));
-        QVERIFY(asked(window));
-        click(questionOf(window), "reload");
+        QVERIFY(reloadWhenAsked(window));
         auto* error = window.findChild<QMessageBox*>(QStringLiteral("errorBox"));
         QVERIFY(error);
         QVERIFY(error->text().contains("scene.json:"));
@@ -183,10 +188,8 @@ private Q_SLOTS:
     }
 
     void ownSavesAndTheSameBytesAskNothing() {
-        OpenCopy copy;
-        QVERIFY(copy.opened);
-        const QString& path = copy.path;
-        MainWindow& window = copy.window;
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
         CameraDesc camera = window.document()->description().camera;
         camera.fovYDeg = 25.0;
         QVERIFY(window.setCamera(camera));
@@ -194,17 +197,15 @@ private Q_SLOTS:
         // Written again with what it holds (a tool that touches or rewrites the file).
         QVERIFY(writeByRename(path, readAll(path)));
         // Another file of the folder.
-        QVERIFY(writeInPlace(copy.dir.filePath("other.json"), "{}"));
+        QVERIFY(writeInPlace(copy_->dir.filePath("other.json"), "{}"));
         QTest::qWait(1500);
         QVERIFY(!questionOf(window));
         QVERIFY(!window.document()->isModified());
     }
 
     void aFileThatGoesIsSaidAndOneThatComesBackIsAskedAbout() {
-        OpenCopy copy;
-        QVERIFY(copy.opened);
-        const QString& path = copy.path;
-        MainWindow& window = copy.window;
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
         QVERIFY(QFile::remove(path));
         QTRY_VERIFY_WITH_TIMEOUT(
             window.logDock()->toPlainText().contains("was removed or renamed on disk"), 10000);
@@ -216,8 +217,7 @@ private Q_SLOTS:
         QTest::qWait(1500);
         QVERIFY(!questionOf(window));
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QVERIFY(asked(window));
-        click(questionOf(window), "reload");
+        QVERIFY(reloadWhenAsked(window));
         QCOMPARE(radius(window), 0.5);
     }
 
@@ -237,8 +237,7 @@ private Q_SLOTS:
         QTest::qWait(300);
         QVERIFY(QDir().mkpath(folder));
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QVERIFY(asked(window));
-        click(questionOf(window), "reload");
+        QVERIFY(reloadWhenAsked(window));
         QCOMPARE(radius(window), 0.5);
         QVERIFY(writeInPlace(path, sphereWithRadius("0.25")));
         QVERIFY(asked(window));
@@ -246,10 +245,8 @@ private Q_SLOTS:
 
     void aRewriteThatPutsTheTimeBackIsSeen() {
         // cp -p, rsync -t, an unpacked archive: the same size and modification time.
-        OpenCopy copy;
-        QVERIFY(copy.opened);
-        const QString& path = copy.path;
-        MainWindow& window = copy.window;
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
         const QDateTime modified = QFileInfo(path).lastModified();
         QVERIFY(writeInPlace(path, sphereWithRadius("2.0")));  // as many bytes as 1.0
         QCOMPARE(QFileInfo(path).size(), QFileInfo(kSphere).size());
@@ -258,16 +255,13 @@ private Q_SLOTS:
             QVERIFY(f.open(QIODevice::ReadWrite));
             QVERIFY(f.setFileTime(modified, QFileDevice::FileModificationTime));
         }
-        QVERIFY(asked(window));
-        click(questionOf(window), "reload");
+        QVERIFY(reloadWhenAsked(window));
         QCOMPARE(radius(window), 2.0);
     }
 
     void aNumberTypedAndNotEnteredCountsAsUnsavedWhenAsked() {
-        OpenCopy copy;
-        QVERIFY(copy.opened);
-        const QString& path = copy.path;
-        MainWindow& window = copy.window;
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
         window.show();
         window.activateWindow();
         QVERIFY(QTest::qWaitForWindowActive(&window));
@@ -295,10 +289,8 @@ private Q_SLOTS:
     void aSaveWhileTheQuestionIsOpenAnswersIt() {
         // Save from a dialog that was open already (the unsaved-changes question): the file
         // holds this scene now, and the question no longer applies.
-        OpenCopy copy;
-        QVERIFY(copy.opened);
-        const QString& path = copy.path;
-        MainWindow& window = copy.window;
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
         QVERIFY(asked(window));
         QVERIFY(window.saveFile(path));
