@@ -57,12 +57,8 @@ RenderImageDialog::RenderImageDialog(const ImageRenderSettings& initial,
     : QDialog(parent), initial_(initial) {
     setWindowTitle(tr("Render image"));
     auto* form = new QFormLayout;
-    width_ = new QSpinBox(this);
-    height_ = new QSpinBox(this);
-    for (QSpinBox* s : {width_, height_}) {
-        s->setRange(1, kMaxImageSize);
-        s->setKeyboardTracking(false);
-    }
+    width_ = makeWholeField(1, kMaxImageSize, this);
+    height_ = makeWholeField(1, kMaxImageSize, this);
     width_->setObjectName("renderWidth");
     height_->setObjectName("renderHeight");
     width_->setValue(initial.width);

@@ -12,17 +12,6 @@
 
 namespace irt::studio {
 
-namespace {
-
-QSpinBox* makeWholeField(int min, int max, QWidget* parent) {
-    auto* field = new QSpinBox(parent);
-    field->setRange(min, max);
-    field->setKeyboardTracking(false);
-    return field;
-}
-
-}  // namespace
-
 SettingsDock::SettingsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
     auto* camera = new QGroupBox(tr("Camera"), this);
     auto* cameraForm = new QFormLayout(camera);

@@ -99,14 +99,8 @@ void ViewsDock::showView() {
         return;
     }
     const CameraDesc& c = doc_->description().views[*i].camera;
-    auto vec = [](const Vec3& v) {
-        return QStringLiteral("(%1, %2, %3)")
-            .arg(v.x, 0, 'g', 4)
-            .arg(v.y, 0, 'g', 4)
-            .arg(v.z, 0, 'g', 4);
-    };
     camera_->setText(tr("eye %1, looking at %2, field of view %3°")
-                         .arg(vec(c.eye), vec(c.target))
+                         .arg(vec3Text(c.eye), vec3Text(c.target))
                          .arg(c.fovYDeg, 0, 'g', 4));
 }
 

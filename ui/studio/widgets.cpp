@@ -160,6 +160,20 @@ QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent) {
     return field;
 }
 
+QSpinBox* makeWholeField(int min, int max, QWidget* parent) {
+    auto* field = new QSpinBox(parent);
+    field->setRange(min, max);
+    field->setKeyboardTracking(false);
+    return field;
+}
+
+QString vec3Text(const Vec3& v) {
+    return QStringLiteral("(%1, %2, %3)")
+        .arg(v.x, 0, 'g', 4)
+        .arg(v.y, 0, 'g', 4)
+        .arg(v.z, 0, 'g', 4);
+}
+
 Vec3Edit::Vec3Edit(QWidget* parent, double min, double max) : QWidget(parent) {
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);

@@ -12,6 +12,7 @@
 #include <QDoubleSpinBox>
 #include <QListWidget>
 #include <QSlider>
+#include <QSpinBox>
 #include <QToolButton>
 #include <QWidget>
 #include <array>
@@ -42,6 +43,10 @@ public:
 /// A numeric field with the studio's defaults: no keyboard tracking, 6 decimals, shown
 /// without trailing zeros.
 QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent);
+/// A whole-number field in [min, max], likewise without keyboard tracking.
+QSpinBox* makeWholeField(int min, int max, QWidget* parent);
+/// "(1, 2.5, -3)": a vector as the panels' labels show it, 4 significant digits.
+QString vec3Text(const Vec3& v);
 
 /// The layout the list docks share: the list on top (taking the spare height), a row of
 /// buttons, then the editor of the selected entry.
