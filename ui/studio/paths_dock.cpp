@@ -21,13 +21,6 @@ namespace {
 
 constexpr double kFirstStep = 10.0;  ///< frames between a path's first two keyframes
 
-QString vecText(const Vec3& v) {
-    return QStringLiteral("(%1, %2, %3)")
-        .arg(v.x, 0, 'g', 4)
-        .arg(v.y, 0, 'g', 4)
-        .arg(v.z, 0, 'g', 4);
-}
-
 /// A keyframe of `camera`, up included, so that it does not follow later edits of the
 /// scene's camera.
 Json keyframeJson(double frame, const CameraDesc& camera) {
@@ -135,16 +128,13 @@ PathsDock::PathsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
         if (!p || !k)
             return;
         const std::string key = pathPointer() + "/keyframes/" + std::to_string(*k);
-        editing_ = true;
-        doc_->applyEdit(
+        edit(
             [&] {
                 if (doc_->description().paths[*p].keyframes.size() == 1)
                     throw Error("a path keeps at least one keyframe; delete the path instead");
                 return removeValuePatch(doc_->json(), key);
             },
             tr("Delete keyframe of %1").arg(currentName(paths_)));
-        editing_ = false;
-        refresh();
     });
     connect(frame_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
         if (const auto k = keyIndex())
@@ -181,8 +171,7 @@ bool PathsDock::addKeyframe() {
     // Rounded as the frame field shows it, so that steps of 0.1 stay 0.1 apart in the file;
     // no further than the scene format allows.
     const double frame = std::min(std::round((last + step) * 1e6) / 1e6, kMaxKeyframe);
-    editing_ = true;
-    const bool added = doc_->applyEdit(
+    const bool added = edit(
         [&] {
             if (!(frame > last))
                 throw Error("the path ends at the last frame a keyframe may have (" +
@@ -191,8 +180,6 @@ bool PathsDock::addKeyframe() {
                                keyframeJson(frame, doc_->description().camera));
         },
         tr("Add keyframe to %1").arg(currentName(paths_)));
-    editing_ = false;
-    refresh();
     if (!added)
         return false;
     keys_->setCurrentRow(keys_->count() - 1);
@@ -218,12 +205,16 @@ std::string PathsDock::pathPointer() const {
     return "/paths/" + std::to_string(paths_->currentRow());
 }
 
-bool PathsDock::edit(const Json& patch, const QString& label) {
+bool PathsDock::edit(const std::function<Json()>& build, const QString& label) {
     editing_ = true;
-    const bool ok = doc_->applyEdit(patch, label);
+    const bool ok = doc_->applyEdit(build, label);
     editing_ = false;
     refresh();  // refused: the scene as it is; done: the lists and the frame field follow
     return ok;
+}
+
+bool PathsDock::edit(const Json& patch, const QString& label) {
+    return edit([&] { return patch; }, label);
 }
 
 void PathsDock::refresh() {
@@ -246,7 +237,8 @@ void PathsDock::showPath() {
         keys_->clear();
         if (p)
             for (const KeyframeDesc& k : doc_->description().paths[*p].keyframes)
-                keys_->addItem(tr("frame %1: eye %2").arg(k.frame, 0, 'g', 10).arg(vecText(k.eye)));
+                keys_->addItem(
+                    tr("frame %1: eye %2").arg(k.frame, 0, 'g', 10).arg(vec3Text(k.eye)));
         keys_->setCurrentRow(std::min(std::max(keep, keys_->count() ? 0 : -1), keys_->count() - 1));
     }
     showKeyframe();
@@ -266,8 +258,8 @@ void PathsDock::showKeyframe() {
     const KeyframeDesc& key = doc_->description().paths[*p].keyframes[*k];
     frame_->setValue(key.frame);
     camera_->setText(tr("eye %1, looking at %2%3")
-                         .arg(vecText(key.eye), vecText(key.target))
-                         .arg(key.up ? tr(", up %1").arg(vecText(*key.up)) : QString()));
+                         .arg(vec3Text(key.eye), vec3Text(key.target))
+                         .arg(key.up ? tr(", up %1").arg(vec3Text(*key.up)) : QString()));
 }
 
 }  // namespace irt::studio

@@ -15,6 +15,7 @@
 #include <QListWidget>
 #include <QPushButton>
 #include <QWidget>
+#include <functional>
 #include <optional>
 
 #include "edit/scene_edits.h"
@@ -49,6 +50,9 @@ private:
     std::optional<size_t> pathIndex() const;
     std::optional<size_t> keyIndex() const;
     std::string pathPointer() const;
+    /// Applies the patch (or the one `build` makes, which may throw Error to refuse with a
+    /// reason) as one step, then shows the scene: the edit's result, or, refused, what it was.
+    bool edit(const std::function<Json()>& build, const QString& label);
     bool edit(const Json& patch, const QString& label);
 
     StudioDocument* doc_;
