@@ -21,6 +21,7 @@
 #include <QRegularExpression>
 #include <QSettings>
 #include <QStatusBar>
+#include <optional>
 
 #include "image/image.h"
 #include "studio/annotations_dock.h"
@@ -195,6 +196,18 @@ void MainWindow::rebuildRecentMenu() {
     recentMenu_->setEnabled(!recent.isEmpty());
 }
 
+namespace {
+
+/// The SHA-1 of the file's bytes; none when it cannot be read.
+std::optional<QByteArray> hashOf(const QString& path) {
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly))
+        return std::nullopt;
+    return QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha1);
+}
+
+}  // namespace
+
 MainWindow::DiskStamp MainWindow::stampOf(const QFileInfo& info, QByteArray hash) {
     return {true, info.size(), info.lastModified(), info.metadataChangeTime(), std::move(hash)};
 }
@@ -220,10 +233,7 @@ void MainWindow::watchSceneFile() {
     if (!info.exists())
         return;
     sceneWatcher_->addPath(path);
-    QFile file(path);
-    disk_ = stampOf(info, file.open(QIODevice::ReadOnly)
-                              ? QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha1)
-                              : QByteArray());
+    disk_ = stampOf(info, hashOf(path).value_or(QByteArray()));
 }
 
 void MainWindow::checkSceneFile() {
@@ -256,12 +266,11 @@ void MainWindow::checkSceneFile() {
     if (disk_.exists && info.size() == disk_.size && info.lastModified() == disk_.modified &&
         info.metadataChangeTime() == disk_.changed)
         return;  // the folder changed, not the file
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly))
+    const std::optional<QByteArray> hash = hashOf(path);
+    if (!hash)
         return;  // being written, or unreadable: the next change looks again
-    const QByteArray hash = QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha1);
-    const bool same = hash == disk_.hash;
-    disk_ = stampOf(info, hash);
+    const bool same = *hash == disk_.hash;
+    disk_ = stampOf(info, *hash);
     if (!same && !reloadBox_)
         askToReload();
 }
