@@ -19,9 +19,6 @@
 #include "util/error.h"
 
 namespace irt::cli {
-namespace {
-constexpr int kMaxFrames = 100000;
-}  // namespace
 
 void addWalkCommand(CLI::App& app, WalkArgs& args) {
     CLI::App* cmd = app.add_subcommand("walk", "Render a camera path of a scene (a walkthrough)");
@@ -30,7 +27,7 @@ void addWalkCommand(CLI::App& app, WalkArgs& args) {
         ->check(nonEmpty());
     cmd->add_option("--frames", args.frames,
                     "Frames, spread evenly over the path (default: one per keyframe unit)")
-        ->transform(wholeRange(1, kMaxFrames));
+        ->transform(wholeRange(1, kMaxPathFrames));
     args.addSizeTo(cmd);
     cmd->add_option("--mode", args.mode,
                     "base: the reference Whitted tracer; interp: interpolants within epsilon of "
@@ -84,11 +81,11 @@ int runWalk(const WalkArgs& args) {
                          ")"};
     }
     const int frames = args.frames > 0 ? args.frames : defaultFrameCount(*path);
-    if (frames > kMaxFrames)
+    if (frames > kMaxPathFrames)
         throw UsageError{args.scene + ": path '" + path->name + "' spans " +
                          std::to_string(frames) +
                          " frames at one frame per keyframe unit, more than " +
-                         std::to_string(kMaxFrames) + ": give --frames"};
+                         std::to_string(kMaxPathFrames) + ": give --frames"};
     FrameFiles frameFiles{"frame-", 4, 1, frames, {".png"}};
     for (const std::string& view : args.debugViews)
         frameFiles.suffixes.push_back("." + view + ".png");

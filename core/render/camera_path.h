@@ -12,6 +12,10 @@
 
 namespace irt {
 
+/// The most frames a walkthrough of a path renders (`irt walk --frames`, the studio's
+/// playback).
+constexpr int kMaxPathFrames = 100000;
+
 /// The camera at path time `frame` (in the keyframes' `frame` units).
 CameraDesc cameraOnPath(const PathDesc& path, const CameraDesc& base, double frame);
 
