@@ -227,6 +227,11 @@ void RenderController::setWantBase(bool want) {
         submitLocked();  // the frame on screen has no base yet
 }
 
+void RenderController::setPlayback(bool on) {
+    std::lock_guard lock(mutex_);
+    pending_.playback = on;
+}
+
 bool RenderController::stop() {
     std::lock_guard lock(mutex_);
     const bool was = rendering_ || dirty_;
@@ -445,8 +450,9 @@ bool RenderController::renderRequest(const Request& r) {
         return true;
     };
 
-    // 1. The preview.
-    {
+    // 1. The preview (not in playback: each frame of a path is a request of its own, and
+    // its frame at ε is what is played).
+    if (!r.playback) {
         const Camera small(r.camera, std::max(1, r.width / 4), std::max(1, r.height / 4));
         auto f = std::make_shared<ViewportFrame>();
         f->mode = RenderMode::Base;
@@ -464,8 +470,9 @@ bool RenderController::renderRequest(const Request& r) {
     // request that brought the edit may have been cancelled by a camera move).
     const bool rebuilt = firstFullFrame_;
     const bool direct =
-        rebuilt && edit_ && edit_->direct && r.settings.mode == RenderMode::Interp &&
-        state_->hasRenderer(all.back(), cap, r.settings.reweightLights, r.settings.minPixels);
+        r.playback ||
+        (rebuilt && edit_ && edit_->direct && r.settings.mode == RenderMode::Interp &&
+         state_->hasRenderer(all.back(), cap, r.settings.reweightLights, r.settings.minPixels));
     // Base mode; and for a new scene, or after an edit that left little to reuse, a
     // full-size base frame first: it is exact and, with few interpolants to reuse, quicker
     // than the first interp frame (bench/studio_latency.cpp).
@@ -496,7 +503,8 @@ bool RenderController::renderRequest(const Request& r) {
             // Only the user's ε renders the frames after an edit (`direct`), so only its
             // renderer keeps a pixel cache: the coarser steps' would cost every edit a pass
             // over their pixels, and each 100 bytes a pixel and more, for frames they never draw.
-            renderer->setReusePixels(steps[k] == all.back());
+            // Nor does a playback's: its camera moves every frame, so no pixel could be kept.
+            renderer->setReusePixels(steps[k] == all.back() && !r.playback);
             f->frame = renderer->render(camera, options, &observer, cancel.get());
         }
         f->totals = renderer->totals();

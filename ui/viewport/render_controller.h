@@ -20,6 +20,8 @@
 //      pixelsKept over half the image), steps 2 and 3 are one frame at the user's ε: it
 //      reuses the survivors, so it is exact to ε and comes sooner than a base frame, and a
 //      loose 4ε frame would only show a worse image first.
+// In playback (setPlayback) a request is one frame of a camera path: no preview and no
+// coarser steps, only the frame at the user's ε (or base), as `irt walk` renders it.
 // InterpOptions::epsilon is fixed when an InterpRenderer is made and an interpolant's
 // validity depends on it, so each ε step has its own renderer. A camera move keeps every
 // step's interpolants (they are functions of the cell, not of the view).
@@ -201,6 +203,11 @@ public:
     std::uint64_t setSettings(const ViewportSettings& settings);
     /// Also render a base frame after each refined interp frame, for the error view.
     void setWantBase(bool want);
+    /// Playback of a camera path (Viewport::playPath): while on, each request renders one
+    /// frame only, at the user's ε (base mode: one base frame), with no preview and no
+    /// coarser steps, as `irt walk` renders its frames; the fast path reprojects the last
+    /// one. Takes effect with the next request.
+    void setPlayback(bool on);
     /// How the worker makes its OpenGL id rasterizer for the fast path (called once, on
     /// the worker thread). Set before the first scene; without it there is no fast path.
     void setRasterizerFactory(RenderState::RasterizerFactory f);
@@ -240,6 +247,7 @@ private:
         int width = 640, height = 480;
         ViewportSettings settings;
         bool wantBase = false;
+        bool playback = false;                         ///< one frame at the user's ε (setPlayback)
         std::chrono::steady_clock::time_point edited;  ///< the last setScene that rebuilds
     };
     class Observer;

@@ -99,6 +99,7 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
             if (request < sceneRequest_)
                 return;  // a later scene is on its way
             buildError_ = text;
+            endPlayback(false, "ended: the scene cannot render");
             latest_.reset();  // never show the old scene for the new one
             latestFull_.reset();
             stopAction_->setEnabled(false);
@@ -198,6 +199,9 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
         moveCamera(interpolateCamera(flyFrom_, flyTo_, t.toDouble()), true);
     });
 
+    playTimer_.setSingleShot(true);
+    connect(&playTimer_, &QTimer::timeout, this, &Viewport::playFrame);
+
     walkTimer_.setInterval(16);
     connect(&walkTimer_, &QTimer::timeout, this, &Viewport::walkStep);
 }
@@ -225,8 +229,12 @@ void Viewport::takeScene(std::shared_ptr<const irt::SceneDescription> scene, Sce
     // flight at its first step.
     const bool adopt = update == SceneUpdate::Document || !documentCamera_ ||
                        (!(*documentCamera_ == scene->camera) && !(scene->camera == camera_));
+    // Another document ends a playback; an edit does not, and the scene's camera it brings
+    // is where the playback returns.
+    if (update == SceneUpdate::Document)
+        endPlayback(false, "ended: another scene was opened");
     documentCamera_ = scene->camera;
-    if (adopt) {
+    if (adopt && !playing()) {
         fly_.stop();
         camera_ = scene->camera;
     }
@@ -246,12 +254,15 @@ void Viewport::takeScene(std::shared_ptr<const irt::SceneDescription> scene, Sce
 
 void Viewport::setCamera(const irt::CameraDesc& camera) {
     fly_.stop();
+    endPlayback(false, "ended: the view was moved");
     moveCamera(camera, false);
 }
 
 void Viewport::moveCamera(const irt::CameraDesc& camera, bool notify) {
     if (camera == camera_)
         return;
+    if (notify)
+        endPlayback(false, "ended by a camera move");  // the move goes on from the frame shown
     camera_ = camera;
     restart();
     if (notify)
@@ -260,6 +271,7 @@ void Viewport::moveCamera(const irt::CameraDesc& camera, bool notify) {
 
 void Viewport::flyTo(const irt::CameraDesc& camera) {
     fly_.stop();
+    endPlayback(false, "ended: the view flew elsewhere");
     flyFrom_ = camera_;
     flyTo_ = camera;
     fly_.start();
@@ -340,6 +352,10 @@ void Viewport::requested(std::uint64_t id) {
 }
 
 void Viewport::stopRendering() {
+    if (playing()) {
+        stopPlayback();
+        return;
+    }
     if (stopped_)
         return;
     const bool was = controller_->stop();
@@ -368,8 +384,8 @@ bool Viewport::rendering() const {
 }
 
 bool Viewport::upToDate() const {
-    return !resizeTimer_.isActive() && !controller_->busy() && latest_ && latest_->refined &&
-           latest_->request >= lastRequest_;
+    return !playing() && !resizeTimer_.isActive() && !controller_->busy() && latest_ &&
+           latest_->refined && latest_->request >= lastRequest_;
 }
 
 void Viewport::resizeEvent(QResizeEvent* event) {
@@ -385,8 +401,14 @@ void Viewport::onFrame(std::shared_ptr<const ViewportFrame> frame) {
     latest_ = frame;
     if (!frame->preview)
         latestFull_ = frame;
-    if (frame->refined && frame->request >= lastRequest_)
+    const bool newest = frame->refined && frame->request >= lastRequest_;
+    if (newest && !playing())
         stopAction_->setEnabled(false);
+    // The frame the playback asked for (a frame that an edit or a resize asked for while it
+    // waited to ask for the next shows, but does not count).
+    const bool played = newest && playing() && !playTimer_.isActive();
+    if (played)
+        play_.onScreen = int(play_.next) + 1;
     updateSelectionBox();
     updateLinetree();
     updatePanes();
@@ -439,6 +461,8 @@ void Viewport::onFrame(std::shared_ptr<const ViewportFrame> frame) {
                             .count();
     }
     Q_EMIT frameStats(s);
+    if (played)
+        playbackShown(s);
 }
 
 void Viewport::onBase(quint64 frameId, std::shared_ptr<const irt::Image> base) {
@@ -494,6 +518,11 @@ QString Viewport::frameCaption() const {
                          : latest_->mode == RenderMode::Base
                              ? QString("base")
                              : QString("ε %1").arg(latest_->epsilon);
+    if (playing())
+        return what + QString(" · path %1, frame %2 of %3")
+                          .arg(play_.path)
+                          .arg(play_.onScreen)
+                          .arg(play_.cameras.size());
     if (latest_->refined)
         return what;
     return what + (stopped_ ? " (stopped)" : latest_->preview ? "" : " (refining)");

@@ -16,11 +16,15 @@
 // drag picks the object under the cursor and inspects the pixel. Debug views: the toolbar or the
 // keys 0–6 (None, Paths, Error, Bound, Reprojection, Spans, Linetree); B toggles the side-by-side
 // pane.
+//
+// Playback (playPath, viewport_playback.cpp): a camera path of the scene plays in the main
+// pane frame by frame, each at the user's ε, without moving the scene's camera.
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <set>
+#include <vector>
 
 // Core headers come before Qt's: oneTBB (under the linetree caches) declares members named
 // `emit`, which Qt's keyword macro would break.
@@ -102,8 +106,24 @@ public:
     /// Whether a frame is being rendered or is about to be.
     bool rendering() const;
     /// Whether the pane shows the refined frame of the last request and nothing more is
-    /// on its way (no frame rendering, no resize waiting to ask for one).
+    /// on its way (no frame rendering, no resize waiting to ask for one, no path playing).
     bool upToDate() const;
+
+    /// Plays a camera path in the main pane, as `irt walk` renders it: `frames` frames that
+    /// sample the path evenly (pathTime, cameraOnPath on the scene's camera), each rendered
+    /// once at the user's ε (RenderController::setPlayback), so the fast path reprojects
+    /// each frame from the one before. The next frame is asked for once the last is shown,
+    /// and no sooner than kPlaybackFrameMs after it. Playing makes no edit: the scene's
+    /// camera stays, and when the playback ends (its last frame, stopPlayback, Esc or Stop)
+    /// the view goes back to it. A navigation, a flight, setCamera, walk mode or another
+    /// document ends it where it is; an edit meanwhile renders at the frame being played,
+    /// and a scene that stops building ends it. The log gets a summary of what was played.
+    void playPath(const irt::PathDesc& path, int frames);
+    /// Ends the playback and goes back to the scene's camera (nothing if none plays).
+    void stopPlayback();
+    bool playing() const { return !play_.cameras.empty(); }
+    /// Frames of a playback come no closer than this (at most 30 a second).
+    static constexpr int kPlaybackFrameMs = 33;
 
     QSize sizeHint() const override { return {640, 480}; }
 
@@ -123,6 +143,12 @@ Q_SIGNALS:
     void pixelInspected(const irt::ui::PixelReport& report);
     /// A line for the log.
     void message(const QString& text);
+    /// A path started playing (playPath), in `frames` frames.
+    void playbackStarted(const QString& path, int frames);
+    /// Frame `frame` (from 1) of the `frames` of the path playing is on screen.
+    void playbackFrame(int frame, int frames);
+    /// The playback ended: every frame played, or stopped.
+    void playbackEnded();
     /// The scene last set cannot be built (RenderController::buildFailed): the panes are
     /// empty and say so until a scene that builds is set.
     void buildFailed(const QString& text);
@@ -152,6 +178,14 @@ private:
     void updateSelectionBox();
     void clicked(const QPoint& panePos);
     void walkStep();
+    /// Asks for the playback's frame play_.next (at the size of the main pane).
+    void playFrame();
+    /// The refined frame of the newest request arrived while playing: counts it and asks for
+    /// the next one, or ends the playback after the last.
+    void playbackShown(const ViewportStats& s);
+    /// Ends the playback (`why` completes the log's summary); back to the scene's camera
+    /// when `restoreCamera`, otherwise the view stays where it is.
+    void endPlayback(bool restoreCamera, const QString& why);
     double sceneSize() const;
     QString frameCaption() const;
 
@@ -192,6 +226,21 @@ private:
     QPoint press_, last_;
     Qt::MouseButton button_ = Qt::NoButton;
     bool dragged_ = false;
+    /// The camera path playing (playPath); no cameras: none.
+    struct Playback {
+        QString path;
+        std::vector<irt::CameraDesc> cameras;  ///< one for each frame
+        size_t next = 0;                       ///< the frame asked for
+        QElapsedTimer clock;                   ///< since the first frame was asked for
+        qint64 lastShownMs = 0;                ///< clock's time when the last frame was shown
+        int shown = 0;                         ///< frames shown so far
+        int onScreen = 0;                      ///< the frame on screen (from 1; 0: none yet)
+        double fast = 0, interpolated = 0, slow = 0, background = 0;  ///< sums of fractions
+        bool interp = true;  ///< every frame shown was an interp frame
+        int width = 0, height = 0;
+    };
+    Playback play_;
+    QTimer playTimer_;  ///< asks for the next frame, kPlaybackFrameMs after the last
     // Walk mode.
     bool walk_ = false;
     std::set<int> keys_;
