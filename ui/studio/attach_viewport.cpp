@@ -10,6 +10,7 @@
 
 #include "studio/attach_viewport.h"
 #include "studio/main_window.h"
+#include "studio/paths_dock.h"
 
 namespace irt::studio {
 namespace {
@@ -54,6 +55,14 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                              viewport->setSelectedObject(focus.object);
                      });
     QObject::connect(&window, &MainWindow::viewChosen, viewport, &ui::Viewport::flyTo);
+    // The Camera paths panel's Play.
+    PathsDock* paths = window.pathsDock();
+    QObject::connect(paths, &PathsDock::playRequested, viewport, &ui::Viewport::playPath);
+    QObject::connect(paths, &PathsDock::stopRequested, viewport, &ui::Viewport::stopPlayback);
+    QObject::connect(viewport, &ui::Viewport::playbackStarted, paths, &PathsDock::playbackStarted);
+    QObject::connect(viewport, &ui::Viewport::playbackFrame, paths, &PathsDock::playbackFrame);
+    QObject::connect(viewport, &ui::Viewport::playbackEnded, paths, &PathsDock::playbackEnded);
+    paths->setPlayable(true);
     QObject::connect(&window, &MainWindow::preferencesChanged, viewport,
                      [viewport](const Preferences& p) {
                          ui::ViewportSettings s = viewport->settings();

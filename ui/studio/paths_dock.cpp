@@ -10,6 +10,7 @@
 #include <set>
 
 #include "edit/scene_edits.h"
+#include "render/camera_path.h"
 #include "scene/load.h"
 #include "studio/document.h"
 #include "studio/widgets.h"
@@ -41,7 +42,19 @@ PathsDock::PathsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
     newPath->setToolTip(tr("A path with one keyframe at the current camera"));
     deletePath_ = new QPushButton(tr("Delete"), pathsBox);
     deletePath_->setObjectName("deletePath");
-    layOutListDock(pathsBox, paths_, {newPath, deletePath_}, new QWidget(pathsBox));
+    play_ = new QPushButton(tr("Play"), pathsBox);
+    play_->setObjectName("playPath");
+    auto* playBox = new QWidget(pathsBox);
+    auto* playForm = new QFormLayout(playBox);
+    playForm->setContentsMargins(0, 0, 0, 0);
+    playFrames_ = makeWholeField(1, kMaxPathFrames, playBox);
+    playFrames_->setObjectName("playFrames");
+    playFrames_->setToolTip(tr("Frames the playback renders, spread evenly over the path"));
+    playState_ = new QLabel(playBox);
+    playState_->setObjectName("playState");
+    playForm->addRow(tr("Frames"), playFrames_);
+    playForm->addRow(playState_);
+    layOutListDock(pathsBox, paths_, {newPath, deletePath_, play_}, playBox);
     addKeyFor(paths_, QKeySequence::Delete, deletePath_);
 
     auto* keysBox = new QGroupBox(tr("Keyframes"), this);
@@ -72,6 +85,7 @@ PathsDock::PathsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
     form->addRow(camera_);
     layOutListDock(keysBox, keys_, {addKey_, updateKey_, goToKey_, deleteKey_}, editor);
     addKeyFor(keys_, QKeySequence::Delete, deleteKey_);
+    for (QListWidget* list : {paths_, keys_}) addKeyFor(list, Qt::Key_Space, play_);
 
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
@@ -95,6 +109,14 @@ PathsDock::PathsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
         },
         [this] { refresh(); });
     connect(paths_, &QListWidget::currentRowChanged, this, &PathsDock::showPath);
+    connect(play_, &QPushButton::clicked, this, [this] {
+        if (playing_) {
+            Q_EMIT stopRequested();
+            return;
+        }
+        if (const auto p = pathIndex(); p && playable_)
+            Q_EMIT playRequested(doc_->description().paths[*p], playFrames_->value());
+    });
 
     connect(addKey_, &QPushButton::clicked, this, &PathsDock::addKeyframe);
     connect(updateKey_, &QPushButton::clicked, this, [this] {
@@ -224,10 +246,54 @@ void PathsDock::refresh() {
     showPath();
 }
 
+void PathsDock::setPlayable(bool on) {
+    playable_ = on;
+    showPlay();
+}
+
+void PathsDock::playbackStarted(const QString& path, int frames) {
+    playing_ = true;
+    playState_->setText(tr("%1: rendering frame 1 of %2").arg(path).arg(frames));
+    showPlay();
+}
+
+void PathsDock::playbackFrame(int frame, int frames) {
+    playState_->setText(tr("frame %1 of %2").arg(frame).arg(frames));
+}
+
+void PathsDock::playbackEnded() {
+    playing_ = false;
+    playState_->clear();
+    showPlay();
+}
+
+void PathsDock::showPlay() {
+    const auto p = pathIndex();
+    play_->setText(playing_ ? tr("Stop") : tr("Play"));
+    play_->setEnabled(playing_ || (playable_ && p));
+    play_->setToolTip(playing_ ? tr("Stop the playback; the view goes back to the camera (Space)")
+                      : playable_ ? tr("Play the path in the viewport, each frame at ε (Space)")
+                                  : tr("Playing needs the viewport"));
+    const QString path = currentName(paths_);
+    if (!p) {
+        framesOf_.clear();
+        return;
+    }
+    // One frame per keyframe unit, as `irt walk` renders by default, until the user types
+    // another count for this path.
+    const int offer =
+        std::clamp(defaultFrameCount(doc_->description().paths[*p]), 1, kMaxPathFrames);
+    if (path != framesOf_ || playFrames_->value() == offeredFrames_)
+        playFrames_->setValue(offer);
+    framesOf_ = path;
+    offeredFrames_ = offer;
+}
+
 void PathsDock::showPath() {
     const auto p = pathIndex();
     deletePath_->setEnabled(p.has_value());
     addKey_->setEnabled(p.has_value());
+    showPlay();
     // The selected keyframe stays only while the list shows the same path's keyframes.
     const QString path = currentName(paths_);
     const int keep = path == keysOf_ ? keys_->currentRow() : 0;
