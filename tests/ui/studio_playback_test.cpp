@@ -3,8 +3,11 @@
 // Playing a camera path in the studio (the Camera paths panel's Play): every frame is the
 // path's camera at its time, rendered at the user's ε and exact to it against a fresh base
 // render; later frames reproject the one before (the fast path); playing makes no edit and
-// ends back at the scene's camera. Esc stops it, a navigation ends it where it is, an edit
-// meanwhile shows in the frames that follow, and without a viewport Play is disabled.
+// ends back at the scene's camera. Esc, the panel's Stop and walk mode end it there too, a
+// navigation ends it where it is and moves on from the frame on screen, an edit meanwhile
+// (of the path itself too) shows in the frames that follow, a scene that stops building
+// ends it back at the scene's camera, and without a viewport Play is disabled.
+#include <QLabel>
 #include <QListWidget>
 #include <QPushButton>
 #include <QSpinBox>
@@ -117,19 +120,70 @@ private Q_SLOTS:
     void escStopsThePlaybackAndTheViewGoesBackToTheCamera() {
         Studio s(kWalk);
         QVERIFY(s.settle());
+        const CameraDesc camera = s.window.document()->description().camera;
         Played played(s.viewport);
         play(s, 400);
         QVERIFY(played.waitForFrames(2));
         QTest::keyClick(s.viewport, Qt::Key_Escape);
         QCOMPARE(played.ended.count(), 1);
         QVERIFY(!s.viewport->playing());
-        QCOMPARE(s.viewport->camera(), s.window.document()->description().camera);
+        QCOMPARE(s.viewport->camera(), camera);
         QVERIFY(
             s.window.logDock()->toPlainText().contains("playback of path 'back' stopped after"));
         QVERIFY(!s.window.document()->isModified());
-        // The view renders the scene's camera again, refined as after any camera move.
+        // The view renders the scene's camera again, refined as after any camera move; the
+        // frame that was on its way when Esc came is not shown.
         QVERIFY(s.settle(int(s.stats->count())));
-        QCOMPARE(s.viewport->latestFullFrame()->camera, s.window.document()->description().camera);
+        QCOMPARE(s.viewport->latestFullFrame()->camera, camera);
+
+        // Space in the paths list plays, and the panel's Stop stops.
+        PathsDock* dock = s.window.pathsDock();
+        dock->paths()->setFocus();
+        QTest::keyClick(dock->paths(), Qt::Key_Space);
+        QVERIFY(s.viewport->playing());
+        QVERIFY(played.waitForFrames(played.frames.size() + 2));
+        QVERIFY(dock->findChild<QLabel*>("playState")->text().startsWith("back: frame "));
+        dock->playButton()->click();
+        QCOMPARE(played.ended.count(), 2);
+        QVERIFY(!s.viewport->playing());
+        QCOMPARE(s.viewport->camera(), camera);
+        QCOMPARE(dock->playButton()->text(), QString("Play"));
+
+        // Walk mode starts from the scene's camera too.
+        play(s, 400);
+        QVERIFY(played.waitForFrames(played.frames.size() + 2));
+        QTest::keyClick(s.viewport, Qt::Key_F);
+        QVERIFY(s.viewport->walkMode());
+        QCOMPARE(played.ended.count(), 3);
+        QCOMPARE(s.viewport->camera(), camera);
+        QTest::keyClick(s.viewport, Qt::Key_Escape);
+        QVERIFY(!s.viewport->walkMode());
+        QVERIFY(!s.window.document()->isModified());
+    }
+
+    void aSceneThatStopsBuildingEndsThePlaybackAtTheScenesCamera() {
+        Studio s(kWalk);
+        QVERIFY(s.settle());
+        StudioDocument* doc = s.window.document();
+        const CameraDesc camera = doc->description().camera;
+        Played played(s.viewport);
+        play(s, 400);
+        QVERIFY(played.waitForFrames(3));
+        // A sphere beyond the coordinates irt traces loads, but its scene cannot be built.
+        QSignalSpy failed(s.viewport, &ui::Viewport::buildFailed);
+        QVERIFY(doc->applyEdit(
+            setValuePatch(doc->json(), "/objects/1/center", vec3Json(Vec3(0.0, 0.0, -1e17))),
+            "far away"));
+        QVERIFY(failed.wait(60000));
+        closeErrorBoxes(s.window);
+        QVERIFY(!s.viewport->playing());
+        QCOMPARE(played.ended.count(), 1);
+        QCOMPARE(s.viewport->camera(), camera);
+        // Undone, the scene renders again, from its camera.
+        const int from = int(s.stats->count());
+        doc->undoStack()->undo();
+        QVERIFY(s.settle(from));
+        QCOMPARE(s.viewport->latestFullFrame()->camera, camera);
     }
 
     void aNavigationEndsThePlaybackWhereItIs() {
@@ -139,7 +193,9 @@ private Q_SLOTS:
         Played played(s.viewport);
         play(s, 400);
         QVERIFY(played.waitForFrames(3));
-        const CameraDesc shown = s.viewport->camera();
+        // The view is the frame on screen, not the one being rendered.
+        const CameraDesc shown = s.viewport->latestFullFrame()->camera;
+        QCOMPARE(s.viewport->camera(), shown);
         QVERIFY(!(shown == s.window.document()->description().camera));
         // An orbit from the frame on screen: the playback ends and the move starts there.
         auto* pane = s.viewport->findChild<ui::ViewPane*>("viewportMainPane");
@@ -170,12 +226,19 @@ private Q_SLOTS:
         QVERIFY(doc->applyEdit(
             setValuePatch(doc->json(), "/materials/" + material + "/diffuse", Json{0.9, 0.1, 0.1}),
             "tint"));
+        // The path itself, too: its last keyframe moves back 2 units.
+        QVERIFY(doc->applyEdit(
+            setValuePatch(doc->json(), "/paths/0/keyframes/1/eye", vec3Json(Vec3(0.0, 3.0, 12.0))),
+            "path"));
         const auto edited = doc->snapshot();
         QVERIFY(played.ended.wait(120000));
         QCOMPARE(int(played.frames.size()), kFrames);
-        // The last frames show the edited scene, each still exact to ε.
+        // The last frames show the edited scene and path, each still exact to ε.
         const ui::ViewportFrame& last = *played.frames.back();
         QCOMPARE(&last.state->description(), edited.get());
+        const PathDesc& path = edited->paths.at(0);
+        QCOMPARE(last.camera,
+                 cameraOnPath(path, edited->camera, pathTime(path, kFrames - 1, kFrames)));
         const VerifyResult v = againstFreshBase(last, *edited);
         QCOMPARE(v.violations, std::uint64_t(0));
         QCOMPARE(s.viewport->camera(), doc->description().camera);

@@ -253,12 +253,13 @@ void PathsDock::setPlayable(bool on) {
 
 void PathsDock::playbackStarted(const QString& path, int frames) {
     playing_ = true;
+    playingPath_ = path;
     playState_->setText(tr("%1: rendering frame 1 of %2").arg(path).arg(frames));
     showPlay();
 }
 
 void PathsDock::playbackFrame(int frame, int frames) {
-    playState_->setText(tr("frame %1 of %2").arg(frame).arg(frames));
+    playState_->setText(tr("%1: frame %2 of %3").arg(playingPath_).arg(frame).arg(frames));
 }
 
 void PathsDock::playbackEnded() {

@@ -85,6 +85,7 @@ private:
     QLabel* playState_;
     bool playable_ = false;
     bool playing_ = false;
+    QString playingPath_;  ///< the path the viewport plays, as it was named when it started
     /// The path whose frame count the field shows, and the count it offered: the field
     /// follows the path's span until the user types another.
     QString framesOf_;

@@ -99,7 +99,7 @@ Viewport::Viewport(QWidget* parent) : QWidget(parent) {
             if (request < sceneRequest_)
                 return;  // a later scene is on its way
             buildError_ = text;
-            endPlayback(false, "ended: the scene cannot render");
+            endPlayback(true, "ended: the scene cannot render");
             latest_.reset();  // never show the old scene for the new one
             latestFull_.reset();
             stopAction_->setEnabled(false);
@@ -233,6 +233,8 @@ void Viewport::takeScene(std::shared_ptr<const irt::SceneDescription> scene, Sce
     // is where the playback returns.
     if (update == SceneUpdate::Document)
         endPlayback(false, "ended: another scene was opened");
+    else if (playing())
+        followPlayedPath(*scene);
     documentCamera_ = scene->camera;
     if (adopt && !playing()) {
         fly_.stop();
@@ -340,9 +342,13 @@ QSize Viewport::renderSize() const {
     return {std::max(16, s.width()), std::max(16, s.height())};
 }
 
+const irt::CameraDesc& Viewport::requestCamera() const {
+    return playing() ? play_.cameras[play_.next] : camera_;
+}
+
 void Viewport::restart() {
     const QSize s = renderSize();
-    requested(controller_->setView(camera_, s.width(), s.height()));
+    requested(controller_->setView(requestCamera(), s.width(), s.height()));
 }
 
 void Viewport::requested(std::uint64_t id) {
@@ -407,8 +413,10 @@ void Viewport::onFrame(std::shared_ptr<const ViewportFrame> frame) {
     // The frame the playback asked for (a frame that an edit or a resize asked for while it
     // waited to ask for the next shows, but does not count).
     const bool played = newest && playing() && !playTimer_.isActive();
-    if (played)
+    if (played) {
         play_.onScreen = int(play_.next) + 1;
+        camera_ = frame->camera;  // the view is the frame on screen
+    }
     updateSelectionBox();
     updateLinetree();
     updatePanes();
@@ -519,10 +527,13 @@ QString Viewport::frameCaption() const {
                              ? QString("base")
                              : QString("ε %1").arg(latest_->epsilon);
     if (playing())
-        return what + QString(" · path %1, frame %2 of %3")
-                          .arg(play_.path)
-                          .arg(play_.onScreen)
-                          .arg(play_.cameras.size());
+        return what + (play_.onScreen == 0 ? QString(" · path %1: rendering frame 1 of %2")
+                                                 .arg(play_.path)
+                                                 .arg(play_.cameras.size())
+                                           : QString(" · path %1, frame %2 of %3")
+                                                 .arg(play_.path)
+                                                 .arg(play_.onScreen)
+                                                 .arg(play_.cameras.size()));
     if (latest_->refined)
         return what;
     return what + (stopped_ ? " (stopped)" : latest_->preview ? "" : " (refining)");

@@ -113,16 +113,18 @@ public:
     /// sample the path evenly (pathTime, cameraOnPath on the scene's camera), each rendered
     /// once at the user's ε (RenderController::setPlayback), so the fast path reprojects
     /// each frame from the one before. The next frame is asked for once the last is shown,
-    /// and no sooner than kPlaybackFrameMs after it. Playing makes no edit: the scene's
-    /// camera stays, and when the playback ends (its last frame, stopPlayback, Esc or Stop)
-    /// the view goes back to it. A navigation, a flight, setCamera, walk mode or another
-    /// document ends it where it is; an edit meanwhile renders at the frame being played,
-    /// and a scene that stops building ends it. The log gets a summary of what was played.
+    /// and no sooner than kPlaybackFrameMs after the last was asked for. Playing makes no
+    /// edit: camera() is the frame on screen, the scene's camera stays, and when the playback
+    /// ends (its last frame, stopPlayback, Esc or Stop, walk mode, a scene that stops
+    /// building) the view goes back to it. A navigation, a flight, setCamera or another
+    /// document ends it where it is. An edit meanwhile renders at the frame being played, and
+    /// the frames to come follow the path as edited. The log gets a summary of what was
+    /// played.
     void playPath(const irt::PathDesc& path, int frames);
     /// Ends the playback and goes back to the scene's camera (nothing if none plays).
     void stopPlayback();
     bool playing() const { return !play_.cameras.empty(); }
-    /// Frames of a playback come no closer than this (at most 30 a second).
+    /// Frames of a playback are asked for no closer than this (about 30 a second at most).
     static constexpr int kPlaybackFrameMs = 33;
 
     QSize sizeHint() const override { return {640, 480}; }
@@ -178,8 +180,16 @@ private:
     void updateSelectionBox();
     void clicked(const QPoint& panePos);
     void walkStep();
+    /// The cameras of `frames` frames of `path` in `scene`.
+    static std::vector<irt::CameraDesc> playbackCameras(const irt::PathDesc& path,
+                                                        const irt::SceneDescription& scene,
+                                                        int frames);
+    /// An edit while playing: the frames to come follow the path as edited.
+    void followPlayedPath(const irt::SceneDescription& scene);
     /// Asks for the playback's frame play_.next (at the size of the main pane).
     void playFrame();
+    /// The camera the next request renders: the playback's frame asked for, else camera_.
+    const irt::CameraDesc& requestCamera() const;
     /// The refined frame of the newest request arrived while playing: counts it and asks for
     /// the next one, or ends the playback after the last.
     void playbackShown(const ViewportStats& s);
@@ -233,6 +243,7 @@ private:
         size_t next = 0;                       ///< the frame asked for
         QElapsedTimer clock;                   ///< since the first frame was asked for
         qint64 lastShownMs = 0;                ///< clock's time when the last frame was shown
+        qint64 lastAskedMs = 0;                ///< clock's time when the last frame was asked for
         int shown = 0;                         ///< frames shown so far
         int onScreen = 0;                      ///< the frame on screen (from 1; 0: none yet)
         double fast = 0, interpolated = 0, slow = 0, background = 0;  ///< sums of fractions

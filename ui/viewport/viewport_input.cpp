@@ -37,7 +37,7 @@ void Viewport::setWalkMode(bool on) {
     walk_ = on;
     keys_.clear();
     if (on) {
-        endPlayback(false, "ended: walk mode");
+        endPlayback(true, "ended: walk mode");  // walks start from the scene's camera
         walkClock_.start();
         walkTimer_.start();
         Q_EMIT message("Walk mode: W A S D move, Q E down and up, drag to look; F or Esc leaves.");

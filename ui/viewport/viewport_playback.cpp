@@ -30,27 +30,45 @@ void Viewport::playPath(const irt::PathDesc& path, int frames) {
     setWalkMode(false);
     play_ = Playback{};
     play_.path = name;
-    // Field of view, and up where a keyframe gives none, are the scene's (cameraOnPath).
-    const irt::CameraDesc& base = documentCamera_ ? *documentCamera_ : scene_->camera;
-    play_.cameras.reserve(size_t(frames));
-    for (int k = 0; k < frames; ++k)
-        play_.cameras.push_back(irt::cameraOnPath(path, base, irt::pathTime(path, k, frames)));
+    play_.cameras = playbackCameras(path, *scene_, frames);
     play_.clock.start();
     controller_->setPlayback(true);
     Q_EMIT playbackStarted(name, frames);
     playFrame();
 }
 
+std::vector<irt::CameraDesc> Viewport::playbackCameras(const irt::PathDesc& path,
+                                                       const irt::SceneDescription& scene,
+                                                       int frames) {
+    // Field of view, and up where a keyframe gives none, are the scene's (cameraOnPath).
+    std::vector<irt::CameraDesc> cameras;
+    cameras.reserve(size_t(frames));
+    for (int k = 0; k < frames; ++k)
+        cameras.push_back(irt::cameraOnPath(path, scene.camera, irt::pathTime(path, k, frames)));
+    return cameras;
+}
+
+void Viewport::followPlayedPath(const irt::SceneDescription& scene) {
+    // The path as edited (its keyframes, the scene camera's field of view), in as many
+    // frames; a path deleted or renamed plays on as it was.
+    for (const irt::PathDesc& p : scene.paths)
+        if (QString::fromStdString(p.name) == play_.path && !p.keyframes.empty()) {
+            play_.cameras = playbackCameras(p, scene, int(play_.cameras.size()));
+            return;
+        }
+}
+
 void Viewport::playFrame() {
-    camera_ = play_.cameras[play_.next];
-    restart();  // even when the camera is the view's already: this frame is rendered at ε
+    play_.lastAskedMs = play_.clock.elapsed();
+    // camera_ stays the frame on screen (navigation goes on from it); the request is for
+    // the next one, even when it is that camera: this frame is rendered at ε.
+    restart();
     updatePanes();
 }
 
 void Viewport::playbackShown(const ViewportStats& s) {
-    const qint64 now = play_.clock.elapsed();
     ++play_.shown;
-    play_.lastShownMs = now;
+    play_.lastShownMs = play_.clock.elapsed();
     play_.width = s.width;
     play_.height = s.height;
     play_.fast += s.fast;
@@ -65,7 +83,10 @@ void Viewport::playbackShown(const ViewportStats& s) {
         return;
     }
     ++play_.next;
-    playTimer_.start(int(std::max<qint64>(0, kPlaybackFrameMs - (play_.clock.elapsed() - now))));
+    // Frames are asked for kPlaybackFrameMs apart at least, so they come no faster; a frame
+    // that took longer to render is followed at once.
+    playTimer_.start(
+        int(std::max<qint64>(0, kPlaybackFrameMs - (play_.clock.elapsed() - play_.lastAskedMs))));
 }
 
 void Viewport::stopPlayback() {
@@ -103,11 +124,13 @@ void Viewport::endPlayback(bool restoreCamera, const QString& why) {
                         .arg(100.0 * done.background / n, 0, 'f', 1);
     }
     Q_EMIT message(text + ".");
-    // A frame played is at the user's ε already: only another camera needs a render.
-    if (restoreCamera && documentCamera_ && !(camera_ == *documentCamera_)) {
+    if (restoreCamera && documentCamera_)
         camera_ = *documentCamera_;
+    // A frame played is at the user's ε already, so the frame on screen stays when it is of
+    // the view and nothing is on its way; otherwise the view renders (and the frame that
+    // was asked for, of a camera the view no longer has, is dropped).
+    if (!(latest_ && latest_->refined && latest_->camera == camera_) || controller_->busy())
         restart();
-    }
     stopAction_->setEnabled(controller_->busy());
     updatePanes();
     Q_EMIT playbackEnded();
