@@ -14,6 +14,9 @@ if(TARGET irt_ui)
     add_executable(irt_bench_studio_edit studio_edit_gui.cpp)
     target_link_libraries(irt_bench_studio_edit PRIVATE irt_ui irt_warnings)
     target_compile_definitions(irt_bench_studio_edit PRIVATE IRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    # A camera path played in the viewport (the Camera paths panel's Play), base and interp.
+    add_executable(irt_bench_studio_playback studio_playback.cpp)
+    target_link_libraries(irt_bench_studio_playback PRIVATE irt_ui irt_warnings)
 endif()
 
 # The walkthrough under a memory cap (SPEC 7, Fig. 25): driven by bench/memory_bench.py.
