@@ -200,13 +200,19 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
             newTexture[name] = i++;
         }
     }
+    if (beforeScene.textures().size() != before.textures.size() ||
+        afterScene.textures().size() != after.textures.size())
+        throw Error("diffScenes: the scenes were not built from these descriptions");
     std::map<std::string, bool> textureChanged;
-    for (const std::string& name : textureNames) {
+    for (size_t i = 0; i < textureNames.size(); ++i) {
+        const std::string& name = textureNames[i];
         auto it = newTexture.find(name);
+        // The file's content too: a texture rewritten on disk keeps its description.
         const bool same =
             it != newTexture.end() &&
             section(a, "textures", name) == section(b, "textures", name) &&
-            before.textures.at(name).resolvedPath == after.textures.at(name).resolvedPath;
+            before.textures.at(name).resolvedPath == after.textures.at(name).resolvedPath &&
+            beforeScene.textures()[i].sameContent(afterScene.textures()[size_t(it->second)]);
         textureChanged[name] = !same;
         c.textureMap.push_back(same ? it->second : -1);
         c.texturesChanged += same ? 0 : 1;

@@ -28,6 +28,14 @@ Texture Texture::fromPixels(int width, int height, std::vector<Color> pixels) {
     return t;
 }
 
+bool Texture::sameContent(const Texture& other) const {
+    if (kind_ != other.kind_)
+        return false;
+    if (isChecker())
+        return checker_ == other.checker_ && checkerScale_ == other.checkerScale_;
+    return width_ == other.width_ && height_ == other.height_ && pixels_ == other.pixels_;
+}
+
 Texture Texture::make(const std::string& name, const TextureDesc& desc) {
     if (desc.kind == TextureDesc::Kind::Checker) {
         Texture t;

@@ -38,6 +38,11 @@ public:
     int width() const { return width_; }
     int height() const { return height_; }
 
+    /// Whether the two give the same value at every (u,v): the same kind, and the same
+    /// texels (compared exactly: a file rewritten on disk decodes to other texels under the
+    /// same description) or the same checker.
+    bool sameContent(const Texture& other) const;
+
 private:
     TextureDesc::Kind kind_ = TextureDesc::Kind::Checker;
     int width_ = 0, height_ = 0;

@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: MIT
 // What diffScenes reports for each kind of edit (SPEC 8): camera, material, light colour
-// and position, objects removed and changed; a CSG leaf's edit gives only that leaf's boxes.
+// and position, objects removed and changed; a CSG leaf's edit gives only that leaf's boxes;
+// a texture file rewritten on disk changes its texture's materials though no description
+// changed.
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -9,6 +14,7 @@
 #include "edit/scene_change.h"
 #include "edit/scene_document.h"
 #include "edit_test_util.h"
+#include "image/image.h"
 
 namespace irt {
 namespace {
@@ -86,6 +92,43 @@ TEST(SceneChange, TellsEachKindOfEditApart) {
     EXPECT_EQ(box.objectsChanged, 1);
     EXPECT_EQ(box.regions.size(), 2u);  // old and new bounds
     EXPECT_EQ(box.kind(), "object changed");
+}
+
+TEST(SceneChange, ATextureFileRewrittenOnDiskChangesItsMaterials) {
+    namespace fs = std::filesystem;
+    const fs::path dir =
+        fs::temp_directory_path() / ("irt-test-texture-file-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    fs::copy(IRT_SOURCE_DIR "/scenes/textures.json", dir / "textures.json");
+    fs::copy(IRT_SOURCE_DIR "/scenes/textures", dir / "textures");
+    const SceneDocument doc = SceneDocument::load(dir / "textures.json");
+    const SceneDescription& desc = doc.description();
+    const Scene before(desc);
+    // Built again from unchanged files: nothing changed.
+    EXPECT_FALSE(diffScenes(desc, before, desc, Scene(desc)).any());
+
+    Image red(4, 4);
+    for (auto& p : red.pixels()) p = {0.9f, 0.1f, 0.1f};
+    writeImage(red, dir / "textures" / "wood.png");
+    const Scene after(desc);
+    const SceneChange c = diffScenes(desc, before, desc, after);
+    EXPECT_TRUE(c.any());
+    EXPECT_EQ(c.texturesChanged, 1);
+    // The textures are indexed in name order: wood is the last of six.
+    ASSERT_EQ(c.textureMap.size(), 6u);
+    EXPECT_EQ(c.textureMap[5], -1);
+    EXPECT_EQ(std::count(c.textureMap.begin(), c.textureMap.end(), -1), 1);
+    // Only the objects whose material is textured with wood are shaded differently.
+    int wooden = 0;
+    ASSERT_EQ(c.shadingChanged.size(), desc.objects.size());
+    for (size_t i = 0; i < desc.objects.size(); ++i) {
+        const bool usesWood = desc.materials.at(desc.objects[i].material).texture == "wood";
+        wooden += usesWood;
+        EXPECT_EQ(c.shadingChanged[i], usesWood) << desc.objects[i].name;
+    }
+    EXPECT_GT(wooden, 0);
+    fs::remove_all(dir);
 }
 
 TEST(SceneChange, ACsgLeafEditChangesOnlyThatLeafsBoxes) {
