@@ -55,6 +55,8 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                              viewport->setSelectedObject(focus.object);
                      });
     QObject::connect(&window, &MainWindow::viewChosen, viewport, &ui::Viewport::flyTo);
+    QObject::connect(&window, &MainWindow::texturesChangedOnDisk, viewport,
+                     &ui::Viewport::rebuildScene);
     // The Camera paths panel's Play.
     PathsDock* paths = window.pathsDock();
     QObject::connect(paths, &PathsDock::playRequested, viewport, &ui::Viewport::playPath);

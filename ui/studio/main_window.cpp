@@ -34,6 +34,7 @@
 #include "studio/scene_dock.h"
 #include "studio/settings_dock.h"
 #include "studio/stats_dock.h"
+#include "studio/texture_watch.h"
 #include "studio/textures_dock.h"
 #include "studio/views_dock.h"
 #include "util/error.h"
@@ -117,7 +118,18 @@ MainWindow::MainWindow(QWidget* parent)
     auto checkSoon = [this] { sceneCheckTimer_.start(); };
     connect(sceneWatcher_, &QFileSystemWatcher::fileChanged, this, checkSoon);
     connect(sceneWatcher_, &QFileSystemWatcher::directoryChanged, this, checkSoon);
+    // Texture files another program saves render again, as an edit of the texture would.
+    textureWatch_ = new TextureFileWatch(this);
+    connect(textureWatch_, &TextureFileWatch::changed, this, [this](const QStringList& names) {
+        logInfo(tr("The file of texture %1 changed on disk; the scene renders with it again.")
+                    .arg(names.join(", ")));
+        Q_EMIT texturesChangedOnDisk();
+        requestPreview();
+    });
+    connect(doc_, &StudioDocument::changed, this,
+            [this](bool) { textureWatch_->watch(*doc_->snapshot()); });
     connect(doc_, &StudioDocument::reset, this, [this] {
+        textureWatch_->watch(*doc_->snapshot());
         watchSceneFile();
         lastRenderPath_.clear();  // Render Image proposes the new scene's own name
         if (statsDock_)

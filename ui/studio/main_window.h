@@ -11,7 +11,6 @@
 // below.
 #pragma once
 
-#include <QDateTime>
 #include <QLabel>
 #include <QLockFile>
 #include <QMainWindow>
@@ -21,6 +20,7 @@
 #include <memory>
 
 #include "image/image.h"
+#include "studio/disk_stamp.h"
 #include "studio/document.h"
 #include "studio/preferences.h"
 #include "studio/viewport_link.h"
@@ -44,6 +44,7 @@ class StatsDock;
 class LogDock;
 class PreviewRenderer;
 class ImageRender;
+class TextureFileWatch;
 struct ImageRenderSettings;
 
 class MainWindow : public QMainWindow {
@@ -132,6 +133,9 @@ Q_SIGNALS:
     void preferencesChanged(const irt::studio::Preferences& prefs);
     /// The preview rendered a frame (used by --screenshot before the viewport exists).
     void previewFrameShown();
+    /// Another program changed the file of one of the scene's textures: the scene must be
+    /// built again (the viewport then keeps what the new texels do not reach).
+    void texturesChangedOnDisk();
 
 public Q_SLOTS:
     /// Selects an object by display name (a pick in the viewport).
@@ -205,21 +209,12 @@ private:
     QImage previewImage_;
     std::shared_ptr<const Image> shownImage_;
     QTimer autosaveTimer_;
-    /// What the scene's file held when last looked at (its hash decides "changed"; the
-    /// size and the times, which a write always moves, spare reading an unchanged file).
-    struct DiskStamp {
-        bool exists = false;
-        qint64 size = -1;
-        QDateTime modified;  ///< what a program may set back (touch -r, cp -p)
-        QDateTime changed;   ///< the inode's change time, which no program sets
-        QByteArray hash;
-    };
-    DiskStamp disk_;
+    DiskStamp disk_;  ///< what the scene's file held when last looked at
     QFileSystemWatcher* sceneWatcher_ = nullptr;
+    TextureFileWatch* textureWatch_ = nullptr;  ///< the scene's texture files
     QTimer sceneCheckTimer_;           ///< one check for a burst of changes (a save in steps)
     QTimer sceneFolderPoll_;           ///< looks again while the scene's folder is gone
     QPointer<QMessageBox> reloadBox_;  ///< askToReload's question, while it is open
-    static DiskStamp stampOf(const QFileInfo& info, QByteArray hash);
     bool viewportInstalled_ = false;
     bool terminating_ = false;       ///< terminate() is closing the window
     bool offeringRecovery_ = false;  ///< offerRecovery's question is open

@@ -5,7 +5,6 @@
 // the watch on the open scene's file, which asks whether to reload it when another program
 // changes it.
 #include <QAbstractSpinBox>
-#include <QCryptographicHash>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFile>
@@ -196,22 +195,6 @@ void MainWindow::rebuildRecentMenu() {
     recentMenu_->setEnabled(!recent.isEmpty());
 }
 
-namespace {
-
-/// The SHA-1 of the file's bytes; none when it cannot be read.
-std::optional<QByteArray> hashOf(const QString& path) {
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly))
-        return std::nullopt;
-    return QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha1);
-}
-
-}  // namespace
-
-MainWindow::DiskStamp MainWindow::stampOf(const QFileInfo& info, QByteArray hash) {
-    return {true, info.size(), info.lastModified(), info.metadataChangeTime(), std::move(hash)};
-}
-
 void MainWindow::watchSceneFile() {
     const QStringList watched = sceneWatcher_->files() + sceneWatcher_->directories();
     if (!watched.isEmpty())
@@ -233,7 +216,7 @@ void MainWindow::watchSceneFile() {
     if (!info.exists())
         return;
     sceneWatcher_->addPath(path);
-    disk_ = stampOf(info, hashOf(path).value_or(QByteArray()));
+    disk_ = DiskStamp::of(info, fileHash(path).value_or(QByteArray()));
 }
 
 void MainWindow::checkSceneFile() {
@@ -263,14 +246,13 @@ void MainWindow::checkSceneFile() {
     // A file replaced by a rename is a new file, which the watch on the old one missed.
     if (!sceneWatcher_->files().contains(path))
         sceneWatcher_->addPath(path);
-    if (disk_.exists && info.size() == disk_.size && info.lastModified() == disk_.modified &&
-        info.metadataChangeTime() == disk_.changed)
+    if (disk_.untouched(info))
         return;  // the folder changed, not the file
-    const std::optional<QByteArray> hash = hashOf(path);
+    const std::optional<QByteArray> hash = fileHash(path);
     if (!hash)
         return;  // being written, or unreadable: the next change looks again
     const bool same = *hash == disk_.hash;
-    disk_ = stampOf(info, *hash);
+    disk_ = DiskStamp::of(info, *hash);
     if (!same && !reloadBox_)
         askToReload();
 }

@@ -379,10 +379,15 @@ void Viewport::stopRendering() {
 void Viewport::renderAgain() {
     // After a failed build, F5 tries the build again (a texture may have been fixed on disk).
     if (!buildError_.isEmpty() && scene_) {
-        setScene(scene_, false);
+        rebuildScene();
         return;
     }
     restart();
+}
+
+void Viewport::rebuildScene() {
+    if (scene_)
+        setScene(scene_, false);
 }
 
 bool Viewport::rendering() const {

@@ -101,8 +101,13 @@ public:
     /// Stops rendering: the frame in flight is cancelled and the image on screen stays
     /// (renderStopped). The next camera move, edit, setting or renderAgain starts again.
     void stopRendering();
-    /// Renders the current view again, from its preview down to the user's ε.
+    /// Renders the current view again, from its preview down to the user's ε; after a scene
+    /// that could not be built, builds it again first (rebuildScene).
     void renderAgain();
+    /// Builds the scene again from its files (a texture rewritten on disk) and renders it,
+    /// as after an edit: the interpolants the new texels reach are dropped (diffScenes
+    /// compares them), the rest are kept.
+    void rebuildScene();
     /// Whether a frame is being rendered or is about to be.
     bool rendering() const;
     /// Whether the pane shows the refined frame of the last request and nothing more is
