@@ -29,6 +29,7 @@
 
 #include "edit/scene_edits.h"
 #include "scene/load.h"
+#include "studio_bench.h"
 #include "util/allocator.h"
 #include "viewport/viewport.h"
 
@@ -87,16 +88,7 @@ class Timed {
 public:
     Timed(QApplication& app, const ViewportSettings& settings, int width, int height)
         : app_(app), width_(width), height_(height) {
-        viewport_.setSettings(settings);
-        viewport_.show();
-        viewport_.resize(width, height);
-        app.processEvents();
-        const QSize pane = viewport_.renderSize();
-        viewport_.resize(width + (width - pane.width()), height + (height - pane.height()));
-        app.processEvents();
-        // The viewport's log (whether the fast path has OpenGL, refused edits) to stderr.
-        QObject::connect(&viewport_, &Viewport::message,
-                         [](const QString& m) { std::fprintf(stderr, "%s\n", qPrintable(m)); });
+        bench::showViewport(app, viewport_, settings, width, height);
         QObject::connect(&viewport_, &Viewport::frameStats, [this](const ViewportStats& s) {
             const double t = double(clock_.nsecsElapsed()) / 1e6;
             if (s.preview && !sawPreview_) {

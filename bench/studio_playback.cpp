@@ -18,6 +18,7 @@
 
 #include "render/camera_path.h"
 #include "scene/load.h"
+#include "studio_bench.h"
 #include "viewport/viewport.h"
 
 #include <QApplication>
@@ -45,15 +46,7 @@ Run play(QApplication& app, const std::shared_ptr<const SceneDescription>& scene
     ViewportSettings settings;
     settings.mode = mode;
     settings.epsilon = scene->settings.epsilon;
-    viewport.setSettings(settings);
-    viewport.show();
-    viewport.resize(width, height);
-    app.processEvents();
-    const QSize pane = viewport.renderSize();
-    viewport.resize(width + (width - pane.width()), height + (height - pane.height()));
-    app.processEvents();
-    QObject::connect(&viewport, &Viewport::message,
-                     [](const QString& m) { std::fprintf(stderr, "%s\n", qPrintable(m)); });
+    bench::showViewport(app, viewport, settings, width, height);
     // The scene's own camera first, refined, so that each mode's playback starts from a
     // built scene and an idle worker.
     viewport.openScene(scene);
