@@ -6,6 +6,7 @@
 // file. Files saved in place and by rename both count; a file removed makes the scene
 // unrenderable, and put back it renders again without F5. A save of a file the scene does
 // not use changes nothing.
+#include <QDir>
 #include <QFile>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -119,9 +120,42 @@ private Q_SLOTS:
         QVERIFY(QFile::remove(wood));
         QVERIFY(failed.wait(20000));
         QVERIFY(failed.at(0).at(0).toString().contains("wood.png"));
+        QVERIFY(s.window.logDock()->toPlainText().contains(
+            "The file of texture wood is gone from disk"));
         closeErrorBoxes(s.window);
         generation = f->generation;
         QVERIFY(writeInPlace(wood, green));
+        f = waitForRebuild(s, generation);
+        QVERIFY(f);
+        QCOMPARE(againstFreshBase(*f, doc->description()).violations, std::uint64_t(0));
+
+        // The whole folder swapped by renames (an asset pack replaced): the new folder's
+        // files are watched from then on.
+        QDir folder(dir.path());
+        QVERIFY(QDir().mkpath(dir.filePath("new")));
+        for (const QString& name : QDir(dir.filePath("textures")).entryList(QDir::Files))
+            QVERIFY(QFile::copy(dir.filePath("textures/" + name), dir.filePath("new/" + name)));
+        generation = f->generation;
+        QVERIFY(folder.rename("textures", "old") && folder.rename("new", "textures"));
+        QTest::qWait(800);  // the same bytes: nothing to render again
+        QCOMPARE(s.viewport->latestFullFrame()->generation, generation);
+        QVERIFY(writeInPlace(wood, pngOf(dir, {0.2f, 0.3f, 0.9f})));
+        f = waitForRebuild(s, generation);
+        QVERIFY(f);
+        QCOMPARE(againstFreshBase(*f, doc->description()).violations, std::uint64_t(0));
+
+        // The folder removed, then made again with the file: it renders again on its own.
+        const QByteArray blue = [&] {
+            QFile file(wood);
+            return file.open(QIODevice::ReadOnly) ? file.readAll() : QByteArray();
+        }();
+        failed.clear();
+        QVERIFY(folder.rename("textures", "gone"));
+        QVERIFY(failed.wait(20000));
+        closeErrorBoxes(s.window);
+        generation = f->generation;
+        QVERIFY(folder.rename("gone", "textures"));
+        QVERIFY(writeInPlace(wood, blue));  // back as it was: still a file to build again
         f = waitForRebuild(s, generation);
         QVERIFY(f);
         QCOMPARE(againstFreshBase(*f, doc->description()).violations, std::uint64_t(0));

@@ -108,7 +108,8 @@ TEST(SceneChange, ATextureFileRewrittenOnDiskChangesItsMaterials) {
     // Built again from unchanged files: nothing changed.
     EXPECT_FALSE(diffScenes(desc, before, desc, Scene(desc)).any());
 
-    Image red(4, 4);
+    // Of the same size, so that only the texels tell the files apart.
+    Image red = readImage(dir / "textures" / "wood.png");
     for (auto& p : red.pixels()) p = {0.9f, 0.1f, 0.1f};
     writeImage(red, dir / "textures" / "wood.png");
     const Scene after(desc);

@@ -120,12 +120,19 @@ MainWindow::MainWindow(QWidget* parent)
     connect(sceneWatcher_, &QFileSystemWatcher::directoryChanged, this, checkSoon);
     // Texture files another program saves render again, as an edit of the texture would.
     textureWatch_ = new TextureFileWatch(this);
-    connect(textureWatch_, &TextureFileWatch::changed, this, [this](const QStringList& names) {
-        logInfo(tr("The file of texture %1 changed on disk; the scene renders with it again.")
-                    .arg(names.join(", ")));
-        Q_EMIT texturesChangedOnDisk();
-        requestPreview();
-    });
+    connect(textureWatch_, &TextureFileWatch::changed, this,
+            [this](const QStringList& rewritten, const QStringList& removed) {
+                if (!rewritten.isEmpty())
+                    logInfo(tr("The file of texture %1 changed on disk; the scene renders "
+                               "with it again.")
+                                .arg(rewritten.join(", ")));
+                if (!removed.isEmpty())
+                    logInfo(tr("The file of texture %1 is gone from disk; the scene renders "
+                               "again once it is back.")
+                                .arg(removed.join(", ")));
+                Q_EMIT texturesChangedOnDisk();
+                requestPreview();
+            });
     connect(doc_, &StudioDocument::changed, this,
             [this](bool) { textureWatch_->watch(*doc_->snapshot()); });
     connect(doc_, &StudioDocument::reset, this, [this] {
