@@ -117,9 +117,10 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
             }
             window.showError(QObject::tr("Cannot render the scene"),
                              what + QObject::tr("\n\nFix the scene, or undo the edit that broke it "
-                                                "(Ctrl+Z): the viewport renders again once the "
-                                                "scene builds (F5 tries again after a file is "
-                                                "fixed on disk)."));
+                                                "(Ctrl+Z), or put back a texture file that "
+                                                "went: the viewport renders again once the "
+                                                "scene builds (a texture file is followed on "
+                                                "disk; F5 tries the build again)."));
         });
     QObject::connect(viewport, &ui::Viewport::frameStats, &window,
                      [&window, failing](const ui::ViewportStats&) {
