@@ -249,8 +249,7 @@ private:
         QElapsedTimer clock;                   ///< since the first frame was asked for
         qint64 lastShownMs = 0;                ///< clock's time when the last frame was shown
         qint64 lastAskedMs = 0;                ///< clock's time when the last frame was asked for
-        int shown = 0;                         ///< frames shown so far
-        int onScreen = 0;                      ///< the frame on screen (from 1; 0: none yet)
+        int onScreen = 0;  ///< the frame on screen, from 1 (0: none yet), so the frames shown
         double fast = 0, interpolated = 0, slow = 0, background = 0;  ///< sums of fractions
         bool interp = true;  ///< every frame shown was an interp frame
         int width = 0, height = 0;

@@ -67,7 +67,6 @@ void Viewport::playFrame() {
 }
 
 void Viewport::playbackShown(const ViewportStats& s) {
-    ++play_.shown;
     play_.lastShownMs = play_.clock.elapsed();
     play_.width = s.width;
     play_.height = s.height;
@@ -106,11 +105,11 @@ void Viewport::endPlayback(bool restoreCamera, const QString& why) {
                        ? QString("Viewport: played path '%1': %2 frames").arg(done.path).arg(frames)
                        : QString("Viewport: playback of path '%1' %2 after %3 of %4 frames")
                              .arg(done.path, why)
-                             .arg(done.shown)
+                             .arg(done.onScreen)
                              .arg(frames);
-    if (done.shown > 0) {
+    if (done.onScreen > 0) {
         const double seconds = std::max(1e-3, done.lastShownMs / 1000.0);
-        const double n = done.shown;
+        const double n = done.onScreen;
         text += QString(" at %1×%2 in %3 s (%4 frames a second)")
                     .arg(done.width)
                     .arg(done.height)
