@@ -3,9 +3,9 @@
 // The open scene's file changed by another program: the studio asks whether to reload it
 // (Keep is the default with unsaved changes, typing not entered yet included, and keeping
 // makes the scene unsaved), says when it has gone (the scene is unsaved then), watches a
-// folder made again, sees a rewrite that put the time back, closes the question when a
-// save answers it, and never asks about its own saves, even when another program replaced
-// the file by a rename before.
+// folder made again or swapped for another by renames, sees a rewrite that put the time
+// back, closes the question when a save answers it, and never asks about its own saves,
+// even when another program replaced the file by a rename before.
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
@@ -241,6 +241,26 @@ private Q_SLOTS:
         QCOMPARE(radius(window), 0.5);
         QVERIFY(writeInPlace(path, sphereWithRadius("0.25")));
         QVERIFY(asked(window));
+    }
+
+    void aFolderSwappedByRenamesIsWatchedFromThenOn() {
+        // A checkout or a sync tool that replaces the scene's folder by renames: the
+        // watches on the old folder and its file go with it, and a later change must ask.
+        QTemporaryDir root;
+        QDir top(root.path());
+        const QString path = root.filePath("scenes/scene.json");
+        QVERIFY(top.mkpath("scenes") && top.mkpath("new"));
+        QVERIFY(QFile::copy(kSphere, path));
+        QVERIFY(QFile::copy(kSphere, root.filePath("new/scene.json")));
+        MainWindow window;
+        QVERIFY(window.openFile(path, false));
+        QVERIFY(top.rename("scenes", "old") && top.rename("new", "scenes"));
+        QTest::qWait(1000);  // the same bytes: nothing to ask
+        QVERIFY(!questionOf(window));
+        QVERIFY(!window.document()->isModified());
+        QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
+        QVERIFY(reloadWhenAsked(window));
+        QCOMPARE(radius(window), 0.5);
     }
 
     void aRewriteThatPutsTheTimeBackIsSeen() {

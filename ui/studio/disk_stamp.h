@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
-// What a file on disk held when the studio last looked at it, for the watches on the open
-// scene's file (MainWindow) and on its texture files (TextureFileWatch): the hash of its
+// What a file on disk held when the studio last looked at it, for WatchedFile (path_watch.h),
+// which the watches on the open scene's file and its texture files share: the hash of its
 // bytes decides "changed"; its size and times, which a write always moves, spare reading a
 // file that was not written.
 #pragma once

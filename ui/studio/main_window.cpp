@@ -10,7 +10,6 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QFileSystemWatcher>
 #include <QKeyEvent>
 #include <QLineEdit>
 #include <QMenuBar>
@@ -28,6 +27,7 @@
 #include "studio/lights_dock.h"
 #include "studio/log_dock.h"
 #include "studio/materials_dock.h"
+#include "studio/path_watch.h"
 #include "studio/paths_dock.h"
 #include "studio/preview_renderer.h"
 #include "studio/properties_dock.h"
@@ -108,16 +108,8 @@ MainWindow::MainWindow(QWidget* parent)
         Q_EMIT documentChanged(doc_->snapshot(), cameraOnly);
         requestPreview();
     });
-    sceneWatcher_ = new QFileSystemWatcher(this);
-    sceneCheckTimer_.setSingleShot(true);
-    sceneCheckTimer_.setInterval(250);
-    connect(&sceneCheckTimer_, &QTimer::timeout, this, &MainWindow::checkSceneFile);
-    sceneFolderPoll_.setSingleShot(true);
-    sceneFolderPoll_.setInterval(2000);
-    connect(&sceneFolderPoll_, &QTimer::timeout, this, &MainWindow::checkSceneFile);
-    auto checkSoon = [this] { sceneCheckTimer_.start(); };
-    connect(sceneWatcher_, &QFileSystemWatcher::fileChanged, this, checkSoon);
-    connect(sceneWatcher_, &QFileSystemWatcher::directoryChanged, this, checkSoon);
+    sceneWatch_ = new PathWatch(this);
+    connect(sceneWatch_, &PathWatch::look, this, &MainWindow::checkSceneFile);
     // Texture files another program saves render again, as an edit of the texture would.
     textureWatch_ = new TextureFileWatch(this);
     connect(textureWatch_, &TextureFileWatch::changed, this,

@@ -20,13 +20,11 @@
 #include <memory>
 
 #include "image/image.h"
-#include "studio/disk_stamp.h"
 #include "studio/document.h"
+#include "studio/path_watch.h"
 #include "studio/preferences.h"
 #include "studio/viewport_link.h"
 
-class QFileInfo;
-class QFileSystemWatcher;
 class QMenu;
 
 namespace irt::studio {
@@ -173,12 +171,13 @@ private:
     void addRecent(const QString& path);
     void removeRecent(const QString& path);
     void rebuildRecentMenu();
-    /// Watches the open scene's file, and its folder (a program that saves by replacing the
-    /// file ends a watch on the file alone), and remembers what the file holds now.
+    /// Watches the open scene's file (PathWatch: the file, its folder and the folder's
+    /// parent), and remembers what the file holds now.
     void watchSceneFile();
     /// The scene's file or its folder changed on disk: if the file no longer holds what it
     /// held when opened, saved or last asked about, asks whether to reload it (askToReload).
-    /// A file that has gone is said in the log and the status bar.
+    /// A file that has gone is said in the log and the status bar. A change counts once two
+    /// looks agree on it (WatchedFile), so a file half written is not asked about.
     void checkSceneFile();
     /// A window-modal box that does not block, named "sceneChangedBox", with buttons named
     /// "reload" and "keep". Keep is the default when there are unsaved changes, and keeping
@@ -209,12 +208,10 @@ private:
     QImage previewImage_;
     std::shared_ptr<const Image> shownImage_;
     QTimer autosaveTimer_;
-    DiskStamp disk_;  ///< what the scene's file held when last looked at
-    QFileSystemWatcher* sceneWatcher_ = nullptr;
+    WatchedFile disk_;  ///< what the scene's file held when opened, saved or last asked about
+    PathWatch* sceneWatch_ = nullptr;
     TextureFileWatch* textureWatch_ = nullptr;  ///< the scene's texture files
-    QTimer sceneCheckTimer_;           ///< one check for a burst of changes (a save in steps)
-    QTimer sceneFolderPoll_;           ///< looks again while the scene's folder is gone
-    QPointer<QMessageBox> reloadBox_;  ///< askToReload's question, while it is open
+    QPointer<QMessageBox> reloadBox_;           ///< askToReload's question, while it is open
     bool viewportInstalled_ = false;
     bool terminating_ = false;       ///< terminate() is closing the window
     bool offeringRecovery_ = false;  ///< offerRecovery's question is open

@@ -196,65 +196,42 @@ void MainWindow::rebuildRecentMenu() {
 }
 
 void MainWindow::watchSceneFile() {
-    const QStringList watched = sceneWatcher_->files() + sceneWatcher_->directories();
-    if (!watched.isEmpty())
-        sceneWatcher_->removePaths(watched);
-    sceneCheckTimer_.stop();
-    sceneFolderPoll_.stop();
     if (reloadBox_) {
         // Opened or saved since it asked (from a dialog that was open already): the file
         // holds what the studio has now, and the question no longer applies.
         reloadBox_->disconnect(this);
         reloadBox_->close();
     }
-    disk_ = DiskStamp();
     const QString path = doc_->filePath();
-    if (path.isEmpty())
-        return;
-    const QFileInfo info(path);
-    sceneWatcher_->addPath(info.absolutePath());
-    if (!info.exists())
-        return;
-    sceneWatcher_->addPath(path);
-    disk_ = DiskStamp::of(info, fileHash(path).value_or(QByteArray()));
+    disk_ = path.isEmpty() ? WatchedFile() : WatchedFile::of(path);
+    sceneWatch_->setFiles(path.isEmpty() ? QStringList() : QStringList{path});
 }
 
 void MainWindow::checkSceneFile() {
     const QString path = doc_->filePath();
     if (path.isEmpty() || terminating_)
         return;
-    const QFileInfo info(path);
-    // A folder removed and made again is a new folder, which the watch on the old one
-    // missed; while there is none, only a look now and then finds it back.
-    const QString folder = info.absolutePath();
-    if (!QFileInfo(folder).isDir())
-        sceneFolderPoll_.start();
-    else if (!sceneWatcher_->directories().contains(folder))
-        sceneWatcher_->addPath(folder);
-    if (!info.exists()) {
-        if (disk_.exists) {
-            disk_.exists = false;  // the hash stays: the same bytes back are no change
+    switch (disk_.look(path)) {
+        case WatchedFile::Seen::Nothing:
+        case WatchedFile::Seen::Restored:  // the same bytes back: nothing to ask
+            break;
+        case WatchedFile::Seen::Unsettled:
+            sceneWatch_->lookAgainSoon();
+            break;
+        case WatchedFile::Seen::Removed: {
             // The studio holds the only copy now: closing must ask.
             doc_->setFileChanged();
             const QString text =
                 tr("%1 was removed or renamed on disk; Save writes it again.").arg(path);
             logInfo(text);
             statusBar()->showMessage(text, 8000);
+            break;
         }
-        return;
+        case WatchedFile::Seen::Rewritten:
+            if (!reloadBox_)
+                askToReload();
+            break;
     }
-    // A file replaced by a rename is a new file, which the watch on the old one missed.
-    if (!sceneWatcher_->files().contains(path))
-        sceneWatcher_->addPath(path);
-    if (disk_.untouched(info))
-        return;  // the folder changed, not the file
-    const std::optional<QByteArray> hash = fileHash(path);
-    if (!hash)
-        return;  // being written, or unreadable: the next change looks again
-    const bool same = *hash == disk_.hash;
-    disk_ = DiskStamp::of(info, *hash);
-    if (!same && !reloadBox_)
-        askToReload();
 }
 
 void MainWindow::askToReload() {
