@@ -104,10 +104,14 @@ int runReplay(const ReplayArgs& args) {
     const EditScript script = loadEditScript(args.script);
     const FrameFiles frameFiles{"frame_", 3, 0, int(script.steps.size()), {".png"}};
     requireFramesWritable(args.outDir, frameFiles, args.stats);
+    // The description `scene` was built from; the document's may be ahead by camera moves.
+    std::shared_ptr<const SceneDescription> desc = doc.snapshot();
+    nlohmann::json descJson = doc.json();  // its canonical JSON, for diffScenes
+    std::unique_ptr<Scene> scene = std::make_unique<Scene>(*desc);
     {
         // Every step must apply, validate and build before anything renders or is written.
         // Building finds what validating cannot: a texture that does not decode, a shape
-        // that rounds to nothing.
+        // that rounds to nothing. Each shares the textures `scene` decoded (texture.h).
         SceneDocument trial = doc;
         for (std::size_t i = 0; i < script.steps.size(); ++i) {
             const AppliedEdit applied = applyEditStep(trial, script, i);
@@ -121,10 +125,6 @@ int runReplay(const ReplayArgs& args) {
     const double epsilon = args.epsilon.value_or(settings.epsilon);
     const int frames = int(script.steps.size()) + 1;
 
-    // The description `scene` was built from; the document's may be ahead by camera moves.
-    std::shared_ptr<const SceneDescription> desc = doc.snapshot();
-    nlohmann::json descJson = doc.json();  // its canonical JSON, for diffScenes
-    std::unique_ptr<Scene> scene = std::make_unique<Scene>(*desc);
     RenderOptions options;
     options.threads = args.threads;
     const auto threadAllowance = allowThreads(args.threads);

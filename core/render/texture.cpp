@@ -1,7 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "render/texture.h"
 
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <cmath>
+#include <ctime>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "image/image.h"
@@ -15,35 +22,89 @@ int wrap(int i, int n) {
     return r < 0 ? r + n : r;
 }
 
-}  // namespace
+/// Decoded texels stay in the floats they are decoded to (half the memory of Colors); a
+/// lookup widens them.
+using Texels = std::vector<glm::vec3>;
 
-Texture Texture::fromPixels(int width, int height, std::vector<Color> pixels) {
-    if (width <= 0 || height <= 0 || pixels.size() != size_t(width) * size_t(height))
-        throw ImageError("texture: pixel count does not match its size");
-    Texture t;
-    t.kind_ = TextureDesc::Kind::File;
-    t.width_ = width;
-    t.height_ = height;
-    t.pixels_ = std::move(pixels);
-    return t;
-}
+/// How long past its last change a file's decode is kept (FileIdentity::settled): the clock
+/// the file system stamps times from ticks every few milliseconds (every 2 s on FAT).
+constexpr double kSettledSeconds = 3.0;
 
-bool Texture::sameContent(const Texture& other) const {
-    if (kind_ != other.kind_)
-        return false;
-    if (isChecker())
-        return checker_ == other.checker_ && checkerScale_ == other.checkerScale_;
-    return width_ == other.width_ && height_ == other.height_ && pixels_ == other.pixels_;
-}
+/// What tells one state of a file from another without reading it: a write moves its
+/// inode change time (which no program can set back), a rename over it its inode.
+struct FileIdentity {
+    dev_t device = 0;
+    ino_t inode = 0;
+    off_t size = 0;
+    timespec modified{}, changed{};
 
-Texture Texture::make(const std::string& name, const TextureDesc& desc) {
-    if (desc.kind == TextureDesc::Kind::Checker) {
-        Texture t;
-        t.kind_ = TextureDesc::Kind::Checker;
-        t.checker_ = desc.checkerColors;
-        t.checkerScale_ = desc.checkerScale;
-        return t;
+    static std::optional<FileIdentity> of(const std::filesystem::path& path) {
+        struct stat st {};
+        if (::stat(path.c_str(), &st) != 0)
+            return std::nullopt;
+        return FileIdentity{st.st_dev, st.st_ino, st.st_size, st.st_mtim, st.st_ctim};
     }
+    bool operator==(const FileIdentity& o) const {
+        auto same = [](const timespec& a, const timespec& b) {
+            return a.tv_sec == b.tv_sec && a.tv_nsec == b.tv_nsec;
+        };
+        return device == o.device && inode == o.inode && size == o.size &&
+               same(modified, o.modified) && same(changed, o.changed);
+    }
+    /// Whether the file's last change is long enough past that a later write must move its
+    /// times: a write in the file system clock's tick of the last one could leave them as
+    /// they were. A time in the future (a clock set back, a remote file system's skew) is
+    /// not settled.
+    bool settled() const {
+        timespec now{};
+        ::clock_gettime(CLOCK_REALTIME, &now);
+        auto seconds = [](const timespec& t) {
+            return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+        };
+        return seconds(now) - std::max(seconds(modified), seconds(changed)) >= kSettledSeconds;
+    }
+};
+
+/// The texels decoded from each file, by resolved path, while some texture holds them
+/// (weak references: the cache keeps nothing alive). Every thread that builds scenes uses
+/// it (the studio's viewport, preview and image render): the map is under the mutex, and
+/// the texels are immutable.
+class TexelCache {
+public:
+    static TexelCache& instance() {
+        static TexelCache cache;
+        return cache;
+    }
+    /// The texels of the file at `path` if it is as it was when they were kept.
+    std::shared_ptr<const Texels> find(const std::string& path, const FileIdentity& id, int& width,
+                                       int& height) {
+        std::lock_guard lock(mutex_);
+        const auto it = entries_.find(path);
+        if (it == entries_.end() || !(it->second.id == id))
+            return nullptr;
+        width = it->second.width;
+        height = it->second.height;
+        return it->second.texels.lock();
+    }
+    void keep(const std::string& path, const FileIdentity& id, int width, int height,
+              const std::shared_ptr<const Texels>& texels) {
+        std::lock_guard lock(mutex_);
+        std::erase_if(entries_, [](const auto& e) { return e.second.texels.expired(); });
+        entries_[path] = {id, width, height, texels};
+    }
+
+private:
+    struct Entry {
+        FileIdentity id;
+        int width = 0, height = 0;
+        std::weak_ptr<const Texels> texels;
+    };
+    std::mutex mutex_;
+    std::map<std::string, Entry> entries_;
+};
+
+/// Reads the image's texels and checks them. Throws ImageError naming the file and texture.
+Texels decode(const std::string& name, const TextureDesc& desc, int& width, int& height) {
     Image img;
     try {
         img = readImage(desc.resolvedPath);
@@ -62,12 +123,67 @@ Texture Texture::make(const std::string& name, const TextureDesc& desc) {
                                  ": a texture's values must be finite, from 0 to 1e15 (texture '" +
                                  name + "')");
         }
-    std::vector<Color> pixels(img.pixels().begin(), img.pixels().end());
-    return fromPixels(img.width(), img.height(), std::move(pixels));
+    width = img.width();
+    height = img.height();
+    return Texels(img.pixels().begin(), img.pixels().end());
+}
+
+}  // namespace
+
+Texture Texture::fromPixels(int width, int height, std::vector<glm::vec3> pixels) {
+    if (width <= 0 || height <= 0 || pixels.size() != size_t(width) * size_t(height))
+        throw ImageError("texture: pixel count does not match its size");
+    Texture t;
+    t.kind_ = TextureDesc::Kind::File;
+    t.width_ = width;
+    t.height_ = height;
+    t.pixels_ = std::make_shared<const Texels>(std::move(pixels));
+    t.texels_ = t.pixels_->data();
+    return t;
+}
+
+bool Texture::sharesTexels(const Texture& other) const {
+    return pixels_ && pixels_ == other.pixels_;
+}
+
+bool Texture::sameContent(const Texture& other) const {
+    if (kind_ != other.kind_)
+        return false;
+    if (isChecker())
+        return checker_ == other.checker_ && checkerScale_ == other.checkerScale_;
+    return width_ == other.width_ && height_ == other.height_ &&
+           (sharesTexels(other) || *pixels_ == *other.pixels_);
+}
+
+Texture Texture::make(const std::string& name, const TextureDesc& desc) {
+    if (desc.kind == TextureDesc::Kind::Checker) {
+        Texture t;
+        t.kind_ = TextureDesc::Kind::Checker;
+        t.checker_ = desc.checkerColors;
+        t.checkerScale_ = desc.checkerScale;
+        return t;
+    }
+    // A file that has not changed since a texture still held its decode is not read again.
+    const std::string key = desc.resolvedPath.string();
+    const std::optional<FileIdentity> before = FileIdentity::of(desc.resolvedPath);
+    Texture t;
+    t.kind_ = TextureDesc::Kind::File;
+    if (before)
+        t.pixels_ = TexelCache::instance().find(key, *before, t.width_, t.height_);
+    if (!t.pixels_) {
+        t.pixels_ = std::make_shared<const Texels>(decode(name, desc, t.width_, t.height_));
+        // Kept only when nothing wrote the file while it was read, and when a later write
+        // must show in its times.
+        const std::optional<FileIdentity> after = FileIdentity::of(desc.resolvedPath);
+        if (before && after && *before == *after && after->settled())
+            TexelCache::instance().keep(key, *after, t.width_, t.height_, t.pixels_);
+    }
+    t.texels_ = t.pixels_->data();
+    return t;
 }
 
 Color Texture::texel(int x, int y) const {
-    return pixels_[size_t(wrap(y, height_)) * width_ + size_t(wrap(x, width_))];
+    return Color(texels_[size_t(wrap(y, height_)) * width_ + size_t(wrap(x, width_))]);
 }
 
 std::array<long, 2> Texture::checkIndex(const Vec2& uv) const {

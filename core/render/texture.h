@@ -5,8 +5,17 @@
 // wrapping and no mip-mapping, as the reference tracer specifies. Images with integer
 // pixels (PNG, JPEG, ...) are taken as sRGB-encoded and linearised on load; float images
 // (EXR, HDR) are taken as linear.
+//
+// An image's decoded texels are shared: every scene built from one description (the studio
+// builds one per edit, the preview another) holds the same immutable texels, and a file
+// whose bytes cannot have changed since it was last decoded is not decoded again (texture.cpp,
+// TexelCache). A file counts as unchanged while its device, inode, size, modification and
+// inode change times are what they were; since a write within one tick of the file
+// system's clock could leave the times as they were, only a file last changed 3 s or more
+// before it was decoded is kept.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "geometry/ray.h"
@@ -19,7 +28,7 @@ public:
     /// Loads the image or sets up the checker. Throws ImageError naming the file.
     static Texture make(const std::string& name, const TextureDesc& desc);
     /// An image texture from linear RGB pixels, row 0 at the top.
-    static Texture fromPixels(int width, int height, std::vector<Color> pixels);
+    static Texture fromPixels(int width, int height, std::vector<glm::vec3> pixels);
 
     /// The linear RGB value at (u,v); v = 0 is the image's bottom row.
     Color lookup(const Vec2& uv) const;
@@ -39,14 +48,18 @@ public:
     int height() const { return height_; }
 
     /// Whether the two give the same value at every (u,v): the same kind, and the same
-    /// texels (compared exactly: a file rewritten on disk decodes to other texels under the
-    /// same description) or the same checker.
+    /// texels (compared exactly, unless shared: a file rewritten on disk decodes to other
+    /// texels under the same description) or the same checker.
     bool sameContent(const Texture& other) const;
+    /// Whether the two images hold one decode's texels (not a copy of them).
+    bool sharesTexels(const Texture& other) const;
 
 private:
     TextureDesc::Kind kind_ = TextureDesc::Kind::Checker;
     int width_ = 0, height_ = 0;
-    std::vector<Color> pixels_;  ///< row-major, row 0 at the top
+    /// Row-major, row 0 at the top; immutable, and shared by the textures made of one decode.
+    std::shared_ptr<const std::vector<glm::vec3>> pixels_;
+    const glm::vec3* texels_ = nullptr;  ///< pixels_->data(), read at every lookup
     std::array<Color, 2> checker_{Color{0.0}, Color{1.0}};
     double checkerScale_ = 1.0;
 };

@@ -3,11 +3,13 @@
 #include <sys/stat.h>
 
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
@@ -343,10 +345,53 @@ TEST(Texture, RefusesValuesNoColourMayHaveAndImagesTooLarge) {
     fs::remove_all(dir);
 }
 
+/// Writes a 4 × 4 binary PPM of one 8-bit colour at `path`, in place (the same inode, and
+/// the same size whatever the colour).
+void writeFlatInPlace(const fs::path& path, unsigned char r, unsigned char g, unsigned char b) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << "P6\n4 4\n255\n";
+    for (int i = 0; i < 16; ++i) out << r << g << b;
+}
+
+TEST(Texture, ScenesShareTheTexelsOfAFileThatCannotHaveChangedSinceItWasDecoded) {
+    const fs::path dir = tempDir("texshare");
+    TextureDesc d;
+    d.kind = TextureDesc::Kind::File;
+    d.resolvedPath = dir / "wood.ppm";
+    writeFlatInPlace(d.resolvedPath, 128, 128, 128);
+    // Just written: a write in the same tick of the file system's clock could leave its
+    // times as they are, so each texture decodes it afresh.
+    const Texture fresh = Texture::make("wood", d);
+    const Texture again = Texture::make("wood", d);
+    EXPECT_FALSE(again.sharesTexels(fresh));
+    EXPECT_TRUE(again.sameContent(fresh));
+
+    // Past that, a texture made of it shares the decode of one that still holds it.
+    std::this_thread::sleep_for(std::chrono::milliseconds(3100));
+    const Texture first = Texture::make("wood", d);
+    const Texture shared = Texture::make("wood", d);
+    EXPECT_TRUE(shared.sharesTexels(first));
+    EXPECT_TRUE(shared.sameContent(first));
+    EXPECT_FALSE(shared.sharesTexels(fresh));
+
+    // Rewritten in place with other texels, the same size, its time set back as cp -p does:
+    // only the inode's change time tells, and the next texture has the new texels at once.
+    const auto modified = fs::last_write_time(d.resolvedPath);
+    const auto size = fs::file_size(d.resolvedPath);
+    writeFlatInPlace(d.resolvedPath, 230, 25, 25);
+    fs::last_write_time(d.resolvedPath, modified);
+    ASSERT_EQ(fs::file_size(d.resolvedPath), size);
+    const Texture red = Texture::make("wood", d);
+    EXPECT_FALSE(red.sharesTexels(first));
+    EXPECT_FALSE(red.sameContent(first));
+    EXPECT_GT(red.texel(0, 0).x, 0.75);
+    EXPECT_NEAR(first.texel(0, 0).x, 0.216, 0.01);  // what a scene built before holds stays
+    fs::remove_all(dir);
+}
+
 TEST(Texture, BilinearBetweenTexelCentresWithBottomRowAtVZero) {
     // 2x2: top row red/green, bottom row blue/white.
-    const Texture t =
-        Texture::fromPixels(2, 2, {Color(1, 0, 0), Color(0, 1, 0), Color(0, 0, 1), Color(1, 1, 1)});
+    const Texture t = Texture::fromPixels(2, 2, {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}});
     auto near = [](const Color& a, const Color& b) { return glm::length(a - b) < 1e-12; };
     EXPECT_TRUE(near(t.lookup({0.25, 0.25}), Color(0, 0, 1)));     // bottom-left texel centre
     EXPECT_TRUE(near(t.lookup({0.75, 0.75}), Color(0, 1, 0)));     // top-right
