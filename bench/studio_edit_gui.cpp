@@ -32,6 +32,7 @@
 #include "studio/scene_dock.h"
 #include "studio/textures_dock.h"
 #include "studio/views_dock.h"
+#include "util/vector_state.h"
 
 using namespace irt;
 using namespace irt::studio;
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
         qputenv("QT_QPA_PLATFORM", "offscreen");
     qputenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT", "1");
     QApplication app(argc, argv);
+    irt::clearUpperVectorState();  // as irt-studio does
     const QString scene = argc > 1 ? QString::fromLocal8Bit(argv[1])
                                    : QStringLiteral(IRT_SOURCE_DIR "/scenes/museum.json");
     const int n = argc > 2 ? std::max(1, std::atoi(argv[2])) : 30;

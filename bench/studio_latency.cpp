@@ -31,6 +31,7 @@
 #include "scene/load.h"
 #include "studio_bench.h"
 #include "util/allocator.h"
+#include "util/vector_state.h"
 #include "viewport/viewport.h"
 
 #include <QApplication>
@@ -303,6 +304,7 @@ int main(int argc, char** argv) {
     if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
         qputenv("QT_QPA_PLATFORM", "offscreen");
     QApplication app(argc, argv);
+    irt::clearUpperVectorState();  // as irt-studio does
     const std::string path = argc > 1 ? argv[1] : "scenes/museum.json";
     const int edits = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
     const std::string mode = argc > 3 ? argv[3] : "interp";

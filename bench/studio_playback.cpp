@@ -19,6 +19,7 @@
 #include "render/camera_path.h"
 #include "scene/load.h"
 #include "studio_bench.h"
+#include "util/vector_state.h"
 #include "viewport/viewport.h"
 
 #include <QApplication>
@@ -96,6 +97,7 @@ int main(int argc, char** argv) {
     if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM"))
         qputenv("QT_QPA_PLATFORM", "offscreen");
     QApplication app(argc, argv);
+    irt::clearUpperVectorState();  // as irt-studio does
     const std::string file = argc > 1 ? argv[1] : "scenes/museum.json";
     const std::string pathName = argc > 2 ? argv[2] : "";
     const int frames = argc > 3 ? std::atoi(argv[3]) : 60;

@@ -5,6 +5,7 @@
 // nothing more rendering, saves a grab of the window and quits (for
 // tools/studio-screenshots.sh); `--debug-view NAME` and `--side-by-side` pick what the
 // viewport shows first. Without a display it says so and exits non-zero.
+#include "util/vector_state.h"
 #include "viewport/view_pane.h"
 #include "viewport/viewport.h"  // before Qt's keywords: its core headers include oneTBB
 
@@ -67,6 +68,9 @@ int main(int argc, char** argv) {
     }
     qtHandler = qInstallMessageHandler(platformStartHandler);
     QApplication app(argc, argv);
+    // Qt's start leaves the AVX upper state in use on this thread, which slows every SSE
+    // instruction after it here and in each thread started from here (util/vector_state.h).
+    irt::clearUpperVectorState();
     qInstallMessageHandler(qtHandler);  // a later qFatal is a bug, and aborts as usual
     // The Preferences offer more render threads than cores; oneTBB caps every arena at the
     // cores (with a warning) unless the process raises its limit.

@@ -22,6 +22,7 @@
 #include "scene/load.h"
 #include "studio/widgets.h"
 #include "util/error.h"
+#include "util/vector_state.h"
 
 namespace irt::studio {
 
@@ -203,6 +204,7 @@ bool ImageRender::start(std::shared_ptr<const SceneDescription> scene,
             Qt::QueuedConnection);
     };
     worker_ = std::thread([this, scene = std::move(scene), s = settings, cancel = cancel_, post] {
+        clearUpperVectorState();  // the thread starts with the GUI thread's registers
         try {
             const auto t0 = std::chrono::steady_clock::now();
             const Scene built(*scene);

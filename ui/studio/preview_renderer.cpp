@@ -6,6 +6,7 @@
 #include "render/camera.h"
 #include "render/scene.h"
 #include "util/error.h"
+#include "util/vector_state.h"
 
 namespace irt::studio {
 
@@ -71,6 +72,7 @@ void PreviewRenderer::run() {
             cancel_ = std::make_shared<CancelToken>();
             cancel = cancel_;
         }
+        clearUpperVectorState();  // as RenderController's worker does, for each request
         try {
             const SettingsDesc& s = job.scene->settings;
             int width = std::max(8, job.width);

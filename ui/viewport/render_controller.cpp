@@ -6,6 +6,7 @@
 
 #include "scene/save.h"
 #include "util/error.h"
+#include "util/vector_state.h"
 
 namespace irt::ui {
 
@@ -328,6 +329,9 @@ void RenderController::loop() {
             rendering_ = true;
             cancel_ = std::make_shared<CancelToken>();
         }
+        // The thread started with the GUI thread's registers, and a GL call may leave the
+        // AVX upper state in use: either would slow every SSE instruction of the request.
+        clearUpperVectorState();
         // Build for an edit, or for a first scene. A scene that failed to build fails again
         // from another camera (the camera is no part of the build): only a request that asks
         // for a rebuild (an edit, or F5 after fixing a file on disk) tries it again.
