@@ -3,9 +3,10 @@
 // The open scene's file changed by another program: the studio asks whether to reload it
 // (Keep is the default with unsaved changes, typing not entered yet included, and keeping
 // makes the scene unsaved), says when it has gone (the scene is unsaved then), watches a
-// folder made again or swapped for another by renames, sees a rewrite that put the time
-// back, closes the question when a save answers it, and never asks about its own saves,
-// even when another program replaced the file by a rename before.
+// folder made again or swapped for another by renames (through a link to it too), asks
+// about a linked file whose target comes back, is not held off by a busy parent folder,
+// sees a rewrite that put the time back, closes the question when a save answers it, and never asks
+// about its own saves, even when another program replaced the file by a rename before.
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
@@ -19,6 +20,7 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 #include <memory>
 #include <variant>
 
@@ -260,6 +262,73 @@ private Q_SLOTS:
         QVERIFY(!window.document()->isModified());
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
         QVERIFY(reloadWhenAsked(window));
+        QCOMPARE(radius(window), 0.5);
+    }
+
+    void aLinkedFolderSwappedAtItsTargetIsWatchedFromThenOn() {
+        // The scene opened through a link to its folder; the folder the link leads to is
+        // swapped for another by renames.
+        QTemporaryDir root;
+        QDir top(root.path());
+        QVERIFY(top.mkpath("data/proj") && top.mkpath("data/new") && top.mkpath("home"));
+        QVERIFY(QFile::copy(kSphere, root.filePath("data/proj/scene.json")));
+        QVERIFY(QFile::copy(kSphere, root.filePath("data/new/scene.json")));
+        QVERIFY(QFile::link(root.filePath("data/proj"), root.filePath("home/proj")));
+        const QString path = root.filePath("home/proj/scene.json");
+        MainWindow window;
+        QVERIFY(window.openFile(path, false));
+        QVERIFY(top.rename("data/proj", "data/old") && top.rename("data/new", "data/proj"));
+        QTest::qWait(1000);
+        QVERIFY(!questionOf(window));
+        QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
+        QVERIFY(reloadWhenAsked(window));
+        QCOMPARE(radius(window), 0.5);
+    }
+
+    void aLinkedFileWhoseTargetComesBackIsAskedAbout() {
+        QTemporaryDir root;
+        QDir top(root.path());
+        QVERIFY(top.mkpath("data") && top.mkpath("home"));
+        const QString target = root.filePath("data/real.json");
+        QVERIFY(QFile::copy(kSphere, target));
+        const QString path = root.filePath("home/scene.json");
+        QVERIFY(QFile::link(target, path));
+        MainWindow window;
+        QVERIFY(window.openFile(path, false));
+        QVERIFY(QFile::remove(target));
+        QTRY_VERIFY_WITH_TIMEOUT(
+            window.logDock()->toPlainText().contains("was removed or renamed on disk"), 10000);
+        QVERIFY(writeInPlace(target, sphereWithRadius("0.5")));
+        QVERIFY(reloadWhenAsked(window));
+        QCOMPARE(radius(window), 0.5);
+    }
+
+    void aBusyParentFolderDoesNotHoldTheQuestionOff() {
+        // A sync tool writing temporary files beside the scene's folder, every 100 ms.
+        QTemporaryDir root;
+        QDir top(root.path());
+        QVERIFY(top.mkpath("proj"));
+        const QString path = root.filePath("proj/scene.json");
+        QVERIFY(QFile::copy(kSphere, path));
+        MainWindow window;
+        QVERIFY(window.openFile(path, false));
+        QTimer noise;
+        int n = 0;
+        QObject::connect(&noise, &QTimer::timeout, [&] {
+            writeInPlace(root.filePath(".state.tmp"), QByteArray::number(++n));
+            QFile::remove(root.filePath("state"));
+            QFile::rename(root.filePath(".state.tmp"), root.filePath("state"));
+        });
+        noise.start(100);
+        QTest::qWait(300);
+        QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
+        QElapsedTimer clock;
+        clock.start();
+        while (!questionOf(window) && clock.elapsed() < 4000) QTest::qWait(20);
+        QVERIFY2(questionOf(window), "no question within 4 s while the parent folder is busy");
+        QVERIFY(noise.isActive());
+        noise.stop();
+        click(questionOf(window), "reload");
         QCOMPARE(radius(window), 0.5);
     }
 

@@ -213,10 +213,17 @@ void MainWindow::checkSceneFile() {
         return;
     switch (disk_.look(path)) {
         case WatchedFile::Seen::Nothing:
-        case WatchedFile::Seen::Restored:  // the same bytes back: nothing to ask
+            break;
+        case WatchedFile::Seen::Restored:
+            // The same bytes back: nothing to ask. It still counts as unsaved: the removal
+            // made it so, and so may a Keep This Version before it.
+            logInfo(tr("%1 is back on disk as it was.").arg(path));
             break;
         case WatchedFile::Seen::Unsettled:
             sceneWatch_->lookAgainSoon();
+            break;
+        case WatchedFile::Seen::Unreadable:
+            sceneWatch_->lookAgainLater();
             break;
         case WatchedFile::Seen::Removed: {
             // The studio holds the only copy now: closing must ask.

@@ -17,9 +17,22 @@ PathWatch::PathWatch(QObject* parent) : QObject(parent) {
     };
     connect(&lookTimer_, &QTimer::timeout, this, lookNow);
     connect(&folderPoll_, &QTimer::timeout, this, lookNow);
-    auto lookSoon = [this] { lookTimer_.start(); };
-    connect(&watcher_, &QFileSystemWatcher::fileChanged, this, lookSoon);
-    connect(&watcher_, &QFileSystemWatcher::directoryChanged, this, lookSoon);
+    retryPoll_.setSingleShot(true);
+    retryPoll_.setInterval(2000);
+    connect(&retryPoll_, &QTimer::timeout, this, lookNow);
+    connect(&watcher_, &QFileSystemWatcher::fileChanged, this, &PathWatch::lookSoon);
+    connect(&watcher_, &QFileSystemWatcher::directoryChanged, this, &PathWatch::lookSoon);
+}
+
+void PathWatch::lookSoon() {
+    // A burst's look waits for 250 ms of quiet, but no longer than kMaxDelayMs after the
+    // burst began: the parent folder's notices (a sync tool's temporary files) need never
+    // stop.
+    if (!lookTimer_.isActive())
+        burst_.start();
+    else if (burst_.elapsed() >= kMaxDelayMs)
+        return;  // it fires as it is
+    lookTimer_.start();
 }
 
 void PathWatch::setFiles(const QStringList& files) {
@@ -33,7 +46,7 @@ void PathWatch::rearm() {
         watcher_.removePaths(old);
     std::set<QString> paths;
     bool folderMissing = false;
-    for (const QString& path : files_) {
+    auto watchFile = [&](const QString& path) {
         const QFileInfo info(path);
         const QString folder = info.absolutePath();
         // The folder's own watch does not see the folder renamed away or replaced: its
@@ -47,6 +60,22 @@ void PathWatch::rearm() {
             folderMissing = true;
         if (info.exists())
             paths.insert(path);
+    };
+    for (const QString& path : files_) {
+        watchFile(path);
+        // Through symbolic links too: a link's target (even while it is gone), or the
+        // folder a linked folder leads to, worked out afresh at each look.
+        const QFileInfo info(path);
+        QString target;
+        if (info.isSymLink()) {
+            target = info.symLinkTarget();
+        } else {
+            const QString folder = QFileInfo(info.absolutePath()).canonicalFilePath();
+            if (!folder.isEmpty() && folder != info.absolutePath())
+                target = folder + QLatin1Char('/') + info.fileName();
+        }
+        if (!target.isEmpty() && target != path)
+            watchFile(target);
     }
     if (!paths.empty())
         watcher_.addPaths(QStringList(paths.begin(), paths.end()));
@@ -74,7 +103,7 @@ WatchedFile::Seen WatchedFile::look(const QString& path) {
         }
         const std::optional<QByteArray> hash = fileHash(path);
         if (!hash)
-            return Seen::Nothing;  // unreadable: its next change (of rights too) looks again
+            return Seen::Unreadable;
         now = DiskStamp::of(info, *hash);
     }
     // Gone and still gone, or the bytes reported (a rewrite with the same bytes).

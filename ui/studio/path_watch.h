@@ -8,9 +8,12 @@
 // and the folder's parent (which sees the folder renamed away or replaced). Every watch is
 // made afresh before each look, since a file or folder replaced by a rename keeps its path
 // in the watcher but not its watch; while a folder is missing, a look every 2 s finds it
-// back. A burst of changes (a save in steps) is looked at 250 ms after the last of it.
+// back. A burst of changes (a save in steps) is looked at 250 ms after the last of it, or
+// 1 s after its first. Symbolic links are followed: the file or folder a link leads to is
+// watched the same way.
 #pragma once
 
+#include <QElapsedTimer>
 #include <QFileSystemWatcher>
 #include <QObject>
 #include <QStringList>
@@ -33,7 +36,10 @@ public:
     const QStringList& files() const { return files_; }
     /// Asks for another look in 250 ms: a file that a look saw change is reported only once
     /// the next look agrees (WatchedFile::look), which no change on disk may come to ask for.
-    void lookAgainSoon() { lookTimer_.start(); }
+    void lookAgainSoon() { lookSoon(); }
+    /// Asks for another look in 2 s: a file that could not be read may become readable with
+    /// no notice (a link's target in an unwatched folder, an I/O error that passes).
+    void lookAgainLater() { retryPoll_.start(); }
 
 Q_SIGNALS:
     /// A watched file, its folder or the folder's parent changed, or a missing folder is
@@ -41,13 +47,20 @@ Q_SIGNALS:
     void look();
 
 private:
-    /// Watches exactly the files that exist, their folders and the folders' parents, each
-    /// watch made afresh; polls while a folder is missing.
+    /// The longest a burst of notices holds its look off.
+    static constexpr qint64 kMaxDelayMs = 1000;
+
+    void lookSoon();
+    /// Watches exactly the files that exist, their folders and the folders' parents (and
+    /// those that symbolic links lead to), each watch made afresh; polls while a folder is
+    /// missing.
     void rearm();
 
     QFileSystemWatcher watcher_;
-    QTimer lookTimer_;   ///< one look for a burst of changes
-    QTimer folderPoll_;  ///< looks again while a file's folder is gone
+    QTimer lookTimer_;     ///< one look for a burst of changes
+    QElapsedTimer burst_;  ///< since the first notice of the burst lookTimer_ waits out
+    QTimer folderPoll_;    ///< looks again while a file's folder is gone
+    QTimer retryPoll_;     ///< lookAgainLater
     QStringList files_;
 };
 
@@ -57,11 +70,12 @@ private:
 /// writer is done.
 struct WatchedFile {
     enum class Seen {
-        Nothing,    ///< as reported (or unreadable: looked at again at its next change)
-        Unsettled,  ///< changed: reported once the next look agrees (lookAgainSoon)
-        Rewritten,  ///< holds other bytes than reported
-        Removed,    ///< gone
-        Restored,   ///< back after it was reported gone, with the bytes it had before
+        Nothing,     ///< as reported
+        Unreadable,  ///< exists but cannot be read: look again later (lookAgainLater)
+        Unsettled,   ///< changed: reported once the next look agrees (lookAgainSoon)
+        Rewritten,   ///< holds other bytes than reported
+        Removed,     ///< gone
+        Restored,    ///< back after it was reported gone, with the bytes it had before
     };
 
     DiskStamp stamp;  ///< exists = false while it is reported gone; the hash stays
@@ -69,8 +83,7 @@ struct WatchedFile {
 
     /// What the file at `path` holds now, as the state to report changes from.
     static WatchedFile of(const QString& path);
-    /// Looks at the file at `path`. A file that cannot be read is looked at again at its
-    /// next change (Nothing).
+    /// Looks at the file at `path`.
     Seen look(const QString& path);
 };
 

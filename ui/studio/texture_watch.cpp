@@ -43,10 +43,13 @@ QStringList TextureFileWatch::files() const {
 
 void TextureFileWatch::check() {
     std::set<QString> rewritten, removed;
-    bool unsettled = false;
+    bool unsettled = false, unreadable = false;
     for (auto& [path, f] : files_) {
         switch (f.disk.look(path)) {
             case WatchedFile::Seen::Nothing:
+                break;
+            case WatchedFile::Seen::Unreadable:
+                unreadable = true;
                 break;
             case WatchedFile::Seen::Unsettled:
                 unsettled = true;
@@ -62,6 +65,8 @@ void TextureFileWatch::check() {
     }
     if (unsettled)
         watch_.lookAgainSoon();
+    if (unreadable)
+        watch_.lookAgainLater();
     if (!rewritten.empty() || !removed.empty())
         Q_EMIT changed(QStringList(rewritten.begin(), rewritten.end()),
                        QStringList(removed.begin(), removed.end()));
