@@ -1,15 +1,16 @@
 // SPDX-License-Identifier: MIT
 #include "render/texture.h"
 
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <cmath>
-#include <ctime>
+#include <cstdint>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
+
+#include <OpenImageIO/hash.h>
 
 #include "image/image.h"
 #include "util/error.h"
@@ -26,42 +27,34 @@ int wrap(int i, int n) {
 /// lookup widens them.
 using Texels = std::vector<glm::vec3>;
 
-/// How long past its last change a file's decode is kept (FileIdentity::settled): the clock
-/// the file system stamps times from ticks every few milliseconds (every 2 s on FAT).
-constexpr double kSettledSeconds = 3.0;
+/// What a file holds, told apart without keeping its bytes: its size and a 64-bit xxHash
+/// of them, chained over 4 MiB chunks (OpenImageIO's XXH64). Reading and hashing a 38 MB
+/// PNG from the page cache takes milliseconds, against a second or more to decode it. The
+/// bytes themselves decide, not the file's times: a same-size rewrite keeps its times on
+/// file systems with coarse or no change times (FAT, sshfs), through mmap, or when a
+/// program sets them back, and NFS answers stat() from a cache (an open revalidates).
+struct FileDigest {
+    std::uint64_t size = 0, hash = 0;
+    bool operator==(const FileDigest&) const = default;
 
-/// What tells one state of a file from another without reading it: a write moves its
-/// inode change time (which no program can set back), a rename over it its inode.
-struct FileIdentity {
-    dev_t device = 0;
-    ino_t inode = 0;
-    off_t size = 0;
-    timespec modified{}, changed{};
-
-    static std::optional<FileIdentity> of(const std::filesystem::path& path) {
-        struct stat st {};
-        if (::stat(path.c_str(), &st) != 0)
+    /// nullopt when the file cannot be read (the decode then says why).
+    static std::optional<FileDigest> of(const std::filesystem::path& path) {
+        std::ifstream in(path, std::ios::binary);
+        if (!in)
             return std::nullopt;
-        return FileIdentity{st.st_dev, st.st_ino, st.st_size, st.st_mtim, st.st_ctim};
-    }
-    bool operator==(const FileIdentity& o) const {
-        auto same = [](const timespec& a, const timespec& b) {
-            return a.tv_sec == b.tv_sec && a.tv_nsec == b.tv_nsec;
-        };
-        return device == o.device && inode == o.inode && size == o.size &&
-               same(modified, o.modified) && same(changed, o.changed);
-    }
-    /// Whether the file's last change is long enough past that a later write must move its
-    /// times: a write in the file system clock's tick of the last one could leave them as
-    /// they were. A time in the future (a clock set back, a remote file system's skew) is
-    /// not settled.
-    bool settled() const {
-        timespec now{};
-        ::clock_gettime(CLOCK_REALTIME, &now);
-        auto seconds = [](const timespec& t) {
-            return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-        };
-        return seconds(now) - std::max(seconds(modified), seconds(changed)) >= kSettledSeconds;
+        FileDigest d;
+        std::vector<char> chunk(std::size_t(4) << 20);
+        while (in) {
+            in.read(chunk.data(), std::streamsize(chunk.size()));
+            const auto n = std::size_t(in.gcount());
+            if (n == 0)
+                break;
+            d.size += n;
+            d.hash = OIIO::xxhash::XXH64(chunk.data(), n, d.hash);
+        }
+        if (in.bad())
+            return std::nullopt;
+        return d;
     }
 };
 
@@ -76,7 +69,7 @@ public:
         return cache;
     }
     /// The texels of the file at `path` if it is as it was when they were kept.
-    std::shared_ptr<const Texels> find(const std::string& path, const FileIdentity& id, int& width,
+    std::shared_ptr<const Texels> find(const std::string& path, const FileDigest& id, int& width,
                                        int& height) {
         std::lock_guard lock(mutex_);
         const auto it = entries_.find(path);
@@ -86,7 +79,7 @@ public:
         height = it->second.height;
         return it->second.texels.lock();
     }
-    void keep(const std::string& path, const FileIdentity& id, int width, int height,
+    void keep(const std::string& path, const FileDigest& id, int width, int height,
               const std::shared_ptr<const Texels>& texels) {
         std::lock_guard lock(mutex_);
         std::erase_if(entries_, [](const auto& e) { return e.second.texels.expired(); });
@@ -95,7 +88,7 @@ public:
 
 private:
     struct Entry {
-        FileIdentity id;
+        FileDigest id;
         int width = 0, height = 0;
         std::weak_ptr<const Texels> texels;
     };
@@ -138,7 +131,6 @@ Texture Texture::fromPixels(int width, int height, std::vector<glm::vec3> pixels
     t.width_ = width;
     t.height_ = height;
     t.pixels_ = std::make_shared<const Texels>(std::move(pixels));
-    t.texels_ = t.pixels_->data();
     return t;
 }
 
@@ -163,27 +155,26 @@ Texture Texture::make(const std::string& name, const TextureDesc& desc) {
         t.checkerScale_ = desc.checkerScale;
         return t;
     }
-    // A file that has not changed since a texture still held its decode is not read again.
+    // A file that holds the bytes of a decode some texture still holds is not decoded again.
     const std::string key = desc.resolvedPath.string();
-    const std::optional<FileIdentity> before = FileIdentity::of(desc.resolvedPath);
+    const std::optional<FileDigest> before = FileDigest::of(desc.resolvedPath);
     Texture t;
     t.kind_ = TextureDesc::Kind::File;
     if (before)
         t.pixels_ = TexelCache::instance().find(key, *before, t.width_, t.height_);
     if (!t.pixels_) {
         t.pixels_ = std::make_shared<const Texels>(decode(name, desc, t.width_, t.height_));
-        // Kept only when nothing wrote the file while it was read, and when a later write
-        // must show in its times.
-        const std::optional<FileIdentity> after = FileIdentity::of(desc.resolvedPath);
-        if (before && after && *before == *after && after->settled())
+        // Kept only when the file held the same bytes before and after its decode, so the
+        // texels are those bytes' (a writer busy with it in between leaves it unkept).
+        const std::optional<FileDigest> after = FileDigest::of(desc.resolvedPath);
+        if (before && after && *before == *after)
             TexelCache::instance().keep(key, *after, t.width_, t.height_, t.pixels_);
     }
-    t.texels_ = t.pixels_->data();
     return t;
 }
 
 Color Texture::texel(int x, int y) const {
-    return Color(texels_[size_t(wrap(y, height_)) * width_ + size_t(wrap(x, width_))]);
+    return Color((*pixels_)[size_t(wrap(y, height_)) * width_ + size_t(wrap(x, width_))]);
 }
 
 std::array<long, 2> Texture::checkIndex(const Vec2& uv) const {

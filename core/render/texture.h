@@ -8,11 +8,9 @@
 //
 // An image's decoded texels are shared: every scene built from one description (the studio
 // builds one per edit, the preview another) holds the same immutable texels, and a file
-// whose bytes cannot have changed since it was last decoded is not decoded again (texture.cpp,
-// TexelCache). A file counts as unchanged while its device, inode, size, modification and
-// inode change times are what they were; since a write within one tick of the file
-// system's clock could leave the times as they were, only a file last changed 3 s or more
-// before it was decoded is kept.
+// that holds the bytes of a decode some texture still holds is not decoded again
+// (texture.cpp, TexelCache): its size and a 64-bit hash of its bytes decide, read at each
+// build, not its times.
 #pragma once
 
 #include <memory>
@@ -59,7 +57,6 @@ private:
     int width_ = 0, height_ = 0;
     /// Row-major, row 0 at the top; immutable, and shared by the textures made of one decode.
     std::shared_ptr<const std::vector<glm::vec3>> pixels_;
-    const glm::vec3* texels_ = nullptr;  ///< pixels_->data(), read at every lookup
     std::array<Color, 2> checker_{Color{0.0}, Color{1.0}};
     double checkerScale_ = 1.0;
 };

@@ -3,13 +3,11 @@
 #include <sys/stat.h>
 
 #include <bit>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <thread>
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
@@ -353,29 +351,21 @@ void writeFlatInPlace(const fs::path& path, unsigned char r, unsigned char g, un
     for (int i = 0; i < 16; ++i) out << r << g << b;
 }
 
-TEST(Texture, ScenesShareTheTexelsOfAFileThatCannotHaveChangedSinceItWasDecoded) {
+TEST(Texture, ScenesShareTheTexelsOfAFileThatHoldsTheSameBytes) {
     const fs::path dir = tempDir("texshare");
     TextureDesc d;
     d.kind = TextureDesc::Kind::File;
     d.resolvedPath = dir / "wood.ppm";
     writeFlatInPlace(d.resolvedPath, 128, 128, 128);
-    // Just written: a write in the same tick of the file system's clock could leave its
-    // times as they are, so each texture decodes it afresh.
-    const Texture fresh = Texture::make("wood", d);
-    const Texture again = Texture::make("wood", d);
-    EXPECT_FALSE(again.sharesTexels(fresh));
-    EXPECT_TRUE(again.sameContent(fresh));
-
-    // Past that, a texture made of it shares the decode of one that still holds it.
-    std::this_thread::sleep_for(std::chrono::milliseconds(3100));
+    // A texture made of it shares the decode of one that still holds it.
     const Texture first = Texture::make("wood", d);
     const Texture shared = Texture::make("wood", d);
     EXPECT_TRUE(shared.sharesTexels(first));
     EXPECT_TRUE(shared.sameContent(first));
-    EXPECT_FALSE(shared.sharesTexels(fresh));
 
-    // Rewritten in place with other texels, the same size, its time set back as cp -p does:
-    // only the inode's change time tells, and the next texture has the new texels at once.
+    // Rewritten in place at once with other texels of the same size, its time set back as
+    // cp -p does (on a file system with coarse or no change times, nothing else would
+    // tell): the next texture has the new texels.
     const auto modified = fs::last_write_time(d.resolvedPath);
     const auto size = fs::file_size(d.resolvedPath);
     writeFlatInPlace(d.resolvedPath, 230, 25, 25);
@@ -386,6 +376,12 @@ TEST(Texture, ScenesShareTheTexelsOfAFileThatCannotHaveChangedSinceItWasDecoded)
     EXPECT_FALSE(red.sameContent(first));
     EXPECT_GT(red.texel(0, 0).x, 0.75);
     EXPECT_NEAR(first.texel(0, 0).x, 0.216, 0.01);  // what a scene built before holds stays
+
+    // Put back as it was: its first texels again.
+    writeFlatInPlace(d.resolvedPath, 128, 128, 128);
+    const Texture back = Texture::make("wood", d);
+    EXPECT_FALSE(back.sharesTexels(red));
+    EXPECT_TRUE(back.sameContent(first));
     fs::remove_all(dir);
 }
 
