@@ -4,6 +4,7 @@
 #include <GL/glcorearb.h>
 
 #include "util/error.h"
+#include "util/vector_state.h"
 
 namespace irt {
 
@@ -252,7 +253,9 @@ IdImage GlIdRasterizer::rasterize(int width, int height, std::span<const IdPolyg
         GlContext& c;
         ~Release() { c.doneCurrent(); }
     } release{*context_};
-    return buffer_->draw(width, height, polygons);
+    IdImage image = buffer_->draw(width, height, polygons);
+    clearUpperVectorState();  // the driver's code may leave it in use (util/vector_state.h)
+    return image;
 }
 
 std::unique_ptr<IdRasterizer> createHeadlessIdRasterizer(std::string* why) {
