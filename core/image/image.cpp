@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include <OpenImageIO/filesystem.h>
@@ -169,14 +170,18 @@ StagedFile stageImage(const Image& image, const std::filesystem::path& path) {
     }
 }
 
-Image readImage(const std::filesystem::path& path) {
-    // A texture's colour is its own, whatever its alpha: read it unpremultiplied (OIIO
-    // multiplies a PNG's colour by its alpha unless told not to).
+namespace {
+
+/// How images are opened: a texture's colour is its own, whatever its alpha, so it is read
+/// unpremultiplied (OIIO multiplies a PNG's colour by its alpha unless told not to).
+OIIO::ImageSpec readConfig() {
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path.string(), &config);
-    if (!in)
-        throw ImageError(path.string() + ": cannot read image: " + oneLine(OIIO::geterror()));
+    return config;
+}
+
+/// Reads the pixels of the image `in` has open (the file at `path`, which names it).
+Image readOpened(OIIO::ImageInput* in, const std::filesystem::path& path) {
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
         throw ImageError(path.string() + ": image has no pixels");
@@ -213,6 +218,37 @@ Image readImage(const std::filesystem::path& path) {
             img.pixels()[p][k] = encoded ? decodeSrgb(v) : v;
         }
     return img;
+}
+
+}  // namespace
+
+Image readImage(const std::filesystem::path& path) {
+    // Opening a FIFO (or a device) would wait for a writer: only a regular file is read.
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        throw ImageError(path.string() + ": cannot read image: not a regular file");
+    const OIIO::ImageSpec config = readConfig();
+    auto in = OIIO::ImageInput::open(path.string(), &config);
+    if (!in)
+        throw ImageError(path.string() + ": cannot read image: " + oneLine(OIIO::geterror()));
+    return readOpened(in.get(), path);
+}
+
+std::optional<Image> readImageFromMemory(const std::filesystem::path& path,
+                                         std::string_view bytes) {
+    OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+    const OIIO::ImageSpec config = readConfig();
+    auto in = OIIO::ImageInput::open(path.string(), &config, &proxy);
+    // A reader that cannot read from memory may have opened the file by its name instead.
+    if (!in || !in->supports("ioproxy")) {
+        (void)OIIO::geterror();  // not this caller's error: the path's read says its own
+        return std::nullopt;
+    }
+    try {
+        return readOpened(in.get(), path);
+    } catch (const ImageError&) {
+        return std::nullopt;
+    }
 }
 
 }  // namespace irt

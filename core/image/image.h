@@ -7,6 +7,8 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -52,5 +54,10 @@ StagedFile stageImage(const Image& image, const std::filesystem::path& path);
 /// Reads an image as linear RGB (8-bit formats are linearised from sRGB). Throws
 /// ImageError naming the file.
 Image readImage(const std::filesystem::path& path);
+/// readImage of `bytes`, the contents of the file at `path` (whose name picks the format),
+/// decoded from memory, so that the pixels are exactly those bytes'. nullopt when the
+/// format's reader cannot read from memory, or the bytes do not decode (readImage of the
+/// path then says why).
+std::optional<Image> readImageFromMemory(const std::filesystem::path& path, std::string_view bytes);
 
 }  // namespace irt

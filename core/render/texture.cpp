@@ -1,14 +1,19 @@
 // SPDX-License-Identifier: MIT
 #include "render/texture.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include <OpenImageIO/hash.h>
 
@@ -27,35 +32,86 @@ int wrap(int i, int n) {
 /// lookup widens them.
 using Texels = std::vector<glm::vec3>;
 
-/// What a file holds, told apart without keeping its bytes: its size and a 64-bit xxHash
-/// of them, chained over 4 MiB chunks (OpenImageIO's XXH64). Reading and hashing a 38 MB
-/// PNG from the page cache takes milliseconds, against a second or more to decode it. The
-/// bytes themselves decide, not the file's times: a same-size rewrite keeps its times on
-/// file systems with coarse or no change times (FAT, sshfs), through mmap, or when a
-/// program sets them back, and NFS answers stat() from a cache (an open revalidates).
+/// What a file held, told apart without keeping its bytes: its size and a 64-bit xxHash of
+/// them (OpenImageIO's XXH64, chained over chunks of kChunk bytes). The bytes decide, not
+/// the file's times: a same-size rewrite keeps its times on file systems with coarse or no
+/// change times (FAT, sshfs), through mmap, or when a program sets them back, and NFS
+/// answers stat() from a cache.
 struct FileDigest {
+    static constexpr std::size_t kChunk = std::size_t(1) << 20;
     std::uint64_t size = 0, hash = 0;
     bool operator==(const FileDigest&) const = default;
 
-    /// nullopt when the file cannot be read (the decode then says why).
-    static std::optional<FileDigest> of(const std::filesystem::path& path) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in)
-            return std::nullopt;
+    void add(const char* data, std::size_t n) {
+        hash = OIIO::xxhash::XXH64(data, n, hash);
+        size += n;
+    }
+    static FileDigest of(std::string_view bytes) {
         FileDigest d;
-        std::vector<char> chunk(std::size_t(4) << 20);
-        while (in) {
-            in.read(chunk.data(), std::streamsize(chunk.size()));
-            const auto n = std::size_t(in.gcount());
-            if (n == 0)
-                break;
-            d.size += n;
-            d.hash = OIIO::xxhash::XXH64(chunk.data(), n, d.hash);
-        }
-        if (in.bad())
-            return std::nullopt;
+        for (std::size_t at = 0; at < bytes.size(); at += kChunk)
+            d.add(bytes.data() + at, std::min(kChunk, bytes.size() - at));
         return d;
     }
+};
+
+/// Files larger than this are decoded from their path and not shared (not held in memory
+/// whole as well as decoded): 8192² texels of 8 bits in 4 channels, uncompressed.
+constexpr std::uint64_t kMaxSharedFileBytes = std::uint64_t(256) << 20;
+
+/// The regular file at `path`, open for reading (closed with the object); no descriptor
+/// when it cannot be opened. Throws ImageError for what is not a regular file: reading a
+/// FIFO would wait for a writer.
+class OpenFile {
+public:
+    OpenFile(const std::filesystem::path& path, const std::string& name)
+        : fd_(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)) {
+        struct stat st {};
+        if (fd_ >= 0 && ::fstat(fd_, &st) == 0 && !S_ISREG(st.st_mode)) {
+            ::close(fd_);
+            throw ImageError(path.string() + ": cannot read image: not a regular file (texture '" +
+                             name + "')");
+        }
+    }
+    ~OpenFile() {
+        if (fd_ >= 0)
+            ::close(fd_);
+    }
+    OpenFile(const OpenFile&) = delete;
+    OpenFile& operator=(const OpenFile&) = delete;
+    bool isOpen() const { return fd_ >= 0; }
+
+    /// Reads it from the start, handing `sink` chunks of FileDigest::kChunk bytes (the last
+    /// one may be short); false on a read error, or past kMaxSharedFileBytes.
+    template <typename Sink>
+    bool readChunks(std::vector<char>& chunk, Sink&& sink) const {
+        if (::lseek(fd_, 0, SEEK_SET) != 0)
+            return false;
+        chunk.resize(FileDigest::kChunk);
+        std::uint64_t total = 0;
+        for (;;) {
+            std::size_t filled = 0;
+            while (filled < chunk.size()) {
+                const ssize_t n = ::read(fd_, chunk.data() + filled, chunk.size() - filled);
+                if (n < 0 && errno == EINTR)
+                    continue;
+                if (n < 0)
+                    return false;
+                if (n == 0)
+                    break;
+                filled += std::size_t(n);
+            }
+            total += filled;
+            if (total > kMaxSharedFileBytes)
+                return false;
+            if (filled > 0)
+                sink(chunk.data(), filled);
+            if (filled < chunk.size())
+                return true;
+        }
+    }
+
+private:
+    int fd_;
 };
 
 /// The texels decoded from each file, by resolved path, while some texture holds them
@@ -96,14 +152,8 @@ private:
     std::map<std::string, Entry> entries_;
 };
 
-/// Reads the image's texels and checks them. Throws ImageError naming the file and texture.
-Texels decode(const std::string& name, const TextureDesc& desc, int& width, int& height) {
-    Image img;
-    try {
-        img = readImage(desc.resolvedPath);
-    } catch (const ImageError& e) {
-        throw ImageError(std::string(e.what()) + " (texture '" + name + "')");
-    }
+/// The image's texels, checked. Throws ImageError naming the file and texture.
+Texels checkedTexels(const Image& img, const std::string& name, const TextureDesc& desc) {
     // A texel is a diffuse reflectance: a colour like any other (scene_reader's kMaxColor).
     for (size_t p = 0; p < img.pixels().size(); ++p)
         for (int k = 0; k < 3; ++k) {
@@ -116,9 +166,16 @@ Texels decode(const std::string& name, const TextureDesc& desc, int& width, int&
                                  ": a texture's values must be finite, from 0 to 1e15 (texture '" +
                                  name + "')");
         }
-    width = img.width();
-    height = img.height();
     return Texels(img.pixels().begin(), img.pixels().end());
+}
+
+/// readImage, with the texture's name added to its errors.
+Image readTextureFile(const std::string& name, const TextureDesc& desc) {
+    try {
+        return readImage(desc.resolvedPath);
+    } catch (const ImageError& e) {
+        throw ImageError(std::string(e.what()) + " (texture '" + name + "')");
+    }
 }
 
 }  // namespace
@@ -155,21 +212,41 @@ Texture Texture::make(const std::string& name, const TextureDesc& desc) {
         t.checkerScale_ = desc.checkerScale;
         return t;
     }
-    // A file that holds the bytes of a decode some texture still holds is not decoded again.
+    // A texture whose file holds the bytes of a decode some texture still holds shares it.
+    // The decode kept is exactly the bytes it is kept under, whatever a writer does to the
+    // file meanwhile: they are read whole, then hashed and decoded.
     const std::string key = desc.resolvedPath.string();
-    const std::optional<FileDigest> before = FileDigest::of(desc.resolvedPath);
     Texture t;
     t.kind_ = TextureDesc::Kind::File;
-    if (before)
-        t.pixels_ = TexelCache::instance().find(key, *before, t.width_, t.height_);
-    if (!t.pixels_) {
-        t.pixels_ = std::make_shared<const Texels>(decode(name, desc, t.width_, t.height_));
-        // Kept only when the file held the same bytes before and after its decode, so the
-        // texels are those bytes' (a writer busy with it in between leaves it unkept).
-        const std::optional<FileDigest> after = FileDigest::of(desc.resolvedPath);
-        if (before && after && *before == *after)
-            TexelCache::instance().keep(key, *after, t.width_, t.height_, t.pixels_);
+    const OpenFile file(desc.resolvedPath, name);
+    std::vector<char> chunk;
+    // First the digest alone, chunk by chunk (a fresh buffer of the whole file would cost a
+    // page fault per 4 KiB, more than the hash).
+    FileDigest now;
+    if (file.isOpen() &&
+        file.readChunks(chunk, [&](const char* data, std::size_t n) { now.add(data, n); })) {
+        t.pixels_ = TexelCache::instance().find(key, now, t.width_, t.height_);
+        if (t.pixels_)
+            return t;
     }
+    std::optional<std::string> bytes;
+    if (file.isOpen()) {
+        bytes.emplace();
+        if (!file.readChunks(chunk,
+                             [&](const char* data, std::size_t n) { bytes->append(data, n); }))
+            bytes.reset();
+    }
+    const FileDigest digest = bytes ? FileDigest::of(*bytes) : FileDigest{};
+    std::optional<Image> img =
+        bytes ? readImageFromMemory(desc.resolvedPath, *bytes) : std::nullopt;
+    const bool fromBytes = img.has_value();
+    if (!img)  // too large, unreadable, or a format read only from its path: not shared
+        img = readTextureFile(name, desc);
+    t.width_ = img->width();
+    t.height_ = img->height();
+    t.pixels_ = std::make_shared<const Texels>(checkedTexels(*img, name, desc));
+    if (fromBytes)
+        TexelCache::instance().keep(key, digest, t.width_, t.height_, t.pixels_);
     return t;
 }
 

@@ -377,6 +377,20 @@ TEST(Texture, ScenesShareTheTexelsOfAFileThatHoldsTheSameBytes) {
     EXPECT_GT(red.texel(0, 0).x, 0.75);
     EXPECT_NEAR(first.texel(0, 0).x, 0.216, 0.01);  // what a scene built before holds stays
 
+    // A FIFO in its place is refused at once (opening it to read would wait for a writer).
+    const fs::path fifo = dir / "pipe.ppm";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    TextureDesc p = d;
+    p.resolvedPath = fifo;
+    try {
+        Texture::make("pipe", p);
+        ADD_FAILURE() << "read a FIFO";
+    } catch (const ImageError& e) {
+        EXPECT_NE(std::string(e.what()).find("pipe.ppm: cannot read image: not a regular file"),
+                  std::string::npos)
+            << e.what();
+    }
+
     // Put back as it was: its first texels again.
     writeFlatInPlace(d.resolvedPath, 128, 128, 128);
     const Texture back = Texture::make("wood", d);
