@@ -4,9 +4,10 @@
 // (Keep is the default with unsaved changes, typing not entered yet included, and keeping
 // makes the scene unsaved), says when it has gone (the scene is unsaved then), watches a
 // folder made again or swapped for another by renames (through a link to it too), asks
-// about a linked file whose target comes back, is not held off by a busy parent folder,
-// sees a rewrite that put the time back, closes the question when a save answers it, and never asks
-// about its own saves, even when another program replaced the file by a rename before.
+// about a linked file (through a chain of links) whose target comes back, is not held off
+// by a busy parent folder, sees a rewrite that put the time back, closes the question when a
+// save answers it, and never asks about its own saves, even when another program replaced
+// the file by a rename before.
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
@@ -286,13 +287,15 @@ private Q_SLOTS:
     }
 
     void aLinkedFileWhoseTargetComesBackIsAskedAbout() {
+        // Through a chain of two links, each in a folder of its own.
         QTemporaryDir root;
         QDir top(root.path());
-        QVERIFY(top.mkpath("data") && top.mkpath("home"));
+        QVERIFY(top.mkpath("data") && top.mkpath("home") && top.mkpath("mid"));
         const QString target = root.filePath("data/real.json");
         QVERIFY(QFile::copy(kSphere, target));
+        QVERIFY(QFile::link(target, root.filePath("mid/scene.json")));
         const QString path = root.filePath("home/scene.json");
-        QVERIFY(QFile::link(target, path));
+        QVERIFY(QFile::link(root.filePath("mid/scene.json"), path));
         MainWindow window;
         QVERIFY(window.openFile(path, false));
         QVERIFY(QFile::remove(target));
@@ -324,8 +327,10 @@ private Q_SLOTS:
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
         QElapsedTimer clock;
         clock.start();
-        while (!questionOf(window) && clock.elapsed() < 4000) QTest::qWait(20);
-        QVERIFY2(questionOf(window), "no question within 4 s while the parent folder is busy");
+        // A look at most 1 s after the first notice, the one that agrees 250 ms after it
+        // (3 s allows for a loaded machine; the noise goes on until the question comes).
+        while (!questionOf(window) && clock.elapsed() < 3000) QTest::qWait(20);
+        QVERIFY2(questionOf(window), "no question within 3 s while the parent folder is busy");
         QVERIFY(noise.isActive());
         noise.stop();
         click(questionOf(window), "reload");

@@ -16,6 +16,8 @@ bool DiskStamp::untouched(const QFileInfo& info) const {
 }
 
 std::optional<QByteArray> fileHash(const QString& path) {
+    if (!QFileInfo(path).isFile())
+        return std::nullopt;  // opening a FIFO would wait for a writer
     QFile file(path);
     if (!file.open(QIODevice::ReadOnly))
         return std::nullopt;

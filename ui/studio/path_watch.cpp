@@ -2,6 +2,7 @@
 #include "studio/path_watch.h"
 
 #include <QFileInfo>
+#include <algorithm>
 #include <set>
 
 namespace irt::studio {
@@ -17,6 +18,9 @@ PathWatch::PathWatch(QObject* parent) : QObject(parent) {
     };
     connect(&lookTimer_, &QTimer::timeout, this, lookNow);
     connect(&folderPoll_, &QTimer::timeout, this, lookNow);
+    confirmTimer_.setSingleShot(true);
+    confirmTimer_.setInterval(250);
+    connect(&confirmTimer_, &QTimer::timeout, this, lookNow);
     retryPoll_.setSingleShot(true);
     retryPoll_.setInterval(2000);
     connect(&retryPoll_, &QTimer::timeout, this, lookNow);
@@ -25,18 +29,22 @@ PathWatch::PathWatch(QObject* parent) : QObject(parent) {
 }
 
 void PathWatch::lookSoon() {
-    // A burst's look waits for 250 ms of quiet, but no longer than kMaxDelayMs after the
-    // burst began: the parent folder's notices (a sync tool's temporary files) need never
-    // stop.
+    // A burst's look waits for 250 ms of quiet, but comes kMaxDelayMs after the burst's
+    // first notice at the latest: the parent folder's notices (a sync tool's temporary
+    // files) need never stop.
     if (!lookTimer_.isActive())
         burst_.start();
-    else if (burst_.elapsed() >= kMaxDelayMs)
-        return;  // it fires as it is
-    lookTimer_.start();
+    lookTimer_.start(int(std::clamp<qint64>(kMaxDelayMs - burst_.elapsed(), 0, 250)));
+}
+
+void PathWatch::lookAgainSoon() {
+    if (!confirmTimer_.isActive())
+        confirmTimer_.start();  // notices do not put it off
 }
 
 void PathWatch::setFiles(const QStringList& files) {
     files_ = files;
+    retryPoll_.stop();  // asked for the files before
     rearm();
 }
 
@@ -63,19 +71,26 @@ void PathWatch::rearm() {
     };
     for (const QString& path : files_) {
         watchFile(path);
-        // Through symbolic links too: a link's target (even while it is gone), or the
-        // folder a linked folder leads to, worked out afresh at each look.
-        const QFileInfo info(path);
-        QString target;
-        if (info.isSymLink()) {
-            target = info.symLinkTarget();
-        } else {
+        // Through symbolic links too, worked out afresh at each look: each link of a chain
+        // and where it leads (even while that is gone), and the real folder of each, when a
+        // folder on the way is a link.
+        std::set<QString> seen{path};
+        QString hop = path;
+        for (int links = 0; links < kMaxLinks; ++links) {
+            const QFileInfo info(hop);
             const QString folder = QFileInfo(info.absolutePath()).canonicalFilePath();
-            if (!folder.isEmpty() && folder != info.absolutePath())
-                target = folder + QLatin1Char('/') + info.fileName();
+            if (!folder.isEmpty() && folder != info.absolutePath()) {
+                const QString real = folder + QLatin1Char('/') + info.fileName();
+                if (seen.insert(real).second)
+                    watchFile(real);
+            }
+            if (!info.isSymLink())
+                break;
+            hop = info.symLinkTarget();  // absolute
+            if (!seen.insert(hop).second)
+                break;  // a cycle
+            watchFile(hop);
         }
-        if (!target.isEmpty() && target != path)
-            watchFile(target);
     }
     if (!paths.empty())
         watcher_.addPaths(QStringList(paths.begin(), paths.end()));
@@ -88,15 +103,15 @@ void PathWatch::rearm() {
 WatchedFile WatchedFile::of(const QString& path) {
     WatchedFile f;
     const QFileInfo info(path);
-    if (info.exists())
+    if (info.isFile())
         f.stamp = DiskStamp::of(info, fileHash(path).value_or(QByteArray()));
     return f;
 }
 
 WatchedFile::Seen WatchedFile::look(const QString& path) {
     const QFileInfo info(path);
-    DiskStamp now;  // exists = false
-    if (info.exists()) {
+    DiskStamp now;  // exists = false: a folder or a FIFO in its place is no file either
+    if (info.isFile()) {
         if (stamp.untouched(info)) {
             pending.reset();  // back as it was reported
             return Seen::Nothing;

@@ -9,8 +9,9 @@
 // made afresh before each look, since a file or folder replaced by a rename keeps its path
 // in the watcher but not its watch; while a folder is missing, a look every 2 s finds it
 // back. A burst of changes (a save in steps) is looked at 250 ms after the last of it, or
-// 1 s after its first. Symbolic links are followed: the file or folder a link leads to is
-// watched the same way.
+// 1 s after its first; the look that confirms a change comes 250 ms after the one that saw
+// it. Symbolic links are followed, chains of them too: each file or folder on the way is
+// watched the same way. A file that cannot be read is looked at again every 2 s.
 #pragma once
 
 #include <QElapsedTimer>
@@ -34,9 +35,10 @@ public:
     /// already due still comes.
     void setFiles(const QStringList& files);
     const QStringList& files() const { return files_; }
-    /// Asks for another look in 250 ms: a file that a look saw change is reported only once
-    /// the next look agrees (WatchedFile::look), which no change on disk may come to ask for.
-    void lookAgainSoon() { lookSoon(); }
+    /// Asks for another look in 250 ms, which notices do not put off: a file that a look saw
+    /// change is reported only once the next look agrees (WatchedFile::look), which no
+    /// change on disk may come to ask for.
+    void lookAgainSoon();
     /// Asks for another look in 2 s: a file that could not be read may become readable with
     /// no notice (a link's target in an unwatched folder, an I/O error that passes).
     void lookAgainLater() { retryPoll_.start(); }
@@ -49,6 +51,8 @@ Q_SIGNALS:
 private:
     /// The longest a burst of notices holds its look off.
     static constexpr qint64 kMaxDelayMs = 1000;
+    /// The longest chain of symbolic links followed.
+    static constexpr int kMaxLinks = 8;
 
     void lookSoon();
     /// Watches exactly the files that exist, their folders and the folders' parents (and
@@ -60,6 +64,7 @@ private:
     QTimer lookTimer_;     ///< one look for a burst of changes
     QElapsedTimer burst_;  ///< since the first notice of the burst lookTimer_ waits out
     QTimer folderPoll_;    ///< looks again while a file's folder is gone
+    QTimer confirmTimer_;  ///< lookAgainSoon
     QTimer retryPoll_;     ///< lookAgainLater
     QStringList files_;
 };
