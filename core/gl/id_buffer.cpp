@@ -246,6 +246,11 @@ GlIdRasterizer::~GlIdRasterizer() {
 }
 
 IdImage GlIdRasterizer::rasterize(int width, int height, std::span<const IdPolygon> polygons) {
+    // The driver's code may leave the AVX upper state in use (util/vector_state.h): cleared
+    // once the context is released, whether the draw worked or threw.
+    struct Clear {
+        ~Clear() { clearUpperVectorState(); }
+    } clear;
     std::lock_guard lock(mutex_);
     if (!context_->makeCurrent())
         throw Error("id buffer: cannot make the GL context current");
@@ -253,9 +258,7 @@ IdImage GlIdRasterizer::rasterize(int width, int height, std::span<const IdPolyg
         GlContext& c;
         ~Release() { c.doneCurrent(); }
     } release{*context_};
-    IdImage image = buffer_->draw(width, height, polygons);
-    clearUpperVectorState();  // the driver's code may leave it in use (util/vector_state.h)
-    return image;
+    return buffer_->draw(width, height, polygons);
 }
 
 std::unique_ptr<IdRasterizer> createHeadlessIdRasterizer(std::string* why) {
