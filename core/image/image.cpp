@@ -237,7 +237,11 @@ Image readImage(const std::filesystem::path& path) {
 std::optional<Image> readImageFromMemory(const std::filesystem::path& path,
                                          std::string_view bytes) {
     OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
-    const OIIO::ImageSpec config = readConfig();
+    OIIO::ImageSpec config = readConfig();
+    // With a configuration, OpenImageIO 2.4's open() opens the file by its name unless the
+    // configuration itself names the proxy (its "oiio:ioproxy" attribute).
+    void* proxyPointer = &proxy;
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxyPointer);
     auto in = OIIO::ImageInput::open(path.string(), &config, &proxy);
     // A reader that cannot read from memory may have opened the file by its name instead.
     if (!in || !in->supports("ioproxy")) {

@@ -399,6 +399,36 @@ TEST(Texture, ScenesShareTheTexelsOfAFileThatHoldsTheSameBytes) {
     fs::remove_all(dir);
 }
 
+TEST(Image, ReadFromMemoryDecodesTheBytesGivenNotTheFile) {
+    // The texture cache keeps a decode under the digest of the bytes it was given: a decode
+    // of the file as it is by then would be kept under the wrong bytes.
+    const fs::path dir = tempDir("frommemory");
+    for (const char* ext : {".png", ".exr", ".ppm"}) {
+        const fs::path a = dir / (std::string("a") + ext), b = dir / (std::string("b") + ext);
+        Image small(8, 8), wide(16, 4);
+        for (auto& p : small.pixels()) p = {0.8f, 0.1f, 0.1f};
+        for (auto& p : wide.pixels()) p = {0.1f, 0.1f, 0.8f};
+        if (std::string(ext) == ".ppm") {
+            std::ofstream(a, std::ios::binary) << "P6\n8 8\n255\n" << std::string(8 * 8 * 3, 'x');
+            std::ofstream(b, std::ios::binary) << "P6\n16 4\n255\n" << std::string(16 * 4 * 3, 'y');
+        } else {
+            writeImage(small, a);
+            writeImage(wide, b);
+        }
+        const std::string bytes = readAll(a);
+        const std::optional<Image> got = readImageFromMemory(b, bytes);  // b holds the other
+        ASSERT_TRUE(got) << ext;
+        EXPECT_EQ(got->width(), 8) << ext;
+        EXPECT_EQ(got->height(), 8) << ext;
+        // And with no file at the path at all.
+        const std::optional<Image> none =
+            readImageFromMemory(dir / (std::string("gone") + ext), bytes);
+        ASSERT_TRUE(none) << ext;
+        EXPECT_EQ(none->width(), 8) << ext;
+    }
+    fs::remove_all(dir);
+}
+
 TEST(Texture, BilinearBetweenTexelCentresWithBottomRowAtVZero) {
     // 2x2: top row red/green, bottom row blue/white.
     const Texture t = Texture::fromPixels(2, 2, {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}});
