@@ -66,10 +66,14 @@ public:
     OpenFile(const std::filesystem::path& path, const std::string& name)
         : fd_(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)) {
         struct stat st {};
-        if (fd_ >= 0 && ::fstat(fd_, &st) == 0 && !S_ISREG(st.st_mode)) {
-            ::close(fd_);
-            throw ImageError(path.string() + ": cannot read image: not a regular file (texture '" +
-                             name + "')");
+        if (fd_ >= 0 && ::fstat(fd_, &st) == 0) {
+            if (!S_ISREG(st.st_mode)) {
+                ::close(fd_);
+                throw ImageError(path.string() +
+                                 ": cannot read image: not a regular file (texture '" + name +
+                                 "')");
+            }
+            tooLarge_ = std::uint64_t(st.st_size) > kMaxSharedFileBytes;
         }
     }
     ~OpenFile() {
@@ -78,7 +82,8 @@ public:
     }
     OpenFile(const OpenFile&) = delete;
     OpenFile& operator=(const OpenFile&) = delete;
-    bool isOpen() const { return fd_ >= 0; }
+    /// Open, and not too large to share (a file over kMaxSharedFileBytes is not read whole).
+    bool isSharable() const { return fd_ >= 0 && !tooLarge_; }
 
     /// Reads it from the start, handing `sink` chunks of FileDigest::kChunk bytes (the last
     /// one may be short); false on a read error, or past kMaxSharedFileBytes.
@@ -112,6 +117,7 @@ public:
 
 private:
     int fd_;
+    bool tooLarge_ = false;
 };
 
 /// The texels decoded from each file, by resolved path, while some texture holds them
@@ -223,14 +229,14 @@ Texture Texture::make(const std::string& name, const TextureDesc& desc) {
     // First the digest alone, chunk by chunk (a fresh buffer of the whole file would cost a
     // page fault per 4 KiB, more than the hash).
     FileDigest now;
-    if (file.isOpen() &&
+    if (file.isSharable() &&
         file.readChunks(chunk, [&](const char* data, std::size_t n) { now.add(data, n); })) {
         t.pixels_ = TexelCache::instance().find(key, now, t.width_, t.height_);
         if (t.pixels_)
             return t;
     }
     std::optional<std::string> bytes;
-    if (file.isOpen()) {
+    if (file.isSharable()) {
         bytes.emplace();
         if (!file.readChunks(chunk,
                              [&](const char* data, std::size_t n) { bytes->append(data, n); }))
