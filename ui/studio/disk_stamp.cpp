@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "studio/disk_stamp.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <QCryptographicHash>
 #include <QFile>
 
@@ -16,12 +20,22 @@ bool DiskStamp::untouched(const QFileInfo& info) const {
 }
 
 std::optional<QByteArray> fileHash(const QString& path) {
-    if (!QFileInfo(path).isFile())
-        return std::nullopt;  // opening a FIFO would wait for a writer
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly))
+    // Opened without waiting and checked on the descriptor: opening a FIFO to read would
+    // wait for a writer, here on the GUI thread.
+    const int fd = ::open(QFile::encodeName(path).constData(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0)
         return std::nullopt;
-    return QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha1);
+    struct stat st {};
+    QFile file;
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) ||
+        !file.open(fd, QIODevice::ReadOnly, QFileDevice::AutoCloseHandle)) {
+        ::close(fd);
+        return std::nullopt;
+    }
+    QCryptographicHash hash(QCryptographicHash::Sha1);
+    if (!hash.addData(&file))
+        return std::nullopt;
+    return hash.result();
 }
 
 }  // namespace irt::studio
