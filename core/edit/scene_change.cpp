@@ -100,7 +100,7 @@ bool changedCsgLeaves(const Json& a, const Json& b, int* leaf, std::vector<int>*
 }  // namespace
 
 bool SceneChange::any() const {
-    if (resetsEverything() || !regions.empty())
+    if (resetsEverything() || ambientChanged || backgroundChanged || !regions.empty())
         return true;
     for (bool s : shadingChanged)
         if (s)
@@ -113,6 +113,10 @@ std::string SceneChange::kind() const {
     std::vector<std::string> parts;
     if (resetsEverything())
         parts.push_back(everything);
+    if (ambientChanged)
+        parts.push_back("ambient");
+    if (backgroundChanged)
+        parts.push_back("background");
     if (objectsChanged)
         parts.push_back("object changed");
     if (objectsAdded)
@@ -143,10 +147,11 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
     SceneChange c;
 
     // Radiance settings and the set of lights: every ray tree records every light, so a
-    // light added, removed or moved leaves no interpolant provably unchanged.
+    // light added, removed or moved leaves no interpolant provably unchanged; nor does a new
+    // recursion depth, which may end or extend any ray tree.
     const SettingsDesc &sa = before.settings, &sb = after.settings;
-    const bool settingsChanged =
-        sa.maxDepth != sb.maxDepth || sa.background != sb.background || sa.ambient != sb.ambient;
+    c.ambientChanged = sa.ambient != sb.ambient;
+    c.backgroundChanged = sa.background != sb.background;
     c.lights.assign(before.lights.size(), SceneChange::LightChange::None);
     c.lightMap.assign(before.lights.size(), -1);
     if (before.lights.size() == after.lights.size()) {
@@ -181,8 +186,8 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
             c.onlyLights = true;
         }
     }
-    if (settingsChanged) {
-        c.everything = "radiance settings";
+    if (sa.maxDepth != sb.maxDepth) {
+        c.everything = "recursion depth";
         c.onlyLights = false;
     }
 

@@ -15,9 +15,10 @@
 // only where one of them does. A
 // material is changed when its JSON or its texture's JSON differs; a light when its JSON
 // does (Power when only its colour differs, Geometry otherwise). The camera, views,
-// annotations, paths and the image settings (size, ε) change nothing; the radiance
-// settings (background, ambient, depth) and a light moved, added or removed change
-// everything (but see onlyLights).
+// annotations, paths and the image settings (size, ε) change nothing. The ambient colour
+// changes every hit's local shading and the background colour every ray that leaves the
+// scene (ambientChanged, backgroundChanged); the recursion depth, and a light moved, added
+// or removed, change everything (but see onlyLights).
 #pragma once
 
 #include <cstdint>
@@ -42,6 +43,13 @@ struct SceneChange {
     /// traced pixel keeps the other lights' parts, and the pixel cache shades the moved and
     /// added lights afresh at its hit.
     bool onlyLights = false;
+    /// The ambient colour changed: every local shading (ambient·ρ_d) differs, so no
+    /// interpolant is kept, but a traced pixel without reflected or refracted rays is moved
+    /// to the new ambient part at its hit, and a pixel that saw only the background is kept.
+    bool ambientChanged = false;
+    /// The background colour changed: the radiance differs only along rays that leave the
+    /// scene, so what never saw the background (interpolants and pixels alike) is kept.
+    bool backgroundChanged = false;
     /// Old object → its new index, or −1 when it changed or was deleted.
     std::vector<int> objectMap;
     /// Old objects whose shading changed: one of their materials (or its texture) differs.

@@ -170,8 +170,12 @@ InterpRenderer::Tree::PayloadPtr InterpRenderer::build(int object, ObjectTrees& 
         // The objects and lights of the (shared) ray tree, for editing (SPEC 8).
         int rootObjectHits = 0;
         auto walk = [&](auto& self, const RayTree* t) -> void {
-            if (!t || t->isMiss())
+            if (!t)
                 return;
+            if (t->isMiss()) {
+                dep->seesBackground = true;
+                return;
+            }
             dep->objects.push_back(t->object);
             rootObjectHits += t->object == object ? 1 : 0;
             for (size_t l = 0; l < t->lights.size(); ++l)

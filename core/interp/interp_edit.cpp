@@ -258,6 +258,12 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
             const Dependency& d = deps_[e];
             if (!d.alive)
                 continue;
+            // Every hit's local shading holds the ambient part; a ray that leaves the scene
+            // brings the background.
+            if (change.ambientChanged || (change.backgroundChanged && d.seesBackground)) {
+                verdict[e] = 1;
+                continue;
+            }
             for (int o : d.objects) {
                 if (!objectChanged[size_t(o)])
                     continue;

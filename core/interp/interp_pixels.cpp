@@ -368,6 +368,9 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                 const Vec3 d = pixels_.d00 + (i + 0.5) * pixels_.dx + (j + 0.5) * pixels_.dy;
                 for (const Bounds3& b : regions)
                     dirty = dirty || segmentMayMeet(eye, d, kInfinity, b);
+                // Its radiance is the background colour, whatever else changed.
+                if (!dirty && change.backgroundChanged)
+                    pixels_.image.at(i, j) = glm::vec3(scene.settings().background);
             } else {
                 const int o = r.object;
                 auto changed = [&](int object) {
@@ -426,8 +429,9 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                 for (int k = 0; tree && k < tree->count && !dirty; ++k) {
                     const PixelTree::Node& n = tree->nodes[size_t(k)];
                     const Vec3 from = n.parent < 0 ? hit : toVec(tree->nodes[size_t(n.parent)].p);
-                    // A ray that left the scene may meet any region.
-                    dirty = n.object < 0 ? !regions.empty()
+                    // A ray that left the scene may meet any region, and brings the
+                    // background.
+                    dirty = n.object < 0 ? !regions.empty() || change.backgroundChanged
                                          : changed(n.object) || meets(from, toVec(n.p)) ||
                                                meetsLights(toVec(n.p), n.lights);
                     lit |= n.lights;  // a superset of the lit ones: recolouring is exact anyway
@@ -456,8 +460,21 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                         parts[l].unit =
                             toFloats(toVec(parts[l].unit) + delta * double(parts[l].diffuse));
                 }
-                if (!dirty && !remap && !r.relight && !r.reshade && ((lit & recolored) || retint) &&
-                    (parts || lights == 0) && (r.kind == PixelRecord::Local || tree)) {
+                // A new ambient colour: a Local pixel's rest is ambient·ρ_d at its hit (the new
+                // ρ_d, if that changed too), afresh; a pixel with a ray tree holds ambient
+                // parts through its reflectances, and is redone. (Interpolated pixels lost
+                // their interpolants: below.)
+                const bool reambient = !dirty && change.ambientChanged && local;
+                if (reambient)
+                    r.rest =
+                        toFloats(scene.settings().ambient *
+                                 diffuseReflectance(scene, change.materialMap[size_t(r.material)],
+                                                    pixels_.local[p].uv));
+                else if (!dirty && change.ambientChanged && r.kind != PixelRecord::Interpolated)
+                    dirty = true;
+                if (!dirty && !remap && !r.relight && !r.reshade &&
+                    ((lit & recolored) || retint || reambient) && (parts || lights == 0) &&
+                    (r.kind == PixelRecord::Local || tree)) {
                     // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh.
                     Color c = toVec(r.rest);
                     for (int l = 0; l < lights; ++l)

@@ -322,6 +322,8 @@ private:
         /// Its object is hit once in its ray tree, at the root: an edit of the root's ρ_d
         /// reaches the radiance only through the root's diffuse term.
         bool rootObjectOnce = false;
+        /// A ray of its tree leaves the scene: its radiance holds the background colour.
+        bool seesBackground = false;
         std::uint32_t generation = 0;  ///< bumped when the entry is released
         bool alive = false;
         std::size_t heapBytes() const;

@@ -83,6 +83,36 @@ TEST(ApplyEdit, StaleRadianceIsNeverShown) {
     s.renderAndVerify("camera moved");
 }
 
+// A new ambient colour reaches every interpolant (every hit's local shading holds it); a
+// new background only those whose ray trees have a ray that leaves the scene.
+TEST(ApplyEdit, ABackgroundEditKeepsTheInterpolantsThatNeverSawIt) {
+    // A reflecting floor under the sky: every interpolant's reflected bundle leaves the scene.
+    Session sky("plane.json");
+    sky.edit(Json::array(
+        {{{"op", "add"}, {"path", "/materials/matte/reflect"}, {"value", {0.4, 0.4, 0.4}}},
+         {{"op", "add"}, {"path", "/settings/background"}, {"value", {0.3, 0.4, 0.6}}}}));
+    sky.renderAndVerify("a reflecting floor");
+    const EditStats seen = sky.edit(replace("/settings/background", {0.9, 0.4, 0.2}));
+    EXPECT_FALSE(seen.reset);
+    EXPECT_GT(seen.alive, 0u);
+    EXPECT_EQ(seen.invalidated, seen.alive);
+    sky.renderAndVerify("a reflecting floor, the sky changed");
+
+    // A closed room: no bounded interpolant's ray leaves it.
+    Session s("shadows.json");
+    s.renderAndVerify("first frame");
+    const EditStats background = s.edit(replace("/settings/background", {0.9, 0.4, 0.2}));
+    EXPECT_FALSE(background.reset);
+    EXPECT_GT(background.alive, 0u);
+    EXPECT_EQ(background.invalidated, 0u);
+    s.renderAndVerify("background changed");
+    const EditStats ambient = s.edit(replace("/settings/ambient", {0.2, 0.15, 0.1}));
+    EXPECT_FALSE(ambient.reset);
+    EXPECT_GT(ambient.alive, 0u);
+    EXPECT_EQ(ambient.invalidated, ambient.alive);
+    s.renderAndVerify("ambient changed");
+}
+
 // A textured interpolant looks its texture up after interpolation, and its W and S do not
 // depend on ρ_d: after an edit of the diffuse colour or the texture alone it is bounded
 // again (retint) and kept where the bound still holds, dropped where it does not, and its

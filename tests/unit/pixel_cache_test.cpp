@@ -88,9 +88,17 @@ TEST(PixelCache, ReusesOnlyWhatTheEditCannotReach) {
     const InterpFrame afterMove = s.renderAndVerify("light moved");
     EXPECT_EQ(afterMove.reusedPixels, moved.pixelsKept);
     EXPECT_GT(afterMove.relitPixels, 0u);
-    s.edit(replace("/settings/ambient", {0.07, 0.07, 0.07}));
+    // A new ambient colour keeps the traced pixels without reflections (the next test but
+    // four); a new recursion depth keeps nothing.
+    const EditStats ambient = s.edit(replace("/settings/ambient", {0.07, 0.07, 0.07}));
     const InterpFrame afterAmbient = s.renderAndVerify("ambient changed");
-    EXPECT_EQ(afterAmbient.reusedPixels, 0u);
+    EXPECT_GT(afterAmbient.reusedPixels, 0u);
+    EXPECT_EQ(afterAmbient.reusedPixels, ambient.pixelsKept);
+    const EditStats depth = s.edit(replace("/settings/max_depth", 2));
+    EXPECT_TRUE(depth.reset);
+    EXPECT_EQ(depth.pixelsKept, 0u);
+    const InterpFrame afterDepth = s.renderAndVerify("recursion depth changed");
+    EXPECT_EQ(afterDepth.reusedPixels, 0u);
     s.edit(replace("/camera/eye", {1.0, 2.5, 6.0}));
     const InterpFrame newCamera = s.renderAndVerify("camera moved");
     EXPECT_EQ(newCamera.reusedPixels, 0u);
@@ -293,6 +301,79 @@ TEST(PixelCache, AMovedLightIsShadedAfreshAtTheKeptPixels) {
         }
         expectTracedPixelsMatchBase(s, f);
     }
+}
+
+// The ambient colour is in every hit's local shading (ambient·ρ_d) and the background
+// colour in every ray that leaves the scene. A new ambient colour drops every interpolant,
+// moves each traced pixel without reflections to the new ambient part at its hit (no ray),
+// and keeps the pixels that saw only the sky; a pixel with a ray tree is redone. A new
+// background keeps every pixel whose rays all hit something, and gives the pixels that saw
+// only the sky its colour.
+TEST(PixelCache, AnAmbientOrBackgroundEditKeepsWhatItCannotReach) {
+    InterpOptions o = smallImageOptions();
+    o.reusePixels = true;
+    Session s("shadows.json", o);  // a mirror, sky above the back wall
+    s.renderAndVerify("first frame");
+    const InterpFrame f = s.renderAndVerify("same camera, no edit");
+    const std::uint64_t total = std::uint64_t(kWidth) * kHeight;
+    auto count = [&](const InterpFrame& frame, auto&& pred) {
+        std::uint64_t n = 0;
+        for (const PixelInfo& p : frame.pixels) n += pred(p) ? 1 : 0;
+        return n;
+    };
+    auto onMirror = [&](const PixelInfo& p) {
+        return p.object >= 0 && s.scene().objects()[size_t(p.object)].name == "mirror";
+    };
+    const std::uint64_t sky =
+        count(f, [](const PixelInfo& p) { return p.path == PixelPath::Background; });
+    const std::uint64_t interpolated =
+        f.paths[size_t(PixelPath::Interpolate)] + f.paths[size_t(PixelPath::Fast)];
+    const std::uint64_t mirror = count(f, onMirror);
+    ASSERT_GT(sky, 0u);
+    ASSERT_GT(interpolated, 0u);
+    ASSERT_GT(mirror, 0u);
+
+    const EditStats ambient = s.edit(replace("/settings/ambient", {0.2, 0.15, 0.1}));
+    EXPECT_FALSE(ambient.reset);
+    EXPECT_EQ(s.lastChange().kind(), "ambient");
+    EXPECT_GT(ambient.alive, 0u);
+    EXPECT_EQ(ambient.invalidated, ambient.alive);
+    // Kept: the sky and the traced pixels off the mirror, nothing interpolated.
+    EXPECT_GE(ambient.pixelsKept, sky);
+    EXPECT_GT(ambient.pixelsKept, sky + (total - sky - interpolated - mirror) / 2);
+    EXPECT_LE(ambient.pixelsKept, total - interpolated - mirror);
+    const InterpFrame afterAmbient = s.renderAndVerify("ambient changed");
+    EXPECT_EQ(afterAmbient.reusedPixels, ambient.pixelsKept);
+    EXPECT_EQ(afterAmbient.frame.rays.eye, total - afterAmbient.reusedPixels);
+    expectTracedPixelsMatchBase(s, afterAmbient);
+
+    const Color sky2{0.9, 0.4, 0.2};
+    const EditStats background = s.edit(replace("/settings/background", {0.9, 0.4, 0.2}));
+    EXPECT_FALSE(background.reset);
+    EXPECT_EQ(s.lastChange().kind(), "background");
+    // Kept: everything but the mirror pixels that see the sky in it.
+    EXPECT_GE(background.pixelsKept, total - mirror);
+    EXPECT_LT(background.pixelsKept, total);
+    const InterpFrame afterBackground = s.renderAndVerify("background changed");
+    EXPECT_EQ(afterBackground.reusedPixels, background.pixelsKept);
+    EXPECT_EQ(afterBackground.frame.rays.eye, total - afterBackground.reusedPixels);
+    expectTracedPixelsMatchBase(s, afterBackground);
+    for (size_t p = 0; p < afterBackground.pixels.size(); ++p) {
+        if (afterBackground.pixels[p].path == PixelPath::Background) {
+            ASSERT_EQ(afterBackground.frame.image.pixels()[p], glm::vec3(sky2)) << "pixel " << p;
+        }
+    }
+
+    // Both at once, with a light's colour: still within ε, and still no eye ray for the
+    // pixels kept.
+    const EditStats both = s.edit(Json::array(
+        {{{"op", "replace"}, {"path", "/settings/ambient"}, {"value", {0.05, 0.05, 0.05}}},
+         {{"op", "replace"}, {"path", "/settings/background"}, {"value", {0.5, 0.6, 0.8}}},
+         {{"op", "replace"}, {"path", "/lights/0/color"}, {"value", {0.7, 0.7, 0.9}}}}));
+    EXPECT_GT(both.pixelsKept, sky);
+    const InterpFrame afterBoth = s.renderAndVerify("ambient, background and a light colour");
+    EXPECT_EQ(afterBoth.frame.rays.eye, total - afterBoth.reusedPixels);
+    expectTracedPixelsMatchBase(s, afterBoth);
 }
 
 // A light added drops every interpolant too, and is shaded at the kept Local pixels as a

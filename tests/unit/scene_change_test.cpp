@@ -51,13 +51,28 @@ TEST(SceneChange, TellsEachKindOfEditApart) {
     EXPECT_TRUE(moved.onlyLights);
     EXPECT_EQ(moved.lights[0], SceneChange::LightChange::Geometry);
     EXPECT_EQ(moved.kind(), "light moved");
-    // A radiance setting changed with it: nothing is kept, whatever the order of the checks.
+    // The ambient and background colours are said apart; the recursion depth changed with
+    // a light: nothing is kept, whatever the order of the checks.
     const SceneChange movedAndAmbient = diff(Json::array(
         {{{"op", "replace"}, {"path", "/lights/0/position"}, {"value", {-1.0, 3.0, 2.0}}},
          {{"op", "replace"}, {"path", "/settings/ambient"}, {"value", {0.2, 0.2, 0.2}}}}));
     EXPECT_TRUE(movedAndAmbient.resetsEverything());
-    EXPECT_FALSE(movedAndAmbient.onlyLights);
-    EXPECT_EQ(movedAndAmbient.kind(), "radiance settings");
+    EXPECT_TRUE(movedAndAmbient.onlyLights);
+    EXPECT_TRUE(movedAndAmbient.ambientChanged);
+    EXPECT_FALSE(movedAndAmbient.backgroundChanged);
+    EXPECT_EQ(movedAndAmbient.kind(), "light moved, ambient");
+    const SceneChange background = diff(replace("/settings/background", {0.1, 0.1, 0.3}));
+    EXPECT_TRUE(background.any());
+    EXPECT_FALSE(background.resetsEverything());
+    EXPECT_TRUE(background.backgroundChanged);
+    EXPECT_FALSE(background.ambientChanged);
+    EXPECT_EQ(background.kind(), "background");
+    const SceneChange movedAndDepth = diff(Json::array(
+        {{{"op", "replace"}, {"path", "/lights/0/position"}, {"value", {-1.0, 3.0, 2.0}}},
+         {{"op", "replace"}, {"path", "/settings/max_depth"}, {"value", 2}}}));
+    EXPECT_TRUE(movedAndDepth.resetsEverything());
+    EXPECT_FALSE(movedAndDepth.onlyLights);
+    EXPECT_EQ(movedAndDepth.kind(), "recursion depth");
     // Lights added or removed are matched by name: the others keep their parts.
     const SceneChange lampFirst = diff(Json::array({{{"op", "add"},
                                                      {"path", "/lights/0"},
