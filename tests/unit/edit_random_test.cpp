@@ -4,10 +4,11 @@
 // as the studio makes them (pixel cache on, the fast path through the GL id buffer where a
 // context can be had), each frame checked against a fresh base render of the edited scene.
 // The edits move objects and point lights, turn directional lights, add and remove lights,
-// change materials and light colours, delete objects and move the camera, so that kept
-// interpolants, kept (and relit) pixels and the last frame's cells all meet edits they must or must
-// not see; every second sequence also under a tight memory cap. IRT_RANDOM_EDITS=N runs N sequences
-// per scene instead of the two CTest runs.
+// change materials, light colours and the ambient and background colours, delete objects
+// and move the camera, so that kept interpolants, kept (and relit) pixels and the last
+// frame's cells all meet edits they must or must not see; every second sequence also under
+// a tight memory cap. IRT_RANDOM_EDITS=N runs N sequences per scene instead of the two
+// CTest runs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -36,7 +37,7 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
     const std::size_t objects = j.contains("objects") ? j["objects"].size() : 0;
     const std::size_t lights = j.contains("lights") ? j["lights"].size() : 0;
     for (int attempt = 0; attempt < 8; ++attempt) {
-        switch (int(unit(rng) * 8)) {
+        switch (int(unit(rng) * 9)) {
             case 0:  // move an object
                 if (objects > 0) {
                     const std::size_t o = pick(objects);
@@ -116,6 +117,13 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
                 if (lights > 0)
                     return Json::array(
                         {{{"op", "remove"}, {"path", "/lights/" + std::to_string(pick(lights))}}});
+                break;
+            case 7:  // the ambient or the background colour
+                if (j.contains("settings"))
+                    return Json::array(
+                        {{{"op", "add"},
+                          {"path", unit(rng) < 0.5 ? "/settings/ambient" : "/settings/background"},
+                          {"value", json3(Vec3{unit(rng), unit(rng), unit(rng)} * 0.3)}}});
                 break;
             default:  // move the camera
                 return replace("/camera/eye", json3(vec3(j["camera"]["eye"]) +
