@@ -201,6 +201,61 @@ private Q_SLOTS:
         QCOMPARE(doc->description().lights[0].position, original);
     }
 
+    void ambientAndSkyEditsKeepThePixelsTheyCannotReach() {
+        // A new ambient colour drops every interpolant, but a traced pixel without
+        // reflections is moved to the new ambient part at its hit; a new sky colour keeps
+        // every interpolant and pixel that never saw the sky. Either way, and after the
+        // undo, the first full frame is interp at ε with no base frame before it, and within
+        // ε of a fresh base render.
+        Studio studio(kScenes + "shadows.json");
+        QVERIFY(studio.settle());
+        StudioDocument* doc = studio.window.document();
+        const SettingsDesc original = doc->description().settings;
+        struct Step {
+            const char* kind;
+            const char* path;
+            Vec3 value;
+            bool undo;
+        };
+        const Step steps[] = {{"ambient", "/settings/ambient", Vec3(0.2, 0.15, 0.1), false},
+                              {"ambient", nullptr, Vec3(0.0), true},
+                              {"background", "/settings/background", Vec3(0.9, 0.4, 0.2), false},
+                              {"background", nullptr, Vec3(0.0), true}};
+        for (const Step& step : steps) {
+            const int from = int(studio.stats->count());
+            if (step.undo)
+                doc->undoStack()->undo();
+            else
+                QVERIFY(doc->applyEdit(setValuePatch(doc->json(), step.path, vec3Json(step.value)),
+                                       step.kind));
+            std::vector<ViewportStats> seen;
+            QVERIFY(waitRefined(
+                *studio.stats, from, [](const ViewportStats& s) { return s.edit; }, &seen));
+            const ViewportStats s = seen.back();
+            const FramePtr after = studio.viewport->latestFullFrame();
+            QVERIFY(after && after->refined && after->edit);
+            const quint64 pixels = quint64(after->frame.frame.image.width()) *
+                                   quint64(after->frame.frame.image.height());
+            QCOMPARE(s.editKind, QString(step.kind));
+            if (QString(step.kind) == "ambient")
+                QCOMPARE(s.editInvalidated, s.editAlive);
+            else
+                QCOMPARE(s.editInvalidated, quint64(0));  // a closed room: none sees the sky
+            QVERIFY2(2 * s.editPixelsKept > pixels,
+                     qPrintable(QString("%1 of %2 pixels kept").arg(s.editPixelsKept).arg(pixels)));
+            QVERIFY(s.editDirect);
+            for (const ViewportStats& x : seen)
+                QVERIFY2(!(x.edit && !x.preview && x.epsilon == 0.0), "a base frame came first");
+            const VerifyResult v = againstFreshBase(*after, doc->description());
+            QVERIFY2(v.violations == 0,
+                     qPrintable(
+                         QString("%1 violations, max ratio %2").arg(v.violations).arg(v.maxRatio)));
+            QVERIFY(studio.settle());
+        }
+        QCOMPARE(doc->description().settings.ambient, original.ambient);
+        QCOMPARE(doc->description().settings.background, original.background);
+    }
+
     void lightColourEditReweightsOnlyWhenAsked() {
         Studio studio(kScenes + "shadows.json");
         QVERIFY(studio.settle());
