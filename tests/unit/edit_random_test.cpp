@@ -26,7 +26,9 @@ namespace {
 using testing::replace;
 
 /// One random edit of the document's current state, as a JSON patch (null: none possible).
-Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
+/// `settings`: the ambient and background colours may change too (without, the draws are
+/// those the sequences pinned below were found with).
+Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size, bool settings) {
     std::uniform_real_distribution<double> u(-1.0, 1.0), unit(0.0, 1.0);
     const Json& j = doc.json();
     auto vec3 = [](const Json& v) {
@@ -37,7 +39,7 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
     const std::size_t objects = j.contains("objects") ? j["objects"].size() : 0;
     const std::size_t lights = j.contains("lights") ? j["lights"].size() : 0;
     for (int attempt = 0; attempt < 8; ++attempt) {
-        switch (int(unit(rng) * 9)) {
+        switch (int(unit(rng) * (settings ? 9 : 8))) {
             case 0:  // move an object
                 if (objects > 0) {
                     const std::size_t o = pick(objects);
@@ -118,7 +120,7 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size) {
                     return Json::array(
                         {{{"op", "remove"}, {"path", "/lights/" + std::to_string(pick(lights))}}});
                 break;
-            case 7:  // the ambient or the background colour
+            case 8:  // the ambient or the background colour (7: the camera, below)
                 if (j.contains("settings"))
                     return Json::array(
                         {{{"op", "add"},
@@ -139,8 +141,9 @@ struct SequenceOutcome {
 };
 
 /// Random sequence s of six edits on scenes/`file`, each frame checked against base: ε 0.1,
-/// or for odd s ε 0.5 under a tight memory cap.
-SequenceOutcome editSequence(const std::string& file, int s, IdRasterizer* gl) {
+/// or for odd s ε 0.5 under a tight memory cap. `settings` as for randomEdit.
+SequenceOutcome editSequence(const std::string& file, int s, IdRasterizer* gl,
+                             bool settings = true) {
     SequenceOutcome out;
     const std::uint64_t seed = 20261215u + 104729u * std::uint64_t(s);
     std::mt19937_64 rng(seed);
@@ -158,7 +161,7 @@ SequenceOutcome editSequence(const std::string& file, int s, IdRasterizer* gl) {
     const double size = glm::length(session.scene().bounds().diagonal());
     session.renderAndVerify((file + ", as loaded").c_str());
     for (int k = 0; k < 6; ++k) {
-        const Json patch = randomEdit(session.doc(), rng, size);
+        const Json patch = randomEdit(session.doc(), rng, size, settings);
         if (patch.is_null())
             break;
         try {
@@ -210,7 +213,7 @@ TEST(EditRandom, EveryBundledSceneStaysWithinEpsilonAfterEveryEdit) {
 TEST(EditRandom, ACoplanarPixelKeptAcrossAnEditIsBasesPixel) {
     std::string why;
     const std::unique_ptr<IdRasterizer> gl = createHeadlessIdRasterizer(&why);
-    EXPECT_GT(editSequence("shadows.json", 139, gl.get()).edits, 0);
+    EXPECT_GT(editSequence("shadows.json", 139, gl.get(), false).edits, 0);
 }
 
 // Found by IRT_RANDOM_EDITS=600: in attack_far_away.json (coordinates of 3·10^4) the
@@ -220,7 +223,7 @@ TEST(EditRandom, ACoplanarPixelKeptAcrossAnEditIsBasesPixel) {
 TEST(EditRandom, AFarAwayBoxEdgeIsHitWhateverTheBvh) {
     std::string why;
     const std::unique_ptr<IdRasterizer> gl = createHeadlessIdRasterizer(&why);
-    EXPECT_GT(editSequence("attack_far_away.json", 558, gl.get()).edits, 0);
+    EXPECT_GT(editSequence("attack_far_away.json", 558, gl.get(), false).edits, 0);
 }
 
 }  // namespace
