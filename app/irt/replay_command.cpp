@@ -86,8 +86,9 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
                       "cannot reach when the camera stays)"));
     args.interpOnly(
         cmd->add_flag("--no-reweight", args.noReweight,
-                      "Interp: a light colour edit drops the interpolants that see the light "
-                      "instead of re-weighting them"));
+                      "Interp: a light colour edit drops the interpolants that see the light, "
+                      "and an ambient edit drops every interpolant, instead of re-weighting "
+                      "them"));
     args.addInputTo(cmd, "Only warnings and the final summary");
 }
 

@@ -43,9 +43,10 @@ struct SceneChange {
     /// traced pixel keeps the other lights' parts, and the pixel cache shades the moved and
     /// added lights afresh at its hit.
     bool onlyLights = false;
-    /// The ambient colour changed: every local shading (ambient·ρ_d) differs, so no
-    /// interpolant is kept, but a traced pixel without reflected or refracted rays is moved
-    /// to the new ambient part at its hit, and a pixel that saw only the background is kept.
+    /// The ambient colour changed: every local shading (ambient·ρ_d) differs. Radiance is
+    /// linear in it, so interpolants are re-weighted as for a light's colour; a traced pixel
+    /// without reflected or refracted rays is moved to the new ambient part at its hit, and
+    /// a pixel that saw only the background is kept.
     bool ambientChanged = false;
     /// The background colour changed: the radiance differs only along rays that leave the
     /// scene, so what never saw the background (interpolants and pixels alike) is kept.

@@ -5,6 +5,7 @@
 // keeping every interpolant the edit provably leaves alone (interp_renderer.h).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include <oneapi/tbb/parallel_for.h>
 
@@ -33,24 +34,26 @@ void forEachColourChange(const LightSplit& ls, const Lights& before, const Light
     }
 }
 
-/// Channel ch of a split's light-dependent sum R + Σ c_l ⊙ U_l for the colours of `after`:
-/// per channel, the error bound, the range's lower end and the axis errors, each a sum of
-/// the parts' in outward-rounded interval arithmetic.
+/// Channel ch of a split's sum R + a ⊙ A + Σ c_l ⊙ U_l for the scene `after` (its ambient
+/// colour a and light colours c_l): the error bound, the range's lower end and the axis
+/// errors, each a sum of the parts' in outward-rounded interval arithmetic. `moved`: how far
+/// the samples' ambient part was moved, whose midpoint's slack adds to the error.
 struct PartSum {
     Interval error, lower;
     std::array<Interval, 4> axis;
 };
-template <typename Lights>
-PartSum sumParts(const LightSplit& ls, const Lights& after, int ch) {
+PartSum sumParts(const LightSplit& ls, const Scene& after, const Color& moved, int ch) {
     PartSum sum{Interval(ls.rest.error[ch]), Interval(ls.rest.lower[ch]), {}};
     for (int i = 0; i < 4; ++i) sum.axis[i] = Interval(ls.rest.axis[ch][i]);
-    for (size_t j = 0; j < ls.lights.size(); ++j) {
-        const Interval c(after[size_t(ls.lights[j])].color[ch]);
-        const LightSplit::Part& p = ls.parts[j];
+    auto add = [&](const Interval& c, const LightSplit::Part& p) {
         sum.error = sum.error + c * Interval(p.error[ch]);
         sum.lower = sum.lower + c * Interval(p.lower[ch]);
         for (int i = 0; i < 4; ++i) sum.axis[i] = sum.axis[i] + c * Interval(p.axis[ch][i]);
-    }
+    };
+    add(Interval(after.settings().ambient[ch]), ls.ambient);
+    sum.error = sum.error + Interval(std::abs(moved[ch])) * Interval(ls.ambientSlack[ch]);
+    for (size_t j = 0; j < ls.lights.size(); ++j)
+        add(Interval(after.lights()[size_t(ls.lights[j])].color[ch]), ls.parts[j]);
     return sum;
 }
 
@@ -139,7 +142,10 @@ bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
     LightSplit& ls = *in.lightSplit;
     const auto& before = scene_->lights();
     const auto& after = scene.lights();
-    // The samples: L' = L + Σ (c'_l − c_l) ⊙ U_l.
+    // The samples: L' = L + (a' − a) ⊙ A + Σ (c'_l − c_l) ⊙ U_l.
+    const Color ambient = scene.settings().ambient - scene_->settings().ambient;
+    if (ambient != Color(0.0))
+        for (int k = 0; k < 16; ++k) in.radiance[k] += ambient * ls.ambientUnit;
     forEachColourChange(ls, before, after, [&](size_t j, const Color& delta) {
         for (int k = 0; k < 16; ++k) in.radiance[k] += delta * ls.unit[j][k];
     });
@@ -149,7 +155,7 @@ bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
     std::array<double, 4> axis{};
     bool holds = true;
     for (int ch = 0; ch < 3; ++ch) {
-        const PartSum sum = sumParts(ls, after, ch);
+        const PartSum sum = sumParts(ls, scene, ambient, ch);
         largest = std::max(largest, sum.error.upper());
         for (int i = 0; i < 4; ++i) axis[i] = std::max(axis[i], sum.axis[i].upper());
         if (!options_.unsafeSkipNonlinearity &&
@@ -166,10 +172,18 @@ bool InterpRenderer::reweightTextured(Interpolant& in, const Scene& scene) const
     TexturedSamples& t = *in.textured;
     if (!ls.weight)
         return false;
-    const LightSplit::Weight& w = *ls.weight;
+    LightSplit::Weight& w = *ls.weight;
     const auto& before = scene_->lights();
     const auto& after = scene.lights();
-    // The samples: W' = W + Σ (c'_l − c_l)·W_l and S' = S + Σ (c'_l − c_l) ⊙ U_l.
+    // The samples: W' = W + (a' − a) + Σ (c'_l − c_l)·W_l (the root's own ambient term is
+    // in W) and S' = S + (a' − a) ⊙ A + Σ (c'_l − c_l) ⊙ U_l (the deeper nodes' is in S).
+    const Color ambient = scene.settings().ambient - scene_->settings().ambient;
+    if (ambient != Color(0.0))
+        for (int k = 0; k < 16; ++k) {
+            t.weight[k] += ambient;
+            t.rest[k] += ambient * ls.ambientUnit;
+        }
+    w.ambient = scene.settings().ambient;
     forEachColourChange(ls, before, after, [&](size_t j, const Color& delta) {
         for (int k = 0; k < 16; ++k) {
             t.weight[k] += delta * w.unit[j][k];
@@ -192,7 +206,7 @@ bool InterpRenderer::reweightTextured(Interpolant& in, const Scene& scene) const
             wUpper = wUpper + c * Interval(wp.upper);
             for (int i = 0; i < 4; ++i) wAxis[i] = wAxis[i] + c * Interval(wp.axis[i]);
         }
-        const PartSum s = sumParts(ls, after, ch);  // S = R + Σ c_l ⊙ U_l
+        const PartSum s = sumParts(ls, scene, ambient, ch);  // S = R + a ⊙ A + Σ c_l ⊙ U_l
         p.wError[ch] = wError.upper();
         p.wLower[ch] = wLower.lower();
         p.wUpper[ch] = wUpper.upper();
@@ -258,9 +272,8 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
             const Dependency& d = deps_[e];
             if (!d.alive)
                 continue;
-            // Every hit's local shading holds the ambient part; a ray that leaves the scene
-            // brings the background.
-            if (change.ambientChanged || (change.backgroundChanged && d.seesBackground)) {
+            // A ray that leaves the scene brings the background.
+            if (change.backgroundChanged && d.seesBackground) {
                 verdict[e] = 1;
                 continue;
             }
@@ -272,14 +285,19 @@ EditStats InterpRenderer::applyEdit(const Scene& scene, const SceneChange& chang
                                   change.diffuseOnly[size_t(o)] && d.cell->payload()->textured;
                 verdict[e] = tint && verdict[e] != 1 ? 3 : 1;
             }
-            for (int l : d.lights) {
-                if (change.lights[size_t(l)] == SceneChange::LightChange::None)
-                    continue;
+            // A light's colour, or the ambient colour (in every hit's local shading): both
+            // re-weight.
+            auto recoloured = [&] {
                 if (verdict[e] == 0)
                     verdict[e] = options_.reweightLights && d.cell->payload()->lightSplit ? 2 : 1;
                 else if (verdict[e] == 3)
                     verdict[e] = 1;  // not both at once
-            }
+            };
+            for (int l : d.lights)
+                if (change.lights[size_t(l)] != SceneChange::LightChange::None)
+                    recoloured();
+            if (change.ambientChanged)
+                recoloured();
         }
         // Where geometry changed: the segment tree gives the candidates, their shafts decide.
         for (const Bounds3& region : change.regions)

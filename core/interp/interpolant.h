@@ -106,23 +106,27 @@ struct TexturedSamples {
 };
 
 /// A valid interpolant's radiance and bound split by light (SPEC 8, going beyond the paper):
-/// both are linear in each light's colour c_l, L = R + Σ_l c_l ⊙ U_l, so a colour edit
-/// re-weights them instead of re-tracing. Per channel, the bound of the sum is at most the
-/// sum of the parts' bounds: e ≤ e_R + Σ c_l·e_l, and the radiance over the cell is at
-/// least lower_R + Σ c_l·lower_l.
+/// both are linear in each light's colour c_l and in the ambient colour a,
+/// L = R + a ⊙ A + Σ_l c_l ⊙ U_l, so a colour edit re-weights them instead of re-tracing.
+/// Per channel, the bound of the sum is at most the sum of the parts' bounds:
+/// e ≤ e_R + a·e_A + Σ c_l·e_l, and the radiance over the cell is at least
+/// lower_R + a·lower_A + Σ c_l·lower_l. A is the sum over the tree's nodes of ρ_d times
+/// the reflectances on the way there: the same at every ray of the cell.
 struct LightSplit {
     struct Part {
         std::array<double, 3> error{};                ///< per channel, errorBound()
         std::array<double, 3> lower{};                ///< per channel, the range's lower end
         std::array<std::array<double, 4>, 3> axis{};  ///< per channel and axis, axisError
     };
-    Part rest;                                ///< R: ambient and background, through the tree
-                                              ///< (a textured root's ambient is in W)
+    Part rest;     ///< R: the background, through the tree
+    Part ambient;  ///< A, for a unit ambient colour (a textured root's own ambient is in W)
+    Color ambientUnit{0.0};                   ///< A's value, which moves the samples (a midpoint)
+    Color ambientSlack{0.0};                  ///< at most this far from the exact A, per channel
     std::vector<int> lights;                  ///< the lights that reach some node, in scene order
     std::vector<Part> parts;                  ///< one per entry of `lights`, for a unit colour
     std::vector<std::array<Color, 16>> unit;  ///< U_l at the 16 samples, per entry of `lights`
     /// A textured root (TexturedSamples) splits its diffuse weight W and its rest S each:
-    /// W = ambient + Σ c_l·W_l and S = R + Σ c_l ⊙ U_l (the parts above are S's). W_l, the
+    /// W = ambient + Σ c_l·W_l and S = R + a ⊙ A + Σ c_l ⊙ U_l (the parts above are S's). W_l, the
     /// light's N·L and falloff at the root, is the same in every channel.
     struct WeightPart {
         double error = 0.0, lower = 0.0, upper = 0.0;  ///< errorBound() and the range's ends

@@ -70,10 +70,11 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
                    std::nullopt;
         record(RaySegment::sweep(originBox, dirs));
         const Color bg = scene.settings().background;
-        Radiance r{constantRgb(ar, bg), std::nullopt, {}};
+        Radiance r{constantRgb(ar, bg), std::nullopt, {}, std::nullopt};
         if (split) {
             r.rest = r.total;
             r.unit.resize(scene.lights().size());
+            r.ambient = constantRgb(ar, Color(0.0));
         }
         return r;
     }
@@ -195,7 +196,10 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
     if (!local)
         return fail(SlowReason::Nonlinearity, why), std::nullopt;
 
-    Radiance out{{*local->specular[0], *local->specular[1], *local->specular[2]}, std::nullopt, {}};
+    Radiance out{{*local->specular[0], *local->specular[1], *local->specular[2]},
+                 std::nullopt,
+                 {},
+                 std::nullopt};
     std::array<T, 3>& total = out.total;
     if (imageTexture)
         rootWeight = std::array<T, 3>{*local->weight[0], *local->weight[1], *local->weight[2]};
@@ -204,12 +208,13 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
             total[ch] = total[ch] + *local->weight[ch] * Interval(lm.diffuse[ch]);
     if (split) {
         // A texture looked up after interpolation keeps W apart: its parts by light go to
-        // rootWeightByLight, and out's parts are of the rest S only.
-        std::array<T, 3> rest = constantRgb(ar, Color(0.0));
+        // rootWeightByLight (and its ambient part is W's constant), and out's parts are of
+        // the rest S only. The local ambient term is ambient·ρ_d: its part is ρ_d.
+        std::array<T, 3> ambient = constantRgb(ar, Color(0.0));
         if (!imageTexture)
-            for (int ch = 0; ch < 3; ++ch)
-                rest[ch] = ar.constant(Interval(lm.ambient[ch]) * Interval(lm.diffuse[ch]));
-        out.rest = rest;
+            for (int ch = 0; ch < 3; ++ch) ambient[ch] = ar.constant(Interval(lm.diffuse[ch]));
+        out.rest = constantRgb(ar, Color(0.0));
+        out.ambient = ambient;
         out.unit.resize(scene.lights().size());
         if (imageTexture)
             rootWeightByLight.assign(scene.lights().size(), std::nullopt);
@@ -235,6 +240,7 @@ std::optional<Radiance> TreeBounder::Context::node(const Bundle<A>& b, const Ray
         if (!split || !out.rest || !c.rest)
             return;
         add(*out.rest, *c.rest);
+        add(*out.ambient, *c.ambient);
         for (size_t l = 0; l < out.unit.size(); ++l) {
             if (!c.unit[l])
                 continue;
@@ -377,6 +383,16 @@ TreeBound TreeBounder::bound(const CellRays& cell, int object, const RayTree& tr
         };
         LightSplit ls;
         ls.rest = part(*total->rest);
+        ls.ambient = part(*total->ambient);
+        // A sum of constants: its range holds the exact part, the same at every ray of the
+        // cell. Its midpoint moves the samples, and the slack covers the midpoint's error.
+        for (int ch = 0; ch < 3; ++ch) {
+            const Interval r = (*total->ambient)[ch].range();
+            const Interval mid = (Interval(r.lower()) + Interval(r.upper())) * Interval(0.5);
+            ls.ambientUnit[ch] = mid.lower();
+            ls.ambientSlack[ch] = std::max((Interval(r.upper()) - Interval(mid.lower())).upper(),
+                                           (Interval(mid.lower()) - Interval(r.lower())).upper());
+        }
         for (size_t l = 0; l < total->unit.size(); ++l) {
             if (!total->unit[l])
                 continue;

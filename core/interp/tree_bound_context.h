@@ -29,8 +29,11 @@ struct Failure {
 /// each light's part U_l for a unit colour: total = R + Σ colour_l ⊙ U_l.
 struct Radiance {
     std::array<T, 3> total;
+    /// With a split: the radiance less its parts by light and its ambient part.
     std::optional<std::array<T, 3>> rest;
     std::vector<std::optional<std::array<T, 3>>> unit;  ///< per scene light; nullopt: none
+    /// With a split: per channel, the ambient part for a unit ambient colour (constant).
+    std::optional<std::array<T, 3>> ambient;
 };
 
 }  // namespace bound_detail

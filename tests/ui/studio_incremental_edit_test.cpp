@@ -202,7 +202,7 @@ private Q_SLOTS:
     }
 
     void ambientAndSkyEditsKeepThePixelsTheyCannotReach() {
-        // A new ambient colour drops every interpolant, but a traced pixel without
+        // A new ambient colour re-weights every interpolant, and a traced pixel without
         // reflections is moved to the new ambient part at its hit; a new sky colour keeps
         // every interpolant and pixel that never saw the sky. Either way, and after the
         // undo, the first full frame is interp at ε with no base frame before it, and within
@@ -237,10 +237,12 @@ private Q_SLOTS:
             const quint64 pixels = quint64(after->frame.frame.image.width()) *
                                    quint64(after->frame.frame.image.height());
             QCOMPARE(s.editKind, QString(step.kind));
-            if (QString(step.kind) == "ambient")
-                QCOMPARE(s.editInvalidated, s.editAlive);
-            else
+            if (QString(step.kind) == "ambient") {
+                QVERIFY(s.editReweighted > 0);
+                QCOMPARE(s.editInvalidated + s.editReweighted, s.editAlive);
+            } else {
                 QCOMPARE(s.editInvalidated, quint64(0));  // a closed room: none sees the sky
+            }
             QVERIFY2(2 * s.editPixelsKept > pixels,
                      qPrintable(QString("%1 of %2 pixels kept").arg(s.editPixelsKept).arg(pixels)));
             QVERIFY(s.editDirect);

@@ -83,8 +83,8 @@ TEST(ApplyEdit, StaleRadianceIsNeverShown) {
     s.renderAndVerify("camera moved");
 }
 
-// A new ambient colour reaches every interpolant (every hit's local shading holds it); a
-// new background only those whose ray trees have a ray that leaves the scene.
+// A new background reaches only the interpolants whose ray trees have a ray that leaves the
+// scene. (A new ambient colour reaches every one: the next test.)
 TEST(ApplyEdit, ABackgroundEditKeepsTheInterpolantsThatNeverSawIt) {
     // A reflecting floor under the sky: every interpolant's reflected bundle leaves the scene.
     Session sky("plane.json");
@@ -106,11 +106,61 @@ TEST(ApplyEdit, ABackgroundEditKeepsTheInterpolantsThatNeverSawIt) {
     EXPECT_GT(background.alive, 0u);
     EXPECT_EQ(background.invalidated, 0u);
     s.renderAndVerify("background changed");
-    const EditStats ambient = s.edit(replace("/settings/ambient", {0.2, 0.15, 0.1}));
-    EXPECT_FALSE(ambient.reset);
-    EXPECT_GT(ambient.alive, 0u);
-    EXPECT_EQ(ambient.invalidated, ambient.alive);
-    s.renderAndVerify("ambient changed");
+}
+
+// Radiance is linear in the ambient colour a: every hit adds a ⊙ ρ_d, carried through the
+// tree's reflectances, the same at every ray of a cell. A new ambient colour re-weights
+// every interpolant (a textured root's own ambient term is in its W), keeps it where the
+// bound still holds, and drops it where it does not; without re-weighting, it drops them
+// all. Every frame stays within ε of base.
+TEST(ApplyEdit, AnAmbientEditReweightsEveryInterpolant) {
+    for (const char* file : {"shadows.json", "textures.json", "attack_mirror_glass.json"}) {
+        SCOPED_TRACE(file);
+        Session s(file);
+        s.renderAndVerify("first frame");
+        std::uint64_t reweighted = 0;
+        for (const Vec3& a : {Vec3(0.2, 0.15, 0.1), Vec3(0.6, 0.6, 0.7), Vec3(0.0), Vec3(0.03)}) {
+            const EditStats st = s.edit(Json::array(
+                {{{"op", "add"}, {"path", "/settings/ambient"}, {"value", {a.x, a.y, a.z}}}}));
+            EXPECT_FALSE(st.reset);
+            EXPECT_EQ(s.lastChange().kind(), "ambient");
+            EXPECT_GT(st.alive, 0u);
+            EXPECT_EQ(st.invalidated + st.reweighted, st.alive);
+            reweighted += st.reweighted;
+            s.renderAndVerify("ambient changed");
+        }
+        EXPECT_GT(reweighted, 0u);
+    }
+    {
+        // A reflecting floor under a lit ceiling: the interpolants' ray trees reach the
+        // ceiling, whose ambient term comes through the floor's reflectance.
+        Session s("plane.json", smallImageOptions(), 160, 120);
+        s.edit(Json::array(
+            {{{"op", "add"}, {"path", "/materials/matte/reflect"}, {"value", {0.4, 0.4, 0.4}}},
+             {{"op", "add"}, {"path", "/materials/sky"}, {"value", {{"diffuse", {0.6, 0.7, 0.9}}}}},
+             {{"op", "add"},
+              {"path", "/objects/-"},
+              {"value",
+               {{"name", "ceiling"},
+                {"material", "sky"},
+                {"type", "polygon"},
+                {"vertices",
+                 {{-1000, 30, -1000}, {1000, 30, -1000}, {1000, 30, 1000}, {-1000, 30, 1000}}}}}},
+             {{"op", "add"}, {"path", "/settings/ambient"}, {"value", {0.1, 0.1, 0.1}}}}));
+        s.renderAndVerify("a reflecting floor under a ceiling");
+        const EditStats st = s.edit(replace("/settings/ambient", {0.6, 0.6, 0.6}));
+        EXPECT_GT(st.reweighted, 0u);
+        EXPECT_EQ(st.invalidated + st.reweighted, st.alive);
+        s.renderAndVerify("a reflecting floor under a ceiling, ambient changed");
+    }
+    InterpOptions o = smallImageOptions();
+    o.reweightLights = false;
+    Session plain("shadows.json", o);
+    plain.renderAndVerify("first frame, no re-weighting");
+    const EditStats st = plain.edit(replace("/settings/ambient", {0.2, 0.15, 0.1}));
+    EXPECT_EQ(st.reweighted, 0u);
+    EXPECT_EQ(st.invalidated, st.alive);
+    plain.renderAndVerify("ambient changed, no re-weighting");
 }
 
 // A textured interpolant looks its texture up after interpolation, and its W and S do not

@@ -304,9 +304,10 @@ TEST(PixelCache, AMovedLightIsShadedAfreshAtTheKeptPixels) {
 }
 
 // The ambient colour is in every hit's local shading (ambient·ρ_d) and the background
-// colour in every ray that leaves the scene. A new ambient colour drops every interpolant,
-// moves each traced pixel without reflections to the new ambient part at its hit (no ray),
-// and keeps the pixels that saw only the sky; a pixel with a ray tree is redone. A new
+// colour in every ray that leaves the scene. A new ambient colour re-weights every
+// interpolant (its pixels are interpolated again), moves each traced pixel without
+// reflections to the new ambient part at its hit (no ray), and keeps the pixels that saw
+// only the sky; a traced pixel with a ray tree is redone. A new
 // background keeps every pixel whose rays all hit something, and gives the pixels that saw
 // only the sky its colour.
 TEST(PixelCache, AnAmbientOrBackgroundEditKeepsWhatItCannotReach) {
@@ -322,13 +323,14 @@ TEST(PixelCache, AnAmbientOrBackgroundEditKeepsWhatItCannotReach) {
         return n;
     };
     auto onMirror = [&](const PixelInfo& p) {
-        return p.object >= 0 && s.scene().objects()[size_t(p.object)].name == "mirror";
+        return p.object >= 0 && s.scene().objects()[size_t(p.object)].name == "mirror" &&
+               p.path == PixelPath::Slow;
     };
     const std::uint64_t sky =
         count(f, [](const PixelInfo& p) { return p.path == PixelPath::Background; });
     const std::uint64_t interpolated =
         f.paths[size_t(PixelPath::Interpolate)] + f.paths[size_t(PixelPath::Fast)];
-    const std::uint64_t mirror = count(f, onMirror);
+    const std::uint64_t mirror = count(f, onMirror);  // traced, with a ray tree
     ASSERT_GT(sky, 0u);
     ASSERT_GT(interpolated, 0u);
     ASSERT_GT(mirror, 0u);
@@ -337,13 +339,18 @@ TEST(PixelCache, AnAmbientOrBackgroundEditKeepsWhatItCannotReach) {
     EXPECT_FALSE(ambient.reset);
     EXPECT_EQ(s.lastChange().kind(), "ambient");
     EXPECT_GT(ambient.alive, 0u);
-    EXPECT_EQ(ambient.invalidated, ambient.alive);
-    // Kept: the sky and the traced pixels off the mirror, nothing interpolated.
-    EXPECT_GE(ambient.pixelsKept, sky);
-    EXPECT_GT(ambient.pixelsKept, sky + (total - sky - interpolated - mirror) / 2);
-    EXPECT_LE(ambient.pixelsKept, total - interpolated - mirror);
+    EXPECT_GT(ambient.reweighted, 0u);
+    EXPECT_EQ(ambient.invalidated + ambient.reweighted, ambient.alive);
+    // Kept: the sky, the interpolated pixels whose interpolant held, and the traced pixels
+    // off the mirror.
+    EXPECT_GT(ambient.pixelsKept,
+              sky + interpolated / 2 + (total - sky - interpolated - mirror) / 2);
+    EXPECT_LE(ambient.pixelsKept, total - mirror);
     const InterpFrame afterAmbient = s.renderAndVerify("ambient changed");
     EXPECT_EQ(afterAmbient.reusedPixels, ambient.pixelsKept);
+    EXPECT_GT(afterAmbient.paths[size_t(PixelPath::Interpolate)] +
+                  afterAmbient.paths[size_t(PixelPath::Fast)],
+              interpolated / 2);
     EXPECT_EQ(afterAmbient.frame.rays.eye, total - afterAmbient.reusedPixels);
     expectTracedPixelsMatchBase(s, afterAmbient);
 

@@ -94,11 +94,12 @@ PreferencesDialog::PreferencesDialog(const Preferences& p, QWidget* parent) : QD
            "at least this many pixels; smaller cells are traced. Lower interpolates more pixels "
            "and uses more memory. The paper used 12; %1 is the default.")
             .arg(Preferences{}.minPixels));
-    reweight_ = new QCheckBox(tr("Re-weight light colour edits"), this);
+    reweight_ = new QCheckBox(tr("Re-weight light and ambient colour edits"), this);
     reweight_->setObjectName("reweightLights");
     reweight_->setToolTip(
-        tr("A light colour or intensity edit re-weights the stored per-light radiance of the "
-           "interpolants instead of rebuilding the ones that see the light"));
+        tr("A light colour or intensity edit, or an ambient colour edit, re-weights the "
+           "stored per-light and ambient radiance of the interpolants instead of rebuilding "
+           "the ones it reaches"));
     speed_ = new QDoubleSpinBox(this);
     speed_->setRange(kSpeedLow, kSpeedHigh);
     autosave_ = new QSpinBox(this);
