@@ -357,7 +357,7 @@ irt_cli_test(walk.stats_folder_missing 2 "--stats: folder '[^']*no/such' does no
 set(IRT_EDITS ${CMAKE_CURRENT_SOURCE_DIR}/data/edits)
 set(IRT_REPLAYS moved_caster:edit_stale delete_mirror:edit_stale
                 light_behind_occluder:edit_stale every_kind_museum:museum csg_edits:csg
-                texture_edits:textures)
+                texture_edits:textures settings_edits:textures depth_and_sky:glass)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/replay)
 irt_cli_test(replay_help 0 "EDITS" replay --help)
 foreach(pair ${IRT_REPLAYS})
