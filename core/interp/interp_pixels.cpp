@@ -26,7 +26,11 @@
 // at its hit, kept exactly for this (relightPixel), with a shadow ray and no eye ray; a
 // pixel with a ray tree is rendered again. A light added is shaded the same way; a light
 // removed takes its part out of every traced pixel, ray trees included (linear in its
-// colour, as above). A frame from the same camera takes such pixels
+// colour, as above). A new ambient colour moves a traced pixel without reflected or
+// refracted rays to rest = ambient·ρ_d at its hit, with no ray; one with a ray tree is
+// rendered again. A new background colour reaches a pixel only along a ray that left the
+// scene: the eye ray's (its radiance is the new colour) or one of its tree's (rendered
+// again). A frame from the same camera takes such pixels
 // as they are and renders only the others; a camera move starts afresh. The records keep
 // hit points as floats, so the segment tests pad by float rounding.
 #include <algorithm>
