@@ -18,7 +18,8 @@ namespace {
 
 /// Rotation by `deg` degrees about coordinate axis `axis` (0 = x, 1 = y, 2 = z).
 glm::dmat4 rotation(int axis, double deg) {
-    const double rad = deg * std::numbers::pi / 180.0;
+    // A whole number of turns first: 10³⁰⁸° is an angle, but its product with π overflows.
+    const double rad = std::fmod(deg, 360.0) * std::numbers::pi / 180.0;
     const double c = std::cos(rad), s = std::sin(rad);
     const int i = (axis + 1) % 3, j = (axis + 2) % 3;
     glm::dmat4 r(1.0);  // column-major: r[col][row]
@@ -69,6 +70,8 @@ Transform Transform::fromDesc(const TransformDesc& d) {
     const glm::dmat4 m = t * rz * ry * rx * s;
     const glm::dmat4 inv =
         sInv * glm::transpose(rx) * glm::transpose(ry) * glm::transpose(rz) * tInv;
+    if (!isFinite(m) || !isFinite(inv))
+        throw Error("transform overflows");
     return Transform(m, inv);
 }
 

@@ -40,6 +40,20 @@ TEST(GeometryTransform, RotatesAboutXFirst) {
     EXPECT_VEC_NEAR(transformOf({}, {0, 0, 90}, {1, 1, 1}).point({1, 0, 0}), Vec3(0, 1, 0), 1e-12);
 }
 
+// Found by fuzzing: 1e308° times π overflowed, and cos(inf) made the box NaN, so the base
+// tracer drew nothing and the linetrees refused it. An angle is its remainder of whole turns.
+TEST(GeometryTransform, AHugeAngleIsItsRemainderOfWholeTurns) {
+    EXPECT_VEC_NEAR(transformOf({}, {0, 0, 3600090}, {1, 1, 1}).point({1, 0, 0}), Vec3(0, 1, 0),
+                    1e-12);
+    for (const double deg : {1e308, -1e308, 1.7e308}) {
+        const Transform huge = transformOf({}, {deg, deg, deg}, {1, 1, 1});
+        const double turn = std::fmod(deg, 360.0);
+        const Transform same = transformOf({}, {turn, turn, turn}, {1, 1, 1});
+        EXPECT_VEC_NEAR(huge.point({1, 2, 3}), same.point({1, 2, 3}), 0.0);
+        EXPECT_VEC_NEAR(huge.inverse().point(huge.point({1, 2, 3})), Vec3(1, 2, 3), 1e-12);
+    }
+}
+
 TEST(GeometryTransform, InverseUndoesAndComposes) {
     std::mt19937_64 rng(7);
     for (int i = 0; i < 200; ++i) {
