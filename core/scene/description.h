@@ -69,12 +69,17 @@ struct TextureDesc {
     bool operator==(const TextureDesc&) const = default;
 };
 
+/// The smallest Ward σ a material may have. The lobe's peak grows as 1/σ²: at 10⁻³ it is
+/// 2.5·10⁵, which keeps a highlight of the largest colours (10¹⁵ each) inside a float image,
+/// and below about 10⁻¹⁵⁴ σ² rounds to 0 and the lobe is 0/0.
+constexpr double kMinRoughness = 1e-3;
+
 struct MaterialDesc {
     Color diffuse{0.8};      ///< ρ_d
     Color specular{0.0};     ///< ρ_s (Ward, 1/π folded in)
-    double roughness = 0.1;  ///< Ward σ
-    Color reflect{0.0};      ///< k_r
-    Color transmit{0.0};     ///< k_t
+    double roughness = 0.1;  ///< Ward σ, at least kMinRoughness
+    Color reflect{0.0};      ///< k_r, each component in [0, 1]
+    Color transmit{0.0};     ///< k_t, each component in [0, 1]
     double ior = 1.5;        ///< η
     std::string texture;     ///< optional name into SceneDescription::textures; multiplies ρ_d
     bool operator==(const MaterialDesc&) const = default;

@@ -262,12 +262,15 @@ MaterialDesc SceneReader::material(const Value& v) const {
         m.diffuse = color(*e);
     if (auto e = optional(v, "specular"))
         m.specular = color(*e);
-    if (auto e = optional(v, "roughness"))
+    if (auto e = optional(v, "roughness")) {
         m.roughness = positive(*e);
+        if (m.roughness < kMinRoughness)
+            fail(e->path, "expected a roughness of at least 0.001, got " + describe(e->j));
+    }
     if (auto e = optional(v, "reflect"))
-        m.reflect = color(*e);
+        m.reflect = fraction(*e);
     if (auto e = optional(v, "transmit"))
-        m.transmit = color(*e);
+        m.transmit = fraction(*e);
     if (auto e = optional(v, "ior"))
         m.ior = positive(*e);
     if (auto e = optional(v, "texture")) {

@@ -218,6 +218,14 @@ Color SceneReader::color(const Value& v) const {
     return c;
 }
 
+Color SceneReader::fraction(const Value& v) const {
+    Color c = vec3(v);
+    for (std::size_t i = 0; i < 3; ++i)
+        if (!(c[static_cast<int>(i)] >= 0.0 && c[static_cast<int>(i)] <= 1.0))
+            fail(v.path.index(i), "expected a component from 0 to 1, got " + describe(v.j[i]));
+    return c;
+}
+
 void SceneReader::unique(std::map<std::string, std::string>* seen, const Value& v,
                          const std::string& n, const char* what) const {
     auto [it, inserted] = seen->emplace(n, v.path.str());

@@ -80,6 +80,9 @@ private:
     Vec3 vec3(const Value& v) const;
     Vec3 nonZeroVec3(const Value& v) const;
     Color color(const Value& v) const;
+    /// A colour whose components lie in [0, 1]: a fraction of the light that goes on (k_r,
+    /// k_t). More than 1 would gain energy at every bounce, and 64 bounces overflow.
+    Color fraction(const Value& v) const;
     void unique(std::map<std::string, std::string>* seen, const Value& v, const std::string& name,
                 const char* what) const;
     void mustName(const Value& v, const std::string& name, bool defined, const char* what,

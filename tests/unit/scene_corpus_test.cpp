@@ -118,6 +118,12 @@ const BadScene kBadScenes[] = {
      "materials.m.diffuse[1]", 4, 40, ""},
     {"colour_too_large", "expected a colour component of at most 1e15, got 1e+16",
      "lights[0].color[1]", 4, 81, ""},
+    // Found by fuzzing: σ = 1e-300 made the Ward lobe 0/0 (NaN pixels), and k_r = 1e15 at
+    // 64 bounces overflowed to Inf.
+    {"roughness_too_small", "expected a roughness of at least 0.001, got 1e-300",
+     "materials.m.roughness", 4, 59, ""},
+    {"reflect_above_one", "expected a component from 0 to 1, got 1.5", "materials.m.reflect[1]", 4,
+     40, ""},
     {"infinite_number", "expected a finite number, got 1e999 (out of the range of a double)", "", 7,
      72, ""},
     {"box_inverted", "expected max.y > min.y, got min.y = 0.0 and max.y = 0.0", "objects[0].max[1]",

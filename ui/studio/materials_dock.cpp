@@ -26,12 +26,13 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
     auto* form = new QFormLayout(editor_);
     diffuse_ = new ColorEdit(editor_);
     specular_ = new ColorEdit(editor_);
-    reflect_ = new ColorEdit(editor_);
-    transmit_ = new ColorEdit(editor_);
-    // The sliders cover the usual values; the fields take any the format allows (σ > 0,
-    // η > 0: an η below 1 is a medium optically thinner than its outside).
-    roughness_ = new SliderSpin(0.001, 1.0, editor_);
-    roughness_->setFieldRange(1e-6, 1e6);
+    reflect_ = new ColorEdit(editor_, 1.0);  // fractions of the light: at most 1
+    transmit_ = new ColorEdit(editor_, 1.0);
+    // The sliders cover the usual values; the fields take any the format allows
+    // (σ ≥ kMinRoughness, η > 0: an η below 1 is a medium optically thinner than its
+    // outside).
+    roughness_ = new SliderSpin(kMinRoughness, 1.0, editor_);
+    roughness_->setFieldRange(kMinRoughness, 1e6);
     ior_ = new SliderSpin(1.0, 3.0, editor_);
     ior_->setFieldRange(1e-6, 1e6);
     texture_ = new QComboBox(editor_);

@@ -202,13 +202,13 @@ void Vec3Edit::setValue(const Vec3& v) {
     }
 }
 
-ColorEdit::ColorEdit(QWidget* parent) : QWidget(parent) {
+ColorEdit::ColorEdit(QWidget* parent, double max) : QWidget(parent) {
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     swatch_ = new QToolButton(this);
     swatch_->setToolTip(tr("Pick a colour"));
     swatch_->setFixedWidth(32);
-    fields_ = new Vec3Edit(this, 0.0, 1e3);
+    fields_ = new Vec3Edit(this, 0.0, max);
     layout->addWidget(swatch_);
     layout->addWidget(fields_, 1);
     connect(swatch_, &QToolButton::clicked, this, &ColorEdit::pick);

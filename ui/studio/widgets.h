@@ -101,7 +101,8 @@ private:
 class ColorEdit : public QWidget {
     Q_OBJECT
 public:
-    explicit ColorEdit(QWidget* parent = nullptr);
+    /// `max`: the largest component the fields take (a fraction such as k_r: 1).
+    explicit ColorEdit(QWidget* parent = nullptr, double max = 1e3);
     Color value() const { return fields_->value(); }
     void setValue(const Color& c);
 
