@@ -107,6 +107,8 @@ int main(int argc, char** argv) {
                                                {{0.7, 0.7, 0.75}, {0.3, 0.3, 0.35}})},
         {"CSG (sculpture foot radius)",
          op("replace", "/objects/10/children/0/children/0/radius", 0.14)},
+        {"ambient", op("replace", "/settings/ambient", {0.1, 0.09, 0.08})},
+        {"background (sky)", op("replace", "/settings/background", {0.8, 0.6, 0.5})},
     };
 
     const SceneDocument original = SceneDocument::load(IRT_SOURCE_DIR "/scenes/museum.json");
