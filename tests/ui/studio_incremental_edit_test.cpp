@@ -128,6 +128,38 @@ class StudioIncrementalEditTest : public QObject {
         return QTest::currentTestFailed() ? nullptr : after;
     }
 
+    /// Edits (or undoes) through `act` and waits for the edit's refined frame, which must keep
+    /// most of the last frame's pixels, come at ε straight away with no base frame before
+    /// it, and lie within ε of a fresh base render of the document. Returns the frame (null
+    /// when a check failed) and its statistics in `stats`.
+    FramePtr checkDirect(Studio& studio, const std::function<void()>& act, ViewportStats* stats) {
+        const int from = int(studio.stats->count());
+        act();
+        std::vector<ViewportStats> seen;
+        if (!waitRefined(
+                *studio.stats, from, [](const ViewportStats& s) { return s.edit; }, &seen))
+            return nullptr;
+        *stats = seen.back();
+        const ViewportStats& s = *stats;
+        const FramePtr after = studio.viewport->latestFullFrame();
+        [&] {
+            QVERIFY(after && after->refined && after->edit);
+            const quint64 pixels = quint64(after->frame.frame.image.width()) *
+                                   quint64(after->frame.frame.image.height());
+            QVERIFY2(2 * s.editPixelsKept > pixels,
+                     qPrintable(QString("%1 of %2 pixels kept").arg(s.editPixelsKept).arg(pixels)));
+            QVERIFY(s.editDirect);
+            for (const ViewportStats& x : seen)
+                QVERIFY2(!(x.edit && !x.preview && x.epsilon == 0.0), "a base frame came first");
+            const VerifyResult v =
+                againstFreshBase(*after, studio.window.document()->description());
+            QVERIFY2(v.violations == 0,
+                     qPrintable(
+                         QString("%1 violations, max ratio %2").arg(v.violations).arg(v.maxRatio)));
+        }();
+        return QTest::currentTestFailed() ? nullptr : after;
+    }
+
 private Q_SLOTS:
     void initTestCase() {
         QStandardPaths::setTestModeEnabled(true);
@@ -169,33 +201,23 @@ private Q_SLOTS:
         StudioDocument* doc = studio.window.document();
         const Vec3 original = doc->description().lights[0].position;
         for (const bool undo : {false, true}) {
-            const int from = int(studio.stats->count());
-            if (undo)
-                doc->undoStack()->undo();
-            else
-                QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/lights/0/position",
-                                                     vec3Json(original + Vec3(-1.5, 0.0, 0.5))),
-                                       "Position"));
-            std::vector<ViewportStats> seen;
-            QVERIFY(waitRefined(
-                *studio.stats, from, [](const ViewportStats& s) { return s.edit; }, &seen));
-            const ViewportStats s = seen.back();
-            const FramePtr after = studio.viewport->latestFullFrame();
-            QVERIFY(after && after->refined && after->edit);
-            const quint64 pixels = quint64(after->frame.frame.image.width()) *
-                                   quint64(after->frame.frame.image.height());
+            ViewportStats s;
+            const FramePtr after = checkDirect(
+                studio,
+                [&] {
+                    if (undo)
+                        doc->undoStack()->undo();
+                    else
+                        QVERIFY(
+                            doc->applyEdit(setValuePatch(doc->json(), "/lights/0/position",
+                                                         vec3Json(original + Vec3(-1.5, 0.0, 0.5))),
+                                           "Position"));
+                },
+                &s);
+            QVERIFY(after);
             QCOMPARE(s.editKind, QString("light moved"));
             QCOMPARE(s.editInvalidated, s.editAlive);
-            QVERIFY2(2 * s.editPixelsKept > pixels,
-                     qPrintable(QString("%1 of %2 pixels kept").arg(s.editPixelsKept).arg(pixels)));
-            QVERIFY(s.editDirect);
-            for (const ViewportStats& x : seen)
-                QVERIFY2(!(x.edit && !x.preview && x.epsilon == 0.0), "a base frame came first");
             QVERIFY(after->frame.relitPixels > 0);
-            const VerifyResult v = againstFreshBase(*after, doc->description());
-            QVERIFY2(v.violations == 0,
-                     qPrintable(
-                         QString("%1 violations, max ratio %2").arg(v.violations).arg(v.maxRatio)));
             QVERIFY(studio.settle());
         }
         QCOMPARE(doc->description().lights[0].position, original);
@@ -222,20 +244,19 @@ private Q_SLOTS:
                               {"background", "/settings/background", Vec3(0.9, 0.4, 0.2), false},
                               {"background", nullptr, Vec3(0.0), true}};
         for (const Step& step : steps) {
-            const int from = int(studio.stats->count());
-            if (step.undo)
-                doc->undoStack()->undo();
-            else
-                QVERIFY(doc->applyEdit(setValuePatch(doc->json(), step.path, vec3Json(step.value)),
-                                       step.kind));
-            std::vector<ViewportStats> seen;
-            QVERIFY(waitRefined(
-                *studio.stats, from, [](const ViewportStats& s) { return s.edit; }, &seen));
-            const ViewportStats s = seen.back();
-            const FramePtr after = studio.viewport->latestFullFrame();
-            QVERIFY(after && after->refined && after->edit);
-            const quint64 pixels = quint64(after->frame.frame.image.width()) *
-                                   quint64(after->frame.frame.image.height());
+            ViewportStats s;
+            const FramePtr after = checkDirect(
+                studio,
+                [&] {
+                    if (step.undo)
+                        doc->undoStack()->undo();
+                    else
+                        QVERIFY(doc->applyEdit(
+                            setValuePatch(doc->json(), step.path, vec3Json(step.value)),
+                            step.kind));
+                },
+                &s);
+            QVERIFY(after);
             QCOMPARE(s.editKind, QString(step.kind));
             if (QString(step.kind) == "ambient") {
                 QVERIFY(s.editReweighted > 0);
@@ -243,15 +264,6 @@ private Q_SLOTS:
             } else {
                 QCOMPARE(s.editInvalidated, quint64(0));  // a closed room: none sees the sky
             }
-            QVERIFY2(2 * s.editPixelsKept > pixels,
-                     qPrintable(QString("%1 of %2 pixels kept").arg(s.editPixelsKept).arg(pixels)));
-            QVERIFY(s.editDirect);
-            for (const ViewportStats& x : seen)
-                QVERIFY2(!(x.edit && !x.preview && x.epsilon == 0.0), "a base frame came first");
-            const VerifyResult v = againstFreshBase(*after, doc->description());
-            QVERIFY2(v.violations == 0,
-                     qPrintable(
-                         QString("%1 violations, max ratio %2").arg(v.violations).arg(v.maxRatio)));
             QVERIFY(studio.settle());
         }
         QCOMPARE(doc->description().settings.ambient, original.ambient);
