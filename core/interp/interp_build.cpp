@@ -247,6 +247,11 @@ void InterpRenderer::validate(int object, int fp, const Cell& cell,
         // the split's samples (a sample without them leaves the interpolant unsplit). A
         // textured root's part is T(uv)·ρ_d·W_l + U_l, kept as W_l and U_l.
         auto split = std::make_unique<LightSplit>(*b.lightSplit);
+        // The samples are the tracer's, a rounding away from what the parts bound (S, of a
+        // textured root, is its radiance less T·ρ_d·W: rounding of the radiance's size).
+        split->debt = tracedError([&](int k) { return s[k]->radiance; });
+        if (split->weight)
+            split->weight->debt = tracedError([&](int k) { return s[k]->weight; });
         bool complete = true;
         for (int l : split->lights) {
             std::array<Color, 16> unit{};

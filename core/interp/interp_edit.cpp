@@ -34,16 +34,35 @@ void forEachColourChange(const LightSplit& ls, const Lights& before, const Light
     }
 }
 
+/// Moves the samples s by Δ ⊙ U_k, U_k = unit(k), and adds to `debt` what that may cost
+/// beyond the parts' bounds (LightSplit::debt): |Δ|·unitError, for how far each U_k may lie
+/// from the exact part, and the rounding of Δ, of the product and of the sum, at the sizes
+/// they have (a unit roundoff each, doubled for the rounding of this sum itself).
+template <typename Unit>
+void moveSamples(std::array<Color, 16>& s, const Color& delta, Unit&& unit, const Color& unitError,
+                 Color& debt) {
+    std::array<double, 3> worst{};
+    for (int k = 0; k < 16; ++k) {
+        const Color term = delta * unit(k);
+        for (int ch = 0; ch < 3; ++ch)
+            worst[ch] = std::max(worst[ch], std::abs(s[k][ch]) + 2.0 * std::abs(term[ch]));
+        s[k] += term;
+    }
+    for (int ch = 0; ch < 3; ++ch)
+        debt[ch] += 2.0 * (std::abs(delta[ch]) * unitError[ch] + kUnitRoundoff * worst[ch]);
+}
+
 /// Channel ch of a split's sum R + a ⊙ A + Σ c_l ⊙ U_l for the scene `after` (its ambient
 /// colour a and light colours c_l): the error bound, the range's lower end and the axis
-/// errors, each a sum of the parts' in outward-rounded interval arithmetic. `moved`: how far
-/// the samples' ambient part was moved, whose midpoint's slack adds to the error.
+/// errors, each a sum of the parts' in outward-rounded interval arithmetic; the error with
+/// the split's debt too.
 struct PartSum {
     Interval error, lower;
     std::array<Interval, 4> axis;
 };
-PartSum sumParts(const LightSplit& ls, const Scene& after, const Color& moved, int ch) {
-    PartSum sum{Interval(ls.rest.error[ch]), Interval(ls.rest.lower[ch]), {}};
+PartSum sumParts(const LightSplit& ls, const Scene& after, int ch) {
+    PartSum sum{
+        Interval(ls.rest.error[ch]) + Interval(ls.debt[ch]), Interval(ls.rest.lower[ch]), {}};
     for (int i = 0; i < 4; ++i) sum.axis[i] = Interval(ls.rest.axis[ch][i]);
     auto add = [&](const Interval& c, const LightSplit::Part& p) {
         sum.error = sum.error + c * Interval(p.error[ch]);
@@ -51,7 +70,6 @@ PartSum sumParts(const LightSplit& ls, const Scene& after, const Color& moved, i
         for (int i = 0; i < 4; ++i) sum.axis[i] = sum.axis[i] + c * Interval(p.axis[ch][i]);
     };
     add(Interval(after.settings().ambient[ch]), ls.ambient);
-    sum.error = sum.error + Interval(std::abs(moved[ch])) * Interval(ls.ambientSlack[ch]);
     for (size_t j = 0; j < ls.lights.size(); ++j)
         add(Interval(after.lights()[size_t(ls.lights[j])].color[ch]), ls.parts[j]);
     return sum;
@@ -145,9 +163,11 @@ bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
     // The samples: L' = L + (a' − a) ⊙ A + Σ (c'_l − c_l) ⊙ U_l.
     const Color ambient = scene.settings().ambient - scene_->settings().ambient;
     if (ambient != Color(0.0))
-        for (int k = 0; k < 16; ++k) in.radiance[k] += ambient * ls.ambientUnit;
+        moveSamples(
+            in.radiance, ambient, [&](int) { return ls.ambientUnit; }, ls.ambientSlack, ls.debt);
     forEachColourChange(ls, before, after, [&](size_t j, const Color& delta) {
-        for (int k = 0; k < 16; ++k) in.radiance[k] += delta * ls.unit[j][k];
+        auto unit = [&](int k) { return ls.unit[j][k]; };
+        moveSamples(in.radiance, delta, unit, tracedError(unit), ls.debt);
     });
     // The bound, per channel, in outward-rounded interval arithmetic.
     const double epsilon = boundEpsilon(options_.epsilon);
@@ -155,7 +175,7 @@ bool InterpRenderer::reweight(Interpolant& in, const Scene& scene) const {
     std::array<double, 4> axis{};
     bool holds = true;
     for (int ch = 0; ch < 3; ++ch) {
-        const PartSum sum = sumParts(ls, scene, ambient, ch);
+        const PartSum sum = sumParts(ls, scene, ch);
         largest = std::max(largest, sum.error.upper());
         for (int i = 0; i < 4; ++i) axis[i] = std::max(axis[i], sum.axis[i].upper());
         if (!options_.unsafeSkipNonlinearity &&
@@ -178,17 +198,18 @@ bool InterpRenderer::reweightTextured(Interpolant& in, const Scene& scene) const
     // The samples: W' = W + (a' − a) + Σ (c'_l − c_l)·W_l (the root's own ambient term is
     // in W) and S' = S + (a' − a) ⊙ A + Σ (c'_l − c_l) ⊙ U_l (the deeper nodes' is in S).
     const Color ambient = scene.settings().ambient - scene_->settings().ambient;
-    if (ambient != Color(0.0))
-        for (int k = 0; k < 16; ++k) {
-            t.weight[k] += ambient;
-            t.rest[k] += ambient * ls.ambientUnit;
-        }
+    if (ambient != Color(0.0)) {
+        moveSamples(
+            t.weight, ambient, [](int) { return Color(1.0); }, Color(0.0), w.debt);
+        moveSamples(
+            t.rest, ambient, [&](int) { return ls.ambientUnit; }, ls.ambientSlack, ls.debt);
+    }
     w.ambient = scene.settings().ambient;
     forEachColourChange(ls, before, after, [&](size_t j, const Color& delta) {
-        for (int k = 0; k < 16; ++k) {
-            t.weight[k] += delta * w.unit[j][k];
-            t.rest[k] += delta * ls.unit[j][k];
-        }
+        auto weight = [&](int k) { return Color(w.unit[j][k]); };
+        auto unit = [&](int k) { return ls.unit[j][k]; };
+        moveSamples(t.weight, delta, weight, tracedError(weight), w.debt);
+        moveSamples(t.rest, delta, unit, tracedError(unit), ls.debt);
     });
     for (int k = 0; k < 16; ++k)
         in.radiance[k] = t.texture->lookup(t.uv[k]) * t.tint * t.weight[k] + t.rest[k];
@@ -206,8 +227,8 @@ bool InterpRenderer::reweightTextured(Interpolant& in, const Scene& scene) const
             wUpper = wUpper + c * Interval(wp.upper);
             for (int i = 0; i < 4; ++i) wAxis[i] = wAxis[i] + c * Interval(wp.axis[i]);
         }
-        const PartSum s = sumParts(ls, scene, ambient, ch);  // S = R + a ⊙ A + Σ c_l ⊙ U_l
-        p.wError[ch] = wError.upper();
+        const PartSum s = sumParts(ls, scene, ch);  // S = R + a ⊙ A + Σ c_l ⊙ U_l
+        p.wError[ch] = (wError + Interval(w.debt[ch])).upper();
         p.wLower[ch] = wLower.lower();
         p.wUpper[ch] = wUpper.upper();
         p.sError[ch] = s.error.upper();

@@ -120,8 +120,13 @@ struct LightSplit {
     };
     Part rest;     ///< R: the background, through the tree
     Part ambient;  ///< A, for a unit ambient colour (a textured root's own ambient is in W)
-    Color ambientUnit{0.0};                   ///< A's value, which moves the samples (a midpoint)
-    Color ambientSlack{0.0};                  ///< at most this far from the exact A, per channel
+    Color ambientUnit{0.0};   ///< A's value, which moves the samples (a midpoint)
+    Color ambientSlack{0.0};  ///< at most this far from the exact A, per channel
+    /// Per channel, how far the samples (a textured root's S) may lie from the exact values
+    /// the parts' bounds are of: the tracer's rounding at the build (kTracedRounding of the
+    /// largest sample), and each re-weighting's (interp_edit.cpp, moveSamples). Absolute and
+    /// never forgotten: a colour taken up to 10¹⁴ and back leaves rounding of that size.
+    Color debt{0.0};
     std::vector<int> lights;                  ///< the lights that reach some node, in scene order
     std::vector<Part> parts;                  ///< one per entry of `lights`, for a unit colour
     std::vector<std::array<Color, 16>> unit;  ///< U_l at the 16 samples, per entry of `lights`
@@ -134,12 +139,28 @@ struct LightSplit {
     };
     struct Weight {
         Color ambient{0.0};                        ///< W's light-independent part (constant)
+        Color debt{0.0};                           ///< as LightSplit::debt, for W
         std::vector<WeightPart> parts;             ///< one per entry of `lights`
         std::vector<std::array<double, 16>> unit;  ///< W_l at the 16 samples, likewise
     };
     std::optional<Weight> weight;  ///< set for a textured root only
     std::size_t bytes() const;
 };
+
+/// The unit roundoff of a double, and how far a value the tracer computed (a sample's
+/// radiance, a light's unit part) may lie from the exact one, relative to its size: 2^13
+/// roundings, far more than a ray tree's sums and products take.
+constexpr double kUnitRoundoff = 0x1p-53;
+constexpr double kTracedRounding = 0x1p-40;
+
+/// How far any of 16 values the tracer computed, part(k), may lie from the exact ones:
+/// kTracedRounding of the largest, per channel.
+template <typename Part>
+Color tracedError(Part&& part) {
+    Color largest(0.0);
+    for (int k = 0; k < 16; ++k) largest = glm::max(largest, glm::abs(Color(part(k))));
+    return kTracedRounding * largest;
+}
 
 /// The interpolant of one linetree cell: its 16 samples' radiance when valid, else why not.
 struct Interpolant {

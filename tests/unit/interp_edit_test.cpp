@@ -163,6 +163,37 @@ TEST(ApplyEdit, AnAmbientEditReweightsEveryInterpolant) {
     plain.renderAndVerify("ambient changed, no re-weighting");
 }
 
+// Found by review: each re-weighting moves the samples by a rounding of their size then.
+// Taken up to 10¹⁴ and back, the rounding left was larger than the bound at the old
+// size (ratio 17.9), and only the last step's was charged. The split's debt keeps it all:
+// the interpolants are dropped on the way back. The same for a light: its colour at 10¹⁵
+// when the samples were traced, then 0.001. (Base frames of both stay within ε.)
+TEST(ApplyEdit, RoundingFromAFarColourIsChargedOnTheWayBack) {
+    for (const char* path : {"/settings/ambient", "/lights/0/color"}) {
+        SCOPED_TRACE(path);
+        Session s("plane.json", smallImageOptions(), 160, 120);
+        const bool light = std::string(path) == "/lights/0/color";
+        s.edit(Json::array(
+            {{{"op", "add"}, {"path", "/settings/ambient"}, {"value", {0.01, 0.01, 0.01}}},
+             {{"op", "add"},
+              {"path", "/lights/0/color"},
+              {"value", light ? Json{1e15, 1e15, 1e15} : Json{0.001, 0.001, 0.001}}}}));
+        s.renderAndVerify("first frame");
+        const std::vector<double> steps =
+            light ? std::vector<double>{0.001} : std::vector<double>{1.2345678e14, 1.1e12, 0.0123};
+        std::uint64_t reweighted = 0;
+        for (const double v : steps) {
+            reweighted +=
+                s.edit(Json::array({{{"op", "add"}, {"path", path}, {"value", {v, v, v}}}}))
+                    .reweighted;
+            s.renderAndVerify(("to " + std::to_string(v)).c_str());
+        }
+        if (!light) {
+            EXPECT_GT(reweighted, 0u);  // on the way up
+        }
+    }
+}
+
 // A textured interpolant looks its texture up after interpolation, and its W and S do not
 // depend on ρ_d: after an edit of the diffuse colour or the texture alone it is bounded
 // again (retint) and kept where the bound still holds, dropped where it does not, and its
