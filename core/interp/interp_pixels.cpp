@@ -35,9 +35,12 @@
 // hit points as floats, so the segment tests pad by float rounding.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include "interp/error_metric.h"
 #include "interp/eye_directions.h"
 #include "interp/float_segments.h"
 #include "interp/interp_renderer.h"
@@ -55,6 +58,15 @@ Bounds3 withMargin(const Bounds3& b) {
 
 Vec3 toVec(const std::array<float, 3>& f) {
     return {f[0], f[1], f[2]};
+}
+
+double largest(const Color& c) {
+    return std::max({c.x, c.y, c.z});
+}
+
+/// A record's scale, from the size (per channel) of what it was computed from: rounded up.
+float scaleOf(const Color& size) {
+    return std::nextafter(float(largest(size)), std::numeric_limits<float>::infinity());
 }
 
 /// Whether `box` may meet a segment from a point of `from` to `to`: the segments lie in the
@@ -148,6 +160,7 @@ void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const C
     const std::vector<Color> unit =
         tree.count > 0 ? unitRadianceByLight(sr, *scene_) : std::vector<Color>();
     Color rest = radiance;
+    Color size = glm::abs(radiance);  // what rest is computed from (PixelRecord::scale)
     for (int l = 0; l < lights; ++l) {
         const bool lit = tree.count == 0 && (r->lit >> l & 1u);
         const Color u = tree.count > 0 ? (size_t(l) < unit.size() ? unit[size_t(l)] : Color(0.0))
@@ -155,8 +168,10 @@ void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const C
                                        : Color(0.0);
         units[l] = {toFloats(u), lit ? float(sr.lights[size_t(l)].diffuse) : 0.0f};
         rest -= scene_->lights()[size_t(l)].color * u;
+        size += scene_->lights()[size_t(l)].color * glm::abs(u);
     }
     r->rest = toFloats(glm::max(rest, Color(0.0)));
+    r->scale = scaleOf(size);
     if (tree.count == 0) {
         r->kind = PixelRecord::Local;
         r->material = hit.material <= INT16_MAX ? std::int16_t(hit.material) : std::int16_t(-1);
@@ -265,9 +280,15 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
     }
     r.relight = 0;
     r.reshade = false;
+    if (!keptWithin(r, c))
+        return false;  // rendered afresh (and recorded so)
     pixels_.image.at(i, j) = glm::vec3(c);
     *radiance = c;
     return true;
+}
+
+bool InterpRenderer::keptWithin(const PixelRecord& r, const Color& radiance) {
+    return double(r.scale) <= kKeptRange * std::max(largest(radiance), kTau);
 }
 
 void InterpRenderer::setReusePixels(bool on) {
@@ -458,6 +479,13 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                     const Color delta =
                         diffuseReflectance(scene, change.materialMap[size_t(r.material)], uv) -
                         diffuseReflectance(*scene_, r.material, uv);
+                    Color size =
+                        glm::abs(toVec(r.rest)) + glm::abs(scene_->settings().ambient * delta);
+                    for (int l = 0; l < lights; ++l)
+                        size += scene.lights()[size_t(l)].color *
+                                (glm::abs(toVec(parts[l].unit)) +
+                                 glm::abs(delta * double(parts[l].diffuse)));
+                    r.scale = std::max(r.scale, scaleOf(size));
                     r.rest = toFloats(
                         glm::max(toVec(r.rest) + scene_->settings().ambient * delta, Color(0.0)));
                     for (int l = 0; l < lights; ++l)
@@ -466,8 +494,8 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                 }
                 // A new ambient colour: a Local pixel's rest is ambient·ρ_d at its hit (the new
                 // ρ_d, if that changed too), afresh; a pixel with a ray tree holds ambient
-                // parts through its reflectances, and is redone. (Interpolated pixels lost
-                // their interpolants: below.)
+                // parts through its reflectances, and is redone. (An interpolated pixel is
+                // interpolated again if its interpolant was re-weighted, or redone: below.)
                 const bool reambient = !dirty && change.ambientChanged && local;
                 if (reambient)
                     r.rest =
@@ -479,11 +507,15 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                 if (!dirty && !remap && !r.relight && !r.reshade &&
                     ((lit & recolored) || retint || reambient) && (parts || lights == 0) &&
                     (r.kind == PixelRecord::Local || tree)) {
-                    // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh.
+                    // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh; redone
+                    // where the colours take it far below the size rest was made at.
                     Color c = toVec(r.rest);
                     for (int l = 0; l < lights; ++l)
                         c += scene.lights()[size_t(l)].color * toVec(parts[l].unit);
-                    pixels_.image.at(i, j) = glm::vec3(c);
+                    if (keptWithin(r, c))
+                        pixels_.image.at(i, j) = glm::vec3(c);
+                    else
+                        dirty = true;
                 }
                 if (!dirty && r.kind == PixelRecord::Interpolated) {
                     // Its interpolant: dropped (render it again) or re-weighted (interpolate
@@ -515,9 +547,12 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
             keptRows[size_t(j)] += dirty ? 0 : 1;
         }
     });
-    if (remap)
-        remapPixelLights(change, scene);
     std::uint64_t kept = 0;
+    if (remap) {
+        remapPixelLights(change, scene);  // may redo a few more
+        for (const PixelRecord& r : pixels_.records) kept += r.dirty ? 0 : 1;
+        return kept;
+    }
     for (std::uint64_t k : keptRows) kept += k;
     return kept;
 }
@@ -588,7 +623,10 @@ void InterpRenderer::remapPixelLights(const SceneChange& change, const Scene& sc
                 Color c = toVec(r.rest);
                 for (int l = 0; l < to; ++l)
                     c += scene.lights()[size_t(l)].color * toVec(now[l].unit);
-                pixels_.image.at(i, j) = glm::vec3(c);
+                if (keptWithin(r, c))
+                    pixels_.image.at(i, j) = glm::vec3(c);
+                else
+                    r.dirty = true;
             }
         }
     });

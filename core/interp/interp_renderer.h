@@ -340,8 +340,15 @@ private:
         std::array<float, 3> p{};     ///< the eye ray's hit (Interpolated: or a point past it)
         std::array<float, 3> rest{};  ///< Local, Tree: the radiance less its lights' parts
         std::int32_t object = -1;
-        std::uint32_t tree = 0;      ///< 1 + its PixelCache::trees slot (kept across kinds)
-        float bound = 0.0f;          ///< Interpolated: its error bound (PixelInfo::bound)
+        std::uint32_t tree = 0;  ///< 1 + its PixelCache::trees slot (kept across kinds)
+        union {
+            float bound = 0.0f;  ///< Interpolated: its error bound (PixelInfo::bound)
+            /// Local, Tree: the largest size its rest and parts were computed at (the
+            /// radiance plus Σ colour·|unit|, per channel, at its record and at each move
+            /// since): `rest` holds rounding of that size, so colours that take the pixel far
+            /// below it redo the pixel (kKeptRange).
+            float scale;
+        };
         std::int16_t material = -1;  ///< Local: the material at the hit
         /// Local: lights moved or added since (light bits): shade them afresh at the eye ray's hit
         /// (here and `reshade`, they fill what would be padding).
@@ -367,6 +374,12 @@ private:
         }
     };
     static_assert(sizeof(PixelRecord) <= 64, "a pixel record is read per pixel of every frame");
+    /// A traced pixel is kept across an edit while its record's scale is at most this many
+    /// times its new radiance (or τ): the rounding its rest carries, 2^-40 of the scale, stays
+    /// below a float's of the radiance.
+    static constexpr double kKeptRange = 0x1p16;
+    /// Whether a traced pixel's record may give `radiance` (kKeptRange).
+    static bool keptWithin(const PixelRecord& r, const Color& radiance);
     /// The hits of a Tree pixel's ray tree after the eye ray's (which is the record's own):
     /// the segments between them and from each to its lit or blocked lights are what an
     /// edit's regions are tested against, and their objects whose shading it may change.

@@ -383,6 +383,29 @@ TEST(PixelCache, AnAmbientOrBackgroundEditKeepsWhatItCannotReach) {
     expectTracedPixelsMatchBase(s, afterBoth);
 }
 
+// Found by review: a traced pixel's rest is its radiance less its lights' parts, and keeps
+// rounding of the size they had. With a light at 10¹⁵ when the pixel was traced, the rest of
+// a pixel lit by it is rounding of 10¹⁵·unit, and at 0.001 that was the whole pixel (ratio
+// above 10⁴). Such a pixel is now rendered again (PixelRecord::scale).
+TEST(PixelCache, APixelTracedUnderAFarColourIsRenderedAgain) {
+    InterpOptions o = smallImageOptions();
+    o.reusePixels = true;
+    Session s("plane.json", o, 160, 120);
+    s.edit(
+        Json::array({{{"op", "add"}, {"path", "/settings/ambient"}, {"value", {0.01, 0.01, 0.01}}},
+                     {{"op", "add"}, {"path", "/lights/0/color"}, {"value", {1e15, 1e15, 1e15}}}}));
+    s.renderAndVerify("a lamp at 1e15");
+    const EditStats dim = s.edit(replace("/lights/0/color", {0.001, 0.001, 0.001}));
+    EXPECT_LT(dim.pixelsKept, std::uint64_t(160) * 120 / 2);
+    s.renderAndVerify("the lamp at 0.001");
+    // Traced at 0.001, its rest is small: 1e15 and back keeps it.
+    s.edit(replace("/lights/0/color", {1e15, 1e15, 1e15}));
+    s.renderAndVerify("the lamp at 1e15 again");
+    const EditStats back = s.edit(replace("/lights/0/color", {0.001, 0.001, 0.001}));
+    EXPECT_GT(back.pixelsKept, std::uint64_t(160) * 120 / 2);
+    s.renderAndVerify("the lamp at 0.001 again");
+}
+
 // A light added drops every interpolant too, and is shaded at the kept Local pixels as a
 // moved one is; a light removed takes its part out of every traced pixel, those with ray
 // trees included (their radiance is linear in each light's colour), with no ray at all.
