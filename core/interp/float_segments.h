@@ -6,11 +6,20 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <utility>
 
 #include "geometry/ray.h"
 
 namespace irt {
+
+/// A point kept as floats, and back (the pixel cache's records).
+inline std::array<float, 3> toFloats(const Vec3& v) {
+    return {float(v.x), float(v.y), float(v.z)};
+}
+inline Vec3 toVec(const std::array<float, 3>& f) {
+    return {f[0], f[1], f[2]};
+}
 
 /// Whether the segment a + t·(b − a), t ∈ [0, tmax] (tmax = ∞ for a ray), may meet box.
 inline bool segmentMayMeet(const Vec3& a, const Vec3& d, double tmax, const Bounds3& box) {

@@ -380,6 +380,9 @@ private:
     static constexpr double kKeptRange = 0x1p16;
     /// Whether a traced pixel's record may give `radiance` (kKeptRange).
     static bool keptWithin(const PixelRecord& r, const Color& radiance);
+    /// A record's scale, from the size (per channel) of what it was computed from: its
+    /// largest channel, rounded up to a float.
+    static float scaleOf(const Color& size);
     /// The hits of a Tree pixel's ray tree after the eye ray's (which is the record's own):
     /// the segments between them and from each to its lit or blocked lights are what an
     /// edit's regions are tested against, and their objects whose shading it may change.
