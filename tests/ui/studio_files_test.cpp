@@ -14,6 +14,8 @@
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileDialog>
+#include <QLineEdit>
+#include <QListWidget>
 #include <QLockFile>
 #include <QMessageBox>
 #include <QPlainTextEdit>
@@ -24,13 +26,16 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
+#include <QTreeView>
 #include <QUndoStack>
 
 #include "image/image.h"
 #include "studio/annotations_dock.h"
 #include "studio/log_dock.h"
 #include "studio/main_window.h"
+#include "studio/materials_dock.h"
 #include "studio/properties_dock.h"
+#include "studio/scene_dock.h"
 #include "studio/stats_dock.h"
 #include "studio/termination.h"
 #include "studio/widgets.h"
@@ -40,12 +45,16 @@ using namespace irt::studio;
 
 namespace {
 const QString kScenes = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
-/// Answers the next modal question with `button` once it is up; *asked says whether one came.
-void answerNextQuestion(QMessageBox::StandardButton button, bool* asked = nullptr) {
-    QTimer::singleShot(100, [button, asked] {
+/// Answers the next modal question with `button` once it is up; *asked says whether one came,
+/// and *text what it asked.
+void answerNextQuestion(QMessageBox::StandardButton button, bool* asked = nullptr,
+                        QString* text = nullptr) {
+    QTimer::singleShot(100, [button, asked, text] {
         auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
         if (asked)
             *asked = box != nullptr;
+        if (box && text)
+            *text = box->text();
         if (box)
             box->button(button)->click();
     });
@@ -460,10 +469,56 @@ private Q_SLOTS:
         radius->selectAll();
         QTest::keyClicks(radius, "0.5");
         bool asked = false;
+        QString question;
+        answerNextQuestion(QMessageBox::Cancel, &asked, &question);
+        QVERIFY(!window.close());
+        QVERIFY(asked);
+        QCOMPARE(question, QString("sphere.json has unsaved changes. Save them first?"));
+        QVERIFY(window.document()->json()["objects"][0]["radius"] == 0.5);
+    }
+
+    void aNameTypedInPlaceAndNotEnteredIsSavedAndAskedAbout() {
+        // A rename typed into a list's or the scene tree's in-place editor (F2), Enter not
+        // pressed: Save writes it, and closing asks about it rather than dropping it.
+        QTemporaryDir dir;
+        const QString copy = dir.filePath("sphere.json");
+        QVERIFY(QFile::copy(kScenes + "sphere.json", copy));
+        MainWindow window;
+        QVERIFY(window.openFile(copy, false));
+        window.show();
+        window.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&window));
+        auto typeInPlace = [&](QAbstractItemView* view, const QModelIndex& at,
+                               const QString& text) {
+            for (QWidget* w = view; w; w = w->parentWidget())
+                if (auto* dock = qobject_cast<QDockWidget*>(w))
+                    dock->raise();
+            QTest::qWait(50);
+            view->setCurrentIndex(at);
+            view->edit(at);
+            auto* editor = qobject_cast<QLineEdit*>(QApplication::focusWidget());
+            QVERIFY(editor);
+            QCOMPARE(editor->parentWidget(), view->viewport());
+            editor->selectAll();
+            QTest::keyClicks(editor, text);
+        };
+        auto* materials = window.materialsDock()->findChild<QListWidget*>();
+        QVERIFY(materials && materials->count() == 1);
+        typeInPlace(materials, materials->model()->index(0, 0), "typed_name");
+        QVERIFY(!window.document()->isModified());  // not entered yet
+        QVERIFY(window.saveFile(copy));
+        QVERIFY(readAll(copy).contains("\"typed_name\""));
+        QVERIFY(!window.document()->isModified());
+        QCOMPARE(materials->item(0)->text(), QString("typed_name"));
+
+        QTreeView* tree = window.sceneDock()->view();
+        typeInPlace(tree, tree->model()->index(0, 0), "orb");
+        QVERIFY(!window.document()->isModified());
+        bool asked = false;
         answerNextQuestion(QMessageBox::Cancel, &asked);
         QVERIFY(!window.close());
         QVERIFY(asked);
-        QVERIFY(window.document()->json()["objects"][0]["radius"] == 0.5);
+        QVERIFY(window.document()->json()["objects"][0]["name"] == "orb");
     }
 
     void aRecoveryThatCannotLoadKeepsTheWork() {

@@ -4,6 +4,7 @@
 // the question about unsaved changes, the recent files, a file dropped on the window, and
 // the watch on the open scene's file, which asks whether to reload it when another program
 // changes it.
+#include <QAbstractItemView>
 #include <QAbstractSpinBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -39,6 +40,13 @@ struct BusyCursor {
     BusyCursor(const BusyCursor&) = delete;
     BusyCursor& operator=(const BusyCursor&) = delete;
 };
+
+/// The item view (a list, the scene tree) whose in-place editor `field` is, if it is one.
+QAbstractItemView* editorOwner(QWidget* field) {
+    QWidget* viewport = field ? field->parentWidget() : nullptr;
+    auto* view = qobject_cast<QAbstractItemView*>(viewport ? viewport->parentWidget() : nullptr);
+    return view && view->viewport() == viewport ? view : nullptr;
+}
 }  // namespace
 
 bool MainWindow::openFile(const QString& path, bool askToSave) {
@@ -74,7 +82,16 @@ void MainWindow::commitTyping() {
     // A number or a name typed into a panel's field and not entered yet: the field takes it
     // as it would on Enter, and keeps the focus.
     QWidget* field = focusWidget();  // this window's, whether or not it is active
-    if (auto* spin = qobject_cast<QAbstractSpinBox*>(field)) {
+    if (QAbstractItemView* view = editorOwner(field)) {
+        // A name typed into a list's or the scene tree's in-place editor: committed as
+        // Enter would, editor closed. A list's rename is queued behind its item change, so
+        // that the list it rebuilds is not the one emitting: deliver it now.
+        QMetaObject::invokeMethod(view, "commitData", Qt::DirectConnection, Q_ARG(QWidget*, field));
+        QMetaObject::invokeMethod(
+            view, "closeEditor", Qt::DirectConnection, Q_ARG(QWidget*, field),
+            Q_ARG(QAbstractItemDelegate::EndEditHint, QAbstractItemDelegate::NoHint));
+        QCoreApplication::sendPostedEvents(view, QEvent::MetaCall);
+    } else if (auto* spin = qobject_cast<QAbstractSpinBox*>(field)) {
         spin->interpretText();
     } else if (auto* line = qobject_cast<QLineEdit*>(field); line && line->isModified()) {
         line->setModified(false);
@@ -145,8 +162,12 @@ bool MainWindow::maybeSave() {
         commitTyping();
     if (!doc_->isModified())
         return true;
+    const QString path = doc_->filePath();
     auto answer = QMessageBox::question(
-        this, tr("Unsaved changes"), tr("The scene has unsaved changes. Save them first?"),
+        this, tr("Unsaved changes"),
+        path.isEmpty()
+            ? tr("The untitled scene has unsaved changes. Save them first?")
+            : tr("%1 has unsaved changes. Save them first?").arg(QFileInfo(path).fileName()),
         QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
     // The session ended while asking (terminate: the recovery file holds the changes, and
     // the question returned no answer): neither save nor go on.
@@ -154,11 +175,11 @@ bool MainWindow::maybeSave() {
         return false;
     if (answer == QMessageBox::Discard)
         return true;
-    if (doc_->filePath().isEmpty()) {
-        QString path = askSavePath(tr("Save scene"), QString(), {tr("Scenes (*.json)")});
-        return !path.isEmpty() && saveFile(path);
+    if (path.isEmpty()) {
+        const QString chosen = askSavePath(tr("Save scene"), QString(), {tr("Scenes (*.json)")});
+        return !chosen.isEmpty() && saveFile(chosen);
     }
-    return saveFile(doc_->filePath());
+    return saveFile(path);
 }
 
 void MainWindow::updateTitle() {
