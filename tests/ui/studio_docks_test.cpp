@@ -22,15 +22,19 @@
 #include <QMenuBar>
 #include <QPlainTextEdit>
 #include <QPointer>
+#include <QPushButton>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUndoStack>
+#include <QWheelEvent>
+#include <cmath>
 
 #include "edit/scene_edits.h"
 #include "studio/annotations_dock.h"
 #include "studio/document.h"
+#include "studio/lights_dock.h"
 #include "studio/main_window.h"
 #include "studio/materials_dock.h"
 #include "studio/properties_dock.h"
@@ -232,6 +236,53 @@ private Q_SLOTS:
         QCOMPARE(radiusNow(), 0.7);
     }
 
+    void aRunOfStepsIsOneUndoStepAndTheWheelPassesAnUnfocusedField() {
+        // Scrolling a panel over a field it has not focused scrolls the panel and leaves
+        // the scene alone. Arrow keys (and the wheel, once focused) step the field, and
+        // a run of steps is one undo step; a step after a pause is a step of its own.
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        QUndoStack* undo = window.document()->undoStack();
+        auto radiusNow = [&] {
+            return std::get<SphereDesc>(window.document()->description().objects[0].shape).radius;
+        };
+        const double before = radiusNow();
+        window.selectObject("ball");
+        auto* props = window.findChild<PropertiesDock*>();
+        QDoubleSpinBox* radius =
+            props ? propertiesField<QDoubleSpinBox>(*props, "radius") : nullptr;
+        QVERIFY(radius);
+        const double step = radius->singleStep();
+        auto wheel = [&] {
+            QWheelEvent e(QPointF(5, 5), radius->mapToGlobal(QPointF(5, 5)), QPoint(),
+                          QPoint(0, 120), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+            QApplication::sendEvent(radius, &e);
+            return e.isAccepted();
+        };
+        QVERIFY(!radius->hasFocus());
+        QVERIFY(!wheel());  // left to the panel under it
+        QCOMPARE(radiusNow(), before);
+        QCOMPARE(undo->index(), 0);
+
+        QApplication::setActiveWindow(&window);
+        radius->setFocus(Qt::TabFocusReason);
+        QTRY_VERIFY(radius->hasFocus());
+        for (int k = 0; k < 3; ++k) QTest::keyClick(radius, Qt::Key_Up);
+        QVERIFY(wheel());
+        QCOMPARE(undo->index(), 1);
+        QCOMPARE(radiusNow(), radius->value());
+        QVERIFY(std::fabs(radiusNow() - (before + 4 * step)) < 1e-9);
+        QTest::qWait(kStepPauseMs + 200);
+        QTest::keyClick(radius, Qt::Key_Down);
+        QCOMPARE(undo->index(), 2);
+        undo->undo();
+        QVERIFY(std::fabs(radiusNow() - (before + 4 * step)) < 1e-9);
+        undo->undo();
+        QCOMPARE(radiusNow(), before);
+    }
+
     void ctrlZInANotesTextUndoesTheSceneOnceApplied() {
         MainWindow window;
         window.show();
@@ -293,6 +344,43 @@ private Q_SLOTS:
         doc->undoStack()->undo();
         QVERIFY(doc->description().objects[0].name.empty());
         QCOMPARE(doc->description().annotations.size(), size_t(1));  // the scene's own
+    }
+
+    void aNoteOnTheSelectionWaitsForOne() {
+        // "Note on selection" with nothing selected would do nothing: it is disabled, and
+        // says why, until an object is selected.
+        MainWindow window;
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        QPushButton* onSelection = nullptr;
+        for (auto* b : window.annotationsDock()->findChildren<QPushButton*>())
+            if (b->text() == "Note on selection")
+                onSelection = b;
+        QVERIFY(onSelection);
+        window.selectObject(QString());
+        QVERIFY(!onSelection->isEnabled());
+        QCOMPARE(onSelection->toolTip(), QString("Select an object first"));
+        QVERIFY(window.selectObject("ball"));
+        QVERIFY(onSelection->isEnabled());
+        const size_t notes = window.document()->description().annotations.size();
+        onSelection->click();
+        QCOMPARE(window.document()->description().annotations.size(), notes + 1);
+        QCOMPARE(window.document()->description().annotations.back().object, std::string("ball"));
+        QVERIFY(!window.selectObject("no such object"));
+    }
+
+    void aLightsNameIsTrimmedAsEveryOtherName() {
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        auto* name = window.lightsDock()->findChild<QLineEdit*>();
+        QVERIFY(name);
+        QCOMPARE(name->text(), QString("key"));
+        name->selectAll();
+        QTest::keyClicks(name, " key2 ");
+        QTest::keyClick(name, Qt::Key_Return);
+        QCOMPARE(window.document()->description().lights[0].name, std::string("key2"));
+        QCOMPARE(name->text(), QString("key2"));
     }
 
     void theSceneTreeTakesDelAndCtrlD() {

@@ -7,6 +7,7 @@
 
 #include "scene/save.h"
 #include "studio/patch_command.h"
+#include "studio/widgets.h"
 #include "util/error.h"
 
 namespace irt::studio {
@@ -27,7 +28,10 @@ bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QS
     if (edit.empty())
         return true;
     bool cameraOnly = edit.cameraOnly;
-    undo_.push(new PatchCommand(this, std::move(edit), label, mergeKey));
+    // A run of a field's arrow or wheel steps is one undo step, as a slider drag is.
+    const int step = activeStepGesture();
+    const QString key = mergeKey.isEmpty() && step ? QString("step#%1").arg(step) : mergeKey;
+    undo_.push(new PatchCommand(this, std::move(edit), label, key));
     Q_EMIT changed(cameraOnly);
     return true;
 }

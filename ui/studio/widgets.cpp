@@ -3,12 +3,15 @@
 
 #include <QAction>
 #include <QColorDialog>
+#include <QDateTime>
 #include <QHBoxLayout>
 #include <QSet>
 #include <QSignalBlocker>
+#include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <utility>
 
 #include "image/image.h"
 #include "studio/document.h"
@@ -18,6 +21,59 @@ namespace irt::studio {
 int nextGesture() {
     static int counter = 0;
     return ++counter;
+}
+
+namespace {
+int activeStep = 0;  // the GUI thread's: fields step there only
+}  // namespace
+
+int activeStepGesture() {
+    return activeStep;
+}
+
+void FieldSteps::step(const std::function<void()>& step) {
+    const qint64 now = QDateTime::currentMSecsSinceEpoch();
+    if (gesture_ == 0 || now - last_ > kStepPauseMs || now < last_)
+        gesture_ = nextGesture();
+    last_ = now;
+    const int outer = std::exchange(activeStep, gesture_);
+    try {
+        step();
+    } catch (...) {
+        activeStep = outer;
+        throw;
+    }
+    activeStep = outer;
+}
+
+NumberField::NumberField(QWidget* parent) : QDoubleSpinBox(parent) {
+    setFocusPolicy(Qt::StrongFocus);  // the wheel neither focuses nor steps it unasked
+}
+
+void NumberField::stepBy(int steps) {
+    steps_.step([&] { QDoubleSpinBox::stepBy(steps); });
+}
+
+void NumberField::wheelEvent(QWheelEvent* event) {
+    if (FieldSteps::takesWheel(this))
+        QDoubleSpinBox::wheelEvent(event);
+    else
+        event->ignore();
+}
+
+WholeField::WholeField(QWidget* parent) : QSpinBox(parent) {
+    setFocusPolicy(Qt::StrongFocus);
+}
+
+void WholeField::stepBy(int steps) {
+    steps_.step([&] { QSpinBox::stepBy(steps); });
+}
+
+void WholeField::wheelEvent(QWheelEvent* event) {
+    if (FieldSteps::takesWheel(this))
+        QSpinBox::wheelEvent(event);
+    else
+        event->ignore();
 }
 
 void layOutListDock(QWidget* dock, QWidget* list, std::initializer_list<QWidget*> buttons,
@@ -161,7 +217,7 @@ QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent) {
 }
 
 QSpinBox* makeWholeField(int min, int max, QWidget* parent) {
-    auto* field = new QSpinBox(parent);
+    auto* field = new WholeField(parent);
     field->setRange(min, max);
     field->setKeyboardTracking(false);
     return field;
@@ -185,7 +241,8 @@ Vec3Edit::Vec3Edit(QWidget* parent, double min, double max) : QWidget(parent) {
         // a field may show rounded to its decimals or clamped to its range.
         connect(field, &QDoubleSpinBox::valueChanged, this, [this, i](double v) {
             value_[i] = v;
-            Q_EMIT edited(value_, nextGesture());
+            const int step = activeStepGesture();
+            Q_EMIT edited(value_, step ? step : nextGesture());
         });
     }
 }
@@ -274,7 +331,8 @@ SliderSpin::SliderSpin(double min, double max, QWidget* parent)
         setting_ = true;
         slider_->setValue(toSlider(v));
         setting_ = false;
-        Q_EMIT edited(v, nextGesture());
+        const int step = activeStepGesture();
+        Q_EMIT edited(v, step ? step : nextGesture());
     });
 }
 

@@ -30,14 +30,54 @@ class StudioDocument;
 
 /// A fresh gesture number (one per discrete edit or per slider drag).
 int nextGesture();
+/// While a field of the studio's (NumberField, WholeField) takes an arrow-key, arrow-button
+/// or wheel step, the gesture that step belongs to; 0 otherwise. A field's steps less than
+/// kStepPauseMs apart are one gesture, so the document makes them one undo step.
+int activeStepGesture();
+inline constexpr int kStepPauseMs = 600;
+
+/// What the studio's number fields share: a run of steps is one gesture, and the wheel
+/// steps a field only while it has the focus (otherwise it scrolls the panel under it).
+class FieldSteps {
+public:
+    /// Runs `step` (the field's own stepBy) as a step of the current run, or of a new one.
+    void step(const std::function<void()>& step);
+    /// Whether `field` takes a wheel event (false: the event goes on to its parent).
+    static bool takesWheel(const QAbstractSpinBox* field) { return field->hasFocus(); }
+
+private:
+    int gesture_ = 0;
+    qint64 last_ = 0;  ///< ms since the epoch of the last step
+};
 
 /// A spin box that holds 6 decimals but shows no trailing zeros: 0.7 reads "0.7" and 1 reads
 /// "1", where QDoubleSpinBox writes "0.700000" and "1.000000".
 class NumberField : public QDoubleSpinBox {
     Q_OBJECT
 public:
-    using QDoubleSpinBox::QDoubleSpinBox;
+    explicit NumberField(QWidget* parent = nullptr);
     QString textFromValue(double value) const override;
+    void stepBy(int steps) override;
+
+protected:
+    void wheelEvent(QWheelEvent* event) override;
+
+private:
+    FieldSteps steps_;
+};
+
+/// A whole-number spin box with NumberField's steps and wheel.
+class WholeField : public QSpinBox {
+    Q_OBJECT
+public:
+    explicit WholeField(QWidget* parent = nullptr);
+    void stepBy(int steps) override;
+
+protected:
+    void wheelEvent(QWheelEvent* event) override;
+
+private:
+    FieldSteps steps_;
 };
 
 /// A numeric field with the studio's defaults: no keyboard tracking, 6 decimals, shown
