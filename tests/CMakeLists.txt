@@ -89,8 +89,14 @@ if(IRT_BUILD_STUDIO AND TARGET irt-studio)
             "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/../scenes/sphere.json|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/no_such_folder/shot.png"
             -DCODE=2 "-DREGEX=--screenshot: cannot write .*shot.png: its folder does not exist"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+    # A --select name that no object has is a bad flag too, not a silent no-op.
+    add_test(NAME ui.select_an_unknown_object
+        COMMAND ${CMAKE_COMMAND}
+            "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/../scenes/sphere.json|--select|nosuchobject|--screenshot|${shot}"
+            -DCODE=2 "-DREGEX=irt-studio: --select: no object is called 'nosuchobject' in .*sphere.json"
+            -DABSENT=${shot} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
     set_tests_properties(ui.screenshot_of_a_bad_scene ui.studio_bad_flag
-        ui.screenshot_into_a_missing_folder PROPERTIES LABELS ui
+        ui.screenshot_into_a_missing_folder ui.select_an_unknown_object PROPERTIES LABELS ui
         TIMEOUT 60 ENVIRONMENT "QT_QPA_PLATFORM=offscreen;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
     # A platform that does not start (an unreachable DISPLAY, an unknown QT_QPA_PLATFORM) is
     # named, with status 2: not Qt's abort.

@@ -158,8 +158,12 @@ int main(int argc, char** argv) {
     // A signal while a dialog ran, or before the event loop: app.exec() would not see it.
     if (termination.status() != 0)
         return termination.status();
-    if (parser.isSet(select))
-        window.selectObject(parser.value(select));
+    if (parser.isSet(select) && !window.selectObject(parser.value(select))) {
+        std::fprintf(stderr, "irt-studio: --select: no object is called '%s'%s%s\n",
+                     qPrintable(parser.value(select)), args.isEmpty() ? "" : " in ",
+                     args.isEmpty() ? "" : qPrintable(args.first()));
+        return 2;
+    }
     if (shooting) {
         QString file = parser.value(screenshot);
         int status = 1;

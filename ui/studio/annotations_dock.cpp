@@ -16,7 +16,8 @@ namespace irt::studio {
 AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
     : QWidget(parent), doc_(doc) {
     list_ = new QListWidget(this);
-    auto* addOnObject = new QPushButton(tr("Note on selection"), this);
+    addOnObject_ = new QPushButton(tr("Note on selection"), this);
+    auto* addOnObject = addOnObject_;
     auto* addAtPoint = new QPushButton(tr("Note at point"), this);
     auto* remove = new QPushButton(tr("Delete"), this);
     editor_ = new QWidget(this);
@@ -44,6 +45,7 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
         if (!selectedObject_.isEmpty())
             addNote(tr("New note"), selectedObject_, Vec3(0.0));
     });
+    setSelectedObject(QString());  // nothing selected yet: the button says what it needs
     connect(addAtPoint, &QPushButton::clicked, this,
             [this] { addNote(tr("New note"), QString(), doc_->description().camera.target); });
     connect(remove, &QPushButton::clicked, this, [this] {
@@ -178,10 +180,17 @@ bool AnnotationsDock::addNote(const QString& text, const QString& object, const 
         return false;
     list_->setCurrentRow(list_->count() - 1);
     if (!named.isEmpty()) {
-        selectedObject_ = named;
+        setSelectedObject(named);
         Q_EMIT objectNamed(named);
     }
     return true;
+}
+
+void AnnotationsDock::setSelectedObject(const QString& name) {
+    selectedObject_ = name;
+    addOnObject_->setEnabled(!name.isEmpty());
+    addOnObject_->setToolTip(name.isEmpty() ? tr("Select an object first")
+                                            : tr("Pin a new note to %1").arg(name));
 }
 
 bool AnnotationsDock::saveCurrentView() {

@@ -11,6 +11,7 @@
 #include <QLineEdit>
 #include <QListWidget>
 #include <QPlainTextEdit>
+#include <QPushButton>
 #include <QWidget>
 #include <optional>
 
@@ -46,7 +47,7 @@ public:
 
 public Q_SLOTS:
     /// The object new notes are pinned to (the Scene panel's selection).
-    void setSelectedObject(const QString& name) { selectedObject_ = name; }
+    void setSelectedObject(const QString& name);
 
 Q_SIGNALS:
     void annotationSelected(const irt::studio::AnnotationFocus& focus);
@@ -72,6 +73,7 @@ private:
     QComboBox *object_, *view_;
     Vec3Edit* position_;
     QString selectedObject_;
+    QPushButton* addOnObject_;  ///< "Note on selection": enabled while an object is selected
     bool editing_ = false;
     std::string textNote_;  ///< the id of the note whose text the field shows
 };

@@ -61,9 +61,14 @@ LightsDock::LightsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), 
             edit(removeValuePatch(doc_->json(), pointer()), tr("Delete light"));
     });
     connect(name_, &QLineEdit::editingFinished, this, [this] {
-        if (list_->currentRow() >= 0)
-            edit(setValuePatch(doc_->json(), pointer() + "/name", name_->text().toStdString()),
-                 tr("Rename light"));
+        if (list_->currentRow() < 0)
+            return;
+        // Spaces around a name are trimmed, as every other rename does.
+        const QString name = name_->text().trimmed();
+        if (name != name_->text())
+            name_->setText(name);
+        edit(setValuePatch(doc_->json(), pointer() + "/name", name.toStdString()),
+             tr("Rename light"));
     });
     connect(type_, &QComboBox::activated, this, [this](int) {
         int row = list_->currentRow();

@@ -369,8 +369,8 @@ void MainWindow::onPreviewFrame(const QImage& image, std::shared_ptr<const Image
     Q_EMIT previewFrameShown();
 }
 
-void MainWindow::selectObject(const QString& objectName) {
-    sceneDock_->selectObject(objectName);
+bool MainWindow::selectObject(const QString& objectName) {
+    return sceneDock_->selectObject(objectName);
 }
 
 void MainWindow::setRenderStats(const RenderStats& stats) {

@@ -136,8 +136,9 @@ Q_SIGNALS:
     void texturesChangedOnDisk();
 
 public Q_SLOTS:
-    /// Selects an object by display name (a pick in the viewport).
-    void selectObject(const QString& objectName);
+    /// Selects an object by display name (a pick in the viewport). False when no object
+    /// has that name.
+    bool selectObject(const QString& objectName);
     /// Shows a frame's statistics in the Render statistics panel.
     void setRenderStats(const irt::studio::RenderStats& stats);
     /// The image the viewport shows now, for File ▸ Export Viewport Image.

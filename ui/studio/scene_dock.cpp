@@ -123,22 +123,23 @@ void SceneDock::emitSelection() {
     Q_EMIT objectSelected(name);
 }
 
-void SceneDock::selectObject(const QString& name) {
+bool SceneDock::selectObject(const QString& name) {
     if (name.isEmpty()) {
         view_->clearSelection();
         view_->setCurrentIndex({});
-        return;
+        return true;
     }
     // Unnamed objects go by their render-scene name, objects[2].children[0].
     const std::optional<ObjectPath> path =
         findObjectByDisplayName(doc_->description(), name.toStdString());
     if (!path)
-        return;
+        return false;
     QModelIndex at = proxy_->mapFromSource(model_->indexOf(*path));
     if (!at.isValid())
-        return;
+        return false;
     view_->setCurrentIndex(at);
     view_->scrollTo(at);
+    return true;
 }
 
 }  // namespace irt::studio

@@ -36,7 +36,8 @@ public:
 
 public Q_SLOTS:
     /// Selects the object with this display name (empty clears the selection).
-    void selectObject(const QString& name);
+    /// Selects the object called `name` (empty: none). False when no object has that name.
+    bool selectObject(const QString& name);
 
 Q_SIGNALS:
     void objectSelected(const QString& name);
