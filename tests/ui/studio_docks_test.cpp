@@ -61,6 +61,24 @@ Field* propertiesField(PropertiesDock& dock, const QString& label) {
     }
     return nullptr;
 }
+
+/// Shows `window` with sphere.json open and its ball selected.
+bool showTheBall(MainWindow& window) {
+    window.show();
+    if (!QTest::qWaitForWindowExposed(&window) || !window.openFile(kScenes + "sphere.json", false))
+        return false;
+    return window.selectObject("ball");
+}
+
+double ballRadius(MainWindow& window) {
+    return std::get<SphereDesc>(window.document()->description().objects[0].shape).radius;
+}
+
+/// The Properties panel's radius field of the selected ball.
+QDoubleSpinBox* radiusField(MainWindow& window) {
+    auto* props = window.findChild<PropertiesDock*>();
+    return props ? propertiesField<QDoubleSpinBox>(*props, "radius") : nullptr;
+}
 }  // namespace
 
 class StudioDocksTest : public QObject {
@@ -196,19 +214,11 @@ private Q_SLOTS:
         // scene's undo, Ctrl+Shift+Z its redo. While the field holds typing not yet
         // committed, the keys are the field's own, as in any text field.
         MainWindow window;
-        window.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&window));
-        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        QVERIFY(showTheBall(window));
         QUndoStack* undo = window.document()->undoStack();
-        auto radiusNow = [&] {
-            return std::get<SphereDesc>(window.document()->description().objects[0].shape).radius;
-        };
+        auto radiusNow = [&] { return ballRadius(window); };
         const double before = radiusNow();
-        window.selectObject("ball");
-        auto field = [&] {
-            auto* props = window.findChild<PropertiesDock*>();
-            return props ? propertiesField<QDoubleSpinBox>(*props, "radius") : nullptr;
-        };
+        auto field = [&] { return radiusField(window); };
         QApplication::setActiveWindow(&window);
         QDoubleSpinBox* radius = field();
         QVERIFY(radius);
@@ -241,18 +251,11 @@ private Q_SLOTS:
         // the scene alone. Arrow keys (and the wheel, once focused) step the field, and
         // a run of steps is one undo step; a step after a pause is a step of its own.
         MainWindow window;
-        window.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&window));
-        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        QVERIFY(showTheBall(window));
         QUndoStack* undo = window.document()->undoStack();
-        auto radiusNow = [&] {
-            return std::get<SphereDesc>(window.document()->description().objects[0].shape).radius;
-        };
+        auto radiusNow = [&] { return ballRadius(window); };
         const double before = radiusNow();
-        window.selectObject("ball");
-        auto* props = window.findChild<PropertiesDock*>();
-        QDoubleSpinBox* radius =
-            props ? propertiesField<QDoubleSpinBox>(*props, "radius") : nullptr;
+        QDoubleSpinBox* radius = radiusField(window);
         QVERIFY(radius);
         const double step = radius->singleStep();
         auto wheel = [&] {

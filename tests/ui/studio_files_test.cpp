@@ -60,6 +60,22 @@ void answerNextQuestion(QMessageBox::StandardButton button, bool* asked = nullpt
     });
 }
 
+/// Opens `path` in `window`, shown and active, so that fields take the focus.
+bool openActive(MainWindow& window, const QString& path) {
+    if (!window.openFile(path, false))
+        return false;
+    window.show();
+    window.activateWindow();
+    return QTest::qWaitForWindowActive(&window);
+}
+
+/// Brings the dock holding `widget` to the front of its tabs.
+void raiseDockOf(QWidget* widget) {
+    for (QWidget* w = widget; w; w = w->parentWidget())
+        if (auto* dock = qobject_cast<QDockWidget*>(w))
+            dock->raise();
+}
+
 QByteArray readAll(const QString& path) {
     QFile f(path);
     return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
@@ -442,15 +458,10 @@ private Q_SLOTS:
         const QString copy = dir.filePath("sphere.json");
         QVERIFY(QFile::copy(kScenes + "sphere.json", copy));
         MainWindow window;
-        QVERIFY(window.openFile(copy, false));
-        window.show();
-        window.activateWindow();
-        QVERIFY(QTest::qWaitForWindowActive(&window));
+        QVERIFY(openActive(window, copy));
         window.selectObject("ball");
         auto* properties = window.findChild<PropertiesDock*>();
-        for (QWidget* w = properties; w; w = w->parentWidget())
-            if (auto* dock = qobject_cast<QDockWidget*>(w))
-                dock->raise();  // its tab in front
+        raiseDockOf(properties);
         QTest::qWait(50);
         QDoubleSpinBox* radius = nullptr;
         for (auto* field : properties->findChildren<QDoubleSpinBox*>())
@@ -484,15 +495,10 @@ private Q_SLOTS:
         const QString copy = dir.filePath("sphere.json");
         QVERIFY(QFile::copy(kScenes + "sphere.json", copy));
         MainWindow window;
-        QVERIFY(window.openFile(copy, false));
-        window.show();
-        window.activateWindow();
-        QVERIFY(QTest::qWaitForWindowActive(&window));
+        QVERIFY(openActive(window, copy));
         auto typeInPlace = [&](QAbstractItemView* view, const QModelIndex& at,
                                const QString& text) {
-            for (QWidget* w = view; w; w = w->parentWidget())
-                if (auto* dock = qobject_cast<QDockWidget*>(w))
-                    dock->raise();
+            raiseDockOf(view);
             QTest::qWait(50);
             view->setCurrentIndex(at);
             view->edit(at);
