@@ -371,6 +371,14 @@ foreach(pair ${IRT_REPLAYS})
                      --stats ${IRT_CLI_OUT}/replay/${script}-${eps}.json)
     endforeach()
 endforeach()
+# Objects that swap places in the list, their coplanar faces overlapping (the earlier one is
+# seen): the pixel cache must not keep the faces that lost.
+foreach(eps 0.1 0.5)
+    irt_cli_test(replay.reorder_coplanar.eps${eps} 0 "verify: 0 violations" replay
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/good_scenes/coplanar_blocks.json
+                 ${IRT_EDITS}/reorder_coplanar.json --mode interp --verify --size 96x72
+                 --epsilon ${eps} --min-pixels 12)
+endforeach()
 # At 128x96 the museum's cells mostly fail the cost model; 320x240 keeps interpolants
 # across its edits, at the default threshold. And replay under a tight cache cap (eviction
 # between edits).

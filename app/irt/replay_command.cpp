@@ -168,15 +168,14 @@ int runReplay(const ReplayArgs& args) {
                 const SceneChange change =
                     diffScenes(descJson, *desc, *scene, doc.json(), *next, *nextScene);
                 kind = change.kind();
-                // No ray's radiance differs: the scene (and the description it was built
-                // from, which the next diff starts from) stays.
-                if (change.any()) {
-                    if (renderer)
-                        edit = renderer->applyEdit(*nextScene, change);
-                    scene = std::move(nextScene);  // the old scene goes only now
-                    desc = std::move(next);
-                    descJson = doc.json();
-                }
+                // The new scene is rendered even when the diff says no ray's radiance
+                // differs (objects reordered, say), as the studio does: --verify then checks
+                // that claim too.
+                if (renderer)
+                    edit = renderer->applyEdit(*nextScene, change);
+                scene = std::move(nextScene);  // the old scene goes only now
+                desc = std::move(next);
+                descJson = doc.json();
             }
         }
         const Camera camera(doc.description().camera, width, height);

@@ -70,6 +70,39 @@ Bounds3 padded(const Bounds3& b) {
     return {b.lo - pad, b.hi + pad};
 }
 
+/// Regions where kept objects changed places with one another in the object list. Two
+/// surfaces at exactly one distance go to the lower index (Scene::intersect), so where two
+/// such objects touch (coplanar faces, within both boxes) the other one may now be seen.
+/// Many such boxes (a long list reversed) become their hull, one region.
+void addReorderRegions(const Scene& beforeScene, SceneChange& c) {
+    std::vector<std::pair<int, int>> kept;  // (old index, new index), by old index
+    for (size_t i = 0; i < c.objectMap.size(); ++i)
+        if (c.objectMap[i] >= 0)
+            kept.emplace_back(int(i), c.objectMap[i]);
+    const bool inOrder = std::is_sorted(
+        kept.begin(), kept.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+    if (inOrder)
+        return;
+    constexpr size_t kMaxReorderRegions = 64;
+    std::vector<Bounds3> touching;
+    Bounds3 hull;
+    for (size_t x = 0; x < kept.size(); ++x)
+        for (size_t y = x + 1; y < kept.size(); ++y) {
+            if (kept[x].second < kept[y].second)
+                continue;
+            const Bounds3& a = beforeScene.objects()[size_t(kept[x].first)].bounds();
+            const Bounds3& b = beforeScene.objects()[size_t(kept[y].first)].bounds();
+            if (!a.overlaps(b))
+                continue;
+            touching.push_back(padded(Bounds3(glm::max(a.lo, b.lo), glm::min(a.hi, b.hi))));
+            hull.extend(touching.back());
+        }
+    if (touching.size() > kMaxReorderRegions)
+        touching.assign(1, hull);
+    c.regions.insert(c.regions.end(), touching.begin(), touching.end());
+    c.objectsReordered += touching.empty() ? 0 : 1;
+}
+
 /// Walks two CSG descriptions side by side, numbering leaves depth-first as CsgTree does:
 /// appends the leaves that differ to `changed`; false when anything but leaves differs (an
 /// operation, a transform or material of an inner node, the number of children).
@@ -127,6 +160,8 @@ std::string SceneChange::kind() const {
         parts.push_back("material");
     if (texturesChanged)
         parts.push_back("texture");
+    if (objectsReordered)
+        parts.push_back("objects reordered");
     if (lightsChanged && !resetsEverything())
         parts.push_back("light colour");
     if (parts.empty())
@@ -329,11 +364,10 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
             Bounds3 hull = oldObject.bounds();
             hull.extend(newObject.bounds());
             for (int k : leaves)
-                for (const Bounds3& box : {was.leaf(k).worldBounds(), is.leaf(k).worldBounds()}) {
-                    const Bounds3 r(glm::max(box.lo, hull.lo), glm::min(box.hi, hull.hi));
-                    if (glm::all(glm::lessThanEqual(r.lo, r.hi)))
-                        c.regions.push_back(padded(r));
-                }
+                for (const Bounds3& box : {was.leaf(k).worldBounds(), is.leaf(k).worldBounds()})
+                    if (box.overlaps(hull))  // (the constructor orders its corners)
+                        c.regions.push_back(
+                            padded(Bounds3(glm::max(box.lo, hull.lo), glm::min(box.hi, hull.hi))));
             newCovered[j] = true;
             return true;
         }
@@ -356,6 +390,7 @@ SceneChange diffScenes(const Json& a, const SceneDescription& before, const Scen
         if (!oldByName.count(newObjects[j].name))
             ++c.objectsAdded;
     }
+    addReorderRegions(beforeScene, c);
 
     c.shadingChanged.assign(oldObjects.size(), false);
     c.diffuseOnly.assign(oldObjects.size(), false);

@@ -75,11 +75,13 @@ struct SceneChange {
     /// Old texture → its new index (−1: gone or changed).
     std::vector<int> textureMap;
     /// World boxes where geometry changed: the old bounds of changed and deleted objects, the
-    /// new bounds of changed and added ones (of a CSG object's changed leaves only, see above).
+    /// new bounds of changed and added ones (of a CSG object's changed leaves only, see
+    /// above), and where two kept objects that swapped places in the list overlap (of two
+    /// surfaces at one distance the earlier object is seen).
     std::vector<Bounds3> regions;
 
     // What kind of edit it was, for the statistics.
-    int objectsChanged = 0, objectsAdded = 0, objectsDeleted = 0;
+    int objectsChanged = 0, objectsAdded = 0, objectsDeleted = 0, objectsReordered = 0;
     int materialsChanged = 0, texturesChanged = 0, lightsChanged = 0;
 
     bool resetsEverything() const { return !everything.empty(); }

@@ -2,7 +2,7 @@
 // What diffScenes reports for each kind of edit (SPEC 8): camera, material, light colour
 // and position, objects removed and changed; a CSG leaf's edit gives only that leaf's boxes;
 // a texture file rewritten on disk changes its texture's materials though no description
-// changed.
+// changed; objects that swap places in the list change where they overlap.
 #include <unistd.h>
 
 #include <algorithm>
@@ -202,6 +202,48 @@ TEST(SceneChange, ACsgLeafEditChangesOnlyThatLeafsBoxes) {
         EXPECT_TRUE(contains(whole.regions[0], sa.objects()[size_t(object)].bounds()));
         EXPECT_TRUE(contains(whole.regions[1], sb->objects()[size_t(object)].bounds()));
     }
+}
+
+TEST(SceneChange, ObjectsThatSwapPlacesChangeWhereTheyTouch) {
+    // Of two surfaces at one distance the earlier object in the list is seen, so a reorder
+    // alone (an outliner drag) changes radiance where two objects that swapped places
+    // overlap: a region there, and only there. The review found the pixel cache keeping
+    // the coplanar faces' old colour (tests/data/edits/reorder_coplanar.json replays it).
+    SceneDocument doc =
+        SceneDocument::load(IRT_SOURCE_DIR "/tests/data/good_scenes/coplanar_blocks.json");
+    auto diffFrom = [](const SceneDocument& from, const Json& patch) {
+        SceneDocument d = from;
+        d.apply(patch);
+        const Scene sa(from.description()), sb(d.description());
+        return diffScenes(from.description(), sa, d.description(), sb);
+    };
+    const Json redLast =
+        Json::array({{{"op", "move"}, {"from", "/objects/1"}, {"path", "/objects/-"}}});
+    const SceneChange swapped = diffFrom(doc, redLast);
+    EXPECT_TRUE(swapped.any());
+    EXPECT_EQ(swapped.kind(), "objects reordered");
+    EXPECT_EQ(swapped.objectMap, (std::vector<int>{0, 2, 1}));
+    EXPECT_EQ(swapped.objectsChanged + swapped.objectsAdded + swapped.objectsDeleted, 0);
+    ASSERT_EQ(swapped.regions.size(), 1u);  // red and blue; the floor kept its place
+    EXPECT_TRUE(swapped.regions[0].contains(Vec3(0.75, 1.0, 1.0)));   // both top and front faces
+    EXPECT_FALSE(swapped.regions[0].contains(Vec3(0.25, 1.0, 0.5)));  // red's own
+    EXPECT_FALSE(swapped.regions[0].contains(Vec3(1.25, 1.0, 0.5)));  // blue's own
+
+    const Json floorLast =
+        Json::array({{{"op", "move"}, {"from", "/objects/0"}, {"path", "/objects/-"}}});
+    const SceneChange under = diffFrom(doc, floorLast);
+    ASSERT_EQ(under.regions.size(), 2u);  // the floor under each block
+    for (const Bounds3& r : under.regions) EXPECT_LT(r.diagonal().y, 1e-6);
+
+    // Blocks apart: they never meet, and the same reorder changes nothing.
+    SceneDocument apart = doc;
+    apart.apply(Json::array(
+        {{{"op", "replace"}, {"path", "/objects/2/min"}, {"value", {3.0, 0.0, 0.0}}},
+         {{"op", "replace"}, {"path", "/objects/2/max"}, {"value", {4.0, 1.0, 1.0}}}}));
+    const SceneChange none = diffFrom(apart, redLast);
+    EXPECT_FALSE(none.any());
+    EXPECT_EQ(none.kind(), "none");
+    EXPECT_EQ(none.objectMap, (std::vector<int>{0, 2, 1}));
 }
 
 }  // namespace
