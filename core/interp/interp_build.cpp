@@ -112,7 +112,13 @@ const Sample& InterpRenderer::sample(int object, ObjectTrees& trees, int fp, con
             hit.face = hit.surface.face;
             hit.material = o.materials[o.isCsg() ? hit.surface.leaf : 0];
             ShadeRecord record;
+            int nodesLeft = kMaxRecordedNodes;
+            record.nodesLeft = &nodesLeft;
             s.radiance = tracer_->shade(line, hit, 0, counts, &record);
+            if (nodesLeft < 0) {  // not all of it recorded: no tree to compare (build())
+                s.tree = nullptr;
+                return s;
+            }
             s.tree = internRecord(record, *rayTrees_);
             for (size_t l = 0; l < record.lights.size(); ++l) {
                 if (record.lights[l].status != ShadeRecord::LightStatus::Blocked)
@@ -149,6 +155,11 @@ InterpRenderer::Tree::PayloadPtr InterpRenderer::build(int object, ObjectTrees& 
         s[k] = &sample(object, trees, fp, cell.latticeCorner(k), counts);
         *asked = k + 1;
         in->radiance[k] = s[k]->radiance;
+        if (!s[k]->tree) {
+            in->reason = SlowReason::Unbounded;
+            in->detail = "ray tree too large to record";
+            return in;
+        }
         in->reason = SlowReason::Silhouette;
         if (s[k]->tree->isMiss()) {
             in->detail = "sample misses the object";

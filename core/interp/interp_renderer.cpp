@@ -142,6 +142,10 @@ Color InterpRenderer::shadePixel(const Camera& camera, int i, int j, RayCounts& 
         sr.reflected.reset();
         sr.refracted.reset();
         sr.tir = false;
+        // The pixel cache keeps far smaller trees than this (PixelTree::kNodes); a larger
+        // one stays Traced, and its record need not grow past the budget.
+        int nodesLeft = kMaxRecordedNodes;
+        sr.nodesLeft = &nodesLeft;
         const Color c = tracer_->shade(ray, hit, 0, counts, &sr);
         recordTraced(sr, hit, c, record, recordUnits);
         return c;

@@ -12,8 +12,12 @@ bool isBlack(const Color& c) {
     return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0;
 }
 
-ShadeRecord* childRecord(std::unique_ptr<ShadeRecord>& slot) {
+/// The parent's new child record, or null (not recorded) when the tree's budget is spent.
+ShadeRecord* childRecord(const ShadeRecord& parent, std::unique_ptr<ShadeRecord>& slot) {
+    if (parent.nodesLeft && (*parent.nodesLeft)-- <= 0)
+        return nullptr;
     slot = std::make_unique<ShadeRecord>();
+    slot->nodesLeft = parent.nodesLeft;
     return slot.get();
 }
 
@@ -166,7 +170,7 @@ Color WhittedTracer::shade(const Ray& ray, const Hit& hit, int depth, RayCounts&
         const double eta = !solid ? 1.0 : (entering ? 1.0 / m.ior : m.ior);
         if (auto t = refractDir(I, N, eta)) {
             ++counts.secondary;
-            ShadeRecord* child = record ? childRecord(record->refracted) : nullptr;
+            ShadeRecord* child = record ? childRecord(*record, record->refracted) : nullptr;
             c += kt * radiance({p, *t}, depth + 1, counts, child);
         } else {
             kr += kt;  // total internal reflection: all energy goes to the reflected ray
@@ -176,7 +180,7 @@ Color WhittedTracer::shade(const Ray& ray, const Hit& hit, int depth, RayCounts&
     }
     if (!isBlack(kr)) {
         ++counts.secondary;
-        ShadeRecord* child = record ? childRecord(record->reflected) : nullptr;
+        ShadeRecord* child = record ? childRecord(*record, record->reflected) : nullptr;
         c += kr * radiance({p, reflectDir(I, N)}, depth + 1, counts, child);
     }
     return c;

@@ -54,7 +54,16 @@ struct ShadeRecord {
     bool tir = false;
     std::unique_ptr<ShadeRecord> reflected;
     std::unique_ptr<ShadeRecord> refracted;
+    /// How many more child nodes the tree may record, shared by all its nodes (null: no
+    /// limit). A material that both reflects and refracts doubles the tree at every level,
+    /// 2^depth nodes; past the budget the children are shaded but not recorded, and the
+    /// count goes below 0, which tells the caller the record is incomplete.
+    int* nodesLeft = nullptr;
 };
+
+/// The node budget the interpolant renderer gives a ray tree it records: larger trees
+/// (a glass sphere in a hall of mirrors at depth 12) are traced, never interpolated or kept.
+inline constexpr int kMaxRecordedNodes = 4096;
 
 /// The diffuse reflectance ρ_d of `material` at texture coordinates uv: its diffuse colour
 /// times its texture's value there, if it has one.

@@ -100,6 +100,41 @@ TEST(Interp, AnObjectWithEmptyBoundsRendersAndVerifies) {
     EXPECT_EQ(v.violations, 0u) << v.maxRatio;
 }
 
+TEST(Interp, ARayTreeTooLargeToRecordIsTracedNotKept) {
+    // A sphere and a box that both reflect and refract all light double the ray tree at
+    // every level: at depth 34 a sample's tree grew without bound, and the renderer with
+    // it, until the system killed it at depth 64 (fuzzing found it). A tree past
+    // kMaxRecordedNodes is traced in full but not recorded, so it gives no interpolant.
+    const SceneDescription d = parseScene(R"({"format": "irt-scene", "version": 1,
+      "camera": {"eye": [0, 1.5, 5], "target": [0, 0.5, 0], "fov_y_deg": 45},
+      "settings": {"max_depth": 34},
+      "materials": {"rt": {"diffuse": [0.1, 0.1, 0.1], "reflect": [1, 1, 1],
+                           "transmit": [1, 1, 1], "ior": 1.5}, "fl": {}},
+      "lights": [{"name": "k", "type": "point", "position": [3, 5, 4], "color": [1, 1, 1]}],
+      "objects": [
+        {"type": "polygon", "material": "fl",
+         "vertices": [[-4, 0, -4], [-4, 0, 4], [4, 0, 4], [4, 0, -4]]},
+        {"type": "sphere", "material": "rt", "center": [0, 1, 0], "radius": 1},
+        {"type": "box", "material": "rt", "min": [1.2, 0, -1], "max": [2, 2, 1]}]})",
+                                          "deep_tree.json");
+    const Scene scene(d);
+    const Camera camera(d.camera, 48, 36);
+    const FrameResult base = renderBase(scene, camera, {});
+    InterpOptions o = smallImageOptions();
+    o.minPixels = 4;
+    InterpRenderer r(scene, o);
+    const InterpFrame f = r.render(camera, {});
+    const VerifyResult v = verifyFrame(f.frame.image, base.image, r.options().epsilon);
+    EXPECT_EQ(v.violations, 0u) << v.maxRatio;
+    EXPECT_GT(f.details.count("ray tree too large to record")
+                  ? f.details.at("ray tree too large to record")
+                  : 0u,
+              0u);
+    EXPECT_GT(f.paths[size_t(PixelPath::Interpolate)], 0u);  // the floor away from them
+    // Unbounded, the trees took 12 MB here (110 000 of them).
+    EXPECT_LT(r.memory().rayTrees.live, std::size_t(4) << 20);
+}
+
 TEST(Interp, SameImageForAnyThreadCount) {
     const SceneDescription d = litFloorWithSphere();
     const Scene scene(d);
