@@ -11,12 +11,22 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/common.hpp>
 #include <glm/vec3.hpp>
+#include <limits>
 
 #include "util/atomic_file.h"
 #include "util/frame_memory.h"
 
 namespace irt {
+
+/// A radiance as an image holds it: in float, a value beyond a float's range (3.4e38, which
+/// a colour of 1e15 lit by a light of 1e15 through a texture of 1e15 passes) at the largest
+/// float, so that no image holds an infinity. Clamping keeps |a − b| ≤ ε·max(b, τ) for the
+/// clamped a and b wherever it held for the radiances.
+inline glm::vec3 toPixel(const glm::dvec3& radiance) {
+    return glm::vec3(glm::min(radiance, glm::dvec3(std::numeric_limits<float>::max())));
+}
 
 class Image {
 public:

@@ -218,7 +218,7 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
     r.reshade = false;
     if (!keptWithin(r, c))
         return false;  // rendered afresh (and recorded so)
-    pixels_.image.at(i, j) = glm::vec3(c);
+    pixels_.image.at(i, j) = toPixel(c);
     *radiance = c;
     return true;
 }

@@ -164,7 +164,7 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                     dirty = dirty || segmentMayMeet(eye, d, kInfinity, b);
                 // Its radiance is the background colour, whatever else changed.
                 if (!dirty && change.backgroundChanged)
-                    pixels_.image.at(i, j) = glm::vec3(scene.settings().background);
+                    pixels_.image.at(i, j) = toPixel(scene.settings().background);
             } else {
                 const int o = r.object;
                 auto changed = [&](int object) {
@@ -282,7 +282,7 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                     for (int l = 0; l < lights; ++l)
                         c += scene.lights()[size_t(l)].color * toVec(parts[l].unit);
                     if (keptWithin(r, c))
-                        pixels_.image.at(i, j) = glm::vec3(c);
+                        pixels_.image.at(i, j) = toPixel(c);
                     else
                         dirty = true;
                 }
@@ -393,7 +393,7 @@ void InterpRenderer::remapPixelLights(const SceneChange& change, const Scene& sc
                 for (int l = 0; l < to; ++l)
                     c += scene.lights()[size_t(l)].color * toVec(now[l].unit);
                 if (keptWithin(r, c))
-                    pixels_.image.at(i, j) = glm::vec3(c);
+                    pixels_.image.at(i, j) = toPixel(c);
                 else
                     r.dirty = true;
             }

@@ -332,7 +332,7 @@ private:
             ++totals_.reused;
             totals_.relit += relight ? 1 : 0;
             reusing_ = true;
-            out.frame.image.at(i, j) = glm::vec3(c);
+            out.frame.image.at(i, j) = toPixel(c);
             return;
         }
         endReuseRun();
@@ -351,7 +351,7 @@ private:
             rec->detail = info.detail;
             rec->dirty = false;
         }
-        out.frame.image.at(i, j) = glm::vec3(c);
+        out.frame.image.at(i, j) = toPixel(c);
         totals_.seconds[size_t(info.path)] += lap();
         totals_.buildSeconds[size_t(info.path)] += build;
     }
@@ -398,7 +398,7 @@ private:
             info.bound = float(in.bound);
             f_.used[p] = c.cell;
             c.cell->touch(r_.frame_);  // SPEC 7: keep what this frame used
-            f_.out.frame.image.at(i, j) = glm::vec3(in.at(lo, hi, x, *uv));
+            f_.out.frame.image.at(i, j) = toPixel(in.at(lo, hi, x, *uv));
             if (f_.recording) {
                 // The hit lies before the back plane: the eye segment to x's back point
                 // holds the eye segment to the hit.

@@ -27,7 +27,7 @@ FrameResult renderBase(const Scene& scene, const Camera& camera, const RenderOpt
         RayCounts& counts = tileRays[t.index];
         for (int j = t.y0; j < t.y1; ++j)
             for (int i = t.x0; i < t.x1; ++i)
-                result.image.at(i, j) = glm::vec3(tracer.traceEye(camera.eyeRay(i, j), counts));
+                result.image.at(i, j) = toPixel(tracer.traceEye(camera.eyeRay(i, j), counts));
     });
 
     for (const RayCounts& r : tileRays) result.rays += r;

@@ -135,6 +135,34 @@ TEST(Interp, ARayTreeTooLargeToRecordIsTracedNotKept) {
     EXPECT_LT(r.memory().rayTrees.live, std::size_t(4) << 20);
 }
 
+TEST(Interp, ARadianceBeyondAFloatIsStoredAsTheLargestFloat) {
+    // Every colour at the format's limit of 1e15: a light, a diffuse colour and a texture
+    // make 1e45, past a float. Both renderers wrote infinities at exit 0, and verify then
+    // counted every such pixel over the bound (fuzzing found it).
+    const SceneDescription d = parseScene(R"({"format": "irt-scene", "version": 1,
+      "camera": {"eye": [0, 2, 4], "target": [0, 0, 0], "fov_y_deg": 45},
+      "textures": {"hot": {"checker": {"colors": [[1e15, 1e15, 1e15], [1e15, 1e15, 1e15]]}}},
+      "materials": {"m": {"diffuse": [1e15, 1e15, 1e15], "texture": "hot"}},
+      "lights": [{"name": "l", "type": "point", "position": [1, 3, 2], "color": [1e15, 1e15, 1e15]}],
+      "objects": [{"type": "polygon", "material": "m",
+                   "vertices": [[-2, 0, -2], [-2, 0, 2], [2, 0, 2], [2, 0, -2]]}]})",
+                                          "hot.json");
+    const Scene scene(d);
+    const Camera camera(d.camera, 32, 24);
+    const FrameResult base = renderBase(scene, camera, {});
+    InterpRenderer r(scene, smallImageOptions());
+    const InterpFrame f = r.render(camera, {});
+    std::size_t largest = 0;
+    for (const Image* image : {&base.image, &f.frame.image})
+        for (const glm::vec3& p : image->pixels()) {
+            for (int k = 0; k < 3; ++k) ASSERT_TRUE(std::isfinite(p[k]));
+            largest += p.x == std::numeric_limits<float>::max() ? 1 : 0;
+        }
+    EXPECT_GT(largest, 0u);
+    const VerifyResult v = verifyFrame(f.frame.image, base.image, r.options().epsilon);
+    EXPECT_EQ(v.violations, 0u) << v.maxRatio;
+}
+
 TEST(Interp, SameImageForAnyThreadCount) {
     const SceneDescription d = litFloorWithSphere();
     const Scene scene(d);
