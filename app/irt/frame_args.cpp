@@ -7,6 +7,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "interp/interp_renderer.h"
+#include "scene/load.h"
 
 namespace irt::cli {
 
@@ -25,7 +26,7 @@ void FrameArgs::addEpsilonTo(CLI::App* cmd) {
     interpOnly(cmd->add_option("--epsilon", epsilon,
                                "Interp error bound: |interp - base| <= epsilon * max(base, "
                                "1/255) (default: the scene's settings)")
-                   ->transform(realRange(1e-3, 10.0)));
+                   ->transform(realRange(kMinEpsilon, kMaxEpsilon)));
 }
 
 void FrameArgs::addStatsTo(CLI::App* cmd, const std::string& what) {

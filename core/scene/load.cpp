@@ -187,8 +187,11 @@ SettingsDesc SceneReader::settings(const Value& v) const {
         s.width = integer(*e, 1, kMaxImageSize);
     if (auto e = optional(v, "height"))
         s.height = integer(*e, 1, kMaxImageSize);
-    if (auto e = optional(v, "epsilon"))
-        s.epsilon = positive(*e);
+    if (auto e = optional(v, "epsilon")) {
+        s.epsilon = number(*e);
+        if (!(s.epsilon >= kMinEpsilon && s.epsilon <= kMaxEpsilon))
+            fail(e->path, "expected an epsilon from 0.001 to 10, got " + describe(e->j));
+    }
     if (auto e = optional(v, "max_depth"))
         s.maxDepth = integer(*e, 0, kMaxTraceDepth);
     if (auto e = optional(v, "background"))

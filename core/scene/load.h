@@ -21,6 +21,9 @@ namespace irt {
 constexpr int kMaxImageSize = 16384;
 /// The most reflection and refraction bounces below the eye ray a scene may ask for.
 constexpr int kMaxTraceDepth = 64;
+/// The error bounds ε a scene (and --epsilon) may ask for: below 10⁻³ the bound ε·τ nears
+/// the images' own rounding (and at 10⁻³²² it is 0), above 10 it bounds nothing.
+constexpr double kMinEpsilon = 1e-3, kMaxEpsilon = 10.0;
 /// Keyframe numbers lie within ±kMaxKeyframe, so that a path's span and its default frame
 /// count stay exact.
 constexpr double kMaxKeyframe = 1e9;

@@ -221,7 +221,8 @@ TEST(SceneSave, NumbersRoundTripExactly) {
         l.name = "l";
         l.position = {v, 1, 2};
         s.lights.push_back(l);
-        s.settings.epsilon = std::abs(v) > 0 ? std::abs(v) : 1.0;
+        const double e = std::abs(v);  // where the format takes it (1/3 and 0.30000000000000004)
+        s.settings.epsilon = e >= kMinEpsilon && e <= kMaxEpsilon ? e : 0.5;
         SceneDescription back = parseScene(sceneToJson(s), "x.json");
         ASSERT_EQ(back.lights.size(), 1u);
         EXPECT_EQ(std::memcmp(&back.lights[0].position.x, &v, sizeof v), 0) << v;  // bit for bit

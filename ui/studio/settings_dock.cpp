@@ -36,7 +36,7 @@ SettingsDock::SettingsDock(StudioDocument* doc, QWidget* parent) : QWidget(paren
         tr("What irt render and Render Image start from; the viewport renders "
            "at its own size"));
     height_->setToolTip(width_->toolTip());
-    epsilon_ = makeNumberField(1e-6, 1e6, render);
+    epsilon_ = makeNumberField(kMinEpsilon, kMaxEpsilon, render);
     epsilon_->setSingleStep(0.01);
     epsilon_->setToolTip(
         tr("The error bound irt render and Render Image start from; the "
