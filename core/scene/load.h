@@ -9,6 +9,7 @@
 // Loading never writes anything.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string_view>
@@ -21,6 +22,9 @@ namespace irt {
 constexpr int kMaxImageSize = 16384;
 /// The most reflection and refraction bounces below the eye ray a scene may ask for.
 constexpr int kMaxTraceDepth = 64;
+/// The most vertices a polygon may have. The interpolants' coverage proof tests every edge
+/// of a face, so a polygon's cost grows with its edges squared: 16 000 took 10 s at 64×48.
+constexpr std::size_t kMaxPolygonVertices = 1024;
 /// The error bounds ε a scene (and --epsilon) may ask for: below 10⁻³ the bound ε·τ nears
 /// the images' own rounding (and at 10⁻³²² it is 0), above 10 it bounds nothing.
 constexpr double kMinEpsilon = 1e-3, kMaxEpsilon = 10.0;

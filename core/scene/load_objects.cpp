@@ -161,14 +161,18 @@ ObjectDesc SceneReader::object(const Value& v, int depth, bool materialAbove, bo
     return o;
 }
 
-/// At least 3 distinct vertices, planar within 1e-6 of the polygon's size, a non-zero area
-/// and strictly convex: every corner turns the same way, none is straight, and the
-/// boundary goes around once.
+/// At least 3 distinct vertices and at most kMaxPolygonVertices, planar within 1e-6 of the
+/// polygon's size, a non-zero area and strictly convex: every corner turns the same way,
+/// none is straight, and the boundary goes around once.
 PolygonDesc SceneReader::polygon(const Value& obj) const {
     Value vs = required(obj, "vertices");
     requireArray(vs, "a list of vertices");
     if (vs.j.size() < 3)
         fail(vs.path, "expected at least 3 vertices, got " + std::to_string(vs.j.size()));
+    if (vs.j.size() > kMaxPolygonVertices)
+        fail(vs.path, "expected at most " + std::to_string(kMaxPolygonVertices) +
+                          " vertices, got " + std::to_string(vs.j.size()) +
+                          " (a disk makes a round face)");
     PolygonDesc p;
     for (std::size_t i = 0; i < vs.j.size(); ++i) p.vertices.push_back(vec3(element(vs, i)));
     const std::vector<Vec3>& v = p.vertices;

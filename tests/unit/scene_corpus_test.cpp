@@ -146,6 +146,8 @@ const BadScene kBadScenes[] = {
      27, ""},
     {"settings_tiny_epsilon", "expected an epsilon from 0.001 to 10, got 1e-322",
      "settings.epsilon", 5, 27, ""},
+    {"polygon_too_many_vertices", "expected at most 1024 vertices, got 1025", "objects[0].vertices",
+     2, 57, ""},
     {"checker_scale_zero", "expected a positive number, got 0", "textures.t.checker.scale", 4, 43,
      ""},
     {"checker_one_colour", "expected an array of 2 colours", "textures.t.checker.colors", 4, 44,
