@@ -107,6 +107,30 @@ irt_cli_test(replay_stats_is_a_frame 2 "--stats: '[^']*frame_001.png' is one of 
              --out-dir ${IRT_CLI_OUT}/stats_frames
              --stats ${IRT_CLI_OUT}/stats_frames/frame_001.png
              KEEP ${IRT_CLI_OUT}/stats_frames/frame_001.png)
+# A frame that --out-dir would write over the scene, the edit script or a texture is refused
+# before anything renders (the fuzzing found walk and replay overwriting all three).
+set(IRT_INPUTS_DIR ${IRT_CLI_OUT}/out_dir_inputs)
+file(MAKE_DIRECTORY ${IRT_INPUTS_DIR})
+file(COPY_FILE ${CMAKE_CURRENT_SOURCE_DIR}/data/good_scenes/textures/wood.png
+     ${IRT_INPUTS_DIR}/frame-0001.png)
+file(WRITE ${IRT_INPUTS_DIR}/scene.json [=[{"format": "irt-scene", "version": 1,
+  "camera": {"eye": [0, 1, 4], "target": [0, 0, 0], "fov_y_deg": 45},
+  "textures": {"wood": {"file": "frame-0001.png"}},
+  "materials": {"m": {"texture": "wood"}},
+  "lights": [{"name": "l", "type": "point", "position": [1, 3, 2], "color": [1, 1, 1]}],
+  "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}],
+  "paths": [{"name": "p", "keyframes": [{"frame": 0, "eye": [0, 1, 4], "target": [0, 0, 0]},
+                                        {"frame": 1, "eye": [0, 1, 5], "target": [0, 0, 0]}]}]}
+]=])
+file(WRITE ${IRT_INPUTS_DIR}/frame_001.png [=[{"steps": [{"camera": {"eye": [0, 1, 5], "target": [0, 0, 0]}}]}
+]=])
+irt_cli_test(walk_out_dir_holds_a_texture 2
+             "--out-dir: '[^']*frame-0001.png' is the input file '[^']*frame-0001.png'"
+             walk ${IRT_INPUTS_DIR}/scene.json --frames 2 --size 8x8 --out-dir ${IRT_INPUTS_DIR})
+irt_cli_test(replay_out_dir_holds_the_script 2
+             "--out-dir: '[^']*frame_001.png' is the input file '[^']*frame_001.png'"
+             replay ${IRT_INPUTS_DIR}/scene.json ${IRT_INPUTS_DIR}/frame_001.png --size 8x8
+             --out-dir ${IRT_INPUTS_DIR})
 # A name that is no frame (frame-9.png, a frame beyond the walk's) may be the stats.
 irt_cli_test(walk_stats_beside_frames 0 "" walk ${IRT_SCENES}/occluder_walk.json --size 8x8
              --frames 2 --out-dir ${IRT_CLI_OUT}/stats_frames

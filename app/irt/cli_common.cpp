@@ -183,8 +183,17 @@ bool FrameFiles::contains(const std::string& name) const {
            std::find(suffixes.begin(), suffixes.end(), name.substr(end)) != suffixes.end();
 }
 
+std::vector<std::filesystem::path> textureFiles(const SceneDescription& scene) {
+    std::vector<std::filesystem::path> files;
+    for (const auto& [name, texture] : scene.textures)
+        if (texture.kind == TextureDesc::Kind::File)
+            files.push_back(texture.resolvedPath);
+    return files;
+}
+
 void requireFramesWritable(const std::string& outDir, const FrameFiles& frames,
-                           const std::filesystem::path& stats) {
+                           const std::filesystem::path& stats,
+                           const std::vector<std::filesystem::path>& inputs) {
     namespace fs = std::filesystem;
     if (outDir.empty())
         return;
@@ -200,6 +209,8 @@ void requireFramesWritable(const std::string& outDir, const FrameFiles& frames,
         if (!frames.contains(name))
             continue;
         const fs::file_status status = fs::status(it->path(), ec);  // links followed
+        if (!ec && fs::is_regular_file(status))
+            requireNotAnInput("--out-dir", it->path(), inputs);
         if (ec || fs::is_regular_file(status))
             continue;
         throw UsageError{"--out-dir: '" + it->path().string() + "' is " +

@@ -82,9 +82,13 @@ struct FrameFiles {
 };
 
 /// Throw UsageError, before anything renders, if a frame cannot be written into `outDir`
-/// (one of them is a folder, device, pipe or socket there), or if `stats` is one of them.
+/// (one of them is a folder, device, pipe or socket there, or one of `inputs`: the scene,
+/// the edit script, a texture), or if `stats` is one of them.
 void requireFramesWritable(const std::string& outDir, const FrameFiles& frames,
-                           const std::filesystem::path& stats);
+                           const std::filesystem::path& stats,
+                           const std::vector<std::filesystem::path>& inputs);
+/// The image files the scene's textures read: inputs that no output may replace.
+std::vector<std::filesystem::path> textureFiles(const SceneDescription& scene);
 
 /// The most --threads a command takes: oneTBB runs at most max(4 × cores, 256) threads
 /// whatever it is told, so up to 256 are honoured on every machine.

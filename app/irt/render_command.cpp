@@ -85,10 +85,7 @@ int runRender(const RenderArgs& args) {
 
     const SceneDescription desc = loadScene(args.scene, args.loadOptions());
     // The textures the scene reads are inputs too.
-    std::vector<fs::path> textures;
-    for (const auto& [name, texture] : desc.textures)
-        if (texture.kind == TextureDesc::Kind::File)
-            textures.push_back(texture.resolvedPath);
+    const std::vector<fs::path> textures = textureFiles(desc);
     requireNotAnInput("--out", out, textures);
     if (!args.stats.empty())
         requireNotAnInput("--stats", args.stats, textures);

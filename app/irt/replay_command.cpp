@@ -104,7 +104,9 @@ int runReplay(const ReplayArgs& args) {
     SceneDocument doc = SceneDocument::load(args.scene, args.loadOptions());
     const EditScript script = loadEditScript(args.script);
     const FrameFiles frameFiles{"frame_", 3, 0, int(script.steps.size()), {".png"}};
-    requireFramesWritable(args.outDir, frameFiles, args.stats);
+    std::vector<fs::path> inputs = textureFiles(doc.description());
+    inputs.insert(inputs.end(), {args.scene, args.script});
+    requireFramesWritable(args.outDir, frameFiles, args.stats, inputs);
     // The description `scene` was built from; the document's may be ahead by camera moves.
     std::shared_ptr<const SceneDescription> desc = doc.snapshot();
     nlohmann::json descJson = doc.json();  // its canonical JSON, for diffScenes

@@ -89,7 +89,9 @@ int runWalk(const WalkArgs& args) {
     FrameFiles frameFiles{"frame-", 4, 1, frames, {".png"}};
     for (const std::string& view : args.debugViews)
         frameFiles.suffixes.push_back("." + view + ".png");
-    requireFramesWritable(args.outDir, frameFiles, args.stats);
+    std::vector<std::filesystem::path> inputs = textureFiles(desc);
+    inputs.push_back(args.scene);
+    requireFramesWritable(args.outDir, frameFiles, args.stats, inputs);
     const int width = size ? size->first : desc.settings.width;
     const int height = size ? size->second : desc.settings.height;
     const double epsilon = args.epsilon.value_or(desc.settings.epsilon);
