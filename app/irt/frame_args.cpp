@@ -12,7 +12,7 @@
 namespace irt::cli {
 
 void FrameArgs::addSceneTo(CLI::App* cmd) {
-    cmd->add_option("SCENE", scene, "Scene file (.json)")->required();
+    cmd->add_option("SCENE", scene, "Scene file (.json)")->required()->check(nonEmpty());
 }
 
 void FrameArgs::addSizeTo(CLI::App* cmd) {

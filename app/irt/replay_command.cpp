@@ -63,7 +63,8 @@ void addReplayCommand(CLI::App& app, ReplayArgs& args) {
     cmd->add_option("EDITS", args.script,
                     "Edit script (.json): {\"steps\": [{\"patch\": [...]} or {\"camera\": "
                     "{...}}, ...]}")
-        ->required();
+        ->required()
+        ->check(nonEmpty());
     args.addSizeTo(cmd);
     cmd->add_option("--mode", args.mode,
                     "base: the reference Whitted tracer for every frame; interp: one "

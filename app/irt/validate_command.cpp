@@ -41,7 +41,7 @@ void count(const ObjectDesc& o, Tally& t) {
 
 void addValidateCommand(CLI::App& app, ValidateArgs& args) {
     CLI::App* cmd = app.add_subcommand("validate", "Check a scene file and summarise it");
-    cmd->add_option("SCENE", args.scene, "Scene file (.json)")->required();
+    cmd->add_option("SCENE", args.scene, "Scene file (.json)")->required()->check(nonEmpty());
     cmd->add_flag("--allow-outside-paths", args.allowOutsidePaths,
                   "Let the scene read texture files outside its own folder tree");
 }
