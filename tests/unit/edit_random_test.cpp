@@ -26,8 +26,9 @@ namespace {
 using testing::replace;
 
 /// One random edit of the document's current state, as a JSON patch (null: none possible).
-/// `settings`: the ambient and background colours may change too (without, the draws are
-/// those the sequences pinned below were found with).
+/// `settings`: the ambient and background colours may change too, and objects may change
+/// places in the list (without, the draws are those the sequences pinned below were found
+/// with).
 Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size, bool settings) {
     std::uniform_real_distribution<double> u(-1.0, 1.0), unit(0.0, 1.0);
     const Json& j = doc.json();
@@ -39,7 +40,7 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size, boo
     const std::size_t objects = j.contains("objects") ? j["objects"].size() : 0;
     const std::size_t lights = j.contains("lights") ? j["lights"].size() : 0;
     for (int attempt = 0; attempt < 8; ++attempt) {
-        switch (int(unit(rng) * (settings ? 9 : 8))) {
+        switch (int(unit(rng) * (settings ? 10 : 8))) {
             case 0:  // move an object
                 if (objects > 0) {
                     const std::size_t o = pick(objects);
@@ -126,6 +127,15 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size, boo
                         {{{"op", "add"},
                           {"path", unit(rng) < 0.5 ? "/settings/ambient" : "/settings/background"},
                           {"value", json3(Vec3{unit(rng), unit(rng), unit(rng)} * 0.3)}}});
+                break;
+            case 9:  // an object to another place in the list (an outliner drag)
+                if (objects > 1) {
+                    const std::size_t from = pick(objects), to = pick(objects);
+                    if (from != to)
+                        return Json::array({{{"op", "move"},
+                                             {"path", "/objects/" + std::to_string(to)},
+                                             {"from", "/objects/" + std::to_string(from)}}});
+                }
                 break;
             default:  // move the camera
                 return replace("/camera/eye", json3(vec3(j["camera"]["eye"]) +
