@@ -237,9 +237,9 @@ TEST(SceneChange, ObjectsThatSwapPlacesChangeWhereTheyTouch) {
 
     // Blocks apart: they never meet, and the same reorder changes nothing.
     SceneDocument apart = doc;
-    apart.apply(Json::array(
-        {{{"op", "replace"}, {"path", "/objects/2/min"}, {"value", {3.0, 0.0, 0.0}}},
-         {{"op", "replace"}, {"path", "/objects/2/max"}, {"value", {4.0, 1.0, 1.0}}}}));
+    apart.apply(
+        Json::array({{{"op", "replace"}, {"path", "/objects/2/min"}, {"value", {3.0, 0.0, 0.0}}},
+                     {{"op", "replace"}, {"path", "/objects/2/max"}, {"value", {4.0, 1.0, 1.0}}}}));
     const SceneChange none = diffFrom(apart, redLast);
     EXPECT_FALSE(none.any());
     EXPECT_EQ(none.kind(), "none");
