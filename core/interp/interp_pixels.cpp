@@ -231,6 +231,16 @@ bool InterpRenderer::keptWithin(const PixelRecord& r, const Color& radiance) {
     return double(r.scale) <= kKeptRange * std::max(largest(radiance), kTau);
 }
 
+bool InterpRenderer::resumPixel(const Scene& scene, const PixelRecord& r,
+                                const PixelLightPart* parts, int lights, int i, int j) {
+    Color c = toVec(r.rest);
+    for (int l = 0; l < lights; ++l) c += scene.lights()[size_t(l)].color * toVec(parts[l].unit);
+    if (!keptWithin(r, c))
+        return false;
+    pixels_.image.at(i, j) = toPixel(c);
+    return true;
+}
+
 void InterpRenderer::setReusePixels(bool on) {
     options_.reusePixels = on;
     if (!on)

@@ -275,17 +275,8 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                     dirty = true;
                 if (!dirty && !remap && !r.relight && !r.reshade &&
                     ((lit & recolored) || retint || reambient) && (parts || lights == 0) &&
-                    (r.kind == PixelRecord::Local || tree)) {
-                    // Linear in each light's colour: rest + Σ c'_l ⊙ unit_l, afresh; redone
-                    // where the colours take it far below the size rest was made at.
-                    Color c = toVec(r.rest);
-                    for (int l = 0; l < lights; ++l)
-                        c += scene.lights()[size_t(l)].color * toVec(parts[l].unit);
-                    if (keptWithin(r, c))
-                        pixels_.image.at(i, j) = toPixel(c);
-                    else
-                        dirty = true;
-                }
+                    (r.kind == PixelRecord::Local || tree))
+                    dirty = !resumPixel(scene, r, parts, lights, i, j);  // linear in colours
                 if (!dirty && r.kind == PixelRecord::Interpolated) {
                     // Its interpolant: dropped (render it again) or re-weighted (interpolate
                     // it again); trees are still the old ones here.
@@ -388,15 +379,8 @@ void InterpRenderer::remapPixelLights(const SceneChange& change, const Scene& sc
             }
             // A removed light's part goes (its radiance is linear in each light's colour);
             // the others are summed with their new colours, or in relightPixel.
-            if (!r.relight && !r.reshade) {
-                Color c = toVec(r.rest);
-                for (int l = 0; l < to; ++l)
-                    c += scene.lights()[size_t(l)].color * toVec(now[l].unit);
-                if (keptWithin(r, c))
-                    pixels_.image.at(i, j) = toPixel(c);
-                else
-                    r.dirty = true;
-            }
+            if (!r.relight && !r.reshade && !resumPixel(scene, r, now, to, i, j))
+                r.dirty = true;
         }
     });
     pixels_.lights = to;

@@ -405,6 +405,12 @@ private:
         std::array<float, 3> unit{};
         float diffuse = 0.0f;
     };
+    /// Pixel (i, j) summed again from its record, linear in each light's colour: rest +
+    /// Σ colour_l ⊙ unit_l under `scene`'s lights, written to the image. False, and nothing
+    /// written, where the colours take it far below the size rest was made at (keptWithin):
+    /// the pixel is to be rendered again.
+    bool resumPixel(const Scene& scene, const PixelRecord& r, const PixelLightPart* parts,
+                    int lights, int i, int j);
     /// A Local pixel's hit as the base tracer shaded it, exactly: a moved light is shaded
     /// there (relightPixel) and a new ρ_d looked up at its texture coordinates.
     struct LocalHit {
