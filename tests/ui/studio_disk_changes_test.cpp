@@ -28,6 +28,7 @@
 #include "studio/log_dock.h"
 #include "studio/main_window.h"
 #include "studio/settings_dock.h"
+#include "studio_files_util.h"
 
 using namespace irt;
 using namespace irt::studio;
@@ -36,10 +37,7 @@ namespace {
 
 const QString kSphere = QStringLiteral(IRT_SOURCE_DIR "/scenes/sphere.json");
 
-QByteArray readAll(const QString& path) {
-    QFile f(path);
-    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
-}
+using testing::readAll;
 
 /// Writes `bytes` in place, as an editor that truncates and writes does.
 bool writeInPlace(const QString& path, const QByteArray& bytes) {

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+//
+// What the studio's file tests share: the bundled scenes, a file's bytes, and an answer to
+// the next modal question.
+#pragma once
+
+#include <QAbstractButton>
+#include <QApplication>
+#include <QFile>
+#include <QMessageBox>
+#include <QString>
+#include <QTimer>
+
+namespace irt::studio::testing {
+
+inline const QString kSceneDir = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
+
+/// The bytes of the file at `path` (none when it cannot be read).
+inline QByteArray readAll(const QString& path) {
+    QFile f(path);
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+/// Answers the next modal question with `button` once it is up; *asked says whether one came,
+/// and *text what it asked.
+inline void answerNextQuestion(QMessageBox::StandardButton button, bool* asked = nullptr,
+                               QString* text = nullptr) {
+    QTimer::singleShot(100, [button, asked, text] {
+        auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+        if (asked)
+            *asked = box != nullptr;
+        if (box && text)
+            *text = box->text();
+        if (box)
+            box->button(button)->click();
+    });
+}
+
+}  // namespace irt::studio::testing
