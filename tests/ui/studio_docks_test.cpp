@@ -34,7 +34,6 @@
 #include "edit/scene_edits.h"
 #include "studio/annotations_dock.h"
 #include "studio/document.h"
-#include "studio/lights_dock.h"
 #include "studio/main_window.h"
 #include "studio/materials_dock.h"
 #include "studio/properties_dock.h"
@@ -369,21 +368,6 @@ private Q_SLOTS:
         QCOMPARE(window.document()->description().annotations.size(), notes + 1);
         QCOMPARE(window.document()->description().annotations.back().object, std::string("ball"));
         QVERIFY(!window.selectObject("no such object"));
-    }
-
-    void aLightsNameIsTrimmedAsEveryOtherName() {
-        MainWindow window;
-        window.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&window));
-        QVERIFY(window.openFile(kScenes + "sphere.json", false));
-        auto* name = window.lightsDock()->findChild<QLineEdit*>();
-        QVERIFY(name);
-        QCOMPARE(name->text(), QString("key"));
-        name->selectAll();
-        QTest::keyClicks(name, " key2 ");
-        QTest::keyClick(name, Qt::Key_Return);
-        QCOMPARE(window.document()->description().lights[0].name, std::string("key2"));
-        QCOMPARE(name->text(), QString("key2"));
     }
 
     void theSceneTreeTakesDelAndCtrlD() {

@@ -5,7 +5,7 @@
 // that is taken is refused and the list shows the old one again, a texture in use cannot
 // be deleted, a checkerboard's colours and scale are edits, and saved views can be added,
 // updated, renamed (the notes follow), deleted (the notes keep their text) and looked
-// through. Every one is a single undo step.
+// through. Every one is a single undo step. A light's name is trimmed like the others.
 #include <QApplication>
 #include <QLineEdit>
 #include <QPushButton>
@@ -15,6 +15,7 @@
 #include <QUndoStack>
 
 #include "studio/document.h"
+#include "studio/lights_dock.h"
 #include "studio/main_window.h"
 #include "studio/materials_dock.h"
 #include "studio/textures_dock.h"
@@ -147,6 +148,22 @@ private Q_SLOTS:
         QVERIFY(!doc.isModified());
         QVERIFY(doc.description().textures.count("wood"));
         QCOMPARE(doc.description().textures.at("floor_tiles").checkerScale, 8.0);
+    }
+
+    void aLightsNameIsTrimmedAsEveryOtherName() {
+        StudioDocument doc;
+        openScene(doc, "sphere.json");
+        LightsDock dock(&doc);
+        dock.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&dock));
+        auto* name = dock.findChild<QLineEdit*>();
+        QVERIFY(name);
+        QCOMPARE(name->text(), QString("key"));
+        name->selectAll();
+        QTest::keyClicks(name, " key2 ");
+        QTest::keyClick(name, Qt::Key_Return);
+        QCOMPARE(doc.description().lights[0].name, std::string("key2"));
+        QCOMPARE(name->text(), QString("key2"));
     }
 
     void savedViewsAreAddedUpdatedRenamedDeletedAndLookedThrough() {
