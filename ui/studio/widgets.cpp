@@ -36,14 +36,11 @@ void FieldSteps::step(const std::function<void()>& step) {
     if (gesture_ == 0 || now - last_ > kStepPauseMs || now < last_)
         gesture_ = nextGesture();
     last_ = now;
-    const int outer = std::exchange(activeStep, gesture_);
-    try {
-        step();
-    } catch (...) {
-        activeStep = outer;
-        throw;
-    }
-    activeStep = outer;
+    struct Restore {
+        int outer;
+        ~Restore() { activeStep = outer; }
+    } restore{std::exchange(activeStep, gesture_)};
+    step();
 }
 
 NumberField::NumberField(QWidget* parent) : QDoubleSpinBox(parent) {
@@ -55,7 +52,7 @@ void NumberField::stepBy(int steps) {
 }
 
 void NumberField::wheelEvent(QWheelEvent* event) {
-    if (FieldSteps::takesWheel(this))
+    if (hasFocus())  // else the event goes on to the panel, which scrolls
         QDoubleSpinBox::wheelEvent(event);
     else
         event->ignore();
@@ -70,7 +67,7 @@ void WholeField::stepBy(int steps) {
 }
 
 void WholeField::wheelEvent(QWheelEvent* event) {
-    if (FieldSteps::takesWheel(this))
+    if (hasFocus())  // else the event goes on to the panel, which scrolls
         QSpinBox::wheelEvent(event);
     else
         event->ignore();

@@ -36,14 +36,11 @@ int nextGesture();
 int activeStepGesture();
 inline constexpr int kStepPauseMs = 600;
 
-/// What the studio's number fields share: a run of steps is one gesture, and the wheel
-/// steps a field only while it has the focus (otherwise it scrolls the panel under it).
+/// The steps of one of the studio's number fields: a run of them is one gesture.
 class FieldSteps {
 public:
     /// Runs `step` (the field's own stepBy) as a step of the current run, or of a new one.
     void step(const std::function<void()>& step);
-    /// Whether `field` takes a wheel event (false: the event goes on to its parent).
-    static bool takesWheel(const QAbstractSpinBox* field) { return field->hasFocus(); }
 
 private:
     int gesture_ = 0;
@@ -51,7 +48,8 @@ private:
 };
 
 /// A spin box that holds 6 decimals but shows no trailing zeros: 0.7 reads "0.7" and 1 reads
-/// "1", where QDoubleSpinBox writes "0.700000" and "1.000000".
+/// "1", where QDoubleSpinBox writes "0.700000" and "1.000000". Its steps are FieldSteps, and
+/// the wheel steps it only while it has the focus (otherwise the panel under it scrolls).
 class NumberField : public QDoubleSpinBox {
     Q_OBJECT
 public:
