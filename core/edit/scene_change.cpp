@@ -84,8 +84,9 @@ void addReorderRegions(const Scene& beforeScene, SceneChange& c) {
     if (inOrder)
         return;
     constexpr size_t kMaxReorderRegions = 64;
-    std::vector<Bounds3> touching;
+    std::vector<Bounds3> touching;  // kept only up to the cap; the hull of all of them
     Bounds3 hull;
+    std::size_t pairs = 0;
     for (size_t x = 0; x < kept.size(); ++x)
         for (size_t y = x + 1; y < kept.size(); ++y) {
             if (kept[x].second < kept[y].second)
@@ -94,13 +95,15 @@ void addReorderRegions(const Scene& beforeScene, SceneChange& c) {
             const Bounds3& b = beforeScene.objects()[size_t(kept[y].first)].bounds();
             if (!a.overlaps(b))
                 continue;
-            touching.push_back(padded(Bounds3(glm::max(a.lo, b.lo), glm::min(a.hi, b.hi))));
-            hull.extend(touching.back());
+            const Bounds3 both = padded(Bounds3(glm::max(a.lo, b.lo), glm::min(a.hi, b.hi)));
+            hull.extend(both);
+            if (++pairs <= kMaxReorderRegions)
+                touching.push_back(both);
         }
-    if (touching.size() > kMaxReorderRegions)
+    if (pairs > kMaxReorderRegions)
         touching.assign(1, hull);
     c.regions.insert(c.regions.end(), touching.begin(), touching.end());
-    c.objectsReordered += touching.empty() ? 0 : 1;
+    c.objectsReordered += pairs > 0 ? 1 : 0;
 }
 
 /// Walks two CSG descriptions side by side, numbering leaves depth-first as CsgTree does:
