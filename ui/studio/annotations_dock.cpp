@@ -17,7 +17,6 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
     : QWidget(parent), doc_(doc) {
     list_ = new QListWidget(this);
     addOnObject_ = new QPushButton(tr("Note on selection"), this);
-    auto* addOnObject = addOnObject_;
     auto* addAtPoint = new QPushButton(tr("Note at point"), this);
     auto* remove = new QPushButton(tr("Delete"), this);
     editor_ = new QWidget(this);
@@ -38,10 +37,10 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
     form->addRow(tr("View"), view_);
     form->addRow(QString(), saveView);
 
-    layOutListDock(this, list_, {addOnObject, addAtPoint, remove}, editor_);
+    layOutListDock(this, list_, {addOnObject_, addAtPoint, remove}, editor_);
     addKeyFor(list_, QKeySequence::Delete, remove);
 
-    connect(addOnObject, &QPushButton::clicked, this, [this] {
+    connect(addOnObject_, &QPushButton::clicked, this, [this] {
         if (!selectedObject_.isEmpty())
             addNote(tr("New note"), selectedObject_, Vec3(0.0));
     });
