@@ -131,6 +131,22 @@ irt_cli_test(replay_out_dir_holds_the_script 2
              "--out-dir: '[^']*frame_001.png' is the input file '[^']*frame_001.png'"
              replay ${IRT_INPUTS_DIR}/scene.json ${IRT_INPUTS_DIR}/frame_001.png --size 8x8
              --out-dir ${IRT_INPUTS_DIR})
+# A texture that only a later step of the script reads is an input too.
+set(IRT_STEP_TEXTURE_DIR ${IRT_CLI_OUT}/out_dir_step_texture)
+file(MAKE_DIRECTORY ${IRT_STEP_TEXTURE_DIR})
+file(COPY_FILE ${IRT_INPUTS_DIR}/scene.json ${IRT_STEP_TEXTURE_DIR}/scene.json)
+file(COPY_FILE ${CMAKE_CURRENT_SOURCE_DIR}/data/good_scenes/textures/wood.png
+     ${IRT_STEP_TEXTURE_DIR}/frame-0001.png)
+file(COPY_FILE ${CMAKE_CURRENT_SOURCE_DIR}/data/good_scenes/textures/wood.png
+     ${IRT_STEP_TEXTURE_DIR}/frame_002.png)
+file(WRITE ${IRT_STEP_TEXTURE_DIR}/retexture.json [=[{"steps": [
+  {"camera": {"eye": [0, 1, 5], "target": [0, 0, 0]}},
+  {"patch": [{"op": "replace", "path": "/textures/wood/file", "value": "frame_002.png"}]}]}
+]=])
+irt_cli_test(replay_out_dir_holds_a_later_texture 2
+             "--out-dir: '[^']*frame_002.png' is the input file '[^']*frame_002.png'"
+             replay ${IRT_STEP_TEXTURE_DIR}/scene.json ${IRT_STEP_TEXTURE_DIR}/retexture.json
+             --size 8x8 --out-dir ${IRT_STEP_TEXTURE_DIR})
 # A name that is no frame (frame-9.png, a frame beyond the walk's) may be the stats.
 irt_cli_test(walk_stats_beside_frames 0 "" walk ${IRT_SCENES}/occluder_walk.json --size 8x8
              --frames 2 --out-dir ${IRT_CLI_OUT}/stats_frames

@@ -105,9 +105,10 @@ int runReplay(const ReplayArgs& args) {
     SceneDocument doc = SceneDocument::load(args.scene, args.loadOptions());
     const EditScript script = loadEditScript(args.script);
     const FrameFiles frameFiles{"frame_", 3, 0, int(script.steps.size()), {".png"}};
+    // The frames may overwrite no input: the scene, the script, or a texture that the scene
+    // or any step of the script reads.
     std::vector<fs::path> inputs = textureFiles(doc.description());
     inputs.insert(inputs.end(), {args.scene, args.script});
-    requireFramesWritable(args.outDir, frameFiles, args.stats, inputs);
     // The description `scene` was built from; the document's may be ahead by camera moves.
     std::shared_ptr<const SceneDescription> desc = doc.snapshot();
     nlohmann::json descJson = doc.json();  // its canonical JSON, for diffScenes
@@ -119,10 +120,14 @@ int runReplay(const ReplayArgs& args) {
         SceneDocument trial = doc;
         for (std::size_t i = 0; i < script.steps.size(); ++i) {
             const AppliedEdit applied = applyEditStep(trial, script, i);
-            if (script.steps[i].kind != EditStep::Kind::Camera && !applied.cameraOnly)
+            if (script.steps[i].kind != EditStep::Kind::Camera && !applied.cameraOnly) {
                 buildEditedScene(*trial.snapshot(), script, i);
+                for (fs::path& t : textureFiles(trial.description()))
+                    inputs.push_back(std::move(t));
+            }
         }
     }
+    requireFramesWritable(args.outDir, frameFiles, args.stats, inputs);
     const SettingsDesc& settings = doc.description().settings;
     const int width = size ? size->first : settings.width;
     const int height = size ? size->second : settings.height;
