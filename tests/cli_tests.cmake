@@ -147,6 +147,15 @@ irt_cli_test(replay_out_dir_holds_a_later_texture 2
              "--out-dir: '[^']*frame_002.png' is the input file '[^']*frame_002.png'"
              replay ${IRT_STEP_TEXTURE_DIR}/scene.json ${IRT_STEP_TEXTURE_DIR}/retexture.json
              --size 8x8 --out-dir ${IRT_STEP_TEXTURE_DIR})
+# --stats may not name a texture either, one the scene reads or one a later step reads.
+irt_cli_test(walk_stats_is_a_texture 2
+             "--stats: '[^']*frame-0001.png' is the input file '[^']*frame-0001.png'"
+             walk ${IRT_INPUTS_DIR}/scene.json --frames 2 --size 8x8
+             --stats ${IRT_INPUTS_DIR}/frame-0001.png)
+irt_cli_test(replay_stats_is_a_later_texture 2
+             "--stats: '[^']*frame_002.png' is the input file '[^']*frame_002.png'"
+             replay ${IRT_STEP_TEXTURE_DIR}/scene.json ${IRT_STEP_TEXTURE_DIR}/retexture.json
+             --size 8x8 --stats ${IRT_STEP_TEXTURE_DIR}/frame_002.png)
 # A name that is no frame (frame-9.png, a frame beyond the walk's) may be the stats.
 irt_cli_test(walk_stats_beside_frames 0 "" walk ${IRT_SCENES}/occluder_walk.json --size 8x8
              --frames 2 --out-dir ${IRT_CLI_OUT}/stats_frames

@@ -127,6 +127,7 @@ int runReplay(const ReplayArgs& args) {
             }
         }
     }
+    args.requireStatsWritable(inputs);  // again, now that the textures are known
     requireFramesWritable(args.outDir, frameFiles, args.stats, inputs);
     const SettingsDesc& settings = doc.description().settings;
     const int width = size ? size->first : settings.width;

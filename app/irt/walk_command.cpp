@@ -91,6 +91,7 @@ int runWalk(const WalkArgs& args) {
         frameFiles.suffixes.push_back("." + view + ".png");
     std::vector<std::filesystem::path> inputs = textureFiles(desc);
     inputs.push_back(args.scene);
+    args.requireStatsWritable(inputs);  // again, now that the textures are known
     requireFramesWritable(args.outDir, frameFiles, args.stats, inputs);
     const int width = size ? size->first : desc.settings.width;
     const int height = size ? size->second : desc.settings.height;
