@@ -19,6 +19,7 @@
 #include <QTimer>
 #include <QUndoStack>
 
+#include "edit/scene_edits.h"
 #include "image/image.h"
 #include "render/camera.h"
 #include "render/renderer.h"
@@ -32,6 +33,7 @@
 
 using namespace irt;
 using namespace irt::studio;
+using Json = nlohmann::json;
 
 namespace {
 const QString kScenes = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
@@ -115,6 +117,31 @@ private Q_SLOTS:
         QVERIFY(model.addObject("box", {}).isValid());
         QCOMPARE(doc.description().objects[1].material, std::string("default"));
         QCOMPARE(doc.description().materials.size(), size_t(1));
+    }
+
+    void anObjectAddedUnderAGroupWithoutAMaterialGetsOne() {
+        // A primitive inherits its nearest ancestor's material; a group needs none of its
+        // own, so a sphere added under a bare group must name one, or the edit is refused.
+        StudioDocument doc;
+        doc.newScene();
+        QVERIFY(doc.applyEdit(
+            addObjectPatch(doc.json(), {},
+                           {{"type", "group"}, {"name", "bare"}, {"children", Json::array()}}),
+            "bare group"));
+        QVERIFY(doc.description().objects.at(0).material.empty());
+        SceneTreeModel model(&doc);
+        const QModelIndex bare = model.index(0, 0);
+        QVERIFY(model.addObject("sphere", bare).isValid());
+        QCOMPARE(doc.description().objects[0].children.size(), size_t(1));
+        QCOMPARE(doc.description().objects[0].children[0].material, std::string("default"));
+
+        // Under a group that names one, the new object inherits it and names none.
+        QVERIFY(doc.applyEdit(
+            Json::array({{{"op", "add"}, {"path", "/objects/0/material"}, {"value", "default"}}}),
+            "group material"));
+        QVERIFY(model.addObject("box", model.index(0, 0)).isValid());
+        QCOMPARE(doc.description().objects[0].children.size(), size_t(2));
+        QVERIFY(doc.description().objects[0].children[1].material.empty());
     }
 
     void dropMimeDataMoves() {

@@ -301,11 +301,19 @@ QModelIndex SceneTreeModel::addObject(const QString& type, const QModelIndex& pa
         return {};
     }
     object["name"] = uniqueName(type.toStdString(), objectNames(doc_->description()));
-    // A top-level primitive needs a material of its own: the first one there is, or in a
-    // scene with none (File > New) a default one, added in the same undo step.
-    const auto& materials = doc_->description().materials;
+    // A primitive takes the material of its nearest ancestor that names one. Where none
+    // does, the new object names one itself: the first there is, or in a scene with none
+    // (File > New) a default one, added in the same undo step.
+    const SceneDescription& scene = doc_->description();
+    bool inherits = false;
+    for (std::size_t depth = 1; depth <= parentPath.size() && !inherits; ++depth) {
+        const ObjectDesc* up = findObject(
+            scene, ObjectPath(parentPath.begin(), parentPath.begin() + std::ptrdiff_t(depth)));
+        inherits = up && !up->material.empty();
+    }
+    const auto& materials = scene.materials;
     Json patch = Json::array();
-    if (parentPath.empty()) {
+    if (!inherits) {
         if (materials.empty()) {
             patch = setValuePatch(doc_->json(), "/materials/default", Json::object());
             object["material"] = "default";
