@@ -343,6 +343,10 @@ irt_cli_test(walk.no_fast_path 0 "fast path: off.*verify: 0 violations" walk
 irt_cli_test(walk.no_gl 0 "warning: no OpenGL context.*verify: 0 violations" walk
              ${IRT_SCENES}/occluder_walk.json --frames 2 --size 64x48 --verify)
 set_tests_properties(cli.walk.no_gl PROPERTIES ENVIRONMENT IRT_GL=none)
+# A misspelt choice is named, not taken for "none" with a reason that hides it.
+irt_cli_test(walk.unknown_gl 0 "warning: no OpenGL context.*IRT_GL is 'eg1'; expected egl, osmesa or none" walk
+             ${IRT_SCENES}/occluder_walk.json --frames 2 --size 32x24)
+set_tests_properties(cli.walk.unknown_gl PROPERTIES ENVIRONMENT IRT_GL=eg1)
 irt_cli_test(walk.bad_path 2 "no path 'nope'" walk ${IRT_SCENES}/occluder_walk.json --path nope)
 irt_cli_test(walk.no_paths 2 "sphere.json: the scene has no camera paths" walk ${IRT_SCENES}/sphere.json)
 # Eyes 10^5 and 10^7 away (narrow fields of view): the cones were hit up to 4·10^-5 off

@@ -253,7 +253,13 @@ std::unique_ptr<GlContext> createOsMesaContext(std::string* why) {
 std::unique_ptr<GlContext> createHeadlessContext(std::string* why) {
     const char* env = std::getenv("IRT_GL");
     const std::string choice = env ? env : "";
-    std::string eglWhy = "not tried (IRT_GL)", osWhy = "not tried (IRT_GL)";
+    if (!choice.empty() && choice != "egl" && choice != "osmesa" && choice != "none") {
+        if (why)
+            *why = "IRT_GL is '" + choice + "'; expected egl, osmesa or none (or unset)";
+        return nullptr;
+    }
+    const std::string skipped = "not tried (IRT_GL=" + choice + ")";
+    std::string eglWhy = skipped, osWhy = skipped;
     if (choice.empty() || choice == "egl")
         if (auto c = createEglSurfacelessContext(&eglWhy))
             return c;

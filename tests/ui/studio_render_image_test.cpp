@@ -21,6 +21,7 @@
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/scene.h"
+#include "scene/load.h"
 #include "studio/document.h"
 #include "studio/image_render.h"
 #include "studio/main_window.h"
@@ -151,6 +152,13 @@ private Q_SLOTS:
         bad = s;
         bad.epsilon = 0.0;
         QVERIFY(bad.problem().contains("ε"));
+        // The scene format's range, as `irt render --epsilon` holds it.
+        for (double outside : {0.5 * kMinEpsilon, 2.0 * kMaxEpsilon}) {
+            bad.epsilon = outside;
+            QVERIFY2(bad.problem().contains("ε"), qPrintable(QString::number(outside)));
+        }
+        bad.epsilon = kMaxEpsilon;
+        QVERIFY(bad.problem().isEmpty());
         bad.interp = false;  // the ray tracer has no ε
         QVERIFY(bad.problem().isEmpty());
 

@@ -39,8 +39,9 @@ QString ImageRenderSettings::problem() const {
     // The scene format's limits on a frame's size (settings.width and height).
     if (width < 1 || width > kMaxImageSize || height < 1 || height > kMaxImageSize)
         return QObject::tr("The size must be 1 to %1 pixels each way.").arg(kMaxImageSize);
-    if (interp && !(epsilon > 0.0))
-        return QObject::tr("ε must be above 0.");
+    // The scene format's range for settings.epsilon, as `irt render --epsilon` has it.
+    if (interp && !(epsilon >= kMinEpsilon && epsilon <= kMaxEpsilon))
+        return QObject::tr("ε must be %1 to %2.").arg(kMinEpsilon).arg(kMaxEpsilon);
     if (path.isEmpty())
         return QObject::tr("Choose the file to write.");
     if (!isWritableImagePath(path.toStdString()))
@@ -76,7 +77,7 @@ RenderImageDialog::RenderImageDialog(const ImageRenderSettings& initial,
     renderer_->addItem(tr("Ray tracer (base)"), false);
     renderer_->setCurrentIndex(initial.interp ? 0 : 1);
     form->addRow(tr("Renderer"), renderer_);
-    epsilon_ = makeNumberField(1e-6, 1e6, this);
+    epsilon_ = makeNumberField(kMinEpsilon, kMaxEpsilon, this);
     epsilon_->setObjectName("renderEpsilon");
     epsilon_->setValue(initial.epsilon);
     form->addRow(tr("ε"), epsilon_);
