@@ -432,6 +432,15 @@ foreach(eps 0.1 0.5)
                  ${IRT_EDITS}/reorder_coplanar.json --mode interp --verify --size 96x72
                  --epsilon ${eps} --min-pixels 12)
 endforeach()
+# A step that sets settings.epsilon renders at that ε from then on (no interpolant kept),
+# unless --epsilon holds it; --verify checks each frame against its own ε.
+irt_cli_test(replay.epsilon_edits 0
+             "step 1 [^[]*\\[epsilon\\].*step 2 [^[]*\\[light colour\\].*step 3 [^[]*\\[material, epsilon\\].*verify: 0 violations"
+             replay ${IRT_SCENES}/sphere.json ${IRT_EDITS}/epsilon_edits.json --verify
+             --size 96x72 --min-pixels 12 --stats ${IRT_CLI_OUT}/replay/epsilon_edits.json)
+irt_cli_test(replay.epsilon_flag_holds 0 "step 1 [^[]*\\[none\\].*verify: 0 violations" replay
+             ${IRT_SCENES}/sphere.json ${IRT_EDITS}/epsilon_edits.json --verify --size 96x72
+             --min-pixels 12 --epsilon 0.1)
 # At 128x96 the museum's cells mostly fail the cost model; 320x240 keeps interpolants
 # across its edits, at the default threshold. And replay under a tight cache cap (eviction
 # between edits).

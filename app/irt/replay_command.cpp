@@ -132,7 +132,9 @@ int runReplay(const ReplayArgs& args) {
     const SettingsDesc& settings = doc.description().settings;
     const int width = size ? size->first : settings.width;
     const int height = size ? size->second : settings.height;
-    const double epsilon = args.epsilon.value_or(settings.epsilon);
+    // Without --epsilon, a step that sets settings.epsilon renders from then on at its ε.
+    const double loadEpsilon = args.epsilon.value_or(settings.epsilon);
+    double epsilon = loadEpsilon;  // each frame's is in its stats
     const int frames = int(script.steps.size()) + 1;
 
     RenderOptions options;
@@ -140,12 +142,12 @@ int runReplay(const ReplayArgs& args) {
     const auto threadAllowance = allowThreads(args.threads);
     std::optional<InterpRenderer> renderer;
     std::string fastPath = "off";
+    InterpOptions io;
+    io.epsilon = epsilon;
+    args.cache.applyTo(io);
+    io.reusePixels = !args.noPixelCache;
+    io.reweightLights = !args.noReweight;
     if (interp) {
-        InterpOptions io;
-        io.epsilon = epsilon;
-        args.cache.applyTo(io);
-        io.reusePixels = !args.noPixelCache;
-        io.reweightLights = !args.noReweight;
         renderer.emplace(*scene, io);
         if (!args.noFastPath)
             fastPath = enableFastPath(*renderer);
@@ -177,11 +179,26 @@ int runReplay(const ReplayArgs& args) {
                 const SceneChange change =
                     diffScenes(descJson, *desc, *scene, doc.json(), *next, *nextScene);
                 kind = change.kind();
+                const double stepEpsilon = next->settings.epsilon;
+                const bool newEpsilon = !args.epsilon && stepEpsilon != epsilon;
+                if (newEpsilon) {
+                    // Interpolants were proven against the old ε: none is kept, as when
+                    // the trace depth changes.
+                    kind = kind == "none" ? "epsilon" : kind + ", epsilon";
+                    epsilon = stepEpsilon;
+                    io.epsilon = epsilon;
+                }
                 // The new scene is rendered even when the diff says no ray's radiance
                 // differs (objects reordered, say), as the studio does: --verify then checks
                 // that claim too.
-                if (renderer)
+                if (renderer && newEpsilon) {
+                    renderer.emplace(*nextScene, io);
+                    if (!args.noFastPath)
+                        enableFastPath(*renderer);
+                    edit.reset = true;
+                } else if (renderer) {
                     edit = renderer->applyEdit(*nextScene, change);
+                }
                 scene = std::move(nextScene);  // the old scene goes only now
                 desc = std::move(next);
                 descJson = doc.json();
@@ -234,7 +251,7 @@ int runReplay(const ReplayArgs& args) {
              {"height", height},
              {"threads", effectiveThreads(args.threads)},
              {"fast_path", fastPath}},
-            interp ? &*renderer : nullptr, epsilon,
+            interp ? &*renderer : nullptr, loadEpsilon,
             interp ? nlohmann::json{{"apply_ms_total", applyMs}} : nlohmann::json::object());
     if (!sequence.interrupted())
         std::fprintf(stderr, "replay: %d steps, %d frames in %.1f ms (%.1f ms per frame)\n",
