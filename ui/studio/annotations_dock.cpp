@@ -25,9 +25,9 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
     text_->setMaximumHeight(80);
     auto* applyText = new QPushButton(tr("Apply text"), editor_);
     author_ = new QLineEdit(editor_);
-    object_ = new QComboBox(editor_);
+    object_ = new ChoiceField(editor_);
     position_ = new Vec3Edit(editor_);
-    view_ = new QComboBox(editor_);
+    view_ = new ChoiceField(editor_);
     auto* saveView = new QPushButton(tr("Save current camera as view"), editor_);
     form->addRow(tr("Text"), text_);
     form->addRow(QString(), applyText);

@@ -71,7 +71,7 @@ RenderImageDialog::RenderImageDialog(const ImageRenderSettings& initial,
     size->addWidget(height_);
     size->addStretch(1);
     form->addRow(tr("Size (pixels)"), size);
-    renderer_ = new QComboBox(this);
+    renderer_ = new ChoiceField(this);
     renderer_->setObjectName("renderRenderer");
     renderer_->addItem(tr("Interpolants, every pixel within ε of the ray tracer"), true);
     renderer_->addItem(tr("Ray tracer (base)"), false);

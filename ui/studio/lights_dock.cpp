@@ -21,12 +21,12 @@ LightsDock::LightsDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), 
     editor_ = new QWidget(this);
     auto* form = new QFormLayout(editor_);
     name_ = new QLineEdit(editor_);
-    type_ = new QComboBox(editor_);
+    type_ = new ChoiceField(editor_);
     type_->addItem(tr("Point"), "point");
     type_->addItem(tr("Directional"), "directional");
     position_ = new Vec3Edit(editor_);
     color_ = new ColorEdit(editor_);
-    falloff_ = new QComboBox(editor_);
+    falloff_ = new ChoiceField(editor_);
     falloff_->addItem(tr("None"), "none");
     falloff_->addItem(tr("Inverse square"), "inverse_square");
     form->addRow(tr("Name"), name_);

@@ -35,7 +35,7 @@ MaterialsDock::MaterialsDock(StudioDocument* doc, QWidget* parent) : QWidget(par
     roughness_->setFieldRange(kMinRoughness, 1e6);
     ior_ = new SliderSpin(1.0, 3.0, editor_);
     ior_->setFieldRange(1e-6, 1e6);
-    texture_ = new QComboBox(editor_);
+    texture_ = new ChoiceField(editor_);
     auto* textureFile = new QPushButton(tr("File…"), editor_);
     textureFile->setObjectName("textureFile");
     auto* textureRow = new QHBoxLayout;

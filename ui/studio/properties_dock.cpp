@@ -204,7 +204,7 @@ void PropertiesDock::buildRows() {
     addRow(tr("Name"), name);
     addRow(tr("Type"), new QLabel(QString::fromStdString(object.value("type", "")), form_));
 
-    auto* material = new QComboBox(form_);
+    auto* material = new ChoiceField(form_);
     material->addItem(tr("(inherited)"), QString());
     for (const auto& [m, _] : doc_->description().materials)
         material->addItem(QString::fromStdString(m), QString::fromStdString(m));

@@ -5,6 +5,8 @@
 #include <QColorDialog>
 #include <QDateTime>
 #include <QHBoxLayout>
+#include <QKeyEvent>
+#include <QPointer>
 #include <QSet>
 #include <QSignalBlocker>
 #include <QWheelEvent>
@@ -71,6 +73,32 @@ void WholeField::wheelEvent(QWheelEvent* event) {
         QSpinBox::wheelEvent(event);
     else
         event->ignore();
+}
+
+ChoiceField::ChoiceField(QWidget* parent) : QComboBox(parent) {
+    setFocusPolicy(Qt::StrongFocus);
+}
+
+void ChoiceField::wheelEvent(QWheelEvent* event) {
+    if (hasFocus())  // else the event goes on to the panel, which scrolls
+        QComboBox::wheelEvent(event);
+    else
+        event->ignore();
+}
+
+StepSlider::StepSlider(QWidget* parent) : QSlider(Qt::Horizontal, parent) {
+    setFocusPolicy(Qt::StrongFocus);
+}
+
+void StepSlider::keyPressEvent(QKeyEvent* event) {
+    steps_.step([&] { QSlider::keyPressEvent(event); });
+}
+
+void StepSlider::wheelEvent(QWheelEvent* event) {
+    if (hasFocus())
+        steps_.step([&] { QSlider::wheelEvent(event); });
+    else
+        event->ignore();  // the panel under it scrolls
 }
 
 void layOutListDock(QWidget* dock, QWidget* list, std::initializer_list<QWidget*> buttons,
@@ -284,27 +312,73 @@ void ColorEdit::updateSwatch() {
     swatch_->setStyleSheet(QString("background-color: %1;").arg(shown.name()));
 }
 
+namespace {
+
+double srgbFromLinear(double v) {
+    v = std::clamp(v, 0.0, 1.0);
+    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+}
+
+double linearFromSrgb(double s) {
+    return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+}
+
+}  // namespace
+
+QColor ColorEdit::pickerColor(const Color& c, double* scale) {
+    // The dialog works in display (sRGB) values of at most 1; the scene holds linear ones,
+    // and a light's may be far above 1. The dialog picks the hue and shade, the scale keeps
+    // the brightness.
+    // Its values are 8-bit, so the colour offered is too, and compares equal to what an
+    // unchanged dialog gives back.
+    *scale = std::max({1.0, c.x, c.y, c.z});
+    auto display = [&](double v) { return int(std::lround(255.0 * srgbFromLinear(v / *scale))); };
+    return QColor(display(c.x), display(c.y), display(c.z));
+}
+
+Color ColorEdit::fromPicker(const QColor& picked, double scale) {
+    return Color(linearFromSrgb(picked.redF()), linearFromSrgb(picked.greenF()),
+                 linearFromSrgb(picked.blueF())) *
+           scale;
+}
+
 void ColorEdit::pick() {
-    Color c = value();
-    // The dialog works in display (sRGB) values; the scene holds linear ones.
-    auto toDisplay = [](double v) { return int(encodeSrgb8(float(v))); };
-    QColor initial(toDisplay(c.x), toDisplay(c.y), toDisplay(c.z));
-    QColor picked = QColorDialog::getColor(initial, this, tr("Colour"));
-    if (!picked.isValid())
-        return;
-    auto toLinear = [](double s) {
-        return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+    const Color before = value();
+    double scale = 1.0;
+    const QColor initial = pickerColor(before, &scale);
+    // Each colour the dialog shows is applied at once (one undo step for the whole dialog);
+    // Cancel puts the colour back, and the colour it opened with changes nothing.
+    const int gesture = nextGesture();
+    auto show = [this, before, initial, scale, gesture](const QColor& c) {
+        if (!c.isValid())
+            return;
+        const Color next = c.rgb() == initial.rgb() ? before : fromPicker(c, scale);
+        if (next == value())
+            return;
+        setValue(next);
+        Q_EMIT edited(next, gesture);
     };
-    Color linear(toLinear(picked.redF()), toLinear(picked.greenF()), toLinear(picked.blueF()));
-    setValue(linear);
-    Q_EMIT edited(linear, nextGesture());
+    // On the heap: should the panel go while the dialog is open, the dialog goes with it.
+    QPointer<QColorDialog> dialog = new QColorDialog(initial, this);
+    dialog->setObjectName("colourDialog");
+    dialog->setWindowTitle(tr("Colour"));
+    // Qt's own dialog reports every colour shown (currentColorChanged); a native one
+    // may report only the last.
+    dialog->setOption(QColorDialog::DontUseNativeDialog);
+    connect(dialog, &QColorDialog::currentColorChanged, this, show);
+    const int result = dialog->exec();
+    if (!dialog)
+        return;  // this editor was deleted with it
+    const QColor chosen = dialog->selectedColor();
+    delete dialog;
+    show(result == QDialog::Accepted ? chosen : initial);
 }
 
 SliderSpin::SliderSpin(double min, double max, QWidget* parent)
     : QWidget(parent), min_(min), max_(max) {
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
-    slider_ = new QSlider(Qt::Horizontal, this);
+    slider_ = new StepSlider(this);
     slider_->setRange(0, 1000);
     field_ = makeNumberField(min, max, this);
     field_->setSingleStep((max - min) / 100.0);
@@ -319,8 +393,10 @@ SliderSpin::SliderSpin(double min, double max, QWidget* parent)
             QSignalBlocker block(field_);
             field_->setValue(v);
         }
-        // A drag keeps one gesture; a click on the groove or a key press is its own.
-        Q_EMIT edited(v, slider_->isSliderDown() ? gesture_ : nextGesture());
+        // A drag keeps one gesture, and so does a run of key or wheel steps; a click on the
+        // groove is its own.
+        const int step = activeStepGesture();
+        Q_EMIT edited(v, slider_->isSliderDown() ? gesture_ : step ? step : nextGesture());
     });
     connect(field_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
         if (setting_)

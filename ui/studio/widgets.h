@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
 //
 // Small editors shared by the docks: a vector of three numbers, an RGB colour (a swatch
-// that opens QColorDialog plus three numeric fields, so values above 1 stay editable), and
-// a slider coupled to a numeric field. Each reports user edits only (never the values set
-// from code) with a gesture number: every value of one slider drag carries the same
+// that opens QColorDialog plus three numeric fields, so values above 1 stay editable), a
+// drop-down list, and a slider coupled to a numeric field. Each reports user edits only (never the
+// values set from code) with a gesture number: every value of one slider drag carries the same
 // number, so the document can merge the drag into one undo step.
 #pragma once
 
 #include <QAbstractButton>
 #include <QColor>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QListWidget>
 #include <QSlider>
@@ -72,6 +73,33 @@ public:
     void stepBy(int steps) override;
 
 protected:
+    void wheelEvent(QWheelEvent* event) override;
+
+private:
+    FieldSteps steps_;
+};
+
+/// A drop-down list that the wheel changes only while it has the focus (otherwise the
+/// panel under it scrolls), as NumberField: a panel's lists choose materials, light types
+/// and textures, and a scroll of the panel must not.
+class ChoiceField : public QComboBox {
+    Q_OBJECT
+public:
+    explicit ChoiceField(QWidget* parent = nullptr);
+
+protected:
+    void wheelEvent(QWheelEvent* event) override;
+};
+
+/// SliderSpin's slider: the wheel moves it only while it has the focus, and a run of its
+/// key and wheel steps is one gesture, as a NumberField's (activeStepGesture()).
+class StepSlider : public QSlider {
+    Q_OBJECT
+public:
+    explicit StepSlider(QWidget* parent = nullptr);
+
+protected:
+    void keyPressEvent(QKeyEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
 
 private:
@@ -143,6 +171,11 @@ public:
     explicit ColorEdit(QWidget* parent = nullptr, double max = 1e3);
     Color value() const { return fields_->value(); }
     void setValue(const Color& c);
+    /// The colour the picker offers for `c` (display values, its largest component at most
+    /// 1) and the scale that `c`'s brightness above 1 keeps: picked × scale is the new value.
+    static QColor pickerColor(const Color& c, double* scale);
+    /// The linear colour that `picked` in the picker means, `scale` times as bright.
+    static Color fromPicker(const QColor& picked, double scale);
 
 Q_SIGNALS:
     void edited(const irt::Color& value, int gesture);
@@ -174,7 +207,7 @@ private:
     int toSlider(double v) const;
     double fromSlider(int s) const;
 
-    QSlider* slider_;
+    StepSlider* slider_;
     QDoubleSpinBox* field_;
     double min_, max_;
     int gesture_ = 0;

@@ -1,0 +1,189 @@
+// SPDX-License-Identifier: MIT
+//
+// The panels' drop-down lists, sliders and colour swatches as a user handles them: the
+// wheel over a control that has no focus scrolls the panel and leaves the scene alone; a
+// run of a slider's key steps is one undo step; the colour dialog previews each colour it
+// shows, keeps a light's brightness above 1, and changes nothing when it is accepted as it
+// opened or cancelled.
+#include <QApplication>
+#include <QColorDialog>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QStandardPaths>
+#include <QTest>
+#include <QTimer>
+#include <QToolButton>
+#include <QUndoStack>
+#include <QWheelEvent>
+#include <functional>
+
+#include "edit/scene_edits.h"
+#include "studio/document.h"
+#include "studio/lights_dock.h"
+#include "studio/main_window.h"
+#include "studio/materials_dock.h"
+#include "studio/properties_dock.h"
+#include "studio/widgets.h"
+
+using namespace irt;
+using namespace irt::studio;
+using Json = nlohmann::json;
+
+namespace {
+const QString kScenes = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
+
+/// Sends one notch of the wheel to `w`; whether it took the event (else its parent does).
+bool wheelOver(QWidget* w) {
+    QWheelEvent e(QPointF(5, 5), w->mapToGlobal(QPointF(5, 5)), QPoint(), QPoint(0, -120),
+                  Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(w, &e);
+    return e.isAccepted();
+}
+
+/// Runs `act` on the colour dialog once it is open (it runs its own event loop).
+void whenTheColourDialogOpens(QWidget* window, std::function<void(QColorDialog*)> act) {
+    auto* poll = new QTimer(window);
+    QObject::connect(poll, &QTimer::timeout, window, [window, poll, act = std::move(act)] {
+        if (auto* dialog = window->findChild<QColorDialog*>("colourDialog");
+            dialog && dialog->isVisible()) {
+            poll->stop();
+            poll->deleteLater();
+            act(dialog);
+        }
+    });
+    poll->start(10);
+}
+
+Color lightColour(MainWindow& window) {
+    return window.document()->description().lights.at(0).color;
+}
+}  // namespace
+
+class StudioWidgetsTest : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void theWheelPassesAnUnfocusedDropDown() {
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.openFile(kScenes + "csg.json", false));
+        QVERIFY(window.selectObject("lens"));
+        QUndoStack* undo = window.document()->undoStack();
+        // Every drop-down of the panels is one that waits for the focus.
+        const auto lists = window.findChildren<QComboBox*>();
+        QVERIFY(!lists.isEmpty());
+        for (QComboBox* list : lists)
+            QVERIFY2(qobject_cast<ChoiceField*>(list), qPrintable(list->objectName()));
+
+        auto* material = window.findChild<PropertiesDock*>()->findChild<QComboBox*>();
+        QVERIFY(material && material->count() > 1);
+        const std::string before = window.document()->description().objects.at(1).material;
+        QVERIFY(!material->hasFocus());
+        QVERIFY(!wheelOver(material));  // left to the panel, which scrolls
+        QCOMPARE(window.document()->description().objects.at(1).material, before);
+        QCOMPARE(undo->count(), 0);
+
+        QComboBox* type = window.lightsDock()->type();
+        const int typeBefore = type->currentIndex();
+        QVERIFY(!wheelOver(type));
+        QCOMPARE(type->currentIndex(), typeBefore);
+        QCOMPARE(undo->count(), 0);
+
+        // Once the user has put the focus there, the wheel chooses, as in any list.
+        QApplication::setActiveWindow(&window);
+        material->setFocus(Qt::TabFocusReason);
+        QTRY_VERIFY(material->hasFocus());
+        QVERIFY(wheelOver(material));
+        QCOMPARE(undo->count(), 1);
+        QVERIFY(window.document()->description().objects.at(1).material != before);
+    }
+
+    void aSliderTakesTheWheelOnlyFocusedAndARunOfStepsIsOneUndoStep() {
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.openFile(kScenes + "csg.json", false));
+        MaterialsDock* materials = window.materialsDock();
+        QUndoStack* undo = window.document()->undoStack();
+        const QString name = materials->currentMaterial();
+        QVERIFY(!name.isEmpty());
+        auto roughness = [&] {
+            return window.document()->description().materials.at(name.toStdString()).roughness;
+        };
+        const double before = roughness();
+        QSlider* slider = materials->roughness()->slider();
+        QVERIFY(!slider->hasFocus());
+        QVERIFY(!wheelOver(slider));
+        QCOMPARE(roughness(), before);
+        QCOMPARE(undo->count(), 0);
+
+        QApplication::setActiveWindow(&window);
+        slider->setFocus(Qt::TabFocusReason);
+        QTRY_VERIFY(slider->hasFocus());
+        for (int k = 0; k < 5; ++k) QTest::keyClick(slider, Qt::Key_Right);
+        QVERIFY(wheelOver(slider));
+        QVERIFY(roughness() != before);
+        QCOMPARE(undo->count(), 1);
+        QTest::qWait(kStepPauseMs + 200);
+        QTest::keyClick(slider, Qt::Key_Left);
+        QCOMPARE(undo->count(), 2);
+        undo->undo();
+        undo->undo();
+        QCOMPARE(roughness(), before);
+    }
+
+    void theColourDialogKeepsBrightnessAndChangesNothingUnasked() {
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        StudioDocument* doc = window.document();
+        QVERIFY(doc->applyEdit(
+            setValuePatch(doc->json(), "/lights/0/color", Json::array({4.0, 2.0, 0.22})),
+            "bright light"));
+        QUndoStack* undo = doc->undoStack();
+        const int start = undo->count();
+        LightsDock* lights = window.lightsDock();
+        lights->list()->setCurrentRow(0);
+        auto* swatch = lights->color()->findChild<QToolButton*>();
+        QVERIFY(swatch);
+        const Color bright(4.0, 2.0, 0.22);
+        QCOMPARE(lightColour(window), bright);
+
+        // OK on the colour it opened with: nothing changes, not even by rounding.
+        whenTheColourDialogOpens(&window, [](QColorDialog* d) { d->accept(); });
+        swatch->click();
+        QCOMPARE(lightColour(window), bright);
+        QCOMPARE(undo->count(), start);
+
+        // A colour shown is applied at once; Cancel puts the colour back, and no step is
+        // left behind.
+        Color previewed(0.0);
+        whenTheColourDialogOpens(&window, [&](QColorDialog* d) {
+            d->setCurrentColor(QColor(255, 255, 255));
+            previewed = lightColour(window);
+            d->reject();
+        });
+        swatch->click();
+        QCOMPARE(previewed, Color(4.0, 4.0, 4.0));  // white, as bright as the light was
+        QCOMPARE(lightColour(window), bright);
+        QCOMPARE(undo->count(), start);
+
+        // A colour picked keeps the light's brightness: the dialog picks hue and shade.
+        whenTheColourDialogOpens(&window, [](QColorDialog* d) {
+            d->setCurrentColor(QColor(255, 0, 0));
+            d->setCurrentColor(QColor(0, 0, 255));
+            d->accept();
+        });
+        swatch->click();
+        QCOMPARE(lightColour(window), Color(0.0, 0.0, 4.0));
+        QCOMPARE(undo->count(), start + 1);  // the whole dialog is one step
+        undo->undo();
+        QCOMPARE(lightColour(window), bright);
+    }
+};
+
+QTEST_MAIN(StudioWidgetsTest)
+#include "studio_widgets_test.moc"
