@@ -66,6 +66,36 @@ private Q_SLOTS:
         QTRY_VERIFY_WITH_TIMEOUT(arrived(doc->description().camera), 5000);
     }
 
+    void twoFlightsInARowAreTwoUndoSteps() {
+        // A flight is a gesture of its own, however soon after the last move it starts:
+        // Ctrl+Z after two quick Go to View clicks goes back to the first view, not past it.
+        Studio s(kScenes + "sphere.json");
+        StudioDocument* doc = s.window.document();
+        const CameraDesc start = doc->description().camera;
+        CameraDesc first = start, second = start;
+        first.eye = start.eye + Vec3(3.0, 2.0, 1.0);
+        second.eye = start.eye + Vec3(-2.0, 1.0, 0.5);
+        std::string a, b;
+        QVERIFY(doc->applyEdit(addViewPatch(doc->scene(), first, &a), "add view"));
+        QVERIFY(doc->applyEdit(addViewPatch(doc->scene(), second, &b), "add view"));
+        const int before = doc->undoStack()->count();
+        auto* list = s.window.viewsDock()->findChild<QListWidget*>();
+        auto* go = s.window.viewsDock()->findChild<QPushButton*>("goToView");
+        QVERIFY(list && go);
+        const auto at = [](const CameraDesc& c, const CameraDesc& v) {
+            return glm::length(c.eye - v.eye) < 1e-9;
+        };
+        list->setCurrentRow(list->count() - 2);
+        go->click();
+        QTRY_VERIFY_WITH_TIMEOUT(at(doc->description().camera, first), 5000);
+        list->setCurrentRow(list->count() - 1);
+        go->click();  // well within kGesturePauseMs of the first flight's last step
+        QTRY_VERIFY_WITH_TIMEOUT(at(doc->description().camera, second), 5000);
+        QCOMPARE(doc->undoStack()->count(), before + 2);
+        doc->undoStack()->undo();
+        QVERIFY(at(doc->description().camera, first));
+    }
+
     void aCameraTypedIntoTheSettingsMovesTheViewport() {
         Studio s(kScenes + "sphere.json");
         QVERIFY(s.settle());

@@ -136,12 +136,17 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                                .arg(r.bound)
                                .arg(r.cell.isEmpty() ? QString() : r.cell + "\n", r.rayTree));
         });
-    // Navigation is one undo step per gesture.
+    // Navigation is one undo step per gesture: a drag, a flight, or a run of wheel notches
+    // or of walking with no pause longer than kGesturePauseMs.
     auto gesture = std::make_shared<int>(0);
     auto lastMove = std::make_shared<QElapsedTimer>();
+    auto fresh = std::make_shared<bool>(true);
+    QObject::connect(viewport, &ui::Viewport::navigationStarted, &window,
+                     [fresh] { *fresh = true; });
     QObject::connect(viewport, &ui::Viewport::cameraChanged, &window,
-                     [&window, gesture, lastMove](const CameraDesc& camera) {
-                         if (!lastMove->isValid() || lastMove->elapsed() > kGesturePauseMs)
+                     [&window, gesture, lastMove, fresh](const CameraDesc& camera) {
+                         if (std::exchange(*fresh, false) || !lastMove->isValid() ||
+                             lastMove->elapsed() > kGesturePauseMs)
                              ++*gesture;
                          lastMove->start();
                          window.setCamera(camera, *gesture);

@@ -15,8 +15,9 @@ namespace irt::studio {
 class MainWindow;
 
 /// Installs `viewport` as the window's central widget (the window takes ownership) and
-/// connects them. A camera move is one undoable edit per gesture: changes less than
-/// kGesturePauseMs apart merge into one undo step.
+/// connects them. A camera move is one undoable edit per gesture: a drag or a flight
+/// (Viewport::navigationStarted begins one), or changes less than kGesturePauseMs apart
+/// (wheel notches, walking).
 void attachViewport(MainWindow& window, ui::Viewport* viewport);
 
 inline constexpr int kGesturePauseMs = 600;

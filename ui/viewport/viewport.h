@@ -139,6 +139,9 @@ Q_SIGNALS:
     void objectPicked(const QString& name);
     /// The camera after the user navigated, or during flyTo; not after setCamera/setScene.
     void cameraChanged(const irt::CameraDesc& camera);
+    /// A gesture began that moves the camera on its own: a mouse press in a pane (a drag may
+    /// follow) or a flight (flyTo). Its moves are one undo step, apart from those before it.
+    void navigationStarted();
     /// After every frame shown.
     void frameStats(const irt::ui::ViewportStats& stats);
     /// How far the frame being rendered is (0 to 1, in steps of at least 2%): each pass of

@@ -113,6 +113,7 @@ bool Viewport::eventFilter(QObject* watched, QEvent* event) {
             press_ = last_ = e->position().toPoint();
             button_ = e->button();
             dragged_ = false;
+            Q_EMIT navigationStarted();
             return true;
         }
         case QEvent::MouseMove: {
