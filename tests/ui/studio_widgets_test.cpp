@@ -18,6 +18,7 @@
 #include <functional>
 
 #include "edit/scene_edits.h"
+#include "studio/annotations_dock.h"
 #include "studio/document.h"
 #include "studio/lights_dock.h"
 #include "studio/main_window.h"
@@ -132,6 +133,32 @@ private Q_SLOTS:
         undo->undo();
         undo->undo();
         QCOMPARE(roughness(), before);
+    }
+
+    void pinnedToOffersTheObjectsThereAreNow() {
+        MainWindow window;
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
+        StudioDocument* doc = window.document();
+        AnnotationsDock* notes = window.annotationsDock();
+        QVERIFY(notes->addNote("first", QString(), Vec3(0.0)));
+        auto* pinned = notes->findChild<QComboBox*>("pinnedTo");
+        QVERIFY(pinned);
+        QVERIFY(pinned->findData(QString("ball")) >= 0);
+        QVERIFY(doc->applyEdit(addObjectPatch(doc->json(), {},
+                                              {{"type", "sphere"},
+                                               {"name", "moon"},
+                                               {"center", {2, 0, 0}},
+                                               {"radius", 0.2},
+                                               {"material", "shiny_red"}}),
+                               "add moon"));
+        QVERIFY(pinned->findData(QString("moon")) >= 0);
+        QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/objects/0/name", "globe"), "rename"));
+        QCOMPARE(pinned->findData(QString("ball")), -1);
+        QVERIFY(pinned->findData(QString("globe")) >= 0);
+        doc->undoStack()->undo();
+        doc->undoStack()->undo();
+        QCOMPARE(pinned->findData(QString("moon")), -1);
+        QVERIFY(pinned->findData(QString("ball")) >= 0);
     }
 
     void theColourDialogKeepsBrightnessAndChangesNothingUnasked() {

@@ -26,6 +26,7 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
     auto* applyText = new QPushButton(tr("Apply text"), editor_);
     author_ = new QLineEdit(editor_);
     object_ = new ChoiceField(editor_);
+    object_->setObjectName("pinnedTo");
     position_ = new Vec3Edit(editor_);
     view_ = new ChoiceField(editor_);
     auto* saveView = new QPushButton(tr("Save current camera as view"), editor_);
@@ -102,6 +103,11 @@ AnnotationsDock::AnnotationsDock(StudioDocument* doc, QWidget* parent)
         emitFocus();
     });
     refreshOnChange(this, doc_, {"annotations", "views"}, &editing_, [this] { refreshList(); });
+    // Objects added, renamed or deleted elsewhere are offered (or not) at once.
+    connect(doc_, &StudioDocument::changed, this, [this](bool cameraOnly) {
+        if (!cameraOnly)
+            fillObjects();
+    });
     refreshList();
 }
 
@@ -222,10 +228,7 @@ void AnnotationsDock::showNote() {
     const SceneDescription& scene = doc_->description();
     editor_->setEnabled(row >= 0 && size_t(row) < scene.annotations.size());
     QSignalBlocker b1(object_), b2(view_), b3(author_), b4(text_);
-    object_->clear();
-    object_->addItem(tr("(a point)"), QString());
-    for (const std::string& n : objectNames(scene))
-        object_->addItem(QString::fromStdString(n), QString::fromStdString(n));
+    fillObjects();
     view_->clear();
     view_->addItem(tr("(none)"), QString());
     for (const ViewDesc& v : scene.views)
@@ -245,6 +248,20 @@ void AnnotationsDock::showNote() {
     position_->setValue(a.position.value_or(Vec3(0.0)));
     position_->setEnabled(a.position.has_value());
     view_->setCurrentIndex(std::max(0, view_->findData(QString::fromStdString(a.view))));
+}
+
+void AnnotationsDock::fillObjects() {
+    std::set<std::string> names = objectNames(doc_->description());
+    if (names == shownObjects_ && object_->count() == int(names.size()) + 1)
+        return;
+    QSignalBlocker block(object_);
+    const QVariant current = object_->currentData();
+    object_->clear();
+    object_->addItem(tr("(a point)"), QString());
+    for (const std::string& n : names)
+        object_->addItem(QString::fromStdString(n), QString::fromStdString(n));
+    object_->setCurrentIndex(std::max(0, object_->findData(current)));
+    shownObjects_ = std::move(names);
 }
 
 void AnnotationsDock::emitFocus() {

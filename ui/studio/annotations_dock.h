@@ -14,6 +14,8 @@
 #include <QPushButton>
 #include <QWidget>
 #include <optional>
+#include <set>
+#include <string>
 
 #include "edit/scene_edits.h"
 #include "studio/viewport_link.h"
@@ -61,6 +63,8 @@ private:
     void refreshList();
     int noteIndex(const std::string& id) const;
     void showNote();
+    /// Refills "Pinned to" with the scene's object names, if they are not what it shows.
+    void fillObjects();
     void emitFocus();
     bool edit(const Json& patch, const QString& label);
     std::string pointer() const;
@@ -75,7 +79,8 @@ private:
     QString selectedObject_;
     QPushButton* addOnObject_;  ///< "Note on selection": enabled while an object is selected
     bool editing_ = false;
-    std::string textNote_;  ///< the id of the note whose text the field shows
+    std::string textNote_;                ///< the id of the note whose text the field shows
+    std::set<std::string> shownObjects_;  ///< the names "Pinned to" offers
 };
 
 }  // namespace irt::studio
