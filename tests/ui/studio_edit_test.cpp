@@ -96,6 +96,21 @@ private Q_SLOTS:
         QVERIFY(doc.isModified());
     }
 
+    void aBlankNameIsRefusedNotTakenAsUnnaming() {
+        // Every other rename refuses an empty name; an object's did not, and silently
+        // dropped it (the tree then showed "(group 7)").
+        StudioDocument doc;
+        QString error;
+        QVERIFY2(doc.open(kScenes + "sphere.json", &error), qPrintable(error));
+        SceneTreeModel model(&doc);
+        QSignalSpy errors(&doc, &StudioDocument::errorOccurred);
+        QVERIFY(!model.renameObject(model.index(0, 0), "   "));
+        QCOMPARE(doc.description().objects[0].name, std::string("ball"));
+        QCOMPARE(doc.undoStack()->count(), 0);
+        QCOMPARE(errors.count(), 1);
+        QVERIFY(errors.at(0).at(0).toString().contains("blank"));
+    }
+
     void anObjectAddedToANewSceneGetsADefaultMaterial() {
         // File > New has no materials, and a top-level primitive must name one.
         StudioDocument doc;

@@ -186,8 +186,14 @@ void PropertiesDock::buildRows() {
     auto* name = new QLineEdit(QString::fromStdString(object.value("name", "")), form_);
     connect(name, &QLineEdit::editingFinished, this, [this, name, base, title] {
         std::string text = name->text().trimmed().toStdString();
-        if (text == doc_->json().at(Json::json_pointer(base)).value("name", ""))
+        const std::string was = doc_->json().at(Json::json_pointer(base)).value("name", "");
+        if (text == was)
             return;
+        if (text.empty()) {  // a slip, not a way to unname: names find objects
+            Q_EMIT doc_->errorOccurred(tr("Rename %1: a name cannot be blank").arg(title));
+            name->setText(QString::fromStdString(was));
+            return;
+        }
         editing_ = true;
         try {
             doc_->applyEdit(renameObjectPatch(doc_->scene(), *path_, text),

@@ -345,6 +345,10 @@ bool SceneTreeModel::removeObject(const QModelIndex& index) {
 bool SceneTreeModel::renameObject(const QModelIndex& index, const QString& name) {
     if (!index.isValid())
         return false;
+    if (name.trimmed().isEmpty()) {  // a slip, not a way to unname: names find objects
+        Q_EMIT doc_->errorOccurred(tr("Rename %1: a name cannot be blank").arg(objectName(index)));
+        return false;
+    }
     return doc_->applyEdit(
         [&] {
             return renameObjectPatch(doc_->scene(), pathOf(index), name.trimmed().toStdString());
