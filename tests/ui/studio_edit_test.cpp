@@ -17,6 +17,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
+#include <QTreeView>
 #include <QUndoStack>
 
 #include "edit/scene_edits.h"
@@ -26,8 +27,10 @@
 #include "render/scene.h"
 #include "studio/document.h"
 #include "studio/lights_dock.h"
+#include "studio/main_window.h"
 #include "studio/materials_dock.h"
 #include "studio/patch_command.h"
+#include "studio/scene_dock.h"
 #include "studio/scene_tree_model.h"
 #include "studio/widgets.h"
 
@@ -109,6 +112,60 @@ private Q_SLOTS:
         QCOMPARE(doc.undoStack()->count(), 0);
         QCOMPARE(errors.count(), 1);
         QVERIFY(errors.at(0).at(0).toString().contains("blank"));
+    }
+
+    void theTreeKeepsItsSelectionAndOpenGroupsOnTheSameObjects() {
+        // Unnamed objects go by their place; after a move, an add or a delete above them
+        // that place is another object's. The UX review moved the sphere at
+        // objects[3].children[1] into the grating, and the selection landed on a cylinder.
+        MainWindow window;
+        QVERIFY(window.openFile(kScenes + "shadows.json", false));
+        StudioDocument* doc = window.document();
+        SceneDock* dock = window.sceneDock();
+        QTreeView* view = dock->view();
+        auto proxyOf = [&](const ObjectPath& p) {
+            return dock->proxy()->mapFromSource(dock->model()->indexOf(p));
+        };
+        view->expand(proxyOf({3}));  // stalks
+        view->expand(proxyOf({6}));  // table
+        QVERIFY(window.selectObject("objects[3].children[1]"));
+        const std::string sphereCenter = doc->json()["objects"][3]["children"][1].dump();
+        auto selectedJson = [&] {
+            return doc->json().at(Json::json_pointer(objectPointer(dock->selectedPath()))).dump();
+        };
+        QCOMPARE(selectedJson(), sphereCenter);
+
+        // Move it into the grating (objects[4]), as a drop does.
+        QVERIFY(dock->model()->moveObject(dock->model()->indexOf({3, 1}),
+                                          dock->model()->indexOf({4}), 0));
+        QCOMPARE(dock->selectedPath(), (ObjectPath{4, 0}));
+        QCOMPARE(selectedJson(), sphereCenter);
+        QVERIFY(view->isExpanded(proxyOf({3})));
+        QVERIFY(view->isExpanded(proxyOf({6})));
+        // Undo and redo take it along too.
+        doc->undoStack()->undo();
+        QCOMPARE(dock->selectedPath(), (ObjectPath{3, 1}));
+        QVERIFY(view->isExpanded(proxyOf({3})));
+        doc->undoStack()->redo();
+        QCOMPARE(dock->selectedPath(), (ObjectPath{4, 0}));
+
+        // An object added above the open table: the table stays open under its new place.
+        QVERIFY(doc->applyEdit(moveObjectPatch(doc->json(), {9}, {}, 0),
+                               "pebble first"));             // by a patch alone
+        QVERIFY(view->isExpanded(proxyOf({7})));             // the table, one row down
+        QCOMPARE(dock->selectedPath(), (ObjectPath{5, 0}));  // the sphere, in the grating
+
+        // Duplicate selects the copy; undoing a delete selects the object again.
+        window.selectObject("pillar");
+        QVERIFY(dock->model()->duplicateObject(dock->model()->indexOf({9})));
+        QCOMPARE(QString::fromStdString(findObject(doc->description(), dock->selectedPath())->name),
+                 QString("pillar_copy"));
+        window.selectObject("pillar");
+        QVERIFY(dock->model()->removeObject(dock->model()->indexOf({9})));
+        QVERIFY(dock->selectedPath().empty());
+        doc->undoStack()->undo();
+        QCOMPARE(QString::fromStdString(findObject(doc->description(), dock->selectedPath())->name),
+                 QString("pillar"));
     }
 
     void anObjectAddedToANewSceneGetsADefaultMaterial() {

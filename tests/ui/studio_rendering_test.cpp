@@ -7,6 +7,7 @@
 // or fixed on disk (F5).
 #include <algorithm>
 
+#include <QApplication>
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QFile>
@@ -94,6 +95,25 @@ private Q_SLOTS:
         QCOMPARE(doc->undoStack()->count(), before + 2);
         doc->undoStack()->undo();
         QVERIFY(at(doc->description().camera, first));
+    }
+
+    void theObjectKeysActOnAnObjectPickedInTheViewport() {
+        // A click in the viewport picks an object and takes the focus; Ctrl+D and Del, as
+        // the Edit menu shows them, act on it from there.
+        Studio s(kScenes + "sphere.json");
+        StudioDocument* doc = s.window.document();
+        QVERIFY(s.window.selectObject("ball"));
+        QApplication::setActiveWindow(&s.window);
+        s.viewport->setFocus(Qt::MouseFocusReason);
+        QTRY_VERIFY(s.viewport->hasFocus());
+        QTest::keyClick(s.viewport, Qt::Key_D, Qt::ControlModifier);
+        QCOMPARE(doc->description().objects.size(), std::size_t(2));
+        QCOMPARE(doc->description().objects[1].name, std::string("ball_copy"));
+        s.viewport->setFocus(Qt::MouseFocusReason);
+        QTRY_VERIFY(s.viewport->hasFocus());
+        QTest::keyClick(s.viewport, Qt::Key_Delete);  // the copy, selected since it was made
+        QCOMPARE(doc->description().objects.size(), std::size_t(1));
+        QCOMPARE(doc->description().objects[0].name, std::string("ball"));
     }
 
     void aCameraTypedIntoTheSettingsMovesTheViewport() {

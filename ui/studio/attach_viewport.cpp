@@ -11,6 +11,7 @@
 #include "studio/attach_viewport.h"
 #include "studio/main_window.h"
 #include "studio/paths_dock.h"
+#include "studio/scene_dock.h"
 
 namespace irt::studio {
 namespace {
@@ -45,6 +46,11 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                      });
     QObject::connect(&window, &MainWindow::selectionChanged, viewport,
                      &ui::Viewport::setSelectedObject);
+    // An object picked in the viewport is the tree's selection: Del, Ctrl+D and F2 act on
+    // it from there too, as the Edit menu shows them.
+    SceneDock* tree = window.sceneDock();
+    for (QAction* action : {tree->duplicateAction(), tree->deleteAction(), tree->renameAction()})
+        viewport->addAction(action);
     QObject::connect(&window, &MainWindow::annotationSelected, viewport,
                      [viewport](const AnnotationFocus& focus) {
                          if (focus.view)

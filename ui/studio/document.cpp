@@ -18,6 +18,10 @@ StudioDocument::StudioDocument(QObject* parent) : QObject(parent) {
 }
 
 bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QString& mergeKey) {
+    // Where the objects go, told from the patch as asked (the recorded one is a diff).
+    std::optional<ObjectFollow> follow;
+    if (movesObjects(patch))
+        follow = followObjects(shapeOf(doc_.description().objects), patch);
     AppliedEdit edit;
     try {
         edit = doc_.apply(patch);
@@ -31,8 +35,8 @@ bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QS
     // A run of a field's arrow or wheel steps is one undo step, as a slider drag is.
     const int step = activeStepGesture();
     const QString key = mergeKey.isEmpty() && step ? QString("step#%1").arg(step) : mergeKey;
-    undo_.push(new PatchCommand(this, std::move(edit), label, key));
-    Q_EMIT changed(cameraOnly);
+    undo_.push(new PatchCommand(this, std::move(edit), label, key, follow));
+    announce(cameraOnly, std::move(follow));
     return true;
 }
 
@@ -47,10 +51,17 @@ bool StudioDocument::applyEdit(const std::function<Json()>& build, const QString
     return applyEdit(patch, label);
 }
 
-void StudioDocument::applyRecorded(const Json& patch, bool undoing) {
+void StudioDocument::announce(bool cameraOnly, std::optional<ObjectFollow> follow) {
+    lastFollow_ = std::move(follow);
+    Q_EMIT changed(cameraOnly);
+    lastFollow_.reset();
+}
+
+void StudioDocument::applyRecorded(const Json& patch, bool undoing,
+                                   std::optional<ObjectFollow> follow) {
     try {
         AppliedEdit edit = doc_.apply(patch);
-        Q_EMIT changed(edit.cameraOnly);
+        announce(edit.cameraOnly, std::move(follow));
     } catch (const Error& e) {
         // The stack has already moved; its commands no longer fit the scene. They are
         // dropped once the stack is done with this one (not from inside its undo()).

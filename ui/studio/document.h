@@ -12,7 +12,9 @@
 #include <QUndoStack>
 #include <functional>
 #include <memory>
+#include <optional>
 
+#include "edit/object_follow.h"
 #include "edit/scene_document.h"
 
 namespace irt::studio {
@@ -63,7 +65,12 @@ public:
     /// patch can still be refused, when the files the scene names changed on disk since
     /// (a texture removed); then the scene stays as it is, which no longer matches the
     /// stack's position, so the history is dropped and the scene counts as modified.
-    void applyRecorded(const Json& patch, bool undoing);
+    void applyRecorded(const Json& patch, bool undoing, std::optional<ObjectFollow> follow);
+
+    /// While changed() is emitted for an edit, undo or redo that added, removed or moved
+    /// objects: where each object of the tree went (edit/object_follow.h). Nullopt
+    /// otherwise, and when it could not be told.
+    const std::optional<ObjectFollow>& lastFollow() const { return lastFollow_; }
 
 Q_SIGNALS:
     /// The scene changed by an edit, undo or redo, or its texture files resolve elsewhere
@@ -78,6 +85,8 @@ Q_SIGNALS:
 
 private:
     void replace(SceneDocument doc, const QString& path, bool recovered);
+    /// Emits changed(cameraOnly) with lastFollow() set to `follow` meanwhile.
+    void announce(bool cameraOnly, std::optional<ObjectFollow> follow);
 
     SceneDocument doc_;
     QUndoStack undo_;
@@ -85,6 +94,7 @@ private:
     bool recovered_ = false;
     bool diverged_ = false;  ///< an undo or redo failed: the scene is not the stack's
     bool stale_ = false;     ///< setFileChanged: the file holds something else now
+    std::optional<ObjectFollow> lastFollow_;
 };
 
 }  // namespace irt::studio

@@ -10,20 +10,21 @@
 namespace irt::studio {
 
 PatchCommand::PatchCommand(StudioDocument* doc, AppliedEdit edit, const QString& label,
-                           const QString& mergeKey)
-    : doc_(doc), edit_(std::move(edit)), mergeKey_(mergeKey) {
+                           const QString& mergeKey, std::optional<ObjectFollow> follow)
+    : doc_(doc), edit_(std::move(edit)), mergeKey_(mergeKey), follow_(std::move(follow)) {
     setText(label);
 }
 
 void PatchCommand::undo() {
-    doc_->applyRecorded(edit_.inverse, true);
+    doc_->applyRecorded(edit_.inverse, true,
+                        follow_ ? std::optional<ObjectFollow>(inverted(*follow_)) : std::nullopt);
     applied_ = false;
 }
 
 void PatchCommand::redo() {
     if (applied_)
         return;
-    doc_->applyRecorded(edit_.forward, false);
+    doc_->applyRecorded(edit_.forward, false, follow_);
     applied_ = true;
 }
 
@@ -80,6 +81,8 @@ bool PatchCommand::mergeWith(const QUndoCommand* other) {
     auto* next = dynamic_cast<const PatchCommand*>(other);
     if (!next || next->mergeKey_ != mergeKey_)
         return false;
+    if (follow_ || next->follow_)
+        return false;  // objects added or moved: a step of its own
     edit_.cameraOnly = edit_.cameraOnly && next->edit_.cameraOnly;
     // A drag's steps set the same numbers again and again: the merged step keeps one
     // operation per number, however long the drag (appending made each merge, and the

@@ -9,6 +9,9 @@
 #include <QString>
 #include <QUndoCommand>
 
+#include <optional>
+
+#include "edit/object_follow.h"
 #include "edit/scene_document.h"
 
 namespace irt::studio {
@@ -19,8 +22,9 @@ class PatchCommand : public QUndoCommand {
 public:
     static constexpr int kMergeId = 0x1e17;
 
+    /// `follow`: where the edit took the tree's objects, if it moved any.
     PatchCommand(StudioDocument* doc, AppliedEdit edit, const QString& label,
-                 const QString& mergeKey);
+                 const QString& mergeKey, std::optional<ObjectFollow> follow = std::nullopt);
 
     void undo() override;
     void redo() override;
@@ -33,6 +37,7 @@ private:
     StudioDocument* doc_;
     AppliedEdit edit_;
     QString mergeKey_;
+    std::optional<ObjectFollow> follow_;
     bool applied_ = true;  ///< the edit is in the document (skip the first redo)
 };
 

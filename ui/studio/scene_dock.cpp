@@ -95,14 +95,66 @@ SceneDock::SceneDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
     // selection is the same object under its new name, and everyone who follows it by
     // name (properties, notes, the viewport's box) must hear the new one.
     connect(model_, &QAbstractItemModel::dataChanged, this, &SceneDock::emitSelection);
-    // After a rebuild the selection is gone; put it back on the same name where it still is.
-    connect(model_, &QAbstractItemModel::modelReset, this, [this] {
-        QString keep = selected_;
-        selected_.clear();
-        selectObject(keep);
-        if (selected_.isEmpty() && !keep.isEmpty())
-            Q_EMIT objectSelected(QString());
-    });
+    // A rebuild closes every group and drops the selection; both are put back.
+    connect(model_, &QAbstractItemModel::modelAboutToBeReset, this, &SceneDock::rememberTreeState);
+    connect(model_, &QAbstractItemModel::modelReset, this, &SceneDock::restoreTreeState);
+}
+
+void SceneDock::rememberTreeState() {
+    expanded_.clear();
+    selectedBefore_.reset();
+    if (selectedSource().isValid())
+        selectedBefore_ = model_->pathOf(selectedSource());
+    auto visit = [&](auto&& self, const QModelIndex& parent) -> void {
+        for (int r = 0; r < proxy_->rowCount(parent); ++r) {
+            const QModelIndex at = proxy_->index(r, 0, parent);
+            if (!view_->isExpanded(at))
+                continue;
+            expanded_.push_back(model_->pathOf(proxy_->mapToSource(at)));
+            self(self, at);
+        }
+    };
+    visit(visit, QModelIndex());
+}
+
+void SceneDock::restoreTreeState() {
+    const std::optional<ObjectFollow>& follow = doc_->lastFollow();
+    // Without a follow (another scene, an edit beyond telling) paths are kept as they are.
+    auto after = [&](const ObjectPath& p) -> std::optional<ObjectPath> {
+        if (!follow)
+            return p;
+        auto it = follow->after.find(p);
+        return it == follow->after.end() ? std::nullopt : it->second;
+    };
+    for (const ObjectPath& p : expanded_)
+        if (std::optional<ObjectPath> now = after(p))
+            if (QModelIndex at = proxy_->mapFromSource(model_->indexOf(*now)); at.isValid())
+                view_->expand(at);
+    expanded_.clear();
+
+    const QString keep = selected_;
+    selected_.clear();
+    if (follow && follow->added.size() == 1)
+        selectPath(follow->added.front());  // Add, Duplicate, or the undo of a Delete
+    else if (follow && selectedBefore_)
+        selectPath(after(*selectedBefore_).value_or(ObjectPath{}));
+    else
+        selectObject(keep);  // by name, where it still is
+    selectedBefore_.reset();
+    if (selected_.isEmpty() && !keep.isEmpty())
+        Q_EMIT objectSelected(QString());
+}
+
+void SceneDock::selectPath(const ObjectPath& path) {
+    const QModelIndex at =
+        path.empty() ? QModelIndex() : proxy_->mapFromSource(model_->indexOf(path));
+    if (!at.isValid()) {
+        view_->clearSelection();
+        view_->setCurrentIndex({});
+        return;
+    }
+    view_->setCurrentIndex(at);
+    view_->scrollTo(at);
 }
 
 QModelIndex SceneDock::selectedSource() const {

@@ -11,6 +11,8 @@
 #include <QSortFilterProxyModel>
 #include <QTreeView>
 #include <QWidget>
+#include <optional>
+#include <vector>
 
 #include "studio/scene_tree_model.h"
 
@@ -45,6 +47,11 @@ Q_SIGNALS:
 private:
     QModelIndex selectedSource() const;
     void emitSelection();
+    void rememberTreeState();
+    /// After a rebuild: the same groups open and the same object selected, where the edit
+    /// took them (StudioDocument::lastFollow); an edit that added one object selects it.
+    void restoreTreeState();
+    void selectPath(const ObjectPath& path);
 
     StudioDocument* doc_;
     SceneTreeModel* model_;
@@ -52,6 +59,10 @@ private:
     QTreeView* view_;
     QLineEdit* filter_;
     QString selected_;
+    /// Across a rebuild of the tree (modelAboutToBeReset to modelReset): the groups that
+    /// were open and the object that was selected, by their paths before.
+    std::vector<ObjectPath> expanded_;
+    std::optional<ObjectPath> selectedBefore_;
     QAction* duplicateAction_;
     QAction* deleteAction_;
     QAction* renameAction_;
