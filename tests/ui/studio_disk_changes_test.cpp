@@ -27,6 +27,7 @@
 
 #include "studio/log_dock.h"
 #include "studio/main_window.h"
+#include "studio/path_watch.h"
 #include "studio/settings_dock.h"
 #include "studio_files_util.h"
 
@@ -37,6 +38,7 @@ namespace {
 
 const QString kSphere = QStringLiteral(IRT_SOURCE_DIR "/scenes/sphere.json");
 
+using testing::answerNextQuestion;
 using testing::readAll;
 
 /// Writes `bytes` in place, as an editor that truncates and writes does.
@@ -391,6 +393,40 @@ private Q_SLOTS:
         QVERIFY(!questionOf(window));
         QVERIFY(!window.document()->isModified());
         QVERIFY(readAll(path).contains("\"radius\": 1"));
+    }
+
+    void aSaveBeforeTheWatchHasAskedAsksFirst() {
+        // Another program's write is asked about once two looks agree (some 500 ms); a
+        // Ctrl+S in that time asks before it replaces the write. (The watch is held off
+        // here, so that its own question cannot come first on a slow machine.)
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
+        for (PathWatch* watch : window.findChildren<PathWatch*>()) watch->blockSignals(true);
+        CameraDesc camera = window.document()->description().camera;
+        camera.fovYDeg = 25.0;
+        QVERIFY(window.setCamera(camera));
+        QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
+        bool askedNow = false;
+        QString text;
+        answerNextQuestion(QMessageBox::Cancel, &askedNow, &text);
+        QVERIFY(!window.saveFile(path));
+        QVERIFY(askedNow);
+        QVERIFY(text.contains("Another program changed scene.json"));
+        QVERIFY(readAll(path).contains("\"radius\": 0.5"));
+        QVERIFY(window.document()->isModified());
+        // Told to, it replaces the file with this version.
+        askedNow = false;
+        answerNextQuestion(QMessageBox::Save, &askedNow);
+        QVERIFY(window.saveFile(path));
+        QVERIFY(askedNow);
+        QVERIFY(readAll(path).contains("\"radius\": 1"));
+        QVERIFY(!window.document()->isModified());
+        // Its own write is no change: the next save asks nothing.
+        askedNow = false;
+        answerNextQuestion(QMessageBox::Cancel, &askedNow);
+        QVERIFY(window.saveFile(path));
+        QTest::qWait(300);
+        QVERIFY(!askedNow);
     }
 };
 

@@ -174,6 +174,9 @@ private:
     void rebuildRecentMenu();
     /// Watches the open scene's file (PathWatch: the file, its folder and the folder's
     /// parent), and remembers what the file holds now.
+    /// Whether saving to `path` would replace another program's change to the scene's file
+    /// that the user was not asked about yet, and the user said not to (asked here).
+    bool replacesAnUnseenChange(const QString& path);
     void watchSceneFile();
     /// The scene's file or its folder changed on disk: if the file no longer holds what it
     /// held when opened, saved or last asked about, asks whether to reload it (askToReload).

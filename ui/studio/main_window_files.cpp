@@ -99,8 +99,29 @@ void MainWindow::commitTyping() {
     }
 }
 
+bool MainWindow::replacesAnUnseenChange(const QString& path) {
+    // The watch asks about another program's write only once two looks agree on it (some
+    // 500 ms); a save in that time would replace it unasked. A change the user was asked
+    // about (kept, or open in the question now) has been seen.
+    if (reloadBox_ || doc_->filePath().isEmpty() ||
+        QFileInfo(path).absoluteFilePath() != QFileInfo(doc_->filePath()).absoluteFilePath())
+        return false;
+    const std::optional<QByteArray> now = fileHash(path);
+    if (!now || *now == disk_.stamp.hash)
+        return false;
+    const auto answer = QMessageBox::question(
+        this, tr("Scene changed on disk"),
+        tr("Another program changed %1 since it was opened or saved here. Replace it with "
+           "this version?")
+            .arg(QFileInfo(path).fileName()),
+        QMessageBox::Save | QMessageBox::Cancel, QMessageBox::Cancel);
+    return answer != QMessageBox::Save;
+}
+
 bool MainWindow::saveFile(const QString& path) {
     commitTyping();  // what was typed is part of what is saved
+    if (replacesAnUnseenChange(path))
+        return false;
     QString error;
     bool saved;
     {
