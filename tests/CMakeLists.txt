@@ -95,8 +95,15 @@ if(IRT_BUILD_STUDIO AND TARGET irt-studio)
             "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/../scenes/sphere.json|--select|nosuchobject|--screenshot|${shot}"
             -DCODE=2 "-DREGEX=irt-studio: --select: no object is called 'nosuchobject' in .*sphere.json"
             -DABSENT=${shot} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+    # Every debug view of the toolbar can be asked for on the command line.
+    set(spans_shot ${CMAKE_CURRENT_BINARY_DIR}/spans-screenshot.png)
+    add_test(NAME ui.screenshot_of_the_spans_view
+        COMMAND ${CMAKE_COMMAND}
+            "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/../scenes/sphere.json|--debug-view|spans|--screenshot|${spans_shot}"
+            -DCODE=0 -DWROTE=${spans_shot} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
     set_tests_properties(ui.screenshot_of_a_bad_scene ui.studio_bad_flag
-        ui.screenshot_into_a_missing_folder ui.select_an_unknown_object PROPERTIES LABELS ui
+        ui.screenshot_into_a_missing_folder ui.select_an_unknown_object
+        ui.screenshot_of_the_spans_view PROPERTIES LABELS ui
         TIMEOUT 60 ENVIRONMENT "QT_QPA_PLATFORM=offscreen;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
     # A platform that does not start (an unreachable DISPLAY, an unknown QT_QPA_PLATFORM) is
     # named, with status 2: not Qt's abort.

@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
                                   "FILE");
     parser.addOption(screenshot);
     QCommandLineOption debugView(
-        "debug-view", "Start with a debug view: paths, error, bound or linetree.", "NAME");
+        "debug-view",
+        "Start with a debug view: paths, error, bound, reprojection, spans or linetree.", "NAME");
     parser.addOption(debugView);
     QCommandLineOption sideBySide("side-by-side", "Show the debug view next to the image.");
     parser.addOption(sideBySide);
@@ -107,6 +108,8 @@ int main(int argc, char** argv) {
                                                        {"paths", DebugView::Paths},
                                                        {"error", DebugView::Error},
                                                        {"bound", DebugView::Bound},
+                                                       {"reprojection", DebugView::Reprojection},
+                                                       {"spans", DebugView::Spans},
                                                        {"linetree", DebugView::Linetree}};
     DebugView initialView = DebugView::None;
     if (parser.isSet(debugView)) {
@@ -120,7 +123,7 @@ int main(int argc, char** argv) {
         if (!known) {
             std::fprintf(stderr,
                          "irt-studio: --debug-view: unknown view '%s' (paths, error, bound, "
-                         "linetree or none)\n",
+                         "reprojection, spans, linetree or none)\n",
                          qPrintable(name));
             return 2;
         }

@@ -85,8 +85,8 @@ public:
     DebugView debugView() const { return debugView_; }
     void setSideBySide(bool on);
     bool sideBySide() const { return sideBySide_; }
-    /// Whether the renderer provides `view`; if not, why (the Reprojection and Spans views
-    /// wait for the reprojection renderer).
+    /// Whether the renderer provides `view`; if not, why. Every view is provided now; the
+    /// question stays for views a renderer may lack.
     static bool debugViewAvailable(DebugView view, QString* why = nullptr);
 
     /// The latest full-size image (linear radiance), for export; empty before the first.
