@@ -60,10 +60,17 @@ private Q_SLOTS:
         s.height = 72;
         s.epsilon = 0.1;
         QSignalSpy finished(window.imageRender(), &ImageRender::finished);
+        QSignalSpy stages(window.imageRender(), &ImageRender::stage);
         QVERIFY(window.renderImage(s));
         QVERIFY(window.findChild<QProgressDialog*>("renderProgress"));
         QVERIFY(finished.wait(120000));
         QCOMPARE(finished.first().first().toString(), s.path);
+        // The dialog says what it is doing before the tiles report: a big scene's build
+        // (its textures, its BVH) would otherwise sit at 0% with no word.
+        QCOMPARE(stages.count(), 3);
+        QVERIFY(stages.at(0).at(0).toString().startsWith("Building the scene"));
+        QVERIFY(stages.at(1).at(0).toString().startsWith("Rendering"));
+        QVERIFY(stages.at(2).at(0).toString().startsWith("Writing"));
         QVERIFY(finished.first().at(1).toString().contains("interpolants at ε 0.1"));
         const Image written = readImage(s.path.toStdString());
         QCOMPARE(written.width(), 96);

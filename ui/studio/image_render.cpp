@@ -204,53 +204,61 @@ bool ImageRender::start(std::shared_ptr<const SceneDescription> scene,
             },
             Qt::QueuedConnection);
     };
-    worker_ = std::thread([this, scene = std::move(scene), s = settings, cancel = cancel_, post] {
-        clearUpperVectorState();  // the thread starts with the GUI thread's registers
-        try {
-            const auto t0 = std::chrono::steady_clock::now();
-            const Scene built(*scene);
-            const Camera camera(scene->camera, s.width, s.height);
-            RenderOptions options;
-            options.threads = s.threads;
-            ProgressRelay relay(this);
-            FrameResult frame;
-            QString what;
-            if (s.interp) {
-                InterpOptions io;
-                io.epsilon = s.epsilon;
-                io.memoryLimitBytes = s.memoryLimitBytes;
-                io.minPixels = s.minPixels;
-                InterpRenderer renderer(built, io);
-                InterpFrame f = renderer.render(camera, options, &relay, cancel.get());
-                const double n = double(s.width) * s.height;
-                what = tr("interpolants at ε %1, %2% of the pixels interpolated")
-                           .arg(s.epsilon)
-                           .arg(100.0 * f.paths[size_t(PixelPath::Interpolate)] / n, 0, 'f', 1);
-                frame = std::move(f.frame);
-            } else {
-                frame = renderBase(built, camera, options, &relay, cancel.get());
-                what = tr("ray tracer");
+    auto say = [this](const QString& what) {
+        QMetaObject::invokeMethod(
+            this, [this, what] { Q_EMIT stage(what); }, Qt::QueuedConnection);
+    };
+    worker_ =
+        std::thread([this, scene = std::move(scene), s = settings, cancel = cancel_, post, say] {
+            clearUpperVectorState();  // the thread starts with the GUI thread's registers
+            try {
+                const auto t0 = std::chrono::steady_clock::now();
+                say(tr("Building the scene (textures, acceleration structure)…"));
+                const Scene built(*scene);
+                say(tr("Rendering…"));
+                const Camera camera(scene->camera, s.width, s.height);
+                RenderOptions options;
+                options.threads = s.threads;
+                ProgressRelay relay(this);
+                FrameResult frame;
+                QString what;
+                if (s.interp) {
+                    InterpOptions io;
+                    io.epsilon = s.epsilon;
+                    io.memoryLimitBytes = s.memoryLimitBytes;
+                    io.minPixels = s.minPixels;
+                    InterpRenderer renderer(built, io);
+                    InterpFrame f = renderer.render(camera, options, &relay, cancel.get());
+                    const double n = double(s.width) * s.height;
+                    what = tr("interpolants at ε %1, %2% of the pixels interpolated")
+                               .arg(s.epsilon)
+                               .arg(100.0 * f.paths[size_t(PixelPath::Interpolate)] / n, 0, 'f', 1);
+                    frame = std::move(f.frame);
+                } else {
+                    frame = renderBase(built, camera, options, &relay, cancel.get());
+                    what = tr("ray tracer");
+                }
+                if (frame.cancelled || cancel->cancelled()) {
+                    post([this] { Q_EMIT cancelled(); });
+                    return;
+                }
+                say(tr("Writing %1…").arg(s.path));
+                writeImage(frame.image, s.path.toStdString());
+                const double seconds =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                const QString summary = tr("%1×%2, %3, in %4 s")
+                                            .arg(s.width)
+                                            .arg(s.height)
+                                            .arg(what)
+                                            .arg(seconds, 0, 'f', 2);
+                post([this, path = s.path, summary] { Q_EMIT finished(path, summary); });
+            } catch (const std::exception& e) {
+                // An Error names the file and place; anything else (memory for a huge image)
+                // still ends the render with a message, not the studio.
+                const QString message = QString::fromStdString(e.what());
+                post([this, message] { Q_EMIT failed(message); });
             }
-            if (frame.cancelled || cancel->cancelled()) {
-                post([this] { Q_EMIT cancelled(); });
-                return;
-            }
-            writeImage(frame.image, s.path.toStdString());
-            const double seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            const QString summary = tr("%1×%2, %3, in %4 s")
-                                        .arg(s.width)
-                                        .arg(s.height)
-                                        .arg(what)
-                                        .arg(seconds, 0, 'f', 2);
-            post([this, path = s.path, summary] { Q_EMIT finished(path, summary); });
-        } catch (const std::exception& e) {
-            // An Error names the file and place; anything else (memory for a huge image)
-            // still ends the render with a message, not the studio.
-            const QString message = QString::fromStdString(e.what());
-            post([this, message] { Q_EMIT failed(message); });
-        }
-    });
+        });
     return true;
 }
 

@@ -81,6 +81,9 @@ public:
 Q_SIGNALS:
     /// How far the render is, in [0, 1].
     void progress(double fraction);
+    /// What it is doing now: building the scene (textures read, BVH built), rendering,
+    /// writing the file.
+    void stage(const QString& what);
     /// The file is written: what was rendered, and how long it took.
     void finished(const QString& path, const QString& summary);
     /// Nothing was written: the scene could not be built, or the file not written.

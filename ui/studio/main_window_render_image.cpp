@@ -67,6 +67,10 @@ bool MainWindow::renderImage(const ImageRenderSettings& settings) {
         if (!progress->wasCanceled())
             progress->setValue(int(f * 100.0));
     });
+    connect(imageRender_, &ImageRender::stage, progress, [progress, name](const QString& what) {
+        if (!progress->wasCanceled())
+            progress->setLabelText(tr("%1: %2").arg(name, what));
+    });
     connect(progress, &QProgressDialog::canceled, imageRender_, &ImageRender::cancel);
     // This render's three endings; whichever comes undoes all three.
     auto endings = std::make_shared<std::vector<QMetaObject::Connection>>();
