@@ -168,6 +168,23 @@ private Q_SLOTS:
                  QString("pillar"));
     }
 
+    void aReorderThatKeepsTheTreesShapeMovesTheSelectionToo() {
+        // Leaves swapping places among leaves keep every path: the tree is not rebuilt,
+        // and the selected row was left on the object that took the place (the review).
+        MainWindow window;
+        QVERIFY(window.openFile(kScenes + "shadows.json", false));
+        StudioDocument* doc = window.document();
+        SceneDock* dock = window.sceneDock();
+        QVERIFY(window.selectObject("objects[3].children[1]"));
+        const std::string selected = doc->json()["objects"][3]["children"][1].dump();
+        QVERIFY(dock->model()->moveObject(dock->model()->indexOf({3, 1}),
+                                          dock->model()->indexOf({3}), -1));
+        QCOMPARE(dock->selectedPath(), (ObjectPath{3, 9}));
+        QCOMPARE(doc->json()["objects"][3]["children"][9].dump(), selected);
+        doc->undoStack()->undo();
+        QCOMPARE(dock->selectedPath(), (ObjectPath{3, 1}));
+    }
+
     void anObjectAddedToANewSceneGetsADefaultMaterial() {
         // File > New has no materials, and a top-level primitive must name one.
         StudioDocument doc;

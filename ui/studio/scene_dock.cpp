@@ -153,6 +153,9 @@ void SceneDock::selectPath(const ObjectPath& path) {
         view_->setCurrentIndex({});
         return;
     }
+    // Opened here: scrollTo opens the groups above only while the view is idle, not in
+    // the drop of a drag into a closed group.
+    for (QModelIndex up = at.parent(); up.isValid(); up = up.parent()) view_->expand(up);
     view_->setCurrentIndex(at);
     view_->scrollTo(at);
 }

@@ -106,6 +106,13 @@ void SceneTreeModel::refresh() {
     rebuild();
     bool sameShape = old.size() == nodes_.size() && oldRoots == roots_;
     for (size_t i = 0; sameShape && i < old.size(); ++i) sameShape = old[i].path == nodes_[i].path;
+    // Objects that swapped places (a reorder among siblings of one layout) keep the shape
+    // but not the rows: the view's selection and open groups must move with them.
+    if (const std::optional<ObjectFollow>& follow = doc_->lastFollow(); sameShape && follow) {
+        sameShape = follow->added.empty();
+        for (auto it = follow->after.begin(); sameShape && it != follow->after.end(); ++it)
+            sameShape = it->second == it->first;
+    }
     if (sameShape) {
         // Only the rows whose labels changed: an edit of a material's or a light's values
         // changes none, and every signal costs the filter proxy and the view a pass.
