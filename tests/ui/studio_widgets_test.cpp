@@ -135,6 +135,33 @@ private Q_SLOTS:
         QCOMPARE(roughness(), before);
     }
 
+    void aGestureBackWhereItBeganLeavesNoStep() {
+        // Also from and back to a default value, which the scene's JSON leaves out: the
+        // steps add the key and remove it again.
+        StudioDocument doc;
+        doc.newScene();
+        QVERIFY(!doc.json().contains("settings") || !doc.json()["settings"].contains("ambient"));
+        const auto ambient = [&](double v) {
+            return setValuePatch(doc.json(), "/settings/ambient", Json::array({v, v, v}));
+        };
+        QVERIFY(doc.applyEdit(ambient(0.5), "ambient", "drag#1"));
+        QVERIFY(doc.applyEdit(ambient(0.4), "ambient", "drag#1"));
+        QCOMPARE(doc.undoStack()->count(), 1);
+        QVERIFY(doc.isModified());
+        QVERIFY(doc.applyEdit(ambient(0.0), "ambient", "drag#1"));
+        QCOMPARE(doc.undoStack()->count(), 0);
+        QVERIFY(!doc.isModified());
+
+        // Back where it began only in the middle: the step stays, at its end value.
+        QVERIFY(doc.applyEdit(ambient(0.5), "ambient", "drag#2"));
+        QVERIFY(doc.applyEdit(ambient(0.0), "ambient", "drag#2"));
+        QVERIFY(doc.applyEdit(ambient(0.3), "ambient", "drag#3"));
+        QCOMPARE(doc.undoStack()->count(), 1);
+        QCOMPARE(doc.description().settings.ambient, Color(0.3));
+        doc.undoStack()->undo();
+        QCOMPARE(doc.description().settings.ambient, Color(0.0));
+    }
+
     void pinnedToOffersTheObjectsThereAreNow() {
         MainWindow window;
         QVERIFY(window.openFile(kScenes + "sphere.json", false));

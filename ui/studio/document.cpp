@@ -11,6 +11,21 @@
 #include "util/error.h"
 
 namespace irt::studio {
+namespace {
+
+/// The value at `pointer` in `doc`; none where there is none (a key left at its default).
+std::optional<Json> valueAt(const Json& doc, const std::string& pointer) {
+    try {
+        const Json::json_pointer at(pointer);
+        if (doc.contains(at))
+            return doc.at(at);
+    } catch (const Json::exception&) {
+        // "-" (the end of a list) or a malformed pointer: nothing there before the step
+    }
+    return std::nullopt;
+}
+
+}  // namespace
 
 StudioDocument::StudioDocument(QObject* parent) : QObject(parent) {
     connect(&undo_, &QUndoStack::cleanChanged, this,
@@ -22,6 +37,26 @@ bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QS
     std::optional<ObjectFollow> follow;
     if (movesObjects(patch))
         follow = followObjects(shapeOf(doc_.description().objects), patch);
+    // A run of a field's arrow or wheel steps is one undo step, as a slider drag is.
+    const int step = activeStepGesture();
+    const QString key = mergeKey.isEmpty() && step ? QString("step#%1").arg(step) : mergeKey;
+    // The scene before a gesture's first step, and the places its steps set: when every one
+    // holds what it held then (a key at its default is absent, so compare the places, not
+    // the patches), the gesture changed nothing and its merged step goes.
+    const auto* top = undo_.index() > 0 && undo_.index() == undo_.count()
+                          ? dynamic_cast<const PatchCommand*>(undo_.command(undo_.index() - 1))
+                          : nullptr;
+    const bool continues = !key.isEmpty() && !follow && top && top->mergeKey() == key &&
+                           undo_.index() != undo_.cleanIndex();
+    if (!continues) {
+        gestureStart_ = key.isEmpty() ? Json() : doc_.json();
+        gestureTouched_.clear();
+    }
+    if (!key.isEmpty())
+        for (const Json& op : patch)
+            for (const char* field : {"path", "from"})
+                if (op.is_object() && op.contains(field) && op[field].is_string())
+                    gestureTouched_.insert(op[field].get<std::string>());
     AppliedEdit edit;
     try {
         edit = doc_.apply(patch);
@@ -32,10 +67,10 @@ bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QS
     if (edit.empty())
         return true;
     bool cameraOnly = edit.cameraOnly;
-    // A run of a field's arrow or wheel steps is one undo step, as a slider drag is.
-    const int step = activeStepGesture();
-    const QString key = mergeKey.isEmpty() && step ? QString("step#%1").arg(step) : mergeKey;
-    undo_.push(new PatchCommand(this, std::move(edit), label, key, follow));
+    bool backToStart = continues;
+    for (auto it = gestureTouched_.begin(); backToStart && it != gestureTouched_.end(); ++it)
+        backToStart = valueAt(doc_.json(), *it) == valueAt(gestureStart_, *it);
+    undo_.push(new PatchCommand(this, std::move(edit), label, key, follow, backToStart));
     announce(cameraOnly, std::move(follow));
     return true;
 }

@@ -11,8 +11,10 @@
 #include <QString>
 #include <QUndoStack>
 #include <functional>
+#include <set>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "edit/object_follow.h"
 #include "edit/scene_document.h"
@@ -95,6 +97,10 @@ private:
     bool diverged_ = false;  ///< an undo or redo failed: the scene is not the stack's
     bool stale_ = false;     ///< setFileChanged: the file holds something else now
     std::optional<ObjectFollow> lastFollow_;
+    /// The gesture being merged: the scene's JSON before its first step (a copy made once a
+    /// gesture), and the pointers its steps set.
+    Json gestureStart_;
+    std::set<std::string> gestureTouched_;
 };
 
 }  // namespace irt::studio

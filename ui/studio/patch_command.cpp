@@ -10,8 +10,13 @@
 namespace irt::studio {
 
 PatchCommand::PatchCommand(StudioDocument* doc, AppliedEdit edit, const QString& label,
-                           const QString& mergeKey, std::optional<ObjectFollow> follow)
-    : doc_(doc), edit_(std::move(edit)), mergeKey_(mergeKey), follow_(std::move(follow)) {
+                           const QString& mergeKey, std::optional<ObjectFollow> follow,
+                           bool backToStart)
+    : doc_(doc),
+      edit_(std::move(edit)),
+      mergeKey_(mergeKey),
+      follow_(std::move(follow)),
+      backToStart_(backToStart) {
     setText(label);
 }
 
@@ -63,18 +68,6 @@ void mergeReplaces(Json& into, const Json& later, bool laterWins) {
     }
 }
 
-/// Whether the replaces `forward` set each path to the value `inverse` gives it back.
-bool setsWhatItUndoes(const Json& forward, const Json& inverse) {
-    std::map<std::string, const Json*> before;
-    for (const Json& op : inverse) before[op["path"].get<std::string>()] = &op["value"];
-    for (const Json& op : forward) {
-        auto found = before.find(op["path"].get<std::string>());
-        if (found == before.end() || *found->second != op["value"])
-            return false;
-    }
-    return forward.size() == before.size();
-}
-
 }  // namespace
 
 bool PatchCommand::mergeWith(const QUndoCommand* other) {
@@ -91,9 +84,7 @@ bool PatchCommand::mergeWith(const QUndoCommand* other) {
             {&edit_.forward, &edit_.inverse, &next->edit_.forward, &next->edit_.inverse})) {
         mergeReplaces(edit_.forward, next->edit_.forward, true);
         mergeReplaces(edit_.inverse, next->edit_.inverse, false);
-        // A gesture that ends where it began (a slider dragged back, a colour dialog
-        // cancelled after its preview) is no step at all: the stack drops it.
-        setObsolete(setsWhatItUndoes(edit_.forward, edit_.inverse));
+        setObsolete(next->backToStart_);  // as below
         return true;
     }
     // Patches are sequences of operations: this one then the next one goes forward, the
@@ -102,6 +93,9 @@ bool PatchCommand::mergeWith(const QUndoCommand* other) {
     Json inverse = next->edit_.inverse;
     for (const Json& op : edit_.inverse) inverse.push_back(op);
     edit_.inverse = std::move(inverse);
+    // A gesture that ends where it began (a slider dragged back, a colour dialog cancelled
+    // after its preview) is no step at all: the stack drops it.
+    setObsolete(next->backToStart_);
     return true;
 }
 

@@ -22,9 +22,14 @@ class PatchCommand : public QUndoCommand {
 public:
     static constexpr int kMergeId = 0x1e17;
 
-    /// `follow`: where the edit took the tree's objects, if it moved any.
+    /// `follow`: where the edit took the tree's objects, if it moved any. `backToStart`:
+    /// this step, merged into the gesture before it, brings the scene back to where the
+    /// gesture began, so the merged step is no step (obsolete, dropped by the stack).
     PatchCommand(StudioDocument* doc, AppliedEdit edit, const QString& label,
-                 const QString& mergeKey, std::optional<ObjectFollow> follow = std::nullopt);
+                 const QString& mergeKey, std::optional<ObjectFollow> follow = std::nullopt,
+                 bool backToStart = false);
+
+    const QString& mergeKey() const { return mergeKey_; }
 
     void undo() override;
     void redo() override;
@@ -38,6 +43,7 @@ private:
     AppliedEdit edit_;
     QString mergeKey_;
     std::optional<ObjectFollow> follow_;
+    bool backToStart_ = false;
     bool applied_ = true;  ///< the edit is in the document (skip the first redo)
 };
 
