@@ -414,19 +414,49 @@ private Q_SLOTS:
         QVERIFY(text.contains("Another program changed scene.json"));
         QVERIFY(readAll(path).contains("\"radius\": 0.5"));
         QVERIFY(window.document()->isModified());
-        // Told to, it replaces the file with this version.
+        // Told not to, the scene counts as unsaved, as after Keep This Version; the user
+        // knows of the change now, so the next Save replaces it without asking again.
+        QVERIFY(window.document()->isModified());
         askedNow = false;
+        answerNextQuestion(QMessageBox::Cancel, &askedNow);
+        QVERIFY(window.saveFile(path));
+        QTest::qWait(300);  // the answer's timer has run: no question came for it
+        QVERIFY(!askedNow);
+        QVERIFY(readAll(path).contains("\"radius\": 1"));
+        QVERIFY(!window.document()->isModified());
+
+        // Asked again after another write, Save replaces it.
+        QVERIFY(writeInPlace(path, sphereWithRadius("0.25")));
         answerNextQuestion(QMessageBox::Save, &askedNow);
         QVERIFY(window.saveFile(path));
         QVERIFY(askedNow);
         QVERIFY(readAll(path).contains("\"radius\": 1"));
-        QVERIFY(!window.document()->isModified());
-        // Its own write is no change: the next save asks nothing.
-        askedNow = false;
-        answerNextQuestion(QMessageBox::Cancel, &askedNow);
-        QVERIFY(window.saveFile(path));
-        QTest::qWait(300);
-        QVERIFY(!askedNow);
+    }
+
+    void theWatchDoesNotAskAgainWhileTheSaveAsks() {
+        // The question before a save stays open past the watch's looks: the watch sees the
+        // change then, and must not stack its own question on it.
+        const QString& path = copy_->path;
+        MainWindow& window = copy_->window;
+        QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
+        int boxes = -1;
+        QTimer::singleShot(1500, [&] {
+            boxes = 0;
+            for (QWidget* w : QApplication::topLevelWidgets())
+                if (qobject_cast<QMessageBox*>(w) && w->isVisible())
+                    ++boxes;
+            auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+            if (box)
+                box->button(QMessageBox::Cancel)->click();
+        });
+        QVERIFY(!window.saveFile(path));
+        QCOMPARE(boxes, 1);
+        QTest::qWait(1000);
+        QVERIFY(!questionOf(window));
+        // Not replaced, not reloaded: this version counts as unsaved, as after Keep.
+        QVERIFY(readAll(path).contains("\"radius\": 0.5"));
+        QVERIFY(window.document()->isModified());
+        QCOMPARE(radius(window), 1.0);
     }
 };
 

@@ -212,6 +212,7 @@ private:
     QImage previewImage_;
     std::shared_ptr<const Image> shownImage_;
     QTimer autosaveTimer_;
+    bool askingBeforeSave_ = false;  ///< replacesAnUnseenChange's question is open
     WatchedFile disk_;  ///< what the scene's file held when opened, saved or last asked about
     PathWatch* sceneWatch_ = nullptr;
     TextureFileWatch* textureWatch_ = nullptr;  ///< the scene's texture files

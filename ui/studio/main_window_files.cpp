@@ -109,13 +109,23 @@ bool MainWindow::replacesAnUnseenChange(const QString& path) {
     const std::optional<QByteArray> now = fileHash(path);
     if (!now || *now == disk_.stamp.hash)
         return false;
+    // This question is about the change: the watch, whose looks go on meanwhile, does not
+    // ask about it too.
+    askingBeforeSave_ = true;
     const auto answer = QMessageBox::question(
         this, tr("Scene changed on disk"),
         tr("Another program changed %1 since it was opened or saved here. Replace it with "
            "this version?")
             .arg(QFileInfo(path).fileName()),
         QMessageBox::Save | QMessageBox::Cancel, QMessageBox::Cancel);
-    return answer != QMessageBox::Save;
+    askingBeforeSave_ = false;
+    if (answer == QMessageBox::Save)
+        return false;
+    // Not replaced: the file holds another version than this one, as after Keep This
+    // Version, and the watch takes the file as it is now.
+    disk_ = WatchedFile::of(doc_->filePath());
+    doc_->setFileChanged();
+    return true;
 }
 
 bool MainWindow::saveFile(const QString& path) {
@@ -277,7 +287,7 @@ void MainWindow::checkSceneFile() {
             break;
         }
         case WatchedFile::Seen::Rewritten:
-            if (!reloadBox_)
+            if (!reloadBox_ && !askingBeforeSave_)
                 askToReload();
             break;
     }
