@@ -114,6 +114,14 @@ private Q_SLOTS:
         QTest::keyClick(s.viewport, Qt::Key_Delete);  // the copy, selected since it was made
         QCOMPARE(doc->description().objects.size(), std::size_t(1));
         QCOMPARE(doc->description().objects[0].name, std::string("ball"));
+        // In walk mode the keys steer: Ctrl+D duplicates nothing.
+        QVERIFY(s.window.selectObject("ball"));
+        s.viewport->setWalkMode(true);
+        s.viewport->setFocus(Qt::MouseFocusReason);
+        QTRY_VERIFY(s.viewport->hasFocus());
+        QTest::keyClick(s.viewport, Qt::Key_D, Qt::ControlModifier);
+        QCOMPARE(doc->description().objects.size(), std::size_t(1));
+        s.viewport->setWalkMode(false);
     }
 
     void aCameraTypedIntoTheSettingsMovesTheViewport() {

@@ -2,6 +2,7 @@
 // The viewport first: its core headers (oneTBB) must come before Qt defines `emit`.
 #include "viewport/viewport.h"
 
+#include <QAction>
 #include <QElapsedTimer>
 #include <QProgressBar>
 #include <QStatusBar>
@@ -47,10 +48,18 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
     QObject::connect(&window, &MainWindow::selectionChanged, viewport,
                      &ui::Viewport::setSelectedObject);
     // An object picked in the viewport is the tree's selection: Del, Ctrl+D and F2 act on
-    // it from there too, as the Edit menu shows them.
+    // it from there too, as the Edit menu shows them; not in walk mode, whose keys steer.
     SceneDock* tree = window.sceneDock();
-    for (QAction* action : {tree->duplicateAction(), tree->deleteAction(), tree->renameAction()})
-        viewport->addAction(action);
+    for (QAction* action : {tree->duplicateAction(), tree->deleteAction(), tree->renameAction()}) {
+        auto* key = new QAction(viewport);
+        key->setShortcut(action->shortcut());
+        key->setShortcutContext(Qt::WidgetShortcut);
+        QObject::connect(key, &QAction::triggered, action, [action, viewport] {
+            if (!viewport->walkMode() && action->isEnabled())
+                action->trigger();
+        });
+        viewport->addAction(key);
+    }
     QObject::connect(&window, &MainWindow::annotationSelected, viewport,
                      [viewport](const AnnotationFocus& focus) {
                          if (focus.view)
