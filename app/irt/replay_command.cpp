@@ -193,8 +193,8 @@ int runReplay(const ReplayArgs& args) {
                 // that claim too.
                 if (renderer && newEpsilon) {
                     renderer.emplace(*nextScene, io);
-                    if (!args.noFastPath)
-                        enableFastPath(*renderer);
+                    if (!args.noFastPath && fastPath != "off")  // it warned once already
+                        fastPath = enableFastPath(*renderer);
                     edit.reset = true;
                 } else if (renderer) {
                     edit = renderer->applyEdit(*nextScene, change);
