@@ -406,11 +406,15 @@ irt_cli_test(walk.stats_folder_missing 2 "--stats: folder '[^']*no/such' does no
 
 # Edit scripts (SPEC 8): `irt replay` keeps one interpolant cache across the edits of a
 # script (applyEdit after each) and verifies every frame against a fresh base render of the
-# edited scene; any violation (stale radiance) exits 3. SCRIPT:SCENE pairs.
+# edited scene; any violation (stale radiance) exits 3. SCRIPT:SCENE pairs. The two retint
+# scripts are the bound hunt's: a floor turned black kept its light parts' float rounding,
+# which a light 10^5 times brighter took to 12× the bound; a retint in the step that
+# removed every light read past the new scene's lights and crashed.
 set(IRT_EDITS ${CMAKE_CURRENT_SOURCE_DIR}/data/edits)
 set(IRT_REPLAYS moved_caster:edit_stale delete_mirror:edit_stale
                 light_behind_occluder:edit_stale every_kind_museum:museum csg_edits:csg
-                texture_edits:textures settings_edits:textures depth_and_sky:glass)
+                texture_edits:textures settings_edits:textures depth_and_sky:glass
+                retint_to_black:edit_stale retint_and_lights_gone:edit_stale)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/replay)
 irt_cli_test(replay_help 0 "EDITS" replay --help)
 foreach(pair ${IRT_REPLAYS})

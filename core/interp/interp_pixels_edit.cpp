@@ -248,12 +248,33 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                     const Color delta =
                         diffuseReflectance(scene, change.materialMap[size_t(r.material)], uv) -
                         diffuseReflectance(*scene_, r.material, uv);
+                    // A unit part that the new ρ_d takes far below what it was keeps the old
+                    // one's float rounding, which a later, brighter colour of its light would
+                    // multiply past the bound: such a pixel is rendered again.
+                    for (int l = 0; l < lights && !dirty; ++l) {
+                        const Color before = toVec(parts[l].unit);
+                        const Color after = before + delta * double(parts[l].diffuse);
+                        for (int c = 0; c < 3; ++c)
+                            dirty =
+                                dirty || std::abs(before[c]) > kRetintRange * std::abs(after[c]);
+                    }
+                }
+                if (!dirty && retint) {
+                    const Vec2& uv = pixels_.local[p].uv;
+                    const Color delta =
+                        diffuseReflectance(scene, change.materialMap[size_t(r.material)], uv) -
+                        diffuseReflectance(*scene_, r.material, uv);
                     Color size =
                         glm::abs(toVec(r.rest)) + glm::abs(scene_->settings().ambient * delta);
-                    for (int l = 0; l < lights; ++l)
-                        size += scene.lights()[size_t(l)].color *
-                                (glm::abs(toVec(parts[l].unit)) +
-                                 glm::abs(delta * double(parts[l].diffuse)));
+                    // Old light indices: a light this edit removes still has its part here
+                    // (remapPixelLights takes it out), at its old colour.
+                    for (int l = 0; l < lights; ++l) {
+                        const int to = change.lightMap[size_t(l)];
+                        const Color& colour =
+                            to >= 0 ? scene.lights()[size_t(to)].color : oldLights[size_t(l)].color;
+                        size += colour * (glm::abs(toVec(parts[l].unit)) +
+                                          glm::abs(delta * double(parts[l].diffuse)));
+                    }
                     r.scale = std::max(r.scale, scaleOf(size));
                     r.rest = toFloats(
                         glm::max(toVec(r.rest) + scene_->settings().ambient * delta, Color(0.0)));

@@ -378,6 +378,11 @@ private:
     /// times its new radiance (or τ): the rounding its rest carries, 2^-40 of the scale, stays
     /// below a float's of the radiance.
     static constexpr double kKeptRange = 0x1p16;
+    /// A traced pixel is retinted (a new ρ_d at its hit) while no unit part falls below
+    /// 1/kRetintRange of what it was, per channel: the part keeps the old one's float
+    /// rounding (2^-24 of it), which then stays below 2^-16 of the light's own term,
+    /// whatever colour the light is given later.
+    static constexpr double kRetintRange = 0x1p8;
     /// Whether a traced pixel's record may give `radiance` (kKeptRange).
     static bool keptWithin(const PixelRecord& r, const Color& radiance);
     /// A record's scale, from the size (per channel) of what it was computed from: its

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <random>
@@ -67,13 +68,19 @@ Json randomEdit(const SceneDocument& doc, std::mt19937_64& rng, double size, boo
                     return Json::array(
                         {{{"op", "add"},
                           {"path", "/materials/" + it.key() + "/diffuse"},
-                          {"value", json3(Vec3{unit(rng), unit(rng), unit(rng)} * 0.9)}}});
+                          // Black at times: a light's part that falls to nothing in a retint.
+                          {"value",
+                           json3(rng() % 4 == 0 ? Vec3(0.0)
+                                                : Vec3{unit(rng), unit(rng), unit(rng)} * 0.9)}}});
                 }
                 break;
             case 2:  // a light's colour
                 if (lights > 0)
-                    return replace("/lights/" + std::to_string(pick(lights)) + "/color",
-                                   json3(Vec3{unit(rng), unit(rng), unit(rng)} * 1.5));
+                    // At times 10 to 10^5 times brighter: what a part's rounding is multiplied by.
+                    return replace(
+                        "/lights/" + std::to_string(pick(lights)) + "/color",
+                        json3(Vec3{unit(rng), unit(rng), unit(rng)} *
+                              (rng() % 4 == 0 ? std::pow(10.0, 1 + int(rng() % 5)) : 1.5)));
                 break;
             case 3:  // move a point light, or turn a directional one
                 if (lights > 0) {
