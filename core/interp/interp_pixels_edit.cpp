@@ -14,7 +14,8 @@
 // reflectance ρ_d alone (a diffuse colour, a texture, a texture's content) moves a traced
 // pixel without reflected or refracted rays to the new ρ_d at its hit, also exactly: rest
 // is ambient·ρ_d and each unit part ρ_d·diffuse_l + a specular part, so both move by
-// Δρ_d (its hit's texture coordinates and material are kept for this). A light moved (or
+// Δρ_d (its hit's texture coordinates and material are kept for this), unless a part falls
+// to almost nothing and would keep the old one's rounding (kRetintRange). A light moved (or
 // turned) drops every interpolant, but a traced pixel without reflected or refracted rays
 // is still exact in every other light's part: the next frame shades the moved light alone
 // at its hit, kept exactly for this (relightPixel), with a shadow ray and no eye ray; a
