@@ -92,29 +92,35 @@ void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const C
     };
     if (!add(add, sr, -1))
         return;
-    // Linear in each light's colour, through the reflectances of the whole tree.
-    const std::vector<Color> unit =
-        tree.count > 0 ? unitRadianceByLight(sr, *scene_) : std::vector<Color>();
-    Color rest = radiance;
-    Color size = glm::abs(radiance);  // what rest is computed from (PixelRecord::scale)
-    for (int l = 0; l < lights; ++l) {
-        const bool lit = tree.count == 0 && (r->lit >> l & 1u);
-        const Color u = tree.count > 0 ? (size_t(l) < unit.size() ? unit[size_t(l)] : Color(0.0))
-                        : lit          ? sr.lights[size_t(l)].unit
-                                       : Color(0.0);
-        units[l] = {toFloats(u), lit ? float(sr.lights[size_t(l)].diffuse) : 0.0f};
-        rest -= scene_->lights()[size_t(l)].color * u;
-        size += scene_->lights()[size_t(l)].color * glm::abs(u);
-    }
-    r->rest = toFloats(glm::max(rest, Color(0.0)));
-    r->scale = scaleOf(size);
     if (tree.count == 0) {
+        // Its terms as the tracer had them: ρ_d, and each lit light's diffuse weight and
+        // specular term, from which any colours sum afresh (recordedRadiance).
+        r->rho = toFloats(diffuseReflectance(*scene_, hit.material, hit.surface.uv));
+        for (int l = 0; l < lights; ++l) {
+            const ShadeRecord::LightRecord& light = sr.lights[size_t(l)];
+            const bool lit = r->lit >> l & 1u;
+            units[l] = {toFloats(lit ? light.specular : Color(0.0)),
+                        lit ? float(light.diffuse) : 0.0f};
+        }
         r->kind = PixelRecord::Local;
         r->material = hit.material <= INT16_MAX ? std::int16_t(hit.material) : std::int16_t(-1);
         pixels_.local[size_t(r - pixels_.records.data())] = {hit.surface.p, hit.surface.n,
                                                              hit.surface.uv};
         return;
     }
+    // Linear in each light's colour, through the reflectances of the whole tree: the rest
+    // is what is left, by difference.
+    const std::vector<Color> unit = unitRadianceByLight(sr, *scene_);
+    Color rest = radiance;
+    Color size = glm::abs(radiance);  // what rest is computed from (PixelRecord::scale)
+    for (int l = 0; l < lights; ++l) {
+        const Color u = size_t(l) < unit.size() ? unit[size_t(l)] : Color(0.0);
+        units[l] = {toFloats(u), 0.0f};
+        rest -= scene_->lights()[size_t(l)].color * u;
+        size += scene_->lights()[size_t(l)].color * glm::abs(u);
+    }
+    r->rest = toFloats(glm::max(rest, Color(0.0)));
+    r->scale = scaleOf(size);
     // The slot first: if taking one throws, the pixel stays Traced (redone on any edit).
     if (r->tree == 0)
         r->tree = std::uint32_t(pixels_.trees.push_back(tree) - pixels_.trees.begin()) + 1;
@@ -192,10 +198,8 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
     const Color diffuse = diffuseReflectance(*scene_, r.material, at.uv);
     PixelLightPart* parts =
         pixels_.lights > 0 ? &pixels_.units[p * size_t(pixels_.lights)] : nullptr;
-    // A new material: the ambient part afresh (rest is ambient·ρ_d for a Local pixel).
-    Color c = r.reshade ? scene_->settings().ambient * diffuse : toVec(r.rest);
     if (r.reshade)
-        r.rest = toFloats(c);
+        r.rho = toFloats(diffuse);  // a new material: its ρ_d too
     for (int l = 0; l < pixels_.lights; ++l) {
         const std::uint8_t bit = std::uint8_t(1u << l);
         // A moved light: its shadow ray again. A new material: each lit light's terms, its
@@ -207,17 +211,16 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
             tracer_->shadeLight(at.p, r.material, I, N, size_t(l), diffuse, counts, &term, &light,
                                 !moved);
             const bool lit = light.status == ShadeRecord::LightStatus::Lit;
-            parts[l] = {toFloats(lit ? light.unit : Color(0.0)), lit ? float(light.diffuse) : 0.0f};
+            parts[l] = {toFloats(lit ? light.specular : Color(0.0)),
+                        lit ? float(light.diffuse) : 0.0f};
             r.lit = std::uint8_t(lit ? r.lit | bit : r.lit & ~bit);
             const bool blocked = light.status == ShadeRecord::LightStatus::Blocked;
             r.blocked = std::uint8_t(blocked ? r.blocked | bit : r.blocked & ~bit);
         }
-        c += scene_->lights()[size_t(l)].color * toVec(parts[l].unit);
     }
     r.relight = 0;
     r.reshade = false;
-    if (!keptWithin(r, c))
-        return false;  // rendered afresh (and recorded so)
+    const Color c = recordedRadiance(*scene_, r, parts, pixels_.lights);
     pixels_.image.at(i, j) = toPixel(c);
     *radiance = c;
     return true;
@@ -231,11 +234,27 @@ bool InterpRenderer::keptWithin(const PixelRecord& r, const Color& radiance) {
     return double(r.scale) <= kKeptRange * std::max(largest(radiance), kTau);
 }
 
+Color InterpRenderer::recordedRadiance(const Scene& scene, const PixelRecord& r,
+                                       const PixelLightPart* parts, int lights) {
+    if (r.kind == PixelRecord::Local) {
+        const Color rho = toVec(r.rho);
+        Color c = scene.settings().ambient * rho;
+        for (int l = 0; l < lights; ++l)
+            c += scene.lights()[size_t(l)].color *
+                 (rho * double(parts[l].diffuse) + toVec(parts[l].specular));
+        return c;
+    }
+    Color c = toVec(r.rest);
+    for (int l = 0; l < lights; ++l)
+        c += scene.lights()[size_t(l)].color * toVec(parts[l].specular);
+    return c;
+}
+
 bool InterpRenderer::resumPixel(const Scene& scene, const PixelRecord& r,
                                 const PixelLightPart* parts, int lights, int i, int j) {
-    Color c = toVec(r.rest);
-    for (int l = 0; l < lights; ++l) c += scene.lights()[size_t(l)].color * toVec(parts[l].unit);
-    if (!keptWithin(r, c))
+    const Color c = recordedRadiance(scene, r, parts, lights);
+    // A Local pixel's terms are all afresh; a Tree pixel's rest holds rounding of its size.
+    if (r.kind != PixelRecord::Local && !keptWithin(r, c))
         return false;
     pixels_.image.at(i, j) = toPixel(c);
     return true;

@@ -9,20 +9,22 @@
 //     any region;
 //   - its interpolant was dropped (then it is rendered again) or re-weighted (then it is
 //     interpolated again at its own ray);
-// and a light colour edit moves a traced pixel to rest + Σ colour ⊙ unit with the new
-// colours (exact: its radiance is linear in each light's colour). An edit of the diffuse
-// reflectance ρ_d alone (a diffuse colour, a texture, a texture's content) moves a traced
-// pixel without reflected or refracted rays to the new ρ_d at its hit, also exactly: rest
-// is ambient·ρ_d and each unit part ρ_d·diffuse_l + a specular part, so both move by
-// Δρ_d (its hit's texture coordinates and material are kept for this), unless a part falls
-// to almost nothing and would keep the old one's rounding (kRetintRange). A light moved (or
+// and a light colour edit sums a traced pixel again with the new colours (exact: its
+// radiance is linear in each light's colour; a pixel with a ray tree as rest + Σ colour ⊙
+// unit). An edit of the diffuse reflectance ρ_d alone (a diffuse colour, a texture, a
+// texture's content) moves a traced pixel without reflected or refracted rays to the new
+// ρ_d at its hit, also exactly: its radiance is ambient·ρ_d + Σ colour ⊙ (ρ_d·diffuse_l +
+// a specular part), and the record keeps
+// ρ_d, the diffuse weights and the specular parts apart, so the radiance sums afresh from
+// the new ρ_d (its hit's texture coordinates and material are kept for this; no term is
+// found by difference, so no rounding of the old colours stays behind). A light moved (or
 // turned) drops every interpolant, but a traced pixel without reflected or refracted rays
 // is still exact in every other light's part: the next frame shades the moved light alone
 // at its hit, kept exactly for this (relightPixel), with a shadow ray and no eye ray; a
 // pixel with a ray tree is rendered again. A light added is shaded the same way; a light
 // removed takes its part out of every traced pixel, ray trees included (linear in its
-// colour, as above). A new ambient colour moves a traced pixel without reflected or
-// refracted rays to rest = ambient·ρ_d at its hit, with no ray; one with a ray tree is
+// colour, as above). A new ambient colour sums a traced pixel without reflected or
+// refracted rays again with ambient·ρ_d at its hit, with no ray; one with a ray tree is
 // rendered again. A new background colour reaches a pixel only along a ray that left the
 // scene: the eye ray's (its radiance is the new colour) or one of its tree's (rendered
 // again). A frame from the same camera takes such pixels
@@ -243,57 +245,17 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                 }
                 if (!dirty && reshade)
                     r.reshade = true;
-                if (!dirty && retint) {
-                    // Linear in ρ_d: rest = ambient·ρ_d, unit_l = ρ_d·diffuse_l + specular.
-                    const Vec2& uv = pixels_.local[p].uv;
-                    const Color delta =
-                        diffuseReflectance(scene, change.materialMap[size_t(r.material)], uv) -
-                        diffuseReflectance(*scene_, r.material, uv);
-                    // A unit part that the new ρ_d takes far below what it was keeps the old
-                    // one's float rounding, which a later, brighter colour of its light would
-                    // multiply past the bound: such a pixel is rendered again.
-                    for (int l = 0; l < lights && !dirty; ++l) {
-                        const Color before = toVec(parts[l].unit);
-                        const Color after = before + delta * double(parts[l].diffuse);
-                        for (int c = 0; c < 3; ++c)
-                            dirty =
-                                dirty || std::abs(before[c]) > kRetintRange * std::abs(after[c]);
-                    }
-                }
-                if (!dirty && retint) {
-                    const Vec2& uv = pixels_.local[p].uv;
-                    const Color delta =
-                        diffuseReflectance(scene, change.materialMap[size_t(r.material)], uv) -
-                        diffuseReflectance(*scene_, r.material, uv);
-                    Color size =
-                        glm::abs(toVec(r.rest)) + glm::abs(scene_->settings().ambient * delta);
-                    // Old light indices: a light this edit removes still has its part here
-                    // (remapPixelLights takes it out), at its old colour.
-                    for (int l = 0; l < lights; ++l) {
-                        const int to = change.lightMap[size_t(l)];
-                        const Color& colour =
-                            to >= 0 ? scene.lights()[size_t(to)].color : oldLights[size_t(l)].color;
-                        size += colour * (glm::abs(toVec(parts[l].unit)) +
-                                          glm::abs(delta * double(parts[l].diffuse)));
-                    }
-                    r.scale = std::max(r.scale, scaleOf(size));
-                    r.rest = toFloats(
-                        glm::max(toVec(r.rest) + scene_->settings().ambient * delta, Color(0.0)));
-                    for (int l = 0; l < lights; ++l)
-                        parts[l].unit =
-                            toFloats(toVec(parts[l].unit) + delta * double(parts[l].diffuse));
-                }
-                // A new ambient colour: a Local pixel's rest is ambient·ρ_d at its hit (the new
-                // ρ_d, if that changed too), afresh; a pixel with a ray tree holds ambient
-                // parts through its reflectances, and is redone. (An interpolated pixel is
-                // interpolated again if its interpolant was re-weighted, or redone: below.)
+                // A new ρ_d at the hit: its radiance sums afresh from it (recordedRadiance).
+                if (!dirty && retint)
+                    r.rho = toFloats(diffuseReflectance(
+                        scene, change.materialMap[size_t(r.material)], pixels_.local[p].uv));
+                // A new ambient colour: a Local pixel sums again with it (its ambient part is
+                // ambient·ρ_d at its hit); a pixel with a ray tree holds ambient parts through
+                // its reflectances, and is redone. (An interpolated pixel is interpolated
+                // again if its interpolant was re-weighted, or redone: below.)
                 const bool reambient = !dirty && change.ambientChanged && local;
-                if (reambient)
-                    r.rest =
-                        toFloats(scene.settings().ambient *
-                                 diffuseReflectance(scene, change.materialMap[size_t(r.material)],
-                                                    pixels_.local[p].uv));
-                else if (!dirty && change.ambientChanged && r.kind != PixelRecord::Interpolated)
+                if (!reambient && !dirty && change.ambientChanged &&
+                    r.kind != PixelRecord::Interpolated)
                     dirty = true;
                 if (!dirty && !remap && !r.relight && !r.reshade &&
                     ((lit & recolored) || retint || reambient) && (parts || lights == 0) &&

@@ -333,20 +333,26 @@ private:
         enum Kind : std::uint8_t {
             Background,    ///< the eye ray left the scene
             Interpolated,  ///< from the interpolant of `cell` (interpolate or fast path)
-            Local,         ///< traced, no reflected or refracted ray: rest + Σ lit colour ⊙ unit
+            Local,         ///< traced, no reflected or refracted ray: sums from `rho` and its parts
             Tree,          ///< traced with reflected or refracted rays: Local, and its `tree`
             Traced         ///< traced, its ray tree too large to keep: redone on any edit
         };
-        std::array<float, 3> p{};     ///< the eye ray's hit (Interpolated: or a point past it)
-        std::array<float, 3> rest{};  ///< Local, Tree: the radiance less its lights' parts
+        std::array<float, 3> p{};  ///< the eye ray's hit (Interpolated: or a point past it)
+        union {
+            /// Tree: the radiance less its lights' parts.
+            std::array<float, 3> rest{};
+            /// Local: ρ_d at the hit, its texture's included. The radiance is ambient·ρ_d +
+            /// Σ colour_l ⊙ (ρ_d·diffuse_l + specular_l): each term afresh and none negative,
+            /// so no edit of these colours leaves rounding of what they were behind.
+            std::array<float, 3> rho;
+        };
         std::int32_t object = -1;
         std::uint32_t tree = 0;  ///< 1 + its PixelCache::trees slot (kept across kinds)
         union {
             float bound = 0.0f;  ///< Interpolated: its error bound (PixelInfo::bound)
-            /// Local, Tree: the largest size its rest and parts were computed at (the
-            /// radiance plus Σ colour·|unit|, per channel, at its record and at each move
-            /// since): `rest` holds rounding of that size, so colours that take the pixel far
-            /// below it redo the pixel (kKeptRange).
+            /// Tree: the size its rest was computed at (the radiance plus Σ colour·|unit|,
+            /// largest channel): `rest` holds rounding of that size, so colours that take
+            /// the pixel far below it redo the pixel (kKeptRange).
             float scale;
         };
         std::int16_t material = -1;  ///< Local: the material at the hit
@@ -378,11 +384,6 @@ private:
     /// times its new radiance (or τ): the rounding its rest carries, 2^-40 of the scale, stays
     /// below a float's of the radiance.
     static constexpr double kKeptRange = 0x1p16;
-    /// A traced pixel is retinted (a new ρ_d at its hit) while no unit part falls below
-    /// 1/kRetintRange of what it was, per channel: the part keeps the old one's float
-    /// rounding (2^-24 of it), which then stays below 2^-16 of the light's own term,
-    /// whatever colour the light is given later.
-    static constexpr double kRetintRange = 0x1p8;
     /// Whether a traced pixel's record may give `radiance` (kKeptRange).
     static bool keptWithin(const PixelRecord& r, const Color& radiance);
     /// A record's scale, from the size (per channel) of what it was computed from: its
@@ -402,18 +403,21 @@ private:
         std::array<Node, kNodes> nodes;
         std::uint8_t count = 0;
     };
-    /// A traced pixel's part of one light, for a light of unit colour: its radiance is
-    /// rest + Σ colour_l ⊙ unit_l. Local: `diffuse` is the diffuse reflectance's weight in
-    /// unit (ShadeRecord::LightRecord::diffuse), so a new ρ_d at the hit moves unit by
-    /// Δρ_d·diffuse without a ray.
+    /// A traced pixel's part of one light, for a light of unit colour: unit = ρ_d·diffuse +
+    /// specular (ShadeRecord::LightRecord), so a new ρ_d at a Local pixel's hit gives the new
+    /// unit without a ray. A Tree pixel's unit goes through its tree's reflectances: it is
+    /// all in `specular`, and `diffuse` is 0.
     struct PixelLightPart {
-        std::array<float, 3> unit{};
+        std::array<float, 3> specular{};
         float diffuse = 0.0f;
     };
-    /// Pixel (i, j) summed again from its record, linear in each light's colour: rest +
-    /// Σ colour_l ⊙ unit_l under `scene`'s lights, written to the image. False, and nothing
-    /// written, where the colours take it far below the size rest was made at (keptWithin):
-    /// the pixel is to be rendered again.
+    /// A traced pixel's radiance from its record under `scene`'s colours (`lights` parts).
+    static Color recordedRadiance(const Scene& scene, const PixelRecord& r,
+                                  const PixelLightPart* parts, int lights);
+    /// Pixel (i, j) summed again from its record under `scene`'s colours and ambient
+    /// (recordedRadiance), written to the image. False, and nothing written, for a Tree pixel
+    /// that the colours take far below the size its rest was made at (keptWithin): the pixel
+    /// is to be rendered again.
     bool resumPixel(const Scene& scene, const PixelRecord& r, const PixelLightPart* parts,
                     int lights, int i, int j);
     /// A Local pixel's hit as the base tracer shaded it, exactly: a moved light is shaded

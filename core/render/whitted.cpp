@@ -71,13 +71,17 @@ bool WhittedTracer::shadeLight(const Vec3& p, int material, const Vec3& I, const
         return false;
     const Material& m = scene_.materials()[size_t(material)];
     Color term = diffuse * nl;
-    if (!isBlack(m.specular))
-        term += m.specular * wardSpecular(N, I, L, m.roughness);
+    Color specular(0.0);
+    if (!isBlack(m.specular)) {
+        specular = m.specular * wardSpecular(N, I, L, m.roughness);
+        term += specular;
+    }
     *out = {term, nl, distance};
     if (record) {
         const double falloff = light.inverseSquare ? 1.0 / (distance * distance) : 1.0;
         record->unit = light.inverseSquare ? term / (distance * distance) : term;
         record->diffuse = nl * falloff;
+        record->specular = light.inverseSquare ? specular / (distance * distance) : specular;
     }
     return true;
 }

@@ -40,8 +40,10 @@ struct ShadeRecord {
         /// N·L and the BRDF): the node's local radiance is ambient·ρ_d + Σ colour ⊙ unit.
         Color unit{0.0};
         /// Lit: of `unit`, the diffuse reflectance's weight (N·L and falloff): unit =
-        /// ρ_d·diffuse + the specular part, so a new ρ_d moves unit by Δρ_d·diffuse.
+        /// ρ_d·diffuse + specular, so a new ρ_d gives the new unit without a ray.
         double diffuse = 0.0;
+        /// Lit: of `unit`, the specular term (with its falloff), which ρ_d does not scale.
+        Color specular{0.0};
     };
     int object = -1;  ///< −1: the ray hit nothing (background)
     int face = -1;

@@ -386,15 +386,20 @@ TEST(PixelCache, AnAmbientOrBackgroundEditKeepsWhatItCannotReach) {
 // Found by review: a traced pixel's rest is its radiance less its lights' parts, and keeps
 // rounding of the size they had. With a light at 10¹⁵ when the pixel was traced, the rest of
 // a pixel lit by it is rounding of 10¹⁵·unit, and at 0.001 that was the whole pixel (ratio
-// above 10⁴). Such a pixel is now rendered again (PixelRecord::scale).
+// above 10⁴). Such a pixel, one with a ray tree, is rendered again (PixelRecord::scale); one
+// without sums afresh (PixelRecord::rho).
 TEST(PixelCache, APixelTracedUnderAFarColourIsRenderedAgain) {
+    // With a ray tree, a traced pixel's rest is its radiance less its lights' parts, by
+    // difference: traced under a lamp at 1e15, it holds rounding of that size, the whole
+    // pixel once the lamp is at 0.001. Such pixels are rendered again.
     InterpOptions o = smallImageOptions();
     o.reusePixels = true;
     Session s("plane.json", o, 160, 120);
-    s.edit(
-        Json::array({{{"op", "add"}, {"path", "/settings/ambient"}, {"value", {0.01, 0.01, 0.01}}},
-                     {{"op", "add"}, {"path", "/lights/0/color"}, {"value", {1e15, 1e15, 1e15}}}}));
-    s.renderAndVerify("a lamp at 1e15");
+    s.edit(Json::array(
+        {{{"op", "add"}, {"path", "/settings/ambient"}, {"value", {0.01, 0.01, 0.01}}},
+         {{"op", "add"}, {"path", "/lights/0/color"}, {"value", {1e15, 1e15, 1e15}}},
+         {{"op", "add"}, {"path", "/materials/matte/reflect"}, {"value", {0.3, 0.3, 0.3}}}}));
+    s.renderAndVerify("a lamp at 1e15, the plane reflecting");
     const EditStats dim = s.edit(replace("/lights/0/color", {0.001, 0.001, 0.001}));
     EXPECT_LT(dim.pixelsKept, std::uint64_t(160) * 120 / 2);
     s.renderAndVerify("the lamp at 0.001");
@@ -404,6 +409,44 @@ TEST(PixelCache, APixelTracedUnderAFarColourIsRenderedAgain) {
     const EditStats back = s.edit(replace("/lights/0/color", {0.001, 0.001, 0.001}));
     EXPECT_GT(back.pixelsKept, std::uint64_t(160) * 120 / 2);
     s.renderAndVerify("the lamp at 0.001 again");
+}
+
+TEST(PixelCache, APixelWithoutReflectionsSumsAfreshUnderAnyColours) {
+    // Without a ray tree, a traced pixel keeps ρ_d, each light's diffuse weight and its
+    // specular part, and sums them afresh: no colour it was traced under leaves rounding
+    // behind. Found by the bound hunt through a retint, which moved the light parts in
+    // floats: a floor turned black kept 2^-24 of its old parts, and a lamp then made 10^5
+    // times brighter took that to 12× the bound; two retints of /250 each, to 5×.
+    InterpOptions o = smallImageOptions();
+    o.reusePixels = true;
+    o.epsilon = 0.001;
+    Session s("plane.json", o, 160, 120);
+    // "add" sets a key whether or not it is there (the canonical scene leaves defaults out).
+    const auto set = [](const std::string& at, const Json& value) {
+        return Json::array({{{"op", "add"}, {"path", at}, {"value", value}}});
+    };
+    s.edit(
+        Json::array({{{"op", "add"}, {"path", "/lights/0/color"}, {"value", {1e15, 1e15, 1e15}}}}));
+    s.renderAndVerify("a lamp at 1e15");
+    const EditStats dim = s.edit(replace("/lights/0/color", {0.001, 0.001, 0.001}));
+    EXPECT_GT(dim.pixelsKept, std::uint64_t(160) * 120 / 2);
+    s.renderAndVerify("the lamp at 0.001");
+    // Retints: nearly black in one channel, twice, then a lamp 10^7 times brighter.
+    s.edit(set("/materials/matte/diffuse", {0.8, 0.8, 0.8 / 250}));
+    s.renderAndVerify("blue /250");
+    const EditStats tint = s.edit(set("/materials/matte/diffuse", {0.8, 0.8, 0.8 / 62500}));
+    EXPECT_GT(tint.pixelsKept, std::uint64_t(160) * 120 / 2);
+    s.renderAndVerify("blue /250 again");
+    s.edit(replace("/lights/0/color", {1e4, 1e4, 1e4}));
+    s.renderAndVerify("the lamp at 1e4");
+    // The ambient from huge to tiny, the floor black, the ambient back.
+    s.edit(
+        Json::array({{{"op", "add"}, {"path", "/settings/ambient"}, {"value", {3e4, 3e4, 3e4}}}}));
+    s.renderAndVerify("ambient 3e4");
+    s.edit(set("/materials/matte/diffuse", {0.8, 2.5e-5, 0.0}));
+    s.renderAndVerify("the floor nearly black");
+    s.edit(set("/settings/ambient", {1e-3, 1e-3, 1e-3}));
+    s.renderAndVerify("ambient 1e-3");
 }
 
 // A light added drops every interpolant too, and is shaded at the kept Local pixels as a
