@@ -11,9 +11,9 @@
 #include <QString>
 #include <QUndoStack>
 #include <functional>
-#include <set>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "edit/object_follow.h"
