@@ -544,7 +544,7 @@ private:
     /// A Local pixel whose record names lights that moved (PixelRecord::relight): shades
     /// those lights at its kept hit (a shadow ray each, no eye ray), keeping the others'
     /// parts. One whose material changed in its local shading (PixelRecord::reshade):
-    /// shades its ambient part and its lit lights again there, with no ray. False when its
+    /// takes its new ρ_d and shades its lit lights again there, with no ray. False when its
     /// material is not recorded.
     bool relightPixel(const Camera& camera, int i, int j, Color* radiance, RayCounts& counts);
     /// After an edit that added or removed lights (or reordered them): moves each kept
