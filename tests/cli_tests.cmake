@@ -409,12 +409,14 @@ irt_cli_test(walk.stats_folder_missing 2 "--stats: folder '[^']*no/such' does no
 # edited scene; any violation (stale radiance) exits 3. SCRIPT:SCENE pairs. The two retint
 # scripts are the bound hunt's: a floor turned black kept its light parts' float rounding,
 # which a light 10^5 times brighter took to 12× the bound; a retint in the step that
-# removed every light read past the new scene's lights and crashed.
+# removed every light read past the new scene's lights and crashed. A light added to a list
+# that an earlier step emptied (canonical JSON leaves the empty list out) must apply.
 set(IRT_EDITS ${CMAKE_CURRENT_SOURCE_DIR}/data/edits)
 set(IRT_REPLAYS moved_caster:edit_stale delete_mirror:edit_stale
                 light_behind_occluder:edit_stale every_kind_museum:museum csg_edits:csg
                 texture_edits:textures settings_edits:textures depth_and_sky:glass
-                retint_to_black:edit_stale retint_and_lights_gone:edit_stale)
+                retint_to_black:edit_stale retint_and_lights_gone:edit_stale
+                lights_emptied_and_added:edit_stale)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/replay)
 irt_cli_test(replay_help 0 "EDITS" replay --help)
 foreach(pair ${IRT_REPLAYS})
@@ -478,6 +480,10 @@ irt_cli_test(replay.missing_scene 2 "does-not-exist.json" replay
 irt_cli_test(replay.bad_patch 2 "bad_patch.json:[0-9]+:[0-9]+: steps\\[1\\].patch: step 2 .*objects\\[9\\]"
              replay ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_patch.json
              --stats ${IRT_CLI_OUT}/replay-bad.json KEEP ${IRT_CLI_OUT}/replay-bad.json)
+# The operation that fails is named, not the patch's first.
+irt_cli_test(replay.bad_second_op 2
+             "bad_second_op.json:[0-9]+:[0-9]+: steps\\[0\\].patch: step 1 .*lights\\[5\\]: the edit does not apply: operation 2 \\(\"remove\"\\)"
+             replay ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_second_op.json)
 irt_cli_test(replay.bad_camera 2 "bad_camera.json:[0-9]+:[0-9]+: steps\\[0\\].camera: step 1 .*target"
              replay ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/bad/bad_camera.json)
 irt_cli_test(replay.bad_step 2 "bad_step.json:[0-9]+:[0-9]+: steps\\[0\\].camera.eye: expected a vec3"

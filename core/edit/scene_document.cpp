@@ -34,7 +34,9 @@ std::string jsonPathOf(const std::string& pointer) {
         size_t next = pointer.find('/', pos + 1);
         std::string token =
             pointer.substr(pos + 1, next == std::string::npos ? next : next - pos - 1);
-        bool index = !token.empty() && token.find_first_not_of("0123456789") == std::string::npos;
+        // "-" is the end of an array, where "add" appends.
+        bool index = token == "-" ||
+                     (!token.empty() && token.find_first_not_of("0123456789") == std::string::npos);
         if (index)
             out += "[" + token + "]";
         else
@@ -84,19 +86,56 @@ std::string SceneDocument::text() const {
 
 namespace {
 
-/// `doc` with `patch` applied, or SceneError naming the first operation's place.
+/// `doc` with `patch` applied, or SceneError naming the operation that failed: its number
+/// and its place (nlohmann's message says what failed, not where).
 Json patchedOrThrow(const Json& doc, const Json& patch, const std::filesystem::path& file) {
     try {
         return doc.patch(patch);
     } catch (const nlohmann::json::exception& e) {
-        std::string where;
-        for (const Json& op : patch)
-            if (!pointerOf(op).empty()) {
-                where = jsonPathOf(pointerOf(op));
+        // Again one operation at a time, on the failure path only, to find the one.
+        Json partial = doc;
+        std::size_t failed = 0;
+        std::string message = withoutExceptionId(e);
+        for (; failed < patch.size(); ++failed) {
+            try {
+                partial = partial.patch(Json::array({patch[failed]}));
+            } catch (const nlohmann::json::exception& one) {
+                message = withoutExceptionId(one);
                 break;
             }
-        throw SceneError(file, where, 0, 0, "the edit does not apply: " + withoutExceptionId(e));
+        }
+        if (failed == patch.size())  // only the whole patch fails: no one operation to name
+            throw SceneError(file, "", 0, 0, "the edit does not apply: " + message);
+        const Json& op = patch[failed];
+        std::string what = "operation " + std::to_string(failed + 1);
+        if (op.is_object() && op.contains("op") && op["op"].is_string())
+            what += " (\"" + op["op"].get<std::string>() + "\")";
+        throw SceneError(file, jsonPathOf(pointerOf(op)), 0, 0,
+                         "the edit does not apply: " + what + ": " + message);
     }
+}
+
+/// `json` with every section that canonical JSON leaves out when it is empty, so that an
+/// edit script may add to a section that an earlier step emptied ("/lights/-") or that the
+/// file never had ("/settings/epsilon"), as it could to the file it was written for.
+Json withEverySection(Json json) {
+    for (const char* list : {"views", "lights", "annotations", "paths"})
+        if (!json.contains(list))
+            json[list] = Json::array();
+    for (const char* map : {"settings", "textures", "materials"})
+        if (!json.contains(map))
+            json[map] = Json::object();
+    return json;
+}
+
+/// `json` less the sections withEverySection may have added that are still empty: what the
+/// loader is given is then as long as the canonical text, which its size limit is on.
+Json withoutEmptySections(Json json) {
+    for (const char* section :
+         {"views", "lights", "annotations", "paths", "settings", "textures", "materials"})
+        if (const auto s = json.find(section); s != json.end() && s->empty())
+            json.erase(s);
+    return json;
 }
 
 /// The loader has the last word on what a scene may hold; its errors name the JSON path.
@@ -239,8 +278,8 @@ AppliedEdit SceneDocument::apply(const Json& patch) {
     if (const std::optional<Part> part = partOf(patch))
         if (std::optional<AppliedEdit> edit = applyToPart(patch, *part))
             return *edit;
-    const SceneDescription scene =
-        validated(patchedOrThrow(json_, patch, file).dump(2), file, options_);
+    const Json patched = patchedOrThrow(withEverySection(json_), patch, file);
+    const SceneDescription scene = validated(withoutEmptySections(patched).dump(2), file, options_);
     Json canonical = canonicalJson(scene, file);
     AppliedEdit edit;
     edit.forward = Json::diff(json_, canonical);

@@ -76,6 +76,51 @@ TEST(EditDocument, PatchThatDoesNotApplyThrowsSceneError) {
     }
 }
 
+TEST(EditDocument, APatchThatFailsNamesTheOperationThatFailed) {
+    // The first operation applies; the error is the second's, at its place.
+    SceneDocument doc = makeDoc();
+    const std::string text = doc.text();
+    Json bad = Json::array({{{"op", "replace"}, {"path", "/objects/0/radius"}, {"value", 2}},
+                            {{"op", "remove"}, {"path", "/lights/3"}}});
+    try {
+        doc.apply(bad);
+        FAIL() << "no throw";
+    } catch (const SceneError& e) {
+        EXPECT_EQ(e.jsonPath(), "lights[3]");
+        EXPECT_NE(e.message().find("operation 2 (\"remove\")"), std::string::npos) << e.message();
+    }
+    EXPECT_EQ(doc.text(), text);
+}
+
+TEST(EditDocument, AScriptMayAddToASectionThatIsEmpty) {
+    // Canonical JSON leaves empty sections out; a patch written against the file may still
+    // add to a section an earlier edit emptied, or one the file never had.
+    SceneDocument doc = makeDoc();
+    doc.apply(Json::array({{{"op", "replace"}, {"path", "/lights"}, {"value", Json::array()}}}));
+    ASSERT_TRUE(doc.description().lights.empty());
+    ASSERT_FALSE(doc.json().contains("lights"));
+    doc.apply(Json::array({{{"op", "add"},
+                            {"path", "/lights/-"},
+                            {"value",
+                             {{"name", "again"},
+                              {"type", "point"},
+                              {"position", {0, 3, 0}},
+                              {"color", {1, 1, 1}}}}}}));
+    ASSERT_EQ(doc.description().lights.size(), 1u);
+    EXPECT_EQ(doc.description().lights[0].name, "again");
+    ASSERT_FALSE(doc.json().contains("settings"));
+    const AppliedEdit edit =
+        doc.apply(Json::array({{{"op", "add"}, {"path", "/settings/epsilon"}, {"value", 0.25}}}));
+    EXPECT_EQ(doc.description().settings.epsilon, 0.25);
+    // The edit's own patches are the canonical documents' difference, and they invert.
+    EXPECT_EQ(doc.json().patch(edit.inverse).contains("settings"), false);
+    // A section still empty after the edit stays out of the document.
+    doc.apply(Json::array({{{"op", "add"}, {"path", "/camera/fov_y_deg"}, {"value", 50}},
+                           {{"op", "test"}, {"path", "/annotations"}, {"value", Json::array()}}}));
+    EXPECT_FALSE(doc.json().contains("annotations"));
+    EXPECT_EQ(doc.json(), Json::parse(doc.text()));
+}
+
 TEST(EditDocument, CameraOnlyEditsAreFlagged) {
     SceneDocument doc = makeDoc();
     CameraDesc cam = doc.description().camera;
