@@ -168,6 +168,35 @@ private Q_SLOTS:
                  QString("pillar"));
     }
 
+    void theFilterKeepsTheOpenGroupsItHides() {
+        // A filter hid the open stalks group; a rebuild meanwhile (any edit) walked only
+        // the rows shown, and the group came back closed when the filter was cleared.
+        MainWindow window;
+        QVERIFY(window.openFile(kScenes + "shadows.json", false));
+        StudioDocument* doc = window.document();
+        SceneDock* dock = window.sceneDock();
+        QTreeView* view = dock->view();
+        auto proxyOf = [&](const ObjectPath& p) {
+            return dock->proxy()->mapFromSource(dock->model()->indexOf(p));
+        };
+        view->expand(proxyOf({3}));  // stalks
+        QVERIFY(!view->isExpanded(proxyOf({6})));
+        dock->filter()->setText("table_leg");
+        QVERIFY(!proxyOf({3}).isValid());         // hidden
+        QVERIFY(view->isExpanded(proxyOf({6})));  // opened to show the match
+        QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/objects/9/radius", 0.3), "radius"));
+        dock->filter()->clear();
+        QVERIFY(view->isExpanded(proxyOf({3})));
+        QVERIFY(!view->isExpanded(proxyOf({6})));  // the filter's opening goes with it
+        QVERIFY(!view->isExpanded(proxyOf({4})));
+        // An edit that moves the open group (the pebble to the top) takes it along, hidden.
+        dock->filter()->setText("pebble");
+        QVERIFY(doc->applyEdit(moveObjectPatch(doc->json(), {9}, {}, 0), "pebble first"));
+        dock->filter()->clear();
+        QVERIFY(view->isExpanded(proxyOf({4})));  // the stalks, one row down
+        QVERIFY(!view->isExpanded(proxyOf({3})));
+    }
+
     void aReorderThatKeepsTheTreesShapeMovesTheSelectionToo() {
         // Leaves swapping places among leaves keep every path: the tree is not rebuilt,
         // and the selected row was left on the object that took the place (the review).

@@ -23,7 +23,12 @@ SceneDock::SceneDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
     filter_ = new QLineEdit(this);
     filter_->setPlaceholderText(tr("Filter by name, type or material"));
     filter_->setClearButtonEnabled(true);
-    connect(filter_, &QLineEdit::textChanged, proxy_, &QSortFilterProxyModel::setFilterFixedString);
+    // While a filter is typed every group that holds a match is open, so each match shows;
+    // cleared, the groups the user had open are open again (openGroups_).
+    connect(filter_, &QLineEdit::textChanged, this, [this](const QString& text) {
+        proxy_->setFilterFixedString(text);
+        applyOpenGroups();
+    });
 
     view_ = new QTreeView(this);
     view_->setModel(proxy_);
@@ -91,6 +96,20 @@ SceneDock::SceneDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
 
     connect(view_->selectionModel(), &QItemSelectionModel::currentChanged, this,
             &SceneDock::emitSelection);
+    // The user's own opening and closing of groups, not the filter's or a rebuild's.
+    const auto track = [this](bool open) {
+        return [this, open](const QModelIndex& at) {
+            if (applyingOpenGroups_ || !filter_->text().isEmpty())
+                return;
+            const ObjectPath path = model_->pathOf(proxy_->mapToSource(at));
+            if (open)
+                openGroups_.insert(path);
+            else
+                openGroups_.erase(path);
+        };
+    };
+    connect(view_, &QTreeView::expanded, this, track(true));
+    connect(view_, &QTreeView::collapsed, this, track(false));
     // A rename (or its undo) keeps the tree's shape and updates the labels in place; the
     // selection is the same object under its new name, and everyone who follows it by
     // name (properties, notes, the viewport's box) must hear the new one.
@@ -101,20 +120,22 @@ SceneDock::SceneDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
 }
 
 void SceneDock::rememberTreeState() {
-    expanded_.clear();
     selectedBefore_.reset();
     if (selectedSource().isValid())
         selectedBefore_ = model_->pathOf(selectedSource());
-    auto visit = [&](auto&& self, const QModelIndex& parent) -> void {
-        for (int r = 0; r < proxy_->rowCount(parent); ++r) {
-            const QModelIndex at = proxy_->index(r, 0, parent);
-            if (!view_->isExpanded(at))
-                continue;
-            expanded_.push_back(model_->pathOf(proxy_->mapToSource(at)));
-            self(self, at);
-        }
-    };
-    visit(visit, QModelIndex());
+}
+
+void SceneDock::applyOpenGroups() {
+    applyingOpenGroups_ = true;
+    if (!filter_->text().isEmpty()) {
+        view_->expandAll();
+    } else {
+        view_->collapseAll();
+        for (const ObjectPath& p : openGroups_)
+            if (const QModelIndex at = proxy_->mapFromSource(model_->indexOf(p)); at.isValid())
+                view_->expand(at);
+    }
+    applyingOpenGroups_ = false;
 }
 
 void SceneDock::restoreTreeState() {
@@ -126,11 +147,12 @@ void SceneDock::restoreTreeState() {
         auto it = follow->after.find(p);
         return it == follow->after.end() ? std::nullopt : it->second;
     };
-    for (const ObjectPath& p : expanded_)
+    std::set<ObjectPath> open;
+    for (const ObjectPath& p : openGroups_)
         if (std::optional<ObjectPath> now = after(p))
-            if (QModelIndex at = proxy_->mapFromSource(model_->indexOf(*now)); at.isValid())
-                view_->expand(at);
-    expanded_.clear();
+            open.insert(*now);
+    openGroups_ = std::move(open);
+    applyOpenGroups();
 
     const QString keep = selected_;
     selected_.clear();

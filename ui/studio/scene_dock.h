@@ -12,7 +12,7 @@
 #include <QTreeView>
 #include <QWidget>
 #include <optional>
-#include <vector>
+#include <set>
 
 #include "studio/scene_tree_model.h"
 
@@ -37,7 +37,6 @@ public:
     QAction* renameAction() const { return renameAction_; }
 
 public Q_SLOTS:
-    /// Selects the object with this display name (empty clears the selection).
     /// Selects the object called `name` (empty: none). False when no object has that name.
     bool selectObject(const QString& name);
 
@@ -51,6 +50,8 @@ private:
     /// After a rebuild: the same groups open and the same object selected, where the edit
     /// took them (StudioDocument::lastFollow); an edit that added one object selects it.
     void restoreTreeState();
+    /// Opens the groups of openGroups_ and closes the others; with a filter, opens all.
+    void applyOpenGroups();
     void selectPath(const ObjectPath& path);
 
     StudioDocument* doc_;
@@ -59,9 +60,12 @@ private:
     QTreeView* view_;
     QLineEdit* filter_;
     QString selected_;
-    /// Across a rebuild of the tree (modelAboutToBeReset to modelReset): the groups that
-    /// were open and the object that was selected, by their paths before.
-    std::vector<ObjectPath> expanded_;
+    /// The groups the user has open, by their paths: kept while a filter hides them or
+    /// opens others, and taken along by every edit (restoreTreeState).
+    std::set<ObjectPath> openGroups_;
+    bool applyingOpenGroups_ = false;
+    /// Across a rebuild of the tree (modelAboutToBeReset to modelReset): the object that
+    /// was selected, by its path before.
     std::optional<ObjectPath> selectedBefore_;
     QAction* duplicateAction_;
     QAction* deleteAction_;
