@@ -226,16 +226,16 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
     return true;
 }
 
-float InterpRenderer::scaleOf(const Color& size) {
+float scaleOf(const Color& size) {
     return std::nextafter(float(largest(size)), std::numeric_limits<float>::infinity());
 }
 
-bool InterpRenderer::keptWithin(const PixelRecord& r, const Color& radiance) {
+bool keptWithin(const PixelRecord& r, const Color& radiance) {
     return double(r.scale) <= kKeptRange * std::max(largest(radiance), kTau);
 }
 
-Color InterpRenderer::recordedRadiance(const Scene& scene, const PixelRecord& r,
-                                       const PixelLightPart* parts, int lights) {
+Color recordedRadiance(const Scene& scene, const PixelRecord& r, const PixelLightPart* parts,
+                       int lights) {
     if (r.kind == PixelRecord::Local) {
         const Color rho = toVec(r.rho);
         Color c = scene.settings().ambient * rho;
