@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <new>
+#include <numeric>
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/enumerable_thread_specific.h>
@@ -501,8 +502,10 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         camera, EyeDirections(camera), table, !out.ids.empty(), reuse, recording, pixelLights, out,
         used};
     std::vector<TileTotals> totals(tiles);
+    tracer_->setCancel(cancel);
     forEachTile(w, h, options, observer, cancel,
                 [&](const Tile& t) { TileWork(*this, work, t, totals[t.index]).run(); });
+    tracer_->setCancel(nullptr);
     for (const TileTotals& t : totals) {
         out.frame.rays += t.rays;
         for (size_t p = 0; p < t.seconds.size(); ++p) out.pathSeconds[p] += t.seconds[p];
@@ -533,11 +536,32 @@ InterpFrame InterpRenderer::render(const Camera& camera, const RenderOptions& op
         }
     }
     arenaExecute(after, [&] { rememberCoveredCells(used, out); });
+    if ((out.treesCutShort = tracer_->truncated()))
+        forgetEverything("a cancelled frame cut ray trees short");
     // Between frames, no walker running: measure the cache and sweep it if over the cap.
     // The cells just used were touched this frame, so lastCells_ stays valid.
     out.memory = finishFrame();
     out.frame.wallMs = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     return out;
+}
+
+void InterpRenderer::forgetEverything(const std::string& why) {
+    // As an edit that changed every object (applyEdit), onto the same scene: every tree,
+    // interpolant, sample and pixel record goes, and the next frame builds afresh.
+    SceneChange change;
+    change.everything = why;
+    change.objectMap.assign(trees_.size(), -1);
+    change.shadingChanged.assign(trees_.size(), true);
+    change.diffuseOnly.assign(trees_.size(), false);
+    change.localOnly.assign(trees_.size(), false);
+    change.materialMap.resize(scene_->materials().size());
+    std::iota(change.materialMap.begin(), change.materialMap.end(), 0);
+    change.lights.assign(scene_->lights().size(), SceneChange::LightChange::None);
+    change.lightMap.resize(scene_->lights().size());
+    std::iota(change.lightMap.begin(), change.lightMap.end(), 0);
+    change.textureMap.resize(scene_->textures().size());
+    std::iota(change.textureMap.begin(), change.textureMap.end(), 0);
+    applyEdit(*scene_, change);
 }
 
 InterpTotals InterpRenderer::totals() const {

@@ -231,6 +231,9 @@ struct InterpFrame {
     /// roughness, none.
     std::uint64_t relitPixels = 0;
     double reuseSeconds = 0.0;  ///< thread time spent taking them (not in pathSeconds)
+    /// The frame's cancel cut ray trees short (WhittedTracer::truncated), so every
+    /// interpolant, sample and pixel record was dropped after it (forgetEverything).
+    bool treesCutShort = false;
 };
 
 /// Totals since the renderer was made (interpolants live across frames).
@@ -392,6 +395,10 @@ private:
     /// the bound fails or no longer holds.
     bool boundTextured(Interpolant& in) const;
 
+    /// Drops every tree, interpolant, sample and pixel record (as an edit that changed every
+    /// object, onto the same scene). After a frame whose cancel cut ray trees short
+    /// (WhittedTracer::truncated): what it built may hold radiance that is not base's.
+    void forgetEverything(const std::string& why);
     /// Starts a frame: advances the stamp that cells and samples are touched with.
     void beginFrame();
     /// Ends a frame (no walker running): measures the cache and sweeps it if over the cap.

@@ -22,7 +22,7 @@ FrameResult renderBase(const Scene& scene, const Camera& camera, const RenderOpt
     result.image = Image(w, h);
     // One counter per tile, summed in tile order afterwards: no sharing, no atomics.
     std::vector<RayCounts> tileRays(tileCount(w, h, options.tileSize));
-    const WhittedTracer tracer(scene);
+    const WhittedTracer tracer(scene, cancel);  // a cancelled frame's deep trees end early
     forEachTile(w, h, options, observer, cancel, [&](const Tile& t) {
         RayCounts& counts = tileRays[t.index];
         for (int j = t.y0; j < t.y1; ++j)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "render/renderer.h"
 #include "render/shading.h"
 
 namespace irt {
@@ -161,6 +162,10 @@ Color WhittedTracer::shade(const Ray& ray, const Hit& hit, int depth, RayCounts&
     Color c = shadeLocal(hit, I, N, counts, record);
     if (depth >= scene_.settings().maxDepth)
         return c;
+    if (depth >= kCancelPollDepth && cancel_ && cancel_->cancelled()) {
+        truncated_.store(true, std::memory_order_relaxed);
+        return c;
+    }
 
     const Material& m = scene_.materials()[hit.material];
     Color kr = m.reflect;

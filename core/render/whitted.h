@@ -6,6 +6,7 @@
 // slow path's shader.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -76,9 +77,27 @@ Color diffuseReflectance(const Scene& scene, int material, const Vec2& uv);
 /// (SPEC 8, light re-weighting). Empty when no light reaches any node.
 std::vector<Color> unitRadianceByLight(const ShadeRecord& record, const Scene& scene);
 
+class CancelToken;
+
+/// Rays this deep or deeper poll the tracer's cancel token. A frame is cancelled between
+/// tiles, and one tile of trees that double at every level down to a deep max_depth (glass
+/// inside glass at 40) would otherwise run for hours; a tree above this depth has at most
+/// 2^11 rays, and no bundled scene reaches it.
+inline constexpr int kCancelPollDepth = 10;
+
 class WhittedTracer {
 public:
-    explicit WhittedTracer(const Scene& scene) : scene_(scene) {}
+    /// `cancel` (may be null): once it is cancelled, a ray at kCancelPollDepth or deeper is
+    /// shaded locally and its children are not traced, so a cancelled frame ends soon
+    /// whatever its trees; truncated() then tells that a result was cut short.
+    explicit WhittedTracer(const Scene& scene, const CancelToken* cancel = nullptr)
+        : scene_(scene), cancel_(cancel) {}
+
+    /// The cancel token that cuts deep ray trees short (null: none). Between frames only.
+    void setCancel(const CancelToken* cancel) { cancel_ = cancel; }
+    /// Whether a ray tree was cut short by the cancel token since the tracer was made: the
+    /// radiance it gave (and any record of it) is not the base tracer's.
+    bool truncated() const { return truncated_.load(std::memory_order_relaxed); }
 
     /// Radiance along an eye ray (counted as one eye ray).
     Color traceEye(const Ray& ray, RayCounts& counts) const;
@@ -117,6 +136,8 @@ public:
 
 private:
     const Scene& scene_;
+    const CancelToken* cancel_ = nullptr;
+    mutable std::atomic<bool> truncated_{false};
 };
 
 }  // namespace irt

@@ -6,6 +6,7 @@
 // file is no edit, and a scene that cannot be built is reported once and renders again once undone
 // or fixed on disk (F5).
 #include <algorithm>
+#include <memory>
 
 #include <QApplication>
 #include <QDir>
@@ -184,6 +185,23 @@ private Q_SLOTS:
         auto* bar = s.window.statusBar()->findChild<QProgressBar*>();
         QVERIFY(bar);
         QVERIFY(!bar->isVisible());
+    }
+
+    void aSceneWhoseTreesNeverEndStopsWhenAsked() {
+        // Glass in glass around the eye at max_depth 40, 2^41 rays a pixel: the cancel came
+        // only between tiles, so after an undo to a shallow depth the viewport never rendered
+        // again, and closing the window hung (the UX review).
+        auto s = std::make_unique<Studio>(
+            QStringLiteral(IRT_SOURCE_DIR "/tests/data/good_scenes/nested_glass_deep.json"));
+        QTest::qWait(300);  // the first frame is deep in its trees
+        StudioDocument* doc = s->window.document();
+        const int from = int(s->stats->count());
+        QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/settings/max_depth", 3), "shallow"));
+        QVERIFY(s->settle(from));
+        // Deep again, and the window goes while it renders: its render thread must stop.
+        QVERIFY(doc->applyEdit(setValuePatch(doc->json(), "/settings/max_depth", 40), "deep"));
+        QTest::qWait(300);
+        s.reset();
     }
 
     void openingAFileIsNoEdit() {

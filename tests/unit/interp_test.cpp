@@ -3,9 +3,11 @@
 // image is the same for any thread count, interpolants are actually used where radiance is
 // smooth, the cost model's footprint matches the pixels whose eye rays lie in a cell, and
 // the verify metric counts what SPEC 9 says.
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -133,6 +135,46 @@ TEST(Interp, ARayTreeTooLargeToRecordIsTracedNotKept) {
     EXPECT_GT(f.paths[size_t(PixelPath::Interpolate)], 0u);  // the floor away from them
     // Unbounded, the trees took 12 MB here (110 000 of them).
     EXPECT_LT(r.memory().rayTrees.live, std::size_t(4) << 20);
+}
+
+TEST(Interp, AFrameWhoseCancelCutTreesShortKeepsNothingOfThem) {
+    // Glass in glass around the eye, down to max_depth 40 (render_test.cpp's scene), and a
+    // floor inside the inner sphere whose pixels build interpolants while the glass pixels
+    // run (the first tiles, whose thread stays in them). The frame comes back once
+    // cancelled, and a result its cut trees gave is not base's, so nothing of it is kept.
+    SceneDescription d = loadScene(IRT_SOURCE_DIR "/tests/data/good_scenes/nested_glass_deep.json");
+    ObjectDesc floor;
+    floor.name = "floor";
+    floor.material = "matte";
+    floor.shape = PolygonDesc{
+        {{-0.65, -0.3, -0.65}, {-0.65, -0.3, 0.65}, {0.65, -0.3, 0.65}, {0.65, -0.3, -0.65}}};
+    d.materials["matte"] = MaterialDesc{};
+    d.objects.push_back(floor);
+    d.camera.target = Vec3(0, -0.7, -1);  // the floor in the lower two thirds, glass above
+    const Scene scene(d);
+    const Camera camera(d.camera, 32, 24);
+    InterpOptions o = smallImageOptions();
+    o.minPixels = 4;
+    o.reusePixels = true;
+    InterpRenderer r(scene, o);
+    CancelToken cancel;
+    std::thread stopper([&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        cancel.cancel();
+    });
+    RenderOptions two;
+    two.threads = 2;
+    two.tileSize = 4;
+    const InterpFrame f = r.render(camera, two, nullptr, &cancel);
+    stopper.join();
+    EXPECT_TRUE(f.frame.cancelled);
+    // The glass tiles never end, so the cancel found a tree at least kCancelPollDepth deep.
+    EXPECT_TRUE(f.treesCutShort);
+    // The floor's pixels built interpolants (invalid ones: the spheres' boxes lie in every
+    // shadow shaft), so the cache held them until the end of the frame.
+    EXPECT_GT(r.totals().interpolantsBuilt, 0u);
+    EXPECT_EQ(r.census().payloads, 0u);
+    EXPECT_EQ(r.memory().samples.live, InterpRenderer(scene, o).memory().samples.live);
 }
 
 TEST(Interp, ARadianceBeyondAFloatIsStoredAsTheLargestFloat) {

@@ -4,12 +4,14 @@
 // internal reflection, maximum depth, and thread-count independence.
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <optional>
 #include <random>
+#include <thread>
 #include <utility>
 #include <variant>
 
@@ -465,6 +467,58 @@ TEST(BaseTracer, CancelStopsEarly) {
     const FrameResult f = renderBase(scene, Camera(d.camera, 64, 64), {}, nullptr, &cancel);
     EXPECT_TRUE(f.cancelled);
     EXPECT_EQ(f.rays.eye, 0u);
+}
+
+// Glass inside glass inside glass, the eye inside: every ray reflects and refracts down to
+// max_depth 40, 2^41 rays a pixel. The cancel token was polled only between tiles, so Esc,
+// an undo or closing the studio waited for hours (the studio review).
+const fs::path kNestedGlass = IRT_SOURCE_DIR "/tests/data/good_scenes/nested_glass_deep.json";
+
+TEST(BaseTracer, ACancelEndsATreeThatDoublesAtEveryLevel) {
+    SceneDescription d = loadScene(kNestedGlass);
+    const Ray ray = Camera(d.camera, 16, 12).eyeRay(8, 6);
+    {
+        const Scene scene(d);
+        CancelToken cancel;
+        cancel.cancel();
+        const WhittedTracer tracer(scene, &cancel);
+        RayCounts counts;
+        tracer.radiance(ray, 0, counts);
+        EXPECT_TRUE(tracer.truncated());
+        // Cut at kCancelPollDepth, where the tree has doubled at every level on the way.
+        EXPECT_LE(counts.secondary, std::uint64_t(2) << kCancelPollDepth);
+        EXPECT_GE(counts.secondary, std::uint64_t(1) << (kCancelPollDepth - 1));
+    }
+    // Not cancelled, nothing is cut, below the depth that polls or past it.
+    for (int depth : {kCancelPollDepth - 2, kCancelPollDepth + 2}) {
+        d.settings.maxDepth = depth;
+        const Scene scene(d);
+        CancelToken cancel;
+        const WhittedTracer tracer(scene, &cancel);
+        const WhittedTracer plain(scene);
+        RayCounts a, b;
+        EXPECT_EQ(tracer.radiance(ray, 0, a), plain.radiance(ray, 0, b));
+        EXPECT_FALSE(tracer.truncated());
+        EXPECT_EQ(a.secondary, b.secondary);
+        if (depth > kCancelPollDepth)  // more than a tree cut at the polling depth holds
+            EXPECT_GT(a.secondary, std::uint64_t(2) << kCancelPollDepth);
+    }
+}
+
+TEST(BaseTracer, ACancelledFrameOfEndlessTreesComesBack) {
+    const SceneDescription d = loadScene(kNestedGlass);
+    const Scene scene(d);
+    CancelToken cancel;
+    std::thread stopper([&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        cancel.cancel();
+    });
+    RenderOptions two;
+    two.threads = 2;
+    // Without the cut this returns in about a day.
+    const FrameResult f = renderBase(scene, Camera(d.camera, 16, 12), two, nullptr, &cancel);
+    stopper.join();
+    EXPECT_TRUE(f.cancelled);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <QStringList>
 
 #include "render/camera.h"
+#include "render/renderer.h"
 #include "render/whitted.h"
 
 namespace irt::ui {
@@ -57,6 +58,9 @@ void describe(const Scene& scene, const ShadeRecord& r, const QString& indent, Q
 
 const char* kFacePairNames[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
 
+/// The most nodes of a ray tree an inspection records.
+constexpr int kInspectedNodes = 64;
+
 }  // namespace
 
 QString pickObject(const Scene& scene, const CameraDesc& camera, int width, int height, double x,
@@ -80,13 +84,24 @@ PixelReport inspectPixel(const ViewportFrame& frame, int x, int y) {
     const Camera camera(frame.camera, image.width(), image.height());
     const Ray ray = camera.eyeRay(x, y);
 
-    WhittedTracer tracer(scene);
+    // On the GUI thread: a tree that doubles at every level (glass in glass) to a deep
+    // max_depth would never end, so it stops at kCancelPollDepth (a token cancelled from
+    // the start) and records its first kInspectedNodes nodes.
+    CancelToken cut;
+    cut.cancel();
+    const WhittedTracer tracer(scene, &cut);
     RayCounts counts;
     ShadeRecord record;
+    int nodesLeft = kInspectedNodes;
+    record.nodesLeft = &nodesLeft;
     tracer.radiance(ray, 0, counts, &record);
     r.object = objectName(scene, record.object);
     QStringList tree;
     describe(scene, record, "", tree);
+    if (tracer.truncated() || nodesLeft < 0)
+        tree << QString("(the tree goes on: shown to depth %1, %2 nodes at most)")
+                    .arg(kCancelPollDepth)
+                    .arg(kInspectedNodes);
     r.rayTree = tree.join('\n');
 
     const size_t index = size_t(y) * size_t(image.width()) + size_t(x);
