@@ -27,6 +27,7 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QToolButton>
 #include <QUndoStack>
 #include <QWheelEvent>
 #include <cmath>
@@ -243,6 +244,30 @@ private Q_SLOTS:
                         Qt::ControlModifier | Qt::ShiftModifier);
         QCOMPARE(undo->index(), 1);
         QCOMPARE(radiusNow(), 0.7);
+    }
+
+    void aValueTypedBeforeDuplicateIsCommittedFirst() {
+        // The Scene panel's buttons took no focus on a click, so the typed 2 was never
+        // committed: the copy had the old radius, and the typing was lost (the UX review).
+        MainWindow window;
+        QVERIFY(showTheBall(window));
+        QApplication::setActiveWindow(&window);
+        QDoubleSpinBox* radius = radiusField(window);
+        QVERIFY(radius);
+        radius->setFocus(Qt::TabFocusReason);
+        QTRY_VERIFY(radius->hasFocus());
+        radius->selectAll();
+        QTest::keyClicks(radius, "2");
+        QToolButton* duplicate = nullptr;
+        for (auto* b : window.sceneDock()->findChildren<QToolButton*>())
+            if (b->text() == "Duplicate")
+                duplicate = b;
+        QVERIFY(duplicate);
+        QTest::mouseClick(duplicate, Qt::LeftButton);
+        const auto& objects = window.document()->description().objects;
+        QCOMPARE(objects.size(), std::size_t(2));
+        QCOMPARE(std::get<SphereDesc>(objects[0].shape).radius, 2.0);
+        QCOMPARE(std::get<SphereDesc>(objects[1].shape).radius, 2.0);
     }
 
     void aRunOfStepsIsOneUndoStepAndTheWheelPassesAnUnfocusedField() {

@@ -83,6 +83,10 @@ SceneDock::SceneDock(StudioDocument* doc, QWidget* parent) : QWidget(parent), do
     duplicate->setToolTip(tr("Duplicate the selected object (Ctrl+D)"));
     remove->setToolTip(tr("Delete the selected object (Del)"));
 
+    // A tool button takes no focus on a click, so a value typed into Properties and not yet
+    // committed would stay typed while Duplicate copied or Delete removed the object, and
+    // then be lost; taking the focus commits it first, as every push button does.
+    for (QToolButton* b : {add, duplicate, remove}) b->setFocusPolicy(Qt::StrongFocus);
     auto* buttons = new QHBoxLayout;
     buttons->addWidget(add);
     buttons->addWidget(duplicate);
