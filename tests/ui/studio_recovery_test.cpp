@@ -7,6 +7,8 @@
 #include <csignal>
 
 #include <QApplication>
+#include <QDateTime>
+#include <QDir>
 #include <QFile>
 #include <QLockFile>
 #include <QMessageBox>
@@ -74,6 +76,13 @@ private Q_SLOTS:
         QVERIFY(QFile::exists(MainWindow::recoveryPath()));
         window.document()->newScene();
         window.autosave();
+        QVERIFY(!QFile::exists(MainWindow::recoveryPath()));
+        // Discarded work goes at once, not at the next tick: a crash before it (or autosave
+        // turned off) offered it back (the UX review).
+        QVERIFY(window.setCamera(c));
+        window.autosave();
+        QVERIFY(QFile::exists(MainWindow::recoveryPath()));
+        QVERIFY(window.openFile(kScenes + "sphere.json", false));
         QVERIFY(!QFile::exists(MainWindow::recoveryPath()));
     }
 
@@ -205,6 +214,44 @@ private Q_SLOTS:
             QCOMPARE(MainWindow::leftRecoveryFile(), kept);  // offered again
             QVERIFY(QFile::remove(kept));
         }
+    }
+
+    void workThatCannotLoadBesideAnOlderFileIsOfferedAgainToo() {
+        // recovery.json was taken, so the work went to a name no start looked at again,
+        // against the guide's "offered again at the next start" (the UX review).
+        const QString older = MainWindow::recoveryDir() + "/recovery.json";
+        {
+            QFile f(older);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("\n{\"older\": [ not json\n");
+            f.setFileTime(QDateTime::currentDateTime().addSecs(-60),
+                          QFileDevice::FileModificationTime);  // the other is newer
+        }
+        {
+            QFile f(MainWindow::recoveryPath());
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("\n{\"objects\": [ not json\n");
+        }
+        {
+            MainWindow window;
+            qunsetenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT");
+            window.show();
+            answerNextQuestion(QMessageBox::Yes);
+            QVERIFY(!window.offerRecovery());
+            qputenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT", "1");
+            QVERIFY(window.close());
+        }
+        const QStringList kept =
+            QDir(MainWindow::recoveryDir()).entryList({"recovery-kept-*.json"}, QDir::Files);
+        QCOMPARE(kept.size(), 1);
+        const QString keptPath = MainWindow::recoveryDir() + "/" + kept.front();
+        QVERIFY(readAll(keptPath).contains("objects"));
+        QVERIFY(readAll(older).contains("older"));
+        // Both are offered at the starts that follow, the newer first.
+        QCOMPARE(MainWindow::leftRecoveryFile(), keptPath);
+        QVERIFY(QFile::remove(keptPath));
+        QCOMPARE(MainWindow::leftRecoveryFile(), older);
+        QVERIFY(QFile::remove(older));
     }
 
     // The termination tests end the event loops with QCoreApplication::exit, as the studio

@@ -136,6 +136,11 @@ MainWindow::MainWindow(QWidget* parent)
         Q_EMIT documentReplaced(doc_->snapshot());
         requestPreview();
         updateTitle();
+        // The work that New, Open or a drop just discarded is not to be offered after a
+        // crash before the next autosave tick (or ever, with autosave off). A restored
+        // document is modified: its file stays.
+        if (!offeringRecovery_ && !doc_->isModified())
+            QFile::remove(recoveryPath());
     });
     connect(doc_, &StudioDocument::modifiedChanged, this, [this](bool) { updateTitle(); });
     connect(doc_, &StudioDocument::filePathChanged, this,

@@ -5,6 +5,7 @@
 // start of a file that a studio no longer running left, and the end of a session under a
 // signal (terminate), which writes the file at once and closes without asking.
 #include <QCoreApplication>
+#include <QDateTime>
 #include <QDir>
 #include <QFile>
 #include <QLockFile>
@@ -38,13 +39,14 @@ QString MainWindow::leftRecoveryFile() {
     // Newest first. A file of a studio still running is its own: that process holds the
     // lock named after it. The one named after this process was left by a dead process
     // that had the same pid (this one has written nothing yet); recovery.json, by an
-    // older studio.
+    // older studio, or work that could not be restored; recovery-kept-*.json, such work
+    // when recovery.json was taken.
     const QDir dir(recoveryDir());
     const QStringList names =
         dir.entryList({"recovery-*.json", "recovery.json"}, QDir::Files, QDir::Time);
     for (const QString& name : names) {
         const QString path = dir.filePath(name);
-        if (name == "recovery.json" || path == recoveryPath())
+        if (name == "recovery.json" || name.startsWith("recovery-kept-") || path == recoveryPath())
             return path;
         bool ok = false;
         const qint64 pid = name.mid(9, name.size() - 14).toLongLong(&ok);
@@ -133,8 +135,9 @@ bool MainWindow::offerRecovery() {
         QString kept = left;
         if (left == recoveryPath()) {
             kept = recoveryDir() + "/recovery.json";
-            if (QFile::exists(kept))
-                kept = left + ".unrecovered";  // not offered again, but kept
+            if (QFile::exists(kept))  // that one is offered first, then this
+                kept = recoveryDir() +
+                       QString("/recovery-kept-%1.json").arg(QDateTime::currentMSecsSinceEpoch());
             if (!QFile::rename(left, kept))
                 kept = left;
         }
