@@ -22,8 +22,10 @@
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QWheelEvent>
 
 #include "edit/scene_edits.h"
+#include "studio/attach_viewport.h"
 #include "studio/main_window.h"
 #include "studio/settings_dock.h"
 #include "studio/views_dock.h"
@@ -96,6 +98,36 @@ private Q_SLOTS:
         QCOMPARE(doc->undoStack()->count(), before + 2);
         doc->undoStack()->undo();
         QVERIFY(at(doc->description().camera, first));
+    }
+
+    void aDragIsOneStepHoweverLongItPausesAndTheWheelAfterItAnother() {
+        // Only a press or a flight began a step: a drag held still for a second became two
+        // steps, and a wheel notch soon after a drag joined the drag's (the UX review).
+        Studio s(kScenes + "sphere.json");
+        StudioDocument* doc = s.window.document();
+        auto* pane = s.viewport->findChild<ViewPane*>("viewportMainPane");
+        QVERIFY(pane);
+        const int before = doc->undoStack()->count();
+        const QPoint p0 = pane->rect().center();
+        QTest::mousePress(pane, Qt::LeftButton, {}, p0);
+        for (int k = 1; k <= 3; ++k) QTest::mouseMove(pane, p0 + QPoint(5 * k, 0));
+        QTest::qWait(kGesturePauseMs + 300);  // held still
+        for (int k = 4; k <= 6; ++k) QTest::mouseMove(pane, p0 + QPoint(5 * k, 0));
+        QTest::mouseRelease(pane, Qt::LeftButton, {}, p0 + QPoint(30, 0));
+        QCOMPARE(doc->undoStack()->count(), before + 1);
+        // A wheel notch at once: a step of its own, and the next notch joins it.
+        for (int k = 0; k < 2; ++k) {
+            QWheelEvent e(QPointF(p0), pane->mapToGlobal(QPointF(p0)), QPoint(), QPoint(0, 120),
+                          Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+            QApplication::sendEvent(pane, &e);
+        }
+        QCOMPARE(doc->undoStack()->count(), before + 2);
+        const CameraDesc dragged = [&] {
+            doc->undoStack()->undo();
+            return doc->description().camera;
+        }();
+        doc->undoStack()->undo();
+        QVERIFY(!(doc->description().camera == dragged));
     }
 
     void theObjectKeysActOnAnObjectPickedInTheViewport() {

@@ -151,17 +151,18 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                                .arg(r.bound)
                                .arg(r.cell.isEmpty() ? QString() : r.cell + "\n", r.rayTree));
         });
-    // Navigation is one undo step per gesture: a drag, a flight, or a run of wheel notches
-    // or of walking with no pause longer than kGesturePauseMs.
+    // Navigation is one undo step per gesture: a drag (held still as long as it may be), a
+    // flight, or a run of wheel notches or of walking with no pause longer than
+    // kGesturePauseMs; a move of another kind starts a step of its own.
     auto gesture = std::make_shared<int>(0);
     auto lastMove = std::make_shared<QElapsedTimer>();
     auto fresh = std::make_shared<bool>(true);
     QObject::connect(viewport, &ui::Viewport::navigationStarted, &window,
                      [fresh] { *fresh = true; });
     QObject::connect(viewport, &ui::Viewport::cameraChanged, &window,
-                     [&window, gesture, lastMove, fresh](const CameraDesc& camera) {
+                     [&window, viewport, gesture, lastMove, fresh](const CameraDesc& camera) {
                          if (std::exchange(*fresh, false) || !lastMove->isValid() ||
-                             lastMove->elapsed() > kGesturePauseMs)
+                             (!viewport->dragging() && lastMove->elapsed() > kGesturePauseMs))
                              ++*gesture;
                          lastMove->start();
                          window.setCamera(camera, *gesture);

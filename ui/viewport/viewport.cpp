@@ -257,6 +257,7 @@ void Viewport::flyTo(const irt::CameraDesc& camera) {
     endPlayback(false, "ended: the view flew elsewhere");
     flyFrom_ = camera_;
     flyTo_ = camera;
+    lastMove_ = Move::Flight;
     Q_EMIT navigationStarted();
     fly_.start();
 }

@@ -97,6 +97,8 @@ public:
     /// The size frames are rendered at: the main pane's size in pixels.
     QSize renderSize() const;
     bool walkMode() const { return walk_; }
+    /// A mouse button is held in a pane: a drag's pauses do not end its gesture.
+    bool dragging() const { return button_ != Qt::NoButton; }
     void setWalkMode(bool on);
     /// Stops rendering: the frame in flight is cancelled and the image on screen stays
     /// (renderStopped). The next camera move, edit, setting or renderAgain starts again.
@@ -140,7 +142,8 @@ Q_SIGNALS:
     /// The camera after the user navigated, or during flyTo; not after setCamera/setScene.
     void cameraChanged(const irt::CameraDesc& camera);
     /// A gesture began that moves the camera on its own: a mouse press in a pane (a drag may
-    /// follow) or a flight (flyTo). Its moves are one undo step, apart from those before it.
+    /// follow), a flight (flyTo), or the first wheel notch or walking step after another
+    /// kind of move. Its moves are one undo step, apart from those before it.
     void navigationStarted();
     /// After every frame shown.
     void frameStats(const irt::ui::ViewportStats& stats);
@@ -244,6 +247,12 @@ private:
     QPoint press_, last_;
     Qt::MouseButton button_ = Qt::NoButton;
     bool dragged_ = false;
+    /// The kind of the last move the user made, so that a move of another kind starts a
+    /// gesture of its own (navigationStarted).
+    enum class Move { None, Drag, Wheel, Walk, Flight };
+    Move lastMove_ = Move::None;
+    /// Notes a move of `kind`: one of another kind than the last starts a gesture.
+    void moveOfKind(Move kind);
     /// The camera path playing (playPath); no cameras: none.
     struct Playback {
         QString path;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <QKeyEvent>
 #include <QMouseEvent>
@@ -46,6 +47,11 @@ void Viewport::setWalkMode(bool on) {
     }
 }
 
+void Viewport::moveOfKind(Move kind) {
+    if (std::exchange(lastMove_, kind) != kind)
+        Q_EMIT navigationStarted();
+}
+
 void Viewport::walkStep() {
     const double dt = std::min(0.1, walkClock_.restart() / 1000.0);
     double f = 0, r = 0, u = 0;
@@ -63,6 +69,7 @@ void Viewport::walkStep() {
         u -= 1;
     if (f == 0 && r == 0 && u == 0)
         return;
+    moveOfKind(Move::Walk);
     // A quarter of the scene's diagonal per second at speed 1.
     moveCamera(walk(camera_, f, r, u, 0.25 * sceneSize() * settings_.navigationSpeed * dt), true);
 }
@@ -113,6 +120,7 @@ bool Viewport::eventFilter(QObject* watched, QEvent* event) {
             press_ = last_ = e->position().toPoint();
             button_ = e->button();
             dragged_ = false;
+            lastMove_ = Move::Drag;
             Q_EMIT navigationStarted();
             return true;
         }
@@ -142,6 +150,7 @@ bool Viewport::eventFilter(QObject* watched, QEvent* event) {
             if (e->button() != button_)
                 return true;
             button_ = Qt::NoButton;
+            lastMove_ = Move::None;  // whatever comes next is a gesture of its own
             if (!dragged_ && e->button() == Qt::LeftButton && pane == main_)
                 clicked(e->position().toPoint());
             return true;
@@ -150,8 +159,10 @@ bool Viewport::eventFilter(QObject* watched, QEvent* event) {
             auto* e = static_cast<QWheelEvent*>(event);
             fly_.stop();
             const double steps = e->angleDelta().y() / 120.0;
-            if (steps != 0.0)
+            if (steps != 0.0) {
+                moveOfKind(Move::Wheel);
                 moveCamera(dolly(camera_, steps, settings_.navigationSpeed), true);
+            }
             return true;
         }
         default:
