@@ -28,6 +28,10 @@ constexpr std::size_t kMaxPolygonVertices = 1024;
 /// The error bounds ε a scene (and --epsilon) may ask for: below 10⁻³ the bound ε·τ nears
 /// the images' own rounding (and at 10⁻³²² it is 0), above 10 it bounds nothing.
 constexpr double kMinEpsilon = 1e-3, kMaxEpsilon = 10.0;
+/// Colour components lie within [0, kMaxColor], so that each stays far inside a double's
+/// range; products of them (a light through a texture on a colour) may pass a float's, and
+/// an image stores such a radiance as the largest float (toPixel).
+constexpr double kMaxColor = 1e15;
 /// Keyframe numbers lie within ±kMaxKeyframe, so that a path's span and its default frame
 /// count stay exact.
 constexpr double kMaxKeyframe = 1e9;

@@ -22,11 +22,6 @@ namespace irt::detail {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-/// Colour components lie within [0, kMaxColor], so that each stays far inside a double's
-/// range; products of them (a light through a texture on a colour) may pass a float's, and
-/// an image stores such a radiance as the largest float (toPixel).
-constexpr double kMaxColor = 1e15;
-
 /// A JSON value and where it sits in the document.
 struct Value {
     const Json& j;

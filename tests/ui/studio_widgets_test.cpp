@@ -9,6 +9,7 @@
 #include <QColorDialog>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QStandardPaths>
 #include <QTest>
 #include <QTimer>
@@ -64,6 +65,32 @@ class StudioWidgetsTest : public QObject {
     Q_OBJECT
 private Q_SLOTS:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void fieldsTakeWhatTheSceneFormatTakes() {
+        // Fields held ±1e6 (colours 1e3) where the loader takes colours to 1e15: a radius
+        // of 5e6 showed 1000000 and one step wrote about that, and a lamp of colour 5000
+        // could be neither shown nor typed (the UX review).
+        Vec3Edit position;
+        position.setValue(Vec3(5e6, -5e6, 1.0));
+        auto fields = position.findChildren<QDoubleSpinBox*>();
+        QCOMPARE(fields.size(), 3);
+        QCOMPARE(fields[0]->value(), 5e6);
+        QCOMPARE(fields[1]->value(), -5e6);
+        ColorEdit lamp;
+        lamp.setValue(Color(5000.0, 2.0e14, 1.0));
+        auto colour = lamp.findChildren<QDoubleSpinBox*>();
+        QCOMPARE(colour.size(), 3);
+        QCOMPARE(colour[0]->value(), 5000.0);
+        QCOMPARE(colour[1]->value(), 2.0e14);
+        QCOMPARE(colour[0]->maximum(), kMaxColor);
+        // The range's ends do not widen a field past what -99999.999999 takes.
+        QDoubleSpinBox* wide = makeNumberField(-kFieldLimit, kFieldLimit, nullptr);
+        QDoubleSpinBox* narrow = makeNumberField(-99999.999999, 99999.999999, nullptr);
+        QVERIFY(wide->sizeHint().width() <= narrow->sizeHint().width());
+        QVERIFY(wide->minimumSizeHint().width() <= narrow->minimumSizeHint().width());
+        delete wide;
+        delete narrow;
+    }
 
     void theWheelPassesAnUnfocusedDropDown() {
         MainWindow window;

@@ -267,7 +267,7 @@ void PropertiesDock::buildRows() {
         const std::string pointer = base + "/" + pointerToken(key);
         const QString label = QString::fromStdString(key);
         if (value.is_number()) {
-            auto* field = makeNumberField(-1e6, 1e6, form_);
+            auto* field = makeNumberField(-kFieldLimit, kFieldLimit, form_);
             field->setValue(value.get<double>());
             connect(field, &QDoubleSpinBox::valueChanged, this,
                     [this, pointer, label, title](double v) {

@@ -4,6 +4,7 @@
 #include <QAction>
 #include <QColorDialog>
 #include <QDateTime>
+#include <QFontMetrics>
 #include <QHBoxLayout>
 #include <QKeyEvent>
 #include <QPointer>
@@ -229,6 +230,28 @@ QString NumberField::textFromValue(double value) const {
     if (text.endsWith(point))
         text.chop(point.size());
     return text == QLatin1String("-0") ? QStringLiteral("0") : text;
+}
+
+QSize NumberField::withoutRangeWidth(QSize hint) const {
+    // QAbstractSpinBox sizes the text for the longer of its range's ends, cut at 18
+    // characters.
+    const QFontMetrics metrics(font());
+    const auto width = [&](double v) {
+        return metrics.horizontalAdvance(textFromValue(v).left(18) + QLatin1Char(' '));
+    };
+    const int range = std::max(width(minimum()), width(maximum()));
+    const int typical = width(-99999.999999);
+    if (range > typical)
+        hint.rwidth() -= range - typical;
+    return hint;
+}
+
+QSize NumberField::sizeHint() const {
+    return withoutRangeWidth(QDoubleSpinBox::sizeHint());
+}
+
+QSize NumberField::minimumSizeHint() const {
+    return withoutRangeWidth(QDoubleSpinBox::minimumSizeHint());
 }
 
 QDoubleSpinBox* makeNumberField(double min, double max, QWidget* parent) {

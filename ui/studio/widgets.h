@@ -24,6 +24,7 @@
 
 #include "edit/scene_document.h"
 #include "scene/description.h"
+#include "scene/load.h"
 
 namespace irt::studio {
 
@@ -48,6 +49,11 @@ private:
     qint64 last_ = 0;  ///< ms since the epoch of the last step
 };
 
+/// The largest magnitude the studio's number fields take unless told otherwise: the scene
+/// format's limit on colours (kMaxColor), which no coordinate or size of a scene nears. A
+/// narrower range showed a larger value clamped, and its first step wrote the clamped value.
+inline constexpr double kFieldLimit = kMaxColor;
+
 /// A spin box that holds 6 decimals but shows no trailing zeros: 0.7 reads "0.7" and 1 reads
 /// "1", where QDoubleSpinBox writes "0.700000" and "1.000000". Its steps are FieldSteps, and
 /// the wheel steps it only while it has the focus (otherwise the panel under it scrolls).
@@ -57,11 +63,17 @@ public:
     explicit NumberField(QWidget* parent = nullptr);
     QString textFromValue(double value) const override;
     void stepBy(int steps) override;
+    /// Sized for the values a field shows, not for its range's ends (±kFieldLimit would
+    /// widen every field by four digits); a longer value scrolls in the field.
+    QSize sizeHint() const override;
+    QSize minimumSizeHint() const override;
 
 protected:
     void wheelEvent(QWheelEvent* event) override;
 
 private:
+    /// `hint` less what the range's ends take over a value like -99999.999999.
+    QSize withoutRangeWidth(QSize hint) const;
     FieldSteps steps_;
 };
 
@@ -152,7 +164,8 @@ void addKeyFor(QWidget* widget, const QKeySequence& key, QAbstractButton* button
 class Vec3Edit : public QWidget {
     Q_OBJECT
 public:
-    explicit Vec3Edit(QWidget* parent = nullptr, double min = -1e6, double max = 1e6);
+    explicit Vec3Edit(QWidget* parent = nullptr, double min = -kFieldLimit,
+                      double max = kFieldLimit);
     Vec3 value() const;
     void setValue(const Vec3& v);
 
@@ -168,7 +181,7 @@ class ColorEdit : public QWidget {
     Q_OBJECT
 public:
     /// `max`: the largest component the fields take (a fraction such as k_r: 1).
-    explicit ColorEdit(QWidget* parent = nullptr, double max = 1e3);
+    explicit ColorEdit(QWidget* parent = nullptr, double max = kMaxColor);
     Color value() const { return fields_->value(); }
     void setValue(const Color& c);
     /// The colour the picker offers for `c` (display values, its largest component at most
