@@ -79,6 +79,11 @@ ObjectDesc SceneReader::object(const Value& v, int depth, bool materialAbove, bo
     ObjectDesc o;
     if (auto n = optional(v, "name")) {
         o.name = name(*n);
+        // The studio, irt-studio --select and the notes name an unnamed object by its place.
+        if (o.name.starts_with("objects["))
+            fail(n->path,
+                 "an object name may not begin with \"objects[\", which names an "
+                 "unnamed object by its place (objects[2].children[0])");
         auto [it, inserted] = objectNames_.emplace(o.name, n->path.str());
         if (!inserted)
             fail(n->path,

@@ -165,6 +165,8 @@ const BadScene kBadScenes[] = {
      "objects[0].children[1].children[1].type", 11, 18, ""},
     {"duplicate_object_name", "duplicate object name \"a\" (first used at objects[0].name)",
      "objects[1].children[0].name", 9, 16, ""},
+    {"object_name_of_a_place", "an object name may not begin with \"objects[\"", "objects[1].name",
+     7, 14, ""},
     {"duplicate_light_name", "duplicate light name \"l\" (first used at lights[0].name)",
      "lights[1].name", 7, 14, ""},
     {"duplicate_view_name", "duplicate view name \"v\"", "views[1].name", 7, 14, ""},
