@@ -400,11 +400,13 @@ irt_cli_test(render.interrupted 130 "interrupted; nothing written" render
              KEEP ${IRT_CLI_OUT}/render-interrupted.png)
 # Glass in glass around the eye at max_depth 40 (2^41 rays a pixel): the tracer polls the
 # cancel token deep in its trees, so Ctrl+C ends the render, base or interp, within a tile.
+# The signal comes 3 s in, well after the handler is in place on a loaded machine (at 1 s a
+# loaded CI machine was still starting irt, and the default action ended it silently).
 foreach(mode base interp)
     irt_cli_test(render.interrupted_endless_trees_${mode} 130 "interrupted; nothing written"
                  render ${CMAKE_CURRENT_SOURCE_DIR}/data/good_scenes/nested_glass_deep.json
                  --mode ${mode} --quiet --out ${IRT_CLI_OUT}/render-endless-${mode}.png
-                 INTERRUPT 1 ABSENT ${IRT_CLI_OUT}/render-endless-${mode}.png)
+                 INTERRUPT 3 ABSENT ${IRT_CLI_OUT}/render-endless-${mode}.png)
 endforeach()
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-stats-missing)
 irt_cli_test(walk.stats_folder_missing 2 "--stats: folder '[^']*no/such' does not exist" walk
