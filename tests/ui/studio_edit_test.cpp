@@ -48,6 +48,19 @@ double meanRadiance(const SceneDescription& desc) {
     for (const auto& p : f.image.pixels()) sum += p.x + p.y + p.z;
     return sum / double(f.image.pixels().size());
 }
+
+/// A window with shadows.json open, and its Scene panel's tree.
+struct ShadowsTree {
+    MainWindow window;
+    bool opened = window.openFile(kScenes + "shadows.json", false);
+    StudioDocument* doc = window.document();
+    SceneDock* dock = window.sceneDock();
+    QTreeView* view = dock->view();
+    /// The tree's row of the object at `p`.
+    QModelIndex row(const ObjectPath& p) const {
+        return dock->proxy()->mapFromSource(dock->model()->indexOf(p));
+    }
+};
 }  // namespace
 
 class StudioEditTest : public QObject {
@@ -118,14 +131,13 @@ private Q_SLOTS:
         // Unnamed objects go by their place; after a move, an add or a delete above them
         // that place is another object's. The UX review moved the sphere at
         // objects[3].children[1] into the grating, and the selection landed on a cylinder.
-        MainWindow window;
-        QVERIFY(window.openFile(kScenes + "shadows.json", false));
-        StudioDocument* doc = window.document();
-        SceneDock* dock = window.sceneDock();
-        QTreeView* view = dock->view();
-        auto proxyOf = [&](const ObjectPath& p) {
-            return dock->proxy()->mapFromSource(dock->model()->indexOf(p));
-        };
+        ShadowsTree t;
+        QVERIFY(t.opened);
+        MainWindow& window = t.window;
+        StudioDocument* doc = t.doc;
+        SceneDock* dock = t.dock;
+        QTreeView* view = t.view;
+        auto proxyOf = [&](const ObjectPath& p) { return t.row(p); };
         view->expand(proxyOf({3}));  // stalks
         view->expand(proxyOf({6}));  // table
         QVERIFY(window.selectObject("objects[3].children[1]"));
@@ -171,14 +183,12 @@ private Q_SLOTS:
     void theFilterKeepsTheOpenGroupsItHides() {
         // A filter hid the open stalks group; a rebuild meanwhile (any edit) walked only
         // the rows shown, and the group came back closed when the filter was cleared.
-        MainWindow window;
-        QVERIFY(window.openFile(kScenes + "shadows.json", false));
-        StudioDocument* doc = window.document();
-        SceneDock* dock = window.sceneDock();
-        QTreeView* view = dock->view();
-        auto proxyOf = [&](const ObjectPath& p) {
-            return dock->proxy()->mapFromSource(dock->model()->indexOf(p));
-        };
+        ShadowsTree t;
+        QVERIFY(t.opened);
+        StudioDocument* doc = t.doc;
+        SceneDock* dock = t.dock;
+        QTreeView* view = t.view;
+        auto proxyOf = [&](const ObjectPath& p) { return t.row(p); };
         view->expand(proxyOf({3}));  // stalks
         QVERIFY(!view->isExpanded(proxyOf({6})));
         dock->filter()->setText("table_leg");

@@ -21,6 +21,12 @@ inline QByteArray readAll(const QString& path) {
     return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
 }
 
+/// Writes `bytes` to the file at `path`, replacing it; false when it cannot.
+inline bool writeAll(const QString& path, const QByteArray& bytes) {
+    QFile f(path);
+    return f.open(QIODevice::WriteOnly) && f.write(bytes) == bytes.size();
+}
+
 /// Answers the next modal question with `button` once it is up; *asked says whether one came,
 /// and *text what it asked.
 inline void answerNextQuestion(QMessageBox::StandardButton button, bool* asked = nullptr,

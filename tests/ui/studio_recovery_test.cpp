@@ -32,6 +32,18 @@ namespace {
 const QString& kScenes = testing::kSceneDir;
 using testing::answerNextQuestion;
 using testing::readAll;
+using testing::writeAll;
+
+/// Shows `window` and answers Yes to its question about work left by a crash (the tests
+/// otherwise keep it from asking); what offerRecovery returned.
+bool recoverAnsweringYes(MainWindow& window) {
+    qunsetenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT");
+    window.show();
+    answerNextQuestion(QMessageBox::Yes);
+    const bool restored = window.offerRecovery();
+    qputenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT", "1");
+    return restored;
+}
 }  // namespace
 
 class StudioRecoveryTest : public QObject {
@@ -192,17 +204,9 @@ private Q_SLOTS:
         const QString older = MainWindow::recoveryDir() + "/recovery.json";
         QFile::remove(older);
         for (const QString& path : {left, MainWindow::recoveryPath()}) {
-            {
-                QFile f(path);
-                QVERIFY(f.open(QIODevice::WriteOnly));
-                f.write("\n{\"objects\": [ not json\n");
-            }
+            QVERIFY(writeAll(path, "\n{\"objects\": [ not json\n"));
             MainWindow window;
-            qunsetenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT");
-            window.show();
-            answerNextQuestion(QMessageBox::Yes);
-            QVERIFY(!window.offerRecovery());
-            qputenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT", "1");
+            QVERIFY(!recoverAnsweringYes(window));
             auto* error = window.findChild<QMessageBox*>("errorBox");
             QVERIFY(error);
             const QString kept = path == left ? left : older;
@@ -227,18 +231,10 @@ private Q_SLOTS:
             f.setFileTime(QDateTime::currentDateTime().addSecs(-60),
                           QFileDevice::FileModificationTime);  // the other is newer
         }
-        {
-            QFile f(MainWindow::recoveryPath());
-            QVERIFY(f.open(QIODevice::WriteOnly));
-            f.write("\n{\"objects\": [ not json\n");
-        }
+        QVERIFY(writeAll(MainWindow::recoveryPath(), "\n{\"objects\": [ not json\n"));
         {
             MainWindow window;
-            qunsetenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT");
-            window.show();
-            answerNextQuestion(QMessageBox::Yes);
-            QVERIFY(!window.offerRecovery());
-            qputenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT", "1");
+            QVERIFY(!recoverAnsweringYes(window));
             QVERIFY(window.close());
         }
         const QStringList kept =
