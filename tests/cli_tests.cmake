@@ -201,6 +201,13 @@ endif()
 irt_cli_test(stats_is_a_pipe 2 "--stats: '[^']*stats.fifo' is not a regular file" render
              ${IRT_SCENES}/sphere.json --size 8x8 --out ${IRT_CLI_OUT}/stats_is_a_pipe.png
              --stats ${IRT_CLI_OUT}/stats.fifo KEEP ${IRT_CLI_OUT}/stats_is_a_pipe.png)
+# A debug view's name, made from --out's, that is the scene file itself: refused before
+# anything is written (it overwrote the scene with a PNG).
+file(COPY_FILE ${IRT_SCENES}/sphere.json ${IRT_CLI_OUT}/scene_as_view.paths.png)
+irt_cli_test(debug_view_is_the_scene 2 "--debug-view paths: '[^']*scene_as_view.paths.png' is the input file"
+             render ${IRT_CLI_OUT}/scene_as_view.paths.png --mode interp --size 16x12
+             --out ${IRT_CLI_OUT}/scene_as_view.png --debug-view paths
+             ABSENT ${IRT_CLI_OUT}/scene_as_view.png)
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/debug_view_folder.error.png)
 irt_cli_test(debug_view_is_folder 2 "--debug-view error: '[^']*debug_view_folder.error.png' is a folder"
              render ${IRT_SCENES}/sphere.json --size 8x8 --mode interp

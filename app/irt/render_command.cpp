@@ -77,6 +77,7 @@ int runRender(const RenderArgs& args) {
     // Every output is checked before any is written: a failure leaves them all as they were.
     for (const std::string& view : args.debugViews) {
         requireWritableFile("--debug-view " + view, debugViewPath(out, view));
+        requireNotAnInput("--debug-view " + view, debugViewPath(out, view), {args.scene});
         if (!args.stats.empty())
             requireDistinct("--stats", args.stats, "--debug-view " + view,
                             debugViewPath(out, view));
