@@ -87,8 +87,24 @@ if(IRT_BUILD_STUDIO AND TARGET irt-studio)
     add_test(NAME ui.screenshot_into_a_missing_folder
         COMMAND ${CMAKE_COMMAND}
             "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/../scenes/sphere.json|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/no_such_folder/shot.png"
-            -DCODE=2 "-DREGEX=--screenshot: cannot write .*shot.png: its folder does not exist"
+            -DCODE=2 "-DREGEX=--screenshot: cannot write .*shot.png.: its folder does not exist"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+    # A pipe (opening it for writing waited for a reader for ever) and a name of no image
+    # type are refused before anything renders.
+    set(pipe_shot ${CMAKE_CURRENT_BINARY_DIR}/shot-pipe.png)
+    if(NOT EXISTS ${pipe_shot})
+        execute_process(COMMAND mkfifo ${pipe_shot})
+    endif()
+    add_test(NAME ui.screenshot_into_a_pipe
+        COMMAND ${CMAKE_COMMAND}
+            "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/../scenes/sphere.json|--screenshot|${pipe_shot}"
+            -DCODE=2 "-DREGEX=--screenshot: cannot write .*shot-pipe.png.: it is not a regular file"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+    add_test(NAME ui.screenshot_of_no_image_type
+        COMMAND ${CMAKE_COMMAND}
+            "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/../scenes/sphere.json|--screenshot|${CMAKE_CURRENT_BINARY_DIR}/shot.txt"
+            -DCODE=2 "-DREGEX=--screenshot: cannot write .*shot.txt.: its extension names no image type"
+            -DABSENT=${CMAKE_CURRENT_BINARY_DIR}/shot.txt -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
     # A --select name that no object has is a bad flag too, not a silent no-op.
     add_test(NAME ui.select_an_unknown_object
         COMMAND ${CMAKE_COMMAND}
@@ -102,7 +118,8 @@ if(IRT_BUILD_STUDIO AND TARGET irt-studio)
             "-DCMD=$<TARGET_FILE:irt-studio>|${CMAKE_CURRENT_SOURCE_DIR}/../scenes/sphere.json|--debug-view|spans|--screenshot|${spans_shot}"
             -DCODE=0 -DWROTE=${spans_shot} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
     set_tests_properties(ui.screenshot_of_a_bad_scene ui.studio_bad_flag
-        ui.screenshot_into_a_missing_folder ui.select_an_unknown_object
+        ui.screenshot_into_a_missing_folder ui.screenshot_into_a_pipe
+        ui.screenshot_of_no_image_type ui.select_an_unknown_object
         ui.screenshot_of_the_spans_view PROPERTIES LABELS ui
         TIMEOUT 60 ENVIRONMENT "QT_QPA_PLATFORM=offscreen;IRT_STUDIO_NO_AUTOSAVE_PROMPT=1")
     # A platform that does not start (an unreachable DISPLAY, an unknown QT_QPA_PLATFORM) is

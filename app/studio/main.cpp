@@ -17,6 +17,7 @@
 #include <QFileInfo>
 #include <QImageWriter>
 #include <QPainter>
+#include <QSaveFile>
 #include <QTimer>
 #include <cstdio>
 #include <cstdlib>
@@ -131,11 +132,25 @@ int main(int argc, char** argv) {
 
     if (parser.isSet(screenshot)) {
         // A folder that is not there is bad input: said before anything renders.
-        const QFileInfo target(parser.value(screenshot));
-        if (!target.absoluteDir().exists() || target.isDir()) {
-            std::fprintf(stderr, "irt-studio: --screenshot: cannot write %s: %s\n",
-                         qPrintable(parser.value(screenshot)),
-                         target.isDir() ? "it is a folder" : "its folder does not exist");
+        // So is a name without an image type, and a device or pipe (opening a pipe would
+        // wait for a reader for ever).
+        const QString name = parser.value(screenshot);
+        const QFileInfo target(name);
+        const QByteArray type = target.suffix().toLower().toLatin1();
+        const char* why = nullptr;
+        if (name.isEmpty())
+            why = "the name is empty";
+        else if (target.isDir())
+            why = "it is a folder";
+        else if (!target.absoluteDir().exists())
+            why = "its folder does not exist";
+        else if (target.exists() && !target.isFile())
+            why = "it is not a regular file (a device, pipe or socket is never replaced)";
+        else if (!QImageWriter::supportedImageFormats().contains(type))
+            why = "its extension names no image type the studio writes (use .png or .jpg)";
+        if (why) {
+            std::fprintf(stderr, "irt-studio: --screenshot: cannot write '%s': %s\n",
+                         qPrintable(name), why);
             return 2;
         }
     }
@@ -180,11 +195,17 @@ int main(int argc, char** argv) {
                     if (pane->isVisible() && pane->usesOpenGl())
                         p.drawImage(pane->mapTo(&window, QPoint(0, 0)), pane->grabPane());
             }
-            QImageWriter writer(file);
-            status = writer.write(shot.toImage()) ? 0 : 1;
-            if (status != 0)
-                std::fprintf(stderr, "irt-studio: cannot write %s: %s\n", qPrintable(file),
-                             qPrintable(writer.errorString()));
+            // Whole or not at all: an existing file is replaced only by a complete image.
+            QSaveFile out(file);
+            QImageWriter writer(&out, QFileInfo(file).suffix().toLower().toLatin1());
+            const bool written =
+                out.open(QIODevice::WriteOnly) && writer.write(shot.toImage()) && out.commit();
+            status = written ? 0 : 1;
+            if (!written)
+                std::fprintf(
+                    stderr, "irt-studio: cannot write %s: %s\n", qPrintable(file),
+                    qPrintable(out.error() != QFileDevice::NoError ? out.errorString()
+                                                                   : writer.errorString()));
             app.exit(status);
         };
         // Grab once the scene (not the empty start-up scene) has a refined frame on screen
