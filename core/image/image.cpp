@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <limits>
 #include <optional>
 #include <string>
@@ -220,6 +221,36 @@ Image readOpened(OIIO::ImageInput* in, const std::filesystem::path& path) {
     return img;
 }
 
+/// OpenImageIO's GIF reader allocates the canvas of the file's logical screen when it
+/// opens it, before its spec can be checked: a 29-byte GIF of 65535² asked for 4 GB. The
+/// screen's size is in the first 10 bytes, so it is checked here first.
+void refuseAHugeGifScreen(std::string_view head, const std::filesystem::path& path) {
+    if (head.size() < 10 || (head.substr(0, 6) != "GIF87a" && head.substr(0, 6) != "GIF89a"))
+        return;
+    const auto u16 = [&](std::size_t at) {
+        return std::size_t(static_cast<unsigned char>(head[at])) |
+               std::size_t(static_cast<unsigned char>(head[at + 1])) << 8;
+    };
+    const std::size_t w = u16(6), h = u16(8);
+    if (w * h > (std::size_t(1) << 26))
+        throw ImageError(path.string() + ": image is too large (a GIF screen of " +
+                         std::to_string(w) + "x" + std::to_string(h) +
+                         "; at most 8192x8192 pixels)");
+}
+
+/// `read` (an open and read through OpenImageIO), its library's own exceptions (a failed
+/// allocation, a length error) as the file's ImageError.
+template <typename F>
+auto guarded(const std::filesystem::path& path, F&& read) {
+    try {
+        return read();
+    } catch (const ImageError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw ImageError(path.string() + ": cannot read image: " + e.what());
+    }
+}
+
 }  // namespace
 
 Image readImage(const std::filesystem::path& path) {
@@ -227,11 +258,19 @@ Image readImage(const std::filesystem::path& path) {
     std::error_code ec;
     if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
         throw ImageError(path.string() + ": cannot read image: not a regular file");
-    const OIIO::ImageSpec config = readConfig();
-    auto in = OIIO::ImageInput::open(path.string(), &config);
-    if (!in)
-        throw ImageError(path.string() + ": cannot read image: " + oneLine(OIIO::geterror()));
-    return readOpened(in.get(), path);
+    {
+        std::ifstream file(path, std::ios::binary);
+        char head[10] = {};
+        file.read(head, sizeof head);
+        refuseAHugeGifScreen(std::string_view(head, std::size_t(file.gcount())), path);
+    }
+    return guarded(path, [&] {
+        const OIIO::ImageSpec config = readConfig();
+        auto in = OIIO::ImageInput::open(path.string(), &config);
+        if (!in)
+            throw ImageError(path.string() + ": cannot read image: " + oneLine(OIIO::geterror()));
+        return readOpened(in.get(), path);
+    });
 }
 
 std::optional<Image> readImageFromMemory(const std::filesystem::path& path,
@@ -242,14 +281,17 @@ std::optional<Image> readImageFromMemory(const std::filesystem::path& path,
     // configuration itself names the proxy (its "oiio:ioproxy" attribute).
     void* proxyPointer = &proxy;
     config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxyPointer);
-    auto in = OIIO::ImageInput::open(path.string(), &config, &proxy);
-    // A reader that cannot read from memory may have opened the file by its name instead.
-    if (!in || !in->supports("ioproxy")) {
-        (void)OIIO::geterror();  // not this caller's error: the path's read says its own
-        return std::nullopt;
-    }
     try {
-        return readOpened(in.get(), path);
+        refuseAHugeGifScreen(bytes.substr(0, 10), path);
+        return guarded(path, [&]() -> std::optional<Image> {
+            auto in = OIIO::ImageInput::open(path.string(), &config, &proxy);
+            // A reader that cannot read from memory may have opened the file by its name.
+            if (!in || !in->supports("ioproxy")) {
+                (void)OIIO::geterror();  // not this caller's error: the path's read says its own
+                return std::nullopt;
+            }
+            return readOpened(in.get(), path);
+        });
     } catch (const ImageError&) {
         return std::nullopt;
     }

@@ -155,6 +155,40 @@ TEST(Image, ReadingGarbageIsAnImageErrorNamingTheFile) {
     fs::remove_all(dir);
 }
 
+TEST(Image, AGifOfAHugeScreenIsRefusedBeforeItIsDecoded) {
+    // 29 bytes: a GIF's header, its logical screen and its trailer. OpenImageIO allocates
+    // the screen when it opens the file: 65535² threw a length error past every handler
+    // (an "internal error" with no file named), 40000² took 2 GB (the fuzz review).
+    const fs::path dir = tempDir("gifscreen");
+    for (int side : {65535, 40000, 8193}) {
+        std::string gif = "GIF89a";
+        gif += char(side & 0xff);
+        gif += char(side >> 8);
+        gif += char(side & 0xff);
+        gif += char(side >> 8);
+        gif += std::string("\0\0\0", 3);
+        gif += std::string(15, '\0');
+        gif += char(0x3b);
+        writeFileAtomic(dir / "screen.gif", gif);
+        for (bool fromMemory : {false, true}) {
+            SCOPED_TRACE(side);
+            if (fromMemory) {
+                EXPECT_FALSE(readImageFromMemory(dir / "screen.gif", gif));
+                continue;
+            }
+            try {
+                readImage(dir / "screen.gif");
+                ADD_FAILURE() << "read";
+            } catch (const ImageError& e) {
+                EXPECT_NE(std::string(e.what()).find("screen.gif: image is too large"),
+                          std::string::npos)
+                    << e.what();
+            }
+        }
+    }
+    fs::remove_all(dir);
+}
+
 TEST(AtomicFile, ReplacesContents) {
     const fs::path dir = tempDir("atomic");
     writeFileAtomic(dir / "f.txt", "one");
