@@ -420,6 +420,24 @@ TEST(SceneBuild, WhatOnlyTheBuildFindsIsASceneErrorAtItsJsonPath) {
         "base": [-3, 0.3, 1.5], "top": [3, -1e300, 1.5], "radius": 0.0005}])");
     EXPECT_EQ(e.jsonPath(), "objects[0]");
     EXPECT_NE(e.message().find("overflow"), std::string::npos) << e.what();
+    // A subnormal scale, whose inverse overflows, exited 1 with "transform overflows" and
+    // no place; two scales of 1e-200 make nothing, which rendered as an empty image (the
+    // fuzz review).
+    e = buildError(R"("materials": {"m": {}}, "objects": [{"type": "group",
+        "transform": {"scale": [1, 1e-310, 1]}, "children": [
+        {"type": "sphere", "material": "m", "center": [0, 0, 0], "radius": 1}]}])");
+    EXPECT_EQ(e.jsonPath(), "objects[0].transform");
+    EXPECT_NE(e.message().find("overflows"), std::string::npos) << e.what();
+    for (const char* scale : {"1e-200", "1e200"}) {
+        e = buildError(std::string(R"("materials": {"m": {}}, "objects": [{"type": "group",
+        "transform": {"scale": )") +
+                       scale + R"(}, "children": [
+        {"type": "sphere", "material": "m", "center": [0, 0, 0], "radius": 1,
+         "transform": {"scale": )" +
+                       scale + "}}]}]");
+        EXPECT_EQ(e.jsonPath(), "objects[0].children[0]") << scale;
+        EXPECT_NE(e.message().find("scales it to nothing"), std::string::npos) << e.what();
+    }
     fs::remove_all(dir);
 }
 
