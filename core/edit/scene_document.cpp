@@ -86,33 +86,52 @@ std::string SceneDocument::text() const {
 
 namespace {
 
-/// `doc` with `patch` applied, or SceneError naming the operation that failed: its number
-/// and its place (nlohmann's message says what failed, not where).
-Json patchedOrThrow(const Json& doc, const Json& patch, const std::filesystem::path& file) {
-    try {
-        return doc.patch(patch);
-    } catch (const nlohmann::json::exception& e) {
-        // Again one operation at a time, on the failure path only, to find the one.
-        Json partial = doc;
-        std::size_t failed = 0;
-        std::string message = withoutExceptionId(e);
-        for (; failed < patch.size(); ++failed) {
-            try {
-                partial = partial.patch(Json::array({patch[failed]}));
-            } catch (const nlohmann::json::exception& one) {
-                message = withoutExceptionId(one);
-                break;
-            }
+/// Why RFC 6902 refuses `op` on `doc` where nlohmann lets it pass, or empty: nlohmann adds
+/// under a number or a string as if nothing were there (so a move into one lost what it
+/// moved) and removes what is not there.
+std::string refusedByTheRfc(const Json& doc, const Json& op) {
+    if (!op.is_object() || !op.contains("op") || !op["op"].is_string() || !op.contains("path") ||
+        !op["path"].is_string())
+        return {};  // malformed: nlohmann says how
+    const std::string kind = op["op"].get<std::string>();
+    const Json::json_pointer path(op["path"].get<std::string>());
+    if ((kind == "add" || kind == "move" || kind == "copy") && !path.empty()) {
+        const Json::json_pointer parent = path.parent_pointer();
+        if (doc.contains(parent)) {
+            const Json& into = doc.at(parent);
+            if (!into.is_object() && !into.is_array())
+                return "what it adds to, at " + parent.to_string() + ", is a " + into.type_name() +
+                       ", not an object or a list";
         }
-        if (failed == patch.size())  // only the whole patch fails: no one operation to name
-            throw SceneError(file, "", 0, 0, "the edit does not apply: " + message);
-        const Json& op = patch[failed];
-        std::string what = "operation " + std::to_string(failed + 1);
+    }
+    if (kind == "remove" && !doc.contains(path))
+        return "there is nothing at " + path.to_string() + " to remove";
+    return {};
+}
+
+/// `doc` with `patch` applied, one operation at a time, or SceneError naming the operation
+/// that failed: its number and its place (nlohmann's message says what failed, not where).
+Json patchedOrThrow(const Json& doc, const Json& patch, const std::filesystem::path& file) {
+    Json out = doc;
+    for (std::size_t k = 0; k < patch.size(); ++k) {
+        const Json& op = patch[k];
+        std::string message;
+        try {
+            message = refusedByTheRfc(out, op);
+            if (message.empty())
+                out.patch_inplace(Json::array({op}));
+        } catch (const nlohmann::json::exception& e) {
+            message = withoutExceptionId(e);
+        }
+        if (message.empty())
+            continue;
+        std::string what = "operation " + std::to_string(k + 1);
         if (op.is_object() && op.contains("op") && op["op"].is_string())
             what += " (\"" + op["op"].get<std::string>() + "\")";
         throw SceneError(file, jsonPathOf(pointerOf(op)), 0, 0,
                          "the edit does not apply: " + what + ": " + message);
     }
+    return out;
 }
 
 /// `json` with every section that canonical JSON leaves out when it is empty, so that an
@@ -474,7 +493,13 @@ std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const P
         // its message then names the scene's own pointers.
         const Json& was = partIn(alone);
         try {
-            patched = objectAlone(was.patch(rebased(patch, place.pointer)));
+            Json object = was;
+            for (const Json& op : rebased(patch, place.pointer)) {
+                if (!refusedByTheRfc(object, op).empty())
+                    return std::nullopt;
+                object.patch_inplace(Json::array({op}));
+            }
+            patched = objectAlone(object);
         } catch (const nlohmann::json::exception&) {
             return std::nullopt;
         }

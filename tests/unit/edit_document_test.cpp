@@ -92,6 +92,27 @@ TEST(EditDocument, APatchThatFailsNamesTheOperationThatFailed) {
     EXPECT_EQ(doc.text(), text);
 }
 
+TEST(EditDocument, APatchUnderANumberOrOfNothingIsRefusedAsTheRfcSays) {
+    // nlohmann's patch added under a number or a string as if nothing were there, so a move
+    // into one lost the name it moved, and removed what was not there (the fuzz review).
+    for (const char* bad : {R"([{"op": "move", "from": "/objects/0/name", "path": "/version/a"}])",
+                            R"([{"op": "add", "path": "/objects/0/radius/foo", "value": 1}])",
+                            R"([{"op": "copy", "from": "/objects/0/name", "path": "/format/x"}])",
+                            R"([{"op": "remove", "path": "/camera/fov_y_deg/x"}])",
+                            R"([{"op": "remove", "path": "/objects/0/no_such_key"}])"}) {
+        SCOPED_TRACE(bad);
+        SceneDocument doc = makeDoc();
+        const std::string text = doc.text();
+        try {
+            doc.apply(Json::parse(bad));
+            ADD_FAILURE() << "applied";
+        } catch (const SceneError& e) {
+            EXPECT_NE(e.message().find("operation 1"), std::string::npos) << e.message();
+        }
+        EXPECT_EQ(doc.text(), text);
+    }
+}
+
 TEST(EditDocument, AScriptMayAddToASectionThatIsEmpty) {
     // Canonical JSON leaves empty sections out; a patch written against the file may still
     // add to a section an earlier edit emptied, or one the file never had.
