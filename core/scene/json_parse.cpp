@@ -12,30 +12,19 @@ namespace {
 
 using Json = nlohmann::json;
 
-/// Thrown by the parse callback when nesting exceeds the limit.
-struct DepthExceeded {};
-
 }  // namespace
 
 Json parseJsonText(std::string_view text, const std::filesystem::path& file, int maxDepth) {
-    Json::parser_callback_t limitDepth = [maxDepth](int depth, Json::parse_event_t event, Json&) {
-        if ((event == Json::parse_event_t::object_start ||
-             event == Json::parse_event_t::array_start) &&
-            depth >= maxDepth)
-            throw DepthExceeded{};
-        return true;
-    };
-    try {
-        return Json::parse(text.begin(), text.end(), limitDepth);
-    } catch (const DepthExceeded&) {
-        int line = 0, column = 0;
-        if (auto at = findNestingBeyond(text, maxDepth)) {
-            LineColumn lc = lineColumnAt(text, *at);
-            line = lc.line;
-            column = lc.column;
-        }
-        throw SceneError(file, "", line, column,
+    // The nesting is measured by a scan of its own, before the parse: a parse callback
+    // that counts it makes nlohmann look through an object's members at the end of each
+    // member object (for discarded values), which took 15 s for 40 000 materials.
+    if (auto at = findNestingBeyond(text, maxDepth)) {
+        const LineColumn lc = lineColumnAt(text, *at);
+        throw SceneError(file, "", lc.line, lc.column,
                          "JSON nested deeper than " + std::to_string(maxDepth) + " levels");
+    }
+    try {
+        return Json::parse(text.begin(), text.end());
     } catch (const Json::parse_error& e) {
         std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
         LineColumn lc = lineColumnAt(text, offset);
