@@ -390,6 +390,14 @@ PathDesc SceneReader::path(const Value& v) const {
         if (auto u = optional(e, "up"))
             k.up = nonZeroVec3(*u);
         checkView(e, k.eye, k.target, k.up);
+        if (!k.up) {  // the scene camera's up stands in, as irt walk takes it
+            const Vec3 w = glm::normalize(k.eye - k.target);
+            const Vec3 up = glm::normalize(scene_.camera.up);
+            if (glm::length(glm::cross(up, w)) <= 1e-9)
+                fail(e.path,
+                     "the scene camera's up, which this keyframe takes, is parallel to "
+                     "its view direction (eye - target); give the keyframe an \"up\"");
+        }
         if (i > 0)
             checkSegment(e, p.keyframes.back(), k);
         p.keyframes.push_back(k);

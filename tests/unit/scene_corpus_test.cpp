@@ -180,6 +180,8 @@ const BadScene kBadScenes[] = {
      "annotations[0].object", 5, 19, ""},
     {"path_frames_not_increasing", "expected a frame after the previous keyframe's 10.0, got 10",
      "paths[0].keyframes[2].frame", 8, 15, ""},
+    {"path_up_parallel", "the scene camera's up, which this keyframe takes, is parallel",
+     "paths[0].keyframes[0]", 8, 5, ""},
     {"path_eye_through_target",
      "expected the eye to stay off the target since the previous keyframe, but it passes "
      "through it at frame 0.25",
