@@ -124,9 +124,10 @@ SceneDescription everything() {
                       "ana", "2024-01-02T03:04:05+01:00"};
     AnnotationDesc a2{"n2", "", "", Vec3(1, 2, 3), "", "", ""};
     s.annotations = {a1, a2};
+    // Its first keyframe takes the camera's up, (0, 0, 1): it looks along y.
     PathDesc path{
         "fly",
-        {{0, {0, 0, 5}, {0, 0, 0}, std::nullopt}, {2.5, {5, 0, 0}, {0, 0, 0}, Vec3(0, 1, 0)}}};
+        {{0, {0, 5, 0}, {0, 0, 0}, std::nullopt}, {2.5, {5, 0, 0}, {0, 0, 0}, Vec3(0, 1, 0)}}};
     s.paths = {path};
     return s;
 }
