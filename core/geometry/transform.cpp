@@ -82,6 +82,10 @@ Transform Transform::translate(const Vec3& t) {
     return Transform(m, inv);
 }
 
+bool Transform::finite() const {
+    return isFinite(m_) && isFinite(inv_);
+}
+
 Transform Transform::operator*(const Transform& rhs) const {
     return Transform(m_ * rhs.m_, rhs.inv_ * inv_);
 }

@@ -36,6 +36,9 @@ public:
     const glm::dmat4& matrix() const { return m_; }
     const glm::dmat4& inverseMatrix() const { return inv_; }
     bool isIdentity() const { return m_ == glm::dmat4(1.0); }
+    /// Both matrices finite: a product of finite transforms may not be (1e200 twice), nor
+    /// the inverse of one that scales to nothing (1e-200 twice).
+    bool finite() const;
 
 private:
     glm::dmat4 m_{1.0};

@@ -314,14 +314,7 @@ void Scene::addObject(const ObjectDesc& obj, const Transform& parent, const std:
     const Transform toWorld = obj.transform ? parent * own : parent;
     // Each group's scale is finite, but their product may not be: 1e-200 twice is 0, whose
     // object is nothing, and 1e200 twice is past a double.
-    const auto finite = [](const glm::dmat4& m) {
-        for (int c = 0; c < 4; ++c)
-            for (int r = 0; r < 4; ++r)
-                if (!std::isfinite(m[c][r]))
-                    return false;
-        return true;
-    };
-    if (!finite(toWorld.matrix()) || !finite(toWorld.inverseMatrix()))
+    if (!toWorld.finite())
         throw SceneError(sourceFile_, path, 0, 0,
                          "the object's transform times its groups' scales it to nothing or "
                          "beyond what a double holds");
