@@ -518,8 +518,9 @@ TEST(BaseTracer, ACancelEndsATreeThatDoublesAtEveryLevel) {
         EXPECT_EQ(tracer.radiance(ray, 0, a), plain.radiance(ray, 0, b));
         EXPECT_FALSE(tracer.truncated());
         EXPECT_EQ(a.secondary, b.secondary);
-        if (depth > kCancelPollDepth)  // more than a tree cut at the polling depth holds
+        if (depth > kCancelPollDepth) {  // more than a tree cut at the polling depth holds
             EXPECT_GT(a.secondary, std::uint64_t(2) << kCancelPollDepth);
+        }
     }
 }
 
