@@ -57,7 +57,11 @@ int main(int argc, char** argv) {
         return kBadInput;
     }
 
-    stopOnInterrupt();
+    // A render keeps what it finished when stopped; a validation has nothing to keep, and
+    // one that caught the signal would go on to call the scene valid. So the signal ends
+    // `validate` as it ends any program.
+    if (!app.got_subcommand("validate"))
+        stopOnInterrupt();
     const int status = [&]() -> int {
         try {
             if (app.got_subcommand("render"))
