@@ -195,6 +195,42 @@ private Q_SLOTS:
         QFile::remove(theirs);
     }
 
+    void anUntitledScenesTexturesRecoverInAStudioStartedElsewhere() {
+        // An untitled scene's texture paths are relative to the folder the studio ran in.
+        // The recovery file names that folder: a studio started in another one looked for
+        // the texture in its own, could not read it and restored nothing.
+        QTemporaryDir ranIn, startedIn, savedIn;
+        QVERIFY(QFile::copy(kScenes + "textures/wood.png", ranIn.filePath("wood.png")));
+        const QString home = QDir::currentPath();
+        QFile::remove(MainWindow::recoveryPath());
+        {
+            QVERIFY(QDir::setCurrent(ranIn.path()));
+            MainWindow window;
+            const Json addTexture = Json::array(
+                {{{"op", "add"}, {"path", "/textures/wood"}, {"value", {{"file", "wood.png"}}}}});
+            QVERIFY(window.document()->applyEdit(addTexture, "Add texture"));
+            window.autosave();
+            QVERIFY(
+                readAll(MainWindow::recoveryPath()).startsWith((ranIn.path() + "/\n").toUtf8()));
+        }
+        QVERIFY(QDir::setCurrent(startedIn.path()));
+        MainWindow window;
+        const bool restored = recoverAnsweringYes(window);
+        QVERIFY(QDir::setCurrent(home));
+        QVERIFY2(restored, qPrintable(window.findChild<QMessageBox*>("errorBox")
+                                          ? window.findChild<QMessageBox*>("errorBox")->text()
+                                          : QString("no error shown")));
+        QVERIFY(window.document()->filePath().isEmpty());  // untitled still
+        QVERIFY(window.document()->isModified());
+        QCOMPARE(window.document()->textureFolder(), ranIn.path());
+        // Saved into a third folder, the texture goes along from where it lies.
+        QString error;
+        QVERIFY2(window.document()->saveAs(savedIn.filePath("scene.json"), &error),
+                 qPrintable(error));
+        QVERIFY(QFile::exists(savedIn.filePath("wood.png")));
+        QFile::remove(MainWindow::recoveryPath());
+    }
+
     void aRecoveryThatCannotLoadKeepsTheWork() {
         // Answered Yes, but the left work does not load (here it is not JSON at all; a
         // texture moved since would do the same): it must outlive this session's autosaves

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "studio/document.h"
 
+#include <QDir>
 #include <QFile>
+#include <QFileInfo>
 #include <algorithm>
 #include <filesystem>
 
@@ -244,9 +246,7 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
     CopiedTextures copied;
     try {
         if (target != old) {
-            // An untitled scene's textures resolve against the current folder.
-            const fs::path from =
-                old.empty() ? fs::current_path(ec) : fs::absolute(old, ec).parent_path();
+            const fs::path from = fs::path(textureFolder().toStdString());
             if (target.parent_path() != from.lexically_normal())
                 copied = copyTexturesTo(doc_.description(), target.parent_path());
             doc_.setSourceFile(target);
@@ -278,6 +278,12 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
         Q_EMIT changed(false);
     Q_EMIT message(tr("Saved %1").arg(path));
     return true;
+}
+
+QString StudioDocument::textureFolder() const {
+    const std::filesystem::path& file = doc_.sourceFile();
+    return file.empty() ? QDir::currentPath()
+                        : QFileInfo(QString::fromStdString(file.string())).absolutePath();
 }
 
 void StudioDocument::restore(SceneDocument doc, const QString& path) {

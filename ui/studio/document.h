@@ -34,6 +34,9 @@ public:
 
     /// The scene file, or empty for an untitled scene.
     QString filePath() const { return filePath_; }
+    /// The folder the scene's texture paths are relative to: its file's; for an untitled
+    /// scene, the current folder, or the one it was in when its work was recovered.
+    QString textureFolder() const;
     /// Unsaved changes (edits since the last save, a scene restored from recovery, or a
     /// scene whose undo history was dropped because an undo or redo failed, or one whose file
     /// another program changed).

@@ -85,13 +85,17 @@ void MainWindow::autosave() {
             logError(tr("autosave: the note's typed text is left out: %1").arg(e.what()));
         }
     }
-    // The first line names the scene's file, so that textures resolve on recovery.
+    // The first line names the scene's file, so that textures resolve on recovery; for an
+    // untitled scene, the folder they resolve against, ending in '/' (a studio started
+    // elsewhere would otherwise read them from its own current folder).
     QSaveFile file(recoveryPath());
     if (!file.open(QIODevice::WriteOnly)) {
         logError(tr("autosave: cannot write %1").arg(recoveryPath()));
         return;
     }
-    file.write((doc_->filePath() + "\n").toUtf8());
+    const QString first =
+        doc_->filePath().isEmpty() ? doc_->textureFolder() + "/" : doc_->filePath();
+    file.write((first + "\n").toUtf8());
     file.write(QByteArray::fromStdString(text));
     if (!file.commit())
         logError(tr("autosave: cannot write %1").arg(recoveryPath()));
@@ -107,6 +111,13 @@ bool MainWindow::offerRecovery() {
     QString original = QString::fromUtf8(file.readLine()).trimmed();
     QByteArray text = file.readAll();
     file.close();
+    // An untitled scene: the folder its textures are relative to (empty from older studios:
+    // the current one).
+    QString untitledFolder;
+    if (original.endsWith('/')) {
+        untitledFolder = original;
+        original.clear();
+    }
     if (qEnvironmentVariableIsSet("IRT_STUDIO_NO_AUTOSAVE_PROMPT"))
         return false;
     offeringRecovery_ = true;
@@ -124,9 +135,10 @@ bool MainWindow::offerRecovery() {
     }
     std::optional<SceneDocument> recovered;
     try {
-        const std::filesystem::path where = original.isEmpty()
-                                                ? std::filesystem::path("recovered.json")
-                                                : std::filesystem::path(original.toStdString());
+        const std::filesystem::path where =
+            original.isEmpty()
+                ? std::filesystem::path((untitledFolder + "recovered.json").toStdString())
+                : std::filesystem::path(original.toStdString());
         recovered.emplace(SceneDocument::parse(text.toStdString(), where));
     } catch (const Error& e) {
         // The work stays where it is, offered again at the next start: what stopped it (a

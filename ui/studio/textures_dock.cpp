@@ -16,9 +16,7 @@
 namespace irt::studio {
 
 QString pickTextureFile(StudioDocument* doc, QWidget* parent) {
-    QString sceneFile = doc->filePath();
-    QString folder =
-        sceneFile.isEmpty() ? QDir::currentPath() : QFileInfo(sceneFile).absolutePath();
+    const QString folder = doc->textureFolder();
     QString file =
         QFileDialog::getOpenFileName(parent, QObject::tr("Texture image"), folder,
                                      QObject::tr("Images (*.png *.jpg *.jpeg *.exr *.tif *.tiff)"));
