@@ -8,7 +8,8 @@ file(MAKE_DIRECTORY ${IRT_CLI_OUT})
 
 function(irt_cli_test name code regex)
     cmake_parse_arguments(
-        T "" "KEEP;ABSENT;WROTE;STATS;BUILT;MIN_PIXELS;INTERRUPT;INTERRUPTED_STATS;FORBID" "" ${ARGN})
+        T "" "KEEP;ABSENT;WROTE;STATS;BUILT;MIN_PIXELS;INTERRUPT;INTERRUPTED_STATS;VERIFIED_STATS;FORBID"
+        "" ${ARGN})
     set(cmd $<TARGET_FILE:irt> ${T_UNPARSED_ARGUMENTS})
     list(JOIN cmd "|" cmd_joined)
     add_test(NAME cli.${name}
@@ -16,7 +17,8 @@ function(irt_cli_test name code regex)
                      -DKEEP=${T_KEEP} -DABSENT=${T_ABSENT} -DWROTE=${T_WROTE}
                      -DSTATS=${T_STATS} -DBUILT=${T_BUILT}
                      -DMIN_PIXELS=${T_MIN_PIXELS} -DINTERRUPT=${T_INTERRUPT}
-                     -DINTERRUPTED_STATS=${T_INTERRUPTED_STATS} "-DFORBID=${T_FORBID}"
+                     -DINTERRUPTED_STATS=${T_INTERRUPTED_STATS}
+                     -DVERIFIED_STATS=${T_VERIFIED_STATS} "-DFORBID=${T_FORBID}"
                      -P ${IRT_EXPECT})
     set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
 endfunction()
@@ -301,7 +303,8 @@ set_tests_properties(scenes.museum_is_generated PROPERTIES LABELS scenes TIMEOUT
 irt_cli_test(interp_memory_limit 0 "verify: 0 violations" render ${IRT_SCENES}/museum.json
              --mode interp --verify --size 96x72 --memory-limit 0.05 --evict-age 1 --min-pixels 12
              --out ${IRT_CLI_OUT}/memory-limit.png --stats ${IRT_CLI_OUT}/memory-limit.json
-             BUILT ${IRT_CLI_OUT}/memory-limit.json MIN_PIXELS 12)
+             BUILT ${IRT_CLI_OUT}/memory-limit.json MIN_PIXELS 12
+             VERIFIED_STATS ${IRT_CLI_OUT}/memory-limit.json)
 irt_cli_test(bad_evict_age 2 "--evict-age" render ${IRT_SCENES}/sphere.json --mode interp
              --evict-age 0)
 irt_cli_test(bad_min_pixels 2 "--min-pixels" walk ${IRT_SCENES}/sphere.json --min-pixels -1)
@@ -322,7 +325,8 @@ foreach(eps 0.1 0.5)
     irt_cli_test(walk.museum.eps${eps} 0 "verify: 0 violations" walk ${IRT_SCENES}/museum.json
                  --frames 4 --size 160x120 --epsilon ${eps} --verify --min-pixels 12
                  --stats ${IRT_CLI_OUT}/walk-museum-${eps}.json
-                 BUILT ${IRT_CLI_OUT}/walk-museum-${eps}.json MIN_PIXELS 12)
+                 BUILT ${IRT_CLI_OUT}/walk-museum-${eps}.json MIN_PIXELS 12
+                 VERIFIED_STATS ${IRT_CLI_OUT}/walk-museum-${eps}.json)
 endforeach()
 # The shipped default threshold (200), at a size where it still builds valid interpolants.
 irt_cli_test(walk.museum.default_min_pixels 0 "verify: 0 violations" walk
@@ -493,7 +497,8 @@ irt_cli_test(replay.every_kind_museum.no_pixel_cache 0 "verify: 0 violations" re
              --epsilon 0.1 --no-pixel-cache --no-reweight)
 irt_cli_test(replay.memory_limit 0 "verify: 0 violations" replay ${IRT_SCENES}/edit_stale.json
              ${IRT_EDITS}/light_behind_occluder.json --verify --size 160x120 --memory-limit 0.05
-             --evict-age 1 --min-pixels 12)
+             --evict-age 1 --min-pixels 12 --stats ${IRT_CLI_OUT}/replay-memory-limit.json
+             VERIFIED_STATS ${IRT_CLI_OUT}/replay-memory-limit.json)
 irt_cli_test(replay.out_dir 0 "frame 6/6, step 6 .*verify: 0 violations" replay
              ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/moved_caster.json --verify --size 64x48
              --no-fast-path --threads 1 --min-pixels 12 --out-dir ${IRT_CLI_OUT}/replay

@@ -393,9 +393,9 @@ std::string FrameSequence::verify(const FrameResult& frame, const FrameResult& b
     const VerifyResult v = verifyFrame(frame.image, base.image, epsilon);
     fj["verify"] = verifyJson(v, base.wallMs);
     fj["verify"]["speedup"] = frame.wallMs > 0.0 ? base.wallMs / frame.wallMs : 0.0;
-    violations_ += v.violations;
-    violatingPixels_ += v.violatingPixels;
-    worstRatio_ = std::max(worstRatio_, v.maxRatio);
+    totals_.violations += v.violations;
+    totals_.violatingPixels += v.violatingPixels;
+    totals_.maxRatio = std::max(totals_.maxRatio, v.maxRatio);
     baseMs_ += base.wallMs;
     char line[96];
     std::snprintf(line, sizeof line, "; base %.1f ms (%.2fx); %llu violations", base.wallMs,
@@ -413,12 +413,8 @@ void FrameSequence::writeStats(const std::string& path, nlohmann::json stats,
                                const nlohmann::json& extra) const {
     nlohmann::json summary = summaryJson(frames_);
     summary.update(extra);
-    if (verify_) {
-        summary["violations"] = violations_;
-        summary["violating_pixels"] = violatingPixels_;
-        summary["max_ratio"] = worstRatio_;
-        summary["base_wall_ms_total"] = baseMs_;
-    }
+    if (verify_)
+        summary.update(verifyTotalsJson(totals_, baseMs_));
     stats["frames"] = frames_;
     stats["summary"] = std::move(summary);
     if (renderer) {
@@ -439,9 +435,10 @@ int FrameSequence::finish() const {
         std::fprintf(stderr,
                      "verify: %llu violations (%llu pixels) over %d frames, max ratio %.4f; base "
                      "%.1f ms in all (%.2fx)\n",
-                     (unsigned long long)violations_, (unsigned long long)violatingPixels_, done(),
-                     worstRatio_, baseMs_, baseMs_ / wallMs_);
-        status = violations_ > 0 ? kViolations : kOk;
+                     (unsigned long long)totals_.violations,
+                     (unsigned long long)totals_.violatingPixels, done(), totals_.maxRatio, baseMs_,
+                     baseMs_ / wallMs_);
+        status = totals_.violations > 0 ? kViolations : kOk;
     }
     // Pixels over the bound are a bug, and say so even in an interrupted run.
     return interrupted() && status != kViolations ? interruptedStatus() : status;

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "interp/interp_renderer.h"
+#include "interp/verify.h"
 #include "render/renderer.h"
 #include "scene/description.h"
 
@@ -190,8 +191,8 @@ private:
     bool verify_;
     nlohmann::json frames_ = nlohmann::json::array();
     double wallMs_ = 0.0;
-    std::uint64_t violations_ = 0, violatingPixels_ = 0;
-    double worstRatio_ = 0.0, baseMs_ = 0.0;
+    VerifyResult totals_;  ///< over the verified frames (its psnr unused)
+    double baseMs_ = 0.0;
     bool warnedIdBuffer_ = false;
 };
 

@@ -118,6 +118,7 @@ int runRender(const RenderArgs& args) {
     nlohmann::json frameJson;
     FrameResult frame;
     std::optional<VerifyResult> verified;
+    double baseMs = 0.0;  ///< the verifying base render's
     if (!interp) {
         TerminalProgress progress(label, args.quiet);
         frame = renderBase(scene, camera, options, &progress, stop);
@@ -156,7 +157,8 @@ int runRender(const RenderArgs& args) {
             return interruptedStatus();
         if (args.verify) {
             verified = verifyFrame(frame.image, base->image, epsilon);
-            frameJson["verify"] = verifyJson(*verified, base->wallMs);
+            baseMs = base->wallMs;
+            frameJson["verify"] = verifyJson(*verified, baseMs);
         }
         for (const std::string& view : args.debugViews) {
             const fs::path p = debugViewPath(out, view);
@@ -178,13 +180,16 @@ int runRender(const RenderArgs& args) {
 
     if (!args.stats.empty()) {
         nlohmann::json frames = nlohmann::json::array({frameJson});
+        nlohmann::json summary = summaryJson(frames);
+        if (verified)
+            summary.update(verifyTotalsJson(*verified, baseMs));
         nlohmann::json stats = {{"scene", args.scene},
                                 {"mode", args.mode},
                                 {"width", width},
                                 {"height", height},
                                 {"threads", effectiveThreads(args.threads)},
                                 {"frames", frames},
-                                {"summary", summaryJson(frames)}};
+                                {"summary", summary}};
         staged.emplace_back(args.stats, stats.dump(2) + "\n");
     }
     for (StagedFile& file : staged) file.commit();

@@ -96,8 +96,17 @@ nlohmann::json verifyJson(const VerifyResult& v, double baseWallMs) {
     return {{"violations", v.violations},
             {"violating_pixels", v.violatingPixels},
             {"max_ratio", v.maxRatio},
-            {"psnr", std::isfinite(v.psnr) ? nlohmann::json(v.psnr) : nlohmann::json("inf")},
+            {"psnr", std::isfinite(v.psnr) ? nlohmann::json(v.psnr)
+                     : std::isnan(v.psnr)  ? nlohmann::json("nan")
+                                           : nlohmann::json("inf")},
             {"base_wall_ms", baseWallMs}};
+}
+
+nlohmann::json verifyTotalsJson(const VerifyResult& totals, double baseWallMs) {
+    return {{"violations", totals.violations},
+            {"violating_pixels", totals.violatingPixels},
+            {"max_ratio", totals.maxRatio},
+            {"base_wall_ms_total", baseWallMs}};
 }
 
 }  // namespace irt

@@ -23,6 +23,10 @@ void addInterpStats(nlohmann::json& frameJson, const InterpFrame& frame,
 /// Adds the memory keys of one frame (also part of addInterpStats).
 void addMemoryStats(nlohmann::json& frameJson, const MemoryFrameStats& memory);
 
+/// A frame's `verify` key: `v` against a base frame that took `baseWallMs`.
 nlohmann::json verifyJson(const VerifyResult& v, double baseWallMs);
+/// The verify keys of a run's `summary`: `totals` summed (its maxRatio the largest, its psnr
+/// unused) over frames whose base took `baseWallMs` in all.
+nlohmann::json verifyTotalsJson(const VerifyResult& totals, double baseWallMs);
 
 }  // namespace irt

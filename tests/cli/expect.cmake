@@ -7,16 +7,18 @@
 # With ABSENT, that the run left no file at that path (a command that fails on a flag must
 # fail before it writes anything). With WROTE, that the run wrote a file at that path (removed
 # before it runs), as the user guide names it.
+# With VERIFIED_STATS, that the stats file's summary holds the verify totals of a clean run.
 # With INTERRUPT, the command gets SIGINT (Ctrl+C) after that many seconds; with
 # INTERRUPTED_STATS, that its stats file holds the frames it finished, says it was
 # interrupted and (the run was verified) counts no violations in its summary.
 #   cmake -DCMD="a|b|c" -DCODE=2 [-DREGEX=...] [-DFORBID=...] [-DKEEP=path] [-DABSENT=path] [-DWROTE=path]
 #         [-DSTATS=file.json] [-DBUILT=stats.json [-DMIN_PIXELS=N]]
+#         [-DVERIFIED_STATS=file.json]
 #         [-DINTERRUPT=seconds [-DINTERRUPTED_STATS=file.json]] -P expect.cmake
 if(KEEP)
     file(WRITE ${KEEP} "sentinel contents")
 endif()
-foreach(stale ${ABSENT} ${WROTE} ${INTERRUPTED_STATS})
+foreach(stale ${ABSENT} ${WROTE} ${INTERRUPTED_STATS} ${VERIFIED_STATS})
     file(REMOVE ${stale})
 endforeach()
 string(REPLACE "|" ";" CMD "${CMD}")
@@ -61,6 +63,19 @@ if(INTERRUPTED_STATS)
     string(JSON violations GET "${json}" summary violations)
     if(NOT violations EQUAL 0)
         message(FATAL_ERROR "${INTERRUPTED_STATS}: summary.violations is ${violations}")
+    endif()
+endif()
+if(VERIFIED_STATS)
+    # A verified run's summary sums its frames' verify keys: no violations, a largest
+    # ratio below 1, and the base renders' time.
+    file(READ ${VERIFIED_STATS} json)
+    string(JSON violations GET "${json}" summary violations)
+    string(JSON pixels GET "${json}" summary violating_pixels)
+    string(JSON ratio GET "${json}" summary max_ratio)
+    string(JSON baseMs GET "${json}" summary base_wall_ms_total)
+    if(NOT violations EQUAL 0 OR NOT pixels EQUAL 0 OR NOT ratio LESS 1 OR NOT ratio GREATER 0
+       OR NOT baseMs GREATER 0)
+        message(FATAL_ERROR "${VERIFIED_STATS}: unexpected summary\n${json}")
     endif()
 endif()
 if(STATS)
