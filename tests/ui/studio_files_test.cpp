@@ -40,6 +40,7 @@ namespace {
 const QString& kScenes = testing::kSceneDir;
 using testing::answerNextQuestion;
 using testing::readAll;
+using testing::writeAll;
 
 /// Opens `path` in `window`, shown and active, so that fields take the focus.
 bool openActive(MainWindow& window, const QString& path) {
@@ -143,6 +144,63 @@ private Q_SLOTS:
         QVERIFY(!QFile::exists(other.filePath("textures/landscape.png")));
         QCOMPARE(doc.filePath(), dir.filePath("moved.json"));
         QCOMPARE(doc.description().textures.at("wood").resolvedPath, wood);
+    }
+
+    void saveAsIntoAnotherFolderKeepsTheUndoHistorysTexturesToo() {
+        // wood's image replaced, another edit, then Save As elsewhere: only the images the
+        // scene named then went along, and the undo back to wood.png failed on the missing
+        // file and cleared the whole history (the studio review).
+        QTemporaryDir dir;
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "textures.json", &error));
+        QVERIFY(doc.applyEdit(Json::array({{{"op", "replace"},
+                                            {"path", "/textures/wood/file"},
+                                            {"value", "textures/night.png"}}}),
+                              "Replace texture"));
+        QVERIFY(doc.applyEdit(
+            Json::array({{{"op", "replace"}, {"path", "/settings/width"}, {"value", 100}}}),
+            "Width"));
+        QSignalSpy messages(&doc, &StudioDocument::message);
+        QSignalSpy errors(&doc, &StudioDocument::errorOccurred);
+        QVERIFY2(doc.saveAs(dir.filePath("moved.json"), &error), qPrintable(error));
+        QCOMPARE(readAll(dir.filePath("textures/wood.png")),
+                 readAll(kScenes + "textures/wood.png"));
+        doc.undoStack()->undo();
+        doc.undoStack()->undo();
+        QCOMPARE(errors.count(), 0);
+        QCOMPARE(doc.description().textures.at("wood").file, "textures/wood.png");
+        QCOMPARE(QString::fromStdString(
+                     doc.description().textures.at("wood").resolvedPath.parent_path().string()),
+                 QDir(dir.filePath("textures")).canonicalPath());
+        QCOMPARE(doc.undoStack()->count(), 2);  // both redoable still
+        doc.undoStack()->redo();
+        doc.undoStack()->redo();
+        QCOMPARE(errors.count(), 0);
+        QVERIFY(!doc.isModified());  // back at the state just saved
+
+        // An image the history names that has gone since is left out, and said so: the save
+        // itself goes ahead.
+        QTemporaryDir source, target;
+        QVERIFY(QFile::copy(kScenes + "textures/wood.png", source.filePath("a.png")));
+        QVERIFY(QFile::copy(kScenes + "textures/uvgrid.png", source.filePath("b.png")));
+        QVERIFY(writeAll(source.filePath("s.json"), R"({"format": "irt-scene", "version": 1,
+            "textures": {"t": {"file": "a.png"}}, "materials": {"m": {"texture": "t"}},
+            "objects": []})"));
+        StudioDocument other;
+        QVERIFY2(other.open(source.filePath("s.json"), &error), qPrintable(error));
+        QVERIFY(other.applyEdit(
+            Json::array({{{"op", "replace"}, {"path", "/textures/t/file"}, {"value", "b.png"}}}),
+            "Replace texture"));
+        QVERIFY(QFile::remove(source.filePath("a.png")));
+        QSignalSpy said(&other, &StudioDocument::message);
+        QVERIFY2(other.saveAs(target.filePath("s.json"), &error), qPrintable(error));
+        QVERIFY(QFile::exists(target.filePath("b.png")));
+        QVERIFY(!QFile::exists(target.filePath("a.png")));
+        bool toldOfA = false;
+        for (const QList<QVariant>& m : said)
+            toldOfA = toldOfA || m.at(0).toString().contains("Did not copy a.png");
+        QVERIFY(toldOfA);
     }
 
     void aFailedSaveAsLeavesNoFolderItMadeBehind() {

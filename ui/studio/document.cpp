@@ -73,6 +73,7 @@ bool StudioDocument::applyEdit(const Json& patch, const QString& label, const QS
     for (auto it = gestureTouched_.begin(); backToStart && it != gestureTouched_.end(); ++it)
         backToStart = valueAt(doc_.json(), *it) == valueAt(gestureStart_, *it);
     undo_.push(new PatchCommand(this, std::move(edit), label, key, follow, backToStart));
+    noteTextures();
     announce(cameraOnly, std::move(follow));
     return true;
 }
@@ -98,6 +99,7 @@ void StudioDocument::applyRecorded(const Json& patch, bool undoing,
                                    std::optional<ObjectFollow> follow) {
     try {
         AppliedEdit edit = doc_.apply(patch);
+        noteTextures();
         announce(edit.cameraOnly, std::move(follow));
     } catch (const Error& e) {
         // The stack has already moved; its commands no longer fit the scene. They are
@@ -115,10 +117,18 @@ void StudioDocument::applyRecorded(const Json& patch, bool undoing,
     }
 }
 
+void StudioDocument::noteTextures() {
+    for (const auto& [name, t] : doc_.description().textures)
+        if (t.kind == TextureDesc::Kind::File)
+            historyTextures_.insert(t.file);
+}
+
 void StudioDocument::replace(SceneDocument doc, const QString& path, bool recovered) {
     doc_ = std::move(doc);
     undo_.clear();
     undo_.setClean();
+    historyTextures_.clear();
+    noteTextures();
     recovered_ = recovered;
     diverged_ = false;
     stale_ = false;
@@ -185,6 +195,27 @@ struct CopiedTextures {
         files.clear();
         folders.clear();
     }
+
+    /// Copies `from` to `to`, making its folders, and records what it made; false, with
+    /// `ec` set where the system said why, when that fails.
+    bool copy(const std::filesystem::path& from, const std::filesystem::path& to,
+              std::error_code& ec) {
+        namespace fs = std::filesystem;
+        // The folders that are missing, outermost first, to be removed again on failure.
+        std::vector<fs::path> missing;
+        for (fs::path d = to.parent_path(); !d.empty() && !fs::exists(d, ec); d = d.parent_path()) {
+            missing.insert(missing.begin(), d);
+            if (d == d.parent_path())
+                break;
+        }
+        fs::create_directories(to.parent_path(), ec);
+        // Recorded even when that failed part way: undo removes only what is there, empty.
+        folders.insert(folders.end(), missing.begin(), missing.end());
+        if (ec || !fs::copy_file(from, to, ec) || ec)
+            return false;
+        files.push_back(to);
+        return true;
+    }
 };
 
 /// Saved into another folder, a scene's texture paths (relative to its folder, which they
@@ -214,24 +245,39 @@ CopiedTextures copyTexturesTo(const SceneDescription& scene, const std::filesyst
     CopiedTextures made;
     for (const auto& [from, to] : copies) {
         std::error_code ec;
-        // The folders that are missing, outermost first, to be removed again on failure.
-        std::vector<fs::path> missing;
-        for (fs::path d = to.parent_path(); !d.empty() && !fs::exists(d, ec); d = d.parent_path()) {
-            missing.insert(missing.begin(), d);
-            if (d == d.parent_path())
-                break;
-        }
-        fs::create_directories(to.parent_path(), ec);
-        // Recorded even when that failed part way: undo removes only what is there, empty.
-        made.folders.insert(made.folders.end(), missing.begin(), missing.end());
-        if (ec || !fs::copy_file(from, to, ec) || ec) {
+        if (!made.copy(from, to, ec)) {
             const std::string why = ec ? ": " + ec.message() : std::string();
             made.undo();
             throw Error("cannot copy texture " + from.string() + " to " + to.string() + why);
         }
-        made.files.push_back(to);
     }
     return made;
+}
+
+/// Copies, as copyTexturesTo does, the image files of `named` (relative paths) that the
+/// undo history names but `scene` no longer does, from `from` to `folder`, into `made`.
+/// These are for undo alone, so they do not stop the save: one that is gone, or whose name
+/// the target folder already holds, stays out, and is returned.
+std::vector<std::string> copyHistoryTextures(const std::set<std::string>& named,
+                                             const SceneDescription& scene,
+                                             const std::filesystem::path& from,
+                                             const std::filesystem::path& folder,
+                                             CopiedTextures& made) {
+    namespace fs = std::filesystem;
+    std::vector<std::string> left;
+    for (const std::string& file : named) {
+        if (fs::path(file).is_absolute() ||
+            std::any_of(scene.textures.begin(), scene.textures.end(),
+                        [&](const auto& t) { return t.second.file == file; }))
+            continue;
+        const fs::path source = from / fs::path(file), to = folder / fs::path(file);
+        std::error_code ec;
+        if (fs::exists(to, ec) && (fs::equivalent(to, source, ec) || sameBytes(to, source)))
+            continue;
+        if (!fs::is_regular_file(source, ec) || fs::exists(to, ec) || !made.copy(source, to, ec))
+            left.push_back(file);
+    }
+    return left;
 }
 
 }  // namespace
@@ -242,13 +288,18 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
     const auto before = doc_.snapshot();
     std::error_code ec;  // fs::absolute and current_path fail only without a current folder
     const fs::path target = fs::absolute(fs::path(path.toStdString()), ec).lexically_normal();
-    // Into another folder, the textures go along (those not there already).
+    // Into another folder, the textures go along (those not there already), and so do
+    // those that an undo or redo may bring back.
     CopiedTextures copied;
+    std::vector<std::string> leftOut;
     try {
         if (target != old) {
             const fs::path from = fs::path(textureFolder().toStdString());
-            if (target.parent_path() != from.lexically_normal())
+            if (target.parent_path() != from.lexically_normal()) {
                 copied = copyTexturesTo(doc_.description(), target.parent_path());
+                leftOut = copyHistoryTextures(historyTextures_, doc_.description(), from,
+                                              target.parent_path(), copied);
+            }
             doc_.setSourceFile(target);
         }
         saveScene(doc_.description(), target);
@@ -263,6 +314,11 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
     for (const fs::path& p : copied.files)
         Q_EMIT message(
             tr("Copied texture %1 next to the scene").arg(QString::fromStdString(p.string())));
+    for (const std::string& file : leftOut)
+        Q_EMIT message(tr("Did not copy %1, which only the undo history names (it is gone, or "
+                          "the new folder has another file of that name): an undo back to it "
+                          "will fail")
+                           .arg(QString::fromStdString(file)));
     recovered_ = false;
     diverged_ = false;
     stale_ = false;

@@ -90,6 +90,8 @@ Q_SIGNALS:
 
 private:
     void replace(SceneDocument doc, const QString& path, bool recovered);
+    /// Adds the image files the scene names now to historyTextures_.
+    void noteTextures();
     /// Emits changed(cameraOnly) with lastFollow() set to `follow` meanwhile.
     void announce(bool cameraOnly, std::optional<ObjectFollow> follow);
 
@@ -100,6 +102,10 @@ private:
     bool diverged_ = false;  ///< an undo or redo failed: the scene is not the stack's
     bool stale_ = false;     ///< setFileChanged: the file holds something else now
     std::optional<ObjectFollow> lastFollow_;
+    /// The image files (relative paths) that some state of the undo history names, so
+    /// that Save As into another folder copies them too: an undo back to one of those
+    /// states must find its files there.
+    std::set<std::string> historyTextures_;
     /// The gesture being merged: the scene's JSON before its first step (a copy made once a
     /// gesture), and the pointers its steps set.
     Json gestureStart_;
