@@ -9,10 +9,12 @@
 #include <QApplication>
 #include <QDateTime>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QLockFile>
 #include <QMessageBox>
 #include <QPlainTextEdit>
+#include <QPushButton>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
@@ -228,6 +230,56 @@ private Q_SLOTS:
         QVERIFY2(window.document()->saveAs(savedIn.filePath("scene.json"), &error),
                  qPrintable(error));
         QVERIFY(QFile::exists(savedIn.filePath("wood.png")));
+        QFile::remove(MainWindow::recoveryPath());
+    }
+
+    void aRestoreAsksAboutAChangeOnDiskSinceTheCrash() {
+        // Edited, then a crash; another program rewrites the file before the next start.
+        // Restored, the work must not replace that version at the next Save unasked (the
+        // studio review): the studio asks, as about any change another program makes.
+        QTemporaryDir dir;
+        const QString path = dir.filePath("scene.json");
+        QVERIFY(QFile::copy(kScenes + "sphere.json", path));
+        QFile::remove(MainWindow::recoveryPath());
+        {
+            MainWindow window;
+            QVERIFY(window.openFile(path, false));
+            CameraDesc c = window.document()->description().camera;
+            c.fovYDeg = 22.0;
+            QVERIFY(window.setCamera(c));
+            window.autosave();
+            QVERIFY(readAll(MainWindow::recoveryPath()).split('\n').value(1).startsWith("sha1:"));
+        }
+        QByteArray theirs = readAll(path);
+        theirs.replace("\"width\": 320", "\"width\": 322");
+        QVERIFY(writeAll(path, theirs));
+        MainWindow window;
+        QVERIFY(recoverAnsweringYes(window));
+        QCOMPARE(window.document()->description().camera.fovYDeg, 22.0);
+        QElapsedTimer clock;
+        clock.start();
+        auto question = [&] {
+            auto* box = window.findChild<QMessageBox*>(QStringLiteral("sceneChangedBox"));
+            return box && box->isVisible() ? box : nullptr;
+        };
+        while (!question() && clock.elapsed() < 10000) QTest::qWait(20);
+        QVERIFY(question());
+        QVERIFY(question()->text().contains("lose the changes made here"));
+        question()->findChild<QPushButton*>(QStringLiteral("keep"))->click();
+        QTRY_VERIFY(!question());
+        QVERIFY(window.document()->isModified());
+        QFile::remove(MainWindow::recoveryPath());
+
+        // The file as the session left it: nothing to ask.
+        QVERIFY(window.openFile(path, false));
+        CameraDesc c = window.document()->description().camera;
+        c.fovYDeg = 23.0;
+        QVERIFY(window.setCamera(c));
+        window.autosave();
+        MainWindow again;
+        QVERIFY(recoverAnsweringYes(again));
+        QTest::qWait(1500);
+        QVERIFY(!again.findChild<QMessageBox*>(QStringLiteral("sceneChangedBox")));
         QFile::remove(MainWindow::recoveryPath());
     }
 

@@ -20,6 +20,10 @@
 #include "util/error.h"
 
 namespace irt::studio {
+namespace {
+/// Starts the recovery file's optional second line: the scene file's hash, in hex.
+constexpr char kFileHashTag[] = "sha1:";
+}  // namespace
 
 QString MainWindow::recoveryDir() {
     QString dir = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation);
@@ -96,6 +100,10 @@ void MainWindow::autosave() {
     const QString first =
         doc_->filePath().isEmpty() ? doc_->textureFolder() + "/" : doc_->filePath();
     file.write((first + "\n").toUtf8());
+    // Then what the file held when this session last read or wrote it: a restore then tells
+    // a change another program made after the crash, which a save would replace unasked.
+    if (!doc_->filePath().isEmpty() && !disk_.stamp.hash.isEmpty())
+        file.write(kFileHashTag + disk_.stamp.hash.toHex() + "\n");
     file.write(QByteArray::fromStdString(text));
     if (!file.commit())
         logError(tr("autosave: cannot write %1").arg(recoveryPath()));
@@ -111,6 +119,13 @@ bool MainWindow::offerRecovery() {
     QString original = QString::fromUtf8(file.readLine()).trimmed();
     QByteArray text = file.readAll();
     file.close();
+    QByteArray fileHash;  // none in the files of older studios
+    if (text.startsWith(kFileHashTag)) {
+        const qsizetype end = text.indexOf('\n');
+        fileHash = QByteArray::fromHex(
+            text.mid(qsizetype(sizeof kFileHashTag) - 1, end - qsizetype(sizeof kFileHashTag) + 1));
+        text = end < 0 ? QByteArray() : text.mid(end + 1);
+    }
     // An untitled scene: the folder its textures are relative to (empty from older studios:
     // the current one).
     QString untitledFolder;
@@ -164,6 +179,15 @@ bool MainWindow::offerRecovery() {
     }
     doc_->restore(std::move(*recovered), original);
     logInfo(tr("Restored unsaved changes from %1").arg(left));
+    if (!fileHash.isEmpty() && disk_.stamp.exists && disk_.stamp.hash != fileHash) {
+        // Another program wrote the file since: the watch asks about it as about any
+        // change, from the version the work was made on.
+        DiskStamp madeOn;  // no size or times: the next look reads the file
+        madeOn.exists = true;
+        madeOn.hash = fileHash;
+        disk_.stamp = madeOn;
+        sceneWatch_->lookAgainSoon();
+    }
     return true;
 }
 
