@@ -8,7 +8,9 @@
 #include "viewport/pixel_inspector.h"
 #include "viewport/render_controller.h"
 
+#include <QSignalSpy>
 #include <QTest>
+#include <stdexcept>
 
 using namespace irt;
 using namespace irt::ui;
@@ -114,6 +116,33 @@ private Q_SLOTS:
         // Interpolants were built and used at the final ε.
         QVERIFY(last->totals.interpolantsValid > 0);
         QVERIFY(last->frame.paths[size_t(PixelPath::Interpolate)] > 0);
+    }
+
+    void aRenderThatThrowsIsReportedAndTheNextEditRendersAgain() {
+        // An exception under a render (out of memory, say; here the fast path's rasterizer
+        // factory) escaped the worker thread, and std::terminate ended the studio with its
+        // unsaved work (the studio review). It is reported as a scene that cannot render.
+        RenderController c;
+        c.setRasterizerFactory([](std::string*) -> std::unique_ptr<IdRasterizer> {
+            throw std::runtime_error("no memory left for the id buffer");
+        });
+        ViewportSettings s;
+        s.minPixels = kSmallViewMinPixels;
+        c.setSettings(s);
+        QSignalSpy failed(&c, &RenderController::buildFailed);
+        auto scene = sphere();
+        c.setScene(scene, false);
+        c.setView(scene->camera, 80, 60);
+        QTRY_VERIFY_WITH_TIMEOUT(failed.count() == 1, 60000);
+        const QString text = failed.at(0).at(1).toString();
+        QVERIFY2(text.contains("The render failed: no memory left for the id buffer"),
+                 qPrintable(text));
+        // The factory is not asked again (no fast path from now on): the same scene, asked
+        // for again as F5 does, renders to the end.
+        const auto frames = framesUntilRefined(c, [&] { return c.setScene(scene, false); });
+        QVERIFY(!frames.empty() && frames.back()->refined);
+        QCOMPARE(frames.back()->mode, RenderMode::Interp);
+        QCOMPARE(failed.count(), 1);
     }
 
     void cameraChangeCancelsAndRestarts() {

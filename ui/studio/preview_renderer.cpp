@@ -2,6 +2,7 @@
 #include "studio/preview_renderer.h"
 
 #include <algorithm>
+#include <exception>
 
 #include "render/camera.h"
 #include "render/scene.h"
@@ -90,7 +91,7 @@ void PreviewRenderer::run() {
             QMetaObject::invokeMethod(
                 this, [this, shown, linear, ms] { Q_EMIT frameReady(shown, linear, ms); },
                 Qt::QueuedConnection);
-        } catch (const Error& e) {
+        } catch (const std::exception& e) {  // a scene that does not build; out of memory
             QString message = QString::fromStdString(e.what());
             QMetaObject::invokeMethod(
                 this, [this, message] { Q_EMIT failed(message); }, Qt::QueuedConnection);

@@ -336,8 +336,22 @@ void RenderController::loop() {
         // from another camera (the camera is no part of the build): only a request that asks
         // for a rebuild (an edit, or F5 after fixing a file on disk) tries it again.
         const bool build = r.rebuild || (!state_ && !buildFailed_);
-        if (r.scene && (build ? rebuild(r) : state_ != nullptr))
-            renderRequest(r);
+        if (r.scene && (build ? rebuild(r) : state_ != nullptr)) {
+            try {
+                renderRequest(r);
+            } catch (const std::exception& e) {
+                // Out of memory (a huge Render size on a small machine), or a fault in the
+                // renderer: the request is lost, not the session. What the renderers hold may
+                // be half-made, so they go, and the viewport says why (as for a scene that
+                // does not build) until an edit or F5 builds the scene again.
+                state_.reset();
+                edit_.reset();
+                buildFailed_ = true;
+                Q_EMIT buildFailed(r.id, QString("The render failed: %1. Edit the scene or "
+                                                 "press F5 to try again.")
+                                             .arg(QString::fromUtf8(e.what())));
+            }
+        }
         std::lock_guard lock(mutex_);
         rendering_ = false;
     }

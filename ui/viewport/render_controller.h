@@ -235,6 +235,7 @@ Q_SIGNALS:
     /// beyond the coordinates irt traces): `text` names the file and the place. Nothing is
     /// shown until a later scene builds; camera moves meanwhile do not retry it, and a
     /// setScene(…, false) does (the same scene again, after a texture was fixed on disk).
+    /// A render that throws (out of memory) is reported here too, and drops the renderers.
     void buildFailed(quint64 request, const QString& text);
 
 private:
