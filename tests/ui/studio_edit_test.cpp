@@ -389,6 +389,31 @@ private Q_SLOTS:
         QCOMPARE(meanRadiance(doc.description()), before);
     }
 
+    void holdingTheSlidersGrooveIsOneUndoStep() {
+        // Held down on the groove, the slider page-steps again and again; each step was an
+        // undo step of its own (the studio review). One press is one step, a second its own.
+        StudioDocument doc;
+        QString error;
+        QVERIFY(doc.open(kScenes + "sphere.json", &error));
+        MaterialsDock dock(&doc);
+        dock.list()->setCurrentRow(0);
+        dock.resize(400, 600);
+        dock.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&dock));
+        QSlider* slider = dock.roughness()->slider();
+        slider->setValue(0);
+        const int start = doc.undoStack()->count();
+        const QPoint end(slider->width() - 2, slider->height() / 2);  // far from the handle
+        QTest::mousePress(slider, Qt::LeftButton, {}, end);
+        QTest::qWait(1200);  // Qt's first repeat comes after 500 ms, then every 50 ms
+        QTest::mouseRelease(slider, Qt::LeftButton, {}, end);
+        QVERIFY2(slider->value() >= 3 * slider->pageStep(),
+                 qPrintable(QString("value %1").arg(slider->value())));
+        QCOMPARE(doc.undoStack()->count(), start + 1);
+        QTest::mouseClick(slider, Qt::LeftButton, {}, end);
+        QCOMPARE(doc.undoStack()->count(), start + 2);
+    }
+
     void switchingALightsTypeKeepsItsPlaceInThePicture() {
         StudioDocument doc;
         QString error;

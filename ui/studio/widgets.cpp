@@ -7,6 +7,7 @@
 #include <QFontMetrics>
 #include <QHBoxLayout>
 #include <QKeyEvent>
+#include <QMouseEvent>
 #include <QPointer>
 #include <QSet>
 #include <QSignalBlocker>
@@ -93,6 +94,18 @@ StepSlider::StepSlider(QWidget* parent) : QSlider(Qt::Horizontal, parent) {
 
 void StepSlider::keyPressEvent(QKeyEvent* event) {
     steps_.step([&] { QSlider::keyPressEvent(event); });
+}
+
+void StepSlider::mousePressEvent(QMouseEvent* event) {
+    if (held_ == 0)
+        held_ = nextGesture();
+    QSlider::mousePressEvent(event);
+}
+
+void StepSlider::mouseReleaseEvent(QMouseEvent* event) {
+    QSlider::mouseReleaseEvent(event);
+    if (event->buttons() == Qt::NoButton)
+        held_ = 0;
 }
 
 void StepSlider::wheelEvent(QWheelEvent* event) {
@@ -416,10 +429,14 @@ SliderSpin::SliderSpin(double min, double max, QWidget* parent)
             QSignalBlocker block(field_);
             field_->setValue(v);
         }
-        // A drag keeps one gesture, and so does a run of key or wheel steps; a click on the
-        // groove is its own.
+        // A drag keeps one gesture, and so do the page steps of one press on the groove (Qt
+        // repeats them while it is held) and a run of key or wheel steps.
         const int step = activeStepGesture();
-        Q_EMIT edited(v, slider_->isSliderDown() ? gesture_ : step ? step : nextGesture());
+        const int held = slider_->heldGesture();
+        Q_EMIT edited(v, slider_->isSliderDown() ? gesture_
+                         : held                  ? held
+                         : step                  ? step
+                                                 : nextGesture());
     });
     connect(field_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
         if (setting_)

@@ -110,12 +110,19 @@ class StepSlider : public QSlider {
 public:
     explicit StepSlider(QWidget* parent = nullptr);
 
+    /// While a mouse button is held on the slider, the gesture of that press: a drag of the
+    /// handle, or the page steps Qt repeats while the groove is held down; 0 otherwise.
+    int heldGesture() const { return held_; }
+
 protected:
     void keyPressEvent(QKeyEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
 
 private:
     FieldSteps steps_;
+    int held_ = 0;
 };
 
 /// A numeric field with the studio's defaults: no keyboard tracking, 6 decimals, shown
