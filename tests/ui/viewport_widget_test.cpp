@@ -91,6 +91,9 @@ private Q_SLOTS:
         const Image img = v.currentImage();
         QCOMPARE(QSize(img.width(), img.height()), v.renderSize());
         QCOMPARE(v.renderSize(), pane->size());
+        // What the studio keeps of every frame for Export is the frame's own image, not a
+        // copy made on the GUI thread per frame (about 100 MB at 4K; the studio review).
+        QCOMPARE(v.shownImage().get(), &v.latestFullFrame()->frame.frame.image);
         const glm::vec3 c = img.at(img.width() / 2, img.height() / 2);
         QVERIFY(c.x > 0.05f && c.x > c.y);
 

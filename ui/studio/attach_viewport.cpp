@@ -167,47 +167,46 @@ void attachViewport(MainWindow& window, ui::Viewport* viewport) {
                          lastMove->start();
                          window.setCamera(camera, *gesture);
                      });
-    QObject::connect(
-        viewport, &ui::Viewport::frameStats, &window,
-        [&window, viewport](const ui::ViewportStats& s) {
-            RenderStats r;
-            r.renderer = s.preview         ? QObject::tr("base preview")
-                         : s.epsilon > 0.0 ? QObject::tr("interpolants")
-                                           : QObject::tr("base ray tracer");
-            r.fps = s.fps;
-            r.frameMs = s.frameMs;
-            r.width = s.width;
-            r.height = s.height;
-            r.pathFractions = {{QObject::tr("fast"), s.fast},
-                               {QObject::tr("interpolate"), s.interpolated},
-                               {QObject::tr("slow"), s.slow},
-                               {QObject::tr("background"), s.background}};
-            r.epsilon = s.epsilon;
-            r.memoryBytes = double(s.linetreeBytes);
-            r.interpolants = qint64(s.interpolantsBuilt);
-            if (s.edit) {
-                EditSummary e;
-                e.kind = s.editKind;
-                e.kept = s.editKept;
-                e.direct = s.editDirect;
-                e.findMs = s.editFindMs;
-                e.applyMs = s.editApplyMs;
-                e.alive = qint64(s.editAlive);
-                e.invalidated = qint64(s.editInvalidated);
-                e.reweighted = qint64(s.editReweighted);
-                e.retinted = qint64(s.editRetinted);
-                e.pixelsKept = qint64(s.editPixelsKept);
-                e.latencyMs = s.sinceEditMs;
-                e.refined = s.refined;
-                r.edit = e;
-                if (s.refined)
-                    window.statusBar()->showMessage(editMessage(e), 8000);
-            }
-            window.setRenderStats(r);
-            window.setDisplayedImage(std::make_shared<const Image>(viewport->currentImage()));
-            if (s.refined)
-                Q_EMIT window.previewFrameShown();
-        });
+    QObject::connect(viewport, &ui::Viewport::frameStats, &window,
+                     [&window, viewport](const ui::ViewportStats& s) {
+                         RenderStats r;
+                         r.renderer = s.preview         ? QObject::tr("base preview")
+                                      : s.epsilon > 0.0 ? QObject::tr("interpolants")
+                                                        : QObject::tr("base ray tracer");
+                         r.fps = s.fps;
+                         r.frameMs = s.frameMs;
+                         r.width = s.width;
+                         r.height = s.height;
+                         r.pathFractions = {{QObject::tr("fast"), s.fast},
+                                            {QObject::tr("interpolate"), s.interpolated},
+                                            {QObject::tr("slow"), s.slow},
+                                            {QObject::tr("background"), s.background}};
+                         r.epsilon = s.epsilon;
+                         r.memoryBytes = double(s.linetreeBytes);
+                         r.interpolants = qint64(s.interpolantsBuilt);
+                         if (s.edit) {
+                             EditSummary e;
+                             e.kind = s.editKind;
+                             e.kept = s.editKept;
+                             e.direct = s.editDirect;
+                             e.findMs = s.editFindMs;
+                             e.applyMs = s.editApplyMs;
+                             e.alive = qint64(s.editAlive);
+                             e.invalidated = qint64(s.editInvalidated);
+                             e.reweighted = qint64(s.editReweighted);
+                             e.retinted = qint64(s.editRetinted);
+                             e.pixelsKept = qint64(s.editPixelsKept);
+                             e.latencyMs = s.sinceEditMs;
+                             e.refined = s.refined;
+                             r.edit = e;
+                             if (s.refined)
+                                 window.statusBar()->showMessage(editMessage(e), 8000);
+                         }
+                         window.setRenderStats(r);
+                         window.setDisplayedImage(viewport->shownImage());
+                         if (s.refined)
+                             Q_EMIT window.previewFrameShown();
+                     });
     window.setViewport(viewport);
 }
 

@@ -312,12 +312,18 @@ void Viewport::setSideBySide(bool on) {
 }
 
 irt::Image Viewport::currentImage() const {
+    const std::shared_ptr<const Image> shown = shownImage();
+    return shown ? *shown : Image();
+}
+
+std::shared_ptr<const irt::Image> Viewport::shownImage() const {
     // What the main pane shows, the latest frame; a full frame that answers the same request
     // (the same scene and camera) or a later one is the better copy. An older full frame
     // (an edit since, stopped at its preview) is not what is on screen.
-    if (latestFull_ && (!latest_ || latestFull_->request >= latest_->request))
-        return latestFull_->frame.frame.image;
-    return latest_ ? latest_->frame.frame.image : Image();
+    const std::shared_ptr<const ViewportFrame>& frame =
+        latestFull_ && (!latest_ || latestFull_->request >= latest_->request) ? latestFull_
+                                                                              : latest_;
+    return frame ? std::shared_ptr<const Image>(frame, &frame->frame.frame.image) : nullptr;
 }
 
 QSize Viewport::renderSize() const {

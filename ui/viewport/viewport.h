@@ -91,6 +91,9 @@ public:
 
     /// The latest full-size image (linear radiance), for export; empty before the first.
     irt::Image currentImage() const;
+    /// currentImage() without a copy: it shares the frame's image (null before the first),
+    /// so keeping it for every frame costs nothing.
+    std::shared_ptr<const irt::Image> shownImage() const;
     /// The newest full-size frame shown (null before the first): its image, camera, state
     /// and renderer (read the renderer through ViewportFrame::lockRenderer).
     std::shared_ptr<const ViewportFrame> latestFullFrame() const { return latestFull_; }
