@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
     parser.addOption(screenshot);
     QCommandLineOption debugView(
         "debug-view",
-        "Start with a debug view: paths, error, bound, reprojection, spans or linetree.", "NAME");
+        "Start with a debug view: paths, error, bound, reprojection, spans, linetree or none.",
+        "NAME");
     parser.addOption(debugView);
     QCommandLineOption sideBySide("side-by-side", "Show the debug view next to the image.");
     parser.addOption(sideBySide);
