@@ -11,6 +11,7 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QStandardPaths>
+#include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
 #include <QToolButton>
@@ -26,12 +27,15 @@
 #include "studio/materials_dock.h"
 #include "studio/properties_dock.h"
 #include "studio/widgets.h"
+#include "studio_files_util.h"
 
 using namespace irt;
 using namespace irt::studio;
 using Json = nlohmann::json;
 
 namespace {
+using testing::readAll;
+using testing::writeAll;
 const QString kScenes = QStringLiteral(IRT_SOURCE_DIR "/scenes/");
 
 /// Sends one notch of the wheel to `w`; whether it took the event (else its parent does).
@@ -263,6 +267,42 @@ private Q_SLOTS:
         QCOMPARE(undo->count(), start + 1);  // the whole dialog is one step
         undo->undo();
         QCOMPARE(lightColour(window), bright);
+    }
+
+    void aColourDialogOpenWhenAnotherSceneReplacesTheDocumentChangesNothingOfIt() {
+        // A reload (the file changed on disk) while the dialog is open: its colours, and
+        // Cancel's colour to put back, went to whatever light the panel showed then (the
+        // studio review). The dialog closes instead, and the new scene is as loaded.
+        QTemporaryDir dir;
+        const QString path = dir.filePath("scene.json");
+        QVERIFY(QFile::copy(kScenes + "sphere.json", path));
+        MainWindow window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(window.openFile(path, false));
+        StudioDocument* doc = window.document();
+        LightsDock* lights = window.lightsDock();
+        lights->list()->setCurrentRow(0);
+        auto* swatch = lights->color()->findChild<QToolButton*>();
+        QVERIFY(swatch);
+        QCOMPARE(lightColour(window), Color(0.9, 0.9, 0.9));
+        bool reloaded = false;
+        whenTheColourDialogOpens(&window, [&](QColorDialog* d) {
+            d->setCurrentColor(QColor(255, 0, 0));  // shown at once, on the open scene
+            QByteArray theirs = readAll(path);
+            theirs.replace("\"color\": [0.9, 0.9, 0.9]", "\"color\": [0.3, 0.3, 0.3]");
+            QString error;
+            reloaded = writeAll(path, theirs) && doc->open(path, &error);
+            if (d->isVisible()) {  // not closed: a preview, then Cancel, as a user might
+                d->setCurrentColor(QColor(0, 255, 0));
+                d->reject();
+            }
+        });
+        swatch->click();
+        QVERIFY(reloaded);
+        QCOMPARE(lightColour(window), Color(0.3, 0.3, 0.3));
+        QCOMPARE(doc->undoStack()->count(), 0);
+        QVERIFY(!doc->isModified());
     }
 };
 

@@ -37,6 +37,7 @@
 #include "studio/texture_watch.h"
 #include "studio/textures_dock.h"
 #include "studio/views_dock.h"
+#include "studio/widgets.h"
 #include "util/error.h"
 
 namespace irt::studio {
@@ -128,6 +129,7 @@ MainWindow::MainWindow(QWidget* parent)
     connect(doc_, &StudioDocument::changed, this,
             [this](bool) { textureWatch_->watch(*doc_->snapshot()); });
     connect(doc_, &StudioDocument::reset, this, [this] {
+        ColorEdit::abandonDialogs(this);
         textureWatch_->watch(*doc_->snapshot());
         watchSceneFile();
         lastRenderPath_.clear();  // Render Image proposes the new scene's own name

@@ -361,6 +361,19 @@ double linearFromSrgb(double s) {
 
 }  // namespace
 
+namespace {
+/// The property abandonDialogs sets on a colour dialog it closes.
+constexpr char kAbandoned[] = "irtAbandoned";
+}  // namespace
+
+void ColorEdit::abandonDialogs(QWidget* root) {
+    for (QColorDialog* dialog : root->findChildren<QColorDialog*>(QStringLiteral("colourDialog")))
+        if (dialog->isVisible()) {
+            dialog->setProperty(kAbandoned, true);
+            dialog->reject();
+        }
+}
+
 QColor ColorEdit::pickerColor(const Color& c, double* scale) {
     // The dialog works in display (sRGB) values of at most 1; the scene holds linear ones,
     // and a light's may be far above 1. The dialog picks the hue and shade, the scale keeps
@@ -406,7 +419,10 @@ void ColorEdit::pick() {
     if (!dialog)
         return;  // this editor was deleted with it
     const QColor chosen = dialog->selectedColor();
+    const bool abandoned = dialog->property(kAbandoned).toBool();
     delete dialog;
+    if (abandoned)
+        return;
     show(result == QDialog::Accepted ? chosen : initial);
 }
 

@@ -196,6 +196,10 @@ public:
     static QColor pickerColor(const Color& c, double* scale);
     /// The linear colour that `picked` in the picker means, `scale` times as bright.
     static Color fromPicker(const QColor& picked, double scale);
+    /// Closes every colour dialog open below `root`, changing nothing more: once another
+    /// scene replaced the document (a reload), the dialog's colours, and its Cancel's
+    /// colour to put back, would land on whatever material or light the panel shows now.
+    static void abandonDialogs(QWidget* root);
 
 Q_SIGNALS:
     void edited(const irt::Color& value, int gesture);
