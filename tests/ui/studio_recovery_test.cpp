@@ -46,6 +46,19 @@ bool recoverAnsweringYes(MainWindow& window) {
     qputenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT", "1");
     return restored;
 }
+/// The Scene changed on disk question, when it is up.
+QMessageBox* sceneChangedQuestion(MainWindow& window) {
+    auto* box = window.findChild<QMessageBox*>(QStringLiteral("sceneChangedBox"));
+    return box && box->isVisible() ? box : nullptr;
+}
+
+/// Whether that question comes up within 10 s (the watch reports a change soon after it).
+bool askedAboutTheFile(MainWindow& window) {
+    QElapsedTimer clock;
+    clock.start();
+    while (!sceneChangedQuestion(window) && clock.elapsed() < 10000) QTest::qWait(20);
+    return sceneChangedQuestion(window) != nullptr;
+}
 }  // namespace
 
 class StudioRecoveryTest : public QObject {
@@ -203,7 +216,12 @@ private Q_SLOTS:
         // the texture in its own, could not read it and restored nothing.
         QTemporaryDir ranIn, startedIn, savedIn;
         QVERIFY(QFile::copy(kScenes + "textures/wood.png", ranIn.filePath("wood.png")));
-        const QString home = QDir::currentPath();
+        const QString ranInPath = QDir(ranIn.path()).canonicalPath();  // as currentPath() is
+        // The current folder goes back however the test ends: later tests read kScenes.
+        struct BackHome {
+            QString home = QDir::currentPath();
+            ~BackHome() { QDir::setCurrent(home); }
+        } backHome;
         QFile::remove(MainWindow::recoveryPath());
         {
             QVERIFY(QDir::setCurrent(ranIn.path()));
@@ -212,19 +230,18 @@ private Q_SLOTS:
                 {{{"op", "add"}, {"path", "/textures/wood"}, {"value", {{"file", "wood.png"}}}}});
             QVERIFY(window.document()->applyEdit(addTexture, "Add texture"));
             window.autosave();
-            QVERIFY(
-                readAll(MainWindow::recoveryPath()).startsWith((ranIn.path() + "/\n").toUtf8()));
+            QVERIFY(readAll(MainWindow::recoveryPath()).startsWith((ranInPath + "/\n").toUtf8()));
         }
         QVERIFY(QDir::setCurrent(startedIn.path()));
         MainWindow window;
         const bool restored = recoverAnsweringYes(window);
-        QVERIFY(QDir::setCurrent(home));
+        QVERIFY(QDir::setCurrent(backHome.home));
         QVERIFY2(restored, qPrintable(window.findChild<QMessageBox*>("errorBox")
                                           ? window.findChild<QMessageBox*>("errorBox")->text()
                                           : QString("no error shown")));
         QVERIFY(window.document()->filePath().isEmpty());  // untitled still
         QVERIFY(window.document()->isModified());
-        QCOMPARE(window.document()->textureFolder(), ranIn.path());
+        QCOMPARE(window.document()->textureFolder(), ranInPath);
         // Saved into a third folder, the texture goes along from where it lies.
         QString error;
         QVERIFY2(window.document()->saveAs(savedIn.filePath("scene.json"), &error),
@@ -256,17 +273,11 @@ private Q_SLOTS:
         MainWindow window;
         QVERIFY(recoverAnsweringYes(window));
         QCOMPARE(window.document()->description().camera.fovYDeg, 22.0);
-        QElapsedTimer clock;
-        clock.start();
-        auto question = [&] {
-            auto* box = window.findChild<QMessageBox*>(QStringLiteral("sceneChangedBox"));
-            return box && box->isVisible() ? box : nullptr;
-        };
-        while (!question() && clock.elapsed() < 10000) QTest::qWait(20);
-        QVERIFY(question());
-        QVERIFY(question()->text().contains("lose the changes made here"));
-        question()->findChild<QPushButton*>(QStringLiteral("keep"))->click();
-        QTRY_VERIFY(!question());
+        QVERIFY(askedAboutTheFile(window));
+        QMessageBox* question = sceneChangedQuestion(window);
+        QVERIFY(question->text().contains("lose the changes made here"));
+        question->findChild<QPushButton*>(QStringLiteral("keep"))->click();
+        QTRY_VERIFY(!sceneChangedQuestion(window));
         QVERIFY(window.document()->isModified());
         QFile::remove(MainWindow::recoveryPath());
 
@@ -280,6 +291,26 @@ private Q_SLOTS:
         QVERIFY(recoverAnsweringYes(again));
         QTest::qWait(1500);
         QVERIFY(!again.findChild<QMessageBox*>(QStringLiteral("sceneChangedBox")));
+        QFile::remove(MainWindow::recoveryPath());
+
+        // The other program's write is seen and asked about, and the studio dies before
+        // the answer: the watch had taken that version as the file's, and the recovery
+        // file named it as the one the work was made on (the review of the fix above).
+        {
+            MainWindow dying;
+            QVERIFY(dying.openFile(path, false));
+            c.fovYDeg = 24.0;
+            QVERIFY(dying.setCamera(c));
+            QByteArray later = readAll(path);
+            later.replace("\"width\": 322", "\"width\": 324");
+            QVERIFY(writeAll(path, later));
+            QVERIFY(askedAboutTheFile(dying));
+            dying.autosave();
+        }
+        MainWindow third;
+        QVERIFY(recoverAnsweringYes(third));
+        QCOMPARE(third.document()->description().camera.fovYDeg, 24.0);
+        QVERIFY(askedAboutTheFile(third));
         QFile::remove(MainWindow::recoveryPath());
     }
 

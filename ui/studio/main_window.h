@@ -214,6 +214,11 @@ private:
     QTimer autosaveTimer_;
     bool askingBeforeSave_ = false;  ///< replacesAnUnseenChange's question is open
     WatchedFile disk_;  ///< what the scene's file held when opened, saved or last asked about
+    /// The hash of the file's version that the work here is based on: opened, saved or
+    /// reloaded here, or kept against after the user was asked about it. The watch moves
+    /// disk_ to another program's version as soon as it sees it, before the user answers;
+    /// the recovery file records this one, so that a restore asks about that version.
+    QByteArray seenHash_;
     PathWatch* sceneWatch_ = nullptr;
     TextureFileWatch* textureWatch_ = nullptr;  ///< the scene's texture files
     QPointer<QMessageBox> reloadBox_;           ///< askToReload's question, while it is open

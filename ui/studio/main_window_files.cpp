@@ -124,6 +124,7 @@ bool MainWindow::replacesAnUnseenChange(const QString& path) {
     // Not replaced: the file holds another version than this one, as after Keep This
     // Version, and the watch takes the file as it is now.
     disk_ = WatchedFile::of(doc_->filePath());
+    seenHash_ = disk_.stamp.hash;
     doc_->setFileChanged();
     return true;
 }
@@ -256,6 +257,7 @@ void MainWindow::watchSceneFile() {
     }
     const QString path = doc_->filePath();
     disk_ = path.isEmpty() ? WatchedFile() : WatchedFile::of(path);
+    seenHash_ = disk_.stamp.hash;
     sceneWatch_->setFiles(path.isEmpty() ? QStringList() : QStringList{path});
 }
 
@@ -326,6 +328,7 @@ void MainWindow::askToReload() {
         // A file that does not load shows why, and the scene stays as it is here.
         if (box->clickedButton() == reload && openFile(path, false))
             return;
+        seenHash_ = disk_.stamp.hash;  // the version asked about
         doc_->setFileChanged();
         logInfo(tr("Kept this version of %1; the file on disk holds another.").arg(name));
     });

@@ -102,8 +102,8 @@ void MainWindow::autosave() {
     file.write((first + "\n").toUtf8());
     // Then what the file held when this session last read or wrote it: a restore then tells
     // a change another program made after the crash, which a save would replace unasked.
-    if (!doc_->filePath().isEmpty() && !disk_.stamp.hash.isEmpty())
-        file.write(kFileHashTag + disk_.stamp.hash.toHex() + "\n");
+    if (!doc_->filePath().isEmpty() && !seenHash_.isEmpty())
+        file.write(kFileHashTag + seenHash_.toHex() + "\n");
     file.write(QByteArray::fromStdString(text));
     if (!file.commit())
         logError(tr("autosave: cannot write %1").arg(recoveryPath()));
@@ -186,6 +186,7 @@ bool MainWindow::offerRecovery() {
         madeOn.exists = true;
         madeOn.hash = fileHash;
         disk_.stamp = madeOn;
+        seenHash_ = fileHash;
         sceneWatch_->lookAgainSoon();
     }
     return true;
