@@ -130,6 +130,7 @@ private Q_SLOTS:
         s.minPixels = kSmallViewMinPixels;
         c.setSettings(s);
         QSignalSpy failed(&c, &RenderController::buildFailed);
+        QSignalSpy messages(&c, &RenderController::message);
         auto scene = sphere();
         c.setScene(scene, false);
         c.setView(scene->camera, 80, 60);
@@ -137,6 +138,10 @@ private Q_SLOTS:
         const QString text = failed.at(0).at(1).toString();
         QVERIFY2(text.contains("The render failed: no memory left for the id buffer"),
                  qPrintable(text));
+        bool logged = false;  // and the log says the fast path is off from now on
+        for (const QList<QVariant>& m : messages)
+            logged = logged || m.at(0).toString().contains("no fast path: no memory left");
+        QVERIFY(logged);
         // The factory is not asked again (no fast path from now on): the same scene, asked
         // for again as F5 does, renders to the end.
         const auto frames = framesUntilRefined(c, [&] { return c.setScene(scene, false); });

@@ -74,6 +74,12 @@ bool RenderState::hasRenderer(double epsilon, std::size_t memoryLimit, bool rewe
            sameOptions(it->second->renderer.options(), memoryLimit, reweightLights, minPixels);
 }
 
+void RenderState::retire() {
+    std::scoped_lock lock(renderMutex_, mutex_);
+    handedOn_ = true;
+    renderers_.clear();
+}
+
 std::map<double, EditStats> RenderState::adoptRenderers(RenderState& old, const SceneChange& change,
                                                         std::string* failure) {
     std::map<double, std::shared_ptr<Box>> moved;
@@ -294,8 +300,16 @@ std::unique_ptr<IdRasterizer> RenderController::fastPathRasterizer(std::string* 
             make = makeRasterizer_;
         }
         std::string reason = "no OpenGL id rasterizer was set up";
-        if (make)
-            rasterizer_ = make(&reason);
+        if (make) {
+            try {
+                rasterizer_ = make(&reason);
+            } catch (const std::exception& e) {
+                // Not asked again: the frames from now on go without the fast path, and the
+                // log says so; this one fails, and the viewport says why.
+                Q_EMIT message(QString("Viewport: WARNING: no fast path: %1").arg(e.what()));
+                throw;
+            }
+        }
         Q_EMIT message(rasterizer_ ? QString("Viewport: fast path (reprojection) on %1")
                                          .arg(QString::fromStdString(rasterizer_->description()))
                                    : QString("Viewport: WARNING: no fast path, no OpenGL: %1")
@@ -344,6 +358,8 @@ void RenderController::loop() {
                 // renderer: the request is lost, not the session. What the renderers hold may
                 // be half-made, so they go, and the viewport says why (as for a scene that
                 // does not build) until an edit or F5 builds the scene again.
+                if (state_)
+                    state_->retire();
                 state_.reset();
                 edit_.reset();
                 buildFailed_ = true;

@@ -123,6 +123,9 @@ public:
     bool handedOn() const { return handedOn_; }
     /// Drops the renderers of every ε not in `keep` (frames still hold theirs).
     void retain(const std::vector<double>& keep);
+    /// After a render threw: its renderers may be half-made, so they go, and frames that
+    /// hold this state read none of them from now on (handedOn).
+    void retire();
 
 private:
     struct Box;
