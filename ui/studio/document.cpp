@@ -106,7 +106,13 @@ void StudioDocument::applyRecorded(const Json& patch, bool undoing,
         // dropped once the stack is done with this one (not from inside its undo()).
         diverged_ = true;
         QMetaObject::invokeMethod(
-            this, [this] { undo_.clear(); }, Qt::QueuedConnection);
+            this,
+            [this] {
+                undo_.clear();
+                historyTextures_.clear();  // no state but this one to go back to
+                noteTextures();
+            },
+            Qt::QueuedConnection);
         Q_EMIT errorOccurred(
             (undoing ? tr("Undo failed: %1. The scene is as it was before the undo; the undo "
                           "history is cleared, and the scene keeps its unsaved changes.")
@@ -315,9 +321,9 @@ bool StudioDocument::saveAs(const QString& path, QString* error) {
         Q_EMIT message(
             tr("Copied texture %1 next to the scene").arg(QString::fromStdString(p.string())));
     for (const std::string& file : leftOut)
-        Q_EMIT message(tr("Did not copy %1, which only the undo history names (it is gone, or "
-                          "the new folder has another file of that name): an undo back to it "
-                          "will fail")
+        Q_EMIT message(tr("Did not copy %1, which only the undo history names: it is gone, or "
+                          "the new folder has another file of that name, so an undo back to it "
+                          "fails or shows that file")
                            .arg(QString::fromStdString(file)));
     recovered_ = false;
     diverged_ = false;

@@ -104,7 +104,8 @@ private:
     std::optional<ObjectFollow> lastFollow_;
     /// The image files (relative paths) that some state of the undo history names, so
     /// that Save As into another folder copies them too: an undo back to one of those
-    /// states must find its files there.
+    /// states must find its files there. It only grows until the history is dropped: a redo
+    /// branch that a new edit discarded keeps its images here (copied to no harm).
     std::set<std::string> historyTextures_;
     /// The gesture being merged: the scene's JSON before its first step (a copy made once a
     /// gesture), and the pointers its steps set.
