@@ -52,8 +52,8 @@ def main():
     print(f"| interp frame, s | {f['wall_ms'] / 1e3:.3f} |")
     print(f"| base frame (same run), s | {v['base_wall_ms'] / 1e3:.3f} |")
     print(f"| **base time / interp time** | **{v['base_wall_ms'] / f['wall_ms']:.2f}×** |")
-    print(f"| verify: violations, max ratio, PSNR | {v['violations']}, {v['max_ratio']:.4f}, "
-          f"{v['psnr']:.1f} dB |")
+    print(f"| verify: violations, max ratio, PSNR | {v['violations']}, {float(v['max_ratio']):.4f}, "
+          f"{float(v['psnr']):.1f} dB |")
     i = f["interpolants"]
     print(f"| interpolants built / valid | {i['built']} / {i['valid']} |")
     u = f["unique_rays"]

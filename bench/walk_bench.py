@@ -104,7 +104,7 @@ def main():
         return sum(f["verify"]["base_wall_ms"] for f in fr) / sum(f["wall_ms"] for f in fr)
     row("violations over all frames (pixels)", lambda r: f"{sum(f['verify']['violations'] for f in r['frames'])} "
         f"({sum(f['verify']['violating_pixels'] for f in r['frames'])})")
-    row("largest error / bound", lambda r: f"{max(f['verify']['max_ratio'] for f in r['frames']):.4f}")
+    row("largest error / bound", lambda r: f"{max(float(f['verify']['max_ratio']) for f in r['frames']):.4f}")
     row("frame 1: interp s / base s", lambda r: f"{r['frames'][0]['wall_ms'] / 1e3:.3f} / "
         f"{r['frames'][0]['verify']['base_wall_ms'] / 1e3:.3f}")
     row("**speed-up, frame 1**", lambda r: f"**{ratio(r, 0, 1):.2f}×**")

@@ -44,7 +44,7 @@ for s in scenes:
             print('ERROR', s, p.stderr[:300]); continue
         f = json.load(open(st))['frames'][0]
         v = f['verify']
-        worst = max(worst, v['max_ratio'])
+        worst = max(worst, float(v['max_ratio']))  # "inf" or "nan" where a pixel is NaN
         if v['violations']:
             viol += 1
             json.dump(d2, open(os.path.join(OUT, 'violation_%d_%s' % (runs, os.path.basename(s))), 'w'))

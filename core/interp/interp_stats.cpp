@@ -92,20 +92,33 @@ void addMemoryStats(nlohmann::json& f, const MemoryFrameStats& m) {
     f["sweep_ms"] = m.sweepMs;
 }
 
+namespace {
+
+/// A number, or where JSON has none (nlohmann would write null) the word: "inf", "-inf" or
+/// "nan". A PSNR is "inf" for identical images and "-inf" or "nan" where a pixel is not
+/// finite; so is the largest ratio where a pixel is NaN.
+nlohmann::json numberOrWord(double v) {
+    if (std::isfinite(v))
+        return v;
+    if (std::isnan(v))
+        return "nan";
+    return v > 0.0 ? "inf" : "-inf";
+}
+
+}  // namespace
+
 nlohmann::json verifyJson(const VerifyResult& v, double baseWallMs) {
     return {{"violations", v.violations},
             {"violating_pixels", v.violatingPixels},
-            {"max_ratio", v.maxRatio},
-            {"psnr", std::isfinite(v.psnr) ? nlohmann::json(v.psnr)
-                     : std::isnan(v.psnr)  ? nlohmann::json("nan")
-                                           : nlohmann::json("inf")},
+            {"max_ratio", numberOrWord(v.maxRatio)},
+            {"psnr", numberOrWord(v.psnr)},
             {"base_wall_ms", baseWallMs}};
 }
 
 nlohmann::json verifyTotalsJson(const VerifyResult& totals, double baseWallMs) {
     return {{"violations", totals.violations},
             {"violating_pixels", totals.violatingPixels},
-            {"max_ratio", totals.maxRatio},
+            {"max_ratio", numberOrWord(totals.maxRatio)},
             {"base_wall_ms_total", baseWallMs}};
 }
 

@@ -35,7 +35,7 @@ VerifyResult verifyFrame(const Image& interp, const Image& base, double epsilon)
         r.violatingPixels += bad;
     }
     const double mse = squared / (3.0 * double(std::max<size_t>(1, base.pixels().size())));
-    // A NaN pixel makes the PSNR NaN ("null" in the stats), never "inf" (identical images).
+    // A NaN pixel makes the PSNR NaN ("nan" in the stats), never "inf" (identical images).
     r.psnr = std::isnan(mse) ? mse
              : mse > 0       ? 10.0 * std::log10(1.0 / mse)
                              : std::numeric_limits<double>::infinity();

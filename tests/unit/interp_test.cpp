@@ -14,6 +14,7 @@
 
 #include "interp/cell_footprint.h"
 #include "interp/interp_renderer.h"
+#include "interp/interp_stats.h"
 #include "interp/verify.h"
 #include "interp_test_util.h"
 #include "linetree/face_pair.h"
@@ -424,6 +425,27 @@ TEST(Verify, CountsChannelsOverTheRelativeBound) {
         EXPECT_TRUE(std::isinf(n.maxRatio));
         EXPECT_TRUE(std::isnan(n.psnr));
     }
+}
+
+TEST(Verify, TheStatsWriteWhatJsonHasNoNumberForAsAWord) {
+    // nlohmann writes an infinite or NaN double as null: a NaN pixel's ratio was null, and
+    // a PSNR of -inf (an infinite pixel) was written "inf", which means identical images.
+    Image half(1, 1), inf(1, 1), nan(1, 1);
+    half.at(0, 0) = {0.5f, 0.5f, 0.5f};
+    inf.at(0, 0) = {0.5f, std::numeric_limits<float>::infinity(), 0.5f};
+    nan.at(0, 0) = {0.5f, std::numeric_limits<float>::quiet_NaN(), 0.5f};
+    const nlohmann::json same = verifyJson(verifyFrame(half, half, 0.1), 1.0);
+    EXPECT_EQ(same["psnr"], "inf");
+    EXPECT_EQ(same["max_ratio"], 0.0);
+    const nlohmann::json infinite = verifyJson(verifyFrame(inf, half, 0.1), 1.0);
+    EXPECT_EQ(infinite["psnr"], "-inf");
+    EXPECT_EQ(infinite["max_ratio"], "inf");
+    const VerifyResult n = verifyFrame(nan, half, 0.1);
+    const nlohmann::json notANumber = verifyJson(n, 1.0);
+    EXPECT_EQ(notANumber["psnr"], "nan");
+    EXPECT_EQ(notANumber["max_ratio"], "inf");
+    EXPECT_EQ(verifyTotalsJson(n, 2.0)["max_ratio"], "inf");
+    EXPECT_EQ(verifyTotalsJson(n, 2.0)["base_wall_ms_total"], 2.0);
 }
 
 TEST(Verify, TheBoundLeavesRoomForTheImagesRounding) {
