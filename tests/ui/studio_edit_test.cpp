@@ -412,6 +412,15 @@ private Q_SLOTS:
         QCOMPARE(doc.undoStack()->count(), start + 1);
         QTest::mouseClick(slider, Qt::LeftButton, {}, end);
         QCOMPARE(doc.undoStack()->count(), start + 2);
+        // A press whose release the slider never gets (the panel hid under it, or a modal
+        // dialog took the focus) ends there: a key step after it is a step of its own, not
+        // a part of that press.
+        QTest::mousePress(slider, Qt::LeftButton, {}, end);
+        QCOMPARE(doc.undoStack()->count(), start + 3);
+        slider->hide();
+        slider->show();
+        QTest::keyClick(slider, Qt::Key_Left);
+        QCOMPARE(doc.undoStack()->count(), start + 4);
     }
 
     void switchingALightsTypeKeepsItsPlaceInThePicture() {

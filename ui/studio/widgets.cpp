@@ -108,6 +108,21 @@ void StepSlider::mouseReleaseEvent(QMouseEvent* event) {
         held_ = 0;
 }
 
+void StepSlider::focusOutEvent(QFocusEvent* event) {
+    endHeldPress();
+    QSlider::focusOutEvent(event);
+}
+
+void StepSlider::hideEvent(QHideEvent* event) {
+    endHeldPress();
+    QSlider::hideEvent(event);
+}
+
+void StepSlider::endHeldPress() {
+    held_ = 0;
+    setRepeatAction(SliderNoAction);  // Qt's page steps would go on until a release
+}
+
 void StepSlider::wheelEvent(QWheelEvent* event) {
     if (hasFocus())
         steps_.step([&] { QSlider::wheelEvent(event); });

@@ -119,8 +119,14 @@ protected:
     void wheelEvent(QWheelEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
     void mouseReleaseEvent(QMouseEvent* event) override;
+    /// A release the slider never gets (a modal dialog opened under the held button) must
+    /// not leave the press held: losing the focus, or going hidden, ends it.
+    void focusOutEvent(QFocusEvent* event) override;
+    void hideEvent(QHideEvent* event) override;
 
 private:
+    void endHeldPress();
+
     FieldSteps steps_;
     int held_ = 0;
 };
