@@ -420,19 +420,21 @@ foreach(mode base interp)
                  INTERRUPT 3 ABSENT ${IRT_CLI_OUT}/render-endless-${mode}.png)
 endforeach()
 # Ctrl+C during a validation ends it: it must not go on to call the scene valid. A scene
-# of 600 000 spheres (41 MB, written here once) takes about 4 s to load and build, so the
-# signal comes during that.
+# of a million spheres (61 MB, under the loader's 64 MiB; written here once, by rename so
+# that an interrupted configure leaves no part of it) takes about 6 s to load and build
+# here, so the signal at 1 s comes during that on a machine up to six times as fast.
 set(IRT_MANY_SPHERES ${IRT_CLI_OUT}/many-spheres.json)
 if(NOT EXISTS ${IRT_MANY_SPHERES})
     string(REPEAT "{\"type\":\"sphere\",\"material\":\"m\",\"center\":[0,0,0],\"radius\":1},"
-           599999 spheres)
-    file(WRITE ${IRT_MANY_SPHERES}
+           999999 spheres)
+    file(WRITE ${IRT_MANY_SPHERES}.part
          "{\"format\":\"irt-scene\",\"version\":1,\"camera\":{\"eye\":[0,0,4],\"target\":[0,0,0],"
          "\"up\":[0,1,0],\"fov_y_deg\":40},\"materials\":{\"m\":{\"diffuse\":[0.5,0.5,0.5]}},"
          "\"lights\":[],\"objects\":[${spheres}"
          "{\"type\":\"sphere\",\"material\":\"m\",\"center\":[0,0,0],\"radius\":1}]}")
+    file(RENAME ${IRT_MANY_SPHERES}.part ${IRT_MANY_SPHERES})
 endif()
-irt_cli_test(validate.interrupted 130 "" validate ${IRT_MANY_SPHERES} INTERRUPT 1.5
+irt_cli_test(validate.interrupted 130 "" validate ${IRT_MANY_SPHERES} INTERRUPT 1
              FORBID "valid irt scene")
 file(MAKE_DIRECTORY ${IRT_CLI_OUT}/walk-stats-missing)
 irt_cli_test(walk.stats_folder_missing 2 "--stats: folder '[^']*no/such' does not exist" walk
