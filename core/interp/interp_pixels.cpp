@@ -20,13 +20,6 @@
 #include "interp/interp_renderer.h"
 
 namespace irt {
-namespace {
-
-double largest(const Color& c) {
-    return std::max({c.x, c.y, c.z});
-}
-
-}  // namespace
 
 // The light parts count by their size: the room kept for one more light is not touched
 // until a light is added, so not backed by memory.
@@ -94,11 +87,17 @@ void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const C
         return;
     if (tree.count == 0) {
         // Its terms as the tracer had them: ρ_d, and each lit light's diffuse weight and
-        // specular term, from which any colours sum afresh (recordedRadiance).
-        r->rho = toFloats(diffuseReflectance(*scene_, hit.material, hit.surface.uv));
+        // specular term, from which any colours sum afresh (recordedRadiance). A term that a
+        // float cannot hold stays Traced.
+        const Color rho = diffuseReflectance(*scene_, hit.material, hit.surface.uv);
+        if (!keptAsFloats(rho))
+            return;
+        r->rho = toFloats(rho);
         for (int l = 0; l < lights; ++l) {
             const ShadeRecord::LightRecord& light = sr.lights[size_t(l)];
             const bool lit = r->lit >> l & 1u;
+            if (lit && !(fitsFloats(light.specular) && keptAsFloats(Vec3(light.diffuse))))
+                return;
             units[l] = {toFloats(lit ? light.specular : Color(0.0)),
                         lit ? float(light.diffuse) : 0.0f};
         }
@@ -115,12 +114,19 @@ void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const C
     Color size = glm::abs(radiance);  // what rest is computed from (PixelRecord::scale)
     for (int l = 0; l < lights; ++l) {
         const Color u = size_t(l) < unit.size() ? unit[size_t(l)] : Color(0.0);
+        if (!fitsFloats(u))
+            return;  // stays Traced
         units[l] = {toFloats(u), 0.0f};
         rest -= scene_->lights()[size_t(l)].color * u;
         size += scene_->lights()[size_t(l)].color * glm::abs(u);
     }
+    // The rest is at most the size, which scaleOf keeps within a float's range; below a
+    // float's, what it loses is no part of any bound.
+    const std::optional<std::array<std::int8_t, 3>> scale = scaleOf(size);
+    if (!scale)
+        return;
     r->rest = toFloats(glm::max(rest, Color(0.0)));
-    r->scale = scaleOf(size);
+    r->scale = *scale;
     // The slot first: if taking one throws, the pixel stays Traced (redone on any edit).
     if (r->tree == 0)
         r->tree = std::uint32_t(pixels_.trees.push_back(tree) - pixels_.trees.begin()) + 1;
@@ -198,8 +204,11 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
     const Color diffuse = diffuseReflectance(*scene_, r.material, at.uv);
     PixelLightPart* parts =
         pixels_.lights > 0 ? &pixels_.units[p * size_t(pixels_.lights)] : nullptr;
-    if (r.reshade)
+    if (r.reshade) {
+        if (!keptAsFloats(diffuse))
+            return false;
         r.rho = toFloats(diffuse);  // a new material: its ρ_d too
+    }
     for (int l = 0; l < pixels_.lights; ++l) {
         const std::uint8_t bit = std::uint8_t(1u << l);
         // A moved light: its shadow ray again. A new material: each lit light's terms, its
@@ -211,6 +220,8 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
             tracer_->shadeLight(at.p, r.material, I, N, size_t(l), diffuse, counts, &term, &light,
                                 !moved);
             const bool lit = light.status == ShadeRecord::LightStatus::Lit;
+            if (lit && !(fitsFloats(light.specular) && keptAsFloats(Vec3(light.diffuse))))
+                return false;  // traced again, and recorded as it can be
             parts[l] = {toFloats(lit ? light.specular : Color(0.0)),
                         lit ? float(light.diffuse) : 0.0f};
             r.lit = std::uint8_t(lit ? r.lit | bit : r.lit & ~bit);
@@ -226,12 +237,40 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
     return true;
 }
 
-float scaleOf(const Color& size) {
-    return std::nextafter(float(largest(size)), std::numeric_limits<float>::infinity());
+std::optional<std::array<std::int8_t, 3>> scaleOf(const Color& size) {
+    std::array<std::int8_t, 3> e{};
+    for (int k = 0; k < 3; ++k) {
+        if (!(size[k] < 0x1p126))  // NaN too
+            return std::nullopt;
+        // 2^(ilogb+1) > size: 2^e bounds the channel from above.
+        e[size_t(k)] =
+            size[k] < 0x1p-128 ? std::int8_t(-128) : std::int8_t(std::ilogb(size[k]) + 1);
+    }
+    return e;
 }
 
 bool keptWithin(const PixelRecord& r, const Color& radiance) {
-    return double(r.scale) <= kKeptRange * std::max(largest(radiance), kTau);
+    for (int k = 0; k < 3; ++k)
+        if (std::ldexp(1.0, r.scale[size_t(k)]) > kKeptRange * std::max(radiance[k], kTau))
+            return false;
+    return true;
+}
+
+bool fitsFloats(const Vec3& v) {
+    for (int k = 0; k < 3; ++k)
+        if (!(std::fabs(v[k]) <= double(std::numeric_limits<float>::max())))
+            return false;
+    return true;
+}
+
+bool keptAsFloats(const Vec3& v) {
+    for (int k = 0; k < 3; ++k) {
+        const double a = std::fabs(v[k]);
+        if (a != 0.0 && !(a >= double(std::numeric_limits<float>::min()) &&
+                          a <= double(std::numeric_limits<float>::max())))
+            return false;
+    }
+    return true;
 }
 
 Color recordedRadiance(const Scene& scene, const PixelRecord& r, const PixelLightPart* parts,

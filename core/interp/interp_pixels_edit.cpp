@@ -246,9 +246,13 @@ std::uint64_t InterpRenderer::invalidatePixels(const SceneChange& change, const 
                 if (!dirty && reshade)
                     r.reshade = true;
                 // A new ρ_d at the hit: its radiance sums afresh from it (recordedRadiance).
-                if (!dirty && retint)
-                    r.rho = toFloats(diffuseReflectance(
-                        scene, change.materialMap[size_t(r.material)], pixels_.local[p].uv));
+                if (!dirty && retint) {
+                    const Color rho = diffuseReflectance(
+                        scene, change.materialMap[size_t(r.material)], pixels_.local[p].uv);
+                    dirty = !keptAsFloats(rho);  // a float would make it 0 or inf
+                    if (!dirty)
+                        r.rho = toFloats(rho);
+                }
                 // A new ambient colour: a Local pixel sums again with it (its ambient part is
                 // ambient·ρ_d at its hit); a pixel with a ray tree holds ambient parts through
                 // its reflectances, and is redone. (An interpolated pixel is interpolated

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include "geometry/ray.h"
 #include "render/scene.h"
@@ -36,10 +37,12 @@ struct PixelRecord {
     std::uint32_t tree = 0;  ///< 1 + its PixelCache::trees slot (kept across kinds)
     union {
         float bound = 0.0f;  ///< Interpolated: its error bound (PixelInfo::bound)
-        /// Tree: the size its rest was computed at (the radiance plus Σ colour·|unit|,
-        /// largest channel): `rest` holds rounding of that size, so colours that take
-        /// the pixel far below it redo the pixel (kKeptRange).
-        float scale;
+        /// Tree: the size its rest was computed at (the radiance plus Σ colour·|unit|), per
+        /// channel, as the exponent of a power of two at least as large (scaleOf): `rest`
+        /// holds rounding of that size, so colours that take a channel far below it redo
+        /// the pixel (kKeptRange). Per channel: a light whose colour loses its green keeps
+        /// the red's size, and the green's rounding is left over the green alone.
+        std::array<std::int8_t, 3> scale;
     };
     std::int16_t material = -1;  ///< Local: the material at the hit
     /// Local: lights moved or added since (light bits): shade them afresh at the eye ray's hit
@@ -70,11 +73,21 @@ static_assert(sizeof(PixelRecord) <= 64, "a pixel record is read per pixel of ev
 /// times its new radiance (or τ): the rounding its rest carries, 2^-40 of the scale, stays
 /// below a float's of the radiance.
 inline constexpr double kKeptRange = 0x1p16;
-/// Whether a traced pixel's record may give `radiance` (kKeptRange).
+/// Whether a traced pixel's record may give `radiance` (kKeptRange), channel by channel.
 bool keptWithin(const PixelRecord& r, const Color& radiance);
-/// A record's scale, from the size (per channel) of what it was computed from: its
-/// largest channel, rounded up to a float.
-float scaleOf(const Color& size);
+/// A record's scale, from the size (per channel) of what it was computed from: each
+/// channel's power of two above it (2^-128 for what is smaller); none where one is 2^127 or
+/// more, beyond a float's range, so that the pixel cannot be kept.
+std::optional<std::array<std::int8_t, 3>> scaleOf(const Color& size);
+/// Whether `v` survives a float with a float's relative precision: 0, or a normal float.
+/// For the factors of a product a record keeps apart (ρ_d, a light's diffuse weight): one of
+/// 10^-46 would come back 0, however large the other factor grows (a lamp 10^-14 away).
+bool keptAsFloats(const Vec3& v);
+/// Whether `v` is within a float's range. For the terms a record multiplies only by a
+/// light's colour (a specular part, a Tree pixel's unit parts): one of 8·10^39 would come
+/// back inf, and a colour of 0 then makes it NaN; one below a float's range loses less
+/// than 10^-38, which no colour of at most kMaxColor takes near any bound.
+bool fitsFloats(const Vec3& v);
 /// The hits of a Tree pixel's ray tree after the eye ray's (which is the record's own):
 /// the segments between them and from each to its lit or blocked lights are what an
 /// edit's regions are tested against, and their objects whose shading it may change.
