@@ -106,6 +106,14 @@ std::string refusedByTheRfc(const Json& doc, const Json& op) {
     }
     if (kind == "remove" && !doc.contains(path))
         return "there is nothing at " + path.to_string() + " to remove";
+    // RFC 6902 4.4: "from" must not be a proper prefix of "path" (nlohmann removes it first
+    // and then says the path's first key is not found).
+    if (kind == "move" && op.contains("from") && op["from"].is_string()) {
+        const std::string from = op["from"].get<std::string>(), to = path.to_string();
+        if (to.size() > from.size() && to.compare(0, from.size(), from) == 0 &&
+            to[from.size()] == '/')
+            return "it moves " + from + " into itself, to " + to;
+    }
     return {};
 }
 
@@ -435,12 +443,12 @@ SceneError placedAt(const SceneError& e, const ObjectPlace& place) {
 std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const Part& part) {
     // The edits made many times a second (a navigation step, a slider drag, a number
     // field's arrows) re-validate only their part of the scene. The loader reads the
-    // camera, a material (given the textures it may name), the lights and an object (given
-    // the materials it may name, the names the other objects hold, and what it reads of the
-    // ancestors: ObjectPlace) apart from every other section, and a patch confined to one
-    // of them changes nothing that the rest refers to, so a document of that part alone
-    // fails exactly where the whole scene would, and its canonical form of the part is the
-    // whole scene's.
+    // camera (given the paths, whose keyframes may take its up), a material (given the textures it
+    // may name), the lights and an object (given the materials it may name, the names the other
+    // objects hold, and what it reads of the ancestors: ObjectPlace) apart from every other
+    // section, and a patch confined to one of them changes nothing that the rest refers to, so a
+    // document of that part alone fails exactly where the whole scene would, and its canonical form
+    // of the part is the whole scene's.
     const std::filesystem::path& file = scene_->sourceFile;
     const bool object = part.kind == Part::Object;
     const ObjectPlace place = object ? placeOf(*scene_, part.object) : ObjectPlace{};
@@ -450,6 +458,11 @@ std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const P
     switch (part.kind) {
         case Part::Camera:
             alone["camera"] = json_.at("camera");
+            // A keyframe without an up takes the camera's, which the loader checks against
+            // the keyframe's view: the paths come along (the bound hunt found a camera step
+            // that left such a keyframe along its up, and the next step blamed for it).
+            if (json_.contains("paths"))
+                alone["paths"] = json_["paths"];
             break;
         case Part::Material:
             alone["materials"] = {{part.material, json_.at("materials").at(part.material)}};
@@ -493,13 +506,13 @@ std::optional<AppliedEdit> SceneDocument::applyToPart(const Json& patch, const P
         // its message then names the scene's own pointers.
         const Json& was = partIn(alone);
         try {
-            Json object = was;
+            Json edited = was;
             for (const Json& op : rebased(patch, place.pointer)) {
-                if (!refusedByTheRfc(object, op).empty())
+                if (!refusedByTheRfc(edited, op).empty())
                     return std::nullopt;
-                object.patch_inplace(Json::array({op}));
+                edited.patch_inplace(Json::array({op}));
             }
-            patched = objectAlone(object);
+            patched = objectAlone(edited);
         } catch (const nlohmann::json::exception&) {
             return std::nullopt;
         }
