@@ -476,6 +476,32 @@ foreach(eps 0.1 0.5)
                  ${IRT_EDITS}/reorder_coplanar.json --mode interp --verify --size 96x72
                  --epsilon ${eps} --min-pixels 12)
 endforeach()
+# The pixel cache keeps a traced pixel's parts as floats (the bound hunt of 2026-12-18):
+# a mirror pixel whose green falls from 1e13 while its red stays there kept the green's
+# rounding (its size was checked on the largest channel only), and a highlight of 8e39 or
+# a reflectance of 1e-46 became inf or 0 in a float, so an edit of the light's colour
+# gave inf or nothing. Each must come out within the bound.
+foreach(eps 0.001 0.1)
+    irt_cli_test(replay.light_loses_channels.eps${eps} 0 "verify: 0 violations" replay
+                 ${IRT_SCENES}/edit_stale.json ${IRT_EDITS}/light_loses_channels.json --verify
+                 --size 160x120 --epsilon ${eps})
+endforeach()
+# A camera step is validated with the paths, whose keyframes without an up take the
+# camera's: one that made keyframe 0 look along it was accepted, and the valid step after
+# it refused for it.
+irt_cli_test(replay.camera_up_along_a_keyframe 2
+             "steps\\[0\\]\\.camera: step 1 \\(\"an up that.*paths\\[0\\]\\.keyframes\\[0\\]: the scene camera's up"
+             replay ${IRT_SCENES}/csg.json ${IRT_EDITS}/camera_up_along_a_keyframe.json
+             --size 16x12)
+irt_cli_test(replay.hot_light_loses_channels 0 "verify: 0 violations" replay
+             ${IRT_SCENES}/shadows.json ${IRT_EDITS}/hot_light_loses_channels.json --verify
+             --epsilon 0.05)
+irt_cli_test(replay.highlight_beyond_floats 0 "verify: 0 violations" replay
+             ${CMAKE_CURRENT_SOURCE_DIR}/data/good_scenes/highlight_beyond_floats.json
+             ${IRT_EDITS}/first_light_off.json --verify)
+irt_cli_test(replay.reflectance_below_floats 0 "verify: 0 violations" replay
+             ${CMAKE_CURRENT_SOURCE_DIR}/data/good_scenes/reflectance_below_floats.json
+             ${IRT_EDITS}/first_light_1e15.json --verify)
 # A step that sets settings.epsilon renders at that ε from then on (no interpolant kept),
 # unless --epsilon holds it; --verify checks each frame against its own ε.
 irt_cli_test(replay.epsilon_edits 0

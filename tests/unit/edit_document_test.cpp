@@ -113,6 +113,23 @@ TEST(EditDocument, APatchUnderANumberOrOfNothingIsRefusedAsTheRfcSays) {
     }
 }
 
+TEST(EditDocument, AMoveIntoItselfSaysSo) {
+    // RFC 6902 forbids "from" as a proper prefix of "path"; nlohmann removed "from" first and
+    // then said the path's first key was not found (the bound hunt of 2026-12-18).
+    SceneDocument doc = makeDoc();
+    const std::string text = doc.text();
+    try {
+        doc.apply(Json::parse(R"([{"op": "move", "from": "/objects", "path": "/objects/0"}])"));
+        ADD_FAILURE() << "applied";
+    } catch (const SceneError& e) {
+        EXPECT_NE(e.message().find("operation 1 (\"move\"): it moves /objects into itself, to "
+                                   "/objects/0"),
+                  std::string::npos)
+            << e.message();
+    }
+    EXPECT_EQ(doc.text(), text);
+}
+
 TEST(EditDocument, AScriptMayAddToASectionThatIsEmpty) {
     // Canonical JSON leaves empty sections out; a patch written against the file may still
     // add to a section an earlier edit emptied, or one the file never had.
