@@ -39,7 +39,9 @@ namespace {
 const QString kSphere = QStringLiteral(IRT_SOURCE_DIR "/scenes/sphere.json");
 
 using testing::answerNextQuestion;
+using testing::askedAboutTheFile;
 using testing::readAll;
+using testing::sceneChangedQuestion;
 
 /// Writes `bytes` in place, as an editor that truncates and writes does.
 bool writeInPlace(const QString& path, const QByteArray& bytes) {
@@ -64,19 +66,6 @@ double radius(MainWindow& window) {
     return std::get<SphereDesc>(window.document()->description().objects.at(0).shape).radius;
 }
 
-QMessageBox* questionOf(MainWindow& window) {
-    auto* box = window.findChild<QMessageBox*>(QStringLiteral("sceneChangedBox"));
-    return box && box->isVisible() ? box : nullptr;
-}
-
-/// Whether the question comes up within 10 s (the watch reports a change soon after it).
-bool asked(MainWindow& window) {
-    QElapsedTimer clock;
-    clock.start();
-    while (!questionOf(window) && clock.elapsed() < 10000) QTest::qWait(20);
-    return questionOf(window) != nullptr;
-}
-
 /// A copy of sphere.json in a folder of its own, open in a studio window.
 struct OpenCopy {
     QTemporaryDir dir;
@@ -93,9 +82,9 @@ void click(QMessageBox* box, const char* name) {
 
 /// Waits for the question and answers Reload; false when none came.
 bool reloadWhenAsked(MainWindow& window) {
-    if (!asked(window))
+    if (!askedAboutTheFile(window))
         return false;
-    click(questionOf(window), "reload");
+    click(sceneChangedQuestion(window), "reload");
     return true;
 }
 
@@ -119,8 +108,8 @@ private Q_SLOTS:
         QCOMPARE(radius(window), 1.0);
 
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QVERIFY(asked(window));
-        QMessageBox* box = questionOf(window);
+        QVERIFY(askedAboutTheFile(window));
+        QMessageBox* box = sceneChangedQuestion(window);
         // Nothing unsaved here: reloading loses nothing, so it is the default.
         QCOMPARE(box->defaultButton()->objectName(), QStringLiteral("reload"));
         click(box, "reload");
@@ -145,8 +134,8 @@ private Q_SLOTS:
         QVERIFY(window.setCamera(camera));
 
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QVERIFY(asked(window));
-        QMessageBox* box = questionOf(window);
+        QVERIFY(askedAboutTheFile(window));
+        QMessageBox* box = sceneChangedQuestion(window);
         // Unsaved work here: the default keeps it.
         QCOMPARE(box->defaultButton()->objectName(), QStringLiteral("keep"));
         QVERIFY(box->text().contains("lose the changes"));
@@ -162,15 +151,15 @@ private Q_SLOTS:
         QVERIFY(!window.document()->isModified());
         QVERIFY(readAll(path).contains("\"radius\": 1"));
         QTest::qWait(1000);
-        QVERIFY(!questionOf(window));
+        QVERIFY(!sceneChangedQuestion(window));
     }
 
     void anUnchangedSceneKeptBecomesUnsaved() {
         const QString& path = copy_->path;
         MainWindow& window = copy_->window;
         QVERIFY(writeByRename(path, sphereWithRadius("0.5")));
-        QVERIFY(asked(window));
-        click(questionOf(window), "keep");
+        QVERIFY(askedAboutTheFile(window));
+        click(sceneChangedQuestion(window), "keep");
         QCOMPARE(radius(window), 1.0);
         // Else closing would not ask, and this version would be gone.
         QVERIFY(window.document()->isModified());
@@ -202,7 +191,7 @@ private Q_SLOTS:
         // Another file of the folder.
         QVERIFY(writeInPlace(copy_->dir.filePath("other.json"), "{}"));
         QTest::qWait(1500);
-        QVERIFY(!questionOf(window));
+        QVERIFY(!sceneChangedQuestion(window));
         QVERIFY(!window.document()->isModified());
     }
 
@@ -212,13 +201,13 @@ private Q_SLOTS:
         QVERIFY(QFile::remove(path));
         QTRY_VERIFY_WITH_TIMEOUT(
             window.logDock()->toPlainText().contains("was removed or renamed on disk"), 10000);
-        QVERIFY(!questionOf(window));
+        QVERIFY(!sceneChangedQuestion(window));
         // The studio holds the only copy now: closing would ask.
         QVERIFY(window.document()->isModified());
         // Back with the same bytes: nothing to ask. Back with others: the question.
         QVERIFY(QFile::copy(kSphere, path));
         QTest::qWait(1500);
-        QVERIFY(!questionOf(window));
+        QVERIFY(!sceneChangedQuestion(window));
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
         QVERIFY(reloadWhenAsked(window));
         QCOMPARE(radius(window), 0.5);
@@ -243,7 +232,7 @@ private Q_SLOTS:
         QVERIFY(reloadWhenAsked(window));
         QCOMPARE(radius(window), 0.5);
         QVERIFY(writeInPlace(path, sphereWithRadius("0.25")));
-        QVERIFY(asked(window));
+        QVERIFY(askedAboutTheFile(window));
     }
 
     void aFolderSwappedByRenamesIsWatchedFromThenOn() {
@@ -259,7 +248,7 @@ private Q_SLOTS:
         QVERIFY(window.openFile(path, false));
         QVERIFY(top.rename("scenes", "old") && top.rename("new", "scenes"));
         QTest::qWait(1000);  // the same bytes: nothing to ask
-        QVERIFY(!questionOf(window));
+        QVERIFY(!sceneChangedQuestion(window));
         QVERIFY(!window.document()->isModified());
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
         QVERIFY(reloadWhenAsked(window));
@@ -280,7 +269,7 @@ private Q_SLOTS:
         QVERIFY(window.openFile(path, false));
         QVERIFY(top.rename("data/proj", "data/old") && top.rename("data/new", "data/proj"));
         QTest::qWait(1000);
-        QVERIFY(!questionOf(window));
+        QVERIFY(!sceneChangedQuestion(window));
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
         QVERIFY(reloadWhenAsked(window));
         QCOMPARE(radius(window), 0.5);
@@ -329,11 +318,12 @@ private Q_SLOTS:
         clock.start();
         // A look at most 1 s after the first notice, the one that agrees 250 ms after it
         // (3 s allows for a loaded machine; the noise goes on until the question comes).
-        while (!questionOf(window) && clock.elapsed() < 3000) QTest::qWait(20);
-        QVERIFY2(questionOf(window), "no question within 3 s while the parent folder is busy");
+        while (!sceneChangedQuestion(window) && clock.elapsed() < 3000) QTest::qWait(20);
+        QVERIFY2(sceneChangedQuestion(window),
+                 "no question within 3 s while the parent folder is busy");
         QVERIFY(noise.isActive());
         noise.stop();
-        click(questionOf(window), "reload");
+        click(sceneChangedQuestion(window), "reload");
         QCOMPARE(radius(window), 0.5);
     }
 
@@ -370,11 +360,11 @@ private Q_SLOTS:
         QTest::keyClicks(depth, "9");
         QVERIFY(!window.document()->isModified());  // not entered yet
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QVERIFY(asked(window));
+        QVERIFY(askedAboutTheFile(window));
         // The typed depth is an edit now, which Reload would lose: the question says so,
         // and keeps it by default.
         QCOMPARE(window.document()->description().settings.maxDepth, 9);
-        QMessageBox* box = questionOf(window);
+        QMessageBox* box = sceneChangedQuestion(window);
         QCOMPARE(box->defaultButton()->objectName(), QStringLiteral("keep"));
         QVERIFY(box->text().contains("lose the changes"));
         click(box, "keep");
@@ -386,11 +376,11 @@ private Q_SLOTS:
         const QString& path = copy_->path;
         MainWindow& window = copy_->window;
         QVERIFY(writeInPlace(path, sphereWithRadius("0.5")));
-        QVERIFY(asked(window));
+        QVERIFY(askedAboutTheFile(window));
         QVERIFY(window.saveFile(path));
-        QTRY_VERIFY(!questionOf(window));
+        QTRY_VERIFY(!sceneChangedQuestion(window));
         QTest::qWait(1000);
-        QVERIFY(!questionOf(window));
+        QVERIFY(!sceneChangedQuestion(window));
         QVERIFY(!window.document()->isModified());
         QVERIFY(readAll(path).contains("\"radius\": 1"));
     }
@@ -452,7 +442,7 @@ private Q_SLOTS:
         QVERIFY(!window.saveFile(path));
         QCOMPARE(boxes, 1);
         QTest::qWait(1000);
-        QVERIFY(!questionOf(window));
+        QVERIFY(!sceneChangedQuestion(window));
         // Not replaced, not reloaded: this version counts as unsaved, as after Keep.
         QVERIFY(readAll(path).contains("\"radius\": 0.5"));
         QVERIFY(window.document()->isModified());

@@ -6,9 +6,11 @@
 
 #include <QAbstractButton>
 #include <QApplication>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QMessageBox>
 #include <QString>
+#include <QTest>
 #include <QTimer>
 
 namespace irt::studio::testing {
@@ -25,6 +27,20 @@ inline QByteArray readAll(const QString& path) {
 inline bool writeAll(const QString& path, const QByteArray& bytes) {
     QFile f(path);
     return f.open(QIODevice::WriteOnly) && f.write(bytes) == bytes.size();
+}
+
+/// The Scene changed on disk question of `window`, when it is up.
+inline QMessageBox* sceneChangedQuestion(QWidget& window) {
+    auto* box = window.findChild<QMessageBox*>(QStringLiteral("sceneChangedBox"));
+    return box && box->isVisible() ? box : nullptr;
+}
+
+/// Whether that question comes up within 10 s (the watch reports a change soon after it).
+inline bool askedAboutTheFile(QWidget& window) {
+    QElapsedTimer clock;
+    clock.start();
+    while (!sceneChangedQuestion(window) && clock.elapsed() < 10000) QTest::qWait(20);
+    return sceneChangedQuestion(window) != nullptr;
 }
 
 /// Answers the next modal question with `button` once it is up; *asked says whether one came,

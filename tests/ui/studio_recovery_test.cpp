@@ -33,7 +33,9 @@ using namespace irt::studio;
 namespace {
 const QString& kScenes = testing::kSceneDir;
 using testing::answerNextQuestion;
+using testing::askedAboutTheFile;
 using testing::readAll;
+using testing::sceneChangedQuestion;
 using testing::writeAll;
 
 /// Shows `window` and answers Yes to its question about work left by a crash (the tests
@@ -45,19 +47,6 @@ bool recoverAnsweringYes(MainWindow& window) {
     const bool restored = window.offerRecovery();
     qputenv("IRT_STUDIO_NO_AUTOSAVE_PROMPT", "1");
     return restored;
-}
-/// The Scene changed on disk question, when it is up.
-QMessageBox* sceneChangedQuestion(MainWindow& window) {
-    auto* box = window.findChild<QMessageBox*>(QStringLiteral("sceneChangedBox"));
-    return box && box->isVisible() ? box : nullptr;
-}
-
-/// Whether that question comes up within 10 s (the watch reports a change soon after it).
-bool askedAboutTheFile(MainWindow& window) {
-    QElapsedTimer clock;
-    clock.start();
-    while (!sceneChangedQuestion(window) && clock.elapsed() < 10000) QTest::qWait(20);
-    return sceneChangedQuestion(window) != nullptr;
 }
 }  // namespace
 
