@@ -20,6 +20,19 @@
 #include "interp/interp_renderer.h"
 
 namespace irt {
+namespace {
+
+/// A light's part as a record keeps it: its specular term and diffuse weight when lit, 0
+/// otherwise; none when a float cannot hold them (fitsFloats, keptAsFloats).
+std::optional<PixelLightPart> keptPart(const ShadeRecord::LightRecord& light, bool lit) {
+    if (!lit)
+        return PixelLightPart{};
+    if (!fitsFloats(light.specular) || !keptAsFloats(Vec3(light.diffuse)))
+        return std::nullopt;
+    return PixelLightPart{toFloats(light.specular), float(light.diffuse)};
+}
+
+}  // namespace
 
 // The light parts count by their size: the room kept for one more light is not touched
 // until a light is added, so not backed by memory.
@@ -94,12 +107,11 @@ void InterpRenderer::recordTraced(const ShadeRecord& sr, const Hit& hit, const C
             return;
         r->rho = toFloats(rho);
         for (int l = 0; l < lights; ++l) {
-            const ShadeRecord::LightRecord& light = sr.lights[size_t(l)];
-            const bool lit = r->lit >> l & 1u;
-            if (lit && !(fitsFloats(light.specular) && keptAsFloats(Vec3(light.diffuse))))
+            const std::optional<PixelLightPart> part =
+                keptPart(sr.lights[size_t(l)], r->lit >> l & 1u);
+            if (!part)
                 return;
-            units[l] = {toFloats(lit ? light.specular : Color(0.0)),
-                        lit ? float(light.diffuse) : 0.0f};
+            units[l] = *part;
         }
         r->kind = PixelRecord::Local;
         r->material = hit.material <= INT16_MAX ? std::int16_t(hit.material) : std::int16_t(-1);
@@ -220,10 +232,10 @@ bool InterpRenderer::relightPixel(const Camera& camera, int i, int j, Color* rad
             tracer_->shadeLight(at.p, r.material, I, N, size_t(l), diffuse, counts, &term, &light,
                                 !moved);
             const bool lit = light.status == ShadeRecord::LightStatus::Lit;
-            if (lit && !(fitsFloats(light.specular) && keptAsFloats(Vec3(light.diffuse))))
+            const std::optional<PixelLightPart> part = keptPart(light, lit);
+            if (!part)
                 return false;  // traced again, and recorded as it can be
-            parts[l] = {toFloats(lit ? light.specular : Color(0.0)),
-                        lit ? float(light.diffuse) : 0.0f};
+            parts[l] = *part;
             r.lit = std::uint8_t(lit ? r.lit | bit : r.lit & ~bit);
             const bool blocked = light.status == ShadeRecord::LightStatus::Blocked;
             r.blocked = std::uint8_t(blocked ? r.blocked | bit : r.blocked & ~bit);
@@ -264,13 +276,10 @@ bool fitsFloats(const Vec3& v) {
 }
 
 bool keptAsFloats(const Vec3& v) {
-    for (int k = 0; k < 3; ++k) {
-        const double a = std::fabs(v[k]);
-        if (a != 0.0 && !(a >= double(std::numeric_limits<float>::min()) &&
-                          a <= double(std::numeric_limits<float>::max())))
+    for (int k = 0; k < 3; ++k)
+        if (v[k] != 0.0 && !(std::fabs(v[k]) >= double(std::numeric_limits<float>::min())))
             return false;
-    }
-    return true;
+    return fitsFloats(v);
 }
 
 Color recordedRadiance(const Scene& scene, const PixelRecord& r, const PixelLightPart* parts,
